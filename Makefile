@@ -1,0 +1,187 @@
+# cmpack04 - one source tree, two builds (see README.md and ../shared/DESIGN.md).
+#
+#   make            host build: firmware as a static library, host HAL, reference models, tools
+#   make test       everything a change must pass (installs missing Debian packages first)
+#   make sim        the default 4-against-4 game, headless, results under build/sim/
+#   make cross      the ERS-7 image build/ers7/cmpack04.elf with its link-time checks
+#   make cycles     MIPS instruction counts and cache misses of tests/bench/ under qemu
+#
+# Files are discovered, not listed: a new firmware module is a new folder under firmware/, a new
+# unit test is tests/unit/test_<name>.c, a new benchmark is tests/bench/bench_<name>.c.
+
+.DEFAULT_GOAL := all
+SHELL := /bin/bash
+BUILD := build
+JOBS ?= 2
+
+BOOTSTRAP := tools/bootstrap/bootstrap.sh
+
+# ---------------------------------------------------------------------------------------------
+# Flags. -Wconversion stays on everywhere: fixed-point code lives and dies by its conversions.
+CSTD := -std=c11
+WARN := -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wstrict-prototypes -Wmissing-prototypes \
+        -Wdouble-promotion -Wundef -Werror
+INC := -Ifirmware -Ihal -Itests -I$(BUILD)/gen
+DEPFLAGS = -MMD -MP
+
+# Host. The firmware is also compiled with -mgeneral-regs-only, so any float that slips into
+# firmware/ is a compile error on the host too, not only in the MIPS disassembly check.
+HOST_CC := gcc
+HOST_CFLAGS := $(CSTD) $(WARN) -O2 -g $(INC)
+HOST_FW_CFLAGS := $(HOST_CFLAGS) -mgeneral-regs-only
+SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+SAN_CFLAGS := $(CSTD) $(WARN) -O1 -g $(INC) $(SAN_FLAGS)
+SAN_FW_CFLAGS := $(SAN_CFLAGS)
+
+# ERS-7: 64-bit MIPS R7000, run with the o32 ABI. The robot image is freestanding, non-PIC.
+ERS7_CC := mipsel-linux-gnu-gcc
+ERS7_ARCH := -march=mips4 -mtune=r7000 -mabi=32
+ERS7_CFLAGS := $(CSTD) $(WARN) -O2 $(ERS7_ARCH) -G0 -fno-pic -mno-abicalls -ffreestanding \
+               -fno-builtin-printf $(INC)
+ERS7_LDFLAGS := -nostdlib -static -no-pie -Wl,--gc-sections -Wl,-e,_start
+
+# MIPS unit tests: the same sources, hosted (glibc + cmocka unpacked into a sysroot), under qemu.
+MIPS_SYSROOT := $(BUILD)/sysroot-mipsel
+MIPS_CFLAGS := $(CSTD) $(WARN) -O2 -g $(ERS7_ARCH) $(INC) -I$(MIPS_SYSROOT)/usr/include
+MIPS_LDFLAGS := -L$(MIPS_SYSROOT)/usr/lib/mipsel-linux-gnu -Wl,--no-warn-mismatch
+QEMU_MIPS := qemu-mipsel -L /usr/mipsel-linux-gnu -E LD_LIBRARY_PATH=$(abspath $(MIPS_SYSROOT))/usr/lib/mipsel-linux-gnu
+
+# ---------------------------------------------------------------------------------------------
+# Sources.
+FW_SRC := $(sort $(shell find firmware -name '*.c'))
+HALHOST_SRC := $(sort $(wildcard hal/host/*.c))
+HALTGT_SRC := $(sort $(wildcard hal/target/*.c))
+HALTGT_ASM := $(sort $(wildcard hal/target/*.S))
+REF_SRC := $(sort $(wildcard tests/ref/*.c))
+# Portable tool code (everything in tools/<name>/ but main.c) goes into libtools, which the unit
+# tests link on every platform; tools/<name>/main.c is the program. cycles/ and bootstrap/ are
+# host-only machinery with their own rules.
+TOOL_DIRS := $(filter-out tools/cycles tools/bootstrap tools/check, $(patsubst %/,%,$(sort $(dir $(wildcard tools/*/*.c)))))
+TOOLS_LIB_SRC := $(filter-out %/main.c, $(foreach d,$(TOOL_DIRS),$(wildcard $(d)/*.c)))
+TOOL_PROGS := $(foreach d,$(TOOL_DIRS),$(if $(wildcard $(d)/main.c),$(BUILD)/host/bin/$(notdir $(d))))
+UNIT_SRC := $(sort $(wildcard tests/unit/test_*.c))
+UNIT_NAMES := $(patsubst tests/unit/%.c,%,$(UNIT_SRC))
+
+# Object lists per variant: $(call objs,variant,sources)
+objs = $(patsubst %.c,$(BUILD)/$(1)/obj/%.o,$(2))
+
+HOST_FW_LIB := $(BUILD)/host/libfirmware.a
+HOST_HAL_LIB := $(BUILD)/host/libhal_host.a
+HOST_REF_LIB := $(BUILD)/host/libref.a
+HOST_TOOLS_LIB := $(BUILD)/host/libtools.a
+SAN_FW_LIB := $(BUILD)/san/libfirmware.a
+MIPS_FW_LIB := $(BUILD)/mips/libfirmware.a
+ERS7_FW_LIB := $(BUILD)/ers7/libfirmware.a
+
+HOST_UNIT := $(addprefix $(BUILD)/host/tests/,$(UNIT_NAMES))
+SAN_UNIT := $(addprefix $(BUILD)/san/tests/,$(UNIT_NAMES))
+MIPS_UNIT := $(addprefix $(BUILD)/mips/tests/,$(UNIT_NAMES))
+
+# Libraries a unit test links, in order.
+unit_libs = $(BUILD)/$(1)/libtools.a $(BUILD)/$(1)/libref.a $(BUILD)/$(1)/libfirmware.a $(BUILD)/$(1)/libhal_host.a
+
+# ---------------------------------------------------------------------------------------------
+.PHONY: all host cross test sim cycles clean bootstrap-host bootstrap-cross bootstrap-sim \
+        unit-host unit-san unit-mips test-build help
+
+all: host
+
+help:
+	@sed -n '3,10p' Makefile
+
+bootstrap-host:
+	@$(BOOTSTRAP) host
+bootstrap-cross:
+	@$(BOOTSTRAP) host cross
+bootstrap-sim:
+	@$(BOOTSTRAP) host sim
+
+host: $(HOST_FW_LIB) $(HOST_HAL_LIB) $(HOST_REF_LIB) $(HOST_TOOLS_LIB) $(TOOL_PROGS)
+
+# ---- host variant --------------------------------------------------------------------------
+$(BUILD)/host/obj/firmware/%.o: firmware/%.c
+	@mkdir -p $(@D)
+	$(HOST_CC) $(HOST_FW_CFLAGS) $(DEPFLAGS) -c $< -o $@
+$(BUILD)/host/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(HOST_CC) $(HOST_CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+# ---- sanitizer variant ---------------------------------------------------------------------
+$(BUILD)/san/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(HOST_CC) $(SAN_CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+# ---- mips (hosted, for unit tests under qemu) ------------------------------------------------
+$(BUILD)/mips/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(ERS7_CC) $(MIPS_CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+# ---- ERS-7 image objects: -fstack-usage and the call graph feed the stack report -----------
+$(BUILD)/ers7/obj/%.o: %.c
+	@mkdir -p $(@D)
+	$(ERS7_CC) $(ERS7_CFLAGS) $(DEPFLAGS) -fstack-usage -fcallgraph-info=su -ffunction-sections -fdata-sections $(ERS7_EXTRA) -c $< -o $@
+$(BUILD)/ers7/obj/hal/target/hal_mem.o: ERS7_EXTRA := -fno-tree-loop-distribute-patterns -fno-strict-aliasing
+$(BUILD)/ers7/obj/%.o: %.S
+	@mkdir -p $(@D)
+	$(ERS7_CC) $(ERS7_ARCH) -G0 -fno-pic -mno-abicalls -c $< -o $@
+
+# ---- libraries -------------------------------------------------------------------------------
+define libs_for
+$(BUILD)/$(1)/libfirmware.a: $(call objs,$(1),$(FW_SRC))
+$(BUILD)/$(1)/libhal_host.a: $(call objs,$(1),$(HALHOST_SRC))
+$(BUILD)/$(1)/libref.a: $(call objs,$(1),$(REF_SRC))
+$(BUILD)/$(1)/libtools.a: $(call objs,$(1),$(TOOLS_LIB_SRC))
+endef
+$(foreach v,host san mips ers7,$(eval $(call libs_for,$(v))))
+
+%.a:
+	@mkdir -p $(@D)
+	@rm -f $@
+	$(if $(filter ers7/% mips/%,$(patsubst $(BUILD)/%,%,$@)),mipsel-linux-gnu-ar,ar) rcs $@ $^
+
+# ---- unit test programs ----------------------------------------------------------------------
+$(BUILD)/host/tests/%: $(BUILD)/host/obj/tests/unit/%.o $(call unit_libs,host)
+	@mkdir -p $(@D)
+	$(HOST_CC) $(HOST_CFLAGS) $^ -lcmocka -lm -o $@
+$(BUILD)/san/tests/%: $(BUILD)/san/obj/tests/unit/%.o $(call unit_libs,san)
+	@mkdir -p $(@D)
+	$(HOST_CC) $(SAN_CFLAGS) $^ -lcmocka -lm -o $@
+$(BUILD)/mips/tests/%: $(BUILD)/mips/obj/tests/unit/%.o $(call unit_libs,mips)
+	@mkdir -p $(@D)
+	$(ERS7_CC) $(MIPS_CFLAGS) $^ $(MIPS_LDFLAGS) -lcmocka -lm -o $@
+
+# ---- tool programs ---------------------------------------------------------------------------
+$(BUILD)/host/bin/%: $(BUILD)/host/obj/tools/%/main.o $(HOST_TOOLS_LIB) $(HOST_FW_LIB) $(HOST_REF_LIB)
+	@mkdir -p $(@D)
+	$(HOST_CC) $(HOST_CFLAGS) $^ -lm -o $@
+
+# ---- the robot image ---------------------------------------------------------------------------
+ERS7_ELF := $(BUILD)/ers7/cmpack04.elf
+ERS7_START := $(call objs,ers7,$(HALTGT_SRC)) $(patsubst %.S,$(BUILD)/ers7/obj/%.o,$(HALTGT_ASM))
+
+$(ERS7_ELF): $(ERS7_START) $(ERS7_FW_LIB)
+	$(ERS7_CC) $(ERS7_ARCH) $(ERS7_LDFLAGS) -Wl,-Map,$(BUILD)/ers7/cmpack04.map $(ERS7_START) \
+	    $(ERS7_FW_LIB) -lgcc -o $@
+
+cross: | bootstrap-cross
+	@$(MAKE) --no-print-directory $(ERS7_ELF)
+	@python3 tools/check/check_image.py --elf $(ERS7_ELF) --lib $(ERS7_FW_LIB) \
+	    --objdir $(BUILD)/ers7/obj --report $(BUILD)/ers7/report.txt
+
+# ---- tests -----------------------------------------------------------------------------------
+unit-host: $(HOST_UNIT)
+unit-san: $(SAN_UNIT)
+unit-mips: $(MIPS_UNIT)
+
+test-build: unit-host unit-san unit-mips host
+
+test: | bootstrap-cross bootstrap-sim
+	@JOBS=$(JOBS) QEMU_MIPS="$(QEMU_MIPS)" BUILD=$(BUILD) tests/run_tests.sh
+
+clean:
+	rm -rf $(BUILD)/host $(BUILD)/san $(BUILD)/mips $(BUILD)/ers7 $(BUILD)/cycles $(BUILD)/bench $(BUILD)/sim $(BUILD)/gen
+
+# Module makefiles: the simulator, the cycle counter, generated code.
+-include $(wildcard host_sim/*.mk tools/cycles/*.mk)
+
+-include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

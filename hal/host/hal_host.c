@@ -1,0 +1,72 @@
+/* hal_host.c - host platform services; see hal_host.h. */
+#include "hal_host.h"
+
+#include <string.h>
+
+void hal_host_init(hal_t *hal)
+{
+    memset(hal, 0, sizeof(*hal));
+}
+
+void hal_host_set_time(hal_t *hal, int64_t now_us)
+{
+    hal->now_us = now_us;
+}
+
+void hal_host_set_log(hal_t *hal, hal_host_log_fn fn, void *user)
+{
+    hal->log_fn = fn;
+    hal->log_user = user;
+}
+
+int64_t hal_clock_us(const hal_t *hal)
+{
+    return hal->now_us;
+}
+
+hal_status_t hal_radio_send(hal_t *hal, const uint8_t *data, size_t len)
+{
+    if (hal == NULL || (data == NULL && len > 0)) {
+        return HAL_ERR_ARG;
+    }
+    if (len > HAL_RADIO_MAX_BYTES) {
+        return HAL_ERR_TOO_LONG;
+    }
+    if (hal->radio_count >= HAL_HOST_RADIO_QUEUE) {
+        hal->radio_refused++;
+        return HAL_ERR_FULL;
+    }
+    uint32_t slot = (hal->radio_head + hal->radio_count) % HAL_HOST_RADIO_QUEUE;
+    hal->radio_queue[slot].len = (uint16_t)len;
+    if (len > 0) {
+        memcpy(hal->radio_queue[slot].data, data, len);
+    }
+    hal->radio_count++;
+    return HAL_OK;
+}
+
+bool hal_host_radio_pop(hal_t *hal, hal_radio_packet_t *out)
+{
+    if (hal->radio_count == 0) {
+        return false;
+    }
+    *out = hal->radio_queue[hal->radio_head];
+    hal->radio_head = (hal->radio_head + 1u) % HAL_HOST_RADIO_QUEUE;
+    hal->radio_count--;
+    return true;
+}
+
+hal_status_t hal_host_apply_radio(hal_t *hal, const hal_commands_t *cmd)
+{
+    if (!cmd->radio_valid) {
+        return HAL_OK;
+    }
+    return hal_radio_send(hal, cmd->radio.data, cmd->radio.len);
+}
+
+void hal_log(hal_t *hal, const char *text)
+{
+    if (hal != NULL && hal->log_fn != NULL) {
+        hal->log_fn(hal->log_user, text);
+    }
+}

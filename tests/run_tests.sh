@@ -1,0 +1,105 @@
+#!/bin/bash
+# run_tests.sh - everything `make test` runs, in order, ending with one line "N passed, N failed".
+#   1. unit tests on the host under valgrind memcheck (any error fails the program)
+#   2. the same unit tests built with ASan + UBSan
+#   3. the same unit tests cross-built for mipsel, run under qemu-mipsel
+#   4. the ERS-7 image with its link-time checks (make cross)
+#   5. the cycle counter's self-test against hand-counted assembly (make test-cycles)
+#   6. the simulator's scenario tests (make test-sim), when the simulator is built
+# A test program counts its cmocka cases; a program that crashes or that valgrind flags counts
+# one failure more. Logs: build/test-logs/.
+set -u
+BUILD=${BUILD:-build}
+JOBS=${JOBS:-2}
+QEMU_MIPS=${QEMU_MIPS:-qemu-mipsel -L /usr/mipsel-linux-gnu}
+logs="$BUILD/test-logs"
+rm -rf "$logs"
+mkdir -p "$logs"
+passed=0
+failed=0
+
+note_fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+
+echo "== build (host, sanitizers, mipsel)"
+if ! make --no-print-directory -j"$JOBS" test-build >"$logs/build.log" 2>&1; then
+  tail -n 40 "$logs/build.log"
+  note_fail "build, see $logs/build.log"
+  echo "$passed passed, $failed failed"
+  exit 1
+fi
+
+# run_variant NAME RUNNER... : runs every program of build/NAME/tests under RUNNER, JOBS at a time
+run_variant() {
+  local variant=$1; shift
+  local dir="$BUILD/$variant/tests"
+  mkdir -p "$logs/$variant"
+  [ -d "$dir" ] || return 0
+  ls "$dir" | xargs -r -P "$JOBS" -I{} bash -c '
+    prog=$1; shift; log=$1; shift
+    timeout 900 "$@" "$prog" >"$log" 2>&1
+    echo $? >"$log.rc"' _ "$dir/{}" "$logs/$variant/{}.log" "$@"
+  local log rc p f name
+  for log in "$logs/$variant"/*.log; do
+    [ -e "$log" ] || continue
+    name=$(basename "$log" .log)
+    rc=$(cat "$log.rc")
+    p=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n1)
+    f=$(sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n1)
+    p=${p:-0}; f=${f:-0}
+    passed=$((passed + p)); failed=$((failed + f))
+    if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
+      note_fail "$variant/$name exited $rc (crash, timeout or memory error), see $log"
+      tail -n 15 "$log" | sed 's/^/    /'
+    elif [ "$f" -ne 0 ]; then
+      echo "FAIL: $variant/$name: $f failed"
+      grep -E '^\[  (FAILED|ERROR)|error:|Failure' "$log" | head -n 10 | sed 's/^/    /'
+    fi
+  done
+  echo "   $variant: $(ls "$dir" | wc -l) programs"
+}
+
+echo "== 1. unit tests on the host under valgrind"
+run_variant host valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite --track-origins=yes
+echo "   running total: $passed passed, $failed failed"
+
+echo "== 2. unit tests with AddressSanitizer + UndefinedBehaviorSanitizer"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  run_variant san env
+echo "   running total: $passed passed, $failed failed"
+
+echo "== 3. unit tests cross-built for mipsel under qemu"
+# shellcheck disable=SC2086
+run_variant mips $QEMU_MIPS
+echo "   running total: $passed passed, $failed failed"
+
+echo "== 4. ERS-7 image and its link-time checks"
+if make --no-print-directory cross >"$logs/cross.log" 2>&1; then
+  passed=$((passed + 1)); grep -E '^(check|size|stack)' "$logs/cross.log" | sed 's/^/   /'
+else
+  note_fail "make cross, see $logs/cross.log"; tail -n 30 "$logs/cross.log" | sed 's/^/    /'
+fi
+
+if make -q test-cycles >/dev/null 2>&1 || [ $? -eq 1 ]; then
+  echo "== 5. cycle counter self-test"
+  if make --no-print-directory test-cycles >"$logs/cycles.log" 2>&1; then
+    passed=$((passed + 1)); grep -E 'PASS|FAIL' "$logs/cycles.log" | sed 's/^/   /'
+  else
+    note_fail "make test-cycles, see $logs/cycles.log"; tail -n 20 "$logs/cycles.log" | sed 's/^/    /'
+  fi
+fi
+
+if make -q test-sim >/dev/null 2>&1 || [ $? -eq 1 ]; then
+  echo "== 6. simulator scenario tests"
+  make --no-print-directory test-sim >"$logs/sim.log" 2>&1
+  rc=$?
+  p=$(sed -n 's/^sim-tests: \([0-9]*\) passed, \([0-9]*\) failed$/\1/p' "$logs/sim.log" | tail -n1)
+  f=$(sed -n 's/^sim-tests: \([0-9]*\) passed, \([0-9]*\) failed$/\2/p' "$logs/sim.log" | tail -n1)
+  passed=$((passed + ${p:-0})); failed=$((failed + ${f:-0}))
+  if [ "$rc" -ne 0 ] && [ "${f:-0}" -eq 0 ]; then
+    note_fail "make test-sim exited $rc, see $logs/sim.log"; tail -n 20 "$logs/sim.log" | sed 's/^/    /'
+  fi
+  grep -E '^(ok|FAIL|not ok)' "$logs/sim.log" | sed 's/^/   /' | head -n 60
+fi
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
