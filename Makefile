@@ -60,6 +60,14 @@ TOOL_DIRS := $(filter-out tools/cycles tools/bootstrap tools/check, $(patsubst %
 TOOLS_LIB_SRC := $(filter-out %/main.c, $(foreach d,$(TOOL_DIRS),$(wildcard $(d)/*.c)))
 TOOL_PROGS := $(foreach d,$(TOOL_DIRS),$(if $(wildcard $(d)/main.c),$(BUILD)/host/bin/$(notdir $(d))))
 UNIT_SRC := $(sort $(wildcard tests/unit/test_*.c))
+
+# Module makefiles (the simulator, the cycle counter, generated code such as lcm-gen output).
+# A fragment may append generated firmware sources to FW_GEN_SRC and their headers to GEN_HDR;
+# every object waits for GEN_HDR (order-only), and FW_GEN_SRC joins the firmware library.
+FW_GEN_SRC :=
+GEN_HDR :=
+-include $(sort $(wildcard firmware/*/*.mk host_sim/*.mk tools/*/*.mk))
+FW_SRC += $(FW_GEN_SRC)
 UNIT_NAMES := $(patsubst tests/unit/%.c,%,$(UNIT_SRC))
 
 # Object lists per variant: $(call objs,variant,sources)
@@ -99,25 +107,25 @@ bootstrap-sim:
 host: $(HOST_FW_LIB) $(HOST_HAL_LIB) $(HOST_REF_LIB) $(HOST_TOOLS_LIB) $(TOOL_PROGS)
 
 # ---- host variant --------------------------------------------------------------------------
-$(BUILD)/host/obj/firmware/%.o: firmware/%.c
+$(BUILD)/host/obj/firmware/%.o: firmware/%.c | $(GEN_HDR)
 	@mkdir -p $(@D)
 	$(HOST_CC) $(HOST_FW_CFLAGS) $(DEPFLAGS) -c $< -o $@
-$(BUILD)/host/obj/%.o: %.c
+$(BUILD)/host/obj/%.o: %.c | $(GEN_HDR)
 	@mkdir -p $(@D)
 	$(HOST_CC) $(HOST_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
 # ---- sanitizer variant ---------------------------------------------------------------------
-$(BUILD)/san/obj/%.o: %.c
+$(BUILD)/san/obj/%.o: %.c | $(GEN_HDR)
 	@mkdir -p $(@D)
 	$(HOST_CC) $(SAN_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
 # ---- mips (hosted, for unit tests under qemu) ------------------------------------------------
-$(BUILD)/mips/obj/%.o: %.c
+$(BUILD)/mips/obj/%.o: %.c | $(GEN_HDR)
 	@mkdir -p $(@D)
 	$(ERS7_CC) $(MIPS_CFLAGS) $(DEPFLAGS) -c $< -o $@
 
 # ---- ERS-7 image objects: -fstack-usage and the call graph feed the stack report -----------
-$(BUILD)/ers7/obj/%.o: %.c
+$(BUILD)/ers7/obj/%.o: %.c | $(GEN_HDR)
 	@mkdir -p $(@D)
 	$(ERS7_CC) $(ERS7_CFLAGS) $(DEPFLAGS) -fstack-usage -fcallgraph-info=su -ffunction-sections -fdata-sections $(ERS7_EXTRA) -c $< -o $@
 $(BUILD)/ers7/obj/hal/target/hal_mem.o: ERS7_EXTRA := -fno-tree-loop-distribute-patterns -fno-strict-aliasing
@@ -180,8 +188,5 @@ test: | bootstrap-cross bootstrap-sim
 
 clean:
 	rm -rf $(BUILD)/host $(BUILD)/san $(BUILD)/mips $(BUILD)/ers7 $(BUILD)/cycles $(BUILD)/bench $(BUILD)/sim $(BUILD)/gen
-
-# Module makefiles: the simulator, the cycle counter, generated code.
--include $(wildcard host_sim/*.mk tools/cycles/*.mk)
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
