@@ -11,7 +11,7 @@
 set -u
 BUILD=${BUILD:-build}
 JOBS=${JOBS:-2}
-QEMU_MIPS=${QEMU_MIPS:-qemu-mipsel -L /usr/mipsel-linux-gnu}
+QEMU_MIPS=${QEMU_MIPS:-qemu-mipsel -L /usr/mipsel-linux-gnu -E LD_LIBRARY_PATH=$(pwd)/$BUILD/sysroot-mipsel/usr/lib/mipsel-linux-gnu}
 logs="$BUILD/test-logs"
 rm -rf "$logs"
 mkdir -p "$logs"
