@@ -190,3 +190,6 @@ clean:
 	rm -rf $(BUILD)/host $(BUILD)/san $(BUILD)/mips $(BUILD)/ers7 $(BUILD)/cycles $(BUILD)/bench $(BUILD)/sim $(BUILD)/gen
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
+
+# The cycle counter needs the cross toolchain and qemu like `make cross` does.
+cycles test-cycles: | bootstrap-cross

@@ -5,9 +5,10 @@
  *   empty      the bare loop: what one iteration of the harness costs (a few instructions)
  *   sum_33280  sum a 33280-byte buffer (one 208x160 Y plane) sequentially. 33280 B = 1040 lines
  *              > 16 KB L1D, < 256 KB L2: steady state, every line misses L1D (sequential over
- *              more than the cache with LRU) and hits L2: 1040 L1D misses, 0 L2 misses per frame.
+ *              more than the cache with LRU) and hits L2: 1040 L1D misses, 0 L2 misses per frame,
+ *              plus 1 L1D miss for bench_sink's line, which the sweep evicts: 1041.
  *   touch_512k one load per 32-byte line over 512 KB = 16384 lines > 256 KB L2: steady state
- *              16384 L1D misses and 16384 L2 misses per pass.
+ *              16384 L1D misses and 16384 L2 misses per pass, +1 each for the sink: 16385.
  */
 #include "bench/bench.h"
 

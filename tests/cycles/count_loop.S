@@ -7,8 +7,8 @@
  * K (the loop trip count) is a preprocessor symbol: -DK=<n>, n >= 1.
  *
  * Hand count (every instruction executed exactly once unless noted):
- *   _start:  lui   t0            1
- *            ori   t0            1      t0 = K  (two instructions for any K < 2^32)
+ *   _start:  lui   t0, K >> 16    1
+ *            ori   t0, K & 0xffff 1      t0 = K  (two instructions for any K < 2^32)
  *            move  t1, zero      1
  *   loop:    addiu t1, t1, 1     K
  *            addiu t0, t0, -1    K
@@ -35,8 +35,8 @@
         .globl  _start
         .ent    _start
 _start:
-        lui     $8, %hi(K)
-        ori     $8, $8, %lo(K)
+        lui     $8, ((K) >> 16)
+        ori     $8, $8, ((K) & 0xffff)
         move    $9, $0
 1:
         addiu   $9, $9, 1

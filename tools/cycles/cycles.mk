@@ -1,0 +1,70 @@
+# tools/cycles/cycles.mk - cycle counter and benchmarks, included by the top-level Makefile.
+#
+#   make cycles        build the plugin and every tests/bench/bench_<name>.c, run them, print the
+#                      table, write $(BUILD)/cycles/cycles.json and cycles.csv
+#   make test-cycles   the counter's self-test (hand-counted MIPS assembly), part of `make test`
+#   make cycles-build  build only (plugin + bench programs)
+#
+# Uses from the including Makefile: BUILD, ERS7_CC, ERS7_CFLAGS and the rule for
+# $(BUILD)/ers7/libfirmware.a, and GEN_HDR (generated headers, order-only) if any.
+# The ?= defaults only apply when the includer has not set them.
+# Knobs: CYCLES_ARGS (e.g. CYCLES_ARGS='--cases seg --iters 20'), CYCLES_QEMU, CYCLES_HOSTCC.
+# All names defined here start with CYCLES_ so they cannot clash with the includer's.
+
+BUILD         ?= build
+ERS7_CC       ?= mipsel-linux-gnu-gcc
+ERS7_CFLAGS   ?= -std=c11 -O2 -march=mips4 -mtune=r7000 -mabi=32 -G0 -fno-pic -mno-abicalls \
+                 -ffreestanding -Ifirmware -Ihal -Itests -Wall -Wextra -Wpedantic -Wshadow \
+                 -Wconversion -Werror
+CYCLES_HOSTCC ?= gcc
+CYCLES_QEMU   ?= qemu-mipsel
+CYCLES_PYTHON ?= python3
+CYCLES_ARGS   ?=
+
+CYCLES_DIR    := $(BUILD)/cycles
+CYCLES_PLUGIN := $(CYCLES_DIR)/cycle_plugin.so
+CYCLES_BDIR   := $(BUILD)/bench
+
+# Bench programs: every tests/bench/bench_<name>.c except the driver; absent ones are not built.
+CYCLES_BENCH_SRCS  := $(filter-out tests/bench/bench_main.c,$(wildcard tests/bench/bench_*.c))
+CYCLES_BENCH_NAMES := $(patsubst tests/bench/bench_%.c,%,$(CYCLES_BENCH_SRCS))
+CYCLES_BENCH_BINS  := $(CYCLES_BENCH_NAMES:%=$(CYCLES_BDIR)/bench_%)
+CYCLES_BENCH_OBJS  := $(CYCLES_BENCH_NAMES:%=$(CYCLES_BDIR)/bench_%.o)
+
+# Bench cases: exactly the firmware's flags. The driver (printf, strcmp) is hosted.
+CYCLES_BENCH_CFLAGS = $(ERS7_CFLAGS) -MMD -MP
+CYCLES_MAIN_CFLAGS  = $(filter-out -ffreestanding,$(ERS7_CFLAGS)) -MMD -MP
+CYCLES_LDFLAGS      = $(filter -march=% -mtune=% -mabi=% -G%,$(ERS7_CFLAGS)) \
+                      -static -no-pie -Wl,--no-warn-mismatch
+
+$(CYCLES_PLUGIN): tools/cycles/cycle_plugin.c tools/cycles/qemu_plugin_api.h
+	@mkdir -p $(@D)
+	$(CYCLES_HOSTCC) -std=gnu11 -O2 -Wall -Wextra -Werror -fPIC -shared -fvisibility=hidden \
+	    -o $@ tools/cycles/cycle_plugin.c
+
+$(CYCLES_BDIR)/bench_main.o: tests/bench/bench_main.c tests/bench/bench.h | $(GEN_HDR)
+	@mkdir -p $(@D)
+	$(ERS7_CC) $(CYCLES_MAIN_CFLAGS) -c -o $@ $<
+
+$(CYCLES_BENCH_OBJS): $(CYCLES_BDIR)/bench_%.o: tests/bench/bench_%.c tests/bench/bench.h | $(GEN_HDR)
+	@mkdir -p $(@D)
+	$(ERS7_CC) $(CYCLES_BENCH_CFLAGS) -c -o $@ $<
+
+$(CYCLES_BENCH_BINS): $(CYCLES_BDIR)/bench_%: $(CYCLES_BDIR)/bench_%.o \
+                      $(CYCLES_BDIR)/bench_main.o $(BUILD)/ers7/libfirmware.a
+	$(ERS7_CC) $(CYCLES_LDFLAGS) -o $@ $(CYCLES_BDIR)/bench_$*.o $(CYCLES_BDIR)/bench_main.o \
+	    $(BUILD)/ers7/libfirmware.a
+
+-include $(CYCLES_BENCH_OBJS:.o=.d) $(CYCLES_BDIR)/bench_main.d
+
+.PHONY: cycles cycles-build test-cycles
+cycles-build: $(CYCLES_PLUGIN) $(CYCLES_BENCH_BINS)
+
+cycles: cycles-build
+	$(CYCLES_PYTHON) tools/cycles/cycles.py --plugin $(CYCLES_PLUGIN) --qemu $(CYCLES_QEMU) \
+	    --out $(CYCLES_DIR) $(CYCLES_ARGS) $(CYCLES_BENCH_BINS)
+
+test-cycles: $(CYCLES_PLUGIN) tests/cycles/selftest.py tests/cycles/count_loop.S \
+             tests/cycles/stride.S
+	$(CYCLES_PYTHON) tests/cycles/selftest.py --plugin $(CYCLES_PLUGIN) --qemu $(CYCLES_QEMU) \
+	    --cc $(ERS7_CC) --work $(CYCLES_DIR)/selftest
