@@ -27,10 +27,10 @@ DEPFLAGS = -MMD -MP
 # Host. The firmware is also compiled with -mgeneral-regs-only, so any float that slips into
 # firmware/ is a compile error on the host too, not only in the MIPS disassembly check.
 HOST_CC := gcc
-HOST_CFLAGS := $(CSTD) $(WARN) -O2 -g $(INC)
+HOST_CFLAGS := $(CSTD) $(WARN) -O2 -g -D_DEFAULT_SOURCE $(INC)
 HOST_FW_CFLAGS := $(HOST_CFLAGS) -mgeneral-regs-only
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-SAN_CFLAGS := $(CSTD) $(WARN) -O1 -g $(INC) $(SAN_FLAGS)
+SAN_CFLAGS := $(CSTD) $(WARN) -O1 -g -D_DEFAULT_SOURCE $(INC) $(SAN_FLAGS)
 SAN_FW_CFLAGS := $(SAN_CFLAGS)
 
 # ERS-7: 64-bit MIPS R7000, run with the o32 ABI. The robot image is freestanding, non-PIC.
@@ -42,7 +42,7 @@ ERS7_LDFLAGS := -nostdlib -static -no-pie -Wl,--gc-sections -Wl,-e,_start
 
 # MIPS unit tests: the same sources, hosted (glibc + cmocka unpacked into a sysroot), under qemu.
 MIPS_SYSROOT := $(BUILD)/sysroot-mipsel
-MIPS_CFLAGS := $(CSTD) $(WARN) -O2 -g $(ERS7_ARCH) $(INC) -I$(MIPS_SYSROOT)/usr/include
+MIPS_CFLAGS := $(CSTD) $(WARN) -O2 -g -D_DEFAULT_SOURCE $(ERS7_ARCH) $(INC) -I$(MIPS_SYSROOT)/usr/include
 MIPS_LDFLAGS := -L$(MIPS_SYSROOT)/usr/lib/mipsel-linux-gnu -Wl,--no-warn-mismatch
 QEMU_MIPS := qemu-mipsel -L /usr/mipsel-linux-gnu -E LD_LIBRARY_PATH=$(abspath $(MIPS_SYSROOT))/usr/lib/mipsel-linux-gnu
 

@@ -1,0 +1,359 @@
+/* loc.c - Sensor Resetting Localization; see loc.h for the method and the units. */
+#include "loc.h"
+
+#include <string.h>
+
+#include "fix/fix_trig.h"
+
+/* Residuals are scaled to sigma units in Q8 and clamped at 16 sigma: beyond that a particle is
+ * simply "very wrong", and the clamp keeps every exponent in 32 bits. */
+#define LOC_Z_SHIFT 8
+#define LOC_Z_MAX (16 << LOC_Z_SHIFT)
+#define LOC_EXP_MAX ((q16_t)(64 * FIX_ONE))
+/* Candidates drawn per reset particle; the best under all observations is kept. */
+#define LOC_RESET_CANDIDATES 4
+/* Bearing-only observations: the distance is drawn uniformly in this range. */
+#define LOC_RESET_MIN_DIST_MM 200
+#define LOC_RESET_MAX_DIST_MM 3500
+/* The smoothed likelihood follows new frames with this Q16 gain. */
+#define LOC_LIKELIHOOD_GAIN_Q16 (FIX_ONE / 4)
+
+void loc_default_params(loc_params_t *params)
+{
+    memset(params, 0, sizeof(*params));
+    params->particle_count = 200;
+    params->field_half_length_mm = 2100;
+    params->field_half_width_mm = 1350;
+    params->trans_fixed_mm = 2;
+    params->trans_per_mm_q16 = FIX_ONE / 10;
+    params->rot_fixed_bam = 40;
+    params->rot_per_bam_q16 = FIX_ONE / 10;
+    params->rot_per_mm_q16 = FIX_ONE / 2;
+    params->reset_threshold_q16 = FIX_ONE / 10;
+    params->max_reset_q16 = FIX_ONE / 2;
+    params->seed = 1;
+}
+
+loc_status_t loc_init(loc_t *loc, const loc_params_t *params)
+{
+    if (loc == NULL || params == NULL || params->particle_count == 0 ||
+        params->particle_count > LOC_MAX_PARTICLES || params->landmark_count == 0 ||
+        params->landmark_count > LOC_MAX_LANDMARKS || params->field_half_length_mm <= 0 ||
+        params->field_half_width_mm <= 0 || params->reset_threshold_q16 <= 0 ||
+        params->max_reset_q16 < 0 || params->max_reset_q16 > FIX_ONE) {
+        return LOC_ERR_ARG;
+    }
+    memset(loc, 0, sizeof(*loc));
+    loc->params = *params;
+    fix_rng_seed(&loc->rng, params->seed);
+    loc->last_likelihood_q16 = 0;
+    loc_spread_uniform(loc);
+    return LOC_OK;
+}
+
+static int32_t loc_uniform(fix_rng_t *rng, int32_t lo, int32_t hi)
+{
+    return lo + (int32_t)fix_rng_range(rng, (uint32_t)(hi - lo) + 1u);
+}
+
+/* gauss * sigma, sigma in any integer unit, result rounded to that unit. */
+static int32_t loc_gauss(fix_rng_t *rng, int32_t sigma)
+{
+    return fix_sat32(fix_round_shift64((int64_t)fix_rng_gauss_q16(rng) * sigma, FIX_SHIFT));
+}
+
+static void loc_clamp_to_field(const loc_params_t *prm, int32_t *x_mm, int32_t *y_mm)
+{
+    *x_mm = fix_clamp(*x_mm, -prm->field_half_length_mm, prm->field_half_length_mm);
+    *y_mm = fix_clamp(*y_mm, -prm->field_half_width_mm, prm->field_half_width_mm);
+}
+
+void loc_spread_uniform(loc_t *loc)
+{
+    const loc_params_t *prm = &loc->params;
+    for (uint32_t i = 0; i < prm->particle_count; i++) {
+        loc->p.x_mm[i] = loc_uniform(&loc->rng, -prm->field_half_length_mm, prm->field_half_length_mm);
+        loc->p.y_mm[i] = loc_uniform(&loc->rng, -prm->field_half_width_mm, prm->field_half_width_mm);
+        loc->p.heading_bam[i] = fix_bam_wrap((bam_t)fix_rng_range(&loc->rng, 65536u));
+        loc->p.weight_q16[i] = FIX_ONE;
+    }
+}
+
+void loc_set_pose(loc_t *loc, const loc_pose_t *pose, int32_t sigma_mm, bam_t sigma_bam)
+{
+    const loc_params_t *prm = &loc->params;
+    for (uint32_t i = 0; i < prm->particle_count; i++) {
+        int32_t x = fix_add_sat(pose->x_mm, loc_gauss(&loc->rng, sigma_mm));
+        int32_t y = fix_add_sat(pose->y_mm, loc_gauss(&loc->rng, sigma_mm));
+        loc_clamp_to_field(prm, &x, &y);
+        loc->p.x_mm[i] = x;
+        loc->p.y_mm[i] = y;
+        loc->p.heading_bam[i] = fix_bam_wrap(pose->heading_bam + loc_gauss(&loc->rng, sigma_bam));
+        loc->p.weight_q16[i] = FIX_ONE;
+    }
+}
+
+/* Rotates (dx, dy) by heading: exact to the rounding of the Q30 sine table. */
+static void loc_rotate(bam_t heading, int32_t dx, int32_t dy, int32_t *rx, int32_t *ry)
+{
+    int32_t s, c;
+    fix_sincos_q30(heading, &s, &c);
+    *rx = fix_sat32(fix_round_shift64((int64_t)dx * c - (int64_t)dy * s, 30));
+    *ry = fix_sat32(fix_round_shift64((int64_t)dx * s + (int64_t)dy * c, 30));
+}
+
+void loc_predict(loc_t *loc, const loc_odom_t *odom)
+{
+    const loc_params_t *prm = &loc->params;
+    int32_t dist = fix_hypot(odom->dx_mm, odom->dy_mm);
+    bam_t turn = fix_abs_sat(fix_bam_wrap(odom->dheading_bam));
+    int32_t sigma_t = fix_add_sat(prm->trans_fixed_mm, fix_mul(prm->trans_per_mm_q16, dist));
+    int32_t sigma_r = fix_add_sat(prm->rot_fixed_bam,
+                                  fix_add_sat(fix_mul(prm->rot_per_bam_q16, turn),
+                                              fix_mul(prm->rot_per_mm_q16, dist)));
+    for (uint32_t i = 0; i < prm->particle_count; i++) {
+        int32_t dx = fix_add_sat(odom->dx_mm, loc_gauss(&loc->rng, sigma_t));
+        int32_t dy = fix_add_sat(odom->dy_mm, loc_gauss(&loc->rng, sigma_t));
+        bam_t dh = odom->dheading_bam + loc_gauss(&loc->rng, sigma_r);
+        int32_t gx, gy;
+        loc_rotate(loc->p.heading_bam[i], dx, dy, &gx, &gy);
+        int32_t x = fix_add_sat(loc->p.x_mm[i], gx);
+        int32_t y = fix_add_sat(loc->p.y_mm[i], gy);
+        /* The field is walled: a particle outside it is a robot that cannot exist. */
+        loc_clamp_to_field(prm, &x, &y);
+        loc->p.x_mm[i] = x;
+        loc->p.y_mm[i] = y;
+        loc->p.heading_bam[i] = fix_bam_wrap(loc->p.heading_bam[i] + dh);
+    }
+    loc->frames_since_obs++;
+}
+
+/* (residual / sigma)^2 / 2 in Q16, the residual clamped at 16 sigma. 32-bit division only:
+ * the robot's MIPS has a hardware divide for 32 bits, 64 bits is a libgcc loop. */
+static q16_t loc_half_z2(int32_t residual, int32_t sigma)
+{
+    int32_t lim = sigma < (INT32_MAX >> (LOC_Z_SHIFT + 5)) ? sigma * 16 : INT32_MAX >> LOC_Z_SHIFT;
+    int32_t r = fix_clamp(residual, -lim, lim); /* |r| * 256 fits 32 bits */
+    int32_t z = (r * (1 << LOC_Z_SHIFT)) / sigma;
+    z = fix_clamp(z, -LOC_Z_MAX, LOC_Z_MAX);
+    return (q16_t)((z * z) >> 1); /* Q8 * Q8 = Q16, at most 2^23 */
+}
+
+q16_t loc_obs_exponent_q16(const loc_params_t *params, const loc_pose_t *pose, const loc_obs_t *obs,
+                           size_t n)
+{
+    int32_t e = 0;
+    for (size_t k = 0; k < n; k++) {
+        const loc_landmark_t *lm = &params->landmarks[obs[k].landmark];
+        int32_t dx = fix_sub_sat(lm->x_mm, pose->x_mm);
+        int32_t dy = fix_sub_sat(lm->y_mm, pose->y_mm);
+        bam_t predicted = fix_atan2(dy, dx) - pose->heading_bam;
+        bam_t db = fix_bam_wrap(obs[k].bearing_bam - predicted);
+        e = fix_add_sat(e, loc_half_z2(db, obs[k].sigma_bearing_bam));
+        if (obs[k].has_distance) {
+            int32_t dd = fix_sub_sat(obs[k].distance_mm, fix_hypot(dx, dy));
+            e = fix_add_sat(e, loc_half_z2(dd, obs[k].sigma_distance_mm));
+        }
+    }
+    return e > LOC_EXP_MAX ? LOC_EXP_MAX : e;
+}
+
+static bool loc_obs_valid(const loc_params_t *prm, const loc_obs_t *obs, size_t n)
+{
+    if (n > LOC_MAX_OBS || (n > 0 && obs == NULL)) {
+        return false;
+    }
+    for (size_t k = 0; k < n; k++) {
+        if (obs[k].landmark >= prm->landmark_count || obs[k].sigma_bearing_bam <= 0 ||
+            obs[k].sigma_bearing_bam > FIX_BAM_HALF ||
+            (obs[k].has_distance && (obs[k].sigma_distance_mm <= 0 || obs[k].distance_mm < 0))) {
+            return false;
+        }
+    }
+    return true;
+}
+
+/* A pose drawn from one observation alone: on the circle of the observed distance around the
+ * landmark, facing so that the landmark appears at the observed bearing. */
+static void loc_draw_from_obs(loc_t *loc, const loc_obs_t *o, loc_pose_t *pose)
+{
+    const loc_landmark_t *lm = &loc->params.landmarks[o->landmark];
+    int32_t d = o->has_distance
+                    ? fix_max(0, fix_add_sat(o->distance_mm, loc_gauss(&loc->rng, o->sigma_distance_mm)))
+                    : loc_uniform(&loc->rng, LOC_RESET_MIN_DIST_MM, LOC_RESET_MAX_DIST_MM);
+    bam_t phi = (bam_t)fix_rng_range(&loc->rng, 65536u); /* global direction robot -> landmark */
+    int32_t ox, oy;
+    loc_rotate(phi, d, 0, &ox, &oy);
+    pose->x_mm = fix_sub_sat(lm->x_mm, ox);
+    pose->y_mm = fix_sub_sat(lm->y_mm, oy);
+    pose->heading_bam = fix_bam_wrap(phi - o->bearing_bam + loc_gauss(&loc->rng, o->sigma_bearing_bam));
+}
+
+static bool loc_inside_field(const loc_params_t *prm, const loc_pose_t *pose)
+{
+    return pose->x_mm >= -prm->field_half_length_mm && pose->x_mm <= prm->field_half_length_mm &&
+           pose->y_mm >= -prm->field_half_width_mm && pose->y_mm <= prm->field_half_width_mm;
+}
+
+static void loc_reset_particle(loc_t *loc, const loc_obs_t *obs, size_t n, uint32_t slot)
+{
+    loc_pose_t best = {0, 0, 0};
+    q16_t best_e = FIX_MAX;
+    for (int c = 0; c < LOC_RESET_CANDIDATES; c++) {
+        loc_pose_t cand;
+        /* A few tries to land inside the field; the last try is clamped into it. */
+        for (int t = 0; t < 4; t++) {
+            loc_draw_from_obs(loc, &obs[fix_rng_range(&loc->rng, (uint32_t)n)], &cand);
+            if (loc_inside_field(&loc->params, &cand)) {
+                break;
+            }
+        }
+        loc_clamp_to_field(&loc->params, &cand.x_mm, &cand.y_mm);
+        q16_t e = loc_obs_exponent_q16(&loc->params, &cand, obs, n);
+        if (e < best_e) {
+            best_e = e;
+            best = cand;
+        }
+    }
+    loc->scratch.x_mm[slot] = best.x_mm;
+    loc->scratch.y_mm[slot] = best.y_mm;
+    loc->scratch.heading_bam[slot] = best.heading_bam;
+    loc->scratch.weight_q16[slot] = FIX_ONE;
+}
+
+loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_report_t *report)
+{
+    if (loc == NULL || !loc_obs_valid(&loc->params, obs, n)) {
+        return LOC_ERR_ARG;
+    }
+    loc_sense_report_t rep = {0, 0, 0};
+    if (n == 0) {
+        if (report != NULL) {
+            *report = rep;
+        }
+        return LOC_OK;
+    }
+    const uint32_t count = loc->params.particle_count;
+    q16_t e_min = FIX_MAX;
+    for (uint32_t i = 0; i < count; i++) {
+        loc_pose_t pose = {loc->p.x_mm[i], loc->p.y_mm[i], loc->p.heading_bam[i]};
+        q16_t e = loc_obs_exponent_q16(&loc->params, &pose, obs, n);
+        loc->scratch_exp_q16[i] = e;
+        e_min = e < e_min ? e : e_min;
+    }
+    /* Mean per-observation likelihood (absolute), and the relative weights for resampling. */
+    uint64_t like_sum = 0;
+    uint32_t w_sum = 0;
+    for (uint32_t i = 0; i < count; i++) {
+        like_sum += (uint32_t)fix_exp_neg_q16(loc->scratch_exp_q16[i] / (int32_t)n);
+        q16_t w = fix_exp_neg_q16(loc->scratch_exp_q16[i] - e_min);
+        loc->p.weight_q16[i] = w;
+        w_sum += (uint32_t)w; /* <= 512 * 65536: fits */
+    }
+    q16_t p = (q16_t)(like_sum / count);
+    rep.obs_used = (uint8_t)n;
+    rep.mean_likelihood_q16 = p;
+
+    /* SRL: replace 1 - p / threshold of the particles, bounded by max_reset. */
+    uint32_t n_reset = 0;
+    if (p < loc->params.reset_threshold_q16) {
+        q16_t share = FIX_ONE - fix_div(p, loc->params.reset_threshold_q16);
+        share = share > loc->params.max_reset_q16 ? loc->params.max_reset_q16 : share;
+        n_reset = (uint32_t)(((uint64_t)count * (uint32_t)share + FIX_HALF) >> FIX_SHIFT);
+    }
+    uint32_t n_keep = count - n_reset;
+
+    /* Systematic resampling of n_keep particles: the k-th pointer sits at (u0 + k W) / n_keep,
+     * compared as cum * n_keep against u0 + k W in 64 bits, so nothing is rounded. */
+    if (n_keep > 0) {
+        uint64_t u = fix_rng_range(&loc->rng, w_sum);
+        uint64_t cum = 0;
+        uint32_t i = 0;
+        cum = (uint64_t)(uint32_t)loc->p.weight_q16[0] * n_keep;
+        for (uint32_t k = 0; k < n_keep; k++) {
+            while (cum <= u && i + 1 < count) {
+                i++;
+                cum += (uint64_t)(uint32_t)loc->p.weight_q16[i] * n_keep;
+            }
+            loc->scratch.x_mm[k] = loc->p.x_mm[i];
+            loc->scratch.y_mm[k] = loc->p.y_mm[i];
+            loc->scratch.heading_bam[k] = loc->p.heading_bam[i];
+            loc->scratch.weight_q16[k] = FIX_ONE;
+            u += w_sum;
+        }
+    }
+    for (uint32_t k = n_keep; k < count; k++) {
+        loc_reset_particle(loc, obs, n, k);
+    }
+    memcpy(loc->p.x_mm, loc->scratch.x_mm, count * sizeof(int32_t));
+    memcpy(loc->p.y_mm, loc->scratch.y_mm, count * sizeof(int32_t));
+    memcpy(loc->p.heading_bam, loc->scratch.heading_bam, count * sizeof(bam_t));
+    memcpy(loc->p.weight_q16, loc->scratch.weight_q16, count * sizeof(q16_t));
+
+    loc->last_likelihood_q16 += fix_mul(LOC_LIKELIHOOD_GAIN_Q16, p - loc->last_likelihood_q16);
+    loc->frames_since_obs = 0;
+    rep.reset_count = (uint16_t)n_reset;
+    if (report != NULL) {
+        *report = rep;
+    }
+    return LOC_OK;
+}
+
+void loc_estimate(const loc_t *loc, loc_estimate_t *out)
+{
+    const uint32_t count = loc->params.particle_count;
+    int64_t sx = 0, sy = 0, sc = 0, ss = 0, w_sum = 0;
+    for (uint32_t i = 0; i < count; i++) {
+        int64_t w = loc->p.weight_q16[i];
+        int32_t s, c;
+        fix_sincos_q30(loc->p.heading_bam[i], &s, &c);
+        sx += w * loc->p.x_mm[i];
+        sy += w * loc->p.y_mm[i];
+        sc += (w * c) >> 16; /* Q30 * Q16 >> 16: Q30 sums, at most 2^39 */
+        ss += (w * s) >> 16;
+        w_sum += w;
+    }
+    if (w_sum == 0) {
+        w_sum = 1;
+    }
+    out->pose.x_mm = (int32_t)(sx / w_sum);
+    out->pose.y_mm = (int32_t)(sy / w_sum);
+    /* Circular mean: atan2 of the summed unit vectors, scaled into 32 bits first. */
+    while (sc > INT32_MAX / 2 || sc < -(INT32_MAX / 2) || ss > INT32_MAX / 2 || ss < -(INT32_MAX / 2)) {
+        sc = fix_asr64(sc, 1);
+        ss = fix_asr64(ss, 1);
+    }
+    out->pose.heading_bam = fix_atan2((int32_t)ss, (int32_t)sc);
+    int64_t cxx = 0, cxy = 0, cyy = 0, chh = 0;
+    for (uint32_t i = 0; i < count; i++) {
+        int64_t w = loc->p.weight_q16[i];
+        int64_t dx = (int64_t)loc->p.x_mm[i] - out->pose.x_mm;
+        int64_t dy = (int64_t)loc->p.y_mm[i] - out->pose.y_mm;
+        int64_t dh = fix_bam_wrap(loc->p.heading_bam[i] - out->pose.heading_bam);
+        cxx += (w * dx * dx) >> 16; /* |d| < 2^13 mm: w d^2 < 2^42 */
+        cxy += (w * dx * dy) >> 16;
+        cyy += (w * dy * dy) >> 16;
+        chh += (w * dh * dh) >> 16;
+    }
+    int64_t wn = w_sum >> 16 > 0 ? w_sum >> 16 : 1;
+    out->cov_xx_mm2 = cxx / wn;
+    out->cov_xy_mm2 = cxy / wn;
+    out->cov_yy_mm2 = cyy / wn;
+    out->var_heading_bam2 = chh / wn;
+    /* Larger eigenvalue of [[a b][b c]]: (a+c)/2 + sqrt(((a-c)/2)^2 + b^2). */
+    int64_t half_tr = (out->cov_xx_mm2 + out->cov_yy_mm2) / 2;
+    int64_t half_diff = (out->cov_xx_mm2 - out->cov_yy_mm2) / 2;
+    uint64_t disc = (uint64_t)(half_diff * half_diff) + (uint64_t)(out->cov_xy_mm2 * out->cov_xy_mm2);
+    int64_t lmax = half_tr + (int64_t)fix_isqrt64(disc);
+    out->sigma_pos_mm = (int32_t)fix_isqrt64((uint64_t)(lmax > 0 ? lmax : 0));
+    out->sigma_heading_bam = (bam_t)fix_isqrt64((uint64_t)out->var_heading_bam2);
+    /* Confidence: e^-(sigma_pos / 400 mm + sigma_heading / 30 deg), scaled by how well the
+     * recent observations were explained (1 at or above the reset threshold). */
+    q16_t x = fix_add_sat(fix_muldiv(out->sigma_pos_mm, FIX_ONE, 400),
+                          fix_muldiv(out->sigma_heading_bam, FIX_ONE, 5461));
+    q16_t conf = fix_exp_neg_q16(x);
+    q16_t agree = loc->last_likelihood_q16 >= loc->params.reset_threshold_q16
+                      ? FIX_ONE
+                      : fix_div(loc->last_likelihood_q16, loc->params.reset_threshold_q16);
+    out->confidence_q16 = fix_mul(conf, agree);
+}

@@ -1,0 +1,149 @@
+/*
+ * loc.h - Sensor Resetting Localization (Lenser and Veloso, ICRA 2000), the Monte Carlo
+ * localisation CMPack used in this period; the team report (section 3) takes the robot's global
+ * pose "from the localization subsystem" without describing it.
+ *
+ * Needs:    odometry deltas from the walk engine (egocentric motion since the last call);
+ *           landmark observations (beacons, goals) from vision: bearing, distance when trusted,
+ *           each with its own noise; the landmark table (global positions) from the field file.
+ * Provides: the pose estimate (global frame: field centre, x towards the opponent goal), its
+ *           covariance and a confidence, every frame.
+ * Params:   loc_params_t below.
+ *
+ * The filter, per camera frame:
+ *   1. motion: every particle moves by the odometry delta plus Gaussian noise whose sigma grows
+ *      with the motion (a fixed part, a part per mm travelled, a part per bam turned);
+ *   2. sensor: each particle's weight is exp(-sum_k e_k) with e_k = z_bearing^2/2 + z_dist^2/2,
+ *      the residuals scaled by each observation's sigma (unnormalised Gaussians, so a perfect
+ *      match weighs 1); weights are normalised by the smallest exponent before exp, so a frame
+ *      with many observations cannot underflow every weight to zero;
+ *   3. reset: the mean per-observation likelihood p = mean_i exp(-e_i / n_obs) measures how well
+ *      the particles explain what the robot sees; below `reset_threshold` a share
+ *      1 - p / reset_threshold of the particles (at most max_reset_q16) is replaced by poses drawn
+ *      from the observations alone (SRL's rule), the rest are resampled (systematic resampling).
+ *
+ * Fixed point: positions int32 mm, headings bam (65536 = one turn), weights Q16, exponents Q16.
+ * No heap; capacities below; all state in loc_t, including the seeded generator.
+ */
+#ifndef LOC_H
+#define LOC_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "fix/fix.h"
+#include "fix/fix_rng.h"
+
+#define LOC_MAX_PARTICLES 512
+#define LOC_MAX_LANDMARKS 16
+#define LOC_MAX_OBS 8
+
+typedef enum {
+    LOC_OK = 0,
+    LOC_ERR_ARG, /* null pointer, count out of range, landmark id unknown, sigma <= 0 */
+} loc_status_t;
+
+typedef struct {
+    int32_t x_mm;
+    int32_t y_mm;
+    bam_t heading_bam;
+} loc_pose_t;
+
+typedef struct {
+    int32_t x_mm;
+    int32_t y_mm;
+} loc_landmark_t;
+
+/* Motion since the previous call, in the robot's frame at the previous call. */
+typedef struct {
+    int32_t dx_mm;
+    int32_t dy_mm;
+    bam_t dheading_bam;
+} loc_odom_t;
+
+typedef struct {
+    uint8_t landmark;        /* index into loc_params_t.landmarks */
+    bool has_distance;       /* false: bearing only (distance untrusted) */
+    bam_t bearing_bam;       /* egocentric, counter-clockwise positive */
+    int32_t distance_mm;
+    bam_t sigma_bearing_bam; /* > 0 */
+    int32_t sigma_distance_mm; /* > 0 when has_distance */
+} loc_obs_t;
+
+typedef struct {
+    uint16_t particle_count; /* 1..LOC_MAX_PARTICLES */
+    uint8_t landmark_count;  /* 1..LOC_MAX_LANDMARKS */
+    loc_landmark_t landmarks[LOC_MAX_LANDMARKS];
+    /* Field area where a robot can be (resets and uniform spreads draw inside it). */
+    int32_t field_half_length_mm;
+    int32_t field_half_width_mm;
+    /* Motion noise: sigma_trans = trans_fixed_mm + trans_per_mm_q16 * |d|,
+     * sigma_rot = rot_fixed_bam + rot_per_bam_q16 * |dtheta| + rot_per_mm_q16 * |d| (bam/mm). */
+    int32_t trans_fixed_mm;
+    q16_t trans_per_mm_q16;
+    bam_t rot_fixed_bam;
+    q16_t rot_per_bam_q16;
+    q16_t rot_per_mm_q16;
+    /* Sensor resetting (Lenser and Veloso): threshold on the mean per-observation likelihood,
+     * and the largest share of particles replaced in one frame. */
+    q16_t reset_threshold_q16;
+    q16_t max_reset_q16;
+    uint64_t seed;
+} loc_params_t;
+
+typedef struct {
+    int32_t x_mm[LOC_MAX_PARTICLES];
+    int32_t y_mm[LOC_MAX_PARTICLES];
+    bam_t heading_bam[LOC_MAX_PARTICLES];
+    q16_t weight_q16[LOC_MAX_PARTICLES];
+} loc_particles_t;
+
+/* What the last sensor update did, for telemetry and tests. */
+typedef struct {
+    uint8_t obs_used;
+    q16_t mean_likelihood_q16; /* p above */
+    uint16_t reset_count;      /* particles drawn from the observations */
+} loc_sense_report_t;
+
+typedef struct {
+    loc_pose_t pose;
+    /* Covariance of x, y (mm^2) and the heading variance (bam^2); saturating. */
+    int64_t cov_xx_mm2;
+    int64_t cov_xy_mm2;
+    int64_t cov_yy_mm2;
+    int64_t var_heading_bam2;
+    int32_t sigma_pos_mm;   /* sqrt of the larger eigenvalue of the position covariance */
+    bam_t sigma_heading_bam;
+    q16_t confidence_q16;   /* 1 when tight and recently confirmed, falling with spread */
+} loc_estimate_t;
+
+typedef struct {
+    loc_params_t params;
+    loc_particles_t p;
+    fix_rng_t rng;
+    q16_t last_likelihood_q16; /* smoothed mean likelihood of recent sensor updates */
+    uint32_t frames_since_obs;
+    /* scratch for one sensor update: exponents and the resampling copy */
+    q16_t scratch_exp_q16[LOC_MAX_PARTICLES];
+    loc_particles_t scratch;
+} loc_t;
+
+/* Sensible defaults for the 2004 field; landmarks must still be filled by the caller. */
+void loc_default_params(loc_params_t *params);
+loc_status_t loc_init(loc_t *loc, const loc_params_t *params);
+/* All particles spread uniformly over the field (the kidnapped robot's prior). */
+void loc_spread_uniform(loc_t *loc);
+/* All particles at one pose with the given spread (e.g. a known kick-off position). */
+void loc_set_pose(loc_t *loc, const loc_pose_t *pose, int32_t sigma_mm, bam_t sigma_bam);
+void loc_predict(loc_t *loc, const loc_odom_t *odom);
+/* Sensor update with n observations (n may be 0: nothing changes but the ageing). Bad input
+ * (n > LOC_MAX_OBS, unknown landmark, sigma <= 0) returns LOC_ERR_ARG and changes nothing. */
+loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_report_t *report);
+void loc_estimate(const loc_t *loc, loc_estimate_t *out);
+
+/* The sensor model for one particle, exposed for tests: the exponent sum_k e_k in Q16. */
+q16_t loc_obs_exponent_q16(const loc_params_t *params, const loc_pose_t *pose, const loc_obs_t *obs,
+                           size_t n);
+
+#endif /* LOC_H */

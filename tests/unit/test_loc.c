@@ -1,0 +1,312 @@
+/* test_loc.c - Sensor Resetting Localization against hand-computed cases and double-precision
+ * references (motion model statistics, sensor likelihoods, resampling shares, resetting). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+#include <math.h>
+
+#include "loc/loc.h"
+
+#define PI 3.14159265358979323846
+#define BAM_PER_RAD (65536.0 / (2.0 * PI))
+
+static loc_t g_loc; /* 40 KB: keep it off the stack */
+
+static void params_four_beacons(loc_params_t *prm, uint16_t count)
+{
+    loc_default_params(prm);
+    prm->particle_count = count;
+    prm->landmark_count = 4;
+    /* Beacon-like landmarks outside the field corners' lines (2004 layout is similar). */
+    prm->landmarks[0] = (loc_landmark_t){-1350, 1550};
+    prm->landmarks[1] = (loc_landmark_t){1350, 1550};
+    prm->landmarks[2] = (loc_landmark_t){-1350, -1550};
+    prm->landmarks[3] = (loc_landmark_t){1350, -1550};
+}
+
+static double wrap_rad(double a)
+{
+    while (a > PI) a -= 2 * PI;
+    while (a < -PI) a += 2 * PI;
+    return a;
+}
+
+/* The true observation of landmark k from a pose, in double precision. */
+static loc_obs_t true_obs(const loc_params_t *prm, double x, double y, double h_rad, uint8_t k,
+                          double noise_b, double noise_d)
+{
+    double dx = prm->landmarks[k].x_mm - x, dy = prm->landmarks[k].y_mm - y;
+    loc_obs_t o;
+    o.landmark = k;
+    o.has_distance = true;
+    o.bearing_bam = (bam_t)lround(wrap_rad(atan2(dy, dx) - h_rad + noise_b) * BAM_PER_RAD);
+    o.distance_mm = (int32_t)lround(hypot(dx, dy) + noise_d);
+    o.sigma_bearing_bam = (bam_t)lround(0.05 * BAM_PER_RAD);
+    o.sigma_distance_mm = (int32_t)lround(0.15 * hypot(dx, dy) + 50);
+    return o;
+}
+
+static void test_motion_model_mean_and_spread(void **state)
+{
+    (void)state;
+    loc_params_t prm;
+    params_four_beacons(&prm, LOC_MAX_PARTICLES);
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    double h0 = 30.0 * PI / 180.0;
+    loc_pose_t start = {0, 0, (bam_t)lround(h0 * BAM_PER_RAD)};
+    loc_set_pose(&g_loc, &start, 0, 0);
+    loc_odom_t od = {100, 20, (bam_t)lround(10.0 * PI / 180.0 * BAM_PER_RAD)};
+    loc_predict(&g_loc, &od);
+    /* Reference: the mean displacement is the odometry rotated by the start heading; each body-
+     * frame component has sigma_t, the heading sigma_r, from the documented formulas. */
+    double d = hypot(100, 20);
+    double sigma_t = prm.trans_fixed_mm + prm.trans_per_mm_q16 / 65536.0 * d;
+    double sigma_r = prm.rot_fixed_bam + prm.rot_per_bam_q16 / 65536.0 * od.dheading_bam +
+                     prm.rot_per_mm_q16 / 65536.0 * d;
+    double mx = 100 * cos(h0) - 20 * sin(h0), my = 100 * sin(h0) + 20 * cos(h0);
+    double sum_b[2] = {0, 0}, sq_b[2] = {0, 0}, sh = 0, sqh = 0;
+    int n = prm.particle_count;
+    for (int i = 0; i < n; i++) {
+        double gx = g_loc.p.x_mm[i], gy = g_loc.p.y_mm[i];
+        double bx = gx * cos(h0) + gy * sin(h0), by = -gx * sin(h0) + gy * cos(h0);
+        sum_b[0] += bx; sum_b[1] += by;
+        sq_b[0] += (bx - 100) * (bx - 100); sq_b[1] += (by - 20) * (by - 20);
+        double dh = wrap_rad((g_loc.p.heading_bam[i] - start.heading_bam) / BAM_PER_RAD) * BAM_PER_RAD;
+        sh += dh; sqh += (dh - od.dheading_bam) * (dh - od.dheading_bam);
+    }
+    double ex = 0, ey = 0;
+    for (int i = 0; i < n; i++) { ex += g_loc.p.x_mm[i]; ey += g_loc.p.y_mm[i]; }
+    /* Mean within 4 standard errors; spread within 15 percent (512 samples: ~3 percent s.e.). */
+    assert_true(fabs(ex / n - mx) < 4 * sigma_t / sqrt(n) + 1.0);
+    assert_true(fabs(ey / n - my) < 4 * sigma_t / sqrt(n) + 1.0);
+    assert_true(fabs(sh / n - od.dheading_bam) < 4 * sigma_r / sqrt(n) + 1.0);
+    for (int k = 0; k < 2; k++) {
+        double s = sqrt(sq_b[k] / n);
+        assert_true(fabs(s - sigma_t) < 0.15 * sigma_t);
+    }
+    assert_true(fabs(sqrt(sqh / n) - sigma_r) < 0.15 * sigma_r);
+}
+
+static void test_sensor_model_hand_cases(void **state)
+{
+    (void)state;
+    loc_params_t prm;
+    params_four_beacons(&prm, 10);
+    prm.landmarks[0] = (loc_landmark_t){1000, 0};
+    loc_pose_t pose = {0, 0, 0};
+    bam_t sb = 1000; /* sigma of the bearing */
+    loc_obs_t o = {0, true, 0, 1000, sb, 100};
+    /* Perfect observation: exponent 0. */
+    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, &o, 1), 0);
+    /* One sigma of bearing: 1/2. One sigma of distance: 1/2. Both: 1. */
+    o.bearing_bam = sb;
+    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, &o, 1), 32768);
+    o.bearing_bam = 0;
+    o.distance_mm = 1100;
+    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, &o, 1), 32768);
+    o.bearing_bam = -sb;
+    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, &o, 1), 65536);
+    /* Two sigma of distance, bearing only ignores it: 2 and 0. */
+    o.bearing_bam = 0;
+    o.distance_mm = 800;
+    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, &o, 1), 2 * 65536);
+    o.has_distance = false;
+    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, &o, 1), 0);
+    /* Heading matters: facing +90 deg, the landmark straight ahead in x is at bearing -90 deg. */
+    pose.heading_bam = 16384;
+    o.bearing_bam = -16384;
+    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, &o, 1), 0);
+    /* A wildly wrong bearing is clamped at 16 sigma: 16^2/2 = 128. */
+    o.bearing_bam = 16384;
+    o.sigma_bearing_bam = 100;
+    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, &o, 1), 64 * 65536); /* capped at LOC_EXP_MAX */
+}
+
+static void test_resampling_keeps_the_weights_meaning(void **state)
+{
+    (void)state;
+    loc_params_t prm;
+    params_four_beacons(&prm, 400);
+    prm.landmarks[0] = (loc_landmark_t){1000, 0};
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    /* Half the particles at x=0, half at x=500, all facing the landmark. The clusters are
+     * contiguous: systematic resampling's count is then within one of N * share; interleaved
+     * weights alias with its evenly spaced pointers (right only in expectation over u0). */
+    for (int i = 0; i < 400; i++) {
+        g_loc.p.x_mm[i] = (i >= 200) ? 500 : 0;
+        g_loc.p.y_mm[i] = 0;
+        g_loc.p.heading_bam[i] = 0;
+    }
+    /* Distance 1000 +- 250: x=0 fits exactly (e = 0), x=500 is 2 sigma off (e = 2). */
+    loc_obs_t o = {0, true, 0, 1000, 2000, 250};
+    loc_sense_report_t rep;
+    assert_int_equal(loc_sense(&g_loc, &o, 1, &rep), LOC_OK);
+    assert_int_equal(rep.reset_count, 0);
+    int far = 0;
+    for (int i = 0; i < 400; i++) {
+        far += g_loc.p.x_mm[i] == 500;
+    }
+    double share = exp(-2.0) / (1.0 + exp(-2.0)); /* 0.1192 */
+    /* Systematic resampling: the count is within one of N * share. */
+    assert_true(fabs(far - 400 * share) <= 1.0 + 400 * 1e-4);
+    /* The mean per-observation likelihood: (1 + e^-2) / 2. */
+    assert_true(fabs(rep.mean_likelihood_q16 / 65536.0 - (1 + exp(-2.0)) / 2) < 1e-3);
+}
+
+static void test_reset_triggers_and_does_not(void **state)
+{
+    (void)state;
+    loc_params_t prm;
+    params_four_beacons(&prm, 200);
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    loc_pose_t truth = {300, -200, 4000};
+    loc_set_pose(&g_loc, &truth, 0, 0);
+    loc_obs_t o[2] = {true_obs(&prm, 300, -200, 4000 / BAM_PER_RAD, 0, 0, 0),
+                      true_obs(&prm, 300, -200, 4000 / BAM_PER_RAD, 1, 0, 0)};
+    loc_sense_report_t rep;
+    assert_int_equal(loc_sense(&g_loc, o, 2, &rep), LOC_OK);
+    assert_int_equal(rep.reset_count, 0); /* the particles explain the view: no reset */
+    /* Now the robot is kidnapped: the same particles, observations from across the field. */
+    o[0] = true_obs(&prm, -1500, 900, -2.0, 2, 0, 0);
+    o[1] = true_obs(&prm, -1500, 900, -2.0, 3, 0, 0);
+    assert_int_equal(loc_sense(&g_loc, o, 2, &rep), LOC_OK);
+    assert_int_equal(rep.reset_count, 100); /* p ~ 0: the bound, max_reset = 1/2 of 200 */
+}
+
+static void test_bad_input_changes_nothing(void **state)
+{
+    (void)state;
+    loc_params_t prm;
+    params_four_beacons(&prm, 100);
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    static loc_t before;
+    memcpy(&before, &g_loc, sizeof before);
+    loc_obs_t o = {7, true, 0, 1000, 500, 100}; /* landmark 7 does not exist */
+    assert_int_equal(loc_sense(&g_loc, &o, 1, NULL), LOC_ERR_ARG);
+    o.landmark = 0;
+    o.sigma_bearing_bam = 0;
+    assert_int_equal(loc_sense(&g_loc, &o, 1, NULL), LOC_ERR_ARG);
+    o.sigma_bearing_bam = 500;
+    o.sigma_distance_mm = -1;
+    assert_int_equal(loc_sense(&g_loc, &o, 1, NULL), LOC_ERR_ARG);
+    loc_obs_t many[LOC_MAX_OBS + 1];
+    memset(many, 0, sizeof many);
+    assert_int_equal(loc_sense(&g_loc, many, LOC_MAX_OBS + 1, NULL), LOC_ERR_ARG);
+    assert_memory_equal(&before, &g_loc, sizeof before);
+    prm.particle_count = LOC_MAX_PARTICLES + 1;
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_ERR_ARG);
+    assert_memory_equal(&before, &g_loc, sizeof before);
+}
+
+/* From a uniform prior, a robot standing still and seeing two beacons per frame (alternating
+ * pairs, as a head scan would) is found within a few frames. */
+static void run_convergence(uint64_t seed, double x, double y, double h, double *err_mm, double *err_deg,
+                            int *frames)
+{
+    loc_params_t prm;
+    params_four_beacons(&prm, 200);
+    prm.seed = seed;
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    uint32_t noise = (uint32_t)seed * 2654435761u;
+    loc_estimate_t est;
+    *frames = -1;
+    for (int f = 0; f < 60; f++) {
+        loc_odom_t still = {0, 0, 0};
+        loc_predict(&g_loc, &still);
+        loc_obs_t o[2];
+        for (int k = 0; k < 2; k++) {
+            noise = noise * 1664525u + 1013904223u;
+            double nb = ((noise >> 8) / 16777216.0 - 0.5) * 0.04; /* +-1.1 deg */
+            double nd = ((noise & 0xff) / 256.0 - 0.5) * 60.0;    /* +-30 mm */
+            o[k] = true_obs(&prm, x, y, h, (uint8_t)((f % 2) * 2 + k), nb, nd);
+        }
+        assert_int_equal(loc_sense(&g_loc, o, 2, NULL), LOC_OK);
+        loc_estimate(&g_loc, &est);
+        double e = hypot(est.pose.x_mm - x, est.pose.y_mm - y);
+        if (e < 200 && *frames < 0) {
+            *frames = f + 1;
+        }
+    }
+    *err_mm = hypot(est.pose.x_mm - x, est.pose.y_mm - y);
+    *err_deg = fabs(wrap_rad(est.pose.heading_bam / BAM_PER_RAD - h)) * 180 / PI;
+}
+
+static void test_global_localisation_converges(void **state)
+{
+    (void)state;
+    const double poses[4][3] = {{0, 0, 0}, {1200, 800, 2.5}, {-1600, -900, -1.0}, {500, -300, 3.0}};
+    for (int i = 0; i < 4; i++) {
+        double e_mm, e_deg;
+        int frames;
+        run_convergence((uint64_t)i + 1, poses[i][0], poses[i][1], poses[i][2], &e_mm, &e_deg, &frames);
+        print_message("pose %d: error %.0f mm %.1f deg after 60 frames; under 200 mm after %d frames\n",
+                      i, e_mm, e_deg, frames);
+        assert_true(e_mm < 100);
+        assert_true(e_deg < 5);
+        assert_true(frames > 0 && frames <= 30);
+    }
+}
+
+static void test_covariance_grows_without_landmarks(void **state)
+{
+    (void)state;
+    loc_params_t prm;
+    params_four_beacons(&prm, 300);
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    loc_pose_t p0 = {0, 0, 0};
+    loc_set_pose(&g_loc, &p0, 20, 100);
+    g_loc.last_likelihood_q16 = prm.reset_threshold_q16; /* as after good observations */
+    loc_estimate_t est;
+    loc_estimate(&g_loc, &est);
+    int32_t sigma_prev = est.sigma_pos_mm;
+    q16_t conf_prev = est.confidence_q16;
+    loc_odom_t walk = {10, 0, 0}; /* walking forward, nothing in view */
+    for (int step = 0; step < 4; step++) {
+        for (int f = 0; f < 30; f++) {
+            loc_predict(&g_loc, &walk);
+        }
+        loc_estimate(&g_loc, &est);
+        assert_true(est.sigma_pos_mm > sigma_prev);
+        assert_true(est.confidence_q16 < conf_prev);
+        sigma_prev = est.sigma_pos_mm;
+        conf_prev = est.confidence_q16;
+    }
+}
+
+static void test_same_seed_same_particles(void **state)
+{
+    (void)state;
+    loc_params_t prm;
+    params_four_beacons(&prm, 100);
+    static loc_t a, b;
+    assert_int_equal(loc_init(&a, &prm), LOC_OK);
+    assert_int_equal(loc_init(&b, &prm), LOC_OK);
+    loc_odom_t od = {30, 5, 200};
+    loc_obs_t o = true_obs(&prm, 0, 0, 0, 1, 0, 0);
+    for (int i = 0; i < 10; i++) {
+        loc_predict(&a, &od);
+        loc_predict(&b, &od);
+        assert_int_equal(loc_sense(&a, &o, 1, NULL), LOC_OK);
+        assert_int_equal(loc_sense(&b, &o, 1, NULL), LOC_OK);
+    }
+    assert_memory_equal(&a.p, &b.p, sizeof a.p);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_motion_model_mean_and_spread),
+        cmocka_unit_test(test_sensor_model_hand_cases),
+        cmocka_unit_test(test_resampling_keeps_the_weights_meaning),
+        cmocka_unit_test(test_reset_triggers_and_does_not),
+        cmocka_unit_test(test_bad_input_changes_nothing),
+        cmocka_unit_test(test_global_localisation_converges),
+        cmocka_unit_test(test_covariance_grows_without_landmarks),
+        cmocka_unit_test(test_same_seed_same_particles),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
