@@ -3,7 +3,8 @@
 #   1. unit tests on the host under valgrind memcheck (any error fails the program)
 #   2. the same unit tests built with ASan + UBSan
 #   3. the same unit tests cross-built for mipsel, run under qemu-mipsel
-#   4. the ERS-7 image with its link-time checks (make cross)
+#   4. the ERS-7 image with its link-time checks (make cross), and proof that the checks refuse
+#      a float, a malloc, a printf and a libc call (tests/check/selftest.sh)
 #   5. the cycle counter's self-test against hand-counted assembly (make test-cycles)
 #   6. the simulator's scenario tests (make test-sim), when the simulator is built
 # A test program counts its cmocka cases; a program that crashes or that valgrind flags counts
@@ -77,6 +78,12 @@ if make --no-print-directory cross >"$logs/cross.log" 2>&1; then
   passed=$((passed + 1)); grep -E '^(check|size|stack)' "$logs/cross.log" | sed 's/^/   /'
 else
   note_fail "make cross, see $logs/cross.log"; tail -n 30 "$logs/cross.log" | sed 's/^/    /'
+fi
+
+if tests/check/selftest.sh >"$logs/check-selftest.log" 2>&1; then
+  passed=$((passed + 1)); grep -E '^PASS' "$logs/check-selftest.log" | sed 's/^/   /'
+else
+  note_fail "image check self-test, see $logs/check-selftest.log"; grep FAIL "$logs/check-selftest.log" | sed 's/^/    /'
 fi
 
 if make -q test-cycles >/dev/null 2>&1 || [ $? -eq 1 ]; then
