@@ -61,13 +61,6 @@ TOOLS_LIB_SRC := $(filter-out %/main.c, $(foreach d,$(TOOL_DIRS),$(wildcard $(d)
 TOOL_PROGS := $(foreach d,$(TOOL_DIRS),$(if $(wildcard $(d)/main.c),$(BUILD)/host/bin/$(notdir $(d))))
 UNIT_SRC := $(sort $(wildcard tests/unit/test_*.c))
 
-# Module makefiles (the simulator, the cycle counter, generated code such as lcm-gen output).
-# A fragment may append generated firmware sources to FW_GEN_SRC and their headers to GEN_HDR;
-# every object waits for GEN_HDR (order-only), and FW_GEN_SRC joins the firmware library.
-FW_GEN_SRC :=
-GEN_HDR :=
--include $(sort $(wildcard firmware/*/*.mk host_sim/*.mk tools/*/*.mk))
-FW_SRC += $(FW_GEN_SRC)
 UNIT_NAMES := $(patsubst tests/unit/%.c,%,$(UNIT_SRC))
 
 # Object lists per variant: $(call objs,variant,sources)
@@ -87,6 +80,15 @@ MIPS_UNIT := $(addprefix $(BUILD)/mips/tests/,$(UNIT_NAMES))
 
 # Libraries a unit test links, in order.
 unit_libs = $(BUILD)/$(1)/libtools.a $(BUILD)/$(1)/libref.a $(BUILD)/$(1)/libfirmware.a $(BUILD)/$(1)/libhal_host.a
+
+# Module makefiles (the simulator, the cycle counter, generated code such as lcm-gen output).
+# They may use every variable above. A fragment may append generated firmware sources to
+# FW_GEN_SRC and their headers to GEN_HDR; every object waits for GEN_HDR (order-only), and
+# FW_GEN_SRC joins the firmware library of every variant.
+FW_GEN_SRC :=
+GEN_HDR :=
+-include $(sort $(wildcard firmware/*/*.mk host_sim/*.mk host_sim/*/*.mk tools/*/*.mk))
+FW_SRC += $(FW_GEN_SRC)
 
 # ---------------------------------------------------------------------------------------------
 .PHONY: all host cross test sim cycles clean bootstrap-host bootstrap-cross bootstrap-sim \

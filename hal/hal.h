@@ -72,7 +72,7 @@ typedef struct {
     uint32_t frame_index;
     int64_t t_us;
     hal_head_t head;
-    int32_t body_height_mm;  /* height of the neck base joint above the ground */
+    int32_t body_height_mm;  /* height of the body centre above the ground (vision/cam.h) */
     int32_t body_pitch_bam;  /* body pitch, positive nose down */
 } hal_camera_frame_t;
 

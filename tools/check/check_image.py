@@ -66,15 +66,13 @@ def check_symbols(elf):
 
 def check_library(lib):
     defined, undefined = set(), {}
-    obj = "?"
+    # nm -A: "archive:member:value type name" (value blank for undefined symbols)
+    line_re = re.compile(r"^[^:]*:([^:]+):\s*(?:[0-9a-f]+\s+)?([A-Za-z?])\s+(\S+)$")
     for line in run([CROSS + "nm", "-A", lib]).splitlines():
-        # archive:member: [value] type name
-        head, _, rest = line.rpartition(": ") if ": " in line else ("", "", line)
-        m = re.match(r"(?:([0-9a-f]+)\s+)?([A-Za-z?])\s+(\S+)$", rest.strip())
+        m = line_re.match(line.strip())
         if not m:
             continue
-        obj = head.split(":")[-1]
-        kind, name = m.group(2), m.group(3)
+        obj, kind, name = m.group(1), m.group(2), m.group(3)
         if kind == "U":
             undefined.setdefault(name, set()).add(obj)
         else:

@@ -1,0 +1,319 @@
+/*
+ * obj.c - ball, goals and beacons from regions (see obj.h for the methods).
+ */
+#include "vision/obj.h"
+
+#include <string.h>
+
+#define OBJ_CANDIDATES 4 /* regions of one class tried per object */
+
+void obj_default_params(obj_params_t *p)
+{
+    if (p == NULL) {
+        return;
+    }
+    p->ball_radius_mm = 42;
+    p->ground_max_mm = 1500;
+    p->size_tolerance_q16 = 104858; /* 1.6 */
+    p->ball_min_area_px = 4;
+    p->goal_min_area_px = 40;
+    p->beacon_min_area_px = 6;
+    p->beacon_band_mm = 100;
+    p->beacon_centre_mm = 300;
+    p->beacon_height_tol_mm = 120;
+}
+
+void obj_init(obj_t *obj, const obj_params_t *params)
+{
+    if (obj == NULL) {
+        return;
+    }
+    if (params != NULL) {
+        obj->params = *params;
+    } else {
+        obj_default_params(&obj->params);
+    }
+}
+
+static void obj_fill_image(obj_percept_t *p, const cmv_region_t *g)
+{
+    p->cen_x_q16 = g->cen_x_q16;
+    p->cen_y_q16 = g->cen_y_q16;
+    p->x_min = g->x_min;
+    p->x_max = g->x_max;
+    p->y_min = g->y_min;
+    p->y_max = g->y_max;
+    p->area_px = g->area_px;
+}
+
+static void obj_set_position(obj_percept_t *p, int32_t x_mm, int32_t y_mm, obj_dist_src_t src)
+{
+    p->x_mm = x_mm;
+    p->y_mm = y_mm;
+    p->distance_mm = fix_hypot(x_mm, y_mm);
+    p->bearing_bam = fix_atan2(y_mm, x_mm);
+    p->distance_source = src;
+}
+
+/* Camera centre plus d_mm along the ray (normalised here): egocentric x, y. */
+static void obj_along_ray(const cam_t *cam, const cam_ray_t *ray, int32_t d_mm, int32_t *x,
+                          int32_t *y)
+{
+    int32_t n = fix_hypot(fix_hypot(ray->dir_q16[0], ray->dir_q16[1]), ray->dir_q16[2]);
+    if (n == 0) {
+        n = 1;
+    }
+    *x = fix_to_int_round(cam->pos_mm_q16[0]) + fix_muldiv(d_mm, ray->dir_q16[0], n);
+    *y = fix_to_int_round(cam->pos_mm_q16[1]) + fix_muldiv(d_mm, ray->dir_q16[1], n);
+}
+
+/* Unit vector (Q16) of a pixel's ray. */
+static void obj_unit_ray(const cam_t *cam, q16_t col_q16, q16_t row_q16, q16_t u[3])
+{
+    cam_ray_t r;
+    cam_pixel_to_ray(cam, col_q16, row_q16, &r);
+    int32_t n = fix_hypot(fix_hypot(r.dir_q16[0], r.dir_q16[1]), r.dir_q16[2]);
+    for (int i = 0; i < 3; i++) {
+        u[i] = fix_div(r.dir_q16[i], n > 0 ? n : 1);
+    }
+}
+
+/* Angle between two unit vectors, bam: atan2(|a x b|, a.b) keeps small angles precise. */
+static bam_t obj_angle(const q16_t a[3], const q16_t b[3])
+{
+    int32_t cx = fix_mul(a[1], b[2]) - fix_mul(a[2], b[1]);
+    int32_t cy = fix_mul(a[2], b[0]) - fix_mul(a[0], b[2]);
+    int32_t cz = fix_mul(a[0], b[1]) - fix_mul(a[1], b[0]);
+    int32_t dot = fix_mul(a[0], b[0]) + fix_mul(a[1], b[1]) + fix_mul(a[2], b[2]);
+    return fix_atan2(fix_hypot(fix_hypot(cx, cy), cz), dot);
+}
+
+/*
+ * The ball. A sphere's image is not centred on the projection of its centre, so the centre's
+ * ray is taken as the bisector of the rays to the two edges of the region's longer unclipped
+ * extent (exact when those edges lie in a plane through the optical axis), and the angle
+ * between those rays is the ball's angular diameter 2a: distance from the camera R / sin a.
+ */
+static bool obj_ball(const obj_params_t *prm, const cmv_region_t *g, const cam_t *cam,
+                     obj_percept_t *p)
+{
+    if (g->area_px < prm->ball_min_area_px) {
+        return false;
+    }
+    bool clip_v = g->y_min == 0 || g->y_max + 1 >= cam->params.height;
+    bool clip_h = g->x_min == 0 || g->x_max + 1 >= cam->params.width;
+    int32_t w = g->x_max - g->x_min + 1, h = g->y_max - g->y_min + 1;
+    bool use_v = clip_h ? true : (clip_v ? false : h >= w);
+    q16_t e1[3], e2[3];
+    if (use_v) {
+        obj_unit_ray(cam, g->cen_x_q16, g->y_min * 65536 - 32768, e1);
+        obj_unit_ray(cam, g->cen_x_q16, g->y_max * 65536 + 32768, e2);
+    } else {
+        obj_unit_ray(cam, g->x_min * 65536 - 32768, g->cen_y_q16, e1);
+        obj_unit_ray(cam, g->x_max * 65536 + 32768, g->cen_y_q16, e2);
+    }
+    bool clipped = clip_v || clip_h;
+    cam_ray_t ray;
+    if (clipped) {
+        cam_pixel_to_ray(cam, g->cen_x_q16, g->cen_y_q16, &ray);
+    } else {
+        for (int i = 0; i < 3; i++) {
+            ray.dir_q16[i] = e1[i] + e2[i];
+        }
+        ray.bearing_bam = fix_atan2(ray.dir_q16[1], ray.dir_q16[0]);
+        ray.elevation_bam =
+            fix_atan2(ray.dir_q16[2], fix_hypot(ray.dir_q16[0], ray.dir_q16[1]));
+    }
+    bam_t half = obj_angle(e1, e2) / 2;
+    q16_t sin_half = fix_sin(half);
+    int32_t d_size = sin_half > 0 ? fix_muldiv(prm->ball_radius_mm, FIX_ONE, sin_half) : INT32_MAX;
+    int32_t gx, gy;
+    cam_status_t st = cam_ray_to_plane(cam, &ray, prm->ball_radius_mm, &gx, &gy);
+    if (st == CAM_ERR_NO_HIT) {
+        return false; /* the centre of a ball on the ground is below the camera */
+    }
+    obj_fill_image(p, g);
+    p->elevation_bam = ray.elevation_bam;
+    q16_t f = cam->params.fx_q16;
+    q16_t expect_r_q16 = fix_muldiv(f, prm->ball_radius_mm, d_size > 1 ? d_size : 1);
+    if (st == CAM_OK) {
+        int32_t dx = gx - fix_to_int_round(cam->pos_mm_q16[0]);
+        int32_t dy = gy - fix_to_int_round(cam->pos_mm_q16[1]);
+        int32_t dz = prm->ball_radius_mm - fix_to_int_round(cam->pos_mm_q16[2]);
+        int32_t dcam = fix_hypot(fix_hypot(dx, dy), dz);
+        if (dcam > prm->ball_radius_mm) {
+            /* seen size vs the size a ball has at this distance: sin a vs R / D */
+            q16_t expect_sin = fix_muldiv(prm->ball_radius_mm, FIX_ONE, dcam);
+            q16_t ratio = fix_div(sin_half, expect_sin);
+            q16_t tol = prm->size_tolerance_q16;
+            if (ratio > tol || (!clipped && ratio < fix_div(FIX_ONE, tol))) {
+                return false;
+            }
+            expect_r_q16 = fix_muldiv(f, prm->ball_radius_mm, dcam);
+        }
+    }
+    if (st == CAM_OK && fix_hypot(gx, gy) < prm->ground_max_mm) {
+        obj_set_position(p, gx, gy, OBJ_DIST_GROUND);
+    } else {
+        int32_t x, y;
+        obj_along_ray(cam, &ray, d_size, &x, &y);
+        obj_set_position(p, x, y, OBJ_DIST_SIZE);
+    }
+    /* Confidence: how much of the disk of the expected radius the region fills. */
+    int64_t disk = ((int64_t)expect_r_q16 * expect_r_q16 >> 16) * 205887 >> 16; /* pi r^2, Q16 */
+    if (disk > INT32_MAX) {
+        disk = INT32_MAX;
+    }
+    q16_t fill = disk > 0 ? fix_div(fix_from_int((int32_t)g->area_px), (q16_t)disk) : 0;
+    p->confidence_q16 = fix_clamp(fill, 0, FIX_ONE);
+    p->visible = true;
+    return true;
+}
+
+static bool obj_goal(const obj_params_t *prm, const cmv_region_t *g, const cam_t *cam,
+                     obj_percept_t *p)
+{
+    if (g->area_px < prm->goal_min_area_px) {
+        return false;
+    }
+    cam_ray_t ray, bottom;
+    cam_pixel_to_ray(cam, g->cen_x_q16, g->cen_y_q16, &ray);
+    cam_pixel_to_ray(cam, g->cen_x_q16, g->y_max * 65536 + 32768, &bottom);
+    int32_t x, y;
+    cam_status_t st = cam_ray_to_plane(cam, &bottom, 0, &x, &y);
+    if (st == CAM_ERR_NO_HIT) {
+        return false; /* its foot is at or above the horizon: not on the field */
+    }
+    obj_fill_image(p, g);
+    p->elevation_bam = ray.elevation_bam;
+    if (st == CAM_OK) {
+        obj_set_position(p, x, y, OBJ_DIST_GROUND);
+    } else {
+        p->bearing_bam = ray.bearing_bam; /* bearing only */
+        p->distance_source = OBJ_DIST_NONE;
+    }
+    /* A goal cut by the bottom edge has no visible foot: lower confidence. */
+    p->confidence_q16 = g->y_max + 1 >= cam->params.height ? FIX_HALF : FIX_ONE;
+    p->visible = true;
+    return true;
+}
+
+static bool obj_beacon(const obj_params_t *prm, const cmv_region_t *top, const cmv_region_t *bot,
+                       const cam_t *cam, obj_percept_t *p)
+{
+    if (top->area_px < prm->beacon_min_area_px || bot->area_px < prm->beacon_min_area_px) {
+        return false;
+    }
+    /* Stacked: columns overlap, centroids within the other's box, vertical gap small. */
+    if (top->x_max < bot->x_min || bot->x_max < top->x_min) {
+        return false;
+    }
+    int32_t h_top = top->y_max - top->y_min + 1, h_bot = bot->y_max - bot->y_min + 1;
+    int32_t gap = (int32_t)bot->y_min - (int32_t)top->y_max - 1;
+    int32_t gap_max = (h_top > h_bot ? h_top : h_bot) / 2 + 2;
+    if (gap < -2 || gap > gap_max) {
+        return false;
+    }
+    uint32_t a = top->area_px, b = bot->area_px;
+    if (a > 4u * b || b > 4u * a) {
+        return false;
+    }
+    q16_t cx = (q16_t)(((int64_t)top->cen_x_q16 * a + (int64_t)bot->cen_x_q16 * b) / (a + b));
+    cam_ray_t rt, rb, rc;
+    cam_pixel_to_ray(cam, cx, top->y_min * 65536 - 32768, &rt);
+    cam_pixel_to_ray(cam, cx, bot->y_max * 65536 + 32768, &rb);
+    cam_pixel_to_ray(cam, cx, (top->y_max + 1) * 65536, &rc); /* the band boundary */
+    /* slopes dz / horizontal, Q16 */
+    q16_t tt = fix_div(rt.dir_q16[2], fix_hypot(rt.dir_q16[0], rt.dir_q16[1]));
+    q16_t tb = fix_div(rb.dir_q16[2], fix_hypot(rb.dir_q16[0], rb.dir_q16[1]));
+    q16_t tc = fix_div(rc.dir_q16[2], fix_hypot(rc.dir_q16[0], rc.dir_q16[1]));
+    if (tt <= tb) {
+        return false;
+    }
+    int32_t d = fix_muldiv(2 * prm->beacon_band_mm, FIX_ONE, tt - tb); /* horizontal, camera */
+    int32_t zc = fix_to_int_round(cam->pos_mm_q16[2]) + fix_to_int_round(fix_mul(tc, fix_from_int(d > 32767 ? 32767 : d)));
+    if (zc - prm->beacon_centre_mm > prm->beacon_height_tol_mm ||
+        prm->beacon_centre_mm - zc > prm->beacon_height_tol_mm) {
+        return false;
+    }
+    int32_t hn = fix_hypot(rc.dir_q16[0], rc.dir_q16[1]);
+    int32_t x = fix_to_int_round(cam->pos_mm_q16[0]) + fix_muldiv(d, rc.dir_q16[0], hn);
+    int32_t y = fix_to_int_round(cam->pos_mm_q16[1]) + fix_muldiv(d, rc.dir_q16[1], hn);
+    memset(p, 0, sizeof *p);
+    p->cen_x_q16 = cx;
+    p->cen_y_q16 = (top->y_max + 1) * 65536;
+    p->x_min = top->x_min < bot->x_min ? top->x_min : bot->x_min;
+    p->x_max = top->x_max > bot->x_max ? top->x_max : bot->x_max;
+    p->y_min = top->y_min;
+    p->y_max = bot->y_max;
+    p->area_px = a + b;
+    p->elevation_bam = rc.elevation_bam;
+    obj_set_position(p, x, y, OBJ_DIST_SIZE);
+    /* Confidence: balance of the two bands' areas (1 when equal). */
+    p->confidence_q16 = fix_div(fix_from_int((int32_t)(a < b ? a : b)), fix_from_int((int32_t)(a > b ? a : b)));
+    p->visible = true;
+    return true;
+}
+
+void obj_update(obj_t *obj, const cmv_t *cmv, const cam_t *cam, obj_out_t *out)
+{
+    if (obj == NULL || cmv == NULL || cam == NULL || out == NULL) {
+        return;
+    }
+    memset(out, 0, sizeof *out);
+    const obj_params_t *prm = &obj->params;
+    for (size_t i = 0; i < OBJ_CANDIDATES; i++) {
+        const cmv_region_t *g = cmv_region(cmv, SEG_ORANGE, i);
+        if (g == NULL) {
+            break;
+        }
+        if (obj_ball(prm, g, cam, &out->percepts[OBJ_BALL])) {
+            break;
+        }
+        memset(&out->percepts[OBJ_BALL], 0, sizeof out->percepts[OBJ_BALL]);
+        out->rejected++;
+    }
+    const uint8_t goal_cls[2] = { SEG_CYAN, SEG_YELLOW };
+    for (int k = 0; k < 2; k++) {
+        obj_percept_t *p = &out->percepts[OBJ_GOAL_CYAN + k];
+        for (size_t i = 0; i < OBJ_CANDIDATES; i++) {
+            const cmv_region_t *g = cmv_region(cmv, goal_cls[k], i);
+            if (g == NULL) {
+                break;
+            }
+            if (obj_goal(prm, g, cam, p)) {
+                break;
+            }
+            memset(p, 0, sizeof *p);
+            out->rejected++;
+        }
+    }
+    /* Beacons: every pink candidate with every goal-colour candidate, both stackings; the
+     * largest accepted pair per type wins. */
+    for (int k = 0; k < 2; k++) {
+        for (size_t i = 0; i < OBJ_CANDIDATES; i++) {
+            const cmv_region_t *pk = cmv_region(cmv, SEG_PINK, i);
+            if (pk == NULL) {
+                break;
+            }
+            for (size_t j = 0; j < OBJ_CANDIDATES; j++) {
+                const cmv_region_t *gc = cmv_region(cmv, goal_cls[k], j);
+                if (gc == NULL) {
+                    break;
+                }
+                obj_percept_t cand;
+                obj_type_t over = k == 0 ? OBJ_BEACON_PINK_CYAN : OBJ_BEACON_PINK_YELLOW;
+                obj_type_t under = k == 0 ? OBJ_BEACON_CYAN_PINK : OBJ_BEACON_YELLOW_PINK;
+                if (obj_beacon(prm, pk, gc, cam, &cand)) {
+                    if (cand.area_px > out->percepts[over].area_px) {
+                        out->percepts[over] = cand;
+                    }
+                } else if (obj_beacon(prm, gc, pk, cam, &cand)) {
+                    if (cand.area_px > out->percepts[under].area_px) {
+                        out->percepts[under] = cand;
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,85 @@
+/*
+ * obj.h - object percepts from regions: the ball, the two goals, the four beacons (team
+ * report 2; CMPack'04 high-level vision).
+ *
+ * Needs:    cmv_t regions of this frame, cam_t posed for this frame.
+ * Provides: obj_out_t, one obj_percept_t per object type (visible or not), with egocentric
+ *           bearing (ccw positive), elevation of the image centroid's ray, distance on the
+ *           ground from the egocentric origin, the distance's source, a confidence, and the
+ *           image centroid, box and area.
+ * Params:   obj_params_t (object sizes from DESIGN.md's field, thresholds).
+ *
+ * Distances: the ball from the ray through its centroid meeting the plane z = ball radius
+ *   (accurate close by, report 2.1) when that point is nearer than ground_max_mm, else from
+ *   its apparent radius (D = R sqrt(f^2 + r^2) / r). Goals from the ray through the bottom
+ *   centre of the region meeting the ground. Beacons from their apparent height: for a
+ *   vertical object of height H between rays of slopes t_top and t_bottom (dz / horizontal),
+ *   the horizontal distance is H / (t_top - t_bottom), exact for any camera height.
+ * Rejections (counted in obj_out_t.rejected): regions smaller than the minimum area; a ball or
+ *   goal whose ground contact lies at or above the horizon; a ball whose pixel radius differs
+ *   from the radius expected at its ground-plane distance by more than size_tolerance (or only
+ *   when larger, if it touches the image border); a beacon whose implied centre height is
+ *   further than beacon_height_tol_mm from the known one.
+ */
+#ifndef CMPACK_VISION_OBJ_H
+#define CMPACK_VISION_OBJ_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "fix/fix.h"
+#include "vision/cam.h"
+#include "vision/cmv.h"
+
+typedef enum {
+    OBJ_BALL = 0,
+    OBJ_GOAL_CYAN,
+    OBJ_GOAL_YELLOW,
+    OBJ_BEACON_PINK_CYAN,   /* pink over cyan */
+    OBJ_BEACON_CYAN_PINK,   /* cyan over pink */
+    OBJ_BEACON_PINK_YELLOW, /* pink over yellow */
+    OBJ_BEACON_YELLOW_PINK, /* yellow over pink */
+    OBJ_COUNT
+} obj_type_t;
+
+typedef enum { OBJ_DIST_NONE = 0, OBJ_DIST_GROUND, OBJ_DIST_SIZE } obj_dist_src_t;
+
+typedef struct {
+    bool visible;
+    bam_t bearing_bam;   /* egocentric, ccw positive */
+    bam_t elevation_bam; /* of the centroid's ray */
+    int32_t distance_mm; /* on the ground, from the egocentric origin */
+    int32_t x_mm, y_mm;  /* egocentric position */
+    obj_dist_src_t distance_source;
+    q16_t confidence_q16; /* 0..1 */
+    q16_t cen_x_q16, cen_y_q16;
+    uint16_t x_min, x_max, y_min, y_max;
+    uint32_t area_px;
+} obj_percept_t;
+
+typedef struct {
+    obj_percept_t percepts[OBJ_COUNT];
+    uint32_t rejected;
+} obj_out_t;
+
+typedef struct {
+    int32_t ball_radius_mm;        /* 42 */
+    int32_t ground_max_mm;         /* ball: ground-plane distance used below this, 1500 */
+    q16_t size_tolerance_q16;      /* ball pixel radius / expected within [1/t, t], t = 1.6 */
+    uint32_t ball_min_area_px;     /* 4 */
+    uint32_t goal_min_area_px;     /* 40 */
+    uint32_t beacon_min_area_px;   /* 6 per colour */
+    int32_t beacon_band_mm;        /* height of each coloured band, 100 */
+    int32_t beacon_centre_mm;      /* height of the pink/colour boundary above ground, 300 */
+    int32_t beacon_height_tol_mm;  /* 120 */
+} obj_params_t;
+
+typedef struct {
+    obj_params_t params;
+} obj_t;
+
+void obj_default_params(obj_params_t *params);
+void obj_init(obj_t *obj, const obj_params_t *params);
+void obj_update(obj_t *obj, const cmv_t *cmv, const cam_t *cam, obj_out_t *out);
+
+#endif /* CMPACK_VISION_OBJ_H */

@@ -1,0 +1,67 @@
+/*
+ * vision.h - the low-level vision pipeline of one robot, in one place (team report 2, 2.1).
+ *
+ *   hal_camera_frame_t (YUV 208x160 planes, head angles, body posture)
+ *     -> seg  (seg.h)  one table lookup per pixel: Y>>4, U>>2, V>>2 index a 64 KB threshold
+ *                      map trained offline by tools/colortrain      -> class image, 1 B/pixel
+ *     -> cmv  (cmv.h)  run-length encoding of each row, union-find over runs (CMVision),
+ *                      regions per class with area, box, centroid, sorted by area
+ *     -> cam  (cam.h)  the ERS-7 camera chain for this frame's joint angles: pixel <-> ray,
+ *                      ray -> ground plane, horizon
+ *     -> obj  (obj.h)  ball, two goals, four beacons with bearing, elevation, distance,
+ *                      confidence; implausible regions rejected
+ *   The class image stays in vision_t for the radial scan-line stage (report 2.1, later).
+ *
+ * Needs:    a colour table (vision_load_table: the bytes of a table file), camera frames.
+ * Provides: vision_out_t: percepts, the horizon, counters of overflow and rejections.
+ * Params:   vision_params_t: the parameters of cmv, cam and obj.
+ * Memory:   vision_t is about 250 KB (table 64 KB, class image 33 KB, runs and regions); the
+ *           caller owns it, one per robot.
+ */
+#ifndef CMPACK_VISION_VISION_H
+#define CMPACK_VISION_VISION_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "hal.h"
+#include "vision/cam.h"
+#include "vision/cmv.h"
+#include "vision/obj.h"
+#include "vision/seg.h"
+
+typedef enum {
+    VISION_OK = 0,
+    VISION_ERR_ARG,   /* null pointer, or frame size other than the camera's */
+    VISION_ERR_TABLE, /* no colour table loaded: nothing was classified */
+} vision_status_t;
+
+typedef struct {
+    cmv_params_t cmv;
+    cam_params_t cam;
+    obj_params_t obj;
+} vision_params_t;
+
+typedef struct {
+    obj_out_t objects;
+    cam_horizon_t horizon;
+    bool runs_overflow, regions_overflow;
+    uint32_t frame_index;
+} vision_out_t;
+
+typedef struct {
+    seg_table_t table;
+    uint8_t classes[HAL_CAM_WIDTH * HAL_CAM_HEIGHT] __attribute__((aligned(4)));
+    cmv_t cmv;
+    cam_t cam;
+    obj_t obj;
+    uint32_t frames;
+} vision_t;
+
+void vision_default_params(vision_params_t *params);
+void vision_init(vision_t *vision, const vision_params_t *params);
+/* Load the colour table from a table file's bytes; on error the old table stays. */
+seg_status_t vision_load_table(vision_t *vision, const uint8_t *bytes, size_t len);
+vision_status_t vision_process(vision_t *vision, const hal_camera_frame_t *frame, vision_out_t *out);
+
+#endif /* CMPACK_VISION_VISION_H */
