@@ -1,0 +1,263 @@
+/*
+ * st.c - sliding-window accelerometer features, tree evaluation and vote (report section 4.1).
+ */
+#include "state/st.h"
+
+#include <string.h>
+
+#include "fix/fix.h"
+
+/* ---------------------------------------------------------------- window */
+
+void st_window_init(st_window_t *w)
+{
+    memset(w, 0, sizeof *w);
+}
+
+static int16_t st_clamp_axis(int32_t v, bool *clamped)
+{
+    if (v > ST_ACCEL_LIMIT_MM_S2) {
+        *clamped = true;
+        return (int16_t)ST_ACCEL_LIMIT_MM_S2;
+    }
+    if (v < -ST_ACCEL_LIMIT_MM_S2) {
+        *clamped = true;
+        return (int16_t)-ST_ACCEL_LIMIT_MM_S2;
+    }
+    return (int16_t)v;
+}
+
+/* Adds sign * (contribution of one sample) to the sums: exact, every term fits (st.h bounds). */
+static void st_sums_apply(st_sums_t *s, const int16_t a[3], int32_t sign)
+{
+    const int32_t x = a[0], y = a[1], z = a[2];
+    s->s[0] += sign * x;
+    s->s[1] += sign * y;
+    s->s[2] += sign * z;
+    s->s2[0] += (int64_t)sign * (x * x); /* |x| <= 2^15: x*x < 2^30 fits int32 */
+    s->s2[1] += (int64_t)sign * (y * y);
+    s->s2[2] += (int64_t)sign * (z * z);
+    s->sp[0] += (int64_t)sign * (x * y);
+    s->sp[1] += (int64_t)sign * (x * z);
+    s->sp[2] += (int64_t)sign * (y * z);
+}
+
+bool st_window_push(st_window_t *w, const int32_t accel_mm_s2[3])
+{
+    bool clamped = false;
+    int16_t a[3];
+    for (int i = 0; i < 3; i++) {
+        a[i] = st_clamp_axis(accel_mm_s2[i], &clamped);
+    }
+    if (w->count == ST_WINDOW) {
+        st_sums_apply(&w->sums, w->a[w->head], -1); /* the oldest sample leaves */
+    } else {
+        w->count++;
+    }
+    memcpy(w->a[w->head], a, sizeof a);
+    st_sums_apply(&w->sums, a, 1);
+    w->head = (uint16_t)(w->head + 1u == ST_WINDOW ? 0u : w->head + 1u);
+    return clamped;
+}
+
+/* ---------------------------------------------------------------- features */
+
+/* floor(num / den) for a quotient below 2^bits, by shift and subtract: no libgcc 64-bit divide
+ * (a call of ~100 cycles on the 32-bit target), exact. Needs den << (bits - 1) < 2^64. */
+static uint32_t st_udiv_small(uint64_t num, uint64_t den, unsigned bits)
+{
+    uint32_t q = 0;
+    for (unsigned i = bits; i-- > 0u;) {
+        uint64_t d = den << i;
+        if (num >= d) {
+            num -= d;
+            q |= 1u << i;
+        }
+    }
+    return q;
+}
+
+/* sqrt(v) scaled into [2^30, 2^31): returns floor(sqrt(v << 2k)) and k, for v >= 1, v < 2^62. */
+static uint32_t st_sqrt_norm(uint64_t v, unsigned *k)
+{
+    *k = (62u - fix_bitlen64(v)) / 2u; /* bitlen(v << 2k) is 61 or 62 */
+    return fix_isqrt64(v << (2u * *k));
+}
+
+/*
+ * cor = c / sqrt(a b) in Q16, truncated toward zero. a, b > 0 are n^2 times the variances,
+ * c is n^2 times the covariance, all exact; c^2 <= a b (Cauchy-Schwarz holds exactly for the
+ * integer sums). With a' = a 4^ka, b' = b 4^kb in [2^60, 2^62) and sa = floor(sqrt(a')),
+ * sb = floor(sqrt(b')) in [2^30, 2^31):
+ *   num = |c| 2^(ka+kb) <= sqrt(a' b') < 2^62 (fits), den = floor(sa sb / 2^16) in [2^44, 2^46),
+ *   Q = num / den >= R = 65536 |c| / sqrt(a b) (both roundings shrink den), and
+ *   Q / R <= (sa+1)(sb+1) / (sa sb - 2^16) <= 1 + 2^-29, so Q - R <= 2^-13.
+ * floor(Q) then lies in (R - 1, R + 2^-13]: the bound in st.h.
+ */
+static int32_t st_corr_q16(uint64_t a, uint32_t sa, unsigned ka, uint64_t b, uint32_t sb,
+                           unsigned kb, int64_t c)
+{
+    if (a == 0u || b == 0u || c == 0) {
+        return 0;
+    }
+    uint64_t mag = c < 0 ? (uint64_t)(-c) : (uint64_t)c;
+    uint64_t num = mag << (ka + kb);
+    uint64_t den = ((uint64_t)sa * sb) >> 16;
+    uint32_t q = st_udiv_small(num, den, 17u);
+    if (q > 65536u) {
+        q = 65536u; /* cannot happen by the bound above; kept as a guard */
+    }
+    return c < 0 ? -(int32_t)q : (int32_t)q;
+}
+
+bool st_features_from_sums(const st_sums_t *sums, uint32_t n, st_features_t *feat)
+{
+    memset(feat, 0, sizeof *feat);
+    if (n == 0u || n > ST_WINDOW) {
+        return false;
+    }
+    uint64_t v[3];
+    uint32_t sq[3] = { 0, 0, 0 };
+    unsigned k[3] = { 0, 0, 0 };
+    for (int i = 0; i < 3; i++) {
+        /* n Sxx - Sx^2 = n^2 var >= 0; |Sx| < 2^22 so Sx^2 < 2^44, n Sxx < 2^44. */
+        int64_t vi = (int64_t)n * sums->s2[i] - (int64_t)sums->s[i] * sums->s[i];
+        v[i] = vi > 0 ? (uint64_t)vi : 0u;
+        feat->f[ST_F_VAR_X + i] = (int32_t)st_udiv_small(v[i], (uint64_t)n * n, 31u);
+        if (v[i] != 0u) {
+            sq[i] = st_sqrt_norm(v[i], &k[i]);
+        }
+    }
+    static const uint8_t pa[3] = { 0, 0, 1 }, pb[3] = { 1, 2, 2 };
+    for (int p = 0; p < 3; p++) {
+        int i = pa[p], j = pb[p];
+        int64_t c = (int64_t)n * sums->sp[p] - (int64_t)sums->s[i] * sums->s[j];
+        feat->f[ST_F_COR_XY + p] = st_corr_q16(v[i], sq[i], k[i], v[j], sq[j], k[j], c);
+    }
+    return true;
+}
+
+/* ---------------------------------------------------------------- trees */
+
+bool st_tree_check(const st_tree_t *tree)
+{
+    if (tree == NULL || tree->nodes == NULL || tree->node_count == 0u ||
+        tree->node_count > ST_TREE_MAX_NODES || tree->class_count == 0u ||
+        tree->class_count > ST_TREE_MAX_CLASSES) {
+        return false;
+    }
+    for (uint32_t i = 0; i < tree->node_count; i++) {
+        const st_node_t *nd = &tree->nodes[i];
+        if (nd->feature == ST_TREE_LEAF) {
+            if (nd->cls >= tree->class_count) {
+                return false;
+            }
+        } else if (nd->feature >= ST_FEATURE_COUNT || nd->left <= i || nd->right <= i ||
+                   nd->left >= tree->node_count || nd->right >= tree->node_count) {
+            return false;
+        }
+    }
+    return true;
+}
+
+uint8_t st_tree_eval(const st_tree_t *tree, const int32_t f[ST_FEATURE_COUNT])
+{
+    const st_node_t *nodes = tree->nodes;
+    uint32_t i = 0;
+    while (nodes[i].feature != ST_TREE_LEAF) {
+        i = f[nodes[i].feature] <= nodes[i].threshold ? nodes[i].left : nodes[i].right;
+    }
+    return nodes[i].cls;
+}
+
+/* ---------------------------------------------------------------- vote */
+
+void st_vote_init(st_vote_t *v, uint8_t len)
+{
+    memset(v, 0, sizeof *v);
+    v->len = len;
+}
+
+uint8_t st_vote_push(st_vote_t *v, uint8_t cls)
+{
+    if (cls >= ST_TREE_MAX_CLASSES) {
+        return v->out;
+    }
+    if (v->count == v->len) {
+        v->votes[v->ring[v->head]]--;
+    } else {
+        v->count++;
+    }
+    v->ring[v->head] = cls;
+    v->votes[cls]++;
+    v->head = (uint8_t)(v->head + 1u == v->len ? 0u : v->head + 1u);
+    if (v->count == 1u) {
+        v->out = cls;
+    }
+    uint8_t best = v->out;
+    for (uint8_t c = 0; c < ST_TREE_MAX_CLASSES; c++) {
+        if (v->votes[c] > v->votes[best]) {
+            best = c;
+        }
+    }
+    v->out = best;
+    return best;
+}
+
+int32_t st_vote_conf_q16(const st_vote_t *v)
+{
+    if (v->count == 0u) {
+        return 0;
+    }
+    return (int32_t)(((uint32_t)v->votes[v->out] << 16) / v->count);
+}
+
+/* ---------------------------------------------------------------- module */
+
+void st_params_default(st_params_t *params)
+{
+    params->surface_tree = &st_tree_surface;
+    params->game_tree = &st_tree_game;
+    params->vote_len = 25u;
+}
+
+st_status_t st_init(st_t *st, const st_params_t *params)
+{
+    if (st == NULL || params == NULL || params->vote_len == 0u || params->vote_len > ST_VOTE_MAX) {
+        return ST_ERR_ARG;
+    }
+    if (!st_tree_check(params->surface_tree) || !st_tree_check(params->game_tree) ||
+        params->surface_tree->class_count != ST_SURFACE_COUNT ||
+        params->game_tree->class_count != ST_GAME_COUNT) {
+        return ST_ERR_TABLE;
+    }
+    st->params = *params;
+    st_window_init(&st->win);
+    st_vote_init(&st->surface_vote, params->vote_len);
+    st_vote_init(&st->game_vote, params->vote_len);
+    st->clamped = 0;
+    return ST_OK;
+}
+
+st_status_t st_update(st_t *st, const hal_sensor_frame_t *frame, st_out_t *out)
+{
+    if (st == NULL || frame == NULL || out == NULL) {
+        return ST_ERR_ARG;
+    }
+    if (st_window_push(&st->win, frame->accel_mm_s2)) {
+        st->clamped++;
+    }
+    memset(out, 0, sizeof *out);
+    if (st->win.count < ST_WINDOW) {
+        return ST_NOT_READY;
+    }
+    st_features_from_sums(&st->win.sums, ST_WINDOW, &out->feat);
+    out->valid = true;
+    out->surface_raw = st_tree_eval(st->params.surface_tree, out->feat.f);
+    out->surface = st_vote_push(&st->surface_vote, out->surface_raw);
+    out->surface_conf_q16 = st_vote_conf_q16(&st->surface_vote);
+    out->game_raw = st_tree_eval(st->params.game_tree, out->feat.f);
+    out->game = st_vote_push(&st->game_vote, out->game_raw);
+    out->game_conf_q16 = st_vote_conf_q16(&st->game_vote);
+    return ST_OK;
+}

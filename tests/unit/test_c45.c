@@ -1,0 +1,330 @@
+/*
+ * test_c45.c - the C4.5 trainer (tools/c45) on small data sets whose right tree is worked out by
+ * hand in the comments, the binomial bound against Quinlan's book values, file round trips, and
+ * the firmware table agreeing with the trainer on every training case.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+
+#include "../tools/c45/c45.h"
+#include "state/st.h"
+
+static const char *const cls2[] = { "a", "b" };
+static const char *const f2[] = { "f0", "f1" };
+
+static void data_from(c45_data_t *d, size_t nf, const int32_t *x, const uint8_t *y, size_t n)
+{
+    c45_data_init(d, nf, f2, 2, cls2);
+    for (size_t i = 0; i < n; i++) {
+        assert_true(c45_data_add(d, &x[i * nf], y[i], (int32_t)(i % 2u)));
+    }
+}
+
+/* Quinlan 1993, ch. 4 (congressional voting example): U25%(0,6) = 0.206, U25%(0,9) = 0.143,
+ * U25%(0,1) = 0.750, U25%(1,16) = 0.157; and by definition P(X <= E | N, U) = CF, checked with
+ * the binomial sum written out here. */
+static void test_binomial_upper(void **state)
+{
+    (void)state;
+    assert_true(fabs(c45_binomial_upper(0, 6, 0.25) - 0.206) < 0.0005);
+    assert_true(fabs(c45_binomial_upper(0, 9, 0.25) - 0.143) < 0.0005);
+    assert_true(fabs(c45_binomial_upper(0, 1, 0.25) - 0.750) < 0.0005);
+    assert_true(fabs(c45_binomial_upper(1, 16, 0.25) - 0.157) < 0.0005);
+    /* the exact bound by definition, and C4.5's approximation within 0.005 of it */
+    assert_true(fabs(c45_binomial_upper_exact(1, 16, 0.25) - 0.1596) < 0.0005);
+    for (uint32_t n = 2; n < 120; n += 13) {
+        for (uint32_t e = 1; e < n / 2; e += 3) {
+            assert_true(fabs(c45_binomial_upper(e, n, 0.25) - c45_binomial_upper_exact(e, n, 0.25)) < 0.02);
+        }
+    }
+    double u = c45_binomial_upper_exact(3, 20, 0.25);
+    double cdf = 0.0, c = 1.0;
+    for (int i = 0; i <= 3; i++) {
+        cdf += c * pow(u, i) * pow(1.0 - u, 20 - i);
+        c = c * (20 - i) / (i + 1);
+    }
+    assert_true(fabs(cdf - 0.25) < 1e-9);
+    assert_true(c45_binomial_upper(5, 5, 0.25) == 1.0);
+}
+
+/* 1..10, class a up to 4: one test f0 <= 4 (an actual value), two pure leaves. */
+static void test_threshold_on_value(void **state)
+{
+    (void)state;
+    int32_t x[10];
+    uint8_t y[10];
+    for (int i = 0; i < 10; i++) {
+        x[i] = (i + 1) * 10;
+        y[i] = i < 4 ? 0 : 1;
+    }
+    c45_data_t d;
+    data_from(&d, 1, x, y, 10);
+    c45_params_t p;
+    c45_params_default(&p);
+    c45_tree_t t;
+    assert_true(c45_train(&t, &d, NULL, 0, &p));
+    assert_int_equal(c45_tree_size(&t), 3);
+    assert_int_equal(t.nodes[t.root].feature, 0);
+    assert_int_equal(t.nodes[t.root].threshold, 40);
+    c45_tree_free(&t);
+    c45_data_free(&d);
+}
+
+/* Gain ratio with the average-gain condition (m = 1, no pruning). 8 cases, 4 a + 4 b (info 1).
+ *   f0: a: 0 1 1 1, b: 1 1 1 1. Only test f0 <= 0: {1a} | {3a 4b}: gain 1 - 7/8 H(3/7) = 0.1379,
+ *       split info H(1/8) = 0.5436, ratio 0.2537.
+ *   f1: a: 1 1 1 2, b: 1 2 2 2. Only test f1 <= 1: {3a 1b} | {1a 3b}: gain 1 - H(1/4) = 0.1887,
+ *       split info 1, ratio 0.1887.
+ * Average gain 0.1633: f0 is below it, so C4.5 takes f1 although f0 has the higher ratio. */
+static void test_average_gain_condition(void **state)
+{
+    (void)state;
+    const int32_t x[16] = { 0, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 2, 1, 2, 1, 2 };
+    const uint8_t y[8] = { 0, 0, 0, 0, 1, 1, 1, 1 };
+    c45_data_t d;
+    data_from(&d, 2, x, y, 8);
+    c45_params_t p;
+    c45_params_default(&p);
+    p.min_cases = 1;
+    p.prune = false;
+    c45_tree_t t;
+    assert_true(c45_train(&t, &d, NULL, 0, &p));
+    assert_int_equal(t.nodes[t.root].feature, 1);
+    assert_int_equal(t.nodes[t.root].threshold, 1);
+    c45_tree_free(&t);
+    c45_data_free(&d);
+}
+
+/* Minimum cases per branch. f0 = 1..5, classes a a a a b (info H(1/5) = 0.7219).
+ *   m = 1: f0 <= 4 is pure on both sides (gain 0.7219): chosen.
+ *   m = 2: f0 <= 4 leaves one case on the right: not admissible; f0 <= 2: gain
+ *          0.7219 - 3/5 H(1/3) = 0.1710; f0 <= 3: 0.7219 - 2/5 * 1 = 0.3219: chosen; its right
+ *          branch {a, b} has fewer than 2m cases: a leaf (tie, class a = lower index). */
+static void test_min_cases(void **state)
+{
+    (void)state;
+    const int32_t x[5] = { 1, 2, 3, 4, 5 };
+    const uint8_t y[5] = { 0, 0, 0, 0, 1 };
+    c45_data_t d;
+    data_from(&d, 1, x, y, 5);
+    c45_params_t p;
+    c45_params_default(&p);
+    p.prune = false;
+    c45_tree_t t;
+    p.min_cases = 1;
+    assert_true(c45_train(&t, &d, NULL, 0, &p));
+    assert_int_equal(t.nodes[t.root].threshold, 4);
+    assert_int_equal(c45_tree_size(&t), 3);
+    c45_tree_free(&t);
+    p.min_cases = 2;
+    assert_true(c45_train(&t, &d, NULL, 0, &p));
+    assert_int_equal(t.nodes[t.root].threshold, 3);
+    assert_int_equal(c45_tree_size(&t), 3);
+    const c45_node_t *r = &t.nodes[t.nodes[t.root].right];
+    assert_int_equal(r->feature, -1);
+    assert_int_equal(r->cls, 0);
+    assert_int_equal(r->n_cases, 2);
+    assert_int_equal(r->n_errors, 1);
+    c45_tree_free(&t);
+    c45_data_free(&d);
+}
+
+/* Pruning, the book's example: a subtree with pure leaves of 6, 1 and 9 cases (f0 = 1..16, the
+ * one b at 7) predicts 6 U(0,6) + 1 U(0,1) + 9 U(0,9) = 1.236 + 0.750 + 1.287 = 3.273 errors;
+ * one leaf of 16 cases with 1 error predicts 16 U(1,16) = 2.512: replaced. 100 a at 1..100 and
+ * 100 b at 101..200: a leaf predicts > 100 errors, the split 2 * 100 U(0,100) = 2.8: kept. */
+static void test_pruning(void **state)
+{
+    (void)state;
+    int32_t x[200];
+    uint8_t y[200];
+    for (int i = 0; i < 16; i++) {
+        x[i] = i + 1;
+        y[i] = i + 1 == 7 ? 1 : 0;
+    }
+    c45_data_t d;
+    data_from(&d, 1, x, y, 16);
+    c45_params_t p;
+    c45_params_default(&p);
+    p.min_cases = 1;
+    p.prune = false;
+    c45_tree_t t;
+    assert_true(c45_train(&t, &d, NULL, 0, &p));
+    assert_int_equal(c45_tree_leaves(&t), 3);
+    c45_tree_free(&t);
+    p.prune = true;
+    assert_true(c45_train(&t, &d, NULL, 0, &p));
+    assert_int_equal(c45_tree_size(&t), 1);
+    assert_int_equal(t.nodes[t.root].cls, 0);
+    c45_tree_free(&t);
+    c45_data_free(&d);
+    for (int i = 0; i < 200; i++) {
+        x[i] = i + 1;
+        y[i] = i < 100 ? 0 : 1;
+    }
+    data_from(&d, 1, x, y, 200);
+    assert_true(c45_train(&t, &d, NULL, 0, &p));
+    assert_int_equal(c45_tree_size(&t), 3);
+    assert_int_equal(t.nodes[t.root].threshold, 100);
+    c45_tree_free(&t);
+    c45_data_free(&d);
+}
+
+/* Trains on `d`, exports the firmware table, and checks that st_tree_eval agrees with the
+ * trainer on every training case. Returns the node count. */
+static size_t check_agreement(const c45_data_t *d, st_node_t *nodes)
+{
+    c45_params_t p;
+    c45_params_default(&p);
+    c45_tree_t t;
+    assert_true(c45_train(&t, d, NULL, 0, &p));
+    size_t n = c45_export(&t, nodes, ST_TREE_MAX_NODES);
+    assert_true(n > 0);
+    assert_int_equal(n, c45_tree_size(&t));
+    static const char *const names[8] = { "0", "1", "2", "3", "4", "5", "6", "7" };
+    st_tree_t st = { "test", nodes, (uint16_t)n, (uint8_t)d->n_classes, names };
+    assert_true(st_tree_check(&st));
+    for (size_t i = 0; i < d->n_rows; i++) {
+        int32_t f[ST_FEATURE_COUNT] = { 0 };
+        memcpy(f, &d->x[i * d->n_feat], d->n_feat * sizeof f[0]);
+        assert_int_equal(st_tree_eval(&st, f), c45_classify(&t, &d->x[i * d->n_feat]));
+    }
+    c45_tree_free(&t);
+    return n;
+}
+
+static st_node_t big_nodes[ST_TREE_MAX_NODES];
+
+/* Noisy, overlapping six-feature data (xorshift), so the tree is deep and has ties. */
+static void test_firmware_agrees_random(void **state)
+{
+    (void)state;
+    static const char *const fn[6] = { "var_x", "var_y", "var_z", "cor_xy", "cor_xz", "cor_yz" };
+    static const char *const cn[3] = { "cement", "field", "carpet" };
+    c45_data_t d;
+    c45_data_init(&d, 6, fn, 3, cn);
+    uint32_t s = 12345u;
+    for (int i = 0; i < 600; i++) {
+        int32_t x[6];
+        uint8_t c = (uint8_t)(i % 3);
+        for (int k = 0; k < 6; k++) {
+            s ^= s << 13;
+            s ^= s >> 17;
+            s ^= s << 5;
+            x[k] = (int32_t)(s % 50u) + (k == c ? 20 : 0) - (k == 5 ? 1000000 : 0);
+        }
+        assert_true(c45_data_add(&d, x, c, i / 60));
+    }
+    size_t n = check_agreement(&d, big_nodes);
+    assert_true(n > 3);
+    uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES];
+    c45_params_t p;
+    c45_params_default(&p);
+    assert_int_equal(c45_cv_segments(&d, &p, conf), 10);
+    uint32_t total = 0, diag = 0;
+    for (int a = 0; a < 3; a++) {
+        for (int b = 0; b < 3; b++) {
+            total += conf[a][b];
+        }
+        diag += conf[a][a];
+    }
+    assert_int_equal(total, 600);
+    assert_true(diag > 250); /* far better than chance: the signal is real */
+    c45_data_free(&d);
+}
+
+/* The committed data set and the committed default tables: retraining on the data reproduces
+ * the table node by node, and the firmware agrees with the trainer on every row. */
+static void check_committed(const char *path, const st_tree_t *table)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    c45_data_t d;
+    assert_true(c45_read(&d, f));
+    fclose(f);
+    assert_true(d.n_rows > 100);
+    assert_int_equal(d.n_feat, 6);
+    assert_int_equal(d.n_classes, table->class_count);
+    for (size_t c = 0; c < d.n_classes; c++) {
+        assert_string_equal(d.class_names[c], table->class_names[c]);
+    }
+    size_t n = check_agreement(&d, big_nodes);
+    assert_int_equal(n, table->node_count);
+    assert_memory_equal(big_nodes, table->nodes, n * sizeof big_nodes[0]);
+    for (size_t i = 0; i < d.n_rows; i++) {
+        assert_true(st_tree_eval(table, &d.x[i * 6]) < table->class_count);
+    }
+    c45_data_free(&d);
+}
+
+static void test_committed_tables(void **state)
+{
+    (void)state;
+    check_committed("tests/data/state/surface.csv", &st_tree_surface);
+    check_committed("tests/data/state/game.csv", &st_tree_game);
+}
+
+static void test_csv_arff_roundtrip(void **state)
+{
+    (void)state;
+    const int32_t x[6] = { -5, 7, 2147483647, -2147483647, 0, 3 };
+    const uint8_t y[3] = { 1, 0, 1 };
+    c45_data_t d;
+    data_from(&d, 2, x, y, 3);
+    for (int fmt = 0; fmt < 2; fmt++) {
+        FILE *f = tmpfile();
+        assert_non_null(f);
+        assert_true(fmt == 0 ? c45_write_csv(&d, f) : c45_write_arff(&d, "t", f));
+        rewind(f);
+        c45_data_t e;
+        assert_true(c45_read(&e, f));
+        fclose(f);
+        assert_int_equal(e.n_rows, 3);
+        assert_int_equal(e.n_feat, 2);
+        assert_int_equal(e.n_classes, 2);
+        assert_string_equal(e.feat_names[1], "f1");
+        assert_string_equal(e.class_names[1], "b");
+        assert_memory_equal(e.x, d.x, sizeof x);
+        assert_memory_equal(e.y, d.y, sizeof y);
+        assert_memory_equal(e.seg, d.seg, 3 * sizeof(int32_t));
+        c45_data_free(&e);
+    }
+    c45_data_free(&d);
+    static const char *const bad[] = {
+        "f0,label,segment\n1,a\n",           /* short row */
+        "f0,label,segment\nx,a,0\n",         /* not an integer */
+        "# classes: a\nf0,label,segment\n1,z,0\n", /* undeclared class */
+        "f0,segment\n1,0\n",                 /* no label column */
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        FILE *f = tmpfile();
+        fputs(bad[i], f);
+        rewind(f);
+        c45_data_t e;
+        assert_false(c45_read(&e, f));
+        c45_data_free(&e);
+        fclose(f);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_binomial_upper),
+        cmocka_unit_test(test_threshold_on_value),
+        cmocka_unit_test(test_average_gain_condition),
+        cmocka_unit_test(test_min_cases),
+        cmocka_unit_test(test_pruning),
+        cmocka_unit_test(test_firmware_agrees_random),
+        cmocka_unit_test(test_committed_tables),
+        cmocka_unit_test(test_csv_arff_roundtrip),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,756 @@
+/* c45.c - see c45.h. */
+#include "c45.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void c45_params_default(c45_params_t *p)
+{
+    p->min_cases = 2;
+    p->cf = 0.25;
+    p->prune = true;
+    p->mdl_penalty = false;
+}
+
+/* ---------------------------------------------------------------- data */
+
+void c45_data_init(c45_data_t *d, size_t n_feat, const char *const *feat_names, size_t n_classes,
+                   const char *const *class_names)
+{
+    memset(d, 0, sizeof *d);
+    d->n_feat = n_feat < C45_MAX_FEAT ? n_feat : C45_MAX_FEAT;
+    d->n_classes = n_classes < C45_MAX_CLASSES ? n_classes : C45_MAX_CLASSES;
+    for (size_t i = 0; i < d->n_feat; i++) {
+        snprintf(d->feat_names[i], C45_NAME_LEN, "%s", feat_names ? feat_names[i] : "f");
+    }
+    for (size_t i = 0; i < d->n_classes; i++) {
+        snprintf(d->class_names[i], C45_NAME_LEN, "%s", class_names ? class_names[i] : "c");
+    }
+}
+
+bool c45_data_add(c45_data_t *d, const int32_t *x, uint8_t y, int32_t seg)
+{
+    if (y >= d->n_classes) {
+        return false;
+    }
+    if (d->n_rows == d->cap) {
+        size_t cap = d->cap ? 2 * d->cap : 256;
+        int32_t *nx = realloc(d->x, cap * (d->n_feat ? d->n_feat : 1) * sizeof *nx);
+        if (nx == NULL) {
+            return false;
+        }
+        d->x = nx;
+        uint8_t *ny = realloc(d->y, cap);
+        if (ny == NULL) {
+            return false;
+        }
+        d->y = ny;
+        int32_t *ns = realloc(d->seg, cap * sizeof *ns);
+        if (ns == NULL) {
+            return false;
+        }
+        d->seg = ns;
+        d->cap = cap;
+    }
+    memcpy(&d->x[d->n_rows * d->n_feat], x, d->n_feat * sizeof *x);
+    d->y[d->n_rows] = y;
+    d->seg[d->n_rows] = seg;
+    d->n_rows++;
+    return true;
+}
+
+void c45_data_free(c45_data_t *d)
+{
+    free(d->x);
+    free(d->y);
+    free(d->seg);
+    memset(d, 0, sizeof *d);
+}
+
+bool c45_write_csv(const c45_data_t *d, FILE *f)
+{
+    fprintf(f, "# classes: ");
+    for (size_t c = 0; c < d->n_classes; c++) {
+        fprintf(f, "%s%s", c ? "," : "", d->class_names[c]);
+    }
+    fprintf(f, "\n");
+    for (size_t j = 0; j < d->n_feat; j++) {
+        fprintf(f, "%s,", d->feat_names[j]);
+    }
+    fprintf(f, "label,segment\n");
+    for (size_t i = 0; i < d->n_rows; i++) {
+        for (size_t j = 0; j < d->n_feat; j++) {
+            fprintf(f, "%ld,", (long)d->x[i * d->n_feat + j]);
+        }
+        fprintf(f, "%s,%ld\n", d->class_names[d->y[i]], (long)d->seg[i]);
+    }
+    return ferror(f) == 0;
+}
+
+bool c45_write_arff(const c45_data_t *d, const char *relation, FILE *f)
+{
+    fprintf(f, "%% cmpack04 state-detection windows: six features in the firmware's units\n"
+               "%% (variances in (mm/s^2)^2, correlations in Q16 = 65536 per 1.0), the label,\n"
+               "%% and the 30-second segment for cross-validation (remove it before learning).\n");
+    fprintf(f, "@relation %s\n\n", relation);
+    for (size_t j = 0; j < d->n_feat; j++) {
+        fprintf(f, "@attribute %s integer\n", d->feat_names[j]);
+    }
+    fprintf(f, "@attribute segment integer\n@attribute label {");
+    for (size_t c = 0; c < d->n_classes; c++) {
+        fprintf(f, "%s%s", c ? "," : "", d->class_names[c]);
+    }
+    fprintf(f, "}\n\n@data\n");
+    for (size_t i = 0; i < d->n_rows; i++) {
+        for (size_t j = 0; j < d->n_feat; j++) {
+            fprintf(f, "%ld,", (long)d->x[i * d->n_feat + j]);
+        }
+        fprintf(f, "%ld,%s\n", (long)d->seg[i], d->class_names[d->y[i]]);
+    }
+    return ferror(f) == 0;
+}
+
+static void c45_trim(char *s)
+{
+    size_t n = strlen(s);
+    while (n > 0 && (s[n - 1] == '\n' || s[n - 1] == '\r' || s[n - 1] == ' ' || s[n - 1] == '\t')) {
+        s[--n] = '\0';
+    }
+}
+
+static int c45_class_index(c45_data_t *d, const char *name, bool add)
+{
+    for (size_t c = 0; c < d->n_classes; c++) {
+        if (strcmp(d->class_names[c], name) == 0) {
+            return (int)c;
+        }
+    }
+    if (!add || d->n_classes >= C45_MAX_CLASSES || strlen(name) == 0) {
+        return -1;
+    }
+    snprintf(d->class_names[d->n_classes], C45_NAME_LEN, "%s", name);
+    return (int)d->n_classes++;
+}
+
+/* Splits a comma-separated line in place; returns the field count (at most max). */
+static size_t c45_split(char *line, char **fields, size_t max)
+{
+    size_t n = 0;
+    char *p = line;
+    while (n < max) {
+        while (*p == ' ' || *p == '\t') {
+            p++;
+        }
+        fields[n++] = p;
+        char *comma = strchr(p, ',');
+        if (comma == NULL) {
+            break;
+        }
+        *comma = '\0';
+        p = comma + 1;
+    }
+    for (size_t i = 0; i < n; i++) {
+        c45_trim(fields[i]);
+    }
+    return n;
+}
+
+static bool c45_parse_i32(const char *s, int32_t *v)
+{
+    char *end;
+    long x = strtol(s, &end, 10);
+    if (end == s || *end != '\0' || x < INT32_MIN || x > INT32_MAX) {
+        return false;
+    }
+    *v = (int32_t)x;
+    return true;
+}
+
+bool c45_read(c45_data_t *d, FILE *f)
+{
+    memset(d, 0, sizeof *d);
+    char line[4096];
+    char *fields[C45_MAX_FEAT + 4];
+    bool arff = false, in_data = false, have_header = false, classes_fixed = false;
+    int label_col = -1, seg_col = -1;
+    size_t n_cols = 0;
+    int feat_col[C45_MAX_FEAT];
+    while (fgets(line, sizeof line, f) != NULL) {
+        c45_trim(line);
+        if (line[0] == '\0') {
+            continue;
+        }
+        if (!arff && strncmp(line, "# classes:", 10) == 0) {
+            char *cl[C45_MAX_CLASSES];
+            size_t k = c45_split(line + 10, cl, C45_MAX_CLASSES);
+            for (size_t i = 0; i < k; i++) {
+                c45_class_index(d, cl[i], true);
+            }
+            classes_fixed = true;
+            continue;
+        }
+        if (line[0] == '%' || line[0] == '#') {
+            continue;
+        }
+        if (line[0] == '@') {
+            arff = true;
+            if (strncmp(line, "@attribute", 10) == 0 || strncmp(line, "@ATTRIBUTE", 10) == 0) {
+                char name[C45_NAME_LEN];
+                const char *p = line + 10;
+                while (*p == ' ' || *p == '\t') {
+                    p++;
+                }
+                size_t k = 0;
+                while (*p && *p != ' ' && *p != '\t' && k < C45_NAME_LEN - 1) {
+                    name[k++] = *p++;
+                }
+                name[k] = '\0';
+                while (*p == ' ' || *p == '\t') {
+                    p++;
+                }
+                if (n_cols >= C45_MAX_FEAT + 2) {
+                    return false;
+                }
+                if (*p == '{') {
+                    char buf[1024];
+                    snprintf(buf, sizeof buf, "%s", p + 1);
+                    char *close = strchr(buf, '}');
+                    if (close == NULL) {
+                        return false;
+                    }
+                    *close = '\0';
+                    char *cl[C45_MAX_CLASSES];
+                    size_t m = c45_split(buf, cl, C45_MAX_CLASSES);
+                    for (size_t i = 0; i < m; i++) {
+                        c45_class_index(d, cl[i], true);
+                    }
+                    classes_fixed = true;
+                    label_col = (int)n_cols;
+                } else if (strcmp(name, "segment") == 0) {
+                    seg_col = (int)n_cols;
+                } else {
+                    if (d->n_feat >= C45_MAX_FEAT) {
+                        return false;
+                    }
+                    feat_col[d->n_feat] = (int)n_cols;
+                    snprintf(d->feat_names[d->n_feat++], C45_NAME_LEN, "%s", name);
+                }
+                n_cols++;
+            } else if (strncmp(line, "@data", 5) == 0 || strncmp(line, "@DATA", 5) == 0) {
+                in_data = true;
+                have_header = true;
+            }
+            continue;
+        }
+        size_t nf = c45_split(line, fields, C45_MAX_FEAT + 4);
+        if (!have_header) { /* CSV header */
+            for (size_t i = 0; i < nf; i++) {
+                if (strcmp(fields[i], "label") == 0) {
+                    label_col = (int)i;
+                } else if (strcmp(fields[i], "segment") == 0) {
+                    seg_col = (int)i;
+                } else if (d->n_feat < C45_MAX_FEAT) {
+                    feat_col[d->n_feat] = (int)i;
+                    snprintf(d->feat_names[d->n_feat++], C45_NAME_LEN, "%s", fields[i]);
+                } else {
+                    return false;
+                }
+            }
+            n_cols = nf;
+            have_header = true;
+            continue;
+        }
+        if ((arff && !in_data) || nf != n_cols || label_col < 0) {
+            c45_data_free(d);
+            return false;
+        }
+        int32_t x[C45_MAX_FEAT], seg = -1;
+        for (size_t j = 0; j < d->n_feat; j++) {
+            if (!c45_parse_i32(fields[feat_col[j]], &x[j])) {
+                c45_data_free(d);
+                return false;
+            }
+        }
+        if (seg_col >= 0 && !c45_parse_i32(fields[seg_col], &seg)) {
+            c45_data_free(d);
+            return false;
+        }
+        int c = c45_class_index(d, fields[label_col], !classes_fixed);
+        if (c < 0 || !c45_data_add(d, x, (uint8_t)c, seg)) {
+            c45_data_free(d);
+            return false;
+        }
+    }
+    return have_header && label_col >= 0 && d->n_feat > 0;
+}
+
+/* ---------------------------------------------------------------- growing */
+
+typedef struct {
+    int32_t v;
+    uint8_t c;
+} c45_pair_t;
+
+static int c45_pair_cmp(const void *a, const void *b)
+{
+    const c45_pair_t *p = a, *q = b;
+    if (p->v != q->v) {
+        return p->v < q->v ? -1 : 1;
+    }
+    return (int)p->c - (int)q->c;
+}
+
+static double c45_info(const uint32_t *counts, size_t k, double n)
+{
+    double h = 0.0;
+    for (size_t c = 0; c < k; c++) {
+        if (counts[c] > 0) {
+            double p = (double)counts[c] / n;
+            h -= p * log2(p);
+        }
+    }
+    return h;
+}
+
+typedef struct {
+    const c45_data_t *d;
+    const c45_params_t *p;
+    c45_tree_t *t;
+    c45_pair_t *pairs;
+    size_t *scratch;
+    bool ok;
+} c45_ctx_t;
+
+static int c45_new_node(c45_ctx_t *cx)
+{
+    c45_tree_t *t = cx->t;
+    if (t->count == t->cap) {
+        size_t cap = t->cap ? 2 * t->cap : 64;
+        c45_node_t *n = realloc(t->nodes, cap * sizeof *n);
+        if (n == NULL) {
+            cx->ok = false;
+            return -1;
+        }
+        t->nodes = n;
+        t->cap = cap;
+    }
+    memset(&t->nodes[t->count], 0, sizeof t->nodes[0]);
+    t->nodes[t->count].feature = -1;
+    return (int)t->count++;
+}
+
+static int c45_grow(c45_ctx_t *cx, size_t *rows, size_t n)
+{
+    const c45_data_t *d = cx->d;
+    const size_t k = d->n_classes, nf = d->n_feat;
+    int id = c45_new_node(cx);
+    if (id < 0) {
+        return -1;
+    }
+    uint32_t counts[C45_MAX_CLASSES] = { 0 };
+    for (size_t i = 0; i < n; i++) {
+        counts[d->y[rows[i]]]++;
+    }
+    uint8_t best_c = 0;
+    for (size_t c = 1; c < k; c++) {
+        if (counts[c] > counts[best_c]) {
+            best_c = (uint8_t)c;
+        }
+    }
+    c45_node_t nd = { -1, 0, -1, -1, best_c, (uint32_t)n, (uint32_t)n - counts[best_c] };
+    cx->t->nodes[id] = nd;
+    const uint32_t m = cx->p->min_cases ? cx->p->min_cases : 1u;
+    if (counts[best_c] == n || n < 2u * m) {
+        return id;
+    }
+    const double dn = (double)n, info = c45_info(counts, k, dn);
+    double gain[C45_MAX_FEAT], ratio[C45_MAX_FEAT];
+    int32_t thr[C45_MAX_FEAT];
+    bool valid[C45_MAX_FEAT];
+    for (size_t f = 0; f < nf; f++) {
+        valid[f] = false;
+        for (size_t i = 0; i < n; i++) {
+            cx->pairs[i].v = d->x[rows[i] * nf + f];
+            cx->pairs[i].c = d->y[rows[i]];
+        }
+        qsort(cx->pairs, n, sizeof cx->pairs[0], c45_pair_cmp);
+        uint32_t left[C45_MAX_CLASSES] = { 0 }, right[C45_MAX_CLASSES];
+        memcpy(right, counts, sizeof right);
+        double best = -1.0, best_split = 0.0;
+        int32_t best_t = 0;
+        size_t n_cand = 0;
+        for (size_t i = 0; i + 1 < n; i++) {
+            left[cx->pairs[i].c]++;
+            right[cx->pairs[i].c]--;
+            if (cx->pairs[i].v == cx->pairs[i + 1].v) {
+                continue;
+            }
+            size_t nl = i + 1, nr = n - nl;
+            if (nl < m || nr < m) {
+                continue;
+            }
+            n_cand++;
+            double g = info - ((double)nl / dn) * c45_info(left, k, (double)nl) -
+                       ((double)nr / dn) * c45_info(right, k, (double)nr);
+            if (g > best + 1e-12) {
+                best = g;
+                best_t = cx->pairs[i].v;
+                double pl = (double)nl / dn, pr = (double)nr / dn;
+                best_split = -pl * log2(pl) - pr * log2(pr);
+            }
+        }
+        if (n_cand == 0) {
+            continue;
+        }
+        if (cx->p->mdl_penalty) {
+            best -= log2((double)n_cand) / dn;
+        }
+        if (best > 1e-9 && best_split > 0.0) {
+            valid[f] = true;
+            gain[f] = best;
+            ratio[f] = best / best_split;
+            thr[f] = best_t;
+        }
+    }
+    double avg = 0.0;
+    size_t n_valid = 0;
+    for (size_t f = 0; f < nf; f++) {
+        if (valid[f]) {
+            avg += gain[f];
+            n_valid++;
+        }
+    }
+    if (n_valid == 0) {
+        return id;
+    }
+    avg /= (double)n_valid;
+    int bf = -1;
+    for (size_t f = 0; f < nf; f++) {
+        if (valid[f] && gain[f] >= avg - 1e-12 && (bf < 0 || ratio[f] > ratio[bf] + 1e-12)) {
+            bf = (int)f;
+        }
+    }
+    /* Partition rows in place: left part first (stable, through scratch). */
+    size_t nl = 0, nr = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (d->x[rows[i] * nf + (size_t)bf] <= thr[bf]) {
+            rows[nl++] = rows[i];
+        } else {
+            cx->scratch[nr++] = rows[i];
+        }
+    }
+    memcpy(rows + nl, cx->scratch, nr * sizeof *rows);
+    int l = c45_grow(cx, rows, nl);
+    int r = c45_grow(cx, rows + nl, nr);
+    if (l < 0 || r < 0) {
+        return -1;
+    }
+    c45_node_t *p = &cx->t->nodes[id];
+    p->feature = bf;
+    p->threshold = thr[bf];
+    p->left = l;
+    p->right = r;
+    return id;
+}
+
+/* ---------------------------------------------------------------- pruning */
+
+/* log P(X <= e) for X ~ Binomial(n, p), by summing terms in log space. */
+static double c45_binom_cdf(uint32_t e, uint32_t n, double p)
+{
+    if (p <= 0.0) {
+        return 1.0;
+    }
+    if (p >= 1.0) {
+        return e >= n ? 1.0 : 0.0;
+    }
+    double lp = log(p), lq = log1p(-p), lgn = lgamma((double)n + 1.0), s = 0.0;
+    for (uint32_t i = 0; i <= e; i++) {
+        double lt = lgn - lgamma((double)i + 1.0) - lgamma((double)(n - i) + 1.0) + (double)i * lp +
+                    (double)(n - i) * lq;
+        s += exp(lt);
+    }
+    return s;
+}
+
+double c45_binomial_upper_exact(uint32_t errors, uint32_t n, double cf)
+{
+    if (n == 0 || errors >= n) {
+        return 1.0;
+    }
+    if (errors == 0) {
+        return 1.0 - pow(cf, 1.0 / (double)n); /* (1 - p)^n = CF, closed form */
+    }
+    double lo = (double)errors / (double)n, hi = 1.0;
+    for (int it = 0; it < 80; it++) { /* CDF falls as p rises */
+        double mid = 0.5 * (lo + hi);
+        if (c45_binom_cdf(errors, n, mid) > cf) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* C4.5's deviate for a confidence CF: linear interpolation in Release 8's table (stats.c). */
+static double c45_coeff(double cf)
+{
+    static const double conf[9] = { 0, 0.001, 0.005, 0.01, 0.05, 0.10, 0.20, 0.40, 1.00 };
+    static const double dev[9] = { 4.0, 3.09, 2.58, 2.33, 1.65, 1.28, 0.84, 0.25, 0.00 };
+    int i = 0;
+    while (i < 8 && cf > conf[i + 1]) {
+        i++;
+    }
+    double z = dev[i] + (dev[i + 1] - dev[i]) * (cf - conf[i]) / (conf[i + 1] - conf[i]);
+    return z * z;
+}
+
+/* C4.5's AddErrs (Release 8): the exact bound for E = 0, interpolation for E < 1, and the
+ * normal approximation with continuity correction otherwise; these are the book's numbers. */
+double c45_binomial_upper(uint32_t errors, uint32_t n, double cf)
+{
+    const double e = (double)errors, dn = (double)n;
+    if (n == 0) {
+        return 1.0;
+    }
+    if (errors == 0) {
+        return 1.0 - pow(cf, 1.0 / dn);
+    }
+    if (e + 0.5 >= dn) {
+        return (e + 0.67 * (dn - e)) / dn;
+    }
+    const double c = c45_coeff(cf);
+    double pr = (e + 0.5 + c / 2.0 + sqrt(c * ((e + 0.5) * (1.0 - (e + 0.5) / dn) + c / 4.0))) /
+                (dn + c);
+    return pr;
+}
+
+static double c45_leaf_est(const c45_node_t *nd, double cf)
+{
+    return (double)nd->n_cases * c45_binomial_upper(nd->n_errors, nd->n_cases, cf);
+}
+
+static double c45_prune(c45_tree_t *t, int id, double cf)
+{
+    c45_node_t *nd = &t->nodes[id];
+    if (nd->feature < 0) {
+        return c45_leaf_est(nd, cf);
+    }
+    double sub = c45_prune(t, nd->left, cf) + c45_prune(t, nd->right, cf);
+    nd = &t->nodes[id];
+    double leaf = c45_leaf_est(nd, cf);
+    if (leaf <= sub + 0.1) {
+        nd->feature = -1;
+        nd->left = nd->right = -1;
+        return leaf;
+    }
+    return sub;
+}
+
+bool c45_train(c45_tree_t *t, const c45_data_t *d, const size_t *rows, size_t n_rows,
+               const c45_params_t *p)
+{
+    memset(t, 0, sizeof *t);
+    t->n_feat = d->n_feat;
+    t->n_classes = d->n_classes;
+    size_t n = rows ? n_rows : d->n_rows;
+    size_t *idx = malloc((n ? n : 1) * sizeof *idx);
+    size_t *scratch = malloc((n ? n : 1) * sizeof *scratch);
+    c45_pair_t *pairs = malloc((n ? n : 1) * sizeof *pairs);
+    c45_ctx_t cx = { d, p, t, pairs, scratch, true };
+    if (idx == NULL || scratch == NULL || pairs == NULL) {
+        cx.ok = false;
+    } else {
+        for (size_t i = 0; i < n; i++) {
+            idx[i] = rows ? rows[i] : i;
+        }
+        t->root = c45_grow(&cx, idx, n);
+        if (cx.ok && p->prune) {
+            c45_prune(t, t->root, p->cf);
+        }
+    }
+    free(idx);
+    free(scratch);
+    free(pairs);
+    if (!cx.ok) {
+        c45_tree_free(t);
+    }
+    return cx.ok;
+}
+
+void c45_tree_free(c45_tree_t *t)
+{
+    free(t->nodes);
+    memset(t, 0, sizeof *t);
+}
+
+uint8_t c45_classify(const c45_tree_t *t, const int32_t *x)
+{
+    int i = t->root;
+    while (t->nodes[i].feature >= 0) {
+        const c45_node_t *nd = &t->nodes[i];
+        i = x[nd->feature] <= nd->threshold ? nd->left : nd->right;
+    }
+    return t->nodes[i].cls;
+}
+
+static size_t c45_count(const c45_tree_t *t, int id, bool leaves_only)
+{
+    const c45_node_t *nd = &t->nodes[id];
+    if (nd->feature < 0) {
+        return 1;
+    }
+    return (leaves_only ? 0u : 1u) + c45_count(t, nd->left, leaves_only) +
+           c45_count(t, nd->right, leaves_only);
+}
+
+size_t c45_tree_leaves(const c45_tree_t *t) { return t->nodes ? c45_count(t, t->root, true) : 0; }
+size_t c45_tree_size(const c45_tree_t *t) { return t->nodes ? c45_count(t, t->root, false) : 0; }
+
+/* ---------------------------------------------------------------- export */
+
+static size_t c45_emit(const c45_tree_t *t, int id, st_node_t *out, size_t max, size_t *next,
+                       bool *ok)
+{
+    size_t me = (*next)++;
+    if (me >= max) {
+        *ok = false;
+        return me;
+    }
+    const c45_node_t *nd = &t->nodes[id];
+    st_node_t s = { 0, ST_TREE_LEAF, nd->cls, 0, 0 };
+    if (nd->feature >= 0) {
+        size_t l = c45_emit(t, nd->left, out, max, next, ok);
+        size_t r = c45_emit(t, nd->right, out, max, next, ok);
+        s.threshold = nd->threshold;
+        s.feature = (uint8_t)nd->feature;
+        s.left = (uint16_t)l;
+        s.right = (uint16_t)r;
+    }
+    if (*ok) {
+        out[me] = s;
+    }
+    return me;
+}
+
+size_t c45_export(const c45_tree_t *t, st_node_t *out, size_t max)
+{
+    if (t->nodes == NULL || t->n_feat > ST_FEATURE_COUNT || t->n_classes > ST_TREE_MAX_CLASSES) {
+        return 0;
+    }
+    if (max > ST_TREE_MAX_NODES) {
+        max = ST_TREE_MAX_NODES;
+    }
+    size_t next = 0;
+    bool ok = true;
+    c45_emit(t, t->root, out, max, &next, &ok);
+    return ok ? next : 0;
+}
+
+bool c45_write_table_c(const c45_tree_t *t, const c45_data_t *d, const char *name,
+                       const char *source_note, FILE *f)
+{
+    static st_node_t nodes[ST_TREE_MAX_NODES];
+    size_t n = c45_export(t, nodes, ST_TREE_MAX_NODES);
+    if (n == 0) {
+        return false;
+    }
+    fprintf(f, "/*\n * st_tree_%s.c - GENERATED by tools/c45 (c45 train ... --table); do not edit.\n"
+               " * %s\n * %zu nodes, %zu leaves. Node: { threshold, feature, class, left, right };\n"
+               " * f[feature] <= threshold goes left. Features (state/st.h): ",
+            name, source_note ? source_note : "", n, c45_tree_leaves(t));
+    for (size_t j = 0; j < d->n_feat; j++) {
+        fprintf(f, "%s%zu=%s", j ? ", " : "", j, d->feat_names[j]);
+    }
+    fprintf(f, ".\n */\n#include \"state/st_tree.h\"\n\nstatic const st_node_t st_nodes_%s[%zu] = {\n",
+            name, n);
+    for (size_t i = 0; i < n; i++) {
+        if (nodes[i].feature == ST_TREE_LEAF) {
+            fprintf(f, "    { 0, ST_TREE_LEAF, %u, 0, 0 }, /* %zu: %s */\n", nodes[i].cls, i,
+                    d->class_names[nodes[i].cls]);
+        } else {
+            fprintf(f, "    { %ld, %u, %u, %u, %u }, /* %zu: %s */\n", (long)nodes[i].threshold,
+                    nodes[i].feature, nodes[i].cls, nodes[i].left, nodes[i].right, i,
+                    d->feat_names[nodes[i].feature]);
+        }
+    }
+    fprintf(f, "};\n\nstatic const char *const st_classes_%s[%zu] = { ", name, d->n_classes);
+    for (size_t c = 0; c < d->n_classes; c++) {
+        fprintf(f, "%s\"%s\"", c ? ", " : "", d->class_names[c]);
+    }
+    fprintf(f, " };\n\nconst st_tree_t st_tree_%s = { \"%s\", st_nodes_%s, %zu, %zu, st_classes_%s };\n",
+            name, name, name, n, d->n_classes, name);
+    return ferror(f) == 0;
+}
+
+static void c45_print_node(const c45_tree_t *t, const c45_data_t *d, int id, int depth, FILE *f)
+{
+    const c45_node_t *nd = &t->nodes[id];
+    if (nd->feature < 0) {
+        fprintf(f, " %s (%u/%u)\n", d->class_names[nd->cls], nd->n_cases, nd->n_errors);
+        return;
+    }
+    for (int side = 0; side < 2; side++) {
+        fprintf(f, "\n%*s%s %s %ld:", 4 * depth, "", d->feat_names[nd->feature],
+                side == 0 ? "<=" : ">", (long)nd->threshold);
+        int c = side == 0 ? nd->left : nd->right;
+        if (t->nodes[c].feature < 0) {
+            c45_print_node(t, d, c, depth + 1, f);
+        } else {
+            c45_print_node(t, d, c, depth + 1, f);
+        }
+    }
+    if (depth == 0) {
+        fprintf(f, "\n");
+    }
+}
+
+void c45_print(const c45_tree_t *t, const c45_data_t *d, FILE *f)
+{
+    c45_print_node(t, d, t->root, 0, f);
+}
+
+/* ---------------------------------------------------------------- cross-validation */
+
+size_t c45_cv_segments(const c45_data_t *d, const c45_params_t *p,
+                       uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES])
+{
+    memset(conf, 0, sizeof(uint32_t) * C45_MAX_CLASSES * C45_MAX_CLASSES);
+    size_t *rows = malloc((d->n_rows ? d->n_rows : 1) * sizeof *rows);
+    if (rows == NULL) {
+        return 0;
+    }
+    int32_t seg_max = -1;
+    for (size_t i = 0; i < d->n_rows; i++) {
+        seg_max = d->seg[i] > seg_max ? d->seg[i] : seg_max;
+    }
+    size_t folds = 0;
+    for (int32_t s = 0; s <= seg_max; s++) {
+        size_t n = 0, n_test = 0;
+        for (size_t i = 0; i < d->n_rows; i++) {
+            if (d->seg[i] != s) {
+                rows[n++] = i;
+            } else {
+                n_test++;
+            }
+        }
+        if (n_test == 0 || n == 0) {
+            continue;
+        }
+        c45_tree_t t;
+        if (!c45_train(&t, d, rows, n, p)) {
+            break;
+        }
+        for (size_t i = 0; i < d->n_rows; i++) {
+            if (d->seg[i] == s) {
+                conf[d->y[i]][c45_classify(&t, &d->x[i * d->n_feat])]++;
+            }
+        }
+        c45_tree_free(&t);
+        folds++;
+    }
+    free(rows);
+    return folds;
+}

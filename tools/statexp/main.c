@@ -1,0 +1,246 @@
+/*
+ * statexp - the report's section 4.2 experiment in simulation.
+ *
+ *   statexp [--out DIR] [--seed N] [--stride FRAMES] [--seconds S]
+ *
+ * Surfaces: S seconds (default 300, five minutes) marching in place on cement, the RoboCup field
+ * carpet and the laboratory carpet (host_sim/accel physics); game states: S seconds each of
+ * playing, hooked and wall on the field carpet under the same attacker command mix. The
+ * accelerometer goes through the firmware's own window (firmware/state) and one row of the six
+ * features is kept every STRIDE frames (default 25, 0.2 s), only for windows lying wholly inside
+ * one 30-second segment. 10-fold cross-validation over the ten segments (train on nine, test on
+ * the tenth) with tools/c45 gives the confusion matrices of Table 1. Writes DIR/surface.csv,
+ * .arff, DIR/game.csv, .arff, DIR/tables.md and DIR/tables.png (cairo).
+ */
+#include <cairo.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../../host_sim/accel/simaccel.h"
+#include "../c45/c45.h"
+#include "state/st.h"
+
+#define SEG_FRAMES (30u * 125u)
+
+static const char *const feat_names[6] = { "var_x", "var_y", "var_z", "cor_xy", "cor_xz", "cor_yz" };
+static const char *const surf_names[3] = { "cement", "field", "carpet" };
+static const char *const game_names[3] = { "playing", "hooked", "wall" };
+/* Team report Table 1, rows = true class, columns = classified as, percent. */
+static double report_surface[3][3] = { { 91.0, 3.1, 5.9 }, { 4.8, 81.1, 14.1 }, { 7.1, 11.7, 81.2 } };
+static double report_game[3][3] = { { 97.8, 1.8, 0.4 }, { 1.4, 92.4, 6.2 }, { 0.3, 15.7, 84.0 } };
+
+static void run_class(c45_data_t *d, uint8_t cls, simaccel_surface_id_t surf, simaccel_situation_t sit,
+                      bool march, uint64_t seed, uint32_t seconds, uint32_t stride)
+{
+    simaccel_params_t p;
+    simaccel_params_default(&p, surf, sit, seed);
+    simaccel_t *s = malloc(sizeof *s);
+    simaccel_init(s, &p);
+    simaccel_cmdgen_t g;
+    simaccel_cmdgen_init(&g, march, seed * 7u + 3u);
+    st_window_t w;
+    st_window_init(&w);
+    for (uint32_t i = 0; i < 250u; i++) { /* 2 s to settle, not recorded */
+        int32_t a[3];
+        simaccel_step(s, simaccel_cmdgen_next(&g, 0.008), NULL, a);
+    }
+    const uint32_t frames = seconds * 125u;
+    for (uint32_t i = 0; i < frames; i++) {
+        int32_t a[3];
+        simaccel_step(s, simaccel_cmdgen_next(&g, 0.008), NULL, a);
+        st_window_push(&w, a);
+        uint32_t in_seg = i % SEG_FRAMES;
+        if (in_seg + 1u >= ST_WINDOW && (i % stride) == 0u) {
+            st_features_t f;
+            st_features_from_sums(&w.sums, ST_WINDOW, &f);
+            c45_data_add(d, f.f, cls, (int32_t)(i / SEG_FRAMES));
+        }
+    }
+    free(s);
+}
+
+static bool write_data(const c45_data_t *d, const char *dir, const char *name)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s.csv", dir, name);
+    FILE *f = fopen(path, "w");
+    if (!f || !c45_write_csv(d, f)) {
+        return false;
+    }
+    fclose(f);
+    snprintf(path, sizeof path, "%s/%s.arff", dir, name);
+    f = fopen(path, "w");
+    if (!f || !c45_write_arff(d, name, f)) {
+        return false;
+    }
+    fclose(f);
+    return true;
+}
+
+static double to_pct(uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES], double pct[3][3])
+{
+    uint32_t diag = 0, all = 0;
+    for (int a = 0; a < 3; a++) {
+        uint32_t row = 0;
+        for (int b = 0; b < 3; b++) {
+            row += conf[a][b];
+        }
+        for (int b = 0; b < 3; b++) {
+            pct[a][b] = row ? 100.0 * conf[a][b] / row : 0.0;
+        }
+        diag += conf[a][a];
+        all += row;
+    }
+    return all ? 100.0 * diag / all : 0.0;
+}
+
+static double report_overall(double r[3][3])
+{
+    return r == report_surface ? 84.9 : 92.3;
+}
+
+static void md_table(FILE *f, const char *title, const char *const *names, double sim[3][3],
+                     double sim_all, double rep[3][3], double rep_all, size_t rows)
+{
+    fprintf(f, "### %s\n\nSimulation (%zu windows, 10-fold over 30 s segments) | report Table 1\n\n", title, rows);
+    fprintf(f, "| true \\ classified as | %s | %s | %s | | report: %s | %s | %s |\n|---|---|---|---|---|---|---|---|\n",
+            names[0], names[1], names[2], names[0], names[1], names[2]);
+    for (int a = 0; a < 3; a++) {
+        fprintf(f, "| %s | %.1f%% | %.1f%% | %.1f%% | | %.1f%% | %.1f%% | %.1f%% |\n", names[a], sim[a][0],
+                sim[a][1], sim[a][2], rep[a][0], rep[a][1], rep[a][2]);
+    }
+    fprintf(f, "| **overall correct** | **%.1f%%** | | | | **%.1f%%** | | |\n\n", sim_all, rep_all);
+}
+
+static void print_table(const char *title, const char *const *names, double m[3][3], double all)
+{
+    printf("%s (rows: true class, columns: classified as)\n%10s", title, "");
+    for (int b = 0; b < 3; b++) {
+        printf(" %8s", names[b]);
+    }
+    printf("\n");
+    for (int a = 0; a < 3; a++) {
+        printf("%10s", names[a]);
+        for (int b = 0; b < 3; b++) {
+            printf(" %7.1f%%", m[a][b]);
+        }
+        printf("\n");
+    }
+    printf("overall correct %.1f%%\n\n", all);
+}
+
+static void draw_matrix(cairo_t *cr, double x0, double y0, const char *title, const char *const *names,
+                        double m[3][3], double all)
+{
+    const double cw = 78, ch = 30;
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_font_size(cr, 14);
+    cairo_move_to(cr, x0, y0);
+    cairo_show_text(cr, title);
+    cairo_set_font_size(cr, 12);
+    for (int b = 0; b < 3; b++) {
+        cairo_move_to(cr, x0 + 80 + b * cw + 8, y0 + 22);
+        cairo_show_text(cr, names[b]);
+    }
+    for (int a = 0; a < 3; a++) {
+        double y = y0 + 30 + a * ch;
+        cairo_set_source_rgb(cr, 0, 0, 0);
+        cairo_move_to(cr, x0, y + 20);
+        cairo_show_text(cr, names[a]);
+        for (int b = 0; b < 3; b++) {
+            double v = m[a][b] / 100.0;
+            cairo_set_source_rgb(cr, 1.0 - 0.6 * v, 1.0 - 0.4 * v, 1.0);
+            cairo_rectangle(cr, x0 + 80 + b * cw, y, cw - 2, ch - 2);
+            cairo_fill(cr);
+            cairo_set_source_rgb(cr, 0, 0, 0);
+            char buf[32];
+            snprintf(buf, sizeof buf, "%.1f%%", m[a][b]);
+            cairo_move_to(cr, x0 + 80 + b * cw + 16, y + 19);
+            cairo_show_text(cr, buf);
+        }
+    }
+    char buf[64];
+    snprintf(buf, sizeof buf, "overall correct %.1f%%", all);
+    cairo_move_to(cr, x0, y0 + 30 + 3 * ch + 20);
+    cairo_show_text(cr, buf);
+}
+
+int main(int argc, char **argv)
+{
+    const char *out = "build/state";
+    uint64_t seed = 1;
+    uint32_t stride = 25, seconds = 300;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        if (strcmp(argv[i], "--out") == 0) {
+            out = argv[i + 1];
+        } else if (strcmp(argv[i], "--seed") == 0) {
+            seed = strtoull(argv[i + 1], NULL, 10);
+        } else if (strcmp(argv[i], "--stride") == 0) {
+            stride = (uint32_t)strtoul(argv[i + 1], NULL, 10);
+        } else if (strcmp(argv[i], "--seconds") == 0) {
+            seconds = (uint32_t)strtoul(argv[i + 1], NULL, 10);
+        } else {
+            fprintf(stderr, "usage: statexp [--out DIR] [--seed N] [--stride FRAMES] [--seconds S]\n");
+            return 2;
+        }
+    }
+    if (stride == 0 || seconds < 30) {
+        fprintf(stderr, "statexp: stride >= 1, seconds >= 30\n");
+        return 2;
+    }
+    c45_data_t ds, dg;
+    c45_data_init(&ds, 6, feat_names, 3, surf_names);
+    c45_data_init(&dg, 6, feat_names, 3, game_names);
+    for (uint8_t c = 0; c < 3; c++) {
+        run_class(&ds, c, (simaccel_surface_id_t)c, SIMACCEL_PLAYING, true, seed * 100u + c, seconds, stride);
+    }
+    /* st_game_t order (playing, hooked, wall) = simaccel_situation_t order */
+    for (uint8_t c = 0; c < 3; c++) {
+        run_class(&dg, c, SIMACCEL_FIELD, (simaccel_situation_t)c, false, seed * 100u + 10u + c, seconds, stride);
+    }
+    if (!write_data(&ds, out, "surface") || !write_data(&dg, out, "game")) {
+        fprintf(stderr, "statexp: cannot write under %s (does it exist?)\n", out);
+        return 1;
+    }
+    c45_params_t p;
+    c45_params_default(&p);
+    uint32_t cs[C45_MAX_CLASSES][C45_MAX_CLASSES], cg[C45_MAX_CLASSES][C45_MAX_CLASSES];
+    size_t fs = c45_cv_segments(&ds, &p, cs), fg = c45_cv_segments(&dg, &p, cg);
+    double ps[3][3], pg[3][3];
+    double as = to_pct(cs, ps), ag = to_pct(cg, pg);
+    printf("statexp: seed %llu, %u s per class, a row every %u frames; %zu / %zu folds\n\n",
+           (unsigned long long)seed, seconds, stride, fs, fg);
+    print_table("Surface recognition (simulation)", surf_names, ps, as);
+    print_table("Surface recognition (report Table 1)", surf_names, report_surface, 84.9);
+    print_table("State detection (simulation)", game_names, pg, ag);
+    print_table("State detection (report Table 1)", game_names, report_game, 92.3);
+    char path[512];
+    snprintf(path, sizeof path, "%s/tables.md", out);
+    FILE *f = fopen(path, "w");
+    if (f) {
+        fprintf(f, "<!-- generated by build/host/bin/statexp --seed %llu --stride %u --seconds %u -->\n\n",
+                (unsigned long long)seed, stride, seconds);
+        md_table(f, "Surface recognition (marching in place)", surf_names, ps, as, report_surface,
+                 report_overall(report_surface), ds.n_rows);
+        md_table(f, "State detection (field carpet)", game_names, pg, ag, report_game,
+                 report_overall(report_game), dg.n_rows);
+        fclose(f);
+    }
+    cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 760, 360);
+    cairo_t *cr = cairo_create(sf);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    cairo_select_font_face(cr, "sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    draw_matrix(cr, 20, 30, "Surfaces: simulation", surf_names, ps, as);
+    draw_matrix(cr, 400, 30, "Surfaces: report Table 1", surf_names, report_surface, 84.9);
+    draw_matrix(cr, 20, 210, "Game states: simulation", game_names, pg, ag);
+    draw_matrix(cr, 400, 210, "Game states: report Table 1", game_names, report_game, 92.3);
+    snprintf(path, sizeof path, "%s/tables.png", out);
+    cairo_surface_write_to_png(sf, path);
+    cairo_destroy(cr);
+    cairo_surface_destroy(sf);
+    c45_data_free(&ds);
+    c45_data_free(&dg);
+    return 0;
+}

@@ -1,0 +1,29 @@
+# tools/statexp/statexp.mk - the accelerometer physics host_sim/accel (host only, libaccel.a) and the statexp experiment.
+# (Lives here because the top Makefile auto-includes tools/*/*.mk, not host_sim/*/*.mk.)
+#   make state          run the report's section 4.2 experiment: build/state/{surface,game}.{csv,arff},
+#                       tables.md, tables.png
+#   make state-tables   retrain the committed default trees firmware/state/st_tree_{surface,game}.c
+#                       and copy their data sets to tests/data/state/ (review, then commit both)
+ACCEL_SRC := $(sort $(wildcard host_sim/accel/*.c))
+ACCEL_CAIRO_CFLAGS := $(shell pkg-config --cflags cairo 2>/dev/null)
+ACCEL_CAIRO_LIBS := $(shell pkg-config --libs cairo 2>/dev/null)
+
+$(BUILD)/host/libaccel.a: $(patsubst %.c,$(BUILD)/host/obj/%.o,$(ACCEL_SRC))
+
+$(BUILD)/host/obj/tools/statexp/main.o: HOST_CFLAGS += $(ACCEL_CAIRO_CFLAGS)
+
+$(BUILD)/host/bin/statexp: $(BUILD)/host/obj/tools/statexp/main.o $(BUILD)/host/libaccel.a \
+                           $(BUILD)/host/libtools.a $(BUILD)/host/libfirmware.a
+	@mkdir -p $(@D)
+	$(HOST_CC) $(HOST_CFLAGS) $^ $(ACCEL_CAIRO_LIBS) -lm -o $@
+
+.PHONY: state state-tables
+state: $(BUILD)/host/bin/statexp
+	@mkdir -p $(BUILD)/state
+	$(BUILD)/host/bin/statexp --out $(BUILD)/state
+
+state-tables: state $(BUILD)/host/bin/c45
+	@mkdir -p tests/data/state
+	cp $(BUILD)/state/surface.csv $(BUILD)/state/game.csv tests/data/state/
+	$(BUILD)/host/bin/c45 train tests/data/state/surface.csv --table firmware/state/st_tree_surface.c --name surface
+	$(BUILD)/host/bin/c45 train tests/data/state/game.csv --table firmware/state/st_tree_game.c --name game
