@@ -94,6 +94,7 @@ FW_SRC += $(FW_GEN_SRC)
 .PHONY: all host cross test sim cycles clean bootstrap-host bootstrap-cross bootstrap-sim \
         unit-host unit-san unit-mips test-build help
 
+all: | bootstrap-sim
 all: host
 
 help:

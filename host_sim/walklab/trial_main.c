@@ -1,0 +1,64 @@
+/*
+ * walklab-trial - one walk-lab trial, the unit of work of the GA and of its batch job lists.
+ *
+ *   walklab-trial [--params FILE | --genes g0,g1,...] [--seed S] [--tag TAG] [--measure SEC]
+ *
+ * Prints `TAG fitness speed_mm_s fell` (fitness = speed, 0 if the gait fell). --seed 0 is the
+ * nominal world; any other seed draws the trial's friction and servo noise from it.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "walklab.h"
+#include "wl_genes.h"
+
+int main(int argc, char **argv)
+{
+    double g[WLG_COUNT];
+    wl_hand_genes(g);
+    unsigned long long seed = 0;
+    const char *tag = "-";
+    wl_config_t cfg;
+    wl_default_config(&cfg);
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--params") == 0 && i + 1 < argc) {
+            FILE *f = fopen(argv[++i], "r");
+            if (f == NULL || wl_genes_read(f, g) != 0) {
+                fprintf(stderr, "walklab-trial: cannot read %s\n", argv[i]);
+                return 2;
+            }
+            fclose(f);
+        } else if (strcmp(argv[i], "--genes") == 0 && i + 1 < argc) {
+            char *s = argv[++i];
+            for (int k = 0; k < WLG_COUNT; k++) {
+                char *end;
+                g[k] = strtod(s, &end);
+                if (end == s) {
+                    fprintf(stderr, "walklab-trial: need %d genes\n", WLG_COUNT);
+                    return 2;
+                }
+                s = *end == ',' ? end + 1 : end;
+            }
+        } else if (strcmp(argv[i], "--seed") == 0 && i + 1 < argc) {
+            seed = strtoull(argv[++i], NULL, 10);
+        } else if (strcmp(argv[i], "--tag") == 0 && i + 1 < argc) {
+            tag = argv[++i];
+        } else if (strcmp(argv[i], "--measure") == 0 && i + 1 < argc) {
+            cfg.measure_s = atof(argv[++i]);
+        } else {
+            fprintf(stderr, "usage: walklab-trial [--params FILE | --genes g,...] [--seed S] "
+                            "[--tag TAG] [--measure SEC]\n");
+            return 2;
+        }
+    }
+    walk_params_t p;
+    int32_t vx;
+    wl_genes_to_params(g, &p, &vx);
+    wl_noise_t n;
+    wl_noise_from_seed(seed, &n);
+    wl_result_t r;
+    wl_trial(&cfg, &p, vx, &n, &r);
+    printf("%s %.17g %.3f %d\n", tag, wl_fitness(&r), r.speed_mm_s, r.fell ? 1 : 0);
+    return 0;
+}

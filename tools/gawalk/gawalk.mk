@@ -1,0 +1,50 @@
+# tools/gawalk/gawalk.mk - the walk lab (host_sim/walklab/, Box2D) and the GA walk learner CLI.
+# Included by the top-level Makefile (tools/*/*.mk). tools/gawalk/ holds the portable GA core
+# (ga.c, in libtools, unit-tested on every platform); the programs need Box2D and cairo, so they
+# get their own rules here instead of the generic tools/<name>/main.c rule:
+#
+#   build/host/bin/walklab-trial   one trial: genes or a parameter file in, fitness out
+#   build/host/bin/gawalk          the GA: run / resume / jobs / ingest / plot / eval
+#   make walklab                   both
+#   make walk-learn                three seeds x a few minutes; results under build/walk/
+
+WALKLAB_CXX := g++
+WALKLAB_PKG_CFLAGS := $(patsubst -I%,-isystem %,$(shell pkg-config --cflags box2d cairo 2>/dev/null))
+WALKLAB_PKG_LIBS := $(shell pkg-config --libs box2d cairo 2>/dev/null)
+WALKLAB_CXXFLAGS := -std=c++17 -O2 -g -Wall -Wextra -Wshadow -Werror $(INC) -Ihost_sim/walklab \
+                    $(WALKLAB_PKG_CFLAGS) -MMD -MP
+WALKLAB_OBJ := $(BUILD)/host/obj/host_sim/walklab/walklab.o $(BUILD)/host/obj/host_sim/walklab/wl_genes.o
+GAWALK_OBJ := $(BUILD)/host/obj/host_sim/walklab/gawalk_main.o $(BUILD)/host/obj/host_sim/walklab/wl_plot.o \
+              $(BUILD)/host/obj/tools/gawalk/ga.o
+
+$(BUILD)/host/obj/host_sim/walklab/%.o: host_sim/walklab/%.cpp | $(GEN_HDR)
+	@mkdir -p $(@D)
+	$(WALKLAB_CXX) $(WALKLAB_CXXFLAGS) -c $< -o $@
+
+# C files of the lab: host flags (doubles allowed), cairo headers as system headers
+$(BUILD)/host/obj/host_sim/walklab/%.o: host_sim/walklab/%.c | $(GEN_HDR)
+	@mkdir -p $(@D)
+	$(HOST_CC) $(HOST_CFLAGS) -D_POSIX_C_SOURCE=200809L -Ihost_sim/walklab -Itools/gawalk \
+	    $(WALKLAB_PKG_CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+$(BUILD)/host/bin/walklab-trial: $(BUILD)/host/obj/host_sim/walklab/trial_main.o $(WALKLAB_OBJ) $(BUILD)/host/libfirmware.a
+	@mkdir -p $(@D)
+	$(WALKLAB_CXX) $^ $(WALKLAB_PKG_LIBS) -lm -o $@
+
+$(BUILD)/host/bin/gawalk: $(GAWALK_OBJ) $(WALKLAB_OBJ) $(BUILD)/host/libfirmware.a
+	@mkdir -p $(@D)
+	$(WALKLAB_CXX) $^ $(WALKLAB_PKG_LIBS) -lm -o $@
+
+.PHONY: walklab walk-learn
+walklab: $(BUILD)/host/bin/walklab-trial $(BUILD)/host/bin/gawalk
+host: walklab
+
+WALK_LEARN_SEEDS ?= 1 2 3
+WALK_LEARN_GENS ?= 40
+walk-learn: walklab
+	@mkdir -p $(BUILD)/walk
+	@for s in $(WALK_LEARN_SEEDS); do \
+	    $(BUILD)/host/bin/gawalk run --seed $$s --gens $(WALK_LEARN_GENS) --workers 2 \
+	        --state $(BUILD)/walk/seed$$s.state --best $(BUILD)/walk/seed$$s.best.txt \
+	        --png $(BUILD)/walk/seed$$s.png || exit 1; \
+	done
