@@ -172,7 +172,7 @@ ERS7_START := $(call objs,ers7,$(HALTGT_SRC)) $(patsubst %.S,$(BUILD)/ers7/obj/%
 
 $(ERS7_ELF): $(ERS7_START) $(ERS7_FW_LIB)
 	$(ERS7_CC) $(ERS7_ARCH) $(ERS7_LDFLAGS) -Wl,-Map,$(BUILD)/ers7/cmpack04.map $(ERS7_START) \
-	    $(ERS7_FW_LIB) -lgcc -o $@
+	    $(ERS7_FW_LIB) -o $@
 
 cross: | bootstrap-cross
 	@$(MAKE) --no-print-directory $(ERS7_ELF)

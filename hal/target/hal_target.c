@@ -77,7 +77,7 @@ void hal_target_main(void);
 
 void hal_target_main(void)
 {
-    const robot_params_t params = {ROBOT_TEAM_RED, 2};
+    const robot_params_t params = {.team = ROBOT_TEAM_RED, .number = 2};
     hal_commands_t cmd;
     hal_camera_frame_t cam = {0};
     hal_sensor_frame_t sens = {0};

@@ -60,14 +60,14 @@ static void test_robot_init_rejects_bad_params(void **state)
     static hal_t hal;
     robot_t robot;
     memset(&robot, 0xa5, sizeof robot);
-    const robot_params_t bad_number = {ROBOT_TEAM_RED, 0};
-    const robot_params_t bad_number_hi = {ROBOT_TEAM_BLUE, ROBOT_TEAM_SIZE + 1};
+    const robot_params_t bad_number = {.team = ROBOT_TEAM_RED, .number = 0};
+    const robot_params_t bad_number_hi = {.team = ROBOT_TEAM_BLUE, .number = ROBOT_TEAM_SIZE + 1};
     assert_int_equal(robot_init(&robot, &hal, &bad_number), ROBOT_ERR_ARG);
     assert_int_equal(robot_init(&robot, &hal, &bad_number_hi), ROBOT_ERR_ARG);
     assert_int_equal(robot_init(&robot, &hal, NULL), ROBOT_ERR_ARG);
     /* Refused parameters leave the state as it was. */
     assert_int_equal(((uint8_t *)&robot)[0], 0xa5);
-    const robot_params_t ok = {ROBOT_TEAM_BLUE, 4};
+    const robot_params_t ok = {.team = ROBOT_TEAM_BLUE, .number = 4};
     assert_int_equal(robot_init(&robot, &hal, &ok), ROBOT_OK);
     assert_int_equal(robot.params.number, 4);
 }
@@ -78,7 +78,7 @@ static void test_robot_counts_frames(void **state)
     static hal_t hal;
     static robot_t robot;
     static uint8_t plane[HAL_CAM_WIDTH * HAL_CAM_HEIGHT];
-    const robot_params_t ok = {ROBOT_TEAM_RED, 2};
+    const robot_params_t ok = {.team = ROBOT_TEAM_RED, .number = 2};
     hal_host_init(&hal);
     assert_int_equal(robot_init(&robot, &hal, &ok), ROBOT_OK);
     hal_camera_frame_t frame = {.y = plane, .u = plane, .v = plane, .width = HAL_CAM_WIDTH,

@@ -3,8 +3,9 @@
 
 1. The ELF is a statically linked 32-bit little-endian MIPS executable.
 2. No heap or stdio symbol anywhere in the image (malloc, free, printf, ...).
-3. The firmware library needs nothing from outside but memcpy/memset/memmove, the HAL's own
-   functions (hal.h) and libgcc's arithmetic helpers (__divdi3 ...): the "no libc" rule.
+3. The firmware library needs nothing from outside but memcpy/memset/memmove and the HAL's own
+   functions (hal.h): the "no libc" rule. The compiler's runtime calls (__divdi3 ...) must be
+   met by firmware/rt/, since the image links no libgcc (Debian's is MIPS32r2 and PIC).
 4. No floating-point instruction in the disassembly.
 5. Stack: the worst single frame (-fstack-usage) and the deepest call chain through the call graph
    (-fcallgraph-info=su); recursion, indirect calls and dynamic frames are reported as unbounded.
@@ -79,15 +80,16 @@ def check_library(lib):
             defined.add(name)
     bad = []
     for name, users in sorted(undefined.items()):
-        if name in defined or name in ALLOWED_EXTERNAL or name.startswith("__") or name == "_gp_disp":
+        # compiler runtime calls (__divdi3 ...) must be defined by firmware/rt: no libgcc is linked
+        if name in defined or name in ALLOWED_EXTERNAL or name == "_gp_disp":
             continue
         bad.append("%s (used by %s)" % (name, ", ".join(sorted(users))))
     if bad:
         fail("firmware needs symbols from outside (only memcpy/memset/memmove, hal.h and libgcc "
              "are allowed): " + "; ".join(bad))
-    helpers = sorted(n for n in undefined if n.startswith("__") and n not in defined)
-    print("check ok: firmware's external needs are within memcpy/memset/memmove, hal.h, libgcc%s"
-          % ((" (" + " ".join(helpers) + ")") if helpers else ""))
+    helpers = sorted(n for n in undefined if re.match(r"^__\w+[sdt]i[234]$", n) and n in defined)
+    print("check ok: firmware's external needs are within memcpy/memset/memmove and hal.h; runtime helpers%s"
+          % ((" " + " ".join(helpers) + " come from firmware/rt") if helpers else " none"))
 
 
 def check_fp(elf):

@@ -1,0 +1,30 @@
+/*
+ * rt.h - the compiler runtime the robot image needs, written for the R7000 (MIPS IV).
+ *
+ * On a 32-bit ABI gcc turns 64-bit division into calls to __udivdi3, __divdi3, __umoddi3 and
+ * __moddi3. Debian's cross libgcc is built for MIPS32r2 with abicalls: it does not link into a
+ * non-PIC MIPS IV image, and its code may use instructions the R7000 lacks. So the firmware
+ * carries its own, and the image links no libgcc at all: a new runtime need fails the link
+ * loudly instead of pulling in code for another CPU. The mipsel unit tests link these too
+ * (libfirmware comes before libgcc), so every 64-bit division in every test runs through them.
+ *
+ * rt_udivmod64: a 32-bit hardware divide when both operands fit in 32 bits, else restoring
+ * shift-subtract from the aligned divisor (one iteration per quotient bit, at most 64).
+ * Division by zero returns an all-ones quotient and the dividend as remainder (C leaves it
+ * undefined; the firmware never divides by zero on purpose, and this must not trap on the robot).
+ */
+#ifndef CMPACK_RT_H
+#define CMPACK_RT_H
+
+#include <stdint.h>
+
+uint64_t rt_udivmod64(uint64_t n, uint64_t d, uint64_t *rem);
+int64_t rt_divmod64(int64_t n, int64_t d, int64_t *rem);
+
+/* The libgcc entry points (names fixed by the compiler). */
+uint64_t __udivdi3(uint64_t n, uint64_t d);
+uint64_t __umoddi3(uint64_t n, uint64_t d);
+int64_t __divdi3(int64_t n, int64_t d);
+int64_t __moddi3(int64_t n, int64_t d);
+
+#endif /* CMPACK_RT_H */
