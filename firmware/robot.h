@@ -1,9 +1,21 @@
 /*
  * robot.h - one robot's firmware: composes the modules into robot_t and answers the platform.
  *
- * Needs:    hal.h frames (camera 30 Hz, sensors 125 Hz, radio packets).
+ *   camera, 30 Hz:  vision (seg -> cmv -> cam -> obj)  -> percepts
+ *                   loc (SRL on beacons and goals, odometry of the walk engine) -> global pose
+ *                   behaviour (roles, ball chase, kicks, backing off when hooked / at a wall)
+ *                   -> walk command, head angles, kick
+ *   sensors, 125 Hz: walk engine (command -> 12 leg joints, odometry), state detection
+ *                   (accelerometer window -> surface, playing / hooked / wall)
+ *   radio:          teammates' packets (counted; the world model merges them)
+ *
+ * Needs:    hal.h frames; a colour table (bytes of a table file) in the parameters.
  * Provides: hal_commands_t answers (walk, kick, head, leg joints, radio).
- * Params:   robot_params_t (team colour, player number, role).
+ * Params:   robot_params_t (team, player number, colour table, seed).
+ *
+ * Frames: loc works in the field frame of firmware/field (x towards the yellow goal); the
+ * behaviour sees the attack frame (x towards the goal this robot attacks): red attacks +x
+ * (yellow) and blue attacks -x (cyan), swapped when params.swap_sides is set.
  *
  * All state lives in robot_t, which the caller owns: the host runs eight of them in one process.
  */
@@ -11,6 +23,12 @@
 #define ROBOT_H
 
 #include "hal.h"
+
+#include "behavior/bhv.h"
+#include "loc/loc.h"
+#include "motion/walk.h"
+#include "state/st.h"
+#include "vision/vision.h"
 
 #define ROBOT_TEAM_SIZE 4
 
@@ -20,11 +38,16 @@ typedef enum {
     ROBOT_OK = 0,
     ROBOT_ERR_ARG,     /* null pointer or parameter out of range: state unchanged */
     ROBOT_ERR_PACKET,  /* malformed radio packet: dropped and counted */
+    ROBOT_ERR_TABLE,   /* the colour table was refused: the robot runs blind (searches) */
 } robot_status_t;
 
 typedef struct {
     robot_team_t team;
-    uint8_t number; /* 1..ROBOT_TEAM_SIZE; 1 is the goalie */
+    uint8_t number;               /* 1..ROBOT_TEAM_SIZE; 1 is the goalie */
+    bool swap_sides;              /* second half: attack the other goal */
+    const uint8_t *color_table;   /* table file bytes (vision/seg.h); NULL: none */
+    size_t color_table_len;
+    uint64_t seed;                /* localisation particles */
 } robot_params_t;
 
 typedef struct {
@@ -33,6 +56,8 @@ typedef struct {
     uint32_t radio_received;
     uint32_t radio_dropped;
     uint32_t radio_sent;
+    uint32_t vision_errors;
+    uint32_t kicks_requested;
 } robot_counters_t;
 
 typedef struct {
@@ -41,13 +66,30 @@ typedef struct {
     robot_counters_t counters;
     int64_t last_camera_us;
     int64_t last_sensor_us;
-    int64_t next_radio_us;
-    hal_head_t head_target;
+    int32_t attack_sign; /* +1: attack +x of the field frame, -1: attack -x */
+
+    vision_t vision;
+    vision_out_t vision_out;
+    loc_t loc;
+    loc_estimate_t pose;          /* field frame */
+    loc_sense_report_t loc_report;
+    walk_t walk;
+    walk_out_t walk_out;
+    walk_odom_t odom_at_camera;   /* walk odometry at the previous camera frame */
+    st_t state;
+    st_out_t state_out;
+    bhv_t bhv;
+    bhv_out_t bhv_out;
+    hal_walk_cmd_t walk_cmd;      /* what the behaviour asked for; the walk engine executes it */
 } robot_t;
 
 robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *params);
 void robot_on_camera(robot_t *robot, const hal_camera_frame_t *frame, hal_commands_t *out);
 void robot_on_sensors(robot_t *robot, const hal_sensor_frame_t *frame, hal_commands_t *out);
 robot_status_t robot_on_radio(robot_t *robot, const hal_radio_packet_t *packet);
+
+/* The landmark table localisation uses, built from the field file: the four beacons then the
+ * two goals (centre of the mouth), field frame. Exposed for tests and the simulator's pictures. */
+void robot_landmarks(loc_params_t *params);
 
 #endif /* ROBOT_H */

@@ -1,0 +1,278 @@
+/* draw.c - pictures with cairo; see draw.h. */
+#include "draw.h"
+
+#include <cairo.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+static void set_rgb(cairo_t *cr, const uint8_t rgb[3])
+{
+    cairo_set_source_rgb(cr, rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0);
+}
+
+static void class_rgb(uint8_t cls, uint8_t rgb[3])
+{
+    static const uint8_t t[FIELD_CLASS_COUNT][3] = {
+        {0, 0, 0}, {0, 140, 0}, {255, 255, 255}, {255, 128, 0}, {0, 200, 255},
+        {255, 230, 0}, {255, 80, 200}, {220, 0, 0}, {0, 0, 220},
+    };
+    memcpy(rgb, t[cls < FIELD_CLASS_COUNT ? cls : 0], 3);
+}
+
+static uint8_t u8(double v)
+{
+    return v <= 0 ? 0 : (v >= 255 ? 255 : (uint8_t)(v + 0.5));
+}
+
+/* Field coordinates (mm) to sheet pixels: x right, y up. */
+typedef struct {
+    double scale, ox, oy;
+} view_t;
+
+static void to_px(const view_t *v, double x, double y, double *px, double *py)
+{
+    *px = v->ox + x * v->scale;
+    *py = v->oy - y * v->scale;
+}
+
+static void robot_outline(cairo_t *cr, const view_t *v, double x, double y, double th,
+                          const phys_robot_params_t *b)
+{
+    const double c = cos(th), s = sin(th);
+    const double cx[4] = {b->half_length_mm, b->half_length_mm, -b->half_length_mm, -b->half_length_mm};
+    const double cy[4] = {b->half_width_mm, -b->half_width_mm, -b->half_width_mm, b->half_width_mm};
+    for (int k = 0; k < 4; k++) {
+        double px, py;
+        to_px(v, x + c * cx[k] - s * cy[k], y + s * cx[k] + c * cy[k], &px, &py);
+        if (k == 0) {
+            cairo_move_to(cr, px, py);
+        } else {
+            cairo_line_to(cr, px, py);
+        }
+    }
+    cairo_close_path(cr);
+}
+
+static void draw_field(cairo_t *cr, const sim_t *s, const view_t *v)
+{
+    const field_t *f = s->p.field;
+    uint8_t rgb[3];
+    /* Surroundings, then the carpet inside the wall outline. */
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.37);
+    cairo_paint(cr);
+    field_pt_t poly[FIELD_MAX_OUTLINE];
+    uint8_t cls[FIELD_MAX_OUTLINE];
+    size_t n = 0;
+    field_wall_outline(f, poly, cls, FIELD_MAX_OUTLINE, &n);
+    for (size_t i = 0; i < n; i++) {
+        double px, py;
+        to_px(v, poly[i].x_mm, poly[i].y_mm, &px, &py);
+        if (i == 0) {
+            cairo_move_to(cr, px, py);
+        } else {
+            cairo_line_to(cr, px, py);
+        }
+    }
+    cairo_close_path(cr);
+    render_mat_rgb(RMAT_FLOOR, rgb);
+    set_rgb(cr, rgb);
+    cairo_fill(cr);
+    /* Lines and centre circle. */
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_set_line_width(cr, f->line_width_mm * v->scale);
+    for (int i = 0; i < f->line_count; i++) {
+        double ax, ay, bx, by;
+        to_px(v, f->lines[i].a.x_mm, f->lines[i].a.y_mm, &ax, &ay);
+        to_px(v, f->lines[i].b.x_mm, f->lines[i].b.y_mm, &bx, &by);
+        cairo_move_to(cr, ax, ay);
+        cairo_line_to(cr, bx, by);
+        cairo_stroke(cr);
+    }
+    double cx, cy;
+    to_px(v, 0, 0, &cx, &cy);
+    cairo_arc(cr, cx, cy, f->center_circle_radius_mm * v->scale, 0, 2 * PI);
+    cairo_stroke(cr);
+    /* Walls, coloured where they belong to a goal. */
+    cairo_set_line_width(cr, 30 * v->scale);
+    for (size_t i = 0; i < n; i++) {
+        const field_pt_t a = poly[i], b = poly[(i + 1) % n];
+        double ax, ay, bx, by;
+        to_px(v, a.x_mm, a.y_mm, &ax, &ay);
+        to_px(v, b.x_mm, b.y_mm, &bx, &by);
+        class_rgb(cls[i], rgb);
+        set_rgb(cr, rgb);
+        cairo_move_to(cr, ax, ay);
+        cairo_line_to(cr, bx, by);
+        cairo_stroke(cr);
+    }
+    /* Beacons: upper colour as the disc, lower as a ring. */
+    for (int i = 0; i < f->beacon_count; i++) {
+        const field_beacon_t *b = &f->beacons[i];
+        double px, py;
+        to_px(v, b->pos.x_mm, b->pos.y_mm, &px, &py);
+        class_rgb(b->lower, rgb);
+        set_rgb(cr, rgb);
+        cairo_arc(cr, px, py, 1.6 * b->radius_mm * v->scale, 0, 2 * PI);
+        cairo_fill(cr);
+        class_rgb(b->upper, rgb);
+        set_rgb(cr, rgb);
+        cairo_arc(cr, px, py, b->radius_mm * v->scale, 0, 2 * PI);
+        cairo_fill(cr);
+    }
+    /* Robots: body in team colour, heading line, belief (odometry) as a dashed outline. */
+    for (int i = 0; i < s->p.robot_count; i++) {
+        const sim_robot_t *r = &s->robots[i];
+        phys_pose_t pp;
+        sim_robot_pose(s, i, &pp);
+        const double dash[1] = {4};
+        cairo_set_dash(cr, dash, 1, 0);
+        cairo_set_line_width(cr, 1.5);
+        cairo_set_source_rgb(cr, 1, 1, 1);
+        robot_outline(cr, v, r->odo[0], r->odo[1], r->odo[2], &s->p.body);
+        cairo_stroke(cr);
+        cairo_set_dash(cr, NULL, 0, 0);
+        robot_outline(cr, v, pp.x_mm, pp.y_mm, pp.heading_rad, &s->p.body);
+        render_mat_rgb(r->team ? RMAT_BLUE : RMAT_RED, rgb);
+        set_rgb(cr, rgb);
+        cairo_fill_preserve(cr);
+        cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+        cairo_stroke(cr);
+        double ax, ay, bx, by;
+        to_px(v, pp.x_mm, pp.y_mm, &ax, &ay);
+        to_px(v, pp.x_mm + 250 * cos(pp.heading_rad + r->head[1]), pp.y_mm + 250 * sin(pp.heading_rad + r->head[1]),
+              &bx, &by);
+        cairo_set_source_rgb(cr, 1, 1, 0.6);
+        cairo_move_to(cr, ax, ay);
+        cairo_line_to(cr, bx, by);
+        cairo_stroke(cr);
+        char label[8];
+        snprintf(label, sizeof label, "%d", r->number);
+        cairo_set_source_rgb(cr, 1, 1, 1);
+        cairo_set_font_size(cr, 14);
+        cairo_move_to(cr, ax - 4, ay + 5);
+        cairo_show_text(cr, label);
+    }
+    phys_pose_t bp;
+    sim_ball(s, &bp);
+    double bx, by;
+    to_px(v, bp.x_mm, bp.y_mm, &bx, &by);
+    render_mat_rgb(RMAT_BALL, rgb);
+    set_rgb(cr, rgb);
+    cairo_arc(cr, bx, by, f->ball_radius_mm * v->scale * 1.3, 0, 2 * PI);
+    cairo_fill(cr);
+    char text[96];
+    snprintf(text, sizeof text, "t = %.1f s   red %d : %d blue", (double)s->t_us * 1e-6, s->score[0], s->score[1]);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_set_font_size(cr, 18);
+    cairo_move_to(cr, 10, 22);
+    cairo_show_text(cr, text);
+}
+
+/* A robot's camera image (YUV -> sRGB, BT.601) at (x, y) and its class image beside it. */
+static void draw_camera(cairo_t *cr, const render_image_t *im, double x, double y, const char *title)
+{
+    cairo_surface_t *cam = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 2 * RENDER_W, RENDER_H);
+    cairo_surface_flush(cam);
+    unsigned char *data = cairo_image_surface_get_data(cam);
+    const int stride = cairo_image_surface_get_stride(cam);
+    for (int j = 0; j < RENDER_H; j++) {
+        uint32_t *row = (uint32_t *)(void *)(data + j * stride);
+        for (int i = 0; i < RENDER_W; i++) {
+            const int p = j * RENDER_W + i;
+            const double Y = im->y[p], U = im->u[p] - 128.0, V = im->v[p] - 128.0;
+            const uint32_t r = u8(Y + 1.402 * V), g = u8(Y - 0.344136 * U - 0.714136 * V), b = u8(Y + 1.772 * U);
+            row[i] = (r << 16) | (g << 8) | b;
+            uint8_t c[3];
+            class_rgb(im->cls[p], c);
+            row[RENDER_W + i] = ((uint32_t)c[0] << 16) | ((uint32_t)c[1] << 8) | c[2];
+        }
+    }
+    cairo_surface_mark_dirty(cam);
+    cairo_set_source_surface(cr, cam, x, y + 18);
+    cairo_paint(cr);
+    cairo_surface_destroy(cam);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_set_font_size(cr, 13);
+    cairo_move_to(cr, x + 4, y + 14);
+    cairo_show_text(cr, title);
+}
+
+int draw_sheet_png(const sim_t *s, const char *path)
+{
+    const field_t *f = s->p.field;
+    const int cols = 4, panel_w = 2 * RENDER_W + 8, panel_h = RENDER_H + 24;
+    const int width = cols * panel_w;
+    const double field_w = f->length_mm + 2.0 * 400, field_h = f->width_mm + 2.0 * 300;
+    const double scale = width / field_w;
+    const int fh = (int)(field_h * scale);
+    const int rows = s->images != NULL ? (s->p.robot_count + cols - 1) / cols : 0;
+    const int height = fh + rows * panel_h;
+    cairo_surface_t *surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
+    cairo_t *cr = cairo_create(surf);
+    cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
+    cairo_paint(cr);
+    cairo_save(cr);
+    cairo_rectangle(cr, 0, 0, width, fh);
+    cairo_clip(cr);
+    const view_t v = {scale, width / 2.0, fh / 2.0};
+    draw_field(cr, s, &v);
+    cairo_restore(cr);
+    for (int i = 0; s->images != NULL && i < s->p.robot_count; i++) {
+        char title[96];
+        snprintf(title, sizeof title, "%s %d: camera | colour classes (truth)",
+                 s->robots[i].team ? "blue" : "red", s->robots[i].number);
+        draw_camera(cr, &s->images[i], (i % cols) * panel_w, fh + (i / cols) * panel_h, title);
+    }
+    cairo_destroy(cr);
+    const cairo_status_t st = cairo_surface_write_to_png(surf, path);
+    cairo_surface_destroy(surf);
+    return st == CAIRO_STATUS_SUCCESS ? 0 : -1;
+}
+
+static int write_pgm(const char *path, int w, int h, const uint8_t *const *rows_of, const int *counts, int parts)
+{
+    FILE *fp = fopen(path, "wb");
+    if (fp == NULL) {
+        return -1;
+    }
+    fprintf(fp, "P5\n%d %d\n255\n", w, h);
+    int ok = 1;
+    for (int k = 0; k < parts; k++) {
+        ok &= fwrite(rows_of[k], 1, (size_t)counts[k], fp) == (size_t)counts[k];
+    }
+    ok &= fclose(fp) == 0;
+    return ok ? 0 : -1;
+}
+
+int draw_write_training(const sim_t *s, int i, const char *name)
+{
+    if (s->images == NULL || i < 0 || i >= s->p.robot_count) {
+        return -1;
+    }
+    const render_image_t *im = &s->images[i];
+    char path[512];
+    const uint8_t *planes[3] = {im->y, im->u, im->v};
+    const int counts[3] = {RENDER_PIXELS, RENDER_PIXELS, RENDER_PIXELS};
+    snprintf(path, sizeof path, "%s_yuv.pgm", name);
+    if (write_pgm(path, RENDER_W, 3 * RENDER_H, planes, counts, 3) != 0) {
+        return -1;
+    }
+    /* Pixels whose class changes within one pixel are mixed by blur and edges: unlabelled. */
+    uint8_t label[RENDER_PIXELS];
+    for (int j = 0; j < RENDER_H; j++) {
+        for (int x = 0; x < RENDER_W; x++) {
+            const int p = j * RENDER_W + x;
+            const uint8_t c = im->cls[p];
+            const int edge = (x > 0 && im->cls[p - 1] != c) || (x + 1 < RENDER_W && im->cls[p + 1] != c) ||
+                             (j > 0 && im->cls[p - RENDER_W] != c) || (j + 1 < RENDER_H && im->cls[p + RENDER_W] != c);
+            label[p] = edge ? 255 : c;
+        }
+    }
+    const uint8_t *lp[1] = {label};
+    const int lc[1] = {RENDER_PIXELS};
+    snprintf(path, sizeof path, "%s_label.pgm", name);
+    return write_pgm(path, RENDER_W, RENDER_H, lp, lc, 1);
+}

@@ -1,0 +1,85 @@
+# host_sim.mk - the simulator: build/host/bin/cmpack-sim, `make sim`, `make test-sim`,
+# `make sim-bench`. Auto-included by the top Makefile (host variables: BUILD, HOST_CC,
+# HOST_CFLAGS, DEPFLAGS, HOST_FW_LIB, HOST_HAL_LIB).
+#
+# LCM types host_sim/lcm/*.lcm -> C by lcm-gen into build/gen/lcm/ (compiled with relaxed
+# warnings: generated code). Their headers are prerequisites of the simulator's objects only,
+# so a machine without LCM still builds and tests the firmware.
+
+SIM_GEN := $(BUILD)/gen/lcm
+SIM_LCM := $(sort $(wildcard host_sim/lcm/*.lcm))
+SIM_LCM_C := $(patsubst host_sim/lcm/%.lcm,$(SIM_GEN)/cmpack_%.c,$(SIM_LCM))
+SIM_LCM_H := $(SIM_LCM_C:.c=.h)
+SIM_PKGS := box2d lcm cairo yaml-0.1
+SIM_PKG_CFLAGS = $(patsubst -I%,-isystem %,$(shell pkg-config --cflags $(SIM_PKGS) 2>/dev/null))
+SIM_PKG_LIBS = $(shell pkg-config --libs $(SIM_PKGS) 2>/dev/null)
+SIM_CFLAGS = $(HOST_CFLAGS) -Ihost_sim -isystem $(SIM_GEN) $(SIM_PKG_CFLAGS)
+SIM_CXXFLAGS = -std=c++17 -Wall -Wextra -Werror -O2 -g -Ihost_sim $(SIM_PKG_CFLAGS)
+
+SIM_C_SRC := $(filter-out host_sim/main.c,$(sort $(wildcard host_sim/*.c)))
+SIM_CC_SRC := $(sort $(wildcard host_sim/*.cc))
+SIM_OBJ := $(patsubst %.c,$(BUILD)/host/obj/%.o,$(SIM_C_SRC)) \
+           $(patsubst %.cc,$(BUILD)/host/obj/%.o,$(SIM_CC_SRC)) \
+           $(patsubst $(SIM_GEN)/%.c,$(BUILD)/host/obj/gen/lcm/%.o,$(SIM_LCM_C))
+SIM_LIB := $(BUILD)/host/libsim.a
+SIM_BIN := $(BUILD)/host/bin/cmpack-sim
+SIM_LINK = $(SIM_LIB) $(HOST_FW_LIB) $(HOST_HAL_LIB) $(SIM_PKG_LIBS) -lstdc++ -lm
+
+SIM_TEST_SRC := $(sort $(wildcard tests/sim/test_*.c))
+SIM_TESTS := $(patsubst tests/sim/%.c,$(BUILD)/host/simtests/%,$(SIM_TEST_SRC))
+
+.PHONY: sim test-sim sim-bench
+
+# Explicit (not pattern) prerequisites, so make knows the generated headers ought to exist.
+SIM_C_OBJ := $(patsubst %.c,$(BUILD)/host/obj/%.o,$(sort $(wildcard host_sim/*.c)) $(SIM_TEST_SRC))
+$(SIM_C_OBJ): | $(SIM_LCM_H)
+
+$(SIM_GEN)/cmpack_%.c $(SIM_GEN)/cmpack_%.h: host_sim/lcm/%.lcm
+	@mkdir -p $(SIM_GEN)
+	lcm-gen -c --c-cpath $(SIM_GEN) --c-hpath $(SIM_GEN) $<
+
+$(BUILD)/host/obj/gen/lcm/%.o: $(SIM_GEN)/%.c
+	@mkdir -p $(@D)
+	$(HOST_CC) -std=gnu11 -O2 -g -w -I$(SIM_GEN) -c $< -o $@
+
+$(BUILD)/host/obj/host_sim/%.o: host_sim/%.c
+	@mkdir -p $(@D)
+	$(HOST_CC) $(SIM_CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+$(BUILD)/host/obj/host_sim/%.o: host_sim/%.cc
+	@mkdir -p $(@D)
+	g++ $(SIM_CXXFLAGS) $(DEPFLAGS) -c $< -o $@
+
+$(BUILD)/host/obj/tests/sim/%.o: tests/sim/%.c
+	@mkdir -p $(@D)
+	$(HOST_CC) $(SIM_CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+$(SIM_LIB): $(SIM_OBJ)
+	@mkdir -p $(@D)
+	@rm -f $@
+	ar rcs $@ $^
+
+$(SIM_BIN): $(BUILD)/host/obj/host_sim/main.o $(SIM_LIB) $(HOST_FW_LIB) $(HOST_HAL_LIB)
+	@mkdir -p $(@D)
+	$(HOST_CC) $(HOST_CFLAGS) $< $(SIM_LINK) -o $@
+
+$(BUILD)/host/simtests/%: $(BUILD)/host/obj/tests/sim/%.o $(SIM_LIB) $(HOST_FW_LIB) $(HOST_HAL_LIB)
+	@mkdir -p $(@D)
+	$(HOST_CC) $(HOST_CFLAGS) $< $(SIM_LINK) -o $@
+
+# The default game: two teams of four, headless, pictures + LCM log + summary in build/sim/.
+sim:
+	@$(BOOTSTRAP) host sim
+	@$(MAKE) --no-print-directory $(SIM_BIN)
+	@mkdir -p $(BUILD)/sim
+	$(SIM_BIN) --scenario host_sim/scenarios/default.yaml --out $(BUILD)/sim --log $(BUILD)/sim/game.lcmlog
+
+# Scenario tests: one line per check ("ok NAME" / "FAIL NAME: why"), then
+# "sim-tests: N passed, N failed" (parsed by tests/run_tests.sh).
+test-sim: $(SIM_TESTS) $(SIM_BIN)
+	@BUILD=$(BUILD) tests/sim/run.sh $(SIM_TESTS)
+
+# Speed of a 4-against-4 game with all eight cameras at 30 Hz (one core), and where the time goes.
+sim-bench: $(SIM_BIN)
+	@mkdir -p $(BUILD)/sim-bench
+	$(SIM_BIN) --scenario host_sim/scenarios/default.yaml --duration 30 --quiet

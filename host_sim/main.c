@@ -1,0 +1,241 @@
+/*
+ * main.c - cmpack-sim, the command line around sim.h: scenario, telemetry, pictures,
+ * progress and the summary.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "draw.h"
+#include "scenario.h"
+#include "sim.h"
+#include "telem.h"
+
+static const char usage[] =
+    "usage: cmpack-sim [options]\n"
+    "  --scenario FILE   scenario (YAML); default: built-in 4 against 4 kick-off\n"
+    "  --seed N          random seed (overrides the scenario's)\n"
+    "  --color-table F   colour table every robot loads (default data/tables/default.cmvt;\n"
+    "                    'none' runs the robots blind)\n"
+    "  --duration S      game time in seconds (overrides the scenario's)\n"
+    "  --out DIR         write summary.txt, PNG sheets (scenario output.picture_every_s)\n"
+    "                    and training pairs (output.train_every_s) under DIR\n"
+    "  --view            live window (not built: needs SDL2; runs headless)\n"
+    "  --lcm-url URL     LCM provider, e.g. udpm://239.255.76.67:7667?ttl=0 (default memq://)\n"
+    "  --log FILE        record the run as an LCM log (replay with lcm-logplayer)\n"
+    "  --realtime        run no faster than real time\n"
+    "  --no-render       physics and firmware only, no camera images\n"
+    "  --quiet           no progress line\n"
+    "  --help            this text\n";
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int need_arg(int i, int argc, const char *opt)
+{
+    if (i + 1 >= argc) {
+        fprintf(stderr, "cmpack-sim: %s needs a value\n%s", opt, usage);
+        return 0;
+    }
+    return 1;
+}
+
+static const char *kick_name(int k)
+{
+    static const char *const n[] = {"none", "forward", "head right", "head left", "hard head right", "hard head left"};
+    return k >= 0 && k < HAL_KICK_COUNT ? n[k] : "?";
+}
+
+static void summary(FILE *fp, const sim_t *s, double wall, double game)
+{
+    fprintf(fp, "cmpack-sim summary: seed %llu, %.1f s game time, %d robots, cameras %s\n",
+            (unsigned long long)s->p.seed, game, s->p.robot_count, s->render != NULL ? "on (30 Hz)" : "off");
+    fprintf(fp, "score: red %d : %d blue\n", s->score[0], s->score[1]);
+    fprintf(fp, "%-6s %3s %12s %14s %15s %15s\n", "team", "no", "walked_mm", "kicks_made/req", "robot_contacts",
+            "wall_contacts");
+    for (int i = 0; i < s->p.robot_count; i++) {
+        const sim_robot_t *r = &s->robots[i];
+        fprintf(fp, "%-6s %3u %12.0f %9u/%-4u %15u %15u\n", r->team ? "blue" : "red", r->number,
+                r->stats.distance_mm, r->stats.kicks_made, r->stats.kicks_requested, r->stats.robot_collisions,
+                r->stats.wall_collisions);
+    }
+    if (s->kick_events > 0) {
+        fprintf(fp, "last kick: %s at t = %.2f s, %.0f mm\n", kick_name(s->last_kick.kick),
+                (double)s->last_kick.t_us * 1e-6, s->last_kick.dist_mm);
+    }
+    fprintf(fp, "speed: %.1f x real time (%.2f s wall); camera rendering %.2f s (%.0f%%), firmware %.2f s\n",
+            wall > 0 ? game / wall : 0.0, wall, s->render_s, wall > 0 ? 100.0 * s->render_s / wall : 0.0, s->fw_s);
+}
+
+int main(int argc, char **argv)
+{
+    const char *scenario = NULL, *out_dir = NULL, *url = NULL, *log_path = NULL;
+    long long seed = -1;
+    double duration = -1;
+    const char *table_path = "data/tables/default.cmvt";
+    int realtime = 0, quiet = 0, no_render = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            fputs(usage, stdout);
+            return 0;
+        } else if (strcmp(a, "--scenario") == 0 && need_arg(i, argc, a)) {
+            scenario = argv[++i];
+        } else if (strcmp(a, "--seed") == 0 && need_arg(i, argc, a)) {
+            char *end;
+            seed = strtoll(argv[++i], &end, 10);
+            if (*end != '\0' || seed < 0) {
+                fprintf(stderr, "cmpack-sim: --seed '%s' is not a non-negative integer\n", argv[i]);
+                return 2;
+            }
+        } else if (strcmp(a, "--duration") == 0 && need_arg(i, argc, a)) {
+            char *end;
+            duration = strtod(argv[++i], &end);
+            if (*end != '\0' || duration < 0) {
+                fprintf(stderr, "cmpack-sim: --duration '%s' is not a number of seconds\n", argv[i]);
+                return 2;
+            }
+        } else if (strcmp(a, "--color-table") == 0 && need_arg(i, argc, a)) {
+            table_path = argv[++i];
+        } else if (strcmp(a, "--out") == 0 && need_arg(i, argc, a)) {
+            out_dir = argv[++i];
+        } else if (strcmp(a, "--lcm-url") == 0 && need_arg(i, argc, a)) {
+            url = argv[++i];
+        } else if (strcmp(a, "--log") == 0 && need_arg(i, argc, a)) {
+            log_path = argv[++i];
+        } else if (strcmp(a, "--view") == 0) {
+            fprintf(stderr, "cmpack-sim: --view: this build has no SDL2 window; running headless\n");
+        } else if (strcmp(a, "--realtime") == 0) {
+            realtime = 1;
+        } else if (strcmp(a, "--quiet") == 0) {
+            quiet = 1;
+        } else if (strcmp(a, "--no-render") == 0) {
+            no_render = 1;
+        } else {
+            if (a[0] == '-' && a[1] == '-' && (i + 1 >= argc)) {
+                /* need_arg already complained for known options */
+            }
+            fprintf(stderr, "cmpack-sim: unknown or incomplete option '%s'\n%s", a, usage);
+            return 2;
+        }
+    }
+
+    static sim_params_t p;
+    sim_default_params(&p);
+    scenario_out_t so = {5.0, 0.0};
+    char err[512];
+    if (scenario != NULL && scenario_load(scenario, &p, &so, err, sizeof err) != 0) {
+        fprintf(stderr, "cmpack-sim: %s\n", err);
+        return 2;
+    }
+    if (seed >= 0) {
+        p.seed = (uint64_t)seed;
+    }
+    if (duration >= 0) {
+        p.duration_s = duration;
+    }
+    if (no_render) {
+        p.render = false;
+    }
+    static uint8_t table_bytes[1 << 17];
+    if (strcmp(table_path, "none") != 0) {
+        FILE *tf = fopen(table_path, "rb");
+        if (tf == NULL) {
+            fprintf(stderr, "cmpack-sim: cannot open colour table %s: %s (train one with `make color-table`,\n"
+                            "            or pass --color-table none to run the robots blind)\n",
+                    table_path, strerror(errno));
+            return 1;
+        }
+        size_t n = fread(table_bytes, 1, sizeof table_bytes, tf);
+        fclose(tf);
+        p.color_table = table_bytes;
+        p.color_table_len = n;
+    }
+    if (out_dir != NULL && mkdir(out_dir, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, "cmpack-sim: cannot create %s: %s\n", out_dir, strerror(errno));
+        return 1;
+    }
+    static sim_t s;
+    s.telem = telem_open(url, log_path, err, sizeof err);
+    if (s.telem == NULL) {
+        fprintf(stderr, "cmpack-sim: %s\n", err);
+        return 1;
+    }
+    if (sim_init(&s, &p, err, sizeof err) != 0) {
+        fprintf(stderr, "cmpack-sim: %s%s%s\n", scenario != NULL ? scenario : "", scenario != NULL ? ": " : "", err);
+        telem_close(s.telem);
+        return 2;
+    }
+    const int64_t end_us = (int64_t)(p.duration_s * 1e6);
+    const int64_t pic_us = (int64_t)(so.picture_every_s * 1e6), train_us = (int64_t)(so.train_every_s * 1e6);
+    int64_t next_pic = 0, next_train = 0;
+    const double t0 = now_s();
+    double next_progress = t0 + 2.0;
+    int pictures = 0, trains = 0;
+    char path[1024];
+    if (out_dir != NULL && train_us > 0) {
+        snprintf(path, sizeof path, "%s/train", out_dir);
+        mkdir(path, 0777);
+    }
+    while (s.t_us < end_us) {
+        sim_step(&s);
+        if (out_dir != NULL && s.render != NULL && pic_us > 0 && s.t_us >= next_pic && s.cam_frames > 0) {
+            next_pic += pic_us;
+            snprintf(path, sizeof path, "%s/sheet_%06lld.png", out_dir, (long long)(s.t_us / 1000));
+            pictures += draw_sheet_png(&s, path) == 0;
+        }
+        if (out_dir != NULL && s.render != NULL && train_us > 0 && s.t_us >= next_train && s.cam_frames > 0) {
+            next_train += train_us;
+            for (int i = 0; i < p.robot_count; i++) {
+                snprintf(path, sizeof path, "%s/train/r%d_%06lld", out_dir, i, (long long)(s.t_us / 1000));
+                trains += draw_write_training(&s, i, path) == 0;
+            }
+        }
+        if (realtime && s.t_us % 10000 == 0) {
+            const double ahead = (double)s.t_us * 1e-6 - (now_s() - t0);
+            if (ahead > 0) {
+                struct timespec ts = {(time_t)ahead, (long)((ahead - (double)(time_t)ahead) * 1e9)};
+                nanosleep(&ts, NULL);
+            }
+        }
+        if (!quiet && s.t_us % 100000 == 0 && now_s() >= next_progress) {
+            next_progress += 2.0;
+            const double g = (double)s.t_us * 1e-6, w = now_s() - t0;
+            fprintf(stderr, "\rcmpack-sim: %6.1f / %.0f s game time, %5.1f x real time, red %d : %d blue   ", g,
+                    p.duration_s, g / w, s.score[0], s.score[1]);
+        }
+    }
+    const double wall = now_s() - t0;
+    if (!quiet) {
+        fprintf(stderr, "\n");
+    }
+    if (out_dir != NULL && s.render != NULL) {
+        snprintf(path, sizeof path, "%s/final.png", out_dir);
+        pictures += draw_sheet_png(&s, path) == 0;
+    }
+    summary(stdout, &s, wall, (double)s.t_us * 1e-6);
+    if (out_dir != NULL) {
+        snprintf(path, sizeof path, "%s/summary.txt", out_dir);
+        FILE *fp = fopen(path, "w");
+        if (fp != NULL) {
+            summary(fp, &s, wall, (double)s.t_us * 1e-6);
+            fprintf(fp, "pictures: %d, training pairs: %d, telemetry messages: %llu\n", pictures, trains,
+                    (unsigned long long)telem_messages(s.telem));
+            fclose(fp);
+        }
+        printf("pictures: %d PNG, training pairs: %d, under %s\n", pictures, trains, out_dir);
+    }
+    printf("telemetry: %llu messages%s%s\n", (unsigned long long)telem_messages(s.telem),
+           log_path != NULL ? ", log " : "", log_path != NULL ? log_path : "");
+    sim_free(&s);
+    telem_close(s.telem);
+    return 0;
+}

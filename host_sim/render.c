@@ -1,0 +1,548 @@
+/* render.c - the synthetic camera; see render.h for the structure of a frame. */
+#include "render.h"
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+const render_box_t render_robot_parts[RENDER_ROBOT_PARTS] = {
+    {-100, 100, -60, 60, 110, 220},       /* body */
+    {50, 80, 47.5, 77.5, 0, 120},         /* legs */
+    {50, 80, -77.5, -47.5, 0, 120},
+    {-80, -50, 47.5, 77.5, 0, 120},
+    {-80, -50, -77.5, -47.5, 0, 120},
+    {95, 165, -35, 35, 220, 300},         /* head */
+};
+
+/* Material colours in sRGB, converted once to YUV (BT.601, full range, U = Cb, V = Cr). */
+static const uint8_t mat_rgb[RMAT_COUNT][3] = {
+    [RMAT_NONE] = {110, 105, 100},    [RMAT_OUTSIDE] = {90, 90, 95},
+    [RMAT_FLOOR] = {40, 125, 60},     [RMAT_LINE] = {235, 235, 235},
+    [RMAT_WALL] = {225, 225, 225},    [RMAT_GOAL_CYAN] = {40, 170, 220},
+    [RMAT_GOAL_YELLOW] = {235, 210, 40}, [RMAT_BALL] = {250, 120, 30},
+    [RMAT_BEACON_WHITE] = {230, 230, 230}, [RMAT_PINK] = {240, 90, 170},
+    [RMAT_BEACON_CYAN] = {40, 170, 220}, [RMAT_BEACON_YELLOW] = {235, 210, 40},
+    [RMAT_ROBOT_BODY] = {55, 55, 60}, [RMAT_RED] = {200, 30, 40},
+    [RMAT_BLUE] = {30, 50, 190},
+};
+
+static const uint8_t mat_cls[RMAT_COUNT] = {
+    [RMAT_NONE] = FIELD_CLASS_UNKNOWN, [RMAT_OUTSIDE] = FIELD_CLASS_UNKNOWN,
+    [RMAT_FLOOR] = FIELD_CLASS_FLOOR, [RMAT_LINE] = FIELD_CLASS_WHITE,
+    [RMAT_WALL] = FIELD_CLASS_WHITE, [RMAT_GOAL_CYAN] = FIELD_CLASS_CYAN,
+    [RMAT_GOAL_YELLOW] = FIELD_CLASS_YELLOW, [RMAT_BALL] = FIELD_CLASS_ORANGE,
+    [RMAT_BEACON_WHITE] = FIELD_CLASS_WHITE, [RMAT_PINK] = FIELD_CLASS_PINK,
+    [RMAT_BEACON_CYAN] = FIELD_CLASS_CYAN, [RMAT_BEACON_YELLOW] = FIELD_CLASS_YELLOW,
+    [RMAT_ROBOT_BODY] = FIELD_CLASS_UNKNOWN, [RMAT_RED] = FIELD_CLASS_RED,
+    [RMAT_BLUE] = FIELD_CLASS_BLUE,
+};
+
+uint8_t render_mat_class(render_mat_t m)
+{
+    return m < RMAT_COUNT ? mat_cls[m] : FIELD_CLASS_UNKNOWN;
+}
+
+void render_mat_rgb(render_mat_t m, uint8_t rgb[3])
+{
+    memcpy(rgb, mat_rgb[m < RMAT_COUNT ? m : RMAT_NONE], 3);
+}
+
+static uint8_t clamp_u8(double v)
+{
+    return v <= 0.0 ? 0 : (v >= 255.0 ? 255 : (uint8_t)(v + 0.5));
+}
+
+/* Distance from p to segment ab (mm). */
+static double seg_dist(double px, double py, double ax, double ay, double bx, double by)
+{
+    const double ex = bx - ax, ey = by - ay;
+    const double l2 = ex * ex + ey * ey;
+    double s = l2 > 0 ? ((px - ax) * ex + (py - ay) * ey) / l2 : 0;
+    s = s < 0 ? 0 : (s > 1 ? 1 : s);
+    const double dx = px - ax - s * ex, dy = py - ay - s * ey;
+    return sqrt(dx * dx + dy * dy);
+}
+
+/* The line test for a carpet point: bits 0..line_count-1 are the field lines, bit 31 the
+ * centre circle. Lines are capsules of the field's line width around their centre lines. */
+static int line_hit(const field_t *f, uint32_t mask, double x, double y)
+{
+    const double hw = f->line_width_mm / 2.0;
+    if (mask & 0x80000000u) {
+        const double r = sqrt(x * x + y * y);
+        if (fabs(r - f->center_circle_radius_mm) <= hw) {
+            return 1;
+        }
+    }
+    for (int i = 0; i < f->line_count; i++) {
+        if ((mask >> i) & 1u) {
+            const field_line_t *l = &f->lines[i];
+            if (seg_dist(x, y, l->a.x_mm, l->a.y_mm, l->b.x_mm, l->b.y_mm) <= hw) {
+                return 1;
+            }
+        }
+    }
+    return 0;
+}
+
+int render_init(render_t *r, const field_t *f, const render_params_t *p)
+{
+    memset(r, 0, sizeof *r);
+    r->field = f;
+    r->params = *p;
+    r->cells_x = (f->length_mm + RENDER_CELL_MM - 1) / RENDER_CELL_MM;
+    r->cells_y = (f->width_mm + RENDER_CELL_MM - 1) / RENDER_CELL_MM;
+    if (r->cells_x * r->cells_y > RENDER_MAX_CELLS || f->line_count > 31) {
+        return -1;
+    }
+    /* A cell's mask holds every line that comes within half a line width (plus the cell's
+     * half diagonal) of its centre: a conservative superset, exact tests follow per pixel. */
+    const double hw = f->line_width_mm / 2.0;
+    const double reach = hw + RENDER_CELL_MM * 0.7072;
+    for (int cy = 0; cy < r->cells_y; cy++) {
+        for (int cx = 0; cx < r->cells_x; cx++) {
+            const double x = -f->length_mm / 2.0 + (cx + 0.5) * RENDER_CELL_MM;
+            const double y = -f->width_mm / 2.0 + (cy + 0.5) * RENDER_CELL_MM;
+            uint32_t m = 0;
+            for (int i = 0; i < f->line_count; i++) {
+                const field_line_t *l = &f->lines[i];
+                if (seg_dist(x, y, l->a.x_mm, l->a.y_mm, l->b.x_mm, l->b.y_mm) <= reach) {
+                    m |= 1u << i;
+                }
+            }
+            if (fabs(sqrt(x * x + y * y) - f->center_circle_radius_mm) <= reach) {
+                m |= 0x80000000u;
+            }
+            r->cell_mask[cy * r->cells_x + cx] = m;
+        }
+    }
+    for (int m = 0; m < RMAT_COUNT; m++) {
+        const double R = mat_rgb[m][0], G = mat_rgb[m][1], B = mat_rgb[m][2];
+        r->mat_yuv[m][0] = clamp_u8(0.299 * R + 0.587 * G + 0.114 * B);
+        r->mat_yuv[m][1] = clamp_u8(128.0 - 0.168736 * R - 0.331264 * G + 0.5 * B);
+        r->mat_yuv[m][2] = clamp_u8(128.0 + 0.5 * R - 0.418688 * G - 0.081312 * B);
+        r->mat_class[m] = mat_cls[m];
+    }
+    /* Vignetting: cos^4-like fall-off approximated by 1 - k r^2 (r = 1 in the corners). */
+    const double rmax2 = (RENDER_W / 2.0) * (RENDER_W / 2.0) + (RENDER_H / 2.0) * (RENDER_H / 2.0);
+    for (int j = 0; j < RENDER_H; j++) {
+        for (int i = 0; i < RENDER_W; i++) {
+            const double du = i + 0.5 - RENDER_W / 2.0, dv = j + 0.5 - RENDER_H / 2.0;
+            r->vignette_gain[j * RENDER_W + i] = (float)(1.0 - p->vignette * (du * du + dv * dv) / rmax2);
+        }
+    }
+    /* A table of standard normal deviates x 16 (Box-Muller over a fixed LCG: reproducible). */
+    uint64_t s = 0x9e3779b97f4a7c15ull;
+    for (int i = 0; i < 4096; i += 2) {
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        const double u1 = ((double)(s >> 11) + 0.5) / 9007199254740992.0;
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        const double u2 = (double)(s >> 11) / 9007199254740992.0;
+        const double rad = sqrt(-2.0 * log(u1));
+        const double a = 16.0 * rad * cos(2 * SIMCAM_PI * u2), b = 16.0 * rad * sin(2 * SIMCAM_PI * u2);
+        r->gauss[i] = (int8_t)(a > 127 ? 127 : (a < -127 ? -127 : a));
+        r->gauss[i + 1] = (int8_t)(b > 127 ? 127 : (b < -127 ? -127 : b));
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- per-frame geometry */
+
+typedef struct {
+    double d00[3], du[3], dv[3]; /* ray of pixel (i, j) = d00 + i du + j dv */
+    double o[3];
+} rays_t;
+
+static void rays_setup(const simcam_pose_t *c, rays_t *rs)
+{
+    simcam_ray(c, 0.5, 0.5, rs->d00);
+    for (int k = 0; k < 3; k++) {
+        rs->du[k] = -c->left[k];
+        rs->dv[k] = -c->up[k] * (c->f_px / c->fy_px);
+        rs->o[k] = c->o[k];
+    }
+}
+
+/* Screen rectangle of a world box (axis-aligned in a frame rotated by `heading` about z at
+ * (px, py)); returns 0 when nothing of it can be on screen. Any corner behind the camera
+ * gives the full screen (conservative). */
+typedef struct {
+    int i0, i1, j0, j1; /* inclusive pixel bounds */
+} rect_t;
+
+static int screen_rect(const simcam_pose_t *c, double px, double py, double ch, double sh,
+                       const render_box_t *b, rect_t *out)
+{
+    double u0 = DBL_MAX, u1 = -DBL_MAX, v0 = DBL_MAX, v1 = -DBL_MAX;
+    int behind = 0, ahead = 0;
+    for (int k = 0; k < 8; k++) {
+        const double lx = (k & 1) ? b->x1 : b->x0, ly = (k & 2) ? b->y1 : b->y0;
+        const double p[3] = {px + ch * lx - sh * ly, py + sh * lx + ch * ly, (k & 4) ? b->z1 : b->z0};
+        double u, v;
+        if (!simcam_project(c, p, &u, &v)) {
+            behind = 1;
+            continue;
+        }
+        ahead = 1;
+        u0 = fmin(u0, u); u1 = fmax(u1, u); v0 = fmin(v0, v); v1 = fmax(v1, v);
+    }
+    if (!ahead) {
+        return 0;
+    }
+    if (behind) {
+        u0 = -1; v0 = -1; u1 = RENDER_W + 1; v1 = RENDER_H + 1;
+    }
+    /* Pixel centres at i + 0.5: the rectangle covers pixels whose centre lies inside it. */
+    out->i0 = (int)fmax(0, floor(u0 - 0.5));
+    out->i1 = (int)fmin(RENDER_W - 1, ceil(u1 - 0.5));
+    out->j0 = (int)fmax(0, floor(v0 - 0.5));
+    out->j1 = (int)fmin(RENDER_H - 1, ceil(v1 - 0.5));
+    return out->i0 <= out->i1 && out->j0 <= out->j1;
+}
+
+/* Ray / box in the box's frame. Returns t of entry (> 0) or -1; *face: 0 x, 1 y, 2 z side. */
+static double ray_box(const double o[3], const double d[3], const render_box_t *b, int *face)
+{
+    double tmin = 1e-9, tmax = DBL_MAX;
+    const double lo[3] = {b->x0, b->y0, b->z0}, hi[3] = {b->x1, b->y1, b->z1};
+    int f = -1;
+    for (int k = 0; k < 3; k++) {
+        if (fabs(d[k]) < 1e-12) {
+            if (o[k] < lo[k] || o[k] > hi[k]) {
+                return -1;
+            }
+            continue;
+        }
+        const double inv = 1.0 / d[k];
+        double t0 = (lo[k] - o[k]) * inv, t1 = (hi[k] - o[k]) * inv;
+        if (t0 > t1) {
+            const double t = t0; t0 = t1; t1 = t;
+        }
+        if (t0 > tmin) {
+            tmin = t0;
+            f = k;
+        }
+        if (t1 < tmax) {
+            tmax = t1;
+        }
+        if (tmin > tmax) {
+            return -1;
+        }
+    }
+    *face = f;
+    return f < 0 ? -1 : tmin;
+}
+
+static void put(render_image_t *out, int p, double t, uint8_t mat, uint8_t obj)
+{
+    out->depth[p] = (float)t;
+    out->mat[p] = mat;
+    out->obj[p] = obj;
+}
+
+/* Background: carpet, lines, outside floor, the wall rectangle, goal floors, the hall. */
+__attribute__((noinline)) static void background(const render_t *r, const rays_t *rs, render_image_t *out)
+{
+    const field_t *f = r->field;
+    const double L2 = f->length_mm / 2.0, W2 = f->width_mm / 2.0;
+    const double wall_h = f->wall_height_mm;
+    const double ox = rs->o[0], oy = rs->o[1], oz = rs->o[2];
+    const double inv_cell = 1.0 / RENDER_CELL_MM;
+    for (int j = 0; j < RENDER_H; j++) {
+        double d[3];
+        for (int k = 0; k < 3; k++) {
+            d[k] = rs->d00[k] + j * rs->dv[k];
+        }
+        for (int i = 0; i < RENDER_W; i++, d[0] += rs->du[0], d[1] += rs->du[1], d[2] += rs->du[2]) {
+            const int p = j * RENDER_W + i;
+            double tg = -1, gx = 0, gy = 0;
+            if (d[2] < 0) {
+                tg = -oz / d[2];
+                gx = ox + tg * d[0];
+                gy = oy + tg * d[1];
+                if (fabs(gx) <= L2 && fabs(gy) <= W2) {
+                    int cx = (int)((gx + L2) * inv_cell), cy = (int)((gy + W2) * inv_cell);
+                    cx = cx >= r->cells_x ? r->cells_x - 1 : cx;
+                    cy = cy >= r->cells_y ? r->cells_y - 1 : cy;
+                    const uint32_t m = r->cell_mask[cy * r->cells_x + cx];
+                    put(out, p, tg, (m && line_hit(f, m, gx, gy)) ? RMAT_LINE : RMAT_FLOOR, ROBJ_FIELD);
+                    continue;
+                }
+            }
+            /* The ray leaves the carpet rectangle (camera inside): where and how high. */
+            const double tx = d[0] > 0 ? (L2 - ox) / d[0] : (d[0] < 0 ? (-L2 - ox) / d[0] : DBL_MAX);
+            const double ty = d[1] > 0 ? (W2 - oy) / d[1] : (d[1] < 0 ? (-W2 - oy) / d[1] : DBL_MAX);
+            const double te = tx < ty ? tx : ty;
+            const double ze = oz + te * d[2];
+            const int gi = d[0] > 0 ? 1 : 0;
+            const double ye = oy + te * d[1];
+            if (ze >= 0 && tx < ty && fabs(ye) < f->goals[gi].width_mm / 2.0) {
+                /* Through a goal mouth: the goal's floor; its walls come in the object pass. */
+                if (tg > 0) {
+                    const field_goal_t *g = &f->goals[gi];
+                    const double xin = fabs(gx) - L2;
+                    if (xin >= 0 && xin <= g->depth_mm && fabs(gy) <= g->width_mm / 2.0) {
+                        put(out, p, tg, RMAT_FLOOR, (uint8_t)(ROBJ_GOAL0 + gi));
+                        continue;
+                    }
+                }
+            } else if (ze >= 0 && ze < wall_h) {
+                put(out, p, te, RMAT_WALL, ROBJ_WALL);
+                continue;
+            }
+            if (tg > 0) {
+                put(out, p, tg, RMAT_OUTSIDE, ROBJ_NONE);
+            } else {
+                put(out, p, FLT_MAX, RMAT_NONE, ROBJ_NONE);
+            }
+        }
+    }
+}
+
+static void pixel_ray(const rays_t *rs, int i, int j, double d[3])
+{
+    for (int k = 0; k < 3; k++) {
+        d[k] = rs->d00[k] + i * rs->du[k] + j * rs->dv[k];
+    }
+}
+
+__attribute__((noinline)) static void draw_ball(const render_t *r, const render_scene_t *s, const simcam_pose_t *c,
+                      const rays_t *rs, render_image_t *out)
+{
+    const double R = r->field->ball_radius_mm;
+    const render_box_t bb = {-R, R, -R, R, 0, 2 * R};
+    rect_t rc;
+    if (!screen_rect(c, s->ball_x_mm, s->ball_y_mm, 1, 0, &bb, &rc)) {
+        return;
+    }
+    const double q[3] = {rs->o[0] - s->ball_x_mm, rs->o[1] - s->ball_y_mm, rs->o[2] - R};
+    const double qq = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] - R * R;
+    for (int j = rc.j0; j <= rc.j1; j++) {
+        for (int i = rc.i0; i <= rc.i1; i++) {
+            double d[3];
+            pixel_ray(rs, i, j, d);
+            const double a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            const double b = q[0] * d[0] + q[1] * d[1] + q[2] * d[2];
+            const double disc = b * b - a * qq;
+            if (disc < 0) {
+                continue;
+            }
+            const double t = (-b - sqrt(disc)) / a;
+            const int p = j * RENDER_W + i;
+            if (t > 0 && t < (double)out->depth[p]) {
+                put(out, p, t, RMAT_BALL, ROBJ_BALL);
+            }
+        }
+    }
+}
+
+__attribute__((noinline)) static void draw_robot(const simcam_pose_t *c, const rays_t *rs, const render_robot_t *rb, int idx,
+                       render_image_t *out)
+{
+    const double ch = cos(rb->heading_rad), sh = sin(rb->heading_rad);
+    const uint8_t uni = rb->team ? RMAT_BLUE : RMAT_RED;
+    /* The ray in the robot's frame: o' = R^T (o - p), d' = R^T d. */
+    const double ox = rs->o[0] - rb->x_mm, oy = rs->o[1] - rb->y_mm;
+    const double o[3] = {ch * ox + sh * oy, -sh * ox + ch * oy, rs->o[2]};
+    for (int part = 0; part < RENDER_ROBOT_PARTS; part++) {
+        const render_box_t *b = &render_robot_parts[part];
+        rect_t rc;
+        if (!screen_rect(c, rb->x_mm, rb->y_mm, ch, sh, b, &rc)) {
+            continue;
+        }
+        for (int j = rc.j0; j <= rc.j1; j++) {
+            for (int i = rc.i0; i <= rc.i1; i++) {
+                double dw[3];
+                pixel_ray(rs, i, j, dw);
+                const double d[3] = {ch * dw[0] + sh * dw[1], -sh * dw[0] + ch * dw[1], dw[2]};
+                int face;
+                const double t = ray_box(o, d, b, &face);
+                const int p = j * RENDER_W + i;
+                if (t <= 0 || t >= (double)out->depth[p]) {
+                    continue;
+                }
+                uint8_t mat = RMAT_ROBOT_BODY;
+                if (part == 0) {
+                    /* Uniform: the back (top face) and a patch on each side (ERS-7 stickers). */
+                    const double hx = o[0] + t * d[0], hz = o[2] + t * d[2];
+                    if (face == 2 || (face == 1 && fabs(hx) < 60 && hz > 150)) {
+                        mat = uni;
+                    }
+                }
+                put(out, p, t, mat, (uint8_t)(ROBJ_ROBOT0 + idx));
+            }
+        }
+    }
+}
+
+__attribute__((noinline)) static void draw_beacon(const simcam_pose_t *c, const rays_t *rs, const field_beacon_t *b, int idx,
+                        render_image_t *out)
+{
+    const double R = b->radius_mm, top = b->base_mm + 2.0 * b->band_mm;
+    const render_box_t bb = {-R, R, -R, R, 0, top};
+    rect_t rc;
+    if (!screen_rect(c, b->pos.x_mm, b->pos.y_mm, 1, 0, &bb, &rc)) {
+        return;
+    }
+    const double qx = rs->o[0] - b->pos.x_mm, qy = rs->o[1] - b->pos.y_mm;
+    const double cq = qx * qx + qy * qy - R * R;
+    for (int j = rc.j0; j <= rc.j1; j++) {
+        for (int i = rc.i0; i <= rc.i1; i++) {
+            double d[3];
+            pixel_ray(rs, i, j, d);
+            const double a = d[0] * d[0] + d[1] * d[1];
+            const double bq = qx * d[0] + qy * d[1];
+            const double disc = bq * bq - a * cq;
+            if (a <= 0 || disc < 0) {
+                continue;
+            }
+            const double t = (-bq - sqrt(disc)) / a;
+            const double z = rs->o[2] + t * d[2];
+            const int p = j * RENDER_W + i;
+            if (t <= 0 || z < 0 || z > top || t >= (double)out->depth[p]) {
+                continue;
+            }
+            uint8_t cls = z < b->base_mm ? FIELD_CLASS_WHITE : (z < b->base_mm + b->band_mm ? b->lower : b->upper);
+            uint8_t mat = cls == FIELD_CLASS_PINK ? RMAT_PINK
+                        : cls == FIELD_CLASS_CYAN ? RMAT_BEACON_CYAN
+                        : cls == FIELD_CLASS_YELLOW ? RMAT_BEACON_YELLOW : RMAT_BEACON_WHITE;
+            put(out, p, t, mat, (uint8_t)(ROBJ_BEACON0 + idx));
+        }
+    }
+}
+
+/* A goal's three walls: vertical rectangles seen from both sides. */
+__attribute__((noinline)) static void draw_goal(const field_t *f, const simcam_pose_t *c, const rays_t *rs, int gi,
+                      render_image_t *out)
+{
+    const field_goal_t *g = &f->goals[gi];
+    const double sx = g->end_x_mm > 0 ? 1.0 : -1.0;
+    const double x0 = g->end_x_mm, x1 = g->end_x_mm + sx * g->depth_mm, hw = g->width_mm / 2.0;
+    const double segs[3][4] = {{x0, hw, x1, hw}, {x1, hw, x1, -hw}, {x1, -hw, x0, -hw}};
+    const uint8_t mat = g->color == FIELD_CLASS_CYAN ? RMAT_GOAL_CYAN : RMAT_GOAL_YELLOW;
+    for (int k = 0; k < 3; k++) {
+        const double ax = segs[k][0], ay = segs[k][1], bx = segs[k][2], by = segs[k][3];
+        const render_box_t bb = {fmin(ax, bx), fmax(ax, bx), fmin(ay, by), fmax(ay, by), 0, g->height_mm};
+        rect_t rc;
+        if (!screen_rect(c, 0, 0, 1, 0, &bb, &rc)) {
+            continue;
+        }
+        const double ex = bx - ax, ey = by - ay;
+        const double wx = rs->o[0] - ax, wy = rs->o[1] - ay;
+        for (int j = rc.j0; j <= rc.j1; j++) {
+            for (int i = rc.i0; i <= rc.i1; i++) {
+                double d[3];
+                pixel_ray(rs, i, j, d);
+                /* o + t d = a + s e (2-D): Cramer's rule. */
+                const double den = d[0] * (-ey) - d[1] * (-ex);
+                if (fabs(den) < 1e-12) {
+                    continue;
+                }
+                const double t = (-wx * (-ey) + wy * (-ex)) / den;
+                const double sp = (d[0] * (-wy) - d[1] * (-wx)) / den;
+                const double z = rs->o[2] + t * d[2];
+                const int p = j * RENDER_W + i;
+                if (t <= 0 || sp < 0 || sp > 1 || z < 0 || z > g->height_mm || t >= (double)out->depth[p]) {
+                    continue;
+                }
+                put(out, p, t, mat, (uint8_t)(ROBJ_GOAL0 + gi));
+            }
+        }
+    }
+}
+
+/* Box blur of length n pixels along one axis (step 1: rows, step W: columns). */
+__attribute__((noinline)) static void blur(uint8_t *plane, int n, int horizontal)
+{
+    if (n < 2) {
+        return;
+    }
+    uint8_t line[RENDER_W > RENDER_H ? RENDER_W : RENDER_H];
+    const int len = horizontal ? RENDER_W : RENDER_H, lines = horizontal ? RENDER_H : RENDER_W;
+    const int step = horizontal ? 1 : RENDER_W, next = horizontal ? RENDER_W : 1;
+    for (int l = 0; l < lines; l++) {
+        uint8_t *px = plane + l * next;
+        for (int k = 0; k < len; k++) {
+            line[k] = px[k * step];
+        }
+        uint32_t sum = 0;
+        for (int k = 0; k < len; k++) {
+            sum += line[k];
+            if (k >= n) {
+                sum -= line[k - n];
+            }
+            const int cnt = k + 1 < n ? k + 1 : n;
+            const int at = k - n / 2;
+            if (at >= 0) {
+                px[at * step] = (uint8_t)((sum + (uint32_t)cnt / 2) / (uint32_t)cnt);
+            }
+        }
+    }
+}
+
+void render_frame(const render_t *r, const render_scene_t *s, int self, const simcam_pose_t *cam,
+                  const double head_rate[2], uint64_t noise_seed, render_image_t *out)
+{
+    rays_t rs;
+    rays_setup(cam, &rs);
+    background(r, &rs, out);
+    for (int g = 0; g < FIELD_GOAL_COUNT; g++) {
+        draw_goal(r->field, cam, &rs, g, out);
+    }
+    for (int b = 0; b < r->field->beacon_count; b++) {
+        draw_beacon(cam, &rs, &r->field->beacons[b], b, out);
+    }
+    for (int k = 0; k < s->robot_count; k++) {
+        if (k != self && s->robots[k].visible) {
+            draw_robot(cam, &rs, &s->robots[k], k, out);
+        }
+    }
+    draw_ball(r, s, cam, &rs, out);
+
+    /* Shading: material colour x illumination (brighter towards +x, the lamps' side) x
+     * vignetting, plus noise from the table, indexed by a xorshift stream per frame. */
+    uint64_t x = noise_seed * 0x9e3779b97f4a7c15ull + 0x632be59bd9b4e019ull;
+    x = x == 0 ? 1 : x;
+    const float L2 = (float)(r->field->length_mm / 2.0);
+    const float g = (float)(r->params.illum_gradient / (r->field->length_mm / 2.0));
+    /* Noise in Q8: the table holds 16 x N(0, 1). */
+    const int yn = (int)lround(r->params.y_noise * 16.0), cn = (int)lround(r->params.uv_noise * 16.0);
+    int base[RMAT_COUNT][3];
+    for (int m = 0; m < RMAT_COUNT; m++) {
+        base[m][0] = r->mat_yuv[m][0];
+        base[m][1] = r->mat_yuv[m][1] - 128;
+        base[m][2] = r->mat_yuv[m][2] - 128;
+    }
+    const float ox = (float)rs.o[0], dux = (float)rs.du[0];
+    for (int j = 0; j < RENDER_H; j++) {
+        float dx = (float)(rs.d00[0] + j * rs.dv[0]);
+        for (int i = 0; i < RENDER_W; i++, dx += dux) {
+            const int p = j * RENDER_W + i;
+            const uint8_t m = out->mat[p];
+            out->cls[p] = r->mat_class[m];
+            const float dep = out->depth[p];
+            float hx = dep < FLT_MAX ? ox + dep * dx : 0.0f;
+            hx = hx > L2 ? L2 : (hx < -L2 ? -L2 : hx);
+            const int gq = (int)((1.0f + g * hx) * r->vignette_gain[p] * 256.0f); /* Q8 gain */
+            const int cq = 128 + gq / 2;                                      /* chroma keeps half */
+            x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+            const int n0 = r->gauss[x & 4095], n1 = r->gauss[(x >> 12) & 4095], n2 = r->gauss[(x >> 24) & 4095];
+            int yv = (base[m][0] * gq + yn * n0 + 128) >> 8;
+            int uv = 128 + ((base[m][1] * cq + cn * n1 + 128) >> 8);
+            int vv = 128 + ((base[m][2] * cq + cn * n2 + 128) >> 8);
+            out->y[p] = (uint8_t)(yv < 0 ? 0 : (yv > 255 ? 255 : yv));
+            out->u[p] = (uint8_t)(uv < 0 ? 0 : (uv > 255 ? 255 : uv));
+            out->v[p] = (uint8_t)(vv < 0 ? 0 : (vv > 255 ? 255 : vv));
+        }
+    }
+    /* Motion blur: the image moves f * rate * exposure pixels during one exposure. */
+    if (head_rate != NULL) {
+        const int nx = (int)(fabs(head_rate[0]) * r->params.exposure_s * cam->f_px);
+        const int ny = (int)(fabs(head_rate[1]) * r->params.exposure_s * cam->f_px);
+        uint8_t *planes[3] = {out->y, out->u, out->v};
+        for (int k = 0; k < 3; k++) {
+            blur(planes[k], nx > 40 ? 40 : nx, 1);
+            blur(planes[k], ny > 40 ? 40 : ny, 0);
+        }
+    }
+}

@@ -1,0 +1,118 @@
+/*
+ * render.h - the synthetic ERS-7 camera: a 208x160 YUV image by ray casting, with the
+ * ground-truth label images beside it.
+ *
+ * Per frame: a background pass casts every pixel's ray against the analytic ground plane
+ * (carpet, lines from a static cell mask, the area outside) and the wall rectangle (an exit
+ * test, O(1) per ray); then each object (ball, robot parts, beacons, goal walls) is projected
+ * to a screen rectangle and only the rays inside it are intersected, depth-tested against the
+ * background. Shading adds per-material YUV, an illumination gradient along the field,
+ * vignetting, seeded sensor noise and, when the head turns fast, motion blur.
+ *
+ * Labels per pixel: material (render_mat_t), object (render_obj_t), colour class
+ * (field_class_t: 0 unknown .. 8 blue; robot bodies are unknown).
+ */
+#ifndef HOST_SIM_RENDER_H
+#define HOST_SIM_RENDER_H
+
+#include <stdint.h>
+
+#include "camchain.h"
+#include "field/field.h"
+
+#define RENDER_W 208
+#define RENDER_H 160
+#define RENDER_PIXELS (RENDER_W * RENDER_H)
+#define RENDER_MAX_ROBOTS 16
+
+typedef enum {
+    RMAT_NONE = 0,     /* beyond the field: the hall */
+    RMAT_OUTSIDE,      /* floor outside the walls */
+    RMAT_FLOOR,
+    RMAT_LINE,
+    RMAT_WALL,
+    RMAT_GOAL_CYAN,
+    RMAT_GOAL_YELLOW,
+    RMAT_BALL,
+    RMAT_BEACON_WHITE,
+    RMAT_PINK,
+    RMAT_BEACON_CYAN,
+    RMAT_BEACON_YELLOW,
+    RMAT_ROBOT_BODY,
+    RMAT_RED,
+    RMAT_BLUE,
+    RMAT_COUNT
+} render_mat_t;
+
+typedef enum {
+    ROBJ_NONE = 0,
+    ROBJ_FIELD = 1,   /* carpet and lines */
+    ROBJ_WALL = 2,
+    ROBJ_GOAL0 = 3,   /* field->goals[0], then [1] */
+    ROBJ_BALL = 5,
+    ROBJ_BEACON0 = 6, /* + beacon index */
+    ROBJ_ROBOT0 = 16, /* + robot index in the scene */
+} render_obj_t;
+
+typedef struct {
+    double x_mm, y_mm, heading_rad;
+    uint8_t team; /* 0 red, 1 blue */
+    uint8_t visible;
+} render_robot_t;
+
+typedef struct {
+    double ball_x_mm, ball_y_mm;
+    int robot_count;
+    render_robot_t robots[RENDER_MAX_ROBOTS];
+} render_scene_t;
+
+typedef struct {
+    double y_noise, uv_noise;   /* sensor noise sigma in code values */
+    double illum_gradient;      /* relative brightness change from field centre to an end */
+    double vignette;            /* brightness loss in the image corners (0..1) */
+    double exposure_s;          /* for motion blur */
+} render_params_t;
+
+/* One camera's output. */
+typedef struct {
+    uint8_t y[RENDER_PIXELS], u[RENDER_PIXELS], v[RENDER_PIXELS];
+    uint8_t mat[RENDER_PIXELS];
+    uint8_t obj[RENDER_PIXELS];
+    uint8_t cls[RENDER_PIXELS];
+    float depth[RENDER_PIXELS];
+} render_image_t;
+
+/* Static per field and parameters: line cell masks, colours, vignetting gains. */
+#define RENDER_CELL_MM 50
+#define RENDER_MAX_CELLS 16384
+typedef struct {
+    const field_t *field;
+    render_params_t params;
+    int cells_x, cells_y;
+    uint32_t cell_mask[RENDER_MAX_CELLS];
+    uint8_t mat_yuv[RMAT_COUNT][3];
+    uint8_t mat_class[RMAT_COUNT];
+    float vignette_gain[RENDER_PIXELS];
+    int8_t gauss[4096];
+} render_t;
+
+int render_init(render_t *r, const field_t *field, const render_params_t *params);
+
+/* Renders one frame. `self` is the index of the camera's own robot in the scene (not drawn),
+ * -1 for none. head_rate_rad_s: camera angular velocity (yaw about up, pitch about left) for
+ * motion blur. noise_seed makes the noise reproducible. */
+void render_frame(const render_t *r, const render_scene_t *s, int self, const simcam_pose_t *cam,
+                  const double head_rate_rad_s[2], uint64_t noise_seed, render_image_t *out);
+
+/* The material and colour classes as the renderer sees them (shared with tests and pictures). */
+uint8_t render_mat_class(render_mat_t m);
+void render_mat_rgb(render_mat_t m, uint8_t rgb[3]);
+
+/* Robot geometry drawn by the renderer (robot frame, mm). */
+#define RENDER_ROBOT_PARTS 6
+typedef struct {
+    double x0, x1, y0, y1, z0, z1;
+} render_box_t;
+extern const render_box_t render_robot_parts[RENDER_ROBOT_PARTS];
+
+#endif /* HOST_SIM_RENDER_H */

@@ -1,0 +1,350 @@
+/* scenario.c - YAML scenarios through libyaml; see scenario.h. */
+#include "scenario.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <yaml.h>
+
+typedef struct {
+    const char *path;
+    yaml_document_t *doc;
+    char *err;
+    size_t err_len;
+} ctx_t;
+
+static int fail(ctx_t *c, const yaml_node_t *n, const char *key, const char *what)
+{
+    snprintf(c->err, c->err_len, "%s:%lu: key '%s': %s", c->path,
+             n != NULL ? (unsigned long)n->start_mark.line + 1 : 0ul, key, what);
+    return -1;
+}
+
+static const char *scalar(const yaml_node_t *n)
+{
+    return n != NULL && n->type == YAML_SCALAR_NODE ? (const char *)n->data.scalar.value : NULL;
+}
+
+static int get_num(ctx_t *c, const yaml_node_t *n, const char *key, double lo, double hi, double *out)
+{
+    const char *s = scalar(n);
+    if (s == NULL) {
+        return fail(c, n, key, "expected a number");
+    }
+    char *end;
+    errno = 0;
+    const double v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno != 0 || !isfinite(v)) {
+        char msg[160];
+        snprintf(msg, sizeof msg, "'%s' is not a number", s);
+        return fail(c, n, key, msg);
+    }
+    if (v < lo || v > hi) {
+        char msg[160];
+        snprintf(msg, sizeof msg, "%g is out of range [%g, %g]", v, lo, hi);
+        return fail(c, n, key, msg);
+    }
+    *out = v;
+    return 0;
+}
+
+typedef struct {
+    const char *key;
+    double *dst;
+    double lo, hi;
+} num_key_t;
+
+/* A mapping of numeric keys; anything else is an error. */
+static int get_map(ctx_t *c, const yaml_node_t *n, const char *section, const num_key_t *keys, size_t nk)
+{
+    if (n == NULL || n->type != YAML_MAPPING_NODE) {
+        return fail(c, n, section, "expected a mapping");
+    }
+    for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top; pr++) {
+        const yaml_node_t *k = yaml_document_get_node(c->doc, pr->key);
+        const yaml_node_t *v = yaml_document_get_node(c->doc, pr->value);
+        const char *ks = scalar(k);
+        size_t i = 0;
+        while (i < nk && (ks == NULL || strcmp(ks, keys[i].key) != 0)) {
+            i++;
+        }
+        char full[128];
+        snprintf(full, sizeof full, "%s.%s", section, ks != NULL ? ks : "?");
+        if (i == nk) {
+            return fail(c, k, full, "unknown key");
+        }
+        if (get_num(c, v, full, keys[i].lo, keys[i].hi, keys[i].dst) != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static int get_bool(ctx_t *c, const yaml_node_t *n, const char *key, bool *out)
+{
+    const char *s = scalar(n);
+    if (s != NULL && (strcmp(s, "true") == 0 || strcmp(s, "yes") == 0 || strcmp(s, "on") == 0)) {
+        *out = true;
+        return 0;
+    }
+    if (s != NULL && (strcmp(s, "false") == 0 || strcmp(s, "no") == 0 || strcmp(s, "off") == 0)) {
+        *out = false;
+        return 0;
+    }
+    return fail(c, n, key, "expected true or false");
+}
+
+static int get_robots(ctx_t *c, const yaml_node_t *n, sim_params_t *p)
+{
+    if (n->type != YAML_SEQUENCE_NODE) {
+        return fail(c, n, "robots", "expected a list of robots");
+    }
+    int count = 0;
+    for (yaml_node_item_t *it = n->data.sequence.items.start; it < n->data.sequence.items.top; it++) {
+        const yaml_node_t *r = yaml_document_get_node(c->doc, *it);
+        if (count >= SIM_MAX_ROBOTS) {
+            return fail(c, r, "robots", "more than 8 robots");
+        }
+        if (r->type != YAML_MAPPING_NODE) {
+            return fail(c, r, "robots[]", "expected a mapping with team, number, x_mm, y_mm, heading_deg");
+        }
+        sim_start_t st = {0, 0, 0, 0, 0};
+        double num = -1;
+        bool have_team = false;
+        for (yaml_node_pair_t *pr = r->data.mapping.pairs.start; pr < r->data.mapping.pairs.top; pr++) {
+            const yaml_node_t *k = yaml_document_get_node(c->doc, pr->key);
+            const yaml_node_t *v = yaml_document_get_node(c->doc, pr->value);
+            const char *ks = scalar(k) != NULL ? scalar(k) : "?";
+            char full[96];
+            snprintf(full, sizeof full, "robots[%d].%s", count, ks);
+            int rc = 0;
+            if (strcmp(ks, "team") == 0) {
+                const char *t = scalar(v);
+                if (t != NULL && strcmp(t, "red") == 0) {
+                    st.team = ROBOT_TEAM_RED;
+                } else if (t != NULL && strcmp(t, "blue") == 0) {
+                    st.team = ROBOT_TEAM_BLUE;
+                } else {
+                    return fail(c, v, full, "expected red or blue");
+                }
+                have_team = true;
+            } else if (strcmp(ks, "number") == 0) {
+                rc = get_num(c, v, full, 1, ROBOT_TEAM_SIZE, &num);
+                if (rc == 0 && num != floor(num)) {
+                    return fail(c, v, full, "expected a whole number");
+                }
+            } else if (strcmp(ks, "x_mm") == 0) {
+                rc = get_num(c, v, full, -p->field->length_mm / 2.0, p->field->length_mm / 2.0, &st.x_mm);
+            } else if (strcmp(ks, "y_mm") == 0) {
+                rc = get_num(c, v, full, -p->field->width_mm / 2.0, p->field->width_mm / 2.0, &st.y_mm);
+            } else if (strcmp(ks, "heading_deg") == 0) {
+                rc = get_num(c, v, full, -360, 360, &st.heading_deg);
+            } else {
+                return fail(c, k, full, "unknown key");
+            }
+            if (rc != 0) {
+                return -1;
+            }
+        }
+        char full[64];
+        snprintf(full, sizeof full, "robots[%d]", count);
+        if (!have_team || num < 0) {
+            return fail(c, r, full, "needs team and number");
+        }
+        st.number = (uint8_t)num;
+        for (int i = 0; i < count; i++) {
+            if (p->start[i].team == st.team && p->start[i].number == st.number) {
+                return fail(c, r, full, "the same team and number twice");
+            }
+        }
+        p->start[count++] = st;
+    }
+    p->robot_count = count;
+    return 0;
+}
+
+static const char *const kick_names[HAL_KICK_COUNT] = {
+    NULL, "forward", "head_right", "head_left", "hard_head_right", "hard_head_left",
+};
+
+static int get_kicks(ctx_t *c, const yaml_node_t *n, sim_params_t *p)
+{
+    if (n->type != YAML_MAPPING_NODE) {
+        return fail(c, n, "kicks", "expected a mapping of kick names");
+    }
+    for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top; pr++) {
+        const yaml_node_t *k = yaml_document_get_node(c->doc, pr->key);
+        const yaml_node_t *v = yaml_document_get_node(c->doc, pr->value);
+        const char *ks = scalar(k) != NULL ? scalar(k) : "?";
+        int kick = 1;
+        while (kick < HAL_KICK_COUNT && strcmp(ks, kick_names[kick]) != 0) {
+            kick++;
+        }
+        char sec[64];
+        snprintf(sec, sizeof sec, "kicks.%s", ks);
+        if (kick == HAL_KICK_COUNT) {
+            return fail(c, k, sec, "unknown kick (forward, head_right, head_left, hard_head_right, hard_head_left)");
+        }
+        sim_kick_t *kk = &p->kicks[kick];
+        const num_key_t keys[] = {
+            {"angle_deg", &kk->angle_deg, -180, 180}, {"angle_sigma_deg", &kk->angle_sigma_deg, 0, 90},
+            {"dist_mm", &kk->dist_mm, 0, 10000}, {"dist_sigma_mm", &kk->dist_sigma_mm, 0, 5000},
+            {"zone_x0_mm", &kk->zone_x0, -500, 500}, {"zone_x1_mm", &kk->zone_x1, -500, 500},
+            {"zone_y0_mm", &kk->zone_y0, -500, 500}, {"zone_y1_mm", &kk->zone_y1, -500, 500},
+            {"duration_s", &kk->duration_s, 0, 5},
+        };
+        if (get_map(c, v, sec, keys, sizeof keys / sizeof keys[0]) != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static int walk_doc(ctx_t *c, sim_params_t *p, scenario_out_t *o)
+{
+    const yaml_node_t *root = yaml_document_get_root_node(c->doc);
+    if (root == NULL) {
+        return 0; /* an empty file: all defaults */
+    }
+    if (root->type != YAML_MAPPING_NODE) {
+        return fail(c, root, "(top)", "expected a mapping");
+    }
+    for (yaml_node_pair_t *pr = root->data.mapping.pairs.start; pr < root->data.mapping.pairs.top; pr++) {
+        const yaml_node_t *k = yaml_document_get_node(c->doc, pr->key);
+        const yaml_node_t *v = yaml_document_get_node(c->doc, pr->value);
+        const char *ks = scalar(k) != NULL ? scalar(k) : "?";
+        int rc = 0;
+        double d;
+        if (strcmp(ks, "seed") == 0) {
+            rc = get_num(c, v, ks, 0, 4294967295.0, &d);
+            p->seed = (uint64_t)d;
+        } else if (strcmp(ks, "duration_s") == 0) {
+            rc = get_num(c, v, ks, 0, 86400, &p->duration_s);
+        } else if (strcmp(ks, "field") == 0) {
+            const char *f = scalar(v);
+            if (f == NULL || strcmp(f, field_2004.name) != 0) {
+                char msg[128];
+                snprintf(msg, sizeof msg, "unknown field '%s' (known: %s)", f != NULL ? f : "?", field_2004.name);
+                return fail(c, v, ks, msg);
+            }
+            p->field = &field_2004;
+        } else if (strcmp(ks, "red_attacks") == 0) {
+            const char *f = scalar(v);
+            if (f != NULL && strcmp(f, "yellow") == 0) {
+                p->red_attacks_x = 1;
+            } else if (f != NULL && strcmp(f, "cyan") == 0) {
+                p->red_attacks_x = -1;
+            } else {
+                return fail(c, v, ks, "expected yellow or cyan");
+            }
+        } else if (strcmp(ks, "physics") == 0) {
+            double dt = (double)p->dt_us;
+            const num_key_t keys[] = {{"dt_us", &dt, 100, 8000}};
+            rc = get_map(c, v, ks, keys, 1);
+            p->dt_us = (int64_t)dt;
+        } else if (strcmp(ks, "ball") == 0) {
+            const num_key_t keys[] = {
+                {"x_mm", &p->ball_x_mm, -2100, 2100}, {"y_mm", &p->ball_y_mm, -1350, 1350},
+                {"mass_kg", &p->ball.mass_kg, 0.001, 10}, {"restitution", &p->ball.restitution, 0, 1},
+                {"friction", &p->ball.friction, 0, 2}, {"roll_decel_mm_s2", &p->ball.roll_decel_mm_s2, 1, 100000},
+            };
+            rc = get_map(c, v, ks, keys, sizeof keys / sizeof keys[0]);
+        } else if (strcmp(ks, "walk") == 0) {
+            sim_walk_t *w = &p->walk;
+            const num_key_t keys[] = {
+                {"fwd_mm_s", &w->fwd_mm_s, 0, 2000}, {"back_mm_s", &w->back_mm_s, 0, 2000},
+                {"side_mm_s", &w->side_mm_s, 0, 2000}, {"turn_deg_s", &w->turn_deg_s, 0, 1000},
+                {"accel_mm_s2", &w->accel_mm_s2, 1, 100000}, {"alpha_deg_s2", &w->alpha_deg_s2, 1, 100000},
+                {"head_deg_s", &w->head_deg_s, 1, 5000}, {"body_h_mm", &w->body_h_mm, 50, 400},
+                {"pitch_deg", &w->pitch_deg, -45, 45},
+            };
+            rc = get_map(c, v, ks, keys, sizeof keys / sizeof keys[0]);
+        } else if (strcmp(ks, "camera") == 0) {
+            render_params_t *cp = &p->cam;
+            if (v->type == YAML_MAPPING_NODE) {
+                /* "render" is the one boolean here: take it out before the numeric keys. */
+                for (yaml_node_pair_t *q = v->data.mapping.pairs.start; q < v->data.mapping.pairs.top; q++) {
+                    const char *qk = scalar(yaml_document_get_node(c->doc, q->key));
+                    if (qk != NULL && strcmp(qk, "render") == 0) {
+                        if (get_bool(c, yaml_document_get_node(c->doc, q->value), "camera.render", &p->render) != 0) {
+                            return -1;
+                        }
+                    }
+                }
+            }
+            double dummy = 0;
+            const num_key_t keys[] = {
+                {"y_noise", &cp->y_noise, 0, 100}, {"uv_noise", &cp->uv_noise, 0, 100},
+                {"illum_gradient", &cp->illum_gradient, -1, 1}, {"vignette", &cp->vignette, 0, 1},
+                {"exposure_s", &cp->exposure_s, 0, 1}, {"render", &dummy, -1e300, 1e300},
+            };
+            if (v->type == YAML_MAPPING_NODE) {
+                /* Check the numeric keys, skipping "render" (already read as a boolean). */
+                for (yaml_node_pair_t *q = v->data.mapping.pairs.start; q < v->data.mapping.pairs.top; q++) {
+                    const yaml_node_t *qk = yaml_document_get_node(c->doc, q->key);
+                    const char *qs = scalar(qk) != NULL ? scalar(qk) : "?";
+                    if (strcmp(qs, "render") == 0) {
+                        continue;
+                    }
+                    size_t i = 0;
+                    while (i < 5 && strcmp(qs, keys[i].key) != 0) {
+                        i++;
+                    }
+                    char full[96];
+                    snprintf(full, sizeof full, "camera.%s", qs);
+                    if (i == 5) {
+                        return fail(c, qk, full, "unknown key");
+                    }
+                    if (get_num(c, yaml_document_get_node(c->doc, q->value), full, keys[i].lo, keys[i].hi,
+                                keys[i].dst) != 0) {
+                        return -1;
+                    }
+                }
+            } else {
+                return fail(c, v, ks, "expected a mapping");
+            }
+        } else if (strcmp(ks, "kicks") == 0) {
+            rc = get_kicks(c, v, p);
+        } else if (strcmp(ks, "robots") == 0) {
+            rc = get_robots(c, v, p);
+        } else if (strcmp(ks, "output") == 0) {
+            const num_key_t keys[] = {{"picture_every_s", &o->picture_every_s, 0, 3600},
+                                      {"train_every_s", &o->train_every_s, 0, 3600}};
+            rc = get_map(c, v, ks, keys, 2);
+        } else {
+            return fail(c, k, ks, "unknown key");
+        }
+        if (rc != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+int scenario_load(const char *path, sim_params_t *p, scenario_out_t *o, char *err, size_t err_len)
+{
+    FILE *fp = fopen(path, "rb");
+    if (fp == NULL) {
+        snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    yaml_parser_t parser;
+    yaml_document_t doc;
+    yaml_parser_initialize(&parser);
+    yaml_parser_set_input_file(&parser, fp);
+    int rc = 0;
+    if (!yaml_parser_load(&parser, &doc)) {
+        snprintf(err, err_len, "%s:%lu: YAML error: %s %s", path, (unsigned long)parser.problem_mark.line + 1,
+                 parser.problem != NULL ? parser.problem : "", parser.context != NULL ? parser.context : "");
+        rc = -1;
+    } else {
+        ctx_t c = {path, &doc, err, err_len};
+        rc = walk_doc(&c, p, o);
+        yaml_document_delete(&doc);
+    }
+    yaml_parser_delete(&parser);
+    fclose(fp);
+    return rc;
+}

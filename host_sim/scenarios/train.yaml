@@ -1,0 +1,59 @@
+# train.yaml - renders labelled training pairs (NAME_yuv.pgm, NAME_label.pgm) for the colour
+# table: `make color-table` trains data/tables/default.cmvt from them with tools/colortrain.
+seed: 1
+duration_s: 40
+field: rc2004-4legged
+red_attacks: yellow          # red attacks the +x (yellow) goal, blue the cyan one
+
+physics:
+  dt_us: 1000                # fixed step; sensors every 8 ms, cameras every 33.333 ms
+
+ball:
+  x_mm: 0
+  y_mm: 0
+  mass_kg: 0.05
+  restitution: 0.6
+  friction: 0.2
+  roll_decel_mm_s2: 800      # rolling resistance on the carpet (constant deceleration)
+
+walk:                        # the walk engine's limits (it will set them later)
+  fwd_mm_s: 400
+  back_mm_s: 250
+  side_mm_s: 250
+  turn_deg_s: 180
+  accel_mm_s2: 2000
+  alpha_deg_s2: 1440
+  head_deg_s: 400
+  body_h_mm: 160
+  pitch_deg: 0
+
+camera:
+  render: true
+  y_noise: 3                 # sensor noise sigma, code values
+  uv_noise: 2
+  illum_gradient: 0.08       # +8% brightness at the +x end, -8% at the -x end
+  vignette: 0.3              # 30% darker in the corners
+  exposure_s: 0.0167         # motion blur length = head rate x exposure
+
+# Hidden kick effects (report Fig. 4(b)); angle + = to the robot's right; the firmware never
+# reads these. Spreads are assumptions (Fig. 4(a) shows about +-10 deg).
+kicks:
+  forward:         {angle_deg: 2.1,   angle_sigma_deg: 8,  dist_mm: 2200, dist_sigma_mm: 330}
+  head_right:      {angle_deg: 72.6,  angle_sigma_deg: 10, dist_mm: 1640, dist_sigma_mm: 250}
+  head_left:       {angle_deg: -70.4, angle_sigma_deg: 10, dist_mm: 1640, dist_sigma_mm: 250}
+  hard_head_right: {angle_deg: 72.6,  angle_sigma_deg: 10, dist_mm: 3070, dist_sigma_mm: 460}
+  hard_head_left:  {angle_deg: -70.4, angle_sigma_deg: 10, dist_mm: 3070, dist_sigma_mm: 460}
+
+robots:
+  - {team: red,  number: 1, x_mm: -1950, y_mm: 0,    heading_deg: 0}
+  - {team: red,  number: 2, x_mm: -1200, y_mm: 500,  heading_deg: 0}
+  - {team: red,  number: 3, x_mm: -1200, y_mm: -500, heading_deg: 0}
+  - {team: red,  number: 4, x_mm: -500,  y_mm: 0,    heading_deg: 0}
+  - {team: blue, number: 1, x_mm: 1950,  y_mm: 0,    heading_deg: 180}
+  - {team: blue, number: 2, x_mm: 1200,  y_mm: -500, heading_deg: 180}
+  - {team: blue, number: 3, x_mm: 1200,  y_mm: 500,  heading_deg: 180}
+  - {team: blue, number: 4, x_mm: 500,   y_mm: 0,    heading_deg: 180}
+
+output:
+  picture_every_s: 0
+  train_every_s: 1          # labelled training pairs for tools/colortrain

@@ -1,0 +1,525 @@
+/* sim.c - the simulated game; see sim.h. */
+#define _POSIX_C_SOURCE 199309L
+#include "sim.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "telem.h"
+
+#define SIM_PI 3.14159265358979323846
+#define DEG (SIM_PI / 180.0)
+
+static double wall_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int32_t sim_deg_to_bam(double deg)
+{
+    return (int32_t)lround(deg * 65536.0 / 360.0);
+}
+
+double sim_bam_to_rad(int32_t bam)
+{
+    return (double)bam * (2.0 * SIM_PI / 65536.0);
+}
+
+static double wrap_pi(double a)
+{
+    while (a > SIM_PI) {
+        a -= 2 * SIM_PI;
+    }
+    while (a < -SIM_PI) {
+        a += 2 * SIM_PI;
+    }
+    return a;
+}
+
+void sim_default_params(sim_params_t *p)
+{
+    memset(p, 0, sizeof *p);
+    p->seed = 1;
+    p->duration_s = 60;
+    p->dt_us = 1000;
+    p->field = &field_2004;
+    p->red_attacks_x = 1;
+    /* Kick-off, red defends -x: goalie in its goal, two defenders, one forward. */
+    static const sim_start_t st[8] = {
+        {ROBOT_TEAM_RED, 1, -1950, 0, 0},     {ROBOT_TEAM_RED, 2, -1200, 500, 0},
+        {ROBOT_TEAM_RED, 3, -1200, -500, 0},  {ROBOT_TEAM_RED, 4, -500, 0, 0},
+        {ROBOT_TEAM_BLUE, 1, 1950, 0, 180},   {ROBOT_TEAM_BLUE, 2, 1200, -500, 180},
+        {ROBOT_TEAM_BLUE, 3, 1200, 500, 180}, {ROBOT_TEAM_BLUE, 4, 500, 0, 180},
+    };
+    p->robot_count = 8;
+    memcpy(p->start, st, sizeof st);
+    p->walk = (sim_walk_t){.fwd_mm_s = 400, .back_mm_s = 250, .side_mm_s = 250, .turn_deg_s = 180,
+                           .accel_mm_s2 = 2000, .alpha_deg_s2 = 1440, .head_deg_s = 400,
+                           .body_h_mm = 160, .pitch_deg = 0};
+    p->ball = (phys_ball_params_t){.radius_mm = 42, .mass_kg = 0.05, .restitution = 0.6,
+                                   .friction = 0.2, .roll_decel_mm_s2 = 800};
+    p->body = (phys_robot_params_t){.half_length_mm = 110, .half_width_mm = 80, .head_x_mm = 140,
+                                    .head_radius_mm = 45, .mass_kg = 1.6, .max_accel_mm_s2 = 2000,
+                                    .max_alpha_rad_s2 = 1440 * DEG, .friction = 0.5};
+    /* Fig. 4(b) of the team report: mean angle (deg, + = right) / distance (m). Spreads from
+     * Fig. 4(a)'s histograms (about +-10 deg); distance spread assumed 15%. Zones: the ball in
+     * front of the chest for the forward kick, in front of the head for the head kicks. */
+    const sim_kick_t fwd = {2.1, 8, 2200, 330, 150, 290, -70, 70, 0.6};
+    const sim_kick_t hr = {72.6, 10, 1640, 250, 170, 300, -110, 110, 0.5};
+    sim_kick_t hl = hr, hhr = hr, hhl = hr;
+    hl.angle_deg = -70.4;
+    hhr.dist_mm = 3070; hhr.dist_sigma_mm = 460;
+    hhl.angle_deg = -70.4; hhl.dist_mm = 3070; hhl.dist_sigma_mm = 460;
+    p->kicks[HAL_KICK_FORWARD] = fwd;
+    p->kicks[HAL_KICK_HEAD_RIGHT] = hr;
+    p->kicks[HAL_KICK_HEAD_LEFT] = hl;
+    p->kicks[HAL_KICK_HARD_HEAD_RIGHT] = hhr;
+    p->kicks[HAL_KICK_HARD_HEAD_LEFT] = hhl;
+    p->cam = (render_params_t){.y_noise = 3, .uv_noise = 2, .illum_gradient = 0.08,
+                               .vignette = 0.3, .exposure_s = 1.0 / 60};
+    p->render = true;
+}
+
+static void place_all(sim_t *s)
+{
+    for (int i = 0; i < s->p.robot_count; i++) {
+        const sim_start_t *st = &s->p.start[i];
+        sim_place_robot(s, i, st->x_mm, st->y_mm, st->heading_deg * DEG);
+    }
+    sim_place_ball(s, s->p.ball_x_mm, s->p.ball_y_mm, 0, 0);
+}
+
+int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
+{
+    telem_t *keep = s->telem;
+    memset(s, 0, sizeof *s);
+    s->telem = keep;
+    s->p = *p;
+    if (p->robot_count < 0 || p->robot_count > SIM_MAX_ROBOTS || p->dt_us <= 0 || p->field == NULL) {
+        snprintf(err, err_len, "robot count %d (0..%d), dt %lld us", p->robot_count, SIM_MAX_ROBOTS,
+                 (long long)p->dt_us);
+        return -1;
+    }
+    s->phys = phys_create();
+    if (s->phys == NULL) {
+        snprintf(err, err_len, "out of memory");
+        return -1;
+    }
+    field_pt_t poly[FIELD_MAX_OUTLINE];
+    size_t n = 0;
+    field_wall_outline(p->field, poly, NULL, FIELD_MAX_OUTLINE, &n);
+    double xy[2 * FIELD_MAX_OUTLINE];
+    for (size_t i = 0; i < n; i++) {
+        xy[2 * i] = poly[i].x_mm;
+        xy[2 * i + 1] = poly[i].y_mm;
+    }
+    phys_add_wall_loop(s->phys, xy, n, 0.0);
+    s->p.ball.radius_mm = p->field->ball_radius_mm;
+    phys_set_ball(s->phys, &s->p.ball, p->ball_x_mm, p->ball_y_mm);
+    phys_robot_params_t body = p->body;
+    body.max_accel_mm_s2 = p->walk.accel_mm_s2;
+    body.max_alpha_rad_s2 = p->walk.alpha_deg_s2 * DEG;
+    for (int i = 0; i < p->robot_count; i++) {
+        const sim_start_t *st = &p->start[i];
+        sim_robot_t *r = &s->robots[i];
+        if (st->number < 1 || st->number > ROBOT_TEAM_SIZE || st->team > 1 ||
+            !field_point_inside(p->field, (int32_t)st->x_mm, (int32_t)st->y_mm)) {
+            snprintf(err, err_len, "robot %d: team %u number %u at (%.0f, %.0f) mm is not a valid start",
+                     i, st->team, st->number, st->x_mm, st->y_mm);
+            phys_destroy(s->phys);
+            s->phys = NULL;
+            return -1;
+        }
+        r->team = st->team;
+        r->number = st->number;
+        r->body = phys_add_robot(s->phys, &body, st->x_mm, st->y_mm, st->heading_deg * DEG);
+        hal_host_init(&r->hal);
+        const robot_params_t rp = {.team = (robot_team_t)st->team,
+                                   .number = st->number,
+                                   .swap_sides = p->red_attacks_x < 0,
+                                   .color_table = p->color_table,
+                                   .color_table_len = p->color_table_len,
+                                   .seed = p->seed};
+        if (robot_init(&r->fw, &r->hal, &rp) == ROBOT_ERR_TABLE) {
+            snprintf(err, err_len, "robot %d: the colour table was refused (corrupt or wrong format)", i);
+            phys_destroy(s->phys);
+            s->phys = NULL;
+            return -1;
+        }
+        r->odo[0] = st->x_mm;
+        r->odo[1] = st->y_mm;
+        r->odo[2] = st->heading_deg * DEG;
+        r->last_x = st->x_mm;
+        r->last_y = st->y_mm;
+    }
+    if (p->render) {
+        s->render = malloc(sizeof *s->render);
+        s->images = calloc((size_t)(p->robot_count > 0 ? p->robot_count : 1), sizeof *s->images);
+        if (s->render == NULL || s->images == NULL || render_init(s->render, p->field, &p->cam) != 0) {
+            snprintf(err, err_len, "renderer: out of memory or field too large");
+            sim_free(s);
+            return -1;
+        }
+    }
+    fix_rng_seed_stream(&s->kick_rng, p->seed, 0x6b69636bu);
+    s->scene.robot_count = p->robot_count;
+    place_all(s);
+    return 0;
+}
+
+void sim_free(sim_t *s)
+{
+    if (s->phys != NULL) {
+        phys_destroy(s->phys);
+    }
+    free(s->render);
+    free(s->images);
+    s->phys = NULL;
+    s->render = NULL;
+    s->images = NULL;
+}
+
+void sim_robot_pose(const sim_t *s, int i, phys_pose_t *out)
+{
+    phys_robot_pose(s->phys, s->robots[i].body, out);
+}
+
+void sim_ball(const sim_t *s, phys_pose_t *out)
+{
+    phys_ball_pose(s->phys, out);
+}
+
+void sim_script(sim_t *s, int i, const hal_walk_cmd_t *walk, hal_kick_t kick)
+{
+    sim_robot_t *r = &s->robots[i];
+    r->scripted = true;
+    r->script_walk = *walk;
+    r->script_kick = kick;
+}
+
+void sim_place_robot(sim_t *s, int i, double x, double y, double heading)
+{
+    sim_robot_t *r = &s->robots[i];
+    phys_robot_set(s->phys, r->body, x, y, heading);
+    r->odo[0] = x;
+    r->odo[1] = y;
+    r->odo[2] = heading;
+    r->last_x = x;
+    r->last_y = y;
+}
+
+void sim_place_ball(sim_t *s, double x, double y, double vx, double vy)
+{
+    phys_ball_set(s->phys, x, y, vx, vy);
+}
+
+/* ---------------------------------------------------------------- commands and kicks */
+
+static double clampd(double v, double lo, double hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+/* A standard normal deviate from the kick stream (Box-Muller over two 32-bit draws). */
+static double kick_gauss(sim_t *s)
+{
+    const double u1 = ((double)fix_rng_u32(&s->kick_rng) + 0.5) / 4294967296.0;
+    const double u2 = (double)fix_rng_u32(&s->kick_rng) / 4294967296.0;
+    return sqrt(-2.0 * log(u1)) * cos(2 * SIM_PI * u2);
+}
+
+/* The launch speed that makes the ball stop dist_mm away under the rolling resistance:
+ * bisection on phys' discrete stopping distance (monotone in v0). */
+static double launch_speed(const sim_t *s, double dist_mm)
+{
+    const double dt = (double)s->p.dt_us * 1e-6;
+    double lo = 0, hi = sqrt(2.0 * s->p.ball.roll_decel_mm_s2 * dist_mm) * 2 + 10;
+    for (int k = 0; k < 60; k++) {
+        const double mid = 0.5 * (lo + hi);
+        if (phys_ball_stop_distance_mm(s->phys, mid, dt) < dist_mm) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+static void try_kick(sim_t *s, int i, hal_kick_t kick)
+{
+    sim_robot_t *r = &s->robots[i];
+    if (kick <= HAL_KICK_NONE || kick >= HAL_KICK_COUNT || s->t_us < r->kick_until_us) {
+        return;
+    }
+    r->stats.kicks_requested++;
+    const sim_kick_t *k = &s->p.kicks[kick];
+    r->kick_until_us = s->t_us + (int64_t)(k->duration_s * 1e6);
+    phys_pose_t rp, bp;
+    sim_robot_pose(s, i, &rp);
+    sim_ball(s, &bp);
+    const double c = cos(rp.heading_rad), sn = sin(rp.heading_rad);
+    const double dx = bp.x_mm - rp.x_mm, dy = bp.y_mm - rp.y_mm;
+    const double lx = c * dx + sn * dy, ly = -sn * dx + c * dy;
+    /* The draw happens for every kick made, in order, so the stream stays reproducible. */
+    if (lx < k->zone_x0 || lx > k->zone_x1 || ly < k->zone_y0 || ly > k->zone_y1) {
+        return;
+    }
+    const double ang = k->angle_deg + k->angle_sigma_deg * kick_gauss(s);
+    double dist = k->dist_mm + k->dist_sigma_mm * kick_gauss(s);
+    dist = dist < 50 ? 50 : dist;
+    const double dir = wrap_pi(rp.heading_rad - ang * DEG); /* report's + = right = clockwise */
+    const double v0 = launch_speed(s, dist);
+    sim_place_ball(s, bp.x_mm, bp.y_mm, v0 * cos(dir), v0 * sin(dir));
+    r->stats.kicks_made++;
+    sim_kick_event_t *e = &s->last_kick;
+    e->t_us = s->t_us;
+    e->robot = i;
+    e->kick = kick;
+    e->from_x = bp.x_mm;
+    e->from_y = bp.y_mm;
+    e->angle_rad = dir;
+    e->dist_mm = dist;
+    e->stop_x = bp.x_mm + dist * cos(dir);
+    e->stop_y = bp.y_mm + dist * sin(dir);
+    s->kick_events++;
+    if (s->telem != NULL) {
+        telem_kick(s->telem, s->t_us, r->team, r->number, kick, dir, dist, e->stop_x, e->stop_y);
+    }
+}
+
+/* Applies a firmware answer: walk within the limits, head targets within the joint ranges,
+ * kicks, radio. */
+static void apply(sim_t *s, int i, const hal_commands_t *out)
+{
+    sim_robot_t *r = &s->robots[i];
+    if (out->walk_valid) {
+        const sim_walk_t *w = &s->p.walk;
+        r->walk.vx_mm_s = (int32_t)clampd(out->walk.vx_mm_s, -w->back_mm_s, w->fwd_mm_s);
+        r->walk.vy_mm_s = (int32_t)clampd(out->walk.vy_mm_s, -w->side_mm_s, w->side_mm_s);
+        const double tb = w->turn_deg_s * 65536.0 / 360.0;
+        r->walk.turn_bam_s = (int32_t)clampd(out->walk.turn_bam_s, -tb, tb);
+    }
+    if (out->head_valid) {
+        r->head_target.tilt_bam = (int32_t)clampd(out->head.tilt_bam, sim_deg_to_bam(-75), 0);
+        r->head_target.pan_bam = (int32_t)clampd(out->head.pan_bam, sim_deg_to_bam(-88), sim_deg_to_bam(88));
+        r->head_target.nod_bam = (int32_t)clampd(out->head.nod_bam, sim_deg_to_bam(-15), sim_deg_to_bam(45));
+    }
+    try_kick(s, i, out->kick);
+    hal_host_apply_radio(&r->hal, out);
+}
+
+static void sensors(sim_t *s)
+{
+    const double dt = HAL_SENSOR_PERIOD_US * 1e-6;
+    for (int i = 0; i < s->p.robot_count; i++) {
+        sim_robot_t *r = &s->robots[i];
+        phys_pose_t pp;
+        sim_robot_pose(s, i, &pp);
+        /* Accelerometer until host_sim/accel/ lands: gravity plus the body's acceleration,
+         * egocentric (x forward, y left, z up), from velocity differences. */
+        const double ax = (pp.vx_mm_s - r->last_v[0]) / dt, ay = (pp.vy_mm_s - r->last_v[1]) / dt;
+        r->last_v[0] = pp.vx_mm_s;
+        r->last_v[1] = pp.vy_mm_s;
+        const double c = cos(pp.heading_rad), sn = sin(pp.heading_rad);
+        hal_sensor_frame_t f;
+        memset(&f, 0, sizeof f);
+        f.t_us = s->t_us;
+        f.accel_mm_s2[0] = (int32_t)lround(clampd(c * ax + sn * ay, -1e8, 1e8));
+        f.accel_mm_s2[1] = (int32_t)lround(clampd(-sn * ax + c * ay, -1e8, 1e8));
+        f.accel_mm_s2[2] = 9807;
+        f.head.tilt_bam = sim_deg_to_bam(r->head[0] / DEG);
+        f.head.pan_bam = sim_deg_to_bam(r->head[1] / DEG);
+        f.head.nod_bam = sim_deg_to_bam(r->head[2] / DEG);
+        hal_host_set_time(&r->hal, s->t_us);
+        hal_commands_t out;
+        hal_commands_clear(&out);
+        if (!r->scripted) {
+            robot_on_sensors(&r->fw, &f, &out);
+            apply(s, i, &out);
+        }
+    }
+}
+
+static void cam_body_of(const sim_t *s, int i, simcam_body_t *b)
+{
+    const sim_robot_t *r = &s->robots[i];
+    phys_pose_t pp;
+    sim_robot_pose(s, i, &pp);
+    b->x_mm = pp.x_mm;
+    b->y_mm = pp.y_mm;
+    b->heading_rad = pp.heading_rad;
+    b->body_h_mm = s->p.walk.body_h_mm;
+    b->pitch_rad = s->p.walk.pitch_deg * DEG;
+    b->tilt_rad = r->head[0];
+    b->pan_rad = r->head[1];
+    b->nod_rad = r->head[2];
+}
+
+static void cameras(sim_t *s)
+{
+    phys_pose_t bp;
+    sim_ball(s, &bp);
+    s->scene.ball_x_mm = bp.x_mm;
+    s->scene.ball_y_mm = bp.y_mm;
+    for (int i = 0; i < s->p.robot_count; i++) {
+        phys_pose_t pp;
+        sim_robot_pose(s, i, &pp);
+        s->scene.robots[i] = (render_robot_t){pp.x_mm, pp.y_mm, pp.heading_rad, s->robots[i].team, 1};
+    }
+    for (int i = 0; i < s->p.robot_count; i++) {
+        sim_robot_t *r = &s->robots[i];
+        hal_camera_frame_t f;
+        memset(&f, 0, sizeof f);
+        if (s->render != NULL) {
+            simcam_body_t b;
+            cam_body_of(s, i, &b);
+            simcam_pose_t cp;
+            simcam_chain(&b, RENDER_W, RENDER_H, &cp);
+            /* Image motion: pan turns the picture sideways, tilt and nod up and down. */
+            const double rate[2] = {r->head_rate[1] + sim_bam_to_rad(r->walk.turn_bam_s),
+                                    r->head_rate[0] + r->head_rate[2]};
+            const double t0 = wall_s();
+            render_frame(s->render, &s->scene, i, &cp, rate,
+                         s->p.seed * 1000003u + (uint64_t)i * 7919u + r->frame_index, &s->images[i]);
+            s->render_s += wall_s() - t0;
+            f.y = s->images[i].y;
+            f.u = s->images[i].u;
+            f.v = s->images[i].v;
+        }
+        f.width = RENDER_W;
+        f.height = RENDER_H;
+        f.stride = RENDER_W;
+        f.frame_index = r->frame_index++;
+        f.t_us = s->t_us;
+        f.head.tilt_bam = sim_deg_to_bam(r->head[0] / DEG);
+        f.head.pan_bam = sim_deg_to_bam(r->head[1] / DEG);
+        f.head.nod_bam = sim_deg_to_bam(r->head[2] / DEG);
+        f.body_height_mm = (int32_t)lround(s->p.walk.body_h_mm); /* body centre (vision/cam.h) */
+        f.body_pitch_bam = sim_deg_to_bam(s->p.walk.pitch_deg);
+        hal_host_set_time(&r->hal, s->t_us);
+        hal_commands_t out;
+        hal_commands_clear(&out);
+        if (!r->scripted) {
+            const double t0 = wall_s();
+            robot_on_camera(&r->fw, &f, &out);
+            s->fw_s += wall_s() - t0;
+            apply(s, i, &out);
+        }
+    }
+}
+
+static void radio(sim_t *s)
+{
+    for (int i = 0; i < s->p.robot_count; i++) {
+        hal_radio_packet_t pkt;
+        while (hal_host_radio_pop(&s->robots[i].hal, &pkt)) {
+            for (int k = 0; k < s->p.robot_count; k++) {
+                if (k != i && s->robots[k].team == s->robots[i].team) {
+                    robot_on_radio(&s->robots[k].fw, &pkt);
+                }
+            }
+        }
+    }
+}
+
+static void move_head(sim_robot_t *r, double max_step, double dt)
+{
+    const double tgt[3] = {sim_bam_to_rad(r->head_target.tilt_bam), sim_bam_to_rad(r->head_target.pan_bam),
+                           sim_bam_to_rad(r->head_target.nod_bam)};
+    for (int k = 0; k < 3; k++) {
+        const double d = clampd(tgt[k] - r->head[k], -max_step, max_step);
+        r->head[k] += d;
+        r->head_rate[k] = d / dt;
+    }
+}
+
+static void check_goal(sim_t *s)
+{
+    phys_pose_t bp;
+    sim_ball(s, &bp);
+    const field_t *f = s->p.field;
+    const double l2 = f->length_mm / 2.0;
+    if (fabs(bp.x_mm) < l2 + f->ball_radius_mm) {
+        return;
+    }
+    /* Past the goal line by a whole ball: a goal for the team attacking that end. */
+    const int end = bp.x_mm > 0 ? 1 : -1;
+    const int scorer = end == s->p.red_attacks_x ? ROBOT_TEAM_RED : ROBOT_TEAM_BLUE;
+    s->score[scorer]++;
+    if (s->telem != NULL) {
+        telem_score(s->telem, s->t_us, s->score[0], s->score[1]);
+    }
+    place_all(s);
+}
+
+void sim_step(sim_t *s)
+{
+    const double dt = (double)s->p.dt_us * 1e-6;
+    if (s->t_us >= s->next_sensor_us) {
+        s->next_sensor_us += HAL_SENSOR_PERIOD_US;
+        sensors(s);
+    }
+    if (s->t_us >= s->next_cam_us) {
+        s->cam_frames++;
+        s->next_cam_us = (int64_t)s->cam_frames * HAL_CAM_PERIOD_US + s->cam_frames / 3;
+        cameras(s);
+    }
+    radio(s);
+    for (int i = 0; i < s->p.robot_count; i++) {
+        sim_robot_t *r = &s->robots[i];
+        if (r->scripted) {
+            hal_commands_t out;
+            hal_commands_clear(&out);
+            out.walk_valid = true;
+            out.walk = r->script_walk;
+            out.kick = r->script_kick;
+            r->script_kick = HAL_KICK_NONE;
+            apply(s, i, &out);
+        }
+        const bool kicking = s->t_us < r->kick_until_us;
+        const double vx = kicking ? 0 : r->walk.vx_mm_s, vy = kicking ? 0 : r->walk.vy_mm_s;
+        const double w = kicking ? 0 : sim_bam_to_rad(r->walk.turn_bam_s);
+        phys_robot_command(s->phys, r->body, vx, vy, w);
+        /* What the firmware's odometry believes: its own commands, integrated (DESIGN.md). */
+        const double c = cos(r->odo[2]), sn = sin(r->odo[2]);
+        r->odo[0] += (c * vx - sn * vy) * dt;
+        r->odo[1] += (sn * vx + c * vy) * dt;
+        r->odo[2] = wrap_pi(r->odo[2] + w * dt);
+        move_head(r, s->p.walk.head_deg_s * DEG * dt, dt);
+    }
+    phys_step(s->phys, dt);
+    s->t_us += s->p.dt_us;
+    for (int i = 0; i < s->p.robot_count; i++) {
+        sim_robot_t *r = &s->robots[i];
+        phys_pose_t pp;
+        sim_robot_pose(s, i, &pp);
+        r->stats.distance_mm += hypot(pp.x_mm - r->last_x, pp.y_mm - r->last_y);
+        r->last_x = pp.x_mm;
+        r->last_y = pp.y_mm;
+        phys_contacts_t ct;
+        phys_robot_contacts(s->phys, r->body, &ct);
+        r->stats.robot_collisions = ct.robot_contacts;
+        r->stats.wall_collisions = ct.wall_contacts;
+    }
+    check_goal(s);
+    if (s->telem != NULL && s->t_us % 100000 == 0) {
+        for (int i = 0; i < s->p.robot_count; i++) {
+            phys_pose_t pp;
+            sim_robot_pose(s, i, &pp);
+            telem_robot(s->telem, s->t_us, &s->robots[i], &pp);
+            telem_command(s->telem, s->t_us, &s->robots[i]);
+        }
+        phys_pose_t bp;
+        sim_ball(s, &bp);
+        telem_ball(s->telem, s->t_us, &bp);
+        if (s->t_us % 1000000 == 0) {
+            telem_score(s->telem, s->t_us, s->score[0], s->score[1]);
+        }
+        telem_pump(s->telem);
+    }
+}

@@ -1,0 +1,151 @@
+/*
+ * sim.h - the simulated game: Box2D world (phys.h), eight robots each running the real
+ * firmware (robot_t) through its own hal_t, the synthetic cameras (render.h), kicks drawn from
+ * hidden per-kick distributions, goals and score, statistics.
+ *
+ * Time: a fixed physics step (sim_params_t.dt_us, default 1 ms); sensor frames every 8 ms,
+ * camera frames every 33333 us (on the first step at or after each due time), radio packets
+ * delivered to teammates on the next step. Everything random comes from seeded streams, so
+ * one scenario and seed give one run, byte for byte.
+ */
+#ifndef HOST_SIM_SIM_H
+#define HOST_SIM_SIM_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "field/field.h"
+#include "fix/fix.h"
+#include "hal.h"
+#include "host/hal_host.h"
+#include "phys.h"
+#include "render.h"
+#include "robot.h"
+
+#define SIM_MAX_ROBOTS 8
+#define SIM_TEAMS 2
+
+/* One kick's hidden effect: mean and spread of the ball's direction relative to the robot's
+ * heading (degrees, report convention: positive to the robot's RIGHT, Fig. 4(b)) and of the
+ * distance to where the ball stops; and the zone (robot frame, mm, x forward, y left) the
+ * ball must be in for the kick to touch it. */
+typedef struct {
+    double angle_deg, angle_sigma_deg;
+    double dist_mm, dist_sigma_mm;
+    double zone_x0, zone_x1, zone_y0, zone_y1;
+    double duration_s; /* the robot stands while kicking */
+} sim_kick_t;
+
+typedef struct {
+    double fwd_mm_s, back_mm_s, side_mm_s, turn_deg_s; /* speed limits */
+    double accel_mm_s2, alpha_deg_s2;                  /* acceleration limits */
+    double head_deg_s;                                 /* joint speed of the head */
+    double body_h_mm, pitch_deg;                       /* walk posture for the camera */
+} sim_walk_t;
+
+typedef struct {
+    uint8_t team;   /* ROBOT_TEAM_RED / ROBOT_TEAM_BLUE */
+    uint8_t number; /* 1..4, 1 = goalie */
+    double x_mm, y_mm, heading_deg;
+} sim_start_t;
+
+typedef struct {
+    uint64_t seed;
+    double duration_s;
+    int64_t dt_us;
+    const field_t *field;
+    int robot_count;
+    sim_start_t start[SIM_MAX_ROBOTS];
+    double ball_x_mm, ball_y_mm;
+    sim_walk_t walk;
+    phys_ball_params_t ball;
+    phys_robot_params_t body;
+    sim_kick_t kicks[HAL_KICK_COUNT];
+    render_params_t cam;
+    bool render;            /* cameras on (off for physics-only tests) */
+    int red_attacks_x;      /* +1: red attacks the +x (yellow) goal; -1: the cyan one */
+    const uint8_t *color_table; /* table file bytes every robot's vision loads (NULL: blind) */
+    size_t color_table_len;
+} sim_params_t;
+
+typedef struct {
+    double distance_mm;
+    uint32_t kicks_requested, kicks_made;
+    uint32_t robot_collisions, wall_collisions;
+} sim_stats_t;
+
+typedef struct {
+    int64_t t_us;
+    int robot;
+    hal_kick_t kick;
+    double from_x, from_y;    /* ball position at the kick */
+    double angle_rad;         /* drawn direction, world frame, CCW */
+    double dist_mm;           /* drawn distance */
+    double stop_x, stop_y;    /* where the ball must stop (open field) */
+} sim_kick_event_t;
+
+typedef struct sim_robot {
+    hal_t hal;
+    robot_t fw;
+    int body;                 /* phys index */
+    uint8_t team, number;
+    hal_walk_cmd_t walk;      /* last walk command (limited) */
+    hal_head_t head_target;
+    double head[3];           /* current tilt, pan, nod (rad) */
+    double head_rate[3];      /* rad/s */
+    int64_t kick_until_us;
+    double odo[3];            /* pose integrated from the robot's own commands (x, y, th) */
+    double last_x, last_y;
+    double last_v[2];         /* for the accelerometer: world velocity at the last sensor frame */
+    sim_stats_t stats;
+    bool scripted;            /* tests drive the robot directly, bypassing the firmware */
+    hal_walk_cmd_t script_walk;
+    hal_kick_t script_kick;
+    uint32_t frame_index;
+} sim_robot_t;
+
+typedef struct telem telem_t;
+
+typedef struct {
+    sim_params_t p;
+    phys_t *phys;
+    render_t *render;
+    render_image_t *images;   /* one per robot (when rendering) */
+    render_scene_t scene;
+    sim_robot_t robots[SIM_MAX_ROBOTS];
+    int64_t t_us;
+    int64_t next_sensor_us, next_cam_us;
+    uint32_t cam_frames;
+    fix_rng_t kick_rng;
+    int score[SIM_TEAMS];
+    sim_kick_event_t last_kick;
+    uint32_t kick_events;
+    telem_t *telem;           /* may be NULL */
+    double render_s;          /* wall-clock seconds spent rendering (for the summary) */
+    double fw_s;              /* wall-clock seconds in the firmware */
+} sim_t;
+
+/* The defaults: 2004 field, 4 against 4 at kick-off, Fig. 4(b) kicks, ERS-7 body. */
+void sim_default_params(sim_params_t *p);
+
+/* Returns 0 or -1 (bad parameters, out of memory); the message names what is wrong. */
+int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len);
+void sim_free(sim_t *s);
+
+/* One physics step (dt_us), with whatever sensor/camera/radio events fall due. */
+void sim_step(sim_t *s);
+
+/* True pose of robot i and of the ball. */
+void sim_robot_pose(const sim_t *s, int i, phys_pose_t *out);
+void sim_ball(const sim_t *s, phys_pose_t *out);
+
+/* Tests: drive robot i directly (walk command and kick requests), bypassing its firmware. */
+void sim_script(sim_t *s, int i, const hal_walk_cmd_t *walk, hal_kick_t kick);
+void sim_place_robot(sim_t *s, int i, double x_mm, double y_mm, double heading_rad);
+void sim_place_ball(sim_t *s, double x_mm, double y_mm, double vx_mm_s, double vy_mm_s);
+
+/* Degrees <-> binary angle units. */
+int32_t sim_deg_to_bam(double deg);
+double sim_bam_to_rad(int32_t bam);
+
+#endif /* HOST_SIM_SIM_H */

@@ -1,0 +1,140 @@
+/* telem.c - LCM telemetry and event logs; see telem.h. */
+#include "telem.h"
+
+#include <lcm/eventlog.h>
+#include <lcm/lcm.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmpack_ball_t.h"
+#include "cmpack_command_t.h"
+#include "cmpack_kick_t.h"
+#include "cmpack_robot_pose_t.h"
+#include "cmpack_score_t.h"
+#include "sim.h"
+
+struct telem {
+    lcm_t *lcm;
+    lcm_eventlog_t *log;
+    int64_t next_event;
+    uint64_t messages;
+    uint8_t buf[1024];
+};
+
+telem_t *telem_open(const char *url, const char *log_path, char *err, size_t err_len)
+{
+    telem_t *t = calloc(1, sizeof *t);
+    if (t == NULL) {
+        snprintf(err, err_len, "out of memory");
+        return NULL;
+    }
+    t->lcm = lcm_create(url != NULL ? url : "memq://");
+    if (t->lcm == NULL) {
+        snprintf(err, err_len, "cannot open LCM provider '%s'", url != NULL ? url : "memq://");
+        free(t);
+        return NULL;
+    }
+    if (log_path != NULL) {
+        t->log = lcm_eventlog_create(log_path, "w");
+        if (t->log == NULL) {
+            snprintf(err, err_len, "cannot write LCM log '%s'", log_path);
+            lcm_destroy(t->lcm);
+            free(t);
+            return NULL;
+        }
+    }
+    return t;
+}
+
+void telem_close(telem_t *t)
+{
+    if (t == NULL) {
+        return;
+    }
+    telem_pump(t);
+    if (t->log != NULL) {
+        lcm_eventlog_destroy(t->log);
+    }
+    lcm_destroy(t->lcm);
+    free(t);
+}
+
+/* Publishes an encoded message and logs it with the simulation clock as its timestamp, so
+ * the log depends only on the run, never on the wall clock. */
+static void emit(telem_t *t, const char *channel, int64_t t_us, int len)
+{
+    if (len <= 0) {
+        return;
+    }
+    lcm_publish(t->lcm, channel, t->buf, (unsigned int)len);
+    t->messages++;
+    if (t->log != NULL) {
+        lcm_eventlog_event_t ev;
+        memset(&ev, 0, sizeof ev);
+        ev.eventnum = t->next_event++;
+        ev.timestamp = t_us;
+        ev.channellen = (int32_t)strlen(channel);
+        ev.channel = (char *)(uintptr_t)channel;
+        ev.datalen = len;
+        ev.data = t->buf;
+        lcm_eventlog_write_event(t->log, &ev);
+    }
+}
+
+void telem_robot(telem_t *t, int64_t t_us, const struct sim_robot *r, const phys_pose_t *truth)
+{
+    cmpack_robot_pose_t m = {
+        .t_us = t_us, .team = (int8_t)r->team, .number = (int8_t)r->number,
+        .true_x_mm = truth->x_mm, .true_y_mm = truth->y_mm, .true_heading_rad = truth->heading_rad,
+        .belief_x_mm = r->odo[0], .belief_y_mm = r->odo[1], .belief_heading_rad = r->odo[2],
+        .belief_source = 1,
+    };
+    emit(t, "ROBOT_POSE", t_us, cmpack_robot_pose_t_encode(t->buf, 0, (int)sizeof t->buf, &m));
+}
+
+void telem_command(telem_t *t, int64_t t_us, const struct sim_robot *r)
+{
+    cmpack_command_t m = {
+        .t_us = t_us, .team = (int8_t)r->team, .number = (int8_t)r->number,
+        .vx_mm_s = r->walk.vx_mm_s, .vy_mm_s = r->walk.vy_mm_s, .turn_bam_s = r->walk.turn_bam_s,
+        .head_tilt_bam = r->head_target.tilt_bam, .head_pan_bam = r->head_target.pan_bam,
+        .head_nod_bam = r->head_target.nod_bam, .kicking = (int8_t)(t_us < r->kick_until_us),
+    };
+    emit(t, "COMMAND", t_us, cmpack_command_t_encode(t->buf, 0, (int)sizeof t->buf, &m));
+}
+
+void telem_ball(telem_t *t, int64_t t_us, const phys_pose_t *b)
+{
+    cmpack_ball_t m = {.t_us = t_us, .x_mm = b->x_mm, .y_mm = b->y_mm, .vx_mm_s = b->vx_mm_s,
+                       .vy_mm_s = b->vy_mm_s};
+    emit(t, "BALL", t_us, cmpack_ball_t_encode(t->buf, 0, (int)sizeof t->buf, &m));
+}
+
+void telem_score(telem_t *t, int64_t t_us, int red, int blue)
+{
+    cmpack_score_t m = {.t_us = t_us, .red = red, .blue = blue};
+    emit(t, "SCORE", t_us, cmpack_score_t_encode(t->buf, 0, (int)sizeof t->buf, &m));
+}
+
+void telem_kick(telem_t *t, int64_t t_us, int team, int number, int kick, double angle_rad,
+                double dist_mm, double stop_x, double stop_y)
+{
+    cmpack_kick_t m = {.t_us = t_us, .team = (int8_t)team, .number = (int8_t)number,
+                       .kick = (int8_t)kick, .angle_rad = angle_rad, .dist_mm = dist_mm,
+                       .stop_x_mm = stop_x, .stop_y_mm = stop_y};
+    emit(t, "KICK", t_us, cmpack_kick_t_encode(t->buf, 0, (int)sizeof t->buf, &m));
+}
+
+void telem_pump(telem_t *t)
+{
+    /* memq queues every message until someone handles the instance; nobody in this process
+     * subscribes, so handling just drops them. Other providers return at once. */
+    while (lcm_handle_timeout(t->lcm, 0) > 0) {
+    }
+}
+
+uint64_t telem_messages(const telem_t *t)
+{
+    return t->messages;
+}

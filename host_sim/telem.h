@@ -1,0 +1,33 @@
+/*
+ * telem.h - telemetry over LCM (types in host_sim/lcm/, C from lcm-gen in build/gen/lcm/):
+ * robot poses (true and believed), commands, ball, score, kicks. Publishes to an LCM URL
+ * (default memq://, in-process, no network) and optionally writes an LCM event log with the
+ * simulation's own clock as timestamps, so the same run gives the same log byte for byte and
+ * lcm-logplayer replays it.
+ */
+#ifndef HOST_SIM_TELEM_H
+#define HOST_SIM_TELEM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "phys.h"
+
+typedef struct telem telem_t;
+struct sim_robot;
+
+/* url NULL -> "memq://"; log_path NULL -> no log. Returns NULL and fills err on failure. */
+telem_t *telem_open(const char *url, const char *log_path, char *err, size_t err_len);
+void telem_close(telem_t *t);
+
+void telem_robot(telem_t *t, int64_t t_us, const struct sim_robot *r, const phys_pose_t *truth);
+void telem_command(telem_t *t, int64_t t_us, const struct sim_robot *r);
+void telem_ball(telem_t *t, int64_t t_us, const phys_pose_t *ball);
+void telem_score(telem_t *t, int64_t t_us, int red, int blue);
+void telem_kick(telem_t *t, int64_t t_us, int team, int number, int kick, double angle_rad,
+                double dist_mm, double stop_x, double stop_y);
+/* Drains the provider's queue (memq keeps what nobody handled). */
+void telem_pump(telem_t *t);
+uint64_t telem_messages(const telem_t *t);
+
+#endif /* HOST_SIM_TELEM_H */
