@@ -1,0 +1,121 @@
+/*
+ * comm.h - the team message (report section 3: own pose, best ball, 3 newest opponent
+ * sightings, to every teammate at 8 Hz), encoded with the LCM type team_msg.lcm.
+ *
+ * Needs:    own team and number (params); the packet bytes and the receiver's clock.
+ * Provides: comm_encode (fills team, sender, seq; checks ranges), comm_decode (validates and
+ *           returns the message or drops it with a reason, counted in comm_t.dropped[]).
+ * Params:   comm_params_t (team 0/1, number 1..COMM_TEAM_SIZE).
+ *
+ * A packet is dropped (and nothing else changes but the counter) when it is
+ *   COMM_DROP_LENGTH       shorter or longer than one encoded team_msg (truncated, trailing bytes)
+ *   COMM_DROP_FINGERPRINT  another LCM type (or a different version of this one)
+ *   COMM_DROP_TEAM         from the other team
+ *   COMM_DROP_SENDER       sender number outside 1..COMM_TEAM_SIZE
+ *   COMM_DROP_ECHO         our own packet coming back
+ *   COMM_DROP_RANGE        a value outside its range (positions beyond COMM_POS_LIMIT_MM,
+ *                          covariances not positive definite or above COMM_VAR_MAX_MM2,
+ *                          flags not 0/1, counts above 3, ages out of range)
+ *   COMM_DROP_TIME         |t_us - now_us| > COMM_MAX_SKEW_US (clocks are game-synchronised:
+ *                          the simulator shares one clock; on the field the game controller)
+ *   COMM_DROP_STALE        not newer than the last accepted packet of that sender (a
+ *                          duplicate or a reordered older packet).
+ */
+#ifndef CMPACK_COMM_H
+#define CMPACK_COMM_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "fix/fix.h"
+
+#define COMM_TEAM_SIZE 4
+#define COMM_OPP_COUNT 3
+#define COMM_MAX_SKEW_US 2000000
+#define COMM_POS_LIMIT_MM 5000      /* field 4.2 x 2.7 m: generous for global x, y */
+#define COMM_VAR_MAX_MM2 (1 << 26)  /* (8.2 m)^2 */
+#define COMM_VAR_HEADING_MAX_BAM2 (1 << 30)
+#define COMM_VEL_LIMIT_MM_S 10000
+#define COMM_BALL_AGE_MAX_MS 60000
+#define COMM_OPP_AGE_MAX_MS 4000
+#define COMM_MAX_BYTES 128          /* one encoded team_msg is COMM_MSG_BYTES <= this */
+
+typedef enum {
+    COMM_OK = 0,
+    COMM_ERR_ARG, /* null pointer, bad parameter, value out of range on encode, short buffer */
+    COMM_DROP_LENGTH,
+    COMM_DROP_FINGERPRINT,
+    COMM_DROP_TEAM,
+    COMM_DROP_SENDER,
+    COMM_DROP_ECHO,
+    COMM_DROP_RANGE,
+    COMM_DROP_TIME,
+    COMM_DROP_STALE,
+    COMM_STATUS_COUNT
+} comm_status_t;
+
+typedef struct {
+    int32_t x_mm, y_mm;
+    bam_t heading_bam;
+    int32_t var_xx_mm2, var_xy_mm2, var_yy_mm2;
+    int32_t var_heading_bam2;
+} comm_pose_t;
+
+typedef struct {
+    bool valid;
+    int32_t x_mm, y_mm;
+    int32_t vx_mm_s, vy_mm_s;
+    int32_t var_xx_mm2, var_xy_mm2, var_yy_mm2;
+    int32_t age_ms;
+} comm_ball_t;
+
+typedef struct {
+    int32_t x_mm, y_mm;
+    int32_t age_ms;
+} comm_opp_t;
+
+typedef struct {
+    uint8_t team;
+    uint8_t sender;
+    uint32_t seq;
+    int64_t t_us;
+    comm_pose_t pose;
+    comm_ball_t ball;
+    uint8_t opp_count;
+    comm_opp_t opp[COMM_OPP_COUNT]; /* newest first */
+} comm_msg_t;
+
+typedef struct {
+    uint8_t team;   /* 0 red, 1 blue */
+    uint8_t number; /* 1..COMM_TEAM_SIZE */
+} comm_params_t;
+
+typedef struct {
+    comm_params_t params;
+    uint32_t next_seq;
+    bool heard[COMM_TEAM_SIZE + 1];
+    int64_t last_t_us[COMM_TEAM_SIZE + 1];
+    uint32_t sent;
+    uint32_t received;
+    uint32_t dropped[COMM_STATUS_COUNT]; /* indexed by the COMM_DROP_* reason */
+} comm_t;
+
+comm_status_t comm_init(comm_t *comm, const comm_params_t *params);
+
+/* The fixed size of one encoded message. */
+size_t comm_msg_bytes(void);
+
+/* Encodes msg (its team, sender and seq are replaced by ours) into buf[0..cap). */
+comm_status_t comm_encode(comm_t *comm, const comm_msg_t *msg, uint8_t *buf, size_t cap,
+                          size_t *len);
+
+/* Decodes and validates; COMM_OK fills *out and marks the sender heard. Otherwise *out is
+ * zeroed, the reason is returned and counted. */
+comm_status_t comm_decode(comm_t *comm, const uint8_t *buf, size_t len, int64_t now_us,
+                          comm_msg_t *out);
+
+/* The range check comm_decode applies (team/sender excluded), for encoders and tests. */
+bool comm_msg_in_range(const comm_msg_t *msg);
+
+#endif /* CMPACK_COMM_H */

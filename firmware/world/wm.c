@@ -1,0 +1,303 @@
+/* wm.c - the composed world model; see wm.h. */
+#include "world/wm.h"
+
+#include <string.h>
+
+/* 65536 / (2 pi): bam per radian, for arc = range * sigma_bam / WM_BAM_PER_RAD. */
+#define WM_BAM_PER_RAD 10430
+
+void wm_params_default(wm_params_t *params)
+{
+    memset(params, 0, sizeof(*params));
+    mht_params_default(&params->own);
+    mht_params_default(&params->team);
+    btraj_params_default(&params->traj);
+    params->comm.team = 0;
+    params->comm.number = 1;
+}
+
+wm_status_t wm_init(wm_t *wm, const wm_params_t *params)
+{
+    if (wm == NULL || params == NULL) {
+        return WM_ERR_ARG;
+    }
+    memset(wm, 0, sizeof(*wm));
+    if (mht_init(&wm->own, &params->own) != MHT_OK || mht_init(&wm->team, &params->team) != MHT_OK ||
+        btraj_init(&wm->traj, &params->traj) != BTRAJ_OK ||
+        comm_init(&wm->comm, &params->comm) != COMM_OK) {
+        memset(wm, 0, sizeof(*wm));
+        return WM_ERR_ARG;
+    }
+    opp_init(&wm->opp);
+    wm->params = *params;
+    wm->pose.var_xx_mm2 = 1;
+    wm->pose.var_yy_mm2 = 1;
+    return WM_OK;
+}
+
+static bool wm_pose_valid(const wm_pose_t *p)
+{
+    return p->x_mm >= -COMM_POS_LIMIT_MM && p->x_mm <= COMM_POS_LIMIT_MM &&
+           p->y_mm >= -COMM_POS_LIMIT_MM && p->y_mm <= COMM_POS_LIMIT_MM && p->var_xx_mm2 >= 1 &&
+           p->var_yy_mm2 >= 1 && p->var_xx_mm2 <= COMM_VAR_MAX_MM2 &&
+           p->var_yy_mm2 <= COMM_VAR_MAX_MM2 &&
+           (int64_t)p->var_xx_mm2 * p->var_yy_mm2 > (int64_t)p->var_xy_mm2 * p->var_xy_mm2 &&
+           p->var_heading_bam2 >= 0 && p->var_heading_bam2 <= COMM_VAR_HEADING_MAX_BAM2;
+}
+
+/* ego -> global point: pose + Rot(h) p */
+static void wm_to_global(const wm_pose_t *pose, int32_t ex, int32_t ey, int32_t *gx, int32_t *gy)
+{
+    q16_t s, c;
+    fix_sincos(pose->heading_bam, &s, &c);
+    *gx = fix_add_sat(pose->x_mm, fix_sat32(fix_round_shift64((int64_t)c * ex - (int64_t)s * ey, 16)));
+    *gy = fix_add_sat(pose->y_mm, fix_sat32(fix_round_shift64((int64_t)s * ex + (int64_t)c * ey, 16)));
+}
+
+static void wm_to_ego(const wm_pose_t *pose, int32_t gx, int32_t gy, int32_t *ex, int32_t *ey)
+{
+    q16_t s, c;
+    fix_sincos(pose->heading_bam, &s, &c);
+    int64_t dx = (int64_t)gx - pose->x_mm, dy = (int64_t)gy - pose->y_mm;
+    *ex = fix_sat32(fix_round_shift64(c * dx + s * dy, 16));
+    *ey = fix_sat32(fix_round_shift64(-s * dx + c * dy, 16));
+}
+
+/* The own best filter in the global frame (wm.h: covariance terms). */
+static void wm_own_global(const wm_t *wm, const mht_out_t *o, wm_ball_t *b)
+{
+    const wm_pose_t *p = &wm->pose;
+    memset(b, 0, sizeof(*b));
+    b->source = WM_BALL_OWN;
+    b->ego_x_mm = o->x_mm;
+    b->ego_y_mm = o->y_mm;
+    wm_to_global(p, o->x_mm, o->y_mm, &b->x_mm, &b->y_mm);
+    q16_t s, c;
+    fix_sincos(p->heading_bam, &s, &c);
+    b->vx_mm_s = fix_sat32(fix_round_shift64((int64_t)c * o->vx_mm_s - (int64_t)s * o->vy_mm_s, 16));
+    b->vy_mm_s = fix_sat32(fix_round_shift64((int64_t)s * o->vx_mm_s + (int64_t)c * o->vy_mm_s, 16));
+    fix_m2i_t rot = {{{c, -s}, {s, c}}};
+    fix_m2i_t P = {{{o->var_xx_mm2, o->var_xy_mm2}, {o->var_xy_mm2, o->var_yy_mm2}}}, G;
+    fix_m2i_sandwich_q(&rot, &P, 16, &G);
+    int32_t range = fix_hypot(o->x_mm, o->y_mm);
+    int32_t sig_h = (int32_t)fix_isqrt32((uint32_t)p->var_heading_bam2);
+    int32_t arc = fix_muldiv(range, sig_h, WM_BAM_PER_RAD);
+    int64_t arc2 = (int64_t)arc * arc;
+    int32_t sym = (int32_t)fix_round_shift64((int64_t)G.m[0][1] + G.m[1][0], 1);
+    b->var_xx_mm2 = fix_sat32((int64_t)G.m[0][0] + p->var_xx_mm2 + arc2);
+    b->var_xy_mm2 = fix_sat32((int64_t)sym + p->var_xy_mm2);
+    b->var_yy_mm2 = fix_sat32((int64_t)G.m[1][1] + p->var_yy_mm2 + arc2);
+    b->last_seen_us = o->last_update_us;
+}
+
+static int64_t wm_trace(const wm_ball_t *b)
+{
+    return (int64_t)b->var_xx_mm2 + b->var_yy_mm2;
+}
+
+static void wm_choose(const wm_t *wm, const mht_out_t *own, const mht_out_t *team, wm_ball_t *b)
+{
+    wm_ball_t o, t;
+    memset(b, 0, sizeof(*b));
+    bool have_o = own->valid, have_t = team->valid;
+    if (have_o) {
+        wm_own_global(wm, own, &o);
+    }
+    if (have_t) {
+        memset(&t, 0, sizeof t);
+        t.source = WM_BALL_TEAM;
+        t.x_mm = team->x_mm;
+        t.y_mm = team->y_mm;
+        t.vx_mm_s = team->vx_mm_s;
+        t.vy_mm_s = team->vy_mm_s;
+        t.var_xx_mm2 = team->var_xx_mm2;
+        t.var_xy_mm2 = team->var_xy_mm2;
+        t.var_yy_mm2 = team->var_yy_mm2;
+        t.last_seen_us = team->last_update_us;
+        wm_to_ego(&wm->pose, t.x_mm, t.y_mm, &t.ego_x_mm, &t.ego_y_mm);
+    }
+    if (have_o && (!have_t || wm_trace(&o) <= wm_trace(&t))) {
+        *b = o;
+    } else if (have_t) {
+        *b = t;
+    }
+}
+
+wm_status_t wm_update(wm_t *wm, const wm_in_t *in, wm_out_t *out)
+{
+    if (wm == NULL || in == NULL || out == NULL || !wm_pose_valid(&in->pose) ||
+        in->opp_count > WM_MAX_OPP_READINGS) {
+        return WM_ERR_ARG;
+    }
+    if (in->t_us < wm->t_us) {
+        return WM_ERR_TIME;
+    }
+    mht_in_t own_in;
+    memset(&own_in, 0, sizeof own_in);
+    own_in.t_us = in->t_us;
+    own_in.motion = in->motion;
+    own_in.reading_count = in->ball_count;
+    if (in->ball_count > MHT_MAX_READINGS) {
+        return WM_ERR_ARG;
+    }
+    memcpy(own_in.readings, in->balls, sizeof own_in.readings);
+    wm_out_t res;
+    memset(&res, 0, sizeof res);
+    mht_status_t st = mht_step(&wm->own, &own_in, &res.own);
+    if (st != MHT_OK) {
+        return st == MHT_ERR_TIME ? WM_ERR_TIME : WM_ERR_ARG;
+    }
+    mht_in_t team_in;
+    memset(&team_in, 0, sizeof team_in);
+    team_in.t_us = in->t_us > wm->team.t_us ? in->t_us : wm->team.t_us;
+    (void)mht_step(&wm->team, &team_in, &res.team);
+    wm->pose = in->pose;
+    wm->t_us = in->t_us;
+
+    for (uint8_t i = 0; i < in->opp_count; i++) {
+        opp_sighting_t s;
+        wm_to_global(&wm->pose, in->opps[i].x_mm, in->opps[i].y_mm, &s.x_mm, &s.y_mm);
+        s.t_us = in->t_us;
+        s.source = OPP_SOURCE_OWN;
+        (void)opp_add(&wm->opp, &s, in->t_us);
+    }
+    opp_expire(&wm->opp, in->t_us);
+
+    wm_choose(wm, &res.own, &res.team, &res.ball);
+    if (res.own.valid && res.own.last_update_us == in->t_us && in->ball_count > 0) {
+        wm_ball_t g;
+        wm_own_global(wm, &res.own, &g);
+        btraj_entry_t e = {in->t_us, g.x_mm, g.y_mm,
+                           fix_max(1, (int32_t)fix_isqrt64((uint64_t)(wm_trace(&g) / 2)))};
+        if (e.sigma_mm > BTRAJ_SIGMA_MAX_MM) {
+            e.sigma_mm = BTRAJ_SIGMA_MAX_MM;
+        }
+        (void)btraj_add(&wm->traj, &e);
+    }
+    (void)btraj_estimate(&wm->traj, &res.traj);
+    wm->last = res;
+    *out = res;
+    return WM_OK;
+}
+
+void wm_ball(const wm_t *wm, wm_ball_t *ball)
+{
+    *ball = wm->last.ball;
+}
+
+size_t wm_opponents_in_rect(const wm_t *wm, const opp_rect_t *rect, opp_sighting_t *hits,
+                            size_t max_hits)
+{
+    return opp_query_rect(&wm->opp, rect, wm->t_us, hits, max_hits);
+}
+
+comm_status_t wm_on_packet(wm_t *wm, const uint8_t *buf, size_t len, int64_t now_us)
+{
+    if (wm == NULL) {
+        return COMM_ERR_ARG;
+    }
+    comm_msg_t m;
+    comm_status_t st = comm_decode(&wm->comm, buf, len, now_us, &m);
+    if (st != COMM_OK) {
+        return st;
+    }
+    wm_mate_t *mate = &wm->mates[m.sender];
+    int64_t seen = m.t_us - (int64_t)m.ball.age_ms * 1000;
+    bool fresh = m.ball.valid && (!mate->known || seen != mate->ball_seen_us);
+    mate->known = true;
+    mate->t_us = m.t_us;
+    mate->pose = m.pose;
+    if (m.ball.valid) {
+        mate->ball_seen_us = seen;
+    }
+    if (fresh) {
+        mht_in_t in;
+        memset(&in, 0, sizeof in);
+        in.t_us = now_us > wm->team.t_us ? now_us : wm->team.t_us;
+        in.reading_count = 1;
+        in.readings[0].x_mm = m.ball.x_mm;
+        in.readings[0].y_mm = m.ball.y_mm;
+        in.readings[0].var_xx_mm2 = m.ball.var_xx_mm2;
+        in.readings[0].var_xy_mm2 = m.ball.var_xy_mm2;
+        in.readings[0].var_yy_mm2 = m.ball.var_yy_mm2;
+        mht_out_t o;
+        (void)mht_step(&wm->team, &in, &o);
+        wm->last.team = o;
+        wm_choose(wm, &wm->last.own, &o, &wm->last.ball);
+    }
+    int64_t t_ref = now_us > wm->t_us ? now_us : wm->t_us;
+    for (uint8_t i = 0; i < m.opp_count; i++) {
+        opp_sighting_t s;
+        s.x_mm = m.opp[i].x_mm;
+        s.y_mm = m.opp[i].y_mm;
+        s.t_us = m.t_us - (int64_t)m.opp[i].age_ms * 1000;
+        if (s.t_us > t_ref) {
+            s.t_us = t_ref; /* a clock slightly ahead of ours: seen "now" */
+        }
+        s.source = m.sender;
+        (void)opp_add(&wm->opp, &s, t_ref);
+    }
+    return COMM_OK;
+}
+
+static int32_t wm_clamp_pos(int32_t v)
+{
+    return fix_clamp(v, -COMM_POS_LIMIT_MM, COMM_POS_LIMIT_MM);
+}
+
+static void wm_clamp_cov(int32_t *xx, int32_t *xy, int32_t *yy)
+{
+    *xx = fix_clamp(*xx, 1, COMM_VAR_MAX_MM2);
+    *yy = fix_clamp(*yy, 1, COMM_VAR_MAX_MM2);
+    /* keep |xy| < sqrt(xx yy) after clamping (positive definite on the wire) */
+    int32_t lim = (int32_t)fix_isqrt64((uint64_t)((int64_t)*xx * *yy)) - 1;
+    *xy = fix_clamp(*xy, -fix_max(lim, 0), fix_max(lim, 0));
+    if ((int64_t)*xx * *yy - (int64_t)*xy * *xy <= 0) {
+        *xy = 0;
+    }
+}
+
+comm_status_t wm_make_packet(wm_t *wm, int64_t now_us, uint8_t *buf, size_t cap, size_t *len)
+{
+    if (wm == NULL) {
+        return COMM_ERR_ARG;
+    }
+    comm_msg_t m;
+    memset(&m, 0, sizeof m);
+    m.t_us = now_us;
+    m.pose.x_mm = wm_clamp_pos(wm->pose.x_mm);
+    m.pose.y_mm = wm_clamp_pos(wm->pose.y_mm);
+    m.pose.heading_bam = fix_bam_wrap(wm->pose.heading_bam);
+    m.pose.var_xx_mm2 = wm->pose.var_xx_mm2;
+    m.pose.var_xy_mm2 = wm->pose.var_xy_mm2;
+    m.pose.var_yy_mm2 = wm->pose.var_yy_mm2;
+    wm_clamp_cov(&m.pose.var_xx_mm2, &m.pose.var_xy_mm2, &m.pose.var_yy_mm2);
+    m.pose.var_heading_bam2 = fix_clamp(wm->pose.var_heading_bam2, 0, COMM_VAR_HEADING_MAX_BAM2);
+    mht_out_t own;
+    mht_best(&wm->own, &own);
+    if (own.valid) {
+        wm_ball_t g;
+        wm_own_global(wm, &own, &g);
+        m.ball.valid = true;
+        m.ball.x_mm = wm_clamp_pos(g.x_mm);
+        m.ball.y_mm = wm_clamp_pos(g.y_mm);
+        m.ball.vx_mm_s = fix_clamp(g.vx_mm_s, -COMM_VEL_LIMIT_MM_S, COMM_VEL_LIMIT_MM_S);
+        m.ball.vy_mm_s = fix_clamp(g.vy_mm_s, -COMM_VEL_LIMIT_MM_S, COMM_VEL_LIMIT_MM_S);
+        m.ball.var_xx_mm2 = g.var_xx_mm2;
+        m.ball.var_xy_mm2 = g.var_xy_mm2;
+        m.ball.var_yy_mm2 = g.var_yy_mm2;
+        wm_clamp_cov(&m.ball.var_xx_mm2, &m.ball.var_xy_mm2, &m.ball.var_yy_mm2);
+        int64_t age = (now_us - own.last_update_us) / 1000;
+        m.ball.age_ms = (int32_t)(age < 0 ? 0 : (age > COMM_BALL_AGE_MAX_MS ? COMM_BALL_AGE_MAX_MS : age));
+    }
+    opp_sighting_t recent[COMM_OPP_COUNT];
+    size_t n = opp_recent(&wm->opp, OPP_SOURCE_OWN, now_us, recent, COMM_OPP_COUNT);
+    m.opp_count = (uint8_t)n;
+    for (size_t i = 0; i < n; i++) {
+        m.opp[i].x_mm = wm_clamp_pos(recent[i].x_mm);
+        m.opp[i].y_mm = wm_clamp_pos(recent[i].y_mm);
+        int64_t age = (now_us - recent[i].t_us) / 1000;
+        m.opp[i].age_ms = (int32_t)(age < 0 ? 0 : (age > COMM_OPP_AGE_MAX_MS ? COMM_OPP_AGE_MAX_MS : age));
+    }
+    return comm_encode(&wm->comm, &m, buf, cap, len);
+}

@@ -1,0 +1,221 @@
+/* test_wm.c - the composed world model: frames worked out by hand, the teammates' ball through
+ * packets (with a lossy, delayed in-test channel), the least-uncertain choice, opponents. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "world/wm.h"
+
+static void init(wm_t *wm, uint8_t number)
+{
+    wm_params_t p;
+    wm_params_default(&p);
+    p.comm.team = 1;
+    p.comm.number = number;
+    assert_int_equal(wm_init(wm, &p), WM_OK);
+}
+
+static wm_in_t frame(int64_t t, int32_t px, int32_t py, bam_t h)
+{
+    wm_in_t in;
+    memset(&in, 0, sizeof in);
+    in.t_us = t;
+    in.pose.x_mm = px;
+    in.pose.y_mm = py;
+    in.pose.heading_bam = h;
+    in.pose.var_xx_mm2 = 400;
+    in.pose.var_yy_mm2 = 400;
+    in.pose.var_heading_bam2 = 0;
+    return in;
+}
+
+/* Pose (1000, 500) facing +y (90 deg): a ball 300 mm ahead is at global (1000, 800); the
+ * global covariance is the rotated own one (xx and yy swap) plus the pose's. */
+static void test_own_ball_in_global_frame(void **state)
+{
+    (void)state;
+    static wm_t wm;
+    init(&wm, 2);
+    wm_in_t in = frame(0, 1000, 500, 16384);
+    in.ball_count = 1;
+    mht_reading_t z = {300, 0, 100, 0, 2500};
+    in.balls[0] = z;
+    wm_out_t out;
+    assert_int_equal(wm_update(&wm, &in, &out), WM_OK);
+    assert_int_equal(out.ball.source, WM_BALL_OWN);
+    assert_true(abs(out.ball.x_mm - 1000) <= 1);
+    assert_true(abs(out.ball.y_mm - 800) <= 1);
+    assert_true(abs(out.ball.var_xx_mm2 - (2500 + 400)) <= 2);
+    assert_true(abs(out.ball.var_yy_mm2 - (100 + 400)) <= 2);
+    assert_int_equal(out.ball.ego_x_mm, 300);
+}
+
+/* Robot 2 sees the ball, robot 3 never does. Packets at 8 Hz over a channel that loses 30 % and
+ * delays 200 ms: robot 3 knows where the ball is from its teammate. */
+static void test_teammate_ball_through_lossy_channel(void **state)
+{
+    (void)state;
+    static wm_t a, b;
+    init(&a, 2);
+    init(&b, 3);
+    uint64_t rng = 12345;
+    struct { int64_t at; size_t len; uint8_t data[COMM_MAX_BYTES]; } q[16];
+    int qn = 0;
+    int known = 0, checked = 0;
+    double worst = 0;
+    for (int k = 0; k < 300; k++) { /* 10 s at 30 Hz */
+        int64_t t = (int64_t)k * 33333;
+        double bx = 500 + 800 * sin(k * 0.01), by = -300 + 400 * cos(k * 0.007);
+        wm_in_t ia = frame(t, -1000, 0, 0); /* a at (-1000, 0) facing +x */
+        ia.ball_count = 1;
+        mht_reading_t z = {(int32_t)lround(bx + 1000), (int32_t)lround(by), 900, 0, 900};
+        ia.balls[0] = z;
+        wm_out_t oa, ob;
+        assert_int_equal(wm_update(&a, &ia, &oa), WM_OK);
+        if (k % 4 == 0) { /* 7.5 Hz with 33 ms frames: near the report's 8 Hz */
+            rng = rng * 6364136223846793005ull + 1442695040888963407ull;
+            uint8_t buf[COMM_MAX_BYTES];
+            size_t len;
+            assert_int_equal(wm_make_packet(&a, t, buf, sizeof buf, &len), COMM_OK);
+            if ((rng >> 33) % 100 >= 30 && qn < 16) { /* 30 % loss */
+                q[qn].at = t + 200000;
+                q[qn].len = len;
+                memcpy(q[qn].data, buf, len);
+                qn++;
+            }
+        }
+        for (int i = 0; i < qn;) { /* deliver what is due */
+            if (q[i].at <= t) {
+                assert_int_equal(wm_on_packet(&b, q[i].data, q[i].len, t), COMM_OK);
+                q[i] = q[--qn];
+            } else {
+                i++;
+            }
+        }
+        wm_in_t ib = frame(t, 1500, 500, 32768); /* b elsewhere, facing -x, no ball seen */
+        assert_int_equal(wm_update(&b, &ib, &ob), WM_OK);
+        if (k > 30) {
+            checked++;
+            if (ob.ball.source == WM_BALL_TEAM) {
+                known++;
+                /* the estimate lags the truth by the delay at most: ball speed <= 0.3 m/s */
+                double err = hypot(ob.ball.x_mm - bx, ob.ball.y_mm - by);
+                worst = fmax(worst, err);
+                /* and in b's own frame (facing -x from (1500, 500)) */
+                assert_true(abs(ob.ball.ego_x_mm - (1500 - ob.ball.x_mm)) <= 2);
+            }
+        }
+    }
+    print_message("teammate ball: known %d of %d frames, worst error %.0f mm\n", known, checked,
+                  worst);
+    assert_int_equal(known, checked);
+    assert_true(worst < 200);
+}
+
+/* Own estimate and a teammate's: the model answers with the less uncertain one. */
+static void test_least_uncertain_wins(void **state)
+{
+    (void)state;
+    static wm_t a, b;
+    init(&a, 2);
+    init(&b, 3);
+    wm_in_t ia = frame(1000000, 0, 0, 0);
+    ia.ball_count = 1;
+    mht_reading_t za = {1000, 0, 100, 0, 100};
+    ia.balls[0] = za;
+    wm_out_t o;
+    assert_int_equal(wm_update(&a, &ia, &o), WM_OK);
+    uint8_t buf[COMM_MAX_BYTES];
+    size_t len;
+    assert_int_equal(wm_make_packet(&a, 1000000, buf, sizeof buf, &len), COMM_OK);
+    /* b sees the ball itself but poorly (std 300 mm) */
+    wm_in_t ib = frame(1000000, 0, 0, 0);
+    ib.ball_count = 1;
+    mht_reading_t zb = {1100, 0, 90000, 0, 90000};
+    ib.balls[0] = zb;
+    assert_int_equal(wm_update(&b, &ib, &o), WM_OK);
+    assert_int_equal(o.ball.source, WM_BALL_OWN);
+    assert_int_equal(wm_on_packet(&b, buf, len, 1010000), COMM_OK);
+    wm_ball_t ball;
+    wm_ball(&b, &ball);
+    assert_int_equal(ball.source, WM_BALL_TEAM);
+    assert_true(abs(ball.x_mm - 1000) <= 2);
+    /* a re-sent estimate without a new sighting is not merged again */
+    mht_filter_t before = b.team.filters[b.last.team.best];
+    wm_in_t ia2 = frame(1125000, 0, 0, 0);
+    assert_int_equal(wm_update(&a, &ia2, &o), WM_OK);
+    assert_int_equal(wm_make_packet(&a, 1125000, buf, sizeof buf, &len), COMM_OK);
+    uint32_t updates = b.team.counters.updates;
+    assert_int_equal(wm_on_packet(&b, buf, len, 1130000), COMM_OK);
+    assert_int_equal(b.team.counters.updates, updates);
+    assert_int_equal(before.updates, b.team.filters[b.last.team.best].updates);
+}
+
+static void test_opponents_from_both(void **state)
+{
+    (void)state;
+    static wm_t a, b;
+    init(&a, 2);
+    init(&b, 3);
+    wm_in_t ia = frame(2000000, 0, 0, 16384); /* facing +y */
+    ia.opp_count = 1;
+    ia.opps[0].x_mm = 500; /* -> global (0, 500) */
+    ia.opps[0].y_mm = 0;
+    wm_out_t o;
+    assert_int_equal(wm_update(&a, &ia, &o), WM_OK);
+    uint8_t buf[COMM_MAX_BYTES];
+    size_t len;
+    assert_int_equal(wm_make_packet(&a, 2000000, buf, sizeof buf, &len), COMM_OK);
+    wm_in_t ib = frame(2000000, 1000, 0, 0);
+    ib.opp_count = 1;
+    ib.opps[0].x_mm = 200; /* -> global (1200, 0) */
+    assert_int_equal(wm_update(&b, &ib, &o), WM_OK);
+    assert_int_equal(wm_on_packet(&b, buf, len, 2050000), COMM_OK);
+    opp_rect_t all = {-3000, -3000, 3000, 3000}, left = {-100, 400, 100, 600};
+    opp_sighting_t hits[4];
+    assert_int_equal(wm_opponents_in_rect(&b, &all, hits, 4), 2);
+    assert_int_equal(wm_opponents_in_rect(&b, &left, hits, 4), 1);
+    assert_int_equal(hits[0].source, 2);
+    /* 4 s later both are gone */
+    wm_in_t late = frame(6100000, 1000, 0, 0);
+    assert_int_equal(wm_update(&b, &late, &o), WM_OK);
+    assert_int_equal(wm_opponents_in_rect(&b, &all, hits, 4), 0);
+}
+
+static void test_bad_input(void **state)
+{
+    (void)state;
+    static wm_t wm, copy;
+    init(&wm, 2);
+    wm_in_t in = frame(1000, 0, 0, 0);
+    wm_out_t o;
+    assert_int_equal(wm_update(&wm, &in, &o), WM_OK);
+    copy = wm;
+    in.pose.var_xx_mm2 = 0;
+    assert_int_equal(wm_update(&wm, &in, &o), WM_ERR_ARG);
+    in = frame(500, 0, 0, 0);
+    assert_int_equal(wm_update(&wm, &in, &o), WM_ERR_TIME);
+    in = frame(2000, 0, 0, 0);
+    in.ball_count = 1; /* reading with zero covariance */
+    assert_int_equal(wm_update(&wm, &in, &o), WM_ERR_ARG);
+    copy.own.counters.rejected++;
+    assert_memory_equal(&copy, &wm, sizeof wm);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_own_ball_in_global_frame),
+        cmocka_unit_test(test_teammate_ball_through_lossy_channel),
+        cmocka_unit_test(test_least_uncertain_wins),
+        cmocka_unit_test(test_opponents_from_both),
+        cmocka_unit_test(test_bad_input),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
