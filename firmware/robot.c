@@ -179,6 +179,13 @@ void robot_on_camera(robot_t *robot, const hal_camera_frame_t *frame, hal_comman
     in.t_us = frame->t_us;
     (void)bhv_update(&robot->bhv, &in, &robot->bhv_out);
 
+    if (robot->override.walk_valid) {
+        robot->bhv_out.walk = robot->override.walk;
+        robot->bhv_out.kick = HAL_KICK_NONE;
+    }
+    if (robot->override.head_valid) {
+        robot->bhv_out.head = robot->override.head;
+    }
     robot->walk_cmd = robot->bhv_out.walk;
     out->walk_valid = true;
     out->walk = robot->bhv_out.walk;
@@ -219,4 +226,13 @@ robot_status_t robot_on_radio(robot_t *robot, const hal_radio_packet_t *packet)
     }
     robot->counters.radio_received++;
     return ROBOT_OK;
+}
+
+void robot_set_override(robot_t *robot, const robot_override_t *override)
+{
+    if (override == NULL) {
+        memset(&robot->override, 0, sizeof(robot->override));
+    } else {
+        robot->override = *override;
+    }
 }

@@ -60,9 +60,20 @@ typedef struct {
     uint32_t kicks_requested;
 } robot_counters_t;
 
+/* Test and lab hook: a scripted walk and head command replaces the behaviour's (the walk engine,
+ * odometry, vision, localisation and the rest run as usual). Used by scenario checks that walk a
+ * fixed route, never by a game. */
+typedef struct {
+    bool walk_valid;
+    hal_walk_cmd_t walk;
+    bool head_valid;
+    hal_head_t head;
+} robot_override_t;
+
 typedef struct {
     hal_t *hal;
     robot_params_t params;
+    robot_override_t override;
     robot_counters_t counters;
     int64_t last_camera_us;
     int64_t last_sensor_us;
@@ -87,6 +98,8 @@ robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *para
 void robot_on_camera(robot_t *robot, const hal_camera_frame_t *frame, hal_commands_t *out);
 void robot_on_sensors(robot_t *robot, const hal_sensor_frame_t *frame, hal_commands_t *out);
 robot_status_t robot_on_radio(robot_t *robot, const hal_radio_packet_t *packet);
+/* Sets (or with NULL clears) the scripted command; see robot_override_t. */
+void robot_set_override(robot_t *robot, const robot_override_t *override);
 
 /* The landmark table localisation uses, built from the field file: the four beacons then the
  * two goals (centre of the mouth), field frame. Exposed for tests and the simulator's pictures. */
