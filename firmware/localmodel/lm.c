@@ -13,17 +13,9 @@ _Static_assert((LM_MAX_NODES & (LM_MAX_NODES - 1u)) == 0u && LM_MAX_NODES <= 327
 _Static_assert(LM_NODE_RESERVE >= 2u * 2u * (LM_MAX_ROOT_LOG2 + 1u) + 2u,
                "reserve covers a full growth and a full split cascade");
 
-/* Which types are obstacles (the one table). Stripes, the ball and clear carpet are not:
- * the robot walks over lines and towards the ball. */
-static const bool lm_obstacle_table[LM_TYPE_COUNT] = {
-    [LM_TYPE_WALL] = true,       [LM_TYPE_STRIPE] = false,     [LM_TYPE_UNKNOWN_OBST] = true,
-    [LM_TYPE_RED_ROBOT] = true,  [LM_TYPE_BLUE_ROBOT] = true,  [LM_TYPE_BALL] = false,
-    [LM_TYPE_CYAN_GOAL] = true,  [LM_TYPE_YELLOW_GOAL] = true, [LM_TYPE_CLEAR] = false,
-};
-
 bool lm_type_is_obstacle(lm_type_t type)
 {
-    return (unsigned)type < (unsigned)LM_TYPE_COUNT && lm_obstacle_table[type];
+    return (unsigned)type < (unsigned)LM_TYPE_COUNT && ((LM_OBSTACLE_MASK >> type) & 1u) != 0u;
 }
 
 lm_params_t lm_params_default(void)

@@ -62,7 +62,9 @@
 #define LM_RECT_MAX_MM 20000       /* width, height, |cx|, |cy| of a query rectangle */
 #define LM_NODE_RESERVE 128u       /* free nodes one insert may need (growth + splits) */
 #define LM_MAX_DIRS 64u            /* separator directions */
-#define LM_OBS_FRAME_SLOTS 256u    /* camera frames tracked by one obstacle query */
+#define LM_OBS_FRAME_SLOTS 256u    /* frame table of one obstacle query (power of two) */
+#define LM_OBS_FRAME_MAX 192u      /* frames it tracks: load <= 3/4 keeps probes short; the 3 s
+                                    * horizon at 30 fps is 90 frames */
 #define LM_NIL 0xFFFFu
 
 /* ---------------------------------------------------------------- types */
@@ -89,6 +91,12 @@ typedef enum {
     LM_TYPE_CLEAR,        /* free carpet */
     LM_TYPE_COUNT
 } lm_type_t;
+
+/* The obstacle types (report 2.2: obstacles vs. what the robot may walk over or to) as a bit
+ * mask over lm_type_t: wall, unknown obstacle, red and blue robots, both goals. */
+#define LM_OBSTACLE_MASK                                                                          \
+    ((1u << LM_TYPE_WALL) | (1u << LM_TYPE_UNKNOWN_OBST) | (1u << LM_TYPE_RED_ROBOT) |          \
+     (1u << LM_TYPE_BLUE_ROBOT) | (1u << LM_TYPE_CYAN_GOAL) | (1u << LM_TYPE_YELLOW_GOAL))
 
 typedef struct {
     int32_t gen_lifetime_us;        /* newest tree lives this long; default 3 s / 4 */
@@ -208,9 +216,10 @@ typedef enum { LM_UNKNOWN = 0, LM_FREE, LM_OBSTACLE } lm_verdict_t;
 
 /*
  * Obstacle query result. Weight of a point of age a (s): 0.1^a, age rounded to the nearest
- * ms, by fix_pow_tenth_q16 (<= 0.51 LSB); so each weight is within 0.51 LSB + 1.2e-3 relative
+ * ms, by lm_weight_q16 (<= 0.5 LSB); so each weight is within 0.5 LSB + 1.2e-3 relative
  * of the exact 0.1^a (ln 10 * 0.5 ms). Sums are exact. prob = round(W_type * 2^16 / W_total),
- * correctly rounded from the sums; obstacle_prob is rounded from the obstacle sum itself.
+ * correctly rounded from the sums (lm_ratio_q16); obstacle_prob is rounded from the obstacle
+ * sum itself.
  */
 typedef struct {
     q16_t type_prob_q16[LM_TYPE_COUNT];
@@ -218,7 +227,7 @@ typedef struct {
     q16_t total_weight_q16;
     uint32_t n_used;          /* points that carry weight */
     uint32_t n_clear_ignored; /* clear points dropped for sharing a frame with an obstacle */
-    bool frames_overflow;     /* > LM_OBS_FRAME_SLOTS frames: extra frames' clear points count */
+    bool frames_overflow;     /* > LM_OBS_FRAME_MAX frames: extra frames' clear points count */
     lm_verdict_t verdict;
 } lm_obstacle_t;
 
@@ -245,11 +254,16 @@ typedef struct {
     int32_t cos_q30, sin_q30; /* of theta */
     int64_t half_w_q30x2;    /* width_mm * 2^30 (compared with 2|u|) */
     int64_t half_h_q30x2;
+    int32_t cos_q15, sin_q15; /* round(cos_q30 / 2^15): the quick pre-test (lm_rect_contains) */
+    int32_t half_w_q15, half_h_q15; /* width_mm * 2^14, height_mm * 2^14 */
+    int32_t quick_margin_q15;       /* bound on the Q15 pre-test's error inside the box */
     int32_t min_x_mm, max_x_mm, min_y_mm, max_y_mm; /* conservative bounding box */
     int32_t rob_x_mm, rob_y_mm, rob_cos_q30, rob_sin_q30; /* for egocentric output */
 } lm_rect_geom_t;
 
-/* Obstacle-query accumulator (exposed so a brute-force scan can share the arithmetic). */
+/* Obstacle-query accumulator (exposed so a brute-force scan can share the arithmetic).
+ * Frame table: open addressing on a Fibonacci hash of frame_id; only the two bitmaps are
+ * cleared per query (16 words), the slot arrays are written on first use. 2.6 KB. */
 typedef struct {
     int64_t now_us;
     int32_t horizon_us;
@@ -257,14 +271,12 @@ typedef struct {
     uint32_t clear_w_q16;    /* clear weight of frames without an obstacle (so far) */
     uint32_t n_used, n_clear_ignored;
     bool overflow;
-    int64_t cache_t_us;      /* last age looked up, and its weight */
-    uint32_t cache_w_q16;
     uint32_t slots_used;
-    uint8_t used[LM_OBS_FRAME_SLOTS];
-    uint8_t has_obst[LM_OBS_FRAME_SLOTS];
+    uint32_t used[LM_OBS_FRAME_SLOTS / 32u];     /* bitmap: slot holds a frame */
+    uint32_t has_obst[LM_OBS_FRAME_SLOTS / 32u]; /* bitmap: that frame has an obstacle point */
     uint32_t key[LM_OBS_FRAME_SLOTS];
     uint32_t clear_w[LM_OBS_FRAME_SLOTS];
-    uint32_t clear_n[LM_OBS_FRAME_SLOTS];
+    uint16_t clear_n[LM_OBS_FRAME_SLOTS];        /* <= LM_MAX_POINTS <= 32768: fits */
 } lm_obs_acc_t;
 
 /* ---------------------------------------------------------------- functions */
@@ -299,7 +311,15 @@ uint32_t lm_node_count(const lm_t *lm);
 /* The rectangle in the odometric frame; LM_ERR_RECT on bad sizes. */
 lm_status_t lm_rect_prepare(const lm_t *lm, const lm_rect_t *rect, lm_rect_geom_t *geom);
 
-/* The inclusion rule, exactly. */
+/*
+ * The inclusion rule, exactly. Three stages, all giving the documented rule's answer:
+ * 1. the bounding box (holds the whole rectangle): 32-bit reject;
+ * 2. inside the box |dx| <= ex, |dy| <= ey (< 2^14), so u, v in Q15 with Q15 sin/cos fit
+ *    32 bits; Q15 rounding moves u by at most 2^14 (|dx| + |dy|) in Q30, i.e. by
+ *    quick_margin_q15 = ceil((ex + ey) / 2) in Q15: outside that band the Q15 answer is the
+ *    Q30 answer (a band of (ex + ey) / 2^16 mm, 0.007 mm for a 40 cm square);
+ * 3. inside the band, the exact Q30 rule in int64.
+ */
 static inline bool lm_rect_contains(const lm_rect_geom_t *g, int32_t x_mm, int32_t y_mm)
 {
     /* The bounding box holds the whole rectangle: a cheap 32-bit reject first. */
@@ -309,6 +329,17 @@ static inline bool lm_rect_contains(const lm_rect_geom_t *g, int32_t x_mm, int32
     /* 32-bit differences (|x|, |c| < 2^25) so each product is one 32x32->64 multiply. */
     int32_t dx = x_mm - g->c_x_mm;
     int32_t dy = y_mm - g->c_y_mm;
+    int32_t uq = g->cos_q15 * dx + g->sin_q15 * dy; /* |.| <= 2^15 * 2 * 2^14 */
+    int32_t vq = g->cos_q15 * dy - g->sin_q15 * dx;
+    uq = uq < 0 ? -uq : uq;
+    vq = vq < 0 ? -vq : vq;
+    int32_t m = g->quick_margin_q15;
+    if (uq > g->half_w_q15 + m || vq > g->half_h_q15 + m) {
+        return false;
+    }
+    if (uq <= g->half_w_q15 - m && vq <= g->half_h_q15 - m) {
+        return true;
+    }
     int64_t u = (int64_t)g->cos_q30 * dx + (int64_t)g->sin_q30 * dy;
     int64_t v = (int64_t)g->cos_q30 * dy - (int64_t)g->sin_q30 * dx;
     u = u < 0 ? -u : u;
@@ -330,6 +361,14 @@ lm_status_t lm_separator_query(const lm_t *lm, const lm_rect_t *rect, lm_sep_t *
 void lm_obs_acc_init(lm_obs_acc_t *acc, const lm_t *lm);
 void lm_obs_acc_add(lm_obs_acc_t *acc, lm_type_t type, int64_t t_us, uint32_t frame_id);
 void lm_obs_acc_finish(const lm_obs_acc_t *acc, const lm_params_t *params, lm_obstacle_t *out);
+
+/* 0.1^(age_ms / 1000) in Q16, correctly rounded (<= 0.5 LSB; 0 beyond 5.18 s): the product
+ * of two Q30 tables, 0.1^(64 h / 1000) and 0.1^(l / 1000), age_ms = 64 h + l. */
+uint32_t lm_weight_q16(uint32_t age_ms);
+
+/* round(w * 2^16 / total), ties up, for 0 <= w <= total <= 2^30, total > 0: equal to
+ * fix_muldiv(w, FIX_ONE, total), by long division with 32-bit divides. */
+q16_t lm_ratio_q16(uint32_t w, uint32_t total);
 
 /* Absolute time of a stored point (generation start + dt). */
 int64_t lm_point_time(const lm_t *lm, uint32_t serial);

@@ -8,7 +8,10 @@
  *                      iteration rotates the same model: rotation changes nothing else
  *   lm_rect_<n>        40 x 40 cm rectangle query 300 mm ahead, hits with egocentric positions
  *   lm_obst_<n>        obstacle query on the same rectangle
- *   *_brute_<n>        the same answer by a simple loop over every stored point
+ *   lm_obst_empty_<n>  obstacle query on a 40 x 40 cm rectangle 5 m away (no point inside):
+ *                      the fixed cost (rectangle set-up, accumulator, four root tests, result)
+ *   *_brute_<n>        the same answer by a simple loop over every stored point, with the same
+ *                      inclusion test (lm_rect_contains) and weight arithmetic (lm_obs_acc_*)
  *
  * Points: uniform over 3 m x 3 m around the robot (what 3 s of radial vision covers while
  * walking and turning), all types, 40 points per 33 ms camera frame.
@@ -26,6 +29,7 @@ static uint32_t n_in_frame;
 static uint32_t frame_id;
 
 static const lm_rect_t query = { 300, 0, 400, 400, 0 };
+static const lm_rect_t far_query = { 5000, 5000, 400, 400, 0 };
 
 static void add_one(void)
 {
@@ -127,6 +131,17 @@ static void run_obst(uint32_t iters, void *ctx)
     }
 }
 
+static void run_obst_empty(uint32_t iters, void *ctx)
+{
+    (void)ctx;
+    for (uint32_t i = 0; i < iters; i++) {
+        lm_obstacle_t ob;
+        bench_clobber(&lm);
+        (void)lm_obstacle_query(&lm, &far_query, &ob);
+        bench_sink_i32(ob.total_weight_q16);
+    }
+}
+
 static void run_obst_brute(uint32_t iters, void *ctx)
 {
     (void)ctx;
@@ -157,6 +172,7 @@ static void run_obst_brute(uint32_t iters, void *ctx)
     { "lm_rect_" N, "query", run_rect, .setup = SETUP },                                       \
     { "lm_rect_brute_" N, "query", run_rect_brute, .setup = SETUP },                           \
     { "lm_obst_" N, "query", run_obst, .setup = SETUP },                                       \
+    { "lm_obst_empty_" N, "query", run_obst_empty, .setup = SETUP },                           \
     { "lm_obst_brute_" N, "query", run_obst_brute, .setup = SETUP }
 
 const bench_case_t bench_cases[] = {

@@ -326,7 +326,7 @@ static void test_obstacle_frame_overflow(void **state)
 {
     (void)state;
     setup_model();
-    int nf = (int)LM_OBS_FRAME_SLOTS + 40;
+    int nf = (int)LM_OBS_FRAME_MAX + 40;
     for (int f = 0; f < nf; f++) {
         add_point(f % 50, f / 50, LM_TYPE_CLEAR, (int64_t)f * 1000, (uint32_t)f);
     }
@@ -420,6 +420,84 @@ static void test_separator_by_hand(void **state)
     assert_int_equal(sp.n_obstacles, 2);
 }
 
+/* Dense boundary check: every integer point of a grid straddling a corner and two edges of
+ * rotated rectangles (small and the largest allowed) against the exact rule re-derived in
+ * tests/ref; exercises the Q15 pre-test's accept/reject margins and its exact fallback. */
+static void test_rect_boundary_dense(void **state)
+{
+    (void)state;
+    fix_rng_t rng;
+    fix_rng_seed(&rng, 31u);
+    size_t total = 0;
+    for (int round = 0; round < 6; round++) {
+        setup_model();
+        lm_pose_t pose = { rnd(&rng, -500, 500), rnd(&rng, -500, 500), rnd(&rng, -32768, 32767) };
+        int big = round >= 4;
+        lm_rect_t r = { big ? 0 : rnd(&rng, -300, 300), big ? 0 : rnd(&rng, -300, 300),
+                        big ? LM_RECT_MAX_MM : rnd(&rng, 50, 600), big ? LM_RECT_MAX_MM - 7 : rnd(&rng, 50, 600),
+                        round == 5 ? 8192 : rnd(&rng, -32768, 32767) };
+        assert_int_equal(lm_set_pose(&lm, &pose), LM_OK);
+        /* the rectangle's corner (+w/2, +h/2) in the odometric frame, then a 120 x 120 grid */
+        ref_lm_pose_t rp;
+        ref_lm_rect_t rr;
+        ref_lm_trig_t tr;
+        ref_frame(&r, &rp, &rr, &tr);
+        double th = (pose.heading_bam + r.heading_bam) * (2.0 * 3.14159265358979323846 / 65536.0);
+        double h = pose.heading_bam * (2.0 * 3.14159265358979323846 / 65536.0);
+        double cx = pose.x_mm + cos(h) * r.cx_mm - sin(h) * r.cy_mm;
+        double cy = pose.y_mm + sin(h) * r.cx_mm + cos(h) * r.cy_mm;
+        double kx = cx + cos(th) * r.width_mm / 2 - sin(th) * r.height_mm / 2;
+        double ky = cy + sin(th) * r.width_mm / 2 + cos(th) * r.height_mm / 2;
+        for (int i = 0; i < 120 * 120; i++) {
+            add_point((int32_t)lround(kx) - 60 + i % 120, (int32_t)lround(ky) - 60 + i / 120,
+                      LM_TYPE_WALL, 0, 0u);
+        }
+        size_t band = 0;
+        check_rect(&r, &band);
+        size_t n = 0;
+        assert_int_equal(lm_query_rect(&lm, &r, NULL, 0, &n), LM_OK);
+        assert_true(n > 0 && n < 120u * 120u); /* the corner is inside the grid */
+        total += n;
+    }
+    assert_true(total > 1000);
+}
+
+/* lm_weight_q16 against libm for every ms up to the 10 s horizon limit: correctly rounded. */
+static void test_weight_vs_libm(void **state)
+{
+    (void)state;
+    double worst = 0.0;
+    for (uint32_t ms = 0; ms <= 10000u; ms++) {
+        double exact = 65536.0 * pow(0.1, ms / 1000.0);
+        double e = fabs((double)lm_weight_q16(ms) - exact);
+        worst = e > worst ? e : worst;
+    }
+    assert_true(worst <= 0.5 + 1e-6);
+    assert_int_equal(lm_weight_q16(0), 65536);
+    assert_int_equal(lm_weight_q16(1000), 6554); /* 6553.6 */
+    assert_int_equal(lm_weight_q16(UINT32_MAX), 0);
+}
+
+/* lm_ratio_q16 == fix_muldiv(w, 2^16, total) (fix/ has its own tests against exact division). */
+static void test_ratio_vs_muldiv(void **state)
+{
+    (void)state;
+    fix_rng_t rng;
+    fix_rng_seed(&rng, 5u);
+    const uint32_t edge[][2] = { { 0, 1 }, { 1, 1 }, { 1, 2 }, { 1, 3 }, { 2, 3 }, { 1, 131072 },
+                                 { 1, 131071 }, { 1u << 30, 1u << 30 }, { 1, 1u << 30 },
+                                 { (1u << 30) - 1u, 1u << 30 }, { 3, 7 }, { 65535, 65536 } };
+    for (size_t i = 0; i < sizeof edge / sizeof edge[0]; i++) {
+        assert_int_equal(lm_ratio_q16(edge[i][0], edge[i][1]),
+                         fix_muldiv((int32_t)edge[i][0], FIX_ONE, (int32_t)edge[i][1]));
+    }
+    for (int i = 0; i < 200000; i++) {
+        uint32_t t = 1u + fix_rng_range(&rng, 1u << (1 + i % 30));
+        uint32_t w = fix_rng_range(&rng, t + 1u);
+        assert_int_equal(lm_ratio_q16(w, t), fix_muldiv((int32_t)w, FIX_ONE, (int32_t)t));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -431,6 +509,9 @@ int main(void)
         cmocka_unit_test(test_obstacle_frame_overflow),
         cmocka_unit_test(test_separator_vs_brute),
         cmocka_unit_test(test_separator_by_hand),
+        cmocka_unit_test(test_rect_boundary_dense),
+        cmocka_unit_test(test_weight_vs_libm),
+        cmocka_unit_test(test_ratio_vs_muldiv),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
