@@ -88,6 +88,16 @@ def main():
     check("count_loop K=1000 run twice: identical counters", run(qemu, plugin, prog, work),
           run(qemu, plugin, prog, work))
 
+    # --- divide count: div_loop.S, insns = 6 + 4*K, divs = K; count_loop has none
+    div_src = os.path.join(HERE, "div_loop.S")
+    for k in (1, 5000):
+        prog = os.path.join(work, f"div_loop_{k}")
+        build(a.cc, div_src, prog, {"K": k})
+        c = run(qemu, plugin, prog, work)
+        check(f"div_loop K={k} insns", c["insns"], 6 + 4 * k)
+        check(f"div_loop K={k} divs", c["divs"], k)
+    check("count_loop K=1000 divs", run(qemu, plugin, os.path.join(work, "count_loop_1000"), work)["divs"], 0)
+
     # --- cache model: stride.S (see the table in the file)
     stride_src = os.path.join(HERE, "stride.S")
     P = 10

@@ -49,7 +49,7 @@ typedef struct {
 } cache_t;
 
 static struct {
-    uint64_t insns, ifetch, l1i_miss, loads, stores, l1d_miss, l1d_wb, l2_miss, l2_wb;
+    uint64_t insns, divs, ifetch, l1i_miss, loads, stores, l1d_miss, l1d_wb, l2_miss, l2_wb;
 } st;
 
 static cache_t l1i, l1d, l2;
@@ -185,6 +185,15 @@ static void on_tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
     for (size_t i = 0; i < n; i++) {
         struct qemu_plugin_insn *insn = qemu_plugin_tb_get_insn(tb, i);
         qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &st.insns, 1);
+        /* Integer divides are counted apart: the R7000 takes tens of cycles for one, where the
+         * instruction count charges one. SPECIAL (opcode 0) with function DIV 0x1a / DIVU 0x1b. */
+        if (qemu_plugin_insn_size(insn) == 4) {
+            uint32_t w;
+            memcpy(&w, qemu_plugin_insn_data(insn), 4);
+            if ((w >> 26) == 0 && ((w & 0x3f) == 0x1a || (w & 0x3f) == 0x1b)) {
+                qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &st.divs, 1);
+            }
+        }
         if (!cache_on) {
             continue;
         }
@@ -211,10 +220,10 @@ static void on_atexit(qemu_plugin_id_t id, void *udata)
     (void)udata;
     char buf[512];
     snprintf(buf, sizeof buf,
-             "insns=%" PRIu64 "\nifetch=%" PRIu64 "\nl1i_miss=%" PRIu64 "\nloads=%" PRIu64
+             "insns=%" PRIu64 "\ndivs=%" PRIu64 "\nifetch=%" PRIu64 "\nl1i_miss=%" PRIu64 "\nloads=%" PRIu64
              "\nstores=%" PRIu64 "\nl1d_miss=%" PRIu64 "\nl1d_wb=%" PRIu64 "\nl2_miss=%" PRIu64
              "\nl2_wb=%" PRIu64 "\ncache=%s\n",
-             st.insns, st.ifetch, st.l1i_miss, st.loads, st.stores, st.l1d_miss, st.l1d_wb,
+             st.insns, st.divs, st.ifetch, st.l1i_miss, st.loads, st.stores, st.l1d_miss, st.l1d_wb,
              st.l2_miss, st.l2_wb, cache_on ? "on" : "off");
     if (out_path) {
         FILE *f = fopen(out_path, "w");

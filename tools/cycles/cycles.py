@@ -31,11 +31,14 @@ FRAME_CYCLES = CLOCK_HZ // FRAME_HZ  # 19.2 M
 # Cost model (README): 1 cycle per instruction (single-issue bound of the dual-issue
 # in-order RM7000, no stall modelling), + P_L2 per L1 miss (I or D) served by the on-chip L2
 # (3-cycle latency + 4 x 64-bit beats for a 32-byte line), + P_MEM per L2 miss (SDRAM).
-# Write-backs are not charged (write buffer), only counted.
+# Write-backs are not charged (write buffer), only counted. Integer divides (DIV/DIVU) are
+# counted apart and charged P_DIV more cycles each: the RM7000's divider is not pipelined and
+# takes about 36 cycles for 32 bits (assumed from the RM7000 family's published latencies).
 CPI = 1.0
 P_L2 = 7
 P_MEM = 60
-COUNTERS = ["insns", "ifetch", "l1i_miss", "loads", "stores", "l1d_miss", "l1d_wb", "l2_miss",
+P_DIV = 35
+COUNTERS = ["insns", "divs", "ifetch", "l1i_miss", "loads", "stores", "l1d_miss", "l1d_wb", "l2_miss",
             "l2_wb"]
 ITER_WIDTH = 10          # iters passed zero-padded to this width
 TARGET_INSNS = 4_000_000  # auto N: about this many instructions in the N measured iterations
@@ -47,7 +50,8 @@ class RunError(Exception):
 
 
 def est_cycles(c):
-    return (CPI * c["insns"] + P_L2 * (c["l1i_miss"] + c["l1d_miss"]) + P_MEM * c["l2_miss"])
+    return (CPI * c["insns"] + P_L2 * (c["l1i_miss"] + c["l1d_miss"]) + P_MEM * c["l2_miss"]
+            + P_DIV * c.get("divs", 0))
 
 
 class Runner:
@@ -156,11 +160,11 @@ def fmt_pct(v):
 
 def print_table(results, out=sys.stdout):
     print(f"ERS-7 cycle estimate: cycles = {CPI:g} x insns + {P_L2} x (L1I+L1D misses) + "
-          f"{P_MEM} x L2 misses; frame budget {FRAME_CYCLES / 1e6:.1f} M cycles "
+          f"{P_MEM} x L2 misses + {P_DIV} x divides; frame budget {FRAME_CYCLES / 1e6:.1f} M cycles "
           f"({CLOCK_HZ / 1e6:.0f} MHz / {FRAME_HZ} fps)", file=out)
     print("steady state per unit: (X(1+N) - X(1)) / N, warm caches; L1 16K+16K 4-way, "
           "L2 256K 4-way, 32 B lines, LRU, write-back write-allocate", file=out)
-    hdr = ["bench", "case", "unit", "N", "insns", "L1I", "L1D", "L2", "est.cycles", "%frame",
+    hdr = ["bench", "case", "unit", "N", "insns", "div", "L1I", "L1D", "L2", "est.cycles", "%frame",
            "%cpu@Hz", "per item"]
     rows = []
     for r in results:
@@ -173,11 +177,11 @@ def print_table(results, out=sys.stdout):
             cpu = f"{fmt_pct(r['cpu_pct'])}@{r['rate_hz']}"
         flag = "" if r["uniform"] else "~"
         rows.append([r["bench"], r["case"], r["unit"], str(r["n"]), flag + fmt_num(s["insns"]),
-                     fmt_num(s["l1i_miss"]), fmt_num(s["l1d_miss"]), fmt_num(s["l2_miss"]),
+                     fmt_num(s.get("divs", 0)), fmt_num(s["l1i_miss"]), fmt_num(s["l1d_miss"]), fmt_num(s["l2_miss"]),
                      fmt_num(r["cycles"]), fmt_pct(r["frame_pct"]), cpu, item])
     widths = [max(len(h), *(len(row[i]) for row in rows)) if rows else len(h)
               for i, h in enumerate(hdr)]
-    left = {0, 1, 2, 11}
+    left = {0, 1, 2, 12}
 
     def line(cells):
         return "  ".join(c.ljust(widths[i]) if i in left else c.rjust(widths[i])
@@ -194,7 +198,7 @@ def print_table(results, out=sys.stdout):
 def write_files(results, outdir, deterministic):
     os.makedirs(outdir, exist_ok=True)
     model = {"clock_hz": CLOCK_HZ, "frame_hz": FRAME_HZ, "frame_cycles": FRAME_CYCLES,
-             "cpi": CPI, "l1_miss_l2_hit_cycles": P_L2, "l2_miss_cycles": P_MEM,
+             "cpi": CPI, "l1_miss_l2_hit_cycles": P_L2, "l2_miss_cycles": P_MEM, "div_extra_cycles": P_DIV,
              "caches": "L1I 16KB 4-way, L1D 16KB 4-way, L2 256KB 4-way unified, 32B lines, "
                        "LRU, write-back write-allocate, non-inclusive, virtually indexed",
              "method": "steady = (X(1+N) - X(1)) / N (warm caches); first = X(1) - X(0)"}
