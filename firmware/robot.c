@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "field/field.h"
+#include "fix/fix_trig.h"
 
 /* Observation noise handed to localisation, by landmark kind (vision/obj.h's distance sources):
  * beacons from their apparent height, goals from the ground contact of the region's bottom. */
@@ -11,6 +12,16 @@
 #define ROBOT_GOAL_SIGMA_BEARING_BAM 910   /* 5 deg */
 #define ROBOT_LANDMARK_BEACONS 0           /* loc landmarks 0..3: field beacons */
 #define ROBOT_LANDMARK_GOALS 4             /* loc landmarks 4..5: field goals */
+/* Ball reading noise for the world model: sigma = 30 mm + 12 % of the distance (the percept's
+ * ground distance errs with the angle below the horizon, which shrinks with range). */
+#define ROBOT_BALL_SIGMA0_MM 30
+#define ROBOT_BALL_SIGMA_PCT 12
+/* The behaviour trusts the world model's ball while its position spread is below this. */
+#define ROBOT_WM_BALL_MAX_VAR_MM2 (700 * 700)
+/* ... and the localisation goal bearing when its confidence is at least this. */
+#define ROBOT_LOC_MIN_CONF_Q16 (FIX_ONE / 4)
+/* Opponent sightings closer together than this are one robot. */
+#define ROBOT_OPP_MERGE_MM 300
 
 void robot_landmarks(loc_params_t *params)
 {
@@ -64,6 +75,22 @@ robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *para
     bhv_params_t bp;
     bhv_default_params(&bp, params->number == 1 ? BHV_ROLE_GOALIE : BHV_ROLE_FIELD);
     (void)bhv_init(&robot->bhv, &bp);
+
+    (void)rad_init(&robot->rad, NULL);
+    const lm_params_t lmp = lm_params_default();
+    (void)lm_init(&robot->lm, &lmp);
+
+    /* The world engineer's recipe: defaults, team and number, the goalie's short history. */
+    wm_params_t wmp;
+    wm_params_default(&wmp);
+    wmp.comm.team = (uint8_t)params->team;
+    wmp.comm.number = params->number;
+    if (params->number == 1) {
+        btraj_params_goalie(&wmp.traj);
+    }
+    (void)wm_init(&robot->wm, &wmp);
+    /* Stagger the four teammates' packets over the radio period. */
+    robot->next_radio_us = (int64_t)params->number * (HAL_RADIO_PERIOD_US / ROBOT_TEAM_SIZE);
 
     if (params->color_table != NULL &&
         vision_load_table(&robot->vision, params->color_table, params->color_table_len) != SEG_OK) {
@@ -138,16 +165,143 @@ static size_t robot_landmark_obs(const robot_t *robot, loc_obs_t *obs, size_t ma
     return n;
 }
 
+/* Radial scan lines on this frame's class image, into the local model (report 2.1, 2.2). */
+static void robot_radial(robot_t *robot, const hal_camera_frame_t *frame, bool vision_ok, const loc_odom_t *d)
+{
+    rad_point_t pts[ROBOT_MAX_LM_POINTS];
+    lm_obs_t obs[ROBOT_MAX_LM_POINTS];
+    size_t n = 0;
+    if (vision_ok) {
+        const rad_in_t ri = {.cam = &robot->vision.cam,
+                             .classes = robot->vision.classes,
+                             .width = frame->width,
+                             .height = frame->height};
+        if (rad_update(&robot->rad, &ri, &robot->rad_out) == RAD_OK) {
+            n = rad_points(&robot->rad_out, ROBOT_CLEAR_STEP_MM, pts, ROBOT_MAX_LM_POINTS);
+        } else {
+            robot->counters.radar_errors++;
+            robot->rad_out.line_count = 0;
+        }
+    } else {
+        robot->rad_out.line_count = 0;
+    }
+    for (size_t i = 0; i < n; i++) {
+        obs[i] = (lm_obs_t){pts[i].x_mm, pts[i].y_mm, (lm_type_t)pts[i].type}; /* rad = lm types */
+    }
+    const lm_in_t li = {.t_us = frame->t_us,
+                        .odo = {d->dx_mm, d->dy_mm, d->dheading_bam},
+                        .frame_id = frame->frame_index,
+                        .obs = obs,
+                        .n_obs = n};
+    if (lm_update(&robot->lm, &li, NULL) != LM_OK) {
+        robot->counters.lm_errors++;
+    }
+}
+
+/* Up to WM_MAX_OPP_READINGS opponents from the radial robot objects of the other team's
+ * uniform, nearest first per line, sightings within ROBOT_OPP_MERGE_MM of a kept one merged. */
+static uint8_t robot_opponents(const robot_t *robot, wm_opp_reading_t *opp)
+{
+    const rad_type_t want = robot->params.team == ROBOT_TEAM_RED ? RAD_BLUE_ROBOT : RAD_RED_ROBOT;
+    uint8_t n = 0;
+    for (uint8_t l = 0; l < robot->rad_out.line_count; l++) {
+        const rad_line_t *line = &robot->rad_out.lines[l];
+        for (uint8_t k = 0; k < line->object_count; k++) {
+            const rad_object_t *o = &line->objects[k];
+            if (o->type != want) {
+                continue;
+            }
+            bool dup = false;
+            for (uint8_t j = 0; j < n && !dup; j++) {
+                dup = fix_hypot(o->x_mm - opp[j].x_mm, o->y_mm - opp[j].y_mm) < ROBOT_OPP_MERGE_MM;
+            }
+            if (!dup && n < WM_MAX_OPP_READINGS) {
+                opp[n++] = (wm_opp_reading_t){o->x_mm, o->y_mm};
+            }
+        }
+    }
+    return n;
+}
+
+static int32_t sat_var(int64_t v)
+{
+    return v > INT32_MAX ? INT32_MAX : (v < 0 ? 0 : (int32_t)v);
+}
+
+/* The world model's step (report 3): odometry, loc pose, the ball percept, opponents. */
+static void robot_world(robot_t *robot, int64_t t_us, const loc_odom_t *d)
+{
+    wm_in_t wi;
+    memset(&wi, 0, sizeof wi);
+    wi.t_us = t_us;
+    wi.motion = (mht_motion_t){d->dx_mm, d->dy_mm, d->dheading_bam};
+    const loc_estimate_t *e = &robot->pose;
+    wi.pose = (wm_pose_t){e->pose.x_mm, e->pose.y_mm, e->pose.heading_bam, sat_var(e->cov_xx_mm2),
+                          fix_sat32(e->cov_xy_mm2), sat_var(e->cov_yy_mm2), sat_var(e->var_heading_bam2)};
+    const obj_percept_t *ball = &robot->vision_out.objects.percepts[OBJ_BALL];
+    if (ball->visible && ball->distance_source != OBJ_DIST_NONE) {
+        const int32_t sig = ROBOT_BALL_SIGMA0_MM + ball->distance_mm / 100 * ROBOT_BALL_SIGMA_PCT;
+        const int32_t var = sat_var((int64_t)sig * sig);
+        wi.balls[0] = (mht_reading_t){ball->x_mm, ball->y_mm, var, 0, var};
+        wi.ball_count = 1;
+    }
+    wi.opp_count = robot_opponents(robot, wi.opps);
+    if (wm_update(&robot->wm, &wi, &robot->wm_out) != WM_OK) {
+        robot->counters.wm_errors++;
+    }
+}
+
+/* The opponent goal's bearing from the localisation pose, when it is confident enough. */
+static bool robot_loc_goal(const robot_t *robot, int32_t *bearing_bam)
+{
+    if (robot->pose.confidence_q16 < ROBOT_LOC_MIN_CONF_Q16) {
+        return false;
+    }
+    const int32_t gx = robot->attack_sign * (field_2004.length_mm / 2);
+    const bam_t a = fix_atan2(0 - robot->pose.pose.y_mm, gx - robot->pose.pose.x_mm);
+    *bearing_bam = fix_bam_wrap(a - robot->pose.pose.heading_bam);
+    return true;
+}
+
+/* Local model queries for the behaviour: the rectangle in front; when it holds an obstacle,
+ * which side (left or right rectangle) has the lower obstacle probability. */
+static void robot_obstacles(robot_t *robot, bhv_in_t *in)
+{
+    const lm_rect_t front = {ROBOT_FRONT_CX_MM, 0, ROBOT_FRONT_LEN_MM, ROBOT_FRONT_WIDTH_MM, 0};
+    if (lm_obstacle_query(&robot->lm, &front, &robot->front) != LM_OK) {
+        memset(&robot->front, 0, sizeof robot->front);
+    }
+    in->obstacle_ahead = robot->front.verdict == LM_OBSTACLE;
+    in->free_side = 0;
+    if (in->obstacle_ahead) {
+        lm_obstacle_t l, r;
+        const lm_rect_t left = {ROBOT_FRONT_CX_MM - 100, ROBOT_FRONT_WIDTH_MM, ROBOT_FRONT_LEN_MM,
+                                ROBOT_FRONT_WIDTH_MM, 0};
+        const lm_rect_t right = {ROBOT_FRONT_CX_MM - 100, -ROBOT_FRONT_WIDTH_MM, ROBOT_FRONT_LEN_MM,
+                                 ROBOT_FRONT_WIDTH_MM, 0};
+        if (lm_obstacle_query(&robot->lm, &left, &l) == LM_OK && lm_obstacle_query(&robot->lm, &right, &r) == LM_OK) {
+            /* Unknown (no recent points) counts as half: better a side seen free. */
+            const q16_t pl = l.verdict == LM_UNKNOWN ? FIX_ONE / 2 : l.obstacle_prob_q16;
+            const q16_t pr = r.verdict == LM_UNKNOWN ? FIX_ONE / 2 : r.obstacle_prob_q16;
+            in->free_side = pl <= pr ? 1 : -1;
+        }
+    }
+}
+
 void robot_on_camera(robot_t *robot, const hal_camera_frame_t *frame, hal_commands_t *out)
 {
     hal_commands_clear(out);
     if (frame == NULL || frame->y == NULL || frame->u == NULL || frame->v == NULL) {
         return;
     }
+    if (robot->counters.camera_frames > 0 && frame->t_us < robot->last_camera_us) {
+        return; /* time went backwards: the models refuse it, so the frame is ignored */
+    }
     robot->counters.camera_frames++;
     robot->last_camera_us = frame->t_us;
 
-    if (vision_process(&robot->vision, frame, &robot->vision_out) != VISION_OK) {
+    bool vision_ok = vision_process(&robot->vision, frame, &robot->vision_out) == VISION_OK;
+    if (!vision_ok) {
         robot->counters.vision_errors++;
         memset(&robot->vision_out.objects, 0, sizeof(robot->vision_out.objects));
     }
@@ -160,24 +314,39 @@ void robot_on_camera(robot_t *robot, const hal_camera_frame_t *frame, hal_comman
     (void)loc_sense(&robot->loc, obs, n, &robot->loc_report);
     loc_estimate(&robot->loc, &robot->pose);
 
-    /* Behaviour on the firmware's own percepts. */
+    robot_radial(robot, frame, vision_ok, &d);
+    robot_world(robot, frame->t_us, &d);
+
+    /* Behaviour on the firmware's own percepts and models. */
     const obj_percept_t *pc = robot->vision_out.objects.percepts;
     const obj_type_t opp = robot->attack_sign > 0 ? OBJ_GOAL_YELLOW : OBJ_GOAL_CYAN;
     const obj_type_t own = robot->attack_sign > 0 ? OBJ_GOAL_CYAN : OBJ_GOAL_YELLOW;
-    bhv_in_t in;
-    memset(&in, 0, sizeof in);
-    in.ball_seen = pc[OBJ_BALL].visible;
-    in.ball_bearing_bam = pc[OBJ_BALL].bearing_bam;
-    in.ball_distance_mm = pc[OBJ_BALL].distance_mm;
-    in.opp_goal_seen = pc[opp].visible;
-    in.opp_goal_bearing_bam = pc[opp].bearing_bam;
-    in.own_goal_seen = pc[own].visible;
-    in.own_goal_bearing_bam = pc[own].bearing_bam;
-    in.odo_x_mm = robot->walk_out.odom.x_mm;
-    in.odo_y_mm = robot->walk_out.odom.y_mm;
-    in.odo_heading_bam = robot->walk_out.odom.heading_bam;
-    in.t_us = frame->t_us;
-    (void)bhv_update(&robot->bhv, &in, &robot->bhv_out);
+    bhv_in_t *in = &robot->bhv_in;
+    memset(in, 0, sizeof *in);
+    in->ball_seen = pc[OBJ_BALL].visible;
+    in->ball_bearing_bam = pc[OBJ_BALL].bearing_bam;
+    in->ball_distance_mm = pc[OBJ_BALL].distance_mm;
+    in->opp_goal_seen = pc[opp].visible;
+    in->opp_goal_bearing_bam = pc[opp].bearing_bam;
+    in->own_goal_seen = pc[own].visible;
+    in->own_goal_bearing_bam = pc[own].bearing_bam;
+    in->odo_x_mm = robot->walk_out.odom.x_mm;
+    in->odo_y_mm = robot->walk_out.odom.y_mm;
+    in->odo_heading_bam = robot->walk_out.odom.heading_bam;
+    in->t_us = frame->t_us;
+    wm_ball_t wb;
+    wm_ball(&robot->wm, &wb);
+    in->wm_ball_valid = wb.source != WM_BALL_NONE &&
+                        (int64_t)wb.var_xx_mm2 + wb.var_yy_mm2 <= (int64_t)ROBOT_WM_BALL_MAX_VAR_MM2;
+    in->wm_ball_x_mm = wb.ego_x_mm;
+    in->wm_ball_y_mm = wb.ego_y_mm;
+    in->loc_goal_valid = robot_loc_goal(robot, &in->loc_goal_bearing_bam);
+    robot_obstacles(robot, in);
+    in->state_valid = robot->state_out.valid;
+    in->game_state = robot->state_out.game;
+    in->game_conf_q16 = robot->state_out.game_conf_q16;
+    (void)bhv_update(&robot->bhv, in, &robot->bhv_out);
+    robot->counters.backoffs = robot->bhv.backoffs;
 
     if (robot->override.walk_valid) {
         robot->bhv_out.walk = robot->override.walk;
@@ -194,6 +363,21 @@ void robot_on_camera(robot_t *robot, const hal_camera_frame_t *frame, hal_comman
     out->kick = robot->bhv_out.kick;
     if (out->kick != HAL_KICK_NONE) {
         robot->counters.kicks_requested++;
+    }
+
+    /* Team message at 8 Hz (report section 3). */
+    if (frame->t_us >= robot->next_radio_us) {
+        size_t len = 0;
+        if (wm_make_packet(&robot->wm, frame->t_us, out->radio.data, HAL_RADIO_MAX_BYTES, &len) == COMM_OK &&
+            len <= HAL_RADIO_MAX_BYTES) {
+            out->radio.len = (uint16_t)len;
+            out->radio_valid = true;
+            robot->counters.radio_sent++;
+        }
+        robot->next_radio_us += HAL_RADIO_PERIOD_US;
+        if (robot->next_radio_us <= frame->t_us) {
+            robot->next_radio_us = frame->t_us + HAL_RADIO_PERIOD_US; /* after a gap: no burst */
+        }
     }
 }
 
@@ -220,11 +404,19 @@ void robot_on_sensors(robot_t *robot, const hal_sensor_frame_t *frame, hal_comma
 
 robot_status_t robot_on_radio(robot_t *robot, const hal_radio_packet_t *packet)
 {
+    if (robot == NULL) {
+        return ROBOT_ERR_ARG;
+    }
     if (packet == NULL || packet->len > HAL_RADIO_MAX_BYTES) {
         robot->counters.radio_dropped++;
         return ROBOT_ERR_PACKET;
     }
     robot->counters.radio_received++;
+    const int64_t now = robot->hal != NULL ? hal_clock_us(robot->hal) : robot->last_camera_us;
+    if (wm_on_packet(&robot->wm, packet->data, packet->len, now) != COMM_OK) {
+        robot->counters.radio_dropped++;
+        return ROBOT_ERR_PACKET;
+    }
     return ROBOT_OK;
 }
 

@@ -2,12 +2,19 @@
  * robot.h - one robot's firmware: composes the modules into robot_t and answers the platform.
  *
  *   camera, 30 Hz:  vision (seg -> cmv -> cam -> obj)  -> percepts
+ *                   radial scan lines on the class image (vision/radial) -> egocentric points
+ *                   -> local model (localmodel/lm, moved by the walk engine's odometry)
  *                   loc (SRL on beacons and goals, odometry of the walk engine) -> global pose
- *                   behaviour (roles, ball chase, kicks, backing off when hooked / at a wall)
- *                   -> walk command, head angles, kick
+ *                   world model (world/wm): ball readings (obj ball percept, covariance
+ *                   growing with distance), opponents (radial robot points of the other
+ *                   team's uniform), the pose from loc, odometry
+ *                   behaviour (roles, ball chase, the world model's ball when not seen, kicks,
+ *                   sidestepping obstacles of the local model, backing off when hooked / at a
+ *                   wall) -> walk command, head angles, kick
+ *                   every HAL_RADIO_PERIOD_US: the team packet (wm_make_packet) -> out->radio
  *   sensors, 125 Hz: walk engine (command -> 12 leg joints, odometry), state detection
  *                   (accelerometer window -> surface, playing / hooked / wall)
- *   radio:          teammates' packets (counted; the world model merges them)
+ *   radio:          teammates' packets -> wm_on_packet (drops counted in radio_dropped)
  *
  * Needs:    hal.h frames; a colour table (bytes of a table file) in the parameters.
  * Provides: hal_commands_t answers (walk, kick, head, leg joints, radio).
@@ -25,12 +32,24 @@
 #include "hal.h"
 
 #include "behavior/bhv.h"
+#include "localmodel/lm.h"
 #include "loc/loc.h"
 #include "motion/walk.h"
 #include "state/st.h"
+#include "vision/radial.h"
 #include "vision/vision.h"
+#include "world/wm.h"
 
 #define ROBOT_TEAM_SIZE 4
+/* Radial points handed to the local model per frame (objects first, then clear carpet every
+ * ROBOT_CLEAR_STEP_MM): 90 frames in the 3 s horizon x 160 = 14400 < LM_MAX_POINTS. */
+#define ROBOT_MAX_LM_POINTS 160
+#define ROBOT_CLEAR_STEP_MM 200
+/* Local-model rectangle in front of the robot checked before walking on (egocentric, mm):
+ * from the head (185 mm) 300 mm on, a little wider than the body (160 mm). */
+#define ROBOT_FRONT_CX_MM 340
+#define ROBOT_FRONT_LEN_MM 300
+#define ROBOT_FRONT_WIDTH_MM 240
 
 typedef enum { ROBOT_TEAM_RED = 0, ROBOT_TEAM_BLUE = 1 } robot_team_t;
 
@@ -58,6 +77,10 @@ typedef struct {
     uint32_t radio_sent;
     uint32_t vision_errors;
     uint32_t kicks_requested;
+    uint32_t radar_errors;        /* rad_update refused the frame */
+    uint32_t lm_errors;           /* lm_update refused the frame's points */
+    uint32_t wm_errors;           /* wm_update refused the frame */
+    uint32_t backoffs;            /* behaviour back-offs (hooked / wall) */
 } robot_counters_t;
 
 /* Test and lab hook: a scripted walk and head command replaces the behaviour's (the walk engine,
@@ -89,7 +112,15 @@ typedef struct {
     walk_odom_t odom_at_camera;   /* walk odometry at the previous camera frame */
     st_t state;
     st_out_t state_out;
+    rad_t rad;
+    rad_out_t rad_out;
+    lm_t lm;                      /* local model, odometric frame */
+    lm_obstacle_t front;          /* the front rectangle's verdict this frame */
+    wm_t wm;
+    wm_out_t wm_out;
+    int64_t next_radio_us;
     bhv_t bhv;
+    bhv_in_t bhv_in;              /* what the behaviour saw this frame (telemetry, tests) */
     bhv_out_t bhv_out;
     hal_walk_cmd_t walk_cmd;      /* what the behaviour asked for; the walk engine executes it */
 } robot_t;

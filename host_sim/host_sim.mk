@@ -23,7 +23,7 @@ SIM_OBJ := $(patsubst %.c,$(BUILD)/host/obj/%.o,$(SIM_C_SRC)) \
            $(patsubst $(SIM_GEN)/%.c,$(BUILD)/host/obj/gen/lcm/%.o,$(SIM_LCM_C))
 SIM_LIB := $(BUILD)/host/libsim.a
 SIM_BIN := $(BUILD)/host/bin/cmpack-sim
-SIM_LINK = $(SIM_LIB) $(HOST_FW_LIB) $(HOST_HAL_LIB) $(SIM_PKG_LIBS) -lstdc++ -lm
+SIM_LINK = $(SIM_LIB) $(BUILD)/host/libaccel.a $(HOST_FW_LIB) $(HOST_HAL_LIB) $(SIM_PKG_LIBS) -lstdc++ -lm
 
 SIM_TEST_SRC := $(sort $(wildcard tests/sim/test_*.c))
 SIM_TESTS := $(patsubst tests/sim/%.c,$(BUILD)/host/simtests/%,$(SIM_TEST_SRC))
@@ -59,11 +59,11 @@ $(SIM_LIB): $(SIM_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
-$(SIM_BIN): $(BUILD)/host/obj/host_sim/main.o $(SIM_LIB) $(HOST_FW_LIB) $(HOST_HAL_LIB)
+$(SIM_BIN): $(BUILD)/host/obj/host_sim/main.o $(SIM_LIB) $(BUILD)/host/libaccel.a $(HOST_FW_LIB) $(HOST_HAL_LIB)
 	@mkdir -p $(@D)
 	$(HOST_CC) $(HOST_CFLAGS) $< $(SIM_LINK) -o $@
 
-$(BUILD)/host/simtests/%: $(BUILD)/host/obj/tests/sim/%.o $(SIM_LIB) $(HOST_FW_LIB) $(HOST_HAL_LIB)
+$(BUILD)/host/simtests/%: $(BUILD)/host/obj/tests/sim/%.o $(SIM_LIB) $(BUILD)/host/libaccel.a $(HOST_FW_LIB) $(HOST_HAL_LIB)
 	@mkdir -p $(@D)
 	$(HOST_CC) $(HOST_CFLAGS) $< $(SIM_LINK) -o $@
 
@@ -83,3 +83,7 @@ test-sim: $(SIM_TESTS) $(SIM_BIN)
 sim-bench: $(SIM_BIN)
 	@mkdir -p $(BUILD)/sim-bench
 	$(SIM_BIN) --scenario host_sim/scenarios/default.yaml --duration 30 --quiet
+
+# The renderer's per-row shading loops vectorise at -O3 (no -ffast-math: same results as -O2,
+# byte for byte; the determinism test holds either way).
+$(BUILD)/host/obj/host_sim/render.o: SIM_CFLAGS += -O3

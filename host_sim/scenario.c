@@ -305,6 +305,12 @@ static int walk_doc(ctx_t *c, sim_params_t *p, scenario_out_t *o)
             } else {
                 return fail(c, v, ks, "expected a mapping");
             }
+        } else if (strcmp(ks, "radio") == 0) {
+            /* The team radio channel between teammates (sim.h: sim_radio_t). */
+            const num_key_t keys[] = {{"loss", &p->radio.loss, 0, 1},
+                                      {"delay_ms", &p->radio.delay_ms, 0, 10000},
+                                      {"duplicate", &p->radio.duplicate, 0, 1}};
+            rc = get_map(c, v, ks, keys, sizeof keys / sizeof keys[0]);
         } else if (strcmp(ks, "kicks") == 0) {
             rc = get_kicks(c, v, p);
         } else if (strcmp(ks, "robots") == 0) {

@@ -83,6 +83,8 @@ void sim_default_params(sim_params_t *p)
     p->cam = (render_params_t){.y_noise = 3, .uv_noise = 2, .illum_gradient = 0.08,
                                .vignette = 0.3, .exposure_s = 1.0 / 60};
     p->render = true;
+    p->accel_model = true;
+    p->radio = (sim_radio_t){0, 0, 0};
 }
 
 static void place_all(sim_t *s)
@@ -119,6 +121,16 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
         xy[2 * i + 1] = poly[i].y_mm;
     }
     phys_add_wall_loop(s->phys, xy, n, 0.0);
+    memcpy(s->wall_xy, xy, sizeof(double) * 2 * n);
+    s->wall_n = n;
+    if (!(p->radio.loss >= 0 && p->radio.loss <= 1 && p->radio.duplicate >= 0 && p->radio.duplicate <= 1 &&
+          p->radio.delay_ms >= 0 && p->radio.delay_ms <= 10000)) {
+        snprintf(err, err_len, "radio: loss %g, duplicate %g (0..1), delay %g ms (0..10000)", p->radio.loss,
+                 p->radio.duplicate, p->radio.delay_ms);
+        phys_destroy(s->phys);
+        s->phys = NULL;
+        return -1;
+    }
     s->p.ball.radius_mm = p->field->ball_radius_mm;
     phys_set_ball(s->phys, &s->p.ball, p->ball_x_mm, p->ball_y_mm);
     phys_robot_params_t body = p->body;
@@ -156,6 +168,11 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
         r->odo[2] = st->heading_deg * DEG;
         r->last_x = st->x_mm;
         r->last_y = st->y_mm;
+        simaccel_params_t ap;
+        simaccel_params_default(&ap, SIMACCEL_FIELD, SIMACCEL_PLAYING, p->seed * 131u + (uint64_t)i + 1u);
+        simaccel_init(&r->accel, &ap);
+        r->situation = SIMACCEL_PLAYING;
+        r->contact_free_s = 1e9;
     }
     if (p->render) {
         s->render = malloc(sizeof *s->render);
@@ -167,6 +184,7 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
         }
     }
     fix_rng_seed_stream(&s->kick_rng, p->seed, 0x6b69636bu);
+    fix_rng_seed_stream(&s->radio_rng, p->seed, 0x72616469u);
     s->scene.robot_count = p->robot_count;
     place_all(s);
     return 0;
@@ -313,6 +331,96 @@ static void apply(sim_t *s, int i, const hal_commands_t *out)
     hal_host_apply_radio(&r->hal, out);
 }
 
+/* Distance from point (px, py) to the segment a-b. */
+static double seg_dist(double px, double py, double ax, double ay, double bx, double by)
+{
+    const double ex = bx - ax, ey = by - ay;
+    double t = ((px - ax) * ex + (py - ay) * ey) / (ex * ex + ey * ey);
+    t = clampd(t, 0, 1);
+    return hypot(px - ax - t * ex, py - ay - t * ey);
+}
+
+static double wall_dist(const sim_t *s, double x, double y)
+{
+    double d = 1e18;
+    for (size_t k = 0; k < s->wall_n; k++) {
+        const size_t j = (k + 1) % s->wall_n;
+        d = fmin(d, seg_dist(x, y, s->wall_xy[2 * k], s->wall_xy[2 * k + 1], s->wall_xy[2 * j], s->wall_xy[2 * j + 1]));
+    }
+    return d;
+}
+
+/* Distance from a point to robot j's body box (0 inside). */
+static double box_dist(const sim_t *s, int j, double x, double y)
+{
+    phys_pose_t pp;
+    sim_robot_pose(s, j, &pp);
+    const double c = cos(pp.heading_rad), sn = sin(pp.heading_rad);
+    const double lx = c * (x - pp.x_mm) + sn * (y - pp.y_mm), ly = -sn * (x - pp.x_mm) + c * (y - pp.y_mm);
+    const double ox = fmax(fabs(lx) - s->p.body.half_length_mm, 0), oy = fmax(fabs(ly) - s->p.body.half_width_mm, 0);
+    return hypot(ox, oy);
+}
+
+/* The physical situation of robot i from the Box2D geometry: its head circle or the front
+ * corners of its body touching the wall (WALL), or touching another robot's body or head
+ * (HOOKED; either robot's front against the other). */
+static simaccel_situation_t contact_situation(const sim_t *s, int i)
+{
+    phys_pose_t pp;
+    sim_robot_pose(s, i, &pp);
+    const phys_robot_params_t *b = &s->p.body;
+    const double c = cos(pp.heading_rad), sn = sin(pp.heading_rad);
+    const double hx = pp.x_mm + c * b->head_x_mm, hy = pp.y_mm + sn * b->head_x_mm;
+    const double fl[2] = {pp.x_mm + c * b->half_length_mm - sn * b->half_width_mm,
+                          pp.y_mm + sn * b->half_length_mm + c * b->half_width_mm};
+    const double fr[2] = {pp.x_mm + c * b->half_length_mm + sn * b->half_width_mm,
+                          pp.y_mm + sn * b->half_length_mm - c * b->half_width_mm};
+    if (wall_dist(s, hx, hy) < b->head_radius_mm + SIM_CONTACT_MM || wall_dist(s, fl[0], fl[1]) < SIM_CONTACT_MM ||
+        wall_dist(s, fr[0], fr[1]) < SIM_CONTACT_MM) {
+        return SIMACCEL_WALL;
+    }
+    for (int j = 0; j < s->p.robot_count; j++) {
+        if (j == i) {
+            continue;
+        }
+        phys_pose_t po;
+        sim_robot_pose(s, j, &po);
+        const double ohx = po.x_mm + cos(po.heading_rad) * b->head_x_mm;
+        const double ohy = po.y_mm + sin(po.heading_rad) * b->head_x_mm;
+        if (box_dist(s, j, hx, hy) < b->head_radius_mm + SIM_CONTACT_MM ||
+            box_dist(s, i, ohx, ohy) < b->head_radius_mm + SIM_CONTACT_MM ||
+            hypot(hx - ohx, hy - ohy) < 2 * b->head_radius_mm + SIM_CONTACT_MM) {
+            return SIMACCEL_HOOKED;
+        }
+    }
+    return SIMACCEL_PLAYING;
+}
+
+/* Moves the accelerometer model into a new situation without restarting its body: the
+ * constraint objects (wall, other robot) are placed where the model's body is now. */
+static void set_situation(sim_robot_t *r, simaccel_situation_t sit)
+{
+    if (sit == r->situation) {
+        return;
+    }
+    simaccel_t *a = &r->accel;
+    a->par.situation = sit;
+    if (sit == SIMACCEL_WALL) {
+        /* No wall this step; simaccel places one against the front at the end of the step
+         * (it re-places the wall whenever the body has been free of it for 0.3 s). */
+        a->wall_n[0] = cos(a->ang[2]);
+        a->wall_n[1] = sin(a->ang[2]);
+        a->wall_d = 1e9;
+        a->wall_free_s = 1.0;
+    } else if (sit == SIMACCEL_HOOKED) {
+        a->q2[0] = a->p[0] + 0.13 * cos(a->ang[2]);
+        a->q2[1] = a->p[1] + 0.13 * sin(a->ang[2]);
+        a->v2[0] = a->v[0];
+        a->v2[1] = a->v[1];
+    }
+    r->situation = sit;
+}
+
 static void sensors(sim_t *s)
 {
     const double dt = HAL_SENSOR_PERIOD_US * 1e-6;
@@ -320,18 +428,39 @@ static void sensors(sim_t *s)
         sim_robot_t *r = &s->robots[i];
         phys_pose_t pp;
         sim_robot_pose(s, i, &pp);
-        /* Accelerometer until host_sim/accel/ lands: gravity plus the body's acceleration,
-         * egocentric (x forward, y left, z up), from velocity differences. */
-        const double ax = (pp.vx_mm_s - r->last_v[0]) / dt, ay = (pp.vy_mm_s - r->last_v[1]) / dt;
-        r->last_v[0] = pp.vx_mm_s;
-        r->last_v[1] = pp.vy_mm_s;
-        const double c = cos(pp.heading_rad), sn = sin(pp.heading_rad);
         hal_sensor_frame_t f;
         memset(&f, 0, sizeof f);
         f.t_us = s->t_us;
-        f.accel_mm_s2[0] = (int32_t)lround(clampd(c * ax + sn * ay, -1e8, 1e8));
-        f.accel_mm_s2[1] = (int32_t)lround(clampd(-sn * ax + c * ay, -1e8, 1e8));
-        f.accel_mm_s2[2] = 9807;
+        const simaccel_situation_t now = contact_situation(s, i);
+        if (now != SIMACCEL_PLAYING) {
+            r->contact_free_s = 0;
+            set_situation(r, now);
+        } else {
+            r->contact_free_s += dt;
+            if (r->contact_free_s >= SIM_CONTACT_HOLD_S) {
+                set_situation(r, SIMACCEL_PLAYING);
+            }
+        }
+        r->stats.wall_frames += r->situation == SIMACCEL_WALL;
+        r->stats.hooked_frames += r->situation == SIMACCEL_HOOKED;
+        if (s->p.accel_model) {
+            simaccel_cmd_t cmd;
+            memset(&cmd, 0, sizeof cmd);
+            cmd.kick = s->t_us < r->kick_until_us;
+            if (!cmd.kick) {
+                cmd.walk = r->walk;
+            }
+            simaccel_step(&r->accel, &cmd, NULL, f.accel_mm_s2);
+        } else {
+            /* Gravity plus the body's acceleration, egocentric, from velocity differences. */
+            const double ax = (pp.vx_mm_s - r->last_v[0]) / dt, ay = (pp.vy_mm_s - r->last_v[1]) / dt;
+            const double c = cos(pp.heading_rad), sn = sin(pp.heading_rad);
+            f.accel_mm_s2[0] = (int32_t)lround(clampd(c * ax + sn * ay, -1e8, 1e8));
+            f.accel_mm_s2[1] = (int32_t)lround(clampd(-sn * ax + c * ay, -1e8, 1e8));
+            f.accel_mm_s2[2] = 9807;
+        }
+        r->last_v[0] = pp.vx_mm_s;
+        r->last_v[1] = pp.vy_mm_s;
         f.head.tilt_bam = sim_deg_to_bam(r->head[0] / DEG);
         f.head.pan_bam = sim_deg_to_bam(r->head[1] / DEG);
         f.head.nod_bam = sim_deg_to_bam(r->head[2] / DEG);
@@ -413,18 +542,69 @@ static void cameras(sim_t *s)
     }
 }
 
+static double radio_u01(sim_t *s)
+{
+    return (double)fix_rng_u32(&s->radio_rng) / 4294967296.0;
+}
+
+static void radio_enqueue(sim_t *s, int to, int64_t due_us, const hal_radio_packet_t *pkt)
+{
+    if (s->radio_n >= SIM_RADIO_QUEUE) {
+        s->radio_overflow++;
+        return;
+    }
+    sim_packet_t *q = &s->radio_q[s->radio_n++];
+    q->due_us = due_us;
+    q->to = (uint8_t)to;
+    q->pkt = *pkt;
+}
+
+/* The team radio: new packets into the channel (one copy per teammate, loss, delay,
+ * duplication), then every copy that is due delivered in queue order. */
 static void radio(sim_t *s)
 {
+    const sim_radio_t *rc = &s->p.radio;
+    const int64_t delay_us = (int64_t)llround(rc->delay_ms * 1000.0);
     for (int i = 0; i < s->p.robot_count; i++) {
         hal_radio_packet_t pkt;
         while (hal_host_radio_pop(&s->robots[i].hal, &pkt)) {
             for (int k = 0; k < s->p.robot_count; k++) {
-                if (k != i && s->robots[k].team == s->robots[i].team) {
-                    robot_on_radio(&s->robots[k].fw, &pkt);
+                if (k == i || s->robots[k].team != s->robots[i].team) {
+                    continue;
+                }
+                s->robots[i].stats.radio_sent++;
+                /* Two draws per copy, always, so the stream does not depend on outcomes. */
+                const double u_loss = radio_u01(s), u_dup = radio_u01(s);
+                if (u_loss < rc->loss) {
+                    s->robots[i].stats.radio_lost++;
+                    continue;
+                }
+                radio_enqueue(s, k, s->t_us + delay_us, &pkt);
+                if (u_dup < rc->duplicate) {
+                    s->robots[i].stats.radio_duplicated++;
+                    radio_enqueue(s, k, s->t_us + delay_us + s->p.dt_us, &pkt);
                 }
             }
         }
     }
+    uint32_t kept = 0;
+    for (uint32_t q = 0; q < s->radio_n; q++) {
+        sim_packet_t *e = &s->radio_q[q];
+        if (e->due_us <= s->t_us) {
+            sim_robot_t *to = &s->robots[e->to];
+            hal_host_set_time(&to->hal, s->t_us);
+            to->stats.radio_delivered++;
+            if (!to->scripted) {
+                robot_on_radio(&to->fw, &e->pkt);
+            }
+        } else {
+            if (kept != q) {
+                s->radio_q[kept] = *e;
+            }
+            kept++;
+        }
+    }
+    s->radio_n = kept;
 }
 
 static void move_head(sim_robot_t *r, double max_step, double dt)

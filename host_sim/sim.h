@@ -4,9 +4,19 @@
  * hidden per-kick distributions, goals and score, statistics.
  *
  * Time: a fixed physics step (sim_params_t.dt_us, default 1 ms); sensor frames every 8 ms,
- * camera frames every 33333 us (on the first step at or after each due time), radio packets
- * delivered to teammates on the next step. Everything random comes from seeded streams, so
- * one scenario and seed give one run, byte for byte.
+ * camera frames every 33333 us (on the first step at or after each due time). Everything
+ * random comes from seeded streams, so one scenario and seed give one run, byte for byte.
+ *
+ * Radio (sim_radio_t): each packet a robot queues goes to each teammate (never the other
+ * team, never back to the sender) as its own copy: lost with probability `loss`, else
+ * delivered delay_ms later (on the first step at or after that time), and with probability
+ * `duplicate` a second copy one step after the first. Draws come from their own stream in
+ * a fixed order (sender, then teammate by index), so the channel is deterministic.
+ *
+ * Accelerometer: host_sim/accel's physical body model (simaccel) per robot, driven by the
+ * limited walk command (and kicks); its situation follows the Box2D contacts of the body:
+ * the head or the front of the body touching the wall -> WALL (pushing), touching another
+ * robot -> HOOKED, neither for SIM_CONTACT_HOLD_S -> PLAYING (sim_robot_t.situation).
  */
 #ifndef HOST_SIM_SIM_H
 #define HOST_SIM_SIM_H
@@ -19,11 +29,27 @@
 #include "hal.h"
 #include "host/hal_host.h"
 #include "phys.h"
+#include "accel/simaccel.h"
 #include "render.h"
 #include "robot.h"
 
 #define SIM_MAX_ROBOTS 8
 #define SIM_TEAMS 2
+#define SIM_RADIO_QUEUE 512      /* packets in flight; more are dropped (sim_t.radio_overflow) */
+#define SIM_CONTACT_MM 15.0      /* a gap this small counts as touching */
+#define SIM_CONTACT_HOLD_S 0.25  /* the situation stays this long after the contact ends */
+
+typedef struct {
+    double loss;      /* probability a copy is lost, 0..1 */
+    double delay_ms;  /* latency of every copy */
+    double duplicate; /* probability a delivered copy arrives twice */
+} sim_radio_t;
+
+typedef struct {
+    int64_t due_us;
+    uint8_t to;
+    hal_radio_packet_t pkt;
+} sim_packet_t;
 
 /* One kick's hidden effect: mean and spread of the ball's direction relative to the robot's
  * heading (degrees, report convention: positive to the robot's RIGHT, Fig. 4(b)) and of the
@@ -66,12 +92,16 @@ typedef struct {
     int red_attacks_x;      /* +1: red attacks the +x (yellow) goal; -1: the cyan one */
     const uint8_t *color_table; /* table file bytes every robot's vision loads (NULL: blind) */
     size_t color_table_len;
+    sim_radio_t radio;
+    bool accel_model;       /* simaccel (default); false: gravity + Box2D body acceleration */
 } sim_params_t;
 
 typedef struct {
     double distance_mm;
     uint32_t kicks_requested, kicks_made;
     uint32_t robot_collisions, wall_collisions;
+    uint32_t radio_sent, radio_lost, radio_delivered, radio_duplicated;
+    uint32_t wall_frames, hooked_frames; /* sensor frames spent in each situation */
 } sim_stats_t;
 
 typedef struct {
@@ -102,6 +132,9 @@ typedef struct sim_robot {
     hal_walk_cmd_t script_walk;
     hal_kick_t script_kick;
     uint32_t frame_index;
+    simaccel_t accel;         /* the accelerometer's physical model */
+    simaccel_situation_t situation;
+    double contact_free_s;    /* time since the last wall / robot contact */
 } sim_robot_t;
 
 typedef struct telem telem_t;
@@ -123,6 +156,12 @@ typedef struct {
     telem_t *telem;           /* may be NULL */
     double render_s;          /* wall-clock seconds spent rendering (for the summary) */
     double fw_s;              /* wall-clock seconds in the firmware */
+    fix_rng_t radio_rng;
+    sim_packet_t radio_q[SIM_RADIO_QUEUE];
+    uint32_t radio_n;
+    uint32_t radio_overflow;
+    double wall_xy[2 * FIELD_MAX_OUTLINE]; /* the wall outline, for contact tests */
+    size_t wall_n;
 } sim_t;
 
 /* The defaults: 2004 field, 4 against 4 at kick-off, Fig. 4(b) kicks, ERS-7 body. */

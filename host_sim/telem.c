@@ -10,6 +10,7 @@
 #include "cmpack_ball_t.h"
 #include "cmpack_command_t.h"
 #include "cmpack_kick_t.h"
+#include "cmpack_percepts_t.h"
 #include "cmpack_robot_pose_t.h"
 #include "cmpack_score_t.h"
 #include "sim.h"
@@ -87,10 +88,20 @@ void telem_robot(telem_t *t, int64_t t_us, const struct sim_robot *r, const phys
     cmpack_robot_pose_t m = {
         .t_us = t_us, .team = (int8_t)r->team, .number = (int8_t)r->number,
         .true_x_mm = truth->x_mm, .true_y_mm = truth->y_mm, .true_heading_rad = truth->heading_rad,
-        .belief_x_mm = r->odo[0], .belief_y_mm = r->odo[1], .belief_heading_rad = r->odo[2],
-        .belief_source = 1,
+        /* The firmware's localisation (robot.h: robot_t.pose, field frame). */
+        .belief_x_mm = r->fw.pose.pose.x_mm, .belief_y_mm = r->fw.pose.pose.y_mm,
+        .belief_heading_rad = sim_bam_to_rad(r->fw.pose.pose.heading_bam), .belief_source = 2,
     };
     emit(t, "ROBOT_POSE", t_us, cmpack_robot_pose_t_encode(t->buf, 0, (int)sizeof t->buf, &m));
+    const bhv_in_t *in = &r->fw.bhv_in; /* the percepts the behaviour saw last frame */
+    cmpack_percepts_t pc = {
+        .t_us = t_us, .team = (int8_t)r->team, .number = (int8_t)r->number,
+        .ball_seen = in->ball_seen, .ball_bearing_bam = in->ball_bearing_bam,
+        .ball_distance_mm = in->ball_distance_mm, .own_goal_seen = in->own_goal_seen,
+        .own_goal_bearing_bam = in->own_goal_bearing_bam, .opp_goal_seen = in->opp_goal_seen,
+        .opp_goal_bearing_bam = in->opp_goal_bearing_bam,
+    };
+    emit(t, "PERCEPTS", t_us, cmpack_percepts_t_encode(t->buf, 0, (int)sizeof t->buf, &pc));
 }
 
 void telem_command(telem_t *t, int64_t t_us, const struct sim_robot *r)

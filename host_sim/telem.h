@@ -1,6 +1,7 @@
 /*
  * telem.h - telemetry over LCM (types in host_sim/lcm/, C from lcm-gen in build/gen/lcm/):
- * robot poses (true and believed), commands, ball, score, kicks. Publishes to an LCM URL
+ * robot poses (true and believed: the firmware's localisation), percepts, commands, ball,
+ * score, kicks. Publishes to an LCM URL
  * (default memq://, in-process, no network) and optionally writes an LCM event log with the
  * simulation's own clock as timestamps, so the same run gives the same log byte for byte and
  * lcm-logplayer replays it.

@@ -21,6 +21,8 @@ void obj_default_params(obj_params_t *p)
     p->beacon_band_mm = 100;
     p->beacon_centre_mm = 300;
     p->beacon_height_tol_mm = 120;
+    p->beacon_radius_mm = 50;
+    p->goal_height_mm = 300;
 }
 
 void obj_init(obj_t *obj, const obj_params_t *params)
@@ -184,6 +186,15 @@ static bool obj_goal(const obj_params_t *prm, const cmv_region_t *g, const cam_t
     if (st == CAM_ERR_NO_HIT) {
         return false; /* its foot is at or above the horizon: not on the field */
     }
+    if (st == CAM_OK) {
+        /* Apparent height at that distance: fy * H / D pixels (pinhole, level enough). */
+        int32_t dist = fix_hypot(x - fix_to_int_round(cam->pos_mm_q16[0]), y - fix_to_int_round(cam->pos_mm_q16[1]));
+        int32_t expect_px = dist > 0 ? fix_muldiv(fix_to_int_round(cam->params.fy_q16), prm->goal_height_mm, dist) : INT32_MAX / 4;
+        int32_t h_px = (int32_t)g->y_max - (int32_t)g->y_min + 1;
+        if (h_px > expect_px + expect_px / 2 + 4) {
+            return false;
+        }
+    }
     obj_fill_image(p, g);
     p->elevation_bam = ray.elevation_bam;
     if (st == CAM_OK) {
@@ -237,8 +248,10 @@ static bool obj_beacon(const obj_params_t *prm, const cmv_region_t *top, const c
         return false;
     }
     int32_t hn = fix_hypot(rc.dir_q16[0], rc.dir_q16[1]);
-    int32_t x = fix_to_int_round(cam->pos_mm_q16[0]) + fix_muldiv(d, rc.dir_q16[0], hn);
-    int32_t y = fix_to_int_round(cam->pos_mm_q16[1]) + fix_muldiv(d, rc.dir_q16[1], hn);
+    /* The size method measures to the cylinder's near surface; the landmark is its axis. */
+    int32_t d_axis = fix_add_sat(d, prm->beacon_radius_mm);
+    int32_t x = fix_to_int_round(cam->pos_mm_q16[0]) + fix_muldiv(d_axis, rc.dir_q16[0], hn);
+    int32_t y = fix_to_int_round(cam->pos_mm_q16[1]) + fix_muldiv(d_axis, rc.dir_q16[1], hn);
     memset(p, 0, sizeof *p);
     p->cen_x_q16 = cx;
     p->cen_y_q16 = (top->y_max + 1) * 65536;
@@ -274,20 +287,7 @@ void obj_update(obj_t *obj, const cmv_t *cmv, const cam_t *cam, obj_out_t *out)
         out->rejected++;
     }
     const uint8_t goal_cls[2] = { SEG_CYAN, SEG_YELLOW };
-    for (int k = 0; k < 2; k++) {
-        obj_percept_t *p = &out->percepts[OBJ_GOAL_CYAN + k];
-        for (size_t i = 0; i < OBJ_CANDIDATES; i++) {
-            const cmv_region_t *g = cmv_region(cmv, goal_cls[k], i);
-            if (g == NULL) {
-                break;
-            }
-            if (obj_goal(prm, g, cam, p)) {
-                break;
-            }
-            memset(p, 0, sizeof *p);
-            out->rejected++;
-        }
-    }
+    uint32_t band_used[2] = {0, 0}; /* goal-colour regions that are bands of accepted beacons */
     /* Beacons: every pink candidate with every goal-colour candidate, both stackings; the
      * largest accepted pair per type wins. */
     for (int k = 0; k < 2; k++) {
@@ -305,15 +305,34 @@ void obj_update(obj_t *obj, const cmv_t *cmv, const cam_t *cam, obj_out_t *out)
                 obj_type_t over = k == 0 ? OBJ_BEACON_PINK_CYAN : OBJ_BEACON_PINK_YELLOW;
                 obj_type_t under = k == 0 ? OBJ_BEACON_CYAN_PINK : OBJ_BEACON_YELLOW_PINK;
                 if (obj_beacon(prm, pk, gc, cam, &cand)) {
+                    band_used[k] |= 1u << j;
                     if (cand.area_px > out->percepts[over].area_px) {
                         out->percepts[over] = cand;
                     }
                 } else if (obj_beacon(prm, gc, pk, cam, &cand)) {
+                    band_used[k] |= 1u << j;
                     if (cand.area_px > out->percepts[under].area_px) {
                         out->percepts[under] = cand;
                     }
                 }
             }
+        }
+    }
+    for (int k = 0; k < 2; k++) {
+        obj_percept_t *p = &out->percepts[OBJ_GOAL_CYAN + k];
+        for (size_t i = 0; i < OBJ_CANDIDATES; i++) {
+            const cmv_region_t *g = cmv_region(cmv, goal_cls[k], i);
+            if (g == NULL) {
+                break;
+            }
+            if ((band_used[k] >> i) & 1u) {
+                continue; /* a beacon's band */
+            }
+            if (obj_goal(prm, g, cam, p)) {
+                break;
+            }
+            memset(p, 0, sizeof *p);
+            out->rejected++;
         }
     }
 }

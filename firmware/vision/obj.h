@@ -15,7 +15,11 @@
  *   centre of the region meeting the ground. Beacons from their apparent height: for a
  *   vertical object of height H between rays of slopes t_top and t_bottom (dz / horizontal),
  *   the horizontal distance is H / (t_top - t_bottom), exact for any camera height.
- * Rejections (counted in obj_out_t.rejected): regions smaller than the minimum area; a ball or
+ * Order: beacons first; a goal-coloured region that is one band of an accepted beacon is never
+ *   a goal candidate (a beacon's cyan or yellow band looked like a goal five metres away and
+ *   made localisation reset while it was right: found by tools/loccheck).
+ * Rejections (counted in obj_out_t.rejected): regions smaller than the minimum area; a goal whose
+ *   region is taller than 1.5 x (goal height at its ground distance) + 4 px; a ball or
  *   goal whose ground contact lies at or above the horizon; a ball whose pixel radius differs
  *   from the radius expected at its ground-plane distance by more than size_tolerance (or only
  *   when larger, if it touches the image border); a beacon whose implied centre height is
@@ -72,6 +76,8 @@ typedef struct {
     int32_t beacon_band_mm;        /* height of each coloured band, 100 */
     int32_t beacon_centre_mm;      /* height of the pink/colour boundary above ground, 300 */
     int32_t beacon_height_tol_mm;  /* 120 */
+    int32_t beacon_radius_mm;      /* 50: size gives the near surface, percepts the axis */
+    int32_t goal_height_mm;        /* 300: a goal region much taller than this is not a goal */
 } obj_params_t;
 
 typedef struct {

@@ -48,7 +48,7 @@ unshare -rn bash -c "
 heard=$( [ -s "$dir/heard.lcmlog" ] && count_channels "$dir/heard.lcmlog" || echo none)
 own=$( [ -s "$dir/own.lcmlog" ] && count_channels "$dir/own.lcmlog" || echo none)
 # 3 s at 10 Hz: 30 x 8 robot poses, 30 x 8 commands, 30 balls, 3 scores.
-if [ "$heard" = "BALL=30 COMMAND=240 ROBOT_POSE=240 SCORE=3" ]; then
+if [ "$heard" = "BALL=30 COMMAND=240 PERCEPTS=240 ROBOT_POSE=240 SCORE=3" ]; then
   echo "ok lcm_udpm_real_client_receives_run"
 else
   echo "FAIL lcm_udpm_real_client_receives_run: lcm-logger heard '$heard' ($(tail -n 3 "$dir/ns.out" | tr '\n' ' '))"

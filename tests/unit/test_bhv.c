@@ -163,6 +163,163 @@ static void test_bad_input_leaves_state(void **state)
     assert_memory_equal(&b, &copy, sizeof b);
 }
 
+static void test_kick_reachable_distance(void **state)
+{
+    (void)state;
+    bhv_t b;
+    bhv_params_t p;
+    bhv_default_params(&p, BHV_ROLE_FIELD);
+    bhv_init(&b, &p);
+    /* By hand: the ball's centre touching the head circle is 140 + 45 + 42 = 227 mm from the
+     * body centre; the behaviour must kick there (the old 180 mm could never be reached). */
+    assert_true(p.kick_dist_mm >= 227 && p.kick_dist_mm <= 290); /* 290: forward kick zone end */
+    bhv_in_t in = ball_at(5, 240);
+    bhv_out_t out;
+    bhv_update(&b, &in, &out);
+    assert_int_equal(out.mode, BHV_KICK);
+    assert_int_equal(out.kick, HAL_KICK_FORWARD);
+}
+
+static void test_kick_side_convention(void **state)
+{
+    (void)state;
+    /* Goal 80 deg to the left (CCW, positive): HEAD_LEFT, whose mean angle is -70.4 deg in
+     * the report's convention (+ = right), i.e. 70.4 deg to the left. Mirror for the right. */
+    assert_int_equal(bhv_choose_kick(DEG(80)), HAL_KICK_HEAD_LEFT);
+    assert_int_equal(bhv_choose_kick(DEG(-80)), HAL_KICK_HEAD_RIGHT);
+    assert_int_equal(bhv_choose_kick(DEG(10)), HAL_KICK_FORWARD);
+    /* The goal from localisation is used when it is not seen. */
+    bhv_t b;
+    bhv_params_t p;
+    bhv_default_params(&p, BHV_ROLE_FIELD);
+    bhv_init(&b, &p);
+    bhv_in_t in = ball_at(0, 240);
+    in.loc_goal_valid = true;
+    in.loc_goal_bearing_bam = DEG(-75);
+    bhv_out_t out;
+    bhv_update(&b, &in, &out);
+    assert_int_equal(out.kick, HAL_KICK_HEAD_RIGHT);
+}
+
+static void test_kick_ball_lost_under_chin(void **state)
+{
+    (void)state;
+    bhv_t b;
+    bhv_params_t p;
+    bhv_default_params(&p, BHV_ROLE_FIELD);
+    bhv_init(&b, &p);
+    bhv_in_t in = ball_at(0, 380); /* close, ahead, not yet in kick range: chase */
+    bhv_out_t out;
+    bhv_update(&b, &in, &out);
+    assert_int_equal(out.mode, BHV_CHASE);
+    in.ball_seen = false; /* 0.2 s later it is below the camera */
+    in.t_us += 200000;
+    bhv_update(&b, &in, &out);
+    assert_int_equal(out.mode, BHV_KICK);
+    in.t_us += 100000; /* once only */
+    bhv_update(&b, &in, &out);
+    assert_int_not_equal(out.mode, BHV_KICK);
+}
+
+static void test_goto_world_model_ball(void **state)
+{
+    (void)state;
+    bhv_t b;
+    bhv_params_t p;
+    bhv_default_params(&p, BHV_ROLE_FIELD);
+    bhv_init(&b, &p);
+    bhv_in_t in;
+    memset(&in, 0, sizeof in);
+    in.t_us = 1000000;
+    in.wm_ball_valid = true;
+    in.wm_ball_x_mm = 0;
+    in.wm_ball_y_mm = 1000; /* 90 deg to the left: turn CCW at full rate, do not walk */
+    bhv_out_t out;
+    bhv_update(&b, &in, &out);
+    assert_int_equal(out.mode, BHV_GOTO_WM);
+    assert_int_equal(out.walk.turn_bam_s, p.max_turn_bam_s);
+    assert_int_equal(out.walk.vx_mm_s, 0);
+    in.wm_ball_x_mm = 1500;
+    in.wm_ball_y_mm = 0; /* straight ahead: full speed */
+    bhv_update(&b, &in, &out);
+    assert_int_equal(out.walk.vx_mm_s, p.max_fwd_mm_s);
+    in.wm_ball_valid = false; /* nothing known: search */
+    bhv_update(&b, &in, &out);
+    assert_int_equal(out.mode, BHV_SEARCH);
+}
+
+static void test_sidestep_obstacle(void **state)
+{
+    (void)state;
+    bhv_t b;
+    bhv_params_t p;
+    bhv_default_params(&p, BHV_ROLE_FIELD);
+    bhv_init(&b, &p);
+    bhv_in_t in = ball_at(30, 1200);
+    in.obstacle_ahead = true;
+    in.free_side = -1;
+    bhv_out_t out;
+    bhv_update(&b, &in, &out);
+    assert_int_equal(out.mode, BHV_AVOID);
+    assert_int_equal(out.walk.vy_mm_s, -p.sidestep_mm_s);
+    assert_true(out.walk.vx_mm_s <= p.max_fwd_mm_s / 4);
+    /* Ball right ahead and near: no sidestep (the obstacle may be the robot at the ball). */
+    in = ball_at(0, 400);
+    in.obstacle_ahead = true;
+    in.free_side = 1;
+    bhv_update(&b, &in, &out);
+    assert_int_equal(out.mode, BHV_CHASE);
+    assert_int_equal(out.walk.vy_mm_s, 0);
+}
+
+static void test_backoff_when_wall(void **state)
+{
+    (void)state;
+    bhv_t b;
+    bhv_params_t p;
+    bhv_default_params(&p, BHV_ROLE_FIELD);
+    bhv_init(&b, &p);
+    bhv_in_t in = ball_at(0, 1000);
+    in.state_valid = true;
+    in.game_state = BHV_GAME_WALL;
+    in.game_conf_q16 = FIX_ONE / 2; /* below 0.6: ignored */
+    in.obstacle_ahead = true;
+    in.free_side = -1;
+    bhv_out_t out;
+    bhv_update(&b, &in, &out);
+    assert_int_not_equal(out.mode, BHV_BACKOFF);
+    in.game_conf_q16 = FIX_ONE * 8 / 10;
+    in.obstacle_ahead = false; /* not confirmed by the local model: ignored */
+    bhv_update(&b, &in, &out);
+    assert_int_not_equal(out.mode, BHV_BACKOFF);
+    in.obstacle_ahead = true;
+    bhv_update(&b, &in, &out);
+    assert_int_equal(out.mode, BHV_BACKOFF);
+    assert_int_equal(out.walk.vx_mm_s, -p.backoff_mm_s);
+    assert_int_equal(out.walk.turn_bam_s, -p.backoff_turn_bam_s); /* towards the freer right */
+    const int64_t t0 = in.t_us;
+    in.game_state = BHV_GAME_PLAYING;
+    in.t_us = t0 + p.backoff_us - 1; /* still backing off, whatever the state says now */
+    bhv_update(&b, &in, &out);
+    assert_int_equal(out.mode, BHV_BACKOFF);
+    in.t_us = t0 + p.backoff_us; /* over: chase again */
+    bhv_update(&b, &in, &out);
+    assert_int_equal(out.mode, BHV_AVOID);
+    in.game_state = BHV_GAME_HOOKED; /* within the cooldown: no new back-off */
+    in.t_us = t0 + p.backoff_us + p.cooldown_us - 1;
+    bhv_update(&b, &in, &out);
+    assert_int_not_equal(out.mode, BHV_BACKOFF);
+    in.t_us = t0 + p.backoff_us + p.cooldown_us;
+    bhv_update(&b, &in, &out);
+    assert_int_equal(out.mode, BHV_BACKOFF);
+    assert_int_equal(b.backoffs, 2);
+    /* The goalie never backs off. */
+    bhv_default_params(&p, BHV_ROLE_GOALIE);
+    bhv_init(&b, &p);
+    bhv_update(&b, &in, &out);
+    assert_int_not_equal(out.mode, BHV_BACKOFF);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -172,6 +329,12 @@ int main(void)
         cmocka_unit_test(test_search_scans_within_limits),
         cmocka_unit_test(test_goalie_holds_spot),
         cmocka_unit_test(test_bad_input_leaves_state),
+        cmocka_unit_test(test_kick_reachable_distance),
+        cmocka_unit_test(test_kick_side_convention),
+        cmocka_unit_test(test_kick_ball_lost_under_chin),
+        cmocka_unit_test(test_goto_world_model_ball),
+        cmocka_unit_test(test_sidestep_obstacle),
+        cmocka_unit_test(test_backoff_when_wall),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
