@@ -13,13 +13,41 @@ static void set_rgb(cairo_t *cr, const uint8_t rgb[3])
     cairo_set_source_rgb(cr, rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0);
 }
 
+/* Display colours of the classes, as data/colors.txt gives them; these are its values, used
+ * when the file cannot be read (run from elsewhere than the repository root). */
+typedef struct {
+    uint8_t rgb[FIELD_CLASS_COUNT][3];
+} palette_t;
+
+static const palette_t palette_default = {{
+    {128, 128, 128}, {0, 128, 0}, {255, 255, 255}, {255, 128, 0}, {0, 192, 255},
+    {255, 255, 0}, {255, 0, 255}, {255, 0, 0}, {0, 0, 255},
+}};
+
+/* Reads `id (r g b) ...` lines (Tekkotsu colour-file syntax); '#' lines are comments. */
+static void palette_load(const char *path, palette_t *pal)
+{
+    *pal = palette_default;
+    FILE *fp = fopen(path, "r");
+    if (fp == NULL) {
+        return;
+    }
+    char line[256];
+    while (fgets(line, sizeof line, fp) != NULL) {
+        int id, r, g, b;
+        if (line[0] != '#' && sscanf(line, "%d (%d %d %d)", &id, &r, &g, &b) == 4 && id >= 0 &&
+            id < FIELD_CLASS_COUNT && r >= 0 && r <= 255 && g >= 0 && g <= 255 && b >= 0 && b <= 255) {
+            pal->rgb[id][0] = (uint8_t)r;
+            pal->rgb[id][1] = (uint8_t)g;
+            pal->rgb[id][2] = (uint8_t)b;
+        }
+    }
+    fclose(fp);
+}
+
 static void class_rgb(uint8_t cls, uint8_t rgb[3])
 {
-    static const uint8_t t[FIELD_CLASS_COUNT][3] = {
-        {0, 0, 0}, {0, 140, 0}, {255, 255, 255}, {255, 128, 0}, {0, 200, 255},
-        {255, 230, 0}, {255, 80, 200}, {220, 0, 0}, {0, 0, 220},
-    };
-    memcpy(rgb, t[cls < FIELD_CLASS_COUNT ? cls : 0], 3);
+    memcpy(rgb, palette_default.rgb[cls < FIELD_CLASS_COUNT ? cls : 0], 3);
 }
 
 static uint8_t u8(double v)
@@ -171,10 +199,11 @@ static void draw_field(cairo_t *cr, const sim_t *s, const view_t *v)
     cairo_show_text(cr, text);
 }
 
-/* A robot's camera image (YUV -> sRGB, BT.601) at (x, y) and its class image beside it. */
-static void draw_camera(cairo_t *cr, const render_image_t *im, double x, double y, const char *title)
+/* A robot's camera image (YUV -> sRGB, BT.601) at (x, y), then each class image beside it. */
+static void draw_camera(cairo_t *cr, const palette_t *pal, const render_image_t *im, const uint8_t *const *cls,
+                        int n_cls, double x, double y, const char *title)
 {
-    cairo_surface_t *cam = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 2 * RENDER_W, RENDER_H);
+    cairo_surface_t *cam = cairo_image_surface_create(CAIRO_FORMAT_RGB24, (1 + n_cls) * RENDER_W, RENDER_H);
     cairo_surface_flush(cam);
     unsigned char *data = cairo_image_surface_get_data(cam);
     const int stride = cairo_image_surface_get_stride(cam);
@@ -185,9 +214,10 @@ static void draw_camera(cairo_t *cr, const render_image_t *im, double x, double 
             const double Y = im->y[p], U = im->u[p] - 128.0, V = im->v[p] - 128.0;
             const uint32_t r = u8(Y + 1.402 * V), g = u8(Y - 0.344136 * U - 0.714136 * V), b = u8(Y + 1.772 * U);
             row[i] = (r << 16) | (g << 8) | b;
-            uint8_t c[3];
-            class_rgb(im->cls[p], c);
-            row[RENDER_W + i] = ((uint32_t)c[0] << 16) | ((uint32_t)c[1] << 8) | c[2];
+            for (int k = 0; k < n_cls; k++) {
+                const uint8_t *c = pal->rgb[cls[k][p] < FIELD_CLASS_COUNT ? cls[k][p] : 0];
+                row[(k + 1) * RENDER_W + i] = ((uint32_t)c[0] << 16) | ((uint32_t)c[1] << 8) | c[2];
+            }
         }
     }
     cairo_surface_mark_dirty(cam);
@@ -200,10 +230,30 @@ static void draw_camera(cairo_t *cr, const render_image_t *im, double x, double 
     cairo_show_text(cr, title);
 }
 
+int draw_robot_classes(const sim_t *s, int i, uint8_t *out)
+{
+    if (s->images == NULL || i < 0 || i >= s->p.robot_count || !s->robots[i].fw.vision.table.loaded) {
+        return -1;
+    }
+    const render_image_t *im = &s->images[i];
+    return seg_classify(&s->robots[i].fw.vision.table, im->y, im->u, im->v, RENDER_W, RENDER_H, RENDER_W, out) ==
+                   SEG_OK
+               ? 0
+               : -1;
+}
+
 int draw_sheet_png(const sim_t *s, const char *path)
 {
+    return draw_sheet_png_ex(s, path, DRAW_CLASSES_FIRMWARE);
+}
+
+int draw_sheet_png_ex(const sim_t *s, const char *path, draw_classes_t which)
+{
     const field_t *f = s->p.field;
-    const int cols = 4, panel_w = 2 * RENDER_W + 8, panel_h = RENDER_H + 24;
+    palette_t pal;
+    palette_load("data/colors.txt", &pal);
+    const int n_cls = which == DRAW_CLASSES_BOTH ? 2 : 1;
+    const int cols = 4, panel_w = (1 + n_cls) * RENDER_W + 8, panel_h = RENDER_H + 24;
     const int width = cols * panel_w;
     const double field_w = f->length_mm + 2.0 * 400, field_h = f->width_mm + 2.0 * 300;
     const double scale = width / field_w;
@@ -220,11 +270,28 @@ int draw_sheet_png(const sim_t *s, const char *path)
     const view_t v = {scale, width / 2.0, fh / 2.0};
     draw_field(cr, s, &v);
     cairo_restore(cr);
+    uint8_t seg[RENDER_PIXELS] __attribute__((aligned(4)));
     for (int i = 0; s->images != NULL && i < s->p.robot_count; i++) {
-        char title[96];
-        snprintf(title, sizeof title, "%s %d: camera | colour classes (truth)",
-                 s->robots[i].team ? "blue" : "red", s->robots[i].number);
-        draw_camera(cr, &s->images[i], (i % cols) * panel_w, fh + (i / cols) * panel_h, title);
+        const render_image_t *im = &s->images[i];
+        /* The firmware's view: its own colour table over the very image it was given. */
+        const int have_seg = which != DRAW_CLASSES_TRUTH && draw_robot_classes(s, i, seg) == 0;
+        const uint8_t *cls[2];
+        int n = 0;
+        const char *what;
+        if (which == DRAW_CLASSES_BOTH) {
+            cls[n++] = have_seg ? seg : im->cls;
+            cls[n++] = im->cls;
+            what = have_seg ? "camera | firmware segmentation | truth" : "camera | truth (no table) | truth";
+        } else if (have_seg) {
+            cls[n++] = seg;
+            what = "camera | firmware segmentation";
+        } else {
+            cls[n++] = im->cls;
+            what = which == DRAW_CLASSES_TRUTH ? "camera | colour classes (truth)" : "camera | truth (no colour table)";
+        }
+        char title[128];
+        snprintf(title, sizeof title, "%s %d: %s", s->robots[i].team ? "blue" : "red", s->robots[i].number, what);
+        draw_camera(cr, &pal, im, cls, n, (i % cols) * panel_w, fh + (i / cols) * panel_h, title);
     }
     cairo_destroy(cr);
     const cairo_status_t st = cairo_surface_write_to_png(surf, path);

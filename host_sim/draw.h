@@ -8,8 +8,24 @@
 
 #include "sim.h"
 
-/* Writes one PNG sheet; returns 0 or -1. */
+/* What the panel beside each camera image shows: the firmware's segmentation (seg_classify
+ * with the robot's loaded colour table over the image it was given; the truth classes when the
+ * robot has no table), the renderer's ground-truth classes, or both. Class colours from
+ * data/colors.txt (read from the working directory; its values built in as a fallback). */
+typedef enum {
+    DRAW_CLASSES_FIRMWARE = 0,
+    DRAW_CLASSES_TRUTH,
+    DRAW_CLASSES_BOTH,
+} draw_classes_t;
+
+/* Writes one PNG sheet (firmware segmentation beside each camera); returns 0 or -1. */
 int draw_sheet_png(const sim_t *s, const char *path);
+int draw_sheet_png_ex(const sim_t *s, const char *path, draw_classes_t which);
+
+/* Robot i's segmented image as its firmware sees it: seg_classify with its loaded table over
+ * its last camera image into out (RENDER_PIXELS bytes, 4-byte aligned). 0, or -1 when there
+ * is no image or no table. */
+int draw_robot_classes(const sim_t *s, int i, uint8_t *out);
 
 /* Training pair for robot i: NAME_yuv.pgm (P5, W x 3H: Y rows, then U, then V) and
  * NAME_label.pgm (P5, W x H colour-class ids, 255 = unlabelled). Returns 0 or -1. */

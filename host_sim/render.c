@@ -64,7 +64,8 @@ static double seg_dist(double px, double py, double ax, double ay, double bx, do
 }
 
 /* The line test for a carpet point: bits 0..line_count-1 are the field lines, bit 31 the
- * centre circle. Lines are capsules of the field's line width around their centre lines. */
+ * centre circle. Lines are capsules of the field's line width around their centre lines.
+ * Only pixels in "mixed" fine cells get here (a few per cent of the carpet). */
 static int line_hit(const field_t *f, uint32_t mask, double x, double y)
 {
     const double hw = f->line_width_mm / 2.0;
@@ -85,6 +86,17 @@ static int line_hit(const field_t *f, uint32_t mask, double x, double y)
     return 0;
 }
 
+/* Smallest distance from (x, y) to any line's centre line or the centre circle (mm). */
+static double line_dist(const field_t *f, double x, double y)
+{
+    double d = fabs(sqrt(x * x + y * y) - f->center_circle_radius_mm);
+    for (int i = 0; i < f->line_count; i++) {
+        const field_line_t *l = &f->lines[i];
+        d = fmin(d, seg_dist(x, y, l->a.x_mm, l->a.y_mm, l->b.x_mm, l->b.y_mm));
+    }
+    return d;
+}
+
 int render_init(render_t *r, const field_t *f, const render_params_t *p)
 {
     memset(r, 0, sizeof *r);
@@ -92,7 +104,10 @@ int render_init(render_t *r, const field_t *f, const render_params_t *p)
     r->params = *p;
     r->cells_x = (f->length_mm + RENDER_CELL_MM - 1) / RENDER_CELL_MM;
     r->cells_y = (f->width_mm + RENDER_CELL_MM - 1) / RENDER_CELL_MM;
-    if (r->cells_x * r->cells_y > RENDER_MAX_CELLS || f->line_count > 31) {
+    r->fine_x = (f->length_mm + RENDER_FINE_MM - 1) / RENDER_FINE_MM;
+    r->fine_y = (f->width_mm + RENDER_FINE_MM - 1) / RENDER_FINE_MM;
+    if (r->cells_x * r->cells_y > RENDER_MAX_CELLS || r->fine_x * r->fine_y > RENDER_MAX_FINE_CELLS ||
+        f->line_count > 31) {
         return -1;
     }
     /* A cell's mask holds every line that comes within half a line width (plus the cell's
@@ -114,6 +129,19 @@ int render_init(render_t *r, const field_t *f, const render_params_t *p)
                 m |= 0x80000000u;
             }
             r->cell_mask[cy * r->cells_x + cx] = m;
+        }
+    }
+    /* Fine cells: distance d from the centre to the nearest line is 1-Lipschitz, so every
+     * point of the cell (within h of the centre) is on a line when d + h <= hw and off every
+     * line when d - h > hw. h carries a margin for the rounding of the cell index. */
+    const double h = RENDER_FINE_MM * 0.70711 + 0.01;
+    for (int cy = 0; cy < r->fine_y; cy++) {
+        for (int cx = 0; cx < r->fine_x; cx++) {
+            const double x = -f->length_mm / 2.0 + (cx + 0.5) * RENDER_FINE_MM;
+            const double y = -f->width_mm / 2.0 + (cy + 0.5) * RENDER_FINE_MM;
+            const double d = line_dist(f, x, y);
+            r->fine[cy * r->fine_x + cx] = d + h <= hw ? RENDER_FINE_LINE
+                                         : (d - h > hw ? RENDER_FINE_NONE : RENDER_FINE_MIXED);
         }
     }
     for (int m = 0; m < RMAT_COUNT; m++) {
@@ -143,6 +171,20 @@ int render_init(render_t *r, const field_t *f, const render_params_t *p)
         r->gauss[i] = (int8_t)(a > 127 ? 127 : (a < -127 ? -127 : a));
         r->gauss[i + 1] = (int8_t)(b > 127 ? 127 : (b < -127 ? -127 : b));
     }
+    /* The noise tables in Q8 (the gauss table holds 16 x N(0, 1), the sigma is taken x 16),
+     * drawn from the gauss table by a second fixed stream. */
+    const int yn = (int)lround(p->y_noise * 16.0), cn = (int)lround(p->uv_noise * 16.0);
+    for (int i = 0; i < RENDER_NOISE_N + RENDER_W; i++) {
+        if (i < RENDER_NOISE_N) {
+            s = s * 6364136223846793005ull + 1442695040888963407ull;
+            const int ny = yn * r->gauss[(s >> 20) & 4095], nc = cn * r->gauss[(s >> 40) & 4095];
+            r->noise_y[i] = (int16_t)(ny > 32767 ? 32767 : (ny < -32767 ? -32767 : ny));
+            r->noise_c[i] = (int16_t)(nc > 32767 ? 32767 : (nc < -32767 ? -32767 : nc));
+        } else {
+            r->noise_y[i] = r->noise_y[i - RENDER_NOISE_N];
+            r->noise_c[i] = r->noise_c[i - RENDER_NOISE_N];
+        }
+    }
     return 0;
 }
 
@@ -164,39 +206,67 @@ static void rays_setup(const simcam_pose_t *c, rays_t *rs)
 }
 
 /* Screen rectangle of a world box (axis-aligned in a frame rotated by `heading` about z at
- * (px, py)); returns 0 when nothing of it can be on screen. Any corner behind the camera
- * gives the full screen (conservative). */
+ * (px, py)); returns 0 when nothing of it can be on screen. The box is clipped at the near
+ * plane x_cam = RENDER_NEAR_MM: the part in front projects inside the hull of the projected
+ * front corners and of the points where the box's edges cross the near plane (a convex body
+ * stays convex when clipped), so a box partly behind the camera covers only what it reaches. */
 typedef struct {
     int i0, i1, j0, j1; /* inclusive pixel bounds */
 } rect_t;
 
+#define RENDER_NEAR_MM 1.0
+
 static int screen_rect(const simcam_pose_t *c, double px, double py, double ch, double sh,
                        const render_box_t *b, rect_t *out)
 {
-    double u0 = DBL_MAX, u1 = -DBL_MAX, v0 = DBL_MAX, v1 = -DBL_MAX;
-    int behind = 0, ahead = 0;
+    double q[8][3]; /* corners in camera coordinates: forward, left, up */
+    int ahead = 0;
     for (int k = 0; k < 8; k++) {
         const double lx = (k & 1) ? b->x1 : b->x0, ly = (k & 2) ? b->y1 : b->y0;
-        const double p[3] = {px + ch * lx - sh * ly, py + sh * lx + ch * ly, (k & 4) ? b->z1 : b->z0};
-        double u, v;
-        if (!simcam_project(c, p, &u, &v)) {
-            behind = 1;
-            continue;
-        }
-        ahead = 1;
-        u0 = fmin(u0, u); u1 = fmax(u1, u); v0 = fmin(v0, v); v1 = fmax(v1, v);
+        const double w[3] = {px + ch * lx - sh * ly - c->o[0], py + sh * lx + ch * ly - c->o[1],
+                             ((k & 4) ? b->z1 : b->z0) - c->o[2]};
+        q[k][0] = w[0] * c->fwd[0] + w[1] * c->fwd[1] + w[2] * c->fwd[2];
+        q[k][1] = w[0] * c->left[0] + w[1] * c->left[1] + w[2] * c->left[2];
+        q[k][2] = w[0] * c->up[0] + w[1] * c->up[1] + w[2] * c->up[2];
+        ahead += q[k][0] > RENDER_NEAR_MM;
     }
-    if (!ahead) {
+    if (ahead == 0) {
         return 0;
     }
-    if (behind) {
-        u0 = -1; v0 = -1; u1 = RENDER_W + 1; v1 = RENDER_H + 1;
+    double u0 = DBL_MAX, u1 = -DBL_MAX, v0 = DBL_MAX, v1 = -DBL_MAX;
+    for (int k = 0; k < 8; k++) {
+        if (q[k][0] > RENDER_NEAR_MM) {
+            const double u = c->cx - c->f_px * q[k][1] / q[k][0], v = c->cy - c->fy_px * q[k][2] / q[k][0];
+            u0 = fmin(u0, u); u1 = fmax(u1, u); v0 = fmin(v0, v); v1 = fmax(v1, v);
+        }
+        if (ahead == 8) {
+            continue;
+        }
+        /* The three edges from corner k to the corners differing in one bit (each edge once). */
+        for (int bit = 1; bit < 8; bit <<= 1) {
+            const int m = k | bit;
+            if (m == k) {
+                continue;
+            }
+            const double a0 = q[k][0] - RENDER_NEAR_MM, a1 = q[m][0] - RENDER_NEAR_MM;
+            if ((a0 > 0) == (a1 > 0)) {
+                continue;
+            }
+            const double s = a0 / (a0 - a1);
+            const double y = q[k][1] + s * (q[m][1] - q[k][1]), z = q[k][2] + s * (q[m][2] - q[k][2]);
+            const double u = c->cx - c->f_px * y / RENDER_NEAR_MM, v = c->cy - c->fy_px * z / RENDER_NEAR_MM;
+            u0 = fmin(u0, u); u1 = fmax(u1, u); v0 = fmin(v0, v); v1 = fmax(v1, v);
+        }
     }
-    /* Pixel centres at i + 0.5: the rectangle covers pixels whose centre lies inside it. */
-    out->i0 = (int)fmax(0, floor(u0 - 0.5));
-    out->i1 = (int)fmin(RENDER_W - 1, ceil(u1 - 0.5));
-    out->j0 = (int)fmax(0, floor(v0 - 0.5));
-    out->j1 = (int)fmin(RENDER_H - 1, ceil(v1 - 0.5));
+    /* Pixel centres at i + 0.5: the rectangle covers pixels whose centre lies inside it, plus
+     * one pixel of margin against rounding. */
+    if (u1 < -1.0 || u0 > RENDER_W + 1.0 || v1 < -1.0 || v0 > RENDER_H + 1.0) {
+        return 0;
+    }
+    out->i0 = (int)fmax(0, floor(u0 - 1.0));
+    out->i1 = (int)fmin(RENDER_W - 1, ceil(u1));
+    out->j0 = (int)fmax(0, floor(v0 - 1.0));
+    out->j1 = (int)fmin(RENDER_H - 1, ceil(v1));
     return out->i0 <= out->i1 && out->j0 <= out->j1;
 }
 
@@ -247,7 +317,7 @@ __attribute__((noinline)) static void background(const render_t *r, const rays_t
     const double L2 = f->length_mm / 2.0, W2 = f->width_mm / 2.0;
     const double wall_h = f->wall_height_mm;
     const double ox = rs->o[0], oy = rs->o[1], oz = rs->o[2];
-    const double inv_cell = 1.0 / RENDER_CELL_MM;
+    const double inv_cell = 1.0 / RENDER_CELL_MM, inv_fine = 1.0 / RENDER_FINE_MM;
     for (int j = 0; j < RENDER_H; j++) {
         double d[3];
         for (int k = 0; k < 3; k++) {
@@ -261,11 +331,19 @@ __attribute__((noinline)) static void background(const render_t *r, const rays_t
                 gx = ox + tg * d[0];
                 gy = oy + tg * d[1];
                 if (fabs(gx) <= L2 && fabs(gy) <= W2) {
-                    int cx = (int)((gx + L2) * inv_cell), cy = (int)((gy + W2) * inv_cell);
-                    cx = cx >= r->cells_x ? r->cells_x - 1 : cx;
-                    cy = cy >= r->cells_y ? r->cells_y - 1 : cy;
-                    const uint32_t m = r->cell_mask[cy * r->cells_x + cx];
-                    put(out, p, tg, (m && line_hit(f, m, gx, gy)) ? RMAT_LINE : RMAT_FLOOR, ROBJ_FIELD);
+                    int fx = (int)((gx + L2) * inv_fine), fy = (int)((gy + W2) * inv_fine);
+                    fx = fx >= r->fine_x ? r->fine_x - 1 : fx;
+                    fy = fy >= r->fine_y ? r->fine_y - 1 : fy;
+                    const uint8_t code = r->fine[fy * r->fine_x + fx];
+                    int line = code == RENDER_FINE_LINE;
+                    if (code == RENDER_FINE_MIXED) {
+                        int cx = (int)((gx + L2) * inv_cell), cy = (int)((gy + W2) * inv_cell);
+                        cx = cx >= r->cells_x ? r->cells_x - 1 : cx;
+                        cy = cy >= r->cells_y ? r->cells_y - 1 : cy;
+                        const uint32_t m = r->cell_mask[cy * r->cells_x + cx];
+                        line = m && line_hit(f, m, gx, gy);
+                    }
+                    put(out, p, tg, line ? RMAT_LINE : RMAT_FLOOR, ROBJ_FIELD);
                     continue;
                 }
             }
@@ -341,9 +419,13 @@ __attribute__((noinline)) static void draw_robot(const simcam_pose_t *c, const r
 {
     const double ch = cos(rb->heading_rad), sh = sin(rb->heading_rad);
     const uint8_t uni = rb->team ? RMAT_BLUE : RMAT_RED;
-    /* The ray in the robot's frame: o' = R^T (o - p), d' = R^T d. */
+    /* The ray in the robot's frame: o' = R^T (o - p), d' = R^T d; d' is linear in the pixel
+     * (d'00 + i du' + j dv'), so it is stepped along a row instead of rotated per pixel. */
     const double ox = rs->o[0] - rb->x_mm, oy = rs->o[1] - rb->y_mm;
     const double o[3] = {ch * ox + sh * oy, -sh * ox + ch * oy, rs->o[2]};
+    const double d00[3] = {ch * rs->d00[0] + sh * rs->d00[1], -sh * rs->d00[0] + ch * rs->d00[1], rs->d00[2]};
+    const double du[3] = {ch * rs->du[0] + sh * rs->du[1], -sh * rs->du[0] + ch * rs->du[1], rs->du[2]};
+    const double dv[3] = {ch * rs->dv[0] + sh * rs->dv[1], -sh * rs->dv[0] + ch * rs->dv[1], rs->dv[2]};
     for (int part = 0; part < RENDER_ROBOT_PARTS; part++) {
         const render_box_t *b = &render_robot_parts[part];
         rect_t rc;
@@ -351,10 +433,11 @@ __attribute__((noinline)) static void draw_robot(const simcam_pose_t *c, const r
             continue;
         }
         for (int j = rc.j0; j <= rc.j1; j++) {
-            for (int i = rc.i0; i <= rc.i1; i++) {
-                double dw[3];
-                pixel_ray(rs, i, j, dw);
-                const double d[3] = {ch * dw[0] + sh * dw[1], -sh * dw[0] + ch * dw[1], dw[2]};
+            double d[3];
+            for (int k = 0; k < 3; k++) {
+                d[k] = d00[k] + rc.i0 * du[k] + j * dv[k];
+            }
+            for (int i = rc.i0; i <= rc.i1; i++, d[0] += du[0], d[1] += du[1], d[2] += du[2]) {
                 int face;
                 const double t = ray_box(o, d, b, &face);
                 const int p = j * RENDER_W + i;
@@ -451,6 +534,8 @@ __attribute__((noinline)) static void draw_goal(const field_t *f, const simcam_p
     }
 }
 
+#define SAT_OFFSET 512
+
 /* Box blur of length n pixels along one axis (step 1: rows, step W: columns). */
 __attribute__((noinline)) static void blur(uint8_t *plane, int n, int horizontal)
 {
@@ -460,6 +545,9 @@ __attribute__((noinline)) static void blur(uint8_t *plane, int n, int horizontal
     uint8_t line[RENDER_W > RENDER_H ? RENDER_W : RENDER_H];
     const int len = horizontal ? RENDER_W : RENDER_H, lines = horizontal ? RENDER_H : RENDER_W;
     const int step = horizontal ? 1 : RENDER_W, next = horizontal ? RENDER_W : 1;
+    /* (sum + n/2) / n as a multiply: inv = ceil(2^24 / n) errs by less than num / 2^24 < 1/n
+     * for num < 2^14 (n <= 40 bytes), so the floor is exact. */
+    const uint32_t inv = ((1u << 24) + (uint32_t)n - 1) / (uint32_t)n, half = (uint32_t)n / 2;
     for (int l = 0; l < lines; l++) {
         uint8_t *px = plane + l * next;
         for (int k = 0; k < len; k++) {
@@ -471,10 +559,14 @@ __attribute__((noinline)) static void blur(uint8_t *plane, int n, int horizontal
             if (k >= n) {
                 sum -= line[k - n];
             }
-            const int cnt = k + 1 < n ? k + 1 : n;
             const int at = k - n / 2;
             if (at >= 0) {
-                px[at * step] = (uint8_t)((sum + (uint32_t)cnt / 2) / (uint32_t)cnt);
+                if (k + 1 >= n) {
+                    px[at * step] = (uint8_t)(((sum + half) * inv) >> 24);
+                } else {
+                    const uint32_t cnt = (uint32_t)k + 1;
+                    px[at * step] = (uint8_t)((sum + cnt / 2) / cnt);
+                }
             }
         }
     }
@@ -500,39 +592,54 @@ void render_frame(const render_t *r, const render_scene_t *s, int self, const si
     draw_ball(r, s, cam, &rs, out);
 
     /* Shading: material colour x illumination (brighter towards +x, the lamps' side) x
-     * vignetting, plus noise from the table, indexed by a xorshift stream per frame. */
+     * vignetting, plus noise: each row reads the Q8 noise tables from three offsets drawn from
+     * a xorshift stream seeded per frame (so the noise depends on the seed alone). */
     uint64_t x = noise_seed * 0x9e3779b97f4a7c15ull + 0x632be59bd9b4e019ull;
     x = x == 0 ? 1 : x;
     const float L2 = (float)(r->field->length_mm / 2.0);
     const float g = (float)(r->params.illum_gradient / (r->field->length_mm / 2.0));
-    /* Noise in Q8: the table holds 16 x N(0, 1). */
-    const int yn = (int)lround(r->params.y_noise * 16.0), cn = (int)lround(r->params.uv_noise * 16.0);
-    int base[RMAT_COUNT][3];
+    int16_t base[3][RMAT_COUNT];
     for (int m = 0; m < RMAT_COUNT; m++) {
-        base[m][0] = r->mat_yuv[m][0];
-        base[m][1] = r->mat_yuv[m][1] - 128;
-        base[m][2] = r->mat_yuv[m][2] - 128;
+        base[0][m] = r->mat_yuv[m][0];
+        base[1][m] = (int16_t)(r->mat_yuv[m][1] - 128);
+        base[2][m] = (int16_t)(r->mat_yuv[m][2] - 128);
+    }
+    /* Saturation by table: gain <= 2 (Q8 512), |base| <= 255 and |noise| <= 128 keep every
+     * value in [-SAT_OFFSET, SAT_OFFSET + 511]. */
+    uint8_t sat[2 * SAT_OFFSET + 512];
+    for (int k = 0; k < (int)sizeof sat; k++) {
+        const int v = k - SAT_OFFSET;
+        sat[k] = (uint8_t)(v < 0 ? 0 : (v > 255 ? 255 : v));
     }
     const float ox = (float)rs.o[0], dux = (float)rs.du[0];
     for (int j = 0; j < RENDER_H; j++) {
-        float dx = (float)(rs.d00[0] + j * rs.dv[0]);
-        for (int i = 0; i < RENDER_W; i++, dx += dux) {
-            const int p = j * RENDER_W + i;
-            const uint8_t m = out->mat[p];
-            out->cls[p] = r->mat_class[m];
-            const float dep = out->depth[p];
-            float hx = dep < FLT_MAX ? ox + dep * dx : 0.0f;
+        const int row = j * RENDER_W;
+        const float dx0 = (float)(rs.d00[0] + j * rs.dv[0]);
+        x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+        const int16_t *ny = r->noise_y + (x & (RENDER_NOISE_N - 1));
+        const int16_t *nu = r->noise_c + ((x >> 16) & (RENDER_NOISE_N - 1));
+        const int16_t *nv = r->noise_c + ((x >> 32) & (RENDER_NOISE_N - 1));
+        const float *vig = r->vignette_gain + row;
+        const float *dep = out->depth + row;
+        const uint8_t *mat = out->mat + row;
+        int32_t gq[RENDER_W];
+        for (int i = 0; i < RENDER_W; i++) {
+            float hx = dep[i] < FLT_MAX ? ox + dep[i] * (dx0 + (float)i * dux) : 0.0f;
             hx = hx > L2 ? L2 : (hx < -L2 ? -L2 : hx);
-            const int gq = (int)((1.0f + g * hx) * r->vignette_gain[p] * 256.0f); /* Q8 gain */
-            const int cq = 128 + gq / 2;                                      /* chroma keeps half */
-            x ^= x << 13; x ^= x >> 7; x ^= x << 17;
-            const int n0 = r->gauss[x & 4095], n1 = r->gauss[(x >> 12) & 4095], n2 = r->gauss[(x >> 24) & 4095];
-            int yv = (base[m][0] * gq + yn * n0 + 128) >> 8;
-            int uv = 128 + ((base[m][1] * cq + cn * n1 + 128) >> 8);
-            int vv = 128 + ((base[m][2] * cq + cn * n2 + 128) >> 8);
-            out->y[p] = (uint8_t)(yv < 0 ? 0 : (yv > 255 ? 255 : yv));
-            out->u[p] = (uint8_t)(uv < 0 ? 0 : (uv > 255 ? 255 : uv));
-            out->v[p] = (uint8_t)(vv < 0 ? 0 : (vv > 255 ? 255 : vv));
+            const float gain = (1.0f + g * hx) * vig[i] * 256.0f; /* Q8 gain, 0..2 */
+            gq[i] = (int32_t)(gain < 0.0f ? 0.0f : (gain > 512.0f ? 512.0f : gain));
+        }
+        uint8_t *oy = out->y + row, *ou = out->u + row, *ov = out->v + row, *oc = out->cls + row;
+        for (int i = 0; i < RENDER_W; i++) {
+            const uint8_t m = mat[i];
+            oc[i] = r->mat_class[m];
+            const int32_t cq = 128 + (gq[i] >> 1); /* chroma keeps half (gq >= 0) */
+            const int32_t yv = (base[0][m] * gq[i] + ny[i] + 128) >> 8;
+            const int32_t uv = 128 + ((base[1][m] * cq + nu[i] + 128) >> 8);
+            const int32_t vv = 128 + ((base[2][m] * cq + nv[i] + 128) >> 8);
+            oy[i] = sat[yv + SAT_OFFSET];
+            ou[i] = sat[uv + SAT_OFFSET];
+            ov[i] = sat[vv + SAT_OFFSET];
         }
     }
     /* Motion blur: the image moves f * rate * exposure pixels during one exposure. */

@@ -3,11 +3,14 @@
  * ground-truth label images beside it.
  *
  * Per frame: a background pass casts every pixel's ray against the analytic ground plane
- * (carpet, lines from a static cell mask, the area outside) and the wall rectangle (an exit
+ * (carpet, lines from static cell grids, the area outside) and the wall rectangle (an exit
  * test, O(1) per ray); then each object (ball, robot parts, beacons, goal walls) is projected
- * to a screen rectangle and only the rays inside it are intersected, depth-tested against the
- * background. Shading adds per-material YUV, an illumination gradient along the field,
- * vignetting, seeded sensor noise and, when the head turns fast, motion blur.
+ * to a screen rectangle (the object clipped at the camera's near plane, so a box partly behind
+ * the camera covers only what it can reach) and only the rays inside it are intersected,
+ * depth-tested against the background. Shading adds per-material YUV, an illumination
+ * gradient along the field, vignetting, seeded sensor noise (per row: three offsets from a
+ * per-frame xorshift stream into Gaussian tables, so the noise depends only on the seed) and,
+ * when the head turns fast, motion blur.
  *
  * Labels per pixel: material (render_mat_t), object (render_obj_t), colour class
  * (field_class_t: 0 unknown .. 8 blue; robot bodies are unknown).
@@ -82,18 +85,33 @@ typedef struct {
     float depth[RENDER_PIXELS];
 } render_image_t;
 
-/* Static per field and parameters: line cell masks, colours, vignetting gains. */
+/* Static per field and parameters: line cell masks, colours, vignetting gains, noise tables.
+ *
+ * Lines are found in two steps: a fine grid (RENDER_FINE_MM cells) says per cell "no line
+ * touches it", "a line covers all of it" (both proven with the cell's half diagonal, so exact)
+ * or "mixed"; only mixed cells run the exact capsule test, over the lines of the coarse cell
+ * mask (RENDER_CELL_MM). A carpet larger than the grids makes render_init fail (-1). */
 #define RENDER_CELL_MM 50
 #define RENDER_MAX_CELLS 16384
+#define RENDER_FINE_MM 10
+#define RENDER_MAX_FINE_CELLS 262144
+#define RENDER_NOISE_N 16384 /* noise table entries; each row reads RENDER_W from a random offset */
+enum { RENDER_FINE_NONE = 0, RENDER_FINE_LINE = 1, RENDER_FINE_MIXED = 2 };
 typedef struct {
     const field_t *field;
     render_params_t params;
     int cells_x, cells_y;
     uint32_t cell_mask[RENDER_MAX_CELLS];
+    int fine_x, fine_y;
+    uint8_t fine[RENDER_MAX_FINE_CELLS];
     uint8_t mat_yuv[RMAT_COUNT][3];
     uint8_t mat_class[RMAT_COUNT];
     float vignette_gain[RENDER_PIXELS];
     int8_t gauss[4096];
+    /* Sensor noise in Q8 code values (sigma x N(0, 1) x 256), RENDER_W entries repeated at
+     * the end so a row never wraps. */
+    int16_t noise_y[RENDER_NOISE_N + RENDER_W];
+    int16_t noise_c[RENDER_NOISE_N + RENDER_W];
 } render_t;
 
 int render_init(render_t *r, const field_t *field, const render_params_t *params);
