@@ -33,35 +33,112 @@ void cmv_init(cmv_t *cmv, const cmv_params_t *params)
     cmv->params.region_class_mask &= (1u << SEG_MAX_CLASSES) - 1u;
 }
 
-static inline uint32_t cmv_load32(const uint8_t *p)
+/* Word reads of the class image: may_alias because the bytes are uint8_t objects; only done at
+ * 4-byte-aligned addresses (the callers check), so each is one lw. */
+typedef uint32_t cmv_word_t __attribute__((may_alias));
+
+static inline uint32_t cmv_word(const uint8_t *p)
 {
-    /* __builtin_memcpy: the robot build is -ffreestanding (no implicit builtins), and a
-     * library call per word would cost more than the bytes it saves. Compiles to lw (or
-     * lwl/lwr when unaligned). */
-    uint32_t w;
-    __builtin_memcpy(&w, p, 4);
-    return w;
+    return *(const cmv_word_t *)(const void *)p;
 }
 
-/* End (exclusive) of the run of class row[x] starting at x. Whole words are compared when
- * the position is word-aligned within the row: floor areas cost ~1 instruction per pixel. */
-static inline unsigned cmv_run_end(const uint8_t *row, unsigned x, unsigned w)
+static inline bool cmv_aligned(const uint8_t *p)
 {
-    uint8_t c = row[x];
+    return ((uintptr_t)p & 3u) == 0u;
+}
+
+/*
+ * The skip test. When classes 0 .. 2^j - 1 all form no regions (the default: unknown and
+ * floor, j = 1), a word of four class bytes with (word & m) == 0, m = byte 0xFF << j
+ * replicated, holds no pixel that can start or extend a stored run, and is skipped whole:
+ * carpet costs about one instruction per pixel however speckled it is (floor/unknown noise
+ * makes a run every few pixels, and those runs are never stored). Returns false (no skipping)
+ * when class 0 forms regions.
+ */
+static bool cmv_skip_mask(uint32_t region_mask, uint32_t *m)
+{
+    if (region_mask == 0u) {
+        *m = 0u; /* nothing is stored: every word is skipped */
+        return true;
+    }
+    unsigned lowest = 0;
+    while (((region_mask >> lowest) & 1u) == 0u) {
+        lowest++;
+    }
+    unsigned j = 0;
+    while ((2u << j) <= lowest) {
+        j++;
+    }
+    *m = ((0xFFu << j) & 0xFFu) * 0x01010101u;
+    return lowest != 0u;
+}
+
+/* First byte after p (p < end, *p == c) that is not c, or end. Equal spans go a word at a
+ * time: XOR with c in every byte is zero exactly when the four bytes all equal c. */
+static inline const uint8_t *cmv_run_end(const uint8_t *p, const uint8_t *end,
+                                         const uint8_t *wlast, uint8_t c)
+{
+    const uint8_t *q = p + 1;
+    while (q != end && !cmv_aligned(q)) {
+        if (*q != c) {
+            return q;
+        }
+        q++;
+    }
+    if (q == end) {
+        return q;
+    }
+    /* q is aligned, so q <= wlast */
     uint32_t cw = (uint32_t)c * 0x01010101u;
-    unsigned e = x + 1u;
-    while (e < w && (e & 3u) != 0u && row[e] == c) {
-        e++;
-    }
-    if ((e & 3u) == 0u) {
-        while (e + 4u <= w && cmv_load32(row + e) == cw) {
-            e += 4u;
+    while (q != wlast) {
+        if ((cmv_word(q) ^ cw) != 0u) {
+            while (*q == c) { /* stops inside this word */
+                q++;
+            }
+            return q;
         }
-        while (e < w && row[e] == c) {
-            e++;
-        }
+        q += 4;
     }
-    return e;
+    while (q != end && *q == c) {
+        q++;
+    }
+    return q;
+}
+
+/* First pixel at or after p whose class byte has a bit of m set (so may form a region), or
+ * end. Skippable pixels go 16 and then 4 at a time over aligned words. */
+static inline const uint8_t *cmv_skip(const uint8_t *p, const uint8_t *end, const uint8_t *wlast,
+                                      uint32_t m)
+{
+    uint8_t mb = (uint8_t)m;
+    while (p != end && !cmv_aligned(p)) {
+        if ((*p & mb) != 0u) {
+            return p;
+        }
+        p++;
+    }
+    if (p == end) {
+        return p;
+    }
+    /* p is aligned, so p <= wlast */
+    const uint8_t *bend = p + ((size_t)(wlast - p) & ~(size_t)15u);
+    while (p != bend &&
+           ((cmv_word(p) | cmv_word(p + 4) | cmv_word(p + 8) | cmv_word(p + 12)) & m) == 0u) {
+        p += 16;
+    }
+    while (p != wlast) {
+        if ((cmv_word(p) & m) != 0u) {
+            while ((*p & mb) == 0u) { /* stops inside this word */
+                p++;
+            }
+            return p;
+        }
+        p += 4;
+    }
+    while (p != end && (*p & mb) == 0u) {
+        p++;
+    }
+    return p;
 }
 
 static inline uint16_t cmv_find(uint16_t *parent, uint16_t i)
@@ -83,35 +160,52 @@ static inline void cmv_union(uint16_t *parent, uint16_t a, uint16_t b)
     }
 }
 
-/* RLE of all rows with the union against the previous row. */
+/* RLE of all rows with the union against the previous row. Only runs of region classes are
+ * looked for: other pixels are skipped a word at a time where the skip test allows (see
+ * cmv_skip_mask), a byte at a time elsewhere. */
 static void cmv_encode(cmv_t *cmv, const uint8_t *classes, uint16_t w, uint16_t h)
 {
     size_t n = 0, prev_start = 0, prev_end = 0;
-    uint32_t mask = cmv->params.region_class_mask;
+    uint32_t mask = cmv->params.region_class_mask & ((1u << SEG_MAX_CLASSES) - 1u);
+    uint32_t skip_m;
+    bool skip_on = cmv_skip_mask(mask, &skip_m);
     cmv_run_t *runs = cmv->runs;
     uint16_t *parent = cmv->parent;
     for (uint16_t y = 0; y < h; y++) {
-        const uint8_t *row = classes + (size_t)y * w;
+        const uint8_t *row = classes + (size_t)y * w, *end = row + w;
+        /* last word boundary in the row: aligned words [p, p + 4) with p < wlast fit in it */
+        size_t cut = (uintptr_t)end & 3u;
+        /* cut > w: no aligned address in the row at all, and no word is ever read */
+        const uint8_t *wlast = cut <= w ? end - cut : row;
         size_t cur_start = n;
-        unsigned x = 0;
-        while (x < w) {
-            uint8_t c = row[x];
-            unsigned e = cmv_run_end(row, x, w);
-            if (c < 32u && ((mask >> c) & 1u) != 0u) {
-                if (n < CMV_MAX_RUNS) {
-                    runs[n].x0 = (uint16_t)x;
-                    runs[n].x1 = (uint16_t)(e - 1u);
-                    runs[n].y = y;
-                    runs[n].cls = c;
-                    runs[n].pad = 0;
-                    parent[n] = (uint16_t)n;
-                    n++;
-                } else {
-                    cmv->runs_overflow = true;
-                    cmv->runs_dropped++;
+        const uint8_t *p = row;
+        while (p != end) {
+            if (skip_on) {
+                p = cmv_skip(p, end, wlast, skip_m);
+                if (p == end) {
+                    break;
                 }
             }
-            x = e;
+            uint8_t c = *p;
+            if (c >= SEG_MAX_CLASSES || ((mask >> c) & 1u) == 0u) {
+                p++;
+                continue;
+            }
+            const uint8_t *q = cmv_run_end(p, end, wlast, c);
+            if (n < CMV_MAX_RUNS) {
+                cmv_run_t *r = &runs[n];
+                r->x0 = (uint16_t)(p - row);
+                r->x1 = (uint16_t)(q - row - 1);
+                r->y = y;
+                r->cls = c;
+                r->pad = 0;
+                parent[n] = (uint16_t)n;
+                n++;
+            } else {
+                cmv->runs_overflow = true;
+                cmv->runs_dropped++;
+            }
+            p = q;
         }
         /* Join with the row above: two pointers over runs sorted by x. */
         size_t i = prev_start, j = cur_start;
@@ -123,7 +217,12 @@ static void cmv_encode(cmv_t *cmv, const uint8_t *classes, uint16_t w, uint16_t 
                 j++;
             } else {
                 if (a->cls == b->cls) {
-                    cmv_union(parent, (uint16_t)i, (uint16_t)j);
+                    if (parent[j] == j) {
+                        /* j's first overlap: it joins i's tree (its root has a lower index) */
+                        parent[j] = cmv_find(parent, (uint16_t)i);
+                    } else {
+                        cmv_union(parent, (uint16_t)i, (uint16_t)j);
+                    }
                 }
                 if (a->x1 < b->x1) {
                     i++;
@@ -206,6 +305,17 @@ static void cmv_select(cmv_t *cmv)
     cmv->region_count = count;
 }
 
+/* round(sum * 2^sh / a) with 32-bit divisions only (the robot has no 64-bit divide):
+ * sum = q a + r gives sum 2^sh / a = q 2^sh + r 2^sh / a exactly, and r 2^sh + a / 2 < 2^32
+ * because r < a <= CMV_MAX_WIDTH * CMV_MAX_HEIGHT < 2^16 and sh <= 16. */
+_Static_assert(CMV_MAX_WIDTH * CMV_MAX_HEIGHT < 65536, "cmv_mean_q needs areas below 2^16");
+
+static uint32_t cmv_mean_q(uint32_t sum, uint32_t a, unsigned sh)
+{
+    uint32_t q = sum / a, r = sum % a;
+    return (q << sh) + ((r << sh) + a / 2u) / a;
+}
+
 static void cmv_measure(cmv_t *cmv)
 {
     size_t count = cmv->region_count;
@@ -234,10 +344,10 @@ static void cmv_measure(cmv_t *cmv)
     }
     for (size_t k = 0; k < count; k++) {
         cmv_region_t *g = &cmv->regions[k];
-        uint64_t a = g->area_px;
+        uint32_t a = g->area_px;
         /* mean = sum / area, rounded to nearest, Q16 (values are non-negative) */
-        g->cen_x_q16 = (int32_t)((((uint64_t)cmv->sum_x2[k] << 15) + a / 2u) / a);
-        g->cen_y_q16 = (int32_t)((((uint64_t)cmv->sum_y[k] << 16) + a / 2u) / a);
+        g->cen_x_q16 = (int32_t)cmv_mean_q(cmv->sum_x2[k], a, 15);
+        g->cen_y_q16 = (int32_t)cmv_mean_q(cmv->sum_y[k], a, 16);
     }
     /* Insertion sort: at most CMV_MAX_REGIONS, usually a few dozen. */
     for (size_t k = 1; k < count; k++) {

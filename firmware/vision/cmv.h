@@ -19,7 +19,11 @@
  * - Regions: at most CMV_MAX_REGIONS. When more regions pass the area filter, the largest ones
  *   are kept (ties: the one whose first run comes first in raster order), regions_overflow is
  *   set and regions_dropped counts the others.
- * Algorithm: RLE per row; union-find over runs (union by lower index, path compression), each
+ * Algorithm: RLE per row, looking only for runs of region classes: when the non-region classes
+ * include 0 .. 2^j - 1 (default: unknown and floor), words of 4 class bytes with no bit >= j
+ * set are skipped whole, and equal spans of a run are crossed a word at a time (XOR with the
+ * byte-replicated class); any base alignment and width work (bytes up to the next word);
+ * union-find over runs (union by lower index, path compression), each
  * run merged with the overlapping same-class runs of the row above by a two-pointer sweep;
  * then per-root area, region selection, and one pass accumulating box and centroid sums.
  */

@@ -113,47 +113,157 @@ static int64_t btraj_div_round(int64_t num, int64_t den) /* den > 0 */
     return num >= 0 ? (num + den / 2) / den : -((-num + den / 2) / den);
 }
 
-/* One axis. u[k] time (1/16 ms, centred), y[k] mm*16, w[k] Q20. Outputs slope a16, intercept
- * at u = u0 (mm*16) and the chi2 sum in Q16 units of (res/sigma)^2 (int64, unsaturated).
- * The normal equations divided by S: a = (Suy - Su Sy / S) / (Suu - Su^2 / S), A = Sy/S - a Su/S
- * (same solution; the division keeps every product in 64 bits). */
-static void btraj_axis(unsigned n, const int32_t *u, const int32_t *y, const int32_t *w,
-                       const int32_t *sig, int32_t u0, int64_t *a16_out, int32_t *y0_out,
-                       int64_t *chi2_out)
+/* The history prepared once per call, newest first: times u (1/16 ms relative to the newest),
+ * positions in mm * 16, relative weight w (Q20) and 2^30 / sigma (both of the clamped sigma) (for chi2
+ * without a division per entry). */
+typedef struct {
+    int32_t u[BTRAJ_CAPACITY];
+    int32_t y[2][BTRAJ_CAPACITY];
+    int32_t w[BTRAJ_CAPACITY];
+    int32_t rsig[BTRAJ_CAPACITY];
+} btraj_prep_t;
+
+/* Prepare the newest m entries; the weight reference sigma_min is over all m of them. */
+static void btraj_prepare(const btraj_t *bt, unsigned m, btraj_prep_t *pp)
 {
-    /* Bounds: |u| <= 2^16 (4 s span), |y| <= 2^18, w <= 2^20, n <= 2^5:
-     * S <= 2^25, Suu <= 2^57, Sy <= 2^43, Suy <= 2^59; after centring |Su| <= S/2. */
-    int64_t S = 0, Su = 0, Suu = 0, Sy = 0, Suy = 0;
-    for (unsigned k = 0; k < n; k++) {
-        S += w[k];
-        Su += (int64_t)w[k] * u[k];
-        Suu += (int64_t)w[k] * u[k] * u[k];
-        Sy += (int64_t)w[k] * y[k];
-        Suy += (int64_t)w[k] * u[k] * y[k];
+    int64_t t0 = btraj_at(bt, 0)->t_us;
+    int32_t smin = BTRAJ_SIGMA_MAX_MM;
+    for (unsigned k = 0; k < m; k++) {
+        smin = fix_min(smin, btraj_at(bt, k)->sigma_mm);
     }
-    /* Su / S in Q16: |Su / S| <= 1/2 (centred to the nearest 1/16 ms), so <= 2^15 */
+    for (unsigned k = 0; k < m; k++) {
+        const btraj_entry_t *e = btraj_at(bt, k);
+        /* t in 1/16 ms: (t - t0) us * 16 / 1000, rounded half away from zero; t <= t0 and
+         * the span is <= 4 s, so 16 (t0 - t) <= 6.4e7 and a 32-bit division does */
+        uint32_t back = (uint32_t)(t0 - e->t_us) * BTRAJ_T_PER_MS;
+        pp->u[k] = -(int32_t)((back + 500u) / 1000u);
+        pp->y[0][k] = e->x_mm * (1 << BTRAJ_Y_SHIFT);
+        pp->y[1][k] = e->y_mm * (1 << BTRAJ_Y_SHIFT);
+        int32_t sig = fix_min(e->sigma_mm, 32 * smin);
+        /* (smin / sigma)^2 in Q20, >= 1024 because sigma <= 32 smin (relative error of a
+         * weight <= 5e-4, of the weights of a 13:1 sigma range <= 8e-5) */
+        pp->w[k] = (int32_t)btraj_div_round((int64_t)smin * smin << BTRAJ_W_SHIFT,
+                                            (int64_t)sig * sig);
+        /* 2^30 / sigma rounded, >= 107374 (sigma <= 10000): relative error <= 4.7e-6 */
+        pp->rsig[k] = (int32_t)((((uint32_t)1 << 30) + (uint32_t)sig / 2u) / (uint32_t)sig);
+    }
+}
+
+/* Weighted sums over the newest entries, extended one entry at a time (shared by every window
+ * length). u relative to the newest entry: |u| <= 2^16, |y| <= 2^18, w <= 2^20, n <= 2^5:
+ * S <= 2^25, |Su| <= 2^41, Suu <= 2^57, |Sy| <= 2^43, |Suy| <= 2^59. */
+typedef struct {
+    int64_t S, Su, Suu, Sy[2], Suy[2];
+} btraj_sums_t;
+
+static void btraj_sums_add(btraj_sums_t *s, const btraj_prep_t *pp, unsigned k)
+{
+    int64_t w = pp->w[k], wu = w * pp->u[k];
+    s->S += w;
+    s->Su += wu;
+    s->Suu += wu * pp->u[k];
+    for (unsigned ax = 0; ax < 2; ax++) {
+        s->Sy[ax] += w * pp->y[ax][k];
+        s->Suy[ax] += wu * pp->y[ax][k];
+    }
+}
+
+/*
+ * The fit over the newest n prepared entries from their sums. Centring at t_c (the weighted
+ * mean time, rounded to 1/16 ms) is done on the sums by the exact shift identities
+ *   Su' = Su - t_c S,  Suu' = Suu - 2 t_c Su + t_c^2 S,  Suy' = Suy - t_c Sy
+ * (each term <= 2^59, so every intermediate fits int64): the same integers as summing the
+ * centred times directly. Per axis, from the normal equations divided by S (every product
+ * in 64 bits): a = (Suy' - Su' Sy / S) / (Suu' - Su'^2 / S), A = Sy / S - a Su' / S.
+ * chi2 = sum ((y - A - a u) / sigma)^2 over the entries (a closed form from the sums, Syy -
+ * ..., cancels catastrophically in 64 bits), each residual scaled by the precomputed
+ * 2^31 / sigma: no division per entry.
+ */
+static void btraj_solve(const btraj_sums_t *s, const btraj_prep_t *pp, unsigned n,
+                        btraj_fit_t *fit)
+{
+    int64_t S = s->S;
+    int32_t tc = (int32_t)btraj_div_round(s->Su, S);
+    int64_t Su = s->Su - (int64_t)tc * S;                 /* |Su'| <= S / 2 */
+    int64_t Suu = s->Suu - 2 * (int64_t)tc * s->Su + (int64_t)tc * tc * S;
+    /* Su' / S in Q16: |Su' / S| <= 1/2, so <= 2^15 */
     int64_t frac = btraj_div_round(Su * 65536, S);
-    int64_t num = Suy - fix_round_shift64(frac * Sy, 16);      /* frac Sy <= 2^58 */
-    int64_t D = Suu - btraj_div_round(Su * Su, S);             /* Su^2 <= 2^50 */
-    int64_t a16 = D > 0 ? btraj_ratio_q16(num, D) : 0;
-    /* The line and the residuals carry 12 more fractional bits (mm * 2^16) so the chi2 of
-     * small residuals is not dominated by rounding the fitted line to 1/16 mm. */
-    int64_t A12 = btraj_div_round(Sy * 4096, S) - fix_round_shift64(a16 * frac, 20); /* <= 2^61 */
-    const int64_t lim = (int64_t)1 << 28; /* res^2 <= 2^56; 32 of them <= 2^61 */
-    int64_t chi = 0;
-    for (unsigned k = 0; k < n; k++) {
-        int64_t pred = A12 + fix_round_shift64(a16 * u[k], BTRAJ_A_SHIFT - 12);
-        int64_t res = (int64_t)y[k] * 4096 - pred;
-        /* a degenerate window (entries within 1/16 ms) can give a huge slope: clamp (chi2
-         * saturates anyway) */
-        res = res > lim ? lim : (res < -lim ? -lim : res);
-        int64_t s2 = ((int64_t)sig[k] * sig[k]) << 16; /* sigma in mm * 2^16, squared / 2^16 */
-        /* (res / 2^16 / sigma)^2 in Q16 = res^2 / (sigma^2 * 2^16) */
-        chi += (res * res + s2 / 2) / s2;
+    int64_t D = Suu - btraj_div_round(Su * Su, S);       /* Su'^2 <= 2^50 */
+    int64_t a16[2], A12[2];
+    for (unsigned ax = 0; ax < 2; ax++) {
+        int64_t Sy = s->Sy[ax];
+        int64_t Suy = s->Suy[ax] - (int64_t)tc * Sy;
+        int64_t num = Suy - fix_round_shift64(frac * Sy, 16); /* frac Sy <= 2^58 */
+        a16[ax] = D > 0 ? btraj_ratio_q16(num, D) : 0;
+        /* The line and the residuals carry 12 more fractional bits (mm * 2^16) so the chi2 of
+         * small residuals is not dominated by rounding the fitted line to 1/16 mm. */
+        A12[ax] = btraj_div_round(Sy * 4096, S) - fix_round_shift64(a16[ax] * frac, 20);
     }
-    *a16_out = a16;
-    *y0_out = fix_sat32(fix_round_shift64(A12 + fix_round_shift64(a16 * u0, BTRAJ_A_SHIFT - 12), 12));
-    *chi2_out = chi;
+    /* Residuals in mm * 2^20, exact: y * 2^16 - A * 16 - a16 u (a16 u is mm * 2^20). Only
+     * their squares matter, so the magnitude is used: clamped to 2^32 - 1 (4096 mm; a degenerate
+     * window, entries within 1/16 ms, can give a huge slope, and chi2 saturates anyway), then
+     * e = |res| / sigma in Q16 = |res| (2^30 / sigma) / 2^34, one 32 x 32 -> 64 bit product;
+     * e clamped to 2^24 (e^2 / 2^16 = 2^32 saturates chi2 already), so the sum of 2 * 32
+     * squares is <= 2^54. The slope times the time is one 32 x 32 product too unless the slope
+     * is absurd (|a16| >= 2^31, over 2^15 mm/ms: a degenerate window). */
+    const uint64_t lim = 0xFFFFFFFFu;
+    const uint32_t elim = (uint32_t)1 << 24;
+    uint64_t chi_sum = 0;
+    for (unsigned ax = 0; ax < 2; ax++) {
+        int64_t a = a16[ax], A20 = A12[ax] * 16;
+        bool narrow = a >= INT32_MIN && a <= INT32_MAX;
+        int32_t a32 = narrow ? (int32_t)a : 0;
+        for (unsigned k = 0; k < n; k++) {
+            int32_t uc = pp->u[k] - tc;
+            int64_t au = narrow ? (int64_t)a32 * uc : a * uc;
+            int64_t res = (int64_t)pp->y[ax][k] * 65536 - A20 - au;
+            uint64_t m = res < 0 ? 0u - (uint64_t)res : (uint64_t)res;
+            uint32_t m32 = (uint32_t)(m > lim ? lim : m);
+            uint32_t e = (uint32_t)(((uint64_t)m32 * (uint32_t)pp->rsig[k] + ((uint64_t)1 << 33)) >> 34);
+            e = e > elim ? elim : e;
+            chi_sum += (uint64_t)e * e;
+        }
+    }
+    int64_t chi = (int64_t)((chi_sum + 32768u) >> 16);
+    /* Velocity mm/s * 16: a (mm*16 per 1/16 ms) * 16000 = mm*16 per s; a16 = a * 2^16. The
+     * intercept: the line at the newest entry, u = -t_c. */
+    fit->vx_mm_s_q4 = fix_sat32(fix_round_shift64(a16[0] * 1000 * BTRAJ_T_PER_MS, BTRAJ_A_SHIFT));
+    fit->vy_mm_s_q4 = fix_sat32(fix_round_shift64(a16[1] * 1000 * BTRAJ_T_PER_MS, BTRAJ_A_SHIFT));
+    fit->x_mm_q4 = fix_sat32(
+        fix_round_shift64(A12[0] + fix_round_shift64(a16[0] * -tc, BTRAJ_A_SHIFT - 12), 12));
+    fit->y_mm_q4 = fix_sat32(
+        fix_round_shift64(A12[1] + fix_round_shift64(a16[1] * -tc, BTRAJ_A_SHIFT - 12), 12));
+    fit->chi2_q16 = fix_sat32(chi);
+    int64_t dof = 2 * (int64_t)n - 4;
+    /* n >= BTRAJ_MIN_FIT: dof >= 2; a 32-bit division whenever the result can be unsaturated */
+    fit->chi2_dof_q16 = chi < (int64_t)FIX_MAX
+                            ? (q16_t)(((uint32_t)chi + (uint32_t)dof / 2u) / (uint32_t)dof)
+                            : fix_sat32((chi + dof / 2) / dof);
+    fit->n = (uint8_t)n;
+    fit->valid = true;
+}
+
+/* Fits over the newest i entries for i in [lo, hi] (BTRAJ_MIN_FIT <= lo <= hi <= usable);
+ * keeps the smallest chi2 per dof, the longer fit on ties. */
+static void btraj_best(const btraj_t *bt, unsigned lo, unsigned hi, btraj_fit_t *fit)
+{
+    btraj_prep_t pp;
+    btraj_sums_t sums;
+    memset(&sums, 0, sizeof sums);
+    btraj_prepare(bt, hi, &pp);
+    for (unsigned k = 0; k < lo - 1u; k++) {
+        btraj_sums_add(&sums, &pp, k);
+    }
+    btraj_fit_t cur;
+    for (unsigned i = lo; i <= hi; i++) {
+        btraj_sums_add(&sums, &pp, i - 1u);
+        btraj_solve(&sums, &pp, i, &cur);
+        /* <= : on equal chi2 per dof the longer fit wins */
+        if (!fit->valid || cur.chi2_dof_q16 <= fit->chi2_dof_q16) {
+            *fit = cur;
+        }
+    }
+    fit->t_us = btraj_at(bt, 0)->t_us;
 }
 
 btraj_status_t btraj_fit_last(const btraj_t *bt, uint8_t n, btraj_fit_t *fit)
@@ -167,52 +277,7 @@ btraj_status_t btraj_fit_last(const btraj_t *bt, uint8_t n, btraj_fit_t *fit)
     if (n > btraj_usable(bt)) {
         return BTRAJ_ERR_DATA;
     }
-    int32_t u[BTRAJ_CAPACITY], x[BTRAJ_CAPACITY], y[BTRAJ_CAPACITY], w[BTRAJ_CAPACITY];
-    int32_t sig[BTRAJ_CAPACITY];
-    int64_t t0 = btraj_at(bt, 0)->t_us;
-    int32_t smin = BTRAJ_SIGMA_MAX_MM;
-    for (unsigned k = 0; k < n; k++) {
-        smin = fix_min(smin, btraj_at(bt, k)->sigma_mm);
-    }
-    int64_t S = 0, Su = 0;
-    for (unsigned k = 0; k < n; k++) {
-        const btraj_entry_t *e = btraj_at(bt, k);
-        /* t in 1/16 ms: (t - t0) us * 16 / 1000, rounded; span <= 4 s -> |u| <= 64000 */
-        int64_t dt = e->t_us - t0;
-        u[k] = (int32_t)(dt >= 0 ? (dt * BTRAJ_T_PER_MS + 500) / 1000
-                                 : -((-dt * BTRAJ_T_PER_MS + 500) / 1000));
-        x[k] = e->x_mm * (1 << BTRAJ_Y_SHIFT);
-        y[k] = e->y_mm * (1 << BTRAJ_Y_SHIFT);
-        sig[k] = fix_min(e->sigma_mm, 32 * smin);
-        /* (smin / sigma)^2 in Q20, >= 1024 because sigma <= 32 smin (relative error of a
-         * weight <= 5e-4, of the weights of a 13:1 sigma range <= 8e-5) */
-        w[k] = (int32_t)btraj_div_round((int64_t)smin * smin << BTRAJ_W_SHIFT,
-                                        (int64_t)sig[k] * sig[k]);
-        S += w[k];
-        Su += (int64_t)w[k] * u[k];
-    }
-    /* centre: t_c = round(Su / S) */
-    int32_t tc = (int32_t)(Su >= 0 ? (Su + S / 2) / S : -((-Su + S / 2) / S));
-    for (unsigned k = 0; k < n; k++) {
-        u[k] -= tc;
-    }
-    int64_t ax, ay, cx, cy;
-    int32_t x0, y0;
-    btraj_axis(n, u, x, w, sig, -tc, &ax, &x0, &cx);
-    btraj_axis(n, u, y, w, sig, -tc, &ay, &y0, &cy);
-    /* w was relative to smin: chi2 is already in absolute (res / sigma)^2 via sig[] above.
-     * Velocity mm/s * 16: a (mm*16 per 1/16 ms) * 16000 = mm*16 per s; a16 = a * 2^16. */
-    fit->vx_mm_s_q4 = fix_sat32(fix_round_shift64(ax * 1000 * BTRAJ_T_PER_MS, BTRAJ_A_SHIFT));
-    fit->vy_mm_s_q4 = fix_sat32(fix_round_shift64(ay * 1000 * BTRAJ_T_PER_MS, BTRAJ_A_SHIFT));
-    fit->x_mm_q4 = x0;
-    fit->y_mm_q4 = y0;
-    int64_t chi = cx + cy;
-    fit->chi2_q16 = fix_sat32(chi);
-    int64_t dof = 2 * (int64_t)n - 4;
-    fit->chi2_dof_q16 = dof > 0 ? fix_sat32((chi + dof / 2) / dof) : (chi == 0 ? 0 : FIX_MAX);
-    fit->n = n;
-    fit->t_us = t0;
-    fit->valid = true;
+    btraj_best(bt, n, n, fit);
     return BTRAJ_OK;
 }
 
@@ -230,15 +295,6 @@ btraj_status_t btraj_estimate(const btraj_t *bt, btraj_fit_t *fit)
     if (usable < lo) {
         return BTRAJ_ERR_DATA;
     }
-    btraj_fit_t cur;
-    for (unsigned i = lo; i <= hi; i++) {
-        if (btraj_fit_last(bt, (uint8_t)i, &cur) != BTRAJ_OK) {
-            continue;
-        }
-        /* <= : on equal chi2 per dof the longer fit wins */
-        if (!fit->valid || cur.chi2_dof_q16 <= fit->chi2_dof_q16) {
-            *fit = cur;
-        }
-    }
+    btraj_best(bt, lo, hi, fit);
     return fit->valid ? BTRAJ_OK : BTRAJ_ERR_DATA;
 }

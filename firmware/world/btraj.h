@@ -17,6 +17,14 @@
  * Choosing between lengths: raw chi2 always favours the shortest fit, so the best fit is the
  * one with the smallest chi2 per degree of freedom (ties: the longer fit, more data).
  *
+ * Cost (issue 7): the fits over i = min..max entries share their sums: S, Su, Suu, Sy, Suy
+ * are accumulated once from the newest entry backwards and centred per fit by exact integer
+ * shift identities, so a fit costs 7 divisions; chi2 sums the residuals (a closed form from
+ * the sums cancels catastrophically in 64 bits) scaled by a precomputed 2^30 / sigma. So that
+ * the windows share weights, btraj_estimate takes sigma_min (the weight reference and the
+ * 32 sigma_min clamp) over the last min(max_hist_len, usable) entries; btraj_fit_last(n) over
+ * its n entries, so a fit of estimate can differ from btraj_fit_last of the same length in
+ * weight rounding, and in the clamp when sigmas in the longer window span more than 32:1.
  * Scaling: times in 1/16 ms (62.5 us) relative to the newest entry (span <= BTRAJ_MAX_SPAN_MS), positions
  * in mm * 16, weights (sigma_min / sigma_k)^2 in Q20 (sigma clamped to [1, 32 sigma_min] mm of
  * the window), slope in (mm*16)/(ms*4) * 2^16. Every sum and product fits int64 (bounds at

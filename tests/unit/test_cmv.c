@@ -144,6 +144,59 @@ static void test_random_blocky_images(void **state)
     }
 }
 
+/* The word-skipping paths of the encoder: speckled floor/unknown carpet (runs every few pixels,
+ * never stored) with short region runs, at every row width mod 4 and every base alignment, with
+ * class bytes the table never produces (9..31), and region masks that make the skip test
+ * coarser (lowest region class 4: classes 0..3 skipped a word at a time), disable it (class 0
+ * forms regions) or skip everything (no region class). All against the flood fill. */
+static uint8_t shifted[W * H + 8] __attribute__((aligned(4)));
+
+static void test_speckle_alignment_and_masks(void **state)
+{
+    (void)state;
+    static const uint32_t masks[] = { 0x1FCu, 0x1F0u, 0x1FFu, 0x3u, 0x0u, 0xFFFFu };
+    static const uint16_t widths[] = { W, 207, 206, 205, 13, 5, 3, 2, 1 };
+    uint32_t s = 77u;
+    for (size_t mi = 0; mi < sizeof masks / sizeof masks[0]; mi++) {
+        for (size_t wi = 0; wi < sizeof widths / sizeof widths[0]; wi++) {
+            /* floor or unknown as regions: the speckle makes a region every few pixels, so
+             * fewer rows keep them under CMV_MAX_REGIONS */
+            uint16_t w = widths[wi], h = (uint16_t)(w < 16 ? 9 : (masks[mi] & 3u) ? 2 : 24);
+            for (int i = 0; i < w * h; i++) {
+                uint32_t r = rnd(&s) % 1000u;
+                /* 65 % floor, 32.5 % unknown, the rest region classes and odd bytes, and long
+                 * spans of one class now and then */
+                img[i] = r < 650u ? SEG_FLOOR
+                       : r < 975u ? SEG_UNKNOWN
+                       : r < 995u ? (uint8_t)(2u + r % 7u)
+                                  : (uint8_t)(9u + r % 23u);
+            }
+            for (int b = 0; b < 6; b++) {
+                int y = (int)(rnd(&s) % h), x = (int)(rnd(&s) % w);
+                int len = 1 + (int)(rnd(&s) % 40u);
+                uint8_t c = (uint8_t)(rnd(&s) % 9u);
+                for (int k = x; k < x + len && k < w; k++) {
+                    img[y * w + k] = c;
+                }
+            }
+            cmv_params_t p;
+            cmv_default_params(&p);
+            p.region_class_mask = masks[mi];
+            size_t nref = flood(w, h, masks[mi]);
+            for (size_t off = 0; off < 4; off++) {
+                memcpy(shifted + off, img, (size_t)w * h);
+                cmv_init(&cmv, &p);
+                assert_int_equal(cmv_update(&cmv, shifted + off, w, h), CMV_OK);
+                assert_false(cmv.runs_overflow);
+                assert_false(cmv.regions_overflow);
+                compare(nref);
+                /* compare() sorted refs: flood again for the next offset's comparison */
+                nref = flood(w, h, masks[mi]);
+            }
+        }
+    }
+}
+
 static void test_drawn_shapes(void **state)
 {
     (void)state;
@@ -273,6 +326,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_random_blocky_images),
+        cmocka_unit_test(test_speckle_alignment_and_masks),
         cmocka_unit_test(test_drawn_shapes),
         cmocka_unit_test(test_min_area_filter),
         cmocka_unit_test(test_runs_overflow),
