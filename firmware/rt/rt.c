@@ -32,6 +32,52 @@ static unsigned rt_clz64(uint64_t v)
     return n;
 }
 
+/* Leading zeros of a non-zero 32-bit value. */
+static unsigned rt_clz32(uint32_t v)
+{
+    return rt_clz64(v) - 32u;
+}
+
+/*
+ * (hi * 2^32 + lo) / d for hi < d (so the quotient fits 32 bits), d != 0: Knuth's algorithm D
+ * (TAOCP vol. 2, 4.3.1) with base 2^16 digits, so each quotient digit comes from one 32/16
+ * hardware divide and at most two corrections. The divisor is first normalised so its top bit
+ * is set, which is what bounds the corrections.
+ */
+static uint32_t rt_div64by32(uint32_t hi, uint32_t lo, uint32_t d, uint32_t *rem)
+{
+    const uint32_t b = 1u << 16;
+    unsigned s = rt_clz32(d);
+    d <<= s;
+    uint32_t un32 = s == 0 ? hi : (hi << s) | (lo >> (32u - s));
+    uint32_t un10 = lo << s;
+    uint32_t dn1 = d >> 16, dn0 = d & 0xffffu;
+    uint32_t un1 = un10 >> 16, un0 = un10 & 0xffffu;
+
+    uint32_t q1 = un32 / dn1;
+    uint32_t rhat = un32 - q1 * dn1;
+    while (q1 >= b || (uint64_t)q1 * dn0 > ((uint64_t)rhat << 16) + un1) {
+        q1--;
+        rhat += dn1;
+        if (rhat >= b) {
+            break;
+        }
+    }
+    uint32_t un21 = (un32 << 16) + un1 - q1 * d; /* exact modulo 2^32: the true value is < d */
+
+    uint32_t q0 = un21 / dn1;
+    rhat = un21 - q0 * dn1;
+    while (q0 >= b || (uint64_t)q0 * dn0 > ((uint64_t)rhat << 16) + un0) {
+        q0--;
+        rhat += dn1;
+        if (rhat >= b) {
+            break;
+        }
+    }
+    *rem = ((un21 << 16) + un0 - q0 * d) >> s;
+    return (q1 << 16) | q0;
+}
+
 uint64_t rt_udivmod64(uint64_t n, uint64_t d, uint64_t *rem)
 {
     if (d == 0) {
@@ -42,12 +88,25 @@ uint64_t rt_udivmod64(uint64_t n, uint64_t d, uint64_t *rem)
         *rem = n;
         return 0;
     }
-    if ((n >> 32) == 0) {
-        /* Both fit in 32 bits (d <= n): the hardware divide. */
-        uint32_t q32 = (uint32_t)n / (uint32_t)d;
-        *rem = (uint32_t)n - q32 * (uint32_t)d;
-        return q32;
+    uint32_t n_hi = (uint32_t)(n >> 32), n_lo = (uint32_t)n;
+    if ((d >> 32) == 0) {
+        uint32_t d32 = (uint32_t)d;
+        if (n_hi == 0) {
+            /* Both fit in 32 bits: the hardware divide. */
+            uint32_t q32 = n_lo / d32;
+            *rem = n_lo - q32 * d32;
+            return q32;
+        }
+        /* Two-digit long division in base 2^32: the high digit by the hardware divide, the low
+         * one by rt_div64by32 (its precondition: the running remainder is below d). */
+        uint32_t q_hi = n_hi / d32;
+        uint32_t r_hi = n_hi - q_hi * d32;
+        uint32_t r32;
+        uint32_t q_lo = rt_div64by32(r_hi, n_lo, d32, &r32);
+        *rem = r32;
+        return ((uint64_t)q_hi << 32) | q_lo;
     }
+    /* d >= 2^32: the quotient has at most 32 bits; restoring shift-subtract. */
     unsigned shift = rt_clz64(d) - rt_clz64(n);
     d <<= shift;
     uint64_t q = 0;

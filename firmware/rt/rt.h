@@ -8,8 +8,10 @@
  * loudly instead of pulling in code for another CPU. The mipsel unit tests link these too
  * (libfirmware comes before libgcc), so every 64-bit division in every test runs through them.
  *
- * rt_udivmod64: a 32-bit hardware divide when both operands fit in 32 bits, else restoring
- * shift-subtract from the aligned divisor (one iteration per quotient bit, at most 64).
+ * rt_udivmod64: a 32-bit hardware divide when both operands fit in 32 bits; a 32-bit divisor
+ * (the common case: int64 / int32 in fixed point) by long division in base 2^32 whose low digit
+ * comes from Knuth's algorithm D in base 2^16 (two hardware divides); a divisor of 2^32 or more
+ * by restoring shift-subtract (the quotient then has at most 32 bits).
  * Division by zero returns an all-ones quotient and the dividend as remainder (C leaves it
  * undefined; the firmware never divides by zero on purpose, and this must not trap on the robot).
  */
