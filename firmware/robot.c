@@ -8,8 +8,16 @@
 
 /* Observation noise handed to localisation, by landmark kind (vision/obj.h's distance sources):
  * beacons from their apparent height, goals from the ground contact of the region's bottom. */
-#define ROBOT_BEACON_SIGMA_BEARING_BAM 546 /* 3 deg */
-#define ROBOT_GOAL_SIGMA_BEARING_BAM 910   /* 5 deg */
+#define ROBOT_BEACON_SIGMA_BEARING_BAM 273     /* 1.5 deg */
+#define ROBOT_BEACON_CUT_SIGMA_BEARING_BAM 910 /* 5 deg: touching the left or right edge */
+#define ROBOT_BEACON_SIGMA0_MM 40              /* distance sigma 40 mm + d / 16 */
+#define ROBOT_BEACON_SIGMA_DIV 16
+#define ROBOT_GOAL_SIGMA_BEARING_BAM 364       /* 2 deg, plus the angle of the offset below */
+#define ROBOT_GOAL_OFFSET_MM 150               /* centroid vs mouth centre, whole goal in view */
+#define ROBOT_GOAL_CUT_OFFSET_MM 300           /* ... and when cut by the left or right edge */
+#define ROBOT_GOAL_NEAR_MM 300                 /* the offset angle is taken at least this far */
+#define ROBOT_GOAL_SIGMA0_MM 100               /* distance sigma 100 mm + d / 8 */
+#define ROBOT_GOAL_SIGMA_DIV 8
 #define ROBOT_LANDMARK_BEACONS 0           /* loc landmarks 0..3: field beacons */
 #define ROBOT_LANDMARK_GOALS 4             /* loc landmarks 4..5: field goals */
 /* Ball reading noise for the world model: sigma = 30 mm + 12 % of the distance (the percept's
@@ -45,7 +53,8 @@ robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *para
     }
     if (params->number < 1 || params->number > ROBOT_TEAM_SIZE ||
         (params->team != ROBOT_TEAM_RED && params->team != ROBOT_TEAM_BLUE) ||
-        (params->color_table == NULL && params->color_table_len != 0)) {
+        (params->color_table == NULL && params->color_table_len != 0) || params->max_fwd_mm_s < 0 ||
+        params->max_fwd_mm_s > 2000) {
         return ROBOT_ERR_ARG;
     }
     memset(robot, 0, sizeof(*robot));
@@ -66,6 +75,9 @@ robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *para
 
     walk_params_t wp;
     walk_default_params(&wp);
+    if (params->max_fwd_mm_s > 0) {
+        wp.max_vx_mm_s = params->max_fwd_mm_s;
+    }
     (void)walk_init(&robot->walk, &wp);
 
     st_params_t sp;
@@ -74,6 +86,9 @@ robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *para
 
     bhv_params_t bp;
     bhv_default_params(&bp, params->number == 1 ? BHV_ROLE_GOALIE : BHV_ROLE_FIELD);
+    if (params->max_fwd_mm_s > 0) {
+        bp.max_fwd_mm_s = params->max_fwd_mm_s;
+    }
     (void)bhv_init(&robot->bhv, &bp);
 
     (void)rad_init(&robot->rad, NULL);
@@ -116,11 +131,24 @@ static loc_odom_t robot_odom_delta(robot_t *robot)
     return d;
 }
 
-/* Beacon and goal percepts as localisation observations. */
+/* Beacon and goal percepts as localisation observations, each with the noise of how it was
+ * measured (tools/visioncheck, build/check/vision.md: beacon distances from apparent height
+ * err 2-4 % median, 4-7 % p90, bearings under 0.2 deg; goal distances from the ground contact
+ * 3-4 % beyond 2 m, worse close by, goal bearings to the region centroid several degrees off
+ * close by because the visible part of the goal is not its mouth centre).
+ *   - beacons: distance sigma 40 mm + 1/16 of the distance; bearing 1.5 deg, 5 deg when the
+ *     beacon touches the left or right image edge (the centroid is the visible part's); no
+ *     distance when it touches the top or bottom edge (the apparent height is partial);
+ *   - goals: bearing-only when the region touches the image bottom (its foot is cut off, so the
+ *     ground contact lies beyond the goal: +115..145 mm bias under 2 m before this rule);
+ *     otherwise distance sigma 100 mm + 1/8 of it; bearing sigma 2 deg + the angle of 150 mm
+ *     (a quarter goal width) at the distance, the angle of 300 mm (half the width) when the
+ *     region touches the left or right edge. */
 static size_t robot_landmark_obs(const robot_t *robot, loc_obs_t *obs, size_t max)
 {
     const field_t *f = &field_2004;
     const obj_percept_t *pc = robot->vision_out.objects.percepts;
+    const uint16_t img_w = robot->vision.cam.params.width, img_h = robot->vision.cam.params.height;
     static const struct {
         uint8_t obj, upper, lower;
     } beacon_kinds[4] = {
@@ -135,15 +163,17 @@ static size_t robot_landmark_obs(const robot_t *robot, loc_obs_t *obs, size_t ma
         if (!p->visible) {
             continue;
         }
+        const bool cut_x = p->x_min == 0 || p->x_max + 1 >= img_w;
+        const bool cut_y = p->y_min == 0 || p->y_max + 1 >= img_h;
         for (uint8_t i = 0; i < f->beacon_count; i++) {
             if (f->beacons[i].upper == beacon_kinds[k].upper && f->beacons[i].lower == beacon_kinds[k].lower) {
                 loc_obs_t *o = &obs[n++];
                 o->landmark = (uint8_t)(ROBOT_LANDMARK_BEACONS + i);
                 o->bearing_bam = p->bearing_bam;
-                o->sigma_bearing_bam = ROBOT_BEACON_SIGMA_BEARING_BAM;
-                o->has_distance = p->distance_source != OBJ_DIST_NONE && p->distance_mm > 0;
+                o->sigma_bearing_bam = cut_x ? ROBOT_BEACON_CUT_SIGMA_BEARING_BAM : ROBOT_BEACON_SIGMA_BEARING_BAM;
+                o->has_distance = !cut_y && p->distance_source != OBJ_DIST_NONE && p->distance_mm > 0;
                 o->distance_mm = p->distance_mm;
-                o->sigma_distance_mm = p->distance_mm / 6 + 50; /* ~17 percent: apparent size */
+                o->sigma_distance_mm = ROBOT_BEACON_SIGMA0_MM + p->distance_mm / ROBOT_BEACON_SIGMA_DIV;
                 break;
             }
         }
@@ -154,13 +184,17 @@ static size_t robot_landmark_obs(const robot_t *robot, loc_obs_t *obs, size_t ma
         if (!p->visible) {
             continue;
         }
+        const bool cut_x = p->x_min == 0 || p->x_max + 1 >= img_w;
+        const bool foot_cut = p->y_max + 1 >= img_h;
+        const int32_t d_mm = fix_max(p->distance_mm, ROBOT_GOAL_NEAR_MM);
         loc_obs_t *o = &obs[n++];
         o->landmark = (uint8_t)(ROBOT_LANDMARK_GOALS + g);
         o->bearing_bam = p->bearing_bam;
-        o->sigma_bearing_bam = ROBOT_GOAL_SIGMA_BEARING_BAM;
-        o->has_distance = p->distance_source != OBJ_DIST_NONE && p->distance_mm > 0;
+        o->sigma_bearing_bam = (bam_t)(ROBOT_GOAL_SIGMA_BEARING_BAM +
+                                       fix_atan2(cut_x ? ROBOT_GOAL_CUT_OFFSET_MM : ROBOT_GOAL_OFFSET_MM, d_mm));
+        o->has_distance = !foot_cut && p->distance_source != OBJ_DIST_NONE && p->distance_mm > 0;
         o->distance_mm = p->distance_mm;
-        o->sigma_distance_mm = p->distance_mm / 4 + 100; /* the goal's foot is often cut off */
+        o->sigma_distance_mm = ROBOT_GOAL_SIGMA0_MM + p->distance_mm / ROBOT_GOAL_SIGMA_DIV;
     }
     return n;
 }

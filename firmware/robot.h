@@ -67,6 +67,8 @@ typedef struct {
     const uint8_t *color_table;   /* table file bytes (vision/seg.h); NULL: none */
     size_t color_table_len;
     uint64_t seed;                /* localisation particles */
+    int32_t max_fwd_mm_s;         /* forward speed of the gait in use (a learned gait is faster:
+                                     data/walk/best_gait.txt); 0 = the hand-tuned gait's */
 } robot_params_t;
 
 typedef struct {

@@ -21,6 +21,8 @@ static const char usage[] =
     "  --seed N          random seed (overrides the scenario's)\n"
     "  --color-table F   colour table every robot loads (default data/tables/default.cmvt;\n"
     "                    'none' runs the robots blind)\n"
+    "  --gait FILE       a learned gait (tools/gawalk output, e.g. data/walk/best_gait.txt):\n"
+    "                    its measured_forward_speed_mm_s becomes the robots' forward speed\n"
     "  --duration S      game time in seconds (overrides the scenario's)\n"
     "  --out DIR         write summary.txt, PNG sheets (scenario output.picture_every_s)\n"
     "                    and training pairs (output.train_every_s) under DIR\n"
@@ -81,6 +83,7 @@ int main(int argc, char **argv)
     long long seed = -1;
     double duration = -1;
     const char *table_path = "data/tables/default.cmvt";
+    const char *gait_path = NULL;
     int realtime = 0, quiet = 0, no_render = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -103,6 +106,8 @@ int main(int argc, char **argv)
                 fprintf(stderr, "cmpack-sim: --duration '%s' is not a number of seconds\n", argv[i]);
                 return 2;
             }
+        } else if (strcmp(a, "--gait") == 0 && need_arg(i, argc, a)) {
+            gait_path = argv[++i];
         } else if (strcmp(a, "--color-table") == 0 && need_arg(i, argc, a)) {
             table_path = argv[++i];
         } else if (strcmp(a, "--out") == 0 && need_arg(i, argc, a)) {
@@ -144,6 +149,26 @@ int main(int argc, char **argv)
     }
     if (no_render) {
         p.render = false;
+    }
+    if (gait_path != NULL) {
+        /* The walk lab measured this gait's forward speed: physics and firmware both use it. */
+        FILE *gf = fopen(gait_path, "r");
+        double v = -1;
+        char line[256];
+        while (gf != NULL && fgets(line, sizeof line, gf) != NULL) {
+            if (sscanf(line, "measured_forward_speed_mm_s %lf", &v) == 1) {
+                break;
+            }
+        }
+        if (gf != NULL) {
+            fclose(gf);
+        }
+        if (v <= 0 || v > 2000) {
+            fprintf(stderr, "cmpack-sim: %s: no plausible measured_forward_speed_mm_s line (0..2000)\n", gait_path);
+            return 2;
+        }
+        p.walk.fwd_mm_s = v;
+        p.robot_max_fwd_mm_s = (int32_t)v;
     }
     static uint8_t table_bytes[1 << 17];
     if (strcmp(table_path, "none") != 0) {

@@ -156,6 +156,7 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
                                    .swap_sides = p->red_attacks_x < 0,
                                    .color_table = p->color_table,
                                    .color_table_len = p->color_table_len,
+                                   .max_fwd_mm_s = p->robot_max_fwd_mm_s,
                                    .seed = p->seed};
         if (robot_init(&r->fw, &r->hal, &rp) == ROBOT_ERR_TABLE) {
             snprintf(err, err_len, "robot %d: the colour table was refused (corrupt or wrong format)", i);

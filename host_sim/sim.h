@@ -94,6 +94,7 @@ typedef struct {
     size_t color_table_len;
     sim_radio_t radio;
     bool accel_model;       /* simaccel (default); false: gravity + Box2D body acceleration */
+    int32_t robot_max_fwd_mm_s; /* the gait's forward speed for the firmware (0: its default) */
 } sim_params_t;
 
 typedef struct {
