@@ -17,6 +17,15 @@
 #define LOC_RESET_MAX_DIST_MM 3500
 /* The smoothed likelihood follows new frames with this Q16 gain. */
 #define LOC_LIKELIHOOD_GAIN_Q16 (FIX_ONE / 4)
+/* Mode finding for the estimate: histogram cells, grid capacity (a 6 x 4 m field at most, larger
+ * fields fold into the border cells), and the radius of the mean around the mode. */
+#define LOC_MODE_CELL_MM 250
+/* Largest roughening jitter of resampled particles (see loc_sense). */
+#define LOC_ROUGHEN_MM 60
+#define LOC_ROUGHEN_BAM 546 /* 3 deg */
+#define LOC_MODE_NX 24
+#define LOC_MODE_NY 16
+#define LOC_MODE_RADIUS_MM 400
 
 void loc_default_params(loc_params_t *params)
 {
@@ -254,14 +263,32 @@ loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_rep
     rep.obs_used = (uint8_t)n;
     rep.mean_likelihood_q16 = p;
 
-    /* SRL: replace 1 - p / threshold of the particles, bounded by max_reset. */
+    /* SRL: replace 1 - p / threshold of the particles, bounded by max_reset. p is smoothed over
+     * the last frames (gain LOC_LIKELIHOOD_GAIN_Q16): one frame with an outlier percept, or the
+     * first sight of a landmark after the cloud drifted a little, must not throw half of a good
+     * cloud away (found by tools/loccheck: single-landmark resets left the estimate on the wrong
+     * side of the landmark's circle); a kidnap lowers p frame after frame and still resets within
+     * a few frames. */
+    loc->last_likelihood_q16 += fix_mul(LOC_LIKELIHOOD_GAIN_Q16, p - loc->last_likelihood_q16);
+    const q16_t p_smooth = loc->last_likelihood_q16;
     uint32_t n_reset = 0;
-    if (p < loc->params.reset_threshold_q16) {
-        q16_t share = FIX_ONE - fix_div(p, loc->params.reset_threshold_q16);
+    if (p_smooth < loc->params.reset_threshold_q16) {
+        q16_t share = FIX_ONE - fix_div(p_smooth, loc->params.reset_threshold_q16);
         share = share > loc->params.max_reset_q16 ? loc->params.max_reset_q16 : share;
         n_reset = (uint32_t)(((uint64_t)count * (uint32_t)share + FIX_HALF) >> FIX_SHIFT);
     }
     uint32_t n_keep = count - n_reset;
+    /* Roughening (Gordon, Salmond and Smith 1993): when this frame's observations are unlikely
+     * under the cloud, the resampled particles are jittered by up to LOC_ROUGHEN_MM /
+     * LOC_ROUGHEN_BAM, growing with 1 - p / threshold. The cloud is then overconfident (odometry
+     * slipping against a wall drifts more than the motion noise says) and must widen where it
+     * is before the evidence can pull it back; resetting answers only the large errors. */
+    int32_t rough_mm = 0, rough_bam = 0;
+    if (p < loc->params.reset_threshold_q16) {
+        q16_t r = FIX_ONE - fix_div(p, loc->params.reset_threshold_q16);
+        rough_mm = fix_mul(r, fix_from_int(LOC_ROUGHEN_MM)) >> FIX_SHIFT;
+        rough_bam = fix_mul(r, fix_from_int(LOC_ROUGHEN_BAM)) >> FIX_SHIFT;
+    }
 
     /* Systematic resampling of n_keep particles: the k-th pointer sits at (u0 + k W) / n_keep,
      * compared as cum * n_keep against u0 + k W in 64 bits, so nothing is rounded. */
@@ -275,9 +302,17 @@ loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_rep
                 i++;
                 cum += (uint64_t)(uint32_t)loc->p.weight_q16[i] * n_keep;
             }
-            loc->scratch.x_mm[k] = loc->p.x_mm[i];
-            loc->scratch.y_mm[k] = loc->p.y_mm[i];
-            loc->scratch.heading_bam[k] = loc->p.heading_bam[i];
+            int32_t x = loc->p.x_mm[i], y = loc->p.y_mm[i];
+            bam_t h = loc->p.heading_bam[i];
+            if (rough_mm > 0) {
+                x = fix_add_sat(x, loc_gauss(&loc->rng, rough_mm));
+                y = fix_add_sat(y, loc_gauss(&loc->rng, rough_mm));
+                h = fix_bam_wrap(h + loc_gauss(&loc->rng, rough_bam));
+                loc_clamp_to_field(&loc->params, &x, &y);
+            }
+            loc->scratch.x_mm[k] = x;
+            loc->scratch.y_mm[k] = y;
+            loc->scratch.heading_bam[k] = h;
             loc->scratch.weight_q16[k] = FIX_ONE;
             u += w_sum;
         }
@@ -290,7 +325,6 @@ loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_rep
     memcpy(loc->p.heading_bam, loc->scratch.heading_bam, count * sizeof(bam_t));
     memcpy(loc->p.weight_q16, loc->scratch.weight_q16, count * sizeof(q16_t));
 
-    loc->last_likelihood_q16 += fix_mul(LOC_LIKELIHOOD_GAIN_Q16, p - loc->last_likelihood_q16);
     loc->frames_since_obs = 0;
     rep.reset_count = (uint16_t)n_reset;
     if (report != NULL) {
@@ -299,11 +333,26 @@ loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_rep
     return LOC_OK;
 }
 
-void loc_estimate(const loc_t *loc, loc_estimate_t *out)
+/* Cell of the mode-finding histogram holding (x, y), clamped into the grid. */
+static uint32_t loc_mode_cell(const loc_params_t *prm, int32_t x_mm, int32_t y_mm)
+{
+    int32_t cx = fix_clamp((x_mm + prm->field_half_length_mm) / LOC_MODE_CELL_MM, 0, LOC_MODE_NX - 1);
+    int32_t cy = fix_clamp((y_mm + prm->field_half_width_mm) / LOC_MODE_CELL_MM, 0, LOC_MODE_NY - 1);
+    return (uint32_t)(cy * LOC_MODE_NX + cx);
+}
+
+/* Weighted mean pose of the particles within radius_mm of (cx, cy), all of them when
+ * radius_mm < 0; false when no weight falls inside. */
+static bool loc_mean_near(const loc_t *loc, int32_t cx, int32_t cy, int32_t radius_mm, loc_pose_t *out)
 {
     const uint32_t count = loc->params.particle_count;
+    const int64_t r2 = (int64_t)radius_mm * radius_mm;
     int64_t sx = 0, sy = 0, sc = 0, ss = 0, w_sum = 0;
     for (uint32_t i = 0; i < count; i++) {
+        int64_t dx = (int64_t)loc->p.x_mm[i] - cx, dy = (int64_t)loc->p.y_mm[i] - cy;
+        if (radius_mm >= 0 && dx * dx + dy * dy > r2) {
+            continue;
+        }
         int64_t w = loc->p.weight_q16[i];
         int32_t s, c;
         fix_sincos_q30(loc->p.heading_bam[i], &s, &c);
@@ -314,16 +363,62 @@ void loc_estimate(const loc_t *loc, loc_estimate_t *out)
         w_sum += w;
     }
     if (w_sum == 0) {
-        w_sum = 1;
+        return false;
     }
-    out->pose.x_mm = (int32_t)(sx / w_sum);
-    out->pose.y_mm = (int32_t)(sy / w_sum);
+    out->x_mm = (int32_t)(sx / w_sum);
+    out->y_mm = (int32_t)(sy / w_sum);
     /* Circular mean: atan2 of the summed unit vectors, scaled into 32 bits first. */
     while (sc > INT32_MAX / 2 || sc < -(INT32_MAX / 2) || ss > INT32_MAX / 2 || ss < -(INT32_MAX / 2)) {
         sc = fix_asr64(sc, 1);
         ss = fix_asr64(ss, 1);
     }
-    out->pose.heading_bam = fix_atan2((int32_t)ss, (int32_t)sc);
+    out->heading_bam = fix_atan2((int32_t)ss, (int32_t)sc);
+    return true;
+}
+
+void loc_estimate(const loc_t *loc, loc_estimate_t *out)
+{
+    const loc_params_t *prm = &loc->params;
+    const uint32_t count = prm->particle_count;
+    int64_t w_sum = 0;
+    /* The mean of a multimodal cloud lies between its modes, where no particle is: the pose is
+     * the mean of the particles near the densest part instead. Densest part: the 3 x 3 block
+     * of LOC_MODE_CELL_MM cells with the most weight; its mean, then one mean-shift step (the
+     * mean within LOC_MODE_RADIUS_MM of it). */
+    uint32_t hist[LOC_MODE_NX * LOC_MODE_NY];
+    memset(hist, 0, sizeof hist);
+    for (uint32_t i = 0; i < count; i++) {
+        hist[loc_mode_cell(prm, loc->p.x_mm[i], loc->p.y_mm[i])] += (uint32_t)loc->p.weight_q16[i];
+        w_sum += loc->p.weight_q16[i];
+    }
+    uint64_t best = 0;
+    int32_t best_x = 0, best_y = 0;
+    for (int32_t cy = 0; cy < LOC_MODE_NY; cy++) {
+        for (int32_t cx = 0; cx < LOC_MODE_NX; cx++) {
+            uint64_t s = 0;
+            for (int32_t j = fix_max(cy - 1, 0); j <= fix_min(cy + 1, LOC_MODE_NY - 1); j++) {
+                for (int32_t k = fix_max(cx - 1, 0); k <= fix_min(cx + 1, LOC_MODE_NX - 1); k++) {
+                    s += hist[j * LOC_MODE_NX + k];
+                }
+            }
+            if (s > best) { /* strict: the first of equal blocks, deterministic */
+                best = s;
+                best_x = cx;
+                best_y = cy;
+            }
+        }
+    }
+    loc_pose_t mode;
+    const int32_t mx = (best_x * LOC_MODE_CELL_MM + LOC_MODE_CELL_MM / 2) - prm->field_half_length_mm;
+    const int32_t my = (best_y * LOC_MODE_CELL_MM + LOC_MODE_CELL_MM / 2) - prm->field_half_width_mm;
+    if (!loc_mean_near(loc, mx, my, LOC_MODE_RADIUS_MM, &mode) ||
+        !loc_mean_near(loc, mode.x_mm, mode.y_mm, LOC_MODE_RADIUS_MM, &mode)) {
+        (void)loc_mean_near(loc, 0, 0, -1, &mode);
+    }
+    out->pose = mode;
+    if (w_sum == 0) {
+        w_sum = 1;
+    }
     int64_t cxx = 0, cxy = 0, cyy = 0, chh = 0;
     for (uint32_t i = 0; i < count; i++) {
         int64_t w = loc->p.weight_q16[i];

@@ -3,11 +3,10 @@
  * its head scanning; from 10 s to 16 s its head looks down at the carpet (no landmarks); at 20 s
  * the simulator moves it to the point reflected through the field centre, heading + 180 deg
  * (a kidnap).
- * Thresholds, stated loosely on purpose until the goal false positive of obj.c is fixed (a beacon's
- * goal-coloured band is reported as a goal; see tools/loccheck and build/check/loc.md):
- *   mean position error over 4..10 s under 500 mm, mean heading error under 25 deg;
- *   after the kidnap the error is under 200 mm for 1 s within 9 s (the issue's aim is 5 s: tighten
- *   to it with the obj.c fix; the false goal resets make it 3..12 s now);
+ * Thresholds, with margin over what tools/loccheck measures on seeds 1-6 (build/check/loc.md:
+ * route mean 40-55 mm, kidnap recovery under 2 s; issue 8 aims at 100 mm and 5 s):
+ *   mean position error over 4..10 s under 150 mm, mean heading error under 10 deg;
+ *   after the kidnap the error is under 200 mm for 1 s within 5 s;
  *   with the head down for 6 s the estimate's sigma_pos_mm grows and its confidence falls. */
 #include <math.h>
 #include <stdlib.h>
@@ -110,9 +109,9 @@ int main(void)
     const double mp = cnt ? sum_pos / cnt : 1e9, mh = cnt ? sum_head / cnt : 1e9;
     printf("# loc: mean %.0f mm %.1f deg; kidnap recovered after %.2f s; head down sigma %.0f -> %.0f mm, "
            "confidence %.3f -> %.3f\n", mp, mh, recovered_s, sigma_down0, sigma_down1, conf_down0, conf_down1);
-    SIM_CHECK("loc_route_mean_error", mp < 500 && mh < 25, "mean %.0f mm (< 500), %.1f deg (< 25)", mp, mh);
-    SIM_CHECK("loc_kidnap_recovery", recovered_s >= 0 && recovered_s < 9,
-              "under 200 mm for 1 s after %.2f s (-1: never; < 9)", recovered_s);
+    SIM_CHECK("loc_route_mean_error", mp < 150 && mh < 10, "mean %.0f mm (< 150), %.1f deg (< 10)", mp, mh);
+    SIM_CHECK("loc_kidnap_recovery", recovered_s >= 0 && recovered_s < 5,
+              "under 200 mm for 1 s after %.2f s (-1: never; < 5)", recovered_s);
     SIM_CHECK("loc_no_landmarks_sigma_grows", sigma_down1 > sigma_down0 && conf_down1 < conf_down0,
               "sigma %.0f -> %.0f mm, confidence %.3f -> %.3f", sigma_down0, sigma_down1, conf_down0, conf_down1);
     return simtest_failed ? 1 : 0;

@@ -168,13 +168,54 @@ static void test_reset_triggers_and_does_not(void **state)
     loc_obs_t o[2] = {true_obs(&prm, 300, -200, 4000 / BAM_PER_RAD, 0, 0, 0),
                       true_obs(&prm, 300, -200, 4000 / BAM_PER_RAD, 1, 0, 0)};
     loc_sense_report_t rep;
-    assert_int_equal(loc_sense(&g_loc, o, 2, &rep), LOC_OK);
-    assert_int_equal(rep.reset_count, 0); /* the particles explain the view: no reset */
-    /* Now the robot is kidnapped: the same particles, observations from across the field. */
-    o[0] = true_obs(&prm, -1500, 900, -2.0, 2, 0, 0);
-    o[1] = true_obs(&prm, -1500, 900, -2.0, 3, 0, 0);
-    assert_int_equal(loc_sense(&g_loc, o, 2, &rep), LOC_OK);
-    assert_int_equal(rep.reset_count, 100); /* p ~ 0: the bound, max_reset = 1/2 of 200 */
+    loc_obs_t far[2] = {true_obs(&prm, -1500, 900, -2.0, 2, 0, 0), true_obs(&prm, -1500, 900, -2.0, 3, 0, 0)};
+    /* loc.h: the share reset is 1 - p_s / threshold (at most max_reset), p_s the mean
+     * likelihood smoothed with gain 1/4 from 0 at init: the recurrence is followed here in
+     * double precision and the reset counts compared with it. */
+    const double thr = prm.reset_threshold_q16 / 65536.0, gain = 0.25;
+    double ps = 0.0;
+    for (int f = 0; f < 6; f++) {
+        assert_int_equal(loc_sense(&g_loc, o, 2, &rep), LOC_OK);
+        const double p = rep.mean_likelihood_q16 / 65536.0;
+        assert_true(p > 0.9); /* particles at the truth explain the view */
+        ps += gain * (p - ps);
+        assert_int_equal(rep.reset_count, 0); /* p_s >= 0.25 from the first frame */
+    }
+    /* One frame of observations from across the field (an outlier): p ~ 0, but p_s stays far
+     * above the threshold, so nothing is reset. */
+    assert_int_equal(loc_sense(&g_loc, far, 2, &rep), LOC_OK);
+    assert_true(rep.mean_likelihood_q16 < 66); /* under 0.001 */
+    ps += gain * (0.0 - ps);
+    assert_true(ps > thr);
+    assert_int_equal(rep.reset_count, 0);
+    /* Now the robot is kidnapped there: p ~ 0 frame after frame; the first reset comes on the
+     * first frame where p_s < threshold, with the share the rule gives. */
+    int first = -1;
+    for (int f = 0; f < 20 && first < 0; f++) {
+        assert_int_equal(loc_sense(&g_loc, far, 2, &rep), LOC_OK);
+        assert_true(rep.mean_likelihood_q16 < 66);
+        ps += gain * (0.0 - ps);
+        assert_true(fabs(ps - thr) > 0.01 * thr); /* not on the edge: the frame is exact */
+        if (ps >= thr) {
+            assert_int_equal(rep.reset_count, 0);
+        } else {
+            const double share = fmin(0.5, 1.0 - ps / thr);
+            assert_true(fabs(rep.reset_count - 200.0 * share) <= 2.0);
+            first = f;
+        }
+    }
+    assert_true(first > 0 && first < 10); /* several frames, not one, and not many */
+    assert_true(rep.reset_count <= 100); /* max_reset = 1/2 of 200 */
+    /* Still there: the reset particles explain the view, the cloud follows them, the estimate
+     * is at the kidnapped pose (within 200 mm and 10 deg) and the resets stop. */
+    for (int f = 0; f < 15; f++) {
+        assert_int_equal(loc_sense(&g_loc, far, 2, &rep), LOC_OK);
+    }
+    loc_estimate_t est;
+    loc_estimate(&g_loc, &est);
+    assert_true(hypot(est.pose.x_mm + 1500.0, est.pose.y_mm - 900.0) < 200.0);
+    assert_true(fabs(remainder(est.pose.heading_bam / BAM_PER_RAD + 2.0, 2 * PI)) < 10.0 * PI / 180.0);
+    assert_int_equal(rep.reset_count, 0);
 }
 
 static void test_bad_input_changes_nothing(void **state)
