@@ -34,9 +34,16 @@ void rad_default_params(rad_params_t *params)
     params->min_range_mm = 0;
     params->max_range_mm = 4000; /* beyond the field's diagonal from most places; 2.1: far = noisy */
     params->k = 5;               /* report 2.1 */
-    params->wall_min_width_mm = 50; /* report 2.1 */
-    params->peek_px = 48;
+    params->wall_min_width_mm = 50; /* report 2.1 (measured as a face: radial.h step 4) */
     params->uniform_min_px = 4;
+    /* ERS-7: body 200 mm long, uniform on its back and sides 110..220 mm up (host_sim/render.c
+     * draws them there); a robot standing at its near end reaches at most about 330 mm
+     * (diagonal with the head) beyond it. */
+    params->robot_depth_mm = 350;
+    params->uniform_z_min_mm = 100;
+    params->uniform_z_max_mm = 240;
+    params->robot_join_mm = 200;
+    params->ball_radius_mm = 42; /* RoboCup 2004 legged league ball, as obj.c */
     params->stop_at_wall = true;
     memcpy(params->rules, rad_default_rules, sizeof rad_default_rules);
 }
@@ -44,7 +51,9 @@ void rad_default_params(rad_params_t *params)
 static bool rad_params_ok(const rad_params_t *p)
 {
     if (p->min_range_mm < 0 || p->max_range_mm <= p->min_range_mm || p->max_range_mm > 8000 ||
-        p->wall_min_width_mm < 0 || p->peek_px > 4096) {
+        p->wall_min_width_mm < 0 || p->robot_depth_mm < 0 || p->robot_depth_mm > 4000 ||
+        p->uniform_z_min_mm > p->uniform_z_max_mm || p->robot_join_mm < 0 ||
+        p->robot_join_mm > 4000 || p->ball_radius_mm < 0 || p->ball_radius_mm > 500) {
         return false;
     }
     for (int t = 0; t < RAD_OBJECT_TYPES; t++) {
@@ -286,44 +295,55 @@ rad_read(rad_t *rad, const rad_walk_t *w, const rad_in_t *in, bool lazy, uint16_
 
 /* ------------------------------------------------------------------ distances */
 
-/* Ground point of the ray through an image position; false if it misses the ground. The
- * ray is cam.h's, dir = R (1, -(c - cx)/fx, -(r - cy)/fy), built here without the bearing and
- * elevation cam_pixel_to_ray adds (two atan2 and a hypot this stage does not use), then
- * cam_ray_to_plane intersects it with z = 0 (it reads only dir). */
-static bool rad_ground(const cam_t *cam, q16_t col, q16_t row, int32_t *x, int32_t *y)
+/* The ray through an image position, cam.h's dir = R (1, -(c - cx)/fx, -(r - cy)/fy) (Q16),
+ * built here without the bearing and elevation cam_pixel_to_ray adds (two atan2 and a hypot
+ * this stage does not use). */
+static void rad_ray(const cam_t *cam, q16_t col, q16_t row, cam_ray_t *ray)
 {
     const cam_params_t *p = &cam->params;
     const int32_t (*m)[3] = cam->rot_q30.m;
     q16_t d[3] = { FIX_ONE, -fix_div(fix_sub_sat(col, p->cx_q16), p->fx_q16),
                    -fix_div(fix_sub_sat(row, p->cy_q16), p->fy_q16) };
-    cam_ray_t ray;
-    memset(&ray, 0, sizeof ray);
+    memset(ray, 0, sizeof *ray);
     for (int i = 0; i < 3; i++) {
         int64_t v = (int64_t)m[i][0] * d[0] + (int64_t)m[i][1] * d[1] + (int64_t)m[i][2] * d[2];
-        ray.dir_q16[i] = fix_sat32(fix_round_shift64(v, 30));
+        ray->dir_q16[i] = fix_sat32(fix_round_shift64(v, 30));
     }
+}
+
+/* Ground point of the ray through an image position; false if it misses the ground
+ * (cam_ray_to_plane reads only dir). */
+static bool rad_ground(const cam_t *cam, q16_t col, q16_t row, int32_t *x, int32_t *y)
+{
+    cam_ray_t ray;
+    rad_ray(cam, col, row, &ray);
     return cam_ray_to_plane(cam, &ray, 0, x, y) == CAM_OK;
 }
 
-/* Boundary before sample i (midpoint of i-1 and i; the line's exact start for i == 0), or
- * after sample i (after == true: midpoint of i and i+1; the line's exact end after the last
- * sample). */
+/* Image position of the boundary before sample i (after == false) or after it: the midpoint
+ * of the two samples, or the line's exact end point beyond its first or last sample. */
+static void rad_boundary_pos(const rad_walk_t *w, int32_t i, bool after, q16_t *c, q16_t *r)
+{
+    int32_t j = after ? i + 1 : i - 1;
+    if (j < 0 || j >= w->n) {
+        const q16_t *e = w->end_q16[after ? 1 : 0];
+        *c = e[0];
+        *r = e[1];
+        return;
+    }
+    q16_t c1, r1, c2, r2;
+    rad_walk_pos(w, i, &c1, &r1);
+    rad_walk_pos(w, j, &c2, &r2);
+    *c = (q16_t)(((int64_t)c1 + c2) / 2);
+    *r = (q16_t)(((int64_t)r1 + r2) / 2);
+}
+
+/* Ground point of the boundary before (or after) sample i (rad_boundary_pos). */
 static bool rad_boundary(const cam_t *cam, const rad_walk_t *w, int32_t i, bool after,
                          int32_t *x, int32_t *y)
 {
-    int32_t j = after ? i + 1 : i - 1;
     q16_t c, r;
-    if (j < 0 || j >= w->n) {
-        const q16_t *e = w->end_q16[after ? 1 : 0];
-        return rad_ground(cam, e[0], e[1], x, y);
-    }
-    rad_walk_pos(w, i, &c, &r);
-    {
-        q16_t c2, r2;
-        rad_walk_pos(w, j, &c2, &r2);
-        c = (q16_t)(((int64_t)c + c2) / 2);
-        r = (q16_t)(((int64_t)r + r2) / 2);
-    }
+    rad_boundary_pos(w, i, after, &c, &r);
     return rad_ground(cam, c, r, x, y);
 }
 
@@ -385,22 +405,88 @@ static void rad_make(const rad_t *rad, const cam_t *cam, const rad_walk_t *w,
     o->far_mm = rad_boundary_dist(cam, w, o->last, true);
 }
 
-/* Red and blue pixels among samples [from, from + len). */
-static void rad_peek(const rad_t *rad, uint16_t run_count, int32_t from, int32_t len,
-                     uint32_t *red, uint32_t *blue)
+/* Horizontal distance of an egocentric ground point from the camera's foot. */
+static int32_t rad_cam_dist(const cam_t *cam, int32_t x, int32_t y)
 {
+    int32_t px = fix_to_int_round(cam->pos_mm_q16[0]), py = fix_to_int_round(cam->pos_mm_q16[1]);
+    return fix_hypot(fix_sat32((int64_t)x - px), fix_sat32((int64_t)y - py));
+}
+
+/* Height of the white between ground points near (xn, yn) and far (xf, yf) seen as a face
+ * standing at the near one: the far boundary's ray, from the camera at height Hc, crosses the
+ * horizontal distance Dn of the near point at height Hc (Df - Dn) / Df (similar triangles;
+ * D from the camera's foot). A wall (100 mm) shows its full height at any range; a 25 mm
+ * field line, flat, shows 25 Hc / (Df sin(incidence)), a few mm unless it is seen almost
+ * along its length. */
+static int32_t rad_face_mm(const cam_t *cam, int32_t xn, int32_t yn, int32_t xf, int32_t yf)
+{
+    int32_t dn = rad_cam_dist(cam, xn, yn), df = rad_cam_dist(cam, xf, yf);
+    int32_t hc = fix_to_int_round(cam->pos_mm_q16[2]);
+    if (df <= dn || df <= 0 || hc <= 0) {
+        return 0;
+    }
+    return (int32_t)((int64_t)hc * (df - dn) / df);
+}
+
+/* Ball: the ray through the ball's nearest pixel is tangent to it and meets the ground short
+ * of the contact point by R tan(b / 2), b its depression (the tangent passes R from the
+ * centre: it crosses the centre's height R / sin b before it, then falls R / tan b). With
+ * sin b = -dz / |d| and cos b = h / |d| (h = |(dx, dy)|): tan(b / 2) = -dz / (|d| + h).
+ * Moves the ground point (x, y) that far along the ray's horizontal direction. */
+static void rad_ball_contact(const cam_t *cam, const rad_walk_t *w, uint16_t first, int32_t r_mm,
+                             int32_t *x, int32_t *y)
+{
+    q16_t c, r;
+    rad_boundary_pos(w, first, false, &c, &r);
+    cam_ray_t ray;
+    rad_ray(cam, c, r, &ray);
+    int32_t dx = ray.dir_q16[0], dy = ray.dir_q16[1], dz = ray.dir_q16[2];
+    int32_t h = fix_hypot(dx, dy), n = fix_hypot(h, dz);
+    if (dz >= 0 || h <= 0) {
+        return;
+    }
+    int64_t corr = (int64_t)r_mm * -dz / ((int64_t)n + h); /* mm */
+    *x = fix_sat32(*x + corr * dx / h);
+    *y = fix_sat32(*y + corr * dy / h);
+}
+
+/* Peek ahead (report 2.1) for an unknown obstacle whose near end, the robot's foot, is the
+ * ground point (nx, ny): red and blue pixels from run `from` on whose rays pass through the
+ * robot's uniform volume, the band uniform_z_min..max mm up between 50 mm before and
+ * robot_depth_mm beyond that foot (horizontal distance from the camera). One ray per run, at
+ * its middle sample. So the window follows the robot's size at any range, and a uniform of a
+ * robot further away (its ray is above the band there) is not counted. */
+static void rad_peek(const rad_t *rad, const cam_t *cam, const rad_walk_t *w, uint16_t run_count,
+                     int from, int32_t nx, int32_t ny, uint32_t *red, uint32_t *blue)
+{
+    const rad_params_t *p = &rad->params;
     *red = *blue = 0;
-    int32_t to = from + len;
-    for (uint16_t i = 0; i < run_count; i++) {
-        const rad_run_t *r = &rad->runs[i];
-        int32_t s = fix_max(r->first, from), e = fix_min(r->first + r->len, to);
-        if (e <= s) {
+    int32_t sn = rad_cam_dist(cam, nx, ny);
+    int64_t s0 = fix_max(sn - 50, 0), s1 = (int64_t)sn + p->robot_depth_mm;
+    int64_t hc = fix_to_int_round(cam->pos_mm_q16[2]);
+    for (int i = from; i < run_count; i++) {
+        const rad_run_t *run = &rad->runs[i];
+        if (run->cls != SEG_RED && run->cls != SEG_BLUE) {
             continue;
         }
-        if (r->cls == SEG_RED) {
-            *red += (uint32_t)(e - s);
-        } else if (r->cls == SEG_BLUE) {
-            *blue += (uint32_t)(e - s);
+        q16_t c, r;
+        rad_walk_pos(w, run->first + run->len / 2, &c, &r);
+        cam_ray_t ray;
+        rad_ray(cam, c, r, &ray);
+        int64_t h = fix_hypot(ray.dir_q16[0], ray.dir_q16[1]);
+        if (h <= 0) {
+            continue;
+        }
+        /* heights of the ray at horizontal distances s0 and s1 */
+        int64_t z0 = hc + ray.dir_q16[2] * s0 / h, z1 = hc + ray.dir_q16[2] * s1 / h;
+        int64_t zlo = z0 < z1 ? z0 : z1, zhi = z0 < z1 ? z1 : z0;
+        if (zhi < p->uniform_z_min_mm || zlo > p->uniform_z_max_mm) {
+            continue;
+        }
+        if (run->cls == SEG_RED) {
+            *red += run->len;
+        } else {
+            *blue += run->len;
         }
     }
 }
@@ -426,7 +512,19 @@ static void rad_identify(const rad_t *rad, const cam_t *cam, const rad_walk_t *w
             /* the maximal ok set starting at run i */
             uint32_t best = 0, other = 0;
             int fb = -1, lb = -1, j = i;
-            for (; j < run_count && rad_ok(rule->ok_mask, runs[j].cls); j++) {
+            for (; j < run_count; j++) {
+                if (!rad_ok(rule->ok_mask, runs[j].cls)) {
+                    /* White: a gap of up to RAD_WHITE_GAP_PX unknown pixels between white
+                     * runs (noise, shading on a wall) does not end the set; it counts as
+                     * other pixels. */
+                    if (t == RAD_WALL && runs[j].cls == SEG_UNKNOWN &&
+                        runs[j].len <= RAD_WHITE_GAP_PX && j + 1 < run_count &&
+                        runs[j + 1].cls == SEG_WHITE && fb >= 0) {
+                        other += runs[j].len;
+                        continue;
+                    }
+                    break;
+                }
                 if (runs[j].cls == rule->best) {
                     best += runs[j].len;
                     fb = fb < 0 ? j : fb;
@@ -448,8 +546,25 @@ static void rad_identify(const rad_t *rad, const cam_t *cam, const rad_walk_t *w
                 for (int q = j; q < run_count; q++) {
                     green += runs[q].cls == SEG_FLOOR ? runs[q].len : 0u;
                 }
-                bool wide = o.far_mm == RAD_DIST_UNKNOWN || o.distance_mm == RAD_DIST_UNKNOWN ||
-                            o.far_mm - o.distance_mm >= p->wall_min_width_mm;
+                int32_t fx, fy;
+                bool wide = true; /* far boundary above the horizon: the white reaches it */
+                if (o.distance_mm != RAD_DIST_UNKNOWN &&
+                    rad_boundary(cam, w, o.last, true, &fx, &fy)) {
+                    o.face_mm = rad_face_mm(cam, o.x_mm, o.y_mm, fx, fy);
+                    wide = o.face_mm >= p->wall_min_width_mm;
+                }
+                /* The far end off the carpet (radial.h step 4): the white meets the unknown
+                 * hall with no carpet after it, or runs into the image edge (only part of a
+                 * face seen: half the width suffices). */
+                if (!wide && j < run_count && runs[j].cls == SEG_UNKNOWN && green < p->k) {
+                    wide = true;
+                    o.off_carpet = true;
+                } else if (!wide && j == run_count && !line->truncated &&
+                           line->far_mm < p->max_range_mm &&
+                           o.face_mm >= p->wall_min_width_mm / 2) {
+                    wide = true;
+                    o.off_carpet = true;
+                }
                 o.type = (wide && best >= green) ? RAD_WALL : RAD_STRIPE;
                 if (!f.have[o.type]) {
                     rad_keep(&f, &o);
@@ -459,9 +574,9 @@ static void rad_identify(const rad_t *rad, const cam_t *cam, const rad_walk_t *w
                 }
                 continue;
             }
-            if (t == RAD_UNKNOWN_OBST) {
+            if (t == RAD_UNKNOWN_OBST && o.distance_mm != RAD_DIST_UNKNOWN) {
                 uint32_t red, blue;
-                rad_peek(rad, run_count, o.first, p->peek_px, &red, &blue);
+                rad_peek(rad, cam, w, run_count, fb, o.x_mm, o.y_mm, &red, &blue);
                 if (red >= p->uniform_min_px && red > blue) {
                     o.type = RAD_RED_ROBOT;
                     o.relabelled = true;
@@ -469,6 +584,10 @@ static void rad_identify(const rad_t *rad, const cam_t *cam, const rad_walk_t *w
                     o.type = RAD_BLUE_ROBOT;
                     o.relabelled = true;
                 }
+            }
+            if (t == RAD_BALL && o.distance_mm != RAD_DIST_UNKNOWN && !o.clipped_near) {
+                rad_ball_contact(cam, w, o.first, p->ball_radius_mm, &o.x_mm, &o.y_mm);
+                o.distance_mm = fix_hypot(o.x_mm, o.y_mm);
             }
             rad_keep(&f, &o);
             break;
@@ -512,6 +631,72 @@ static void rad_identify(const rad_t *rad, const cam_t *cam, const rad_walk_t *w
             line->clear_valid = true;
             line->clear_near_mm = near;
             line->clear_far_mm = far;
+        }
+    }
+}
+
+/* ------------------------------------------------------------------ across lines */
+
+static int rad_find(const rad_line_t *l, rad_type_t t)
+{
+    for (int k = 0; k < l->object_count; k++) {
+        if (l->objects[k].type == t) {
+            return k;
+        }
+    }
+    return -1;
+}
+
+/* The robot (red or blue) of line l within robot_join_mm (ground) of the point, or -1. */
+static int rad_robot_near(const rad_line_t *l, int32_t x, int32_t y, int32_t join_mm, bool *blue)
+{
+    for (int k = 0; k < l->object_count; k++) {
+        const rad_object_t *o = &l->objects[k];
+        if ((o->type == RAD_RED_ROBOT || o->type == RAD_BLUE_ROBOT) &&
+            o->distance_mm != RAD_DIST_UNKNOWN &&
+            fix_hypot(fix_sat32((int64_t)o->x_mm - x), fix_sat32((int64_t)o->y_mm - y)) <= join_mm) {
+            *blue = o->type == RAD_BLUE_ROBOT;
+            return k;
+        }
+    }
+    return -1;
+}
+
+/* Peek across (radial.h step 4): the uniform is on the robot's back and sides, so from the
+ * front it often lies under a neighbouring scan line only. An unknown obstacle whose near
+ * point is within robot_join_mm of a robot's on the next line (5 degrees over) takes that
+ * robot's colour, unless the lines on both sides disagree or the line already has a robot
+ * of that colour. One pass each way, so a colour spreads along a run of lines on one robot. */
+static void rad_relabel_across(const rad_params_t *p, rad_out_t *out)
+{
+    for (int pass = 0; pass < 2; pass++) {
+        for (int n = 0; n < out->line_count; n++) {
+            int i = pass == 0 ? n : out->line_count - 1 - n;
+            rad_line_t *l = &out->lines[i];
+            int u = rad_find(l, RAD_UNKNOWN_OBST);
+            if (u < 0 || l->objects[u].distance_mm == RAD_DIST_UNKNOWN) {
+                continue;
+            }
+            const rad_object_t *o = &l->objects[u];
+            int votes[2] = { 0, 0 };
+            for (int d = -1; d <= 1; d += 2) {
+                int j = i + d;
+                bool blue = false;
+                if (j >= 0 && j < out->line_count &&
+                    rad_robot_near(&out->lines[j], o->x_mm, o->y_mm, p->robot_join_mm, &blue) >= 0) {
+                    votes[blue ? 1 : 0]++;
+                }
+            }
+            if ((votes[0] > 0) == (votes[1] > 0)) {
+                continue; /* none, or both colours: leave it unknown */
+            }
+            rad_type_t t = votes[1] > 0 ? RAD_BLUE_ROBOT : RAD_RED_ROBOT;
+            if (rad_find(l, t) >= 0) {
+                continue;
+            }
+            l->objects[u].type = t;
+            l->objects[u].relabelled = true;
+            l->objects[u].across = true;
         }
     }
 }
@@ -624,6 +809,7 @@ rad_status_t rad_update(rad_t *rad, const rad_in_t *in, rad_out_t *out)
         /* 4, 5. objects, distances, clear */
         rad_identify(rad, cam, &w, n, nr, line);
     }
+    rad_relabel_across(p, out);
     return RAD_OK;
 }
 

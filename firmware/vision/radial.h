@@ -33,19 +33,47 @@
  *      consecutive runs all of "ok" classes whose pixels of the "best" class outnumber all
  *      its other pixels by at least k. Its image run and near end are those of the first
  *      best-class run in the set, its far end that of the last one.
- *      - White (wall rule): a wall only if at least wall_min_width_mm wide on the ground
- *        (distance at its far boundary minus at its near boundary) and its white pixels are
- *        at least as many as the floor pixels after it on the line; otherwise a stripe. The
- *        white rule goes on past stripes: the first stripe and the first wall are reported.
- *      - Unknown: an unknown obstacle, then peek ahead: among the peek_px samples from its
- *        near end, at least uniform_min_px red (or blue) pixels, more than of the other
- *        uniform, relabel it red (blue) robot (line.objects[i].relabelled).
+ *      - White (wall rule): the set bridges gaps of at most RAD_WHITE_GAP_PX unknown pixels
+ *        between white runs (counted as other pixels: noise and shading on a wall face
+ *        otherwise cut it into pieces below k). A wall only if at least wall_min_width_mm wide and its white
+ *        pixels are at least as many as the floor pixels after it on the line; otherwise a
+ *        stripe. The width is measured across the scan line where the object stands: the
+ *        white seen as a face standing at its near boundary, i.e. the height at which the ray
+ *        through its far boundary crosses the near boundary's distance from the camera,
+ *        face = Hc (Df - Dn) / Df (D horizontal from the camera's foot, Hc its height;
+ *        unbounded when the far boundary's ray misses the ground). A wall shows its height
+ *        (100 mm) at any range; a flat 25 mm line shows 25 Hc / (Df sin i) at incidence i,
+ *        a few mm. (The width on the ground, far minus near, fails both ways: a line crossed
+ *        at a grazing angle is 50..100 mm long on the ray, and the whole face of a wall
+ *        200 mm away projects to 40 mm of ground. tools/visioncheck --dump shows the scenes.)
+ *        A face measured so assumes the wall faces the camera: seen obliquely from close it
+ *        reads low, and one cut off by the image edge shows only part of itself. So a white
+ *        set whose far end is off the carpet is a wall whatever its face (off_carpet): the
+ *        run after it is unknown (the hall above a wall) with fewer than k floor pixels on
+ *        the rest of the line, or it runs into the image edge (not max_range_mm) with a face
+ *        of at least half wall_min_width_mm (a flat 25 mm line shows a few mm, unless seen
+ *        almost along its length: the residual stripe-as-wall cases).
+ *        (visioncheck: walls taken for stripes 546 -> 45 of 7564, stripes for walls 28 ->
+ *        36 of 1930.) The white rule goes on past stripes: the first stripe and the first
+ *        wall are reported.
+ *      - Unknown: an unknown obstacle, then peek ahead: the red and blue runs after it on the
+ *        line whose rays pass through the robot's uniform volume (uniform_z_min..max mm up,
+ *        from 50 mm before to robot_depth_mm beyond its near end, horizontally from the
+ *        camera): at least uniform_min_px red (or blue) pixels, more than of the other
+ *        uniform, relabel it red (blue) robot (relabelled). Then peek across: the uniform is
+ *        on the robot's back and sides, often under the neighbouring line only; an unknown
+ *        obstacle within robot_join_mm (ground) of a red (blue) robot on a neighbouring line
+ *        becomes one too (relabelled, across), unless its two neighbours disagree or the line
+ *        has a robot of that colour already.
  *      - One object per type per line, the nearest; sorted near to far; with stop_at_wall,
  *        objects starting beyond the first wall's far end are dropped (off the field).
  *   5. Distance: the ray through the object's near boundary (midpoint between its first
  *      sample and the sample before, or the first sample at the line's start) meets the
  *      ground plane (cam_pixel_to_ray, cam_ray_to_plane); distance_mm = |(x, y)| from the
- *      origin. Clear: when floor pixels precede the first object, the carpet from the line's
+ *      origin. Ball: that ray is tangent to the ball and meets the ground R tan(b/2) short
+ *      of its contact point (b the ray's depression, R = ball_radius_mm): the point is moved
+ *      on by that much, so the ball's point is its contact point (rays through the ball's
+ *      centre line; a ray passing it off-centre reads up to 0.4 R / sin b long). Clear: when floor pixels precede the first object, the carpet from the line's
  *      first sample to the first object's near boundary (or to the end of the last floor run
  *      when there is no object) is free.
  *
@@ -72,6 +100,7 @@
 #define RAD_MAX_LINES RAD_ANGLES
 #define RAD_MAX_RUNS 64        /* runs kept per line */
 #define RAD_MIN_DEPTH_MM 10    /* ground points closer than this to the camera plane: not seen */
+#define RAD_WHITE_GAP_PX 2     /* unknown pixels bridged inside a white set (step 4) */
 #define RAD_DIST_UNKNOWN (-1)  /* a boundary whose ray missed the ground (rounding at the horizon) */
 
 /* Same order and values as lm_type_t (localmodel/lm.h). */
@@ -108,9 +137,12 @@ typedef struct {
     int32_t min_range_mm;       /* nearest ground point scanned, 0 */
     int32_t max_range_mm;       /* farthest ground point scanned and corner clip, 4000 */
     uint16_t k;                 /* best pixels minus others, 5 (report) */
-    int32_t wall_min_width_mm;  /* 50 (report) */
-    uint16_t peek_px;           /* samples looked at from an unknown obstacle's near end, 48 */
+    int32_t wall_min_width_mm;  /* 50 (report), measured as a face (step 4) */
     uint16_t uniform_min_px;    /* uniform pixels needed to relabel, 4 */
+    int32_t robot_depth_mm;     /* peek-ahead: uniform up to this far beyond the foot, 350 */
+    int32_t uniform_z_min_mm, uniform_z_max_mm; /* height band of the uniform, 100..240 */
+    int32_t robot_join_mm;      /* peek across: near points this close are one robot, 200 */
+    int32_t ball_radius_mm;     /* 42: ball distance is to its contact point (step 5) */
     bool stop_at_wall;          /* drop objects beyond the first wall, true */
     rad_rule_t rules[RAD_OBJECT_TYPES];
 } rad_params_t;
@@ -125,7 +157,8 @@ typedef struct {
 
 typedef struct {
     rad_type_t type;
-    bool relabelled;       /* an unknown obstacle the peek-ahead made a robot */
+    bool relabelled;       /* an unknown obstacle the peek-ahead (or across) made a robot */
+    bool across;           /* relabelled from the neighbouring line's robot */
     bool clipped_near;     /* starts at the line's first sample: may extend closer */
     int32_t distance_mm;   /* ground distance of the near boundary from the origin */
     int32_t x_mm, y_mm;    /* egocentric ground point of the near boundary */
@@ -134,6 +167,8 @@ typedef struct {
     uint16_t first, last;  /* sample indices of its first and last best-class pixel */
     uint16_t c0, r0, c1, r1; /* image run: first and last best-class pixel */
     uint16_t best_px, other_px; /* counts over the ok set that made it */
+    int32_t face_mm;       /* wall/stripe: height of the white as a face at its near end */
+    bool off_carpet;       /* wall by its far end off the carpet, not by its face (step 4) */
 } rad_object_t;
 
 typedef struct {

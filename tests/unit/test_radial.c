@@ -485,53 +485,163 @@ static void test_k_rule(void **state)
     assert_null(find(centre(), RAD_BALL));
 }
 
-/* Wall or stripe: >= 50 mm wide on the ground and white >= green after it. */
+/* A vertical white face x = wall_x_mm, height_mm tall, standing on the floor (egocentric x
+ * forward): each pixel's reference ray is followed to the face or the ground, whichever it
+ * meets first; above the face the unknown hall. */
+static void draw_face_behind(double wall_x_mm, double height_mm, double carpet_to_mm);
+
+static void draw_face(double wall_x_mm, double height_mm)
+{
+    draw_face_behind(wall_x_mm, height_mm, 0);
+}
+
+/* The same with carpet behind the face up to x = carpet_to_mm (a low kerb on the field). */
+static void draw_face_behind(double wall_x_mm, double height_mm, double carpet_to_mm)
+{
+    double p[3];
+    ref_cam_position(&fx.ref, p);
+    for (int r = 0; r < H; r++) {
+        for (int c = 0; c < W; c++) {
+            double d[3], x, y;
+            ref_cam_ray(&fx.ref, c, r, d);
+            uint8_t k = SEG_UNKNOWN;
+            if (d[0] > 0) {
+                double t = (wall_x_mm - p[0]) / d[0], z = p[2] + t * d[2];
+                bool ground = ref_cam_ray_plane(&fx.ref, d, 0.0, &x, &y);
+                if (ground && x < wall_x_mm) {
+                    k = SEG_FLOOR;
+                } else if (z >= 0 && z <= height_mm) {
+                    k = SEG_WHITE;
+                } else if (ground && x < carpet_to_mm) {
+                    k = SEG_FLOOR; /* over the face, onto the carpet behind it */
+                }
+            }
+            fx.img[r * W + c] = k;
+        }
+    }
+}
+
+/* Horizontal distance from the reference camera's foot to ground point (x, 0). */
+static double cam_foot_dist(double x)
+{
+    double p[3];
+    ref_cam_position(&fx.ref, p);
+    return hypot(x - p[0], p[1]);
+}
+
+/* Wall or stripe: >= 50 mm wide measured as a face at the near end (radial.h step 4). */
 static void test_wall_width_rule(void **state)
 {
     (void)state;
-    /* looking down (a field line of 25 mm is 15 rows at 300 mm here; at 600 mm with the head
-     * up it would be 2 pixels, below k): rings at 300 mm of 25 mm (a field line), 42, 62 and
-     * 120 mm, unknown beyond (no green after): only the wide ones are walls */
-    pose(-50, 0, 0, 100);
+    double p[3];
+    /* vertical faces at 500 mm on the 0 deg line (perpendicular to the camera's sight line
+     * there, so the face formula is exact): 100 and 60 mm tall are walls, 40 mm a stripe;
+     * the measured face within a row's height at the face (fy = 192 px: d / 192 mm) */
+    pose(-25, 0, 0, 110);
+    ref_cam_position(&fx.ref, p);
     const struct {
-        double w;
+        double h;
         rad_type_t want;
-    } cases[] = { { 25, RAD_STRIPE }, { 42, RAD_STRIPE }, { 62, RAD_WALL }, { 120, RAD_WALL } };
-    for (size_t i = 0; i < 4; i++) {
-        ring_t rings[2] = { { 300, 300 + cases[i].w, SEG_WHITE },
-                            { 300 + cases[i].w, 1e9, SEG_UNKNOWN } };
+        double carpet_to;
+    } faces[] = { { 100, RAD_WALL, 0 }, { 60, RAD_WALL, 0 }, { 40, RAD_STRIPE, 800 } };
+    /* the 40 mm face has carpet behind it (to 800 mm, the ray over its top meets the
+     * ground at 500 Hc / (Hc - 40) = 650 mm: about 10 rows, at least k, fewer than its ~15
+     * white rows): its far end is on the carpet, the width decides */
+    for (size_t i = 0; i < 3; i++) {
+        draw_face_behind(500, faces[i].h, faces[i].carpet_to);
+        run();
+        const rad_line_t *l = centre();
+        const rad_object_t *o = find(l, faces[i].want);
+        assert_non_null(o);
+        assert_null(find(l, faces[i].want == RAD_WALL ? RAD_STRIPE : RAD_WALL));
+        assert_true(o->last + 1 < l->samples); /* its top is in the image */
+        double row_mm = 2.0 * cam_foot_dist(500) / 192.0;
+        assert_true(fabs(o->face_mm - faces[i].h) <= row_mm + 2.0);
+        assert_true(fabs(o->distance_mm - 500.0) <= row_footprint_mm(500) + 2.0);
+        assert_false(o->off_carpet);
+    }
+    /* the same 40 mm face with the unknown hall right above it: its far end is off the
+     * carpet, so it cannot lie on the field: a wall (off_carpet), whatever its face */
+    draw_face(500, 40);
+    run();
+    {
+        const rad_object_t *o = find(centre(), RAD_WALL);
+        assert_non_null(o);
+        assert_true(o->off_carpet);
+        assert_true(o->face_mm < 50);
+        assert_null(find(centre(), RAD_STRIPE));
+    }
+    /* flat white on the floor at 700 mm, 60 mm (a field line crossed at 25 deg) and 150 mm long on the ray
+     * (a line crossed at 10 deg: 25 / sin 10 = 144 mm), carpet beyond: the ground width
+     * (150 mm) passed the old rule; as a face it is Hc (Df - Dn) / Df, by hand from the
+     * reference camera: a stripe */
+    const double len[2] = { 60, 150 };
+    for (int i = 0; i < 2; i++) {
+        /* carpet after the line (its far end on the field): 6.5 rows of it, at least k and
+         * fewer than the line's own rows, so the white-versus-green rule passes and the width
+         * decides; then the unknown hall */
+        double band = 6.5 * row_footprint_mm(700 + len[i]);
+        ring_t rings[2] = { { 700, 700 + len[i], SEG_WHITE },
+                            { 700 + len[i] + band, 1e9, SEG_UNKNOWN } };
         draw_rings(rings, 2, SEG_FLOOR, SEG_UNKNOWN);
         run();
         const rad_line_t *l = centre();
-        const rad_object_t *o = find(l, cases[i].want);
+        double dn = cam_foot_dist(700), df = cam_foot_dist(700 + len[i]);
+        double face = p[2] * (df - dn) / df;
+        assert_true(face < 45.0); /* the hand computation: well under 50 */
+        const rad_object_t *o = find(l, RAD_STRIPE);
         assert_non_null(o);
-        assert_ptr_equal(o, &l->objects[0]);
-        assert_null(find(l, cases[i].want == RAD_WALL ? RAD_STRIPE : RAD_WALL));
-        /* its ground width as measured, against the drawn one (half a row each end) */
-        double fp = row_footprint_mm(300 + cases[i].w);
-        if (o->last + 1 < l->samples) { /* (120 mm reaches the image's top here) */
-            assert_true(fabs((o->far_mm - o->distance_mm) - cases[i].w) <= fp + 2.0);
-        }
-        assert_true(fabs(o->distance_mm - 300.0) <= 0.5 * row_footprint_mm(300) + 2.0);
+        assert_null(find(l, RAD_WALL));
+        assert_true(fabs(o->face_mm - face) <= 0.5 * face + 3.0); /* a row at each end */
     }
-    /* the rule's threshold is the parameter: at 100 mm even 62 mm is a stripe */
-    rad_params_t p;
-    rad_default_params(&p);
-    p.wall_min_width_mm = 100;
-    assert_int_equal(rad_init(&fx.rad, &p), RAD_OK);
-    ring_t rings[2] = { { 300, 362, SEG_WHITE }, { 362, 1e9, SEG_UNKNOWN } };
-    draw_rings(rings, 2, SEG_FLOOR, SEG_UNKNOWN);
+    /* the rule's threshold is the parameter: at 110 mm even the 100 mm face is a stripe */
+    rad_params_t prm;
+    rad_default_params(&prm);
+    prm.wall_min_width_mm = 110;
+    assert_int_equal(rad_init(&fx.rad, &prm), RAD_OK);
+    /* (carpet behind it to 2 m, so its far end is on the field and the width decides) */
+    draw_face_behind(500, 100, 2000);
     run();
     assert_non_null(find(centre(), RAD_STRIPE));
     assert_null(find(centre(), RAD_WALL));
+}
+
+/* White sets bridge up to RAD_WHITE_GAP_PX unknown pixels (rows on the 0 deg line). */
+static void test_white_gap_bridged(void **state)
+{
+    (void)state;
+    uint8_t pat[H];
+    for (int gap = 1; gap <= RAD_WHITE_GAP_PX + 1; gap++) {
+        int at = put(pat, 0, 10, SEG_FLOOR);
+        at = put(pat, at, 4, SEG_WHITE); /* 4 < k alone */
+        at = put(pat, at, gap, SEG_UNKNOWN);
+        at = put(pat, at, 30, SEG_WHITE);
+        draw_rows(pat, at, SEG_UNKNOWN);
+        run();
+        const rad_line_t *l = centre();
+        const rad_object_t *o = find(l, RAD_WALL) != NULL ? find(l, RAD_WALL) : find(l, RAD_STRIPE);
+        assert_non_null(o);
+        if (gap <= RAD_WHITE_GAP_PX) { /* one set: 34 white, gap other, from row 10 */
+            assert_int_equal(o->first, 10);
+            assert_int_equal(o->best_px, 34);
+            assert_int_equal(o->other_px, gap);
+        } else { /* the 4 rows alone fail k: the object is the 30 */
+            assert_int_equal(o->first, 10 + 4 + gap);
+            assert_int_equal(o->best_px, 30);
+        }
+    }
 }
 
 static void test_white_versus_green_rule(void **state)
 {
     (void)state;
     uint8_t pat[H];
-    /* 30 white rows (far wider than 50 mm at this range) then g floor rows then unknown:
-     * a wall while 30 >= g */
+    /* the green rule alone (the width rule off): 30 white rows then g floor rows then
+     * unknown: a wall while 30 >= g */
+    rad_params_t prm;
+    rad_default_params(&prm);
+    prm.wall_min_width_mm = 0;
+    assert_int_equal(rad_init(&fx.rad, &prm), RAD_OK);
     for (int g = 28; g <= 32; g++) {
         int at = put(pat, 0, 10, SEG_FLOOR);
         at = put(pat, at, 30, SEG_WHITE);
@@ -544,7 +654,6 @@ static void test_white_versus_green_rule(void **state)
         assert_non_null(o);
         assert_int_equal(o->first, 10);
         assert_int_equal(o->best_px, 30);
-        assert_true(o->far_mm - o->distance_mm >= 50);
         assert_null(find(l, g <= 30 ? RAD_STRIPE : RAD_WALL));
     }
     /* a stripe, then a wall further on: both reported, the stripe first; the unknown hall
@@ -568,26 +677,55 @@ static void test_white_versus_green_rule(void **state)
     assert_int_equal(l->clear_far_mm, l->objects[0].distance_mm);
 }
 
-/* Peek ahead: an unknown obstacle with the uniform within peek_px of its near end. */
+/* Height (reference) of the ray of row `row` on the 0 deg line at horizontal distance s
+ * from the camera's foot. */
+static double row_height_at(double row, double s)
+{
+    double p[3], d[3];
+    ref_cam_position(&fx.ref, p);
+    ref_cam_ray(&fx.ref, 103.5, row, d);
+    return p[2] + d[2] * s / hypot(d[0], d[1]);
+}
+
+/* Peek ahead: the uniform counts when its ray passes through the robot's uniform volume
+ * (100..240 mm up, from 50 mm before to 350 mm beyond the foot); placed by the reference. */
 static void test_peek_ahead_relabels_robots(void **state)
 {
     (void)state;
     uint8_t pat[H];
+    /* the foot: boundary between rows 14 and 15 from the bottom (image row H - 15.5) */
+    double gx, gy;
+    assert_true(ref_ground(103.5, H - 15.5, &gx, &gy));
+    double sn = cam_foot_dist(gx);
+    /* rows (from the bottom) whose ray is inside the band over the whole run: inside; rows
+     * whose ray is above 240 mm even 350 mm beyond the foot: outside (a robot further away) */
+    /* The rays descend from the camera (about 160 mm up, under the band's top): a row's ray
+     * is highest at sn - 50. Inside: the first row from 27 up whose ray is above 105 mm there
+     * (so it crosses the band within the window; 5 mm margin for the firmware's middle-sample
+     * ray); outside: rows 27..34, whose rays stay under 95 mm all through the window (red low
+     * on the robot or on the floor before it is not its uniform). */
+    int in_row = -1, out_row = 27;
+    for (int i = 27; i < H - 12 && in_row < 0; i++) {
+        if (row_height_at(H - 1 - i, sn - 50) > 105) {
+            in_row = i;
+        }
+    }
+    assert_true(in_row > 35);
+    assert_true(row_height_at(H - 1 - (out_row + 7), sn - 50) < 95);
     const struct {
         uint8_t uniform;
-        int gap, len;
+        int at, len;
         rad_type_t want;
     } cases[] = {
-        { SEG_RED, 4, 6, RAD_RED_ROBOT },       /* body, floor gap, red patch */
-        { SEG_BLUE, 4, 6, RAD_BLUE_ROBOT },
-        { SEG_RED, 4, 3, RAD_UNKNOWN_OBST },    /* 3 < uniform_min_px */
-        { SEG_BLUE, 40, 6, RAD_UNKNOWN_OBST },  /* 10 + 40 > peek_px 48: out of the window */
-        { SEG_BLUE, 30, 8, RAD_BLUE_ROBOT },    /* 10 + 30 + 8 = 48: the window's end */
+        { SEG_RED, in_row, 6, RAD_RED_ROBOT },
+        { SEG_BLUE, in_row, 6, RAD_BLUE_ROBOT },
+        { SEG_RED, in_row, 3, RAD_UNKNOWN_OBST },  /* 3 < uniform_min_px */
+        { SEG_BLUE, out_row, 8, RAD_UNKNOWN_OBST }, /* under the band: not its uniform */
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         int at = put(pat, 0, 15, SEG_FLOOR);
         at = put(pat, at, 10, SEG_UNKNOWN);
-        at = put(pat, at, cases[i].gap, SEG_FLOOR);
+        at = put(pat, at, cases[i].at - at, SEG_FLOOR);
         at = put(pat, at, cases[i].len, cases[i].uniform);
         draw_rows(pat, at, SEG_FLOOR);
         run();
@@ -598,7 +736,6 @@ static void test_peek_ahead_relabels_robots(void **state)
         assert_int_equal(o->first, 15);
         assert_int_equal(o->best_px, 10);
         assert_int_equal(o->relabelled, cases[i].want != RAD_UNKNOWN_OBST);
-        /* no other unknown obstacle or duplicate robot on the line */
         for (int k = 1; k < l->object_count; k++) {
             assert_int_not_equal(l->objects[k].type, o->type);
         }
@@ -606,6 +743,7 @@ static void test_peek_ahead_relabels_robots(void **state)
     /* the uniform half and half: neither wins, unknown */
     int at = put(pat, 0, 15, SEG_FLOOR);
     at = put(pat, at, 10, SEG_UNKNOWN);
+    at = put(pat, at, in_row - at, SEG_FLOOR);
     at = put(pat, at, 5, SEG_RED);
     at = put(pat, at, 5, SEG_BLUE);
     draw_rows(pat, at, SEG_FLOOR);
@@ -613,18 +751,63 @@ static void test_peek_ahead_relabels_robots(void **state)
     assert_int_equal(centre()->objects[0].type, RAD_UNKNOWN_OBST);
 }
 
+/* Peek across: a robot's unknown body at 500 mm on every line, its red uniform (on the
+ * ground far beyond, where the 0 deg ray is in the uniform band) only within 2 deg of 0:
+ * the 0 deg line is relabelled by the peek-ahead, its neighbours (near points 500 sin 5 deg
+ * = 44 mm apart < 200) across; where the body steps back to 1000 mm (|angle| > 12 deg) the
+ * chain stops. */
+static void test_peek_across_lines(void **state)
+{
+    (void)state;
+    double gx, gy;
+    for (int r = 0; r < H; r++) {
+        for (int c = 0; c < W; c++) {
+            uint8_t k = SEG_UNKNOWN;
+            if (ref_ground(c, r, &gx, &gy)) {
+                double d = hypot(gx, gy), a = fabs(atan2(gy, gx)) * 180.0 / PI;
+                double body = a > 12 ? 1000 : 500;
+                k = d < body ? SEG_FLOOR : SEG_UNKNOWN;
+                if (a < 2 && d > 1500 && d < 1700) {
+                    k = SEG_RED;
+                }
+            }
+            fx.img[r * W + c] = k;
+        }
+    }
+    run();
+    for (int idx = -3; idx <= 3; idx++) {
+        const rad_line_t *l = line_at((idx + RAD_ANGLES) % RAD_ANGLES);
+        assert_non_null(l);
+        const rad_object_t *o = &l->objects[0];
+        if (abs(idx) <= 2) { /* 0, +-5, +-10 deg: one robot */
+            assert_int_equal(o->type, RAD_RED_ROBOT);
+            assert_true(o->relabelled);
+            assert_int_equal(o->across, idx != 0);
+        } else { /* 15 deg: a different obstacle at 1000 mm */
+            assert_int_equal(o->type, RAD_UNKNOWN_OBST);
+            assert_false(o->relabelled);
+        }
+    }
+}
+
 /* Several objects on one line, near to far; objects behind a wall are dropped. */
 static void test_order_and_stop_at_wall(void **state)
 {
     (void)state;
     ring_t rings[5] = { { 400, 442, SEG_ORANGE }, { 500, 700, SEG_YELLOW },
-                        { 800, 950, SEG_WHITE }, { 1000, 1300, SEG_CYAN },
-                        { 1300, 1e9, SEG_UNKNOWN } };
+                        { 800, 1200, SEG_WHITE }, { 1250, 1800, SEG_CYAN },
+                        { 1800, 1e9, SEG_UNKNOWN } }; /* white: cyan after, not the hall */
     draw_rings(rings, 5, SEG_FLOOR, SEG_UNKNOWN);
     run();
     const rad_line_t *l = centre();
+    /* the white as a face, by hand: Hc (Df - Dn) / Df from the reference camera, over 50 */
+    double pc[3];
+    ref_cam_position(&fx.ref, pc);
+    double face = pc[2] * (cam_foot_dist(1200) - cam_foot_dist(800)) / cam_foot_dist(1200);
+    assert_true(face > 60.0);
     assert_int_equal(l->object_count, 3);
     assert_int_equal(l->objects[0].type, RAD_BALL);
+    assert_false(l->objects[2].off_carpet);
     assert_int_equal(l->objects[1].type, RAD_YELLOW_GOAL);
     assert_int_equal(l->objects[2].type, RAD_WALL); /* cyan beyond it: dropped */
     assert_true(l->objects[0].distance_mm < l->objects[1].distance_mm);
@@ -635,9 +818,8 @@ static void test_order_and_stop_at_wall(void **state)
     assert_int_equal(rad_init(&fx.rad, &p), RAD_OK);
     run();
     l = centre();
-    assert_int_equal(l->object_count, 5); /* + the cyan ring and the unknown hall after it */
+    assert_true(l->object_count >= 4); /* + the cyan ring (and the hall if in view) */
     assert_int_equal(l->objects[3].type, RAD_CYAN_GOAL);
-    assert_int_equal(l->objects[4].type, RAD_UNKNOWN_OBST);
 }
 
 /* No floor at all: obstacles at the first pixel, nothing clear. */
@@ -853,8 +1035,10 @@ int main(void)
         cmocka_unit_test_setup(test_distances_vs_reference_camera, setup),
         cmocka_unit_test_setup(test_k_rule, setup),
         cmocka_unit_test_setup(test_wall_width_rule, setup),
+        cmocka_unit_test_setup(test_white_gap_bridged, setup),
         cmocka_unit_test_setup(test_white_versus_green_rule, setup),
         cmocka_unit_test_setup(test_peek_ahead_relabels_robots, setup),
+        cmocka_unit_test_setup(test_peek_across_lines, setup),
         cmocka_unit_test_setup(test_order_and_stop_at_wall, setup),
         cmocka_unit_test_setup(test_image_without_floor, setup),
         cmocka_unit_test_setup(test_run_overflow_truncates, setup),

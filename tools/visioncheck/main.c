@@ -2,7 +2,10 @@
  * visioncheck - the vision percepts and radial vision of the firmware against the simulator's
  * ground truth (issues 3 and 5; team report 2, 2.1, Fig. 1).
  *
- *   visioncheck [--table data/tables/default.cmvt] [--out build/check]
+ *   visioncheck [--table data/tables/default.cmvt] [--out build/check] [--dump]
+ *
+ * --dump prints every wall/stripe confusion and every robot left unknown: the view, the scan
+ * line, the object, and the line's samples as class and material runs.
  *
  * Every scene is rendered by host_sim/render (the synthetic ERS-7 camera, with its material and
  * object labels) from a camera pose given by host_sim/camchain (double precision); the frame then
@@ -120,6 +123,7 @@ typedef struct {
     simcam_pose_t cam;
     uint64_t shots;
     FILE *md;
+    int dump; /* --dump: print each wall/stripe confusion and each unrelabelled robot to stdout */
 } vc_t;
 
 static void body_of(const view_t *v, simcam_body_t *b)
@@ -512,6 +516,75 @@ static void rad_labels(table_t *t)
     }
 }
 
+/* --dump: the line's samples (the firmware's DDA, major axis one pixel per step) as runs of
+ * class letters and of renderer materials, so a confused scene can be read off the output. */
+static void dump_line(const vc_t *vc, const rad_line_t *ln)
+{
+    static const char cls_ch[] = "uGWoCYprb";
+    static const char mat_ch[] = "nOgLWcyBwpCYbRU";
+    const double c0 = ln->c0_q16 / 65536.0, r0 = ln->r0_q16 / 65536.0;
+    const double c1 = ln->c1_q16 / 65536.0, r1 = ln->r1_q16 / 65536.0;
+    const int n = ln->samples;
+    for (int pass = 0; pass < 2; pass++) {
+        printf(pass == 0 ? "    cls:" : "    mat:");
+        int prev = -1, len = 0;
+        for (int i = 0; i <= n; i++) {
+            int x = -2;
+            if (i < n) {
+                const double a = n > 1 ? (double)i / (n - 1) : 0;
+                const int c = (int)lround(c0 + a * (c1 - c0)), r = (int)lround(r0 + a * (r1 - r0));
+                const int px = (c < 0 ? 0 : (c >= RENDER_W ? RENDER_W - 1 : c)) +
+                               RENDER_W * (r < 0 ? 0 : (r >= RENDER_H ? RENDER_H - 1 : r));
+                x = pass == 0 ? vc->vis.classes[px] : vc->img.mat[px];
+            }
+            if (x != prev) {
+                if (prev >= 0) {
+                    printf(" %c%d", pass == 0 ? (prev < 9 ? cls_ch[prev] : '?') : (prev < RMAT_COUNT ? mat_ch[prev] : '?'),
+                           len);
+                }
+                prev = x;
+                len = 0;
+            }
+            len++;
+        }
+        printf("\n");
+    }
+}
+
+static void dump_object(const vc_t *vc, const view_t *v, const rad_line_t *ln, const rad_object_t *ob,
+                        const char *what)
+{
+    printf("%s: view x %.0f y %.0f th %.0f tilt %.0f pan %.0f | line %d deg near %d far %d n %u | "
+           "obj type %d first %u last %u dist %d far %d width %d face %d off %d best %u other %u\n",
+           what, v->x, v->y, v->th / DEG, v->tilt / DEG, v->pan / DEG, ln->angle_idx * 5, ln->near_mm,
+           ln->far_mm, ln->samples, ob->type, ob->first, ob->last, ob->distance_mm, ob->far_mm,
+           ob->far_mm - ob->distance_mm, ob->face_mm, ob->off_carpet, ob->best_px, ob->other_px);
+    printf("    camera at (%.0f, %.0f, %.0f) mm egocentric; near point (%d, %d)\n",
+           vc->vis.cam.pos_mm_q16[0] / 65536.0, vc->vis.cam.pos_mm_q16[1] / 65536.0,
+           vc->vis.cam.pos_mm_q16[2] / 65536.0, ob->x_mm, ob->y_mm);
+    dump_line(vc, ln);
+    if (ob->type == RAD_UNKNOWN_OBST) {
+        /* where the uniform is in the image: material (truth) and class (firmware) pixels */
+        int nm = 0, nc = 0, c0 = RENDER_W, c1 = -1, r0 = RENDER_H, r1 = -1;
+        for (int p = 0; p < RENDER_PIXELS; p++) {
+            const int um = vc->img.mat[p] == RMAT_RED || vc->img.mat[p] == RMAT_BLUE;
+            const int uc = vc->vis.classes[p] == SEG_RED || vc->vis.classes[p] == SEG_BLUE;
+            nm += um;
+            nc += uc;
+            if (uc) {
+                const int c = p % RENDER_W, r = p / RENDER_W;
+                c0 = c < c0 ? c : c0;
+                c1 = c > c1 ? c : c1;
+                r0 = r < r0 ? r : r0;
+                r1 = r > r1 ? r : r1;
+            }
+        }
+        printf("    uniform: %d material px, %d class px in cols %d..%d rows %d..%d; line (%.0f,%.0f)-(%.0f,%.0f)\n",
+               nm, nc, c0, c1, r0, r1, ln->c0_q16 / 65536.0, ln->r0_q16 / 65536.0, ln->c1_q16 / 65536.0,
+               ln->r1_q16 / 65536.0);
+    }
+}
+
 /* One frame's radial output against the scene. */
 static void radial_frame(vc_t *vc, const view_t *v, const render_scene_t *sc, radial_stats_t *st)
 {
@@ -541,6 +614,15 @@ static void radial_frame(vc_t *vc, const view_t *v, const render_scene_t *sc, ra
                 run_labels(&vc->img, ob, &mat, &obj);
                 const int truth = mat == RMAT_WALL ? 0 : (mat == RMAT_LINE ? 1 : 2);
                 st->conf[truth][ob->type == RAD_WALL ? 0 : 1]++;
+                if (vc->dump) {
+                    printf("WHITE truth %d face %d ground %d dist %d\n", truth, ob->face_mm,
+                           ob->far_mm - ob->distance_mm, ob->distance_mm);
+                }
+                if (vc->dump && truth == 1 && ob->type == RAD_WALL) {
+                    dump_object(vc, v, ln, ob, "STRIPE-AS-WALL");
+                } else if (vc->dump && truth == 0 && ob->type == RAD_STRIPE) {
+                    dump_object(vc, v, ln, ob, "WALL-AS-STRIPE");
+                }
                 if (ob->type == RAD_WALL && wall == NULL) {
                     wall = ob;
                 }
@@ -573,6 +655,9 @@ static void radial_frame(vc_t *vc, const view_t *v, const render_scene_t *sc, ra
                         st->robot_right++;
                     } else if (robot->type == RAD_UNKNOWN_OBST) {
                         st->robot_unknown++;
+                        if (vc->dump) {
+                            dump_object(vc, v, ln, robot, "ROBOT-UNKNOWN");
+                        }
                     } else {
                         st->robot_wrong++;
                     }
@@ -814,17 +899,23 @@ static size_t load_file(const char *path, uint8_t *buf, size_t cap)
 int main(int argc, char **argv)
 {
     const char *table_path = "data/tables/default.cmvt", *out = "build/check";
-    for (int i = 1; i + 1 < argc; i += 2) {
-        if (strcmp(argv[i], "--table") == 0) {
+    static vc_t vc;
+    for (int i = 1; i < argc; i += 2) {
+        if (strcmp(argv[i], "--dump") == 0) {
+            vc.dump = 1;
+            i--;
+        } else if (i + 1 >= argc) {
+            fprintf(stderr, "usage: visioncheck [--table FILE] [--out DIR] [--dump]\n");
+            return 2;
+        } else if (strcmp(argv[i], "--table") == 0) {
             table_path = argv[i + 1];
         } else if (strcmp(argv[i], "--out") == 0) {
             out = argv[i + 1];
         } else {
-            fprintf(stderr, "usage: visioncheck [--table FILE] [--out DIR]\n");
+            fprintf(stderr, "usage: visioncheck [--table FILE] [--out DIR] [--dump]\n");
             return 2;
         }
     }
-    static vc_t vc;
     static uint8_t table[1 << 18];
     const size_t tlen = load_file(table_path, table, sizeof table);
     sim_params_t sp;
