@@ -172,15 +172,13 @@ int main(int argc, char **argv)
     }
     static uint8_t table_bytes[1 << 17];
     if (strcmp(table_path, "none") != 0) {
-        FILE *tf = fopen(table_path, "rb");
-        if (tf == NULL) {
-            fprintf(stderr, "cmpack-sim: cannot open colour table %s: %s (train one with `make color-table`,\n"
+        size_t n = sim_read_file(table_path, table_bytes, sizeof table_bytes);
+        if (n == 0) {
+            fprintf(stderr, "cmpack-sim: cannot read colour table %s (train one with `make color-table`,\n"
                             "            or pass --color-table none to run the robots blind)\n",
-                    table_path, strerror(errno));
+                    table_path);
             return 1;
         }
-        size_t n = fread(table_bytes, 1, sizeof table_bytes, tf);
-        fclose(tf);
         p.color_table = table_bytes;
         p.color_table_len = n;
     }

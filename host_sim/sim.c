@@ -704,3 +704,14 @@ void sim_step(sim_t *s)
         telem_pump(s->telem);
     }
 }
+
+size_t sim_read_file(const char *path, uint8_t *buf, size_t cap)
+{
+    FILE *fp = fopen(path, "rb");
+    if (fp == NULL) {
+        return 0;
+    }
+    const size_t n = fread(buf, 1, cap, fp);
+    fclose(fp);
+    return n;
+}

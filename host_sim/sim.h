@@ -188,4 +188,8 @@ void sim_place_ball(sim_t *s, double x_mm, double y_mm, double vx_mm_s, double v
 int32_t sim_deg_to_bam(double deg);
 double sim_bam_to_rad(int32_t bam);
 
+/* Reads a whole file (at most cap bytes) into buf: the byte count, 0 when it cannot be read.
+ * The one loader of colour tables and other data files for the CLI, the checks and the tests. */
+size_t sim_read_file(const char *path, uint8_t *buf, size_t cap);
+
 #endif /* HOST_SIM_SIM_H */

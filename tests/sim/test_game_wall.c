@@ -15,12 +15,7 @@ int main(void)
     sim_params_t p;
     char err[256];
     static uint8_t table[1 << 18];
-    size_t table_len = 0;
-    FILE *fp = fopen("data/tables/default.cmvt", "rb");
-    if (fp != NULL) {
-        table_len = fread(table, 1, sizeof table, fp);
-        fclose(fp);
-    }
+    const size_t table_len = sim_read_file("data/tables/default.cmvt", table, sizeof table);
     sim_default_params(&p);
     p.robot_count = 1;
     p.start[0] = (sim_start_t){ROBOT_TEAM_RED, 3, 1700, 800, 0}; /* wall at x = 2100 ahead */

@@ -31,11 +31,7 @@ static double wrap(double a)
 int main(void)
 {
     static uint8_t table[1 << 18];
-    FILE *fp = fopen("data/tables/default.cmvt", "rb");
-    const size_t n = fp != NULL ? fread(table, 1, sizeof table, fp) : 0;
-    if (fp != NULL) {
-        fclose(fp);
-    }
+    const size_t n = sim_read_file("data/tables/default.cmvt", table, sizeof table);
     static sim_t s;
     sim_params_t p;
     sim_default_params(&p);

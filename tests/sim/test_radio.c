@@ -13,21 +13,12 @@
 
 #include "simtest.h"
 
-static uint8_t *table;
+static uint8_t table[1 << 17];
 static size_t table_len;
 
 static void load_table(void)
 {
-    FILE *fp = fopen("data/tables/default.cmvt", "rb");
-    if (fp == NULL) {
-        return;
-    }
-    fseek(fp, 0, SEEK_END);
-    long n = ftell(fp);
-    fseek(fp, 0, SEEK_SET);
-    table = malloc((size_t)n);
-    table_len = fread(table, 1, (size_t)n, fp);
-    fclose(fp);
+    table_len = sim_read_file("data/tables/default.cmvt", table, sizeof table);
 }
 
 /* Three red robots and one blue one; red 3 faces its own goal with the ball behind it. */
@@ -180,7 +171,7 @@ int main(void)
     printf("# channel: %u copies, %u lost (%.1f %%), %u duplicated, %u delivered\n", sent, lost,
            100.0 * lost / sent, dup, delivered_red + delivered_blue);
 
-    if (table == NULL) {
+    if (table_len == 0) {
         SIM_CHECK("radio_colour_table", false, "data/tables/default.cmvt not found (run from the repo root)");
         return 1;
     }
@@ -202,6 +193,5 @@ int main(void)
     const blind_result_t none = run_blind(&s, 1.0, 200, 6);
     SIM_CHECK("blind_robot_without_radio_knows_nothing", none.known_frac == 0.0,
               "known in %.0f %% of samples with every packet lost", 100 * none.known_frac);
-    free(table);
     return simtest_failed ? 1 : 0;
 }

@@ -9,16 +9,6 @@
 #include "draw.h"
 #include "simtest.h"
 
-static size_t slurp(const char *path, uint8_t *buf, size_t cap)
-{
-    FILE *fp = fopen(path, "rb");
-    if (fp == NULL) {
-        return 0;
-    }
-    const size_t n = fread(buf, 1, cap, fp);
-    fclose(fp);
-    return n;
-}
 
 /* data/colors.txt: `id (r g b) ...` per class line. */
 static int colors(uint8_t rgb[FIELD_CLASS_COUNT][3])
@@ -47,7 +37,7 @@ int main(void)
     sim_params_t p;
     sim_default_params(&p);
     p.color_table = table;
-    p.color_table_len = slurp("data/tables/default.cmvt", table, sizeof table);
+    p.color_table_len = sim_read_file("data/tables/default.cmvt", table, sizeof table);
     char err[256];
     if (p.color_table_len == 0 || sim_init(&s, &p, err, sizeof err) != 0) {
         SIM_CHECK("setup", 0, "no default colour table or sim_init failed");

@@ -220,16 +220,6 @@ static void recovery(const run_out_t *r, double t0, double t_end, double lim_mm,
     }
 }
 
-static size_t load_file(const char *path, uint8_t *buf, size_t cap)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        return 0;
-    }
-    const size_t n = fread(buf, 1, cap, f);
-    fclose(f);
-    return n;
-}
 
 int main(int argc, char **argv)
 {
@@ -248,7 +238,7 @@ int main(int argc, char **argv)
         }
     }
     static uint8_t table[1 << 18];
-    const size_t tlen = load_file(table_path, table, sizeof table);
+    const size_t tlen = sim_read_file(table_path, table, sizeof table);
     if (tlen == 0) {
         fprintf(stderr, "loccheck: cannot read %s\n", table_path);
         return 1;

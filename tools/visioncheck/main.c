@@ -885,16 +885,6 @@ static int write_fig1(vc_t *vc, const char *path)
 
 /* ------------------------------------------------------------------ main */
 
-static size_t load_file(const char *path, uint8_t *buf, size_t cap)
-{
-    FILE *f = fopen(path, "rb");
-    if (f == NULL) {
-        return 0;
-    }
-    const size_t n = fread(buf, 1, cap, f);
-    fclose(f);
-    return n;
-}
 
 int main(int argc, char **argv)
 {
@@ -917,7 +907,7 @@ int main(int argc, char **argv)
         }
     }
     static uint8_t table[1 << 18];
-    const size_t tlen = load_file(table_path, table, sizeof table);
+    const size_t tlen = sim_read_file(table_path, table, sizeof table);
     sim_params_t sp;
     sim_default_params(&sp);
     if (render_init(&vc.render, &field_2004, &sp.cam) != 0) {
