@@ -79,10 +79,17 @@ sim:
 test-sim: $(SIM_TESTS) $(SIM_BIN)
 	@BUILD=$(BUILD) tests/sim/run.sh $(SIM_TESTS)
 
-# Speed of a 4-against-4 game with all eight cameras at 30 Hz (one core), and where the time goes.
+# Speed of a 4-against-4 game with all eight cameras at 30 Hz (one core, the simulator is
+# single-threaded), and where the time goes: a 60 s default game; the simulator's own line
+# splits wall time into camera rendering and firmware; user CPU comes from /usr/bin/time, so
+# the x-real-time figure does not suffer from other load on the machine.
+SIM_BENCH_S := 60
 sim-bench: $(SIM_BIN)
 	@mkdir -p $(BUILD)/sim-bench
-	$(SIM_BIN) --scenario host_sim/scenarios/default.yaml --duration 30 --quiet
+	@/usr/bin/time -f '%U %S %e' -o $(BUILD)/sim-bench/time.txt $(SIM_BIN) --scenario host_sim/scenarios/default.yaml \
+		--duration $(SIM_BENCH_S) --quiet > $(BUILD)/sim-bench/summary.txt
+	@grep -E '^speed:' $(BUILD)/sim-bench/summary.txt
+	@awk '{ printf "sim-bench: %d s game, 8 robots, 8 cameras at 30 Hz: user CPU %.2f s (sys %.2f, wall %.2f): %.1f x real time on one core (target 10)\n", $(SIM_BENCH_S), $$1, $$2, $$3, $(SIM_BENCH_S) / ($$1 + $$2) }' $(BUILD)/sim-bench/time.txt
 
 # The renderer's per-row shading loops vectorise at -O3 (no -ffast-math: same results as -O2,
 # byte for byte; the determinism test holds either way).

@@ -1,6 +1,7 @@
 /* render.c - the synthetic camera; see render.h for the structure of a frame. */
 #include "render.h"
 
+#include <assert.h>
 #include <float.h>
 #include <math.h>
 #include <string.h>
@@ -106,6 +107,10 @@ int render_init(render_t *r, const field_t *f, const render_params_t *p)
     r->cells_y = (f->width_mm + RENDER_CELL_MM - 1) / RENDER_CELL_MM;
     r->fine_x = (f->length_mm + RENDER_FINE_MM - 1) / RENDER_FINE_MM;
     r->fine_y = (f->width_mm + RENDER_FINE_MM - 1) / RENDER_FINE_MM;
+    /* The shading's Q8 gain (1 + g x) vig stays in [0, 512] only for these (render.h). */
+    if (!(p->illum_gradient >= -1.0 && p->illum_gradient <= 1.0 && p->vignette >= 0.0 && p->vignette <= 1.0)) {
+        return -1;
+    }
     if (r->cells_x * r->cells_y > RENDER_MAX_CELLS || r->fine_x * r->fine_y > RENDER_MAX_FINE_CELLS ||
         f->line_count > 31) {
         return -1;
@@ -303,85 +308,277 @@ static double ray_box(const double o[3], const double d[3], const render_box_t *
     return f < 0 ? -1 : tmin;
 }
 
-static void put(render_image_t *out, int p, double t, uint8_t mat, uint8_t obj)
+/* Writes one pixel's surface: depth, labels and the material's unshaded YUV (the shading pass
+ * turns the YUV planes into the final image in place, so it never looks a material up). */
+static void put(const render_t *r, render_image_t *out, int p, double t, uint8_t mat, uint8_t obj)
 {
     out->depth[p] = (float)t;
     out->mat[p] = mat;
     out->obj[p] = obj;
+    out->y[p] = r->mat_yuv[mat][0];
+    out->u[p] = r->mat_yuv[mat][1];
+    out->v[p] = r->mat_yuv[mat][2];
+    out->cls[p] = r->mat_class[mat];
 }
 
-/* Background: carpet, lines, outside floor, the wall rectangle, goal floors, the hall. */
-__attribute__((noinline)) static void background(const render_t *r, const rays_t *rs, render_image_t *out)
+/* The same for a run of n pixels of one material (depth written by the caller). */
+static void fill(const render_t *r, render_image_t *out, int p, int n, uint8_t mat, uint8_t obj)
+{
+    const size_t len = (size_t)n;
+    memset(out->mat + p, mat, len);
+    memset(out->obj + p, obj, len);
+    memset(out->y + p, r->mat_yuv[mat][0], len);
+    memset(out->u + p, r->mat_yuv[mat][1], len);
+    memset(out->v + p, r->mat_yuv[mat][2], len);
+    memset(out->cls + p, r->mat_class[mat], len);
+}
+
+/* Line code of a carpet point from the fine grid, the exact capsule test for mixed cells. */
+static int carpet_line(const render_t *r, double gx, double gy)
 {
     const field_t *f = r->field;
     const double L2 = f->length_mm / 2.0, W2 = f->width_mm / 2.0;
-    const double wall_h = f->wall_height_mm;
+    int fx = (int)((gx + L2) * (1.0 / RENDER_FINE_MM)), fy = (int)((gy + W2) * (1.0 / RENDER_FINE_MM));
+    fx = fx < 0 ? 0 : (fx >= r->fine_x ? r->fine_x - 1 : fx);
+    fy = fy < 0 ? 0 : (fy >= r->fine_y ? r->fine_y - 1 : fy);
+    const uint8_t code = r->fine[fy * r->fine_x + fx];
+    if (code != RENDER_FINE_MIXED) {
+        return code == RENDER_FINE_LINE;
+    }
+    int cx = (int)((gx + L2) * (1.0 / RENDER_CELL_MM)), cy = (int)((gy + W2) * (1.0 / RENDER_CELL_MM));
+    cx = cx < 0 ? 0 : (cx >= r->cells_x ? r->cells_x - 1 : cx);
+    cy = cy < 0 ? 0 : (cy >= r->cells_y ? r->cells_y - 1 : cy);
+    const uint32_t m = r->cell_mask[cy * r->cells_x + cx];
+    return m && line_hit(f, m, gx, gy);
+}
+
+/* How a background segment's depth is computed (see bg_class). */
+enum { BG_CARPET, BG_GROUND, BG_XEXIT, BG_YEXIT, BG_HALL };
+
+/* The background class of one ray: carpet (lines come later), goal floor through a goal mouth,
+ * the wall rectangle (exit test, camera inside), the floor outside, the hall. */
+static int bg_class(const render_t *r, const rays_t *rs, const double d[3], uint8_t *mat, uint8_t *obj)
+{
+    const field_t *f = r->field;
+    const double L2 = f->length_mm / 2.0, W2 = f->width_mm / 2.0;
     const double ox = rs->o[0], oy = rs->o[1], oz = rs->o[2];
-    const double inv_cell = 1.0 / RENDER_CELL_MM, inv_fine = 1.0 / RENDER_FINE_MM;
-    for (int j = 0; j < RENDER_H; j++) {
-        double d[3];
-        for (int k = 0; k < 3; k++) {
-            d[k] = rs->d00[k] + j * rs->dv[k];
+    double tg = -1, gx = 0, gy = 0;
+    if (d[2] < 0) {
+        tg = -oz / d[2];
+        gx = ox + tg * d[0];
+        gy = oy + tg * d[1];
+        if (fabs(gx) <= L2 && fabs(gy) <= W2) {
+            *mat = RMAT_FLOOR;
+            *obj = ROBJ_FIELD;
+            return BG_CARPET;
         }
-        for (int i = 0; i < RENDER_W; i++, d[0] += rs->du[0], d[1] += rs->du[1], d[2] += rs->du[2]) {
-            const int p = j * RENDER_W + i;
-            double tg = -1, gx = 0, gy = 0;
-            if (d[2] < 0) {
-                tg = -oz / d[2];
-                gx = ox + tg * d[0];
-                gy = oy + tg * d[1];
-                if (fabs(gx) <= L2 && fabs(gy) <= W2) {
-                    int fx = (int)((gx + L2) * inv_fine), fy = (int)((gy + W2) * inv_fine);
-                    fx = fx >= r->fine_x ? r->fine_x - 1 : fx;
-                    fy = fy >= r->fine_y ? r->fine_y - 1 : fy;
-                    const uint8_t code = r->fine[fy * r->fine_x + fx];
-                    int line = code == RENDER_FINE_LINE;
-                    if (code == RENDER_FINE_MIXED) {
-                        int cx = (int)((gx + L2) * inv_cell), cy = (int)((gy + W2) * inv_cell);
-                        cx = cx >= r->cells_x ? r->cells_x - 1 : cx;
-                        cy = cy >= r->cells_y ? r->cells_y - 1 : cy;
-                        const uint32_t m = r->cell_mask[cy * r->cells_x + cx];
-                        line = m && line_hit(f, m, gx, gy);
-                    }
-                    put(out, p, tg, line ? RMAT_LINE : RMAT_FLOOR, ROBJ_FIELD);
-                    continue;
-                }
+    }
+    const double tx = d[0] > 0 ? (L2 - ox) / d[0] : (d[0] < 0 ? (-L2 - ox) / d[0] : DBL_MAX);
+    const double ty = d[1] > 0 ? (W2 - oy) / d[1] : (d[1] < 0 ? (-W2 - oy) / d[1] : DBL_MAX);
+    const double te = tx < ty ? tx : ty;
+    const double ze = oz + te * d[2];
+    const int gi = d[0] > 0 ? 1 : 0;
+    const double ye = oy + te * d[1];
+    if (ze >= 0 && tx < ty && fabs(ye) < f->goals[gi].width_mm / 2.0) {
+        /* Through a goal mouth: the goal's floor; its walls come in the object pass. */
+        if (tg > 0) {
+            const field_goal_t *g = &f->goals[gi];
+            const double xin = fabs(gx) - L2;
+            if (xin >= 0 && xin <= g->depth_mm && fabs(gy) <= g->width_mm / 2.0) {
+                *mat = RMAT_FLOOR;
+                *obj = (uint8_t)(ROBJ_GOAL0 + gi);
+                return BG_GROUND;
             }
-            /* The ray leaves the carpet rectangle (camera inside): where and how high. */
-            const double tx = d[0] > 0 ? (L2 - ox) / d[0] : (d[0] < 0 ? (-L2 - ox) / d[0] : DBL_MAX);
-            const double ty = d[1] > 0 ? (W2 - oy) / d[1] : (d[1] < 0 ? (-W2 - oy) / d[1] : DBL_MAX);
-            const double te = tx < ty ? tx : ty;
-            const double ze = oz + te * d[2];
-            const int gi = d[0] > 0 ? 1 : 0;
-            const double ye = oy + te * d[1];
-            if (ze >= 0 && tx < ty && fabs(ye) < f->goals[gi].width_mm / 2.0) {
-                /* Through a goal mouth: the goal's floor; its walls come in the object pass. */
-                if (tg > 0) {
-                    const field_goal_t *g = &f->goals[gi];
-                    const double xin = fabs(gx) - L2;
-                    if (xin >= 0 && xin <= g->depth_mm && fabs(gy) <= g->width_mm / 2.0) {
-                        put(out, p, tg, RMAT_FLOOR, (uint8_t)(ROBJ_GOAL0 + gi));
-                        continue;
-                    }
-                }
-            } else if (ze >= 0 && ze < wall_h) {
-                put(out, p, te, RMAT_WALL, ROBJ_WALL);
-                continue;
-            }
-            if (tg > 0) {
-                put(out, p, tg, RMAT_OUTSIDE, ROBJ_NONE);
-            } else {
-                put(out, p, FLT_MAX, RMAT_NONE, ROBJ_NONE);
-            }
+        }
+    } else if (ze >= 0 && ze < f->wall_height_mm) {
+        *mat = RMAT_WALL;
+        *obj = ROBJ_WALL;
+        return tx < ty ? BG_XEXIT : BG_YEXIT;
+    }
+    *mat = tg > 0 ? RMAT_OUTSIDE : RMAT_NONE;
+    *obj = ROBJ_NONE;
+    return tg > 0 ? BG_GROUND : BG_HALL;
+}
+
+/* Adds the column where a + b i changes sign, if it falls inside the row. */
+static int add_root(double a, double b, double *roots, int n)
+{
+    if (b != 0) {
+        const double x = -a / b;
+        if (x > 0 && x < RENDER_W) {
+            roots[n++] = x;
+        }
+    }
+    return n;
+}
+
+#define BG_MAX_ROOTS 40
+
+/* The columns where some background test can change its outcome along a row. The ray is
+ * d(i) = d0 + i du, so each test of bg_class is the sign of a linear function of i once
+ * multiplied by a quantity of constant sign between the roots of dx, dy, dz:
+ * tx < ty: (X - ox) dy - (Y - oy) dx; exit height ze = z: (oz - z) dx + (X - ox) dz (and with
+ * y); goal mouth ye = yb: (oy - yb) dx + (X - ox) dy; ground point gx = Xg: oz dx - (ox - Xg) dz
+ * (and gy), for every wall X = +-L2, Y = +-W2, height 0 and wall_h, goal width and depth. Between
+ * two roots the class is constant, so it is decided once per segment. */
+static int bg_roots(const render_t *r, const rays_t *rs, const double d0[3], double *roots)
+{
+    const field_t *f = r->field;
+    const double L2 = f->length_mm / 2.0, W2 = f->width_mm / 2.0, wh = f->wall_height_mm;
+    const double ox = rs->o[0], oy = rs->o[1], oz = rs->o[2];
+    const double *du = rs->du;
+    int n = 0;
+    for (int k = 0; k < 3; k++) {
+        n = add_root(d0[k], du[k], roots, n);
+    }
+    for (int sx = -1; sx <= 1; sx += 2) {
+        const double X = sx * L2, Y = sx * W2;
+        const field_goal_t *g = &f->goals[sx > 0 ? 1 : 0];
+        for (int sy = -1; sy <= 1; sy += 2) {
+            const double Yw = sy * W2, yb = sy * g->width_mm / 2.0;
+            n = add_root((X - ox) * d0[1] - (Yw - oy) * d0[0], (X - ox) * du[1] - (Yw - oy) * du[0], roots, n);
+            n = add_root((oy - yb) * d0[0] + (X - ox) * d0[1], (oy - yb) * du[0] + (X - ox) * du[1], roots, n);
+            const double Yg = sy * g->width_mm / 2.0;
+            n = add_root(oz * d0[1] - (oy - Yg) * d0[2], oz * du[1] - (oy - Yg) * du[2], roots, n);
+        }
+        for (int h = 0; h < 2; h++) {
+            const double z = h ? wh : 0.0;
+            n = add_root((oz - z) * d0[0] + (X - ox) * d0[2], (oz - z) * du[0] + (X - ox) * du[2], roots, n);
+            n = add_root((oz - z) * d0[1] + (Y - oy) * d0[2], (oz - z) * du[1] + (Y - oy) * du[2], roots, n);
+        }
+        const double Xg = sx * (L2 + g->depth_mm);
+        n = add_root(oz * d0[0] - (ox - X) * d0[2], oz * du[0] - (ox - X) * du[2], roots, n);
+        n = add_root(oz * d0[0] - (ox - Xg) * d0[2], oz * du[0] - (ox - Xg) * du[2], roots, n);
+        n = add_root(oz * d0[1] - (oy - Y) * d0[2], oz * du[1] - (oy - Y) * du[2], roots, n);
+    }
+    for (int i = 1; i < n; i++) { /* insertion sort: a handful of roots per row */
+        const double x = roots[i];
+        int k = i;
+        for (; k > 0 && roots[k - 1] > x; k--) {
+            roots[k] = roots[k - 1];
+        }
+        roots[k] = x;
+    }
+    return n;
+}
+
+/* The carpet columns [a, b] of a row: filled with floor; depths and fine-grid cells come from a
+ * loop without branches (single precision: the carpet is within a few metres, 1e-3 mm); only
+ * the pixels in line or mixed cells take the exact test. */
+static void carpet_run(const render_t *r, const rays_t *rs, const double d0[3], int row, int a, int b,
+                       render_image_t *out)
+{
+    const field_t *f = r->field;
+    const float L2 = (float)(f->length_mm / 2.0), W2 = (float)(f->width_mm / 2.0);
+    const float ox = (float)rs->o[0], oy = (float)rs->o[1], noz = (float)-rs->o[2];
+    const float inv_fine = 1.0f / RENDER_FINE_MM;
+    const int fx_max = r->fine_x - 1, fy_max = r->fine_y - 1;
+    fill(r, out, row + a, b - a + 1, RMAT_FLOOR, ROBJ_FIELD);
+    const float x0 = (float)d0[0], y0 = (float)d0[1], z0 = (float)d0[2];
+    const float xu = (float)rs->du[0], yu = (float)rs->du[1], zu = (float)rs->du[2];
+    float *restrict dep = out->depth + row;
+    int32_t cx[RENDER_W], cy[RENDER_W];
+    for (int i = a; i <= b; i++) {
+        const float fi = (float)i;
+        const float tg = noz / (z0 + fi * zu);
+        const float gx = ox + tg * (x0 + fi * xu), gy = oy + tg * (y0 + fi * yu);
+        const int32_t fx = (int32_t)((gx + L2) * inv_fine), fy = (int32_t)((gy + W2) * inv_fine);
+        cx[i] = fx < 0 ? 0 : (fx > fx_max ? fx_max : fx);
+        cy[i] = fy < 0 ? 0 : (fy > fy_max ? fy_max : fy);
+        dep[i] = tg;
+    }
+    for (int i = a; i <= b; i++) {
+        const uint8_t code = r->fine[cy[i] * r->fine_x + cx[i]];
+        if (code == RENDER_FINE_NONE) {
+            continue;
+        }
+        int line = code == RENDER_FINE_LINE;
+        if (!line) {
+            const double dz = d0[2] + i * rs->du[2], tg = -rs->o[2] / dz;
+            line = carpet_line(r, rs->o[0] + tg * (d0[0] + i * rs->du[0]), rs->o[1] + tg * (d0[1] + i * rs->du[1]));
+        }
+        if (line) {
+            put(r, out, row + i, (double)dep[i], RMAT_LINE, ROBJ_FIELD);
         }
     }
 }
 
+/* Background: per row, the segments between bg_roots get their class from one ray each and
+ * their depths from a loop of one formula (ground, exit through an end or a side wall). */
+__attribute__((noinline)) static void background(const render_t *r, const rays_t *rs, render_image_t *out)
+{
+    const field_t *f = r->field;
+    const double L2 = f->length_mm / 2.0, W2 = f->width_mm / 2.0;
+    for (int j = 0; j < RENDER_H; j++) {
+        const int row = j * RENDER_W;
+        double d0[3];
+        for (int k = 0; k < 3; k++) {
+            d0[k] = rs->d00[k] + j * rs->dv[k];
+        }
+        double roots[BG_MAX_ROOTS];
+        const int n = bg_roots(r, rs, d0, roots);
+        int start = 0, carpet_start = -1, carpet_end = 0;
+        for (int s = 0; s <= n && start < RENDER_W; s++) {
+            int end = s < n ? (int)ceil(roots[s]) : RENDER_W;
+            end = end > RENDER_W ? RENDER_W : end;
+            if (end <= start) {
+                continue;
+            }
+            const int mid = (start + end - 1) / 2;
+            const double d[3] = {d0[0] + mid * rs->du[0], d0[1] + mid * rs->du[1], d0[2] + mid * rs->du[2]};
+            uint8_t mat, obj;
+            const int kind = bg_class(r, rs, d, &mat, &obj);
+            float *restrict dep = out->depth + row;
+            if (kind == BG_CARPET) {
+                /* Carpet segments next to each other (split by roots of other tests) are one
+                 * run: the carpet is convex, so the class holds up to the first other class. */
+                carpet_end = end;
+                if (carpet_start < 0) {
+                    carpet_start = start;
+                }
+            } else {
+                if (carpet_start >= 0) {
+                    carpet_run(r, rs, d0, row, carpet_start, carpet_end - 1, out);
+                    carpet_start = -1;
+                }
+                fill(r, out, row + start, end - start, mat, obj);
+                /* depth = num / (c0 + i cu): the ground (-oz / dz) or a wall plane. */
+                const int axis = kind == BG_GROUND ? 2 : (kind == BG_XEXIT ? 0 : 1);
+                const double num = kind == BG_GROUND ? -rs->o[2]
+                                 : kind == BG_XEXIT ? (d[0] > 0 ? L2 : -L2) - rs->o[0]
+                                                    : (d[1] > 0 ? W2 : -W2) - rs->o[1];
+                const double c0 = d0[axis], cu = rs->du[axis];
+                if (kind == BG_HALL) {
+                    for (int i = start; i < end; i++) {
+                        dep[i] = FLT_MAX;
+                    }
+                } else {
+                    for (int i = start; i < end; i++) {
+                        dep[i] = (float)(num / (c0 + i * cu));
+                    }
+                }
+            }
+            start = end;
+        }
+        if (carpet_start >= 0) {
+            carpet_run(r, rs, d0, row, carpet_start, carpet_end - 1, out);
+        }
+    }
+}
+
+/* The ray of pixel (i, j); along a row the next one is d + du. */
 static void pixel_ray(const rays_t *rs, int i, int j, double d[3])
 {
     for (int k = 0; k < 3; k++) {
         d[k] = rs->d00[k] + i * rs->du[k] + j * rs->dv[k];
     }
+}
+
+static void step_ray(const rays_t *rs, double d[3])
+{
+    d[0] += rs->du[0];
+    d[1] += rs->du[1];
+    d[2] += rs->du[2];
 }
 
 __attribute__((noinline)) static void draw_ball(const render_t *r, const render_scene_t *s, const simcam_pose_t *c,
@@ -396,9 +593,9 @@ __attribute__((noinline)) static void draw_ball(const render_t *r, const render_
     const double q[3] = {rs->o[0] - s->ball_x_mm, rs->o[1] - s->ball_y_mm, rs->o[2] - R};
     const double qq = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] - R * R;
     for (int j = rc.j0; j <= rc.j1; j++) {
-        for (int i = rc.i0; i <= rc.i1; i++) {
-            double d[3];
-            pixel_ray(rs, i, j, d);
+        double d[3];
+        pixel_ray(rs, rc.i0, j, d);
+        for (int i = rc.i0; i <= rc.i1; i++, step_ray(rs, d)) {
             const double a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
             const double b = q[0] * d[0] + q[1] * d[1] + q[2] * d[2];
             const double disc = b * b - a * qq;
@@ -408,13 +605,13 @@ __attribute__((noinline)) static void draw_ball(const render_t *r, const render_
             const double t = (-b - sqrt(disc)) / a;
             const int p = j * RENDER_W + i;
             if (t > 0 && t < (double)out->depth[p]) {
-                put(out, p, t, RMAT_BALL, ROBJ_BALL);
+                put(r, out, p, t, RMAT_BALL, ROBJ_BALL);
             }
         }
     }
 }
 
-__attribute__((noinline)) static void draw_robot(const simcam_pose_t *c, const rays_t *rs, const render_robot_t *rb, int idx,
+__attribute__((noinline)) static void draw_robot(const render_t *r, const simcam_pose_t *c, const rays_t *rs, const render_robot_t *rb, int idx,
                        render_image_t *out)
 {
     const double ch = cos(rb->heading_rad), sh = sin(rb->heading_rad);
@@ -452,13 +649,13 @@ __attribute__((noinline)) static void draw_robot(const simcam_pose_t *c, const r
                         mat = uni;
                     }
                 }
-                put(out, p, t, mat, (uint8_t)(ROBJ_ROBOT0 + idx));
+                put(r, out, p, t, mat, (uint8_t)(ROBJ_ROBOT0 + idx));
             }
         }
     }
 }
 
-__attribute__((noinline)) static void draw_beacon(const simcam_pose_t *c, const rays_t *rs, const field_beacon_t *b, int idx,
+__attribute__((noinline)) static void draw_beacon(const render_t *r, const simcam_pose_t *c, const rays_t *rs, const field_beacon_t *b, int idx,
                         render_image_t *out)
 {
     const double R = b->radius_mm, top = b->base_mm + 2.0 * b->band_mm;
@@ -470,9 +667,9 @@ __attribute__((noinline)) static void draw_beacon(const simcam_pose_t *c, const 
     const double qx = rs->o[0] - b->pos.x_mm, qy = rs->o[1] - b->pos.y_mm;
     const double cq = qx * qx + qy * qy - R * R;
     for (int j = rc.j0; j <= rc.j1; j++) {
-        for (int i = rc.i0; i <= rc.i1; i++) {
-            double d[3];
-            pixel_ray(rs, i, j, d);
+        double d[3];
+        pixel_ray(rs, rc.i0, j, d);
+        for (int i = rc.i0; i <= rc.i1; i++, step_ray(rs, d)) {
             const double a = d[0] * d[0] + d[1] * d[1];
             const double bq = qx * d[0] + qy * d[1];
             const double disc = bq * bq - a * cq;
@@ -489,16 +686,16 @@ __attribute__((noinline)) static void draw_beacon(const simcam_pose_t *c, const 
             uint8_t mat = cls == FIELD_CLASS_PINK ? RMAT_PINK
                         : cls == FIELD_CLASS_CYAN ? RMAT_BEACON_CYAN
                         : cls == FIELD_CLASS_YELLOW ? RMAT_BEACON_YELLOW : RMAT_BEACON_WHITE;
-            put(out, p, t, mat, (uint8_t)(ROBJ_BEACON0 + idx));
+            put(r, out, p, t, mat, (uint8_t)(ROBJ_BEACON0 + idx));
         }
     }
 }
 
 /* A goal's three walls: vertical rectangles seen from both sides. */
-__attribute__((noinline)) static void draw_goal(const field_t *f, const simcam_pose_t *c, const rays_t *rs, int gi,
+__attribute__((noinline)) static void draw_goal(const render_t *r, const simcam_pose_t *c, const rays_t *rs, int gi,
                       render_image_t *out)
 {
-    const field_goal_t *g = &f->goals[gi];
+    const field_goal_t *g = &r->field->goals[gi];
     const double sx = g->end_x_mm > 0 ? 1.0 : -1.0;
     const double x0 = g->end_x_mm, x1 = g->end_x_mm + sx * g->depth_mm, hw = g->width_mm / 2.0;
     const double segs[3][4] = {{x0, hw, x1, hw}, {x1, hw, x1, -hw}, {x1, -hw, x0, -hw}};
@@ -513,9 +710,9 @@ __attribute__((noinline)) static void draw_goal(const field_t *f, const simcam_p
         const double ex = bx - ax, ey = by - ay;
         const double wx = rs->o[0] - ax, wy = rs->o[1] - ay;
         for (int j = rc.j0; j <= rc.j1; j++) {
-            for (int i = rc.i0; i <= rc.i1; i++) {
-                double d[3];
-                pixel_ray(rs, i, j, d);
+            double d[3];
+            pixel_ray(rs, rc.i0, j, d);
+            for (int i = rc.i0; i <= rc.i1; i++, step_ray(rs, d)) {
                 /* o + t d = a + s e (2-D): Cramer's rule. */
                 const double den = d[0] * (-ey) - d[1] * (-ex);
                 if (fabs(den) < 1e-12) {
@@ -528,48 +725,89 @@ __attribute__((noinline)) static void draw_goal(const field_t *f, const simcam_p
                 if (t <= 0 || sp < 0 || sp > 1 || z < 0 || z > g->height_mm || t >= (double)out->depth[p]) {
                     continue;
                 }
-                put(out, p, t, mat, (uint8_t)(ROBJ_GOAL0 + gi));
+                put(r, out, p, t, mat, (uint8_t)(ROBJ_GOAL0 + gi));
             }
         }
     }
 }
 
-#define SAT_OFFSET 512
-
-/* Box blur of length n pixels along one axis (step 1: rows, step W: columns). */
-__attribute__((noinline)) static void blur(uint8_t *plane, int n, int horizontal)
+/* Box blur of length n along the rows (horizontal) or the columns, in place, with prefix
+ * sums: pixel `at` takes the mean of the n pixels ending at at + n/2 (fewer at the start
+ * of a line; the last n/2 pixels keep their values). (sum + n/2) / n is a multiply:
+ * inv = ceil(2^24 / n) errs by less than num / 2^24 < 1/n for num < 2^14 (n <= 40), so the
+ * floor is exact. */
+static uint8_t box_mean(uint32_t sum, uint32_t cnt)
 {
-    if (n < 2) {
-        return;
-    }
-    uint8_t line[RENDER_W > RENDER_H ? RENDER_W : RENDER_H];
-    const int len = horizontal ? RENDER_W : RENDER_H, lines = horizontal ? RENDER_H : RENDER_W;
-    const int step = horizontal ? 1 : RENDER_W, next = horizontal ? RENDER_W : 1;
-    /* (sum + n/2) / n as a multiply: inv = ceil(2^24 / n) errs by less than num / 2^24 < 1/n
-     * for num < 2^14 (n <= 40 bytes), so the floor is exact. */
+    return (uint8_t)((sum + cnt / 2) / cnt);
+}
+
+__attribute__((noinline)) static void blur_rows(uint8_t *plane, int n)
+{
     const uint32_t inv = ((1u << 24) + (uint32_t)n - 1) / (uint32_t)n, half = (uint32_t)n / 2;
-    for (int l = 0; l < lines; l++) {
-        uint8_t *px = plane + l * next;
-        for (int k = 0; k < len; k++) {
-            line[k] = px[k * step];
+    const int h = n / 2;
+    for (int l = 0; l < RENDER_H; l++) {
+        uint8_t *px = plane + l * RENDER_W;
+        uint16_t ps[RENDER_W + 1]; /* ps[k] = px[0] + .. + px[k - 1] <= 208 x 255 */
+        ps[0] = 0;
+        for (int k = 0; k < RENDER_W; k++) {
+            ps[k + 1] = (uint16_t)(ps[k] + px[k]);
         }
-        uint32_t sum = 0;
-        for (int k = 0; k < len; k++) {
-            sum += line[k];
-            if (k >= n) {
-                sum -= line[k - n];
-            }
-            const int at = k - n / 2;
-            if (at >= 0) {
-                if (k + 1 >= n) {
-                    px[at * step] = (uint8_t)(((sum + half) * inv) >> 24);
-                } else {
-                    const uint32_t cnt = (uint32_t)k + 1;
-                    px[at * step] = (uint8_t)((sum + cnt / 2) / cnt);
-                }
-            }
+        for (int at = 0; at < n - 1 - h && at < RENDER_W - h; at++) {
+            px[at] = box_mean(ps[at + h + 1], (uint32_t)(at + h + 1));
+        }
+        const uint16_t *hi = ps + h + 1, *lo = ps + h + 1 - n;
+        for (int at = n - 1 - h; at < RENDER_W - h; at++) {
+            px[at] = (uint8_t)((((uint32_t)hi[at] - lo[at] + half) * inv) >> 24);
         }
     }
+}
+
+/* The same down the columns, all columns of a row at once (prefix sums per row of columns). */
+__attribute__((noinline)) static void blur_cols(uint8_t *plane, int n)
+{
+    const uint32_t inv = ((1u << 24) + (uint32_t)n - 1) / (uint32_t)n, half = (uint32_t)n / 2;
+    const int h = n / 2;
+    static_assert(RENDER_H * 255 <= 65535, "column prefix sums fit 16 bits");
+    uint16_t ps[RENDER_H + 1][RENDER_W];
+    memset(ps[0], 0, sizeof ps[0]);
+    for (int k = 0; k < RENDER_H; k++) {
+        const uint8_t *px = plane + k * RENDER_W;
+        for (int c = 0; c < RENDER_W; c++) {
+            ps[k + 1][c] = (uint16_t)(ps[k][c] + px[c]);
+        }
+    }
+    for (int at = 0; at < n - 1 - h && at < RENDER_H - h; at++) {
+        uint8_t *px = plane + at * RENDER_W;
+        for (int c = 0; c < RENDER_W; c++) {
+            px[c] = box_mean(ps[at + h + 1][c], (uint32_t)(at + h + 1));
+        }
+    }
+    for (int at = n - 1 - h; at < RENDER_H - h; at++) {
+        uint8_t *px = plane + at * RENDER_W;
+        const uint16_t *hi = ps[at + h + 1], *lo = ps[at + h + 1 - n];
+        for (int c = 0; c < RENDER_W; c++) {
+            px[c] = (uint8_t)((((uint32_t)hi[c] - lo[c] + half) * inv) >> 24);
+        }
+    }
+}
+
+static int32_t clamp_i32(int32_t v, int32_t lo, int32_t hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+static uint32_t f2u(float f)
+{
+    uint32_t u;
+    memcpy(&u, &f, sizeof u);
+    return u;
+}
+
+static float u2f(uint32_t u)
+{
+    float f;
+    memcpy(&f, &u, sizeof f);
+    return f;
 }
 
 void render_frame(const render_t *r, const render_scene_t *s, int self, const simcam_pose_t *cam,
@@ -579,67 +817,64 @@ void render_frame(const render_t *r, const render_scene_t *s, int self, const si
     rays_setup(cam, &rs);
     background(r, &rs, out);
     for (int g = 0; g < FIELD_GOAL_COUNT; g++) {
-        draw_goal(r->field, cam, &rs, g, out);
+        draw_goal(r, cam, &rs, g, out);
     }
     for (int b = 0; b < r->field->beacon_count; b++) {
-        draw_beacon(cam, &rs, &r->field->beacons[b], b, out);
+        draw_beacon(r, cam, &rs, &r->field->beacons[b], b, out);
     }
     for (int k = 0; k < s->robot_count; k++) {
         if (k != self && s->robots[k].visible) {
-            draw_robot(cam, &rs, &s->robots[k], k, out);
+            draw_robot(r, cam, &rs, &s->robots[k], k, out);
         }
     }
     draw_ball(r, s, cam, &rs, out);
 
-    /* Shading: material colour x illumination (brighter towards +x, the lamps' side) x
-     * vignetting, plus noise: each row reads the Q8 noise tables from three offsets drawn from
-     * a xorshift stream seeded per frame (so the noise depends on the seed alone). */
+    /* Shading: the planes hold each pixel's material YUV; it becomes colour x illumination
+     * (brighter towards +x, the lamps' side) x vignetting, plus noise: each row reads the Q8
+     * noise tables from three offsets drawn from a xorshift stream seeded per frame (so the
+     * noise depends on the seed alone). Both loops are branch-free and vectorise. */
     uint64_t x = noise_seed * 0x9e3779b97f4a7c15ull + 0x632be59bd9b4e019ull;
     x = x == 0 ? 1 : x;
     const float L2 = (float)(r->field->length_mm / 2.0);
     const float g = (float)(r->params.illum_gradient / (r->field->length_mm / 2.0));
-    int16_t base[3][RMAT_COUNT];
-    for (int m = 0; m < RMAT_COUNT; m++) {
-        base[0][m] = r->mat_yuv[m][0];
-        base[1][m] = (int16_t)(r->mat_yuv[m][1] - 128);
-        base[2][m] = (int16_t)(r->mat_yuv[m][2] - 128);
-    }
-    /* Saturation by table: gain <= 2 (Q8 512), |base| <= 255 and |noise| <= 128 keep every
-     * value in [-SAT_OFFSET, SAT_OFFSET + 511]. */
-    uint8_t sat[2 * SAT_OFFSET + 512];
-    for (int k = 0; k < (int)sizeof sat; k++) {
-        const int v = k - SAT_OFFSET;
-        sat[k] = (uint8_t)(v < 0 ? 0 : (v > 255 ? 255 : v));
-    }
     const float ox = (float)rs.o[0], dux = (float)rs.du[0];
+    /* As signed integers the bit patterns order like the floats: x < FLT_MAX for x negative too. */
+    const uint32_t l2_bits = f2u(L2);
+    const int32_t fmax_bits = (int32_t)f2u(FLT_MAX);
+    float fi[RENDER_W];
+    for (int i = 0; i < RENDER_W; i++) {
+        fi[i] = (float)i;
+    }
     for (int j = 0; j < RENDER_H; j++) {
         const int row = j * RENDER_W;
         const float dx0 = (float)(rs.d00[0] + j * rs.dv[0]);
         x ^= x << 13; x ^= x >> 7; x ^= x << 17;
-        const int16_t *ny = r->noise_y + (x & (RENDER_NOISE_N - 1));
-        const int16_t *nu = r->noise_c + ((x >> 16) & (RENDER_NOISE_N - 1));
-        const int16_t *nv = r->noise_c + ((x >> 32) & (RENDER_NOISE_N - 1));
-        const float *vig = r->vignette_gain + row;
-        const float *dep = out->depth + row;
-        const uint8_t *mat = out->mat + row;
-        int32_t gq[RENDER_W];
+        const int16_t *restrict ny = r->noise_y + (x & (RENDER_NOISE_N - 1));
+        const int16_t *restrict nu = r->noise_c + ((x >> 16) & (RENDER_NOISE_N - 1));
+        const int16_t *restrict nv = r->noise_c + ((x >> 32) & (RENDER_NOISE_N - 1));
+        const float *restrict vig = r->vignette_gain + row;
+        const float *restrict dep = out->depth + row;
+        int16_t gq[RENDER_W]; /* 16 bits: the products below are 16 x 16 -> 32 (pmullw / pmulhw) */
         for (int i = 0; i < RENDER_W; i++) {
-            float hx = dep[i] < FLT_MAX ? ox + dep[i] * (dx0 + (float)i * dux) : 0.0f;
-            hx = hx > L2 ? L2 : (hx < -L2 ? -L2 : hx);
-            const float gain = (1.0f + g * hx) * vig[i] * 256.0f; /* Q8 gain, 0..2 */
-            gq[i] = (int32_t)(gain < 0.0f ? 0.0f : (gain > 512.0f ? 512.0f : gain));
+            /* hx = clamp(hit x, -L2, L2), 0 for the hall (depth FLT_MAX), on the bit patterns
+             * (floats here are never NaN; non-negative floats order as their bits): integer
+             * selects vectorise where float ones would not (-ftrapping-math). */
+            const uint32_t hit = f2u(ox + dep[i] * (dx0 + fi[i] * dux));
+            const uint32_t mag = hit & 0x7fffffffu;
+            const uint32_t keep = (uint32_t)-(int32_t)((int32_t)f2u(dep[i]) < fmax_bits);
+            const uint32_t hx = ((hit & 0x80000000u) | (mag < l2_bits ? mag : l2_bits)) & keep;
+            /* Q8 gain (1 + g hx) vig: in [0, 512] as render_init bounds the parameters. */
+            gq[i] = (int16_t)clamp_i32((int32_t)((1.0f + g * u2f(hx)) * vig[i] * 256.0f), 0, 512);
         }
-        uint8_t *oy = out->y + row, *ou = out->u + row, *ov = out->v + row, *oc = out->cls + row;
+        uint8_t *restrict py = out->y + row, *restrict pu = out->u + row, *restrict pv = out->v + row;
         for (int i = 0; i < RENDER_W; i++) {
-            const uint8_t m = mat[i];
-            oc[i] = r->mat_class[m];
-            const int32_t cq = 128 + (gq[i] >> 1); /* chroma keeps half (gq >= 0) */
-            const int32_t yv = (base[0][m] * gq[i] + ny[i] + 128) >> 8;
-            const int32_t uv = 128 + ((base[1][m] * cq + nu[i] + 128) >> 8);
-            const int32_t vv = 128 + ((base[2][m] * cq + nv[i] + 128) >> 8);
-            oy[i] = sat[yv + SAT_OFFSET];
-            ou[i] = sat[uv + SAT_OFFSET];
-            ov[i] = sat[vv + SAT_OFFSET];
+            const int16_t cq = (int16_t)(128 + (gq[i] >> 1)); /* chroma keeps half (gq >= 0) */
+            const int32_t yv = ((int32_t)(int16_t)py[i] * gq[i] + ny[i] + 128) >> 8;
+            const int32_t uv = 128 + (((int32_t)(int16_t)(pu[i] - 128) * cq + nu[i] + 128) >> 8);
+            const int32_t vv = 128 + (((int32_t)(int16_t)(pv[i] - 128) * cq + nv[i] + 128) >> 8);
+            py[i] = (uint8_t)clamp_i32(yv, 0, 255);
+            pu[i] = (uint8_t)clamp_i32(uv, 0, 255);
+            pv[i] = (uint8_t)clamp_i32(vv, 0, 255);
         }
     }
     /* Motion blur: the image moves f * rate * exposure pixels during one exposure. */
@@ -648,8 +883,12 @@ void render_frame(const render_t *r, const render_scene_t *s, int self, const si
         const int ny = (int)(fabs(head_rate[1]) * r->params.exposure_s * cam->f_px);
         uint8_t *planes[3] = {out->y, out->u, out->v};
         for (int k = 0; k < 3; k++) {
-            blur(planes[k], nx > 40 ? 40 : nx, 1);
-            blur(planes[k], ny > 40 ? 40 : ny, 0);
+            if (nx >= 2) {
+                blur_rows(planes[k], nx > 40 ? 40 : nx);
+            }
+            if (ny >= 2) {
+                blur_cols(planes[k], ny > 40 ? 40 : ny);
+            }
         }
     }
 }

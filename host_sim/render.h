@@ -2,15 +2,20 @@
  * render.h - the synthetic ERS-7 camera: a 208x160 YUV image by ray casting, with the
  * ground-truth label images beside it.
  *
- * Per frame: a background pass casts every pixel's ray against the analytic ground plane
- * (carpet, lines from static cell grids, the area outside) and the wall rectangle (an exit
- * test, O(1) per ray); then each object (ball, robot parts, beacons, goal walls) is projected
+ * Per frame: a background pass works per row: along a row the ray is linear in the column,
+ * so every background test (ground point inside the carpet or a goal floor, exit through an
+ * end or side wall below its top, goal mouth) is the sign of a linear function of the column;
+ * between their roots the class is constant and is decided by one ray, the depths come from
+ * one formula per segment, and only carpet pixels in line cells (static cell grids) take a
+ * per-pixel test. Then each object (ball, robot parts, beacons, goal walls) is projected
  * to a screen rectangle (the object clipped at the camera's near plane, so a box partly behind
  * the camera covers only what it can reach) and only the rays inside it are intersected,
  * depth-tested against the background. Shading adds per-material YUV, an illumination
  * gradient along the field, vignetting, seeded sensor noise (per row: three offsets from a
  * per-frame xorshift stream into Gaussian tables, so the noise depends only on the seed) and,
- * when the head turns fast, motion blur.
+ * when the head turns fast, motion blur (box filters by prefix sums, in place). The geometry
+ * passes write each pixel's unshaded material YUV into the image planes, and shading turns
+ * them into the final values in place, branch-free (it vectorises).
  *
  * Labels per pixel: material (render_mat_t), object (render_obj_t), colour class
  * (field_class_t: 0 unknown .. 8 blue; robot bodies are unknown).
@@ -114,6 +119,8 @@ typedef struct {
     int16_t noise_c[RENDER_NOISE_N + RENDER_W];
 } render_t;
 
+/* Returns 0, or -1 (nothing usable) when the field is larger than the grids or the parameters
+ * are out of range (illum_gradient in [-1, 1], vignette in [0, 1]). */
 int render_init(render_t *r, const field_t *field, const render_params_t *params);
 
 /* Renders one frame. `self` is the index of the camera's own robot in the scene (not drawn),
