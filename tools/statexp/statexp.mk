@@ -2,8 +2,10 @@
 # (Lives here because the top Makefile auto-includes tools/*/*.mk, not host_sim/*/*.mk.)
 #   make state          run the report's section 4.2 experiment: build/state/{surface,game}.{csv,arff},
 #                       tables.md, tables.png
-#   make state-tables   retrain the committed default trees firmware/state/st_tree_{surface,game}.c
-#                       and copy their data sets to tests/data/state/ (review, then commit both)
+#   make state-tables   retrain the committed surface tree firmware/state/st_tree_surface.c and copy
+#                       its data set to tests/data/state/ (review, then commit both). The game tree
+#                       is trained on the simulator's own games: `make state-game-tables`
+#                       (tools/stategame), not on this experiment's command mix.
 ACCEL_SRC := $(sort $(wildcard host_sim/accel/*.c))
 ACCEL_CAIRO_CFLAGS := $(shell pkg-config --cflags cairo 2>/dev/null)
 ACCEL_CAIRO_LIBS := $(shell pkg-config --libs cairo 2>/dev/null)
@@ -24,6 +26,5 @@ state: $(BUILD)/host/bin/statexp
 
 state-tables: state $(BUILD)/host/bin/c45
 	@mkdir -p tests/data/state
-	cp $(BUILD)/state/surface.csv $(BUILD)/state/game.csv tests/data/state/
+	cp $(BUILD)/state/surface.csv tests/data/state/
 	$(BUILD)/host/bin/c45 train tests/data/state/surface.csv --table firmware/state/st_tree_surface.c --name surface
-	$(BUILD)/host/bin/c45 train tests/data/state/game.csv --table firmware/state/st_tree_game.c --name game

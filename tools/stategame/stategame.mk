@@ -1,0 +1,30 @@
+# tools/stategame/stategame.mk - the game-state tree trained on the simulator's own games (issue 9).
+# The program links the simulator (build/host/libsim.a), so it gets its own rules instead of the
+# generic tools/<name>/main.c one (as tools/loccheck/loccheck.mk).
+#
+#   make state-game          record games, C4.5 with 10-fold CV, in-play check:
+#                            build/state/game_sim.{csv,arff,md}
+#   make state-game-tables   copy the data to tests/data/state/game.{csv,arff} and regenerate
+#                            firmware/state/st_tree_game.c from it (review, then commit both)
+
+STATEGAME_BIN := $(BUILD)/host/bin/stategame
+STATEGAME_ARGS ?=
+
+$(BUILD)/host/obj/tools/stategame/main.o: tools/stategame/main.c | $(GEN_HDR)
+	@mkdir -p $(@D)
+	$(HOST_CC) $(SIM_CFLAGS) $(DEPFLAGS) -c $< -o $@
+
+$(STATEGAME_BIN): $(BUILD)/host/obj/tools/stategame/main.o $(SIM_LIB) $(BUILD)/host/libtools.a $(HOST_FW_LIB) $(HOST_HAL_LIB)
+	@mkdir -p $(@D)
+	$(HOST_CC) $(HOST_CFLAGS) $< $(BUILD)/host/libtools.a $(SIM_LINK) -o $@
+
+.PHONY: state-game state-game-tables
+state-game: $(STATEGAME_BIN)
+	@mkdir -p $(BUILD)/state
+	$(STATEGAME_BIN) --table data/tables/default.cmvt --out $(BUILD)/state $(STATEGAME_ARGS)
+
+state-game-tables: state-game $(BUILD)/host/bin/c45
+	@mkdir -p tests/data/state
+	cp $(BUILD)/state/game_sim.csv tests/data/state/game.csv
+	cp $(BUILD)/state/game_sim.arff tests/data/state/game.arff
+	$(BUILD)/host/bin/c45 train tests/data/state/game.csv --table firmware/state/st_tree_game.c --name game
