@@ -1,158 +1,141 @@
 /*
- * bench_vision.c - vision cycle counts (issue 3 targets: segmentation <= 10 MIPS instructions
- * per pixel; seg + runs + regions <= 0.6 x 22 = 13.2 per pixel).
+ * bench_vision.c - vision cycle counts on rendered game views (issue 3 targets: segmentation
+ * <= 10 MIPS instructions per pixel; seg + runs + regions <= 0.6 x 22 = 13.2 per pixel; the
+ * whole pipeline with percepts <= 6.4 ms / 4 = 1.6 ms = 922k estimated cycles per frame).
  *
- *   seg_frame      seg_classify of one 208x160 frame
- *   seg_cmv_frame  seg_classify + cmv_update (runs, union-find, regions)
- *   vision_frame   vision_process: the above + camera pose + percepts
+ * Frames: bench_scene.h, the simulator's renderer with the game's camera parameters and seeded
+ * noise, and the default colour table (data/tables/default.cmvt). Per view V (goal, ball,
+ * robot, wall):
  *
- * The frame is drawn procedurally (until host_sim renders real ones, which should replace
- * it): a noisy green carpet, white field lines, an orange ball, a yellow goal, a pink-over-cyan
- * beacon on a white base, a red robot, above the horizon an unknown-coloured background. Each
- * class has a YUV prototype; pixels get +-12 of uniform noise; the table labels a cell with
- * the class of the nearest prototype (within a distance), so the noise gives realistic speckle.
+ *   seg_V      seg_classify of one 208x160 frame
+ *   segcmv_V   seg_classify + cmv_update (runs, union-find, regions)
+ *   vision_V   vision_process: the above + camera pose + percepts
+ *
+ * and the same over all four views in turn (seg_views, segcmv_views, vision_views: one
+ * iteration = the four frames, so cycles / 4 is the per-frame average and the per-pixel
+ * column is already the average). The four frames' planes (4 x 100 KB) do not fit the 256 KB
+ * L2, so there each frame's YUV comes from memory as a freshly captured frame would, while a
+ * single-view case keeps its planes in L2 from one iteration to the next.
  */
 #include "bench/bench.h"
 
-#include <string.h>
-
+#include "bench/bench_scene.h"
 #include "vision/vision.h"
 
 #define BW HAL_CAM_WIDTH
 #define BH HAL_CAM_HEIGHT
 #define BN (BW * BH)
 
-static uint8_t plane_y[BN] __attribute__((aligned(32)));
-static uint8_t plane_u[BN] __attribute__((aligned(32)));
-static uint8_t plane_v[BN] __attribute__((aligned(32)));
-static uint8_t scene[BN];
-static uint8_t file[SEG_FILE_BYTES(SEG_CLASS_COUNT)];
 static vision_t vision;
-static hal_camera_frame_t frame;
 
-/* YUV prototypes per class (unknown = a grey-brown background). */
-static const uint8_t proto[SEG_CLASS_COUNT][3] = {
-    { 90, 120, 135 }, { 100, 105, 110 }, { 220, 128, 128 }, { 150, 80, 200 }, { 150, 180, 80 },
-    { 190, 40, 150 }, { 170, 150, 190 }, { 90, 110, 190 }, { 60, 190, 115 },
-};
+typedef struct {
+    vision_t *v;
+    const hal_camera_frame_t *frame[BENCH_SCENE_VIEWS]; /* one view: frame[0] only */
+    int count;
+} bv_ctx_t;
 
-static void fill_rect(int x0, int y0, int x1, int y1, uint8_t c)
+static bv_ctx_t bv_ctx;
+
+static void *setup_view(int view)
 {
-    for (int r = y0 < 0 ? 0 : y0; r < y1 && r < BH; r++) {
-        for (int x = x0 < 0 ? 0 : x0; x < x1 && x < BW; x++) {
-            scene[r * BW + x] = c;
-        }
-    }
+    bv_ctx.v = &vision;
+    bv_ctx.frame[0] = bench_scene_setup(&vision, view);
+    bv_ctx.count = 1;
+    return &bv_ctx;
 }
 
-static void draw_scene(void)
+static void *setup_goal(void)
 {
-    memset(scene, SEG_UNKNOWN, sizeof scene);
-    fill_rect(0, 40, BW, BH, SEG_FLOOR);       /* carpet below a horizon at row 40 */
-    fill_rect(0, 34, BW, 40, SEG_WHITE);       /* the wall */
-    fill_rect(0, 95, BW, 98, SEG_WHITE);       /* a line across */
-    for (int r = 60; r < BH; r++) {            /* a slanted line */
-        int x = 20 + (r - 60) / 2;
-        fill_rect(x, r, x + 3, r + 1, SEG_WHITE);
-    }
-    for (int r = 0; r < BH; r++) {             /* the ball, radius 11 at (120, 120) */
-        for (int x = 0; x < BW; x++) {
-            int dx = x - 120, dy = r - 120;
-            if (dx * dx + dy * dy <= 121) {
-                scene[r * BW + x] = SEG_ORANGE;
-            }
-        }
-    }
-    fill_rect(140, 18, 200, 40, SEG_YELLOW);   /* goal */
-    fill_rect(30, 10, 40, 20, SEG_PINK);       /* beacon: pink over cyan over white */
-    fill_rect(30, 20, 40, 30, SEG_CYAN);
-    fill_rect(30, 30, 40, 48, SEG_WHITE);
-    fill_rect(60, 50, 95, 75, SEG_RED);        /* a robot: red patches on a dark body */
-    fill_rect(62, 60, 93, 80, SEG_UNKNOWN);
-    fill_rect(70, 52, 80, 58, SEG_RED);
+    return setup_view(BENCH_SCENE_GOAL);
 }
 
-static void *setup(void)
+static void *setup_ball(void)
 {
-    draw_scene();
-    uint32_t s = 2024u;
-    for (int i = 0; i < BN; i++) {
-        const uint8_t *p = proto[scene[i]];
-        plane_y[i] = (uint8_t)bench_rand_range(&s, p[0] - 12, p[0] + 12);
-        plane_u[i] = (uint8_t)bench_rand_range(&s, p[1] - 12, p[1] + 12);
-        plane_v[i] = (uint8_t)bench_rand_range(&s, p[2] - 12, p[2] + 12);
+    return setup_view(BENCH_SCENE_BALL);
+}
+
+static void *setup_robot(void)
+{
+    return setup_view(BENCH_SCENE_ROBOT);
+}
+
+static void *setup_wall(void)
+{
+    return setup_view(BENCH_SCENE_WALL);
+}
+
+static void *setup_all(void)
+{
+    bv_ctx.v = &vision;
+    for (int k = 0; k < BENCH_SCENE_VIEWS; k++) {
+        bv_ctx.frame[k] = bench_scene_setup(&vision, k);
     }
-    memcpy(file, "CMVT\x01\x00\x04\x06\x06\x09", 10);
-    uint8_t *cells = file + SEG_FILE_HEADER_BYTES + SEG_NAME_LEN * SEG_CLASS_COUNT;
-    for (uint32_t i = 0; i < SEG_TABLE_CELLS; i++) {
-        int y = (int)(i >> 12) * 16 + 8, u = (int)((i >> 6) & 63u) * 4 + 2, v = (int)(i & 63u) * 4 + 2;
-        int best = 1 << 30;
-        uint8_t c = SEG_UNKNOWN;
-        for (int k = 1; k < SEG_CLASS_COUNT; k++) {
-            int dy = (y - proto[k][0]) / 2, du = u - proto[k][1], dv = v - proto[k][2];
-            int d = dy * dy + du * du + dv * dv;
-            if (d < best) {
-                best = d;
-                c = (uint8_t)k;
-            }
-        }
-        cells[i] = best < 24 * 24 ? c : SEG_UNKNOWN;
-    }
-    uint32_t crc = seg_crc32(0u, file, sizeof file - 4u);
-    for (int k = 0; k < 4; k++) {
-        file[sizeof file - 4u + (size_t)k] = (uint8_t)(crc >> (8 * k));
-    }
-    vision_init(&vision, NULL);
-    vision_load_table(&vision, file, sizeof file);
-    frame.y = plane_y;
-    frame.u = plane_u;
-    frame.v = plane_v;
-    frame.width = BW;
-    frame.height = BH;
-    frame.stride = BW;
-    frame.head.tilt_bam = -2731; /* -15 deg */
-    frame.body_height_mm = 110;
-    return &vision;
+    bv_ctx.count = BENCH_SCENE_VIEWS;
+    return &bv_ctx;
 }
 
 static void run_seg(uint32_t iters, void *ctx)
 {
-    vision_t *v = ctx;
+    const bv_ctx_t *c = ctx;
+    vision_t *v = c->v;
     for (uint32_t i = 0; i < iters; i++) {
-        bench_clobber(plane_y);
-        seg_classify(&v->table, plane_y, plane_u, plane_v, BW, BH, BW, v->classes);
-        bench_sink_u32(v->classes[i % BN]);
+        for (int k = 0; k < c->count; k++) {
+            const hal_camera_frame_t *f = c->frame[k];
+            bench_clobber(f->y);
+            seg_classify(&v->table, f->y, f->u, f->v, BW, BH, BW, v->classes);
+            bench_sink_u32(v->classes[(i * 4099u + (uint32_t)k) % BN]);
+        }
     }
 }
 
 static void run_seg_cmv(uint32_t iters, void *ctx)
 {
-    vision_t *v = ctx;
+    const bv_ctx_t *c = ctx;
+    vision_t *v = c->v;
     for (uint32_t i = 0; i < iters; i++) {
-        bench_clobber(plane_y);
-        seg_classify(&v->table, plane_y, plane_u, plane_v, BW, BH, BW, v->classes);
-        cmv_update(&v->cmv, v->classes, BW, BH);
-        bench_sink_u32((uint32_t)v->cmv.region_count);
+        for (int k = 0; k < c->count; k++) {
+            const hal_camera_frame_t *f = c->frame[k];
+            bench_clobber(f->y);
+            seg_classify(&v->table, f->y, f->u, f->v, BW, BH, BW, v->classes);
+            cmv_update(&v->cmv, v->classes, BW, BH);
+            bench_sink_u32((uint32_t)v->cmv.region_count);
+        }
     }
 }
 
 static void run_vision(uint32_t iters, void *ctx)
 {
-    vision_t *v = ctx;
+    const bv_ctx_t *c = ctx;
+    vision_t *v = c->v;
     vision_out_t out;
     for (uint32_t i = 0; i < iters; i++) {
-        bench_clobber(plane_y);
-        vision_process(v, &frame, &out);
-        bench_sink_i32(out.objects.percepts[OBJ_BALL].distance_mm);
+        for (int k = 0; k < c->count; k++) {
+            bench_clobber(c->frame[k]->y);
+            vision_process(v, c->frame[k], &out);
+            bench_sink_i32(out.objects.percepts[OBJ_BALL].distance_mm);
+            bench_sink_i32(out.objects.percepts[OBJ_GOAL_YELLOW].bearing_bam);
+        }
     }
 }
 
+#define BV_VIEW_CASES(V)                                                                        \
+    { "seg_" #V, "frame", run_seg, .iters = 4, .per = BN, .setup = setup_##V,                   \
+      .per_unit = "pixel", .rate_hz = 30 },                                                     \
+    { "segcmv_" #V, "frame", run_seg_cmv, .iters = 4, .per = BN, .setup = setup_##V,            \
+      .per_unit = "pixel", .rate_hz = 30 },                                                     \
+    { "vision_" #V, "frame", run_vision, .iters = 4, .per = BN, .setup = setup_##V,             \
+      .per_unit = "pixel", .rate_hz = 30 }
+
 const bench_case_t bench_cases[] = {
-    { "seg_frame", "frame", run_seg, .iters = 4, .per = BN, .setup = setup, .per_unit = "pixel",
-      .rate_hz = 30 },
-    { "seg_cmv_frame", "frame", run_seg_cmv, .iters = 4, .per = BN, .setup = setup,
-      .per_unit = "pixel", .rate_hz = 30 },
-    { "vision_frame", "frame", run_vision, .iters = 4, .per = BN, .setup = setup,
-      .per_unit = "pixel", .rate_hz = 30 },
+    BV_VIEW_CASES(goal),
+    BV_VIEW_CASES(ball),
+    BV_VIEW_CASES(robot),
+    BV_VIEW_CASES(wall),
+    { "seg_views", "4frames", run_seg, .iters = 2, .per = 4 * BN, .setup = setup_all,
+      .per_unit = "pixel" },
+    { "segcmv_views", "4frames", run_seg_cmv, .iters = 2, .per = 4 * BN, .setup = setup_all,
+      .per_unit = "pixel" },
+    { "vision_views", "4frames", run_vision, .iters = 2, .per = 4 * BN, .setup = setup_all,
+      .per_unit = "pixel" },
 };
 const size_t bench_case_count = sizeof bench_cases / sizeof bench_cases[0];

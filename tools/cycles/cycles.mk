@@ -25,11 +25,24 @@ CYCLES_DIR    := $(BUILD)/cycles
 CYCLES_PLUGIN := $(CYCLES_DIR)/cycle_plugin.so
 CYCLES_BDIR   := $(BUILD)/bench
 
-# Bench programs: every tests/bench/bench_<name>.c except the driver; absent ones are not built.
-CYCLES_BENCH_SRCS  := $(filter-out tests/bench/bench_main.c,$(wildcard tests/bench/bench_*.c))
+# Bench programs: every tests/bench/bench_<name>.c except the driver and the shared helpers
+# (CYCLES_BENCH_HELPERS: linked into benches through BENCH_EXTRA_SRC_<name>, below).
+CYCLES_BENCH_HELPERS := tests/bench/bench_main.c tests/bench/bench_scene.c
+CYCLES_BENCH_SRCS  := $(filter-out $(CYCLES_BENCH_HELPERS),$(wildcard tests/bench/bench_*.c))
 CYCLES_BENCH_NAMES := $(patsubst tests/bench/bench_%.c,%,$(CYCLES_BENCH_SRCS))
 CYCLES_BENCH_BINS  := $(CYCLES_BENCH_NAMES:%=$(CYCLES_BDIR)/bench_%)
 CYCLES_BENCH_OBJS  := $(CYCLES_BENCH_NAMES:%=$(CYCLES_BDIR)/bench_%.o)
+
+# Extra sources per bench: BENCH_EXTRA_SRC_<name> lists hosted setup code linked into
+# bench_<name> (compiled with the ERS7 flags minus -ffreestanding, plus -I. and libm: doubles are
+# allowed there, it must never run inside a measured loop). BENCH_EXTRA_DEP_<name>: files the
+# extra objects read at build time. Define them here (the rules are made at this point).
+BENCH_EXTRA_SRC_vision := tests/bench/bench_scene.c host_sim/render.c host_sim/camchain.c
+BENCH_EXTRA_DEP_vision := data/tables/default.cmvt
+CYCLES_EXTRA_SRCS  := $(sort $(foreach n,$(CYCLES_BENCH_NAMES),$(BENCH_EXTRA_SRC_$(n))))
+CYCLES_EXTRA_OBJ    = $(patsubst %.c,$(CYCLES_BDIR)/extra/%.o,$(1))
+CYCLES_EXTRA_OBJS  := $(call CYCLES_EXTRA_OBJ,$(CYCLES_EXTRA_SRCS))
+CYCLES_EXTRA_CFLAGS = $(filter-out -ffreestanding,$(ERS7_CFLAGS)) -I. -MMD -MP
 
 # Bench cases: exactly the firmware's flags. The driver (printf, strcmp) is hosted.
 CYCLES_BENCH_CFLAGS = $(ERS7_CFLAGS) -MMD -MP
@@ -50,12 +63,22 @@ $(CYCLES_BENCH_OBJS): $(CYCLES_BDIR)/bench_%.o: tests/bench/bench_%.c tests/benc
 	@mkdir -p $(@D)
 	$(ERS7_CC) $(CYCLES_BENCH_CFLAGS) -c -o $@ $<
 
-$(CYCLES_BENCH_BINS): $(CYCLES_BDIR)/bench_%: $(CYCLES_BDIR)/bench_%.o \
-                      $(CYCLES_BDIR)/bench_main.o $(BUILD)/ers7/libfirmware.a
-	$(ERS7_CC) $(CYCLES_LDFLAGS) -o $@ $(CYCLES_BDIR)/bench_$*.o $(CYCLES_BDIR)/bench_main.o \
-	    $(BUILD)/ers7/libfirmware.a
+$(CYCLES_EXTRA_OBJS): $(CYCLES_BDIR)/extra/%.o: %.c | $(GEN_HDR)
+	@mkdir -p $(@D)
+	$(ERS7_CC) $(CYCLES_EXTRA_CFLAGS) -c -o $@ $<
 
--include $(CYCLES_BENCH_OBJS:.o=.d) $(CYCLES_BDIR)/bench_main.d
+# Per bench: its extra objects (and their build-time inputs) and -lm when it has any.
+define CYCLES_BENCH_RULE
+$(CYCLES_BDIR)/bench_$(1): $(CYCLES_BDIR)/bench_$(1).o $(CYCLES_BDIR)/bench_main.o \
+                           $(call CYCLES_EXTRA_OBJ,$(BENCH_EXTRA_SRC_$(1))) $(BUILD)/ers7/libfirmware.a
+	$(ERS7_CC) $(CYCLES_LDFLAGS) -o $$@ $(CYCLES_BDIR)/bench_$(1).o $(CYCLES_BDIR)/bench_main.o \
+	    $(call CYCLES_EXTRA_OBJ,$(BENCH_EXTRA_SRC_$(1))) $(BUILD)/ers7/libfirmware.a \
+	    $(if $(BENCH_EXTRA_SRC_$(1)),-lm)
+$(if $(BENCH_EXTRA_SRC_$(1)),$(call CYCLES_EXTRA_OBJ,$(BENCH_EXTRA_SRC_$(1))): $(BENCH_EXTRA_DEP_$(1)))
+endef
+$(foreach n,$(CYCLES_BENCH_NAMES),$(eval $(call CYCLES_BENCH_RULE,$(n))))
+
+-include $(CYCLES_BENCH_OBJS:.o=.d) $(CYCLES_BDIR)/bench_main.d $(CYCLES_EXTRA_OBJS:.o=.d)
 
 .PHONY: cycles cycles-build test-cycles
 cycles-build: $(CYCLES_PLUGIN) $(CYCLES_BENCH_BINS)
