@@ -38,6 +38,8 @@ CYCLES_BENCH_OBJS  := $(CYCLES_BENCH_NAMES:%=$(CYCLES_BDIR)/bench_%.o)
 # allowed there, it must never run inside a measured loop). BENCH_EXTRA_DEP_<name>: files the
 # extra objects read at build time. Define them here (the rules are made at this point).
 BENCH_EXTRA_SRC_vision := tests/bench/bench_scene.c host_sim/render.c host_sim/camchain.c
+BENCH_EXTRA_SRC_radial := $(BENCH_EXTRA_SRC_vision)
+BENCH_EXTRA_DEP_radial := data/tables/default.cmvt
 BENCH_EXTRA_DEP_vision := data/tables/default.cmvt
 CYCLES_EXTRA_SRCS  := $(sort $(foreach n,$(CYCLES_BENCH_NAMES),$(BENCH_EXTRA_SRC_$(n))))
 CYCLES_EXTRA_OBJ    = $(patsubst %.c,$(CYCLES_BDIR)/extra/%.o,$(1))
