@@ -150,16 +150,35 @@ static void draw_field(cairo_t *cr, const sim_t *s, const view_t *v)
         cairo_arc(cr, px, py, b->radius_mm * v->scale, 0, 2 * PI);
         cairo_fill(cr);
     }
-    /* Robots: body in team colour, heading line, belief (odometry) as a dashed outline. */
+    /* Robots: body in team colour and its heading line; what it believes: localisation's pose
+     * as a dashed outline in the team colour with its 1-sigma position circle, and the dead
+     * reckoning of its own commands as a thin dotted grey outline. */
     for (int i = 0; i < s->p.robot_count; i++) {
         const sim_robot_t *r = &s->robots[i];
         phys_pose_t pp;
         sim_robot_pose(s, i, &pp);
-        const double dash[1] = {4};
-        cairo_set_dash(cr, dash, 1, 0);
-        cairo_set_line_width(cr, 1.5);
-        cairo_set_source_rgb(cr, 1, 1, 1);
+        const double dot[1] = {2};
+        cairo_set_dash(cr, dot, 1, 0);
+        cairo_set_line_width(cr, 1.0);
+        cairo_set_source_rgb(cr, 0.75, 0.75, 0.75);
         robot_outline(cr, v, r->odo[0], r->odo[1], r->odo[2], &s->p.body);
+        cairo_stroke(cr);
+        const loc_estimate_t *est = &r->fw.pose;
+        const double lx = est->pose.x_mm, ly = est->pose.y_mm;
+        const double bh = est->pose.heading_bam * (2 * PI / 65536.0);
+        const double dash[1] = {5};
+        cairo_set_dash(cr, dash, 1, 0);
+        cairo_set_line_width(cr, 1.8);
+        if (r->team) {
+            cairo_set_source_rgb(cr, 0.55, 0.65, 1.0);
+        } else {
+            cairo_set_source_rgb(cr, 1.0, 0.55, 0.55);
+        }
+        robot_outline(cr, v, lx, ly, bh, &s->p.body);
+        cairo_stroke(cr);
+        double sx, sy;
+        to_px(v, lx, ly, &sx, &sy);
+        cairo_arc(cr, sx, sy, est->sigma_pos_mm * v->scale, 0, 2 * PI);
         cairo_stroke(cr);
         cairo_set_dash(cr, NULL, 0, 0);
         robot_outline(cr, v, pp.x_mm, pp.y_mm, pp.heading_rad, &s->p.body);
