@@ -167,7 +167,7 @@ static bool c45_parse_i32(const char *s, int32_t *v)
     return true;
 }
 
-bool c45_read(c45_data_t *d, FILE *f)
+static bool c45_read_rows(c45_data_t *d, FILE *f)
 {
     memset(d, 0, sizeof *d);
     char line[4096];
@@ -244,6 +244,9 @@ bool c45_read(c45_data_t *d, FILE *f)
             continue;
         }
         size_t nf = c45_split(line, fields, C45_MAX_FEAT + 4);
+        if (!have_header && arff) {
+            return false; /* an ARFF file has no CSV header line before @data */
+        }
         if (!have_header) { /* CSV header */
             for (size_t i = 0; i < nf; i++) {
                 if (strcmp(fields[i], "label") == 0) {
@@ -261,13 +264,16 @@ bool c45_read(c45_data_t *d, FILE *f)
             have_header = true;
             continue;
         }
-        if ((arff && !in_data) || nf != n_cols || label_col < 0) {
+        if ((arff && !in_data) || nf != n_cols || label_col < 0 || (size_t)label_col >= nf ||
+            (seg_col >= 0 && (size_t)seg_col >= nf)) {
             c45_data_free(d);
             return false;
         }
         int32_t x[C45_MAX_FEAT], seg = -1;
         for (size_t j = 0; j < d->n_feat; j++) {
-            if (!c45_parse_i32(fields[feat_col[j]], &x[j])) {
+            /* A file that mixes a CSV header with ARFF declarations can name columns the row
+             * does not have (found by tests/fuzz/fuzz_files.c): refuse it. */
+            if ((size_t)feat_col[j] >= nf || !c45_parse_i32(fields[feat_col[j]], &x[j])) {
                 c45_data_free(d);
                 return false;
             }
@@ -283,6 +289,16 @@ bool c45_read(c45_data_t *d, FILE *f)
         }
     }
     return have_header && label_col >= 0 && d->n_feat > 0;
+}
+
+/* A malformed file frees what was read so far (found by tests/fuzz/fuzz_files.c). */
+bool c45_read(c45_data_t *d, FILE *f)
+{
+    if (!c45_read_rows(d, f)) {
+        c45_data_free(d);
+        return false;
+    }
+    return true;
 }
 
 /* ---------------------------------------------------------------- growing */
