@@ -302,14 +302,18 @@ static void test_csv_arff_roundtrip(void **state)
         "f0,label,segment\nx,a,0\n",         /* not an integer */
         "# classes: a\nf0,label,segment\n1,z,0\n", /* undeclared class */
         "f0,segment\n1,0\n",                 /* no label column */
+        /* rows read before a bad declaration must be freed (valgrind / ASan see a leak): */
+        "f0,label,segment\n1,a,0\n2,a,0\n@attribute c {a\n",
+        /* ARFF declarations, then a CSV header naming fewer columns than declared: the rows
+         * would be read at columns they do not have (found by tests/fuzz/fuzz_files.c) */
+        "@attribute x numeric\n@attribute y numeric\nlabel\n@data\n1\n",
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         FILE *f = tmpfile();
         fputs(bad[i], f);
         rewind(f);
         c45_data_t e;
-        assert_false(c45_read(&e, f));
-        c45_data_free(&e);
+        assert_false(c45_read(&e, f)); /* and it has freed what it read: no free here */
         fclose(f);
     }
 }
