@@ -14,6 +14,13 @@ SIM_PKGS := box2d lcm cairo yaml-0.1
 SIM_PKG_CFLAGS = $(patsubst -I%,-isystem %,$(shell pkg-config --cflags $(SIM_PKGS) 2>/dev/null))
 SIM_PKG_LIBS = $(shell pkg-config --libs $(SIM_PKGS) 2>/dev/null)
 SIM_CFLAGS = $(HOST_CFLAGS) -Ihost_sim -isystem $(SIM_GEN) $(SIM_PKG_CFLAGS)
+# SDL2 (the optional --view window, host_sim/view.c) only when pkg-config finds it: a
+# machine without it still builds the simulator, and --view then says so and runs headless.
+SIM_SDL_OK := $(shell pkg-config --exists sdl2 2>/dev/null && echo 1)
+ifeq ($(SIM_SDL_OK),1)
+SIM_SDL_CFLAGS := -DSIM_HAVE_SDL2 $(patsubst -I%,-isystem %,$(shell pkg-config --cflags sdl2))
+SIM_SDL_LIBS := $(shell pkg-config --libs sdl2)
+endif
 SIM_CXXFLAGS = -std=c++17 -Wall -Wextra -Werror -O2 -g -Ihost_sim $(SIM_PKG_CFLAGS)
 
 SIM_C_SRC := $(filter-out host_sim/main.c,$(sort $(wildcard host_sim/*.c)))
@@ -59,6 +66,8 @@ $(SIM_LIB): $(SIM_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
+$(BUILD)/host/obj/host_sim/view.o: SIM_CFLAGS += $(SIM_SDL_CFLAGS)
+$(SIM_BIN): SIM_LINK += $(SIM_SDL_LIBS)
 $(SIM_BIN): $(BUILD)/host/obj/host_sim/main.o $(SIM_LIB) $(BUILD)/host/libaccel.a $(HOST_FW_LIB) $(HOST_HAL_LIB)
 	@mkdir -p $(@D)
 	$(HOST_CC) $(HOST_CFLAGS) $< $(SIM_LINK) -o $@

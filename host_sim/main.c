@@ -14,6 +14,7 @@
 #include "scenario.h"
 #include "sim.h"
 #include "telem.h"
+#include "view.h"
 
 static const char usage[] =
     "usage: cmpack-sim [options]\n"
@@ -26,7 +27,12 @@ static const char usage[] =
     "  --duration S      game time in seconds (overrides the scenario's)\n"
     "  --out DIR         write summary.txt, PNG sheets (scenario output.picture_every_s)\n"
     "                    and training pairs (output.train_every_s) under DIR\n"
-    "  --view            live window (not built: needs SDL2; runs headless)\n"
+    "  --view            live window (SDL2) of the field and every camera | segmentation,\n"
+    "                    redrawn 15 times a second; paces the game at real time (+/- in the\n"
+    "                    window: 1/8 .. 64 x, then max); space pause, 1-8 a robot's camera\n"
+    "                    large, 0 back, q/Escape quit. No display: one line, runs headless.\n"
+    "                    The run is the same with or without the window.\n"
+    "  --fast            with --view: start at full speed instead of real time\n"
     "  --lcm-url URL     LCM provider, e.g. udpm://239.255.76.67:7667?ttl=0 (default memq://)\n"
     "  --log FILE        record the run as an LCM log (replay with lcm-logplayer)\n"
     "  --realtime        run no faster than real time\n"
@@ -84,7 +90,7 @@ int main(int argc, char **argv)
     double duration = -1;
     const char *table_path = "data/tables/default.cmvt";
     const char *gait_path = NULL;
-    int realtime = 0, quiet = 0, no_render = 0;
+    int realtime = 0, quiet = 0, no_render = 0, want_view = 0, fast = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
@@ -117,7 +123,9 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "--log") == 0 && need_arg(i, argc, a)) {
             log_path = argv[++i];
         } else if (strcmp(a, "--view") == 0) {
-            fprintf(stderr, "cmpack-sim: --view: this build has no SDL2 window; running headless\n");
+            want_view = 1;
+        } else if (strcmp(a, "--fast") == 0) {
+            fast = 1;
         } else if (strcmp(a, "--realtime") == 0) {
             realtime = 1;
         } else if (strcmp(a, "--quiet") == 0) {
@@ -197,6 +205,19 @@ int main(int argc, char **argv)
         telem_close(s.telem);
         return 2;
     }
+    view_t *view = NULL;
+    if (want_view) {
+        /* The window paces the game itself (its speed keys), so --realtime is not needed. */
+        view_params_t vp;
+        view_default_params(&vp);
+        vp.speed = fast ? 0.0 : 1.0;
+        view = view_open(&vp, err, sizeof err);
+        if (view == NULL) {
+            fprintf(stderr, "cmpack-sim: %s\n", err);
+        } else {
+            realtime = 0;
+        }
+    }
     const int64_t end_us = (int64_t)(p.duration_s * 1e6);
     const int64_t pic_us = (int64_t)(so.picture_every_s * 1e6), train_us = (int64_t)(so.train_every_s * 1e6);
     int64_t next_pic = 0, next_train = 0;
@@ -222,6 +243,9 @@ int main(int argc, char **argv)
                 trains += draw_write_training(&s, i, path) == 0;
             }
         }
+        if (view != NULL && view_frame(view, &s)) {
+            break; /* the user closed the window: summary of the game so far */
+        }
         if (realtime && s.t_us % 10000 == 0) {
             const double ahead = (double)s.t_us * 1e-6 - (now_s() - t0);
             if (ahead > 0) {
@@ -237,6 +261,7 @@ int main(int argc, char **argv)
         }
     }
     const double wall = now_s() - t0;
+    view_close(view);
     if (!quiet) {
         fprintf(stderr, "\n");
     }

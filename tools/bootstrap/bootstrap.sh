@@ -8,7 +8,7 @@ top=$(cd "$here/../.." && pwd)
 
 pkgs_host="gcc g++ make pkg-config valgrind libcmocka-dev"
 pkgs_cross="gcc-mipsel-linux-gnu binutils-mipsel-linux-gnu libc6-dev-mipsel-cross qemu-user"
-pkgs_sim="libbox2d-dev liblcm-dev liblcm-bin libglib2.0-dev libcairo2-dev libyaml-dev iproute2 util-linux python3"
+pkgs_sim="libbox2d-dev liblcm-dev liblcm-bin libglib2.0-dev libcairo2-dev libyaml-dev libsdl2-dev iproute2 util-linux python3"
 pkgs_fuzz="clang libclang-rt-14-dev"
 
 want=""
