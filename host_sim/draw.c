@@ -266,20 +266,79 @@ int draw_sheet_png(const sim_t *s, const char *path)
     return draw_sheet_png_ex(s, path, DRAW_CLASSES_FIRMWARE);
 }
 
-int draw_sheet_png_ex(const sim_t *s, const char *path, draw_classes_t which)
+/* Sheet layout: 4 panels a row (camera + n_cls class images), under the top-down field. */
+typedef struct {
+    int n_cls, cols, panel_w, panel_h, width, height, fh;
+    double scale;
+} sheet_layout_t;
+
+static void sheet_layout(const sim_t *s, draw_classes_t which, sheet_layout_t *l)
 {
     const field_t *f = s->p.field;
+    l->n_cls = which == DRAW_CLASSES_BOTH ? 2 : 1;
+    l->cols = 4;
+    l->panel_w = (1 + l->n_cls) * RENDER_W + 8;
+    l->panel_h = RENDER_H + 24;
+    l->width = l->cols * l->panel_w;
+    const double field_w = f->length_mm + 2.0 * 400, field_h = f->width_mm + 2.0 * 300;
+    l->scale = l->width / field_w;
+    l->fh = (int)(field_h * l->scale);
+    const int rows = s->images != NULL ? (s->p.robot_count + l->cols - 1) / l->cols : 0;
+    l->height = l->fh + rows * l->panel_h;
+}
+
+int draw_sheet_size(const sim_t *s, draw_classes_t which, int *w, int *h)
+{
+    sheet_layout_t l;
+    sheet_layout(s, which, &l);
+    *w = l.width;
+    *h = l.height;
+    return 0;
+}
+
+int draw_sheet_panel(const sim_t *s, draw_classes_t which, int i, int *x, int *y, int *w, int *h)
+{
+    sheet_layout_t l;
+    sheet_layout(s, which, &l);
+    if (s->images == NULL || i < 0 || i >= s->p.robot_count) {
+        return -1;
+    }
+    *x = (i % l.cols) * l.panel_w;
+    *y = l.fh + (i / l.cols) * l.panel_h;
+    *w = l.panel_w - 8;
+    *h = l.panel_h;
+    return 0;
+}
+
+int draw_sheet_png_ex(const sim_t *s, const char *path, draw_classes_t which)
+{
+    sheet_layout_t l;
+    sheet_layout(s, which, &l);
+    cairo_surface_t *surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, l.width, l.height);
+    cairo_surface_flush(surf);
+    int rc = draw_sheet_into(s, which, cairo_image_surface_get_data(surf), l.width, l.height,
+                             cairo_image_surface_get_stride(surf));
+    cairo_surface_mark_dirty(surf);
+    if (rc == 0) {
+        rc = cairo_surface_write_to_png(surf, path) == CAIRO_STATUS_SUCCESS ? 0 : -1;
+    }
+    cairo_surface_destroy(surf);
+    return rc;
+}
+
+int draw_sheet_into(const sim_t *s, draw_classes_t which, unsigned char *xrgb, int w, int h, int stride)
+{
+    sheet_layout_t l;
+    sheet_layout(s, which, &l);
+    if (xrgb == NULL || w != l.width || h != l.height || stride < 4 * w || stride % 4 != 0) {
+        return -1;
+    }
     palette_t pal;
     palette_load("data/colors.txt", &pal);
-    const int n_cls = which == DRAW_CLASSES_BOTH ? 2 : 1;
-    const int cols = 4, panel_w = (1 + n_cls) * RENDER_W + 8, panel_h = RENDER_H + 24;
-    const int width = cols * panel_w;
-    const double field_w = f->length_mm + 2.0 * 400, field_h = f->width_mm + 2.0 * 300;
-    const double scale = width / field_w;
-    const int fh = (int)(field_h * scale);
-    const int rows = s->images != NULL ? (s->p.robot_count + cols - 1) / cols : 0;
-    const int height = fh + rows * panel_h;
-    cairo_surface_t *surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
+    const int cols = l.cols, panel_w = l.panel_w, panel_h = l.panel_h;
+    const int width = l.width, fh = l.fh;
+    const double scale = l.scale;
+    cairo_surface_t *surf = cairo_image_surface_create_for_data(xrgb, CAIRO_FORMAT_RGB24, w, h, stride);
     cairo_t *cr = cairo_create(surf);
     cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
     cairo_paint(cr);
@@ -313,7 +372,8 @@ int draw_sheet_png_ex(const sim_t *s, const char *path, draw_classes_t which)
         draw_camera(cr, &pal, im, cls, n, (i % cols) * panel_w, fh + (i / cols) * panel_h, title);
     }
     cairo_destroy(cr);
-    const cairo_status_t st = cairo_surface_write_to_png(surf, path);
+    cairo_surface_flush(surf);
+    const cairo_status_t st = cairo_surface_status(surf);
     cairo_surface_destroy(surf);
     return st == CAIRO_STATUS_SUCCESS ? 0 : -1;
 }

@@ -22,6 +22,15 @@ typedef enum {
 int draw_sheet_png(const sim_t *s, const char *path);
 int draw_sheet_png_ex(const sim_t *s, const char *path, draw_classes_t which);
 
+/* The same sheet into caller-owned pixels (the live window, view.h, draws it into its texture
+ * without a PNG): draw_sheet_size gives its size; draw_sheet_into paints it into w x h 32-bit
+ * native-endian 0x00RRGGBB words (cairo RGB24), stride bytes a row (a multiple of 4, at least
+ * 4 w). Both return 0, or -1 (bad size or stride, cairo failure). */
+int draw_sheet_size(const sim_t *s, draw_classes_t which, int *w, int *h);
+int draw_sheet_into(const sim_t *s, draw_classes_t which, unsigned char *xrgb, int w, int h, int stride);
+/* Where robot i's camera | class-image panel lies on that sheet (pixels); -1 when none. */
+int draw_sheet_panel(const sim_t *s, draw_classes_t which, int i, int *x, int *y, int *w, int *h);
+
 /* Robot i's segmented image as its firmware sees it: seg_classify with its loaded table over
  * its last camera image into out (RENDER_PIXELS bytes, 4-byte aligned). 0, or -1 when there
  * is no image or no table. */

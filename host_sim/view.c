@@ -40,7 +40,6 @@ void view_close(view_t *v)
 #include <SDL.h>
 #include <cairo.h>
 #include <time.h>
-#include <unistd.h>
 
 #include "draw.h"
 
@@ -54,13 +53,12 @@ struct view {
     SDL_Renderer *ren;
     SDL_Texture *tex;
     int tex_w, tex_h;
-    char sheet_path[64]; /* the sheet goes through a private temporary PNG (draw.h writes files) */
     double speed;        /* 0: unlimited */
     int paused, quit, follow; /* follow: robot index shown large, -1 none */
     double wall_anchor;  /* pacing: game time game_anchor_us is due at wall time wall_anchor */
     int64_t game_anchor_us;
     double next_draw, draw_cost_s;
-    double png_s, upload_s; /* wall time of the last draw: sheet through PNG, texture + present */
+    double sheet_s, upload_s; /* wall time of the last draw: the sheet, texture + present */
     double sum_draw_s;
     long frames;
     int robot_count, have_cams;
@@ -96,16 +94,6 @@ view_t *view_open(const view_params_t *p, char *err, size_t err_len)
     }
     v->speed = p->speed > 0 ? p->speed : 0.0;
     v->follow = -1;
-    const char *dir = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
-    snprintf(v->sheet_path, sizeof v->sheet_path, "%s/cmpack-view-XXXXXX", dir);
-    const int fd = mkstemp(v->sheet_path);
-    if (fd < 0) {
-        snprintf(err, err_len, "--view: cannot create a temporary file in %s; running headless", dir);
-        free(v);
-        SDL_Quit();
-        return NULL;
-    }
-    close(fd);
     /* Smooth scaling: the sheet is shrunk to the window, thin lines must not vanish. */
     SDL_SetHint(SDL_HINT_RENDER_SCALE_QUALITY, "1");
     v->win = SDL_CreateWindow("cmpack-sim", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, 1200, 900,
@@ -134,9 +122,6 @@ void view_close(view_t *v)
     }
     if (v->win != NULL) {
         SDL_DestroyWindow(v->win);
-    }
-    if (v->sheet_path[0] != '\0') {
-        unlink(v->sheet_path);
     }
     free(v);
     SDL_Quit();
@@ -167,13 +152,11 @@ static void size_window(view_t *v, int w, int h)
 
 /* The sheet layout of draw.c (4 panels a row, each (camera + one class image) + 8 wide and
  * RENDER_H + 24 high, under the field): where robot i's panel is in a w x h sheet. */
-static SDL_Rect panel_rect(const view_t *v, int i, int w, int h)
+/* Robot i's camera | segmentation panel on the sheet, from draw.c's own layout. */
+static SDL_Rect panel_rect(const sim_t *s, int i)
 {
-    const int cols = 4, pw = 2 * RENDER_W + 8, ph = RENDER_H + 24;
-    const int rows = (v->robot_count + cols - 1) / cols;
-    const int fh = h - rows * ph;
-    SDL_Rect r = {(i % cols) * pw, fh + (i / cols) * ph, pw - 8, ph};
-    (void)w;
+    SDL_Rect r = {0, 0, 0, 0};
+    (void)draw_sheet_panel(s, DRAW_CLASSES_FIRMWARE, i, &r.x, &r.y, &r.w, &r.h);
     return r;
 }
 
@@ -220,7 +203,6 @@ static int ensure_texture(view_t *v, int w, int h)
     return v->tex != NULL ? 0 : -1;
 }
 
-#ifdef DRAW_HAVE_SHEET_INTO
 /* The sheet painted straight into the locked texture. */
 static int sheet_to_texture(view_t *v, const sim_t *s, int *w, int *h)
 {
@@ -234,29 +216,6 @@ static int sheet_to_texture(view_t *v, const sim_t *s, int *w, int *h)
     SDL_UnlockTexture(v->tex);
     return rc;
 }
-#else
-/* draw.h only writes PNG files: the sheet goes through a private temporary PNG (slow: most of
- * the time is zlib; see the draw_sheet_into proposal in the simulator-UI report). */
-static int sheet_to_texture(view_t *v, const sim_t *s, int *w, int *h)
-{
-    if (draw_sheet_png(s, v->sheet_path) != 0) {
-        return -1;
-    }
-    cairo_surface_t *img = cairo_image_surface_create_from_png(v->sheet_path);
-    int rc = -1;
-    if (cairo_surface_status(img) == CAIRO_STATUS_SUCCESS) {
-        *w = cairo_image_surface_get_width(img);
-        *h = cairo_image_surface_get_height(img);
-        cairo_surface_flush(img);
-        if (ensure_texture(v, *w, *h) == 0) {
-            rc = SDL_UpdateTexture(v->tex, NULL, cairo_image_surface_get_data(img),
-                                   cairo_image_surface_get_stride(img)) == 0 ? 0 : -1;
-        }
-    }
-    cairo_surface_destroy(img);
-    return rc;
-}
-#endif
 
 static void draw(view_t *v, const sim_t *s)
 {
@@ -276,8 +235,8 @@ static void draw(view_t *v, const sim_t *s)
         SDL_Rect dst;
         if (v->follow >= 0 && v->follow < v->robot_count && v->have_cams) {
             /* Robot's camera | segmentation across the top 60 %, the field below it. */
-            const SDL_Rect src = panel_rect(v, v->follow, w, h);
-            const SDL_Rect field = {0, 0, w, panel_rect(v, 0, w, h).y};
+            const SDL_Rect src = panel_rect(s, v->follow);
+            const SDL_Rect field = {0, 0, w, panel_rect(s, 0).y};
             fit(src.w, src.h, 0, 0, ww, wh * 6 / 10, &dst);
             SDL_RenderCopy(v->ren, v->tex, &src, &dst);
             fit(field.w, field.h, 0, wh * 6 / 10, ww, wh - wh * 6 / 10, &dst);
@@ -290,12 +249,12 @@ static void draw(view_t *v, const sim_t *s)
     SDL_RenderPresent(v->ren);
     set_title(v, s);
     v->draw_cost_s = now_s() - t0;
-    v->png_s = t1 - t0;
-    v->upload_s = v->draw_cost_s - v->png_s;
+    v->sheet_s = t1 - t0;
+    v->upload_s = v->draw_cost_s - v->sheet_s;
     v->sum_draw_s += v->draw_cost_s;
     v->frames++;
     if (getenv("CMPACK_VIEW_STATS") != NULL) {
-        fprintf(stderr, "view: frame %ld: sheet %.1f ms, texture + present %.1f ms\n", v->frames, 1e3 * v->png_s,
+        fprintf(stderr, "view: frame %ld: sheet %.1f ms, texture + present %.1f ms\n", v->frames, 1e3 * v->sheet_s,
                 1e3 * v->upload_s);
     }
 }
