@@ -892,3 +892,24 @@ void render_frame(const render_t *r, const render_scene_t *s, int self, const si
         }
     }
 }
+
+static int32_t render_rad_to_bam(double rad)
+{
+    return (int32_t)lround(rad * (180.0 / 3.14159265358979323846) * 65536.0 / 360.0);
+}
+
+void render_hal_frame(const render_image_t *img, const simcam_body_t *b, hal_camera_frame_t *f)
+{
+    memset(f, 0, sizeof *f);
+    f->y = img->y;
+    f->u = img->u;
+    f->v = img->v;
+    f->width = RENDER_W;
+    f->height = RENDER_H;
+    f->stride = RENDER_W;
+    f->head.tilt_bam = render_rad_to_bam(b->tilt_rad);
+    f->head.pan_bam = render_rad_to_bam(b->pan_rad);
+    f->head.nod_bam = render_rad_to_bam(b->nod_rad);
+    f->body_height_mm = (int32_t)lround(b->body_h_mm);
+    f->body_pitch_bam = render_rad_to_bam(b->pitch_rad);
+}

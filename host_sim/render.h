@@ -26,6 +26,7 @@
 #include <stdint.h>
 
 #include "camchain.h"
+#include "hal.h"
 #include "field/field.h"
 
 #define RENDER_W 208
@@ -128,6 +129,12 @@ int render_init(render_t *r, const field_t *field, const render_params_t *params
  * motion blur. noise_seed makes the noise reproducible. */
 void render_frame(const render_t *r, const render_scene_t *s, int self, const simcam_pose_t *cam,
                   const double head_rate_rad_s[2], uint64_t noise_seed, render_image_t *out);
+
+/* The frame the robot's firmware gets for a rendered image: img's planes (208 x 160, stride 208)
+ * with the head angles and body posture of b, as hal.h carries them (binary angles rounded
+ * from degrees, the body height rounded to mm). frame_index and t_us are the caller's. The
+ * one place the simulator, its checks, tests and benchmarks turn a picture into a frame. */
+void render_hal_frame(const render_image_t *img, const simcam_body_t *b, hal_camera_frame_t *f);
 
 /* The material and colour classes as the renderer sees them (shared with tests and pictures). */
 uint8_t render_mat_class(render_mat_t m);

@@ -504,7 +504,7 @@ static void cameras(sim_t *s)
     for (int i = 0; i < s->p.robot_count; i++) {
         sim_robot_t *r = &s->robots[i];
         hal_camera_frame_t f;
-        memset(&f, 0, sizeof f);
+        memset(&f, 0, sizeof f); /* no planes without rendering: the robot skips the frame */
         if (s->render != NULL) {
             simcam_body_t b;
             cam_body_of(s, i, &b);
@@ -517,20 +517,10 @@ static void cameras(sim_t *s)
             render_frame(s->render, &s->scene, i, &cp, rate,
                          s->p.seed * 1000003u + (uint64_t)i * 7919u + r->frame_index, &s->images[i]);
             s->render_s += wall_s() - t0;
-            f.y = s->images[i].y;
-            f.u = s->images[i].u;
-            f.v = s->images[i].v;
+            render_hal_frame(&s->images[i], &b, &f);
         }
-        f.width = RENDER_W;
-        f.height = RENDER_H;
-        f.stride = RENDER_W;
         f.frame_index = r->frame_index++;
         f.t_us = s->t_us;
-        f.head.tilt_bam = sim_deg_to_bam(r->head[0] / DEG);
-        f.head.pan_bam = sim_deg_to_bam(r->head[1] / DEG);
-        f.head.nod_bam = sim_deg_to_bam(r->head[2] / DEG);
-        f.body_height_mm = (int32_t)lround(s->p.walk.body_h_mm); /* body centre (vision/cam.h) */
-        f.body_pitch_bam = sim_deg_to_bam(s->p.walk.pitch_deg);
         hal_host_set_time(&r->hal, s->t_us);
         hal_commands_t out;
         hal_commands_clear(&out);

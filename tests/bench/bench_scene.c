@@ -75,11 +75,6 @@ static bs_frame_t bs_frames[BENCH_SCENE_VIEWS];
 
 _Static_assert(RENDER_W == HAL_CAM_WIDTH && RENDER_H == HAL_CAM_HEIGHT, "frame size");
 
-static int32_t bs_bam(double deg)
-{
-    return (int32_t)lround(deg * 65536.0 / 360.0);
-}
-
 static void bs_fail(const char *what)
 {
     fprintf(stderr, "bench_scene: %s\n", what);
@@ -140,19 +135,11 @@ const hal_camera_frame_t *bench_scene_frame(int view)
     memcpy(f->u, bs_image.u, sizeof f->u);
     memcpy(f->v, bs_image.v, sizeof f->v);
     memcpy(f->truth, bs_image.cls, sizeof f->truth);
-    memset(&f->frame, 0, sizeof f->frame);
-    f->frame.y = f->y;
+    render_hal_frame(&bs_image, &body, &f->frame);
+    f->frame.y = f->y; /* the copies, aligned for the word loads */
     f->frame.u = f->u;
     f->frame.v = f->v;
-    f->frame.width = RENDER_W;
-    f->frame.height = RENDER_H;
-    f->frame.stride = RENDER_W;
     f->frame.frame_index = (uint32_t)view;
-    f->frame.head.tilt_bam = bs_bam(w->tilt_deg);
-    f->frame.head.pan_bam = bs_bam(w->pan_deg);
-    f->frame.head.nod_bam = bs_bam(w->nod_deg);
-    f->frame.body_height_mm = (int32_t)lround(BS_BODY_H_MM);
-    f->frame.body_pitch_bam = bs_bam(BS_PITCH_DEG);
     f->ready = 1;
     return &f->frame;
 }

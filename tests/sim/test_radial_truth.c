@@ -52,15 +52,7 @@ int main(void)
         const double rate[2] = {0, 0};
         render_frame(&rnd, &sc, -1, &cam, rate, 99, &img);
         hal_camera_frame_t f;
-        memset(&f, 0, sizeof f);
-        f.y = img.y;
-        f.u = img.u;
-        f.v = img.v;
-        f.width = RENDER_W;
-        f.height = RENDER_H;
-        f.stride = RENDER_W;
-        f.head.tilt_bam = sim_deg_to_bam(tilt / DEG);
-        f.body_height_mm = 160;
+        render_hal_frame(&img, &b, &f);
         vision_process(&vis, &f, &vout);
         const rad_in_t in = {&vis.cam, vis.classes, RENDER_W, RENDER_H, NULL, NULL};
         rad_update(&rad, &in, &rout);

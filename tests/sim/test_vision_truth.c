@@ -28,16 +28,7 @@ static void shoot(double x, double y, double th, double tilt, double pan, const 
     const double rate[2] = {0, 0};
     render_frame(&rnd, sc, -1, &cam, rate, 77, &img);
     hal_camera_frame_t f;
-    memset(&f, 0, sizeof f);
-    f.y = img.y;
-    f.u = img.u;
-    f.v = img.v;
-    f.width = RENDER_W;
-    f.height = RENDER_H;
-    f.stride = RENDER_W;
-    f.head.tilt_bam = sim_deg_to_bam(tilt / DEG);
-    f.head.pan_bam = sim_deg_to_bam(pan / DEG);
-    f.body_height_mm = 160;
+    render_hal_frame(&img, &b, &f);
     vision_process(&vis, &f, &vout);
 }
 

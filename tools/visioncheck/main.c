@@ -147,19 +147,8 @@ static int shoot(vc_t *vc, const view_t *v, const render_scene_t *scene)
     const double rate[2] = {0, 0};
     render_frame(&vc->render, scene, -1, &vc->cam, rate, 0x5eed0000u + vc->shots, &vc->img);
     hal_camera_frame_t f;
-    memset(&f, 0, sizeof f);
-    f.y = vc->img.y;
-    f.u = vc->img.u;
-    f.v = vc->img.v;
-    f.width = RENDER_W;
-    f.height = RENDER_H;
-    f.stride = RENDER_W;
+    render_hal_frame(&vc->img, &b, &f);
     f.frame_index = (uint32_t)vc->shots++;
-    f.head.tilt_bam = sim_deg_to_bam(v->tilt / DEG);
-    f.head.pan_bam = sim_deg_to_bam(v->pan / DEG);
-    f.head.nod_bam = sim_deg_to_bam(v->nod / DEG);
-    f.body_height_mm = (int32_t)BODY_H_MM;
-    f.body_pitch_bam = 0;
     if (vision_process(&vc->vis, &f, &vc->vout) != VISION_OK) {
         return -1;
     }
