@@ -72,6 +72,21 @@ $(SIM_BIN): $(BUILD)/host/obj/host_sim/main.o $(SIM_LIB) $(BUILD)/host/libaccel.
 	@mkdir -p $(@D)
 	$(HOST_CC) $(HOST_CFLAGS) $< $(SIM_LINK) -o $@
 
+# A tool that drives the simulator (tools/<name>/main.c, linked with libsim): a fragment calls
+#   $(eval $(call sim_tool,<name>))
+# and gets build/host/bin/<name>, compiled with the simulator's flags, instead of the generic
+# tools/<name>/main.c rule (which links neither libsim nor its packages).
+define sim_tool
+$(BUILD)/host/obj/tools/$(1)/main.o: tools/$(1)/main.c | $(GEN_HDR) $(SIM_LCM_H)
+	@mkdir -p $$(@D)
+	$(HOST_CC) $$(SIM_CFLAGS) $(DEPFLAGS) -c $$< -o $$@
+
+$(BUILD)/host/bin/$(1): $(BUILD)/host/obj/tools/$(1)/main.o $(SIM_LIB) $(BUILD)/host/libaccel.a \
+                        $(BUILD)/host/libtools.a $(HOST_FW_LIB) $(HOST_HAL_LIB)
+	@mkdir -p $$(@D)
+	$(HOST_CC) $(HOST_CFLAGS) $$< $(BUILD)/host/libtools.a $$(SIM_LINK) -o $$@
+endef
+
 $(BUILD)/host/simtests/%: $(BUILD)/host/obj/tests/sim/%.o $(SIM_LIB) $(BUILD)/host/libaccel.a $(HOST_FW_LIB) $(HOST_HAL_LIB)
 	@mkdir -p $(@D)
 	$(HOST_CC) $(HOST_CFLAGS) $< $(SIM_LINK) -o $@

@@ -1,18 +1,10 @@
 # tools/loccheck/loccheck.mk - localisation against the simulator's ground truth (issue 8). The
-# program links the simulator (build/host/libsim.a), so it gets its own rules instead of the
-# generic tools/<name>/main.c one.
+# program drives the simulator: host_sim.mk's sim_tool gives it its build rules.
 #
 #   make loc-check   build/check/loc.md
 
 LOCCHECK_BIN := $(BUILD)/host/bin/loccheck
-
-$(BUILD)/host/obj/tools/loccheck/main.o: tools/loccheck/main.c | $(GEN_HDR)
-	@mkdir -p $(@D)
-	$(HOST_CC) $(SIM_CFLAGS) $(DEPFLAGS) -c $< -o $@
-
-$(LOCCHECK_BIN): $(BUILD)/host/obj/tools/loccheck/main.o $(SIM_LIB) $(HOST_FW_LIB) $(HOST_HAL_LIB)
-	@mkdir -p $(@D)
-	$(HOST_CC) $(HOST_CFLAGS) $< $(SIM_LINK) -o $@
+$(eval $(call sim_tool,loccheck))
 
 .PHONY: loc-check
 loc-check: $(LOCCHECK_BIN)

@@ -1,6 +1,5 @@
 # tools/stategame/stategame.mk - the game-state tree trained on the simulator's own games (issue 9).
-# The program links the simulator (build/host/libsim.a), so it gets its own rules instead of the
-# generic tools/<name>/main.c one (as tools/loccheck/loccheck.mk).
+# The program drives the simulator: host_sim.mk's sim_tool builds it.
 #
 #   make state-game          record games, C4.5 with 10-fold CV, in-play check:
 #                            build/state/game_sim.{csv,arff,md}
@@ -10,13 +9,7 @@
 STATEGAME_BIN := $(BUILD)/host/bin/stategame
 STATEGAME_ARGS ?=
 
-$(BUILD)/host/obj/tools/stategame/main.o: tools/stategame/main.c | $(GEN_HDR)
-	@mkdir -p $(@D)
-	$(HOST_CC) $(SIM_CFLAGS) $(DEPFLAGS) -c $< -o $@
-
-$(STATEGAME_BIN): $(BUILD)/host/obj/tools/stategame/main.o $(SIM_LIB) $(BUILD)/host/libtools.a $(HOST_FW_LIB) $(HOST_HAL_LIB)
-	@mkdir -p $(@D)
-	$(HOST_CC) $(HOST_CFLAGS) $< $(BUILD)/host/libtools.a $(SIM_LINK) -o $@
+$(eval $(call sim_tool,stategame))
 
 .PHONY: state-game state-game-tables
 state-game: $(STATEGAME_BIN)
