@@ -68,7 +68,9 @@ static double sa_lattice(uint64_t seed, int64_t i, int64_t j)
     return (double)(h >> 11) * (2.0 / 9007199254740992.0) - 1.0;
 }
 
-static double sa_ground(const simaccel_t *s, double x, double y)
+/* Height under foot `leg` at (x, y); the cell's four lattice values are cached per foot (the
+ * same numbers as hashing every time, so runs are unchanged by the cache). */
+static double sa_ground(simaccel_t *s, int leg, double x, double y)
 {
     const simaccel_surface_t *g = &s->par.surface;
     double u = x / g->wavelength_m, v = y / g->wavelength_m;
@@ -77,10 +79,18 @@ static double sa_ground(const simaccel_t *s, double x, double y)
     double a = u - fu, b = v - fv;
     a = a * a * (3.0 - 2.0 * a);
     b = b * b * (3.0 - 2.0 * b);
-    uint64_t seed = s->par.seed * 0x2545f4914f6cdd1dull + 17u;
-    double h00 = sa_lattice(seed, i, j), h10 = sa_lattice(seed, i + 1, j);
-    double h01 = sa_lattice(seed, i, j + 1), h11 = sa_lattice(seed, i + 1, j + 1);
-    return g->texture_m * ((h00 * (1 - a) + h10 * a) * (1 - b) + (h01 * (1 - a) + h11 * a) * b);
+    double *h = s->cell_h[leg];
+    if (!s->cell_valid[leg] || s->cell_i[leg] != i || s->cell_j[leg] != j) {
+        uint64_t seed = s->par.seed * 0x2545f4914f6cdd1dull + 17u;
+        h[0] = sa_lattice(seed, i, j);
+        h[1] = sa_lattice(seed, i + 1, j);
+        h[2] = sa_lattice(seed, i, j + 1);
+        h[3] = sa_lattice(seed, i + 1, j + 1);
+        s->cell_i[leg] = i;
+        s->cell_j[leg] = j;
+        s->cell_valid[leg] = true;
+    }
+    return g->texture_m * ((h[0] * (1 - a) + h[1] * a) * (1 - b) + (h[2] * (1 - a) + h[3] * a) * b);
 }
 
 /* ---------------------------------------------------------------- geometry */
@@ -204,7 +214,7 @@ void simaccel_init(simaccel_t *s, const simaccel_params_t *p)
         for (int k = 0; k < 3; k++) {
             s->fp[i][k] = s->p[k] + w[k];
         }
-        s->fp[i][2] = sa_ground(s, s->fp[i][0], s->fp[i][1]) + 0.001;
+        s->fp[i][2] = sa_ground(s, i, s->fp[i][0], s->fp[i][1]) + 0.001;
     }
     s->phase = sa_uniform(&s->rng);
     s->drive_dir = sa_uniform(&s->rng) * 6.283185307179586;
@@ -239,7 +249,7 @@ static void sa_substep(simaccel_t *s, const simaccel_cmd_t *cmd, double spec_bod
             fs[k] = p->k_leg_n_m * (cmdp[k] - s->fp[i][k]) + p->c_leg_ns_m * (cmdv[k] - s->fv[i][k]);
         }
         double ff[3] = { fs[0], fs[1], fs[2] - SA_M_FOOT * SA_G };
-        double gh = sa_ground(s, s->fp[i][0], s->fp[i][1]);
+        double gh = sa_ground(s, i, s->fp[i][0], s->fp[i][1]);
         double pen = gh - s->fp[i][2];
         if (pen > 0.0) {
             double n = g->k_n_m * pen - g->c_ns_m * s->fv[i][2];

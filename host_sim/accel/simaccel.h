@@ -88,6 +88,11 @@ typedef struct {
     uint64_t rng;
     simaccel_params_t par;
     double ext_f[3];
+    /* Lattice values of the texture cell under each foot (cell i, j): a foot stays in one
+     * cell for tens of substeps, so the four hashes are recomputed only when it leaves. */
+    int64_t cell_i[4], cell_j[4];
+    double cell_h[4][4];
+    bool cell_valid[4];
 } simaccel_t;
 
 void simaccel_params_default(simaccel_params_t *p, simaccel_surface_id_t surface,
