@@ -86,22 +86,42 @@ int32_t fix_bam_to_mdeg(bam_t a)
     return div_round_i32(fix_bam_wrap(a) * 5625, 1024);
 }
 
-/* Digit-by-digit (base 4) square root: each step decides one result bit. */
+/* floor(sqrt(i)) for i < 256: the first digits of every root below. */
+static const uint8_t fix_sqrt_u8[256] = {
+    0,  1,  1,  1,  2,  2,  2,  2,  2,  3,  3,  3,  3,  3,  3,  3,
+    4,  4,  4,  4,  4,  4,  4,  4,  4,  5,  5,  5,  5,  5,  5,  5,
+    5,  5,  5,  5,  6,  6,  6,  6,  6,  6,  6,  6,  6,  6,  6,  6,
+    6,  7,  7,  7,  7,  7,  7,  7,  7,  7,  7,  7,  7,  7,  7,  7,
+    8,  8,  8,  8,  8,  8,  8,  8,  8,  8,  8,  8,  8,  8,  8,  8,
+    8,  9,  9,  9,  9,  9,  9,  9,  9,  9,  9,  9,  9,  9,  9,  9,
+    9,  9,  9,  9, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10,
+    10, 10, 10, 10, 10, 10, 10, 10, 10, 11, 11, 11, 11, 11, 11, 11,
+    11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11,
+    12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12,
+    12, 12, 12, 12, 12, 12, 12, 12, 12, 13, 13, 13, 13, 13, 13, 13,
+    13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13,
+    13, 13, 13, 13, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14,
+    14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14,
+    14, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15,
+    15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15,
+};
+
+/*
+ * Square roots by leading digits, then one result bit per step. With v' = v >> 2k and
+ * r' = floor(sqrt(v')): (r' 2^k)^2 <= v < ((r' + 1) 2^k)^2, so floor(sqrt(v)) is r' 2^k plus
+ * its k low bits, each decided greedily by squaring (t -> t^2 is monotone). The square of a
+ * candidate never overflows: t < 2^16 (32-bit v) or t < 2^32 with a 64-bit product.
+ */
 uint32_t fix_isqrt32(uint32_t v)
 {
-    uint32_t res = 0u;
-    uint32_t bit = 1u << 30;
-    while (bit > v) {
-        bit >>= 2;
-    }
-    while (bit != 0u) {
-        if (v >= res + bit) {
-            v -= res + bit;
-            res = (res >> 1) + bit;
-        } else {
-            res >>= 1;
+    unsigned len = fix_bitlen32(v);
+    unsigned k = len > 8u ? (len - 7u) / 2u : 0u; /* v >> 2k < 256 */
+    uint32_t res = (uint32_t)fix_sqrt_u8[v >> (2u * k)] << k;
+    for (uint32_t bit = k > 0u ? 1u << (k - 1u) : 0u; bit != 0u; bit >>= 1) {
+        uint32_t t = res | bit;
+        if (t * t <= v) {
+            res = t;
         }
-        bit >>= 2;
     }
     return res;
 }
@@ -111,18 +131,15 @@ uint32_t fix_isqrt64(uint64_t v)
     if (v <= 0xFFFFFFFFu) {
         return fix_isqrt32((uint32_t)v);
     }
-    uint64_t res = 0u;
-    uint64_t bit = (uint64_t)1 << ((fix_bitlen64(v) - 1u) & ~1u); /* highest power of 4 <= v */
-    while (bit != 0u) {
-        if (v >= res + bit) {
-            v -= res + bit;
-            res = (res >> 1) + bit;
-        } else {
-            res >>= 1;
+    unsigned k = (fix_bitlen64(v) - 31u) / 2u; /* 1..16: v >> 2k < 2^32 */
+    uint32_t res = fix_isqrt32((uint32_t)(v >> (2u * k))) << k;
+    for (uint32_t bit = 1u << (k - 1u); bit != 0u; bit >>= 1) {
+        uint32_t t = res | bit;
+        if ((uint64_t)t * t <= v) {
+            res = t;
         }
-        bit >>= 2;
     }
-    return (uint32_t)res;
+    return res;
 }
 
 /* floor root f of n, plus one if n > f^2 + f, i.e. sqrt(n) >= f + 1/2 (n is an integer). */
