@@ -86,6 +86,20 @@ int32_t fix_bam_to_mdeg(bam_t a)
     return div_round_i32(fix_bam_wrap(a) * 5625, 1024);
 }
 
+bool fix_divisor_init(fix_divisor_t *dv, uint32_t d)
+{
+    if (dv == NULL || d == 0u) {
+        return false;
+    }
+    unsigned l = fix_bitlen32(d - 1u); /* ceil(log2 d); 0 for d = 1 */
+    /* (2^l - d) < d, so the quotient is below 2^32; 2^l - d is computed in 64 bits (l <= 32). */
+    uint64_t num = (((uint64_t)1 << l) - d) << 32;
+    dv->mul = (uint32_t)(num / d) + 1u;
+    dv->sh1 = (uint8_t)(l < 1u ? l : 1u);
+    dv->sh2 = (uint8_t)(l > 1u ? l - 1u : 0u);
+    return true;
+}
+
 /* floor(sqrt(i)) for i < 256: the first digits of every root below. */
 static const uint8_t fix_sqrt_u8[256] = {
     0,  1,  1,  1,  2,  2,  2,  2,  2,  3,  3,  3,  3,  3,  3,  3,

@@ -184,6 +184,26 @@ bool fix_div_checked(q16_t a, q16_t b, q16_t *out);
  */
 int32_t fix_muldiv(int32_t a, int32_t b, int32_t c);
 
+/*
+ * Division by an invariant divisor: n / d for many n, one d, without a divide per n
+ * (Granlund and Montgomery, "Division by invariant integers using multiplication", PLDI 1994,
+ * section 4: l = ceil(log2 d), m = floor(2^32 (2^l - d) / d) + 1, t = mulhi(m, n),
+ * q = (t + ((n - t) >> min(l, 1))) >> max(l - 1, 0)). Exact for every uint32 n and d >= 1.
+ * fix_divisor_init does one 64-bit divide; false (and *dv untouched) when d == 0.
+ */
+typedef struct {
+    uint32_t mul;
+    uint8_t sh1, sh2;
+} fix_divisor_t;
+
+bool fix_divisor_init(fix_divisor_t *dv, uint32_t d);
+
+static inline uint32_t fix_divide(const fix_divisor_t *dv, uint32_t n)
+{
+    uint32_t t = (uint32_t)(((uint64_t)dv->mul * n) >> 32);
+    return (t + ((n - t) >> dv->sh1)) >> dv->sh2;
+}
+
 /* ---------------------------------------------------------------- binary angles */
 
 /* a modulo one turn, in [-32768, 32767]. Exact. */
@@ -205,10 +225,11 @@ int32_t fix_bam_to_mdeg(bam_t a);
 
 /* ---------------------------------------------------------------- roots */
 
-/* floor(sqrt(v)), exact, 32-bit only (16 iterations, no multiply or divide). */
+/* floor(sqrt(v)), exact, 32-bit only (a 256-entry table, then <= 12 multiplies; no divide). */
 uint32_t fix_isqrt32(uint32_t v);
 
-/* floor(sqrt(v)), exact, for any uint64 (result <= 2^32 - 1). 64-bit shifts and adds only. */
+/* floor(sqrt(v)), exact, for any uint64 (result <= 2^32 - 1): fix_isqrt32 of the top bits,
+ * then <= 16 32x32->64 multiplies; no divide. */
 uint32_t fix_isqrt64(uint64_t v);
 
 /* sqrt(x) in Q16, correctly rounded (<= 0.5 LSB). x <= 0 returns 0. */

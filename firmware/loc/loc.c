@@ -137,19 +137,46 @@ void loc_predict(loc_t *loc, const loc_odom_t *odom)
     loc->frames_since_obs++;
 }
 
-/* (residual / sigma)^2 / 2 in Q16, the residual clamped at 16 sigma. 32-bit division only:
- * the robot's MIPS has a hardware divide for 32 bits, 64 bits is a libgcc loop. */
-static q16_t loc_half_z2(int32_t residual, int32_t sigma)
+/* One observation's sigmas, prepared once per sensor update: the clamp limit and the divisor,
+ * so that each of the particle_count evaluations multiplies instead of dividing. */
+typedef struct {
+    int32_t lim_bearing, lim_distance;
+    fix_divisor_t div_bearing, div_distance;
+} loc_obs_prep_t;
+
+/* Residuals are clamped at 16 sigma, so |r| << LOC_Z_SHIFT fits 32 bits. */
+static int32_t loc_z_limit(int32_t sigma)
 {
-    int32_t lim = sigma < (INT32_MAX >> (LOC_Z_SHIFT + 5)) ? sigma * 16 : INT32_MAX >> LOC_Z_SHIFT;
-    int32_t r = fix_clamp(residual, -lim, lim); /* |r| * 256 fits 32 bits */
-    int32_t z = (r * (1 << LOC_Z_SHIFT)) / sigma;
-    z = fix_clamp(z, -LOC_Z_MAX, LOC_Z_MAX);
+    return sigma < (INT32_MAX >> (LOC_Z_SHIFT + 5)) ? sigma * 16 : INT32_MAX >> LOC_Z_SHIFT;
+}
+
+static void loc_obs_prepare(const loc_obs_t *obs, size_t n, loc_obs_prep_t *prep)
+{
+    for (size_t k = 0; k < n; k++) {
+        /* loc_sense has checked the sigmas (> 0); an unused distance sigma may be anything,
+         * so it is taken as 1 to keep every field defined. */
+        int32_t sb = obs[k].sigma_bearing_bam > 0 ? obs[k].sigma_bearing_bam : 1;
+        int32_t sd = obs[k].has_distance && obs[k].sigma_distance_mm > 0 ? obs[k].sigma_distance_mm : 1;
+        prep[k].lim_bearing = loc_z_limit(sb);
+        prep[k].lim_distance = loc_z_limit(sd);
+        (void)fix_divisor_init(&prep[k].div_bearing, (uint32_t)sb);
+        (void)fix_divisor_init(&prep[k].div_distance, (uint32_t)sd);
+    }
+}
+
+/* (residual / sigma)^2 / 2 in Q16 with z = trunc(residual * 2^8 / sigma) (only |z| matters),
+ * the residual clamped at 16 sigma: the same z as a 32-bit division, by multiplication. */
+static q16_t loc_half_z2(int32_t residual, int32_t lim, const fix_divisor_t *div)
+{
+    int32_t r = fix_clamp(residual, -lim, lim);
+    uint32_t mag = (uint32_t)(r < 0 ? -r : r) << LOC_Z_SHIFT; /* < 2^31 */
+    int32_t z = (int32_t)fix_divide(div, mag);
+    z = z < LOC_Z_MAX ? z : LOC_Z_MAX;
     return (q16_t)((z * z) >> 1); /* Q8 * Q8 = Q16, at most 2^23 */
 }
 
-q16_t loc_obs_exponent_q16(const loc_params_t *params, const loc_pose_t *pose, const loc_obs_t *obs,
-                           size_t n)
+static q16_t loc_exponent_prepared(const loc_params_t *params, const loc_pose_t *pose, const loc_obs_t *obs,
+                                   const loc_obs_prep_t *prep, size_t n)
 {
     int32_t e = 0;
     for (size_t k = 0; k < n; k++) {
@@ -158,13 +185,22 @@ q16_t loc_obs_exponent_q16(const loc_params_t *params, const loc_pose_t *pose, c
         int32_t dy = fix_sub_sat(lm->y_mm, pose->y_mm);
         bam_t predicted = fix_atan2(dy, dx) - pose->heading_bam;
         bam_t db = fix_bam_wrap(obs[k].bearing_bam - predicted);
-        e = fix_add_sat(e, loc_half_z2(db, obs[k].sigma_bearing_bam));
+        e = fix_add_sat(e, loc_half_z2(db, prep[k].lim_bearing, &prep[k].div_bearing));
         if (obs[k].has_distance) {
             int32_t dd = fix_sub_sat(obs[k].distance_mm, fix_hypot(dx, dy));
-            e = fix_add_sat(e, loc_half_z2(dd, obs[k].sigma_distance_mm));
+            e = fix_add_sat(e, loc_half_z2(dd, prep[k].lim_distance, &prep[k].div_distance));
         }
     }
     return e > LOC_EXP_MAX ? LOC_EXP_MAX : e;
+}
+
+q16_t loc_obs_exponent_q16(const loc_params_t *params, const loc_pose_t *pose, const loc_obs_t *obs,
+                           size_t n)
+{
+    loc_obs_prep_t prep[LOC_MAX_OBS];
+    n = n < LOC_MAX_OBS ? n : LOC_MAX_OBS;
+    loc_obs_prepare(obs, n, prep);
+    return loc_exponent_prepared(params, pose, obs, prep, n);
 }
 
 static bool loc_obs_valid(const loc_params_t *prm, const loc_obs_t *obs, size_t n)
@@ -204,7 +240,8 @@ static bool loc_inside_field(const loc_params_t *prm, const loc_pose_t *pose)
            pose->y_mm >= -prm->field_half_width_mm && pose->y_mm <= prm->field_half_width_mm;
 }
 
-static void loc_reset_particle(loc_t *loc, const loc_obs_t *obs, size_t n, uint32_t slot)
+static void loc_reset_particle(loc_t *loc, const loc_obs_t *obs, const loc_obs_prep_t *prep, size_t n,
+                               uint32_t slot)
 {
     loc_pose_t best = {0, 0, 0};
     q16_t best_e = FIX_MAX;
@@ -218,7 +255,7 @@ static void loc_reset_particle(loc_t *loc, const loc_obs_t *obs, size_t n, uint3
             }
         }
         loc_clamp_to_field(&loc->params, &cand.x_mm, &cand.y_mm);
-        q16_t e = loc_obs_exponent_q16(&loc->params, &cand, obs, n);
+        q16_t e = loc_exponent_prepared(&loc->params, &cand, obs, prep, n);
         if (e < best_e) {
             best_e = e;
             best = cand;
@@ -244,17 +281,21 @@ loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_rep
     }
     const uint32_t count = loc->params.particle_count;
     q16_t e_min = FIX_MAX;
+    loc_obs_prep_t prep[LOC_MAX_OBS];
+    loc_obs_prepare(obs, n, prep);
     for (uint32_t i = 0; i < count; i++) {
         loc_pose_t pose = {loc->p.x_mm[i], loc->p.y_mm[i], loc->p.heading_bam[i]};
-        q16_t e = loc_obs_exponent_q16(&loc->params, &pose, obs, n);
+        q16_t e = loc_exponent_prepared(&loc->params, &pose, obs, prep, n);
         loc->scratch_exp_q16[i] = e;
         e_min = e < e_min ? e : e_min;
     }
     /* Mean per-observation likelihood (absolute), and the relative weights for resampling. */
     uint64_t like_sum = 0;
     uint32_t w_sum = 0;
+    fix_divisor_t per_obs; /* exponents are >= 0: e / n as an unsigned quotient */
+    (void)fix_divisor_init(&per_obs, (uint32_t)n);
     for (uint32_t i = 0; i < count; i++) {
-        like_sum += (uint32_t)fix_exp_neg_q16(loc->scratch_exp_q16[i] / (int32_t)n);
+        like_sum += (uint32_t)fix_exp_neg_q16((q16_t)fix_divide(&per_obs, (uint32_t)loc->scratch_exp_q16[i]));
         q16_t w = fix_exp_neg_q16(loc->scratch_exp_q16[i] - e_min);
         loc->p.weight_q16[i] = w;
         w_sum += (uint32_t)w; /* <= 512 * 65536: fits */
@@ -318,7 +359,7 @@ loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_rep
         }
     }
     for (uint32_t k = n_keep; k < count; k++) {
-        loc_reset_particle(loc, obs, n, k);
+        loc_reset_particle(loc, obs, prep, n, k);
     }
     memcpy(loc->p.x_mm, loc->scratch.x_mm, count * sizeof(int32_t));
     memcpy(loc->p.y_mm, loc->scratch.y_mm, count * sizeof(int32_t));
@@ -391,16 +432,24 @@ void loc_estimate(const loc_t *loc, loc_estimate_t *out)
         hist[loc_mode_cell(prm, loc->p.x_mm[i], loc->p.y_mm[i])] += (uint32_t)loc->p.weight_q16[i];
         w_sum += loc->p.weight_q16[i];
     }
-    uint64_t best = 0;
+    /* Block sums are separable: per block row, the column sums of its (up to) three cell rows,
+     * then each block is three neighbouring column sums (cells outside the grid count 0). */
+    _Static_assert((uint64_t)LOC_MAX_PARTICLES * FIX_ONE <= UINT32_MAX, "block sums fit 32 bits");
+    uint32_t best = 0;
     int32_t best_x = 0, best_y = 0;
     for (int32_t cy = 0; cy < LOC_MODE_NY; cy++) {
+        uint32_t col[LOC_MODE_NX + 2]; /* col[cx + 1]: cells cy-1..cy+1 of column cx */
+        col[0] = col[LOC_MODE_NX + 1] = 0;
+        const int32_t j0 = fix_max(cy - 1, 0), j1 = fix_min(cy + 1, LOC_MODE_NY - 1);
         for (int32_t cx = 0; cx < LOC_MODE_NX; cx++) {
-            uint64_t s = 0;
-            for (int32_t j = fix_max(cy - 1, 0); j <= fix_min(cy + 1, LOC_MODE_NY - 1); j++) {
-                for (int32_t k = fix_max(cx - 1, 0); k <= fix_min(cx + 1, LOC_MODE_NX - 1); k++) {
-                    s += hist[j * LOC_MODE_NX + k];
-                }
+            uint32_t c = 0;
+            for (int32_t j = j0; j <= j1; j++) {
+                c += hist[j * LOC_MODE_NX + cx];
             }
+            col[cx + 1] = c;
+        }
+        for (int32_t cx = 0; cx < LOC_MODE_NX; cx++) {
+            uint32_t s = col[cx] + col[cx + 1] + col[cx + 2];
             if (s > best) { /* strict: the first of equal blocks, deterministic */
                 best = s;
                 best_x = cx;

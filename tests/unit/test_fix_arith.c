@@ -291,6 +291,50 @@ static void test_muldiv(void **state)
     }
 }
 
+/* fix_divide against the hardware quotient: awkward divisors (powers of two and their
+ * neighbours, the extremes) with edge numerators, then random pairs of random magnitude. */
+static void check_divisor(uint32_t d)
+{
+    fix_divisor_t dv;
+    assert_true(fix_divisor_init(&dv, d));
+    const uint32_t edge[] = { 0u, 1u, 2u, d - 1u, d, d + 1u, 2u * d - 1u, 2u * d, UINT32_MAX,
+                              UINT32_MAX - 1u, UINT32_MAX / d * d, UINT32_MAX / d * d - 1u, 0x80000000u };
+    for (size_t k = 0; k < sizeof edge / sizeof edge[0]; k++) {
+        assert_int_equal(fix_divide(&dv, edge[k]), edge[k] / d);
+    }
+    for (int i = 0; i < 200; i++) {
+        uint32_t n = trand() >> (trand() % 32u);
+        assert_int_equal(fix_divide(&dv, n), n / d);
+    }
+}
+
+static void test_divisor(void **state)
+{
+    (void)state;
+    for (unsigned l = 0; l < 32u; l++) {
+        uint32_t p = 1u << l;
+        check_divisor(p);
+        check_divisor(p + 1u);
+        if (p > 2u) {
+            check_divisor(p - 1u);
+        }
+    }
+    const uint32_t odd[] = { 3u, 5u, 7u, 10u, 641u, 1000u, 6700417u, UINT32_MAX, UINT32_MAX - 1u };
+    for (size_t k = 0; k < sizeof odd / sizeof odd[0]; k++) {
+        check_divisor(odd[k]);
+    }
+    for (int i = 0; i < 2000; i++) {
+        uint32_t d = trand() >> (trand() % 32u);
+        check_divisor(d == 0u ? 1u : d);
+    }
+    fix_divisor_t dv = { 7u, 1u, 2u };
+    assert_false(fix_divisor_init(&dv, 0u)); /* refused, untouched */
+    assert_int_equal(dv.mul, 7u);
+    assert_int_equal(dv.sh1, 1u);
+    assert_int_equal(dv.sh2, 2u);
+    assert_false(fix_divisor_init(NULL, 3u));
+}
+
 static void test_int_conv(void **state)
 {
     (void)state;
@@ -384,6 +428,7 @@ int main(void)
         cmocka_unit_test(test_sat_minmax), cmocka_unit_test(test_bitlen),
         cmocka_unit_test(test_shifts),     cmocka_unit_test(test_mul),
         cmocka_unit_test(test_div),        cmocka_unit_test(test_muldiv),
+        cmocka_unit_test(test_divisor),
         cmocka_unit_test(test_int_conv),   cmocka_unit_test(test_bam),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
