@@ -79,8 +79,12 @@ static void summary(FILE *fp, const sim_t *s, double wall, double game)
         fprintf(fp, "last kick: %s at t = %.2f s, %.0f mm\n", kick_name(s->last_kick.kick),
                 (double)s->last_kick.t_us * 1e-6, s->last_kick.dist_mm);
     }
-    fprintf(fp, "speed: %.1f x real time (%.2f s wall); camera rendering %.2f s (%.0f%%), firmware %.2f s\n",
-            wall > 0 ? game / wall : 0.0, wall, s->render_s, wall > 0 ? 100.0 * s->render_s / wall : 0.0, s->fw_s);
+    const double pct = wall > 0 ? 100.0 / wall : 0.0;
+    const double rest = wall - s->render_s - s->fw_s - s->accel_s - s->phys_s;
+    fprintf(fp, "speed: %.1f x real time (%.2f s wall); camera rendering %.2f s (%.0f%%), firmware %.2f s (%.0f%%), "
+                "accelerometer model %.2f s (%.0f%%), physics %.2f s (%.0f%%), the rest %.2f s (%.0f%%)\n",
+            wall > 0 ? game / wall : 0.0, wall, s->render_s, pct * s->render_s, s->fw_s, pct * s->fw_s, s->accel_s,
+            pct * s->accel_s, s->phys_s, pct * s->phys_s, rest, pct * rest);
 }
 
 int main(int argc, char **argv)

@@ -451,7 +451,9 @@ static void sensors(sim_t *s)
             if (!cmd.kick) {
                 cmd.walk = r->walk;
             }
+            const double t0 = wall_s();
             simaccel_step(&r->accel, &cmd, NULL, f.accel_mm_s2);
+            s->accel_s += wall_s() - t0;
         } else {
             /* Gravity plus the body's acceleration, egocentric, from velocity differences. */
             const double ax = (pp.vx_mm_s - r->last_v[0]) / dt, ay = (pp.vy_mm_s - r->last_v[1]) / dt;
@@ -469,7 +471,9 @@ static void sensors(sim_t *s)
         hal_commands_t out;
         hal_commands_clear(&out);
         if (!r->scripted) {
+            const double t0 = wall_s();
             robot_on_sensors(&r->fw, &f, &out);
+            s->fw_s += wall_s() - t0;
             apply(s, i, &out);
         }
     }
@@ -586,7 +590,9 @@ static void radio(sim_t *s)
             hal_host_set_time(&to->hal, s->t_us);
             to->stats.radio_delivered++;
             if (!to->scripted) {
+                const double t0 = wall_s();
                 robot_on_radio(&to->fw, &e->pkt);
+                s->fw_s += wall_s() - t0;
             }
         } else {
             if (kept != q) {
@@ -663,7 +669,9 @@ void sim_step(sim_t *s)
         r->odo[2] = wrap_pi(r->odo[2] + w * dt);
         move_head(r, s->p.walk.head_deg_s * DEG * dt, dt);
     }
+    const double t0 = wall_s();
     phys_step(s->phys, dt);
+    s->phys_s += wall_s() - t0;
     s->t_us += s->p.dt_us;
     for (int i = 0; i < s->p.robot_count; i++) {
         sim_robot_t *r = &s->robots[i];

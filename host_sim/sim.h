@@ -155,8 +155,11 @@ typedef struct {
     sim_kick_event_t last_kick;
     uint32_t kick_events;
     telem_t *telem;           /* may be NULL */
-    double render_s;          /* wall-clock seconds spent rendering (for the summary) */
-    double fw_s;              /* wall-clock seconds in the firmware */
+    /* Wall-clock seconds by part, for the summary's account of where the time goes. */
+    double render_s;          /* rendering the cameras */
+    double fw_s;              /* in the firmware (camera and sensor callbacks, radio) */
+    double accel_s;           /* the accelerometer's body model */
+    double phys_s;            /* Box2D */
     fix_rng_t radio_rng;
     sim_packet_t radio_q[SIM_RADIO_QUEUE];
     uint32_t radio_n;
