@@ -92,8 +92,10 @@ bool fix_divisor_init(fix_divisor_t *dv, uint32_t d)
         return false;
     }
     unsigned l = fix_bitlen32(d - 1u); /* ceil(log2 d); 0 for d = 1 */
-    /* (2^l - d) < d, so the quotient is below 2^32; 2^l - d is computed in 64 bits (l <= 32). */
-    uint64_t num = (((uint64_t)1 << l) - d) << 32;
+    /* 2^l - d < d, so the quotient is below 2^32. 2^l - d in 32 bits (l = 32 wraps to 0 - d),
+     * so no variable 64-bit shift (the robot image has no libgcc). */
+    uint32_t excess = l >= 32u ? 0u - d : (1u << l) - d;
+    uint64_t num = (uint64_t)excess << 32;
     dv->mul = (uint32_t)(num / d) + 1u;
     dv->sh1 = (uint8_t)(l < 1u ? l : 1u);
     dv->sh2 = (uint8_t)(l > 1u ? l - 1u : 0u);
