@@ -48,54 +48,27 @@ void render_mat_rgb(render_mat_t m, uint8_t rgb[3])
     memcpy(rgb, mat_rgb[m < RMAT_COUNT ? m : RMAT_NONE], 3);
 }
 
+/* Bound of the Q8 noise tables: 125 code values. The tables reach 127 / 16 sigma (the gauss
+ * table's bound), so this bites only for sigma > 15.7; the shading's 16-bit sums need the
+ * headroom below 2^15. */
+#define RENDER_NOISE_MAX 32000
+
 static uint8_t clamp_u8(double v)
 {
     return v <= 0.0 ? 0 : (v >= 255.0 ? 255 : (uint8_t)(v + 0.5));
 }
 
-/* Distance from p to segment ab (mm). */
-static double seg_dist(double px, double py, double ax, double ay, double bx, double by)
+/* floor and ceil for |x| < 2^31 by truncation (libm's are calls here: no SSE4.1 round). */
+static int ifloor(double x)
 {
-    const double ex = bx - ax, ey = by - ay;
-    const double l2 = ex * ex + ey * ey;
-    double s = l2 > 0 ? ((px - ax) * ex + (py - ay) * ey) / l2 : 0;
-    s = s < 0 ? 0 : (s > 1 ? 1 : s);
-    const double dx = px - ax - s * ex, dy = py - ay - s * ey;
-    return sqrt(dx * dx + dy * dy);
+    const int i = (int)x;
+    return i - (i > x);
 }
 
-/* The line test for a carpet point: bits 0..line_count-1 are the field lines, bit 31 the
- * centre circle. Lines are capsules of the field's line width around their centre lines.
- * Only pixels in "mixed" fine cells get here (a few per cent of the carpet). */
-static int line_hit(const field_t *f, uint32_t mask, double x, double y)
+static int iceil(double x)
 {
-    const double hw = f->line_width_mm / 2.0;
-    if (mask & 0x80000000u) {
-        const double r = sqrt(x * x + y * y);
-        if (fabs(r - f->center_circle_radius_mm) <= hw) {
-            return 1;
-        }
-    }
-    for (int i = 0; i < f->line_count; i++) {
-        if ((mask >> i) & 1u) {
-            const field_line_t *l = &f->lines[i];
-            if (seg_dist(x, y, l->a.x_mm, l->a.y_mm, l->b.x_mm, l->b.y_mm) <= hw) {
-                return 1;
-            }
-        }
-    }
-    return 0;
-}
-
-/* Smallest distance from (x, y) to any line's centre line or the centre circle (mm). */
-static double line_dist(const field_t *f, double x, double y)
-{
-    double d = fabs(sqrt(x * x + y * y) - f->center_circle_radius_mm);
-    for (int i = 0; i < f->line_count; i++) {
-        const field_line_t *l = &f->lines[i];
-        d = fmin(d, seg_dist(x, y, l->a.x_mm, l->a.y_mm, l->b.x_mm, l->b.y_mm));
-    }
-    return d;
+    const int i = (int)x;
+    return i + (i < x);
 }
 
 int render_init(render_t *r, const field_t *f, const render_params_t *p)
@@ -103,51 +76,9 @@ int render_init(render_t *r, const field_t *f, const render_params_t *p)
     memset(r, 0, sizeof *r);
     r->field = f;
     r->params = *p;
-    r->cells_x = (f->length_mm + RENDER_CELL_MM - 1) / RENDER_CELL_MM;
-    r->cells_y = (f->width_mm + RENDER_CELL_MM - 1) / RENDER_CELL_MM;
-    r->fine_x = (f->length_mm + RENDER_FINE_MM - 1) / RENDER_FINE_MM;
-    r->fine_y = (f->width_mm + RENDER_FINE_MM - 1) / RENDER_FINE_MM;
     /* The shading's Q8 gain (1 + g x) vig stays in [0, 512] only for these (render.h). */
     if (!(p->illum_gradient >= -1.0 && p->illum_gradient <= 1.0 && p->vignette >= 0.0 && p->vignette <= 1.0)) {
         return -1;
-    }
-    if (r->cells_x * r->cells_y > RENDER_MAX_CELLS || r->fine_x * r->fine_y > RENDER_MAX_FINE_CELLS ||
-        f->line_count > 31) {
-        return -1;
-    }
-    /* A cell's mask holds every line that comes within half a line width (plus the cell's
-     * half diagonal) of its centre: a conservative superset, exact tests follow per pixel. */
-    const double hw = f->line_width_mm / 2.0;
-    const double reach = hw + RENDER_CELL_MM * 0.7072;
-    for (int cy = 0; cy < r->cells_y; cy++) {
-        for (int cx = 0; cx < r->cells_x; cx++) {
-            const double x = -f->length_mm / 2.0 + (cx + 0.5) * RENDER_CELL_MM;
-            const double y = -f->width_mm / 2.0 + (cy + 0.5) * RENDER_CELL_MM;
-            uint32_t m = 0;
-            for (int i = 0; i < f->line_count; i++) {
-                const field_line_t *l = &f->lines[i];
-                if (seg_dist(x, y, l->a.x_mm, l->a.y_mm, l->b.x_mm, l->b.y_mm) <= reach) {
-                    m |= 1u << i;
-                }
-            }
-            if (fabs(sqrt(x * x + y * y) - f->center_circle_radius_mm) <= reach) {
-                m |= 0x80000000u;
-            }
-            r->cell_mask[cy * r->cells_x + cx] = m;
-        }
-    }
-    /* Fine cells: distance d from the centre to the nearest line is 1-Lipschitz, so every
-     * point of the cell (within h of the centre) is on a line when d + h <= hw and off every
-     * line when d - h > hw. h carries a margin for the rounding of the cell index. */
-    const double h = RENDER_FINE_MM * 0.70711 + 0.01;
-    for (int cy = 0; cy < r->fine_y; cy++) {
-        for (int cx = 0; cx < r->fine_x; cx++) {
-            const double x = -f->length_mm / 2.0 + (cx + 0.5) * RENDER_FINE_MM;
-            const double y = -f->width_mm / 2.0 + (cy + 0.5) * RENDER_FINE_MM;
-            const double d = line_dist(f, x, y);
-            r->fine[cy * r->fine_x + cx] = d + h <= hw ? RENDER_FINE_LINE
-                                         : (d - h > hw ? RENDER_FINE_NONE : RENDER_FINE_MIXED);
-        }
     }
     for (int m = 0; m < RMAT_COUNT; m++) {
         const double R = mat_rgb[m][0], G = mat_rgb[m][1], B = mat_rgb[m][2];
@@ -161,7 +92,8 @@ int render_init(render_t *r, const field_t *f, const render_params_t *p)
     for (int j = 0; j < RENDER_H; j++) {
         for (int i = 0; i < RENDER_W; i++) {
             const double du = i + 0.5 - RENDER_W / 2.0, dv = j + 0.5 - RENDER_H / 2.0;
-            r->vignette_gain[j * RENDER_W + i] = (float)(1.0 - p->vignette * (du * du + dv * dv) / rmax2);
+            /* x 256 (exact in float): the shading's Q8 gain then needs no extra multiply. */
+            r->vignette_gain[j * RENDER_W + i] = (float)(1.0 - p->vignette * (du * du + dv * dv) / rmax2) * 256.0f;
         }
     }
     /* A table of standard normal deviates x 16 (Box-Muller over a fixed LCG: reproducible). */
@@ -177,14 +109,14 @@ int render_init(render_t *r, const field_t *f, const render_params_t *p)
         r->gauss[i + 1] = (int8_t)(b > 127 ? 127 : (b < -127 ? -127 : b));
     }
     /* The noise tables in Q8 (the gauss table holds 16 x N(0, 1), the sigma is taken x 16),
-     * drawn from the gauss table by a second fixed stream. */
+     * drawn from the gauss table by a second fixed stream; bounded by RENDER_NOISE_MAX. */
     const int yn = (int)lround(p->y_noise * 16.0), cn = (int)lround(p->uv_noise * 16.0);
     for (int i = 0; i < RENDER_NOISE_N + RENDER_W; i++) {
         if (i < RENDER_NOISE_N) {
             s = s * 6364136223846793005ull + 1442695040888963407ull;
             const int ny = yn * r->gauss[(s >> 20) & 4095], nc = cn * r->gauss[(s >> 40) & 4095];
-            r->noise_y[i] = (int16_t)(ny > 32767 ? 32767 : (ny < -32767 ? -32767 : ny));
-            r->noise_c[i] = (int16_t)(nc > 32767 ? 32767 : (nc < -32767 ? -32767 : nc));
+            r->noise_y[i] = (int16_t)(ny > RENDER_NOISE_MAX ? RENDER_NOISE_MAX : (ny < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : ny));
+            r->noise_c[i] = (int16_t)(nc > RENDER_NOISE_MAX ? RENDER_NOISE_MAX : (nc < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : nc));
         } else {
             r->noise_y[i] = r->noise_y[i - RENDER_NOISE_N];
             r->noise_c[i] = r->noise_c[i - RENDER_NOISE_N];
@@ -221,8 +153,13 @@ typedef struct {
 
 #define RENDER_NEAR_MM 1.0
 
-static int screen_rect(const simcam_pose_t *c, double px, double py, double ch, double sh,
-                       const render_box_t *b, rect_t *out)
+#define BOX_MAX_PTS 20 /* 8 corners + at most 12 edge crossings */
+
+/* The points whose hull is the box's outline on screen, in continuous pixel coordinates
+ * (u, v) (pixel centres at i + 0.5): the corners in front of the near plane and the points
+ * where edges cross it. Returns how many (0: all of the box behind the near plane). */
+static int box_outline(const simcam_pose_t *c, double px, double py, double ch, double sh, const render_box_t *b,
+                       double uv[BOX_MAX_PTS][2])
 {
     double q[8][3]; /* corners in camera coordinates: forward, left, up */
     int ahead = 0;
@@ -238,11 +175,12 @@ static int screen_rect(const simcam_pose_t *c, double px, double py, double ch, 
     if (ahead == 0) {
         return 0;
     }
-    double u0 = DBL_MAX, u1 = -DBL_MAX, v0 = DBL_MAX, v1 = -DBL_MAX;
+    int n = 0;
     for (int k = 0; k < 8; k++) {
         if (q[k][0] > RENDER_NEAR_MM) {
-            const double u = c->cx - c->f_px * q[k][1] / q[k][0], v = c->cy - c->fy_px * q[k][2] / q[k][0];
-            u0 = fmin(u0, u); u1 = fmax(u1, u); v0 = fmin(v0, v); v1 = fmax(v1, v);
+            uv[n][0] = c->cx - c->f_px * q[k][1] / q[k][0];
+            uv[n][1] = c->cy - c->fy_px * q[k][2] / q[k][0];
+            n++;
         }
         if (ahead == 8) {
             continue;
@@ -259,53 +197,80 @@ static int screen_rect(const simcam_pose_t *c, double px, double py, double ch, 
             }
             const double s = a0 / (a0 - a1);
             const double y = q[k][1] + s * (q[m][1] - q[k][1]), z = q[k][2] + s * (q[m][2] - q[k][2]);
-            const double u = c->cx - c->f_px * y / RENDER_NEAR_MM, v = c->cy - c->fy_px * z / RENDER_NEAR_MM;
-            u0 = fmin(u0, u); u1 = fmax(u1, u); v0 = fmin(v0, v); v1 = fmax(v1, v);
+            uv[n][0] = c->cx - c->f_px * y / RENDER_NEAR_MM;
+            uv[n][1] = c->cy - c->fy_px * z / RENDER_NEAR_MM;
+            n++;
         }
+    }
+    return n;
+}
+
+static int screen_rect(const simcam_pose_t *c, double px, double py, double ch, double sh,
+                       const render_box_t *b, rect_t *out)
+{
+    double uv[BOX_MAX_PTS][2];
+    const int n = box_outline(c, px, py, ch, sh, b, uv);
+    if (n == 0) {
+        return 0;
+    }
+    double u0 = DBL_MAX, u1 = -DBL_MAX, v0 = DBL_MAX, v1 = -DBL_MAX;
+    for (int k = 0; k < n; k++) {
+        u0 = uv[k][0] < u0 ? uv[k][0] : u0;
+        u1 = uv[k][0] > u1 ? uv[k][0] : u1;
+        v0 = uv[k][1] < v0 ? uv[k][1] : v0;
+        v1 = uv[k][1] > v1 ? uv[k][1] : v1;
     }
     /* Pixel centres at i + 0.5: the rectangle covers pixels whose centre lies inside it, plus
      * one pixel of margin against rounding. */
     if (u1 < -1.0 || u0 > RENDER_W + 1.0 || v1 < -1.0 || v0 > RENDER_H + 1.0) {
         return 0;
     }
-    out->i0 = (int)fmax(0, floor(u0 - 1.0));
-    out->i1 = (int)fmin(RENDER_W - 1, ceil(u1));
-    out->j0 = (int)fmax(0, floor(v0 - 1.0));
-    out->j1 = (int)fmin(RENDER_H - 1, ceil(v1));
+    /* (u0, v0 > -1 and u1, v1 < W + 1, H + 1 here: the conversions are in range.) */
+    out->i0 = u0 - 1.0 > 0 ? ifloor(u0 - 1.0) : 0;
+    out->i1 = u1 < RENDER_W - 1 ? iceil(u1) : RENDER_W - 1;
+    out->j0 = v0 - 1.0 > 0 ? ifloor(v0 - 1.0) : 0;
+    out->j1 = v1 < RENDER_H - 1 ? iceil(v1) : RENDER_H - 1;
     return out->i0 <= out->i1 && out->j0 <= out->j1;
 }
 
-/* Ray / box in the box's frame. Returns t of entry (> 0) or -1; *face: 0 x, 1 y, 2 z side. */
-static double ray_box(const double o[3], const double d[3], const render_box_t *b, int *face)
+/* Cross product of (b - a) and (c - a): > 0 when a, b, c turn counter-clockwise. */
+static double turn(const double a[2], const double b[2], const double c[2])
 {
-    double tmin = 1e-9, tmax = DBL_MAX;
-    const double lo[3] = {b->x0, b->y0, b->z0}, hi[3] = {b->x1, b->y1, b->z1};
-    int f = -1;
-    for (int k = 0; k < 3; k++) {
-        if (fabs(d[k]) < 1e-12) {
-            if (o[k] < lo[k] || o[k] > hi[k]) {
-                return -1;
-            }
-            continue;
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+/* Convex hull of n points (Andrew's monotone chain: sort by u then v, lower and upper chains);
+ * writes the hull's vertices in order to h, returns how many. pts is reordered. */
+static int hull(double pts[][2], int n, double h[][2])
+{
+    for (int i = 1; i < n; i++) { /* insertion sort: at most 20 points */
+        const double u = pts[i][0], v = pts[i][1];
+        int k = i;
+        for (; k > 0 && (pts[k - 1][0] > u || (pts[k - 1][0] == u && pts[k - 1][1] > v)); k--) {
+            pts[k][0] = pts[k - 1][0];
+            pts[k][1] = pts[k - 1][1];
         }
-        const double inv = 1.0 / d[k];
-        double t0 = (lo[k] - o[k]) * inv, t1 = (hi[k] - o[k]) * inv;
-        if (t0 > t1) {
-            const double t = t0; t0 = t1; t1 = t;
-        }
-        if (t0 > tmin) {
-            tmin = t0;
-            f = k;
-        }
-        if (t1 < tmax) {
-            tmax = t1;
-        }
-        if (tmin > tmax) {
-            return -1;
-        }
+        pts[k][0] = u;
+        pts[k][1] = v;
     }
-    *face = f;
-    return f < 0 ? -1 : tmin;
+    int m = 0;
+    for (int i = 0; i < n; i++) {
+        while (m >= 2 && turn(h[m - 2], h[m - 1], pts[i]) <= 0) {
+            m--;
+        }
+        h[m][0] = pts[i][0];
+        h[m][1] = pts[i][1];
+        m++;
+    }
+    for (int i = n - 2, lower = m + 1; i >= 0; i--) {
+        while (m >= lower && turn(h[m - 2], h[m - 1], pts[i]) <= 0) {
+            m--;
+        }
+        h[m][0] = pts[i][0];
+        h[m][1] = pts[i][1];
+        m++;
+    }
+    return m > 1 ? m - 1 : m; /* the last point repeats the first */
 }
 
 /* Writes one pixel's surface: depth, labels and the material's unshaded YUV (the shading pass
@@ -321,35 +286,38 @@ static void put(const render_t *r, render_image_t *out, int p, double t, uint8_t
     out->cls[p] = r->mat_class[mat];
 }
 
-/* The same for a run of n pixels of one material (depth written by the caller). */
+/* The same for a run of n pixels of one material (depth written by the caller), 16 and 8
+ * bytes of each plane per store (the last store overlapping): memset, which gcc expands in
+ * line as `rep stos` for runs as short as these, costs more than the whole run. */
 static void fill(const render_t *r, render_image_t *out, int p, int n, uint8_t mat, uint8_t obj)
 {
-    const size_t len = (size_t)n;
-    memset(out->mat + p, mat, len);
-    memset(out->obj + p, obj, len);
-    memset(out->y + p, r->mat_yuv[mat][0], len);
-    memset(out->u + p, r->mat_yuv[mat][1], len);
-    memset(out->v + p, r->mat_yuv[mat][2], len);
-    memset(out->cls + p, r->mat_class[mat], len);
-}
-
-/* Line code of a carpet point from the fine grid, the exact capsule test for mixed cells. */
-static int carpet_line(const render_t *r, double gx, double gy)
-{
-    const field_t *f = r->field;
-    const double L2 = f->length_mm / 2.0, W2 = f->width_mm / 2.0;
-    int fx = (int)((gx + L2) * (1.0 / RENDER_FINE_MM)), fy = (int)((gy + W2) * (1.0 / RENDER_FINE_MM));
-    fx = fx < 0 ? 0 : (fx >= r->fine_x ? r->fine_x - 1 : fx);
-    fy = fy < 0 ? 0 : (fy >= r->fine_y ? r->fine_y - 1 : fy);
-    const uint8_t code = r->fine[fy * r->fine_x + fx];
-    if (code != RENDER_FINE_MIXED) {
-        return code == RENDER_FINE_LINE;
+    uint8_t *const dst[6] = {out->mat + p, out->obj + p, out->y + p, out->u + p, out->v + p, out->cls + p};
+    const uint8_t val[6] = {mat, obj, r->mat_yuv[mat][0], r->mat_yuv[mat][1], r->mat_yuv[mat][2], r->mat_class[mat]};
+    if (n < 8) {
+        for (int k = 0; k < 6; k++) {
+            for (int i = 0; i < n; i++) {
+                dst[k][i] = val[k];
+            }
+        }
+        return;
     }
-    int cx = (int)((gx + L2) * (1.0 / RENDER_CELL_MM)), cy = (int)((gy + W2) * (1.0 / RENDER_CELL_MM));
-    cx = cx < 0 ? 0 : (cx >= r->cells_x ? r->cells_x - 1 : cx);
-    cy = cy < 0 ? 0 : (cy >= r->cells_y ? r->cells_y - 1 : cy);
-    const uint32_t m = r->cell_mask[cy * r->cells_x + cx];
-    return m && line_hit(f, m, gx, gy);
+    uint64_t pat[6][2];
+    for (int k = 0; k < 6; k++) {
+        pat[k][0] = pat[k][1] = 0x0101010101010101ull * val[k];
+    }
+    /* All six planes in one loop (one unpredictable loop exit per run, not six). */
+    int i = 0;
+    for (; i + 16 <= n; i += 16) {
+        for (int k = 0; k < 6; k++) {
+            memcpy(dst[k] + i, pat[k], 16);
+        }
+    }
+    for (int k = 0; k < 6; k++) {
+        if (i + 8 <= n) {
+            memcpy(dst[k] + i, pat[k], 8);
+        }
+        memcpy(dst[k] + n - 8, pat[k], 8);
+    }
 }
 
 /* How a background segment's depth is computed (see bg_class). */
@@ -403,16 +371,14 @@ static int bg_class(const render_t *r, const rays_t *rs, const double d[3], uint
 /* Adds the column where a + b i changes sign, if it falls inside the row. */
 static int add_root(double a, double b, double *roots, int n)
 {
-    if (b != 0) {
-        const double x = -a / b;
-        if (x > 0 && x < RENDER_W) {
-            roots[n++] = x;
-        }
-    }
-    return n;
+    /* Branch-free (most candidates fall outside the row, unpredictably): b = 0 gives an
+     * infinity or a NaN, which fails both tests. */
+    const double x = -a / b;
+    roots[n] = x;
+    return n + ((x > 0) & (x < RENDER_W));
 }
 
-#define BG_MAX_ROOTS 40
+#define BG_MAX_ROOTS 40 /* bg_roots tries 3 + 2 (2 x 3 + 2 x 2 + 3) = 29 candidates */
 
 /* The columns where some background test can change its outcome along a row. The ray is
  * d(i) = d0 + i du, so each test of bg_class is the sign of a linear function of i once
@@ -462,43 +428,193 @@ static int bg_roots(const render_t *r, const rays_t *rs, const double d0[3], dou
     return n;
 }
 
-/* The carpet columns [a, b] of a row: filled with floor; depths and fine-grid cells come from a
- * loop without branches (single precision: the carpet is within a few metres, 1e-3 mm); only
- * the pixels in line or mixed cells take the exact test. */
+/* ------------------------------------------------------------- field lines per row
+ *
+ * Along a row the ray is d(i) = d0 + i du, and on the carpet it meets the ground (dz(i) < 0) at
+ * g(i) = o + (-oz / dz(i)) d(i), so for any ground point a
+ *     g(i) - a = N(i) / dz(i),   N(i) = (o_xy - a) dz(i) - oz d_xy(i),
+ * with N linear in i. A line is a capsule (points within hw of a segment a-b): the union of
+ * the rectangle |n.(g - a)| <= hw, 0 <= t.(g - a) <= len (t the unit tangent, n the normal)
+ * and the discs |g - a| <= hw, |g - b| <= hw. Multiplied by dz (negative, so the inequalities
+ * turn) the rectangle's four conditions are linear in i, and multiplied by dz^2 the discs are
+ * quadratic in i; the centre circle's ring R - hw <= |g| <= R + hw is two quadratics. So every
+ * line covers at most a few intervals of columns, found in closed form per row; the carpet
+ * between them is floor. This is the same capsule test as per point, at the pixel centres. */
+
+typedef struct {
+    double a, b; /* columns a <= i <= b */
+} span_t;
+
+/* Intersects [*lo, *hi] with the columns where c0 + c1 i <= 0. */
+static void lin_le0(double c0, double c1, double *lo, double *hi)
+{
+    if (c1 > 0) {
+        const double x = -c0 / c1;
+        *hi = x < *hi ? x : *hi;
+    } else if (c1 < 0) {
+        const double x = -c0 / c1;
+        *lo = x > *lo ? x : *lo;
+    } else if (c0 > 0) {
+        *hi = -DBL_MAX;
+    }
+}
+
+/* Appends [a, b] to sp when it is not empty. */
+static int span_add(double a, double b, span_t *sp, int n)
+{
+    if (a <= b) {
+        sp[n].a = a;
+        sp[n].b = b;
+        n++;
+    }
+    return n;
+}
+
+/* The columns in [lo, hi] where A i^2 + B i + C <= 0: at most two spans (a negative A leaves
+ * the outside of the roots). Roots by the cancellation-free form (q = -(B + sgn(B) sqrt(disc)) / 2,
+ * roots q / A and C / q), which stays accurate when A is tiny against B. */
+static int quad_le0(double A, double B, double C, double lo, double hi, span_t *sp, int n)
+{
+    if (A == 0.0) {
+        lin_le0(C, B, &lo, &hi);
+        return span_add(lo, hi, sp, n);
+    }
+    const double disc = B * B - 4.0 * A * C;
+    if (disc <= 0.0) {
+        /* One sign all along (but for one point): all when negative. */
+        return A < 0.0 ? span_add(lo, hi, sp, n) : n;
+    }
+    const double sq = sqrt(disc);
+    const double q = -0.5 * (B >= 0.0 ? B + sq : B - sq);
+    double r1 = q / A, r2 = C / q;
+    if (r1 > r2) {
+        const double t = r1; r1 = r2; r2 = t;
+    }
+    if (A > 0.0) {
+        return span_add(r1 > lo ? r1 : lo, r2 < hi ? r2 : hi, sp, n);
+    }
+    n = span_add(lo, r1 < hi ? r1 : hi, sp, n);
+    return span_add(r2 > lo ? r2 : lo, hi, sp, n);
+}
+
+/* One row's ray and its ground line: dz(i) = z0 + zu i, and N(i) for the origin. */
+typedef struct {
+    double z0, zu;       /* dz(i) */
+    double nx0, nxu, ny0, nyu; /* N(i) = o_xy dz(i) - oz d_xy(i), the ground point times dz */
+    double lo, hi;       /* the carpet columns */
+} ground_row_t;
+
+/* The spans of a disc of radius rad around (ax, ay): |N(i) - a dz(i)|^2 <= rad^2 dz(i)^2, or
+ * (outside != 0) its outside, >= (the ring's inner edge). */
+static int disc_spans(const ground_row_t *g, double ax, double ay, double rad, int outside, span_t *sp, int n)
+{
+    const double x0 = g->nx0 - ax * g->z0, xu = g->nxu - ax * g->zu;
+    const double y0 = g->ny0 - ay * g->z0, yu = g->nyu - ay * g->zu;
+    const double r2 = rad * rad, s = outside ? -1.0 : 1.0;
+    const double A = xu * xu + yu * yu - r2 * g->zu * g->zu;
+    const double B = 2.0 * (x0 * xu + y0 * yu - r2 * g->z0 * g->zu);
+    const double C = x0 * x0 + y0 * y0 - r2 * g->z0 * g->z0;
+    return quad_le0(s * A, s * B, s * C, g->lo, g->hi, sp, n);
+}
+
+/* The spans of line l's capsule (half width hw). */
+static int capsule_spans(const ground_row_t *g, const field_line_t *l, double hw, span_t *sp, int n)
+{
+    const double ax = l->a.x_mm, ay = l->a.y_mm, bx = l->b.x_mm, by = l->b.y_mm;
+    const double len = sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay));
+    if (len > 0) {
+        const double tx = (bx - ax) / len, ty = (by - ay) / len;
+        /* N - a dz, the ground point relative to a times dz, on the tangent and the normal. */
+        const double x0 = g->nx0 - ax * g->z0, xu = g->nxu - ax * g->zu;
+        const double y0 = g->ny0 - ay * g->z0, yu = g->nyu - ay * g->zu;
+        const double t0 = tx * x0 + ty * y0, tu = tx * xu + ty * yu;
+        const double n0 = tx * y0 - ty * x0, nu = tx * yu - ty * xu;
+        double lo = g->lo, hi = g->hi;
+        lin_le0(n0 + hw * g->z0, nu + hw * g->zu, &lo, &hi);   /* n.(g - a) >= -hw */
+        lin_le0(-n0 + hw * g->z0, -nu + hw * g->zu, &lo, &hi); /* n.(g - a) <= hw */
+        lin_le0(t0, tu, &lo, &hi);                             /* t.(g - a) >= 0 */
+        lin_le0(len * g->z0 - t0, len * g->zu - tu, &lo, &hi); /* t.(g - a) <= len */
+        n = span_add(lo, hi, sp, n);
+    }
+    n = disc_spans(g, ax, ay, hw, 0, sp, n);
+    return disc_spans(g, bx, by, hw, 0, sp, n);
+}
+
+/* Whether the box [x0, x1] x [y0, y1] comes within m of the segment's box. */
+static int boxes_meet(double x0, double x1, double y0, double y1, double ax, double ay, double bx, double by,
+                      double m)
+{
+    return (ax < bx ? ax : bx) - m <= x1 && (ax > bx ? ax : bx) + m >= x0 && (ay < by ? ay : by) - m <= y1 &&
+           (ay > by ? ay : by) + m >= y0;
+}
+
+/* Per line the rectangle's span and up to two per end disc; the ring up to four. */
+#define LINE_MAX_SPANS (5 * FIELD_MAX_LINES + 4)
+
+/* The line spans of the carpet columns [a, b] of a row (ray d0 + i du). Lines whose box misses
+ * the box of the row's ground segment g(a)..g(b) (all of the row's carpet points lie on it)
+ * are skipped, and so is the ring when the segment lies inside its hole. */
+static int line_spans(const render_t *r, const rays_t *rs, const double d0[3], int a, int b, span_t *sp)
+{
+    const field_t *f = r->field;
+    const double hw = f->line_width_mm / 2.0, R = f->center_circle_radius_mm;
+    const double ox = rs->o[0], oy = rs->o[1], oz = rs->o[2];
+    ground_row_t g;
+    g.z0 = d0[2];
+    g.zu = rs->du[2];
+    g.nx0 = ox * d0[2] - oz * d0[0];
+    g.nxu = ox * rs->du[2] - oz * rs->du[0];
+    g.ny0 = oy * d0[2] - oz * d0[1];
+    g.nyu = oy * rs->du[2] - oz * rs->du[1];
+    g.lo = a;
+    g.hi = b;
+    const double za = g.z0 + a * g.zu, zb = g.z0 + b * g.zu;
+    const double pax = (g.nx0 + a * g.nxu) / za, pay = (g.ny0 + a * g.nyu) / za;
+    const double pbx = (g.nx0 + b * g.nxu) / zb, pby = (g.ny0 + b * g.nyu) / zb;
+    const double x0 = pax < pbx ? pax : pbx, x1 = pax > pbx ? pax : pbx;
+    const double y0 = pay < pby ? pay : pby, y1 = pay > pby ? pay : pby;
+    int n = 0;
+    for (int k = 0; k < f->line_count; k++) {
+        const field_line_t *l = &f->lines[k];
+        if (boxes_meet(x0, x1, y0, y1, l->a.x_mm, l->a.y_mm, l->b.x_mm, l->b.y_mm, hw + 1.0)) {
+            n = capsule_spans(&g, l, hw, sp, n);
+        }
+    }
+    const double ri = R - hw - 1.0;
+    const int in_hole = ri > 0 && pax * pax + pay * pay < ri * ri && pbx * pbx + pby * pby < ri * ri;
+    if (R > 0 && !in_hole && boxes_meet(x0, x1, y0, y1, -R, -R, R, R, hw + 1.0)) {
+        /* The ring: inside the outer disc and outside the inner one, span by span. */
+        span_t outer[2], inner[2];
+        const int no = disc_spans(&g, 0, 0, R + hw, 0, outer, 0);
+        const int ni = R > hw ? disc_spans(&g, 0, 0, R - hw, 1, inner, 0) : span_add(g.lo, g.hi, inner, 0);
+        for (int p = 0; p < no; p++) {
+            for (int q = 0; q < ni; q++) {
+                n = span_add(outer[p].a > inner[q].a ? outer[p].a : inner[q].a,
+                             outer[p].b < inner[q].b ? outer[p].b : inner[q].b, sp, n);
+            }
+        }
+    }
+    return n;
+}
+
+/* The carpet columns [a, b] of a row: floor, then the line spans over it; the depths come
+ * from a loop without branches (single precision: the carpet is within a few metres, 1e-3 mm). */
 static void carpet_run(const render_t *r, const rays_t *rs, const double d0[3], int row, int a, int b,
                        render_image_t *out)
 {
-    const field_t *f = r->field;
-    const float L2 = (float)(f->length_mm / 2.0), W2 = (float)(f->width_mm / 2.0);
-    const float ox = (float)rs->o[0], oy = (float)rs->o[1], noz = (float)-rs->o[2];
-    const float inv_fine = 1.0f / RENDER_FINE_MM;
-    const int fx_max = r->fine_x - 1, fy_max = r->fine_y - 1;
-    fill(r, out, row + a, b - a + 1, RMAT_FLOOR, ROBJ_FIELD);
-    const float x0 = (float)d0[0], y0 = (float)d0[1], z0 = (float)d0[2];
-    const float xu = (float)rs->du[0], yu = (float)rs->du[1], zu = (float)rs->du[2];
+    const float noz = (float)-rs->o[2], z0 = (float)d0[2], zu = (float)rs->du[2];
     float *restrict dep = out->depth + row;
-    int32_t cx[RENDER_W], cy[RENDER_W];
     for (int i = a; i <= b; i++) {
-        const float fi = (float)i;
-        const float tg = noz / (z0 + fi * zu);
-        const float gx = ox + tg * (x0 + fi * xu), gy = oy + tg * (y0 + fi * yu);
-        const int32_t fx = (int32_t)((gx + L2) * inv_fine), fy = (int32_t)((gy + W2) * inv_fine);
-        cx[i] = fx < 0 ? 0 : (fx > fx_max ? fx_max : fx);
-        cy[i] = fy < 0 ? 0 : (fy > fy_max ? fy_max : fy);
-        dep[i] = tg;
+        dep[i] = noz / (z0 + (float)i * zu);
     }
-    for (int i = a; i <= b; i++) {
-        const uint8_t code = r->fine[cy[i] * r->fine_x + cx[i]];
-        if (code == RENDER_FINE_NONE) {
-            continue;
-        }
-        int line = code == RENDER_FINE_LINE;
-        if (!line) {
-            const double dz = d0[2] + i * rs->du[2], tg = -rs->o[2] / dz;
-            line = carpet_line(r, rs->o[0] + tg * (d0[0] + i * rs->du[0]), rs->o[1] + tg * (d0[1] + i * rs->du[1]));
-        }
-        if (line) {
-            put(r, out, row + i, (double)dep[i], RMAT_LINE, ROBJ_FIELD);
+    fill(r, out, row + a, b - a + 1, RMAT_FLOOR, ROBJ_FIELD);
+    span_t sp[LINE_MAX_SPANS];
+    const int n = line_spans(r, rs, d0, a, b, sp);
+    for (int k = 0; k < n; k++) {
+        /* Pixel i is on the line when its centre ray (column i) is: ceil(a) .. floor(b). */
+        const int i0 = iceil(sp[k].a), i1 = ifloor(sp[k].b); /* spans lie in [a, b] */
+        if (i0 <= i1) {
+            fill(r, out, row + i0, i1 - i0 + 1, RMAT_LINE, ROBJ_FIELD);
         }
     }
 }
@@ -519,7 +635,7 @@ __attribute__((noinline)) static void background(const render_t *r, const rays_t
         const int n = bg_roots(r, rs, d0, roots);
         int start = 0, carpet_start = -1, carpet_end = 0;
         for (int s = 0; s <= n && start < RENDER_W; s++) {
-            int end = s < n ? (int)ceil(roots[s]) : RENDER_W;
+            int end = s < n ? iceil(roots[s]) : RENDER_W; /* roots in (0, W) */
             end = end > RENDER_W ? RENDER_W : end;
             if (end <= start) {
                 continue;
@@ -611,47 +727,210 @@ __attribute__((noinline)) static void draw_ball(const render_t *r, const render_
     }
 }
 
-__attribute__((noinline)) static void draw_robot(const render_t *r, const simcam_pose_t *c, const rays_t *rs, const render_robot_t *rb, int idx,
-                       render_image_t *out)
+/* A robot's rays in its own frame: o' = R^T (o - p), d' = R^T d, and d' is linear in the pixel
+ * (d'00 + i du' + j dv'), like d. */
+typedef struct {
+    double o[3], d00[3], du[3], dv[3];
+    double x_mm, y_mm, ch, sh; /* the robot's pose (cos, sin of its heading) */
+} robot_rays_t;
+
+/* The non-horizontal edges of a convex polygon, for crossing them row by row. */
+typedef struct {
+    double v0, v1;     /* v range, v0 < v1 */
+    double ua, slope;  /* u at v = 0 along the edge's line, du / dv */
+} hull_edge_t;
+
+static int hull_edges(double h[][2], int m, hull_edge_t *e)
 {
-    const double ch = cos(rb->heading_rad), sh = sin(rb->heading_rad);
-    const uint8_t uni = rb->team ? RMAT_BLUE : RMAT_RED;
-    /* The ray in the robot's frame: o' = R^T (o - p), d' = R^T d; d' is linear in the pixel
-     * (d'00 + i du' + j dv'), so it is stepped along a row instead of rotated per pixel. */
-    const double ox = rs->o[0] - rb->x_mm, oy = rs->o[1] - rb->y_mm;
-    const double o[3] = {ch * ox + sh * oy, -sh * ox + ch * oy, rs->o[2]};
-    const double d00[3] = {ch * rs->d00[0] + sh * rs->d00[1], -sh * rs->d00[0] + ch * rs->d00[1], rs->d00[2]};
-    const double du[3] = {ch * rs->du[0] + sh * rs->du[1], -sh * rs->du[0] + ch * rs->du[1], rs->du[2]};
-    const double dv[3] = {ch * rs->dv[0] + sh * rs->dv[1], -sh * rs->dv[0] + ch * rs->dv[1], rs->dv[2]};
-    for (int part = 0; part < RENDER_ROBOT_PARTS; part++) {
-        const render_box_t *b = &render_robot_parts[part];
-        rect_t rc;
-        if (!screen_rect(c, rb->x_mm, rb->y_mm, ch, sh, b, &rc)) {
+    int n = 0;
+    for (int k = 0; k < m; k++) {
+        const double *p = h[k], *q = h[k + 1 < m ? k + 1 : 0];
+        if (p[1] != q[1]) {
+            const double slope = (q[0] - p[0]) / (q[1] - p[1]);
+            e[n++] = (hull_edge_t){p[1] < q[1] ? p[1] : q[1], p[1] < q[1] ? q[1] : p[1], p[0] - p[1] * slope, slope};
+        }
+    }
+    return n;
+}
+
+/* The columns of row j (pixel centre v = j + 0.5) inside the polygon: the extremes of the
+ * edges' crossings. Returns 0 when the row misses it. */
+static int hull_row(const hull_edge_t *e, int n, double v, double *u0, double *u1)
+{
+    double lo = DBL_MAX, hi = -DBL_MAX;
+    for (int k = 0; k < n; k++) {
+        if (v >= e[k].v0 && v <= e[k].v1) {
+            const double u = e[k].ua + v * e[k].slope;
+            lo = u < lo ? u : lo;
+            hi = u > hi ? u : hi;
+        }
+    }
+    *u0 = lo;
+    *u1 = hi;
+    return lo <= hi;
+}
+
+/* One row's run [i0, i1] of a box: per pixel t = num / (e0 + i eu) (one front face), the depth
+ * test, and the body's uniform patches: the back (top face) and a patch on each side
+ * (ERS-7 stickers) where |x| < 60 and z > 150 in the robot's frame. */
+typedef struct {
+    double num, e0, eu; /* the face: t(i) = num / (e0 + i eu) */
+    int axis;           /* 0 x, 1 y, 2 z side */
+} box_face_t;
+
+static void box_run(const render_t *r, const robot_rays_t *rr, const double d0[3], const box_face_t *fc, int row,
+                    int i0, int i1, int body, uint8_t uni, uint8_t obj, render_image_t *out)
+{
+    /* The depths first, in a loop without branches (the divisions pipeline, two per divpd). */
+    double t[RENDER_W];
+    for (int i = i0; i <= i1; i++) {
+        t[i] = fc->num / (fc->e0 + i * fc->eu);
+    }
+    /* The two materials a run can show, looked up once: [0] the face's, [1] the uniform. */
+    const uint8_t mat[2] = {body && fc->axis == 2 ? uni : (uint8_t)RMAT_ROBOT_BODY, uni};
+    uint8_t col[2][4];
+    for (int k = 0; k < 2; k++) {
+        memcpy(col[k], r->mat_yuv[mat[k]], 3);
+        col[k][3] = r->mat_class[mat[k]];
+    }
+    const int patches = body && fc->axis == 1;
+    for (int i = i0; i <= i1; i++) {
+        const int p = row + i;
+        if (!(t[i] > 0) || t[i] >= (double)out->depth[p]) {
             continue;
         }
-        for (int j = rc.j0; j <= rc.j1; j++) {
-            double d[3];
-            for (int k = 0; k < 3; k++) {
-                d[k] = d00[k] + rc.i0 * du[k] + j * dv[k];
-            }
-            for (int i = rc.i0; i <= rc.i1; i++, d[0] += du[0], d[1] += du[1], d[2] += du[2]) {
-                int face;
-                const double t = ray_box(o, d, b, &face);
-                const int p = j * RENDER_W + i;
-                if (t <= 0 || t >= (double)out->depth[p]) {
-                    continue;
-                }
-                uint8_t mat = RMAT_ROBOT_BODY;
-                if (part == 0) {
-                    /* Uniform: the back (top face) and a patch on each side (ERS-7 stickers). */
-                    const double hx = o[0] + t * d[0], hz = o[2] + t * d[2];
-                    if (face == 2 || (face == 1 && fabs(hx) < 60 && hz > 150)) {
-                        mat = uni;
+        int k = 0;
+        if (patches) {
+            const double hx = rr->o[0] + t[i] * (d0[0] + i * rr->du[0]);
+            const double hz = rr->o[2] + t[i] * (d0[2] + i * rr->du[2]);
+            k = fabs(hx) < 60 && hz > 150;
+        }
+        out->depth[p] = (float)t[i];
+        out->mat[p] = mat[k];
+        out->obj[p] = obj;
+        out->y[p] = col[k][0];
+        out->u[p] = col[k][1];
+        out->v[p] = col[k][2];
+        out->cls[p] = col[k][3];
+    }
+}
+
+/* One box of a robot. Its silhouette is the hull of box_outline's points, so each row's hits
+ * are one run of columns, taken from the hull's edges instead of a ray-box test per pixel of
+ * the bounding rectangle. A ray that hits enters through a face whose plane faces the camera
+ * (the camera outside that slab; none: the camera is inside the box, which then is not drawn,
+ * as before), the one crossed last: t = max over those axes of t_k = num_k / e_k, with num_k
+ * the distance to the plane and e_k = e0_k + i eu_k the ray's speed towards it (> 0 for a hit).
+ * t_a > t_b is num_a e_b > num_b e_a, linear in i, so along a row the entering face changes
+ * only at the roots of these (at most three): the run splits there, and each piece has one
+ * face and one division per pixel. */
+static void draw_box(const render_t *r, const simcam_pose_t *c, const robot_rays_t *rr, const render_box_t *b,
+                     int body, uint8_t uni, uint8_t obj, render_image_t *out)
+{
+    const double lo[3] = {b->x0, b->y0, b->z0}, hi[3] = {b->x1, b->y1, b->z1};
+    int ax[3], nf = 0;
+    double num[3], sgn[3];
+    for (int k = 0; k < 3; k++) {
+        if (rr->o[k] < lo[k] || rr->o[k] > hi[k]) {
+            ax[nf] = k;
+            num[nf] = rr->o[k] < lo[k] ? lo[k] - rr->o[k] : rr->o[k] - hi[k]; /* |plane - o| */
+            sgn[nf] = rr->o[k] < lo[k] ? 1.0 : -1.0; /* the direction that approaches the plane */
+            nf++;
+        }
+    }
+    double pts[BOX_MAX_PTS][2], h[2 * BOX_MAX_PTS][2];
+    const int n = nf > 0 ? box_outline(c, rr->x_mm, rr->y_mm, rr->ch, rr->sh, b, pts) : 0;
+    const int m = n >= 3 ? hull(pts, n, h) : 0;
+    if (m < 3) {
+        return;
+    }
+    double v0 = DBL_MAX, v1 = -DBL_MAX;
+    for (int k = 0; k < m; k++) {
+        v0 = h[k][1] < v0 ? h[k][1] : v0;
+        v1 = h[k][1] > v1 ? h[k][1] : v1;
+    }
+    /* Rows whose centre v = j + 0.5 lies in [v0, v1]. */
+    if (v1 - 0.5 < 0 || v0 - 0.5 > RENDER_H - 1) {
+        return;
+    }
+    const int j0 = v0 - 0.5 > 0 ? iceil(v0 - 0.5) : 0;
+    const int j1 = v1 - 0.5 < RENDER_H - 1 ? ifloor(v1 - 0.5) : RENDER_H - 1;
+    hull_edge_t edges[2 * BOX_MAX_PTS];
+    const int ne = hull_edges(h, m, edges);
+    for (int j = j0; j <= j1; j++) {
+        double u0, u1;
+        if (!hull_row(edges, ne, j + 0.5, &u0, &u1) || u1 - 0.5 < 0 || u0 - 0.5 > RENDER_W - 1) {
+            continue;
+        }
+        const int i0 = u0 - 0.5 > 0 ? iceil(u0 - 0.5) : 0;
+        const int i1 = u1 - 0.5 < RENDER_W - 1 ? ifloor(u1 - 0.5) : RENDER_W - 1;
+        double d0[3];
+        for (int k = 0; k < 3; k++) {
+            d0[k] = rr->d00[k] + j * rr->dv[k];
+        }
+        box_face_t fc[3];
+        for (int q = 0; q < nf; q++) {
+            fc[q] = (box_face_t){num[q], sgn[q] * d0[ax[q]], sgn[q] * rr->du[ax[q]], ax[q]};
+        }
+        double cut[3];
+        int nc = 0;
+        for (int a = 0; a < nf; a++) {
+            for (int bq = a + 1; bq < nf; bq++) {
+                const double c0 = num[a] * fc[bq].e0 - num[bq] * fc[a].e0;
+                const double c1 = num[a] * fc[bq].eu - num[bq] * fc[a].eu;
+                if (c1 != 0) {
+                    const double x = -c0 / c1;
+                    if (x > i0 && x < i1) {
+                        int k = nc++;
+                        for (; k > 0 && cut[k - 1] > x; k--) {
+                            cut[k] = cut[k - 1];
+                        }
+                        cut[k] = x;
                     }
                 }
-                put(r, out, p, t, mat, (uint8_t)(ROBJ_ROBOT0 + idx));
             }
         }
+        for (int s = 0, start = i0; s <= nc && start <= i1; s++) {
+            const int end = s < nc ? iceil(cut[s]) - 1 : i1; /* the piece [start, end]; cuts in (i0, i1) */
+            if (end < start) {
+                continue;
+            }
+            /* The face of the piece: the largest t_k at its middle. */
+            const double mid = 0.5 * (start + end);
+            int best = 0;
+            for (int q = 1; q < nf; q++) {
+                if (num[q] * (fc[best].e0 + mid * fc[best].eu) > num[best] * (fc[q].e0 + mid * fc[q].eu)) {
+                    best = q;
+                }
+            }
+            box_run(r, rr, d0, &fc[best], j * RENDER_W, start, end, body, uni, obj, out);
+            start = end + 1;
+        }
+    }
+}
+
+__attribute__((noinline)) static void draw_robot(const render_t *r, const simcam_pose_t *c, const rays_t *rs,
+                                                 const render_robot_t *rb, int idx, render_image_t *out)
+{
+    robot_rays_t rr;
+    rr.x_mm = rb->x_mm;
+    rr.y_mm = rb->y_mm;
+    rr.ch = cos(rb->heading_rad);
+    rr.sh = sin(rb->heading_rad);
+    const double ch = rr.ch, sh = rr.sh;
+    const double ox = rs->o[0] - rb->x_mm, oy = rs->o[1] - rb->y_mm;
+    const double o[3] = {ch * ox + sh * oy, -sh * ox + ch * oy, rs->o[2]};
+    const double *src[3] = {rs->d00, rs->du, rs->dv};
+    double *dst[3] = {rr.d00, rr.du, rr.dv};
+    for (int k = 0; k < 3; k++) {
+        rr.o[k] = o[k];
+        dst[k][0] = ch * src[k][0] + sh * src[k][1];
+        dst[k][1] = -sh * src[k][0] + ch * src[k][1];
+        dst[k][2] = src[k][2];
+    }
+    const uint8_t uni = rb->team ? RMAT_BLUE : RMAT_RED;
+    for (int part = 0; part < RENDER_ROBOT_PARTS; part++) {
+        draw_box(r, c, &rr, &render_robot_parts[part], part == 0, uni, (uint8_t)(ROBJ_ROBOT0 + idx), out);
     }
 }
 
@@ -731,42 +1010,131 @@ __attribute__((noinline)) static void draw_goal(const render_t *r, const simcam_
     }
 }
 
-/* Box blur of length n along the rows (horizontal) or the columns, in place, with prefix
- * sums: pixel `at` takes the mean of the n pixels ending at at + n/2 (fewer at the start
- * of a line; the last n/2 pixels keep their values). (sum + n/2) / n is a multiply:
- * inv = ceil(2^24 / n) errs by less than num / 2^24 < 1/n for num < 2^14 (n <= 40), so the
- * floor is exact. */
+/* Box blur of length n along the rows (horizontal) or the columns, in place: pixel `at` takes
+ * the mean of the n pixels ending at at + n/2 (fewer at the start of a line; the last n/2
+ * pixels keep their values), rounded: (sum + n/2) / n. */
 static uint8_t box_mean(uint32_t sum, uint32_t cnt)
 {
     return (uint8_t)((sum + cnt / 2) / cnt);
 }
 
-__attribute__((noinline)) static void blur_rows(uint8_t *plane, int n)
+/* The same division in 16 bits (it vectorises: a multiply-high, a multiply, a compare):
+ * y = sum + n/2 < 40 x 255 + 20 < 2^14, m = floor(2^16 / n) gives q' = floor(y m / 2^16) with
+ * y / n - y / 2^16 < y m / 2^16 <= y / n, so q' is floor(y / n) or one less, and the
+ * remainder y - q' n says which. */
+typedef struct {
+    uint16_t m, n, half;
+} box_div_t;
+
+/* (Made by the caller of the blurs: where gcc can see the range of m it widens the multiply
+ * to 32 bits instead of taking its high half, pmulhuw, and the loop is twice as long.) */
+
+static box_div_t box_div_init(int n)
 {
-    const uint32_t inv = ((1u << 24) + (uint32_t)n - 1) / (uint32_t)n, half = (uint32_t)n / 2;
-    const int h = n / 2;
-    for (int l = 0; l < RENDER_H; l++) {
-        uint8_t *px = plane + l * RENDER_W;
-        uint16_t ps[RENDER_W + 1]; /* ps[k] = px[0] + .. + px[k - 1] <= 208 x 255 */
-        ps[0] = 0;
-        for (int k = 0; k < RENDER_W; k++) {
-            ps[k + 1] = (uint16_t)(ps[k] + px[k]);
+    return (box_div_t){(uint16_t)(65536 / n), (uint16_t)n, (uint16_t)(n / 2)};
+}
+
+static uint8_t box_div(box_div_t dv, uint16_t sum)
+{
+    const uint16_t y = (uint16_t)(sum + dv.half);
+    const uint16_t q = (uint16_t)(((uint32_t)y * dv.m) >> 16);
+    return (uint8_t)(q + ((uint16_t)(y - q * dv.n) >= dv.n));
+}
+
+/* s[k] += a[k + off] and d[k] = a[k] + a[k + m] for k < len (separate arrays: they vectorise). */
+static void add_shifted(uint16_t *restrict s, const uint16_t *restrict a, int off, int len)
+{
+    for (int k = 0; k < len; k++) {
+        s[k] = (uint16_t)(s[k] + a[k + off]);
+    }
+}
+
+static void add_shifted_to(uint16_t *restrict d, const uint16_t *restrict a, int m, int len)
+{
+    for (int k = 0; k < len; k++) {
+        d[k] = (uint16_t)(a[k] + a[k + m]);
+    }
+}
+
+/* Along the rows the prefix sums would be one serial chain per row; instead the window sums
+ * come from doubling over a block of rows at once (vectorisable loops): A_1 = the pixels,
+ * A_2m[k] = A_m[k] + A_m[k + m], and the window of n = sum of 2^b over the bits of n is
+ * S[k] = sum over those bits of A_2^b[k + (lower bits of n)]. Windows that straddle two rows
+ * are computed but never used: a row's full windows lie inside it. Blocks of BLUR_ROWS rows
+ * keep the three buffers in L1. Same values as prefix sums (integers, no rounding). */
+#define BLUR_ROWS 8
+#define BLUR_LEN (BLUR_ROWS * RENDER_W)
+
+/* The window sums of n (n <= 40) over px[0 .. len - 1]: valid for k <= len - n. buf holds
+ * three arrays of BLUR_LEN; returns the one with the sums. */
+static const uint16_t *window_sums(const uint8_t *px, int len, int n, uint16_t buf[3][BLUR_LEN])
+{
+    /* A_m (cur), A_2m (nxt), and the sums, which start as the A_m of n's lowest bit (that
+     * buffer then leaves the doubling; no copy). */
+    uint16_t *cur = buf[0], *nxt = buf[1], *spare = buf[2], *sum = NULL;
+    for (int k = 0; k < len; k++) {
+        cur[k] = px[k];
+    }
+    int off = 0; /* the bits of n taken so far; sum[k] is complete for k + off < len */
+    for (int m = 1; m <= n; m <<= 1) {
+        if ((n & m) && sum == NULL) {
+            sum = cur;
+            off = m;
+        } else if (n & m) {
+            add_shifted(sum, cur, off, len - off);
+            off += m;
         }
-        for (int at = 0; at < n - 1 - h && at < RENDER_W - h; at++) {
-            px[at] = box_mean(ps[at + h + 1], (uint32_t)(at + h + 1));
+        if (2 * m <= n) {
+            len -= m; /* valid entries of A_2m: the windows of 2m that fit */
+            add_shifted_to(nxt, cur, m, len);
+            if (cur == sum) { /* keep the sums; double into the spare buffer from now on */
+                cur = nxt;
+                nxt = spare;
+            } else {
+                uint16_t *t = cur; cur = nxt; nxt = t;
+            }
         }
-        const uint16_t *hi = ps + h + 1, *lo = ps + h + 1 - n;
-        for (int at = n - 1 - h; at < RENDER_W - h; at++) {
-            px[at] = (uint8_t)((((uint32_t)hi[at] - lo[at] + half) * inv) >> 24);
+    }
+    return sum;
+}
+
+__attribute__((noinline)) static void blur_rows(uint8_t *plane, box_div_t dv)
+{
+    const int n = dv.n, h = n / 2;
+    static_assert(40 * 255 + 20 < 16384, "window sums of n <= 40 fit box_div");
+    static_assert(RENDER_H % BLUR_ROWS == 0, "whole blocks");
+    uint16_t buf[3][BLUR_LEN];
+    for (int l0 = 0; l0 < RENDER_H; l0 += BLUR_ROWS) {
+        const uint16_t *sum = window_sums(plane + l0 * RENDER_W, BLUR_LEN, n, buf);
+        for (int l = 0; l < BLUR_ROWS; l++) {
+            uint8_t *restrict px = plane + (l0 + l) * RENDER_W;
+            /* The first pixels: fewer than n in the window (the mean of those there are). */
+            uint32_t acc = 0;
+            for (int k = 0; k < h && k < RENDER_W; k++) {
+                acc += px[k];
+            }
+            const int head = n - 1 - h < RENDER_W - h ? n - 1 - h : RENDER_W - h;
+            uint8_t first[40];
+            for (int at = 0; at < head; at++) {
+                acc += px[at + h];
+                first[at] = box_mean(acc, (uint32_t)(at + h + 1));
+            }
+            /* Pixel at takes the window [at + h + 1 - n, at + h], S[row + at + h + 1 - n]. */
+            const uint16_t *restrict s = sum + l * RENDER_W + h + 1 - n;
+            for (int at = n - 1 - h; at < RENDER_W - h; at++) {
+                px[at] = box_div(dv, s[at]);
+            }
+            for (int at = 0; at < head; at++) {
+                px[at] = first[at];
+            }
         }
     }
 }
 
 /* The same down the columns, all columns of a row at once (prefix sums per row of columns). */
-__attribute__((noinline)) static void blur_cols(uint8_t *plane, int n)
+__attribute__((noinline)) static void blur_cols(uint8_t *plane, box_div_t dv)
 {
-    const uint32_t inv = ((1u << 24) + (uint32_t)n - 1) / (uint32_t)n, half = (uint32_t)n / 2;
-    const int h = n / 2;
+    const int n = dv.n, h = n / 2;
     static_assert(RENDER_H * 255 <= 65535, "column prefix sums fit 16 bits");
     uint16_t ps[RENDER_H + 1][RENDER_W];
     memset(ps[0], 0, sizeof ps[0]);
@@ -786,28 +1154,14 @@ __attribute__((noinline)) static void blur_cols(uint8_t *plane, int n)
         uint8_t *px = plane + at * RENDER_W;
         const uint16_t *hi = ps[at + h + 1], *lo = ps[at + h + 1 - n];
         for (int c = 0; c < RENDER_W; c++) {
-            px[c] = (uint8_t)((((uint32_t)hi[c] - lo[c] + half) * inv) >> 24);
+            px[c] = box_div(dv, (uint16_t)(hi[c] - lo[c]));
         }
     }
 }
 
-static int32_t clamp_i32(int32_t v, int32_t lo, int32_t hi)
+static int16_t clamp_i16(int16_t v, int16_t lo, int16_t hi)
 {
     return v < lo ? lo : (v > hi ? hi : v);
-}
-
-static uint32_t f2u(float f)
-{
-    uint32_t u;
-    memcpy(&u, &f, sizeof u);
-    return u;
-}
-
-static float u2f(uint32_t u)
-{
-    float f;
-    memcpy(&f, &u, sizeof f);
-    return f;
 }
 
 void render_frame(const render_t *r, const render_scene_t *s, int self, const simcam_pose_t *cam,
@@ -838,9 +1192,6 @@ void render_frame(const render_t *r, const render_scene_t *s, int self, const si
     const float L2 = (float)(r->field->length_mm / 2.0);
     const float g = (float)(r->params.illum_gradient / (r->field->length_mm / 2.0));
     const float ox = (float)rs.o[0], dux = (float)rs.du[0];
-    /* As signed integers the bit patterns order like the floats: x < FLT_MAX for x negative too. */
-    const uint32_t l2_bits = f2u(L2);
-    const int32_t fmax_bits = (int32_t)f2u(FLT_MAX);
     float fi[RENDER_W];
     for (int i = 0; i < RENDER_W; i++) {
         fi[i] = (float)i;
@@ -854,27 +1205,41 @@ void render_frame(const render_t *r, const render_scene_t *s, int self, const si
         const int16_t *restrict nv = r->noise_c + ((x >> 32) & (RENDER_NOISE_N - 1));
         const float *restrict vig = r->vignette_gain + row;
         const float *restrict dep = out->depth + row;
-        int16_t gq[RENDER_W]; /* 16 bits: the products below are 16 x 16 -> 32 (pmullw / pmulhw) */
+        int16_t gq[RENDER_W]; /* Q8 gains, 16 bits like the rest of the shading below */
         for (int i = 0; i < RENDER_W; i++) {
-            /* hx = clamp(hit x, -L2, L2), 0 for the hall (depth FLT_MAX), on the bit patterns
-             * (floats here are never NaN; non-negative floats order as their bits): integer
-             * selects vectorise where float ones would not (-ftrapping-math). */
-            const uint32_t hit = f2u(ox + dep[i] * (dx0 + fi[i] * dux));
-            const uint32_t mag = hit & 0x7fffffffu;
-            const uint32_t keep = (uint32_t)-(int32_t)((int32_t)f2u(dep[i]) < fmax_bits);
-            const uint32_t hx = ((hit & 0x80000000u) | (mag < l2_bits ? mag : l2_bits)) & keep;
-            /* Q8 gain (1 + g hx) vig: in [0, 512] as render_init bounds the parameters. */
-            gq[i] = (int16_t)clamp_i32((int32_t)((1.0f + g * u2f(hx)) * vig[i] * 256.0f), 0, 512);
+            /* hx = clamp(hit x, -L2, L2), 0 for the hall (depth FLT_MAX); floats here are never
+             * NaN (gcc -O3 turns these selects into minps, maxps, cmpltps + andps). */
+            float hx = ox + dep[i] * (dx0 + fi[i] * dux);
+            hx = hx < L2 ? hx : L2;
+            hx = hx > -L2 ? hx : -L2;
+            hx = dep[i] < FLT_MAX ? hx : 0.0f;
+            /* Q8 gain (1 + g hx) vig (the table holds vig x 256): in [0, 512] (to a few ulp,
+             * which the truncation drops) as render_init bounds the parameters:
+             * |g hx| <= |illum_gradient| <= 1, 0 < vig <= 1; so no clamp. */
+            gq[i] = (int16_t)(int32_t)((1.0f + g * hx) * vig[i]);
         }
         uint8_t *restrict py = out->y + row, *restrict pu = out->u + row, *restrict pv = out->v + row;
         for (int i = 0; i < RENDER_W; i++) {
-            const int16_t cq = (int16_t)(128 + (gq[i] >> 1)); /* chroma keeps half (gq >= 0) */
-            const int32_t yv = ((int32_t)(int16_t)py[i] * gq[i] + ny[i] + 128) >> 8;
-            const int32_t uv = 128 + (((int32_t)(int16_t)(pu[i] - 128) * cq + nu[i] + 128) >> 8);
-            const int32_t vv = 128 + (((int32_t)(int16_t)(pv[i] - 128) * cq + nv[i] + 128) >> 8);
-            py[i] = (uint8_t)clamp_i32(yv, 0, 255);
-            pu[i] = (uint8_t)clamp_i32(uv, 0, 255);
-            pv[i] = (uint8_t)clamp_i32(vv, 0, 255);
+            /* Y = (y gq + ny + 128) >> 8 and U, V = 128 + ((c (128 + gq / 2) + n + 128) >> 8),
+             * c = u - 128, in 16-bit lanes (SSE2 has no 32-bit multiply or min / max): with
+             * g2 = gq >> 1, y gq = 256 (a >> 7) + 2 (a & 127) + y (gq & 1) for a = y g2 <= 65280,
+             * and c (128 + g2) = 256 ((c >> 1) + (b >> 8)) + 128 (c & 1) + (b & 255) for
+             * b = c g2 in [-32768, 32512]; the rest, with the noise (|n| <= RENDER_NOISE_MAX),
+             * fits 16 bits, and the floor of the sum over 256 splits exactly. Clamped in 16
+             * bits (pminsw, pmaxsw): Y in [-128, 638], U, V in [-192, 446] before. */
+            const int16_t g2 = (int16_t)(gq[i] >> 1), gb = (int16_t)-(gq[i] & 1);
+            const uint16_t a = (uint16_t)(py[i] * g2);
+            const int16_t ylo = (int16_t)(((a & 127) << 1) + (py[i] & gb) + ny[i] + 128);
+            const int16_t yv = (int16_t)((a >> 7) + (ylo >> 8));
+            const int16_t cu = (int16_t)(pu[i] - 128), cv = (int16_t)(pv[i] - 128);
+            const int16_t bu = (int16_t)(cu * g2), bv = (int16_t)(cv * g2);
+            const int16_t ulo = (int16_t)((bu & 255) + ((cu & 1) << 7) + nu[i] + 128);
+            const int16_t vlo = (int16_t)((bv & 255) + ((cv & 1) << 7) + nv[i] + 128);
+            const int16_t uv = (int16_t)(128 + (cu >> 1) + (bu >> 8) + (ulo >> 8));
+            const int16_t vv = (int16_t)(128 + (cv >> 1) + (bv >> 8) + (vlo >> 8));
+            py[i] = (uint8_t)clamp_i16(yv, 0, 255);
+            pu[i] = (uint8_t)clamp_i16(uv, 0, 255);
+            pv[i] = (uint8_t)clamp_i16(vv, 0, 255);
         }
     }
     /* Motion blur: the image moves f * rate * exposure pixels during one exposure. */
@@ -884,10 +1249,10 @@ void render_frame(const render_t *r, const render_scene_t *s, int self, const si
         uint8_t *planes[3] = {out->y, out->u, out->v};
         for (int k = 0; k < 3; k++) {
             if (nx >= 2) {
-                blur_rows(planes[k], nx > 40 ? 40 : nx);
+                blur_rows(planes[k], box_div_init(nx > 40 ? 40 : nx));
             }
             if (ny >= 2) {
-                blur_cols(planes[k], ny > 40 ? 40 : ny);
+                blur_cols(planes[k], box_div_init(ny > 40 ? 40 : ny));
             }
         }
     }

@@ -6,16 +6,20 @@
  * so every background test (ground point inside the carpet or a goal floor, exit through an
  * end or side wall below its top, goal mouth) is the sign of a linear function of the column;
  * between their roots the class is constant and is decided by one ray, the depths come from
- * one formula per segment, and only carpet pixels in line cells (static cell grids) take a
- * per-pixel test. Then each object (ball, robot parts, beacons, goal walls) is projected
- * to a screen rectangle (the object clipped at the camera's near plane, so a box partly behind
- * the camera covers only what it can reach) and only the rays inside it are intersected,
- * depth-tested against the background. Shading adds per-material YUV, an illumination
- * gradient along the field, vignetting, seeded sensor noise (per row: three offsets from a
- * per-frame xorshift stream into Gaussian tables, so the noise depends only on the seed) and,
- * when the head turns fast, motion blur (box filters by prefix sums, in place). The geometry
+ * one formula per segment. A row's carpet points lie on one straight line on the ground, so
+ * each field line (a capsule) and the centre circle (a ring) cover intervals of columns found
+ * in closed form (linear and quadratic inequalities in the column). Robot boxes are drawn by
+ * their silhouettes: the hull of the projected corners (the box clipped at the camera's near
+ * plane) gives one run of columns per row, and within a run the face the ray enters by changes
+ * only at the roots of linear functions, so a pixel costs one division. The other objects
+ * (ball, beacons, goal walls) are projected to a screen rectangle and only the rays inside it
+ * are intersected; everything is depth-tested against what is there. Shading adds
+ * per-material YUV, an illumination gradient along the field, vignetting, seeded sensor noise
+ * (per row: three offsets from a per-frame xorshift stream into Gaussian tables, so the noise
+ * depends only on the seed) and, when the head turns fast, motion blur (box filters: window
+ * sums by doubling along the rows, prefix sums down the columns, in place). The geometry
  * passes write each pixel's unshaded material YUV into the image planes, and shading turns
- * them into the final values in place, branch-free (it vectorises).
+ * them into the final values in place, branch-free, in 16-bit lanes (it vectorises).
  *
  * Labels per pixel: material (render_mat_t), object (render_obj_t), colour class
  * (field_class_t: 0 unknown .. 8 blue; robot bodies are unknown).
@@ -91,28 +95,16 @@ typedef struct {
     float depth[RENDER_PIXELS];
 } render_image_t;
 
-/* Static per field and parameters: line cell masks, colours, vignetting gains, noise tables.
- *
- * Lines are found in two steps: a fine grid (RENDER_FINE_MM cells) says per cell "no line
- * touches it", "a line covers all of it" (both proven with the cell's half diagonal, so exact)
- * or "mixed"; only mixed cells run the exact capsule test, over the lines of the coarse cell
- * mask (RENDER_CELL_MM). A carpet larger than the grids makes render_init fail (-1). */
-#define RENDER_CELL_MM 50
-#define RENDER_MAX_CELLS 16384
-#define RENDER_FINE_MM 10
-#define RENDER_MAX_FINE_CELLS 262144
+/* Static per field and parameters: colours, vignetting gains, noise tables. (Field lines need
+ * no tables: a row's ground points lie on one straight line, so each line's capsule and the
+ * centre circle's ring cover intervals of columns found per row in closed form.) */
 #define RENDER_NOISE_N 16384 /* noise table entries; each row reads RENDER_W from a random offset */
-enum { RENDER_FINE_NONE = 0, RENDER_FINE_LINE = 1, RENDER_FINE_MIXED = 2 };
 typedef struct {
     const field_t *field;
     render_params_t params;
-    int cells_x, cells_y;
-    uint32_t cell_mask[RENDER_MAX_CELLS];
-    int fine_x, fine_y;
-    uint8_t fine[RENDER_MAX_FINE_CELLS];
     uint8_t mat_yuv[RMAT_COUNT][3];
     uint8_t mat_class[RMAT_COUNT];
-    float vignette_gain[RENDER_PIXELS];
+    float vignette_gain[RENDER_PIXELS]; /* x 256 (the Q8 of the shading) */
     int8_t gauss[4096];
     /* Sensor noise in Q8 code values (sigma x N(0, 1) x 256), RENDER_W entries repeated at
      * the end so a row never wraps. */
@@ -120,8 +112,8 @@ typedef struct {
     int16_t noise_c[RENDER_NOISE_N + RENDER_W];
 } render_t;
 
-/* Returns 0, or -1 (nothing usable) when the field is larger than the grids or the parameters
- * are out of range (illum_gradient in [-1, 1], vignette in [0, 1]). */
+/* Returns 0, or -1 (nothing usable) when the parameters are out of range (illum_gradient in
+ * [-1, 1], vignette in [0, 1]). */
 int render_init(render_t *r, const field_t *field, const render_params_t *params);
 
 /* Renders one frame. `self` is the index of the camera's own robot in the scene (not drawn),
