@@ -37,13 +37,21 @@ static bool lm_params_ok(const lm_params_t *p)
            p->obstacle_threshold_q16 <= FIX_ONE && p->sep_dirs >= 1u && p->sep_dirs <= LM_MAX_DIRS;
 }
 
+/* The pose and its cached Q30 cosine and sine. */
+static void lm_put_pose(lm_t *lm, const lm_pose_t *pose)
+{
+    lm->pose = *pose;
+    fix_sincos_q30(pose->heading_bam, &lm->pose_sin_q30, &lm->pose_cos_q30);
+}
+
 lm_status_t lm_init(lm_t *lm, const lm_params_t *params)
 {
     if (lm == NULL || params == NULL || !lm_params_ok(params)) {
         return LM_ERR_ARG;
     }
     lm->params = *params;
-    memset(&lm->pose, 0, sizeof lm->pose);
+    const lm_pose_t origin = { 0, 0, 0 };
+    lm_put_pose(lm, &origin);
     memset(&lm->g, 0, sizeof lm->g);
     /* The rings need no clearing: only spans inside live generations are ever read. */
     return LM_OK;
@@ -315,6 +323,13 @@ static bool lm_coord_ok(int64_t x, int64_t y)
            y <= LM_COORD_MAX_MM;
 }
 
+/* 0.1^(a_us / 1 s) in Q16 for 1 <= a_us <= 2^20, rounded; 65535 at most (u16). */
+static uint16_t lm_factor_q16(uint32_t a_us)
+{
+    uint32_t f = (lm_pow_tenth_q30(a_us) + (1u << 13)) >> 14;
+    return (uint16_t)(f > 65535u ? 65535u : f);
+}
+
 /* Insert a checked odometric point at the model's current time. */
 static void lm_insert_checked(lm_t *lm, int32_t x, int32_t y, lm_type_t type, uint32_t frame_id,
                               uint32_t *early)
@@ -336,10 +351,12 @@ static void lm_insert_checked(lm_t *lm, int32_t x, int32_t y, lm_type_t type, ui
     lm_point_t *p = &lm->points[pi];
     p->x_mm = x;
     p->y_mm = y;
+    uint32_t dt = (uint32_t)(lm->g.now_us - g->t_start_us); /* < lifetime <= 10 s */
+    uint32_t epoch = dt >> LM_EPOCH_LOG2;
     p->frame_id = frame_id;
-    p->dt_us = (uint32_t)(lm->g.now_us - g->t_start_us);
-    p->type = (uint8_t)type;
-    p->pad = 0u;
+    p->dt_code = dt | (uint32_t)type << 24 | epoch << 28;
+    p->factor_q16 = lm_factor_q16(((epoch + 1u) << LM_EPOCH_LOG2) - dt);
+    lm->g.last_frame_id = frame_id;
     lm_tree_insert(lm, g, pi);
     lm->g.stats.inserted++;
 }
@@ -371,8 +388,9 @@ lm_status_t lm_set_pose(lm_t *lm, const lm_pose_t *pose)
     if (!lm_coord_ok(pose->x_mm, pose->y_mm)) {
         return LM_ERR_RANGE;
     }
-    lm->pose = *pose;
-    lm->pose.heading_bam = fix_bam_wrap(pose->heading_bam);
+    lm_pose_t p = *pose;
+    p.heading_bam = fix_bam_wrap(pose->heading_bam);
+    lm_put_pose(lm, &p);
     return LM_OK;
 }
 
@@ -411,7 +429,7 @@ lm_status_t lm_move(lm_t *lm, const lm_odo_t *odo)
     lm_pose_t p;
     lm_status_t st = lm_moved_pose(lm, odo, &p);
     if (st == LM_OK) {
-        lm->pose = p;
+        lm_put_pose(lm, &p);
     }
     return st;
 }
@@ -448,7 +466,7 @@ lm_status_t lm_update(lm_t *lm, const lm_in_t *in, lm_out_t *out)
     }
     lm_out_t local = { 0u, 0u, 0u };
     (void)lm_advance_impl(lm, in->t_us, &local.rotations); /* time checked above */
-    lm->pose = pose;
+    lm_put_pose(lm, &pose);
     for (size_t i = 0; i < in->n_obs; i++) {
         const lm_obs_t *o = &in->obs[i];
         int64_t dx, dy;
@@ -468,7 +486,7 @@ int64_t lm_point_time(const lm_t *lm, uint32_t serial)
     for (uint32_t k = 0u; k < lm->g.count; k++) {
         const lm_gen_t *g = &lm->g.gen[(lm->g.newest + LM_GENERATIONS - k) % LM_GENERATIONS];
         if (serial - g->pt_start < g->pt_end - g->pt_start) {
-            return g->t_start_us + lm->points[serial & (LM_MAX_POINTS - 1u)].dt_us;
+            return g->t_start_us + lm_point_dt_us(&lm->points[serial & (LM_MAX_POINTS - 1u)]);
         }
     }
     return INT64_MIN;

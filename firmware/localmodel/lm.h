@@ -19,6 +19,9 @@
  * counters, index = counter mod capacity). Dropping the oldest generation forgets its spans:
  * a constant number of stores, whatever n is. Trees never point across generations.
  *
+ * Points also carry what the obstacle query needs precomputed: a weight factor, their weight
+ * epoch and type packed with dt_us (lm_point_t), so a query weighs a point with one multiply.
+ *
  * Trees: bucket PR-bintrees. A root cell is a square of 2^L mm (the first one 1024-aligned);
  * depth-even nodes halve x, depth-odd nodes halve y, so a node's cell follows from the path.
  * Leaves hold up to LM_LEAF_POINTS points in a singly linked list through the point ring and
@@ -62,9 +65,8 @@
 #define LM_RECT_MAX_MM 20000       /* width, height, |cx|, |cy| of a query rectangle */
 #define LM_NODE_RESERVE 128u       /* free nodes one insert may need (growth + splits) */
 #define LM_MAX_DIRS 64u            /* separator directions */
-#define LM_OBS_FRAME_SLOTS 256u    /* frame table of one obstacle query (power of two) */
-#define LM_OBS_FRAME_MAX 192u      /* frames it tracks: load <= 3/4 keeps probes short; the 3 s
-                                    * horizon at 30 fps is 90 frames */
+#define LM_OBS_FRAMES 128u         /* frame ids the clear rule tracks (multiple of 32): the newest
+                                    * 128 ids; the 3 s horizon at 30 fps is 90 frames */
 #define LM_NIL 0xFFFFu
 
 /* ---------------------------------------------------------------- types */
@@ -112,16 +114,26 @@ typedef struct {
     bam_t heading_bam;
 } lm_pose_t;
 
-/* One stored point. dt_us is the time after its generation's start (< gen_lifetime_us). */
+/* One stored point (20 bytes). dt_code: bits 0..23 dt_us, the time after its generation's
+ * start (< gen_lifetime_us <= 10 s < 2^24); bits 24..27 type; bits 28..31 its epoch
+ * dt_us >> LM_EPOCH_LOG2 (<= 9). factor_q16: 0.1^(a / 1 s) in Q16 for a = time from the point
+ * to its epoch's end ((epoch + 1) 2^20 - dt_us, 1..2^20 us), so a point's obstacle weight is
+ * this factor times 0.1^(age of the epoch's end), one multiplier per epoch (lm_obs_acc_*). */
 typedef struct {
     int32_t x_mm;
     int32_t y_mm;
     uint32_t frame_id;
-    uint32_t dt_us;
+    uint32_t dt_code;
     uint16_t next; /* next point in the same leaf, LM_NIL ends */
-    uint8_t type;
-    uint8_t pad;
+    uint16_t factor_q16;
 } lm_point_t;
+
+#define LM_EPOCH_LOG2 20   /* weight epochs of 2^20 us: factors stay >= 0.1^1.05 = 0.0895 */
+#define LM_EPOCHS_MAX 10u  /* 10 s lifetime / 2^20 us, rounded up */
+#define LM_DT_MASK 0xFFFFFFu
+
+static inline unsigned lm_point_type(const lm_point_t *p) { return (p->dt_code >> 24) & 15u; }
+static inline uint32_t lm_point_dt_us(const lm_point_t *p) { return p->dt_code & LM_DT_MASK; }
 
 /* A tree node. Leaves: count = points, head = first point. Internal: count = LM_NIL. */
 typedef struct {
@@ -153,6 +165,7 @@ typedef struct {
     uint32_t newest; /* slot of the newest generation */
     uint32_t count;  /* live generations, 0..LM_GENERATIONS (0 = nothing inserted yet) */
     int64_t now_us;
+    uint32_t last_frame_id; /* frame id of the newest insert: the clear rule's window ends here */
     bool started;
     lm_stats_t stats;
 } lm_gens_t;
@@ -160,6 +173,7 @@ typedef struct {
 typedef struct {
     lm_params_t params;
     lm_pose_t pose; /* robot in the odometric frame */
+    int32_t pose_cos_q30, pose_sin_q30; /* of pose.heading_bam: each query needs them */
     lm_gens_t g;
     lm_point_t points[LM_MAX_POINTS];
     lm_node_t nodes[LM_MAX_NODES];
@@ -215,11 +229,22 @@ typedef struct {
 typedef enum { LM_UNKNOWN = 0, LM_FREE, LM_OBSTACLE } lm_verdict_t;
 
 /*
- * Obstacle query result. Weight of a point of age a (s): 0.1^a, age rounded to the nearest
- * ms, by lm_weight_q16 (<= 0.5 LSB); so each weight is within 0.5 LSB + 1.2e-3 relative
- * of the exact 0.1^a (ln 10 * 0.5 ms). Sums are exact. prob = round(W_type * 2^16 / W_total),
- * correctly rounded from the sums (lm_ratio_q16); obstacle_prob is rounded from the obstacle
- * sum itself.
+ * Obstacle query result. Weight of a point of age a: 0.1^(a / 1 s), as its stored factor f
+ * (0.1^(time from the point to its weight epoch's end), Q16, rounded at insert) times the
+ * epoch's multiplier m (0.1^(age of the epoch's end), Q28, once per generation and epoch and
+ * query), w = m f / 2^28 truncated to Q16 (the high word of one 32x32 multiply); sums of w
+ * are exact. Each point's weight is within 1.01 LSB + 1e-4 relative of the exact 0.1^a:
+ * truncation < 1 LSB; f's rounding <= 8.6e-5 relative (factors are >= 0.1^1.05 = 0.0895);
+ * both 0.1^x evaluations within 3e-6 relative (lm_pow_tenth_q30); m's Q28 rounding and its
+ * tables' error < 0.01 LSB after the product. (The former per-point ms table lookup had
+ * 1.2e-3 relative.) prob = round(W_type * 2^16 / W_total), correctly rounded from the sums
+ * with one reciprocal of W_total per query (lm_ratio_q16); obstacle_prob is rounded from the
+ * obstacle sum itself.
+ *
+ * Clear rule: clear points from the same frame as an obstacle point (both in the rectangle and
+ * the horizon) are ignored, for the frame ids within LM_OBS_FRAMES of the newest insert's
+ * (id in (last - LM_OBS_FRAMES, last], modulo 2^32). Points of older ids neither shadow nor
+ * are shadowed: their clear points count, and frames_overflow says this happened.
  */
 typedef struct {
     q16_t type_prob_q16[LM_TYPE_COUNT];
@@ -227,7 +252,7 @@ typedef struct {
     q16_t total_weight_q16;
     uint32_t n_used;          /* points that carry weight */
     uint32_t n_clear_ignored; /* clear points dropped for sharing a frame with an obstacle */
-    bool frames_overflow;     /* > LM_OBS_FRAME_MAX frames: extra frames' clear points count */
+    bool frames_overflow;     /* a clear or obstacle point of an untracked frame id was used */
     lm_verdict_t verdict;
 } lm_obstacle_t;
 
@@ -258,25 +283,30 @@ typedef struct {
     int32_t half_w_q15, half_h_q15; /* width_mm * 2^14, height_mm * 2^14 */
     int32_t quick_margin_q15;       /* bound on the Q15 pre-test's error inside the box */
     int32_t min_x_mm, max_x_mm, min_y_mm, max_y_mm; /* conservative bounding box */
+    int32_t in_min_x_mm, in_max_x_mm, in_min_y_mm, in_max_y_mm; /* inner box: inside the rule */
+    uint32_t box_w_mm, box_h_mm, in_w_mm; /* max - min of the boxes (the inner one is square) */
     int32_t rob_x_mm, rob_y_mm, rob_cos_q30, rob_sin_q30; /* for egocentric output */
 } lm_rect_geom_t;
 
-/* Obstacle-query accumulator (exposed so a brute-force scan can share the arithmetic).
- * Frame table: open addressing on a Fibonacci hash of frame_id; only the two bitmaps are
- * cleared per query (16 words), the slot arrays are written on first use. 2.6 KB. */
+/* Obstacle-query accumulator (exposed so a brute-force scan shares the arithmetic): per
+ * generation lm_obs_acc_gen, then lm_obs_acc_add for each point inside the rectangle, then
+ * lm_obs_acc_finish. Frames: direct-indexed by frame_id - frame0 (the LM_OBS_FRAMES window);
+ * only the bitmaps are cleared per query, the per-frame sums are written on first use. */
 typedef struct {
     int64_t now_us;
-    int32_t horizon_us;
-    uint32_t type_w_q16[LM_TYPE_COUNT];
-    uint32_t clear_w_q16;    /* clear weight of frames without an obstacle (so far) */
+    uint32_t horizon_us;
+    uint32_t frame0;          /* oldest tracked frame id */
+    uint32_t type_w_q16[LM_TYPE_COUNT]; /* clear: the weight not shadowed (so far) */
     uint32_t n_used, n_clear_ignored;
     bool overflow;
-    uint32_t slots_used;
-    uint32_t used[LM_OBS_FRAME_SLOTS / 32u];     /* bitmap: slot holds a frame */
-    uint32_t has_obst[LM_OBS_FRAME_SLOTS / 32u]; /* bitmap: that frame has an obstacle point */
-    uint32_t key[LM_OBS_FRAME_SLOTS];
-    uint32_t clear_w[LM_OBS_FRAME_SLOTS];
-    uint16_t clear_n[LM_OBS_FRAME_SLOTS];        /* <= LM_MAX_POINTS <= 32768: fits */
+    /* the current generation */
+    bool all_fresh;           /* every point of the generation is within the horizon */
+    uint32_t age0_us;         /* now - generation start */
+    uint32_t m_q28[LM_EPOCHS_MAX];           /* 0.1^(age of each epoch's end) */
+    uint32_t has_obst[LM_OBS_FRAMES / 32u];  /* the frame has an obstacle point */
+    uint32_t has_clear[LM_OBS_FRAMES / 32u]; /* clear_w/clear_n of the frame are set */
+    uint32_t clear_w[LM_OBS_FRAMES];
+    uint16_t clear_n[LM_OBS_FRAMES];         /* <= LM_MAX_POINTS <= 32768: fits */
 } lm_obs_acc_t;
 
 /* ---------------------------------------------------------------- functions */
@@ -312,20 +342,19 @@ uint32_t lm_node_count(const lm_t *lm);
 lm_status_t lm_rect_prepare(const lm_t *lm, const lm_rect_t *rect, lm_rect_geom_t *geom);
 
 /*
- * The inclusion rule, exactly. Three stages, all giving the documented rule's answer:
+ * The inclusion rule, exactly. Four stages, all giving the documented rule's answer:
  * 1. the bounding box (holds the whole rectangle): 32-bit reject;
+ * 1b. the inner box |dx|, |dy| <= p with p (|c| + |s|) <= min(w, h) 2^29 (Q30 c, s; see
+ *    lm_rect_prepare): then |u|, |v| <= (|c| + |s|) p, inside: 32-bit accept;
  * 2. inside the box |dx| <= ex, |dy| <= ey (< 2^14), so u, v in Q15 with Q15 sin/cos fit
  *    32 bits; Q15 rounding moves u by at most 2^14 (|dx| + |dy|) in Q30, i.e. by
  *    quick_margin_q15 = ceil((ex + ey) / 2) in Q15: outside that band the Q15 answer is the
  *    Q30 answer (a band of (ex + ey) / 2^16 mm, 0.007 mm for a 40 cm square);
  * 3. inside the band, the exact Q30 rule in int64.
  */
-static inline bool lm_rect_contains(const lm_rect_geom_t *g, int32_t x_mm, int32_t y_mm)
+/* Stages 2 and 3 of the rule, for a point inside the bounding box. */
+static inline bool lm_rect_exact(const lm_rect_geom_t *g, int32_t x_mm, int32_t y_mm)
 {
-    /* The bounding box holds the whole rectangle: a cheap 32-bit reject first. */
-    if (x_mm < g->min_x_mm || x_mm > g->max_x_mm || y_mm < g->min_y_mm || y_mm > g->max_y_mm) {
-        return false;
-    }
     /* 32-bit differences (|x|, |c| < 2^25) so each product is one 32x32->64 multiply. */
     int32_t dx = x_mm - g->c_x_mm;
     int32_t dy = y_mm - g->c_y_mm;
@@ -347,6 +376,25 @@ static inline bool lm_rect_contains(const lm_rect_geom_t *g, int32_t x_mm, int32
     return 2 * u <= g->half_w_q30x2 && 2 * v <= g->half_h_q30x2;
 }
 
+/* Range tests as one unsigned compare: x - lo wraps above span when x < lo (|x - lo| < 2^26). */
+static inline bool lm_in_span(int32_t x, int32_t lo, uint32_t span)
+{
+    return (uint32_t)(x - lo) <= span;
+}
+
+static inline bool lm_rect_contains(const lm_rect_geom_t *g, int32_t x_mm, int32_t y_mm)
+{
+    /* The bounding box holds the whole rectangle: a cheap 32-bit reject first. */
+    if (x_mm < g->min_x_mm || x_mm > g->max_x_mm || y_mm < g->min_y_mm || y_mm > g->max_y_mm) {
+        return false;
+    }
+    if (x_mm >= g->in_min_x_mm && x_mm <= g->in_max_x_mm && y_mm >= g->in_min_y_mm &&
+        y_mm <= g->in_max_y_mm) {
+        return true;
+    }
+    return lm_rect_exact(g, x_mm, y_mm);
+}
+
 /* Egocentric position of an odometric point. */
 void lm_to_ego(const lm_rect_geom_t *g, int32_t x_mm, int32_t y_mm, int32_t *ex, int32_t *ey);
 
@@ -359,15 +407,67 @@ lm_status_t lm_separator_query(const lm_t *lm, const lm_rect_t *rect, lm_sep_t *
 
 /* The accumulator behind lm_obstacle_query (for brute-force scans in benchmarks and tests). */
 void lm_obs_acc_init(lm_obs_acc_t *acc, const lm_t *lm);
-void lm_obs_acc_add(lm_obs_acc_t *acc, lm_type_t type, int64_t t_us, uint32_t frame_id);
-void lm_obs_acc_finish(const lm_obs_acc_t *acc, const lm_params_t *params, lm_obstacle_t *out);
+/* Start generation gen (its epoch multipliers, its horizon test); false: none of its points is
+ * within the horizon (then add nothing of it). */
+bool lm_obs_acc_gen(lm_obs_acc_t *acc, const lm_t *lm, const lm_gen_t *gen);
+void lm_obs_acc_finish(lm_obs_acc_t *acc, const lm_params_t *params, lm_obstacle_t *out);
+
+/* A clear point of weight w_q16 (lm_obs_acc_add's slow path): its frame's clear weight may
+ * have to be taken back when an obstacle point of that frame turns up later. */
+void lm_obs_acc_clear(lm_obs_acc_t *acc, uint32_t frame_id, uint32_t w_q16);
+
+/* One stored point of the current generation, inside the rectangle (out of line: a scan's
+ * loop stays lean; the tree walk inlines lm_obs_acc_point, the same arithmetic). */
+void lm_obs_acc_add(lm_obs_acc_t *acc, const lm_point_t *p);
+
+/* lm_obs_acc_add's body. Weight: the high word of m_q28 * 16 factor_q16, i.e. m f / 2^28
+ * truncated (< 1 LSB); <= 2^16 (1 + 1e-4) as the exact weight is <= 1, so sums stay < 2^31. */
+static inline void lm_obs_acc_point(lm_obs_acc_t *acc, const lm_point_t *p)
+{
+    uint32_t code = p->dt_code;
+    if (!acc->all_fresh && acc->age0_us - (code & LM_DT_MASK) > acc->horizon_us) {
+        return; /* dt <= now - start: no wrap */
+    }
+    uint32_t w = (uint32_t)(((uint64_t)acc->m_q28[code >> 28] * ((uint32_t)p->factor_q16 << 4)) >> 32);
+    unsigned type = (code >> 24) & 15u;
+    if (type == LM_TYPE_CLEAR) {
+        lm_obs_acc_clear(acc, p->frame_id, w);
+        return;
+    }
+    acc->type_w_q16[type] += w;
+    acc->n_used++;
+    if (((LM_OBSTACLE_MASK >> type) & 1u) == 0u) {
+        return;
+    }
+    uint32_t f = p->frame_id - acc->frame0;
+    if (f >= LM_OBS_FRAMES) {
+        acc->overflow = true;
+        return;
+    }
+    uint32_t bit = 1u << (f & 31u);
+    if ((acc->has_obst[f >> 5] & bit) != 0u) {
+        return;
+    }
+    acc->has_obst[f >> 5] |= bit;
+    if ((acc->has_clear[f >> 5] & bit) != 0u) {
+        /* This frame's clear points seen so far were in front of this obstacle. */
+        acc->type_w_q16[LM_TYPE_CLEAR] -= acc->clear_w[f];
+        acc->n_used -= acc->clear_n[f];
+        acc->n_clear_ignored += acc->clear_n[f];
+    }
+}
 
 /* 0.1^(age_ms / 1000) in Q16, correctly rounded (<= 0.5 LSB; 0 beyond 5.18 s): the product
  * of two Q30 tables, 0.1^(64 h / 1000) and 0.1^(l / 1000), age_ms = 64 h + l. */
 uint32_t lm_weight_q16(uint32_t age_ms);
 
+/* 0.1^(x_us / 10^6) in Q30 (0 beyond 5.18 s): the two tables of lm_weight_q16 for whole ms
+ * and 1 - z + z^2 / 2 (z = ln 10 * sub-ms part) for the rest; within 3e-6 relative + 1.5 LSB
+ * (the tables' rounding, which dominates only for small values). */
+uint32_t lm_pow_tenth_q30(uint32_t x_us);
+
 /* round(w * 2^16 / total), ties up, for 0 <= w <= total <= 2^30, total > 0: equal to
- * fix_muldiv(w, FIX_ONE, total), by long division with 32-bit divides. */
+ * fix_muldiv(w, FIX_ONE, total), from a 32-bit reciprocal of total and one exact correction. */
 q16_t lm_ratio_q16(uint32_t w, uint32_t total);
 
 /* Absolute time of a stored point (generation start + dt). */

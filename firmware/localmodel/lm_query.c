@@ -1,14 +1,14 @@
 /*
  * lm_query.c - the local model's queries (report 2.2): oriented rectangle, obstacle, separator.
  *
- * Traversal: each live tree is walked depth-first. A child is classified before it is pushed:
- * its cell (integer points x0..x1, y0..y1) against the rectangle's conservative bounding box
- * (cheap, 32-bit): disjoint cells are never pushed; cells inside the box whose four corners
- * satisfy the inclusion rule are inside entirely (the rule's region is convex: u and v are
- * exact linear functions), so their subtree's points need no test; the rest are partial and
- * their leaves test each point with lm_rect_contains (box, Q15 pre-test, exact rule). Leaves
- * go to one handler per query (rect, obstacle, separator) through a switch, not a pointer, so
- * the per-point work is inlined.
+ * Traversal: for each live tree whose root meets the rectangle's conservative bounding box,
+ * first a stackless descent to the smallest node holding the whole box, then depth-first. A
+ * child is classified before it is pushed, against the bounding box (disjoint: never pushed;
+ * the parent overlaps, so only the split plane can cut a child off: one compare) and against
+ * the inner box, an axis-aligned square inside the rectangle (lm_rect_prepare): a cell within
+ * it holds only points inside, which need no test. Other leaves test each point with the
+ * boxes (32-bit, held in locals) and, in the band between them, the exact rule. The walk is
+ * specialised per query kind (rect, obstacle, separator) so the per-point work is inlined.
  *
  * Ages: a generation's points have dt_us in [0, lifetime), so with A = now - t_start (int32:
  * live generations started less than k lifetimes ago) a point's age is A - dt_us in 32 bits;
@@ -19,7 +19,15 @@
 
 #include <string.h>
 
-#define LM_STACK 64 /* > max depth 2 * (LM_MAX_ROOT_LOG2 - 3) + 1 */
+/* The walk and its leaf handlers are specialised per query kind (gcc's always_inline: plain
+ * inline leaves the choice to the compiler, which keeps the leaf handler out of line). */
+#define LM_INLINE static inline __attribute__((always_inline))
+
+/* DFS stack: each pop pushes at most its two children, so the stack never holds more than
+ * one entry per depth plus one: the deepest tree has 2 (LM_MAX_ROOT_LOG2 - 3) + 1 levels
+ * (cells stop splitting at LM_MIN_CELL_MM = 2^4). */
+#define LM_STACK 64
+_Static_assert(LM_STACK >= 2 * (LM_MAX_ROOT_LOG2 - 3) + 2 && LM_MIN_CELL_MM == 16, "DFS stack bound");
 
 lm_status_t lm_rect_prepare(const lm_t *lm, const lm_rect_t *r, lm_rect_geom_t *g)
 {
@@ -31,8 +39,7 @@ lm_status_t lm_rect_prepare(const lm_t *lm, const lm_rect_t *r, lm_rect_geom_t *
         r->cy_mm < -LM_RECT_MAX_MM || r->cy_mm > LM_RECT_MAX_MM) {
         return LM_ERR_RECT;
     }
-    int32_t rc, rs;
-    fix_sincos_q30(lm->pose.heading_bam, &rs, &rc);
+    int32_t rc = lm->pose_cos_q30, rs = lm->pose_sin_q30;
     g->rob_x_mm = lm->pose.x_mm;
     g->rob_y_mm = lm->pose.y_mm;
     g->rob_cos_q30 = rc;
@@ -41,8 +48,13 @@ lm_status_t lm_rect_prepare(const lm_t *lm, const lm_rect_t *r, lm_rect_geom_t *
     int64_t oy = fix_round_shift64((int64_t)rs * r->cx_mm + (int64_t)rc * r->cy_mm, 30u);
     g->c_x_mm = (int32_t)(lm->pose.x_mm + ox); /* |pose| <= 2^24, |offset| <= 2^15: fits */
     g->c_y_mm = (int32_t)(lm->pose.y_mm + oy);
-    bam_t theta = fix_bam_wrap(lm->pose.heading_bam + fix_bam_wrap(r->heading_bam));
-    fix_sincos_q30(theta, &g->sin_q30, &g->cos_q30);
+    bam_t rh = fix_bam_wrap(r->heading_bam);
+    if (rh == 0) { /* the usual case: rectangles along the robot */
+        g->cos_q30 = rc;
+        g->sin_q30 = rs;
+    } else {
+        fix_sincos_q30(fix_bam_wrap(lm->pose.heading_bam + rh), &g->sin_q30, &g->cos_q30);
+    }
     g->half_w_q30x2 = (int64_t)r->width_mm << 30;
     g->half_h_q30x2 = (int64_t)r->height_mm << 30;
     /* Bounding box: half extents (|c| w + |s| h) / 2 and (|s| w + |c| h) / 2, rounded up,
@@ -56,10 +68,22 @@ lm_status_t lm_rect_prepare(const lm_t *lm, const lm_rect_t *r, lm_rect_geom_t *
     g->half_w_q15 = r->width_mm << 14; /* <= 20000 * 2^14 < 2^29 */
     g->half_h_q15 = r->height_mm << 14;
     g->quick_margin_q15 = (ex + ey + 1) / 2;
+    /* Inner box, half side p = floor(min(w, h) 2^13 / ceil((|c| + |s|) / 2^16)) <=
+     * min(w, h) 2^29 / (|c| + |s|): every corner, so every point, of it meets the exact rule. */
+    uint32_t cs = (uint32_t)((ac + as + 0xFFFF) >> 16); /* 2^14 .. 23171 */
+    int32_t mn = r->width_mm < r->height_mm ? r->width_mm : r->height_mm;
+    int32_t pin = (int32_t)(((uint32_t)mn << 13) / cs);  /* <= 20000 * 2^13 < 2^28 */
+    g->in_min_x_mm = g->c_x_mm - pin;
+    g->in_max_x_mm = g->c_x_mm + pin;
+    g->in_min_y_mm = g->c_y_mm - pin;
+    g->in_max_y_mm = g->c_y_mm + pin;
     g->min_x_mm = g->c_x_mm - ex;
     g->max_x_mm = g->c_x_mm + ex;
     g->min_y_mm = g->c_y_mm - ey;
     g->max_y_mm = g->c_y_mm + ey;
+    g->box_w_mm = (uint32_t)(2 * ex);
+    g->box_h_mm = (uint32_t)(2 * ey);
+    g->in_w_mm = (uint32_t)(2 * pin);
     return LM_OK;
 }
 
@@ -85,30 +109,44 @@ typedef struct {
     uint32_t horizon_us;
 } lm_walk_t;
 
-/* A pending cell. side: which bounding-box sides the cell still crosses (LM_SIDE_*); 0 means
- * the cell lies within the box, and then its corners decide LM_SIDE_IN. */
+/* A pending cell (node, depth, out packed in one word). out: which sides of the inner box the cell still crosses (LM_OUT_*); 0 means
+ * the cell lies within the inner box, so every point of it satisfies the rule. */
 typedef struct {
-    uint16_t node;
-    uint8_t depth;
-    uint8_t side;
+    uint32_t key; /* node | depth << 16 | out << 24 */
     int32_t x0, y0;
 } lm_frame_t;
 
 enum {
-    LM_SIDE_XLO = 1, /* x0 < min_x */
-    LM_SIDE_XHI = 2, /* x1 > max_x */
-    LM_SIDE_YLO = 4,
-    LM_SIDE_YHI = 8,
-    LM_SIDE_IN = 16, /* every point of the cell satisfies the rule */
+    LM_OUT_XLO = 1, /* x0 < in_min_x */
+    LM_OUT_XHI = 2, /* x1 > in_max_x */
+    LM_OUT_YLO = 4,
+    LM_OUT_YHI = 8,
 };
 
-/* Cell x0..x1, y0..y1 lies within the box: inside the rectangle iff its four corners are. */
-static unsigned lm_corners_in(const lm_rect_geom_t *g, int32_t x0, int32_t y0, int32_t x1, int32_t y1)
+/* A partial leaf's point test: lm_rect_contains with the two boxes held in locals (stores
+ * through the handlers' context pointers would otherwise force reloads from the geometry). */
+typedef struct {
+    int32_t bx, by, ix, iy;
+    uint32_t bw, bh, iw;
+} lm_boxes_t;
+
+static inline void lm_boxes_load(lm_boxes_t *b, const lm_rect_geom_t *g)
 {
-    return lm_rect_contains(g, x0, y0) && lm_rect_contains(g, x1, y0) && lm_rect_contains(g, x0, y1) &&
-                   lm_rect_contains(g, x1, y1)
-               ? LM_SIDE_IN
-               : 0u;
+    b->bx = g->min_x_mm;
+    b->by = g->min_y_mm;
+    b->ix = g->in_min_x_mm;
+    b->iy = g->in_min_y_mm;
+    b->bw = g->box_w_mm;
+    b->bh = g->box_h_mm;
+    b->iw = g->in_w_mm;
+}
+
+static inline bool lm_boxes_contain(const lm_boxes_t *b, const lm_rect_geom_t *g, int32_t x, int32_t y)
+{
+    if (!lm_in_span(x, b->bx, b->bw) || !lm_in_span(y, b->by, b->bh)) {
+        return false;
+    }
+    return (lm_in_span(x, b->ix, b->iw) && lm_in_span(y, b->iy, b->iw)) || lm_rect_exact(g, x, y);
 }
 
 static uint32_t lm_serial(const lm_gen_t *gen, uint16_t pi)
@@ -158,128 +196,142 @@ uint32_t lm_weight_q16(uint32_t age_ms)
     return ((uint32_t)(p >> 32) + 2048u) >> 12;
 }
 
-/* lm_ratio_q16 with k = 32 - fix_bitlen32(total) given. */
-static q16_t lm_ratio_k(uint32_t w, uint32_t total, unsigned k)
+uint32_t lm_pow_tenth_q30(uint32_t x_us)
 {
-    /* floor(w * 2^17 / total) by long division, k bits a step: r < total < 2^(32 - k), so
-     * r << k fits 32 bits (k >= 2 as total <= 2^30); then (q + 1) >> 1 rounds ties up, as
-     * fix_muldiv does (for odd totals the two roundings agree: the remainder is an integer). */
-    uint32_t q = w >= total ? 1u : 0u;
-    uint32_t r = w - q * total;
-    for (unsigned bits = 17u; bits > 0u;) {
-        unsigned st = bits < k ? bits : k;
-        r <<= st;
-        uint32_t d = r / total;
-        r -= d * total;
-        q = (q << st) | d;
-        bits -= st;
+    uint32_t ms = x_us / 1000u, r_us = x_us - ms * 1000u;
+    if ((ms >> 6) > 80u) {
+        return 0u; /* 0.1^5.184 * 2^30 < 7.1e3: callers use it where that is < 2^-12 LSB */
     }
-    return (q16_t)((q + 1u) >> 1);
+    uint64_t p = (uint64_t)lm_tenth_hi_q30[ms >> 6] * lm_tenth_lo_q30[ms & 63u];
+    uint32_t a = (uint32_t)((p + (1u << 29)) >> 30);
+    /* e^-z for z = ln 10 * r_us / 10^6 < 2.31e-3: 1 - z + z^2 / 2 (error z^3 / 6 < 2.1e-9);
+     * z in Q30 is r_us * 2472.37 (ln 10 * 2^30 / 10^6), taken as 2472 (3.4e-7 relative). */
+    uint32_t z = r_us * 2472u;
+    uint32_t e = (1u << 30) - z + (uint32_t)(((uint64_t)z * z) >> 31);
+    return (uint32_t)(((uint64_t)a * e + (1u << 29)) >> 30);
+}
+
+/* The weight multiplier 0.1^(x / 1 s) in Q28 for -2^20 <= x_us: an epoch end may still lie
+ * ahead (then 10^y = 10^n * 0.1^(n - y), n = 1 or 2 whole seconds); <= 11.2 * 2^28 < 2^32. */
+static uint32_t lm_multiplier_q28(int64_t x_us)
+{
+    if (x_us >= 0) {
+        return x_us > 0xFFFFFFFF ? 0u : (lm_pow_tenth_q30((uint32_t)x_us) + 2u) >> 2;
+    }
+    uint32_t y = (uint32_t)-x_us;
+    uint64_t m = y <= 1000000u ? 10u * (uint64_t)lm_pow_tenth_q30(1000000u - y)
+                                : 100u * (uint64_t)lm_pow_tenth_q30(2000000u - y);
+    return (uint32_t)((m + 2u) >> 2);
+}
+
+/*
+ * floor(w * 2^17 / total) for w <= total <= 2^30, total > 0, from R = floor(2^s / total),
+ * s = bitlen(total) + 30 (R <= 2^31; total < 2^31): q' = floor(w R / 2^(s - 17)) undershoots the quotient by
+ * w (2^s / total - R) / 2^(s - 17) < total / 2^(bitlen + 13) < 1, so q' is q or q - 1 and
+ * one comparison of the remainder corrects it.
+ */
+typedef struct {
+    uint32_t total, recip;
+    unsigned shift;
+} lm_recip_t;
+
+static void lm_recip_init(lm_recip_t *r, uint32_t total)
+{
+    unsigned s = fix_bitlen32(total) + 30u;
+    r->total = total;
+    r->recip = (uint32_t)(((uint64_t)1 << s) / total); /* the query's one division */
+    r->shift = s - 17u;
+}
+
+static q16_t lm_recip_ratio(const lm_recip_t *r, uint32_t w)
+{
+    uint32_t q = (uint32_t)(((uint64_t)w * r->recip) >> r->shift);
+    uint64_t rem = ((uint64_t)w << 17) - (uint64_t)q * r->total;
+    q += rem >= r->total ? 1u : 0u;
+    return (q16_t)((q + 1u) >> 1); /* ties up, as fix_muldiv (odd totals: no ties) */
 }
 
 q16_t lm_ratio_q16(uint32_t w, uint32_t total)
 {
-    return lm_ratio_k(w, total, 32u - fix_bitlen32(total));
+    lm_recip_t r;
+    lm_recip_init(&r, total);
+    return lm_recip_ratio(&r, w);
 }
 
 void lm_obs_acc_init(lm_obs_acc_t *acc, const lm_t *lm)
 {
     acc->now_us = lm->g.now_us;
-    acc->horizon_us = lm->params.horizon_us;
+    acc->horizon_us = (uint32_t)lm->params.horizon_us;
+    acc->frame0 = lm->g.last_frame_id - (LM_OBS_FRAMES - 1u);
     memset(acc->type_w_q16, 0, sizeof acc->type_w_q16);
-    acc->clear_w_q16 = 0u;
     acc->n_used = acc->n_clear_ignored = 0u;
     acc->overflow = false;
-    acc->slots_used = 0u;
-    memset(acc->used, 0, sizeof acc->used); /* key, has_obst, clear_* are set on first use */
+    acc->all_fresh = false;
+    acc->age0_us = UINT32_MAX; /* no generation yet: lm_obs_acc_add takes nothing */
+    memset(acc->has_obst, 0, sizeof acc->has_obst);
+    memset(acc->has_clear, 0, sizeof acc->has_clear); /* clear_w, clear_n: set on first use */
 }
 
-/* Slot of frame_id, created if absent; LM_OBS_FRAME_SLOTS when LM_OBS_FRAME_MAX frames are
- * already tracked. The load cap bounds every probe sequence well below the table size. */
-static uint32_t lm_frame_slot(lm_obs_acc_t *acc, uint32_t frame_id)
+bool lm_obs_acc_gen(lm_obs_acc_t *acc, const lm_t *lm, const lm_gen_t *gen)
 {
-    const uint32_t mask = LM_OBS_FRAME_SLOTS - 1u;
-    uint32_t i = (frame_id * 2654435761u) >> 24; /* Knuth's multiplicative hash, 8 bits */
-    _Static_assert(LM_OBS_FRAME_SLOTS == 256u && LM_OBS_FRAME_MAX < LM_OBS_FRAME_SLOTS, "hash");
-    for (uint32_t n = 0u; n < LM_OBS_FRAME_SLOTS; n++, i = (i + 1u) & mask) {
-        uint32_t bit = 1u << (i & 31u);
-        if ((acc->used[i >> 5] & bit) == 0u) {
-            if (acc->slots_used >= LM_OBS_FRAME_MAX) {
-                break; /* holes remain, so probing always ends */
-            }
-            acc->used[i >> 5] |= bit;
-            acc->has_obst[i >> 5] &= ~bit;
-            acc->key[i] = frame_id;
-            acc->clear_w[i] = 0u;
-            acc->clear_n[i] = 0u;
-            acc->slots_used++;
-            return i;
-        }
-        if (acc->key[i] == frame_id) {
-            return i;
-        }
+    int64_t age0 = acc->now_us - gen->t_start_us; /* < k lifetimes <= 40 s */
+    int64_t life = lm->params.gen_lifetime_us;
+    if (gen->root == LM_NIL || age0 - (life - 1) > (int64_t)acc->horizon_us) {
+        return false; /* dt_us < lifetime, so its newest point is beyond the horizon */
     }
-    acc->overflow = true;
-    return LM_OBS_FRAME_SLOTS;
+    acc->age0_us = (uint32_t)age0;
+    acc->all_fresh = age0 <= (int64_t)acc->horizon_us;
+    uint32_t n = (uint32_t)((life - 1) >> LM_EPOCH_LOG2) + 1u;
+    for (uint32_t e = 0u; e < n; e++) {
+        acc->m_q28[e] = lm_multiplier_q28(age0 - ((int64_t)(e + 1u) << LM_EPOCH_LOG2));
+    }
+    return true;
 }
 
-/* One point of age age_us (0 <= age <= horizon checked by the caller), type < LM_TYPE_COUNT. */
-static inline void lm_acc_point(lm_obs_acc_t *acc, unsigned type, uint32_t age_us, uint32_t frame_id)
+void lm_obs_acc_add(lm_obs_acc_t *acc, const lm_point_t *p) { lm_obs_acc_point(acc, p); }
+
+void lm_obs_acc_clear(lm_obs_acc_t *acc, uint32_t frame_id, uint32_t w_q16)
 {
-    uint32_t w = lm_weight_q16((age_us + 500u) / 1000u); /* age to the nearest ms */
-    if (type == LM_TYPE_CLEAR) {
-        uint32_t s = lm_frame_slot(acc, frame_id);
-        if (s == LM_OBS_FRAME_SLOTS) {
-            acc->type_w_q16[LM_TYPE_CLEAR] += w; /* untracked frame: counts */
-            acc->n_used++;
-        } else if ((acc->has_obst[s >> 5] >> (s & 31u)) & 1u) {
+    uint32_t f = frame_id - acc->frame0;
+    if (f >= LM_OBS_FRAMES) {
+        acc->overflow = true; /* untracked frame: counts */
+    } else {
+        uint32_t bit = 1u << (f & 31u);
+        if ((acc->has_obst[f >> 5] & bit) != 0u) {
             acc->n_clear_ignored++;
-        } else {
-            acc->clear_w[s] += w;
-            acc->clear_n[s]++;
-            acc->clear_w_q16 += w;
-            acc->n_used++;
+            return;
         }
-        return;
+        if ((acc->has_clear[f >> 5] & bit) == 0u) {
+            acc->has_clear[f >> 5] |= bit;
+            acc->clear_w[f] = 0u;
+            acc->clear_n[f] = 0u;
+        }
+        acc->clear_w[f] += w_q16;
+        acc->clear_n[f]++;
     }
-    acc->type_w_q16[type] += w;
+    acc->type_w_q16[LM_TYPE_CLEAR] += w_q16;
     acc->n_used++;
-    if ((LM_OBSTACLE_MASK >> type) & 1u) {
-        uint32_t s = lm_frame_slot(acc, frame_id);
-        if (s != LM_OBS_FRAME_SLOTS && ((acc->has_obst[s >> 5] >> (s & 31u)) & 1u) == 0u) {
-            /* This frame's clear points seen so far were in front of this obstacle. */
-            acc->has_obst[s >> 5] |= 1u << (s & 31u);
-            acc->clear_w_q16 -= acc->clear_w[s];
-            acc->n_used -= acc->clear_n[s];
-            acc->n_clear_ignored += acc->clear_n[s];
-        }
-    }
 }
 
-void lm_obs_acc_add(lm_obs_acc_t *acc, lm_type_t type, int64_t t_us, uint32_t frame_id)
+void lm_obs_acc_finish(lm_obs_acc_t *acc, const lm_params_t *params, lm_obstacle_t *out)
 {
-    int64_t age_us = acc->now_us - t_us;
-    if (age_us > acc->horizon_us || age_us < 0 || (unsigned)type >= (unsigned)LM_TYPE_COUNT) {
-        return;
-    }
-    lm_acc_point(acc, (unsigned)type, (uint32_t)age_us, frame_id); /* age <= 10 s */
-}
-
-void lm_obs_acc_finish(const lm_obs_acc_t *acc, const lm_params_t *params, lm_obstacle_t *out)
-{
-    uint32_t w[LM_TYPE_COUNT];
-    memcpy(w, acc->type_w_q16, sizeof w);
-    w[LM_TYPE_CLEAR] += acc->clear_w_q16;
+    const uint32_t *w = acc->type_w_q16;
     uint32_t total = 0u, obst = 0u;
     for (unsigned i = 0u; i < LM_TYPE_COUNT; i++) {
-        total += w[i]; /* <= LM_MAX_POINTS * 2^16 = 2^30: no overflow */
+        total += w[i]; /* < 2^31 (see lm_obs_acc_add) */
         obst += ((LM_OBSTACLE_MASK >> i) & 1u) ? w[i] : 0u;
     }
-    unsigned k = 32u - fix_bitlen32(total);
-    for (unsigned i = 0u; i < LM_TYPE_COUNT; i++) {
-        out->type_prob_q16[i] = (w[i] == 0u || total == 0u) ? 0 : lm_ratio_k(w[i], total, k);
+    if (total == 0u) {
+        memset(out->type_prob_q16, 0, sizeof out->type_prob_q16);
+        out->obstacle_prob_q16 = 0;
+    } else {
+        lm_recip_t r;
+        lm_recip_init(&r, total);
+        for (unsigned i = 0u; i < LM_TYPE_COUNT; i++) {
+            out->type_prob_q16[i] = lm_recip_ratio(&r, w[i]);
+        }
+        out->obstacle_prob_q16 = lm_recip_ratio(&r, obst);
     }
-    out->obstacle_prob_q16 = (obst == 0u || total == 0u) ? 0 : lm_ratio_k(obst, total, k);
     out->total_weight_q16 = (q16_t)total;
     out->n_used = acc->n_used;
     out->n_clear_ignored = acc->n_clear_ignored;
@@ -306,52 +358,56 @@ typedef struct {
     uint32_t n;
 } lm_sep_ctx_t;
 
-static void lm_leaf_rect(const lm_t *lm, const lm_walk_t *w, uint16_t head, bool inside)
+LM_INLINE void lm_leaf_rect(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *b, uint16_t head,
+                          bool inside)
 {
     lm_rect_ctx_t *c = w->ctx;
     for (uint16_t pi = head; pi != LM_NIL; pi = lm->points[pi].next) {
         const lm_point_t *p = &lm->points[pi];
-        if (!inside && !lm_rect_contains(&w->g, p->x_mm, p->y_mm)) {
+        if (!inside && !lm_boxes_contain(b, &w->g, p->x_mm, p->y_mm)) {
             continue;
         }
         if (c->n < c->max_hits) {
             lm_hit_t *h = &c->hits[c->n];
             lm_to_ego(&w->g, p->x_mm, p->y_mm, &h->ego_x_mm, &h->ego_y_mm);
-            h->t_us = w->gen->t_start_us + p->dt_us;
+            h->t_us = w->gen->t_start_us + lm_point_dt_us(p);
             h->frame_id = p->frame_id;
             h->serial = lm_serial(w->gen, pi);
-            h->type = (lm_type_t)p->type;
+            h->type = (lm_type_t)lm_point_type(p);
         }
         c->n++;
     }
 }
 
-static void lm_leaf_obst(const lm_t *lm, const lm_walk_t *w, uint16_t head, bool inside)
+LM_INLINE void lm_leaf_obst(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *b, uint16_t head,
+                          bool inside)
 {
     lm_obs_acc_t *acc = w->ctx;
+    if (inside) {
+        for (uint16_t pi = head; pi != LM_NIL; pi = lm->points[pi].next) {
+            lm_obs_acc_point(acc, &lm->points[pi]);
+        }
+        return;
+    }
     for (uint16_t pi = head; pi != LM_NIL; pi = lm->points[pi].next) {
         const lm_point_t *p = &lm->points[pi];
-        if (!inside && !lm_rect_contains(&w->g, p->x_mm, p->y_mm)) {
-            continue;
+        if (lm_boxes_contain(b, &w->g, p->x_mm, p->y_mm)) {
+            lm_obs_acc_point(acc, p);
         }
-        uint32_t age = w->age0_us - p->dt_us; /* dt <= now - start: no wrap */
-        if (!w->all_fresh && age > w->horizon_us) {
-            continue;
-        }
-        lm_acc_point(acc, p->type, age, p->frame_id);
     }
 }
 
-static void lm_leaf_sep(const lm_t *lm, const lm_walk_t *w, uint16_t head, bool inside)
+LM_INLINE void lm_leaf_sep(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *b, uint16_t head,
+                          bool inside)
 {
     lm_sep_ctx_t *c = w->ctx;
     for (uint16_t pi = head; pi != LM_NIL; pi = lm->points[pi].next) {
         const lm_point_t *p = &lm->points[pi];
-        if (((LM_OBSTACLE_MASK >> p->type) & 1u) == 0u ||
-            (!inside && !lm_rect_contains(&w->g, p->x_mm, p->y_mm))) {
+        if (((LM_OBSTACLE_MASK >> lm_point_type(p)) & 1u) == 0u ||
+            (!inside && !lm_boxes_contain(b, &w->g, p->x_mm, p->y_mm))) {
             continue;
         }
-        if (!w->all_fresh && w->age0_us - p->dt_us > w->horizon_us) {
+        if (!w->all_fresh && w->age0_us - lm_point_dt_us(p) > w->horizon_us) {
             continue;
         }
         int32_t dx = p->x_mm - c->rx, dy = p->y_mm - c->ry; /* |.| < 2^25 */
@@ -365,125 +421,203 @@ static void lm_leaf_sep(const lm_t *lm, const lm_walk_t *w, uint16_t head, bool 
     }
 }
 
-static void lm_leaf(const lm_t *lm, const lm_walk_t *w, uint16_t head, bool inside)
+/* kind is a constant in each caller (lm_walk_gen_*), so the switch folds away. */
+LM_INLINE void lm_leaf(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *b, lm_walk_kind_t kind,
+                       uint16_t head, bool inside)
 {
-    switch (w->kind) {
+    switch (kind) {
     case LM_WALK_RECT:
-        lm_leaf_rect(lm, w, head, inside);
+        lm_leaf_rect(lm, w, b, head, inside);
         break;
     case LM_WALK_OBST:
-        lm_leaf_obst(lm, w, head, inside);
+        lm_leaf_obst(lm, w, b, head, inside);
         break;
     case LM_WALK_SEP:
-        lm_leaf_sep(lm, w, head, inside);
+        lm_leaf_sep(lm, w, b, head, inside);
         break;
     }
 }
 
 /* ---------------------------------------------------------------- walk */
 
+/* Inner-box flags of a cell x0..x1, y0..y1 (LM_OUT_*). */
+static unsigned lm_cell_out(const lm_rect_geom_t *g, int32_t x0, int32_t y0, int32_t x1, int32_t y1)
+{
+    return (x0 < g->in_min_x_mm ? LM_OUT_XLO : 0u) | (x1 > g->in_max_x_mm ? LM_OUT_XHI : 0u) |
+           (y0 < g->in_min_y_mm ? LM_OUT_YLO : 0u) | (y1 > g->in_max_y_mm ? LM_OUT_YHI : 0u);
+}
+
+/* The box in locals for the walk (see lm_boxes_t for why). */
+typedef struct {
+    int32_t bx0, bx1, by0, by1, ix0, ix1, iy0, iy1;
+} lm_wbox_t;
+
+static void lm_walk_sub_rect(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
+                             unsigned l2, uint16_t ni, unsigned depth, int32_t x0, int32_t y0);
+static void lm_walk_sub_obst(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
+                             unsigned l2, uint16_t ni, unsigned depth, int32_t x0, int32_t y0);
+static void lm_walk_sub_sep(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
+                            unsigned l2, uint16_t ni, unsigned depth, int32_t x0, int32_t y0);
+
+/*
+ * One tree. First, without a stack, down to the smallest node whose cell holds the whole box
+ * (a node's children are 2^(L - 1 - depth / 2) wide on its split axis, x at even depths);
+ * then depth-first from there (lm_walk_sub, one copy per query kind).
+ */
 static void lm_walk_gen(const lm_t *lm, const lm_walk_t *w)
 {
     const lm_gen_t *gen = w->gen;
     const lm_rect_geom_t *g = &w->g;
-    lm_frame_t st[LM_STACK];
-    unsigned sp = 0u;
-    unsigned l2 = gen->root_log2;
-    int32_t rx0 = gen->root_x_mm, ry0 = gen->root_y_mm, rsz = 1 << l2; /* x0 + 2^27 fits */
-    int32_t rx1 = rx0 + (rsz - 1), ry1 = ry0 + (rsz - 1);
-    if (rx0 > g->max_x_mm || rx1 < g->min_x_mm || ry0 > g->max_y_mm || ry1 < g->min_y_mm) {
-        return;
-    }
-    unsigned side = (rx0 < g->min_x_mm ? LM_SIDE_XLO : 0u) | (rx1 > g->max_x_mm ? LM_SIDE_XHI : 0u) |
-                    (ry0 < g->min_y_mm ? LM_SIDE_YLO : 0u) | (ry1 > g->max_y_mm ? LM_SIDE_YHI : 0u);
-    if (side == 0u) {
-        side = lm_corners_in(g, rx0, ry0, rx1, ry1);
-    }
-    st[sp++] = (lm_frame_t){ gen->root, 0u, (uint8_t)side, rx0, ry0 };
-    while (sp > 0u) {
-        lm_frame_t f = st[--sp];
-        const lm_node_t *n = &lm->nodes[f.node];
-        if (n->count != LM_NIL) {
-            lm_leaf(lm, w, n->head, (f.side & LM_SIDE_IN) != 0u);
-            continue;
-        }
-        /*
-         * Children halve the cell on x (even depth) or y (odd depth). The parent overlaps the
-         * box, so a child does too unless the split plane cuts the box off it: one compare.
-         * Only the side facing the split plane can change.
-         */
-        unsigned d1 = f.depth + 1u;
-        uint16_t c0 = n->child[0], c1 = n->child[1];
-        if (sp + 2u > LM_STACK) {
-            continue; /* cannot happen: the stack bound exceeds the deepest possible tree */
-        }
-        if ((f.depth & 1u) == 0u) {
-            int32_t h = 1 << (l2 - (d1 + 1u) / 2u); /* child width */
-            int32_t mid = f.x0 + h, y1 = f.y0 + ((1 << (l2 - d1 / 2u)) - 1);
-            if (c1 != LM_NIL && mid <= g->max_x_mm) {
-                unsigned sd = f.side;
-                if (!(sd & LM_SIDE_IN)) {
-                    sd &= ~(unsigned)LM_SIDE_XLO;
-                    sd |= mid < g->min_x_mm ? LM_SIDE_XLO : 0u;
-                    if (sd == 0u) {
-                        sd = lm_corners_in(g, mid, f.y0, mid + (h - 1), y1);
-                    }
-                }
-                st[sp++] = (lm_frame_t){ c1, (uint8_t)d1, (uint8_t)sd, mid, f.y0 };
-            }
-            if (c0 != LM_NIL && mid - 1 >= g->min_x_mm) {
-                unsigned sd = f.side;
-                if (!(sd & LM_SIDE_IN)) {
-                    sd &= ~(unsigned)LM_SIDE_XHI;
-                    sd |= mid - 1 > g->max_x_mm ? LM_SIDE_XHI : 0u;
-                    if (sd == 0u) {
-                        sd = lm_corners_in(g, f.x0, f.y0, mid - 1, y1);
-                    }
-                }
-                st[sp++] = (lm_frame_t){ c0, (uint8_t)d1, (uint8_t)sd, f.x0, f.y0 };
+    const unsigned l2 = gen->root_log2;
+    const lm_wbox_t wb = { g->min_x_mm, g->max_x_mm, g->min_y_mm, g->max_y_mm,
+                           g->in_min_x_mm, g->in_max_x_mm, g->in_min_y_mm, g->in_max_y_mm };
+    lm_boxes_t b;
+    lm_boxes_load(&b, g);
+    int32_t x0 = gen->root_x_mm, y0 = gen->root_y_mm;
+    uint16_t ni = gen->root;
+    unsigned depth = 0u;
+    const lm_node_t *n = &lm->nodes[ni];
+    while (n->count == LM_NIL) {
+        int32_t half = 1 << (l2 - 1u - (depth >> 1));
+        unsigned side;
+        if ((depth & 1u) == 0u) {
+            int32_t mid = x0 + half;
+            if (wb.bx0 >= mid) {
+                side = 1u;
+                x0 = mid;
+            } else if (wb.bx1 < mid) {
+                side = 0u;
+            } else {
+                break;
             }
         } else {
-            int32_t h = 1 << (l2 - d1 / 2u); /* child height */
-            int32_t mid = f.y0 + h, x1 = f.x0 + ((1 << (l2 - (d1 + 1u) / 2u)) - 1);
-            if (c1 != LM_NIL && mid <= g->max_y_mm) {
-                unsigned sd = f.side;
-                if (!(sd & LM_SIDE_IN)) {
-                    sd &= ~(unsigned)LM_SIDE_YLO;
-                    sd |= mid < g->min_y_mm ? LM_SIDE_YLO : 0u;
-                    if (sd == 0u) {
-                        sd = lm_corners_in(g, f.x0, mid, x1, mid + (h - 1));
-                    }
-                }
-                st[sp++] = (lm_frame_t){ c1, (uint8_t)d1, (uint8_t)sd, f.x0, mid };
+            int32_t mid = y0 + half;
+            if (wb.by0 >= mid) {
+                side = 1u;
+                y0 = mid;
+            } else if (wb.by1 < mid) {
+                side = 0u;
+            } else {
+                break;
             }
-            if (c0 != LM_NIL && mid - 1 >= g->min_y_mm) {
-                unsigned sd = f.side;
-                if (!(sd & LM_SIDE_IN)) {
-                    sd &= ~(unsigned)LM_SIDE_YHI;
-                    sd |= mid - 1 > g->max_y_mm ? LM_SIDE_YHI : 0u;
-                    if (sd == 0u) {
-                        sd = lm_corners_in(g, f.x0, f.y0, x1, mid - 1);
-                    }
-                }
-                st[sp++] = (lm_frame_t){ c0, (uint8_t)d1, (uint8_t)sd, f.x0, f.y0 };
+        }
+        ni = n->child[side];
+        if (ni == LM_NIL) {
+            return;
+        }
+        n = &lm->nodes[ni];
+        depth++;
+    }
+    /* a switch, not a function pointer: the image's stack check follows direct calls only */
+    switch (w->kind) {
+    case LM_WALK_RECT:
+        lm_walk_sub_rect(lm, w, &b, &wb, l2, ni, depth, x0, y0);
+        break;
+    case LM_WALK_OBST:
+        lm_walk_sub_obst(lm, w, &b, &wb, l2, ni, depth, x0, y0);
+        break;
+    case LM_WALK_SEP:
+        lm_walk_sub_sep(lm, w, &b, &wb, l2, ni, depth, x0, y0);
+        break;
+    }
+}
+
+/* Depth-first below node ni (depth, cell origin x0, y0), which overlaps the box. A child is
+ * classified before it is pushed: the parent overlaps the box, so a child does too unless its
+ * split plane cuts the box off it (one compare), and only the inner-box flag facing the split
+ * plane can change. Leaves are handled as they are popped (one inlined copy of the handler). */
+LM_INLINE void lm_walk_sub(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
+                           lm_walk_kind_t kind, unsigned l2, uint16_t ni, unsigned depth, int32_t x0,
+                           int32_t y0)
+{
+    const lm_rect_geom_t *g = &w->g;
+    const int32_t bx0 = wb->bx0, bx1 = wb->bx1, by0 = wb->by0, by1 = wb->by1;
+    const int32_t ix0 = wb->ix0, ix1 = wb->ix1, iy0 = wb->iy0, iy1 = wb->iy1;
+    const lm_node_t *n = &lm->nodes[ni];
+    int32_t sx = 1 << (l2 - ((depth + 1u) >> 1)), sy = 1 << (l2 - (depth >> 1));
+    unsigned out = lm_cell_out(g, x0, y0, x0 + (sx - 1), y0 + (sy - 1));
+    if (n->count != LM_NIL) {
+        lm_leaf(lm, w, bb, kind, n->head, out == 0u);
+        return;
+    }
+    lm_frame_t st[LM_STACK];
+    unsigned sp = 0u;
+    st[sp++] = (lm_frame_t){ ni | depth << 16 | out << 24, x0, y0 };
+    while (sp > 0u) {
+        lm_frame_t f = st[--sp];
+        n = &lm->nodes[f.key & 0xFFFFu];
+        if (n->count != LM_NIL) {
+            lm_leaf(lm, w, bb, kind, n->head, (f.key >> 24) == 0u);
+            continue;
+        }
+        unsigned d = (f.key >> 16) & 0xFFu, o = f.key >> 24;
+        uint32_t kd = (uint32_t)(d + 1u) << 16;
+        int32_t h = 1 << (l2 - 1u - (d >> 1)); /* child size on the split axis */
+        uint16_t c0 = n->child[0], c1 = n->child[1];
+        if ((d & 1u) == 0u) {
+            int32_t mid = f.x0 + h;
+            if (c1 != LM_NIL && mid <= bx1) {
+                uint32_t oc = (o & ~(unsigned)LM_OUT_XLO) | (mid < ix0 ? LM_OUT_XLO : 0u);
+                st[sp++] = (lm_frame_t){ c1 | kd | oc << 24, mid, f.y0 };
+            }
+            if (c0 != LM_NIL && mid - 1 >= bx0) {
+                uint32_t oc = (o & ~(unsigned)LM_OUT_XHI) | (mid - 1 > ix1 ? LM_OUT_XHI : 0u);
+                st[sp++] = (lm_frame_t){ c0 | kd | oc << 24, f.x0, f.y0 };
+            }
+        } else {
+            int32_t mid = f.y0 + h;
+            if (c1 != LM_NIL && mid <= by1) {
+                uint32_t oc = (o & ~(unsigned)LM_OUT_YLO) | (mid < iy0 ? LM_OUT_YLO : 0u);
+                st[sp++] = (lm_frame_t){ c1 | kd | oc << 24, f.x0, mid };
+            }
+            if (c0 != LM_NIL && mid - 1 >= by0) {
+                uint32_t oc = (o & ~(unsigned)LM_OUT_YHI) | (mid - 1 > iy1 ? LM_OUT_YHI : 0u);
+                st[sp++] = (lm_frame_t){ c0 | kd | oc << 24, f.x0, f.y0 };
             }
         }
     }
 }
 
-/* Walk the live trees; skip those whose every point is older than the horizon (when asked). */
+static void lm_walk_sub_rect(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
+                             unsigned l2, uint16_t ni, unsigned depth, int32_t x0, int32_t y0)
+{
+    lm_walk_sub(lm, w, bb, wb, LM_WALK_RECT, l2, ni, depth, x0, y0);
+}
+
+static void lm_walk_sub_obst(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
+                             unsigned l2, uint16_t ni, unsigned depth, int32_t x0, int32_t y0)
+{
+    lm_walk_sub(lm, w, bb, wb, LM_WALK_OBST, l2, ni, depth, x0, y0);
+}
+
+static void lm_walk_sub_sep(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
+                            unsigned l2, uint16_t ni, unsigned depth, int32_t x0, int32_t y0)
+{
+    lm_walk_sub(lm, w, bb, wb, LM_WALK_SEP, l2, ni, depth, x0, y0);
+}
+
+/* Walk the live trees; skip those whose every point is older than the horizon (when asked)
+ * and those whose root cell misses the box. */
 static void lm_walk(const lm_t *lm, lm_walk_t *w, bool use_horizon)
 {
     int64_t horizon = use_horizon ? lm->params.horizon_us : INT64_MAX;
     w->horizon_us = use_horizon ? (uint32_t)lm->params.horizon_us : UINT32_MAX;
+    const lm_rect_geom_t *g = &w->g;
     for (uint32_t k = 0u; k < lm->g.count; k++) {
         const lm_gen_t *gen = &lm->g.gen[(lm->g.newest + LM_GENERATIONS - k) % LM_GENERATIONS];
         if (gen->root == LM_NIL) {
             continue;
         }
+        int32_t x0 = gen->root_x_mm, y0 = gen->root_y_mm, last = (1 << gen->root_log2) - 1;
+        if (x0 > g->max_x_mm || x0 + last < g->min_x_mm || y0 > g->max_y_mm || y0 + last < g->min_y_mm) {
+            continue; /* x0 + 2^27 fits */
+        }
         int64_t age0 = lm->g.now_us - gen->t_start_us; /* < k lifetimes <= 40 s */
         if (age0 - (lm->params.gen_lifetime_us - 1) > horizon) {
             continue; /* dt_us < lifetime, so its newest point is beyond the horizon */
+        }
+        if (w->kind == LM_WALK_OBST && !lm_obs_acc_gen(w->ctx, lm, gen)) {
+            continue;
         }
         w->gen = gen;
         w->age0_us = (uint32_t)age0;

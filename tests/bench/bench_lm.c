@@ -11,7 +11,8 @@
  *   lm_obst_empty_<n>  obstacle query on a 40 x 40 cm rectangle 5 m away (no point inside):
  *                      the fixed cost (rectangle set-up, accumulator, four root tests, result)
  *   *_brute_<n>        the same answer by a simple loop over every stored point, with the same
- *                      inclusion test (lm_rect_contains) and weight arithmetic (lm_obs_acc_*)
+ *                      inclusion test (lm_rect_contains) and weight arithmetic (lm_obs_acc_*:
+ *                      one call per generation, then per point: test, then add)
  *
  * Points: uniform over 3 m x 3 m around the robot (what 3 s of radial vision covers while
  * walking and turning), all types, 40 points per 33 ms camera frame.
@@ -108,10 +109,10 @@ static void run_rect_brute(uint32_t iters, void *ctx)
                 const lm_point_t *p = &lm.points[s & (LM_MAX_POINTS - 1u)];
                 if (lm_rect_contains(&g, p->x_mm, p->y_mm) && n < 2048u) {
                     lm_to_ego(&g, p->x_mm, p->y_mm, &hits[n].ego_x_mm, &hits[n].ego_y_mm);
-                    hits[n].t_us = gen->t_start_us + p->dt_us;
+                    hits[n].t_us = gen->t_start_us + lm_point_dt_us(p);
                     hits[n].frame_id = p->frame_id;
                     hits[n].serial = s;
-                    hits[n].type = (lm_type_t)p->type;
+                    hits[n].type = (lm_type_t)lm_point_type(p);
                     n++;
                 }
             }
@@ -154,10 +155,13 @@ static void run_obst_brute(uint32_t iters, void *ctx)
         lm_obs_acc_init(&acc, &lm);
         for (uint32_t k = 0; k < lm.g.count; k++) {
             const lm_gen_t *gen = &lm.g.gen[(lm.g.newest + LM_GENERATIONS - k) % LM_GENERATIONS];
+            if (!lm_obs_acc_gen(&acc, &lm, gen)) {
+                continue;
+            }
             for (uint32_t s = gen->pt_start; s != gen->pt_end; s++) {
                 const lm_point_t *p = &lm.points[s & (LM_MAX_POINTS - 1u)];
                 if (lm_rect_contains(&g, p->x_mm, p->y_mm)) {
-                    lm_obs_acc_add(&acc, (lm_type_t)p->type, gen->t_start_us + p->dt_us, p->frame_id);
+                    lm_obs_acc_add(&acc, p);
                 }
             }
         }

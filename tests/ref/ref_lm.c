@@ -69,7 +69,7 @@ void ref_lm_ego(const ref_lm_pose_t *pose, double x, double y, double *ex, doubl
 void ref_lm_obstacle(const ref_lm_pt_t *pts, size_t n, const ref_lm_pose_t *pose,
                      const ref_lm_rect_t *r, const ref_lm_trig_t *trig, int64_t now_us,
                      int64_t horizon_us, const bool *is_obstacle, int n_types, int clear_type,
-                     ref_lm_obstacle_t *out)
+                     uint32_t frame_newest, uint32_t frame_window, ref_lm_obstacle_t *out)
 {
     memset(out, 0, sizeof *out);
     double err[16] = { 0 };
@@ -81,7 +81,11 @@ void ref_lm_obstacle(const ref_lm_pt_t *pts, size_t n, const ref_lm_pose_t *pose
         int64_t qa = now_us - q->t_us;
         if (is_obstacle[q->type] && qa >= 0 && qa <= horizon_us &&
             ref_lm_inside_exact(pose, r, trig, q->x_mm, q->y_mm)) {
-            obst_frames[n_of++] = q->frame_id;
+            if (frame_newest - q->frame_id < frame_window) {
+                obst_frames[n_of++] = q->frame_id;
+            } else {
+                out->untracked = true;
+            }
         }
     }
     for (size_t i = 0; i < n; i++) {
@@ -90,7 +94,9 @@ void ref_lm_obstacle(const ref_lm_pt_t *pts, size_t n, const ref_lm_pose_t *pose
         if (age < 0 || age > horizon_us || !ref_lm_inside_exact(pose, r, trig, p->x_mm, p->y_mm)) {
             continue;
         }
-        if (p->type == clear_type) {
+        if (p->type == clear_type && frame_newest - p->frame_id >= frame_window) {
+            out->untracked = true; /* counts */
+        } else if (p->type == clear_type) {
             bool shadowed = false; /* an obstacle point of the same frame in the rectangle */
             for (size_t j = 0; j < n_of && !shadowed; j++) {
                 shadowed = obst_frames[j] == p->frame_id;
@@ -102,8 +108,8 @@ void ref_lm_obstacle(const ref_lm_pt_t *pts, size_t n, const ref_lm_pose_t *pose
         }
         double w = pow(0.1, (double)age / 1e6);
         out->type_w[p->type] += w;
-        /* firmware: age rounded to 0.5 ms (relative ln10 * 5e-4 * (1 + 1e-3)), table 0.51 LSB */
-        err[p->type] += 0.51 / 65536.0 + 1.1530e-3 * w;
+        /* firmware (lm.h): 1.01 LSB (truncation) + 1e-4 relative per point */
+        err[p->type] += 1.01 / 65536.0 + 1.0e-4 * w;
         out->n_used++;
     }
     double e_tot = 0.0, e_obs = 0.0, w_obs = 0.0;

@@ -7,7 +7,7 @@
  * - ref_lm_inside_double: the true rectangle in double with libm trig; answers -1 inside a
  *   band of band_mm around the boundary, where the integer rule is allowed to differ.
  * - ref_lm_obstacle: the report's obstacle query in double (exact 0.1^age_s weights) with the
- *   error bound the firmware documents, computed per query.
+ *   error bound the firmware documents (per point 1 LSB + 1e-4 relative), computed per query.
  * - ref_lm_separator: the separator over the same k directions in double.
  */
 #ifndef REF_LM_H
@@ -51,13 +51,17 @@ typedef struct {
     double obstacle_prob, obstacle_bound;
     double total_w, total_bound;
     unsigned n_used, n_clear_ignored;
+    bool untracked;
 } ref_lm_obstacle_t;
 
-/* pts: all points (the reference filters by rectangle, horizon and the clear rule itself). */
+/* pts: all points (the reference filters by rectangle, horizon and the clear rule itself).
+ * The clear rule applies to frame ids f with (frame_newest - f) mod 2^32 < frame_window (the
+ * firmware's documented window); points of other frames neither shadow nor are shadowed, and
+ * out->untracked says such a clear or obstacle point was used. */
 void ref_lm_obstacle(const ref_lm_pt_t *pts, size_t n, const ref_lm_pose_t *pose,
                      const ref_lm_rect_t *r, const ref_lm_trig_t *trig, int64_t now_us,
                      int64_t horizon_us, const bool *is_obstacle, int n_types, int clear_type,
-                     ref_lm_obstacle_t *out);
+                     uint32_t frame_newest, uint32_t frame_window, ref_lm_obstacle_t *out);
 
 typedef struct {
     bool found;

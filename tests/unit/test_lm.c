@@ -252,6 +252,38 @@ static void test_node_ring_full(void **state)
     check_alive(n_ins);
 }
 
+/* The packed point record: dt_us up to the longest lifetime (10 s < 2^24 us), every type,
+ * across all ten weight epochs; times, types and frame ids come back exactly, and the
+ * generation keeps them all (one lifetime). */
+static void test_point_packing(void **state)
+{
+    (void)state;
+    lm_params_t p = lm_params_default();
+    p.gen_lifetime_us = 10000000;
+    p.horizon_us = 10000000;
+    assert_int_equal(lm_init(&lm, &p), LM_OK);
+    uint32_t n = 0;
+    for (int64_t t = 0; t < 10000000; t += 104729) { /* a prime step: all epochs, odd us */
+        lm_obs_t o = { (int32_t)(n % 97u) * 10, (int32_t)(n / 97u) * 10, (lm_type_t)(n % LM_TYPE_COUNT) };
+        assert_int_equal(lm_insert(&lm, &o, 5000000 + t, 0xFFFFFFF0u + n), LM_OK);
+        ins_t[n++] = 5000000 + t;
+    }
+    lm_obs_t last = { 5, 5, LM_TYPE_CLEAR };
+    assert_int_equal(lm_insert(&lm, &last, 5000000 + 9999999, 0xFFFFFFF0u + n), LM_OK);
+    ins_t[n++] = 5000000 + 9999999;
+    assert_int_equal(lm.g.stats.rotations, 0);
+    size_t got = all_points();
+    assert_int_equal(got, n);
+    for (size_t i = 0; i < got; i++) {
+        uint32_t s = hits[i].serial;
+        assert_true(s < n);
+        assert_int_equal(hits[i].t_us, ins_t[s]);
+        assert_int_equal(lm_point_time(&lm, s), ins_t[s]);
+        assert_int_equal(hits[i].frame_id, 0xFFFFFFF0u + s);
+        assert_int_equal(hits[i].type, s + 1u == n ? LM_TYPE_CLEAR : (lm_type_t)(s % LM_TYPE_COUNT));
+    }
+}
+
 static void test_bad_input(void **state)
 {
     (void)state;
@@ -331,6 +363,7 @@ int main(void)
         cmocka_unit_test(test_growth_beyond_root),
         cmocka_unit_test(test_point_ring_full),
         cmocka_unit_test(test_node_ring_full),
+        cmocka_unit_test(test_point_packing),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

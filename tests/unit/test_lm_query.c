@@ -256,10 +256,11 @@ static void test_obstacle_vs_double(void **state)
             ref_frame(&r, &rp, &rr, &tr);
             ref_lm_obstacle_t ref;
             ref_lm_obstacle(pts, npts, &rp, &rr, &tr, lm.g.now_us, lm.params.horizon_us, obst_table,
-                            LM_TYPE_COUNT, LM_TYPE_CLEAR, &ref);
+                            LM_TYPE_COUNT, LM_TYPE_CLEAR, lm.g.last_frame_id, LM_OBS_FRAMES, &ref);
             assert_int_equal(ob.n_used, ref.n_used);
             assert_int_equal(ob.n_clear_ignored, ref.n_clear_ignored);
-            assert_false(ob.frames_overflow);
+            assert_int_equal(ob.frames_overflow, ref.untracked);
+            assert_false(ob.frames_overflow); /* 3 s at 30 fps: inside the window */
             n_ignored += ob.n_clear_ignored;
             assert_true(fabs(ob.total_weight_q16 / 65536.0 - ref.total_w) <= ref.total_bound + 1e-9);
             if (ref.n_used == 0) {
@@ -282,6 +283,67 @@ static void test_obstacle_vs_double(void **state)
     }
     assert_true(n_ignored > 0);
     assert_true(n_verdicts[0] > 0 && n_verdicts[1] > 0 && n_verdicts[2] > 0);
+}
+
+/* Long generations (9.5 s: ten weight epochs of 2^20 us) and the longest horizon (10 s):
+ * multipliers of epochs whose end is still ahead (> 1), ages up to the horizon inside one
+ * generation (per-point horizon test), weights near 0.1^10; against the double reference. */
+static void test_obstacle_long_generations(void **state)
+{
+    (void)state;
+    fix_rng_t rng;
+    fix_rng_seed(&rng, 4242u);
+    lm_params_t p = lm_params_default();
+    p.gen_lifetime_us = 9500000;
+    p.horizon_us = 10000000;
+    unsigned checked = 0;
+    for (int round = 0; round < 3; round++) {
+        setup_model();
+        assert_int_equal(lm_init(&lm, &p), LM_OK);
+        int64_t t0 = 2000000 + round * 123457;
+        for (int f = 0; f < 400; f++) { /* 400 frames over 13.3 s */
+            int64_t t = t0 + (int64_t)f * 33333;
+            for (int i = 0; i < 6; i++) {
+                lm_type_t ty = i < 3 ? LM_TYPE_CLEAR : (lm_type_t)rnd(&rng, 0, LM_TYPE_COUNT - 1);
+                add_point(rnd(&rng, -600, 600), rnd(&rng, -600, 600), ty, t, (uint32_t)(7 + f));
+            }
+        }
+        int64_t now = lm.g.now_us, L = p.gen_lifetime_us, m_now = (now - t0) / L;
+        size_t k = 0;
+        for (size_t i = 0; i < npts; i++) {
+            if ((pts[i].t_us - t0) / L >= m_now - 3) {
+                pts[k++] = pts[i];
+            }
+        }
+        npts = k;
+        assert_int_equal(lm_point_count(&lm), npts);
+        for (int q = 0; q < 40; q++) {
+            lm_rect_t r = { rnd(&rng, -400, 400), rnd(&rng, -400, 400), rnd(&rng, 50, 1200),
+                            rnd(&rng, 50, 1200), rnd(&rng, -32768, 32767) };
+            lm_obstacle_t ob;
+            assert_int_equal(lm_obstacle_query(&lm, &r, &ob), LM_OK);
+            ref_lm_pose_t rp;
+            ref_lm_rect_t rr;
+            ref_lm_trig_t tr;
+            ref_frame(&r, &rp, &rr, &tr);
+            ref_lm_obstacle_t ref;
+            ref_lm_obstacle(pts, npts, &rp, &rr, &tr, lm.g.now_us, p.horizon_us, obst_table,
+                            LM_TYPE_COUNT, LM_TYPE_CLEAR, lm.g.last_frame_id, LM_OBS_FRAMES, &ref);
+            assert_int_equal(ob.n_used, ref.n_used);
+            assert_int_equal(ob.n_clear_ignored, ref.n_clear_ignored);
+            assert_int_equal(ob.frames_overflow, ref.untracked);
+            assert_true(fabs(ob.total_weight_q16 / 65536.0 - ref.total_w) <= ref.total_bound + 1e-9);
+            if (ref.n_used == 0) {
+                continue;
+            }
+            for (int i = 0; i < LM_TYPE_COUNT; i++) {
+                assert_true(fabs(ob.type_prob_q16[i] / 65536.0 - ref.type_prob[i]) <= ref.type_bound[i]);
+            }
+            assert_true(fabs(ob.obstacle_prob_q16 / 65536.0 - ref.obstacle_prob) <= ref.obstacle_bound);
+            checked++;
+        }
+    }
+    assert_true(checked > 60);
 }
 
 /* Hand-computed case: one fresh wall point and one clear point 1 s old from another frame,
@@ -320,23 +382,55 @@ static void test_obstacle_by_hand(void **state)
     assert_int_equal(ob.verdict, LM_UNKNOWN);
 }
 
-/* More camera frames in one rectangle than the frame table holds: flagged, and the clear
- * points of untracked frames count (documented), so the numbers stay those of a defined rule. */
-static void test_obstacle_frame_overflow(void **state)
+/* Frame ids older than the LM_OBS_FRAMES window of the newest insert: flagged, their clear
+ * points count and their obstacle points shadow nothing (documented), while a tracked frame's
+ * obstacle still shadows its clear points; ids wrap modulo 2^32. */
+static void test_obstacle_frame_window(void **state)
 {
     (void)state;
-    setup_model();
-    int nf = (int)LM_OBS_FRAME_MAX + 40;
-    for (int f = 0; f < nf; f++) {
-        add_point(f % 50, f / 50, LM_TYPE_CLEAR, (int64_t)f * 1000, (uint32_t)f);
+    const uint32_t base[] = { 0u, 0xFFFFFF00u }; /* the second run crosses the 2^32 wrap */
+    for (size_t run = 0; run < 2; run++) {
+        setup_model();
+        int nf = (int)LM_OBS_FRAMES + 40;
+        for (int f = 0; f < nf; f++) {
+            add_point(f % 50, f / 50, LM_TYPE_CLEAR, (int64_t)f * 1000, base[run] + (uint32_t)f);
+        }
+        /* An obstacle in the oldest frame (untracked) and one in the newest (tracked). */
+        add_point(1, 0, LM_TYPE_WALL, (int64_t)nf * 1000, base[run]);
+        add_point(2, 0, LM_TYPE_WALL, (int64_t)nf * 1000, base[run] + (uint32_t)nf - 1u);
+        lm_rect_t r = { 25, 5, 60, 20, 0 };
+        lm_obstacle_t ob;
+        assert_int_equal(lm_obstacle_query(&lm, &r, &ob), LM_OK);
+        assert_true(ob.frames_overflow);
+        assert_int_equal(ob.n_clear_ignored, 1); /* the newest frame's one clear point */
+        assert_int_equal(ob.n_used, nf - 1 + 2);
+        ref_lm_pose_t rp;
+        ref_lm_rect_t rr;
+        ref_lm_trig_t tr;
+        ref_frame(&r, &rp, &rr, &tr);
+        ref_lm_obstacle_t ref;
+        ref_lm_obstacle(pts, npts, &rp, &rr, &tr, lm.g.now_us, lm.params.horizon_us, obst_table,
+                        LM_TYPE_COUNT, LM_TYPE_CLEAR, lm.g.last_frame_id, LM_OBS_FRAMES, &ref);
+        assert_true(ref.untracked);
+        assert_int_equal(ob.n_used, ref.n_used);
+        assert_int_equal(ob.n_clear_ignored, ref.n_clear_ignored);
+        for (int i = 0; i < LM_TYPE_COUNT; i++) {
+            assert_true(fabs(ob.type_prob_q16[i] / 65536.0 - ref.type_prob[i]) <= ref.type_bound[i]);
+        }
+        /* Exactly the window: the frame LM_OBS_FRAMES - 1 below the newest is still tracked. */
+        setup_model();
+        add_point(0, 0, LM_TYPE_CLEAR, 0, base[run] + 5u);
+        add_point(1, 0, LM_TYPE_WALL, 0, base[run] + 5u);
+        add_point(2, 0, LM_TYPE_BALL, 1000, base[run] + 5u + LM_OBS_FRAMES - 1u);
+        assert_int_equal(lm_obstacle_query(&lm, &r, &ob), LM_OK);
+        assert_false(ob.frames_overflow);
+        assert_int_equal(ob.n_clear_ignored, 1);
+        add_point(3, 0, LM_TYPE_BALL, 2000, base[run] + 5u + LM_OBS_FRAMES); /* now it is not */
+        assert_int_equal(lm_obstacle_query(&lm, &r, &ob), LM_OK);
+        assert_true(ob.frames_overflow);
+        assert_int_equal(ob.n_clear_ignored, 0);
+        assert_int_equal(ob.n_used, 4);
     }
-    lm_rect_t r = { 25, 5, 60, 20, 0 };
-    lm_obstacle_t ob;
-    assert_int_equal(lm_obstacle_query(&lm, &r, &ob), LM_OK);
-    assert_true(ob.frames_overflow);
-    assert_int_equal(ob.n_used, nf);
-    assert_int_equal(ob.type_prob_q16[LM_TYPE_CLEAR], FIX_ONE);
-    assert_int_equal(ob.verdict, LM_FREE);
 }
 
 static void test_separator_vs_brute(void **state)
@@ -478,6 +572,28 @@ static void test_weight_vs_libm(void **state)
     assert_int_equal(lm_weight_q16(UINT32_MAX), 0);
 }
 
+/* lm_pow_tenth_q30 (the weight factors and multipliers) against libm: 3e-6 relative + 1.5 LSB,
+ * every 997 us over 0..6 s and densely over the first ms and around the table steps. */
+static void test_pow_tenth_vs_libm(void **state)
+{
+    (void)state;
+    double worst = 0.0;
+    for (uint32_t x = 0; x <= 6000000u; x += (x < 3000u || x % 64000u < 2000u) ? 1u : 997u) {
+        double exact = 1073741824.0 * pow(0.1, x / 1e6);
+        double got = (double)lm_pow_tenth_q30(x);
+        double e = fabs(got - exact);
+        if (x >= 5184000u) { /* documented 0 from 5.184 s on (< 7.1e3 LSB) */
+            assert_true(got == 0.0);
+            assert_true(exact < 7.1e3 || got > 0.0);
+            continue;
+        }
+        assert_true(e <= 3e-6 * exact + 1.5);
+        worst = e / exact > worst ? e / exact : worst;
+    }
+    assert_true(worst > 0.0);
+    assert_int_equal(lm_pow_tenth_q30(0), 1u << 30);
+}
+
 /* lm_ratio_q16 == fix_muldiv(w, 2^16, total) (fix/ has its own tests against exact division). */
 static void test_ratio_vs_muldiv(void **state)
 {
@@ -486,13 +602,14 @@ static void test_ratio_vs_muldiv(void **state)
     fix_rng_seed(&rng, 5u);
     const uint32_t edge[][2] = { { 0, 1 }, { 1, 1 }, { 1, 2 }, { 1, 3 }, { 2, 3 }, { 1, 131072 },
                                  { 1, 131071 }, { 1u << 30, 1u << 30 }, { 1, 1u << 30 },
-                                 { (1u << 30) - 1u, 1u << 30 }, { 3, 7 }, { 65535, 65536 } };
+                                 { (1u << 30) - 1u, 1u << 30 }, { 3, 7 }, { 65535, 65536 },
+                                 { 0x7FFFFFFFu, 0x7FFFFFFFu }, { 1, 0x7FFFFFFFu }, { 0x40000001u, 0x7FFFFFFFu } };
     for (size_t i = 0; i < sizeof edge / sizeof edge[0]; i++) {
         assert_int_equal(lm_ratio_q16(edge[i][0], edge[i][1]),
                          fix_muldiv((int32_t)edge[i][0], FIX_ONE, (int32_t)edge[i][1]));
     }
     for (int i = 0; i < 200000; i++) {
-        uint32_t t = 1u + fix_rng_range(&rng, 1u << (1 + i % 30));
+        uint32_t t = 1u + fix_rng_range(&rng, (1u << (1 + i % 31)) - 1u); /* up to 2^31 - 1 */
         uint32_t w = fix_rng_range(&rng, t + 1u);
         assert_int_equal(lm_ratio_q16(w, t), fix_muldiv((int32_t)w, FIX_ONE, (int32_t)t));
     }
@@ -505,12 +622,14 @@ int main(void)
         cmocka_unit_test(test_rect_truncation),
         cmocka_unit_test(test_motion_changes_ego),
         cmocka_unit_test(test_obstacle_vs_double),
+        cmocka_unit_test(test_obstacle_long_generations),
         cmocka_unit_test(test_obstacle_by_hand),
-        cmocka_unit_test(test_obstacle_frame_overflow),
+        cmocka_unit_test(test_obstacle_frame_window),
         cmocka_unit_test(test_separator_vs_brute),
         cmocka_unit_test(test_separator_by_hand),
         cmocka_unit_test(test_rect_boundary_dense),
         cmocka_unit_test(test_weight_vs_libm),
+        cmocka_unit_test(test_pow_tenth_vs_libm),
         cmocka_unit_test(test_ratio_vs_muldiv),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
