@@ -5,7 +5,8 @@
 #include <string.h>
 
 #define SA_G 9.80665
-#define SA_DT (1.0 / 4000.0)
+#define SA_HZ 4000.0
+#define SA_DT (1.0 / SA_HZ)
 #define SA_SUBSTEPS 32 /* 8 ms sensor period at 4 kHz */
 #define SA_M_BODY 1.4
 #define SA_M_FOOT 0.05
@@ -23,9 +24,10 @@ const simaccel_surface_t simaccel_surfaces[SIMACCEL_SURFACE_COUNT] = {
 };
 
 static const double sa_hip[4][2] = { { 0.065, 0.0625 }, { 0.065, -0.0625 }, { -0.065, 0.0625 }, { -0.065, -0.0625 } };
-static const double sa_inertia[3] = { 1.4 / 12.0 * (0.12 * 0.12 + 0.10 * 0.10),
-                                      1.4 / 12.0 * (0.26 * 0.26 + 0.10 * 0.10),
-                                      1.4 / 12.0 * (0.26 * 0.26 + 0.12 * 0.12) };
+/* dt / I of the body's box inertia (1.4 kg, 0.26 x 0.12 x 0.10 m): the angular update multiplies. */
+static const double sa_dt_per_inertia[3] = { SA_DT / (1.4 / 12.0 * (0.12 * 0.12 + 0.10 * 0.10)),
+                                             SA_DT / (1.4 / 12.0 * (0.26 * 0.26 + 0.10 * 0.10)),
+                                             SA_DT / (1.4 / 12.0 * (0.26 * 0.26 + 0.12 * 0.12)) };
 
 /* ---------------------------------------------------------------- random numbers */
 
@@ -73,7 +75,7 @@ static double sa_lattice(uint64_t seed, int64_t i, int64_t j)
 static double sa_ground(simaccel_t *s, int leg, double x, double y)
 {
     const simaccel_surface_t *g = &s->par.surface;
-    double u = x / g->wavelength_m, v = y / g->wavelength_m;
+    double u = x * s->inv_wavelength, v = y * s->inv_wavelength;
     double fu = floor(u), fv = floor(v);
     int64_t i = (int64_t)fu, j = (int64_t)fv;
     double a = u - fu, b = v - fv;
@@ -152,11 +154,11 @@ static void sa_foot_cmd(const simaccel_t *s, const simaccel_cmd_t *cmd, int leg,
     ph -= floor(ph);
     double z = 0.0;
     if (ph < p->duty) {
-        double u = ph / p->duty;
+        double u = ph * s->inv_stance;
         out[0] += (0.5 - u) * sweep_x;
         out[1] += (0.5 - u) * sweep_y;
     } else {
-        double u = (ph - p->duty) / (1.0 - p->duty);
+        double u = (ph - p->duty) * s->inv_swing;
         out[0] += (u - 0.5) * sweep_x;
         out[1] += (u - 0.5) * sweep_y;
         z = p->lift_m * sin(3.141592653589793 * u);
@@ -199,6 +201,10 @@ void simaccel_init(simaccel_t *s, const simaccel_params_t *p)
 {
     memset(s, 0, sizeof *s);
     s->par = *p;
+    s->inv_wavelength = 1.0 / p->surface.wavelength_m;
+    s->inv_kt = 1.0 / p->surface.kt_n_m;
+    s->inv_stance = 1.0 / p->duty;
+    s->inv_swing = 1.0 / (1.0 - p->duty);
     s->rng = sa_mix(p->seed ^ 0x5a5a5a5aull) | 1u;
     s->kick_t = -1.0;
     s->p[2] = SA_STANCE_H - 0.004; /* roughly settled under its weight */
@@ -241,7 +247,7 @@ static void sa_substep(simaccel_t *s, const simaccel_cmd_t *cmd, double spec_bod
         sa_mul(r, c_b, c_w);
         for (int k = 0; k < 3; k++) {
             cmdp[k] = s->p[k] + c_w[k];
-            cmdv[k] = s->have_prev ? (cmdp[k] - s->cmd_prev[i][k]) / SA_DT : s->v[k];
+            cmdv[k] = s->have_prev ? (cmdp[k] - s->cmd_prev[i][k]) * SA_HZ : s->v[k];
             s->cmd_prev[i][k] = cmdp[k];
         }
         double fs[3]; /* servo force on the foot */
@@ -259,16 +265,16 @@ static void sa_substep(simaccel_t *s, const simaccel_cmd_t *cmd, double spec_bod
                 s->anchor[i][0] = s->fp[i][0];
                 s->anchor[i][1] = s->fp[i][1];
             }
-            double ft[2], mag;
+            double ft[2];
             for (int k = 0; k < 2; k++) {
                 ft[k] = -g->kt_n_m * (s->fp[i][k] - s->anchor[i][k]) - g->ct_ns_m * s->fv[i][k];
             }
-            mag = sqrt(ft[0] * ft[0] + ft[1] * ft[1]);
-            if (mag > g->mu * n && mag > 0.0) { /* slip: the anchor follows the foot */
-                double sc = g->mu * n / mag;
+            const double mag2 = ft[0] * ft[0] + ft[1] * ft[1], lim = g->mu * n;
+            if (mag2 > lim * lim && mag2 > 0.0) { /* slip: the anchor follows the foot */
+                double sc = lim / sqrt(mag2);
                 for (int k = 0; k < 2; k++) {
                     ft[k] *= sc;
-                    s->anchor[i][k] = s->fp[i][k] + ft[k] / g->kt_n_m;
+                    s->anchor[i][k] = s->fp[i][k] + ft[k] * s->inv_kt;
                 }
             }
             ff[0] += ft[0];
@@ -278,7 +284,7 @@ static void sa_substep(simaccel_t *s, const simaccel_cmd_t *cmd, double spec_bod
             s->contact[i] = false;
         }
         for (int k = 0; k < 3; k++) {
-            s->fv[i][k] += ff[k] / SA_M_FOOT * SA_DT;
+            s->fv[i][k] += ff[k] * (SA_DT / SA_M_FOOT);
             s->fp[i][k] += s->fv[i][k] * SA_DT;
         }
         /* reaction on the body at the hip */
@@ -353,14 +359,14 @@ static void sa_substep(simaccel_t *s, const simaccel_cmd_t *cmd, double spec_bod
     /* body */
     double a[3];
     for (int k = 0; k < 3; k++) {
-        a[k] = fb[k] / SA_M_BODY;
+        a[k] = fb[k] * (1.0 / SA_M_BODY);
         s->v[k] += a[k] * SA_DT;
         s->p[k] += s->v[k] * SA_DT;
     }
     double tb[3];
     sa_mul_t(r, tq, tb);
     for (int k = 0; k < 3; k++) {
-        s->w[k] += tb[k] / sa_inertia[k] * SA_DT;
+        s->w[k] += tb[k] * sa_dt_per_inertia[k];
         s->ang[k] += s->w[k] * SA_DT; /* small roll/pitch: body rates ~ Euler rates */
     }
     /* specific force in body axes: R^T (a - g), g = (0, 0, -G) */

@@ -93,6 +93,7 @@ typedef struct {
     int64_t cell_i[4], cell_j[4];
     double cell_h[4][4];
     bool cell_valid[4];
+    double inv_wavelength, inv_stance, inv_swing, inv_kt; /* of par: products instead of divisions */
 } simaccel_t;
 
 void simaccel_params_default(simaccel_params_t *p, simaccel_surface_id_t surface,
