@@ -286,38 +286,43 @@ static void put(const render_t *r, render_image_t *out, int p, double t, uint8_t
     out->cls[p] = r->mat_class[mat];
 }
 
-/* The same for a run of n pixels of one material (depth written by the caller), 16 and 8
- * bytes of each plane per store (the last store overlapping): memset, which gcc expands in
- * line as `rep stos` for runs as short as these, costs more than the whole run. */
+/* n bytes of v from d (n >= 1) in overlapping 16, 8, 4-byte or byte stores: memset, which gcc
+ * expands in line as `rep stos` for runs as short as these, costs more than the whole run. */
+static void fill_plane(uint8_t *d, int n, uint8_t v)
+{
+    const uint64_t p = 0x0101010101010101ull * v;
+    if (n >= 16) {
+        for (int i = 0; i < n - 16; i += 16) {
+            memcpy(d + i, &p, 8);
+            memcpy(d + i + 8, &p, 8);
+        }
+        memcpy(d + n - 16, &p, 8);
+        memcpy(d + n - 8, &p, 8);
+    } else if (n >= 8) {
+        memcpy(d, &p, 8);
+        memcpy(d + n - 8, &p, 8);
+    } else if (n >= 4) {
+        memcpy(d, &p, 4);
+        memcpy(d + n - 4, &p, 4);
+    } else {
+        d[0] = v;
+        d[n / 2] = v;
+        d[n - 1] = v;
+    }
+}
+
+/* The same for a run of n pixels of one material (depth written by the caller), plane by plane. */
 static void fill(const render_t *r, render_image_t *out, int p, int n, uint8_t mat, uint8_t obj)
 {
-    uint8_t *const dst[6] = {out->mat + p, out->obj + p, out->y + p, out->u + p, out->v + p, out->cls + p};
-    const uint8_t val[6] = {mat, obj, r->mat_yuv[mat][0], r->mat_yuv[mat][1], r->mat_yuv[mat][2], r->mat_class[mat]};
-    if (n < 8) {
-        for (int k = 0; k < 6; k++) {
-            for (int i = 0; i < n; i++) {
-                dst[k][i] = val[k];
-            }
-        }
+    if (n <= 0) {
         return;
     }
-    uint64_t pat[6][2];
-    for (int k = 0; k < 6; k++) {
-        pat[k][0] = pat[k][1] = 0x0101010101010101ull * val[k];
-    }
-    /* All six planes in one loop (one unpredictable loop exit per run, not six). */
-    int i = 0;
-    for (; i + 16 <= n; i += 16) {
-        for (int k = 0; k < 6; k++) {
-            memcpy(dst[k] + i, pat[k], 16);
-        }
-    }
-    for (int k = 0; k < 6; k++) {
-        if (i + 8 <= n) {
-            memcpy(dst[k] + i, pat[k], 8);
-        }
-        memcpy(dst[k] + n - 8, pat[k], 8);
-    }
+    fill_plane(out->mat + p, n, mat);
+    fill_plane(out->obj + p, n, obj);
+    fill_plane(out->y + p, n, r->mat_yuv[mat][0]);
+    fill_plane(out->u + p, n, r->mat_yuv[mat][1]);
+    fill_plane(out->v + p, n, r->mat_yuv[mat][2]);
+    fill_plane(out->cls + p, n, r->mat_class[mat]);
 }
 
 /* How a background segment's depth is computed (see bg_class). */
@@ -1012,149 +1017,185 @@ __attribute__((noinline)) static void draw_goal(const render_t *r, const simcam_
 
 /* Box blur of length n along the rows (horizontal) or the columns, in place: pixel `at` takes
  * the mean of the n pixels ending at at + n/2 (fewer at the start of a line; the last n/2
- * pixels keep their values), rounded: (sum + n/2) / n. */
-static uint8_t box_mean(uint32_t sum, uint32_t cnt)
-{
-    return (uint8_t)((sum + cnt / 2) / cnt);
-}
-
-/* The same division in 16 bits (it vectorises: a multiply-high, a multiply, a compare):
- * y = sum + n/2 < 40 x 255 + 20 < 2^14, m = floor(2^16 / n) gives q' = floor(y m / 2^16) with
- * y / n - y / 2^16 < y m / 2^16 <= y / n, so q' is floor(y / n) or one less, and the
- * remainder y - q' n says which. */
+ * pixels keep their values), rounded: (sum + n/2) / n.
+ *
+ * The division is a multiply: y = sum + n/2 < 40 x 255 + 20 < 2^14 and, with s = ceil(log2 n),
+ * L = 14 + s and m = ceil(2^L / n) (<= 2^15: fits 16 bits), floor(y m / 2^L) = floor(y / n)
+ * exactly, as m n - 2^L < n gives y (m n - 2^L) < 2^14 n <= 2^L (Granlund and Montgomery,
+ * "Division by invariant integers using multiplication", 1994, section 4). In 16-bit lanes
+ * it is the high half of (4 y) m (pmulhuw) shifted right by s (exhaustively checked for every
+ * n <= 40 and y < 2^14 when this was written). */
 typedef struct {
-    uint16_t m, n, half;
+    uint16_t m, half;
+    int shift, n;
 } box_div_t;
 
 /* (Made by the caller of the blurs: where gcc can see the range of m it widens the multiply
  * to 32 bits instead of taking its high half, pmulhuw, and the loop is twice as long.) */
-
 static box_div_t box_div_init(int n)
 {
-    return (box_div_t){(uint16_t)(65536 / n), (uint16_t)n, (uint16_t)(n / 2)};
+    int s = 0;
+    while ((1 << s) < n) {
+        s++;
+    }
+    assert(n >= 2 && n <= 40);
+    const uint32_t l2 = 1u << (14 + s);
+    return (box_div_t){(uint16_t)((l2 + (uint32_t)n - 1u) / (uint32_t)n), (uint16_t)(n / 2), s, n};
 }
 
-static uint8_t box_div(box_div_t dv, uint16_t sum)
+/* floor(y / n): hi = floor(4 y m / 2^16), then hi >> s; s is passed as a constant where the
+ * loops are (a shift by a variable count would widen the lanes to 32 bits). */
+static uint8_t box_div(box_div_t dv, uint16_t sum, int s)
 {
-    const uint16_t y = (uint16_t)(sum + dv.half);
-    const uint16_t q = (uint16_t)(((uint32_t)y * dv.m) >> 16);
-    return (uint8_t)(q + ((uint16_t)(y - q * dv.n) >= dv.n));
+    const uint16_t y4 = (uint16_t)((uint16_t)(sum + dv.half) << 2);
+    const uint16_t hi = (uint16_t)(((uint32_t)y4 * dv.m) >> 16);
+    return (uint8_t)(hi >> s);
 }
 
-/* s[k] += a[k + off] and d[k] = a[k] + a[k + m] for k < len (separate arrays: they vectorise). */
-static void add_shifted(uint16_t *restrict s, const uint16_t *restrict a, int off, int len)
+/* The first pixels of a row divide by their own counts c = at + n/2 + 1 < 40: in 32-bit lanes
+ * with one L = 19 for all, m_c = ceil(2^19 / c): y < 255.5 c, so y (m_c c - 2^19) < 255.5 c^2
+ * < 2^19 (exact, as above) and y m_c < 2^32. */
+#define BLUR_HEAD_L 19
+static uint32_t box_head_m(int c)
+{
+    return ((1u << BLUR_HEAD_L) + (uint32_t)c - 1u) / (uint32_t)c;
+}
+
+/* Eight 16-bit lanes (GCC vector extensions: exact integer lanes, lowered to SSE2 on x86 and
+ * to scalar code where there are no vectors). */
+typedef uint16_t blur_v8_t __attribute__((vector_size(16)));
+typedef int16_t blur_m8_t __attribute__((vector_size(16)));
+typedef uint8_t blur_b16_t __attribute__((vector_size(16)));
+typedef int8_t blur_mb16_t __attribute__((vector_size(16)));
+
+/* Bytes 0-7 (lo) or 8-15 of b widened to 16-bit lanes: interleaved with zero bytes (punpcklbw,
+ * punpckhbw), the zero byte on the side that makes each pair the byte's value in this byte
+ * order. */
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+#define BLUR_WIDEN_LO {16, 0, 17, 1, 18, 2, 19, 3, 20, 4, 21, 5, 22, 6, 23, 7}
+#define BLUR_WIDEN_HI {24, 8, 25, 9, 26, 10, 27, 11, 28, 12, 29, 13, 30, 14, 31, 15}
+#else
+#define BLUR_WIDEN_LO {0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23}
+#define BLUR_WIDEN_HI {8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31}
+#endif
+
+static blur_v8_t blur_widen(blur_b16_t b, blur_mb16_t mask)
+{
+    const blur_b16_t z = {0};
+    const blur_b16_t w = __builtin_shuffle(b, z, mask);
+    blur_v8_t v;
+    memcpy(&v, &w, sizeof v);
+    return v;
+}
+
+/* Prefix sums of eight lanes within the register: three shifted adds (pslldq). */
+static blur_v8_t blur_scan8(blur_v8_t v)
+{
+    const blur_v8_t z = {0};
+    v += __builtin_shuffle(z, v, (blur_m8_t){0, 8, 9, 10, 11, 12, 13, 14});
+    v += __builtin_shuffle(z, v, (blur_m8_t){0, 0, 8, 9, 10, 11, 12, 13});
+    v += __builtin_shuffle(z, v, (blur_m8_t){0, 0, 0, 0, 8, 9, 10, 11});
+    return v;
+}
+
+/* Inclusive prefix sums of a row, ps[8 + k] = px[0] + ... + px[k] (< 2^16: W x 255), ps[7] = 0:
+ * per eight pixels a scan in the register plus the carry of the previous eight (the serial
+ * chain is one add and one broadcast per eight pixels). */
+#define BLUR_PS_LEN (RENDER_W + 8)
+static void blur_prefix(const uint8_t *px, uint16_t *ps)
+{
+    static_assert(RENDER_W % 16 == 0, "whole vectors");
+    const blur_m8_t last = {7, 7, 7, 7, 7, 7, 7, 7};
+    blur_v8_t carry = {0};
+    ps[7] = 0;
+    for (int c = 0; c < RENDER_W; c += 16) {
+        blur_b16_t b;
+        memcpy(&b, px + c, sizeof b);
+        blur_v8_t lo = blur_scan8(blur_widen(b, (blur_mb16_t)BLUR_WIDEN_LO));
+        blur_v8_t hi = blur_scan8(blur_widen(b, (blur_mb16_t)BLUR_WIDEN_HI));
+        lo += carry;
+        hi += __builtin_shuffle(lo, last);
+        carry = __builtin_shuffle(hi, last);
+        memcpy(ps + 8 + c, &lo, sizeof lo);
+        memcpy(ps + 16 + c, &hi, sizeof hi);
+    }
+}
+
+/* px[k] = (hi[k] - lo[k] + n/2) / n for k < len: window sums are differences of prefix sums. */
+static void blur_div(uint8_t *restrict px, const uint16_t *restrict hi, const uint16_t *restrict lo, int len,
+                     box_div_t dv, int s)
 {
     for (int k = 0; k < len; k++) {
-        s[k] = (uint16_t)(s[k] + a[k + off]);
+        px[k] = box_div(dv, (uint16_t)(hi[k] - lo[k]), s);
     }
 }
 
-static void add_shifted_to(uint16_t *restrict d, const uint16_t *restrict a, int m, int len)
+/* The same with the shift as a constant in each call (gcc specialises blur_div per s). */
+static void blur_div_line(uint8_t *px, const uint16_t *hi, const uint16_t *lo, int len, box_div_t dv)
 {
-    for (int k = 0; k < len; k++) {
-        d[k] = (uint16_t)(a[k] + a[k + m]);
+    switch (dv.shift) { /* n in [2, 40]: s in [1, 6] */
+    case 1: blur_div(px, hi, lo, len, dv, 1); break;
+    case 2: blur_div(px, hi, lo, len, dv, 2); break;
+    case 3: blur_div(px, hi, lo, len, dv, 3); break;
+    case 4: blur_div(px, hi, lo, len, dv, 4); break;
+    case 5: blur_div(px, hi, lo, len, dv, 5); break;
+    default: blur_div(px, hi, lo, len, dv, 6); break;
     }
-}
-
-/* Along the rows the prefix sums would be one serial chain per row; instead the window sums
- * come from doubling over a block of rows at once (vectorisable loops): A_1 = the pixels,
- * A_2m[k] = A_m[k] + A_m[k + m], and the window of n = sum of 2^b over the bits of n is
- * S[k] = sum over those bits of A_2^b[k + (lower bits of n)]. Windows that straddle two rows
- * are computed but never used: a row's full windows lie inside it. Blocks of BLUR_ROWS rows
- * keep the three buffers in L1. Same values as prefix sums (integers, no rounding). */
-#define BLUR_ROWS 8
-#define BLUR_LEN (BLUR_ROWS * RENDER_W)
-
-/* The window sums of n (n <= 40) over px[0 .. len - 1]: valid for k <= len - n. buf holds
- * three arrays of BLUR_LEN; returns the one with the sums. */
-static const uint16_t *window_sums(const uint8_t *px, int len, int n, uint16_t buf[3][BLUR_LEN])
-{
-    /* A_m (cur), A_2m (nxt), and the sums, which start as the A_m of n's lowest bit (that
-     * buffer then leaves the doubling; no copy). */
-    uint16_t *cur = buf[0], *nxt = buf[1], *spare = buf[2], *sum = NULL;
-    for (int k = 0; k < len; k++) {
-        cur[k] = px[k];
-    }
-    int off = 0; /* the bits of n taken so far; sum[k] is complete for k + off < len */
-    for (int m = 1; m <= n; m <<= 1) {
-        if ((n & m) && sum == NULL) {
-            sum = cur;
-            off = m;
-        } else if (n & m) {
-            add_shifted(sum, cur, off, len - off);
-            off += m;
-        }
-        if (2 * m <= n) {
-            len -= m; /* valid entries of A_2m: the windows of 2m that fit */
-            add_shifted_to(nxt, cur, m, len);
-            if (cur == sum) { /* keep the sums; double into the spare buffer from now on */
-                cur = nxt;
-                nxt = spare;
-            } else {
-                uint16_t *t = cur; cur = nxt; nxt = t;
-            }
-        }
-    }
-    return sum;
 }
 
 __attribute__((noinline)) static void blur_rows(uint8_t *plane, box_div_t dv)
 {
     const int n = dv.n, h = n / 2;
     static_assert(40 * 255 + 20 < 16384, "window sums of n <= 40 fit box_div");
-    static_assert(RENDER_H % BLUR_ROWS == 0, "whole blocks");
-    uint16_t buf[3][BLUR_LEN];
-    for (int l0 = 0; l0 < RENDER_H; l0 += BLUR_ROWS) {
-        const uint16_t *sum = window_sums(plane + l0 * RENDER_W, BLUR_LEN, n, buf);
-        for (int l = 0; l < BLUR_ROWS; l++) {
-            uint8_t *restrict px = plane + (l0 + l) * RENDER_W;
-            /* The first pixels: fewer than n in the window (the mean of those there are). */
-            uint32_t acc = 0;
-            for (int k = 0; k < h && k < RENDER_W; k++) {
-                acc += px[k];
-            }
-            const int head = n - 1 - h < RENDER_W - h ? n - 1 - h : RENDER_W - h;
-            uint8_t first[40];
-            for (int at = 0; at < head; at++) {
-                acc += px[at + h];
-                first[at] = box_mean(acc, (uint32_t)(at + h + 1));
-            }
-            /* Pixel at takes the window [at + h + 1 - n, at + h], S[row + at + h + 1 - n]. */
-            const uint16_t *restrict s = sum + l * RENDER_W + h + 1 - n;
-            for (int at = n - 1 - h; at < RENDER_W - h; at++) {
-                px[at] = box_div(dv, s[at]);
-            }
-            for (int at = 0; at < head; at++) {
-                px[at] = first[at];
-            }
+    static_assert(RENDER_W * 255 <= 65535, "row prefix sums fit 16 bits");
+    const int head = n - 1 - h < RENDER_W - h ? n - 1 - h : RENDER_W - h;
+    uint32_t hm[40], hh[40];
+    for (int at = 0; at < head; at++) {
+        hm[at] = box_head_m(at + h + 1);
+        hh[at] = (uint32_t)(at + h + 1) / 2u;
+    }
+    const int a0 = n - 1 - h; /* the first pixel with a full window */
+    for (int j = 0; j < RENDER_H; j++) {
+        uint8_t *const px = plane + j * RENDER_W;
+        uint16_t ps[BLUR_PS_LEN] __attribute__((aligned(16)));
+        blur_prefix(px, ps);
+        /* Pixel at takes the window [at + h + 1 - n, at + h]: ps[8 + at + h] - ps[8 + at + h - n]. */
+        if (a0 < RENDER_W - h) {
+            blur_div_line(px + a0, ps + 8 + a0 + h, ps + 8 + a0 + h - n, RENDER_W - h - a0, dv);
+        }
+        const uint16_t *restrict pe = ps + 8 + h;
+        for (int at = 0; at < head; at++) {
+            px[at] = (uint8_t)(((pe[at] + hh[at]) * hm[at]) >> BLUR_HEAD_L);
         }
     }
 }
 
-/* The same down the columns, all columns of a row at once (prefix sums per row of columns). */
+/* The same down the columns, all columns of a row at once: the prefix sums of the rows so
+ * far, ps[k] = rows 0 .. k - 1, in a ring of BLUR_RING rows (it stays in L1); row at is done as
+ * soon as ps[at + h + 1] is, and the rows after it, which later sums read, are still intact. */
+#define BLUR_RING 64 /* a power of two > 40 + 1 */
 __attribute__((noinline)) static void blur_cols(uint8_t *plane, box_div_t dv)
 {
     const int n = dv.n, h = n / 2;
     static_assert(RENDER_H * 255 <= 65535, "column prefix sums fit 16 bits");
-    uint16_t ps[RENDER_H + 1][RENDER_W];
-    memset(ps[0], 0, sizeof ps[0]);
+    static uint16_t const zero[RENDER_W];
+    uint16_t ring[BLUR_RING][RENDER_W];
+    memset(ring[0], 0, sizeof ring[0]);
     for (int k = 0; k < RENDER_H; k++) {
         const uint8_t *px = plane + k * RENDER_W;
+        const uint16_t *restrict prev = ring[k & (BLUR_RING - 1)];
+        uint16_t *restrict cur = ring[(k + 1) & (BLUR_RING - 1)];
         for (int c = 0; c < RENDER_W; c++) {
-            ps[k + 1][c] = (uint16_t)(ps[k][c] + px[c]);
+            cur[c] = (uint16_t)(prev[c] + px[c]);
         }
-    }
-    for (int at = 0; at < n - 1 - h && at < RENDER_H - h; at++) {
-        uint8_t *px = plane + at * RENDER_W;
-        for (int c = 0; c < RENDER_W; c++) {
-            px[c] = box_mean(ps[at + h + 1][c], (uint32_t)(at + h + 1));
+        const int at = k - h; /* ps[at + h + 1] = cur */
+        if (at < 0 || at >= RENDER_H - h) {
+            continue;
         }
-    }
-    for (int at = n - 1 - h; at < RENDER_H - h; at++) {
-        uint8_t *px = plane + at * RENDER_W;
-        const uint16_t *hi = ps[at + h + 1], *lo = ps[at + h + 1 - n];
-        for (int c = 0; c < RENDER_W; c++) {
-            px[c] = box_div(dv, (uint16_t)(hi[c] - lo[c]));
+        if (at < n - 1 - h) {
+            blur_div_line(plane + at * RENDER_W, cur, zero, RENDER_W, box_div_init(at + h + 1));
+        } else {
+            blur_div_line(plane + at * RENDER_W, cur, ring[(k + 1 - n) & (BLUR_RING - 1)], RENDER_W, dv);
         }
     }
 }
@@ -1192,9 +1233,9 @@ void render_frame(const render_t *r, const render_scene_t *s, int self, const si
     const float L2 = (float)(r->field->length_mm / 2.0);
     const float g = (float)(r->params.illum_gradient / (r->field->length_mm / 2.0));
     const float ox = (float)rs.o[0], dux = (float)rs.du[0];
-    float fi[RENDER_W];
+    float fdu[RENDER_W]; /* i dux, the same for every row (rounded once, as per row before) */
     for (int i = 0; i < RENDER_W; i++) {
-        fi[i] = (float)i;
+        fdu[i] = (float)i * dux;
     }
     for (int j = 0; j < RENDER_H; j++) {
         const int row = j * RENDER_W;
@@ -1209,7 +1250,7 @@ void render_frame(const render_t *r, const render_scene_t *s, int self, const si
         for (int i = 0; i < RENDER_W; i++) {
             /* hx = clamp(hit x, -L2, L2), 0 for the hall (depth FLT_MAX); floats here are never
              * NaN (gcc -O3 turns these selects into minps, maxps, cmpltps + andps). */
-            float hx = ox + dep[i] * (dx0 + fi[i] * dux);
+            float hx = ox + dep[i] * (dx0 + fdu[i]);
             hx = hx < L2 ? hx : L2;
             hx = hx > -L2 ? hx : -L2;
             hx = dep[i] < FLT_MAX ? hx : 0.0f;
@@ -1220,23 +1261,26 @@ void render_frame(const render_t *r, const render_scene_t *s, int self, const si
         }
         uint8_t *restrict py = out->y + row, *restrict pu = out->u + row, *restrict pv = out->v + row;
         for (int i = 0; i < RENDER_W; i++) {
-            /* Y = (y gq + ny + 128) >> 8 and U, V = 128 + ((c (128 + gq / 2) + n + 128) >> 8),
-             * c = u - 128, in 16-bit lanes (SSE2 has no 32-bit multiply or min / max): with
-             * g2 = gq >> 1, y gq = 256 (a >> 7) + 2 (a & 127) + y (gq & 1) for a = y g2 <= 65280,
-             * and c (128 + g2) = 256 ((c >> 1) + (b >> 8)) + 128 (c & 1) + (b & 255) for
-             * b = c g2 in [-32768, 32512]; the rest, with the noise (|n| <= RENDER_NOISE_MAX),
-             * fits 16 bits, and the floor of the sum over 256 splits exactly. Clamped in 16
-             * bits (pminsw, pmaxsw): Y in [-128, 638], U, V in [-192, 446] before. */
-            const int16_t g2 = (int16_t)(gq[i] >> 1), gb = (int16_t)-(gq[i] & 1);
-            const uint16_t a = (uint16_t)(py[i] * g2);
-            const int16_t ylo = (int16_t)(((a & 127) << 1) + (py[i] & gb) + ny[i] + 128);
-            const int16_t yv = (int16_t)((a >> 7) + (ylo >> 8));
-            const int16_t cu = (int16_t)(pu[i] - 128), cv = (int16_t)(pv[i] - 128);
-            const int16_t bu = (int16_t)(cu * g2), bv = (int16_t)(cv * g2);
-            const int16_t ulo = (int16_t)((bu & 255) + ((cu & 1) << 7) + nu[i] + 128);
-            const int16_t vlo = (int16_t)((bv & 255) + ((cv & 1) << 7) + nv[i] + 128);
-            const int16_t uv = (int16_t)(128 + (cu >> 1) + (bu >> 8) + (ulo >> 8));
-            const int16_t vv = (int16_t)(128 + (cv >> 1) + (bv >> 8) + (vlo >> 8));
+            /* Y = (y gq + ny + 128) >> 8 and U, V = 128 + ((c (128 + (gq >> 1)) + n + 128) >> 8),
+             * c = u - 128, in 16-bit lanes (SSE2 has no 32-bit multiply or min / max): a product
+             * P = a b of 16-bit a = 256 y (or 256 c) and b = gq (or 128 + (gq >> 1)) is
+             * 256 (y b) (or 256 (c b)), so its high half (pmulhuw, pmulhw) is floor(y b / 256)
+             * and its low half over 256 (pmullw, psrlw) is y b mod 256; the floor of the whole
+             * over 256 then is the high half plus (low + n + 128) >> 8, which fits 16 bits
+             * (|n| <= RENDER_NOISE_MAX). 256 c = 256 u - 32768 fits (c in [-128, 127]),
+             * gq <= 512 and 128 + (gq >> 1) <= 384. Clamped in 16 bits (pminsw, pmaxsw): Y in
+             * [-128, 638], U, V in [-192, 446] before. */
+            const uint16_t gy = (uint16_t)gq[i];
+            const int16_t gc = (int16_t)(128 + (gq[i] >> 1));
+            const uint16_t y8 = (uint16_t)(py[i] << 8);
+            const int16_t u8 = (int16_t)((pu[i] - 128) * 256), v8 = (int16_t)((pv[i] - 128) * 256);
+            const uint16_t yhi = (uint16_t)(((uint32_t)y8 * gy) >> 16);
+            const int16_t uhi = (int16_t)(((int32_t)u8 * gc) >> 16), vhi = (int16_t)(((int32_t)v8 * gc) >> 16);
+            const uint16_t ylo = (uint16_t)((uint16_t)(y8 * gy) >> 8);
+            const uint16_t ulo = (uint16_t)((uint16_t)(u8 * gc) >> 8), vlo = (uint16_t)((uint16_t)(v8 * gc) >> 8);
+            const int16_t yv = (int16_t)(yhi + ((int16_t)(ylo + ny[i] + 128) >> 8));
+            const int16_t uv = (int16_t)(128 + uhi + ((int16_t)(ulo + nu[i] + 128) >> 8));
+            const int16_t vv = (int16_t)(128 + vhi + ((int16_t)(vlo + nv[i] + 128) >> 8));
             py[i] = (uint8_t)clamp_i16(yv, 0, 255);
             pu[i] = (uint8_t)clamp_i16(uv, 0, 255);
             pv[i] = (uint8_t)clamp_i16(vv, 0, 255);
