@@ -104,16 +104,40 @@ test-sim: $(SIM_TESTS) $(SIM_BIN)
 	@BUILD=$(BUILD) tests/sim/run.sh $(SIM_TESTS)
 
 # Speed of a 4-against-4 game with all eight cameras at 30 Hz (one core, the simulator is
-# single-threaded), and where the time goes: a 60 s default game; the simulator's own line
-# splits wall time into camera rendering and firmware; user CPU comes from /usr/bin/time, so
-# the x-real-time figure does not suffer from other load on the machine.
+# single-threaded), and where the time goes: the 60 s default game, SIM_BENCH_RUNS times. The
+# simulator's own line splits wall time by part; user CPU comes from /usr/bin/time. This
+# machine is a shared VM whose speed drifts by up to 1.6x over a day (measured: the same binary
+# took 6.3 s and 9.9 s), so the figure is the fastest run (the least disturbed), with the
+# median beside it; the runs must also agree byte for byte on the game (determinism).
 SIM_BENCH_S := 60
+SIM_BENCH_RUNS := 3
 sim-bench: $(SIM_BIN)
 	@mkdir -p $(BUILD)/sim-bench
-	@/usr/bin/time -f '%U %S %e' -o $(BUILD)/sim-bench/time.txt $(SIM_BIN) --scenario host_sim/scenarios/default.yaml \
-		--duration $(SIM_BENCH_S) --quiet > $(BUILD)/sim-bench/summary.txt
-	@grep -E '^speed:' $(BUILD)/sim-bench/summary.txt
-	@awk '{ printf "sim-bench: %d s game, 8 robots, 8 cameras at 30 Hz: user CPU %.2f s (sys %.2f, wall %.2f): %.1f x real time on one core (target 10)\n", $(SIM_BENCH_S), $$1, $$2, $$3, $(SIM_BENCH_S) / ($$1 + $$2) }' $(BUILD)/sim-bench/time.txt
+	@rm -f $(BUILD)/sim-bench/time.txt
+	@for i in $$(seq 1 $(SIM_BENCH_RUNS)); do \
+		/usr/bin/time -f '%U %S %e' -a -o $(BUILD)/sim-bench/time.txt $(SIM_BIN) \
+			--scenario host_sim/scenarios/default.yaml --duration $(SIM_BENCH_S) --quiet \
+			> $(BUILD)/sim-bench/summary_$$i.txt || exit 1; \
+		grep -E '^speed:' $(BUILD)/sim-bench/summary_$$i.txt; \
+		grep -vE '^(speed|telemetry):' $(BUILD)/sim-bench/summary_$$i.txt > $(BUILD)/sim-bench/game_$$i.txt; \
+		cmp -s $(BUILD)/sim-bench/game_1.txt $(BUILD)/sim-bench/game_$$i.txt || \
+			{ echo "sim-bench: run $$i played a different game than run 1 (determinism broken)"; exit 1; }; \
+	done
+	@sort -n $(BUILD)/sim-bench/time.txt | awk '{ cpu[NR] = $$1 + $$2 } END { m = cpu[int((NR + 1) / 2)]; \
+		printf "sim-bench: %d s game, 8 robots, 8 cameras at 30 Hz, %d runs: user+sys CPU fastest %.2f s, median %.2f s: %.1f x real time on one core (median %.1f x; target 10)\n", \
+		$(SIM_BENCH_S), NR, cpu[1], m, $(SIM_BENCH_S) / cpu[1], $(SIM_BENCH_S) / m }'
+
+# The same game counted, not timed: x86 instructions per simulated second under callgrind
+# (deterministic, so runs and commits compare exactly; a 6 s game, about 30 s under valgrind).
+SIM_INSNS_S := 6
+.PHONY: sim-bench-insns
+sim-bench-insns: $(SIM_BIN)
+	@mkdir -p $(BUILD)/sim-bench
+	@valgrind --tool=callgrind --callgrind-out-file=$(BUILD)/sim-bench/callgrind.out $(SIM_BIN) \
+		--scenario host_sim/scenarios/default.yaml --duration $(SIM_INSNS_S) --quiet \
+		> /dev/null 2> $(BUILD)/sim-bench/callgrind.log
+	@awk '/refs:/ { gsub(",", "", $$NF); printf "sim-bench-insns: %d s game: %.0f M x86 instructions, %.0f M per simulated second (start-up included)\n", $(SIM_INSNS_S), $$NF / 1e6, $$NF / 1e6 / $(SIM_INSNS_S) }' \
+		$(BUILD)/sim-bench/callgrind.log
 
 # The renderer's per-row shading loops vectorise at -O3 (no -ffast-math: same results as -O2,
 # byte for byte; the determinism test holds either way).
