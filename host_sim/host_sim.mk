@@ -72,6 +72,9 @@ $(SIM_BIN): $(BUILD)/host/obj/host_sim/main.o $(SIM_LIB) $(BUILD)/host/libaccel.
 	@mkdir -p $(@D)
 	$(HOST_CC) $(HOST_CFLAGS) $< $(SIM_LINK) -o $@
 
+# `make` (all) builds the simulator too (all has bootstrap-sim before it, so its packages exist).
+all: $(SIM_BIN)
+
 # A tool that drives the simulator (tools/<name>/main.c, linked with libsim): a fragment calls
 #   $(eval $(call sim_tool,<name>))
 # and gets build/host/bin/<name>, compiled with the simulator's flags, instead of the generic

@@ -6,6 +6,16 @@
 #include <cmath>
 #include <new>
 
+// Box2D 2.4.1 times every step and every island with gettimeofday for b2World::GetProfile
+// (about 40 calls per 1 ms step: 3 % of a whole 4-against-4 game, more than its contact
+// solver). The simulator never reads the profile, so it defines b2Timer itself: the library
+// calls its timer through the PLT (objdump: call ...b2Timer...@plt), and an executable's
+// definition of a symbol takes precedence over a shared library's (ELF interposition). The
+// physics is untouched: runs stay byte-identical; only GetProfile would read zeros.
+b2Timer::b2Timer() : m_start_sec(0), m_start_usec(0) {}
+void b2Timer::Reset() {}
+float b2Timer::GetMilliseconds() const { return 0.0f; }
+
 namespace {
 
 constexpr double kMm = 0.001; // metres per mm
