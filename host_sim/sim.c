@@ -332,65 +332,95 @@ static void apply(sim_t *s, int i, const hal_commands_t *out)
     hal_host_apply_radio(&r->hal, out);
 }
 
-/* Distance from point (px, py) to the segment a-b. */
-static double seg_dist(double px, double py, double ax, double ay, double bx, double by)
+/* Poses of all robots at one sensor step, with their heading's cos and sin: the contact tests
+ * of every robot against every other read them (computed once, the same values as before). */
+typedef struct {
+    phys_pose_t pose[SIM_MAX_ROBOTS];
+    double c[SIM_MAX_ROBOTS], sn[SIM_MAX_ROBOTS];
+} pose_cache_t;
+
+static void pose_cache_fill(const sim_t *s, pose_cache_t *pc)
+{
+    for (int j = 0; j < s->p.robot_count; j++) {
+        sim_robot_pose(s, j, &pc->pose[j]);
+        pc->c[j] = cos(pc->pose[j].heading_rad);
+        pc->sn[j] = sin(pc->pose[j].heading_rad);
+    }
+}
+
+/* hypot(dx, dy) < lim, exactly as written, without hypot in the clear cases: hypot is within
+ * one ulp of the true length and dx^2 + dy^2 within a few, so only lengths within 1e-9 of lim
+ * need the real call (there are about 100 of these tests per robot and sensor step). */
+static bool len_below(double dx, double dy, double lim)
+{
+    const double d2 = dx * dx + dy * dy, lo = lim * (1.0 - 1e-9), hi = lim * (1.0 + 1e-9);
+    if (d2 < lo * lo) {
+        return true;
+    }
+    if (d2 > hi * hi) {
+        return false;
+    }
+    return hypot(dx, dy) < lim;
+}
+
+/* The point (px, py) is closer than lim to the segment a-b. */
+static bool seg_near(double px, double py, double ax, double ay, double bx, double by, double lim)
 {
     const double ex = bx - ax, ey = by - ay;
     double t = ((px - ax) * ex + (py - ay) * ey) / (ex * ex + ey * ey);
     t = clampd(t, 0, 1);
-    return hypot(px - ax - t * ex, py - ay - t * ey);
+    return len_below(px - ax - t * ex, py - ay - t * ey, lim);
 }
 
-static double wall_dist(const sim_t *s, double x, double y)
+/* The point is closer than lim to the wall outline. */
+static bool wall_near(const sim_t *s, double x, double y, double lim)
 {
-    double d = 1e18;
     for (size_t k = 0; k < s->wall_n; k++) {
         const size_t j = (k + 1) % s->wall_n;
-        d = fmin(d, seg_dist(x, y, s->wall_xy[2 * k], s->wall_xy[2 * k + 1], s->wall_xy[2 * j], s->wall_xy[2 * j + 1]));
+        if (seg_near(x, y, s->wall_xy[2 * k], s->wall_xy[2 * k + 1], s->wall_xy[2 * j], s->wall_xy[2 * j + 1], lim)) {
+            return true;
+        }
     }
-    return d;
+    return false;
 }
 
-/* Distance from a point to robot j's body box (0 inside). */
-static double box_dist(const sim_t *s, int j, double x, double y)
+/* The point is closer than lim to robot j's body box (inside counts as 0). */
+static bool box_near(const sim_t *s, const pose_cache_t *pc, int j, double x, double y, double lim)
 {
-    phys_pose_t pp;
-    sim_robot_pose(s, j, &pp);
-    const double c = cos(pp.heading_rad), sn = sin(pp.heading_rad);
-    const double lx = c * (x - pp.x_mm) + sn * (y - pp.y_mm), ly = -sn * (x - pp.x_mm) + c * (y - pp.y_mm);
+    const phys_pose_t *pp = &pc->pose[j];
+    const double c = pc->c[j], sn = pc->sn[j];
+    const double lx = c * (x - pp->x_mm) + sn * (y - pp->y_mm), ly = -sn * (x - pp->x_mm) + c * (y - pp->y_mm);
     const double ox = fmax(fabs(lx) - s->p.body.half_length_mm, 0), oy = fmax(fabs(ly) - s->p.body.half_width_mm, 0);
-    return hypot(ox, oy);
+    return len_below(ox, oy, lim);
 }
 
 /* The physical situation of robot i from the Box2D geometry: its head circle or the front
  * corners of its body touching the wall (WALL), or touching another robot's body or head
  * (HOOKED; either robot's front against the other). */
-static simaccel_situation_t contact_situation(const sim_t *s, int i)
+static simaccel_situation_t contact_situation(const sim_t *s, const pose_cache_t *pc, int i)
 {
-    phys_pose_t pp;
-    sim_robot_pose(s, i, &pp);
+    const phys_pose_t *pp = &pc->pose[i];
     const phys_robot_params_t *b = &s->p.body;
-    const double c = cos(pp.heading_rad), sn = sin(pp.heading_rad);
-    const double hx = pp.x_mm + c * b->head_x_mm, hy = pp.y_mm + sn * b->head_x_mm;
-    const double fl[2] = {pp.x_mm + c * b->half_length_mm - sn * b->half_width_mm,
-                          pp.y_mm + sn * b->half_length_mm + c * b->half_width_mm};
-    const double fr[2] = {pp.x_mm + c * b->half_length_mm + sn * b->half_width_mm,
-                          pp.y_mm + sn * b->half_length_mm - c * b->half_width_mm};
-    if (wall_dist(s, hx, hy) < b->head_radius_mm + SIM_CONTACT_MM || wall_dist(s, fl[0], fl[1]) < SIM_CONTACT_MM ||
-        wall_dist(s, fr[0], fr[1]) < SIM_CONTACT_MM) {
+    const double c = pc->c[i], sn = pc->sn[i];
+    const double hx = pp->x_mm + c * b->head_x_mm, hy = pp->y_mm + sn * b->head_x_mm;
+    const double fl[2] = {pp->x_mm + c * b->half_length_mm - sn * b->half_width_mm,
+                          pp->y_mm + sn * b->half_length_mm + c * b->half_width_mm};
+    const double fr[2] = {pp->x_mm + c * b->half_length_mm + sn * b->half_width_mm,
+                          pp->y_mm + sn * b->half_length_mm - c * b->half_width_mm};
+    if (wall_near(s, hx, hy, b->head_radius_mm + SIM_CONTACT_MM) || wall_near(s, fl[0], fl[1], SIM_CONTACT_MM) ||
+        wall_near(s, fr[0], fr[1], SIM_CONTACT_MM)) {
         return SIMACCEL_WALL;
     }
     for (int j = 0; j < s->p.robot_count; j++) {
         if (j == i) {
             continue;
         }
-        phys_pose_t po;
-        sim_robot_pose(s, j, &po);
-        const double ohx = po.x_mm + cos(po.heading_rad) * b->head_x_mm;
-        const double ohy = po.y_mm + sin(po.heading_rad) * b->head_x_mm;
-        if (box_dist(s, j, hx, hy) < b->head_radius_mm + SIM_CONTACT_MM ||
-            box_dist(s, i, ohx, ohy) < b->head_radius_mm + SIM_CONTACT_MM ||
-            hypot(hx - ohx, hy - ohy) < 2 * b->head_radius_mm + SIM_CONTACT_MM) {
+        const phys_pose_t *po = &pc->pose[j];
+        const double ohx = po->x_mm + pc->c[j] * b->head_x_mm;
+        const double ohy = po->y_mm + pc->sn[j] * b->head_x_mm;
+        if (box_near(s, pc, j, hx, hy, b->head_radius_mm + SIM_CONTACT_MM) ||
+            box_near(s, pc, i, ohx, ohy, b->head_radius_mm + SIM_CONTACT_MM) ||
+            len_below(hx - ohx, hy - ohy, 2 * b->head_radius_mm + SIM_CONTACT_MM)) {
             return SIMACCEL_HOOKED;
         }
     }
@@ -425,6 +455,8 @@ static void set_situation(sim_robot_t *r, simaccel_situation_t sit)
 static void sensors(sim_t *s)
 {
     const double dt = HAL_SENSOR_PERIOD_US * 1e-6;
+    pose_cache_t pc; /* nothing moves the bodies during this loop */
+    pose_cache_fill(s, &pc);
     for (int i = 0; i < s->p.robot_count; i++) {
         sim_robot_t *r = &s->robots[i];
         phys_pose_t pp;
@@ -432,7 +464,7 @@ static void sensors(sim_t *s)
         hal_sensor_frame_t f;
         memset(&f, 0, sizeof f);
         f.t_us = s->t_us;
-        const simaccel_situation_t now = contact_situation(s, i);
+        const simaccel_situation_t now = contact_situation(s, &pc, i);
         if (now != SIMACCEL_PLAYING) {
             r->contact_free_s = 0;
             set_situation(r, now);
