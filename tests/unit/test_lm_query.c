@@ -57,6 +57,30 @@ static void ref_frame(const lm_rect_t *r, ref_lm_pose_t *rp, ref_lm_rect_t *rr, 
     fix_sincos_q30(fix_bam_wrap(lm.pose.heading_bam + r->heading_bam), &tr->s, &tr->c);
 }
 
+/* The obstacle query on r against the double-precision reference over pts: counts exact,
+ * weights and probabilities within the reference's documented bounds. */
+static void check_obstacle_vs_ref(const lm_rect_t *r, int32_t horizon_us, lm_obstacle_t *ob, ref_lm_obstacle_t *ref)
+{
+    assert_int_equal(lm_obstacle_query(&lm, r, ob), LM_OK);
+    ref_lm_pose_t rp;
+    ref_lm_rect_t rr;
+    ref_lm_trig_t tr;
+    ref_frame(r, &rp, &rr, &tr);
+    ref_lm_obstacle(pts, npts, &rp, &rr, &tr, lm.g.now_us, horizon_us, obst_table, LM_TYPE_COUNT,
+                    LM_TYPE_CLEAR, lm.g.last_frame_id, LM_OBS_FRAMES, ref);
+    assert_int_equal(ob->n_used, ref->n_used);
+    assert_int_equal(ob->n_clear_ignored, ref->n_clear_ignored);
+    assert_int_equal(ob->frames_overflow, ref->untracked);
+    assert_true(fabs(ob->total_weight_q16 / 65536.0 - ref->total_w) <= ref->total_bound + 1e-9);
+    if (ref->n_used == 0) {
+        return;
+    }
+    for (int i = 0; i < LM_TYPE_COUNT; i++) {
+        assert_true(fabs(ob->type_prob_q16[i] / 65536.0 - ref->type_prob[i]) <= ref->type_bound[i]);
+    }
+    assert_true(fabs(ob->obstacle_prob_q16 / 65536.0 - ref->obstacle_prob) <= ref->obstacle_bound);
+}
+
 /* Tree query == brute force (same integer rule), == the true rectangle outside the band,
  * egocentric positions within 0.5 mm (+ Q30 error) of double geometry. */
 static void check_rect(const lm_rect_t *r, size_t *band_hits)
@@ -249,30 +273,16 @@ static void test_obstacle_vs_double(void **state)
             lm_rect_t r = { rnd(&rng, -1500, 1500), rnd(&rng, -1500, 1500), rnd(&rng, 50, 1500),
                             rnd(&rng, 50, 1500), rnd(&rng, -32768, 32767) };
             lm_obstacle_t ob;
-            assert_int_equal(lm_obstacle_query(&lm, &r, &ob), LM_OK);
-            ref_lm_pose_t rp;
-            ref_lm_rect_t rr;
-            ref_lm_trig_t tr;
-            ref_frame(&r, &rp, &rr, &tr);
             ref_lm_obstacle_t ref;
-            ref_lm_obstacle(pts, npts, &rp, &rr, &tr, lm.g.now_us, lm.params.horizon_us, obst_table,
-                            LM_TYPE_COUNT, LM_TYPE_CLEAR, lm.g.last_frame_id, LM_OBS_FRAMES, &ref);
-            assert_int_equal(ob.n_used, ref.n_used);
-            assert_int_equal(ob.n_clear_ignored, ref.n_clear_ignored);
-            assert_int_equal(ob.frames_overflow, ref.untracked);
+            check_obstacle_vs_ref(&r, lm.params.horizon_us, &ob, &ref);
             assert_false(ob.frames_overflow); /* 3 s at 30 fps: inside the window */
             n_ignored += ob.n_clear_ignored;
-            assert_true(fabs(ob.total_weight_q16 / 65536.0 - ref.total_w) <= ref.total_bound + 1e-9);
             if (ref.n_used == 0) {
                 assert_int_equal(ob.verdict, LM_UNKNOWN);
                 assert_int_equal(ob.total_weight_q16, 0);
                 n_verdicts[0]++;
                 continue;
             }
-            for (int i = 0; i < LM_TYPE_COUNT; i++) {
-                assert_true(fabs(ob.type_prob_q16[i] / 65536.0 - ref.type_prob[i]) <= ref.type_bound[i]);
-            }
-            assert_true(fabs(ob.obstacle_prob_q16 / 65536.0 - ref.obstacle_prob) <= ref.obstacle_bound);
             /* The verdict follows the documented rule on the firmware's own numbers. */
             lm_verdict_t v = ob.total_weight_q16 < lm.params.min_weight_q16 ? LM_UNKNOWN
                              : ob.obstacle_prob_q16 >= lm.params.obstacle_threshold_q16 ? LM_OBSTACLE
@@ -321,25 +331,11 @@ static void test_obstacle_long_generations(void **state)
             lm_rect_t r = { rnd(&rng, -400, 400), rnd(&rng, -400, 400), rnd(&rng, 50, 1200),
                             rnd(&rng, 50, 1200), rnd(&rng, -32768, 32767) };
             lm_obstacle_t ob;
-            assert_int_equal(lm_obstacle_query(&lm, &r, &ob), LM_OK);
-            ref_lm_pose_t rp;
-            ref_lm_rect_t rr;
-            ref_lm_trig_t tr;
-            ref_frame(&r, &rp, &rr, &tr);
             ref_lm_obstacle_t ref;
-            ref_lm_obstacle(pts, npts, &rp, &rr, &tr, lm.g.now_us, p.horizon_us, obst_table,
-                            LM_TYPE_COUNT, LM_TYPE_CLEAR, lm.g.last_frame_id, LM_OBS_FRAMES, &ref);
-            assert_int_equal(ob.n_used, ref.n_used);
-            assert_int_equal(ob.n_clear_ignored, ref.n_clear_ignored);
-            assert_int_equal(ob.frames_overflow, ref.untracked);
-            assert_true(fabs(ob.total_weight_q16 / 65536.0 - ref.total_w) <= ref.total_bound + 1e-9);
+            check_obstacle_vs_ref(&r, p.horizon_us, &ob, &ref);
             if (ref.n_used == 0) {
                 continue;
             }
-            for (int i = 0; i < LM_TYPE_COUNT; i++) {
-                assert_true(fabs(ob.type_prob_q16[i] / 65536.0 - ref.type_prob[i]) <= ref.type_bound[i]);
-            }
-            assert_true(fabs(ob.obstacle_prob_q16 / 65536.0 - ref.obstacle_prob) <= ref.obstacle_bound);
             checked++;
         }
     }
