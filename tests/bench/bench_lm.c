@@ -10,6 +10,8 @@
  *   lm_obst_<n>        obstacle query on the same rectangle
  *   lm_obst_empty_<n>  obstacle query on a 40 x 40 cm rectangle 5 m away (no point inside):
  *                      the fixed cost (rectangle set-up, accumulator, four root tests, result)
+ *   lm_obst_cold_4k, lm_obst_brute_cold_4k  the same two after evicting both cache levels (the
+ *                      robot's first query of a frame); subtract lm_evict_4k, the eviction alone
  *   *_brute_<n>        the same answer by a simple loop over every stored point, with the same
  *                      inclusion test (lm_rect_contains) and weight arithmetic (lm_obs_acc_*:
  *                      one call per generation, then per point: test, then add)
@@ -143,30 +145,84 @@ static void run_obst_empty(uint32_t iters, void *ctx)
     }
 }
 
+/* The brute-force answer: every stored point, the same inclusion test and accumulator. */
+static int32_t obst_brute_once(void)
+{
+    lm_rect_geom_t g;
+    lm_obs_acc_t acc;
+    lm_obstacle_t ob;
+    (void)lm_rect_prepare(&lm, &query, &g);
+    lm_obs_acc_init(&acc, &lm);
+    for (uint32_t k = 0; k < lm.g.count; k++) {
+        const lm_gen_t *gen = &lm.g.gen[(lm.g.newest + LM_GENERATIONS - k) % LM_GENERATIONS];
+        if (!lm_obs_acc_gen(&acc, &lm, gen)) {
+            continue;
+        }
+        for (uint32_t s = gen->pt_start; s != gen->pt_end; s++) {
+            const lm_point_t *p = &lm.points[s & (LM_MAX_POINTS - 1u)];
+            if (lm_rect_contains(&g, p->x_mm, p->y_mm)) {
+                lm_obs_acc_add(&acc, p);
+            }
+        }
+    }
+    lm_obs_acc_finish(&acc, &lm.params, &ob);
+    return ob.obstacle_prob_q16;
+}
+
 static void run_obst_brute(uint32_t iters, void *ctx)
 {
     (void)ctx;
     for (uint32_t i = 0; i < iters; i++) {
-        lm_rect_geom_t g;
-        lm_obs_acc_t acc;
-        lm_obstacle_t ob;
         bench_clobber(&lm);
-        (void)lm_rect_prepare(&lm, &query, &g);
-        lm_obs_acc_init(&acc, &lm);
-        for (uint32_t k = 0; k < lm.g.count; k++) {
-            const lm_gen_t *gen = &lm.g.gen[(lm.g.newest + LM_GENERATIONS - k) % LM_GENERATIONS];
-            if (!lm_obs_acc_gen(&acc, &lm, gen)) {
-                continue;
-            }
-            for (uint32_t s = gen->pt_start; s != gen->pt_end; s++) {
-                const lm_point_t *p = &lm.points[s & (LM_MAX_POINTS - 1u)];
-                if (lm_rect_contains(&g, p->x_mm, p->y_mm)) {
-                    lm_obs_acc_add(&acc, p);
-                }
-            }
-        }
-        lm_obs_acc_finish(&acc, &lm.params, &ob);
+        bench_sink_i32(obst_brute_once());
+    }
+}
+
+/* Cold caches: on the robot the first query of a frame comes after vision has streamed the
+ * camera planes, the class image and its tables (~250 KB) through the 256 KB L2. One read per
+ * 32-byte line of a 512 KB buffer evicts both levels; lm_evict is that alone, so a query's
+ * cold cost is its case minus lm_evict_4k. */
+static uint32_t evict_buf[(512u * 1024u) / sizeof(uint32_t)];
+
+static void evict_caches(void)
+{
+    uint32_t sum = 0u;
+    for (size_t i = 0; i < sizeof evict_buf / sizeof evict_buf[0]; i += 32u / sizeof(uint32_t)) {
+        sum += evict_buf[i];
+    }
+    bench_sink_u32(sum);
+}
+
+static void run_evict(uint32_t iters, void *ctx)
+{
+    (void)ctx;
+    for (uint32_t i = 0; i < iters; i++) {
+        bench_clobber(evict_buf);
+        evict_caches();
+    }
+}
+
+static void run_obst_cold(uint32_t iters, void *ctx)
+{
+    (void)ctx;
+    for (uint32_t i = 0; i < iters; i++) {
+        lm_obstacle_t ob;
+        bench_clobber(evict_buf);
+        evict_caches();
+        bench_clobber(&lm);
+        (void)lm_obstacle_query(&lm, &query, &ob);
         bench_sink_i32(ob.obstacle_prob_q16);
+    }
+}
+
+static void run_obst_brute_cold(uint32_t iters, void *ctx)
+{
+    (void)ctx;
+    for (uint32_t i = 0; i < iters; i++) {
+        bench_clobber(evict_buf);
+        evict_caches();
+        bench_clobber(&lm);
+        bench_sink_i32(obst_brute_once());
     }
 }
 
@@ -182,6 +238,9 @@ static void run_obst_brute(uint32_t iters, void *ctx)
 const bench_case_t bench_cases[] = {
     LM_CASES("1k", fill_1k),
     LM_CASES("4k", fill_4k),
+    { "lm_evict_4k", "pass", run_evict, .iters = 8, .setup = fill_4k },
+    { "lm_obst_cold_4k", "query", run_obst_cold, .iters = 8, .setup = fill_4k },
+    { "lm_obst_brute_cold_4k", "query", run_obst_brute_cold, .iters = 8, .setup = fill_4k },
     LM_CASES("16k", fill_16k),
 };
 const size_t bench_case_count = sizeof bench_cases / sizeof bench_cases[0];
