@@ -30,7 +30,7 @@ double sim_bam_to_rad(int32_t bam)
     return (double)bam * (2.0 * SIM_PI / 65536.0);
 }
 
-static double wrap_pi(double a)
+double sim_wrap_pi(double a)
 {
     while (a > SIM_PI) {
         a -= 2 * SIM_PI;
@@ -291,7 +291,7 @@ static void try_kick(sim_t *s, int i, hal_kick_t kick)
     const double ang = k->angle_deg + k->angle_sigma_deg * kick_gauss(s);
     double dist = k->dist_mm + k->dist_sigma_mm * kick_gauss(s);
     dist = dist < 50 ? 50 : dist;
-    const double dir = wrap_pi(rp.heading_rad - ang * DEG); /* report's + = right = clockwise */
+    const double dir = sim_wrap_pi(rp.heading_rad - ang * DEG); /* report's + = right = clockwise */
     const double v0 = launch_speed(s, dist);
     sim_place_ball(s, bp.x_mm, bp.y_mm, v0 * cos(dir), v0 * sin(dir));
     r->stats.kicks_made++;
@@ -459,8 +459,7 @@ static void sensors(sim_t *s)
     pose_cache_fill(s, &pc);
     for (int i = 0; i < s->p.robot_count; i++) {
         sim_robot_t *r = &s->robots[i];
-        phys_pose_t pp;
-        sim_robot_pose(s, i, &pp);
+        const phys_pose_t pp = pc.pose[i];
         hal_sensor_frame_t f;
         memset(&f, 0, sizeof f);
         f.t_us = s->t_us;
@@ -489,7 +488,7 @@ static void sensors(sim_t *s)
         } else {
             /* Gravity plus the body's acceleration, egocentric, from velocity differences. */
             const double ax = (pp.vx_mm_s - r->last_v[0]) / dt, ay = (pp.vy_mm_s - r->last_v[1]) / dt;
-            const double c = cos(pp.heading_rad), sn = sin(pp.heading_rad);
+            const double c = pc.c[i], sn = pc.sn[i];
             f.accel_mm_s2[0] = (int32_t)lround(clampd(c * ax + sn * ay, -1e8, 1e8));
             f.accel_mm_s2[1] = (int32_t)lround(clampd(-sn * ax + c * ay, -1e8, 1e8));
             f.accel_mm_s2[2] = 9807;
@@ -698,7 +697,7 @@ void sim_step(sim_t *s)
         const double c = cos(r->odo[2]), sn = sin(r->odo[2]);
         r->odo[0] += (c * vx - sn * vy) * dt;
         r->odo[1] += (sn * vx + c * vy) * dt;
-        r->odo[2] = wrap_pi(r->odo[2] + w * dt);
+        r->odo[2] = sim_wrap_pi(r->odo[2] + w * dt);
         move_head(r, s->p.walk.head_deg_s * DEG * dt, dt);
     }
     const double t0 = wall_s();

@@ -190,6 +190,8 @@ void sim_place_ball(sim_t *s, double x_mm, double y_mm, double vx_mm_s, double v
 /* Degrees <-> binary angle units. */
 int32_t sim_deg_to_bam(double deg);
 double sim_bam_to_rad(int32_t bam);
+/* An angle in radians into [-pi, pi]. */
+double sim_wrap_pi(double a);
 
 /* Reads a whole file (at most cap bytes) into buf: the byte count, 0 when it cannot be read.
  * The one loader of colour tables and other data files for the CLI, the checks and the tests. */

@@ -74,17 +74,6 @@ typedef struct {
     double kidnap_s[MAX_KIDNAPS];
 } run_out_t;
 
-static double wrap_pi(double a)
-{
-    while (a > PI) {
-        a -= 2 * PI;
-    }
-    while (a < -PI) {
-        a += 2 * PI;
-    }
-    return a;
-}
-
 static int run(const run_cfg_t *cfg, const uint8_t *table, size_t table_len, run_out_t *out)
 {
     static sim_t s;
@@ -112,7 +101,7 @@ static int run(const run_cfg_t *cfg, const uint8_t *table, size_t table_len, run
         if (next_kidnap < cfg->kidnaps && t >= cfg->kidnap_s[next_kidnap]) {
             phys_pose_t pp;
             sim_robot_pose(&s, 0, &pp);
-            sim_place_robot(&s, 0, -pp.x_mm, -pp.y_mm, wrap_pi(pp.heading_rad + PI));
+            sim_place_robot(&s, 0, -pp.x_mm, -pp.y_mm, sim_wrap_pi(pp.heading_rad + PI));
             out->kidnap_s[next_kidnap++] = t;
         }
         robot_override_t ov;
@@ -135,7 +124,7 @@ static int run(const run_cfg_t *cfg, const uint8_t *table, size_t table_len, run
             sample_t *sm = &out->s[out->n++];
             sm->t_s = (double)s.t_us * 1e-6;
             sm->pos_mm = hypot(fw->pose.pose.x_mm - pp.x_mm, fw->pose.pose.y_mm - pp.y_mm);
-            sm->head_deg = fabs(wrap_pi(sim_bam_to_rad(fw->pose.pose.heading_bam) - pp.heading_rad)) / DEG;
+            sm->head_deg = fabs(sim_wrap_pi(sim_bam_to_rad(fw->pose.pose.heading_bam) - pp.heading_rad)) / DEG;
             sm->sigma_mm = fw->pose.sigma_pos_mm;
             sm->conf = fw->pose.confidence_q16 / 65536.0;
             sm->obs = fw->loc_report.obs_used;

@@ -90,22 +90,6 @@ static double median(const samples_t *s)
     return tmp[(s->n - 1) / 2];
 }
 
-static double wrap_pi(double a)
-{
-    while (a > PI) {
-        a -= 2 * PI;
-    }
-    while (a < -PI) {
-        a += 2 * PI;
-    }
-    return a;
-}
-
-static double bam_rad(int32_t bam)
-{
-    return (double)bam * (2.0 * PI / 65536.0);
-}
-
 /* ------------------------------------------------------------------ one shot: render + firmware */
 
 typedef struct {
@@ -251,7 +235,7 @@ static void record(table_t *t, int bin, double meas_d, double meas_b, double tru
     t->detected[bin]++;
     add(&t->dist[bin], meas_d - true_d);
     add(&t->rel[bin], (meas_d - true_d) / true_d);
-    add(&t->bear[bin], wrap_pi(meas_b - true_b) / DEG);
+    add(&t->bear[bin], sim_wrap_pi(meas_b - true_b) / DEG);
 }
 
 /* ------------------------------------------------------------------ (a) percepts */
@@ -294,7 +278,7 @@ static void check_ball(vc_t *vc, table_t *t)
                     }
                     t->in_view[b]++;
                     if (pc->visible) {
-                        record(t, b, pc->distance_mm, bam_rad(pc->bearing_bam), hypot(ex, ey), atan2(ey, ex));
+                        record(t, b, pc->distance_mm, sim_bam_to_rad(pc->bearing_bam), hypot(ex, ey), atan2(ey, ex));
                     }
                 }
             }
@@ -347,7 +331,7 @@ static void check_landmarks(vc_t *vc, table_t *goal, table_t *beacon)
                         }
                         goal->in_view[bin]++;
                         if (pc->visible) {
-                            record(goal, bin, pc->distance_mm, bam_rad(pc->bearing_bam), d, atan2(ey, ex));
+                            record(goal, bin, pc->distance_mm, sim_bam_to_rad(pc->bearing_bam), d, atan2(ey, ex));
                         }
                     }
                     for (int i = 0; i < f->beacon_count; i++) {
@@ -363,7 +347,7 @@ static void check_landmarks(vc_t *vc, table_t *goal, table_t *beacon)
                         }
                         beacon->in_view[bin]++;
                         if (pc->visible) {
-                            record(beacon, bin, pc->distance_mm, bam_rad(pc->bearing_bam), d, atan2(ey, ex));
+                            record(beacon, bin, pc->distance_mm, sim_bam_to_rad(pc->bearing_bam), d, atan2(ey, ex));
                         }
                     }
                 }
@@ -582,7 +566,7 @@ static void radial_frame(vc_t *vc, const view_t *v, const render_scene_t *sc, ra
         if (ln->samples == 0) {
             continue;
         }
-        const double a = v->th + bam_rad(ln->angle_bam);
+        const double a = v->th + sim_bam_to_rad(ln->angle_bam);
         const double o[2] = {v->x, v->y}, d[2] = {cos(a), sin(a)};
         int white = 0;
         const double tw = truth_wall(o, d, &white);
@@ -656,7 +640,7 @@ static void radial_frame(vc_t *vc, const view_t *v, const render_scene_t *sc, ra
         /* Ball: rays passing within a radius of the contact point. */
         double bx, by;
         to_ego(v, sc->ball_x_mm, sc->ball_y_mm, &bx, &by);
-        const double ca = cos(bam_rad(ln->angle_bam)), sa = sin(bam_rad(ln->angle_bam));
+        const double ca = cos(sim_bam_to_rad(ln->angle_bam)), sa = sin(sim_bam_to_rad(ln->angle_bam));
         const double along = bx * ca + by * sa, perp = fabs(-bx * sa + by * ca);
         if (perp < 0.8 * 42 && along > ln->near_mm + 30 && along < ln->far_mm - 30 && (tr < 0 || along < tr)) {
             const int b = rad_bin(along);
