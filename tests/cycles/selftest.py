@@ -7,7 +7,7 @@ count_loop.S: insns = 6 + 4*K (hand count in the file), checked exactly for seve
 the cache model on and off, and the per-iteration difference = 4.
 stride.S: insns = 7 + PASSES*(7 + 4*NLINES) and the cache counts derived in the file (fits in
 L1D / 4 lines in a 4-way set / 5 lines thrash the set / 5 lines thrash an L2 set / dirty
-write-backs). Prints one line per check ('ok' or 'FAIL') and a PASS/FAIL summary; exit 1 on any failure.
+write-backs). The profile=FILE output is checked on count_loop too. Prints one line per check ('ok' or 'FAIL') and a PASS/FAIL summary; exit 1 on any failure.
 """
 import argparse
 import os
@@ -87,6 +87,22 @@ def main():
     prog = os.path.join(work, "count_loop_1000")
     check("count_loop K=1000 run twice: identical counters", run(qemu, plugin, prog, work),
           run(qemu, plugin, prog, work))
+
+    # --- profile=FILE: per-instruction counts of count_loop K=1000, in address order, are the
+    # hand counts 1 1 1 K K K K 1 1 1 (the syscall's count is taken before it exits)
+    prof = os.path.join(work, "profile.txt")
+    if os.path.exists(prof):
+        os.unlink(prof)
+    r = subprocess.run(["env", "-i", qemu, "-seed", "1", "-plugin", f"{plugin},profile={prof}", prog],
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if r.returncode != 0:
+        sys.exit(f"FAIL  profile run: exit {r.returncode}: {r.stderr.strip()}")
+    with open(prof) as f:
+        rows = sorted((int(a, 16), int(c)) for a, c in (line.split() for line in f))
+    check("count_loop K=1000 profile: counts per instruction in address order", [c for _, c in rows],
+          [1, 1, 1, 1000, 1000, 1000, 1000, 1, 1, 1])
+    check("count_loop K=1000 profile: consecutive addresses", [b - a for (a, _), (b, _) in zip(rows, rows[1:])],
+          [4] * 9)
 
     # --- divide count: div_loop.S, insns = 6 + 4*K, divs = K; count_loop has none
     div_src = os.path.join(HERE, "div_loop.S")

@@ -15,6 +15,8 @@
  *   l1d_wb     dirty L1D lines written back into L2
  *   l2_miss    demand misses of the unified L2 (L1I and L1D refills that go to SDRAM)
  *   l2_wb      dirty L2 lines written back to SDRAM
+ * With profile=FILE, also each executed instruction's guest address and execution count, one
+ * "0xADDR COUNT" line per instruction (tools/cycles/profile.py folds them into functions).
  *
  * Cache model (RM7000 as on the ERS-7, see tests/bench/README.md):
  *   L1I 16 KB 4-way, L1D 16 KB 4-way, unified L2 256 KB 4-way, 32-byte lines, true LRU.
@@ -55,6 +57,30 @@ static struct {
 static cache_t l1i, l1d, l2;
 static int cache_on = 1;
 static char *out_path;
+static char *profile_path;
+
+/* Profile: one counter per guest instruction address, open addressing. Entries never move,
+ * since the inline adds keep pointers to them. */
+#define PROF_SLOTS (1u << 20)
+typedef struct {
+    uint64_t vaddr_plus1; /* 0 = empty */
+    uint64_t count;
+} prof_slot_t;
+static prof_slot_t *prof;
+
+static uint64_t *prof_counter(uint64_t vaddr)
+{
+    uint64_t h = (vaddr >> 2) * 0x9E3779B97F4A7C15ull;
+    for (uint32_t i = 0; i < PROF_SLOTS; i++) {
+        prof_slot_t *s = &prof[(h + i) & (PROF_SLOTS - 1u)];
+        if (s->vaddr_plus1 == vaddr + 1 || s->vaddr_plus1 == 0) {
+            s->vaddr_plus1 = vaddr + 1;
+            return &s->count;
+        }
+    }
+    fprintf(stderr, "cycle_plugin: profile table full\n");
+    abort();
+}
 
 static void cache_init(cache_t *c, uint32_t bytes)
 {
@@ -185,6 +211,10 @@ static void on_tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
     for (size_t i = 0; i < n; i++) {
         struct qemu_plugin_insn *insn = qemu_plugin_tb_get_insn(tb, i);
         qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &st.insns, 1);
+        if (prof != NULL) {
+            qemu_plugin_register_vcpu_insn_exec_inline(
+                insn, QEMU_PLUGIN_INLINE_ADD_U64, prof_counter(qemu_plugin_insn_vaddr(insn)), 1);
+        }
         /* Integer divides are counted apart: the R7000 takes tens of cycles for one, where the
          * instruction count charges one. SPECIAL (opcode 0) with function DIV 0x1a / DIVU 0x1b. */
         if (qemu_plugin_insn_size(insn) == 4) {
@@ -218,6 +248,19 @@ static void on_atexit(qemu_plugin_id_t id, void *udata)
 {
     (void)id;
     (void)udata;
+    if (prof != NULL) {
+        FILE *f = fopen(profile_path, "w");
+        if (f == NULL) {
+            qemu_plugin_outs("cycle_plugin: cannot open profile= file\n");
+        } else {
+            for (uint32_t i = 0; i < PROF_SLOTS; i++) {
+                if (prof[i].vaddr_plus1 != 0 && prof[i].count != 0) {
+                    fprintf(f, "0x%" PRIx64 " %" PRIu64 "\n", prof[i].vaddr_plus1 - 1, prof[i].count);
+                }
+            }
+            fclose(f);
+        }
+    }
     char buf[512];
     snprintf(buf, sizeof buf,
              "insns=%" PRIu64 "\ndivs=%" PRIu64 "\nifetch=%" PRIu64 "\nl1i_miss=%" PRIu64 "\nloads=%" PRIu64
@@ -249,8 +292,14 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_
             cache_on = 1;
         } else if (strncmp(a, "out=", 4) == 0 && a[4] != '\0') {
             out_path = strdup(a + 4);
+        } else if (strncmp(a, "profile=", 8) == 0 && a[8] != '\0') {
+            profile_path = strdup(a + 8);
+            prof = calloc(PROF_SLOTS, sizeof *prof);
+            if (prof == NULL) {
+                abort();
+            }
         } else {
-            fprintf(stderr, "cycle_plugin: unknown argument '%s' (want out=FILE, cache=on|off)\n",
+            fprintf(stderr, "cycle_plugin: unknown argument '%s' (want out=FILE, cache=on|off, profile=FILE)\n",
                     a);
             return 1;
         }

@@ -93,3 +93,12 @@ test-cycles: $(CYCLES_PLUGIN) tests/cycles/selftest.py tests/cycles/count_loop.S
              tests/cycles/stride.S
 	$(CYCLES_PYTHON) tests/cycles/selftest.py --plugin $(CYCLES_PLUGIN) --qemu $(CYCLES_QEMU) \
 	    --cc $(ERS7_CC) --work $(CYCLES_DIR)/selftest
+
+# Per-function instruction profile of one case: make cycles-profile CASE=lm_obst_4k [BENCH=lm]
+# [ANNOTATE=function]. BENCH defaults to the part of CASE before its first underscore.
+.PHONY: cycles-profile
+cycles-profile: cycles-build
+	@test -n "$(CASE)" || { echo "usage: make cycles-profile CASE=<case> [BENCH=<bench>] [ANNOTATE=<function>]"; exit 2; }
+	$(CYCLES_PYTHON) tools/cycles/profile.py --plugin $(CYCLES_PLUGIN) --qemu $(CYCLES_QEMU) \
+	    $(if $(ANNOTATE),--annotate $(ANNOTATE)) \
+	    $(CYCLES_BDIR)/bench_$(if $(BENCH),$(BENCH),$(firstword $(subst _, ,$(CASE)))) $(CASE)

@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""profile.py - where a bench case's MIPS instructions go, per function (and per instruction).
+
+    profile.py --plugin build/cycles/cycle_plugin.so BENCH CASE [--iters N] [--annotate FUNC]
+
+Runs the case twice under qemu with the plugin's profile=FILE, as cycles.py does: X(1) and
+X(1+N), and prints (X(1+N) - X(1)) / N per function, i.e. the steady-state instructions of one
+iteration, largest first. --annotate FUNC also prints FUNC's disassembly with each
+instruction's count per iteration. Counts are exact and deterministic (env -i, -seed 1).
+"""
+import argparse
+import bisect
+import collections
+import os
+import subprocess
+import sys
+import tempfile
+
+ITER_WIDTH = 10  # as cycles.py: iters zero-padded, so runs differ only in the count
+
+
+def run(qemu, plugin, binary, case, iters, tmp):
+    path = os.path.join(tmp, f"prof{iters}.txt")
+    cmd = ["env", "-i", qemu, "-seed", "1", "-plugin", f"{plugin},cache=off,profile={path}", binary,
+           "run", case, str(iters).zfill(ITER_WIDTH)]
+    r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if r.returncode != 0:
+        sys.exit(f"{' '.join(cmd)}: exit {r.returncode}\n{r.stderr}")
+    counts = {}
+    with open(path) as f:
+        for line in f:
+            a, c = line.split()
+            counts[int(a, 16)] = int(c)
+    return counts
+
+
+def symbols(nm, binary):
+    out = subprocess.run([nm, "-n", "--defined-only", binary], stdout=subprocess.PIPE, text=True,
+                         check=True).stdout
+    addrs, names = [], []
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 3 and parts[1] in "tTwW":
+            addrs.append(int(parts[0], 16))
+            names.append(parts[2])
+    return addrs, names
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--plugin", required=True)
+    ap.add_argument("--qemu", default="qemu-mipsel")
+    ap.add_argument("--nm", default="mipsel-linux-gnu-nm")
+    ap.add_argument("--objdump", default="mipsel-linux-gnu-objdump")
+    ap.add_argument("--iters", type=int, default=200)
+    ap.add_argument("--annotate", default="")
+    ap.add_argument("binary")
+    ap.add_argument("case")
+    a = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        c1 = run(a.qemu, a.plugin, a.binary, a.case, 1, tmp)
+        cn = run(a.qemu, a.plugin, a.binary, a.case, 1 + a.iters, tmp)
+    per_insn = {addr: (cn.get(addr, 0) - c1.get(addr, 0)) / a.iters for addr in set(cn) | set(c1)}
+    addrs, names = symbols(a.nm, a.binary)
+    per_func = collections.Counter()
+    for addr, c in per_insn.items():
+        i = bisect.bisect_right(addrs, addr) - 1
+        per_func[names[i] if i >= 0 else "?"] += c
+    total = sum(per_func.values())
+    print(f"{a.case}: {total:.1f} instructions per iteration")
+    for name, c in per_func.most_common():
+        if c >= 0.5:
+            print(f"  {c:10.1f}  {100 * c / total:5.1f} %  {name}")
+    if a.annotate:
+        dis = subprocess.run([a.objdump, "-d", "--no-show-raw-insn", f"--disassemble={a.annotate}",
+                              a.binary], stdout=subprocess.PIPE, text=True, check=True).stdout
+        for line in dis.splitlines():
+            head = line.strip().split(":", 1)[0]
+            try:
+                addr = int(head, 16)
+            except ValueError:
+                print(line)
+                continue
+            print(f"{per_insn.get(addr, 0):9.1f} {line}")
+
+
+if __name__ == "__main__":
+    main()
