@@ -290,17 +290,21 @@ typedef struct {
 
 /* Obstacle-query accumulator (exposed so a brute-force scan shares the arithmetic): per
  * generation lm_obs_acc_gen, then lm_obs_acc_add for each point inside the rectangle, then
- * lm_obs_acc_finish. Frames: direct-indexed by frame_id - frame0 (the LM_OBS_FRAMES window);
- * only the bitmaps are cleared per query, the per-frame sums are written on first use. */
+ * lm_obs_acc_finish. Frames: direct-indexed by frame_id - frame0 (the LM_OBS_FRAMES window).
+ * Every tracked clear point is summed at once and per frame (clear_w, clear_n: written on a
+ * frame's first clear point, has_clear); obstacle points only set their frame's has_obst bit.
+ * lm_obs_acc_finish takes back the frames that have both: the clear rule, in one pass over
+ * the few such frames instead of a test on every point. */
 typedef struct {
     int64_t now_us;
     uint32_t horizon_us;
     uint32_t frame0;          /* oldest tracked frame id */
-    uint32_t type_w_q16[LM_TYPE_COUNT]; /* clear: the weight not shadowed (so far) */
-    uint32_t n_used, n_clear_ignored;
+    uint32_t type_w_q16[LM_TYPE_COUNT]; /* clear: every clear point's weight (see above) */
+    uint32_t n_used;          /* points with weight (clear ones included until finish) */
     bool overflow;
     /* the current generation */
     bool all_fresh;           /* every point of the generation is within the horizon */
+    bool one_epoch;           /* all_fresh and a single weight epoch: m_q28[0] weighs every point */
     uint32_t age0_us;         /* now - generation start */
     uint32_t m_q28[LM_EPOCHS_MAX];           /* 0.1^(age of each epoch's end) */
     uint32_t has_obst[LM_OBS_FRAMES / 32u];  /* the frame has an obstacle point */
@@ -412,23 +416,23 @@ void lm_obs_acc_init(lm_obs_acc_t *acc, const lm_t *lm);
 bool lm_obs_acc_gen(lm_obs_acc_t *acc, const lm_t *lm, const lm_gen_t *gen);
 void lm_obs_acc_finish(lm_obs_acc_t *acc, const lm_params_t *params, lm_obstacle_t *out);
 
-/* A clear point of weight w_q16 (lm_obs_acc_add's slow path): its frame's clear weight may
- * have to be taken back when an obstacle point of that frame turns up later. */
+/* A clear point of weight w_q16 (lm_obs_acc_add's slow path). */
 void lm_obs_acc_clear(lm_obs_acc_t *acc, uint32_t frame_id, uint32_t w_q16);
 
 /* One stored point of the current generation, inside the rectangle (out of line: a scan's
  * loop stays lean; the tree walk inlines lm_obs_acc_point, the same arithmetic). */
 void lm_obs_acc_add(lm_obs_acc_t *acc, const lm_point_t *p);
 
-/* lm_obs_acc_add's body. Weight: the high word of m_q28 * 16 factor_q16, i.e. m f / 2^28
- * truncated (< 1 LSB); <= 2^16 (1 + 1e-4) as the exact weight is <= 1, so sums stay < 2^31. */
-static inline void lm_obs_acc_point(lm_obs_acc_t *acc, const lm_point_t *p)
+/* A point's weight: the high word of m_q28 * 16 factor_q16, i.e. m f / 2^28 truncated
+ * (< 1 LSB); <= 2^16 (1 + 1e-4) as the exact weight is <= 1, so sums stay < 2^31. */
+static inline uint32_t lm_obs_weight(uint32_t m_q28, const lm_point_t *p)
 {
-    uint32_t code = p->dt_code;
-    if (!acc->all_fresh && acc->age0_us - (code & LM_DT_MASK) > acc->horizon_us) {
-        return; /* dt <= now - start: no wrap */
-    }
-    uint32_t w = (uint32_t)(((uint64_t)acc->m_q28[code >> 28] * ((uint32_t)p->factor_q16 << 4)) >> 32);
+    return (uint32_t)(((uint64_t)m_q28 * ((uint32_t)p->factor_q16 << 4)) >> 32);
+}
+
+/* A point of weight w and type (code >> 24) & 15 (dt_code): its type's sum, its frame. */
+static inline void lm_obs_acc_weighed(lm_obs_acc_t *acc, const lm_point_t *p, uint32_t code, uint32_t w)
+{
     unsigned type = (code >> 24) & 15u;
     if (type == LM_TYPE_CLEAR) {
         lm_obs_acc_clear(acc, p->frame_id, w);
@@ -436,25 +440,24 @@ static inline void lm_obs_acc_point(lm_obs_acc_t *acc, const lm_point_t *p)
     }
     acc->type_w_q16[type] += w;
     acc->n_used++;
-    if (((LM_OBSTACLE_MASK >> type) & 1u) == 0u) {
-        return;
+    if (((LM_OBSTACLE_MASK >> type) & 1u) != 0u) {
+        uint32_t f = p->frame_id - acc->frame0;
+        if (f < LM_OBS_FRAMES) {
+            acc->has_obst[f >> 5] |= 1u << (f & 31u);
+        } else {
+            acc->overflow = true;
+        }
     }
-    uint32_t f = p->frame_id - acc->frame0;
-    if (f >= LM_OBS_FRAMES) {
-        acc->overflow = true;
-        return;
+}
+
+/* lm_obs_acc_add's body: the horizon test, the point's epoch multiplier, then the above. */
+static inline void lm_obs_acc_point(lm_obs_acc_t *acc, const lm_point_t *p)
+{
+    uint32_t code = p->dt_code;
+    if (!acc->all_fresh && acc->age0_us - (code & LM_DT_MASK) > acc->horizon_us) {
+        return; /* dt <= now - start: no wrap */
     }
-    uint32_t bit = 1u << (f & 31u);
-    if ((acc->has_obst[f >> 5] & bit) != 0u) {
-        return;
-    }
-    acc->has_obst[f >> 5] |= bit;
-    if ((acc->has_clear[f >> 5] & bit) != 0u) {
-        /* This frame's clear points seen so far were in front of this obstacle. */
-        acc->type_w_q16[LM_TYPE_CLEAR] -= acc->clear_w[f];
-        acc->n_used -= acc->clear_n[f];
-        acc->n_clear_ignored += acc->clear_n[f];
-    }
+    lm_obs_acc_weighed(acc, p, code, lm_obs_weight(acc->m_q28[code >> 28], p));
 }
 
 /* 0.1^(age_ms / 1000) in Q16, correctly rounded (<= 0.5 LSB; 0 beyond 5.18 s): the product

@@ -263,13 +263,16 @@ void lm_obs_acc_init(lm_obs_acc_t *acc, const lm_t *lm)
     acc->now_us = lm->g.now_us;
     acc->horizon_us = (uint32_t)lm->params.horizon_us;
     acc->frame0 = lm->g.last_frame_id - (LM_OBS_FRAMES - 1u);
-    memset(acc->type_w_q16, 0, sizeof acc->type_w_q16);
-    acc->n_used = acc->n_clear_ignored = 0u;
+    for (unsigned i = 0u; i < LM_TYPE_COUNT; i++) {
+        acc->type_w_q16[i] = 0u; /* a loop of stores: memset is a call for so few bytes */
+    }
+    acc->n_used = 0u;
     acc->overflow = false;
-    acc->all_fresh = false;
+    acc->all_fresh = acc->one_epoch = false;
     acc->age0_us = UINT32_MAX; /* no generation yet: lm_obs_acc_add takes nothing */
-    memset(acc->has_obst, 0, sizeof acc->has_obst);
-    memset(acc->has_clear, 0, sizeof acc->has_clear); /* clear_w, clear_n: set on first use */
+    for (unsigned i = 0u; i < LM_OBS_FRAMES / 32u; i++) {
+        acc->has_obst[i] = acc->has_clear[i] = 0u; /* clear_w, clear_n: set on first use */
+    }
 }
 
 bool lm_obs_acc_gen(lm_obs_acc_t *acc, const lm_t *lm, const lm_gen_t *gen)
@@ -282,6 +285,7 @@ bool lm_obs_acc_gen(lm_obs_acc_t *acc, const lm_t *lm, const lm_gen_t *gen)
     acc->age0_us = (uint32_t)age0;
     acc->all_fresh = age0 <= (int64_t)acc->horizon_us;
     uint32_t n = (uint32_t)((life - 1) >> LM_EPOCH_LOG2) + 1u;
+    acc->one_epoch = acc->all_fresh && n == 1u;
     for (uint32_t e = 0u; e < n; e++) {
         acc->m_q28[e] = lm_multiplier_q28(age0 - ((int64_t)(e + 1u) << LM_EPOCH_LOG2));
     }
@@ -297,10 +301,6 @@ void lm_obs_acc_clear(lm_obs_acc_t *acc, uint32_t frame_id, uint32_t w_q16)
         acc->overflow = true; /* untracked frame: counts */
     } else {
         uint32_t bit = 1u << (f & 31u);
-        if ((acc->has_obst[f >> 5] & bit) != 0u) {
-            acc->n_clear_ignored++;
-            return;
-        }
         if ((acc->has_clear[f >> 5] & bit) == 0u) {
             acc->has_clear[f >> 5] |= bit;
             acc->clear_w[f] = 0u;
@@ -313,8 +313,26 @@ void lm_obs_acc_clear(lm_obs_acc_t *acc, uint32_t frame_id, uint32_t w_q16)
     acc->n_used++;
 }
 
+/* Index of the lowest set bit of v != 0 (MIPS IV has no count-zeros instruction): de Bruijn. */
+static unsigned lm_lowest_bit(uint32_t v)
+{
+    static const uint8_t pos[32] = { 0,  1,  28, 2,  29, 14, 24, 3,  30, 22, 20, 15, 25, 17, 4,  8,
+                                     31, 27, 13, 23, 21, 19, 16, 7,  26, 12, 18, 6,  11, 5,  10, 9 };
+    return pos[((v & (0u - v)) * 0x077CB531u) >> 27];
+}
+
 void lm_obs_acc_finish(lm_obs_acc_t *acc, const lm_params_t *params, lm_obstacle_t *out)
 {
+    /* The clear rule: frames with both obstacle and clear points lose their clear points. */
+    uint32_t n_ignored = 0u;
+    for (unsigned i = 0u; i < LM_OBS_FRAMES / 32u; i++) {
+        for (uint32_t both = acc->has_obst[i] & acc->has_clear[i]; both != 0u; both &= both - 1u) {
+            unsigned f = i * 32u + lm_lowest_bit(both);
+            acc->type_w_q16[LM_TYPE_CLEAR] -= acc->clear_w[f];
+            n_ignored += acc->clear_n[f];
+        }
+    }
+    acc->n_used -= n_ignored;
     const uint32_t *w = acc->type_w_q16;
     uint32_t total = 0u, obst = 0u;
     for (unsigned i = 0u; i < LM_TYPE_COUNT; i++) {
@@ -334,7 +352,7 @@ void lm_obs_acc_finish(lm_obs_acc_t *acc, const lm_params_t *params, lm_obstacle
     }
     out->total_weight_q16 = (q16_t)total;
     out->n_used = acc->n_used;
-    out->n_clear_ignored = acc->n_clear_ignored;
+    out->n_clear_ignored = n_ignored;
     out->frames_overflow = acc->overflow;
     if (total == 0u || (q16_t)total < params->min_weight_q16) {
         out->verdict = LM_UNKNOWN;
@@ -383,15 +401,20 @@ LM_INLINE void lm_leaf_obst(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t
                           bool inside)
 {
     lm_obs_acc_t *acc = w->ctx;
-    if (inside) {
-        for (uint16_t pi = head; pi != LM_NIL; pi = lm->points[pi].next) {
-            lm_obs_acc_point(acc, &lm->points[pi]);
+    const lm_point_t *pts = lm->points;
+    if (acc->one_epoch) { /* the usual case (default lifetime 0.75 s < 2^20 us): m in a register */
+        const uint32_t m = acc->m_q28[0];
+        for (uint16_t pi = head; pi != LM_NIL; pi = pts[pi].next) {
+            const lm_point_t *p = &pts[pi];
+            if (inside || lm_boxes_contain(b, &w->g, p->x_mm, p->y_mm)) {
+                lm_obs_acc_weighed(acc, p, p->dt_code, lm_obs_weight(m, p));
+            }
         }
         return;
     }
-    for (uint16_t pi = head; pi != LM_NIL; pi = lm->points[pi].next) {
-        const lm_point_t *p = &lm->points[pi];
-        if (lm_boxes_contain(b, &w->g, p->x_mm, p->y_mm)) {
+    for (uint16_t pi = head; pi != LM_NIL; pi = pts[pi].next) {
+        const lm_point_t *p = &pts[pi];
+        if (inside || lm_boxes_contain(b, &w->g, p->x_mm, p->y_mm)) {
             lm_obs_acc_point(acc, p);
         }
     }

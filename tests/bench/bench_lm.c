@@ -12,6 +12,7 @@
  *                      the fixed cost (rectangle set-up, accumulator, four root tests, result)
  *   lm_obst_cold_4k, lm_obst_brute_cold_4k  the same two after evicting both cache levels (the
  *                      robot's first query of a frame); subtract lm_evict_4k, the eviction alone
+ *   lm_obst_oracle_box_4k, lm_obst_oracle_in_4k  floors of the obstacle query (below)
  *   *_brute_<n>        the same answer by a simple loop over every stored point, with the same
  *                      inclusion test (lm_rect_contains) and weight arithmetic (lm_obs_acc_*:
  *                      one call per generation, then per point: test, then add)
@@ -178,6 +179,69 @@ static void run_obst_brute(uint32_t iters, void *ctx)
     }
 }
 
+/* Floors: what the obstacle query would cost if an index handed it, at no cost, exactly the
+ * points of the rectangle's bounding box (lm_obst_oracle_box: each is still tested with
+ * lm_rect_contains) or exactly the points inside (lm_obst_oracle_in: no test). Both run the
+ * query's own set-up, per-generation start, inlined per-point accumulator and finish; the lists
+ * are made at set-up by a scan, outside the measurement. A tree walk can only add to these. */
+#define ORACLE_MAX 1024u
+static uint16_t oracle_idx[LM_GENERATIONS][ORACLE_MAX];
+static uint32_t oracle_n[LM_GENERATIONS];
+
+static void *fill_oracle(bool box_only)
+{
+    (void)fill(4000u);
+    lm_rect_geom_t g;
+    (void)lm_rect_prepare(&lm, &query, &g);
+    for (uint32_t k = 0; k < lm.g.count; k++) {
+        const lm_gen_t *gen = &lm.g.gen[(lm.g.newest + LM_GENERATIONS - k) % LM_GENERATIONS];
+        oracle_n[k] = 0u;
+        for (uint32_t s = gen->pt_start; s != gen->pt_end; s++) {
+            const lm_point_t *p = &lm.points[s & (LM_MAX_POINTS - 1u)];
+            bool take = box_only ? p->x_mm >= g.min_x_mm && p->x_mm <= g.max_x_mm &&
+                                       p->y_mm >= g.min_y_mm && p->y_mm <= g.max_y_mm
+                                 : lm_rect_contains(&g, p->x_mm, p->y_mm);
+            if (take && oracle_n[k] < ORACLE_MAX) {
+                oracle_idx[k][oracle_n[k]++] = (uint16_t)(s & (LM_MAX_POINTS - 1u));
+            }
+        }
+    }
+    return &lm;
+}
+
+static void *fill_oracle_box(void) { return fill_oracle(true); }
+static void *fill_oracle_in(void) { return fill_oracle(false); }
+
+static void run_obst_oracle(uint32_t iters, void *ctx, bool test)
+{
+    (void)ctx;
+    for (uint32_t i = 0; i < iters; i++) {
+        lm_rect_geom_t g;
+        lm_obs_acc_t acc;
+        lm_obstacle_t ob;
+        bench_clobber(&lm);
+        (void)lm_rect_prepare(&lm, &query, &g);
+        lm_obs_acc_init(&acc, &lm);
+        for (uint32_t k = 0; k < lm.g.count; k++) {
+            const lm_gen_t *gen = &lm.g.gen[(lm.g.newest + LM_GENERATIONS - k) % LM_GENERATIONS];
+            if (!lm_obs_acc_gen(&acc, &lm, gen)) {
+                continue;
+            }
+            for (uint32_t j = 0; j < oracle_n[k]; j++) {
+                const lm_point_t *p = &lm.points[oracle_idx[k][j]];
+                if (!test || lm_rect_contains(&g, p->x_mm, p->y_mm)) {
+                    lm_obs_acc_point(&acc, p);
+                }
+            }
+        }
+        lm_obs_acc_finish(&acc, &lm.params, &ob);
+        bench_sink_i32(ob.obstacle_prob_q16);
+    }
+}
+
+static void run_obst_oracle_box(uint32_t iters, void *ctx) { run_obst_oracle(iters, ctx, true); }
+static void run_obst_oracle_in(uint32_t iters, void *ctx) { run_obst_oracle(iters, ctx, false); }
+
 /* Cold caches: on the robot the first query of a frame comes after vision has streamed the
  * camera planes, the class image and its tables (~250 KB) through the 256 KB L2. One read per
  * 32-byte line of a 512 KB buffer evicts both levels; lm_evict is that alone, so a query's
@@ -238,6 +302,8 @@ static void run_obst_brute_cold(uint32_t iters, void *ctx)
 const bench_case_t bench_cases[] = {
     LM_CASES("1k", fill_1k),
     LM_CASES("4k", fill_4k),
+    { "lm_obst_oracle_box_4k", "query", run_obst_oracle_box, .setup = fill_oracle_box },
+    { "lm_obst_oracle_in_4k", "query", run_obst_oracle_in, .setup = fill_oracle_in },
     { "lm_evict_4k", "pass", run_evict, .iters = 8, .setup = fill_4k },
     { "lm_obst_cold_4k", "query", run_obst_cold, .iters = 8, .setup = fill_4k },
     { "lm_obst_brute_cold_4k", "query", run_obst_brute_cold, .iters = 8, .setup = fill_4k },
