@@ -397,27 +397,48 @@ LM_INLINE void lm_leaf_rect(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t
     }
 }
 
-LM_INLINE void lm_leaf_obst(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *b, uint16_t head,
-                          bool inside)
+/* A leaf's points for the obstacle query. Out of line, so its loop has the registers to itself
+ * (inlined into the walk, gcc spilled the boxes and reloaded them for every point). */
+static __attribute__((noinline)) void lm_leaf_obst_pts(const lm_point_t *pts, uint16_t head,
+                                                       const lm_walk_t *w, bool inside)
 {
     lm_obs_acc_t *acc = w->ctx;
-    const lm_point_t *pts = lm->points;
-    if (acc->one_epoch) { /* the usual case (default lifetime 0.75 s < 2^20 us): m in a register */
-        const uint32_t m = acc->m_q28[0];
+    if (!acc->one_epoch) {
         for (uint16_t pi = head; pi != LM_NIL; pi = pts[pi].next) {
             const lm_point_t *p = &pts[pi];
-            if (inside || lm_boxes_contain(b, &w->g, p->x_mm, p->y_mm)) {
-                lm_obs_acc_weighed(acc, p, p->dt_code, lm_obs_weight(m, p));
+            if (inside || lm_rect_contains(&w->g, p->x_mm, p->y_mm)) {
+                lm_obs_acc_point(acc, p);
             }
         }
         return;
     }
+    /* the usual case (default lifetime 0.75 s < 2^20 us): one multiplier */
+    const uint32_t m = acc->m_q28[0];
+    if (inside) {
+        for (uint16_t pi = head; pi != LM_NIL; pi = pts[pi].next) {
+            lm_obs_acc_weighed(acc, &pts[pi], pts[pi].dt_code, lm_obs_weight(m, &pts[pi]));
+        }
+        return;
+    }
+    const int32_t bx = w->g.min_x_mm, by = w->g.min_y_mm, ix = w->g.in_min_x_mm, iy = w->g.in_min_y_mm;
+    const uint32_t bw = w->g.box_w_mm, bh = w->g.box_h_mm, iw = w->g.in_w_mm;
     for (uint16_t pi = head; pi != LM_NIL; pi = pts[pi].next) {
         const lm_point_t *p = &pts[pi];
-        if (inside || lm_boxes_contain(b, &w->g, p->x_mm, p->y_mm)) {
-            lm_obs_acc_point(acc, p);
+        int32_t x = p->x_mm, y = p->y_mm;
+        if (!lm_in_span(x, bx, bw) || !lm_in_span(y, by, bh)) {
+            continue;
+        }
+        if ((lm_in_span(x, ix, iw) && lm_in_span(y, iy, iw)) || lm_rect_exact(&w->g, x, y)) {
+            lm_obs_acc_weighed(acc, p, p->dt_code, lm_obs_weight(m, p));
         }
     }
+}
+
+LM_INLINE void lm_leaf_obst(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *b, uint16_t head,
+                          bool inside)
+{
+    (void)b;
+    lm_leaf_obst_pts(lm->points, head, w, inside);
 }
 
 LM_INLINE void lm_leaf_sep(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *b, uint16_t head,
