@@ -670,21 +670,28 @@ static void lm_walk(const lm_t *lm, lm_walk_t *w, bool use_horizon)
     }
 }
 
+/* A query's start: its arguments (out_ok: the caller's own), then the rectangle. */
+static lm_status_t lm_walk_start(const lm_t *lm, const lm_rect_t *rect, bool out_ok, lm_walk_kind_t kind,
+                                 lm_walk_t *w)
+{
+    if (lm == NULL || rect == NULL || !out_ok) {
+        return LM_ERR_ARG;
+    }
+    w->kind = kind;
+    return lm_rect_prepare(lm, rect, &w->g);
+}
+
 /* ---------------------------------------------------------------- rectangle query */
 
 lm_status_t lm_query_rect(const lm_t *lm, const lm_rect_t *rect, lm_hit_t *hits, size_t max_hits,
                           size_t *n_total)
 {
-    if (lm == NULL || rect == NULL || (hits == NULL && max_hits > 0u)) {
-        return LM_ERR_ARG;
-    }
     lm_walk_t w;
-    lm_status_t st = lm_rect_prepare(lm, rect, &w.g);
+    lm_status_t st = lm_walk_start(lm, rect, hits != NULL || max_hits == 0u, LM_WALK_RECT, &w);
     if (st != LM_OK) {
         return st;
     }
     lm_rect_ctx_t c = { hits, max_hits, 0u };
-    w.kind = LM_WALK_RECT;
     w.ctx = &c;
     lm_walk(lm, &w, false);
     if (n_total != NULL) {
@@ -697,17 +704,13 @@ lm_status_t lm_query_rect(const lm_t *lm, const lm_rect_t *rect, lm_hit_t *hits,
 
 lm_status_t lm_obstacle_query(const lm_t *lm, const lm_rect_t *rect, lm_obstacle_t *out)
 {
-    if (lm == NULL || rect == NULL || out == NULL) {
-        return LM_ERR_ARG;
-    }
     lm_walk_t w;
-    lm_status_t st = lm_rect_prepare(lm, rect, &w.g);
+    lm_status_t st = lm_walk_start(lm, rect, out != NULL, LM_WALK_OBST, &w);
     if (st != LM_OK) {
         return st;
     }
     lm_obs_acc_t acc;
     lm_obs_acc_init(&acc, lm);
-    w.kind = LM_WALK_OBST;
     w.ctx = &acc;
     lm_walk(lm, &w, true);
     lm_obs_acc_finish(&acc, &lm->params, out);
@@ -732,11 +735,8 @@ static q16_t lm_circle_share(q16_t t)
 
 lm_status_t lm_separator_query(const lm_t *lm, const lm_rect_t *rect, lm_sep_t *out)
 {
-    if (lm == NULL || rect == NULL || out == NULL) {
-        return LM_ERR_ARG;
-    }
     lm_walk_t w;
-    lm_status_t st = lm_rect_prepare(lm, rect, &w.g);
+    lm_status_t st = lm_walk_start(lm, rect, out != NULL, LM_WALK_SEP, &w);
     if (st != LM_OK) {
         return st;
     }
@@ -750,7 +750,6 @@ lm_status_t lm_separator_query(const lm_t *lm, const lm_rect_t *rect, lm_sep_t *
         fix_sincos_q30(lm->pose.heading_bam + a, &c.ns[j], &c.nc[j]);
         c.dmin[j] = INT64_MAX;
     }
-    w.kind = LM_WALK_SEP;
     w.ctx = &c;
     lm_walk(lm, &w, true);
     memset(out, 0, sizeof *out);
