@@ -109,19 +109,11 @@ typedef struct {
     uint32_t horizon_us;
 } lm_walk_t;
 
-/* A pending cell (node, depth, out packed in one word). out: which sides of the inner box the cell still crosses (LM_OUT_*); 0 means
- * the cell lies within the inner box, so every point of it satisfies the rule. */
+/* A pending cell: node | depth << 16, and the cell's origin. */
 typedef struct {
-    uint32_t key; /* node | depth << 16 | out << 24 */
+    uint32_t key;
     int32_t x0, y0;
 } lm_frame_t;
-
-enum {
-    LM_OUT_XLO = 1, /* x0 < in_min_x */
-    LM_OUT_XHI = 2, /* x1 > in_max_x */
-    LM_OUT_YLO = 4,
-    LM_OUT_YHI = 8,
-};
 
 /* A partial leaf's point test: lm_rect_contains with the two boxes held in locals (stores
  * through the handlers' context pointers would otherwise force reloads from the geometry). */
@@ -484,13 +476,6 @@ LM_INLINE void lm_leaf(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *b, 
 
 /* ---------------------------------------------------------------- walk */
 
-/* Inner-box flags of a cell x0..x1, y0..y1 (LM_OUT_*). */
-static unsigned lm_cell_out(const lm_rect_geom_t *g, int32_t x0, int32_t y0, int32_t x1, int32_t y1)
-{
-    return (x0 < g->in_min_x_mm ? LM_OUT_XLO : 0u) | (x1 > g->in_max_x_mm ? LM_OUT_XHI : 0u) |
-           (y0 < g->in_min_y_mm ? LM_OUT_YLO : 0u) | (y1 > g->in_max_y_mm ? LM_OUT_YHI : 0u);
-}
-
 /* The box in locals for the walk (see lm_boxes_t for why). */
 typedef struct {
     int32_t bx0, bx1, by0, by1, ix0, ix1, iy0, iy1;
@@ -574,51 +559,48 @@ LM_INLINE void lm_walk_sub(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t 
                            lm_walk_kind_t kind, unsigned l2, uint16_t ni, unsigned depth, int32_t x0,
                            int32_t y0)
 {
-    const lm_rect_geom_t *g = &w->g;
     const int32_t bx0 = wb->bx0, bx1 = wb->bx1, by0 = wb->by0, by1 = wb->by1;
     const int32_t ix0 = wb->ix0, ix1 = wb->ix1, iy0 = wb->iy0, iy1 = wb->iy1;
-    const lm_node_t *n = &lm->nodes[ni];
-    int32_t sx = 1 << (l2 - ((depth + 1u) >> 1)), sy = 1 << (l2 - (depth >> 1));
-    unsigned out = lm_cell_out(g, x0, y0, x0 + (sx - 1), y0 + (sy - 1));
-    if (n->count != LM_NIL) {
-        lm_leaf(lm, w, bb, kind, n->head, out == 0u);
-        return;
-    }
     lm_frame_t st[LM_STACK];
     unsigned sp = 0u;
-    st[sp++] = (lm_frame_t){ ni | depth << 16 | out << 24, x0, y0 };
-    while (sp > 0u) {
-        lm_frame_t f = st[--sp];
-        n = &lm->nodes[f.key & 0xFFFFu];
+    for (;;) {
+        const lm_node_t *n = &lm->nodes[ni];
         if (n->count != LM_NIL) {
-            lm_leaf(lm, w, bb, kind, n->head, (f.key >> 24) == 0u);
-            continue;
-        }
-        unsigned d = (f.key >> 16) & 0xFFu, o = f.key >> 24;
-        uint32_t kd = (uint32_t)(d + 1u) << 16;
-        int32_t h = 1 << (l2 - 1u - (d >> 1)); /* child size on the split axis */
-        uint16_t c0 = n->child[0], c1 = n->child[1];
-        if ((d & 1u) == 0u) {
-            int32_t mid = f.x0 + h;
-            if (c1 != LM_NIL && mid <= bx1) {
-                uint32_t oc = (o & ~(unsigned)LM_OUT_XLO) | (mid < ix0 ? LM_OUT_XLO : 0u);
-                st[sp++] = (lm_frame_t){ c1 | kd | oc << 24, mid, f.y0 };
-            }
-            if (c0 != LM_NIL && mid - 1 >= bx0) {
-                uint32_t oc = (o & ~(unsigned)LM_OUT_XHI) | (mid - 1 > ix1 ? LM_OUT_XHI : 0u);
-                st[sp++] = (lm_frame_t){ c0 | kd | oc << 24, f.x0, f.y0 };
-            }
+            int32_t sx = 1 << (l2 - ((depth + 1u) >> 1)), sy = 1 << (l2 - (depth >> 1));
+            bool inside = x0 >= ix0 && x0 + (sx - 1) <= ix1 && y0 >= iy0 && y0 + (sy - 1) <= iy1;
+            lm_leaf(lm, w, bb, kind, n->head, inside);
         } else {
-            int32_t mid = f.y0 + h;
-            if (c1 != LM_NIL && mid <= by1) {
-                uint32_t oc = (o & ~(unsigned)LM_OUT_YLO) | (mid < iy0 ? LM_OUT_YLO : 0u);
-                st[sp++] = (lm_frame_t){ c1 | kd | oc << 24, f.x0, mid };
+            /* The node overlaps the box, so a child misses it only across the split plane. The
+             * low child is walked next without a push, the high one pushed if it overlaps too. */
+            int32_t h = 1 << (l2 - 1u - (depth >> 1)); /* child size on the split axis */
+            uint16_t c0 = n->child[0], c1 = n->child[1];
+            bool on_x = (depth & 1u) == 0u;
+            int32_t mid = (on_x ? x0 : y0) + h;
+            bool t1 = c1 != LM_NIL && mid <= (on_x ? bx1 : by1);
+            bool t0 = c0 != LM_NIL && mid - 1 >= (on_x ? bx0 : by0);
+            depth++;
+            if (t0) {
+                if (t1) {
+                    st[sp++] = (lm_frame_t){ c1 | depth << 16, on_x ? mid : x0, on_x ? y0 : mid };
+                }
+                ni = c0;
+                continue;
             }
-            if (c0 != LM_NIL && mid - 1 >= by0) {
-                uint32_t oc = (o & ~(unsigned)LM_OUT_YHI) | (mid - 1 > iy1 ? LM_OUT_YHI : 0u);
-                st[sp++] = (lm_frame_t){ c0 | kd | oc << 24, f.x0, f.y0 };
+            if (t1) {
+                x0 = on_x ? mid : x0;
+                y0 = on_x ? y0 : mid;
+                ni = c1;
+                continue;
             }
         }
+        if (sp == 0u) {
+            return;
+        }
+        const lm_frame_t f = st[--sp];
+        ni = (uint16_t)(f.key & 0xFFFFu);
+        depth = f.key >> 16;
+        x0 = f.x0;
+        y0 = f.y0;
     }
 }
 
