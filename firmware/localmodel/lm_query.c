@@ -98,23 +98,6 @@ void lm_to_ego(const lm_rect_geom_t *g, int32_t x_mm, int32_t y_mm, int32_t *ex,
 
 typedef enum { LM_WALK_RECT, LM_WALK_OBST, LM_WALK_SEP } lm_walk_kind_t;
 
-typedef struct {
-    lm_rect_geom_t g;
-    lm_walk_kind_t kind;
-    void *ctx;
-    /* per generation, set by lm_walk */
-    const lm_gen_t *gen;
-    uint32_t age0_us;  /* now - gen start */
-    bool all_fresh;    /* every point of the generation is within the horizon */
-    uint32_t horizon_us;
-} lm_walk_t;
-
-/* A pending cell: node | depth << 16, and the cell's origin. */
-typedef struct {
-    uint32_t key;
-    int32_t x0, y0;
-} lm_frame_t;
-
 /* A partial leaf's point test: lm_rect_contains with the two boxes held in locals (stores
  * through the handlers' context pointers would otherwise force reloads from the geometry). */
 typedef struct {
@@ -132,6 +115,31 @@ static inline void lm_boxes_load(lm_boxes_t *b, const lm_rect_geom_t *g)
     b->bh = g->box_h_mm;
     b->iw = g->in_w_mm;
 }
+
+/* The box and the inner box as bounds, for the walk's cell tests. */
+typedef struct {
+    int32_t bx0, bx1, by0, by1, ix0, ix1, iy0, iy1;
+} lm_wbox_t;
+
+
+typedef struct {
+    lm_rect_geom_t g;
+    lm_boxes_t b;   /* from g, once per query (lm_walk) */
+    lm_wbox_t wb;
+    lm_walk_kind_t kind;
+    void *ctx;
+    /* per generation, set by lm_walk */
+    const lm_gen_t *gen;
+    uint32_t age0_us;  /* now - gen start */
+    bool all_fresh;    /* every point of the generation is within the horizon */
+    uint32_t horizon_us;
+} lm_walk_t;
+
+/* A pending cell: node | depth << 16, and the cell's origin. */
+typedef struct {
+    uint32_t key;
+    int32_t x0, y0;
+} lm_frame_t;
 
 static inline bool lm_boxes_contain(const lm_boxes_t *b, const lm_rect_geom_t *g, int32_t x, int32_t y)
 {
@@ -476,10 +484,6 @@ LM_INLINE void lm_leaf(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *b, 
 
 /* ---------------------------------------------------------------- walk */
 
-/* The box in locals for the walk (see lm_boxes_t for why). */
-typedef struct {
-    int32_t bx0, bx1, by0, by1, ix0, ix1, iy0, iy1;
-} lm_wbox_t;
 
 static void lm_walk_sub_rect(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
                              unsigned l2, uint16_t ni, unsigned depth, int32_t x0, int32_t y0);
@@ -496,12 +500,8 @@ static void lm_walk_sub_sep(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t
 static void lm_walk_gen(const lm_t *lm, const lm_walk_t *w)
 {
     const lm_gen_t *gen = w->gen;
-    const lm_rect_geom_t *g = &w->g;
     const unsigned l2 = gen->root_log2;
-    const lm_wbox_t wb = { g->min_x_mm, g->max_x_mm, g->min_y_mm, g->max_y_mm,
-                           g->in_min_x_mm, g->in_max_x_mm, g->in_min_y_mm, g->in_max_y_mm };
-    lm_boxes_t b;
-    lm_boxes_load(&b, g);
+    const lm_wbox_t wb = w->wb;
     int32_t x0 = gen->root_x_mm, y0 = gen->root_y_mm;
     uint16_t ni = gen->root;
     unsigned depth = 0u;
@@ -540,13 +540,13 @@ static void lm_walk_gen(const lm_t *lm, const lm_walk_t *w)
     /* a switch, not a function pointer: the image's stack check follows direct calls only */
     switch (w->kind) {
     case LM_WALK_RECT:
-        lm_walk_sub_rect(lm, w, &b, &wb, l2, ni, depth, x0, y0);
+        lm_walk_sub_rect(lm, w, &w->b, &w->wb, l2, ni, depth, x0, y0);
         break;
     case LM_WALK_OBST:
-        lm_walk_sub_obst(lm, w, &b, &wb, l2, ni, depth, x0, y0);
+        lm_walk_sub_obst(lm, w, &w->b, &w->wb, l2, ni, depth, x0, y0);
         break;
     case LM_WALK_SEP:
-        lm_walk_sub_sep(lm, w, &b, &wb, l2, ni, depth, x0, y0);
+        lm_walk_sub_sep(lm, w, &w->b, &w->wb, l2, ni, depth, x0, y0);
         break;
     }
 }
@@ -629,6 +629,9 @@ static void lm_walk(const lm_t *lm, lm_walk_t *w, bool use_horizon)
     int64_t horizon = use_horizon ? lm->params.horizon_us : INT64_MAX;
     w->horizon_us = use_horizon ? (uint32_t)lm->params.horizon_us : UINT32_MAX;
     const lm_rect_geom_t *g = &w->g;
+    lm_boxes_load(&w->b, g);
+    w->wb = (lm_wbox_t){ g->min_x_mm, g->max_x_mm, g->min_y_mm, g->max_y_mm,
+                         g->in_min_x_mm, g->in_max_x_mm, g->in_min_y_mm, g->in_max_y_mm };
     for (uint32_t k = 0u; k < lm->g.count; k++) {
         const lm_gen_t *gen = &lm->g.gen[(lm->g.newest + LM_GENERATIONS - k) % LM_GENERATIONS];
         if (gen->root == LM_NIL) {
