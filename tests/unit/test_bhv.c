@@ -11,15 +11,31 @@
 
 #define DEG(d) ((int32_t)((d) * 65536 / 360))
 
-static bhv_in_t ball_at(int32_t bearing_deg, int32_t dist_mm)
+/* Nothing seen, known or detected at t_us: every input field zero but the time. */
+static bhv_in_t nothing_seen(int64_t t_us)
 {
     bhv_in_t in;
     memset(&in, 0, sizeof in);
+    in.t_us = t_us;
+    return in;
+}
+
+/* Only the ball seen, at one second. */
+static bhv_in_t ball_at(int32_t bearing_deg, int32_t dist_mm)
+{
+    bhv_in_t in = nothing_seen(1000000);
     in.ball_seen = true;
     in.ball_bearing_bam = DEG(bearing_deg);
     in.ball_distance_mm = dist_mm;
-    in.t_us = 1000000;
     return in;
+}
+
+/* A behaviour fresh from the role's default parameters, which stay in *p for the test to
+ * read or alter. Returns bhv_init's status for the tests that check it. */
+static bhv_status_t start_role(bhv_t *b, bhv_params_t *p, bhv_role_t role)
+{
+    bhv_default_params(p, role);
+    return bhv_init(b, p);
 }
 
 static void test_chase_straight_ahead(void **state)
@@ -27,8 +43,7 @@ static void test_chase_straight_ahead(void **state)
     (void)state;
     bhv_t b;
     bhv_params_t p;
-    bhv_default_params(&p, BHV_ROLE_FIELD);
-    assert_int_equal(bhv_init(&b, &p), BHV_OK);
+    assert_int_equal(start_role(&b, &p, BHV_ROLE_FIELD), BHV_OK);
     bhv_in_t in = ball_at(0, 1000);
     bhv_out_t out;
     assert_int_equal(bhv_update(&b, &in, &out), BHV_OK);
@@ -46,8 +61,7 @@ static void test_chase_turns_to_side_ball(void **state)
     (void)state;
     bhv_t b;
     bhv_params_t p;
-    bhv_default_params(&p, BHV_ROLE_FIELD);
-    bhv_init(&b, &p);
+    start_role(&b, &p, BHV_ROLE_FIELD);
     bhv_out_t out;
     bhv_in_t in = ball_at(90, 800);
     bhv_update(&b, &in, &out);
@@ -65,8 +79,7 @@ static void test_kick_choice(void **state)
     (void)state;
     bhv_t b;
     bhv_params_t p;
-    bhv_default_params(&p, BHV_ROLE_FIELD);
-    bhv_init(&b, &p);
+    start_role(&b, &p, BHV_ROLE_FIELD);
     bhv_out_t out;
     bhv_in_t in = ball_at(5, 150);
     bhv_update(&b, &in, &out);
@@ -94,10 +107,8 @@ static void test_search_scans_within_limits(void **state)
     (void)state;
     bhv_t b;
     bhv_params_t p;
-    bhv_default_params(&p, BHV_ROLE_FIELD);
-    bhv_init(&b, &p);
-    bhv_in_t in;
-    memset(&in, 0, sizeof in);
+    start_role(&b, &p, BHV_ROLE_FIELD);
+    bhv_in_t in = nothing_seen(0); /* the loop sets the time of each frame */
     bhv_out_t out;
     int32_t lo = 0, hi = 0;
     for (int k = 1; k <= 120; k++) { /* 4 s at 30 Hz */
@@ -118,8 +129,7 @@ static void test_goalie_holds_spot(void **state)
     (void)state;
     bhv_t b;
     bhv_params_t p;
-    bhv_default_params(&p, BHV_ROLE_GOALIE);
-    bhv_init(&b, &p);
+    start_role(&b, &p, BHV_ROLE_GOALIE);
     bhv_out_t out;
     bhv_in_t in = ball_at(0, 2000);
     in.odo_x_mm = 100;   /* 100 mm ahead of its spot, facing forward: walk back */
@@ -150,8 +160,7 @@ static void test_bad_input_leaves_state(void **state)
     bhv_t b;
     memset(&b, 0, sizeof b); /* padding too: the comparison below is bytewise */
     bhv_params_t p;
-    bhv_default_params(&p, BHV_ROLE_FIELD);
-    bhv_init(&b, &p);
+    start_role(&b, &p, BHV_ROLE_FIELD);
     bhv_t copy = b;
     bhv_out_t out;
     bhv_in_t in = ball_at(0, -5);
@@ -168,8 +177,7 @@ static void test_kick_reachable_distance(void **state)
     (void)state;
     bhv_t b;
     bhv_params_t p;
-    bhv_default_params(&p, BHV_ROLE_FIELD);
-    bhv_init(&b, &p);
+    start_role(&b, &p, BHV_ROLE_FIELD);
     /* By hand: the ball's centre touching the head circle is 140 + 45 + 42 = 227 mm from the
      * body centre; the behaviour must kick there (the old 180 mm could never be reached). */
     assert_true(p.kick_dist_mm >= 227 && p.kick_dist_mm <= 290); /* 290: forward kick zone end */
@@ -191,8 +199,7 @@ static void test_kick_side_convention(void **state)
     /* The goal from localisation is used when it is not seen. */
     bhv_t b;
     bhv_params_t p;
-    bhv_default_params(&p, BHV_ROLE_FIELD);
-    bhv_init(&b, &p);
+    start_role(&b, &p, BHV_ROLE_FIELD);
     bhv_in_t in = ball_at(0, 240);
     in.loc_goal_valid = true;
     in.loc_goal_bearing_bam = DEG(-75);
@@ -206,8 +213,7 @@ static void test_kick_ball_lost_under_chin(void **state)
     (void)state;
     bhv_t b;
     bhv_params_t p;
-    bhv_default_params(&p, BHV_ROLE_FIELD);
-    bhv_init(&b, &p);
+    start_role(&b, &p, BHV_ROLE_FIELD);
     bhv_in_t in = ball_at(0, 380); /* close, ahead, not yet in kick range: chase */
     bhv_out_t out;
     bhv_update(&b, &in, &out);
@@ -226,11 +232,8 @@ static void test_goto_world_model_ball(void **state)
     (void)state;
     bhv_t b;
     bhv_params_t p;
-    bhv_default_params(&p, BHV_ROLE_FIELD);
-    bhv_init(&b, &p);
-    bhv_in_t in;
-    memset(&in, 0, sizeof in);
-    in.t_us = 1000000;
+    start_role(&b, &p, BHV_ROLE_FIELD);
+    bhv_in_t in = nothing_seen(1000000);
     in.wm_ball_valid = true;
     in.wm_ball_x_mm = 0;
     in.wm_ball_y_mm = 1000; /* 90 deg to the left: turn CCW at full rate, do not walk */
@@ -253,8 +256,7 @@ static void test_sidestep_obstacle(void **state)
     (void)state;
     bhv_t b;
     bhv_params_t p;
-    bhv_default_params(&p, BHV_ROLE_FIELD);
-    bhv_init(&b, &p);
+    start_role(&b, &p, BHV_ROLE_FIELD);
     bhv_in_t in = ball_at(30, 1200);
     in.obstacle_ahead = true;
     in.free_side = -1;
@@ -277,8 +279,7 @@ static void test_backoff_when_wall(void **state)
     (void)state;
     bhv_t b;
     bhv_params_t p;
-    bhv_default_params(&p, BHV_ROLE_FIELD);
-    bhv_init(&b, &p);
+    start_role(&b, &p, BHV_ROLE_FIELD);
     bhv_in_t in = ball_at(0, 1000);
     in.state_valid = true;
     in.game_state = BHV_GAME_WALL;
@@ -314,8 +315,7 @@ static void test_backoff_when_wall(void **state)
     assert_int_equal(out.mode, BHV_BACKOFF);
     assert_int_equal(b.backoffs, 2);
     /* The goalie never backs off. */
-    bhv_default_params(&p, BHV_ROLE_GOALIE);
-    bhv_init(&b, &p);
+    start_role(&b, &p, BHV_ROLE_GOALIE);
     bhv_update(&b, &in, &out);
     assert_int_not_equal(out.mode, BHV_BACKOFF);
 }

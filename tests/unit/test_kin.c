@@ -52,6 +52,35 @@ static void assert_in_limits(const kin_leg_params_t *p, const kin_joints_t *j)
     }
 }
 
+/* The firmware's default front or hind leg and the reference model of the same leg. The
+ * reference would use the exact knee offset; it takes the firmware's, which is rounded to a
+ * bam, so that both describe the same geometry and only the arithmetic differs. */
+static void default_legs(bool hind, kin_leg_params_t *p, ref_kin_leg_t *r)
+{
+    kin_default_leg(p, hind);
+    ref_kin_default_leg(r, hind);
+    r->knee_offset_rad = bam_to_rad(p->knee_offset_bam);
+}
+
+/* Where the reference model puts the foot for the firmware's joint angles. */
+static void ref_foot_of(const ref_kin_leg_t *r, const kin_joints_t *j, double foot_mm[3])
+{
+    double j_rad[3];
+    joints_rad(j, j_rad);
+    ref_kin_fk(r, j_rad, foot_mm);
+}
+
+/* What a flagged IK answer must still be: angles within the joint limits, and `reached` the
+ * foot position those angles give (by the reference FK, left in foot_mm for further checks). */
+static void assert_flagged_answer_usable(const kin_leg_params_t *p, const ref_kin_leg_t *r,
+                                         const kin_joints_t *j, const kin_vec_t *reached,
+                                         double foot_mm[3])
+{
+    assert_in_limits(p, j);
+    ref_foot_of(r, j, foot_mm);
+    assert_true(dist_um(foot_mm, reached) <= 3.0);
+}
+
 /* Hand case: all joints 0, the foot sits below the hip, displaced by the knee offset. */
 static void test_fk_zero_pose_by_hand(void **state)
 {
@@ -81,10 +110,7 @@ static void test_fk_matches_reference(void **state)
     for (int hind = 0; hind < 2; hind++) {
         kin_leg_params_t p;
         ref_kin_leg_t r;
-        kin_default_leg(&p, hind != 0);
-        ref_kin_default_leg(&r, hind != 0);
-        /* the reference uses the exact offset; the firmware one is rounded to a bam */
-        r.knee_offset_rad = bam_to_rad(p.knee_offset_bam);
+        default_legs(hind != 0, &p, &r);
         double worst = 0;
         for (int n = 0; n < 20000; n++) {
             kin_joints_t j;
@@ -93,9 +119,8 @@ static void test_fk_matches_reference(void **state)
             }
             kin_vec_t f;
             kin_fk(&p, &j, &f);
-            double jr[3], fr[3];
-            joints_rad(&j, jr);
-            ref_kin_fk(&r, jr, fr);
+            double fr[3];
+            ref_foot_of(&r, &j, fr);
             double e = dist_um(fr, &f);
             worst = e > worst ? e : worst;
         }
@@ -112,9 +137,7 @@ static void test_ik_roundtrip_within_bound(void **state)
     for (int hind = 0; hind < 2; hind++) {
         kin_leg_params_t p;
         ref_kin_leg_t r;
-        kin_default_leg(&p, hind != 0);
-        ref_kin_default_leg(&r, hind != 0);
-        r.knee_offset_rad = bam_to_rad(p.knee_offset_bam);
+        default_legs(hind != 0, &p, &r);
         int tested = 0;
         double worst = 0;
         for (int n = 0; n < 40000 && tested < 10000; n++) {
@@ -137,13 +160,13 @@ static void test_ik_roundtrip_within_bound(void **state)
             kin_vec_t reached;
             unsigned fl = kin_ik(&p, &t, &j, &reached);
             assert_int_equal(fl, KIN_OK);
-            double jo[3], fo[3];
-            joints_rad(&j, jo);
-            ref_kin_fk(&r, jo, fo);
+            double fo[3];
+            ref_foot_of(&r, &j, fo);
             double e = dist_um(fo, &t);
             worst = e > worst ? e : worst;
             /* the same solution branch as the reference's (cos J2 >= 0, unique J1) */
-            double ji[3];
+            double jo[3], ji[3];
+            joints_rad(&j, jo);
             assert_true(ref_kin_ik(&r, fr, ji));
             for (int i = 0; i < 3; i++) {
                 assert_true(fabs(jo[i] - ji[i]) < 0.01);
@@ -163,9 +186,7 @@ static void test_unreachable_far_is_clamped(void **state)
     (void)state;
     kin_leg_params_t p;
     ref_kin_leg_t r;
-    kin_default_leg(&p, false);
-    ref_kin_default_leg(&r, false);
-    r.knee_offset_rad = bam_to_rad(p.knee_offset_bam);
+    default_legs(false, &p, &r);
     const kin_vec_t far[] = { { 0, 0, -300000 }, { 120000, 30000, -200000 },
                               { -90000, 10000, -150000 }, { 0, 0, -134800 } };
     for (size_t k = 0; k < sizeof far / sizeof far[0]; k++) {
@@ -173,12 +194,8 @@ static void test_unreachable_far_is_clamped(void **state)
         kin_vec_t got;
         unsigned fl = kin_ik(&p, &far[k], &j, &got);
         assert_true((fl & KIN_CLAMPED_REACH) != 0u);
-        assert_in_limits(&p, &j);
-        double jo[3], fo[3];
-        joints_rad(&j, jo);
-        ref_kin_fk(&r, jo, fo);
-        /* `reached` is what the angles give */
-        assert_true(dist_um(fo, &got) <= 3.0);
+        double fo[3];
+        assert_flagged_answer_usable(&p, &r, &j, &got, fo);
         double d = sqrt(fo[0] * fo[0] + fo[1] * fo[1] + fo[2] * fo[2]);
         double shell = r.upper_mm + r.lower_mm - p.reach_margin_um / 1000.0;
         if ((fl & KIN_CLAMPED_JOINT) == 0u) {
@@ -200,9 +217,7 @@ static void test_unreachable_other_cases(void **state)
     (void)state;
     kin_leg_params_t p;
     ref_kin_leg_t r;
-    kin_default_leg(&p, true);
-    ref_kin_default_leg(&r, true);
-    r.knee_offset_rad = bam_to_rad(p.knee_offset_bam);
+    default_legs(true, &p, &r);
     const kin_vec_t bad[] = {
         { 0, 0, 0 },                          /* at the hip */
         { 1000, 0, -5000 },                   /* far inside the full fold */
@@ -218,11 +233,8 @@ static void test_unreachable_other_cases(void **state)
         unsigned fl = kin_ik(&p, &bad[k], &j, &got);
         assert_true(fl != KIN_OK);
         assert_true((fl & KIN_ERR_ARG) == 0u);
-        assert_in_limits(&p, &j);
-        double jo[3], fo[3];
-        joints_rad(&j, jo);
-        ref_kin_fk(&r, jo, fo);
-        assert_true(dist_um(fo, &got) <= 3.0);
+        double fo[3];
+        assert_flagged_answer_usable(&p, &r, &j, &got, fo);
     }
 }
 

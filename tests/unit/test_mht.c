@@ -71,6 +71,30 @@ static mht_reading_t reading(int32_t x, int32_t y, int32_t vxx, int32_t vxy, int
     return z;
 }
 
+/* A filter with the default parameters (left in *p), started at time 0 from one reading at
+ * (x_mm, y_mm) of variance 100 mm^2 (10 mm standard deviation) on each axis. */
+static void start_filter(mht_params_t *p, mht_filter_t *f, int32_t x_mm, int32_t y_mm)
+{
+    mht_params_default(p);
+    mht_reading_t z = reading(x_mm, y_mm, 100, 0, 100);
+    mht_filter_start(f, p, &z, 0);
+}
+
+/* A bank with the default parameters and an all-zero input (time 0, no readings). */
+static void start_bank(mht_t *m, mht_in_t *in)
+{
+    assert_int_equal(mht_init(m, NULL), MHT_OK);
+    memset(in, 0, sizeof *in);
+}
+
+/* One step of the bank with z as the frame's only reading, at in's time; it must succeed. */
+static void step_one_reading(mht_t *m, mht_in_t *in, mht_out_t *out, mht_reading_t z)
+{
+    in->reading_count = 1;
+    in->readings[0] = z;
+    assert_int_equal(mht_step(m, in, out), MHT_OK);
+}
+
 /* Long random run: thousands of 33 ms steps, a moving and turning robot, noisy readings with
  * range-dependent covariance, occlusions of up to 2 s, kicks. Fixed and double filters take
  * the same inputs; the fixed one stays within the documented bound. */
@@ -167,10 +191,8 @@ static void test_friction_closed_form(void **state)
 {
     (void)state;
     mht_params_t p;
-    mht_params_default(&p);
     mht_filter_t f;
-    mht_reading_t z = reading(0, 0, 100, 0, 100);
-    mht_filter_start(&f, &p, &z, 0);
+    start_filter(&p, &f, 0, 0);
     f.x_q8[2] = 1000 * 256; /* 1 m/s along x */
     mht_motion_t still = {0, 0, 0};
     for (int k = 0; k < 60; k++) {
@@ -189,10 +211,8 @@ static void test_odometry_moves_ball(void **state)
 {
     (void)state;
     mht_params_t p;
-    mht_params_default(&p);
     mht_filter_t f;
-    mht_reading_t z = reading(1000, 0, 100, 0, 100);
-    mht_filter_start(&f, &p, &z, 0);
+    start_filter(&p, &f, 1000, 0);
     mht_motion_t turn = {0, 0, 16384};
     assert_int_equal(mht_filter_propagate(&f, &p, &turn, 0), MHT_OK);
     assert_true(abs(f.x_q8[0]) <= 2);
@@ -235,24 +255,19 @@ static void test_gate(void **state)
 {
     (void)state;
     mht_t m;
-    assert_int_equal(mht_init(&m, NULL), MHT_OK);
     mht_in_t in;
-    memset(&in, 0, sizeof in);
     mht_out_t out;
-    in.reading_count = 1;
-    in.readings[0] = reading(1000, 0, 1600, 0, 1600);
-    assert_int_equal(mht_step(&m, &in, &out), MHT_OK);
+    start_bank(&m, &in);
+    step_one_reading(&m, &in, &out, reading(1000, 0, 1600, 0, 1600));
     assert_int_equal(out.count, 1);
     assert_int_equal(out.spawned_mask, 1);
     mht_t copy = m;
-    in.readings[0] = reading(1165, 0, 1600, 0, 1600); /* d2 = 165^2/3200 = 8.51 */
-    assert_int_equal(mht_step(&m, &in, &out), MHT_OK);
+    step_one_reading(&m, &in, &out, reading(1165, 0, 1600, 0, 1600)); /* d2 = 165^2/3200 = 8.51 */
     assert_int_equal(out.count, 1);
     assert_int_equal(out.spawned_mask, 0);
     assert_int_equal(out.assoc[0], 0);
     m = copy;
-    in.readings[0] = reading(1175, 0, 1600, 0, 1600); /* d2 = 175^2/3200 = 9.57 */
-    assert_int_equal(mht_step(&m, &in, &out), MHT_OK);
+    step_one_reading(&m, &in, &out, reading(1175, 0, 1600, 0, 1600)); /* d2 = 175^2/3200 = 9.57 */
     assert_int_equal(out.count, 2);
     assert_int_equal(out.spawned_mask, 1);
 }
@@ -261,13 +276,10 @@ static void test_prune_when_covering_field(void **state)
 {
     (void)state;
     mht_t m;
-    assert_int_equal(mht_init(&m, NULL), MHT_OK);
     mht_in_t in;
-    memset(&in, 0, sizeof in);
     mht_out_t out;
-    in.reading_count = 1;
-    in.readings[0] = reading(500, 0, 400, 0, 400);
-    assert_int_equal(mht_step(&m, &in, &out), MHT_OK);
+    start_bank(&m, &in);
+    step_one_reading(&m, &in, &out, reading(500, 0, 400, 0, 400));
     in.reading_count = 0;
     int pruned_at = -1;
     for (int k = 1; k < 400 && pruned_at < 0; k++) {
@@ -289,20 +301,16 @@ static void test_full_bank_evicts_least_likely(void **state)
 {
     (void)state;
     mht_t m;
-    assert_int_equal(mht_init(&m, NULL), MHT_OK);
     mht_in_t in;
-    memset(&in, 0, sizeof in);
     mht_out_t out;
-    in.reading_count = 1;
+    start_bank(&m, &in);
     /* 8 filters 1 m apart; slot 3 gets the largest variance */
     for (int i = 0; i < MHT_CAPACITY; i++) {
         int32_t v = i == 3 ? 90000 : 400 + i;
-        in.readings[0] = reading(-3500 + 1000 * i, 0, v, 0, v);
-        assert_int_equal(mht_step(&m, &in, &out), MHT_OK);
+        step_one_reading(&m, &in, &out, reading(-3500 + 1000 * i, 0, v, 0, v));
     }
     assert_int_equal(out.count, MHT_CAPACITY);
-    in.readings[0] = reading(0, 2500, 400, 0, 400);
-    assert_int_equal(mht_step(&m, &in, &out), MHT_OK);
+    step_one_reading(&m, &in, &out, reading(0, 2500, 400, 0, 400));
     assert_int_equal(out.assoc[0], 3);
     assert_int_equal(out.spawned_mask, 1);
     assert_int_equal(m.counters.evicted, 1);
@@ -310,8 +318,7 @@ static void test_full_bank_evicts_least_likely(void **state)
     /* a newcomer less likely than every filter is dropped, the bank unchanged */
     mht_filter_t before[MHT_CAPACITY];
     memcpy(before, m.filters, sizeof before);
-    in.readings[0] = reading(0, -19000, 1 << 22, 0, 1 << 22); /* d2 ~ 86: no gate */
-    assert_int_equal(mht_step(&m, &in, &out), MHT_OK);
+    step_one_reading(&m, &in, &out, reading(0, -19000, 1 << 22, 0, 1 << 22)); /* d2 ~ 86: no gate */
     assert_int_equal(out.assoc[0], -1);
     assert_int_equal(m.counters.dropped, 1);
     assert_memory_equal(before, m.filters, sizeof before);
@@ -321,14 +328,11 @@ static void test_bad_input_leaves_state(void **state)
 {
     (void)state;
     mht_t m;
-    assert_int_equal(mht_init(&m, NULL), MHT_OK);
     mht_in_t in;
-    memset(&in, 0, sizeof in);
     mht_out_t out;
+    start_bank(&m, &in);
     in.t_us = 1000000;
-    in.reading_count = 1;
-    in.readings[0] = reading(500, 0, 400, 0, 400);
-    assert_int_equal(mht_step(&m, &in, &out), MHT_OK);
+    step_one_reading(&m, &in, &out, reading(500, 0, 400, 0, 400));
     mht_t copy = m;
     const mht_reading_t bad[] = {
         {500, 0, 0, 0, 400},         /* zero variance */
