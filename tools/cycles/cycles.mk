@@ -41,6 +41,8 @@ BENCH_EXTRA_SRC_vision := tests/bench/bench_scene.c host_sim/render.c host_sim/c
 BENCH_EXTRA_SRC_radial := $(BENCH_EXTRA_SRC_vision)
 BENCH_EXTRA_DEP_radial := data/tables/default.cmvt
 BENCH_EXTRA_DEP_vision := data/tables/default.cmvt
+BENCH_EXTRA_SRC_robot  := $(BENCH_EXTRA_SRC_vision)
+BENCH_EXTRA_DEP_robot  := data/tables/default.cmvt
 CYCLES_EXTRA_SRCS  := $(sort $(foreach n,$(CYCLES_BENCH_NAMES),$(BENCH_EXTRA_SRC_$(n))))
 CYCLES_EXTRA_OBJ    = $(patsubst %.c,$(CYCLES_BDIR)/extra/%.o,$(1))
 CYCLES_EXTRA_OBJS  := $(call CYCLES_EXTRA_OBJ,$(CYCLES_EXTRA_SRCS))
@@ -95,10 +97,11 @@ test-cycles: $(CYCLES_PLUGIN) tests/cycles/selftest.py tests/cycles/count_loop.S
 	    --cc $(ERS7_CC) --work $(CYCLES_DIR)/selftest
 
 # Per-function instruction profile of one case: make cycles-profile CASE=lm_obst_4k [BENCH=lm]
-# [ANNOTATE=function]. BENCH defaults to the part of CASE before its first underscore.
+# [ANNOTATE=function] [CALLERS=function]. BENCH defaults to the part of CASE before its first
+# underscore.
 .PHONY: cycles-profile
 cycles-profile: cycles-build
 	@test -n "$(CASE)" || { echo "usage: make cycles-profile CASE=<case> [BENCH=<bench>] [ANNOTATE=<function>]"; exit 2; }
 	$(CYCLES_PYTHON) tools/cycles/profile.py --plugin $(CYCLES_PLUGIN) --qemu $(CYCLES_QEMU) \
-	    $(if $(ANNOTATE),--annotate $(ANNOTATE)) \
+	    $(if $(ANNOTATE),--annotate $(ANNOTATE)) $(if $(CALLERS),--callers $(CALLERS)) \
 	    $(CYCLES_BDIR)/bench_$(if $(BENCH),$(BENCH),$(firstword $(subst _, ,$(CASE)))) $(CASE)

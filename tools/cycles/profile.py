@@ -54,6 +54,7 @@ def main():
     ap.add_argument("--objdump", default="mipsel-linux-gnu-objdump")
     ap.add_argument("--iters", type=int, default=200)
     ap.add_argument("--annotate", default="")
+    ap.add_argument("--callers", default="", help="who calls this function, and how often")
     ap.add_argument("binary")
     ap.add_argument("case")
     a = ap.parse_args()
@@ -71,6 +72,23 @@ def main():
     for name, c in per_func.most_common():
         if c >= 0.5:
             print(f"  {c:10.1f}  {100 * c / total:5.1f} %  {name}")
+    if a.callers:
+        target = addrs[names.index(a.callers)] if a.callers in names else None
+        if target is None:
+            sys.exit(f"{a.callers}: no such function")
+        dis = subprocess.run([a.objdump, "-d", "--no-show-raw-insn", a.binary], stdout=subprocess.PIPE,
+                             text=True, check=True).stdout
+        by_caller = collections.Counter()
+        for line in dis.splitlines():
+            parts = line.split()
+            if len(parts) >= 3 and parts[1] in ("jal", "bal") and parts[2].lstrip("0x").lower() == f"{target:x}":
+                addr = int(parts[0].rstrip(":"), 16)
+                i = bisect.bisect_right(addrs, addr) - 1
+                by_caller[names[i]] += per_insn.get(addr, 0)
+        print(f"calls of {a.callers} per iteration, by caller:")
+        for name, c in by_caller.most_common():
+            if c > 0:
+                print(f"  {c:10.1f}  {name}")
     if a.annotate:
         dis = subprocess.run([a.objdump, "-d", "--no-show-raw-insn", f"--disassemble={a.annotate}",
                               a.binary], stdout=subprocess.PIPE, text=True, check=True).stdout
