@@ -151,10 +151,19 @@ int32_t fix_cos_q30(bam_t a)
     return fix_sin_q30((bam_t)(((uint32_t)a + 0x4000u) & 0xFFFFu));
 }
 
+/* Both at once, folded once: with quadrant q = a / 90 deg and r = a mod 90 deg, sin and cos
+ * are +-quarter_sin(r) and +-quarter_sin(90 deg - r) by quadrant, exactly the values the two
+ * calls above give (the same folds; test_fix_trig checks every angle), for one fold and one
+ * call instead of two. */
 void fix_sincos_q30(bam_t a, int32_t *s, int32_t *c)
 {
-    *s = fix_sin_q30(a);
-    *c = fix_cos_q30(a);
+    uint32_t u = (uint32_t)a & 0xFFFFu;
+    uint32_t q = u >> 14, r = u & 0x3FFFu;
+    int32_t near = quarter_sin(r), far = quarter_sin(0x4000u - r);
+    int32_t sv = (q & 1u) ? far : near; /* sin: near, far, -near, -far */
+    int32_t cv = (q & 1u) ? near : far; /* cos: far, -near, -far, near */
+    *s = q >= 2u ? -sv : sv;
+    *c = (q == 1u || q == 2u) ? -cv : cv;
 }
 
 q16_t fix_sin(bam_t a) { return fix_round_shift32(fix_sin_q30(a), 14); }

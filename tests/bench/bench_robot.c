@@ -1,25 +1,34 @@
 /*
  * bench_robot.c - the whole firmware per camera frame: what has to fit the ERS-7's CPU.
  *
- *   robot_frame   one 33 ms frame of the robot as the platform drives it: four 8 ms sensor
- *                 ticks (robot_on_sensors: walk engine, state detection) and one camera frame
- *                 (robot_on_camera: vision, radial vision, local model update and queries,
- *                 localisation, world model, behaviour, radio message)
+ * One iteration is one 33 ms frame as the platform drives it: four 8 ms sensor ticks
+ * (robot_on_sensors: walk engine, state detection) and one camera frame (robot_on_camera:
+ * vision, radial vision, local model update and queries, localisation, world model, behaviour,
+ * radio message). A field player (number 2, red), the default colour table. Set-up plays 120
+ * frames (4 s) first, so the local model holds its steady 3 s of points.
  *
- * Frames: the four rendered game views of bench_scene.h in turn (goal, ball, robot, wall), the
- * default colour table, a field player (number 2, red). Set-up plays 120 frames (4 s) first so
- * the local model holds its steady 3 s of points and localisation has converged on what it
- * sees. The views jump between four poses, so localisation keeps correcting: if anything it
- * works harder than on a real robot. Not included: teammates' radio packets (robot_on_radio,
- * about one per frame; the world model's merge of them runs in robot_on_camera either way).
+ *   robot_frame        the goal view (bench_scene.h: the yellow goal and a beacon) every frame,
+ *                      each time from another of four buffers, so the frame comes from memory
+ *                      as a fresh camera frame does: a robot watching the field, localisation
+ *                      settled on what it sees
+ *   robot_frame_views  the four rendered views (goal, ball, robot, wall) in turn: localisation
+ *                      keeps meeting views from four different poses and resets particles,
+ *                      its worst case
+ *
+ * Not included: teammates' radio packets (robot_on_radio, about one per frame).
  */
 #include "bench/bench.h"
 
 #include "bench/bench_scene.h"
 #include "robot.h"
 
+#include <string.h>
+
+#define BR_N (HAL_CAM_WIDTH * HAL_CAM_HEIGHT)
+
 static robot_t robot;
 static hal_camera_frame_t frames[BENCH_SCENE_VIEWS];
+static uint8_t planes[BENCH_SCENE_VIEWS][3][BR_N] __attribute__((aligned(32)));
 static int64_t t_us;
 static uint32_t frame_no;
 
@@ -48,7 +57,7 @@ static void one_frame(void)
     robot_on_camera(&robot, &f, &out);
 }
 
-static void *setup(void)
+static void *setup(bool four_views)
 {
     size_t len = 0;
     const uint8_t *table = bench_scene_table(&len);
@@ -62,7 +71,14 @@ static void *setup(void)
         __builtin_trap(); /* the default table is refused: nothing worth measuring */
     }
     for (int v = 0; v < BENCH_SCENE_VIEWS; v++) {
-        frames[v] = *bench_scene_frame(v);
+        const hal_camera_frame_t *src = bench_scene_frame(four_views ? v : BENCH_SCENE_GOAL);
+        frames[v] = *src;
+        memcpy(planes[v][0], src->y, BR_N);
+        memcpy(planes[v][1], src->u, BR_N);
+        memcpy(planes[v][2], src->v, BR_N);
+        frames[v].y = planes[v][0];
+        frames[v].u = planes[v][1];
+        frames[v].v = planes[v][2];
     }
     t_us = 1000000;
     for (int i = 0; i < 120; i++) {
@@ -70,6 +86,9 @@ static void *setup(void)
     }
     return &robot;
 }
+
+static void *setup_goal(void) { return setup(false); }
+static void *setup_views(void) { return setup(true); }
 
 static void run_frame(uint32_t iters, void *ctx)
 {
@@ -82,6 +101,7 @@ static void run_frame(uint32_t iters, void *ctx)
 }
 
 const bench_case_t bench_cases[] = {
-    { "robot_frame", "frame", run_frame, .iters = 64, .setup = setup, .rate_hz = 30 },
+    { "robot_frame", "frame", run_frame, .iters = 64, .setup = setup_goal, .rate_hz = 30 },
+    { "robot_frame_views", "frame", run_frame, .iters = 64, .setup = setup_views, .rate_hz = 30 },
 };
 const size_t bench_case_count = sizeof bench_cases / sizeof bench_cases[0];

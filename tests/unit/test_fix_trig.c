@@ -47,6 +47,9 @@ static void test_sin_cos_exhaustive(void **state)
         int32_t far = (int32_t)((uint32_t)a + 65536u * (trand() | 1u));
         assert_int_equal(fix_sin_q30(far), s30);
         assert_int_equal(fix_cos(far), c16);
+        fix_sincos_q30(far, &ss, &cc);
+        assert_int_equal(ss, s30);
+        assert_int_equal(cc, c30);
         /* exact symmetries */
         assert_int_equal(fix_sin_q30(-a), -s30);
         assert_int_equal(fix_cos_q30(-a), c30);
