@@ -124,12 +124,15 @@ static const int32_t fix_atan_bam8[257] = {
  * sin of r = 64 i + k in [0, 16384] bam (first quadrant, both ends included), Q30. Four
  * table errors of <= 0.5 LSB and one rounding: |error| <= 2 LSB; clamped to 2^30.
  */
-static int32_t quarter_sin(uint32_t r)
+static inline int32_t quarter_sin(uint32_t r)
 {
+    /* Every table entry is >= 0, so the sum is too: unsigned, and rounding half up is
+     * fix_round_shift64's half away from zero (no sign test on the 64-bit sum). */
     uint32_t i = r >> 6, k = r & 63u;
-    int64_t v = (int64_t)fix_sin_coarse_q30[i] * fix_cos_fine_q30[k] +
-                (int64_t)fix_sin_coarse_q30[256u - i] * fix_sin_fine_q30[k];
-    return fix_min((int32_t)fix_round_shift64(v, 30), FIX_Q30_ONE);
+    uint64_t v = (uint64_t)(uint32_t)fix_sin_coarse_q30[i] * (uint32_t)fix_cos_fine_q30[k] +
+                 (uint64_t)(uint32_t)fix_sin_coarse_q30[256u - i] * (uint32_t)fix_sin_fine_q30[k];
+    uint32_t q = (uint32_t)((v + (1u << 29)) >> 30);
+    return q > (uint32_t)FIX_Q30_ONE ? FIX_Q30_ONE : (int32_t)q;
 }
 
 /*
