@@ -102,44 +102,64 @@ bool fix_divisor_init(fix_divisor_t *dv, uint32_t d)
     return true;
 }
 
-/* floor(sqrt(i)) for i < 256: the first digits of every root below. */
-static const uint8_t fix_sqrt_u8[256] = {
-    0,  1,  1,  1,  2,  2,  2,  2,  2,  3,  3,  3,  3,  3,  3,  3,
-    4,  4,  4,  4,  4,  4,  4,  4,  4,  5,  5,  5,  5,  5,  5,  5,
-    5,  5,  5,  5,  6,  6,  6,  6,  6,  6,  6,  6,  6,  6,  6,  6,
-    6,  7,  7,  7,  7,  7,  7,  7,  7,  7,  7,  7,  7,  7,  7,  7,
-    8,  8,  8,  8,  8,  8,  8,  8,  8,  8,  8,  8,  8,  8,  8,  8,
-    8,  9,  9,  9,  9,  9,  9,  9,  9,  9,  9,  9,  9,  9,  9,  9,
-    9,  9,  9,  9, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10,
-    10, 10, 10, 10, 10, 10, 10, 10, 10, 11, 11, 11, 11, 11, 11, 11,
-    11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11,
-    12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12,
-    12, 12, 12, 12, 12, 12, 12, 12, 12, 13, 13, 13, 13, 13, 13, 13,
-    13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13,
-    13, 13, 13, 13, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14,
-    14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14,
-    14, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15,
-    15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15,
+/* floor(sqrt(i 2^24)) for i = 64..256: sqrt at the knots of 192 intervals of [2^30, 2^32]
+ * (exact integers, generated with Python's math.isqrt). */
+static const uint32_t fix_sqrt_knot[193] = {
+    32768, 33023, 33276, 33527, 33776, 34023, 34269, 34513,
+    34755, 34996, 35235, 35472, 35708, 35942, 36174, 36406,
+    36635, 36864, 37090, 37316, 37540, 37763, 37984, 38204,
+    38423, 38641, 38858, 39073, 39287, 39500, 39712, 39922,
+    40132, 40340, 40548, 40754, 40960, 41164, 41367, 41569,
+    41771, 41971, 42170, 42369, 42566, 42763, 42959, 43154,
+    43347, 43541, 43733, 43924, 44115, 44305, 44493, 44682,
+    44869, 45056, 45241, 45426, 45611, 45794, 45977, 46159,
+    46340, 46521, 46701, 46880, 47059, 47237, 47414, 47591,
+    47767, 47942, 48117, 48291, 48464, 48637, 48809, 48981,
+    49152, 49322, 49492, 49661, 49829, 49998, 50165, 50332,
+    50498, 50664, 50830, 50994, 51159, 51322, 51485, 51648,
+    51810, 51972, 52133, 52294, 52454, 52614, 52773, 52931,
+    53090, 53248, 53405, 53562, 53718, 53874, 54029, 54184,
+    54339, 54493, 54647, 54800, 54953, 55106, 55258, 55409,
+    55560, 55711, 55861, 56011, 56161, 56310, 56459, 56607,
+    56755, 56903, 57050, 57197, 57344, 57490, 57635, 57781,
+    57926, 58070, 58215, 58359, 58502, 58645, 58788, 58931,
+    59073, 59215, 59356, 59497, 59638, 59779, 59919, 60059,
+    60198, 60337, 60476, 60615, 60753, 60891, 61029, 61166,
+    61303, 61440, 61576, 61712, 61848, 61983, 62118, 62253,
+    62388, 62522, 62656, 62790, 62923, 63057, 63190, 63322,
+    63454, 63587, 63718, 63850, 63981, 64112, 64243, 64373,
+    64503, 64633, 64763, 64892, 65021, 65150, 65279, 65407,
+    65536,
 };
 
 /*
- * Square roots by leading digits, then one result bit per step. With v' = v >> 2k and
- * r' = floor(sqrt(v')): (r' 2^k)^2 <= v < ((r' + 1) 2^k)^2, so floor(sqrt(v)) is r' 2^k plus
- * its k low bits, each decided greedily by squaring (t -> t^2 is monotone). The square of a
- * candidate never overflows: t < 2^16 (32-bit v) or t < 2^32 with a 64-bit product.
+ * Normalise v = m / 4^z with m in [2^30, 2^32), interpolate sqrt(m) linearly between the two
+ * knots around it (the chord of a concave curve, below it by at most 2^48 / 8 * sqrt(m)'' =
+ * 1/4 at m = 2^30, plus the knots' flooring: the estimate is within 1.25 of sqrt(m) = 2^z
+ * sqrt(v)), scale back by 2^z, then settle on the floor root by squaring: at most a step or
+ * two, so the result is exact whatever the estimate's error. About 40 MIPS instructions where
+ * digit-by-digit took 140 (it is in every fix_hypot: localisation takes ~500 a frame).
  */
 uint32_t fix_isqrt32(uint32_t v)
 {
-    unsigned len = fix_bitlen32(v);
-    unsigned k = len > 8u ? (len - 7u) / 2u : 0u; /* v >> 2k < 256 */
-    uint32_t res = (uint32_t)fix_sqrt_u8[v >> (2u * k)] << k;
-    for (uint32_t bit = k > 0u ? 1u << (k - 1u) : 0u; bit != 0u; bit >>= 1) {
-        uint32_t t = res | bit;
-        if (t * t <= v) {
-            res = t;
-        }
+    if (v == 0u) {
+        return 0u;
     }
-    return res;
+    unsigned z = (32u - fix_bitlen32(v)) >> 1;
+    uint32_t m = v << (2u * z); /* [2^30, 2^32) */
+    uint32_t i = (m >> 24) - 64u, frac = m & 0xFFFFFFu;
+    uint32_t lo = fix_sqrt_knot[i], step = fix_sqrt_knot[i + 1u] - lo; /* step <= 254 */
+    uint32_t r = (lo + ((step * frac) >> 24)) >> z;
+    if (r > 65535u) {
+        r = 65535u; /* floor(sqrt(2^32 - 1)); r * r below must not wrap */
+    }
+    while (r * r > v) {
+        r--;
+    }
+    while (r < 65535u && (r + 1u) * (r + 1u) <= v) {
+        r++;
+    }
+    return r;
 }
 
 uint32_t fix_isqrt64(uint64_t v)

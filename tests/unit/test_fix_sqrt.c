@@ -63,6 +63,18 @@ static void test_isqrt32(void **state)
         uint32_t v = (uint32_t)trand64() >> (trand64() % 32u);
         assert_true(is_floor_sqrt(v, fix_isqrt32(v)));
     }
+    /* every v below 2^20 (each of the first octaves, where the normalising shift is largest),
+     * and every v of the last interpolation interval, where r * r meets 2^32 */
+    for (uint32_t v = 0; v < (1u << 20); v++) {
+        if (!is_floor_sqrt(v, fix_isqrt32(v))) {
+            fail_msg("fix_isqrt32(%u) = %u", v, fix_isqrt32(v));
+        }
+    }
+    for (uint32_t v = 0xFF000000u; v != 0u; v++) {
+        if (!is_floor_sqrt(v, fix_isqrt32(v))) {
+            fail_msg("fix_isqrt32(%u) = %u", v, fix_isqrt32(v));
+        }
+    }
 }
 
 static void test_isqrt64(void **state)
