@@ -146,38 +146,12 @@ static void run_obst_empty(uint32_t iters, void *ctx)
     }
 }
 
-/* The brute-force answer: every stored point, the same inclusion test and accumulator. */
-static int32_t obst_brute_once(void)
-{
-    lm_rect_geom_t g;
-    lm_obs_acc_t acc;
-    lm_obstacle_t ob;
-    (void)lm_rect_prepare(&lm, &query, &g);
-    lm_obs_acc_init(&acc, &lm);
-    for (uint32_t k = 0; k < lm.g.count; k++) {
-        const lm_gen_t *gen = &lm.g.gen[(lm.g.newest + LM_GENERATIONS - k) % LM_GENERATIONS];
-        if (!lm_obs_acc_gen(&acc, &lm, gen)) {
-            continue;
-        }
-        for (uint32_t s = gen->pt_start; s != gen->pt_end; s++) {
-            const lm_point_t *p = &lm.points[s & (LM_MAX_POINTS - 1u)];
-            if (lm_rect_contains(&g, p->x_mm, p->y_mm)) {
-                lm_obs_acc_add(&acc, p);
-            }
-        }
-    }
-    lm_obs_acc_finish(&acc, &lm.params, &ob);
-    return ob.obstacle_prob_q16;
-}
-
-static void run_obst_brute(uint32_t iters, void *ctx)
-{
-    (void)ctx;
-    for (uint32_t i = 0; i < iters; i++) {
-        bench_clobber(&lm);
-        bench_sink_i32(obst_brute_once());
-    }
-}
+/* The obstacle query's answer by a scan, with the query's own set-up, per-generation start and
+ * finish. SCAN_BRUTE: every stored point, the same inclusion test, the accumulator out of line
+ * (lm_obs_acc_add: the loop stays lean). SCAN_ORACLE_BOX / SCAN_ORACLE_IN: only the points an
+ * ideal index would hand over (oracle_idx, below), tested or not, accumulated inline as the
+ * tree walk does. */
+typedef enum { SCAN_BRUTE, SCAN_ORACLE_BOX, SCAN_ORACLE_IN } scan_t;
 
 /* Floors: what the obstacle query would cost if an index handed it, at no cost, exactly the
  * points of the rectangle's bounding box (lm_obst_oracle_box: each is still tested with
@@ -212,35 +186,68 @@ static void *fill_oracle(bool box_only)
 static void *fill_oracle_box(void) { return fill_oracle(true); }
 static void *fill_oracle_in(void) { return fill_oracle(false); }
 
-static void run_obst_oracle(uint32_t iters, void *ctx, bool test)
+static int32_t obst_scan(scan_t how)
 {
-    (void)ctx;
-    for (uint32_t i = 0; i < iters; i++) {
-        lm_rect_geom_t g;
-        lm_obs_acc_t acc;
-        lm_obstacle_t ob;
-        bench_clobber(&lm);
-        (void)lm_rect_prepare(&lm, &query, &g);
-        lm_obs_acc_init(&acc, &lm);
-        for (uint32_t k = 0; k < lm.g.count; k++) {
-            const lm_gen_t *gen = &lm.g.gen[(lm.g.newest + LM_GENERATIONS - k) % LM_GENERATIONS];
-            if (!lm_obs_acc_gen(&acc, &lm, gen)) {
-                continue;
-            }
-            for (uint32_t j = 0; j < oracle_n[k]; j++) {
-                const lm_point_t *p = &lm.points[oracle_idx[k][j]];
-                if (!test || lm_rect_contains(&g, p->x_mm, p->y_mm)) {
-                    lm_obs_acc_point(&acc, p);
+    lm_rect_geom_t g;
+    lm_obs_acc_t acc;
+    lm_obstacle_t ob;
+    (void)lm_rect_prepare(&lm, &query, &g);
+    lm_obs_acc_init(&acc, &lm);
+    for (uint32_t k = 0; k < lm.g.count; k++) {
+        const lm_gen_t *gen = &lm.g.gen[(lm.g.newest + LM_GENERATIONS - k) % LM_GENERATIONS];
+        if (!lm_obs_acc_gen(&acc, &lm, gen)) {
+            continue;
+        }
+        if (how == SCAN_BRUTE) {
+            for (uint32_t s = gen->pt_start; s != gen->pt_end; s++) {
+                const lm_point_t *p = &lm.points[s & (LM_MAX_POINTS - 1u)];
+                if (lm_rect_contains(&g, p->x_mm, p->y_mm)) {
+                    lm_obs_acc_add(&acc, p);
                 }
             }
+            continue;
         }
-        lm_obs_acc_finish(&acc, &lm.params, &ob);
-        bench_sink_i32(ob.obstacle_prob_q16);
+        for (uint32_t j = 0; j < oracle_n[k]; j++) {
+            const lm_point_t *p = &lm.points[oracle_idx[k][j]];
+            if (how == SCAN_ORACLE_IN || lm_rect_contains(&g, p->x_mm, p->y_mm)) {
+                lm_obs_acc_point(&acc, p);
+            }
+        }
+    }
+    lm_obs_acc_finish(&acc, &lm.params, &ob);
+    return ob.obstacle_prob_q16;
+}
+
+static int32_t obst_brute_once(void) { return obst_scan(SCAN_BRUTE); }
+
+static void run_obst_oracle(uint32_t iters, scan_t how)
+{
+    for (uint32_t i = 0; i < iters; i++) {
+        bench_clobber(&lm);
+        bench_sink_i32(obst_scan(how));
     }
 }
 
-static void run_obst_oracle_box(uint32_t iters, void *ctx) { run_obst_oracle(iters, ctx, true); }
-static void run_obst_oracle_in(uint32_t iters, void *ctx) { run_obst_oracle(iters, ctx, false); }
+static void run_obst_brute(uint32_t iters, void *ctx)
+{
+    (void)ctx;
+    for (uint32_t i = 0; i < iters; i++) {
+        bench_clobber(&lm);
+        bench_sink_i32(obst_brute_once());
+    }
+}
+
+static void run_obst_oracle_box(uint32_t iters, void *ctx)
+{
+    (void)ctx;
+    run_obst_oracle(iters, SCAN_ORACLE_BOX);
+}
+
+static void run_obst_oracle_in(uint32_t iters, void *ctx)
+{
+    (void)ctx;
+    run_obst_oracle(iters, SCAN_ORACLE_IN);
+}
 
 /* Cold caches: on the robot the first query of a frame comes after vision has streamed the
  * camera planes, the class image and its tables (~250 KB) through the 256 KB L2. One read per
