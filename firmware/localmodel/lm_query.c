@@ -507,28 +507,17 @@ static void lm_walk_gen(const lm_t *lm, const lm_walk_t *w)
     unsigned depth = 0u;
     const lm_node_t *n = &lm->nodes[ni];
     while (n->count == LM_NIL) {
-        int32_t half = 1 << (l2 - 1u - (depth >> 1));
+        bool on_x = (depth & 1u) == 0u; /* even depths split x */
+        int32_t mid = (on_x ? x0 : y0) + (1 << (l2 - 1u - (depth >> 1)));
         unsigned side;
-        if ((depth & 1u) == 0u) {
-            int32_t mid = x0 + half;
-            if (wb.bx0 >= mid) {
-                side = 1u;
-                x0 = mid;
-            } else if (wb.bx1 < mid) {
-                side = 0u;
-            } else {
-                break;
-            }
+        if ((on_x ? wb.bx0 : wb.by0) >= mid) {
+            side = 1u;
+            x0 = on_x ? mid : x0;
+            y0 = on_x ? y0 : mid;
+        } else if ((on_x ? wb.bx1 : wb.by1) < mid) {
+            side = 0u;
         } else {
-            int32_t mid = y0 + half;
-            if (wb.by0 >= mid) {
-                side = 1u;
-                y0 = mid;
-            } else if (wb.by1 < mid) {
-                side = 0u;
-            } else {
-                break;
-            }
+            break; /* the box straddles the split: the walk starts here */
         }
         ni = n->child[side];
         if (ni == LM_NIL) {
