@@ -3,12 +3,13 @@
  *
  * Traversal: for each live tree whose root meets the rectangle's conservative bounding box,
  * first a stackless descent to the smallest node holding the whole box, then depth-first. A
- * child is classified before it is pushed, against the bounding box (disjoint: never pushed;
- * the parent overlaps, so only the split plane can cut a child off: one compare) and against
- * the inner box, an axis-aligned square inside the rectangle (lm_rect_prepare): a cell within
- * it holds only points inside, which need no test. Other leaves test each point with the
- * boxes (32-bit, held in locals) and, in the band between them, the exact rule. The walk is
- * specialised per query kind (rect, obstacle, separator) so the per-point work is inlined.
+ * child is tested against the bounding box before it is visited (the parent overlaps, so only
+ * the split plane can cut a child off: one compare); the walk goes straight on into the low
+ * child and pushes the high one only when both overlap. A leaf whose cell lies within the inner
+ * box, an axis-aligned square inside the rectangle (lm_rect_prepare), holds only points inside,
+ * which need no test. Other leaves test each point with the boxes (32-bit, held in locals)
+ * and, in the band between them, the exact rule. The walk is specialised per query kind (rect,
+ * obstacle, separator); the obstacle query's leaf loop is out of line (lm_leaf_obst_pts).
  *
  * Ages: a generation's points have dt_us in [0, lifetime), so with A = now - t_start (int32:
  * live generations started less than k lifetimes ago) a point's age is A - dt_us in 32 bits;
@@ -23,9 +24,9 @@
  * inline leaves the choice to the compiler, which keeps the leaf handler out of line). */
 #define LM_INLINE static inline __attribute__((always_inline))
 
-/* DFS stack: each pop pushes at most its two children, so the stack never holds more than
- * one entry per depth plus one: the deepest tree has 2 (LM_MAX_ROOT_LOG2 - 3) + 1 levels
- * (cells stop splitting at LM_MIN_CELL_MM = 2^4). */
+/* DFS stack: a push happens only on the way down, at most one per level of the current path,
+ * so the stack never holds more than the depth: the deepest tree has 2 (LM_MAX_ROOT_LOG2 - 3)
+ * + 1 levels (cells stop splitting at LM_MIN_CELL_MM = 2^4). */
 #define LM_STACK 64
 _Static_assert(LM_STACK >= 2 * (LM_MAX_ROOT_LOG2 - 3) + 2 && LM_MIN_CELL_MM == 16, "DFS stack bound");
 
