@@ -74,33 +74,37 @@ static void *setup_all(void)
     return &bv_ctx;
 }
 
-static void run_seg(uint32_t iters, void *ctx)
+/* seg_classify of every frame and, with_cmv, cmv_update (runs, union-find, regions) on its class
+ * image; the sink takes the last stage's result, so neither stage can be dropped. Always inlined
+ * into run_seg and run_seg_cmv, which pass a constant: the test folds away and each measured loop
+ * is the code it was as a function of its own (the same instructions, the same counts). */
+static inline __attribute__((always_inline)) void run_seg_stages(uint32_t iters, const bv_ctx_t *c,
+                                                                 bool with_cmv)
 {
-    const bv_ctx_t *c = ctx;
     vision_t *v = c->v;
     for (uint32_t i = 0; i < iters; i++) {
         for (int k = 0; k < c->count; k++) {
             const hal_camera_frame_t *f = c->frame[k];
             bench_clobber(f->y);
             seg_classify(&v->table, f->y, f->u, f->v, BW, BH, BW, v->classes);
-            bench_sink_u32(v->classes[(i * 4099u + (uint32_t)k) % BN]);
+            if (with_cmv) {
+                cmv_update(&v->cmv, v->classes, BW, BH);
+                bench_sink_u32((uint32_t)v->cmv.region_count);
+            } else {
+                bench_sink_u32(v->classes[(i * 4099u + (uint32_t)k) % BN]);
+            }
         }
     }
 }
 
+static void run_seg(uint32_t iters, void *ctx)
+{
+    run_seg_stages(iters, ctx, false);
+}
+
 static void run_seg_cmv(uint32_t iters, void *ctx)
 {
-    const bv_ctx_t *c = ctx;
-    vision_t *v = c->v;
-    for (uint32_t i = 0; i < iters; i++) {
-        for (int k = 0; k < c->count; k++) {
-            const hal_camera_frame_t *f = c->frame[k];
-            bench_clobber(f->y);
-            seg_classify(&v->table, f->y, f->u, f->v, BW, BH, BW, v->classes);
-            cmv_update(&v->cmv, v->classes, BW, BH);
-            bench_sink_u32((uint32_t)v->cmv.region_count);
-        }
-    }
+    run_seg_stages(iters, ctx, true);
 }
 
 static void run_vision(uint32_t iters, void *ctx)

@@ -34,4 +34,40 @@ static inline void simtest_params(sim_params_t *p, int robots)
     p->start[1] = (sim_start_t){ROBOT_TEAM_BLUE, 2, 1000, 0, 180};
 }
 
+/* The vision scenario tests' camera: the renderer for field_2004 with the game's camera
+ * parameters, the firmware's vision with the committed colour table, the last frame and what
+ * vision made of it. */
+typedef struct {
+    render_t render;
+    render_image_t img;
+    vision_t vis;
+    vision_out_t out;
+} simtest_vision_t;
+
+/* Sets up `sv` with data/tables/default.cmvt; false if the table is missing or refused. */
+static inline bool simtest_vision_init(simtest_vision_t *sv)
+{
+    sim_params_t p;
+    sim_default_params(&p);
+    static uint8_t table[1 << 18];
+    const size_t n = sim_read_file("data/tables/default.cmvt", table, sizeof table);
+    render_init(&sv->render, &field_2004, &p.cam);
+    vision_init(&sv->vis, NULL);
+    return n > 0 && vision_load_table(&sv->vis, table, n) == SEG_OK;
+}
+
+/* Renders `sc` from the body pose `b` (head at rest: no motion blur; noise from `seed`) into
+ * sv->img and runs vision_process on the frame into sv->out. */
+static inline void simtest_shoot(simtest_vision_t *sv, const simcam_body_t *b, const render_scene_t *sc,
+                                 uint64_t seed)
+{
+    simcam_pose_t cam;
+    simcam_chain(b, RENDER_W, RENDER_H, &cam);
+    const double rate[2] = {0, 0};
+    render_frame(&sv->render, sc, -1, &cam, rate, seed, &sv->img);
+    hal_camera_frame_t f;
+    render_hal_frame(&sv->img, b, &f);
+    vision_process(&sv->vis, &f, &sv->out);
+}
+
 #endif /* SIMTEST_H */

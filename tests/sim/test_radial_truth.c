@@ -14,10 +14,7 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
-static render_t rnd;
-static render_image_t img;
-static vision_t vis;
-static vision_out_t vout;
+static simtest_vision_t sv;
 static rad_t rad;
 static rad_out_t rout;
 
@@ -29,32 +26,19 @@ static int cmp(const void *a, const void *b)
 
 int main(void)
 {
-    sim_params_t p;
-    sim_default_params(&p);
-    static uint8_t table[1 << 18];
-    const size_t n = sim_read_file("data/tables/default.cmvt", table, sizeof table);
-    render_init(&rnd, &field_2004, &p.cam);
-    vision_init(&vis, NULL);
     rad_init(&rad, NULL);
-    SIM_CHECK("radial_truth_table_loads", n > 0 && vision_load_table(&vis, table, n) == SEG_OK,
-              "data/tables/default.cmvt missing or refused");
+    SIM_CHECK("radial_truth_table_loads", simtest_vision_init(&sv), "data/tables/default.cmvt missing or refused");
     static const double dists[] = {500, 1000, 1500};
     for (size_t i = 0; i < sizeof dists / sizeof dists[0]; i++) {
         const double d = dists[i], rx = -300, ry = 1350 - d;
         const double tilt = d < 800 ? -45 * DEG : -25 * DEG;
         const simcam_body_t b = {rx, ry, PI / 2, 160, 0, tilt, 0, 0};
-        simcam_pose_t cam;
-        simcam_chain(&b, RENDER_W, RENDER_H, &cam);
         render_scene_t sc;
         memset(&sc, 0, sizeof sc);
         sc.ball_x_mm = -3000;
         sc.ball_y_mm = 3000;
-        const double rate[2] = {0, 0};
-        render_frame(&rnd, &sc, -1, &cam, rate, 99, &img);
-        hal_camera_frame_t f;
-        render_hal_frame(&img, &b, &f);
-        vision_process(&vis, &f, &vout);
-        const rad_in_t in = {&vis.cam, vis.classes, RENDER_W, RENDER_H, NULL, NULL};
+        simtest_shoot(&sv, &b, &sc, 99);
+        const rad_in_t in = {&sv.vis.cam, sv.vis.classes, RENDER_W, RENDER_H, NULL, NULL};
         rad_update(&rad, &in, &rout);
         double rel[RAD_MAX_LINES], worst = 0;
         int m = 0, line_walls = 0;
@@ -65,7 +49,7 @@ int main(void)
                 if (ob->type != RAD_WALL || ob->clipped_near) {
                     continue;
                 }
-                if (img.mat[ob->r0 * RENDER_W + ob->c0] == RMAT_LINE) {
+                if (sv.img.mat[ob->r0 * RENDER_W + ob->c0] == RMAT_LINE) {
                     line_walls++;
                 }
                 /* Egocentric angle a from the robot's heading (+y in the world): the wall face is

@@ -15,21 +15,12 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
 
-static render_t rnd;
-static render_image_t img;
-static vision_t vis;
-static vision_out_t vout;
+static simtest_vision_t sv;
 
 static void shoot(double x, double y, double th, double tilt, double pan, const render_scene_t *sc)
 {
     const simcam_body_t b = {x, y, th, 160, 0, tilt, pan, 0};
-    simcam_pose_t cam;
-    simcam_chain(&b, RENDER_W, RENDER_H, &cam);
-    const double rate[2] = {0, 0};
-    render_frame(&rnd, sc, -1, &cam, rate, 77, &img);
-    hal_camera_frame_t f;
-    render_hal_frame(&img, &b, &f);
-    vision_process(&vis, &f, &vout);
+    simtest_shoot(&sv, &b, sc, 77);
 }
 
 /* The tilt that brings a ground-level point at distance d straight ahead nearest the image centre. */
@@ -52,14 +43,7 @@ static double tilt_for(double d, double z)
 
 int main(void)
 {
-    sim_params_t p;
-    sim_default_params(&p);
-    static uint8_t table[1 << 18];
-    const size_t n = sim_read_file("data/tables/default.cmvt", table, sizeof table);
-    render_init(&rnd, &field_2004, &p.cam);
-    vision_init(&vis, NULL);
-    SIM_CHECK("vision_truth_table_loads", n > 0 && vision_load_table(&vis, table, n) == SEG_OK,
-              "data/tables/default.cmvt missing or refused");
+    SIM_CHECK("vision_truth_table_loads", simtest_vision_init(&sv), "data/tables/default.cmvt missing or refused");
 
     static const double dists[] = {300, 500, 1000, 2000};
     for (size_t i = 0; i < sizeof dists / sizeof dists[0]; i++) {
@@ -69,7 +53,7 @@ int main(void)
         sc.ball_x_mm = rx + d;
         sc.ball_y_mm = ry;
         shoot(rx, ry, 0, tilt_for(d, 42), 0, &sc);
-        const obj_percept_t *b = &vout.objects.percepts[OBJ_BALL];
+        const obj_percept_t *b = &sv.out.objects.percepts[OBJ_BALL];
         const double err = b->distance_mm - d, berr = sim_bam_to_rad(b->bearing_bam) / DEG;
         char name[64];
         snprintf(name, sizeof name, "ball_distance_%.0fmm", d);
@@ -88,7 +72,7 @@ int main(void)
         sc.ball_x_mm = -3000;
         sc.ball_y_mm = 3000;
         shoot(rx, ry, atan2(dy, dx), -5 * DEG, 0, &sc);
-        const obj_percept_t *b = &vout.objects.percepts[OBJ_BEACON_PINK_YELLOW];
+        const obj_percept_t *b = &sv.out.objects.percepts[OBJ_BEACON_PINK_YELLOW];
         const double d = hypot(dx, dy), err = b->distance_mm - d, berr = sim_bam_to_rad(b->bearing_bam) / DEG;
         SIM_CHECK("beacon_distance_bearing", b->visible && fabs(err) < 150 && fabs(berr) < 2,
                   "visible %d, distance %d mm (true %.0f), bearing %.2f deg (true 0)", b->visible, b->distance_mm, d,

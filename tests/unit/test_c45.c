@@ -27,6 +27,24 @@ static void data_from(c45_data_t *d, size_t nf, const int32_t *x, const uint8_t 
     }
 }
 
+/* C4.5's defaults but for the minimum cases per branch (-m) and pruning: the two settings the
+ * hand-worked examples below state. */
+static c45_params_t params_with(uint32_t min_cases, bool prune)
+{
+    c45_params_t p;
+    c45_params_default(&p);
+    p.min_cases = min_cases;
+    p.prune = prune;
+    return p;
+}
+
+/* The split a hand-worked example predicts at the root: f<feature> <= threshold. */
+static void assert_root_test(const c45_tree_t *t, int feature, int32_t threshold)
+{
+    assert_int_equal(t->nodes[t->root].feature, feature);
+    assert_int_equal(t->nodes[t->root].threshold, threshold);
+}
+
 /* Quinlan 1993, ch. 4 (congressional voting example): U25%(0,6) = 0.206, U25%(0,9) = 0.143,
  * U25%(0,1) = 0.750, U25%(1,16) = 0.157; and by definition P(X <= E | N, U) = CF, checked with
  * the binomial sum written out here. */
@@ -71,8 +89,7 @@ static void test_threshold_on_value(void **state)
     c45_tree_t t;
     assert_true(c45_train(&t, &d, NULL, 0, &p));
     assert_int_equal(c45_tree_size(&t), 3);
-    assert_int_equal(t.nodes[t.root].feature, 0);
-    assert_int_equal(t.nodes[t.root].threshold, 40);
+    assert_root_test(&t, 0, 40);
     c45_tree_free(&t);
     c45_data_free(&d);
 }
@@ -90,14 +107,10 @@ static void test_average_gain_condition(void **state)
     const uint8_t y[8] = { 0, 0, 0, 0, 1, 1, 1, 1 };
     c45_data_t d;
     data_from(&d, 2, x, y, 8);
-    c45_params_t p;
-    c45_params_default(&p);
-    p.min_cases = 1;
-    p.prune = false;
+    const c45_params_t p = params_with(1, false);
     c45_tree_t t;
     assert_true(c45_train(&t, &d, NULL, 0, &p));
-    assert_int_equal(t.nodes[t.root].feature, 1);
-    assert_int_equal(t.nodes[t.root].threshold, 1);
+    assert_root_test(&t, 1, 1);
     c45_tree_free(&t);
     c45_data_free(&d);
 }
@@ -114,11 +127,8 @@ static void test_min_cases(void **state)
     const uint8_t y[5] = { 0, 0, 0, 0, 1 };
     c45_data_t d;
     data_from(&d, 1, x, y, 5);
-    c45_params_t p;
-    c45_params_default(&p);
-    p.prune = false;
+    c45_params_t p = params_with(1, false);
     c45_tree_t t;
-    p.min_cases = 1;
     assert_true(c45_train(&t, &d, NULL, 0, &p));
     assert_int_equal(t.nodes[t.root].threshold, 4);
     assert_int_equal(c45_tree_size(&t), 3);
@@ -151,10 +161,7 @@ static void test_pruning(void **state)
     }
     c45_data_t d;
     data_from(&d, 1, x, y, 16);
-    c45_params_t p;
-    c45_params_default(&p);
-    p.min_cases = 1;
-    p.prune = false;
+    c45_params_t p = params_with(1, false);
     c45_tree_t t;
     assert_true(c45_train(&t, &d, NULL, 0, &p));
     assert_int_equal(c45_tree_leaves(&t), 3);

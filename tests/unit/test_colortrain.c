@@ -135,10 +135,10 @@ static void test_single_example_by_hand(void **state)
     ct_trainer_free(&t);
 }
 
-static void test_color_file(void **state)
+/* The committed colour file (data/colors.txt), parsed: the file itself is under test, and the
+ * end-to-end training uses the colours the robot's table is trained with. */
+static void parse_committed_colors(ct_colors_t *colors)
 {
-    (void)state;
-    ct_colors_t c;
     char err[128];
     FILE *f = fopen("data/colors.txt", "rb");
     assert_non_null(f);
@@ -146,7 +146,15 @@ static void test_color_file(void **state)
     size_t n = fread(text, 1, sizeof text - 1u, f);
     fclose(f);
     text[n] = '\0';
-    assert_true(ct_colors_parse(text, &c, err, sizeof err));
+    assert_true(ct_colors_parse(text, colors, err, sizeof err));
+}
+
+static void test_color_file(void **state)
+{
+    (void)state;
+    ct_colors_t c;
+    char err[128];
+    parse_committed_colors(&c);
     assert_int_equal(c.count, SEG_CLASS_COUNT);
     const char *names[SEG_CLASS_COUNT] = { "unknown", "floor", "white", "orange", "cyan",
                                            "yellow", "pink", "red", "blue" };
@@ -319,14 +327,7 @@ static void test_pgm_pair_and_training_end_to_end(void **state)
         assert_memory_equal(ex.label + r * W, lab + r * W, W);
     }
     ct_colors_t colors;
-    char err[128];
-    FILE *f = fopen("data/colors.txt", "rb");
-    assert_non_null(f);
-    static char text[8192];
-    size_t n = fread(text, 1, sizeof text - 1u, f);
-    fclose(f);
-    text[n] = '\0';
-    assert_true(ct_colors_parse(text, &colors, err, sizeof err));
+    parse_committed_colors(&colors);
     ct_trainer_t t;
     assert_true(ct_trainer_init(&t, colors.count));
     ct_trainer_add_image(&t, &colors, ex.y, ex.u, ex.v, ex.label, (size_t)W * H);

@@ -35,6 +35,26 @@ static wm_in_t frame(int64_t t, int32_t px, int32_t py, bam_t h)
     return in;
 }
 
+/* frame(), seeing one ball: the egocentric reading z. */
+static wm_in_t frame_with_ball(int64_t t, int32_t px, int32_t py, bam_t h, mht_reading_t z)
+{
+    wm_in_t in = frame(t, px, py, h);
+    in.ball_count = 1;
+    in.balls[0] = z;
+    return in;
+}
+
+/* One frame of robot `wm`, then the packet it sends at that frame's time (the teammates' half of
+ * the exchange); returns the packet's length. */
+static size_t update_and_pack(wm_t *wm, const wm_in_t *in, uint8_t buf[COMM_MAX_BYTES])
+{
+    wm_out_t o;
+    assert_int_equal(wm_update(wm, in, &o), WM_OK);
+    size_t len;
+    assert_int_equal(wm_make_packet(wm, in->t_us, buf, COMM_MAX_BYTES, &len), COMM_OK);
+    return len;
+}
+
 /* Pose (1000, 500) facing +y (90 deg): a ball 300 mm ahead is at global (1000, 800); the
  * global covariance is the rotated own one (xx and yy swap) plus the pose's. */
 static void test_own_ball_in_global_frame(void **state)
@@ -42,10 +62,8 @@ static void test_own_ball_in_global_frame(void **state)
     (void)state;
     static wm_t wm;
     init(&wm, 2);
-    wm_in_t in = frame(0, 1000, 500, 16384);
-    in.ball_count = 1;
     mht_reading_t z = {300, 0, 100, 0, 2500};
-    in.balls[0] = z;
+    wm_in_t in = frame_with_ball(0, 1000, 500, 16384, z);
     wm_out_t out;
     assert_int_equal(wm_update(&wm, &in, &out), WM_OK);
     assert_int_equal(out.ball.source, WM_BALL_OWN);
@@ -72,10 +90,8 @@ static void test_teammate_ball_through_lossy_channel(void **state)
     for (int k = 0; k < 300; k++) { /* 10 s at 30 Hz */
         int64_t t = (int64_t)k * 33333;
         double bx = 500 + 800 * sin(k * 0.01), by = -300 + 400 * cos(k * 0.007);
-        wm_in_t ia = frame(t, -1000, 0, 0); /* a at (-1000, 0) facing +x */
-        ia.ball_count = 1;
         mht_reading_t z = {(int32_t)lround(bx + 1000), (int32_t)lround(by), 900, 0, 900};
-        ia.balls[0] = z;
+        wm_in_t ia = frame_with_ball(t, -1000, 0, 0, z); /* a at (-1000, 0) facing +x */
         wm_out_t oa, ob;
         assert_int_equal(wm_update(&a, &ia, &oa), WM_OK);
         if (k % 4 == 0) { /* 7.5 Hz with 33 ms frames: near the report's 8 Hz */
@@ -125,20 +141,14 @@ static void test_least_uncertain_wins(void **state)
     static wm_t a, b;
     init(&a, 2);
     init(&b, 3);
-    wm_in_t ia = frame(1000000, 0, 0, 0);
-    ia.ball_count = 1;
     mht_reading_t za = {1000, 0, 100, 0, 100};
-    ia.balls[0] = za;
-    wm_out_t o;
-    assert_int_equal(wm_update(&a, &ia, &o), WM_OK);
+    wm_in_t ia = frame_with_ball(1000000, 0, 0, 0, za);
     uint8_t buf[COMM_MAX_BYTES];
-    size_t len;
-    assert_int_equal(wm_make_packet(&a, 1000000, buf, sizeof buf, &len), COMM_OK);
+    size_t len = update_and_pack(&a, &ia, buf);
     /* b sees the ball itself but poorly (std 300 mm) */
-    wm_in_t ib = frame(1000000, 0, 0, 0);
-    ib.ball_count = 1;
     mht_reading_t zb = {1100, 0, 90000, 0, 90000};
-    ib.balls[0] = zb;
+    wm_in_t ib = frame_with_ball(1000000, 0, 0, 0, zb);
+    wm_out_t o;
     assert_int_equal(wm_update(&b, &ib, &o), WM_OK);
     assert_int_equal(o.ball.source, WM_BALL_OWN);
     assert_int_equal(wm_on_packet(&b, buf, len, 1010000), COMM_OK);
@@ -149,8 +159,7 @@ static void test_least_uncertain_wins(void **state)
     /* a re-sent estimate without a new sighting is not merged again */
     mht_filter_t before = b.team.filters[b.last.team.best];
     wm_in_t ia2 = frame(1125000, 0, 0, 0);
-    assert_int_equal(wm_update(&a, &ia2, &o), WM_OK);
-    assert_int_equal(wm_make_packet(&a, 1125000, buf, sizeof buf, &len), COMM_OK);
+    len = update_and_pack(&a, &ia2, buf);
     uint32_t updates = b.team.counters.updates;
     assert_int_equal(wm_on_packet(&b, buf, len, 1130000), COMM_OK);
     assert_int_equal(b.team.counters.updates, updates);
@@ -167,14 +176,12 @@ static void test_opponents_from_both(void **state)
     ia.opp_count = 1;
     ia.opps[0].x_mm = 500; /* -> global (0, 500) */
     ia.opps[0].y_mm = 0;
-    wm_out_t o;
-    assert_int_equal(wm_update(&a, &ia, &o), WM_OK);
     uint8_t buf[COMM_MAX_BYTES];
-    size_t len;
-    assert_int_equal(wm_make_packet(&a, 2000000, buf, sizeof buf, &len), COMM_OK);
+    const size_t len = update_and_pack(&a, &ia, buf);
     wm_in_t ib = frame(2000000, 1000, 0, 0);
     ib.opp_count = 1;
     ib.opps[0].x_mm = 200; /* -> global (1200, 0) */
+    wm_out_t o;
     assert_int_equal(wm_update(&b, &ib, &o), WM_OK);
     assert_int_equal(wm_on_packet(&b, buf, len, 2050000), COMM_OK);
     opp_rect_t all = {-3000, -3000, 3000, 3000}, left = {-100, 400, 100, 600};

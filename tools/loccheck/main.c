@@ -22,6 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../common/tool_out.h"
 #include "sim.h"
 
 #define PI 3.14159265358979323846
@@ -233,10 +234,8 @@ int main(int argc, char **argv)
         return 1;
     }
     char path[512];
-    snprintf(path, sizeof path, "%s/loc.md", out_dir);
-    FILE *md = fopen(path, "w");
+    FILE *md = tool_open_out("loccheck", out_dir, "loc.md", path, sizeof path);
     if (md == NULL) {
-        fprintf(stderr, "loccheck: cannot write %s\n", path);
         return 1;
     }
     static run_out_t r;

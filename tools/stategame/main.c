@@ -40,6 +40,7 @@
 #include <string.h>
 
 #include "../c45/c45.h"
+#include "../common/tool_out.h"
 #include "sim.h"
 
 #define PI 3.14159265358979323846
@@ -441,10 +442,8 @@ int main(int argc, char **argv)
            inw.contact_frames[1], inw.contact_right[2], inw.contact_frames[2], wnw.detected, wnw.trials, m1, x1);
 
     char path[512];
-    snprintf(path, sizeof path, "%s/game_sim.md", out);
-    FILE *f = fopen(path, "w");
+    FILE *f = tool_open_out("stategame", out, "game_sim.md", path, sizeof path);
     if (f == NULL) {
-        fprintf(stderr, "stategame: cannot write %s\n", path);
         return 1;
     }
     fprintf(f, "### Game states in the simulator's own games (tools/stategame)\n\n");

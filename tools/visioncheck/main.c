@@ -33,6 +33,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../common/tool_out.h"
 #include "sim.h"
 #include "vision/radial.h"
 #include "vision/vision.h"
@@ -894,10 +895,8 @@ int main(int argc, char **argv)
     }
     rad_init(&vc.rad, NULL);
     char path[512];
-    snprintf(path, sizeof path, "%s/vision.md", out);
-    FILE *md = fopen(path, "w");
+    FILE *md = tool_open_out("visioncheck", out, "vision.md", path, sizeof path);
     if (md == NULL) {
-        fprintf(stderr, "visioncheck: cannot write %s\n", path);
         return 1;
     }
     static table_t ball, goal, beacon;
