@@ -134,16 +134,17 @@ static inline int64_t fix_round_shift64(int64_t v, unsigned s)
     return v < 0 ? -(int64_t)r : (int64_t)r;
 }
 
-/* Number of significant bits of v (0 for 0, 32 for 2^31..): floor(log2 v) + 1. Exact. */
+/* fix_bitlen8[i] = significant bits of i, i < 256 (fix.c). */
+extern const uint8_t fix_bitlen8[256];
+
+/* Number of significant bits of v (0 for 0, 32 for 2^31..): floor(log2 v) + 1. Exact. MIPS IV
+ * has no count-leading-zeros instruction: two compares pick the byte, a table its length. */
 static inline unsigned fix_bitlen32(uint32_t v)
 {
-    unsigned n = 0u;
-    if (v >= 0x10000u) { v >>= 16; n += 16u; }
-    if (v >= 0x100u) { v >>= 8; n += 8u; }
-    if (v >= 0x10u) { v >>= 4; n += 4u; }
-    if (v >= 0x4u) { v >>= 2; n += 2u; }
-    if (v >= 0x2u) { v >>= 1; n += 1u; }
-    return n + v;
+    if (v >= 0x10000u) {
+        return v >= 0x1000000u ? 24u + fix_bitlen8[v >> 24] : 16u + fix_bitlen8[v >> 16];
+    }
+    return v >= 0x100u ? 8u + fix_bitlen8[v >> 8] : fix_bitlen8[v];
 }
 
 static inline unsigned fix_bitlen64(uint64_t v)

@@ -114,6 +114,21 @@ static void test_bitlen(void **state)
     (void)state;
     assert_int_equal(fix_bitlen32(0), 0);
     assert_int_equal(fix_bitlen64(0), 0);
+    /* every 32-bit value whose length changes within its low 20 bits, then a stride over all */
+    for (uint32_t v = 1; v < (1u << 20); v++) {
+        unsigned want = 0;
+        for (uint32_t t = v; t != 0u; t >>= 1) {
+            want++;
+        }
+        assert_int_equal(fix_bitlen32(v), want);
+    }
+    for (uint64_t v = 1; v <= 0xFFFFFFFFu; v += 65521u) {
+        unsigned want = 0;
+        for (uint64_t t = v; t != 0u; t >>= 1) {
+            want++;
+        }
+        assert_int_equal(fix_bitlen32((uint32_t)v), want);
+    }
     for (unsigned k = 0; k < 64; k++) {
         uint64_t p = (uint64_t)1 << k;
         assert_int_equal(fix_bitlen64(p), k + 1u);
