@@ -2,40 +2,20 @@
  * appears here: gcc would turn it into a call to the very function being defined. */
 #include "rt/rt.h"
 
-/* Leading zeros of a non-zero 64-bit value by binary search (MIPS IV has no clz). */
-static unsigned rt_clz64(uint64_t v)
-{
-    unsigned n = 0;
-    if ((v >> 32) == 0) {
-        n += 32;
-        v <<= 32;
-    }
-    if ((v >> 48) == 0) {
-        n += 16;
-        v <<= 16;
-    }
-    if ((v >> 56) == 0) {
-        n += 8;
-        v <<= 8;
-    }
-    if ((v >> 60) == 0) {
-        n += 4;
-        v <<= 4;
-    }
-    if ((v >> 62) == 0) {
-        n += 2;
-        v <<= 2;
-    }
-    if ((v >> 63) == 0) {
-        n += 1;
-    }
-    return n;
-}
+#include "fix/fix.h" /* fix_bitlen32: header-only, plus its table; no division */
 
-/* Leading zeros of a non-zero 32-bit value. */
+/* Leading zeros of a non-zero 32-bit value: fix_bitlen32 (two compares and a byte table; MIPS
+ * IV has no clz instruction). */
 static unsigned rt_clz32(uint32_t v)
 {
-    return rt_clz64(v) - 32u;
+    return 32u - fix_bitlen32(v);
+}
+
+/* Leading zeros of a non-zero 64-bit value. */
+static unsigned rt_clz64(uint64_t v)
+{
+    uint32_t hi = (uint32_t)(v >> 32);
+    return hi != 0u ? rt_clz32(hi) : 32u + rt_clz32((uint32_t)v);
 }
 
 /*
