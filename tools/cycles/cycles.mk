@@ -97,11 +97,11 @@ test-cycles: $(CYCLES_PLUGIN) tests/cycles/selftest.py tests/cycles/count_loop.S
 	    --cc $(ERS7_CC) --work $(CYCLES_DIR)/selftest
 
 # Per-function instruction profile of one case: make cycles-profile CASE=lm_obst_4k [BENCH=lm]
-# [ANNOTATE=function] [CALLERS=function]. BENCH defaults to the part of CASE before its first
-# underscore.
+# [ANNOTATE=function] [CALLERS=function]. Without BENCH, the bench program that lists CASE.
 .PHONY: cycles-profile
 cycles-profile: cycles-build
 	@test -n "$(CASE)" || { echo "usage: make cycles-profile CASE=<case> [BENCH=<bench>] [ANNOTATE=<function>]"; exit 2; }
 	$(CYCLES_PYTHON) tools/cycles/profile.py --plugin $(CYCLES_PLUGIN) --qemu $(CYCLES_QEMU) \
 	    $(if $(ANNOTATE),--annotate $(ANNOTATE)) $(if $(CALLERS),--callers $(CALLERS)) \
-	    $(CYCLES_BDIR)/bench_$(if $(BENCH),$(BENCH),$(firstword $(subst _, ,$(CASE)))) $(CASE)
+	    $(if $(BENCH),$(CYCLES_BDIR)/bench_$(BENCH),$(firstword $(CYCLES_BENCH_BINS))) $(CASE) \
+	    $(if $(BENCH),,$(wordlist 2,999,$(CYCLES_BENCH_BINS)))

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """profile.py - where a bench case's MIPS instructions go, per function (and per instruction).
 
-    profile.py --plugin build/cycles/cycle_plugin.so BENCH CASE [--iters N] [--annotate FUNC]
+    profile.py --plugin build/cycles/cycle_plugin.so BENCH CASE [BENCH ...] [--iters N] [--annotate FUNC]
 
 Runs the case twice under qemu with the plugin's profile=FILE, as cycles.py does: X(1) and
 X(1+N), and prints (X(1+N) - X(1)) / N per function, i.e. the steady-state instructions of one
@@ -34,6 +34,16 @@ def run(qemu, plugin, binary, case, iters, tmp):
     return counts
 
 
+def find_binary(qemu, binaries, case):
+    """The bench program whose `list` has CASE (bench_main.c: one line per case, name first)."""
+    for b in binaries:
+        r = subprocess.run(["env", "-i", qemu, b, "list"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                           text=True)
+        if any(line.split()[:1] == [case] for line in r.stdout.splitlines()):
+            return b
+    sys.exit(f"profile.py: no bench program lists a case {case!r} ({' '.join(binaries)})")
+
+
 def symbols(nm, binary):
     out = subprocess.run([nm, "-n", "--defined-only", binary], stdout=subprocess.PIPE, text=True,
                          check=True).stdout
@@ -55,9 +65,10 @@ def main():
     ap.add_argument("--iters", type=int, default=200)
     ap.add_argument("--annotate", default="")
     ap.add_argument("--callers", default="", help="who calls this function, and how often")
-    ap.add_argument("binary")
+    ap.add_argument("binary", help="a bench program, or several: the one that lists CASE is used")
     ap.add_argument("case")
-    a = ap.parse_args()
+    a, rest = ap.parse_known_args()
+    a.binary = find_binary(a.qemu, [a.binary] + [r for r in rest if not r.startswith("-")], a.case)
     with tempfile.TemporaryDirectory() as tmp:
         c1 = run(a.qemu, a.plugin, a.binary, a.case, 1, tmp)
         cn = run(a.qemu, a.plugin, a.binary, a.case, 1 + a.iters, tmp)
