@@ -117,16 +117,11 @@ static inline void lm_boxes_load(lm_boxes_t *b, const lm_rect_geom_t *g)
     b->iw = g->in_w_mm;
 }
 
-/* The box and the inner box as bounds, for the walk's cell tests. */
-typedef struct {
-    int32_t bx0, bx1, by0, by1, ix0, ix1, iy0, iy1;
-} lm_wbox_t;
 
 
 typedef struct {
     lm_rect_geom_t g;
     lm_boxes_t b;   /* from g, once per query (lm_walk) */
-    lm_wbox_t wb;
     lm_walk_kind_t kind;
     void *ctx;
     /* per generation, set by lm_walk */
@@ -314,21 +309,13 @@ void lm_obs_acc_clear(lm_obs_acc_t *acc, uint32_t frame_id, uint32_t w_q16)
     acc->n_used++;
 }
 
-/* Index of the lowest set bit of v != 0 (MIPS IV has no count-zeros instruction): de Bruijn. */
-static unsigned lm_lowest_bit(uint32_t v)
-{
-    static const uint8_t pos[32] = { 0,  1,  28, 2,  29, 14, 24, 3,  30, 22, 20, 15, 25, 17, 4,  8,
-                                     31, 27, 13, 23, 21, 19, 16, 7,  26, 12, 18, 6,  11, 5,  10, 9 };
-    return pos[((v & (0u - v)) * 0x077CB531u) >> 27];
-}
-
 void lm_obs_acc_finish(lm_obs_acc_t *acc, const lm_params_t *params, lm_obstacle_t *out)
 {
     /* The clear rule: frames with both obstacle and clear points lose their clear points. */
     uint32_t n_ignored = 0u;
     for (unsigned i = 0u; i < LM_OBS_FRAMES / 32u; i++) {
         for (uint32_t both = acc->has_obst[i] & acc->has_clear[i]; both != 0u; both &= both - 1u) {
-            unsigned f = i * 32u + lm_lowest_bit(both);
+            unsigned f = i * 32u + fix_bitlen32(both & (0u - both)) - 1u; /* its lowest bit */
             acc->type_w_q16[LM_TYPE_CLEAR] -= acc->clear_w[f];
             n_ignored += acc->clear_n[f];
         }
@@ -377,10 +364,10 @@ typedef struct {
     uint32_t n;
 } lm_sep_ctx_t;
 
-LM_INLINE void lm_leaf_rect(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *b, uint16_t head,
-                          bool inside)
+LM_INLINE void lm_leaf_rect(const lm_t *lm, const lm_walk_t *w, uint16_t head, bool inside)
 {
     lm_rect_ctx_t *c = w->ctx;
+    const lm_boxes_t *b = &w->b;
     for (uint16_t pi = head; pi != LM_NIL; pi = lm->points[pi].next) {
         const lm_point_t *p = &lm->points[pi];
         if (!inside && !lm_boxes_contain(b, &w->g, p->x_mm, p->y_mm)) {
@@ -404,16 +391,18 @@ static __attribute__((noinline)) void lm_leaf_obst_pts(const lm_point_t *pts, ui
                                                        const lm_walk_t *w, bool inside)
 {
     lm_obs_acc_t *acc = w->ctx;
+    const lm_boxes_t b = w->b;
     if (!acc->one_epoch) {
         for (uint16_t pi = head; pi != LM_NIL; pi = pts[pi].next) {
             const lm_point_t *p = &pts[pi];
-            if (inside || lm_rect_contains(&w->g, p->x_mm, p->y_mm)) {
+            if (inside || lm_boxes_contain(&b, &w->g, p->x_mm, p->y_mm)) {
                 lm_obs_acc_point(acc, p);
             }
         }
         return;
     }
-    /* the usual case (default lifetime 0.75 s < 2^20 us): one multiplier */
+    /* The usual case (default lifetime 0.75 s < 2^20 us): one multiplier for every point, and
+     * a loop of its own for each case (one loop testing both costs 4 % at 4k points). */
     const uint32_t m = acc->m_q28[0];
     if (inside) {
         for (uint16_t pi = head; pi != LM_NIL; pi = pts[pi].next) {
@@ -421,35 +410,22 @@ static __attribute__((noinline)) void lm_leaf_obst_pts(const lm_point_t *pts, ui
         }
         return;
     }
-    const int32_t bx = w->g.min_x_mm, by = w->g.min_y_mm, ix = w->g.in_min_x_mm, iy = w->g.in_min_y_mm;
-    const uint32_t bw = w->g.box_w_mm, bh = w->g.box_h_mm, iw = w->g.in_w_mm;
     for (uint16_t pi = head; pi != LM_NIL; pi = pts[pi].next) {
         const lm_point_t *p = &pts[pi];
-        int32_t x = p->x_mm, y = p->y_mm;
-        if (!lm_in_span(x, bx, bw) || !lm_in_span(y, by, bh)) {
-            continue;
-        }
-        if ((lm_in_span(x, ix, iw) && lm_in_span(y, iy, iw)) || lm_rect_exact(&w->g, x, y)) {
+        if (lm_boxes_contain(&b, &w->g, p->x_mm, p->y_mm)) {
             lm_obs_acc_weighed(acc, p, p->dt_code, lm_obs_weight(m, p));
         }
     }
 }
 
-LM_INLINE void lm_leaf_obst(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *b, uint16_t head,
-                          bool inside)
-{
-    (void)b;
-    lm_leaf_obst_pts(lm->points, head, w, inside);
-}
-
-LM_INLINE void lm_leaf_sep(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *b, uint16_t head,
-                          bool inside)
+LM_INLINE void lm_leaf_sep(const lm_t *lm, const lm_walk_t *w, uint16_t head, bool inside)
 {
     lm_sep_ctx_t *c = w->ctx;
+    const lm_boxes_t b = w->b;
     for (uint16_t pi = head; pi != LM_NIL; pi = lm->points[pi].next) {
         const lm_point_t *p = &lm->points[pi];
         if (((LM_OBSTACLE_MASK >> lm_point_type(p)) & 1u) == 0u ||
-            (!inside && !lm_boxes_contain(b, &w->g, p->x_mm, p->y_mm))) {
+            (!inside && !lm_boxes_contain(&b, &w->g, p->x_mm, p->y_mm))) {
             continue;
         }
         if (!w->all_fresh && w->age0_us - lm_point_dt_us(p) > w->horizon_us) {
@@ -467,18 +443,18 @@ LM_INLINE void lm_leaf_sep(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t 
 }
 
 /* kind is a constant in each caller (lm_walk_gen_*), so the switch folds away. */
-LM_INLINE void lm_leaf(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *b, lm_walk_kind_t kind,
+LM_INLINE void lm_leaf(const lm_t *lm, const lm_walk_t *w, lm_walk_kind_t kind,
                        uint16_t head, bool inside)
 {
     switch (kind) {
     case LM_WALK_RECT:
-        lm_leaf_rect(lm, w, b, head, inside);
+        lm_leaf_rect(lm, w, head, inside);
         break;
     case LM_WALK_OBST:
-        lm_leaf_obst(lm, w, b, head, inside);
+        lm_leaf_obst_pts(lm->points, head, w, inside);
         break;
     case LM_WALK_SEP:
-        lm_leaf_sep(lm, w, b, head, inside);
+        lm_leaf_sep(lm, w, head, inside);
         break;
     }
 }
@@ -486,12 +462,12 @@ LM_INLINE void lm_leaf(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *b, 
 /* ---------------------------------------------------------------- walk */
 
 
-static void lm_walk_sub_rect(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
-                             unsigned l2, uint16_t ni, unsigned depth, int32_t x0, int32_t y0);
-static void lm_walk_sub_obst(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
-                             unsigned l2, uint16_t ni, unsigned depth, int32_t x0, int32_t y0);
-static void lm_walk_sub_sep(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
-                            unsigned l2, uint16_t ni, unsigned depth, int32_t x0, int32_t y0);
+static void lm_walk_sub_rect(const lm_t *lm, const lm_walk_t *w, unsigned l2,
+                             uint16_t ni, unsigned depth, int32_t x0, int32_t y0);
+static void lm_walk_sub_obst(const lm_t *lm, const lm_walk_t *w, unsigned l2,
+                             uint16_t ni, unsigned depth, int32_t x0, int32_t y0);
+static void lm_walk_sub_sep(const lm_t *lm, const lm_walk_t *w, unsigned l2,
+                             uint16_t ni, unsigned depth, int32_t x0, int32_t y0);
 
 /*
  * One tree. First, without a stack, down to the smallest node whose cell holds the whole box
@@ -502,7 +478,7 @@ static void lm_walk_gen(const lm_t *lm, const lm_walk_t *w)
 {
     const lm_gen_t *gen = w->gen;
     const unsigned l2 = gen->root_log2;
-    const lm_wbox_t wb = w->wb;
+    const int32_t bx0 = w->g.min_x_mm, bx1 = w->g.max_x_mm, by0 = w->g.min_y_mm, by1 = w->g.max_y_mm;
     int32_t x0 = gen->root_x_mm, y0 = gen->root_y_mm;
     uint16_t ni = gen->root;
     unsigned depth = 0u;
@@ -511,11 +487,11 @@ static void lm_walk_gen(const lm_t *lm, const lm_walk_t *w)
         bool on_x = (depth & 1u) == 0u; /* even depths split x */
         int32_t mid = (on_x ? x0 : y0) + (1 << (l2 - 1u - (depth >> 1)));
         unsigned side;
-        if ((on_x ? wb.bx0 : wb.by0) >= mid) {
+        if ((on_x ? bx0 : by0) >= mid) {
             side = 1u;
             x0 = on_x ? mid : x0;
             y0 = on_x ? y0 : mid;
-        } else if ((on_x ? wb.bx1 : wb.by1) < mid) {
+        } else if ((on_x ? bx1 : by1) < mid) {
             side = 0u;
         } else {
             break; /* the box straddles the split: the walk starts here */
@@ -530,13 +506,13 @@ static void lm_walk_gen(const lm_t *lm, const lm_walk_t *w)
     /* a switch, not a function pointer: the image's stack check follows direct calls only */
     switch (w->kind) {
     case LM_WALK_RECT:
-        lm_walk_sub_rect(lm, w, &w->b, &w->wb, l2, ni, depth, x0, y0);
+        lm_walk_sub_rect(lm, w, l2, ni, depth, x0, y0);
         break;
     case LM_WALK_OBST:
-        lm_walk_sub_obst(lm, w, &w->b, &w->wb, l2, ni, depth, x0, y0);
+        lm_walk_sub_obst(lm, w, l2, ni, depth, x0, y0);
         break;
     case LM_WALK_SEP:
-        lm_walk_sub_sep(lm, w, &w->b, &w->wb, l2, ni, depth, x0, y0);
+        lm_walk_sub_sep(lm, w, l2, ni, depth, x0, y0);
         break;
     }
 }
@@ -545,12 +521,13 @@ static void lm_walk_gen(const lm_t *lm, const lm_walk_t *w)
  * classified before it is pushed: the parent overlaps the box, so a child does too unless its
  * split plane cuts the box off it (one compare), and only the inner-box flag facing the split
  * plane can change. Leaves are handled as they are popped (one inlined copy of the handler). */
-LM_INLINE void lm_walk_sub(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
-                           lm_walk_kind_t kind, unsigned l2, uint16_t ni, unsigned depth, int32_t x0,
+LM_INLINE void lm_walk_sub(const lm_t *lm, const lm_walk_t *w, lm_walk_kind_t kind, unsigned l2, uint16_t ni, unsigned depth, int32_t x0,
                            int32_t y0)
 {
-    const int32_t bx0 = wb->bx0, bx1 = wb->bx1, by0 = wb->by0, by1 = wb->by1;
-    const int32_t ix0 = wb->ix0, ix1 = wb->ix1, iy0 = wb->iy0, iy1 = wb->iy1;
+    const lm_rect_geom_t *g = &w->g; /* the bounds in locals: stores through the handlers'
+                                      * context pointers would otherwise force reloads */
+    const int32_t bx0 = g->min_x_mm, bx1 = g->max_x_mm, by0 = g->min_y_mm, by1 = g->max_y_mm;
+    const int32_t ix0 = g->in_min_x_mm, ix1 = g->in_max_x_mm, iy0 = g->in_min_y_mm, iy1 = g->in_max_y_mm;
     lm_frame_t st[LM_STACK];
     unsigned sp = 0u;
     for (;;) {
@@ -558,7 +535,7 @@ LM_INLINE void lm_walk_sub(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t 
         if (n->count != LM_NIL) {
             int32_t sx = 1 << (l2 - ((depth + 1u) >> 1)), sy = 1 << (l2 - (depth >> 1));
             bool inside = x0 >= ix0 && x0 + (sx - 1) <= ix1 && y0 >= iy0 && y0 + (sy - 1) <= iy1;
-            lm_leaf(lm, w, bb, kind, n->head, inside);
+            lm_leaf(lm, w, kind, n->head, inside);
         } else {
             /* The node overlaps the box, so a child misses it only across the split plane. The
              * low child is walked next without a push, the high one pushed if it overlaps too. */
@@ -594,22 +571,22 @@ LM_INLINE void lm_walk_sub(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t 
     }
 }
 
-static void lm_walk_sub_rect(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
-                             unsigned l2, uint16_t ni, unsigned depth, int32_t x0, int32_t y0)
+static void lm_walk_sub_rect(const lm_t *lm, const lm_walk_t *w, unsigned l2,
+                             uint16_t ni, unsigned depth, int32_t x0, int32_t y0)
 {
-    lm_walk_sub(lm, w, bb, wb, LM_WALK_RECT, l2, ni, depth, x0, y0);
+    lm_walk_sub(lm, w, LM_WALK_RECT, l2, ni, depth, x0, y0);
 }
 
-static void lm_walk_sub_obst(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
-                             unsigned l2, uint16_t ni, unsigned depth, int32_t x0, int32_t y0)
+static void lm_walk_sub_obst(const lm_t *lm, const lm_walk_t *w, unsigned l2,
+                             uint16_t ni, unsigned depth, int32_t x0, int32_t y0)
 {
-    lm_walk_sub(lm, w, bb, wb, LM_WALK_OBST, l2, ni, depth, x0, y0);
+    lm_walk_sub(lm, w, LM_WALK_OBST, l2, ni, depth, x0, y0);
 }
 
-static void lm_walk_sub_sep(const lm_t *lm, const lm_walk_t *w, const lm_boxes_t *bb, const lm_wbox_t *wb,
-                            unsigned l2, uint16_t ni, unsigned depth, int32_t x0, int32_t y0)
+static void lm_walk_sub_sep(const lm_t *lm, const lm_walk_t *w, unsigned l2,
+                             uint16_t ni, unsigned depth, int32_t x0, int32_t y0)
 {
-    lm_walk_sub(lm, w, bb, wb, LM_WALK_SEP, l2, ni, depth, x0, y0);
+    lm_walk_sub(lm, w, LM_WALK_SEP, l2, ni, depth, x0, y0);
 }
 
 /* Walk the live trees; skip those whose every point is older than the horizon (when asked)
@@ -620,8 +597,6 @@ static void lm_walk(const lm_t *lm, lm_walk_t *w, bool use_horizon)
     w->horizon_us = use_horizon ? (uint32_t)lm->params.horizon_us : UINT32_MAX;
     const lm_rect_geom_t *g = &w->g;
     lm_boxes_load(&w->b, g);
-    w->wb = (lm_wbox_t){ g->min_x_mm, g->max_x_mm, g->min_y_mm, g->max_y_mm,
-                         g->in_min_x_mm, g->in_max_x_mm, g->in_min_y_mm, g->in_max_y_mm };
     for (uint32_t k = 0u; k < lm->g.count; k++) {
         const lm_gen_t *gen = &lm->g.gen[(lm->g.newest + LM_GENERATIONS - k) % LM_GENERATIONS];
         if (gen->root == LM_NIL) {
