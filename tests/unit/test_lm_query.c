@@ -233,6 +233,21 @@ static void test_motion_changes_ego(void **state)
     assert_int_equal(lm.points[1].y_mm, 300);
 }
 
+/* The reference keeps exactly what the model stores: generations start at t0 + m L (no gap
+ * in the inserts), the newest is m_now, and 4 are kept; the model must hold that many. */
+static void keep_stored(int64_t t0)
+{
+    int64_t L = lm.params.gen_lifetime_us, m_now = (lm.g.now_us - t0) / L;
+    size_t k = 0;
+    for (size_t i = 0; i < npts; i++) {
+        if ((pts[i].t_us - t0) / L >= m_now - 3) {
+            pts[k++] = pts[i];
+        }
+    }
+    npts = k;
+    assert_int_equal(lm_point_count(&lm), npts);
+}
+
 /* Points over 3.6 s, 30 frames a second, mixed types; the reference sees exactly the stored
  * ones (generation arithmetic: start t0 + m L, 4 kept). */
 static void fill_timed(fix_rng_t *rng, int64_t t0, int n_frames, int per_frame, int spread_mm)
@@ -247,16 +262,7 @@ static void fill_timed(fix_rng_t *rng, int64_t t0, int n_frames, int per_frame, 
             add_point(ox + rnd(rng, -300, 300), oy + rnd(rng, -300, 300), ty, t, (uint32_t)(1000 + f));
         }
     }
-    int64_t now = lm.g.now_us, L = lm.params.gen_lifetime_us;
-    int64_t m_now = (now - t0) / L;
-    size_t k = 0;
-    for (size_t i = 0; i < npts; i++) {
-        if ((pts[i].t_us - t0) / L >= m_now - 3) {
-            pts[k++] = pts[i];
-        }
-    }
-    npts = k;
-    assert_int_equal(lm_point_count(&lm), npts);
+    keep_stored(t0);
 }
 
 static void test_obstacle_vs_double(void **state)
@@ -318,15 +324,7 @@ static void test_obstacle_long_generations(void **state)
                 add_point(rnd(&rng, -600, 600), rnd(&rng, -600, 600), ty, t, (uint32_t)(7 + f));
             }
         }
-        int64_t now = lm.g.now_us, L = p.gen_lifetime_us, m_now = (now - t0) / L;
-        size_t k = 0;
-        for (size_t i = 0; i < npts; i++) {
-            if ((pts[i].t_us - t0) / L >= m_now - 3) {
-                pts[k++] = pts[i];
-            }
-        }
-        npts = k;
-        assert_int_equal(lm_point_count(&lm), npts);
+        keep_stored(t0);
         for (int q = 0; q < 40; q++) {
             lm_rect_t r = { rnd(&rng, -400, 400), rnd(&rng, -400, 400), rnd(&rng, 50, 1200),
                             rnd(&rng, 50, 1200), rnd(&rng, -32768, 32767) };
