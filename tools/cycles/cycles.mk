@@ -103,5 +103,4 @@ cycles-profile: cycles-build
 	@test -n "$(CASE)" || { echo "usage: make cycles-profile CASE=<case> [BENCH=<bench>] [ANNOTATE=<function>]"; exit 2; }
 	$(CYCLES_PYTHON) tools/cycles/profile.py --plugin $(CYCLES_PLUGIN) --qemu $(CYCLES_QEMU) \
 	    $(if $(ANNOTATE),--annotate $(ANNOTATE)) $(if $(CALLERS),--callers $(CALLERS)) \
-	    $(if $(BENCH),$(CYCLES_BDIR)/bench_$(BENCH),$(firstword $(CYCLES_BENCH_BINS))) $(CASE) \
-	    $(if $(BENCH),,$(wordlist 2,999,$(CYCLES_BENCH_BINS)))
+	    $(CASE) $(if $(BENCH),$(CYCLES_BDIR)/bench_$(BENCH),$(CYCLES_BENCH_BINS))

@@ -60,10 +60,11 @@ class Runner:
         self.plugin = plugin
         self.tmpdir = tmpdir
 
-    def counted(self, binary, args, cache=True):
+    def counted(self, binary, args, cache=True, extra=""):
+        """The counters of one run; `extra` is more plugin options (profile.py: profile=FILE)."""
         fd, out = tempfile.mkstemp(prefix="c", suffix=".txt", dir=self.tmpdir)
         os.close(fd)
-        plug = f"{self.plugin},out={out}" + ("" if cache else ",cache=off")
+        plug = f"{self.plugin},out={out}" + ("" if cache else ",cache=off") + (f",{extra}" if extra else "")
         cmd = ["env", "-i", self.qemu, "-seed", "1", "-plugin", plug, binary] + list(args)
         r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         if r.returncode != 0:

@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """profile.py - where a bench case's MIPS instructions go, per function (and per instruction).
 
-    profile.py --plugin build/cycles/cycle_plugin.so BENCH CASE [BENCH ...] [--iters N] [--annotate FUNC]
+    profile.py --plugin build/cycles/cycle_plugin.so [--iters N] [--annotate FUNC] [--callers FUNC]
+               CASE BENCH...
 
 Runs the case twice under qemu with the plugin's profile=FILE, as cycles.py does: X(1) and
 X(1+N), and prints (X(1+N) - X(1)) / N per function, i.e. the steady-state instructions of one
-iteration, largest first. --annotate FUNC also prints FUNC's disassembly with each
-instruction's count per iteration. Counts are exact and deterministic (env -i, -seed 1).
+iteration, largest first, for the BENCH program that lists CASE. --annotate FUNC also prints
+FUNC's disassembly with each instruction's count per iteration; --callers FUNC the calls of FUNC
+by caller. Counts are exact and deterministic (cycles.py's runner: env -i, -seed 1).
 """
 import argparse
 import bisect
@@ -16,16 +18,17 @@ import subprocess
 import sys
 import tempfile
 
-ITER_WIDTH = 10  # as cycles.py: iters zero-padded, so runs differ only in the count
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import cycles  # noqa: E402  (the same runner, case list and iteration argument as the table)
 
 
-def run(qemu, plugin, binary, case, iters, tmp):
-    path = os.path.join(tmp, f"prof{iters}.txt")
-    cmd = ["env", "-i", qemu, "-seed", "1", "-plugin", f"{plugin},cache=off,profile={path}", binary,
-           "run", case, str(iters).zfill(ITER_WIDTH)]
-    r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if r.returncode != 0:
-        sys.exit(f"{' '.join(cmd)}: exit {r.returncode}\n{r.stderr}")
+def run(runner, binary, case, iters):
+    """Per-instruction counts of one run: address -> executions."""
+    path = os.path.join(runner.tmpdir, f"prof{iters}.txt")
+    try:
+        runner.counted(binary, ["run", case, cycles.it(iters)], cache=False, extra=f"profile={path}")
+    except cycles.RunError as e:
+        sys.exit(str(e))
     counts = {}
     with open(path) as f:
         for line in f:
@@ -34,12 +37,10 @@ def run(qemu, plugin, binary, case, iters, tmp):
     return counts
 
 
-def find_binary(qemu, binaries, case):
-    """The bench program whose `list` has CASE (bench_main.c: one line per case, name first)."""
+def find_binary(runner, binaries, case):
+    """The bench program whose case list has CASE."""
     for b in binaries:
-        r = subprocess.run(["env", "-i", qemu, b, "list"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-                           text=True)
-        if any(line.split()[:1] == [case] for line in r.stdout.splitlines()):
+        if any(c["case"] == case for c in cycles.list_cases(runner, b)):
             return b
     sys.exit(f"profile.py: no bench program lists a case {case!r} ({' '.join(binaries)})")
 
@@ -65,13 +66,14 @@ def main():
     ap.add_argument("--iters", type=int, default=200)
     ap.add_argument("--annotate", default="")
     ap.add_argument("--callers", default="", help="who calls this function, and how often")
-    ap.add_argument("binary", help="a bench program, or several: the one that lists CASE is used")
     ap.add_argument("case")
-    a, rest = ap.parse_known_args()
-    a.binary = find_binary(a.qemu, [a.binary] + [r for r in rest if not r.startswith("-")], a.case)
+    ap.add_argument("binaries", nargs="+", help="bench programs: the one that lists CASE is used")
+    a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
-        c1 = run(a.qemu, a.plugin, a.binary, a.case, 1, tmp)
-        cn = run(a.qemu, a.plugin, a.binary, a.case, 1 + a.iters, tmp)
+        runner = cycles.Runner(a.qemu, a.plugin, tmp)
+        a.binary = find_binary(runner, a.binaries, a.case)
+        c1 = run(runner, a.binary, a.case, 1)
+        cn = run(runner, a.binary, a.case, 1 + a.iters)
     per_insn = {addr: (cn.get(addr, 0) - c1.get(addr, 0)) / a.iters for addr in set(cn) | set(c1)}
     addrs, names = symbols(a.nm, a.binary)
     per_func = collections.Counter()
