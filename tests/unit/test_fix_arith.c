@@ -109,25 +109,27 @@ static void test_sat_minmax(void **state)
     }
 }
 
+static unsigned bits_by_shifting(uint32_t v)
+{
+    unsigned n = 0;
+    for (; v != 0u; v >>= 1) {
+        n++;
+    }
+    return n;
+}
+
 static void test_bitlen(void **state)
 {
     (void)state;
     assert_int_equal(fix_bitlen32(0), 0);
     assert_int_equal(fix_bitlen64(0), 0);
-    /* every 32-bit value whose length changes within its low 20 bits, then a stride over all */
+    /* every 32-bit value whose length changes within its low 20 bits, then a stride over all,
+     * against counting the bits one shift at a time */
     for (uint32_t v = 1; v < (1u << 20); v++) {
-        unsigned want = 0;
-        for (uint32_t t = v; t != 0u; t >>= 1) {
-            want++;
-        }
-        assert_int_equal(fix_bitlen32(v), want);
+        assert_int_equal(fix_bitlen32(v), bits_by_shifting(v));
     }
     for (uint64_t v = 1; v <= 0xFFFFFFFFu; v += 65521u) {
-        unsigned want = 0;
-        for (uint64_t t = v; t != 0u; t >>= 1) {
-            want++;
-        }
-        assert_int_equal(fix_bitlen32((uint32_t)v), want);
+        assert_int_equal(fix_bitlen32((uint32_t)v), bits_by_shifting((uint32_t)v));
     }
     for (unsigned k = 0; k < 64; k++) {
         uint64_t p = (uint64_t)1 << k;

@@ -41,6 +41,18 @@ static bool is_round_sqrt(uint64_t v, uint64_t r)
     return v > r2 - r && v <= r2 + r;
 }
 
+/* fix_isqrt32 for every v from `first` up to (excluding) `end`, modulo 2^32. */
+static void check_isqrt32_from(uint32_t first, uint32_t end)
+{
+    uint32_t v = first;
+    do {
+        if (!is_floor_sqrt(v, fix_isqrt32(v))) {
+            fail_msg("fix_isqrt32(%u) = %u", v, fix_isqrt32(v));
+        }
+        v++;
+    } while (v != end);
+}
+
 static void test_isqrt32(void **state)
 {
     (void)state;
@@ -65,16 +77,8 @@ static void test_isqrt32(void **state)
     }
     /* every v below 2^20 (each of the first octaves, where the normalising shift is largest),
      * and every v of the last interpolation interval, where r * r meets 2^32 */
-    for (uint32_t v = 0; v < (1u << 20); v++) {
-        if (!is_floor_sqrt(v, fix_isqrt32(v))) {
-            fail_msg("fix_isqrt32(%u) = %u", v, fix_isqrt32(v));
-        }
-    }
-    for (uint32_t v = 0xFF000000u; v != 0u; v++) {
-        if (!is_floor_sqrt(v, fix_isqrt32(v))) {
-            fail_msg("fix_isqrt32(%u) = %u", v, fix_isqrt32(v));
-        }
-    }
+    check_isqrt32_from(0u, 1u << 20);
+    check_isqrt32_from(0xFF000000u, 0u); /* to the end: 0 is where v wraps */
 }
 
 static void test_isqrt64(void **state)
