@@ -4,7 +4,8 @@
 #   2. the same unit tests built with ASan + UBSan
 #   3. the same unit tests cross-built for mipsel, run under qemu-mipsel
 #   4. the ERS-7 image with its link-time checks (make cross), and proof that the checks refuse
-#      a float, a malloc, a printf and a libc call (tests/check/selftest.sh)
+#      a float, a malloc, a printf and a libc call (tests/check/selftest.sh); the CI entry point
+#      .ci/run is tracked, not ignored and runs make test (tests/check/ci_check.sh, ci_selftest.sh)
 #   5. the cycle counter's self-test against hand-counted assembly (make test-cycles)
 #   6. the simulator's scenario tests (make test-sim), when the simulator is built
 # A test program counts its cmocka cases; a program that crashes or that valgrind flags counts
@@ -85,6 +86,15 @@ if tests/check/selftest.sh >"$logs/check-selftest.log" 2>&1; then
 else
   note_fail "image check self-test, see $logs/check-selftest.log"; grep FAIL "$logs/check-selftest.log" | sed 's/^/    /'
 fi
+
+echo "== 4b. the CI entry point (.ci/run tracked, not ignored, runs make test) and its self-test"
+for chk in ci_check ci_selftest; do
+  if tests/check/$chk.sh >"$logs/$chk.log" 2>&1; then
+    passed=$((passed + 1)); grep -E '^(ok|PASS)' "$logs/$chk.log" | tail -n 1 | sed 's/^/   /'
+  else
+    note_fail "tests/check/$chk.sh, see $logs/$chk.log"; grep FAIL "$logs/$chk.log" | sed 's/^/    /'
+  fi
+done
 
 if make -q test-cycles >/dev/null 2>&1 || [ $? -eq 1 ]; then
   echo "== 5. cycle counter self-test"
