@@ -87,7 +87,7 @@ void telem_robot(telem_t *t, int64_t t_us, const struct sim_robot *r, const phys
 {
     cmpack_robot_pose_t m = {
         .t_us = t_us, .team = (int8_t)r->team, .number = (int8_t)r->number,
-        .true_x_mm = truth->x_mm, .true_y_mm = truth->y_mm, .true_heading_rad = truth->heading_rad,
+        .true_x_mm = truth->x_mm, .true_y_mm = truth->y_mm, .true_heading_rad = sim_wrap_pi(truth->heading_rad),
         /* The firmware's localisation (robot.h: robot_t.pose, field frame). */
         .belief_x_mm = r->fw.pose.pose.x_mm, .belief_y_mm = r->fw.pose.pose.y_mm,
         .belief_heading_rad = sim_bam_to_rad(r->fw.pose.pose.heading_bam), .belief_source = 2,

@@ -1,7 +1,7 @@
 #!/bin/sh
 # One place that installs what the build needs on Debian 12, only when something is missing.
 # Called by the Makefile before any build; a second run with everything present costs one dpkg query.
-#   tools/bootstrap/bootstrap.sh host|cross|sim|all
+#   tools/bootstrap/bootstrap.sh host|cross|sim|fuzz|analysis|all
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 top=$(cd "$here/../.." && pwd)
@@ -10,6 +10,8 @@ pkgs_host="gcc g++ make pkg-config valgrind libcmocka-dev"
 pkgs_cross="gcc-mipsel-linux-gnu binutils-mipsel-linux-gnu libc6-dev-mipsel-cross qemu-user"
 pkgs_sim="libbox2d-dev liblcm-dev liblcm-bin libglib2.0-dev libcairo2-dev libyaml-dev libsdl2-dev iproute2 util-linux python3"
 pkgs_fuzz="clang libclang-rt-14-dev"
+# Experiments over many runs (GNU parallel) and their statistics and plots (scipy, matplotlib).
+pkgs_analysis="parallel python3-numpy python3-scipy python3-matplotlib"
 
 want=""
 for what in "$@"; do
@@ -18,6 +20,7 @@ for what in "$@"; do
     cross) want="$want $pkgs_cross" ;;
     sim)   want="$want $pkgs_sim" ;;
     fuzz)  want="$want $pkgs_fuzz" ;;
+    analysis) want="$want $pkgs_analysis" ;;
     all)   want="$want $pkgs_host $pkgs_cross $pkgs_sim" ;;
     *) echo "bootstrap: unknown part '$what'" >&2; exit 2 ;;
   esac
