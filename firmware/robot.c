@@ -28,6 +28,11 @@
 #define ROBOT_WM_BALL_MAX_VAR_MM2 (700 * 700)
 /* ... and the localisation goal bearing when its confidence is at least this. */
 #define ROBOT_LOC_MIN_CONF_Q16 (FIX_ONE / 4)
+/* Active localisation: a landmark is wanted after this many frames without one (0.67 s), more
+ * often below this confidence; targets within this pan (80 deg, inside the neck's 88). */
+#define ROBOT_LOOK_AFTER_FRAMES 20
+#define ROBOT_LOOK_UNSURE_CONF_Q16 (FIX_ONE / 2)
+#define ROBOT_LOOK_PAN_MAX_BAM 14564
 /* Opponent sightings closer together than this are one robot. */
 #define ROBOT_OPP_MERGE_MM 300
 
@@ -297,6 +302,32 @@ static bool robot_loc_goal(const robot_t *robot, int32_t *bearing_bam)
     return true;
 }
 
+/* Active localisation's inputs (behavior/look.h): a landmark is wanted after
+ * ROBOT_LOOK_AFTER_FRAMES frames without one, urgently when the estimate is unsure; the target
+ * is the landmark, by the believed pose within the neck's pan range, nearest the ball's bearing
+ * (the shortest trip for the head and back). */
+static void robot_look(const robot_t *robot, bhv_in_t *in)
+{
+    in->look_wanted = robot->loc.frames_since_obs >= ROBOT_LOOK_AFTER_FRAMES;
+    in->look_unsure = robot->pose.confidence_q16 < ROBOT_LOOK_UNSURE_CONF_Q16;
+    in->look_target_valid = false;
+    const int32_t from = in->ball_seen ? in->ball_bearing_bam
+                                       : (in->wm_ball_valid ? fix_atan2(in->wm_ball_y_mm, in->wm_ball_x_mm) : 0);
+    int32_t best = INT32_MAX;
+    const loc_params_t *lp = &robot->loc.params;
+    for (uint8_t k = 0; k < lp->landmark_count; k++) {
+        const bam_t b = fix_bam_wrap(fix_atan2(lp->landmarks[k].y_mm - robot->pose.pose.y_mm,
+                                               lp->landmarks[k].x_mm - robot->pose.pose.x_mm) -
+                                     robot->pose.pose.heading_bam);
+        const int32_t trip = fix_abs_sat(fix_bam_wrap(b - from));
+        if (fix_abs_sat(b) <= ROBOT_LOOK_PAN_MAX_BAM && trip < best) {
+            best = trip;
+            in->look_target_valid = true;
+            in->look_target_bearing_bam = b;
+        }
+    }
+}
+
 /* Local model queries for the behaviour: the rectangle in front; when it holds an obstacle,
  * which side (left or right rectangle) has the lower obstacle probability. */
 static void robot_obstacles(robot_t *robot, bhv_in_t *in)
@@ -368,6 +399,7 @@ void robot_on_camera(robot_t *robot, const hal_camera_frame_t *frame, hal_comman
     in->odo_y_mm = robot->walk_out.odom.y_mm;
     in->odo_heading_bam = robot->walk_out.odom.heading_bam;
     in->t_us = frame->t_us;
+    in->kicking = robot->kick_active;
     wm_ball_t wb;
     wm_ball(&robot->wm, &wb);
     in->wm_ball_valid = wb.source != WM_BALL_NONE &&
@@ -376,6 +408,7 @@ void robot_on_camera(robot_t *robot, const hal_camera_frame_t *frame, hal_comman
     in->wm_ball_y_mm = wb.ego_y_mm;
     in->loc_goal_valid = robot_loc_goal(robot, &in->loc_goal_bearing_bam);
     robot_obstacles(robot, in);
+    robot_look(robot, in);
     in->state_valid = robot->state_out.valid;
     in->game_state = robot->state_out.game;
     in->game_conf_q16 = robot->state_out.game_conf_q16;
@@ -428,10 +461,16 @@ void robot_on_sensors(robot_t *robot, const hal_sensor_frame_t *frame, hal_comma
     robot->counters.sensor_frames++;
     robot->last_sensor_us = frame->t_us;
 
-    walk_in_t wi = {robot->walk_cmd, (int32_t)dt};
-    if (walk_update(&robot->walk, &wi, &robot->walk_out) == WALK_OK) {
-        out->legs_valid = true;
-        memcpy(out->leg_joint_bam, robot->walk_out.leg_joint_bam, sizeof(out->leg_joint_bam));
+    robot->kick_active = frame->kick_active;
+    if (frame->kick_active) {
+        /* The kick owns the legs: no walk tick, no odometry (the body stands while it kicks). */
+        walk_halt(&robot->walk);
+    } else {
+        walk_in_t wi = {robot->walk_cmd, (int32_t)dt};
+        if (walk_update(&robot->walk, &wi, &robot->walk_out) == WALK_OK) {
+            out->legs_valid = true;
+            memcpy(out->leg_joint_bam, robot->walk_out.leg_joint_bam, sizeof(out->leg_joint_bam));
+        }
     }
     (void)st_update(&robot->state, frame, &robot->state_out);
 }

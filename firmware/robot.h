@@ -125,6 +125,7 @@ typedef struct {
     bhv_in_t bhv_in;              /* what the behaviour saw this frame (telemetry, tests) */
     bhv_out_t bhv_out;
     hal_walk_cmd_t walk_cmd;      /* what the behaviour asked for; the walk engine executes it */
+    bool kick_active;             /* the last sensor frame said a kick is running */
 } robot_t;
 
 robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *params);

@@ -83,6 +83,9 @@ typedef struct {
     int32_t accel_mm_s2[3];
     int32_t leg_joint_bam[HAL_LEG_JOINT_COUNT];
     hal_head_t head;
+    /* The motion system is executing a kick (the legs are not walking): the walk engine and its
+     * odometry stand still until it ends, and the behaviour knows it is kicking. */
+    bool kick_active;
 } hal_sensor_frame_t;
 
 /* Walk velocity in the egocentric frame. */

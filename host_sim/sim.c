@@ -495,6 +495,7 @@ static void sensors(sim_t *s)
         }
         r->last_v[0] = pp.vx_mm_s;
         r->last_v[1] = pp.vy_mm_s;
+        f.kick_active = s->t_us < r->kick_until_us;
         f.head.tilt_bam = sim_deg_to_bam(r->head[0] / DEG);
         f.head.pan_bam = sim_deg_to_bam(r->head[1] / DEG);
         f.head.nod_bam = sim_deg_to_bam(r->head[2] / DEG);

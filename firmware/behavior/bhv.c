@@ -25,6 +25,8 @@ void bhv_default_params(bhv_params_t *p, bhv_role_t role)
     p->backoff_turn_bam_s = DEG(90);
     p->cooldown_us = 1500000;
     p->backoff_min_conf_q16 = FIX_ONE * 6 / 10;
+    p->look_min_ball_mm = 700;
+    look_default_params(&p->look);
 }
 
 bhv_status_t bhv_init(bhv_t *b, const bhv_params_t *p)
@@ -45,7 +47,7 @@ bhv_status_t bhv_init(bhv_t *b, const bhv_params_t *p)
     b->close_ball_bearing_bam = 0;
     b->close_goal_bearing_bam = 0;
     b->close_goal_known = false;
-    return BHV_OK;
+    return look_init(&b->look, &p->look) == LOOK_OK ? BHV_OK : BHV_ERR_ARG;
 }
 
 /* Wraps a binary angle into [-32768, 32767]. */
@@ -112,11 +114,8 @@ static void goto_point(const bhv_params_t *p, int32_t x_mm, int32_t y_mm, bhv_ou
     }
 }
 
-bhv_status_t bhv_update(bhv_t *b, const bhv_in_t *in, bhv_out_t *out)
+static bhv_status_t bhv_decide(bhv_t *b, const bhv_in_t *in, bhv_out_t *out)
 {
-    if (b == 0 || in == 0 || out == 0 || in->ball_distance_mm < 0) {
-        return BHV_ERR_ARG;
-    }
     const bhv_params_t *p = &b->params;
     const int64_t dt_us = b->last_t_us > 0 && in->t_us > b->last_t_us ? in->t_us - b->last_t_us : 0;
     b->last_t_us = in->t_us;
@@ -124,6 +123,20 @@ bhv_status_t bhv_update(bhv_t *b, const bhv_in_t *in, bhv_out_t *out)
     out->walk.vx_mm_s = 0;
     out->walk.vy_mm_s = 0;
     out->walk.turn_bam_s = 0;
+
+    if (in->kicking) {
+        /* The kick owns the legs: stand, follow the ball with the head, ask for nothing else. */
+        if (in->ball_seen) {
+            look_at(in->ball_bearing_bam, in->ball_distance_mm, &out->head);
+        } else {
+            out->head.pan_bam = 0;
+            out->head.tilt_bam = -DEG(20);
+            out->head.nod_bam = 0;
+        }
+        b->close_ball_us = 0;
+        out->mode = BHV_KICK;
+        return BHV_OK;
+    }
 
     /* Hooked or pushing a wall (report 4): back off and turn away for about a second. The
      * accelerometer's verdict alone is not trusted: in the simulator the tree (trained on
@@ -240,6 +253,39 @@ bhv_status_t bhv_update(bhv_t *b, const bhv_in_t *in, bhv_out_t *out)
         out->walk.vx_mm_s = fix_min(out->walk.vx_mm_s, p->max_fwd_mm_s / 4);
         out->walk.vy_mm_s = (in->free_side < 0 ? -1 : 1) * p->sidestep_mm_s;
         out->mode = BHV_AVOID;
+    }
+    return BHV_OK;
+}
+
+/* The ball's distance as the behaviour knows it: seen, else the world model's; -1 if neither. */
+static int32_t ball_dist(const bhv_in_t *in)
+{
+    if (in->ball_seen) {
+        return in->ball_distance_mm;
+    }
+    return in->wm_ball_valid ? fix_hypot(in->wm_ball_x_mm, in->wm_ball_y_mm) : -1;
+}
+
+bhv_status_t bhv_update(bhv_t *b, const bhv_in_t *in, bhv_out_t *out)
+{
+    if (b == 0 || in == 0 || out == 0 || in->ball_distance_mm < 0) {
+        return BHV_ERR_ARG;
+    }
+    (void)bhv_decide(b, in, out);
+    /* Head: a field player on its way to a far ball glances at a landmark when localisation
+     * asks (look.h); the walk goes on towards the ball as decided. */
+    const bool on_the_way = out->mode == BHV_CHASE || out->mode == BHV_GOTO_WM || out->mode == BHV_AVOID;
+    const int32_t d = ball_dist(in);
+    const look_in_t li = {.t_us = in->t_us,
+                          .wanted = in->look_wanted,
+                          .unsure = in->look_unsure,
+                          .allowed = b->params.role == BHV_ROLE_FIELD && on_the_way && d >= b->params.look_min_ball_mm,
+                          .target_valid = in->look_target_valid,
+                          .target_bearing_bam = in->look_target_bearing_bam};
+    look_out_t lo;
+    (void)look_update(&b->look, &li, &lo);
+    if (lo.glancing) {
+        out->head = lo.head;
     }
     return BHV_OK;
 }

@@ -28,6 +28,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "behavior/look.h"
 #include "fix/fix.h"
 #include "hal.h"
 
@@ -60,6 +61,8 @@ typedef struct {
     int32_t backoff_turn_bam_s;  /* turn rate then */
     int32_t cooldown_us;         /* state ignored this long after a back-off */
     q16_t backoff_min_conf_q16;  /* voted confidence needed to back off */
+    int32_t look_min_ball_mm;    /* a field player glances at landmarks only with the ball this far */
+    look_params_t look;
 } bhv_params_t;
 
 typedef struct {
@@ -86,6 +89,13 @@ typedef struct {
     bool state_valid;
     uint8_t game_state;
     q16_t game_conf_q16;
+    /* Motion: a kick is being executed (hal_sensor_frame_t.kick_active). */
+    bool kicking;
+    /* Localisation's wish for a landmark (look.h) and the landmark to glance at. */
+    bool look_wanted;
+    bool look_unsure;
+    bool look_target_valid;
+    int32_t look_target_bearing_bam;
 } bhv_in_t;
 
 typedef struct {
@@ -108,6 +118,7 @@ typedef struct {
     int32_t close_ball_bearing_bam;
     int32_t close_goal_bearing_bam;
     bool close_goal_known;
+    look_t look;                 /* the active-localisation glance skill */
 } bhv_t;
 
 void bhv_default_params(bhv_params_t *p, bhv_role_t role);

@@ -10,6 +10,9 @@
 #define LOC_Z_SHIFT 8
 #define LOC_Z_MAX (16 << LOC_Z_SHIFT)
 #define LOC_EXP_MAX ((q16_t)(64 * FIX_ONE))
+#ifndef LOC_OUTLIER_EXP_Q16
+#define LOC_OUTLIER_EXP_Q16 (8 * FIX_ONE)
+#endif
 /* Candidates drawn per reset particle; the best under all observations is kept. */
 #define LOC_RESET_CANDIDATES 4
 /* Bearing-only observations: the distance is drawn uniformly in this range. */
@@ -40,6 +43,7 @@ void loc_default_params(loc_params_t *params)
     params->rot_per_mm_q16 = FIX_ONE / 2;
     params->reset_threshold_q16 = FIX_ONE / 10;
     params->max_reset_q16 = FIX_ONE / 2;
+    params->outlier_exp_q16 = LOC_OUTLIER_EXP_Q16;
     params->seed = 1;
 }
 
@@ -48,7 +52,7 @@ loc_status_t loc_init(loc_t *loc, const loc_params_t *params)
     if (loc == NULL || params == NULL || params->particle_count == 0 ||
         params->particle_count > LOC_MAX_PARTICLES || params->landmark_count == 0 ||
         params->landmark_count > LOC_MAX_LANDMARKS || params->field_half_length_mm <= 0 ||
-        params->field_half_width_mm <= 0 || params->reset_threshold_q16 <= 0 ||
+        params->field_half_width_mm <= 0 || params->reset_threshold_q16 <= 0 || params->outlier_exp_q16 <= 0 ||
         params->max_reset_q16 < 0 || params->max_reset_q16 > FIX_ONE) {
         return LOC_ERR_ARG;
     }
@@ -185,11 +189,16 @@ static q16_t loc_exponent_prepared(const loc_params_t *params, const loc_pose_t 
         int32_t dy = fix_sub_sat(lm->y_mm, pose->y_mm);
         bam_t predicted = fix_atan2(dy, dx) - pose->heading_bam;
         bam_t db = fix_bam_wrap(obs[k].bearing_bam - predicted);
-        e = fix_add_sat(e, loc_half_z2(db, prep[k].lim_bearing, &prep[k].div_bearing));
+        int32_t ek = loc_half_z2(db, prep[k].lim_bearing, &prep[k].div_bearing);
         if (obs[k].has_distance) {
             int32_t dd = fix_sub_sat(obs[k].distance_mm, fix_hypot(dx, dy));
-            e = fix_add_sat(e, loc_half_z2(dd, prep[k].lim_distance, &prep[k].div_distance));
+            ek = fix_add_sat(ek, loc_half_z2(dd, prep[k].lim_distance, &prep[k].div_distance));
         }
+        /* Outliers: a percept that no pose near this one explains (a goal whose foot a robot
+         * hides, a beacon half occluded) is likelier a bad percept than a bad pose. The
+         * likelihood is a Gaussian with a floor (a mixture with a uniform outlier density):
+         * one observation costs at most outlier_exp_q16. */
+        e = fix_add_sat(e, ek < params->outlier_exp_q16 ? ek : params->outlier_exp_q16);
     }
     return e > LOC_EXP_MAX ? LOC_EXP_MAX : e;
 }

@@ -89,6 +89,9 @@ typedef struct {
      * and the largest share of particles replaced in one frame. */
     q16_t reset_threshold_q16;
     q16_t max_reset_q16;
+    /* The most one observation's exponent may cost a particle (see loc_exponent in loc.c):
+     * the Gaussian's floor, so an outlier percept cannot empty the cloud. */
+    q16_t outlier_exp_q16;
     uint64_t seed;
 } loc_params_t;
 

@@ -87,6 +87,11 @@ walk_status_t walk_init(walk_t *w, const walk_params_t *params)
     return WALK_OK;
 }
 
+void walk_halt(walk_t *w)
+{
+    w->vel = (hal_walk_cmd_t){0, 0, 0};
+}
+
 void walk_reset_odom(walk_t *w)
 {
     w->odom_x_nm = 0;

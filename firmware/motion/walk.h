@@ -117,6 +117,10 @@ walk_status_t walk_init(walk_t *w, const walk_params_t *params);
  * odometry. On WALK_ERR_ARG nothing changes and `out` is untouched. */
 walk_status_t walk_update(walk_t *w, const walk_in_t *in, walk_out_t *out);
 
+/* A kick took the legs over: the executed velocity is zero at once (the body stands while it
+ * kicks), so odometry does not run on after the kick and the walk restarts from standing. */
+void walk_halt(walk_t *w);
+
 /* Resets the odometry to the origin (the local model may re-anchor it). */
 void walk_reset_odom(walk_t *w);
 

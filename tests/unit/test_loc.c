@@ -120,10 +120,39 @@ static void test_sensor_model_hand_cases(void **state)
     pose.heading_bam = 16384;
     o.bearing_bam = -16384;
     assert_int_equal(loc_obs_exponent_q16(&prm, &pose, &o, 1), 0);
-    /* A wildly wrong bearing is clamped at 16 sigma: 16^2/2 = 128. */
+    /* A wildly wrong bearing is clamped at 16 sigma: 16^2/2 = 128, capped at LOC_EXP_MAX (64)
+     * when the outlier floor is above both, at the floor by default (its own test below). */
     o.bearing_bam = 16384;
     o.sigma_bearing_bam = 100;
-    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, &o, 1), 64 * 65536); /* capped at LOC_EXP_MAX */
+    prm.outlier_exp_q16 = 200 * 65536;
+    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, &o, 1), 64 * 65536);
+    loc_default_params(&prm);
+    prm.landmarks[0] = (loc_landmark_t){1000, 0};
+    prm.landmark_count = 4;
+    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, &o, 1), prm.outlier_exp_q16);
+}
+
+/* The outlier floor: an observation no nearby pose explains costs at most outlier_exp_q16, and
+ * observations below it are untouched (hand-computed: 1 sigma of bearing = 1/2, 5 sigma = 12.5). */
+static void test_outlier_costs_at_most_the_floor(void **state)
+{
+    (void)state;
+    loc_params_t prm;
+    params_four_beacons(&prm, 10);
+    prm.landmarks[0] = (loc_landmark_t){1000, 0};
+    prm.outlier_exp_q16 = 8 * 65536;
+    const loc_pose_t pose = {0, 0, 0};
+    loc_obs_t o[2] = {{0, false, 1000, 1000, 1000, 100}, {0, false, 0, 0, 1000, 100}};
+    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, &o[0], 1), 32768);
+    o[0].bearing_bam = 5000; /* 5 sigma: 12.5 > 8 */
+    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, &o[0], 1), 8 * 65536);
+    /* Per observation: the outlier's floor plus the good one's 0 (not a floor on the sum). */
+    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, o, 2), 8 * 65536);
+    o[1].bearing_bam = 2000; /* 2 sigma: 2 */
+    assert_int_equal(loc_obs_exponent_q16(&prm, &pose, o, 2), 10 * 65536);
+    /* A floor of zero or below is refused at init. */
+    prm.outlier_exp_q16 = 0;
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_ERR_ARG);
 }
 
 static void test_resampling_keeps_the_weights_meaning(void **state)
@@ -342,6 +371,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_motion_model_mean_and_spread),
         cmocka_unit_test(test_sensor_model_hand_cases),
+        cmocka_unit_test(test_outlier_costs_at_most_the_floor),
         cmocka_unit_test(test_resampling_keeps_the_weights_meaning),
         cmocka_unit_test(test_reset_triggers_and_does_not),
         cmocka_unit_test(test_bad_input_changes_nothing),

@@ -179,6 +179,48 @@ static void test_walk_engine_answers_every_sensor_frame(void **state)
     assert_true(g_a.walk_out.odom.heading_bam != 0);
 }
 
+/* While the motion system kicks (hal_sensor_frame_t.kick_active) the body stands: the walk
+ * engine gives no leg angles, its odometry stays where it was, and afterwards it restarts from
+ * standing (a walk at full speed before the kick is not resumed at full speed). */
+static void test_kick_stops_the_walk_and_its_odometry(void **state)
+{
+    (void)state;
+    init_pair();
+    const robot_override_t ov = {.walk_valid = true, .walk = {300, 0, 0}};
+    robot_set_override(&g_a, &ov);
+    hal_commands_t out;
+    hal_sensor_frame_t sf;
+    memset(&sf, 0, sizeof sf);
+    sf.accel_mm_s2[2] = 9807;
+    int k = 1;
+    for (; k <= 100; k++) { /* 0.8 s of walking */
+        sf.t_us = (int64_t)k * HAL_SENSOR_PERIOD_US;
+        if (k % 4 == 1) {
+            hal_camera_frame_t f = grey_frame(sf.t_us);
+            robot_on_camera(&g_a, &f, &out);
+        }
+        robot_on_sensors(&g_a, &sf, &out);
+    }
+    assert_int_equal(g_a.walk_out.executed.vx_mm_s, 300);
+    const walk_odom_t before = g_a.walk_out.odom;
+    assert_true(before.x_mm > 150);
+    sf.kick_active = true;
+    for (; k <= 175; k++) { /* a 0.6 s kick */
+        sf.t_us = (int64_t)k * HAL_SENSOR_PERIOD_US;
+        robot_on_sensors(&g_a, &sf, &out);
+        assert_false(out.legs_valid);
+    }
+    assert_int_equal(g_a.walk_out.odom.x_mm, before.x_mm);
+    assert_int_equal(g_a.walk_out.odom.y_mm, before.y_mm);
+    assert_int_equal(g_a.walk.vel.vx_mm_s, 0);
+    sf.kick_active = false;
+    sf.t_us = (int64_t)k * HAL_SENSOR_PERIOD_US;
+    robot_on_sensors(&g_a, &sf, &out);
+    assert_true(out.legs_valid);
+    /* One 8 ms tick of the default 2000 mm/s^2 limit: 16 mm/s, not 300. */
+    assert_int_equal(g_a.walk_out.executed.vx_mm_s, 16);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -186,6 +228,7 @@ int main(void)
         cmocka_unit_test(test_team_messages_at_8_hz),
         cmocka_unit_test(test_radio_garbage_dropped_teammate_taken_echo_refused),
         cmocka_unit_test(test_walk_engine_answers_every_sensor_frame),
+        cmocka_unit_test(test_kick_stops_the_walk_and_its_odometry),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
