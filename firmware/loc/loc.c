@@ -254,11 +254,22 @@ static void loc_reset_particle(loc_t *loc, const loc_obs_t *obs, const loc_obs_p
 {
     loc_pose_t best = {0, 0, 0};
     q16_t best_e = FIX_MAX;
+    /* Draw from the observations with a distance when there are any: a bearing alone puts
+     * the pose anywhere on a ray of 3.3 m, and such candidates scattered the cloud in play. */
+    uint8_t ranged[LOC_MAX_OBS];
+    uint32_t n_ranged = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (obs[k].has_distance) {
+            ranged[n_ranged++] = (uint8_t)k;
+        }
+    }
     for (int c = 0; c < LOC_RESET_CANDIDATES; c++) {
         loc_pose_t cand;
         /* A few tries to land inside the field; the last try is clamped into it. */
         for (int t = 0; t < 4; t++) {
-            loc_draw_from_obs(loc, &obs[fix_rng_range(&loc->rng, (uint32_t)n)], &cand);
+            const uint32_t pick = n_ranged > 0 ? ranged[fix_rng_range(&loc->rng, n_ranged)]
+                                               : fix_rng_range(&loc->rng, (uint32_t)n);
+            loc_draw_from_obs(loc, &obs[pick], &cand);
             if (loc_inside_field(&loc->params, &cand)) {
                 break;
             }

@@ -4,6 +4,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -184,6 +185,35 @@ static void test_resampling_keeps_the_weights_meaning(void **state)
     assert_true(fabs(far - 400 * share) <= 1.0 + 400 * 1e-4);
     /* The mean per-observation likelihood: (1 + e^-2) / 2. */
     assert_true(fabs(rep.mean_likelihood_q16 / 65536.0 - (1 + exp(-2.0)) / 2) < 1e-3);
+}
+
+/* Reset poses come from the observations with a distance when there are any: with a ranged
+ * beacon and a bearing-only one, every reset particle lies on the ranged beacon's circle
+ * (within 4 sigma of the distance), none on the bearing-only one's 3.3 m ray. */
+static void test_reset_draws_from_ranged_observations(void **state)
+{
+    (void)state;
+    loc_params_t prm;
+    params_four_beacons(&prm, 200);
+    prm.max_reset_q16 = 65536; /* let the whole cloud reset */
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    const loc_pose_t wrong = {1800, 1200, 0};
+    loc_set_pose(&g_loc, &wrong, 0, 0);
+    loc_obs_t o[2] = {true_obs(&prm, -600, -300, 1.0, 0, 0, 0), true_obs(&prm, -600, -300, 1.0, 3, 0, 0)};
+    o[0].has_distance = false;
+    const double d3 = o[1].distance_mm, sd3 = o[1].sigma_distance_mm;
+    loc_sense_report_t rep = {0, 0, 0};
+    for (int f = 0; f < 30 && rep.reset_count < 150; f++) {
+        assert_int_equal(loc_sense(&g_loc, o, 2, &rep), LOC_OK);
+    }
+    assert_true(rep.reset_count >= 150);
+    /* The reset particles fill the slots after the kept ones (loc_sense's order). */
+    for (uint32_t i = 200u - rep.reset_count; i < 200u; i++) {
+        const double r = hypot(g_loc.p.x_mm[i] - prm.landmarks[3].x_mm, g_loc.p.y_mm[i] - prm.landmarks[3].y_mm);
+        const bool clamped = abs(g_loc.p.x_mm[i]) == prm.field_half_length_mm ||
+                             abs(g_loc.p.y_mm[i]) == prm.field_half_width_mm;
+        assert_true(clamped || fabs(r - d3) <= 4 * sd3);
+    }
 }
 
 static void test_reset_triggers_and_does_not(void **state)
@@ -374,6 +404,7 @@ int main(void)
         cmocka_unit_test(test_outlier_costs_at_most_the_floor),
         cmocka_unit_test(test_resampling_keeps_the_weights_meaning),
         cmocka_unit_test(test_reset_triggers_and_does_not),
+        cmocka_unit_test(test_reset_draws_from_ranged_observations),
         cmocka_unit_test(test_bad_input_changes_nothing),
         cmocka_unit_test(test_global_localisation_converges),
         cmocka_unit_test(test_covariance_grows_without_landmarks),
