@@ -12,6 +12,7 @@
 #include <cmocka.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "../tools/c45/c45.h"
 #include "state/st.h"
@@ -27,12 +28,12 @@ static void data_from(c45_data_t *d, size_t nf, const int32_t *x, const uint8_t 
     }
 }
 
-/* C4.5's defaults but for the minimum cases per branch (-m) and pruning: the two settings the
- * hand-worked examples below state. */
+/* The book's C4.5 (Release 5) but for the minimum cases per branch (-m) and pruning: the two
+ * settings the hand-worked examples below state. */
 static c45_params_t params_with(uint32_t min_cases, bool prune)
 {
     c45_params_t p;
-    c45_params_default(&p);
+    c45_params_book(&p);
     p.min_cases = min_cases;
     p.prune = prune;
     return p;
@@ -87,6 +88,11 @@ static void test_threshold_on_value(void **state)
     c45_params_t p;
     c45_params_default(&p);
     c45_tree_t t;
+    assert_true(c45_train(&t, &d, NULL, 0, &p));
+    assert_int_equal(c45_tree_size(&t), 3);
+    assert_root_test(&t, 0, 40);
+    c45_tree_free(&t);
+    c45_params_book(&p);
     assert_true(c45_train(&t, &d, NULL, 0, &p));
     assert_int_equal(c45_tree_size(&t), 3);
     assert_root_test(&t, 0, 40);
@@ -181,6 +187,158 @@ static void test_pruning(void **state)
     assert_int_equal(c45_tree_size(&t), 3);
     assert_int_equal(t.nodes[t.root].threshold, 100);
     c45_tree_free(&t);
+    c45_data_free(&d);
+}
+
+/* Release 8's threshold correction (Quinlan 1996). f0 = 1..10, classes a a b a b b a b a b
+ * (info 1). Best test f0 <= 2: {2a} | {3a 5b}: gain 1 - 8/10 H(3/8) = 0.2365. Nine candidate
+ * thresholds: the correction log2(9)/10 = 0.3170 exceeds the gain, so Release 8 makes a leaf
+ * where the book (m = 1, unpruned) splits at 2. */
+static void test_r8_threshold_penalty(void **state)
+{
+    (void)state;
+    const int32_t x[10] = { 1, 2, 3, 4, 5, 6, 7, 8, 9, 10 };
+    const uint8_t y[10] = { 0, 0, 1, 0, 1, 1, 0, 1, 0, 1 };
+    c45_data_t d;
+    data_from(&d, 1, x, y, 10);
+    c45_params_t p = params_with(1, false);
+    c45_tree_t t;
+    assert_true(c45_train(&t, &d, NULL, 0, &p));
+    assert_root_test(&t, 0, 2);
+    c45_tree_free(&t);
+    c45_params_default(&p);
+    p.min_cases = 1;
+    p.prune = false;
+    assert_true(c45_train(&t, &d, NULL, 0, &p));
+    assert_int_equal(c45_tree_size(&t), 1);
+    c45_tree_free(&t);
+    c45_data_free(&d);
+}
+
+/* Release 8's branch minimum: f0 = 1..400, class b for f0 <= 10, a above. MinSplit =
+ * 0.1 * 400 / 2 = 20, so the pure test f0 <= 10 (10 cases on the left) is not admissible;
+ * the best admissible one is f0 <= 20 ({10a 10b} | {380a}: gain H(10/400) - 20/400 = 0.1187,
+ * above the correction log2(361)/400 = 0.0212). Its left branch (20 cases: MinSplit
+ * 0.1 * 20 / 2 = 1 < -m = 2) splits at 10. Unpruned: 5 nodes; the book: f0 <= 10, 3 nodes. */
+static void test_r8_min_split(void **state)
+{
+    (void)state;
+    static int32_t x[400];
+    static uint8_t y[400];
+    for (int i = 0; i < 400; i++) {
+        x[i] = i + 1;
+        y[i] = i < 10 ? 1 : 0;
+    }
+    c45_data_t d;
+    data_from(&d, 1, x, y, 400);
+    c45_params_t p = params_with(2, false);
+    c45_tree_t t;
+    assert_true(c45_train(&t, &d, NULL, 0, &p));
+    assert_root_test(&t, 0, 10);
+    assert_int_equal(c45_tree_size(&t), 3);
+    c45_tree_free(&t);
+    c45_params_default(&p);
+    p.prune = false;
+    assert_true(c45_train(&t, &d, NULL, 0, &p));
+    assert_root_test(&t, 0, 20);
+    assert_int_equal(c45_tree_size(&t), 5);
+    assert_int_equal(t.nodes[t.nodes[t.root].left].threshold, 10);
+    c45_tree_free(&t);
+    c45_data_free(&d);
+}
+
+/* Release 8's collapse: the m = 2 example of test_min_cases grows f0 <= 3 with leaves {3a} and
+ * {1a 1b}: one training error, as many as the root alone (a, 1 error), so Release 8 keeps just
+ * the root leaf, even unpruned. */
+static void test_r8_collapse(void **state)
+{
+    (void)state;
+    const int32_t x[5] = { 1, 2, 3, 4, 5 };
+    const uint8_t y[5] = { 0, 0, 0, 0, 1 };
+    c45_data_t d;
+    data_from(&d, 1, x, y, 5);
+    c45_params_t p;
+    c45_params_default(&p);
+    p.prune = false;
+    p.mdl_penalty = false; /* the collapse alone: with the correction no test is admissible */
+    c45_tree_t t;
+    assert_true(c45_train(&t, &d, NULL, 0, &p));
+    assert_int_equal(c45_tree_size(&t), 1);
+    assert_int_equal(t.nodes[t.root].cls, 0);
+    c45_tree_free(&t);
+    c45_data_free(&d);
+}
+
+/* Counts rows down the tree and checks each reachable node's stored counts against them. */
+static void check_counts(const c45_tree_t *t, const c45_data_t *d, int id, const size_t *rows,
+                         size_t n)
+{
+    const c45_node_t *nd = &t->nodes[id];
+    uint32_t counts[C45_MAX_CLASSES] = { 0 };
+    for (size_t i = 0; i < n; i++) {
+        counts[d->y[rows[i]]]++;
+    }
+    assert_int_equal(nd->n_cases, n);
+    if (n > 0) {
+        assert_int_equal(nd->n_errors, n - counts[nd->cls]);
+        for (size_t c = 0; c < d->n_classes; c++) {
+            assert_true(counts[c] <= counts[nd->cls]); /* the majority */
+        }
+    }
+    if (nd->feature < 0) {
+        return;
+    }
+    size_t *l = malloc((n ? n : 1) * sizeof *l), *r = malloc((n ? n : 1) * sizeof *r);
+    assert_non_null(l);
+    assert_non_null(r);
+    size_t nl = 0, nr = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (d->x[rows[i] * d->n_feat + (size_t)nd->feature] <= nd->threshold) {
+            l[nl++] = rows[i];
+        } else {
+            r[nr++] = rows[i];
+        }
+    }
+    check_counts(t, d, nd->left, l, nl);
+    check_counts(t, d, nd->right, r, nr);
+    free(l);
+    free(r);
+}
+
+/* Subtree raising on the committed game data (noisy, overlapping classes): the raised tree
+ * differs from replacement-only pruning, is no larger, and every node's class and counts are
+ * those of the training cases that reach it in the final tree (the raised branches were
+ * re-counted over their new cases). */
+static void test_r8_subtree_raising(void **state)
+{
+    (void)state;
+    FILE *f = fopen("tests/data/state/game.csv", "r");
+    assert_non_null(f);
+    c45_data_t d;
+    assert_true(c45_read(&d, f));
+    fclose(f);
+    c45_params_t p;
+    c45_params_default(&p);
+    c45_tree_t raised, replaced;
+    assert_true(c45_train(&raised, &d, NULL, 0, &p));
+    p.subtree_raising = false;
+    assert_true(c45_train(&replaced, &d, NULL, 0, &p));
+    size_t *rows = malloc(d.n_rows * sizeof *rows);
+    assert_non_null(rows);
+    for (size_t i = 0; i < d.n_rows; i++) {
+        rows[i] = i;
+    }
+    check_counts(&raised, &d, raised.root, rows, d.n_rows);
+    check_counts(&replaced, &d, replaced.root, rows, d.n_rows);
+    assert_true(c45_tree_size(&raised) <= c45_tree_size(&replaced));
+    bool differ = c45_tree_size(&raised) != c45_tree_size(&replaced);
+    for (size_t i = 0; i < d.n_rows && !differ; i++) {
+        differ = c45_classify(&raised, &d.x[i * d.n_feat]) != c45_classify(&replaced, &d.x[i * d.n_feat]);
+    }
+    assert_true(differ);
+    free(rows);
+    c45_tree_free(&raised);
+    c45_tree_free(&replaced);
     c45_data_free(&d);
 }
 
@@ -332,6 +490,10 @@ int main(void)
         cmocka_unit_test(test_threshold_on_value),
         cmocka_unit_test(test_average_gain_condition),
         cmocka_unit_test(test_min_cases),
+        cmocka_unit_test(test_r8_threshold_penalty),
+        cmocka_unit_test(test_r8_min_split),
+        cmocka_unit_test(test_r8_collapse),
+        cmocka_unit_test(test_r8_subtree_raising),
         cmocka_unit_test(test_pruning),
         cmocka_unit_test(test_firmware_agrees_random),
         cmocka_unit_test(test_committed_tables),

@@ -10,7 +10,21 @@ void c45_params_default(c45_params_t *p)
     p->min_cases = 2;
     p->cf = 0.25;
     p->prune = true;
+    p->mdl_penalty = true;
+    p->min_split_frac = 0.1;
+    p->collapse = true;
+    p->subtree_raising = true;
+    p->gain_eps = 1e-3;
+}
+
+void c45_params_book(c45_params_t *p)
+{
+    c45_params_default(p);
     p->mdl_penalty = false;
+    p->min_split_frac = 0.0;
+    p->collapse = false;
+    p->subtree_raising = false;
+    p->gain_eps = 1e-12;
 }
 
 /* ---------------------------------------------------------------- data */
@@ -376,9 +390,19 @@ static int c45_grow(c45_ctx_t *cx, size_t *rows, size_t n)
     }
     c45_node_t nd = { -1, 0, -1, -1, best_c, (uint32_t)n, (uint32_t)n - counts[best_c] };
     cx->t->nodes[id] = nd;
-    const uint32_t m = cx->p->min_cases ? cx->p->min_cases : 1u;
-    if (counts[best_c] == n || n < 2u * m) {
+    const uint32_t m_leaf = cx->p->min_cases ? cx->p->min_cases : 1u;
+    if (counts[best_c] == n || n < 2u * m_leaf) {
         return id;
+    }
+    /* Release 8 (build.c, Weka's C45Split): a branch must hold MinSplit = 10 % of the cases
+     * per class, at least -m and at most 25, so large nodes are not cut into slivers. */
+    uint32_t m = m_leaf;
+    if (cx->p->min_split_frac > 0.0) {
+        double ms = cx->p->min_split_frac * (double)n / (double)k;
+        m = ms <= (double)m_leaf ? m_leaf : ms > 25.0 ? 25u : (uint32_t)ms;
+        if (ms > (double)m_leaf && ms <= 25.0 && (double)m < ms) {
+            m++; /* a count >= ms (a real number) is a count >= ceil(ms) */
+        }
     }
     const double dn = (double)n, info = c45_info(counts, k, dn);
     double gain[C45_MAX_FEAT], ratio[C45_MAX_FEAT];
@@ -441,9 +465,11 @@ static int c45_grow(c45_ctx_t *cx, size_t *rows, size_t n)
         return id;
     }
     avg /= (double)n_valid;
+    /* Release 8's Worth() admits gains down to the average minus Epsilon = 1e-3. */
+    const double avg_eps = cx->p->gain_eps;
     int bf = -1;
     for (size_t f = 0; f < nf; f++) {
-        if (valid[f] && gain[f] >= avg - 1e-12 && (bf < 0 || ratio[f] > ratio[bf] + 1e-12)) {
+        if (valid[f] && gain[f] >= avg - avg_eps && (bf < 0 || ratio[f] > ratio[bf] + 1e-12)) {
             bf = (int)f;
         }
     }
@@ -548,21 +574,173 @@ static double c45_leaf_est(const c45_node_t *nd, double cf)
     return (double)nd->n_cases * c45_binomial_upper(nd->n_errors, nd->n_cases, cf);
 }
 
-static double c45_prune(c45_tree_t *t, int id, double cf)
+static void c45_make_leaf(c45_node_t *nd)
+{
+    nd->feature = -1;
+    nd->left = nd->right = -1;
+}
+
+/* Book pruning (Release 5 / the book's ch. 4): subtree replacement only, on the counts stored
+ * while growing. */
+static double c45_prune_replace(c45_tree_t *t, int id, double cf)
 {
     c45_node_t *nd = &t->nodes[id];
     if (nd->feature < 0) {
         return c45_leaf_est(nd, cf);
     }
-    double sub = c45_prune(t, nd->left, cf) + c45_prune(t, nd->right, cf);
+    double sub = c45_prune_replace(t, nd->left, cf) + c45_prune_replace(t, nd->right, cf);
     nd = &t->nodes[id];
     double leaf = c45_leaf_est(nd, cf);
     if (leaf <= sub + 0.1) {
-        nd->feature = -1;
-        nd->left = nd->right = -1;
+        c45_make_leaf(nd);
         return leaf;
     }
     return sub;
+}
+
+/* Training errors of the subtree's leaves. */
+static uint32_t c45_subtree_errors(const c45_tree_t *t, int id)
+{
+    const c45_node_t *nd = &t->nodes[id];
+    if (nd->feature < 0) {
+        return nd->n_errors;
+    }
+    return c45_subtree_errors(t, nd->left) + c45_subtree_errors(t, nd->right);
+}
+
+/* Release 8 collapses a subtree that does not reduce the training errors of its root (build.c
+ * after FormTree; Weka's C45PruneableClassifierTree.collapse, tolerance 1e-3). */
+static void c45_collapse(c45_tree_t *t, int id)
+{
+    c45_node_t *nd = &t->nodes[id];
+    if (nd->feature < 0) {
+        return;
+    }
+    if ((double)c45_subtree_errors(t, id) >= (double)nd->n_errors - 1e-3) {
+        c45_make_leaf(nd);
+        return;
+    }
+    c45_collapse(t, nd->left);
+    c45_collapse(t, t->nodes[id].right);
+}
+
+/* Splits rows[0..n) in place by the node's test: the left part first; returns its size. */
+static size_t c45_partition(const c45_data_t *d, const c45_node_t *nd, size_t *rows, size_t n)
+{
+    size_t nl = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (d->x[rows[i] * d->n_feat + (size_t)nd->feature] <= nd->threshold) {
+            size_t tmp = rows[nl];
+            rows[nl++] = rows[i];
+            rows[i] = tmp;
+        }
+    }
+    return nl;
+}
+
+/* Class counts of rows: majority (lowest index on ties; `fallback` for no rows) and errors. */
+static void c45_count_rows(const c45_data_t *d, const size_t *rows, size_t n, uint8_t fallback,
+                           uint8_t *cls, uint32_t *errors)
+{
+    uint32_t counts[C45_MAX_CLASSES] = { 0 };
+    for (size_t i = 0; i < n; i++) {
+        counts[d->y[rows[i]]]++;
+    }
+    uint8_t b = fallback;
+    if (n > 0) {
+        b = 0;
+        for (size_t c = 1; c < d->n_classes; c++) {
+            if (counts[c] > counts[b]) {
+                b = (uint8_t)c;
+            }
+        }
+    }
+    *cls = b;
+    *errors = (uint32_t)n - counts[b];
+}
+
+/* Predicted errors when `rows` are sent down the subtree `id`, each leaf taking the majority of
+ * what reaches it (Weka's getEstimatedErrorsForBranch, C4.5 Release 8's EstimateErrors with
+ * UpdateTree off). Reorders rows. */
+static double c45_branch_est(const c45_tree_t *t, const c45_data_t *d, int id, size_t *rows,
+                             size_t n, double cf)
+{
+    const c45_node_t *nd = &t->nodes[id];
+    if (nd->feature < 0) {
+        if (n == 0) {
+            return 0.0;
+        }
+        uint8_t c;
+        uint32_t e;
+        c45_count_rows(d, rows, n, nd->cls, &c, &e);
+        return (double)n * c45_binomial_upper(e, (uint32_t)n, cf);
+    }
+    size_t nl = c45_partition(d, nd, rows, n);
+    return c45_branch_est(t, d, nd->left, rows, nl, cf) +
+           c45_branch_est(t, d, nd->right, rows + nl, n - nl, cf);
+}
+
+/* Re-counts the subtree's nodes from `rows` (after a branch was raised to a node with more
+ * cases). An empty node keeps its parent's majority. Reorders rows. */
+static void c45_redistribute(c45_tree_t *t, const c45_data_t *d, int id, size_t *rows, size_t n,
+                             uint8_t fallback)
+{
+    c45_node_t *nd = &t->nodes[id];
+    c45_count_rows(d, rows, n, fallback, &nd->cls, &nd->n_errors);
+    nd->n_cases = (uint32_t)n;
+    if (nd->feature >= 0) {
+        size_t nl = c45_partition(d, nd, rows, n);
+        const int l = nd->left, r = nd->right;
+        const uint8_t c = nd->cls;
+        c45_redistribute(t, d, l, rows, nl, c);
+        c45_redistribute(t, d, r, rows + nl, n - nl, c);
+    }
+}
+
+static double c45_subtree_est(const c45_tree_t *t, int id, double cf)
+{
+    const c45_node_t *nd = &t->nodes[id];
+    if (nd->feature < 0) {
+        return nd->n_cases ? c45_leaf_est(nd, cf) : 0.0;
+    }
+    return c45_subtree_est(t, nd->left, cf) + c45_subtree_est(t, nd->right, cf);
+}
+
+/* Release 8 pruning (prune.c; Weka's C45PruneableClassifierTree.prune): bottom-up, each node
+ * becomes a leaf, or is replaced by its larger branch grown over all of the node's cases
+ * (subtree raising), or kept, whichever predicts the fewest errors (0.1 tolerance each). */
+static void c45_prune_raise(c45_tree_t *t, const c45_data_t *d, int id, size_t *rows, size_t n,
+                            double cf)
+{
+    for (;;) {
+        c45_node_t *nd = &t->nodes[id];
+        if (nd->feature < 0) {
+            return;
+        }
+        size_t nl = c45_partition(d, nd, rows, n);
+        const int l = nd->left, r = nd->right;
+        c45_prune_raise(t, d, l, rows, nl, cf);
+        c45_prune_raise(t, d, r, rows + nl, n - nl, cf);
+        nd = &t->nodes[id];
+        const int big = nl >= n - nl ? l : r; /* Weka's maxBag: the first on a tie */
+        const double e_big = c45_branch_est(t, d, big, rows, n, cf);
+        const double e_leaf = c45_leaf_est(nd, cf);
+        const double e_tree = c45_subtree_est(t, id, cf);
+        if (e_leaf <= e_tree + 0.1 && e_leaf <= e_big + 0.1) {
+            c45_make_leaf(nd);
+            return;
+        }
+        if (e_big > e_tree + 0.1) {
+            return;
+        }
+        const c45_node_t b = t->nodes[big];
+        nd->feature = b.feature;
+        nd->threshold = b.threshold;
+        nd->left = b.left;
+        nd->right = b.right;
+        c45_redistribute(t, d, id, rows, n, nd->cls);
+        /* and prune the raised subtree again, now over all of this node's cases */
+    }
 }
 
 bool c45_train(c45_tree_t *t, const c45_data_t *d, const size_t *rows, size_t n_rows,
@@ -583,8 +761,18 @@ bool c45_train(c45_tree_t *t, const c45_data_t *d, const size_t *rows, size_t n_
             idx[i] = rows ? rows[i] : i;
         }
         t->root = c45_grow(&cx, idx, n);
+        if (cx.ok && p->collapse) {
+            c45_collapse(t, t->root);
+        }
         if (cx.ok && p->prune) {
-            c45_prune(t, t->root, p->cf);
+            if (p->subtree_raising) {
+                for (size_t i = 0; i < n; i++) {
+                    idx[i] = rows ? rows[i] : i;
+                }
+                c45_prune_raise(t, d, t->root, idx, n, p->cf);
+            } else {
+                c45_prune_replace(t, t->root, p->cf);
+            }
         }
     }
     free(idx);

@@ -13,15 +13,25 @@
  *     one with the highest gain ratio is chosen (the book's guard against tiny split info);
  *   - a node becomes a leaf when its cases are one class, fewer than 2 * min_cases, or no test
  *     has positive gain. Ties go to the lower attribute index, then the lower threshold.
- *   - optional (`mdl_penalty`, off by default = the book): Release 8's correction, gain minus
- *     log2(candidate thresholds) / cases (Quinlan 1996, "Improved use of continuous attributes").
- * Pruning (ch. 4): error-based, subtree replacement, bottom-up. A leaf covering N training
+ * Release 8 (Quinlan 1996, "Improved use of continuous attributes in C4.5", JAIR 4; the release
+ * Weka's J48 reimplements), the default here; c45_params_book gives the book's Release 5:
+ *   - the gain of a continuous test is charged for choosing its threshold: gain minus
+ *     log2(candidate thresholds) / cases (the MDL correction); a test left with no positive
+ *     gain is not admissible, and the gain ratio uses the corrected gain;
+ *   - each branch needs MinSplit = 0.1 * cases / classes, at least -m and at most 25;
+ *   - the average-gain condition has R8's Epsilon 1e-3;
+ *   - after growing, a subtree whose leaves make no fewer training errors than its root
+ *     alone is collapsed into a leaf;
+ *   - pruning also considers subtree raising (below).
+ * Pruning (ch. 4): error-based, bottom-up. A leaf covering N training
  *   cases with E errors is charged N * U_CF(E, N) predicted errors, U_CF the upper limit of the
  *   binomial confidence interval at confidence CF (default 0.25), P(X <= E | N, p) = CF,
  *   evaluated as C4.5 evaluates it (c45_binomial_upper, which reproduces the book's numbers).
- *   A subtree is replaced by a leaf when the leaf's predicted errors are no more than the sum
- *   over the subtree's leaves + 0.1 (the tolerance of C4.5 Release 8's prune.c).
- *   Subtree raising is not done.
+ *   Book: a subtree is replaced by a leaf when the leaf's predicted errors are no more than the
+ *   sum over the subtree's leaves + 0.1 (the tolerance of Release 8's prune.c).
+ *   Release 8: the node's leaf, its subtree and its larger branch re-grown over all the node's
+ *   cases (leaves re-labelled by the majority reaching them) are compared, 0.1 tolerance each;
+ *   a raised branch is pruned again over its new cases (Weka's C45PruneableClassifierTree).
  *
  * Memory: tool code, heap allowed; portable C11 + libc + libm (it is cross-built for the
  * mipsel tests).
@@ -68,10 +78,19 @@ typedef struct {
     uint32_t min_cases; /* C4.5 -m, default 2 */
     double cf;          /* pruning confidence, default 0.25 */
     bool prune;         /* default true */
-    bool mdl_penalty;   /* Release 8 threshold penalty, default false */
+    /* Release 8 (the default; c45_params_book turns all four off = the 1993 book, Release 5): */
+    bool mdl_penalty;      /* gain of a threshold minus log2(candidate thresholds) / cases */
+    double min_split_frac; /* branch minimum = clamp(frac * cases / classes, min_cases, 25); 0 = -m */
+    bool collapse;         /* a subtree not fewer training errors than its root's leaf goes */
+    bool subtree_raising;  /* pruning may replace a node by its larger branch */
+    double gain_eps;       /* average-gain condition: gain >= average - eps (R8: 1e-3) */
 } c45_params_t;
 
+/* C4.5 Release 8, as Weka's J48 runs it by default (-C 0.25 -M 2). */
 void c45_params_default(c45_params_t *p);
+/* The book (Quinlan 1993, Release 5): no threshold penalty, branch minimum -m, no collapse,
+ * subtree replacement only. */
+void c45_params_book(c45_params_t *p);
 
 /* Data sets. c45_data_init names the features and classes; rows are appended. */
 void c45_data_init(c45_data_t *d, size_t n_feat, const char *const *feat_names, size_t n_classes,

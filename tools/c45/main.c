@@ -1,10 +1,11 @@
 /*
  * c45 - the C4.5 trainer's command line (the learner is c45.c, see c45.h).
  *
- *   c45 train DATA [--m N] [--cf CF] [--no-prune] [--mdl] [--table OUT.c --name NAME] [--print]
- *   c45 cv DATA [--m N] [--cf CF] [--no-prune] [--mdl]     cross-validation over the segment ids
+ *   c45 train DATA [--m N] [--cf CF] [--no-prune] [--book] [--no-mdl] [--no-raise] [--table OUT.c --name NAME] [--print]
+ *   c45 cv DATA [--m N] [--cf CF] [--no-prune] [--book] [--no-mdl] [--no-raise]     cross-validation over the segment ids
  *   c45 convert DATA OUT.{csv,arff}
- * DATA is CSV or ARFF (c45.h). --table writes the firmware table (st_tree.h) defining
+ * Defaults follow C4.5 Release 8 (Weka's J48 -C 0.25 -M 2); --book is the 1993 book's Release 5,
+ * --no-mdl drops only the threshold correction. DATA is CSV or ARFF (c45.h). --table writes the firmware table (st_tree.h) defining
  * st_tree_NAME, e.g. firmware/state/st_tree_surface.c.
  */
 #include <stdio.h>
@@ -15,7 +16,7 @@
 
 static int usage(void)
 {
-    fprintf(stderr, "usage: c45 train DATA [--m N] [--cf CF] [--no-prune] [--mdl] [--table OUT.c --name NAME] [--print]\n"
+    fprintf(stderr, "usage: c45 train DATA [--m N] [--cf CF] [--no-prune] [--book] [--no-mdl] [--no-raise] [--table OUT.c --name NAME] [--print]\n"
                     "       c45 cv DATA [options]\n       c45 convert DATA OUT.csv|OUT.arff\n");
     return 2;
 }
@@ -40,7 +41,13 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--no-prune") == 0) {
             p.prune = false;
         } else if (strcmp(argv[i], "--mdl") == 0) {
-            p.mdl_penalty = true;
+            p.mdl_penalty = true; /* the default since Release 8 became it; kept for scripts */
+        } else if (strcmp(argv[i], "--no-raise") == 0) {
+            p.subtree_raising = false;
+        } else if (strcmp(argv[i], "--no-mdl") == 0) {
+            p.mdl_penalty = false;
+        } else if (strcmp(argv[i], "--book") == 0) {
+            c45_params_book(&p); /* Release 5 as in the 1993 book; options after it still apply */
         } else if (strcmp(argv[i], "--table") == 0 && i + 1 < argc) {
             table = argv[++i];
         } else if (strcmp(argv[i], "--name") == 0 && i + 1 < argc) {
@@ -107,8 +114,9 @@ int main(int argc, char **argv)
     int rc = 0;
     if (table != NULL) {
         char note[512];
-        snprintf(note, sizeof note, "From %s: %zu rows, -m %u, CF %.2f%s%s.", data, d.n_rows, p.min_cases, p.cf,
-                 p.prune ? "" : ", unpruned", p.mdl_penalty ? ", MDL threshold penalty" : "");
+        const bool r8 = p.mdl_penalty && p.min_split_frac > 0.0 && p.collapse && p.subtree_raising;
+        snprintf(note, sizeof note, "From %s: %zu rows, C4.5 %s, -m %u, CF %.2f%s.", data, d.n_rows,
+                 r8 ? "Release 8" : "Release 5 / modified", p.min_cases, p.cf, p.prune ? "" : ", unpruned");
         FILE *g = fopen(table, "w");
         if (g == NULL || !c45_write_table_c(&t, &d, name ? name : "tree", note, g)) {
             fprintf(stderr, "c45: cannot write %s (tree too large or unwritable)\n", table);
