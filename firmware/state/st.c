@@ -6,12 +6,28 @@
 #include <string.h>
 
 #include "fix/fix.h"
+#include "fix/fix_trig.h"
+
+const uint8_t st_dft_bin[ST_DFT_BINS] = { 2u, 4u };
+
+const char *const st_feature_names[ST_FEATURE_COUNT] = {
+    "var_x",  "var_y",  "var_z",  "cor_xy", "cor_xz", "cor_yz", "mean_x", "mean_y", "mean_z",
+    "amp2_x", "amp2_y", "amp2_z", "amp4_x", "amp4_y", "amp4_z", "jerk_x", "jerk_y", "jerk_z",
+};
 
 /* ---------------------------------------------------------------- window */
 
 void st_window_init(st_window_t *w)
 {
     memset(w, 0, sizeof *w);
+    for (uint32_t j = 0; j < ST_WINDOW; j++) {
+        /* angle 2 pi j / n rounded to a bam (error <= 0.5 bam = 4.8e-5 rad), then to Q14 */
+        const bam_t a = (bam_t)((j * 65536u + ST_WINDOW / 2u) / ST_WINDOW);
+        int32_t sn, cs;
+        fix_sincos_q30(a, &sn, &cs);
+        w->tw_cos_q14[j] = (int16_t)fix_round_shift32(cs, 16u);
+        w->tw_nsin_q14[j] = (int16_t)-fix_round_shift32(sn, 16u);
+    }
 }
 
 static int16_t st_clamp_axis(int32_t v, bool *clamped)
@@ -42,6 +58,29 @@ static void st_sums_apply(st_sums_t *s, const int16_t a[3], int32_t sign)
     s->sp[2] += (int64_t)sign * (y * z);
 }
 
+/* Adds sign * (the sample's weight in each DFT bin); slot `idx[b]` = k_b * slot mod n. */
+static void st_dft_apply(st_window_t *w, const int16_t a[3], int32_t sign)
+{
+    st_sums_t *s = &w->sums;
+    for (uint32_t b = 0; b < ST_DFT_BINS; b++) {
+        const int32_t c = sign * w->tw_cos_q14[w->tw_idx[b]], ns = sign * w->tw_nsin_q14[w->tw_idx[b]];
+        for (int i = 0; i < 3; i++) {
+            s->dft_re[b][i] += (int64_t)(a[i] * c); /* |a c| <= 2^15 2^14: fits int32 */
+            s->dft_im[b][i] += (int64_t)(a[i] * ns);
+        }
+    }
+}
+
+/* Adds sign * (u - v)^2 per axis to the jerk sums. */
+static void st_jerk_apply(st_sums_t *s, const int16_t u[3], const int16_t v[3], int32_t sign)
+{
+    for (int i = 0; i < 3; i++) {
+        const int32_t d = (int32_t)u[i] - v[i]; /* |d| <= 2^16 */
+        const uint64_t d2 = (uint64_t)((int64_t)d * d);
+        s->jerk2[i] = sign > 0 ? s->jerk2[i] + d2 : s->jerk2[i] - d2;
+    }
+}
+
 bool st_window_push(st_window_t *w, const int32_t accel_mm_s2[3])
 {
     bool clamped = false;
@@ -49,14 +88,26 @@ bool st_window_push(st_window_t *w, const int32_t accel_mm_s2[3])
     for (int i = 0; i < 3; i++) {
         a[i] = st_clamp_axis(accel_mm_s2[i], &clamped);
     }
-    if (w->count == ST_WINDOW) {
-        st_sums_apply(&w->sums, w->a[w->head], -1); /* the oldest sample leaves */
+    const uint16_t next = (uint16_t)(w->head + 1u == ST_WINDOW ? 0u : w->head + 1u);
+    const uint16_t prev = (uint16_t)(w->head == 0u ? ST_WINDOW - 1u : w->head - 1u);
+    if (w->count == ST_WINDOW) { /* the oldest sample (slot head) leaves, slot next becomes oldest */
+        st_sums_apply(&w->sums, w->a[w->head], -1);
+        st_dft_apply(w, w->a[w->head], -1);
+        st_jerk_apply(&w->sums, w->a[next], w->a[w->head], -1);
     } else {
         w->count++;
     }
+    if (w->count > 1u) {
+        st_jerk_apply(&w->sums, a, w->a[prev], 1);
+    }
     memcpy(w->a[w->head], a, sizeof a);
     st_sums_apply(&w->sums, a, 1);
-    w->head = (uint16_t)(w->head + 1u == ST_WINDOW ? 0u : w->head + 1u);
+    st_dft_apply(w, a, 1); /* the same slot, so the same twiddle the leaving sample had */
+    w->head = next;
+    for (uint32_t b = 0; b < ST_DFT_BINS; b++) {
+        const uint32_t t = w->tw_idx[b] + st_dft_bin[b];
+        w->tw_idx[b] = (uint8_t)(t >= ST_WINDOW ? t - ST_WINDOW : t);
+    }
     return clamped;
 }
 
@@ -110,6 +161,23 @@ static int32_t st_corr_q16(uint64_t a, uint32_t sa, unsigned ka, uint64_t b, uin
     return c < 0 ? -(int32_t)q : (int32_t)q;
 }
 
+/*
+ * 4 |X|^2 / n^2 from the Q14 bin sums: the squared amplitude of the bin's sinusoid.
+ * With X' = (floor(re / 2^14), floor(im / 2^14)): each twiddle differs from the exact
+ * exp(-2 pi i k j / n) by at most 4.8e-5 (bam rounding) + 2^-15 (Q14) + 2e-9 (fix_sincos) per
+ * component, so |re/2^14 + i im/2^14 - X| <= 1.12e-4 sum|a_t|, and the floors add < sqrt(2).
+ * f = floor(4 |X'|^2 / n^2) so sqrt(f) lies in (A' - 1, A'] with A' = 2 |X'| / n: the bound
+ * of st.h. |re|, |im| < 2^36 so |X'| components < 2^22, 4 |X'|^2 < 2^47, f < 2^31 since
+ * 2 |X'| / n <= max |a| + 1 < 2^15 + 2.
+ */
+static int32_t st_dft_feature(int64_t re, int64_t im)
+{
+    const int64_t r = fix_asr64(re, 14u), m = fix_asr64(im, 14u);
+    const uint64_t e4 = 4u * (uint64_t)(r * r + m * m);
+    const uint32_t q = st_udiv_small(e4, (uint64_t)ST_WINDOW * ST_WINDOW, 32u);
+    return q > (uint32_t)INT32_MAX ? INT32_MAX : (int32_t)q;
+}
+
 bool st_features_from_sums(const st_sums_t *sums, uint32_t n, st_features_t *feat)
 {
     memset(feat, 0, sizeof *feat);
@@ -133,6 +201,20 @@ bool st_features_from_sums(const st_sums_t *sums, uint32_t n, st_features_t *fea
         int i = pa[p], j = pb[p];
         int64_t c = (int64_t)n * sums->sp[p] - (int64_t)sums->s[i] * sums->s[j];
         feat->f[ST_F_COR_XY + p] = st_corr_q16(v[i], sq[i], k[i], v[j], sq[j], k[j], c);
+    }
+    for (int i = 0; i < 3; i++) {
+        feat->f[ST_F_MEAN_X + i] = sums->s[i] / (int32_t)n; /* C truncates toward zero */
+        if (n > 1u) {
+            const uint32_t q = st_udiv_small(sums->jerk2[i], n - 1u, 32u);
+            feat->f[ST_F_JERK_X + i] = q > (uint32_t)INT32_MAX ? INT32_MAX : (int32_t)q;
+        }
+    }
+    if (n == ST_WINDOW) {
+        for (uint32_t b = 0; b < ST_DFT_BINS; b++) {
+            for (int i = 0; i < 3; i++) {
+                feat->f[ST_F_AMP2_X + 3u * b + (uint32_t)i] = st_dft_feature(sums->dft_re[b][i], sums->dft_im[b][i]);
+            }
+        }
     }
     return true;
 }

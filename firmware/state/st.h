@@ -26,6 +26,22 @@
  *            st.c at st_corr_q16). Variances are exact (floor), so |var - v_exact| < 1.
  * Input range: each axis is clamped to +-ST_ACCEL_LIMIT_MM_S2 (beyond the ERS-7 sensor's range);
  *   clamped samples are counted in st_t.clamped.
+ *   Features beyond the report's six (issue 23), each from running sums updated with only the
+ *   newest and the oldest sample, exact integers (no drift):
+ *   f[6..8]   mean_x, mean_y, mean_z in mm/s^2: Sx / n truncated toward zero (the stance's
+ *             tilt against gravity and the push of a wall or a robot); exact to < 1.
+ *   f[9..11]  amp2_x, amp2_y, amp2_z: squared amplitude in (mm/s^2)^2 of the window's 2 Hz
+ *             component, the trot's frequency (a 0.5 s gait period: exactly bin 2 of the
+ *             125-sample window), 4 |X_2|^2 / n^2 with X_k = sum a_t exp(-2 pi i k t / n).
+ *   f[12..14] amp4_x, amp4_y, amp4_z: the same at 4 Hz, the step impacts of the diagonal pairs
+ *             (the gait's second harmonic).
+ *             X_k is kept as a sliding DFT bin without recursion: the sample in ring slot j is
+ *             weighted by the Q14 twiddle of angle 2 pi k j / n, since slot j always holds a
+ *             time t = j (mod n); |X| does not depend on where the ring starts. Bound against
+ *             exact arithmetic: |sqrt(f) - 2 |X_k| / n| <= 2 (1.2e-4 sum|a_t| + 1.5) / n + 1
+ *             (twiddle angle rounded to a bam and to Q14, proof at st_dft_feature).
+ *   f[15..17] jerk_x, jerk_y, jerk_z: mean squared sample-to-sample difference over the
+ *             window's n - 1 pairs, (mm/s^2)^2 per (8 ms)^2, floor, saturated at INT32_MAX; exact.
  * Until the window is full, st_update returns ST_NOT_READY and out->valid is false.
  */
 #ifndef CMPACK_ST_H
@@ -52,7 +68,18 @@ typedef enum {
 typedef enum { ST_SURFACE_CEMENT = 0, ST_SURFACE_FIELD, ST_SURFACE_CARPET, ST_SURFACE_COUNT } st_surface_t;
 typedef enum { ST_GAME_PLAYING = 0, ST_GAME_HOOKED, ST_GAME_WALL, ST_GAME_COUNT } st_game_t;
 
-enum { ST_F_VAR_X = 0, ST_F_VAR_Y, ST_F_VAR_Z, ST_F_COR_XY, ST_F_COR_XZ, ST_F_COR_YZ };
+enum {
+    ST_F_VAR_X = 0, ST_F_VAR_Y, ST_F_VAR_Z, ST_F_COR_XY, ST_F_COR_XZ, ST_F_COR_YZ,
+    ST_F_MEAN_X, ST_F_MEAN_Y, ST_F_MEAN_Z,
+    ST_F_AMP2_X, ST_F_AMP2_Y, ST_F_AMP2_Z,
+    ST_F_AMP4_X, ST_F_AMP4_Y, ST_F_AMP4_Z,
+    ST_F_JERK_X, ST_F_JERK_Y, ST_F_JERK_Z,
+};
+/* The trot's frequency and its harmonic as DFT bins of the window: 2 Hz and 4 Hz. */
+#define ST_DFT_BINS 2u
+extern const uint8_t st_dft_bin[ST_DFT_BINS];
+/* Feature names in f[] order (the trainer's column names). */
+extern const char *const st_feature_names[ST_FEATURE_COUNT];
 
 /* Exact running sums over the window. Bounds with |a| <= 2^15, n = 125 < 2^7:
  * |s| < 2^22, s2 < 2^37, |sp| < 2^37. Pairs in sp[]: xy, xz, yz. */
@@ -60,6 +87,9 @@ typedef struct {
     int32_t s[3];
     int64_t s2[3];
     int64_t sp[3];
+    /* sliding DFT bins: sum of a * twiddle_Q14, |.| < 2^15 2^14 2^7 = 2^36 */
+    int64_t dft_re[ST_DFT_BINS][3], dft_im[ST_DFT_BINS][3];
+    uint64_t jerk2[3]; /* sum of squared consecutive differences, < 2^32 2^7 */
 } st_sums_t;
 
 typedef struct {
@@ -71,6 +101,9 @@ typedef struct {
     uint16_t head;           /* index the next sample goes to */
     uint16_t count;          /* samples held, <= ST_WINDOW */
     st_sums_t sums;
+    /* twiddles of the ring slots: cos and -sin of 2 pi j / ST_WINDOW in Q14 (st_window_init) */
+    int16_t tw_cos_q14[ST_WINDOW], tw_nsin_q14[ST_WINDOW];
+    uint8_t tw_idx[ST_DFT_BINS]; /* k * head mod ST_WINDOW for each bin k */
 } st_window_t;
 
 /* Majority vote over the last `len` classifications: the output changes only when another class
@@ -116,7 +149,8 @@ st_status_t st_update(st_t *st, const hal_sensor_frame_t *frame, st_out_t *out);
 void st_window_init(st_window_t *w);
 /* Adds one sample (clamped), drops the oldest when full; returns true if an axis was clamped. */
 bool st_window_push(st_window_t *w, const int32_t accel_mm_s2[3]);
-/* Features of n samples' sums; n >= 1. Returns false (features zero) for n == 0. */
+/* Features of n samples' sums; n >= 1. Returns false (features zero) for n == 0. The DFT
+ * features hold for n == ST_WINDOW only (they are 0 for a shorter n). */
 bool st_features_from_sums(const st_sums_t *sums, uint32_t n, st_features_t *feat);
 /* One vote: adds `cls`, drops the oldest when full, returns the smoothed class. */
 void st_vote_init(st_vote_t *v, uint8_t len);

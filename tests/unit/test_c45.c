@@ -415,7 +415,7 @@ static void check_committed(const char *path, const st_tree_t *table)
     assert_true(c45_read(&d, f));
     fclose(f);
     assert_true(d.n_rows > 100);
-    assert_int_equal(d.n_feat, 6);
+    assert_int_equal(d.n_feat, ST_FEATURE_COUNT);
     assert_int_equal(d.n_classes, table->class_count);
     for (size_t c = 0; c < d.n_classes; c++) {
         assert_string_equal(d.class_names[c], table->class_names[c]);
@@ -424,7 +424,7 @@ static void check_committed(const char *path, const st_tree_t *table)
     assert_int_equal(n, table->node_count);
     assert_memory_equal(big_nodes, table->nodes, n * sizeof big_nodes[0]);
     for (size_t i = 0; i < d.n_rows; i++) {
-        assert_true(st_tree_eval(table, &d.x[i * 6]) < table->class_count);
+        assert_true(st_tree_eval(table, &d.x[i * d.n_feat]) < table->class_count);
     }
     c45_data_free(&d);
 }

@@ -7,6 +7,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -16,11 +17,24 @@
 #include "ref/ref_state.h"
 #include "state/st.h"
 
-/* Brute force: the sums of the last n samples recomputed from scratch. */
-static void brute_sums(const int32_t *a, size_t n, st_sums_t *s)
+/* Brute force: the sums of the last n samples recomputed from scratch; the first of them was
+ * pushed as sample number t0 (so it sits in ring slot t0 mod n, weighted by that slot's twiddle). */
+static void brute_sums(const st_window_t *w, const int32_t *a, size_t n, size_t t0, st_sums_t *s)
 {
     memset(s, 0, sizeof *s);
     for (size_t i = 0; i < n; i++) {
+        const size_t slot = (t0 + i) % ST_WINDOW;
+        for (size_t b = 0; b < ST_DFT_BINS; b++) {
+            const size_t j = (st_dft_bin[b] * slot) % ST_WINDOW;
+            for (int k = 0; k < 3; k++) {
+                s->dft_re[b][k] += (int64_t)a[3 * i + (size_t)k] * w->tw_cos_q14[j];
+                s->dft_im[b][k] += (int64_t)a[3 * i + (size_t)k] * w->tw_nsin_q14[j];
+            }
+        }
+        for (int k = 0; i > 0 && k < 3; k++) {
+            const int64_t d = (int64_t)a[3 * i + (size_t)k] - a[3 * (i - 1) + (size_t)k];
+            s->jerk2[k] += (uint64_t)(d * d);
+        }
         for (int k = 0; k < 3; k++) {
             s->s[k] += a[3 * i + (size_t)k];
             s->s2[k] += (int64_t)a[3 * i + (size_t)k] * a[3 * i + (size_t)k];
@@ -33,8 +47,34 @@ static void brute_sums(const int32_t *a, size_t n, st_sums_t *s)
 
 static void check_against_ref(const int32_t *a, size_t n, const st_features_t *f)
 {
-    double var[3], cor[3];
+    double var[3], cor[3], mean[3], amp[ST_DFT_BINS][3], jerk[3], abs_sum[3];
     ref_st_features(a, n, var, cor);
+    static const int kbin[ST_DFT_BINS] = { 2, 4 };
+    ref_st_extra(a, n, kbin, ST_DFT_BINS, mean, amp, jerk, abs_sum);
+    for (int k = 0; k < 3; k++) {
+        /* mean truncated toward zero: |f - mean| < 1; jerk: floor, v - 1 < f <= v */
+        assert_true(fabs((double)f->f[ST_F_MEAN_X + k] - mean[k]) < 1.0);
+        assert_true(fabs(mean[k]) >= fabs((double)f->f[ST_F_MEAN_X + k]) - 1e-9);
+        if (n > 1) {
+            double fj = (double)f->f[ST_F_JERK_X + k];
+            if (f->f[ST_F_JERK_X + k] == INT32_MAX) { /* saturated (st.h) */
+                assert_true(jerk[k] >= (double)INT32_MAX);
+                continue;
+            }
+            assert_true(fj <= jerk[k] + 1e-6 * (1.0 + jerk[k]));
+            assert_true(fj > jerk[k] - 1.0 - 1e-6 * (1.0 + jerk[k]));
+        }
+        for (size_t b = 0; b < ST_DFT_BINS; b++) {
+            double got = sqrt((double)f->f[ST_F_AMP2_X + 3 * (int)b + k]);
+            if (n != ST_WINDOW) {
+                assert_true(got == 0.0);
+                continue;
+            }
+            /* st.h: |sqrt(f) - 2|X|/n| <= 2 (1.2e-4 sum|a| + 1.5) / n + 1 */
+            double bound = 2.0 * (1.2e-4 * abs_sum[k] + 1.5) / (double)n + 1.0;
+            assert_true(fabs(got - amp[b][k]) <= bound);
+        }
+    }
     for (int k = 0; k < 3; k++) {
         /* floor of the exact variance: v - 1 < f <= v (a hair of double rounding allowed) */
         double fv = (double)f->f[ST_F_VAR_X + k];
@@ -74,7 +114,7 @@ static void test_incremental_equals_recompute(void **state)
         size_t n = t + 1u < ST_WINDOW ? t + 1u : ST_WINDOW;
         const int32_t *win = &hist[t + 1u - n][0];
         st_sums_t b;
-        brute_sums(win, n, &b);
+        brute_sums(&w, win, n, t + 1u - n, &b);
         assert_memory_equal(&b, &w.sums, sizeof b);
         if ((t % 5u) == 0u || t > 3900u) {
             st_features_t fi, fb;
@@ -122,6 +162,41 @@ static void test_hand_alternating(void **state)
     assert_int_equal(f.f[ST_F_COR_YZ], 0);
 }
 
+/* A 2 Hz sinusoid of amplitude 3000 mm/s^2 on x (the trot's frequency; 62.5 samples a period),
+ * 500 mm/s^2 at 4 Hz on y, gravity on z, slid over three windows: amp2_x = 3000^2 and amp4_y =
+ * 500^2 within st.h's bound, the other bins near 0 (whole periods in the window: no leakage),
+ * means 0, 0, 9807 within 1 (sum of a whole number of periods). */
+static void test_sinusoid_bins(void **state)
+{
+    (void)state;
+    st_window_t w;
+    st_window_init(&w);
+    const double pi = 3.14159265358979323846;
+    for (int t = 0; t < 3 * (int)ST_WINDOW + 17; t++) {
+        int32_t a[3] = { (int32_t)lround(3000.0 * sin(2.0 * pi * 2.0 * t / 125.0 + 0.3)),
+                         (int32_t)lround(500.0 * cos(2.0 * pi * 4.0 * t / 125.0)), 9807 };
+        st_window_push(&w, a);
+    }
+    st_features_t f;
+    assert_true(st_features_from_sums(&w.sums, ST_WINDOW, &f));
+    /* bound with sum|a| <= 125 * 3000 (x), 125 * 500 (y), 125 * 9807 (z) */
+    const double bx = 2.0 * (1.2e-4 * 125.0 * 3000.0 + 1.5) / 125.0 + 1.0 + 1.0; /* + lround's 0.5 twice */
+    const double by = 2.0 * (1.2e-4 * 125.0 * 500.0 + 1.5) / 125.0 + 1.0 + 1.0;
+    const double bz = 2.0 * (1.2e-4 * 125.0 * 9807.0 + 1.5) / 125.0 + 1.0;
+    assert_true(fabs(sqrt((double)f.f[ST_F_AMP2_X]) - 3000.0) <= bx);
+    assert_true(sqrt((double)f.f[ST_F_AMP4_X]) <= bx);
+    assert_true(fabs(sqrt((double)f.f[ST_F_AMP4_Y]) - 500.0) <= by);
+    assert_true(sqrt((double)f.f[ST_F_AMP2_Y]) <= by);
+    assert_true(sqrt((double)f.f[ST_F_AMP2_Z]) <= bz);
+    assert_true(sqrt((double)f.f[ST_F_AMP4_Z]) <= bz);
+    assert_true(abs(f.f[ST_F_MEAN_X]) <= 1 && abs(f.f[ST_F_MEAN_Y]) <= 1);
+    assert_int_equal(f.f[ST_F_MEAN_Z], 9807);
+    /* jerk of A sin(w t): mean of (2 A sin(w/2))^2 cos^2 = 2 A^2 sin^2(w/2), w = 2 pi 2 / 125 */
+    const double jx = 2.0 * 3000.0 * 3000.0 * pow(sin(pi * 2.0 / 125.0), 2.0);
+    assert_true(fabs((double)f.f[ST_F_JERK_X] - jx) < 0.01 * jx);
+    assert_int_equal(f.f[ST_F_JERK_Z], 0);
+}
+
 static void test_clamp(void **state)
 {
     (void)state;
@@ -152,7 +227,7 @@ static void test_tree_eval_and_check(void **state)
 {
     (void)state;
     assert_true(st_tree_check(&hand_tree));
-    int32_t f[6] = { 0, 0, 1000, 5, 0, 0 };
+    int32_t f[ST_FEATURE_COUNT] = { 0, 0, 1000, 5, 0, 0 };
     assert_int_equal(st_tree_eval(&hand_tree, f), 0); /* equal to threshold goes left */
     f[2] = 1001;
     assert_int_equal(st_tree_eval(&hand_tree, f), 2);
@@ -164,7 +239,7 @@ static void test_tree_eval_and_check(void **state)
     bad[2].left = 1; /* child not after parent: could loop */
     assert_false(st_tree_check(&t));
     memcpy(bad, hand_nodes, sizeof bad);
-    bad[0].feature = 6;
+    bad[0].feature = ST_FEATURE_COUNT; /* one past the last feature */
     assert_false(st_tree_check(&t));
     memcpy(bad, hand_nodes, sizeof bad);
     bad[4].cls = 3;
@@ -245,6 +320,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_incremental_equals_recompute),
         cmocka_unit_test(test_hand_alternating),
+        cmocka_unit_test(test_sinusoid_bins),
         cmocka_unit_test(test_clamp),
         cmocka_unit_test(test_tree_eval_and_check),
         cmocka_unit_test(test_vote_hysteresis),

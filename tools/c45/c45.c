@@ -104,8 +104,8 @@ bool c45_write_csv(const c45_data_t *d, FILE *f)
 
 bool c45_write_arff(const c45_data_t *d, const char *relation, FILE *f)
 {
-    fprintf(f, "%% cmpack04 state-detection windows: six features in the firmware's units\n"
-               "%% (variances in (mm/s^2)^2, correlations in Q16 = 65536 per 1.0), the label,\n"
+    fprintf(f, "%% cmpack04 state-detection windows: features in the firmware's units (state/st.h:\n"
+               "%% variances in (mm/s^2)^2, correlations in Q16 = 65536 per 1.0, ...), the label,\n"
                "%% and the 30-second segment for cross-validation (remove it before learning).\n");
     fprintf(f, "@relation %s\n\n", relation);
     for (size_t j = 0; j < d->n_feat; j++) {

@@ -1,6 +1,6 @@
 /*
  * c45.h - Quinlan's C4.5 decision-tree learner for the state-detection features (report 4.1),
- * continuous attributes only (the six window features are integers in the firmware's units).
+ * continuous attributes only (the window features of state/st.h are integers in the firmware's units).
  *
  * Growing (Quinlan, C4.5: Programs for Machine Learning, 1993, ch. 2):
  *   - information gain of a test, gain ratio = gain / split info;
@@ -46,7 +46,7 @@
 
 #include "state/st_tree.h"
 
-#define C45_MAX_FEAT 16
+#define C45_MAX_FEAT 24
 #define C45_MAX_CLASSES ST_TREE_MAX_CLASSES
 #define C45_NAME_LEN 32
 
@@ -121,7 +121,7 @@ double c45_binomial_upper(uint32_t errors, uint32_t n, double cf);
 double c45_binomial_upper_exact(uint32_t errors, uint32_t n, double cf);
 
 /* The firmware table: reachable nodes in preorder. Returns the node count, 0 if it does not fit
- * in `max` or the tree has more than 6 features / too many classes for st_tree. */
+ * in `max` or the tree has more than ST_FEATURE_COUNT features / too many classes for st_tree. */
 size_t c45_export(const c45_tree_t *t, st_node_t *out, size_t max);
 /* Writes the table as a C source defining `const st_tree_t st_tree_<name>`. */
 bool c45_write_table_c(const c45_tree_t *t, const c45_data_t *d, const char *name,

@@ -48,7 +48,6 @@
 #define FOLDS 10
 #define CONF_MIN (FIX_ONE * 6 / 10)
 
-static const char *const feat_names[6] = {"var_x", "var_y", "var_z", "cor_xy", "cor_xz", "cor_yz"};
 static const char *const game_names[3] = {"playing", "hooked", "wall"};
 
 /* Ball starts, cycled over the games: kick-off, corners, along the walls (field 4.2 x 2.7 m). */
@@ -353,7 +352,7 @@ int main(int argc, char **argv)
 
     /* 1. record */
     c45_data_t d;
-    c45_data_init(&d, 6, feat_names, 3, game_names);
+    c45_data_init(&d, ST_FEATURE_COUNT, st_feature_names, 3, game_names);
     uint32_t rec_frames[3] = {0, 0, 0};
     for (int g = 0; g < o.games; g++) {
         if (run_game(&o, g, o.seed + (uint64_t)g, &d, NULL, NULL, NULL, rec_frames) != 0) {

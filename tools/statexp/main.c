@@ -1,15 +1,17 @@
 /*
  * statexp - the report's section 4.2 experiment in simulation.
  *
- *   statexp [--out DIR] [--seed N] [--stride FRAMES] [--seconds S]
+ *   statexp [--out DIR] [--seed N] [--stride FRAMES] [--seconds S] [--vote WINDOWS]
  *
  * Surfaces: S seconds (default 300, five minutes) marching in place on cement, the RoboCup field
  * carpet and the laboratory carpet (host_sim/accel physics); game states: S seconds each of
  * playing, hooked and wall on the field carpet under the same attacker command mix. The
- * accelerometer goes through the firmware's own window (firmware/state) and one row of the six
- * features is kept every STRIDE frames (default 25, 0.2 s), only for windows lying wholly inside
+ * accelerometer goes through the firmware's own window (firmware/state) and one row of the
+ * features (state/st.h) is kept every STRIDE frames (default 25, 0.2 s), only for windows lying wholly inside
  * one 30-second segment. 10-fold cross-validation over the ten segments (train on nine, test on
- * the tenth) with tools/c45 gives the confusion matrices of Table 1. Writes DIR/surface.csv,
+ * the tenth) with tools/c45 gives the confusion matrices of Table 1; the same folds again with
+ * each test segment's windows in time order smoothed by the firmware's vote over the last
+ * WINDOWS windows (default 5: 1 s at the default stride). Writes DIR/surface.csv,
  * .arff, DIR/game.csv, .arff, DIR/tables.md and DIR/tables.png (cairo).
  */
 #include <cairo.h>
@@ -23,7 +25,6 @@
 
 #define SEG_FRAMES (30u * 125u)
 
-static const char *const feat_names[6] = { "var_x", "var_y", "var_z", "cor_xy", "cor_xz", "cor_yz" };
 static const char *const surf_names[3] = { "cement", "field", "carpet" };
 static const char *const game_names[3] = { "playing", "hooked", "wall" };
 /* Team report Table 1, rows = true class, columns = classified as, percent. */
@@ -58,6 +59,45 @@ static void run_class(c45_data_t *d, uint8_t cls, simaccel_surface_id_t surf, si
         }
     }
     free(s);
+}
+
+/* The same folds as c45_cv_segments, each test segment's windows classified in time order and
+ * smoothed by the firmware's vote (st_vote) over the last `vote_rows` windows of the segment. */
+static void cv_voted(const c45_data_t *d, const c45_params_t *p, uint8_t vote_rows,
+                     uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES])
+{
+    memset(conf, 0, sizeof(uint32_t) * C45_MAX_CLASSES * C45_MAX_CLASSES);
+    size_t *rows = malloc(d->n_rows * sizeof *rows);
+    int32_t seg_max = -1;
+    for (size_t i = 0; i < d->n_rows; i++) {
+        seg_max = d->seg[i] > seg_max ? d->seg[i] : seg_max;
+    }
+    for (int32_t s = 0; s <= seg_max && rows != NULL; s++) {
+        size_t n = 0;
+        for (size_t i = 0; i < d->n_rows; i++) {
+            if (d->seg[i] != s) {
+                rows[n++] = i;
+            }
+        }
+        c45_tree_t t;
+        if (n == d->n_rows || !c45_train(&t, d, rows, n, p)) {
+            continue;
+        }
+        st_vote_t v;
+        uint8_t cls_prev = 0xFFu;
+        for (size_t i = 0; i < d->n_rows; i++) {
+            if (d->seg[i] != s) {
+                continue;
+            }
+            if (d->y[i] != cls_prev) { /* a class's own segment s starts: a fresh vote */
+                st_vote_init(&v, vote_rows);
+                cls_prev = d->y[i];
+            }
+            conf[d->y[i]][st_vote_push(&v, c45_classify(&t, &d->x[i * d->n_feat]))]++;
+        }
+        c45_tree_free(&t);
+    }
+    free(rows);
 }
 
 static bool write_data(const c45_data_t *d, const char *dir, const char *name)
@@ -100,10 +140,10 @@ static double report_overall(double r[3][3])
     return r == report_surface ? 84.9 : 92.3;
 }
 
-static void md_table(FILE *f, const char *title, const char *const *names, double sim[3][3],
+static void md_table(FILE *f, const char *title, const char *note, const char *const *names, double sim[3][3],
                      double sim_all, double rep[3][3], double rep_all, size_t rows)
 {
-    fprintf(f, "### %s\n\nSimulation (%zu windows, 10-fold over 30 s segments) | report Table 1\n\n", title, rows);
+    fprintf(f, "### %s\n\nSimulation (%zu windows, 10-fold over 30 s segments%s) | report Table 1\n\n", title, rows, note);
     fprintf(f, "| true \\ classified as | %s | %s | %s | | report: %s | %s | %s |\n|---|---|---|---|---|---|---|---|\n",
             names[0], names[1], names[2], names[0], names[1], names[2]);
     for (int a = 0; a < 3; a++) {
@@ -170,7 +210,7 @@ int main(int argc, char **argv)
 {
     const char *out = "build/state";
     uint64_t seed = 1;
-    uint32_t stride = 25, seconds = 300;
+    uint32_t stride = 25, seconds = 300, vote = 5;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (strcmp(argv[i], "--out") == 0) {
             out = argv[i + 1];
@@ -178,20 +218,22 @@ int main(int argc, char **argv)
             seed = strtoull(argv[i + 1], NULL, 10);
         } else if (strcmp(argv[i], "--stride") == 0) {
             stride = (uint32_t)strtoul(argv[i + 1], NULL, 10);
+        } else if (strcmp(argv[i], "--vote") == 0) {
+            vote = (uint32_t)strtoul(argv[i + 1], NULL, 10);
         } else if (strcmp(argv[i], "--seconds") == 0) {
             seconds = (uint32_t)strtoul(argv[i + 1], NULL, 10);
         } else {
-            fprintf(stderr, "usage: statexp [--out DIR] [--seed N] [--stride FRAMES] [--seconds S]\n");
+            fprintf(stderr, "usage: statexp [--out DIR] [--seed N] [--stride FRAMES] [--seconds S] [--vote WINDOWS]\n");
             return 2;
         }
     }
-    if (stride == 0 || seconds < 30) {
-        fprintf(stderr, "statexp: stride >= 1, seconds >= 30\n");
+    if (stride == 0 || seconds < 30 || vote == 0 || vote > ST_VOTE_MAX) {
+        fprintf(stderr, "statexp: stride >= 1, seconds >= 30, vote 1..%u\n", ST_VOTE_MAX);
         return 2;
     }
     c45_data_t ds, dg;
-    c45_data_init(&ds, 6, feat_names, 3, surf_names);
-    c45_data_init(&dg, 6, feat_names, 3, game_names);
+    c45_data_init(&ds, ST_FEATURE_COUNT, st_feature_names, 3, surf_names);
+    c45_data_init(&dg, ST_FEATURE_COUNT, st_feature_names, 3, game_names);
     for (uint8_t c = 0; c < 3; c++) {
         run_class(&ds, c, (simaccel_surface_id_t)c, SIMACCEL_PLAYING, true, seed * 100u + c, seconds, stride);
     }
@@ -215,15 +257,29 @@ int main(int argc, char **argv)
     print_table("Surface recognition (report Table 1)", surf_names, report_surface, 84.9);
     print_table("State detection (simulation)", game_names, pg, ag);
     print_table("State detection (report Table 1)", game_names, report_game, 92.3);
+    uint32_t cvs[C45_MAX_CLASSES][C45_MAX_CLASSES], cvg[C45_MAX_CLASSES][C45_MAX_CLASSES];
+    cv_voted(&ds, &p, (uint8_t)vote, cvs);
+    cv_voted(&dg, &p, (uint8_t)vote, cvg);
+    double pvs[3][3], pvg[3][3];
+    double avs = to_pct(cvs, pvs), avg = to_pct(cvg, pvg);
+    printf("Voted over the last %u windows of a segment (%.1f s):\n", vote, vote * stride / 125.0);
+    print_table("Surface recognition (simulation, voted)", surf_names, pvs, avs);
+    print_table("State detection (simulation, voted)", game_names, pvg, avg);
     char path[512];
     snprintf(path, sizeof path, "%s/tables.md", out);
     FILE *f = fopen(path, "w");
     if (f) {
         fprintf(f, "<!-- generated by build/host/bin/statexp --seed %llu --stride %u --seconds %u -->\n\n",
                 (unsigned long long)seed, stride, seconds);
-        md_table(f, "Surface recognition (marching in place)", surf_names, ps, as, report_surface,
+        md_table(f, "Surface recognition (marching in place)", "", surf_names, ps, as, report_surface,
                  report_overall(report_surface), ds.n_rows);
-        md_table(f, "State detection (field carpet)", game_names, pg, ag, report_game,
+        md_table(f, "State detection (field carpet)", "", game_names, pg, ag, report_game,
+                 report_overall(report_game), dg.n_rows);
+        char note[96];
+        snprintf(note, sizeof note, "; vote over the last %u windows, %.1f s", vote, vote * stride / 125.0);
+        md_table(f, "Surface recognition, voted", note, surf_names, pvs, avs, report_surface,
+                 report_overall(report_surface), ds.n_rows);
+        md_table(f, "State detection, voted", note, game_names, pvg, avg, report_game,
                  report_overall(report_game), dg.n_rows);
         fclose(f);
     }

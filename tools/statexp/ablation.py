@@ -1,0 +1,61 @@
+#!/usr/bin/env python3
+"""ablation.py - what each feature group adds to the trees (issue 23).
+
+    tools/statexp/ablation.py C45 DIR     (DIR holds statexp's surface.csv and game.csv)
+
+For each data set: 10-fold CV over the 30 s segments (c45 cv, Release 8 defaults) with the
+report's six features, with all features, with all but one group, and with the six plus one
+group. Writes DIR/ablation.md (a markdown table) and prints it.
+"""
+import csv, os, subprocess, sys, tempfile
+
+GROUPS = [
+    ("report: var, cor", ["var_x", "var_y", "var_z", "cor_xy", "cor_xz", "cor_yz"]),
+    ("mean", ["mean_x", "mean_y", "mean_z"]),
+    ("2 Hz amplitude", ["amp2_x", "amp2_y", "amp2_z"]),
+    ("4 Hz amplitude", ["amp4_x", "amp4_y", "amp4_z"]),
+    ("jerk", ["jerk_x", "jerk_y", "jerk_z"]),
+]
+
+
+def cv(c45, src, keep, tmp):
+    with open(src) as f:
+        lines = f.read().splitlines()
+    head = lines[0]
+    rows = list(csv.reader(lines[1:]))
+    cols = [i for i, n in enumerate(rows[0]) if n in keep or n in ("label", "segment")]
+    path = os.path.join(tmp, "d.csv")
+    with open(path, "w") as g:
+        g.write(head + "\n")
+        for r in rows:
+            g.write(",".join(r[i] for i in cols) + "\n")
+    out = subprocess.run([c45, "cv", path], check=True, capture_output=True, text=True).stdout
+    return float(out.strip().splitlines()[-1].split()[1].rstrip("%"))
+
+
+def main():
+    c45, d = sys.argv[1], sys.argv[2]
+    allf = [n for _, g in GROUPS for n in g]
+    base = GROUPS[0][1]
+    lines = ["| features | surfaces | game states |", "|---|---|---|"]
+    with tempfile.TemporaryDirectory() as tmp:
+        def both(keep):
+            return [cv(c45, os.path.join(d, s + ".csv"), keep, tmp) for s in ("surface", "game")]
+        r = both(base)
+        lines.append("| the report's six (var, cor) | %.1f%% | %.1f%% |" % tuple(r))
+        for name, g in GROUPS[1:]:
+            r = both(base + g)
+            lines.append("| six + %s | %.1f%% | %.1f%% |" % (name, r[0], r[1]))
+        r = both(allf)
+        lines.append("| **all %d** | **%.1f%%** | **%.1f%%** |" % (len(allf), r[0], r[1]))
+        for name, g in GROUPS:
+            r = both([n for n in allf if n not in g])
+            lines.append("| all but %s | %.1f%% | %.1f%% |" % (name, r[0], r[1]))
+    text = "\n".join(lines) + "\n"
+    with open(os.path.join(d, "ablation.md"), "w") as f:
+        f.write(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
