@@ -162,20 +162,20 @@ static int32_t st_corr_q16(uint64_t a, uint32_t sa, unsigned ka, uint64_t b, uin
 }
 
 /*
- * 4 |X|^2 / n^2 from the Q14 bin sums: the squared amplitude of the bin's sinusoid.
+ * |X|^2 / 2^12 from the Q14 bin sums (0.954 times the squared amplitude 4 |X|^2 / n^2).
  * With X' = (floor(re / 2^14), floor(im / 2^14)): each twiddle differs from the exact
  * exp(-2 pi i k j / n) by at most 4.8e-5 (bam rounding) + 2^-15 (Q14) + 2e-9 (fix_sincos) per
  * component, so |re/2^14 + i im/2^14 - X| <= 1.12e-4 sum|a_t|, and the floors add < sqrt(2).
- * f = floor(4 |X'|^2 / n^2) so sqrt(f) lies in (A' - 1, A'] with A' = 2 |X'| / n: the bound
- * of st.h. |re|, |im| < 2^36 so |X'| components < 2^22, 4 |X'|^2 < 2^47, f < 2^31 since
- * 2 |X'| / n <= max |a| + 1 < 2^15 + 2.
+ * f = floor(|X'|^2 / 2^12) so 64 sqrt(f) lies in (|X'| - 64, |X'|], and the amplitude
+ * 128 sqrt(f) / n within 128 / n = 1.03 of A' = 2 |X'| / n: the bound of st.h.
  */
 static int32_t st_dft_feature(int64_t re, int64_t im)
 {
     const int64_t r = fix_asr64(re, 14u), m = fix_asr64(im, 14u);
-    const uint64_t e4 = 4u * (uint64_t)(r * r + m * m);
-    const uint32_t q = st_udiv_small(e4, (uint64_t)ST_WINDOW * ST_WINDOW, 32u);
-    return q > (uint32_t)INT32_MAX ? INT32_MAX : (int32_t)q;
+    /* a shift, not a divide by n^2 (a 64-bit divide is ~100 cycles on the target): the trees
+     * only compare, so a fixed scale does not matter. |X'|^2 < 2^45 -> f < 2^33: saturate. */
+    const uint64_t q = (uint64_t)(r * r + m * m) >> 12;
+    return q > (uint64_t)INT32_MAX ? INT32_MAX : (int32_t)q;
 }
 
 bool st_features_from_sums(const st_sums_t *sums, uint32_t n, st_features_t *feat)
@@ -204,10 +204,8 @@ bool st_features_from_sums(const st_sums_t *sums, uint32_t n, st_features_t *fea
     }
     for (int i = 0; i < 3; i++) {
         feat->f[ST_F_MEAN_X + i] = sums->s[i] / (int32_t)n; /* C truncates toward zero */
-        if (n > 1u) {
-            const uint32_t q = st_udiv_small(sums->jerk2[i], n - 1u, 32u);
-            feat->f[ST_F_JERK_X + i] = q > (uint32_t)INT32_MAX ? INT32_MAX : (int32_t)q;
-        }
+        const uint64_t q = sums->jerk2[i] >> 7; /* a shift, not a divide by n - 1 */
+        feat->f[ST_F_JERK_X + i] = q > (uint64_t)INT32_MAX ? INT32_MAX : (int32_t)q;
     }
     if (n == ST_WINDOW) {
         for (uint32_t b = 0; b < ST_DFT_BINS; b++) {

@@ -30,18 +30,22 @@
  *   newest and the oldest sample, exact integers (no drift):
  *   f[6..8]   mean_x, mean_y, mean_z in mm/s^2: Sx / n truncated toward zero (the stance's
  *             tilt against gravity and the push of a wall or a robot); exact to < 1.
- *   f[9..11]  amp2_x, amp2_y, amp2_z: squared amplitude in (mm/s^2)^2 of the window's 2 Hz
- *             component, the trot's frequency (a 0.5 s gait period: exactly bin 2 of the
- *             125-sample window), 4 |X_2|^2 / n^2 with X_k = sum a_t exp(-2 pi i k t / n).
+ *   f[9..11]  amp2_x, amp2_y, amp2_z: energy of the window's 2 Hz component, the trot's
+ *             frequency (a 0.5 s gait period: exactly bin 2 of the 125-sample window),
+ *             floor(|X_2|^2 / 2^12) in (mm/s^2)^2 with X_k = sum a_t exp(-2 pi i k t / n):
+ *             the squared amplitude A^2 = 4 |X|^2 / n^2 times n^2 / 2^14 = 0.954 (a shift, no
+ *             divide; the trees only compare), saturated at INT32_MAX.
  *   f[12..14] amp4_x, amp4_y, amp4_z: the same at 4 Hz, the step impacts of the diagonal pairs
  *             (the gait's second harmonic).
  *             X_k is kept as a sliding DFT bin without recursion: the sample in ring slot j is
  *             weighted by the Q14 twiddle of angle 2 pi k j / n, since slot j always holds a
  *             time t = j (mod n); |X| does not depend on where the ring starts. Bound against
- *             exact arithmetic: |sqrt(f) - 2 |X_k| / n| <= 2 (1.2e-4 sum|a_t| + 1.5) / n + 1
+ *             exact arithmetic, with A_f = 128 sqrt(f) / n the amplitude read back:
+ *             |A_f - 2 |X_k| / n| <= 2 (1.2e-4 sum|a_t| + 1.5) / n + 1.03
  *             (twiddle angle rounded to a bam and to Q14, proof at st_dft_feature).
- *   f[15..17] jerk_x, jerk_y, jerk_z: mean squared sample-to-sample difference over the
- *             window's n - 1 pairs, (mm/s^2)^2 per (8 ms)^2, floor, saturated at INT32_MAX; exact.
+ *   f[15..17] jerk_x, jerk_y, jerk_z: sum of squared sample-to-sample differences over the
+ *             window's n - 1 pairs / 128 (a shift: 124/128 of their mean), (mm/s^2)^2 per
+ *             (8 ms)^2, floor, saturated at INT32_MAX; exact.
  * Until the window is full, st_update returns ST_NOT_READY and out->valid is false.
  */
 #ifndef CMPACK_ST_H

@@ -57,6 +57,7 @@ static void check_against_ref(const int32_t *a, size_t n, const st_features_t *f
         assert_true(fabs(mean[k]) >= fabs((double)f->f[ST_F_MEAN_X + k]) - 1e-9);
         if (n > 1) {
             double fj = (double)f->f[ST_F_JERK_X + k];
+            jerk[k] *= (double)(n - 1) / 128.0; /* st.h: the sum over the pairs / 128 */
             if (f->f[ST_F_JERK_X + k] == INT32_MAX) { /* saturated (st.h) */
                 assert_true(jerk[k] >= (double)INT32_MAX);
                 continue;
@@ -65,13 +66,13 @@ static void check_against_ref(const int32_t *a, size_t n, const st_features_t *f
             assert_true(fj > jerk[k] - 1.0 - 1e-6 * (1.0 + jerk[k]));
         }
         for (size_t b = 0; b < ST_DFT_BINS; b++) {
-            double got = sqrt((double)f->f[ST_F_AMP2_X + 3 * (int)b + k]);
+            double got = 128.0 * sqrt((double)f->f[ST_F_AMP2_X + 3 * (int)b + k]) / (double)n;
             if (n != ST_WINDOW) {
                 assert_true(got == 0.0);
                 continue;
             }
-            /* st.h: |sqrt(f) - 2|X|/n| <= 2 (1.2e-4 sum|a| + 1.5) / n + 1 */
-            double bound = 2.0 * (1.2e-4 * abs_sum[k] + 1.5) / (double)n + 1.0;
+            /* st.h: |128 sqrt(f) / n - 2|X|/n| <= 2 (1.2e-4 sum|a| + 1.5) / n + 1.03 */
+            double bound = 2.0 * (1.2e-4 * abs_sum[k] + 1.5) / (double)n + 1.03;
             assert_true(fabs(got - amp[b][k]) <= bound);
         }
     }
@@ -179,20 +180,24 @@ static void test_sinusoid_bins(void **state)
     }
     st_features_t f;
     assert_true(st_features_from_sums(&w.sums, ST_WINDOW, &f));
+    double amp[6];
+    for (int i = 0; i < 6; i++) { /* st.h: the amplitude read back, 128 sqrt(f) / n */
+        amp[i] = 128.0 * sqrt((double)f.f[ST_F_AMP2_X + i]) / 125.0;
+    }
     /* bound with sum|a| <= 125 * 3000 (x), 125 * 500 (y), 125 * 9807 (z) */
-    const double bx = 2.0 * (1.2e-4 * 125.0 * 3000.0 + 1.5) / 125.0 + 1.0 + 1.0; /* + lround's 0.5 twice */
-    const double by = 2.0 * (1.2e-4 * 125.0 * 500.0 + 1.5) / 125.0 + 1.0 + 1.0;
-    const double bz = 2.0 * (1.2e-4 * 125.0 * 9807.0 + 1.5) / 125.0 + 1.0;
-    assert_true(fabs(sqrt((double)f.f[ST_F_AMP2_X]) - 3000.0) <= bx);
-    assert_true(sqrt((double)f.f[ST_F_AMP4_X]) <= bx);
-    assert_true(fabs(sqrt((double)f.f[ST_F_AMP4_Y]) - 500.0) <= by);
-    assert_true(sqrt((double)f.f[ST_F_AMP2_Y]) <= by);
-    assert_true(sqrt((double)f.f[ST_F_AMP2_Z]) <= bz);
-    assert_true(sqrt((double)f.f[ST_F_AMP4_Z]) <= bz);
+    const double bx = 2.0 * (1.2e-4 * 125.0 * 3000.0 + 1.5) / 125.0 + 1.03 + 1.0; /* + lround's 0.5 twice */
+    const double by = 2.0 * (1.2e-4 * 125.0 * 500.0 + 1.5) / 125.0 + 1.03 + 1.0;
+    const double bz = 2.0 * (1.2e-4 * 125.0 * 9807.0 + 1.5) / 125.0 + 1.03;
+    assert_true(fabs(amp[0] - 3000.0) <= bx);     /* amp2_x */
+    assert_true(amp[3] <= bx);                    /* amp4_x */
+    assert_true(fabs(amp[4] - 500.0) <= by);      /* amp4_y */
+    assert_true(amp[1] <= by);                    /* amp2_y */
+    assert_true(amp[2] <= bz && amp[5] <= bz);    /* z */
     assert_true(abs(f.f[ST_F_MEAN_X]) <= 1 && abs(f.f[ST_F_MEAN_Y]) <= 1);
     assert_int_equal(f.f[ST_F_MEAN_Z], 9807);
-    /* jerk of A sin(w t): mean of (2 A sin(w/2))^2 cos^2 = 2 A^2 sin^2(w/2), w = 2 pi 2 / 125 */
-    const double jx = 2.0 * 3000.0 * 3000.0 * pow(sin(pi * 2.0 / 125.0), 2.0);
+    /* jerk of A sin(w t): mean of (2 A sin(w/2))^2 cos^2 = 2 A^2 sin^2(w/2), w = 2 pi 2 / 125,
+     * over 124 pairs, / 128 (st.h) */
+    const double jx = 2.0 * 3000.0 * 3000.0 * pow(sin(pi * 2.0 / 125.0), 2.0) * 124.0 / 128.0;
     assert_true(fabs((double)f.f[ST_F_JERK_X] - jx) < 0.01 * jx);
     assert_int_equal(f.f[ST_F_JERK_Z], 0);
 }
