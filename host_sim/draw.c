@@ -2,9 +2,12 @@
 #include "draw.h"
 
 #include <cairo.h>
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+
+#include "afile.h"
 
 #define PI 3.14159265358979323846
 
@@ -261,9 +264,32 @@ int draw_robot_classes(const sim_t *s, int i, uint8_t *out)
                : -1;
 }
 
-int draw_sheet_png(const sim_t *s, const char *path)
+int draw_sheet_png(const sim_t *s, const char *path, char *err, size_t err_len)
 {
-    return draw_sheet_png_ex(s, path, DRAW_CLASSES_FIRMWARE);
+    return draw_sheet_png_ex(s, path, DRAW_CLASSES_FIRMWARE, err, err_len);
+}
+
+static cairo_status_t png_to_file(void *closure, const unsigned char *data, unsigned int len)
+{
+    FILE *fp = closure;
+    return fwrite(data, 1, len, fp) == len ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
+}
+
+int draw_png_file(cairo_surface_t *surf, const char *path, char *err, size_t err_len)
+{
+    afile_t f;
+    if (afile_open(&f, path, err, err_len) != 0) {
+        return -1;
+    }
+    const cairo_status_t st = cairo_surface_write_to_png_stream(surf, png_to_file, f.fp);
+    if (st != CAIRO_STATUS_SUCCESS) {
+        /* A write error says why in errno (the disk is full); anything else is cairo's. */
+        const int e = ferror(f.fp) ? errno : 0;
+        afile_abort(&f);
+        snprintf(err, err_len, "%s: %s", path, e != 0 ? strerror(e) : cairo_status_to_string(st));
+        return -1;
+    }
+    return afile_commit(&f, err, err_len);
 }
 
 /* Sheet layout: 4 panels a row (camera + n_cls class images), under the top-down field. */
@@ -310,7 +336,7 @@ int draw_sheet_panel(const sim_t *s, draw_classes_t which, int i, int *x, int *y
     return 0;
 }
 
-int draw_sheet_png_ex(const sim_t *s, const char *path, draw_classes_t which)
+int draw_sheet_png_ex(const sim_t *s, const char *path, draw_classes_t which, char *err, size_t err_len)
 {
     sheet_layout_t l;
     sheet_layout(s, which, &l);
@@ -319,8 +345,10 @@ int draw_sheet_png_ex(const sim_t *s, const char *path, draw_classes_t which)
     int rc = draw_sheet_into(s, which, cairo_image_surface_get_data(surf), l.width, l.height,
                              cairo_image_surface_get_stride(surf));
     cairo_surface_mark_dirty(surf);
-    if (rc == 0) {
-        rc = cairo_surface_write_to_png(surf, path) == CAIRO_STATUS_SUCCESS ? 0 : -1;
+    if (rc != 0) {
+        snprintf(err, err_len, "%s: cannot draw the sheet", path);
+    } else {
+        rc = draw_png_file(surf, path, err, err_len);
     }
     cairo_surface_destroy(surf);
     return rc;
@@ -378,24 +406,24 @@ int draw_sheet_into(const sim_t *s, draw_classes_t which, unsigned char *xrgb, i
     return st == CAIRO_STATUS_SUCCESS ? 0 : -1;
 }
 
-static int write_pgm(const char *path, int w, int h, const uint8_t *const *rows_of, const int *counts, int parts)
+static int write_pgm(const char *path, int w, int h, const uint8_t *const *rows_of, const int *counts, int parts,
+                     char *err, size_t err_len)
 {
-    FILE *fp = fopen(path, "wb");
-    if (fp == NULL) {
+    afile_t f;
+    if (afile_open(&f, path, err, err_len) != 0) {
         return -1;
     }
-    fprintf(fp, "P5\n%d %d\n255\n", w, h);
-    int ok = 1;
+    fprintf(f.fp, "P5\n%d %d\n255\n", w, h);
     for (int k = 0; k < parts; k++) {
-        ok &= fwrite(rows_of[k], 1, (size_t)counts[k], fp) == (size_t)counts[k];
+        fwrite(rows_of[k], 1, (size_t)counts[k], f.fp); /* afile_commit checks the stream */
     }
-    ok &= fclose(fp) == 0;
-    return ok ? 0 : -1;
+    return afile_commit(&f, err, err_len);
 }
 
-int draw_write_training(const sim_t *s, int i, const char *name)
+int draw_write_training(const sim_t *s, int i, const char *name, char *err, size_t err_len)
 {
     if (s->images == NULL || i < 0 || i >= s->p.robot_count) {
+        snprintf(err, err_len, "%s: robot %d has no camera image", name, i);
         return -1;
     }
     const render_image_t *im = &s->images[i];
@@ -403,7 +431,7 @@ int draw_write_training(const sim_t *s, int i, const char *name)
     const uint8_t *planes[3] = {im->y, im->u, im->v};
     const int counts[3] = {RENDER_PIXELS, RENDER_PIXELS, RENDER_PIXELS};
     snprintf(path, sizeof path, "%s_yuv.pgm", name);
-    if (write_pgm(path, RENDER_W, 3 * RENDER_H, planes, counts, 3) != 0) {
+    if (write_pgm(path, RENDER_W, 3 * RENDER_H, planes, counts, 3, err, err_len) != 0) {
         return -1;
     }
     /* Pixels whose class changes within one pixel are mixed by blur and edges: unlabelled. */
@@ -420,5 +448,5 @@ int draw_write_training(const sim_t *s, int i, const char *name)
     const uint8_t *lp[1] = {label};
     const int lc[1] = {RENDER_PIXELS};
     snprintf(path, sizeof path, "%s_label.pgm", name);
-    return write_pgm(path, RENDER_W, RENDER_H, lp, lc, 1);
+    return write_pgm(path, RENDER_W, RENDER_H, lp, lc, 1, err, err_len);
 }

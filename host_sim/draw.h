@@ -18,9 +18,14 @@ typedef enum {
     DRAW_CLASSES_BOTH,
 } draw_classes_t;
 
-/* Writes one PNG sheet (firmware segmentation beside each camera); returns 0 or -1. */
-int draw_sheet_png(const sim_t *s, const char *path);
-int draw_sheet_png_ex(const sim_t *s, const char *path, draw_classes_t which);
+/* Writes one PNG sheet (firmware segmentation beside each camera), whole or not at all
+ * (tools/common/afile.h); returns 0, or -1 with "PATH: reason" in err. */
+int draw_sheet_png(const sim_t *s, const char *path, char *err, size_t err_len);
+int draw_sheet_png_ex(const sim_t *s, const char *path, draw_classes_t which, char *err, size_t err_len);
+
+/* Any cairo surface as a PNG file, whole or not at all; 0, or -1 with "PATH: reason" in err. */
+struct _cairo_surface;
+int draw_png_file(struct _cairo_surface *surf, const char *path, char *err, size_t err_len);
 
 /* The same sheet into caller-owned pixels (the live window, view.h, draws it into its texture
  * without a PNG): draw_sheet_size gives its size; draw_sheet_into paints it into w x h 32-bit
@@ -37,7 +42,8 @@ int draw_sheet_panel(const sim_t *s, draw_classes_t which, int i, int *x, int *y
 int draw_robot_classes(const sim_t *s, int i, uint8_t *out);
 
 /* Training pair for robot i: NAME_yuv.pgm (P5, W x 3H: Y rows, then U, then V) and
- * NAME_label.pgm (P5, W x H colour-class ids, 255 = unlabelled). Returns 0 or -1. */
-int draw_write_training(const sim_t *s, int i, const char *name);
+ * NAME_label.pgm (P5, W x H colour-class ids, 255 = unlabelled), each whole or not at all.
+ * Returns 0, or -1 with "PATH: reason" in err. */
+int draw_write_training(const sim_t *s, int i, const char *name, char *err, size_t err_len);
 
 #endif /* HOST_SIM_DRAW_H */

@@ -4,12 +4,15 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
+#include "afile.h"
 #include "draw.h"
 #include "scenario.h"
 #include "sim.h"
@@ -56,6 +59,48 @@ static int need_arg(int i, int argc, const char *opt)
     return 1;
 }
 
+/* A number from the user: the whole text, finite, inside [lo, hi]; else says so and fails. */
+static int parse_num(const char *opt, const char *text, double lo, double hi, double *out)
+{
+    char *end;
+    errno = 0;
+    const double v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+        fprintf(stderr, "cmpack-sim: %s '%s' is not a finite number\n", opt, text);
+        return -1;
+    }
+    if (!(v >= lo && v <= hi)) {
+        fprintf(stderr, "cmpack-sim: %s %s is out of range [%g, %g]\n", opt, text, lo, hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+/* The measured_forward_speed_mm_s line of a gait file (tools/gawalk), checked: 0 or -1. */
+static int load_gait_speed(const char *path, double *speed_mm_s)
+{
+    FILE *gf = fopen(path, "r");
+    if (gf == NULL) {
+        fprintf(stderr, "cmpack-sim: --gait %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    char line[256], text[64] = "";
+    while (fgets(line, sizeof line, gf) != NULL) {
+        if (sscanf(line, "measured_forward_speed_mm_s %63s", text) == 1) {
+            break;
+        }
+    }
+    fclose(gf);
+    if (text[0] == '\0') {
+        fprintf(stderr, "cmpack-sim: --gait %s: no measured_forward_speed_mm_s line\n", path);
+        return -1;
+    }
+    char opt[AFILE_PATH_MAX + 64];
+    snprintf(opt, sizeof opt, "--gait %s: measured_forward_speed_mm_s", path);
+    return parse_num(opt, text, 1, 2000, speed_mm_s);
+}
+
 static const char *kick_name(int k)
 {
     static const char *const n[] = {"none", "forward", "head right", "head left", "hard head right", "hard head left"};
@@ -87,6 +132,170 @@ static void summary(FILE *fp, const sim_t *s, double wall, double game)
             pct * s->accel_s, s->phys_s, pct * s->phys_s, rest, pct * rest);
 }
 
+/* --out DIR: an existing writable folder, or a new one (*made = 1). 0, or -1 having said why. */
+static int open_out_dir(const char *dir, int *made)
+{
+    *made = 0;
+    if (mkdir(dir, 0777) == 0) {
+        *made = 1;
+        return 0;
+    }
+    struct stat st;
+    if (errno != EEXIST || stat(dir, &st) != 0) {
+        fprintf(stderr, "cmpack-sim: --out %s: cannot create: %s\n", dir, strerror(errno));
+        return -1;
+    }
+    if (!S_ISDIR(st.st_mode)) {
+        fprintf(stderr, "cmpack-sim: --out %s: exists and is not a folder\n", dir);
+        return -1;
+    }
+    if (access(dir, W_OK | X_OK) != 0) {
+        fprintf(stderr, "cmpack-sim: --out %s: cannot write there: %s\n", dir, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+/* A run that failed leaves no folder it created and left empty (rmdir refuses a full one). */
+static void drop_out_dir(const char *dir, int made)
+{
+    if (dir == NULL || !made) {
+        return;
+    }
+    char path[AFILE_PATH_MAX];
+    snprintf(path, sizeof path, "%s/train", dir);
+    rmdir(path);
+    rmdir(dir);
+}
+
+/* Says which file failed and why; always -1. */
+static int write_failed(const char *err)
+{
+    fprintf(stderr, "\ncmpack-sim: cannot write %s\n", err);
+    return -1;
+}
+
+static int write_summary(const sim_t *s, const char *out_dir, double wall, int pictures, int trains)
+{
+    char path[AFILE_PATH_MAX], err[AFILE_PATH_MAX + 128];
+    snprintf(path, sizeof path, "%s/summary.txt", out_dir);
+    afile_t f;
+    if (afile_open(&f, path, err, sizeof err) != 0) {
+        return write_failed(err);
+    }
+    summary(f.fp, s, wall, (double)s->t_us * 1e-6);
+    fprintf(f.fp, "pictures: %d, training pairs: %d, telemetry messages: %llu\n", pictures, trains,
+            (unsigned long long)telem_messages(s->telem));
+    return afile_commit(&f, err, sizeof err) == 0 ? 0 : write_failed(err);
+}
+
+/* The game loop with its pictures, training pairs and summary: 0, or -1 having said which
+ * file could not be written (the run stops there). */
+static int run(sim_t *sp, const sim_params_t *pp, const scenario_out_t *so, const char *out_dir, int want_view,
+               int fast, int realtime, int quiet, const char *log_path)
+{
+    sim_t *const s = sp;
+    const sim_params_t p = *pp;
+    char err[AFILE_PATH_MAX + 128];
+    view_t *view = NULL;
+    if (want_view) {
+        /* The window paces the game itself (its speed keys), so --realtime is not needed. */
+        view_params_t vp;
+        view_default_params(&vp);
+        vp.speed = fast ? 0.0 : 1.0;
+        view = view_open(&vp, err, sizeof err);
+        if (view == NULL) {
+            fprintf(stderr, "cmpack-sim: %s\n", err);
+        } else {
+            realtime = 0;
+        }
+    }
+    const int64_t end_us = (int64_t)llround(p.duration_s * 1e6);
+    const int64_t pic_us = (int64_t)llround(so->picture_every_s * 1e6);
+    const int64_t train_us = (int64_t)llround(so->train_every_s * 1e6);
+    int64_t next_pic = 0, next_train = 0;
+    const double t0 = now_s();
+    double next_progress = t0 + 2.0;
+    int pictures = 0, trains = 0, rc = 0;
+    char path[AFILE_PATH_MAX];
+    if (out_dir != NULL && train_us > 0) {
+        snprintf(path, sizeof path, "%s/train", out_dir);
+        if (mkdir(path, 0777) != 0 && errno != EEXIST) {
+            snprintf(err, sizeof err, "%s: %s", path, strerror(errno));
+            rc = write_failed(err);
+        }
+    }
+    while (rc == 0 && s->t_us < end_us) {
+        sim_step(s);
+        if (telem_error(s->telem, err, sizeof err) != 0) {
+            fprintf(stderr, "\ncmpack-sim: %s\n", err);
+            rc = -1;
+            break;
+        }
+        if (out_dir != NULL && s->render != NULL && pic_us > 0 && s->t_us >= next_pic && s->cam_frames > 0) {
+            next_pic += pic_us;
+            snprintf(path, sizeof path, "%s/sheet_%06lld.png", out_dir, (long long)(s->t_us / 1000));
+            if (draw_sheet_png(s, path, err, sizeof err) != 0) {
+                rc = write_failed(err);
+                break;
+            }
+            pictures++;
+        }
+        if (out_dir != NULL && s->render != NULL && train_us > 0 && s->t_us >= next_train && s->cam_frames > 0) {
+            next_train += train_us;
+            for (int i = 0; i < p.robot_count && rc == 0; i++) {
+                snprintf(path, sizeof path, "%s/train/r%d_%06lld", out_dir, i, (long long)(s->t_us / 1000));
+                if (draw_write_training(s, i, path, err, sizeof err) != 0) {
+                    rc = write_failed(err);
+                } else {
+                    trains++;
+                }
+            }
+        }
+        if (view != NULL && view_frame(view, s)) {
+            break; /* the user closed the window: summary of the game so far */
+        }
+        if (realtime && s->t_us % 10000 == 0) {
+            const double ahead = (double)s->t_us * 1e-6 - (now_s() - t0);
+            if (ahead > 0) {
+                struct timespec ts = {(time_t)ahead, (long)((ahead - (double)(time_t)ahead) * 1e9)};
+                nanosleep(&ts, NULL);
+            }
+        }
+        if (!quiet && s->t_us % 100000 == 0 && now_s() >= next_progress) {
+            next_progress += 2.0;
+            const double g = (double)s->t_us * 1e-6, w = now_s() - t0;
+            fprintf(stderr, "\rcmpack-sim: %6.1f / %.0f s game time, %5.1f x real time, red %d : %d blue   ", g,
+                    p.duration_s, g / w, s->score[0], s->score[1]);
+        }
+    }
+    const double wall = now_s() - t0;
+    view_close(view);
+    if (!quiet) {
+        fprintf(stderr, "\n");
+    }
+    if (rc != 0) {
+        return rc;
+    }
+    if (out_dir != NULL && s->render != NULL) {
+        snprintf(path, sizeof path, "%s/final.png", out_dir);
+        if (draw_sheet_png(s, path, err, sizeof err) != 0) {
+            return write_failed(err);
+        }
+        pictures++;
+    }
+    if (out_dir != NULL && write_summary(s, out_dir, wall, pictures, trains) != 0) {
+        return -1;
+    }
+    summary(stdout, s, wall, (double)s->t_us * 1e-6);
+    if (out_dir != NULL) {
+        printf("pictures: %d PNG, training pairs: %d, under %s\n", pictures, trains, out_dir);
+    }
+    printf("telemetry: %llu messages%s%s\n", (unsigned long long)telem_messages(s->telem),
+           log_path != NULL ? ", log " : "", log_path != NULL ? log_path : "");
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *scenario = NULL, *out_dir = NULL, *url = NULL, *log_path = NULL;
@@ -104,16 +313,14 @@ int main(int argc, char **argv)
             scenario = argv[++i];
         } else if (strcmp(a, "--seed") == 0 && need_arg(i, argc, a)) {
             char *end;
+            errno = 0;
             seed = strtoll(argv[++i], &end, 10);
-            if (*end != '\0' || seed < 0) {
+            if (end == argv[i] || *end != '\0' || seed < 0 || errno == ERANGE) {
                 fprintf(stderr, "cmpack-sim: --seed '%s' is not a non-negative integer\n", argv[i]);
                 return 2;
             }
         } else if (strcmp(a, "--duration") == 0 && need_arg(i, argc, a)) {
-            char *end;
-            duration = strtod(argv[++i], &end);
-            if (*end != '\0' || duration < 0) {
-                fprintf(stderr, "cmpack-sim: --duration '%s' is not a number of seconds\n", argv[i]);
+            if (parse_num(a, argv[++i], 0, 86400, &duration) != 0) {
                 return 2;
             }
         } else if (strcmp(a, "--gait") == 0 && need_arg(i, argc, a)) {
@@ -164,130 +371,54 @@ int main(int argc, char **argv)
     }
     if (gait_path != NULL) {
         /* The walk lab measured this gait's forward speed: physics and firmware both use it. */
-        FILE *gf = fopen(gait_path, "r");
-        double v = -1;
-        char line[256];
-        while (gf != NULL && fgets(line, sizeof line, gf) != NULL) {
-            if (sscanf(line, "measured_forward_speed_mm_s %lf", &v) == 1) {
-                break;
-            }
-        }
-        if (gf != NULL) {
-            fclose(gf);
-        }
-        if (v <= 0 || v > 2000) {
-            fprintf(stderr, "cmpack-sim: %s: no plausible measured_forward_speed_mm_s line (0..2000)\n", gait_path);
+        double v;
+        if (load_gait_speed(gait_path, &v) != 0) {
             return 2;
         }
         p.walk.fwd_mm_s = v;
-        p.robot_max_fwd_mm_s = (int32_t)v;
+        p.robot_max_fwd_mm_s = (int32_t)lround(v);
     }
     static uint8_t table_bytes[1 << 17];
     if (strcmp(table_path, "none") != 0) {
-        size_t n = sim_read_file(table_path, table_bytes, sizeof table_bytes);
-        if (n == 0) {
-            fprintf(stderr, "cmpack-sim: cannot read colour table %s (train one with `make color-table`,\n"
-                            "            or pass --color-table none to run the robots blind)\n",
-                    table_path);
-            return 1;
+        if (sim_load_table(table_path, table_bytes, sizeof table_bytes, &p.color_table_len, err, sizeof err) != 0) {
+            fprintf(stderr, "cmpack-sim: --color-table %s\n"
+                            "            (train one with `make color-table`, or pass --color-table none\n"
+                            "            to run the robots blind)\n",
+                    err);
+            return 2;
         }
         p.color_table = table_bytes;
-        p.color_table_len = n;
     }
-    if (out_dir != NULL && mkdir(out_dir, 0777) != 0 && errno != EEXIST) {
-        fprintf(stderr, "cmpack-sim: cannot create %s: %s\n", out_dir, strerror(errno));
+    /* Everything that can refuse the run does so before a file or folder is created. */
+    static sim_t s;
+    if (sim_init(&s, &p, err, sizeof err) != 0) {
+        fprintf(stderr, "cmpack-sim: %s%s%s\n", scenario != NULL ? scenario : "", scenario != NULL ? ": " : "", err);
+        return 2;
+    }
+    int made_out = 0;
+    if (out_dir != NULL && open_out_dir(out_dir, &made_out) != 0) {
+        sim_free(&s);
         return 1;
     }
-    static sim_t s;
     s.telem = telem_open(url, log_path, err, sizeof err);
     if (s.telem == NULL) {
         fprintf(stderr, "cmpack-sim: %s\n", err);
+        sim_free(&s);
+        drop_out_dir(out_dir, made_out);
         return 1;
     }
-    if (sim_init(&s, &p, err, sizeof err) != 0) {
-        fprintf(stderr, "cmpack-sim: %s%s%s\n", scenario != NULL ? scenario : "", scenario != NULL ? ": " : "", err);
-        telem_close(s.telem);
-        return 2;
-    }
-    view_t *view = NULL;
-    if (want_view) {
-        /* The window paces the game itself (its speed keys), so --realtime is not needed. */
-        view_params_t vp;
-        view_default_params(&vp);
-        vp.speed = fast ? 0.0 : 1.0;
-        view = view_open(&vp, err, sizeof err);
-        if (view == NULL) {
-            fprintf(stderr, "cmpack-sim: %s\n", err);
-        } else {
-            realtime = 0;
-        }
-    }
-    const int64_t end_us = (int64_t)(p.duration_s * 1e6);
-    const int64_t pic_us = (int64_t)(so.picture_every_s * 1e6), train_us = (int64_t)(so.train_every_s * 1e6);
-    int64_t next_pic = 0, next_train = 0;
-    const double t0 = now_s();
-    double next_progress = t0 + 2.0;
-    int pictures = 0, trains = 0;
-    char path[1024];
-    if (out_dir != NULL && train_us > 0) {
-        snprintf(path, sizeof path, "%s/train", out_dir);
-        mkdir(path, 0777);
-    }
-    while (s.t_us < end_us) {
-        sim_step(&s);
-        if (out_dir != NULL && s.render != NULL && pic_us > 0 && s.t_us >= next_pic && s.cam_frames > 0) {
-            next_pic += pic_us;
-            snprintf(path, sizeof path, "%s/sheet_%06lld.png", out_dir, (long long)(s.t_us / 1000));
-            pictures += draw_sheet_png(&s, path) == 0;
-        }
-        if (out_dir != NULL && s.render != NULL && train_us > 0 && s.t_us >= next_train && s.cam_frames > 0) {
-            next_train += train_us;
-            for (int i = 0; i < p.robot_count; i++) {
-                snprintf(path, sizeof path, "%s/train/r%d_%06lld", out_dir, i, (long long)(s.t_us / 1000));
-                trains += draw_write_training(&s, i, path) == 0;
-            }
-        }
-        if (view != NULL && view_frame(view, &s)) {
-            break; /* the user closed the window: summary of the game so far */
-        }
-        if (realtime && s.t_us % 10000 == 0) {
-            const double ahead = (double)s.t_us * 1e-6 - (now_s() - t0);
-            if (ahead > 0) {
-                struct timespec ts = {(time_t)ahead, (long)((ahead - (double)(time_t)ahead) * 1e9)};
-                nanosleep(&ts, NULL);
-            }
-        }
-        if (!quiet && s.t_us % 100000 == 0 && now_s() >= next_progress) {
-            next_progress += 2.0;
-            const double g = (double)s.t_us * 1e-6, w = now_s() - t0;
-            fprintf(stderr, "\rcmpack-sim: %6.1f / %.0f s game time, %5.1f x real time, red %d : %d blue   ", g,
-                    p.duration_s, g / w, s.score[0], s.score[1]);
-        }
-    }
-    const double wall = now_s() - t0;
-    view_close(view);
-    if (!quiet) {
-        fprintf(stderr, "\n");
-    }
-    if (out_dir != NULL && s.render != NULL) {
-        snprintf(path, sizeof path, "%s/final.png", out_dir);
-        pictures += draw_sheet_png(&s, path) == 0;
-    }
-    summary(stdout, &s, wall, (double)s.t_us * 1e-6);
-    if (out_dir != NULL) {
-        snprintf(path, sizeof path, "%s/summary.txt", out_dir);
-        FILE *fp = fopen(path, "w");
-        if (fp != NULL) {
-            summary(fp, &s, wall, (double)s.t_us * 1e-6);
-            fprintf(fp, "pictures: %d, training pairs: %d, telemetry messages: %llu\n", pictures, trains,
-                    (unsigned long long)telem_messages(s.telem));
-            fclose(fp);
-        }
-        printf("pictures: %d PNG, training pairs: %d, under %s\n", pictures, trains, out_dir);
-    }
-    printf("telemetry: %llu messages%s%s\n", (unsigned long long)telem_messages(s.telem),
-           log_path != NULL ? ", log " : "", log_path != NULL ? log_path : "");
+    const int rc = run(&s, &p, &so, out_dir, want_view, fast, realtime, quiet, log_path);
     sim_free(&s);
-    telem_close(s.telem);
+    if (rc != 0) {
+        telem_abort(s.telem);
+        telem_close(s.telem, err, sizeof err);
+        drop_out_dir(out_dir, made_out);
+        return 1;
+    }
+    if (telem_close(s.telem, err, sizeof err) != 0) {
+        fprintf(stderr, "cmpack-sim: %s\n", err);
+        drop_out_dir(out_dir, made_out);
+        return 1;
+    }
     return 0;
 }

@@ -2,6 +2,7 @@
 #define _POSIX_C_SOURCE 199309L
 #include "sim.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -158,8 +159,11 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
                                    .color_table_len = p->color_table_len,
                                    .max_fwd_mm_s = p->robot_max_fwd_mm_s,
                                    .seed = p->seed};
-        if (robot_init(&r->fw, &r->hal, &rp) == ROBOT_ERR_TABLE) {
-            snprintf(err, err_len, "robot %d: the colour table was refused (corrupt or wrong format)", i);
+        const robot_status_t rs = robot_init(&r->fw, &r->hal, &rp);
+        if (rs != ROBOT_OK) {
+            snprintf(err, err_len, "robot %d: %s", i,
+                     rs == ROBOT_ERR_TABLE ? "the colour table was refused (corrupt or wrong format)"
+                                           : "robot_init refused its parameters (team, number, speed)");
             phys_destroy(s->phys);
             s->phys = NULL;
             return -1;
@@ -743,4 +747,51 @@ size_t sim_read_file(const char *path, uint8_t *buf, size_t cap)
     const size_t n = fread(buf, 1, cap, fp);
     fclose(fp);
     return n;
+}
+
+static const char *seg_reason(seg_status_t st)
+{
+    switch (st) {
+    case SEG_OK: return "accepted";
+    case SEG_ERR_ARG: return "empty";
+    case SEG_ERR_MAGIC: return "not a colour table (no CMVT magic)";
+    case SEG_ERR_VERSION: return "a format version this firmware does not read";
+    case SEG_ERR_DIMS: return "Y/U/V bits other than 4/6/6 or a class count out of range";
+    case SEG_ERR_TRUNCATED: return "shorter than its header announces";
+    case SEG_ERR_CRC: return "CRC-32 mismatch (corrupt)";
+    case SEG_ERR_CELL: return "a cell holds a class id beyond the class count";
+    }
+    return "refused";
+}
+
+int sim_load_table(const char *path, uint8_t *buf, size_t cap, size_t *len, char *err, size_t err_len)
+{
+    FILE *fp = fopen(path, "rb");
+    if (fp == NULL) {
+        snprintf(err, err_len, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    const size_t n = fread(buf, 1, cap, fp);
+    const int more = fgetc(fp) != EOF, bad = ferror(fp);
+    fclose(fp);
+    if (bad || more) {
+        snprintf(err, err_len, "%s: %s", path, bad ? "read error" : "larger than any colour table");
+        return -1;
+    }
+    seg_table_t *probe = malloc(sizeof *probe);
+    if (probe == NULL) {
+        snprintf(err, err_len, "%s: out of memory", path);
+        return -1;
+    }
+    seg_table_init(probe);
+    const seg_status_t st = seg_table_load(probe, buf, n);
+    free(probe);
+    if (st != SEG_OK) {
+        const unsigned ver = n >= 6 ? (unsigned)buf[4] | (unsigned)buf[5] << 8 : 0u;
+        snprintf(err, err_len, "%s: colour table refused: %s (%zu bytes, version %u, this firmware reads %u)",
+                 path, seg_reason(st), n, ver, SEG_FILE_VERSION);
+        return -1;
+    }
+    *len = n;
+    return 0;
 }

@@ -197,4 +197,9 @@ double sim_wrap_pi(double a);
  * The one loader of colour tables and other data files for the CLI, the checks and the tests. */
 size_t sim_read_file(const char *path, uint8_t *buf, size_t cap);
 
+/* Reads the colour table at path into buf (cap bytes) and checks it as the firmware will
+ * (seg_table_load). 0 with its length in *len, or -1 with "PATH: reason" in err: missing,
+ * larger than cap, or refused (magic, version, dimensions, size, CRC, a cell). */
+int sim_load_table(const char *path, uint8_t *buf, size_t cap, size_t *len, char *err, size_t err_len);
+
 #endif /* HOST_SIM_SIM_H */

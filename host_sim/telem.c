@@ -1,6 +1,7 @@
 /* telem.c - LCM telemetry and event logs; see telem.h. */
 #include "telem.h"
 
+#include <errno.h>
 #include <lcm/eventlog.h>
 #include <lcm/lcm.h>
 #include <stdio.h>
@@ -13,11 +14,15 @@
 #include "cmpack_percepts_t.h"
 #include "cmpack_robot_pose_t.h"
 #include "cmpack_score_t.h"
+#include "afile.h"
 #include "sim.h"
 
 struct telem {
     lcm_t *lcm;
-    lcm_eventlog_t *log;
+    lcm_eventlog_t *log; /* &log_state when logging, else NULL */
+    lcm_eventlog_t log_state;
+    afile_t log_file;    /* the log is written whole or not at all */
+    int log_errno;       /* the first write error, 0 while all is well */
     int64_t next_event;
     uint64_t messages;
     uint8_t buf[1024];
@@ -37,28 +42,57 @@ telem_t *telem_open(const char *url, const char *log_path, char *err, size_t err
         return NULL;
     }
     if (log_path != NULL) {
-        t->log = lcm_eventlog_create(log_path, "w");
-        if (t->log == NULL) {
-            snprintf(err, err_len, "cannot write LCM log '%s'", log_path);
+        /* LCM's own writer on our temporary file: the format stays lcm-logplayer's. */
+        char why[AFILE_PATH_MAX + 128];
+        if (afile_open(&t->log_file, log_path, why, sizeof why) != 0) {
+            snprintf(err, err_len, "cannot write LCM log %s", why);
             lcm_destroy(t->lcm);
             free(t);
             return NULL;
         }
+        t->log_state.f = t->log_file.fp;
+        t->log_state.eventcount = 0;
+        t->log = &t->log_state;
     }
     return t;
 }
 
-void telem_close(telem_t *t)
+int telem_error(const telem_t *t, char *err, size_t err_len)
+{
+    if (t == NULL || t->log_errno == 0) {
+        return 0;
+    }
+    snprintf(err, err_len, "cannot write LCM log %s: %s", t->log_file.path, strerror(t->log_errno));
+    return -1;
+}
+
+void telem_abort(telem_t *t)
+{
+    if (t != NULL && t->log != NULL) {
+        afile_abort(&t->log_file);
+        t->log = NULL;
+    }
+}
+
+int telem_close(telem_t *t, char *err, size_t err_len)
 {
     if (t == NULL) {
-        return;
+        return 0;
     }
     telem_pump(t);
-    if (t->log != NULL) {
-        lcm_eventlog_destroy(t->log);
+    int rc = telem_error(t, err, err_len);
+    if (t->log != NULL && rc != 0) {
+        afile_abort(&t->log_file);
+    } else if (t->log != NULL) {
+        char why[AFILE_PATH_MAX + 128];
+        rc = afile_commit(&t->log_file, why, sizeof why);
+        if (rc != 0) {
+            snprintf(err, err_len, "cannot write LCM log %s", why);
+        }
     }
     lcm_destroy(t->lcm);
     free(t);
+    return rc;
 }
 
 /* Publishes an encoded message and logs it with the simulation clock as its timestamp, so
@@ -79,7 +113,10 @@ static void emit(telem_t *t, const char *channel, int64_t t_us, int len)
         ev.channel = (char *)(uintptr_t)channel;
         ev.datalen = len;
         ev.data = t->buf;
-        lcm_eventlog_write_event(t->log, &ev);
+        errno = 0;
+        if (t->log_errno == 0 && lcm_eventlog_write_event(t->log, &ev) != 0) {
+            t->log_errno = errno != 0 ? errno : EIO;
+        }
     }
 }
 

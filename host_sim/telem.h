@@ -17,9 +17,16 @@
 typedef struct telem telem_t;
 struct sim_robot;
 
-/* url NULL -> "memq://"; log_path NULL -> no log. Returns NULL and fills err on failure. */
+/* url NULL -> "memq://"; log_path NULL -> no log. Returns NULL and fills err on failure.
+ * The log goes to a temporary file beside log_path, renamed into place by telem_close only
+ * when every write succeeded (tools/common/afile.h). */
 telem_t *telem_open(const char *url, const char *log_path, char *err, size_t err_len);
-void telem_close(telem_t *t);
+/* -1 with "cannot write LCM log PATH: reason" in err once a log write has failed, else 0. */
+int telem_error(const telem_t *t, char *err, size_t err_len);
+/* Drops the log (a run that failed): nothing is left at log_path. telem_close still frees. */
+void telem_abort(telem_t *t);
+/* Finishes the log (whole, or removed with -1 and the reason in err) and frees t. */
+int telem_close(telem_t *t, char *err, size_t err_len);
 
 void telem_robot(telem_t *t, int64_t t_us, const struct sim_robot *r, const phys_pose_t *truth);
 void telem_command(telem_t *t, int64_t t_us, const struct sim_robot *r);

@@ -42,7 +42,10 @@ static uint64_t run(uint64_t seed, const char *log_path)
         }
     }
     sim_free(&s);
-    telem_close(s.telem);
+    if (telem_close(s.telem, err, sizeof err) != 0) {
+        printf("# %s\n", err);
+        return 0;
+    }
     return h;
 }
 

@@ -85,7 +85,8 @@ int main(void)
     uint8_t pal[FIELD_CLASS_COUNT][3];
     const int n_colors = colors(pal);
     const char *path = "build/host/simtests/test_render_seg.png";
-    const int wrote = draw_sheet_png(&s, path) == 0;
+    char werr[256];
+    const int wrote = draw_sheet_png(&s, path, werr, sizeof werr) == 0;
     cairo_surface_t *img = wrote ? cairo_image_surface_create_from_png(path) : NULL;
     long px_bad = 0, px_n = 0;
     if (img != NULL && cairo_surface_status(img) == CAIRO_STATUS_SUCCESS) {
