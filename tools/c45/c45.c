@@ -167,16 +167,32 @@ static bool c45_parse_i32(const char *s, int32_t *v)
     return true;
 }
 
-static bool c45_read_rows(c45_data_t *d, FILE *f)
+/* Says why a file is refused: "line N: reason" into why; always false. */
+static bool c45_refuse(char *why, size_t why_len, unsigned long line_no, const char *reason)
+{
+    if (line_no > 0) {
+        snprintf(why, why_len, "line %lu: %s", line_no, reason);
+    } else {
+        snprintf(why, why_len, "%s", reason);
+    }
+    return false;
+}
+
+static bool c45_read_rows(c45_data_t *d, FILE *f, char *why, size_t why_len)
 {
     memset(d, 0, sizeof *d);
     char line[4096];
+    unsigned long ln = 0;
     char *fields[C45_MAX_FEAT + 4];
     bool arff = false, in_data = false, have_header = false, classes_fixed = false;
     int label_col = -1, seg_col = -1;
     size_t n_cols = 0;
     int feat_col[C45_MAX_FEAT];
     while (fgets(line, sizeof line, f) != NULL) {
+        ln++;
+        if (strchr(line, '\n') == NULL && !feof(f)) {
+            return c45_refuse(why, why_len, ln, "longer than 4095 characters");
+        }
         c45_trim(line);
         if (line[0] == '\0') {
             continue;
@@ -210,14 +226,14 @@ static bool c45_read_rows(c45_data_t *d, FILE *f)
                     p++;
                 }
                 if (n_cols >= C45_MAX_FEAT + 2) {
-                    return false;
+                    return c45_refuse(why, why_len, ln, "too many attributes");
                 }
                 if (*p == '{') {
                     char buf[1024];
                     snprintf(buf, sizeof buf, "%s", p + 1);
                     char *close = strchr(buf, '}');
                     if (close == NULL) {
-                        return false;
+                        return c45_refuse(why, why_len, ln, "nominal attribute without a closing '}'");
                     }
                     *close = '\0';
                     char *cl[C45_MAX_CLASSES];
@@ -231,7 +247,7 @@ static bool c45_read_rows(c45_data_t *d, FILE *f)
                     seg_col = (int)n_cols;
                 } else {
                     if (d->n_feat >= C45_MAX_FEAT) {
-                        return false;
+                        return c45_refuse(why, why_len, ln, "too many features");
                     }
                     feat_col[d->n_feat] = (int)n_cols;
                     snprintf(d->feat_names[d->n_feat++], C45_NAME_LEN, "%s", name);
@@ -245,7 +261,8 @@ static bool c45_read_rows(c45_data_t *d, FILE *f)
         }
         size_t nf = c45_split(line, fields, C45_MAX_FEAT + 4);
         if (!have_header && arff) {
-            return false; /* an ARFF file has no CSV header line before @data */
+            /* an ARFF file has no CSV header line before @data */
+            return c45_refuse(why, why_len, ln, "a data row before @data");
         }
         if (!have_header) { /* CSV header */
             for (size_t i = 0; i < nf; i++) {
@@ -257,48 +274,78 @@ static bool c45_read_rows(c45_data_t *d, FILE *f)
                     feat_col[d->n_feat] = (int)i;
                     snprintf(d->feat_names[d->n_feat++], C45_NAME_LEN, "%s", fields[i]);
                 } else {
-                    return false;
+                    return c45_refuse(why, why_len, ln, "too many columns in the header");
                 }
             }
             n_cols = nf;
             have_header = true;
             continue;
         }
-        if ((arff && !in_data) || nf != n_cols || label_col < 0 || (size_t)label_col >= nf ||
-            (seg_col >= 0 && (size_t)seg_col >= nf)) {
-            c45_data_free(d);
-            return false;
+        if (arff && !in_data) {
+            return c45_refuse(why, why_len, ln, "a data row before @data");
+        }
+        if (label_col < 0) {
+            return c45_refuse(why, why_len, ln, "no label column declared before the rows");
+        }
+        if (nf != n_cols || (size_t)label_col >= nf || (seg_col >= 0 && (size_t)seg_col >= nf)) {
+            char msg[96];
+            snprintf(msg, sizeof msg, "%zu fields, the header declares %zu", nf, n_cols);
+            return c45_refuse(why, why_len, ln, msg);
         }
         int32_t x[C45_MAX_FEAT], seg = -1;
         for (size_t j = 0; j < d->n_feat; j++) {
             /* A file that mixes a CSV header with ARFF declarations can name columns the row
              * does not have (found by tests/fuzz/fuzz_files.c): refuse it. */
-            if ((size_t)feat_col[j] >= nf || !c45_parse_i32(fields[feat_col[j]], &x[j])) {
-                c45_data_free(d);
-                return false;
+            if ((size_t)feat_col[j] >= nf) {
+                return c45_refuse(why, why_len, ln, "a declared column the row does not have");
+            }
+            if (!c45_parse_i32(fields[feat_col[j]], &x[j])) {
+                char msg[96];
+                snprintf(msg, sizeof msg, "feature %.32s: '%.24s' is not a 32-bit integer", d->feat_names[j],
+                         fields[feat_col[j]]);
+                return c45_refuse(why, why_len, ln, msg);
             }
         }
         if (seg_col >= 0 && !c45_parse_i32(fields[seg_col], &seg)) {
-            c45_data_free(d);
-            return false;
+            return c45_refuse(why, why_len, ln, "the segment is not a 32-bit integer");
         }
         int c = c45_class_index(d, fields[label_col], !classes_fixed);
-        if (c < 0 || !c45_data_add(d, x, (uint8_t)c, seg)) {
-            c45_data_free(d);
-            return false;
+        if (c < 0) {
+            char msg[96];
+            snprintf(msg, sizeof msg, "label '%.32s' is not a declared class (or more than %d classes)",
+                     fields[label_col], C45_MAX_CLASSES);
+            return c45_refuse(why, why_len, ln, msg);
+        }
+        if (!c45_data_add(d, x, (uint8_t)c, seg)) {
+            return c45_refuse(why, why_len, ln, "out of memory");
         }
     }
-    return have_header && label_col >= 0 && d->n_feat > 0;
+    if (ferror(f)) {
+        return c45_refuse(why, why_len, 0, "read error");
+    }
+    if (!have_header || label_col < 0 || d->n_feat == 0) {
+        return c45_refuse(why, why_len, 0, "no header with features and a label");
+    }
+    if (d->n_rows == 0) {
+        return c45_refuse(why, why_len, 0, "no data rows");
+    }
+    return true;
 }
 
 /* A malformed file frees what was read so far (found by tests/fuzz/fuzz_files.c). */
-bool c45_read(c45_data_t *d, FILE *f)
+bool c45_read_why(c45_data_t *d, FILE *f, char *why, size_t why_len)
 {
-    if (!c45_read_rows(d, f)) {
+    if (!c45_read_rows(d, f, why, why_len)) {
         c45_data_free(d);
         return false;
     }
     return true;
+}
+
+bool c45_read(c45_data_t *d, FILE *f)
+{
+    char why[160];
+    return c45_read_why(d, f, why, sizeof why);
 }
 
 /* ---------------------------------------------------------------- growing */

@@ -82,8 +82,10 @@ void c45_data_free(c45_data_t *d);
  * ARFF: numeric (integer) attributes, `segment` numeric, class nominal and last. */
 bool c45_write_csv(const c45_data_t *d, FILE *f);
 bool c45_write_arff(const c45_data_t *d, const char *relation, FILE *f);
-/* Reads either format (by content: '@' lines mean ARFF). Returns false on a malformed file. */
+/* Reads either format (by content: '@' lines mean ARFF). Returns false on a malformed file or
+ * one without data rows; c45_read_why also says why ("line N: reason") into why. */
 bool c45_read(c45_data_t *d, FILE *f);
+bool c45_read_why(c45_data_t *d, FILE *f, char *why, size_t why_len);
 
 /* Learning. rows == NULL means all rows. Returns false on allocation failure. */
 bool c45_train(c45_tree_t *t, const c45_data_t *d, const size_t *rows, size_t n_rows,

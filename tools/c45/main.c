@@ -7,21 +7,108 @@
  * DATA is CSV or ARFF (c45.h). --table writes the firmware table (st_tree.h) defining
  * st_tree_NAME, e.g. firmware/state/st_tree_surface.c.
  */
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "../common/afile.h"
 #include "c45.h"
+
+static const char usage_text[] =
+    "usage: c45 train DATA [--m N] [--cf CF] [--no-prune] [--mdl] [--table OUT.c --name NAME] [--print]\n"
+    "       c45 cv DATA [options]        10-fold cross-validation over the segment ids\n"
+    "       c45 convert DATA OUT.csv|OUT.arff\n"
+    "  --m N       at least N cases in two branches of a split (1..1000000, default 2)\n"
+    "  --cf CF     pruning confidence, 0 < CF <= 0.5 (default 0.25)\n"
+    "  --help      this text\n";
 
 static int usage(void)
 {
-    fprintf(stderr, "usage: c45 train DATA [--m N] [--cf CF] [--no-prune] [--mdl] [--table OUT.c --name NAME] [--print]\n"
-                    "       c45 cv DATA [options]\n       c45 convert DATA OUT.csv|OUT.arff\n");
+    fputs(usage_text, stderr);
     return 2;
+}
+
+/* --m: a whole number in [1, 1000000]; --cf: in (0, 0.5]. 0, or -1 having said why. */
+static int parse_m(const char *text, uint32_t *m)
+{
+    char *end;
+    errno = 0;
+    const long long v = strtoll(text, &end, 10);
+    if (end == text || *end != '\0' || errno == ERANGE || v < 1 || v > 1000000) {
+        fprintf(stderr, "c45: --m '%s' is not a whole number in [1, 1000000]\n", text);
+        return -1;
+    }
+    *m = (uint32_t)v;
+    return 0;
+}
+
+static int parse_cf(const char *text, double *cf)
+{
+    char *end;
+    errno = 0;
+    const double v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v) || !(v > 0 && v <= 0.5)) {
+        fprintf(stderr, "c45: --cf '%s' is not a number in (0, 0.5]\n", text);
+        return -1;
+    }
+    *cf = v;
+    return 0;
+}
+
+/* DATA or OUT written whole or not at all; 0, or 1 having said which file and why. */
+static int write_data(const c45_data_t *d, const char *path)
+{
+    const size_t n = strlen(path);
+    const bool arff = n > 5 && strcmp(path + n - 5, ".arff") == 0;
+    char err[AFILE_PATH_MAX + 128];
+    afile_t f;
+    if (afile_open(&f, path, err, sizeof err) != 0) {
+        fprintf(stderr, "c45: cannot write %s\n", err);
+        return 1;
+    }
+    if (!(arff ? c45_write_arff(d, "data", f.fp) : c45_write_csv(d, f.fp))) {
+        afile_abort(&f);
+        fprintf(stderr, "c45: cannot write %s: %s\n", path, strerror(errno != 0 ? errno : EIO));
+        return 1;
+    }
+    if (afile_commit(&f, err, sizeof err) != 0) {
+        fprintf(stderr, "c45: cannot write %s\n", err);
+        return 1;
+    }
+    return 0;
+}
+
+static int write_table(const c45_tree_t *t, const c45_data_t *d, const char *path, const char *name,
+                       const char *note)
+{
+    char err[AFILE_PATH_MAX + 128];
+    afile_t f;
+    if (afile_open(&f, path, err, sizeof err) != 0) {
+        fprintf(stderr, "c45: cannot write %s\n", err);
+        return 1;
+    }
+    if (!c45_write_table_c(t, d, name, note, f.fp)) {
+        afile_abort(&f);
+        fprintf(stderr, "c45: cannot write %s (tree too large for the firmware table, or a write failed)\n", path);
+        return 1;
+    }
+    if (afile_commit(&f, err, sizeof err) != 0) {
+        fprintf(stderr, "c45: cannot write %s\n", err);
+        return 1;
+    }
+    return 0;
 }
 
 int main(int argc, char **argv)
 {
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            fputs(usage_text, stdout);
+            return 0;
+        }
+    }
     if (argc < 3) {
         return usage();
     }
@@ -34,9 +121,13 @@ int main(int argc, char **argv)
     }
     for (int i = 3; strcmp(cmd, "convert") != 0 && i < argc; i++) {
         if (strcmp(argv[i], "--m") == 0 && i + 1 < argc) {
-            p.min_cases = (uint32_t)strtoul(argv[++i], NULL, 10);
+            if (parse_m(argv[++i], &p.min_cases) != 0) {
+                return 2;
+            }
         } else if (strcmp(argv[i], "--cf") == 0 && i + 1 < argc) {
-            p.cf = strtod(argv[++i], NULL);
+            if (parse_cf(argv[++i], &p.cf) != 0) {
+                return 2;
+            }
         } else if (strcmp(argv[i], "--no-prune") == 0) {
             p.prune = false;
         } else if (strcmp(argv[i], "--mdl") == 0) {
@@ -51,23 +142,26 @@ int main(int argc, char **argv)
             return usage();
         }
     }
+    if (strcmp(cmd, "convert") != 0 && strcmp(cmd, "cv") != 0 && strcmp(cmd, "train") != 0) {
+        return usage();
+    }
     FILE *f = fopen(data, "r");
-    c45_data_t d;
-    if (f == NULL || !c45_read(&d, f)) {
-        fprintf(stderr, "c45: cannot read %s\n", data);
+    if (f == NULL) {
+        fprintf(stderr, "c45: cannot read %s: %s\n", data, strerror(errno));
         return 1;
     }
+    c45_data_t d;
+    char why[256];
+    const bool read_ok = c45_read_why(&d, f, why, sizeof why);
     fclose(f);
+    if (!read_ok) {
+        fprintf(stderr, "c45: %s: %s\n", data, why);
+        return 1;
+    }
     if (strcmp(cmd, "convert") == 0) {
-        const char *o = argv[3];
-        size_t n = strlen(o);
-        FILE *g = fopen(o, "w");
-        bool ok = g && (n > 5 && strcmp(o + n - 5, ".arff") == 0 ? c45_write_arff(&d, "data", g) : c45_write_csv(&d, g));
-        if (g) {
-            fclose(g);
-        }
+        const int rc = write_data(&d, argv[3]);
         c45_data_free(&d);
-        return ok ? 0 : 1;
+        return rc;
     }
     if (strcmp(cmd, "cv") == 0) {
         uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES];
@@ -109,14 +203,7 @@ int main(int argc, char **argv)
         char note[512];
         snprintf(note, sizeof note, "From %s: %zu rows, -m %u, CF %.2f%s%s.", data, d.n_rows, p.min_cases, p.cf,
                  p.prune ? "" : ", unpruned", p.mdl_penalty ? ", MDL threshold penalty" : "");
-        FILE *g = fopen(table, "w");
-        if (g == NULL || !c45_write_table_c(&t, &d, name ? name : "tree", note, g)) {
-            fprintf(stderr, "c45: cannot write %s (tree too large or unwritable)\n", table);
-            rc = 1;
-        }
-        if (g) {
-            fclose(g);
-        }
+        rc = write_table(&t, &d, table, name ? name : "tree", note);
     }
     c45_tree_free(&t);
     c45_data_free(&d);

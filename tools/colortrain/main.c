@@ -11,27 +11,31 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../common/afile.h"
 #include "ct.h"
 #include "pgm.h"
 
+static const char usage_text[] =
+    "usage: colortrain --colors FILE --out TABLE [--tmap FILE] [--yuv8] (--from-tmap FILE | NAME...)\n"
+    "  trains a colour table from NAME_yuv.pgm / NAME_label.pgm pairs, or converts a Tekkotsu\n"
+    "  threshold map (--from-tmap); --tmap also writes one (YUV'8, or YUV8 with --yuv8)\n"
+    "  --help   this text\n";
+
 static int usage(void)
 {
-    fprintf(stderr, "usage: colortrain --colors FILE --out TABLE [--tmap FILE] [--yuv8] "
-                    "(--from-tmap FILE | NAME...)\n");
+    fputs(usage_text, stderr);
     return 2;
 }
 
+/* Whole or not at all (tools/common/afile.h); 0, or 1 having said which file and why. */
 static int write_all(const char *path, const uint8_t *b, size_t n)
 {
-    FILE *f = fopen(path, "wb");
-    if (f == NULL || fwrite(b, 1, n, f) != n) {
-        if (f != NULL) {
-            fclose(f);
-        }
-        fprintf(stderr, "colortrain: cannot write %s\n", path);
+    char err[AFILE_PATH_MAX + 128];
+    if (afile_write_whole(path, b, n, err, sizeof err) != 0) {
+        fprintf(stderr, "colortrain: cannot write %s\n", err);
         return 1;
     }
-    return fclose(f) == 0 ? 0 : 1;
+    return 0;
 }
 
 int main(int argc, char **argv)
@@ -40,7 +44,10 @@ int main(int argc, char **argv)
     ct_tmap_kind_t kind = CT_TMAP_YUVP8;
     int first_name = argc;
     for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--colors") == 0 && i + 1 < argc) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            fputs(usage_text, stdout);
+            return 0;
+        } else if (strcmp(argv[i], "--colors") == 0 && i + 1 < argc) {
             colors_path = argv[++i];
         } else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
             out_path = argv[++i];

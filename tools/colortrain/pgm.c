@@ -3,6 +3,8 @@
  */
 #include "pgm.h"
 
+#include "../common/afile.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -103,15 +105,20 @@ uint8_t *pgm_read_file(const char *path, size_t *len)
 static bool pgm_write_file(const char *path, uint16_t w, uint32_t h, const uint8_t *const *rows,
                            size_t nrows)
 {
-    FILE *f = fopen(path, "wb");
-    if (f == NULL) {
+    afile_t f;
+    char err[AFILE_PATH_MAX + 128];
+    if (afile_open(&f, path, err, sizeof err) != 0) {
         return false;
     }
-    bool ok = fprintf(f, "P5\n%u %u\n255\n", (unsigned)w, (unsigned)h) > 0;
+    bool ok = fprintf(f.fp, "P5\n%u %u\n255\n", (unsigned)w, (unsigned)h) > 0;
     for (size_t r = 0; ok && r < nrows; r++) {
-        ok = fwrite(rows[r], 1, w, f) == w;
+        ok = fwrite(rows[r], 1, w, f.fp) == w;
     }
-    return fclose(f) == 0 && ok;
+    if (!ok) {
+        afile_abort(&f);
+        return false;
+    }
+    return afile_commit(&f, err, sizeof err) == 0;
 }
 
 bool pgm_write_yuv_example(const char *name, uint16_t w, uint16_t h, const uint8_t *y,
