@@ -8,6 +8,10 @@
 #include <string.h>
 #include <yaml.h>
 
+#define SCENARIO_MAX_DEPTH 16     /* nesting levels (the deepest real key is 3) */
+#define SCENARIO_MAX_BYTES 1048576 /* a scenario is a page of YAML */
+#define SCENARIO_MAX_EVENTS 100000
+
 typedef struct {
     const char *path;
     yaml_document_t *doc;
@@ -45,6 +49,20 @@ static int get_num(ctx_t *c, const yaml_node_t *n, const char *key, double lo, d
         char msg[160];
         snprintf(msg, sizeof msg, "%g is out of range [%g, %g]", v, lo, hi);
         return fail(c, n, key, msg);
+    }
+    *out = v;
+    return 0;
+}
+
+/* A whole number in [lo, hi]: 100.7 is refused, not truncated. */
+static int get_whole(ctx_t *c, const yaml_node_t *n, const char *key, double lo, double hi, double *out)
+{
+    double v;
+    if (get_num(c, n, key, lo, hi, &v) != 0) {
+        return -1;
+    }
+    if (v != floor(v)) {
+        return fail(c, n, key, "expected a whole number");
     }
     *out = v;
     return 0;
@@ -96,7 +114,12 @@ static int get_bool(ctx_t *c, const yaml_node_t *n, const char *key, bool *out)
     return fail(c, n, key, "expected true or false");
 }
 
-static int get_robots(ctx_t *c, const yaml_node_t *n, sim_params_t *p)
+/* Which robots' camera faults the scenario set itself (the rest take camera.drop_rate ...). */
+typedef struct {
+    bool drop[SIM_MAX_ROBOTS], freeze[SIM_MAX_ROBOTS];
+} own_faults_t;
+
+static int get_robots(ctx_t *c, const yaml_node_t *n, sim_params_t *p, own_faults_t *own)
 {
     if (n->type != YAML_SEQUENCE_NODE) {
         return fail(c, n, "robots", "expected a list of robots");
@@ -111,6 +134,8 @@ static int get_robots(ctx_t *c, const yaml_node_t *n, sim_params_t *p)
             return fail(c, r, "robots[]", "expected a mapping with team, number, x_mm, y_mm, heading_deg");
         }
         sim_start_t st = {0, 0, 0, 0, 0};
+        sim_cam_fault_t cf = {0, 0};
+        own->drop[count] = own->freeze[count] = false;
         double num = -1;
         bool have_team = false;
         for (yaml_node_pair_t *pr = r->data.mapping.pairs.start; pr < r->data.mapping.pairs.top; pr++) {
@@ -141,6 +166,12 @@ static int get_robots(ctx_t *c, const yaml_node_t *n, sim_params_t *p)
                 rc = get_num(c, v, full, -p->field->width_mm / 2.0, p->field->width_mm / 2.0, &st.y_mm);
             } else if (strcmp(ks, "heading_deg") == 0) {
                 rc = get_num(c, v, full, -360, 360, &st.heading_deg);
+            } else if (strcmp(ks, "camera_drop_rate") == 0) {
+                rc = get_num(c, v, full, 0, 1, &cf.drop);
+                own->drop[count] = true;
+            } else if (strcmp(ks, "camera_freeze_rate") == 0) {
+                rc = get_num(c, v, full, 0, 1, &cf.freeze);
+                own->freeze[count] = true;
             } else {
                 return fail(c, k, full, "unknown key");
             }
@@ -159,7 +190,11 @@ static int get_robots(ctx_t *c, const yaml_node_t *n, sim_params_t *p)
                 return fail(c, r, full, "the same team and number twice");
             }
         }
+        p->cam_fault[count] = cf;
         p->start[count++] = st;
+    }
+    if (count == 0) {
+        return fail(c, n, "robots", "an empty list: at least one robot");
     }
     p->robot_count = count;
     return 0;
@@ -198,6 +233,129 @@ static int get_kicks(ctx_t *c, const yaml_node_t *n, sim_params_t *p)
         if (get_map(c, v, sec, keys, sizeof keys / sizeof keys[0]) != 0) {
             return -1;
         }
+        if (!(kk->zone_x0 < kk->zone_x1 && kk->zone_y0 < kk->zone_y1)) {
+            char msg[160];
+            snprintf(msg, sizeof msg, "empty or inverted zone: x %g..%g, y %g..%g mm (needs x0 < x1, y0 < y1)",
+                     kk->zone_x0, kk->zone_x1, kk->zone_y0, kk->zone_y1);
+            return fail(c, v, sec, msg);
+        }
+    }
+    return 0;
+}
+
+/* physics: dt_us, a whole number of microseconds. */
+static int get_physics(ctx_t *c, const yaml_node_t *v, sim_params_t *p)
+{
+    if (v->type != YAML_MAPPING_NODE) {
+        return fail(c, v, "physics", "expected a mapping");
+    }
+    for (yaml_node_pair_t *q = v->data.mapping.pairs.start; q < v->data.mapping.pairs.top; q++) {
+        const yaml_node_t *qk = yaml_document_get_node(c->doc, q->key);
+        const char *qs = scalar(qk) != NULL ? scalar(qk) : "?";
+        char full[96];
+        snprintf(full, sizeof full, "physics.%s", qs);
+        if (strcmp(qs, "dt_us") != 0) {
+            return fail(c, qk, full, "unknown key");
+        }
+        double dt;
+        if (get_whole(c, yaml_document_get_node(c->doc, q->value), full, 100, 8000, &dt) != 0) {
+            return -1;
+        }
+        p->dt_us = (int64_t)dt;
+    }
+    return 0;
+}
+
+/* No mapping anywhere in the document holds the same key twice (YAML forbids it; libyaml
+ * does not check). The depth is bounded by scenario_load's pre-scan. */
+static int check_unique_keys(ctx_t *c, const yaml_node_t *n)
+{
+    if (n->type == YAML_SEQUENCE_NODE) {
+        for (yaml_node_item_t *it = n->data.sequence.items.start; it < n->data.sequence.items.top; it++) {
+            if (check_unique_keys(c, yaml_document_get_node(c->doc, *it)) != 0) {
+                return -1;
+            }
+        }
+        return 0;
+    }
+    if (n->type != YAML_MAPPING_NODE) {
+        return 0;
+    }
+    for (yaml_node_pair_t *a = n->data.mapping.pairs.start; a < n->data.mapping.pairs.top; a++) {
+        const yaml_node_t *ka = yaml_document_get_node(c->doc, a->key);
+        for (yaml_node_pair_t *b = n->data.mapping.pairs.start; b < a; b++) {
+            const char *sa = scalar(ka), *sb = scalar(yaml_document_get_node(c->doc, b->key));
+            if (sa != NULL && sb != NULL && strcmp(sa, sb) == 0) {
+                return fail(c, ka, sa, "the same key twice in one mapping");
+            }
+        }
+        if (check_unique_keys(c, yaml_document_get_node(c->doc, a->value)) != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* camera: "render" (a boolean), the image keys and the global camera faults. */
+static int get_camera(ctx_t *c, const yaml_node_t *v, sim_params_t *p, sim_cam_fault_t *global)
+{
+    if (v->type != YAML_MAPPING_NODE) {
+        return fail(c, v, "camera", "expected a mapping");
+    }
+    render_params_t *cp = &p->cam;
+    const num_key_t keys[] = {
+        {"y_noise", &cp->y_noise, 0, 100},          {"uv_noise", &cp->uv_noise, 0, 100},
+        {"illum_gradient", &cp->illum_gradient, -1, 1}, {"vignette", &cp->vignette, 0, 1},
+        {"exposure_s", &cp->exposure_s, 0, 1},       {"drop_rate", &global->drop, 0, 1},
+        {"freeze_rate", &global->freeze, 0, 1},
+    };
+    const size_t nk = sizeof keys / sizeof keys[0];
+    for (yaml_node_pair_t *q = v->data.mapping.pairs.start; q < v->data.mapping.pairs.top; q++) {
+        const yaml_node_t *qk = yaml_document_get_node(c->doc, q->key);
+        const yaml_node_t *qv = yaml_document_get_node(c->doc, q->value);
+        const char *qs = scalar(qk) != NULL ? scalar(qk) : "?";
+        char full[96];
+        snprintf(full, sizeof full, "camera.%s", qs);
+        if (strcmp(qs, "render") == 0) {
+            if (get_bool(c, qv, full, &p->render) != 0) {
+                return -1;
+            }
+            continue;
+        }
+        size_t i = 0;
+        while (i < nk && strcmp(qs, keys[i].key) != 0) {
+            i++;
+        }
+        if (i == nk) {
+            return fail(c, qk, full, "unknown key");
+        }
+        if (get_num(c, qv, full, keys[i].lo, keys[i].hi, keys[i].dst) != 0) {
+            return -1;
+        }
+    }
+    if (global->drop + global->freeze > 1) {
+        return fail(c, v, "camera", "drop_rate + freeze_rate is more than 1");
+    }
+    return 0;
+}
+
+/* A robot without camera_drop_rate / camera_freeze_rate of its own takes camera's. */
+static int apply_cam_faults(ctx_t *c, const yaml_node_t *root, sim_params_t *p, const sim_cam_fault_t *global,
+                            const own_faults_t *own)
+{
+    for (int i = 0; i < p->robot_count; i++) {
+        sim_cam_fault_t *cf = &p->cam_fault[i];
+        if (!own->drop[i]) {
+            cf->drop = global->drop;
+        }
+        if (!own->freeze[i]) {
+            cf->freeze = global->freeze;
+        }
+        if (cf->drop + cf->freeze > 1) {
+            char key[48];
+            snprintf(key, sizeof key, "robots[%d]", i);
+            return fail(c, root, key, "camera drop rate + freeze rate is more than 1");
+        }
     }
     return 0;
 }
@@ -211,6 +369,13 @@ static int walk_doc(ctx_t *c, sim_params_t *p, scenario_out_t *o)
     if (root->type != YAML_MAPPING_NODE) {
         return fail(c, root, "(top)", "expected a mapping");
     }
+    if (check_unique_keys(c, root) != 0) {
+        return -1;
+    }
+    sim_cam_fault_t global_cam = {0, 0};
+    sim_cam_fault_t *const global = &global_cam;
+    own_faults_t own;
+    memset(&own, 0, sizeof own);
     for (yaml_node_pair_t *pr = root->data.mapping.pairs.start; pr < root->data.mapping.pairs.top; pr++) {
         const yaml_node_t *k = yaml_document_get_node(c->doc, pr->key);
         const yaml_node_t *v = yaml_document_get_node(c->doc, pr->value);
@@ -218,8 +383,8 @@ static int walk_doc(ctx_t *c, sim_params_t *p, scenario_out_t *o)
         int rc = 0;
         double d;
         if (strcmp(ks, "seed") == 0) {
-            rc = get_num(c, v, ks, 0, 4294967295.0, &d);
-            p->seed = (uint64_t)d;
+            rc = get_whole(c, v, ks, 0, 4294967295.0, &d);
+            p->seed = rc == 0 ? (uint64_t)d : p->seed;
         } else if (strcmp(ks, "duration_s") == 0) {
             rc = get_num(c, v, ks, 0, 86400, &p->duration_s);
         } else if (strcmp(ks, "field") == 0) {
@@ -240,10 +405,7 @@ static int walk_doc(ctx_t *c, sim_params_t *p, scenario_out_t *o)
                 return fail(c, v, ks, "expected yellow or cyan");
             }
         } else if (strcmp(ks, "physics") == 0) {
-            double dt = (double)p->dt_us;
-            const num_key_t keys[] = {{"dt_us", &dt, 100, 8000}};
-            rc = get_map(c, v, ks, keys, 1);
-            p->dt_us = (int64_t)dt;
+            rc = get_physics(c, v, p);
         } else if (strcmp(ks, "ball") == 0) {
             const num_key_t keys[] = {
                 {"x_mm", &p->ball_x_mm, -2100, 2100}, {"y_mm", &p->ball_y_mm, -1350, 1350},
@@ -262,49 +424,7 @@ static int walk_doc(ctx_t *c, sim_params_t *p, scenario_out_t *o)
             };
             rc = get_map(c, v, ks, keys, sizeof keys / sizeof keys[0]);
         } else if (strcmp(ks, "camera") == 0) {
-            render_params_t *cp = &p->cam;
-            if (v->type == YAML_MAPPING_NODE) {
-                /* "render" is the one boolean here: take it out before the numeric keys. */
-                for (yaml_node_pair_t *q = v->data.mapping.pairs.start; q < v->data.mapping.pairs.top; q++) {
-                    const char *qk = scalar(yaml_document_get_node(c->doc, q->key));
-                    if (qk != NULL && strcmp(qk, "render") == 0) {
-                        if (get_bool(c, yaml_document_get_node(c->doc, q->value), "camera.render", &p->render) != 0) {
-                            return -1;
-                        }
-                    }
-                }
-            }
-            double dummy = 0;
-            const num_key_t keys[] = {
-                {"y_noise", &cp->y_noise, 0, 100}, {"uv_noise", &cp->uv_noise, 0, 100},
-                {"illum_gradient", &cp->illum_gradient, -1, 1}, {"vignette", &cp->vignette, 0, 1},
-                {"exposure_s", &cp->exposure_s, 0, 1}, {"render", &dummy, -1e300, 1e300},
-            };
-            if (v->type == YAML_MAPPING_NODE) {
-                /* Check the numeric keys, skipping "render" (already read as a boolean). */
-                for (yaml_node_pair_t *q = v->data.mapping.pairs.start; q < v->data.mapping.pairs.top; q++) {
-                    const yaml_node_t *qk = yaml_document_get_node(c->doc, q->key);
-                    const char *qs = scalar(qk) != NULL ? scalar(qk) : "?";
-                    if (strcmp(qs, "render") == 0) {
-                        continue;
-                    }
-                    size_t i = 0;
-                    while (i < 5 && strcmp(qs, keys[i].key) != 0) {
-                        i++;
-                    }
-                    char full[96];
-                    snprintf(full, sizeof full, "camera.%s", qs);
-                    if (i == 5) {
-                        return fail(c, qk, full, "unknown key");
-                    }
-                    if (get_num(c, yaml_document_get_node(c->doc, q->value), full, keys[i].lo, keys[i].hi,
-                                keys[i].dst) != 0) {
-                        return -1;
-                    }
-                }
-            } else {
-                return fail(c, v, ks, "expected a mapping");
-            }
+            rc = get_camera(c, v, p, global);
         } else if (strcmp(ks, "radio") == 0) {
             /* The team radio channel between teammates (sim.h: sim_radio_t). */
             const num_key_t keys[] = {{"loss", &p->radio.loss, 0, 1},
@@ -314,7 +434,7 @@ static int walk_doc(ctx_t *c, sim_params_t *p, scenario_out_t *o)
         } else if (strcmp(ks, "kicks") == 0) {
             rc = get_kicks(c, v, p);
         } else if (strcmp(ks, "robots") == 0) {
-            rc = get_robots(c, v, p);
+            rc = get_robots(c, v, p, &own);
         } else if (strcmp(ks, "output") == 0) {
             const num_key_t keys[] = {{"picture_every_s", &o->picture_every_s, 0, 3600},
                                       {"train_every_s", &o->train_every_s, 0, 3600}};
@@ -326,7 +446,47 @@ static int walk_doc(ctx_t *c, sim_params_t *p, scenario_out_t *o)
             return -1;
         }
     }
-    return 0;
+    return apply_cam_faults(c, root, p, global, &own);
+}
+
+/* Streams the file's events once, before libyaml builds the document (which took 37 s on
+ * 100 000 nested brackets): at most SCENARIO_MAX_DEPTH levels, SCENARIO_MAX_BYTES bytes and
+ * SCENARIO_MAX_EVENTS events. 0, or -1 with the reason in err. */
+static int prescan(FILE *fp, const char *path, char *err, size_t err_len)
+{
+    if (fseek(fp, 0, SEEK_END) != 0 || ftell(fp) < 0) {
+        snprintf(err, err_len, "%s: not a regular file", path);
+        return -1;
+    }
+    const long bytes = ftell(fp);
+    rewind(fp);
+    if (bytes > SCENARIO_MAX_BYTES) {
+        snprintf(err, err_len, "%s: %ld bytes, more than a scenario may have (%d)", path, bytes, SCENARIO_MAX_BYTES);
+        return -1;
+    }
+    yaml_parser_t parser;
+    yaml_parser_initialize(&parser);
+    yaml_parser_set_input_file(&parser, fp);
+    int depth = 0, rc = 1;
+    for (long events = 0; rc == 1; events++) {
+        yaml_event_t ev;
+        if (!yaml_parser_parse(&parser, &ev)) {
+            break; /* yaml_parser_load reports the syntax error with its line */
+        }
+        depth += ev.type == YAML_SEQUENCE_START_EVENT || ev.type == YAML_MAPPING_START_EVENT;
+        depth -= ev.type == YAML_SEQUENCE_END_EVENT || ev.type == YAML_MAPPING_END_EVENT;
+        if (depth > SCENARIO_MAX_DEPTH || events > SCENARIO_MAX_EVENTS) {
+            snprintf(err, err_len, "%s:%lu: nested deeper than %d levels or more than %d nodes", path,
+                     (unsigned long)ev.start_mark.line + 1, SCENARIO_MAX_DEPTH, SCENARIO_MAX_EVENTS);
+            rc = -1;
+        } else if (ev.type == YAML_STREAM_END_EVENT) {
+            rc = 0;
+        }
+        yaml_event_delete(&ev);
+    }
+    yaml_parser_delete(&parser);
+    rewind(fp);
+    return rc < 0 ? -1 : 0;
 }
 
 int scenario_load(const char *path, sim_params_t *p, scenario_out_t *o, char *err, size_t err_len)
@@ -334,6 +494,10 @@ int scenario_load(const char *path, sim_params_t *p, scenario_out_t *o, char *er
     FILE *fp = fopen(path, "rb");
     if (fp == NULL) {
         snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    if (prescan(fp, path, err, err_len) != 0) {
+        fclose(fp);
         return -1;
     }
     yaml_parser_t parser;

@@ -148,6 +148,14 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
             s->phys = NULL;
             return -1;
         }
+        const sim_cam_fault_t *cf = &p->cam_fault[i];
+        if (!(cf->drop >= 0 && cf->drop <= 1 && cf->freeze >= 0 && cf->freeze <= 1 && cf->drop + cf->freeze <= 1)) {
+            snprintf(err, err_len, "robot %d: camera faults drop %g, freeze %g (each 0..1, together at most 1)", i,
+                     cf->drop, cf->freeze);
+            phys_destroy(s->phys);
+            s->phys = NULL;
+            return -1;
+        }
         r->team = st->team;
         r->number = st->number;
         r->body = phys_add_robot(s->phys, &body, st->x_mm, st->y_mm, st->heading_deg * DEG);
@@ -190,6 +198,7 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
     }
     fix_rng_seed_stream(&s->kick_rng, p->seed, 0x6b69636bu);
     fix_rng_seed_stream(&s->radio_rng, p->seed, 0x72616469u);
+    fix_rng_seed_stream(&s->cam_fault_rng, p->seed, 0x63616d66u);
     s->scene.robot_count = p->robot_count;
     place_all(s);
     return 0;
@@ -529,6 +538,23 @@ static void cam_body_of(const sim_t *s, int i, simcam_body_t *b)
     b->nod_rad = r->head[2];
 }
 
+typedef enum { CAM_FRESH, CAM_DROPPED, CAM_FROZEN } cam_fate_t;
+
+/* What happens to robot i's frame (sim_cam_fault_t); no draw when its faults are off. */
+static cam_fate_t cam_fate(sim_t *s, int i)
+{
+    const sim_cam_fault_t *cf = &s->p.cam_fault[i];
+    if (cf->drop <= 0 && cf->freeze <= 0) {
+        return CAM_FRESH;
+    }
+    const double u = (double)fix_rng_u32(&s->cam_fault_rng) / 4294967296.0;
+    if (u < cf->drop) {
+        return CAM_DROPPED;
+    }
+    /* A frozen frame needs a picture to repeat: the first frame is always fresh. */
+    return u < cf->drop + cf->freeze && s->robots[i].frame_index > 0 ? CAM_FROZEN : CAM_FRESH;
+}
+
 static void cameras(sim_t *s)
 {
     phys_pose_t bp;
@@ -542,9 +568,20 @@ static void cameras(sim_t *s)
     }
     for (int i = 0; i < s->p.robot_count; i++) {
         sim_robot_t *r = &s->robots[i];
+        const cam_fate_t fate = cam_fate(s, i);
+        if (fate == CAM_DROPPED) {
+            r->frame_index++;
+            r->stats.cam_dropped++;
+            continue;
+        }
+        r->stats.cam_frozen += fate == CAM_FROZEN;
         hal_camera_frame_t f;
         memset(&f, 0, sizeof f); /* no planes without rendering: the robot skips the frame */
-        if (s->render != NULL) {
+        if (s->render != NULL && fate == CAM_FROZEN) {
+            simcam_body_t b;
+            cam_body_of(s, i, &b);
+            render_hal_frame(&s->images[i], &b, &f); /* the previous picture, again */
+        } else if (s->render != NULL) {
             simcam_body_t b;
             cam_body_of(s, i, &b);
             simcam_pose_t cp;

@@ -13,6 +13,13 @@
  * `duplicate` a second copy one step after the first. Draws come from their own stream in
  * a fixed order (sender, then teammate by index), so the channel is deterministic.
  *
+ * Camera faults (sim_params_t.cam_fault, one sim_cam_fault_t per robot): at each camera frame a robot's
+ * frame is dropped with probability `drop` (the firmware gets no camera call; its frame index
+ * still advances, so the gap shows) or frozen with probability `freeze` (the firmware gets the
+ * previous picture again, stale, with the new time and index). Draws come from their own
+ * stream, robot by robot, and only for a robot whose rates are not both 0: off by default,
+ * and a game without faults is the game it was.
+ *
  * Accelerometer: host_sim/accel's physical body model (simaccel) per robot, driven by the
  * limited walk command (and kicks); its situation follows the Box2D contacts of the body:
  * the head or the front of the body touching the wall -> WALL (pushing), touching another
@@ -70,6 +77,11 @@ typedef struct {
 } sim_walk_t;
 
 typedef struct {
+    double drop;   /* probability a camera frame never reaches the firmware, 0..1 */
+    double freeze; /* probability it repeats the previous picture, 0..1; drop + freeze <= 1 */
+} sim_cam_fault_t;
+
+typedef struct {
     uint8_t team;   /* ROBOT_TEAM_RED / ROBOT_TEAM_BLUE */
     uint8_t number; /* 1..4, 1 = goalie */
     double x_mm, y_mm, heading_deg;
@@ -82,6 +94,7 @@ typedef struct {
     const field_t *field;
     int robot_count;
     sim_start_t start[SIM_MAX_ROBOTS];
+    sim_cam_fault_t cam_fault[SIM_MAX_ROBOTS]; /* per robot, default none */
     double ball_x_mm, ball_y_mm;
     sim_walk_t walk;
     phys_ball_params_t ball;
@@ -103,6 +116,7 @@ typedef struct {
     uint32_t robot_collisions, wall_collisions;
     uint32_t radio_sent, radio_lost, radio_delivered, radio_duplicated;
     uint32_t wall_frames, hooked_frames; /* sensor frames spent in each situation */
+    uint32_t cam_dropped, cam_frozen;    /* camera faults (sim_cam_fault_t) */
 } sim_stats_t;
 
 typedef struct {
@@ -161,6 +175,7 @@ typedef struct {
     double accel_s;           /* the accelerometer's body model */
     double phys_s;            /* Box2D */
     fix_rng_t radio_rng;
+    fix_rng_t cam_fault_rng;  /* camera faults' own stream (drawn only when a fault is on) */
     sim_packet_t radio_q[SIM_RADIO_QUEUE];
     uint32_t radio_n;
     uint32_t radio_overflow;

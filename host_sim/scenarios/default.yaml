@@ -1,5 +1,8 @@
 # default.yaml - the game `make sim` plays: two teams of four at kick-off, 2004 field,
-# Fig. 4(b) kicks, all eight cameras at 30 Hz. Every key is optional (defaults in sim.c).
+# Fig. 4(b) kicks, all eight cameras at 30 Hz. Every key is optional (defaults in sim.c);
+# this file shows every key there is. A key given twice, an unknown key, a number out of
+# range or a fraction where a whole number belongs (seed, dt_us, number) is refused with the
+# file, line and key; so is a document nested deeper than 16 levels or larger than 1 MiB.
 seed: 1
 duration_s: 60
 field: rc2004-4legged
@@ -34,9 +37,20 @@ camera:
   illum_gradient: 0.08       # +8% brightness at the +x end, -8% at the -x end
   vignette: 0.3              # 30% darker in the corners
   exposure_s: 0.0167         # motion blur length = head rate x exposure
+  drop_rate: 0               # camera faults, every robot (a robot's own keys win): the
+  freeze_rate: 0             # probability a frame never reaches the firmware, or repeats the
+                             # previous picture (stale); seeded, drop + freeze <= 1; 0 = off
+
+radio:                       # the team radio between teammates (each copy drawn on its own)
+  loss: 0                    # probability a copy is lost, 0..1
+  delay_ms: 0                # latency of every copy, 0..10000
+  duplicate: 0               # probability a delivered copy arrives twice, 0..1
 
 # Hidden kick effects (report Fig. 4(b)); angle + = to the robot's right; the firmware never
-# reads these. Spreads are assumptions (Fig. 4(a) shows about +-10 deg).
+# reads these. Spreads are assumptions (Fig. 4(a) shows about +-10 deg). Each kick also takes
+# zone_x0_mm, zone_x1_mm, zone_y0_mm, zone_y1_mm (where the ball must lie for the kick to touch
+# it, robot frame, x forward, y left; x0 < x1 and y0 < y1; forward 150..290 x -70..70, head
+# kicks 170..300 x -110..110) and duration_s (the robot stands while kicking; 0.6 and 0.5).
 kicks:
   forward:         {angle_deg: 2.1,   angle_sigma_deg: 8,  dist_mm: 2200, dist_sigma_mm: 330}
   head_right:      {angle_deg: 72.6,  angle_sigma_deg: 10, dist_mm: 1640, dist_sigma_mm: 250}
@@ -44,6 +58,8 @@ kicks:
   hard_head_right: {angle_deg: 72.6,  angle_sigma_deg: 10, dist_mm: 3070, dist_sigma_mm: 460}
   hard_head_left:  {angle_deg: -70.4, angle_sigma_deg: 10, dist_mm: 3070, dist_sigma_mm: 460}
 
+# A robot may carry its own camera faults: camera_drop_rate, camera_freeze_rate (0..1).
+# At least one robot; each team and number once.
 robots:
   - {team: red,  number: 1, x_mm: -1950, y_mm: 0,    heading_deg: 0}
   - {team: red,  number: 2, x_mm: -1200, y_mm: 500,  heading_deg: 0}
