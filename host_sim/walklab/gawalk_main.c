@@ -25,6 +25,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "../../tools/common/tool_out.h"
 #include "ga.h"
 #include "walklab.h"
 #include "wl_genes.h"
@@ -122,16 +123,18 @@ static int run_jobs(const ga_job_t *jobs, size_t n, int workers, double *fit)
 
 static int save_state(const char *path)
 {
-    char tmp[1024];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
-    if (f == NULL || ga_save(&ga, f) != GA_OK) {
+    char err[AFILE_PATH_MAX + 128];
+    afile_t f;
+    if (afile_open(&f, path, err, sizeof err) != 0) {
+        fprintf(stderr, "gawalk: cannot write %s\n", err);
         return -1;
     }
-    if (fclose(f) != 0 || rename(tmp, path) != 0) {
+    if (ga_save(&ga, f.fp) != GA_OK) {
+        afile_abort(&f);
+        fprintf(stderr, "gawalk: cannot write %s\n", path);
         return -1;
     }
-    return 0;
+    return tool_out_close("gawalk", &f);
 }
 
 static int load_state(const char *path)
@@ -145,14 +148,16 @@ static int load_state(const char *path)
     return rc;
 }
 
-static void write_best(const char *path, const double *genes, double speed, int trials,
+static int write_best(const char *path, const double *genes, double speed, int trials,
                        double hand)
 {
-    FILE *f = fopen(path, "w");
-    if (f == NULL) {
-        fprintf(stderr, "gawalk: cannot write %s\n", path);
-        return;
+    char err[AFILE_PATH_MAX + 128];
+    afile_t af;
+    if (afile_open(&af, path, err, sizeof err) != 0) {
+        fprintf(stderr, "gawalk: cannot write %s\n", err);
+        return -1;
     }
+    FILE *f = af.fp;
     fprintf(f, "# gawalk best gait (walk lab, seed %llu, after %d generations)\n",
             (unsigned long long)ga.seed, ga.gen);
     fprintf(f, "# measured_forward_speed_mm_s %.1f (mean of %d fresh noisy trials)\n", speed,
@@ -160,7 +165,7 @@ static void write_best(const char *path, const double *genes, double speed, int 
     fprintf(f, "# hand_tuned_speed_mm_s %.1f\n", hand);
     fprintf(f, "measured_forward_speed_mm_s %.1f\n", speed);
     wl_genes_write(f, genes);
-    fclose(f);
+    return tool_out_close("gawalk", &af);
 }
 
 static const char *arg(int argc, char **argv, const char *key, const char *def)
@@ -263,8 +268,9 @@ static int cmd_run(int argc, char **argv)
            "matched at gen %d (%.1f s)\n", (unsigned long long)ga.seed, speed, hand,
            100.0 * (speed - hand) / hand, matched, hand_t);
     const char *bp = arg(argc, argv, "--best", NULL);
-    if (bp != NULL) {
-        write_best(bp, best, speed, check_trials, hand);
+    int rc = 0;
+    if (bp != NULL && write_best(bp, best, speed, check_trials, hand) != 0) {
+        rc = 1;
     }
     const char *png = arg(argc, argv, "--png", NULL);
     if (png != NULL) {
@@ -272,10 +278,10 @@ static int cmd_run(int argc, char **argv)
         snprintf(title, sizeof title, "GA walk learning, walk lab, seed %llu",
                  (unsigned long long)ga.seed);
         if (wl_plot_curve(&ga, hand, title, png) != 0) {
-            fprintf(stderr, "gawalk: cannot write %s\n", png);
+            rc = 1; /* tool_out_png said which file and why */
         }
     }
-    return 0;
+    return rc;
 }
 
 static int cmd_jobs(int argc, char **argv)
@@ -380,6 +386,15 @@ static int cmd_eval(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        fputs("usage: gawalk run|jobs|ingest|plot|eval [options]   the GA walk learner (README: Walk learning)\n"
+              "  run    [--state F] [--gens N] [--workers N] [--pop N] [--seed N] [--from-hand] [--resume]\n"
+              "         [--best F] [--png F]\n"
+              "  jobs   [--state F] [--trial-bin F]      ingest [--state F] RESULTS\n"
+              "  plot   [--state F] [--png F]             eval --params F [--trials N]\n",
+              argc < 2 ? stderr : stdout);
+        return argc < 2 ? 2 : 0;
+    }
     if (argc >= 2 && strcmp(argv[1], "run") == 0) {
         return cmd_run(argc, argv);
     }

@@ -10,11 +10,19 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../../tools/common/tool_out.h"
 #include "walklab.h"
 #include "wl_genes.h"
 
+static const char trial_usage[] =
+    "usage: walklab-trial [--params FILE | --genes g,...] [--seed S] [--tag TAG] [--measure SEC]\n"
+    "  one walk-lab trial of a gait: genes or a parameter file in, fitness out\n";
+
 int main(int argc, char **argv)
 {
+    if (tool_help(argc, argv, trial_usage)) {
+        return 0;
+    }
     double g[WLG_COUNT];
     wl_hand_genes(g);
     unsigned long long seed = 0;
@@ -34,21 +42,26 @@ int main(int argc, char **argv)
             for (int k = 0; k < WLG_COUNT; k++) {
                 char *end;
                 g[k] = strtod(s, &end);
-                if (end == s) {
+                if (end == s || !isfinite(g[k])) {
                     fprintf(stderr, "walklab-trial: need %d genes\n", WLG_COUNT);
                     return 2;
                 }
                 s = *end == ',' ? end + 1 : end;
             }
         } else if (strcmp(argv[i], "--seed") == 0 && i + 1 < argc) {
-            seed = strtoull(argv[++i], NULL, 10);
+            double v;
+            if (tool_num("walklab-trial", "--seed", argv[++i], 0, 18446744073709549568.0, 1, &v) != 0) {
+                return 2;
+            }
+            seed = (unsigned long long)v;
         } else if (strcmp(argv[i], "--tag") == 0 && i + 1 < argc) {
             tag = argv[++i];
         } else if (strcmp(argv[i], "--measure") == 0 && i + 1 < argc) {
-            cfg.measure_s = atof(argv[++i]);
+            if (tool_num("walklab-trial", "--measure", argv[++i], 0.1, 3600, 0, &cfg.measure_s) != 0) {
+                return 2;
+            }
         } else {
-            fprintf(stderr, "usage: walklab-trial [--params FILE | --genes g,...] [--seed S] "
-                            "[--tag TAG] [--measure SEC]\n");
+            fputs(trial_usage, stderr);
             return 2;
         }
     }

@@ -4,6 +4,8 @@
 #include <cairo.h>
 #include <stdio.h>
 
+#include "../../tools/common/tool_out.h"
+
 int wl_plot_curve(const ga_t *ga, double hand_speed, const char *title, const char *png_path)
 {
     const int w = 800, h = 500, ml = 70, mr = 20, mt = 40, mb = 50;
@@ -80,7 +82,7 @@ int wl_plot_curve(const ga_t *ga, double hand_speed, const char *title, const ch
 #undef PX
 #undef PY
     cairo_destroy(c);
-    int rc = cairo_surface_write_to_png(s, png_path) == CAIRO_STATUS_SUCCESS ? 0 : -1;
+    const int rc = tool_out_png("gawalk", s, png_path);
     cairo_surface_destroy(s);
     return rc;
 }

@@ -31,7 +31,7 @@ $(BUILD)/host/bin/walklab-trial: $(BUILD)/host/obj/host_sim/walklab/trial_main.o
 	@mkdir -p $(@D)
 	$(WALKLAB_CXX) $^ $(WALKLAB_PKG_LIBS) -lm -o $@
 
-$(BUILD)/host/bin/gawalk: $(GAWALK_OBJ) $(WALKLAB_OBJ) $(BUILD)/host/libfirmware.a
+$(BUILD)/host/bin/gawalk: $(GAWALK_OBJ) $(WALKLAB_OBJ) $(BUILD)/host/libtools.a $(BUILD)/host/libfirmware.a
 	@mkdir -p $(@D)
 	$(WALKLAB_CXX) $^ $(WALKLAB_PKG_LIBS) -lm -o $@
 

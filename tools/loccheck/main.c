@@ -211,19 +211,35 @@ static void recovery(const run_out_t *r, double t0, double t_end, double lim_mm,
 }
 
 
+static const char loccheck_usage[] =
+    "usage: loccheck [--table FILE] [--out DIR] [--seeds N]\n"
+    "  localisation against the simulator's truth: a route, kidnapping, no landmarks;\n"
+    "  report DIR/loc.md (default build/check), N seeds of the route (1..100, default 3)\n";
+
 int main(int argc, char **argv)
 {
     const char *table_path = "data/tables/default.cmvt", *out_dir = "build/check";
     int seeds = 3;
+    if (tool_help(argc, argv, loccheck_usage)) {
+        return 0;
+    }
+    if (argc % 2 == 0) {
+        fputs(loccheck_usage, stderr);
+        return 2;
+    }
     for (int i = 1; i + 1 < argc; i += 2) {
         if (strcmp(argv[i], "--table") == 0) {
             table_path = argv[i + 1];
         } else if (strcmp(argv[i], "--out") == 0) {
             out_dir = argv[i + 1];
         } else if (strcmp(argv[i], "--seeds") == 0) {
-            seeds = atoi(argv[i + 1]);
+            double v;
+            if (tool_num("loccheck", "--seeds", argv[i + 1], 1, 100, 1, &v) != 0) {
+                return 2;
+            }
+            seeds = (int)v;
         } else {
-            fprintf(stderr, "usage: loccheck [--table FILE] [--out DIR] [--seeds N]\n");
+            fputs(loccheck_usage, stderr);
             return 2;
         }
     }
@@ -233,8 +249,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "loccheck: cannot read %s\n", table_path);
         return 1;
     }
-    char path[512];
-    FILE *md = tool_open_out("loccheck", out_dir, "loc.md", path, sizeof path);
+    afile_t md_file;
+    FILE *md = tool_out_open("loccheck", out_dir, "loc.md", &md_file);
     if (md == NULL) {
         return 1;
     }
@@ -312,7 +328,9 @@ int main(int argc, char **argv)
             }
         }
     }
-    fclose(md);
-    printf("loccheck: tables in %s\n", path);
+    if (tool_out_close("loccheck", &md_file) != 0) {
+        return 1;
+    }
+    printf("loccheck: tables in %s\n", md_file.path);
     return 0;
 }

@@ -267,20 +267,21 @@ static void wall_stats(const wallrec_t *w, double *median, double *max)
 
 static bool write_files(const c45_data_t *d, const char *out)
 {
-    char path[512];
-    snprintf(path, sizeof path, "%s/game_sim.csv", out);
-    FILE *f = fopen(path, "w");
-    bool ok = f != NULL && c45_write_csv(d, f);
-    if (f != NULL) {
-        ok = fclose(f) == 0 && ok;
+    afile_t af;
+    FILE *f = tool_out_open("stategame", out, "game_sim.csv", &af);
+    if (f == NULL) {
+        return false;
     }
-    snprintf(path, sizeof path, "%s/game_sim.arff", out);
-    f = fopen(path, "w");
-    ok = ok && f != NULL && c45_write_arff(d, "cmpack04_game_states_sim", f);
-    if (f != NULL) {
-        ok = fclose(f) == 0 && ok;
+    c45_write_csv(d, f); /* tool_out_close checks every write */
+    if (tool_out_close("stategame", &af) != 0) {
+        return false;
     }
-    return ok;
+    f = tool_out_open("stategame", out, "game_sim.arff", &af);
+    if (f == NULL) {
+        return false;
+    }
+    c45_write_arff(d, "cmpack04_game_states_sim", f);
+    return tool_out_close("stategame", &af) == 0;
 }
 
 static void md_inplay(FILE *f, const char *name, const inplay_t *ip, const wallrec_t *w)
@@ -297,17 +298,35 @@ static void md_inplay(FILE *f, const char *name, const inplay_t *ip, const wallr
             w->detected, w->trials, smed, smax);
 }
 
+static const char stategame_usage[] =
+    "usage: stategame [--table CMVT] [--out DIR] [--games N] [--seconds S] [--eval-games N]\n"
+    "                 [--seed N] [--stride-playing K] [--stride-hooked K] [--stride-wall K] [--hold FRAMES]\n"
+    "  trains the game-state tree on the simulator's own games and checks it (report under DIR)\n";
+
 static int usage(void)
 {
-    fprintf(stderr, "usage: stategame [--table CMVT] [--out DIR] [--games N] [--seconds S] [--eval-games N]\n"
-                    "                 [--seed N] [--stride-playing K] [--stride-hooked K] [--stride-wall K] [--hold FRAMES]\n");
+    fputs(stategame_usage, stderr);
     return 2;
+}
+
+/* A whole-number option in [lo, hi] into *out; 0, or -1 having said why. */
+static int int_opt(const char *opt, const char *text, double lo, double hi, int *out)
+{
+    double v;
+    if (tool_num("stategame", opt, text, lo, hi, 1, &v) != 0) {
+        return -1;
+    }
+    *out = (int)v;
+    return 0;
 }
 
 int main(int argc, char **argv)
 {
     const char *out = "build/state", *table_path = "data/tables/default.cmvt";
     opts_t o = {NULL, 0, 10, 4, 60, 1, {100, 100, 20}, 63};
+    if (tool_help(argc, argv, stategame_usage)) {
+        return 0;
+    }
     for (int i = 1; i < argc; i++) {
         if (i + 1 >= argc) {
             return usage();
@@ -318,21 +337,39 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "--table") == 0) {
             table_path = v;
         } else if (strcmp(a, "--games") == 0) {
-            o.games = atoi(v);
+            if (int_opt(a, v, 1, 1000, &o.games) != 0) {
+                return 2;
+            }
         } else if (strcmp(a, "--eval-games") == 0) {
-            o.eval_games = atoi(v);
+            if (int_opt(a, v, 0, 1000, &o.eval_games) != 0) {
+                return 2;
+            }
         } else if (strcmp(a, "--seconds") == 0) {
-            o.seconds = atoi(v);
+            if (int_opt(a, v, 30, 86400, &o.seconds) != 0) {
+                return 2;
+            }
         } else if (strcmp(a, "--seed") == 0) {
-            o.seed = strtoull(v, NULL, 10);
+            double sd;
+            if (tool_num("stategame", a, v, 0, 4294967295.0, 1, &sd) != 0) {
+                return 2;
+            }
+            o.seed = (uint64_t)sd;
         } else if (strcmp(a, "--stride-playing") == 0) {
-            o.stride[0] = atoi(v);
+            if (int_opt(a, v, 1, 100000, &o.stride[0]) != 0) {
+                return 2;
+            }
         } else if (strcmp(a, "--stride-hooked") == 0) {
-            o.stride[1] = atoi(v);
+            if (int_opt(a, v, 1, 100000, &o.stride[1]) != 0) {
+                return 2;
+            }
         } else if (strcmp(a, "--stride-wall") == 0) {
-            o.stride[2] = atoi(v);
+            if (int_opt(a, v, 1, 100000, &o.stride[2]) != 0) {
+                return 2;
+            }
         } else if (strcmp(a, "--hold") == 0) {
-            o.hold = atoi(v);
+            if (int_opt(a, v, 1, 100000, &o.hold) != 0) {
+                return 2;
+            }
         } else {
             return usage();
         }
@@ -441,8 +478,8 @@ int main(int argc, char **argv)
            100.0 * inw.free_false / (inw.free_frames ? inw.free_frames : 1), inw.free_frames, inw.contact_right[1],
            inw.contact_frames[1], inw.contact_right[2], inw.contact_frames[2], wnw.detected, wnw.trials, m1, x1);
 
-    char path[512];
-    FILE *f = tool_open_out("stategame", out, "game_sim.md", path, sizeof path);
+    afile_t md_file;
+    FILE *f = tool_out_open("stategame", out, "game_sim.md", &md_file);
     if (f == NULL) {
         return 1;
     }
@@ -473,8 +510,8 @@ int main(int argc, char **argv)
                "voted WALL | wall pushes detected | median time to WALL | max |\n|---|---|---|---|---|---|---|\n");
     md_inplay(f, "linked in the firmware (st_tree_game.c as built)", &ifw, &wfw);
     md_inplay(f, "trained here", &inw, &wnw);
-    fclose(f);
+    const int rc = tool_out_close("stategame", &md_file) == 0 ? 0 : 1;
     c45_tree_free(&tree);
     c45_data_free(&d);
-    return 0;
+    return rc;
 }

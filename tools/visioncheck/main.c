@@ -852,9 +852,9 @@ static int write_fig1(vc_t *vc, const char *path)
     cairo_move_to(cr, 10 + 3 * 150, H + 20 + 44);
     cairo_show_text(cr, "boxes: region percepts");
     cairo_destroy(cr);
-    const cairo_status_t stt = cairo_surface_write_to_png(surf, path);
+    const int rc = tool_out_png("visioncheck", surf, path);
     cairo_surface_destroy(surf);
-    return stt == CAIRO_STATUS_SUCCESS ? 0 : -1;
+    return rc;
 }
 
 /* ------------------------------------------------------------------ main */
@@ -864,6 +864,11 @@ int main(int argc, char **argv)
 {
     const char *table_path = "data/tables/default.cmvt", *out = "build/check";
     static vc_t vc;
+    if (tool_help(argc, argv, "usage: visioncheck [--table FILE] [--out DIR] [--dump]\n"
+                              "  percepts and radial vision against the simulator's truth; report\n"
+                              "  DIR/vision.md (default build/check); --dump writes the frames too\n")) {
+        return 0;
+    }
     for (int i = 1; i < argc; i += 2) {
         if (strcmp(argv[i], "--dump") == 0) {
             vc.dump = 1;
@@ -895,7 +900,8 @@ int main(int argc, char **argv)
     }
     rad_init(&vc.rad, NULL);
     char path[512];
-    FILE *md = tool_open_out("visioncheck", out, "vision.md", path, sizeof path);
+    afile_t md_file;
+    FILE *md = tool_out_open("visioncheck", out, "vision.md", &md_file);
     if (md == NULL) {
         return 1;
     }
@@ -942,7 +948,9 @@ int main(int argc, char **argv)
     const int fig = write_fig1(&vc, path);
     fprintf(md, "\n## (c) Fig. 1\n\n`radial_fig1.png`: the camera image (x3), the scan lines (grey), each "
                 "object's image run and near end in its type's colour, region percepts as boxes.\n");
-    fclose(md);
+    if (tool_out_close("visioncheck", &md_file) != 0) {
+        return 1;
+    }
     printf("visioncheck: %llu frames, tables in %s/vision.md, picture %s%s\n", (unsigned long long)vc.shots,
            out, path, fig == 0 ? "" : " (FAILED)");
     return fig == 0 ? 0 : 1;
