@@ -145,3 +145,32 @@ sim-bench-insns: $(SIM_BIN)
 # The renderer's per-row shading loops vectorise at -O3 (no -ffast-math: same results as -O2,
 # byte for byte; the determinism test holds either way).
 $(BUILD)/host/obj/host_sim/render.o: SIM_CFLAGS += -O3
+
+# The simulator itself under ASan + UBSan: build/san/bin/cmpack-sim, every source of the
+# program (firmware, HAL, tools' library, simulator, accelerometer, Box2D binding, LCM types)
+# instrumented; tests/check/sim_san.sh runs a few scenarios on it in `make test`.
+SIM_SAN_BIN := $(BUILD)/san/bin/cmpack-sim
+SIM_SAN_CFLAGS = $(SAN_CFLAGS) -Ihost_sim -Itools/common -isystem $(SIM_GEN) $(SIM_PKG_CFLAGS)
+SIM_SAN_OBJ := $(patsubst %.c,$(BUILD)/san/obj/%.o,$(sort $(wildcard host_sim/*.c host_sim/accel/*.c))) \
+               $(patsubst %.cc,$(BUILD)/san/obj/%.o,$(SIM_CC_SRC)) \
+               $(patsubst $(SIM_GEN)/%.c,$(BUILD)/san/obj/gen/lcm/%.o,$(SIM_LCM_C))
+$(filter $(BUILD)/san/obj/host_sim/%,$(SIM_SAN_OBJ)): | $(SIM_LCM_H)
+
+$(BUILD)/san/obj/host_sim/%.o: host_sim/%.c
+	@mkdir -p $(@D)
+	$(HOST_CC) $(SIM_SAN_CFLAGS) $(DEPFLAGS) -c $< -o $@
+$(BUILD)/san/obj/host_sim/view.o: SIM_SAN_CFLAGS += $(SIM_SDL_CFLAGS)
+$(BUILD)/san/obj/host_sim/%.o: host_sim/%.cc
+	@mkdir -p $(@D)
+	g++ $(SIM_CXXFLAGS) $(SAN_FLAGS) -O1 $(DEPFLAGS) -c $< -o $@
+$(BUILD)/san/obj/gen/lcm/%.o: $(SIM_GEN)/%.c
+	@mkdir -p $(@D)
+	$(HOST_CC) -std=gnu11 -O1 -g -w $(SAN_FLAGS) -I$(SIM_GEN) -c $< -o $@
+
+$(SIM_SAN_BIN): $(SIM_SAN_OBJ) $(BUILD)/san/libtools.a $(BUILD)/san/libfirmware.a $(BUILD)/san/libhal_host.a
+	@mkdir -p $(@D)
+	$(HOST_CC) $(SAN_FLAGS) $^ $(SIM_PKG_LIBS) $(SIM_SDL_LIBS) -lstdc++ -lm -o $@
+
+.PHONY: sim-san
+sim-san: $(SIM_SAN_BIN)
+test-build: $(SIM_SAN_BIN)

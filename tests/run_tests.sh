@@ -6,6 +6,9 @@
 #   4. the ERS-7 image with its link-time checks (make cross), and proof that the checks refuse
 #      a float, a malloc, a printf and a libc call (tests/check/selftest.sh); the CI entry point
 #      .ci/run is tracked, not ignored and runs make test (tests/check/ci_check.sh, ci_selftest.sh)
+#   4c. hardening: every bad input named (tests/check/bad_inputs.sh), every file written whole
+#      or not at all on a full or read-only filesystem (tests/check/write_whole.sh), and the
+#      simulator itself under ASan + UBSan on a few scenarios (tests/check/sim_san.sh)
 #   5. the cycle counter's self-test against hand-counted assembly (make test-cycles)
 #   6. the simulator's scenario tests (make test-sim), when the simulator is built
 # A test program counts its cmocka cases; a program that crashes or that valgrind flags counts
@@ -94,6 +97,21 @@ for chk in ci_check ci_selftest; do
   else
     note_fail "tests/check/$chk.sh, see $logs/$chk.log"; grep FAIL "$logs/$chk.log" | sed 's/^/    /'
   fi
+done
+
+echo "== 4c. hardening: bad inputs, whole-or-nothing files, the simulator under sanitizers"
+# Each check is one "ok NAME" / "FAIL NAME: why" line; a script that dies counts one failure.
+for chk in bad_inputs write_whole sim_san; do
+  [ -x "tests/check/$chk.sh" ] || continue
+  BUILD=$BUILD tests/check/$chk.sh >"$logs/$chk.log" 2>&1
+  rc=$?
+  p=$(grep -c '^ok ' "$logs/$chk.log"); f=$(grep -c '^FAIL ' "$logs/$chk.log")
+  passed=$((passed + p)); failed=$((failed + f))
+  if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
+    note_fail "tests/check/$chk.sh exited $rc, see $logs/$chk.log"; tail -n 10 "$logs/$chk.log" | sed 's/^/    /'
+  fi
+  echo "   $chk: $p passed, $f failed"
+  grep '^FAIL' "$logs/$chk.log" | sed 's/^/    /'
 done
 
 if make -q test-cycles >/dev/null 2>&1 || [ $? -eq 1 ]; then
