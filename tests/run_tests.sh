@@ -4,7 +4,8 @@
 #   2. the same unit tests built with ASan + UBSan
 #   3. the same unit tests cross-built for mipsel, run under qemu-mipsel
 #   4. the ERS-7 image with its link-time checks (make cross), and proof that the checks refuse
-#      a float, a malloc, a printf and a libc call (tests/check/selftest.sh); the CI entry point
+#      a float, a malloc, a printf, a libc call, a too deep call chain and a recursion
+#      (tests/check/selftest.sh); the CI entry point
 #      .ci/run is tracked, not ignored and runs make test (tests/check/ci_check.sh, ci_selftest.sh)
 #   4c. hardening: every bad input named (tests/check/bad_inputs.sh), every file written whole
 #      or not at all on a full or read-only filesystem (tests/check/write_whole.sh), and the

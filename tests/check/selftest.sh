@@ -1,7 +1,8 @@
 #!/bin/bash
 # selftest.sh - proves that the image checks of tools/check/check_image.py can fail: each bad
-# firmware below (a float, a malloc, a printf, a libc call beyond memcpy/memset/memmove) must be
-# refused, and a clean one accepted. Prints "ok ..." / "FAIL ..." and exits non-zero on a miss.
+# firmware below (a float, a malloc, a printf, a libc call beyond memcpy/memset/memmove, a call
+# chain too deep for the start-up's 4 KiB stack, a recursion) must be refused, and a clean one
+# accepted. Prints "ok ..." / "FAIL ..." and exits non-zero on a miss.
 set -u
 cd "$(dirname "$0")/../.."
 work=$(mktemp -d)
@@ -22,6 +23,8 @@ S
 cat >"$work/main.c" <<'C'
 int fw_entry(int);
 void hal_target_main(void);
+unsigned char hal_target_stack[4096] __attribute__((aligned(16)));
+unsigned char *const hal_target_stack_top_ptr = hal_target_stack + sizeof hal_target_stack;
 void hal_target_main(void) { (void)fw_entry(3); }
 C
 declare -A bad
@@ -32,8 +35,11 @@ void *malloc(unsigned long n) { static char b[64]; return n < 64 ? b : 0; }'
 bad[printf]='int printf(const char *, ...); int fw_entry(int x) { return printf("%d", x); }
 int printf(const char *f, ...) { return f[0]; }'
 bad[strlen]='unsigned long strlen(const char *); int fw_entry(int x) { return (int)strlen("ab") + x; }'
+# 3000 bytes of frame: over half of the 4096-byte stack (the check's margin), though it would fit.
+bad[deepstack]='int fw_entry(int x) { volatile char big[3000]; big[x] = 1; return big[x / 2]; }'
+bad[recursion]='int fw_entry(int x) { volatile int y = x; return y > 1 ? fw_entry(y - 1) + fw_entry(y - 2) : y; }'
 
-for name in clean float malloc printf strlen; do
+for name in clean float malloc printf strlen deepstack recursion; do
   d="$work/$name"; mkdir -p "$d/obj"
   echo "${bad[$name]}" >"$d/fw.c"
   $CC $ARCH -O2 -ffreestanding -fstack-usage -fcallgraph-info=su -c "$d/fw.c" -o "$d/obj/fw.o" 2>/dev/null

@@ -8,7 +8,10 @@
    met by firmware/rt/, since the image links no libgcc (Debian's is MIPS32r2 and PIC).
 4. No floating-point instruction in the disassembly.
 5. Stack: the worst single frame (-fstack-usage) and the deepest call chain through the call graph
-   (-fcallgraph-info=su); recursion, indirect calls and dynamic frames are reported as unbounded.
+   (-fcallgraph-info=su); recursion, indirect calls and dynamic frames are reported as unbounded
+   and fail the check (no bound, no proof). The chain (+16 bytes for _start) must fit in the
+   stack the start-up gives (the size of the symbol hal_target_stack in the image) with a
+   margin: at most --stack-use-pct (default 50) per cent of it.
 """
 import argparse
 import glob
@@ -126,7 +129,21 @@ def parse_callgraph(objdir):
     return nodes, edges
 
 
-def check_stack(objdir, report):
+STACK_SYMBOL = "hal_target_stack"
+START_FRAME = 16  # _start's argument save area below the stack top
+
+
+def stack_bytes(elf):
+    """The size of the start-up's stack: the symbol hal_target_stack in the image."""
+    for line in run([CROSS + "nm", "-S", elf]).splitlines():
+        parts = line.split()
+        if len(parts) == 4 and parts[3] == STACK_SYMBOL:
+            return int(parts[1], 16)
+    fail("no %s symbol in %s: cannot tell how much stack the start-up gives" % (STACK_SYMBOL, elf))
+    return 0
+
+
+def check_stack(objdir, report, stack_size, use_pct):
     nodes, edges = parse_callgraph(objdir)
     if not nodes:
         fail("no call-graph information (.ci files) under " + objdir)
@@ -164,9 +181,19 @@ def check_stack(objdir, report):
         lines.append("stack: UNBOUNDED " + n)
     if not unbounded and not notes:
         lines.append("stack: bound holds: no recursion, no indirect call, no dynamic frame")
+    need = total + START_FRAME
+    limit = stack_size * use_pct // 100
+    lines.append("stack: %d of the %d bytes the start-up gives (%.1f %%; the limit is %d %%, %d bytes)"
+                 % (need, stack_size, 100.0 * need / stack_size if stack_size else 0.0, use_pct, limit))
     for ln in lines:
         print(ln)
     report.extend(lines)
+    if unbounded or notes:
+        fail("the stack has no bound (recursion, an indirect call or a dynamic frame): see above")
+    if need > limit:
+        fail("the deepest call chain needs %d bytes of stack, more than %d %% of the %d the start-up "
+             "gives (%s)" % (need, use_pct, stack_size, STACK_SYMBOL))
+    print("check ok: the deepest call chain fits the stack with its margin")
 
 
 def main():
@@ -175,6 +202,8 @@ def main():
     ap.add_argument("--lib", required=True)
     ap.add_argument("--objdir", required=True)
     ap.add_argument("--report", required=True)
+    ap.add_argument("--stack-use-pct", type=int, default=50,
+                    help="the deepest call chain may use at most this share of the stack")
     a = ap.parse_args()
     check_header(a.elf)
     check_symbols(a.elf)
@@ -187,7 +216,7 @@ def main():
     line = "size: text %s, data %s, bss %s bytes (%s)" % (t, d, b, a.elf)
     print(line)
     report.append(line)
-    check_stack(a.objdir, report)
+    check_stack(a.objdir, report, stack_bytes(a.elf), a.stack_use_pct)
     with open(a.report, "w") as f:
         f.write("\n".join(report) + "\n\n" + size)
     print("check ok: report in " + a.report)
