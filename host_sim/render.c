@@ -1016,6 +1016,20 @@ __attribute__((noinline)) static void draw_goal(const render_t *r, const simcam_
     }
 }
 
+#define BLUR_PS_LEN (RENDER_W + 8)
+#if defined(__clang__)
+/* clang (the fuzz build, tools/check/fuzz_files.mk) has no __builtin_shuffle: the same
+ * prefix sums, one pixel at a time (integers, so the same values). */
+static void blur_prefix(const uint8_t *px, uint16_t *ps)
+{
+    uint16_t sum = 0;
+    ps[7] = 0;
+    for (int c = 0; c < RENDER_W; c++) {
+        sum = (uint16_t)(sum + px[c]);
+        ps[8 + c] = sum;
+    }
+}
+#else
 /* Eight 16-bit lanes (GCC vector extensions: exact integer lanes, lowered to SSE2 on x86 and
  * to scalar code where there are no vectors). */
 typedef uint16_t blur_v8_t __attribute__((vector_size(16)));
@@ -1056,7 +1070,6 @@ static blur_v8_t blur_scan8(blur_v8_t v)
 /* Inclusive prefix sums of a row, ps[8 + k] = px[0] + ... + px[k] (< 2^16: W x 255), ps[7] = 0:
  * per eight pixels a scan in the register plus the carry of the previous eight (the serial
  * chain is one add and one broadcast per eight pixels). */
-#define BLUR_PS_LEN (RENDER_W + 8)
 static void blur_prefix(const uint8_t *px, uint16_t *ps)
 {
     static_assert(RENDER_W % 16 == 0, "whole vectors");
@@ -1075,6 +1088,8 @@ static void blur_prefix(const uint8_t *px, uint16_t *ps)
         memcpy(ps + 16 + c, &hi, sizeof hi);
     }
 }
+
+#endif
 
 /* px[k] = (hi[k] - lo[k] + n/2) / n for k < len: window sums are differences of prefix sums. */
 static void blur_div(uint8_t *restrict px, const uint16_t *restrict hi, const uint16_t *restrict lo, int len,

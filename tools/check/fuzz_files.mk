@@ -17,3 +17,25 @@ fuzz-files: $(FUZZ_FILES)
 	@mkdir -p $(BUILD)/fuzz/corpus-files
 	$(FUZZ_FILES) -max_total_time=$(FUZZ_TIME) -print_final_stats=1 $(BUILD)/fuzz/corpus-files \
 	    tests/fuzz/corpus/files
+
+# fuzz_scenario (tests/fuzz/fuzz_scenario.c): the scenario reader and the first 40 ms of the
+# game it describes, cameras rendering. Everything the simulator links, built with clang.
+#   make fuzz-scenario FUZZ_TIME=300    new inputs in build/fuzz/corpus-scenario
+FUZZ_SCEN := $(BUILD)/fuzz/fuzz_scenario
+FUZZ_SCEN_C = tests/fuzz/fuzz_scenario.c $(filter-out host_sim/main.c host_sim/view.c,$(sort $(wildcard host_sim/*.c))) \
+               $(sort $(wildcard host_sim/accel/*.c)) $(FW_SRC) $(HALHOST_SRC) tools/common/afile.c
+FUZZ_SCEN_FLAGS := -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -O1 -g
+.PHONY: fuzz-scenario
+$(FUZZ_SCEN): $(FUZZ_SCEN_C) $(SIM_CC_SRC) $(SIM_LCM_C) | $(GEN_HDR) $(SIM_LCM_H)
+	@$(BOOTSTRAP) fuzz
+	@mkdir -p $(@D)/scen
+	clang++ -std=c++17 -O1 -g -fsanitize=address,undefined -fno-sanitize=vptr -Ihost_sim $(SIM_PKG_CFLAGS) -c $(SIM_CC_SRC) -o $(@D)/scen/phys.o
+	clang $(CSTD) -D_DEFAULT_SOURCE -w $(FUZZ_SCEN_FLAGS) -I$(SIM_GEN) -c $(SIM_LCM_C)
+	@mv *.o $(@D)/scen/ 2>/dev/null || true
+	clang $(CSTD) -D_DEFAULT_SOURCE -Wall -Wextra -Werror $(FUZZ_SCEN_FLAGS) $(INC) -Ihost_sim -Itools/common \
+	    -isystem $(SIM_GEN) $(SIM_PKG_CFLAGS) $(FUZZ_SCEN_C) $(@D)/scen/*.o $(SIM_PKG_LIBS) -lstdc++ -lm -o $@
+
+fuzz-scenario: $(FUZZ_SCEN)
+	@mkdir -p $(BUILD)/fuzz/corpus-scenario
+	$(FUZZ_SCEN) -max_total_time=$(FUZZ_TIME) -print_final_stats=1 -max_len=4096 \
+	    $(BUILD)/fuzz/corpus-scenario tests/fuzz/corpus/scenario

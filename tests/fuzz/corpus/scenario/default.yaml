@@ -1,0 +1,75 @@
+# default.yaml - the game `make sim` plays: two teams of four at kick-off, 2004 field,
+# Fig. 4(b) kicks, all eight cameras at 30 Hz. Every key is optional (defaults in sim.c);
+# this file shows every key there is. A key given twice, an unknown key, a number out of
+# range or a fraction where a whole number belongs (seed, dt_us, number) is refused with the
+# file, line and key; so is a document nested deeper than 16 levels or larger than 1 MiB.
+seed: 1
+duration_s: 60
+field: rc2004-4legged
+red_attacks: yellow          # red attacks the +x (yellow) goal, blue the cyan one
+
+physics:
+  dt_us: 1000                # fixed step; sensors every 8 ms, cameras every 33.333 ms
+
+ball:
+  x_mm: 0
+  y_mm: 0
+  mass_kg: 0.05
+  restitution: 0.6
+  friction: 0.2
+  roll_decel_mm_s2: 800      # rolling resistance on the carpet (constant deceleration)
+
+walk:                        # the walk engine's limits (it will set them later)
+  fwd_mm_s: 400
+  back_mm_s: 250
+  side_mm_s: 250
+  turn_deg_s: 180
+  accel_mm_s2: 2000
+  alpha_deg_s2: 1440
+  head_deg_s: 400
+  body_h_mm: 160
+  pitch_deg: 0
+
+camera:
+  render: true
+  y_noise: 3                 # sensor noise sigma, code values
+  uv_noise: 2
+  illum_gradient: 0.08       # +8% brightness at the +x end, -8% at the -x end
+  vignette: 0.3              # 30% darker in the corners
+  exposure_s: 0.0167         # motion blur length = head rate x exposure
+  drop_rate: 0               # camera faults, every robot (a robot's own keys win): the
+  freeze_rate: 0             # probability a frame never reaches the firmware, or repeats the
+                             # previous picture (stale); seeded, drop + freeze <= 1; 0 = off
+
+radio:                       # the team radio between teammates (each copy drawn on its own)
+  loss: 0                    # probability a copy is lost, 0..1
+  delay_ms: 0                # latency of every copy, 0..10000
+  duplicate: 0               # probability a delivered copy arrives twice, 0..1
+
+# Hidden kick effects (report Fig. 4(b)); angle + = to the robot's right; the firmware never
+# reads these. Spreads are assumptions (Fig. 4(a) shows about +-10 deg). Each kick also takes
+# zone_x0_mm, zone_x1_mm, zone_y0_mm, zone_y1_mm (where the ball must lie for the kick to touch
+# it, robot frame, x forward, y left; x0 < x1 and y0 < y1; forward 150..290 x -70..70, head
+# kicks 170..300 x -110..110) and duration_s (the robot stands while kicking; 0.6 and 0.5).
+kicks:
+  forward:         {angle_deg: 2.1,   angle_sigma_deg: 8,  dist_mm: 2200, dist_sigma_mm: 330}
+  head_right:      {angle_deg: 72.6,  angle_sigma_deg: 10, dist_mm: 1640, dist_sigma_mm: 250}
+  head_left:       {angle_deg: -70.4, angle_sigma_deg: 10, dist_mm: 1640, dist_sigma_mm: 250}
+  hard_head_right: {angle_deg: 72.6,  angle_sigma_deg: 10, dist_mm: 3070, dist_sigma_mm: 460}
+  hard_head_left:  {angle_deg: -70.4, angle_sigma_deg: 10, dist_mm: 3070, dist_sigma_mm: 460}
+
+# A robot may carry its own camera faults: camera_drop_rate, camera_freeze_rate (0..1).
+# At least one robot; each team and number once.
+robots:
+  - {team: red,  number: 1, x_mm: -1950, y_mm: 0,    heading_deg: 0}
+  - {team: red,  number: 2, x_mm: -1200, y_mm: 500,  heading_deg: 0}
+  - {team: red,  number: 3, x_mm: -1200, y_mm: -500, heading_deg: 0}
+  - {team: red,  number: 4, x_mm: -500,  y_mm: 0,    heading_deg: 0}
+  - {team: blue, number: 1, x_mm: 1950,  y_mm: 0,    heading_deg: 180}
+  - {team: blue, number: 2, x_mm: 1200,  y_mm: -500, heading_deg: 180}
+  - {team: blue, number: 3, x_mm: 1200,  y_mm: 500,  heading_deg: 180}
+  - {team: blue, number: 4, x_mm: 500,   y_mm: 0,    heading_deg: 180}
+
+output:
+  picture_every_s: 10        # PNG sheets under --out
+  train_every_s: 0           # labelled training pairs (NAME_yuv.pgm, NAME_label.pgm); 0 = off
