@@ -121,7 +121,12 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
         xy[2 * i] = poly[i].x_mm;
         xy[2 * i + 1] = poly[i].y_mm;
     }
-    phys_add_wall_loop(s->phys, xy, n, 0.0);
+    if (!phys_add_wall_loop(s->phys, xy, n, 0.0)) {
+        snprintf(err, err_len, "physics: the field's wall outline was refused");
+        phys_destroy(s->phys);
+        s->phys = NULL;
+        return -1;
+    }
     memcpy(s->wall_xy, xy, sizeof(double) * 2 * n);
     s->wall_n = n;
     if (!(p->radio.loss >= 0 && p->radio.loss <= 1 && p->radio.duplicate >= 0 && p->radio.duplicate <= 1 &&
@@ -133,7 +138,12 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
         return -1;
     }
     s->p.ball.radius_mm = p->field->ball_radius_mm;
-    phys_set_ball(s->phys, &s->p.ball, p->ball_x_mm, p->ball_y_mm);
+    if (!phys_set_ball(s->phys, &s->p.ball, p->ball_x_mm, p->ball_y_mm)) {
+        snprintf(err, err_len, "physics: ball at (%.0f, %.0f) mm refused", p->ball_x_mm, p->ball_y_mm);
+        phys_destroy(s->phys);
+        s->phys = NULL;
+        return -1;
+    }
     phys_robot_params_t body = p->body;
     body.max_accel_mm_s2 = p->walk.accel_mm_s2;
     body.max_alpha_rad_s2 = p->walk.alpha_deg_s2 * DEG;
@@ -159,6 +169,12 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
         r->team = st->team;
         r->number = st->number;
         r->body = phys_add_robot(s->phys, &body, st->x_mm, st->y_mm, st->heading_deg * DEG);
+        if (r->body < 0) {
+            snprintf(err, err_len, "robot %d: physics refused its body", i);
+            phys_destroy(s->phys);
+            s->phys = NULL;
+            return -1;
+        }
         hal_host_init(&r->hal);
         const robot_params_t rp = {.team = (robot_team_t)st->team,
                                    .number = st->number,
@@ -342,7 +358,9 @@ static void apply(sim_t *s, int i, const hal_commands_t *out)
         r->head_target.nod_bam = (int32_t)clampd(out->head.nod_bam, sim_deg_to_bam(-15), sim_deg_to_bam(45));
     }
     try_kick(s, i, out->kick);
-    hal_host_apply_radio(&r->hal, out);
+    if (hal_host_apply_radio(&r->hal, out) != HAL_OK) {
+        r->stats.radio_refused++; /* the HAL's queue refused the packet (full or too long) */
+    }
 }
 
 /* Poses of all robots at one sensor step, with their heading's cos and sin: the contact tests
@@ -663,7 +681,9 @@ static void radio(sim_t *s)
             to->stats.radio_delivered++;
             if (!to->scripted) {
                 const double t0 = wall_s();
-                robot_on_radio(&to->fw, &e->pkt);
+                if (robot_on_radio(&to->fw, &e->pkt) != ROBOT_OK) {
+                    to->stats.radio_refused++; /* malformed: the firmware dropped and counted it */
+                }
                 s->fw_s += wall_s() - t0;
             }
         } else {

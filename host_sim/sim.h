@@ -117,6 +117,7 @@ typedef struct {
     uint32_t radio_sent, radio_lost, radio_delivered, radio_duplicated;
     uint32_t wall_frames, hooked_frames; /* sensor frames spent in each situation */
     uint32_t cam_dropped, cam_frozen;    /* camera faults (sim_cam_fault_t) */
+    uint32_t radio_refused;              /* packets the HAL or the firmware refused */
 } sim_stats_t;
 
 typedef struct {
