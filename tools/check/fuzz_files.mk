@@ -3,7 +3,7 @@
 #   make fuzz-files FUZZ_TIME=120      new inputs in build/fuzz/corpus-files
 FUZZ_FILES := $(BUILD)/fuzz/fuzz_files
 FUZZ_FILES_SRC := tests/fuzz/fuzz_files.c firmware/vision/seg.c tools/colortrain/ct.c \
-                  tools/colortrain/pgm.c tools/c45/c45.c
+                  tools/colortrain/pgm.c tools/c45/c45.c tools/common/afile.c
 FUZZ_FILES_CFLAGS := $(CSTD) -D_DEFAULT_SOURCE -Wall -Wextra -Werror -O1 -g $(INC) \
                      -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
 
