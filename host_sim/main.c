@@ -376,7 +376,7 @@ int main(int argc, char **argv)
             return 2;
         }
         p.walk.fwd_mm_s = v;
-        p.robot_max_fwd_mm_s = (int32_t)lround(v);
+        p.robot_max_fwd_mm_s = (int32_t)v; /* v is checked to lie in [1, 2000] */
     }
     static uint8_t table_bytes[1 << 17];
     if (strcmp(table_path, "none") != 0) {
