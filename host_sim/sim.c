@@ -2,6 +2,7 @@
 #define _POSIX_C_SOURCE 199309L
 #include "sim.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -120,7 +121,12 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
         xy[2 * i] = poly[i].x_mm;
         xy[2 * i + 1] = poly[i].y_mm;
     }
-    phys_add_wall_loop(s->phys, xy, n, 0.0);
+    if (!phys_add_wall_loop(s->phys, xy, n, 0.0)) {
+        snprintf(err, err_len, "physics: the field's wall outline was refused");
+        phys_destroy(s->phys);
+        s->phys = NULL;
+        return -1;
+    }
     memcpy(s->wall_xy, xy, sizeof(double) * 2 * n);
     s->wall_n = n;
     if (!(p->radio.loss >= 0 && p->radio.loss <= 1 && p->radio.duplicate >= 0 && p->radio.duplicate <= 1 &&
@@ -132,7 +138,12 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
         return -1;
     }
     s->p.ball.radius_mm = p->field->ball_radius_mm;
-    phys_set_ball(s->phys, &s->p.ball, p->ball_x_mm, p->ball_y_mm);
+    if (!phys_set_ball(s->phys, &s->p.ball, p->ball_x_mm, p->ball_y_mm)) {
+        snprintf(err, err_len, "physics: ball at (%.0f, %.0f) mm refused", p->ball_x_mm, p->ball_y_mm);
+        phys_destroy(s->phys);
+        s->phys = NULL;
+        return -1;
+    }
     phys_robot_params_t body = p->body;
     body.max_accel_mm_s2 = p->walk.accel_mm_s2;
     body.max_alpha_rad_s2 = p->walk.alpha_deg_s2 * DEG;
@@ -147,9 +158,23 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
             s->phys = NULL;
             return -1;
         }
+        const sim_cam_fault_t *cf = &p->cam_fault[i];
+        if (!(cf->drop >= 0 && cf->drop <= 1 && cf->freeze >= 0 && cf->freeze <= 1 && cf->drop + cf->freeze <= 1)) {
+            snprintf(err, err_len, "robot %d: camera faults drop %g, freeze %g (each 0..1, together at most 1)", i,
+                     cf->drop, cf->freeze);
+            phys_destroy(s->phys);
+            s->phys = NULL;
+            return -1;
+        }
         r->team = st->team;
         r->number = st->number;
         r->body = phys_add_robot(s->phys, &body, st->x_mm, st->y_mm, st->heading_deg * DEG);
+        if (r->body < 0) {
+            snprintf(err, err_len, "robot %d: physics refused its body", i);
+            phys_destroy(s->phys);
+            s->phys = NULL;
+            return -1;
+        }
         hal_host_init(&r->hal);
         const robot_params_t rp = {.team = (robot_team_t)st->team,
                                    .number = st->number,
@@ -158,8 +183,11 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
                                    .color_table_len = p->color_table_len,
                                    .max_fwd_mm_s = p->robot_max_fwd_mm_s,
                                    .seed = p->seed};
-        if (robot_init(&r->fw, &r->hal, &rp) == ROBOT_ERR_TABLE) {
-            snprintf(err, err_len, "robot %d: the colour table was refused (corrupt or wrong format)", i);
+        const robot_status_t rs = robot_init(&r->fw, &r->hal, &rp);
+        if (rs != ROBOT_OK) {
+            snprintf(err, err_len, "robot %d: %s", i,
+                     rs == ROBOT_ERR_TABLE ? "the colour table was refused (corrupt or wrong format)"
+                                           : "robot_init refused its parameters (team, number, speed)");
             phys_destroy(s->phys);
             s->phys = NULL;
             return -1;
@@ -186,6 +214,7 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
     }
     fix_rng_seed_stream(&s->kick_rng, p->seed, 0x6b69636bu);
     fix_rng_seed_stream(&s->radio_rng, p->seed, 0x72616469u);
+    fix_rng_seed_stream(&s->cam_fault_rng, p->seed, 0x63616d66u);
     s->scene.robot_count = p->robot_count;
     place_all(s);
     return 0;
@@ -329,7 +358,9 @@ static void apply(sim_t *s, int i, const hal_commands_t *out)
         r->head_target.nod_bam = (int32_t)clampd(out->head.nod_bam, sim_deg_to_bam(-15), sim_deg_to_bam(45));
     }
     try_kick(s, i, out->kick);
-    hal_host_apply_radio(&r->hal, out);
+    if (hal_host_apply_radio(&r->hal, out) != HAL_OK) {
+        r->stats.radio_refused++; /* the HAL's queue refused the packet (full or too long) */
+    }
 }
 
 /* Poses of all robots at one sensor step, with their heading's cos and sin: the contact tests
@@ -526,6 +557,23 @@ static void cam_body_of(const sim_t *s, int i, simcam_body_t *b)
     b->nod_rad = r->head[2];
 }
 
+typedef enum { CAM_FRESH, CAM_DROPPED, CAM_FROZEN } cam_fate_t;
+
+/* What happens to robot i's frame (sim_cam_fault_t); no draw when its faults are off. */
+static cam_fate_t cam_fate(sim_t *s, int i)
+{
+    const sim_cam_fault_t *cf = &s->p.cam_fault[i];
+    if (cf->drop <= 0 && cf->freeze <= 0) {
+        return CAM_FRESH;
+    }
+    const double u = (double)fix_rng_u32(&s->cam_fault_rng) / 4294967296.0;
+    if (u < cf->drop) {
+        return CAM_DROPPED;
+    }
+    /* A frozen frame needs a picture to repeat: the first frame is always fresh. */
+    return u < cf->drop + cf->freeze && s->robots[i].frame_index > 0 ? CAM_FROZEN : CAM_FRESH;
+}
+
 static void cameras(sim_t *s)
 {
     phys_pose_t bp;
@@ -539,9 +587,20 @@ static void cameras(sim_t *s)
     }
     for (int i = 0; i < s->p.robot_count; i++) {
         sim_robot_t *r = &s->robots[i];
+        const cam_fate_t fate = cam_fate(s, i);
+        if (fate == CAM_DROPPED) {
+            r->frame_index++;
+            r->stats.cam_dropped++;
+            continue;
+        }
+        r->stats.cam_frozen += fate == CAM_FROZEN;
         hal_camera_frame_t f;
         memset(&f, 0, sizeof f); /* no planes without rendering: the robot skips the frame */
-        if (s->render != NULL) {
+        if (s->render != NULL && fate == CAM_FROZEN) {
+            simcam_body_t b;
+            cam_body_of(s, i, &b);
+            render_hal_frame(&s->images[i], &b, &f); /* the previous picture, again */
+        } else if (s->render != NULL) {
             simcam_body_t b;
             cam_body_of(s, i, &b);
             simcam_pose_t cp;
@@ -623,7 +682,9 @@ static void radio(sim_t *s)
             to->stats.radio_delivered++;
             if (!to->scripted) {
                 const double t0 = wall_s();
-                robot_on_radio(&to->fw, &e->pkt);
+                if (robot_on_radio(&to->fw, &e->pkt) != ROBOT_OK) {
+                    to->stats.radio_refused++; /* malformed: the firmware dropped and counted it */
+                }
                 s->fw_s += wall_s() - t0;
             }
         } else {
@@ -744,4 +805,51 @@ size_t sim_read_file(const char *path, uint8_t *buf, size_t cap)
     const size_t n = fread(buf, 1, cap, fp);
     fclose(fp);
     return n;
+}
+
+static const char *seg_reason(seg_status_t st)
+{
+    switch (st) {
+    case SEG_OK: return "accepted";
+    case SEG_ERR_ARG: return "empty";
+    case SEG_ERR_MAGIC: return "not a colour table (no CMVT magic)";
+    case SEG_ERR_VERSION: return "a format version this firmware does not read";
+    case SEG_ERR_DIMS: return "Y/U/V bits other than 4/6/6 or a class count out of range";
+    case SEG_ERR_TRUNCATED: return "shorter than its header announces";
+    case SEG_ERR_CRC: return "CRC-32 mismatch (corrupt)";
+    case SEG_ERR_CELL: return "a cell holds a class id beyond the class count";
+    }
+    return "refused";
+}
+
+int sim_load_table(const char *path, uint8_t *buf, size_t cap, size_t *len, char *err, size_t err_len)
+{
+    FILE *fp = fopen(path, "rb");
+    if (fp == NULL) {
+        snprintf(err, err_len, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    const size_t n = fread(buf, 1, cap, fp);
+    const int more = fgetc(fp) != EOF, bad = ferror(fp);
+    fclose(fp);
+    if (bad || more) {
+        snprintf(err, err_len, "%s: %s", path, bad ? "read error" : "larger than any colour table");
+        return -1;
+    }
+    seg_table_t *probe = malloc(sizeof *probe);
+    if (probe == NULL) {
+        snprintf(err, err_len, "%s: out of memory", path);
+        return -1;
+    }
+    seg_table_init(probe);
+    const seg_status_t st = seg_table_load(probe, buf, n);
+    free(probe);
+    if (st != SEG_OK) {
+        const unsigned ver = n >= 6 ? (unsigned)buf[4] | (unsigned)buf[5] << 8 : 0u;
+        snprintf(err, err_len, "%s: colour table refused: %s (%zu bytes, version %u, this firmware reads %u)",
+                 path, seg_reason(st), n, ver, SEG_FILE_VERSION);
+        return -1;
+    }
+    *len = n;
+    return 0;
 }
