@@ -184,7 +184,9 @@ unit-host: $(HOST_UNIT)
 unit-san: $(SAN_UNIT)
 unit-mips: $(MIPS_UNIT)
 
-test-build: unit-host unit-san unit-mips host
+# `all` too: the hardening checks (tests/check/*.sh, step 4c) run the simulator and the tools
+# before the scenario tests would build them, so they must be current, not left from an older build.
+test-build: unit-host unit-san unit-mips host all
 
 test: | bootstrap-cross bootstrap-sim
 	@JOBS=$(JOBS) QEMU_MIPS="$(QEMU_MIPS)" BUILD=$(BUILD) tests/run_tests.sh
