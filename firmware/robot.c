@@ -290,15 +290,20 @@ static void robot_world(robot_t *robot, int64_t t_us, const loc_odom_t *d)
     }
 }
 
+/* The egocentric bearing of a field point from the believed pose. */
+static bam_t robot_bearing_to(const robot_t *robot, int32_t x_mm, int32_t y_mm)
+{
+    const loc_pose_t *p = &robot->pose.pose;
+    return fix_bam_wrap(fix_atan2(y_mm - p->y_mm, x_mm - p->x_mm) - p->heading_bam);
+}
+
 /* The opponent goal's bearing from the localisation pose, when it is confident enough. */
 static bool robot_loc_goal(const robot_t *robot, int32_t *bearing_bam)
 {
     if (robot->pose.confidence_q16 < ROBOT_LOC_MIN_CONF_Q16) {
         return false;
     }
-    const int32_t gx = robot->attack_sign * (field_2004.length_mm / 2);
-    const bam_t a = fix_atan2(0 - robot->pose.pose.y_mm, gx - robot->pose.pose.x_mm);
-    *bearing_bam = fix_bam_wrap(a - robot->pose.pose.heading_bam);
+    *bearing_bam = robot_bearing_to(robot, robot->attack_sign * (field_2004.length_mm / 2), 0);
     return true;
 }
 
@@ -316,9 +321,7 @@ static void robot_look(const robot_t *robot, bhv_in_t *in)
     int32_t best = INT32_MAX;
     const loc_params_t *lp = &robot->loc.params;
     for (uint8_t k = 0; k < lp->landmark_count; k++) {
-        const bam_t b = fix_bam_wrap(fix_atan2(lp->landmarks[k].y_mm - robot->pose.pose.y_mm,
-                                               lp->landmarks[k].x_mm - robot->pose.pose.x_mm) -
-                                     robot->pose.pose.heading_bam);
+        const bam_t b = robot_bearing_to(robot, lp->landmarks[k].x_mm, lp->landmarks[k].y_mm);
         const int32_t trip = fix_abs_sat(fix_bam_wrap(b - from));
         if (fix_abs_sat(b) <= ROBOT_LOOK_PAN_MAX_BAM && trip < best) {
             best = trip;

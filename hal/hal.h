@@ -53,6 +53,7 @@ typedef enum {
 #define HAL_LEG_JOINT_COUNT (HAL_LEG_COUNT * HAL_JOINTS_PER_LEG)
 
 /* Head chain (DESIGN.md): neck tilt -75..0 deg, pan -88..88 deg, nod -15..45 deg. */
+#define HAL_HEAD_PAN_MAX_BAM 16019 /* 88 deg (floor of 88 * 65536 / 360) */
 typedef struct {
     int32_t tilt_bam;
     int32_t pan_bam;

@@ -66,7 +66,7 @@ static int32_t turn_towards(const bhv_params_t *p, int32_t bearing_bam)
 /* Head: pan at the ball, tilt down more the closer it is (about -5 deg at 1.5 m, -50 near). */
 static void look_at(int32_t bearing_bam, int32_t dist_mm, hal_head_t *h)
 {
-    h->pan_bam = fix_clamp(wrap(bearing_bam), DEG(-88), DEG(88));
+    h->pan_bam = fix_clamp(wrap(bearing_bam), -HAL_HEAD_PAN_MAX_BAM, HAL_HEAD_PAN_MAX_BAM);
     const int32_t d = fix_clamp(dist_mm, 150, 1500);
     h->tilt_bam = -DEG(5) - (int32_t)((int64_t)(1500 - d) * DEG(45) / 1350);
     h->nod_bam = 0;

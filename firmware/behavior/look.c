@@ -3,7 +3,6 @@
 
 #include "fix/fix.h"
 
-#define LOOK_PAN_LIMIT_BAM 16019 /* 88 deg: the ERS-7 neck's pan range */
 
 void look_default_params(look_params_t *p)
 {
@@ -42,7 +41,7 @@ look_status_t look_update(look_t *l, const look_in_t *in, look_out_t *out)
     /* A glance runs to its end unless the ball comes close: then the head goes back at once. */
     if (in->t_us < l->until_us && in->allowed) {
         out->glancing = true;
-        out->head.pan_bam = fix_clamp(l->bearing_bam, -LOOK_PAN_LIMIT_BAM, LOOK_PAN_LIMIT_BAM);
+        out->head.pan_bam = fix_clamp(l->bearing_bam, -HAL_HEAD_PAN_MAX_BAM, HAL_HEAD_PAN_MAX_BAM);
         out->head.tilt_bam = p->tilt_bam;
         out->head.nod_bam = 0;
     } else if (in->t_us < l->until_us) {

@@ -10,9 +10,8 @@
 #define LOC_Z_SHIFT 8
 #define LOC_Z_MAX (16 << LOC_Z_SHIFT)
 #define LOC_EXP_MAX ((q16_t)(64 * FIX_ONE))
-#ifndef LOC_OUTLIER_EXP_Q16
+/* The default outlier floor: 8, an error of four sigma in one component. */
 #define LOC_OUTLIER_EXP_Q16 (8 * FIX_ONE)
-#endif
 /* Candidates drawn per reset particle; the best under all observations is kept. */
 #define LOC_RESET_CANDIDATES 4
 /* Bearing-only observations: the distance is drawn uniformly in this range. */
@@ -249,27 +248,35 @@ static bool loc_inside_field(const loc_params_t *prm, const loc_pose_t *pose)
            pose->y_mm >= -prm->field_half_width_mm && pose->y_mm <= prm->field_half_width_mm;
 }
 
+/* The observations reset poses are drawn from: those with a distance when there are any (a
+ * bearing alone puts the pose anywhere on a ray of 3.3 m, and such candidates scattered the
+ * cloud in play), else all. Their indices into obs go to src; returns how many. */
+static uint32_t loc_reset_sources(const loc_obs_t *obs, size_t n, uint8_t *src)
+{
+    uint32_t n_src = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (obs[k].has_distance) {
+            src[n_src++] = (uint8_t)k;
+        }
+    }
+    if (n_src == 0) {
+        for (size_t k = 0; k < n; k++) {
+            src[n_src++] = (uint8_t)k;
+        }
+    }
+    return n_src;
+}
+
 static void loc_reset_particle(loc_t *loc, const loc_obs_t *obs, const loc_obs_prep_t *prep, size_t n,
-                               uint32_t slot)
+                               const uint8_t *src, uint32_t n_src, uint32_t slot)
 {
     loc_pose_t best = {0, 0, 0};
     q16_t best_e = FIX_MAX;
-    /* Draw from the observations with a distance when there are any: a bearing alone puts
-     * the pose anywhere on a ray of 3.3 m, and such candidates scattered the cloud in play. */
-    uint8_t ranged[LOC_MAX_OBS];
-    uint32_t n_ranged = 0;
-    for (size_t k = 0; k < n; k++) {
-        if (obs[k].has_distance) {
-            ranged[n_ranged++] = (uint8_t)k;
-        }
-    }
     for (int c = 0; c < LOC_RESET_CANDIDATES; c++) {
         loc_pose_t cand;
         /* A few tries to land inside the field; the last try is clamped into it. */
         for (int t = 0; t < 4; t++) {
-            const uint32_t pick = n_ranged > 0 ? ranged[fix_rng_range(&loc->rng, n_ranged)]
-                                               : fix_rng_range(&loc->rng, (uint32_t)n);
-            loc_draw_from_obs(loc, &obs[pick], &cand);
+            loc_draw_from_obs(loc, &obs[src[fix_rng_range(&loc->rng, n_src)]], &cand);
             if (loc_inside_field(&loc->params, &cand)) {
                 break;
             }
@@ -378,8 +385,10 @@ loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_rep
             u += w_sum;
         }
     }
+    uint8_t src[LOC_MAX_OBS];
+    const uint32_t n_src = n_reset > 0 ? loc_reset_sources(obs, n, src) : 0;
     for (uint32_t k = n_keep; k < count; k++) {
-        loc_reset_particle(loc, obs, prep, n, k);
+        loc_reset_particle(loc, obs, prep, n, src, n_src, k);
     }
     memcpy(loc->p.x_mm, loc->scratch.x_mm, count * sizeof(int32_t));
     memcpy(loc->p.y_mm, loc->scratch.y_mm, count * sizeof(int32_t));

@@ -128,7 +128,7 @@ expect stategame_games 2 "--games '-3' is not a whole number" "$BIN/stategame" -
 expect walklab_measure 2 "--measure 'inf' is not a number" "$BIN/walklab-trial" --measure inf
 
 # --- --help: usage on stdout, exit 0, nothing started ---------------------------------------
-for prog in cmpack-sim c45 colortrain ballreplay statexp loccheck stategame visioncheck gawalk walklab-trial; do
+for prog in cmpack-sim c45 colortrain ballreplay statexp loccheck locgame stategame visioncheck gawalk walklab-trial; do
   rm -rf "$tmp/helpcwd"; mkdir -p "$tmp/helpcwd"
   # Run from an empty folder: a program that starts its experiment instead writes or fails there.
   if (cd "$tmp/helpcwd" && timeout 5 "$OLDPWD/$BIN/$prog" --help >"$tmp/out" 2>"$tmp/err"); then

@@ -30,7 +30,7 @@ def load(path):
     return seed, data
 
 
-def episodes(mask, t):
+def episodes(mask):
     """(start index, end index exclusive) of each run of True in mask."""
     out, start = [], None
     for i, m in enumerate(mask):
@@ -57,12 +57,11 @@ def causes(r, a, b):
         why.append("contact (" + "/".join({1: "robot", 2: "wall"}[k] for k in sorted(kinds)) + ")")
     if np.any(r["kicking"][before] > 0):
         why.append("kick")
-    g = r["goals"]
-    if np.any(np.diff(g[before]) > 0) if np.sum(before) > 1 else False:
+    if np.any(np.diff(r["goals"][before]) > 0):
         why.append("goal: placed back at kick-off")
     if np.any(r["resets"][before] > 0):
         why.append("reset")
-    if r["mirror_err_mm"][a] < r["err_mm"][a] / 2:
+    if mirrored(r)[a]:
         why.append("mirrored")
     return ", ".join(why) if why else "unexplained"
 
@@ -72,23 +71,32 @@ def robot_rows(data, team, number):
     return data[sel]
 
 
-def summarise(runs):
-    roles = {"goalie": [], "field": []}
-    far_eps, mirror_eps = [], []
-    for seed, data in runs:
+def each_robot(runs):
+    """(run index, seed, team, number, that robot's rows) for every robot present in every run."""
+    for k, (seed, data) in enumerate(runs):
         for team in (0, 1):
             for number in (1, 2, 3, 4):
                 r = robot_rows(data, team, number)
-                if len(r) == 0:
-                    continue
-                roles["goalie" if number == 1 else "field"].append(r["err_mm"])
-                name = f"seed {seed} {'red' if team == 0 else 'blue'} {number}"
-                for a, b in episodes(r["err_mm"] > FAR_MM, r["t_s"]):
-                    far_eps.append((name, r["t_s"][a], r["t_s"][b - 1] - r["t_s"][a] + 0.1,
-                                    float(np.max(r["err_mm"][a:b])), causes(r, a, b)))
-                mir = (r["mirror_err_mm"] < r["err_mm"] / 2) & (r["err_mm"] > FAR_MM)
-                for a, b in episodes(mir, r["t_s"]):
-                    mirror_eps.append((name, r["t_s"][a], r["t_s"][b - 1] - r["t_s"][a] + 0.1))
+                if len(r) > 0:
+                    yield k, seed, team, number, r
+
+
+def mirrored(r):
+    """Rows more than 1 m off and nearer the point-mirrored true pose than the truth."""
+    return (r["err_mm"] > FAR_MM) & (r["mirror_err_mm"] < r["err_mm"] / 2)
+
+
+def summarise(runs):
+    roles = {"goalie": [], "field": []}
+    far_eps, mirror_eps = [], []
+    for _, seed, team, number, r in each_robot(runs):
+        roles["goalie" if number == 1 else "field"].append(r["err_mm"])
+        name = f"seed {seed} {'red' if team == 0 else 'blue'} {number}"
+        for a, b in episodes(r["err_mm"] > FAR_MM):
+            far_eps.append((name, r["t_s"][a], r["t_s"][b - 1] - r["t_s"][a] + 0.1,
+                            float(np.max(r["err_mm"][a:b])), causes(r, a, b)))
+        for a, b in episodes(mirrored(r)):
+            mirror_eps.append((name, r["t_s"][a], r["t_s"][b - 1] - r["t_s"][a] + 0.1))
     stats = {}
     for role, errs in roles.items():
         if not errs:
@@ -103,37 +111,29 @@ def summarise(runs):
 def per_robot_table(runs):
     lines = ["| seed | robot | median mm | p90 mm | max mm | > 1 m | heading median deg |",
              "|---|---|---|---|---|---|---|"]
-    for seed, data in runs:
-        for team in (0, 1):
-            for number in (1, 2, 3, 4):
-                r = robot_rows(data, team, number)
-                if len(r) == 0:
-                    continue
-                e = r["err_mm"]
-                lines.append(f"| {seed} | {'red' if team == 0 else 'blue'} {number} | {np.median(e):.0f} | "
-                             f"{np.percentile(e, 90):.0f} | {np.max(e):.0f} | {100 * np.mean(e > FAR_MM):.1f} % | "
-                             f"{np.median(r['heading_err_deg']):.1f} |")
+    for _, seed, team, number, r in each_robot(runs):
+        e = r["err_mm"]
+        lines.append(f"| {seed} | {'red' if team == 0 else 'blue'} {number} | {np.median(e):.0f} | "
+                     f"{np.percentile(e, 90):.0f} | {np.max(e):.0f} | {100 * np.mean(e > FAR_MM):.1f} % | "
+                     f"{np.median(r['heading_err_deg']):.1f} |")
     return lines
 
 
 def plot(runs, path):
     n = len(runs)
     fig, axes = plt.subplots(n, 2, figsize=(14, 2.6 * n), squeeze=False, sharex=True)
+    for k, _, team, number, r in each_robot(runs):
+        ax = axes[k][team]
+        ax.plot(r["t_s"], r["err_mm"], lw=0.8, label=f"{number}" + (" (goalie)" if number == 1 else ""))
+        far, mir = r["err_mm"] > FAR_MM, mirrored(r)
+        ax.plot(r["t_s"][far & ~mir], r["err_mm"][far & ~mir], "x", ms=3, color="red")
+        ax.plot(r["t_s"][mir], r["err_mm"][mir], "o", ms=3, mfc="none", color="purple")
     for k, (seed, data) in enumerate(runs):
+        t, goals = data["t_s"], data["goals"]  # every row carries the game's goal count
         for team in (0, 1):
             ax = axes[k][team]
-            for number in (1, 2, 3, 4):
-                r = robot_rows(data, team, number)
-                if len(r) == 0:
-                    continue
-                ax.plot(r["t_s"], r["err_mm"], lw=0.8, label=f"{number}" + (" (goalie)" if number == 1 else ""))
-                far = r["err_mm"] > FAR_MM
-                mir = far & (r["mirror_err_mm"] < r["err_mm"] / 2)
-                ax.plot(r["t_s"][far & ~mir], r["err_mm"][far & ~mir], "x", ms=3, color="red")
-                ax.plot(r["t_s"][mir], r["err_mm"][mir], "o", ms=3, mfc="none", color="purple")
-            goals = np.nonzero(np.diff(robot_rows(data, 0, 1)["goals"]) > 0)[0]
-            for g in goals:
-                ax.axvline(robot_rows(data, 0, 1)["t_s"][g + 1], color="green", ls="--", lw=0.8)
+            for g in np.nonzero(np.diff(goals) > 0)[0]:
+                ax.axvline(t[g + 1], color="green", ls="--", lw=0.8)
             ax.axhline(FAR_MM, color="grey", lw=0.5)
             ax.set_yscale("symlog", linthresh=100)
             ax.set_ylabel("error mm")

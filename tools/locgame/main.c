@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../common/tool_out.h"
 #include "scenario.h"
 #include "sim.h"
 
@@ -53,32 +54,29 @@ int main(int argc, char **argv)
 {
     const char *scenario = "host_sim/scenarios/default.yaml", *table_path = "data/tables/default.cmvt";
     const char *csv = NULL;
-    long long seed = -1;
-    double duration = -1;
+    double seed = -1, duration = -1;
+    if (tool_help(argc, argv, usage)) {
+        return 0;
+    }
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
-        const bool has = i + 1 < argc;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            fputs(usage, stdout);
-            return 0;
-        } else if (strcmp(a, "--scenario") == 0 && has) {
-            scenario = argv[++i];
-        } else if (strcmp(a, "--table") == 0 && has) {
-            table_path = argv[++i];
-        } else if (strcmp(a, "--csv") == 0 && has) {
-            csv = argv[++i];
-        } else if (strcmp(a, "--seed") == 0 && has) {
-            char *end;
-            seed = strtoll(argv[++i], &end, 10);
-            if (*end != '\0' || seed < 0) {
-                fprintf(stderr, "locgame: --seed wants a whole number >= 0, not '%s'\n", argv[i]);
+        if (i + 1 >= argc) {
+            fprintf(stderr, "locgame: unknown or incomplete option '%s'\n%s", a, usage);
+            return 2;
+        }
+        const char *v = argv[++i];
+        if (strcmp(a, "--scenario") == 0) {
+            scenario = v;
+        } else if (strcmp(a, "--table") == 0) {
+            table_path = v;
+        } else if (strcmp(a, "--csv") == 0) {
+            csv = v;
+        } else if (strcmp(a, "--seed") == 0) {
+            if (tool_num("locgame", a, v, 0, 4294967295.0, 1, &seed) != 0) {
                 return 2;
             }
-        } else if (strcmp(a, "--duration") == 0 && has) {
-            char *end;
-            duration = strtod(argv[++i], &end);
-            if (*end != '\0' || !isfinite(duration) || duration <= 0 || duration > 3600) {
-                fprintf(stderr, "locgame: --duration wants seconds in (0, 3600], not '%s'\n", argv[i]);
+        } else if (strcmp(a, "--duration") == 0) {
+            if (tool_num("locgame", a, v, 0.1, 3600, 0, &duration) != 0) {
                 return 2;
             }
         } else {
@@ -117,12 +115,13 @@ int main(int argc, char **argv)
         fprintf(stderr, "locgame: %s: %s\n", scenario, err);
         return 2;
     }
-    FILE *f = fopen(csv, "w");
-    if (f == NULL) {
-        fprintf(stderr, "locgame: cannot write %s\n", csv);
+    afile_t out;
+    if (afile_open(&out, csv, err, sizeof err) != 0) {
+        fprintf(stderr, "locgame: cannot write %s\n", err);
         sim_free(&s);
         return 1;
     }
+    FILE *f = out.fp;
     fputs("t_s,team,number,true_x_mm,true_y_mm,true_heading_rad,belief_x_mm,belief_y_mm,belief_heading_rad,"
           "err_mm,heading_err_deg,mirror_err_mm,sigma_mm,confidence,frames_since_landmark,landmarks,resets,"
           "situation,kicking,goals\n",
@@ -136,9 +135,8 @@ int main(int argc, char **argv)
             next_row_us += ROW_PERIOD_US;
         }
     }
-    const int bad = ferror(f);
-    if (fclose(f) != 0 || bad) {
-        fprintf(stderr, "locgame: writing %s failed\n", csv);
+    if (afile_commit(&out, err, sizeof err) != 0) {
+        fprintf(stderr, "locgame: cannot write %s\n", err);
         sim_free(&s);
         return 1;
     }
