@@ -159,6 +159,7 @@ static void robot_loc(robot_t *robot, const fix_odo_t *d)
 {
     const loc_in_t in = {.odom = *d,
                          .objects = &robot->vision_out.objects,
+                         .radial = robot->vision_out.radial_ok ? &robot->vision_out.radial : NULL,
                          .image_width = robot->vision.cam.params.width,
                          .image_height = robot->vision.cam.params.height};
     loc_out_t out;

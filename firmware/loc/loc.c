@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "fix/fix_trig.h"
+#include "loc/loc_points.h"
 
 /* Residuals are scaled to sigma units in Q8 and clamped at 16 sigma: beyond that a particle is
  * simply "very wrong", and the clamp keeps every exponent in 32 bits. */
@@ -56,11 +57,22 @@ loc_status_t loc_init(loc_t *loc, const loc_params_t *params)
         params->max_reset_q16 < 0 || params->max_reset_q16 > FIX_ONE) {
         return LOC_ERR_ARG;
     }
+    const loc_point_params_t *pp = &params->points;
+    if (pp->effective > 0 &&
+        (!loc_points_fit_map(pp, params->field_half_length_mm, params->field_half_width_mm) ||
+         pp->line_count > LOC_MAX_SEGMENTS || pp->wall_count > LOC_MAX_SEGMENTS || pp->sigma0_mm <= 0 ||
+         pp->sigma_per_mm_q16 < 0 || pp->floor_exp_q16 <= 0 || pp->floor_exp_q16 > LOC_EXP_MAX ||
+         pp->min_range_mm < 0 || pp->max_range_mm < pp->min_range_mm)) {
+        return LOC_ERR_ARG;
+    }
     memset(loc, 0, sizeof(*loc));
     loc->params = *params;
     fix_rng_seed(&loc->rng, params->seed);
     loc->last_likelihood_q16 = 0;
     loc_spread_uniform(loc);
+    if (pp->effective > 0) {
+        loc_points_build_maps(loc);
+    }
     return LOC_OK;
 }
 
@@ -286,13 +298,79 @@ static void loc_reset_particle(loc_t *loc, const loc_obs_t *obs, const loc_obs_p
     loc->scratch.weight_q16[slot] = FIX_ONE;
 }
 
+/* Systematic resampling of n_keep particles into scratch[0, n_keep), roughened by up to
+ * rough_mm / rough_bam (0: not): the k-th pointer sits at (u0 + k W) / n_keep, compared as
+ * cum * n_keep against u0 + k W in 64 bits, so nothing is rounded. */
+static void loc_resample(loc_t *loc, uint32_t w_sum, uint32_t n_keep, int32_t rough_mm, int32_t rough_bam)
+{
+    const uint32_t count = loc->params.particle_count;
+    if (n_keep > 0 && w_sum > 0) {
+        uint64_t u = fix_rng_range(&loc->rng, w_sum);
+        uint64_t cum = 0;
+        uint32_t i = 0;
+        cum = (uint64_t)(uint32_t)loc->p.weight_q16[0] * n_keep;
+        for (uint32_t k = 0; k < n_keep; k++) {
+            while (cum <= u && i + 1 < count) {
+                i++;
+                cum += (uint64_t)(uint32_t)loc->p.weight_q16[i] * n_keep;
+            }
+            int32_t x = loc->p.x_mm[i], y = loc->p.y_mm[i];
+            bam_t h = loc->p.heading_bam[i];
+            if (rough_mm > 0) {
+                x = fix_add_sat(x, loc_gauss(&loc->rng, rough_mm));
+                y = fix_add_sat(y, loc_gauss(&loc->rng, rough_mm));
+                h = fix_bam_wrap(h + loc_gauss(&loc->rng, rough_bam));
+                loc_clamp_to_field(&loc->params, &x, &y);
+            }
+            loc->scratch.x_mm[k] = x;
+            loc->scratch.y_mm[k] = y;
+            loc->scratch.heading_bam[k] = h;
+            loc->scratch.weight_q16[k] = FIX_ONE;
+            u += w_sum;
+        }
+    }
+}
+
+static void loc_commit_scratch(loc_t *loc, uint32_t count)
+{
+    memcpy(loc->p.x_mm, loc->scratch.x_mm, count * sizeof(int32_t));
+    memcpy(loc->p.y_mm, loc->scratch.y_mm, count * sizeof(int32_t));
+    memcpy(loc->p.heading_bam, loc->scratch.heading_bam, count * sizeof(bam_t));
+    memcpy(loc->p.weight_q16, loc->scratch.weight_q16, count * sizeof(q16_t));
+}
+
+static bool loc_points_valid(const loc_point_t *pts, size_t n)
+{
+    if (n > LOC_MAX_POINTS || (n > 0 && pts == NULL)) {
+        return false;
+    }
+    for (size_t k = 0; k < n; k++) {
+        /* sigma up to 2^13 mm: 2^27 / sigma^2 stays above 1, and the gain never rounds to 0. */
+        if (pts[k].kind >= LOC_PT_KINDS || pts[k].sigma_mm <= 0 || pts[k].sigma_mm > (1 << 13) ||
+            pts[k].x_mm < -(1 << 16) || pts[k].x_mm > (1 << 16) || pts[k].y_mm < -(1 << 16) ||
+            pts[k].y_mm > (1 << 16)) {
+            return false;
+        }
+    }
+    return true;
+}
+
 loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_report_t *report)
 {
-    if (loc == NULL || !loc_obs_valid(&loc->params, obs, n)) {
+    return loc_sense_points(loc, obs, n, NULL, 0, report);
+}
+
+loc_status_t loc_sense_points(loc_t *loc, const loc_obs_t *obs, size_t n, const loc_point_t *pts, size_t n_pts,
+                              loc_sense_report_t *report)
+{
+    if (loc == NULL || !loc_obs_valid(&loc->params, obs, n) || !loc_points_valid(pts, n_pts)) {
         return LOC_ERR_ARG;
     }
-    loc_sense_report_t rep = {0, 0, 0};
-    if (n == 0) {
+    loc_sense_report_t rep = {0, 0, 0, 0};
+    if (loc->params.points.effective == 0) {
+        n_pts = 0;
+    }
+    if (n == 0 && n_pts == 0) {
         if (report != NULL) {
             *report = rep;
         }
@@ -302,25 +380,45 @@ loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_rep
     q16_t e_min = FIX_MAX;
     loc_obs_prep_t prep[LOC_MAX_OBS];
     loc_obs_prepare(obs, n, prep);
+    loc_point_prep_t pt_prep;
+    loc_points_prepare(&loc->params, pts, n_pts, &pt_prep);
+    /* The mean per-observation likelihood of the landmarks (absolute: it decides the resets),
+     * and every particle's whole exponent, landmarks and points, for its weight. */
+    uint64_t like_sum = 0;
+    fix_divisor_t per_obs; /* exponents are >= 0: e / n as an unsigned quotient */
+    (void)fix_divisor_init(&per_obs, n > 0 ? (uint32_t)n : 1u);
     for (uint32_t i = 0; i < count; i++) {
         fix_pose_t pose = {loc->p.x_mm[i], loc->p.y_mm[i], loc->p.heading_bam[i]};
-        q16_t e = loc_exponent_prepared(&loc->params, &pose, obs, prep, n);
+        q16_t e = 0;
+        if (n > 0) {
+            e = loc_exponent_prepared(&loc->params, &pose, obs, prep, n);
+            like_sum += (uint32_t)fix_exp_neg_q16((q16_t)fix_divide(&per_obs, (uint32_t)e));
+        }
+        if (n_pts > 0) {
+            e = fix_add_sat(e, loc_points_exponent_prepared(loc, &pose, pts, n_pts, &pt_prep));
+        }
         loc->scratch_exp_q16[i] = e;
         e_min = e < e_min ? e : e_min;
     }
-    /* Mean per-observation likelihood (absolute), and the relative weights for resampling. */
-    uint64_t like_sum = 0;
     uint32_t w_sum = 0;
-    fix_divisor_t per_obs; /* exponents are >= 0: e / n as an unsigned quotient */
-    (void)fix_divisor_init(&per_obs, (uint32_t)n);
     for (uint32_t i = 0; i < count; i++) {
-        like_sum += (uint32_t)fix_exp_neg_q16((q16_t)fix_divide(&per_obs, (uint32_t)loc->scratch_exp_q16[i]));
         q16_t w = fix_exp_neg_q16(loc->scratch_exp_q16[i] - e_min);
         loc->p.weight_q16[i] = w;
         w_sum += (uint32_t)w; /* <= 512 * 65536: fits */
     }
-    q16_t p = (q16_t)(like_sum / count);
     rep.obs_used = (uint8_t)n;
+    rep.points_used = (uint8_t)n_pts;
+    if (n == 0) {
+        /* Points alone: weigh and resample; no reset, no roughening, and the landmark
+         * likelihood and its age stay as they were. */
+        loc_resample(loc, w_sum, count, 0, 0);
+        loc_commit_scratch(loc, count);
+        if (report != NULL) {
+            *report = rep;
+        }
+        return LOC_OK;
+    }
+    q16_t p = (q16_t)(like_sum / count);
     rep.mean_likelihood_q16 = p;
 
     /* SRL: replace 1 - p / threshold of the particles, bounded by max_reset. p is smoothed over
@@ -350,42 +448,13 @@ loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_rep
         rough_bam = fix_mul(r, fix_from_int(LOC_ROUGHEN_BAM)) >> FIX_SHIFT;
     }
 
-    /* Systematic resampling of n_keep particles: the k-th pointer sits at (u0 + k W) / n_keep,
-     * compared as cum * n_keep against u0 + k W in 64 bits, so nothing is rounded. */
-    if (n_keep > 0) {
-        uint64_t u = fix_rng_range(&loc->rng, w_sum);
-        uint64_t cum = 0;
-        uint32_t i = 0;
-        cum = (uint64_t)(uint32_t)loc->p.weight_q16[0] * n_keep;
-        for (uint32_t k = 0; k < n_keep; k++) {
-            while (cum <= u && i + 1 < count) {
-                i++;
-                cum += (uint64_t)(uint32_t)loc->p.weight_q16[i] * n_keep;
-            }
-            int32_t x = loc->p.x_mm[i], y = loc->p.y_mm[i];
-            bam_t h = loc->p.heading_bam[i];
-            if (rough_mm > 0) {
-                x = fix_add_sat(x, loc_gauss(&loc->rng, rough_mm));
-                y = fix_add_sat(y, loc_gauss(&loc->rng, rough_mm));
-                h = fix_bam_wrap(h + loc_gauss(&loc->rng, rough_bam));
-                loc_clamp_to_field(&loc->params, &x, &y);
-            }
-            loc->scratch.x_mm[k] = x;
-            loc->scratch.y_mm[k] = y;
-            loc->scratch.heading_bam[k] = h;
-            loc->scratch.weight_q16[k] = FIX_ONE;
-            u += w_sum;
-        }
-    }
+    loc_resample(loc, w_sum, n_keep, rough_mm, rough_bam);
     uint8_t src[LOC_MAX_OBS];
     const uint32_t n_src = n_reset > 0 ? loc_reset_sources(obs, n, src) : 0;
     for (uint32_t k = n_keep; k < count; k++) {
         loc_reset_particle(loc, obs, prep, n, src, n_src, k);
     }
-    memcpy(loc->p.x_mm, loc->scratch.x_mm, count * sizeof(int32_t));
-    memcpy(loc->p.y_mm, loc->scratch.y_mm, count * sizeof(int32_t));
-    memcpy(loc->p.heading_bam, loc->scratch.heading_bam, count * sizeof(bam_t));
-    memcpy(loc->p.weight_q16, loc->scratch.weight_q16, count * sizeof(q16_t));
+    loc_commit_scratch(loc, count);
 
     loc->frames_since_obs = 0;
     rep.reset_count = (uint16_t)n_reset;

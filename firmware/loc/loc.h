@@ -38,10 +38,20 @@
 #include "fix/fix_pose.h"
 #include "fix/fix_rng.h"
 #include "vision/obj.h"
+#include "vision/radial.h"
 
 #define LOC_MAX_PARTICLES 512
 #define LOC_MAX_LANDMARKS 16
 #define LOC_MAX_OBS 8
+/* Field points (loc_points.c): at most this many per frame, and the distance maps they are
+ * scored on: 32 mm cells over 5376 x 3840 mm centred on the field (the 2004 field and its goal
+ * boxes with 500 mm to spare), one byte per cell counting LOC_MAP_UNIT_MM, saturating. */
+#define LOC_MAX_POINTS 16
+#define LOC_MAX_SEGMENTS 16
+#define LOC_MAP_CELL_SHIFT 5
+#define LOC_MAP_NX 168
+#define LOC_MAP_NY 120
+#define LOC_MAP_UNIT_MM 4
 
 typedef enum {
     LOC_OK = 0,
@@ -87,6 +97,41 @@ typedef struct {
     uint8_t landmark_of_obj[OBJ_COUNT];
 } loc_percept_params_t;
 
+/* A field point: a ground point on a field line or at a white wall's foot, seen by radial
+ * vision (egocentric, mm), with its noise. Lines and walls are point-symmetric about the
+ * centre, so field points refine a pose and its heading but never tell the ends apart: that
+ * stays the coloured landmarks' job. */
+typedef enum {
+    LOC_PT_LINE = 0,
+    LOC_PT_WALL,
+    LOC_PT_KINDS
+} loc_point_kind_t;
+
+typedef struct {
+    int32_t x_mm, y_mm;
+    uint8_t kind;     /* loc_point_kind_t */
+    int32_t sigma_mm; /* > 0: the distance to the nearest line (wall) is this uncertain */
+} loc_point_t;
+
+/* Where the points lie and how they are weighed (loc_points_from_field fills the geometry):
+ *   sigma = sigma0_mm + distance * sigma_per_mm_q16 (the ground distance's error grows with it);
+ *   one point costs a particle at most floor_exp_q16 (an outlier: a robot's white body, a
+ *   stripe taken for a wall);
+ *   a frame's points are neighbours on one or two lines, not independent: their exponents are
+ *   scaled so that they count as at most `effective` observations. */
+typedef struct {
+    uint8_t line_count;
+    field_line_t lines[LOC_MAX_SEGMENTS]; /* centre lines of the field lines */
+    int32_t circle_radius_mm;             /* the centre circle's centre line; 0: none */
+    uint8_t wall_count;
+    field_line_t walls[LOC_MAX_SEGMENTS]; /* the white walls' foot on the carpet */
+    int32_t sigma0_mm;
+    q16_t sigma_per_mm_q16;
+    q16_t floor_exp_q16;
+    uint8_t effective;                    /* 0: field points off */
+    int32_t min_range_mm, max_range_mm;   /* points nearer or farther are not used */
+} loc_point_params_t;
+
 typedef struct {
     uint16_t particle_count; /* 1..LOC_MAX_PARTICLES */
     uint8_t landmark_count;  /* 1..LOC_MAX_LANDMARKS */
@@ -109,6 +154,7 @@ typedef struct {
      * the Gaussian's floor, so an outlier percept cannot empty the cloud. */
     q16_t outlier_exp_q16;
     loc_percept_params_t percept;
+    loc_point_params_t points;
     uint64_t seed;
 } loc_params_t;
 
@@ -122,7 +168,8 @@ typedef struct {
 /* What the last sensor update did, for telemetry and tests. */
 typedef struct {
     uint8_t obs_used;
-    q16_t mean_likelihood_q16; /* p above */
+    uint8_t points_used;
+    q16_t mean_likelihood_q16; /* p above (landmarks only) */
     uint16_t reset_count;      /* particles drawn from the observations */
 } loc_sense_report_t;
 
@@ -147,6 +194,9 @@ typedef struct {
     /* scratch for one sensor update: exponents and the resampling copy */
     q16_t scratch_exp_q16[LOC_MAX_PARTICLES];
     loc_particles_t scratch;
+    /* Distance of each map cell's centre to the nearest line / wall foot, in LOC_MAP_UNIT_MM,
+     * built by loc_init from params.points. Cell (ix, iy) is [iy * LOC_MAP_NX + ix]. */
+    uint8_t map[LOC_PT_KINDS][LOC_MAP_NX * LOC_MAP_NY];
 } loc_t;
 
 /* Sensible defaults for the 2004 field; landmarks must still be filled by the caller. */
@@ -154,6 +204,7 @@ typedef struct {
 typedef struct {
     fix_odo_t odom;              /* walk odometry since the previous frame */
     const obj_out_t *objects;     /* this frame's percepts */
+    const rad_out_t *radial;      /* this frame's radial vision, or NULL: no field points */
     uint16_t image_width, image_height; /* to tell percepts cut by the image edge */
 } loc_in_t;
 
@@ -170,6 +221,15 @@ void loc_landmarks_from_field(loc_params_t *params, const field_t *field);
 /* The frame's landmark percepts as observations (beacons, then goals), at most max. */
 size_t loc_obs_from_percepts(const loc_params_t *params, const obj_out_t *objects, uint16_t img_w,
                              uint16_t img_h, loc_obs_t *obs, size_t max);
+/* The field's lines, centre circle and white walls, and the default point noise. */
+void loc_points_from_field(loc_point_params_t *params, const field_t *field);
+/* The frame's field points from radial vision: per scan line the first stripe (the middle of
+ * its white, on the line's centre) and the first wall (its foot), within the range; at most
+ * max, spread evenly over the lines when there are more. */
+size_t loc_points_from_radial(const loc_point_params_t *params, const rad_out_t *radial, loc_point_t *pts,
+                              size_t max);
+/* The map entry under a global point (clamped into the map), in mm. */
+int32_t loc_map_distance_mm(const loc_t *loc, loc_point_kind_t kind, int32_t x_mm, int32_t y_mm);
 loc_status_t loc_update(loc_t *loc, const loc_in_t *in, loc_out_t *out);
 loc_status_t loc_init(loc_t *loc, const loc_params_t *params);
 /* All particles spread uniformly over the field (the kidnapped robot's prior). */
@@ -180,10 +240,17 @@ void loc_predict(loc_t *loc, const fix_odo_t *odom);
 /* Sensor update with n observations (n may be 0: nothing changes but the ageing). Bad input
  * (n > LOC_MAX_OBS, unknown landmark, sigma <= 0) returns LOC_ERR_ARG and changes nothing. */
 loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_report_t *report);
+/* The same with field points (n_pts <= LOC_MAX_POINTS, known kind, sigma > 0; else LOC_ERR_ARG
+ * and nothing changes). Points weigh the particles and resample them; only landmarks measure
+ * the likelihood that triggers resets (points cannot say where a lost robot is). */
+loc_status_t loc_sense_points(loc_t *loc, const loc_obs_t *obs, size_t n, const loc_point_t *pts, size_t n_pts,
+                              loc_sense_report_t *report);
 void loc_estimate(const loc_t *loc, loc_estimate_t *out);
 
 /* The sensor model for one particle, exposed for tests: the exponent sum_k e_k in Q16. */
 q16_t loc_obs_exponent_q16(const loc_params_t *params, const fix_pose_t *pose, const loc_obs_t *obs,
                            size_t n);
+/* The field points' exponent for one pose (scaled to `effective`), exposed for tests. */
+q16_t loc_points_exponent_q16(const loc_t *loc, const fix_pose_t *pose, const loc_point_t *pts, size_t n_pts);
 
 #endif /* LOC_H */

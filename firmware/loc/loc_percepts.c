@@ -57,6 +57,7 @@ void loc_landmarks_from_field(loc_params_t *params, const field_t *f)
     params->landmark_count = n;
     params->field_half_length_mm = f->length_mm / 2;
     params->field_half_width_mm = f->width_mm / 2;
+    loc_points_from_field(&params->points, f);
 }
 
 /* One percept as an observation:
@@ -117,7 +118,9 @@ loc_status_t loc_update(loc_t *loc, const loc_in_t *in, loc_out_t *out)
     loc_obs_t obs[LOC_MAX_OBS];
     const size_t n = loc_obs_from_percepts(&loc->params, in->objects, in->image_width, in->image_height, obs,
                                            LOC_MAX_OBS);
-    const loc_status_t st = loc_sense(loc, obs, n, &out->report);
+    loc_point_t pts[LOC_MAX_POINTS];
+    const size_t n_pts = loc_points_from_radial(&loc->params.points, in->radial, pts, LOC_MAX_POINTS);
+    const loc_status_t st = loc_sense_points(loc, obs, n, pts, n_pts, &out->report);
     loc_estimate(loc, &out->estimate);
     return st;
 }

@@ -202,7 +202,7 @@ static void test_reset_draws_from_ranged_observations(void **state)
     loc_obs_t o[2] = {true_obs(&prm, -600, -300, 1.0, 0, 0, 0), true_obs(&prm, -600, -300, 1.0, 3, 0, 0)};
     o[0].has_distance = false;
     const double d3 = o[1].distance_mm, sd3 = o[1].sigma_distance_mm;
-    loc_sense_report_t rep = {0, 0, 0};
+    loc_sense_report_t rep = {0};
     for (int f = 0; f < 30 && rep.reset_count < 150; f++) {
         assert_int_equal(loc_sense(&g_loc, o, 2, &rep), LOC_OK);
     }

@@ -1,0 +1,21 @@
+/* loc_points.h - what loc.c uses of loc_points.c (not part of loc's interface). */
+#ifndef CMPACK_LOC_POINTS_H
+#define CMPACK_LOC_POINTS_H
+
+#include "loc/loc.h"
+
+/* One frame's points prepared once, so each particle multiplies instead of dividing. */
+typedef struct {
+    uint32_t gain[LOC_MAX_POINTS]; /* 2^27 / sigma^2 */
+    q16_t scale_q16;               /* min(n, effective) / n */
+} loc_point_prep_t;
+
+/* Both distance maps from params.points (loc_init). */
+void loc_points_build_maps(loc_t *loc);
+/* True when the field and 256 mm around it lie inside the maps. */
+bool loc_points_fit_map(const loc_point_params_t *p, int32_t half_length_mm, int32_t half_width_mm);
+void loc_points_prepare(const loc_params_t *params, const loc_point_t *pts, size_t n, loc_point_prep_t *prep);
+q16_t loc_points_exponent_prepared(const loc_t *loc, const fix_pose_t *pose, const loc_point_t *pts, size_t n,
+                                   const loc_point_prep_t *prep);
+
+#endif /* CMPACK_LOC_POINTS_H */
