@@ -157,7 +157,11 @@ static void robot_vision(robot_t *robot, const hal_camera_frame_t *frame)
 /* Localisation: the odometry of what the walk engine executed, then the landmark percepts. */
 static void robot_loc(robot_t *robot, const fix_odo_t *d)
 {
+    /* Contact from the last frame's view: an obstacle in front or the body hooked or at a wall. */
+    const bview_t *v = &robot->view;
+    const bool contact = v->obstacle_ahead || v->body_game == ST_GAME_HOOKED || v->body_game == ST_GAME_WALL;
     const loc_in_t in = {.odom = *d,
+                         .contact = contact,
                          .objects = &robot->vision_out.objects,
                          .radial = robot->vision_out.radial_ok ? &robot->vision_out.radial : NULL,
                          .image_width = robot->vision.cam.params.width,

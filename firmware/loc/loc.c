@@ -44,6 +44,8 @@ void loc_default_params(loc_params_t *params)
     params->reset_threshold_q16 = FIX_ONE / 10;
     params->max_reset_q16 = FIX_ONE / 2;
     params->outlier_exp_q16 = LOC_OUTLIER_EXP_Q16;
+    params->contact_trans_mm = 12;
+    params->contact_rot_bam = 364; /* 2 deg */
     loc_percept_params_default(&params->percept);
     params->seed = 1;
 }
@@ -120,6 +122,11 @@ void loc_set_pose(loc_t *loc, const fix_pose_t *pose, int32_t sigma_mm, bam_t si
 
 void loc_predict(loc_t *loc, const fix_odo_t *odom)
 {
+    loc_predict_contact(loc, odom, false);
+}
+
+void loc_predict_contact(loc_t *loc, const fix_odo_t *odom, bool contact)
+{
     const loc_params_t *prm = &loc->params;
     int32_t dist = fix_hypot(odom->dx_mm, odom->dy_mm);
     bam_t turn = fix_abs_sat(fix_bam_wrap(odom->dheading_bam));
@@ -127,6 +134,12 @@ void loc_predict(loc_t *loc, const fix_odo_t *odom)
     int32_t sigma_r = fix_add_sat(prm->rot_fixed_bam,
                                   fix_add_sat(fix_mul(prm->rot_per_bam_q16, turn),
                                               fix_mul(prm->rot_per_mm_q16, dist)));
+    if (contact) {
+        /* Pushed, hooked or against a wall the legs' odometry is not the body's motion: the
+         * robot may slide or turn without it, or walk without moving. */
+        sigma_t = fix_add_sat(sigma_t, prm->contact_trans_mm);
+        sigma_r = fix_add_sat(sigma_r, prm->contact_rot_bam);
+    }
     for (uint32_t i = 0; i < prm->particle_count; i++) {
         int32_t dx = fix_add_sat(odom->dx_mm, loc_gauss(&loc->rng, sigma_t));
         int32_t dy = fix_add_sat(odom->dy_mm, loc_gauss(&loc->rng, sigma_t));
@@ -271,8 +284,15 @@ static uint32_t loc_reset_sources(const loc_obs_t *obs, size_t n, uint8_t *src)
     return n_src;
 }
 
+/* The frame's field points and their preparation, for scoring reset candidates. */
+typedef struct {
+    const loc_point_t *pts;
+    size_t n;
+    const loc_point_prep_t *prep;
+} loc_frame_points_t;
+
 static void loc_reset_particle(loc_t *loc, const loc_obs_t *obs, const loc_obs_prep_t *prep, size_t n,
-                               const uint8_t *src, uint32_t n_src, uint32_t slot)
+                               const loc_frame_points_t *fp, const uint8_t *src, uint32_t n_src, uint32_t slot)
 {
     fix_pose_t best = {0, 0, 0};
     q16_t best_e = FIX_MAX;
@@ -286,7 +306,12 @@ static void loc_reset_particle(loc_t *loc, const loc_obs_t *obs, const loc_obs_p
             }
         }
         loc_clamp_to_field(&loc->params, &cand.x_mm, &cand.y_mm);
+        /* Scored by everything the frame saw: a pose on the landmark's circle that also lays the
+         * seen lines and walls on the field's beats one that only matches the landmark. */
         q16_t e = loc_exponent_prepared(&loc->params, &cand, obs, prep, n);
+        if (fp->n > 0) {
+            e = fix_add_sat(e, loc_points_exponent_prepared(loc, &cand, fp->pts, fp->n, fp->prep));
+        }
         if (e < best_e) {
             best_e = e;
             best = cand;
@@ -450,9 +475,10 @@ loc_status_t loc_sense_points(loc_t *loc, const loc_obs_t *obs, size_t n, const 
 
     loc_resample(loc, w_sum, n_keep, rough_mm, rough_bam);
     uint8_t src[LOC_MAX_OBS];
+    const loc_frame_points_t fp = {pts, n_pts, &pt_prep};
     const uint32_t n_src = n_reset > 0 ? loc_reset_sources(obs, n, src) : 0;
     for (uint32_t k = n_keep; k < count; k++) {
-        loc_reset_particle(loc, obs, prep, n, src, n_src, k);
+        loc_reset_particle(loc, obs, prep, n, &fp, src, n_src, k);
     }
     loc_commit_scratch(loc, count);
 

@@ -146,6 +146,9 @@ typedef struct {
     bam_t rot_fixed_bam;
     q16_t rot_per_bam_q16;
     q16_t rot_per_mm_q16;
+    /* Added to both sigmas in a frame of contact (loc_in_t.contact). */
+    int32_t contact_trans_mm;
+    bam_t contact_rot_bam;
     /* Sensor resetting (Lenser and Veloso): threshold on the mean per-observation likelihood,
      * and the largest share of particles replaced in one frame. */
     q16_t reset_threshold_q16;
@@ -203,6 +206,7 @@ typedef struct {
 /* One camera frame's input and output (loc_update = predict, sense the percepts, estimate). */
 typedef struct {
     fix_odo_t odom;              /* walk odometry since the previous frame */
+    bool contact;                /* something blocks or holds the body: odometry is unsure */
     const obj_out_t *objects;     /* this frame's percepts */
     const rad_out_t *radial;      /* this frame's radial vision, or NULL: no field points */
     uint16_t image_width, image_height; /* to tell percepts cut by the image edge */
@@ -237,6 +241,8 @@ void loc_spread_uniform(loc_t *loc);
 /* All particles at one pose with the given spread (e.g. a known kick-off position). */
 void loc_set_pose(loc_t *loc, const fix_pose_t *pose, int32_t sigma_mm, bam_t sigma_bam);
 void loc_predict(loc_t *loc, const fix_odo_t *odom);
+/* The same with the contact noise added when contact is true. */
+void loc_predict_contact(loc_t *loc, const fix_odo_t *odom, bool contact);
 /* Sensor update with n observations (n may be 0: nothing changes but the ageing). Bad input
  * (n > LOC_MAX_OBS, unknown landmark, sigma <= 0) returns LOC_ERR_ARG and changes nothing. */
 loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_report_t *report);

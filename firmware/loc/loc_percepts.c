@@ -114,7 +114,7 @@ loc_status_t loc_update(loc_t *loc, const loc_in_t *in, loc_out_t *out)
     if (loc == NULL || in == NULL || out == NULL || in->objects == NULL) {
         return LOC_ERR_ARG;
     }
-    loc_predict(loc, &in->odom);
+    loc_predict_contact(loc, &in->odom, in->contact);
     loc_obs_t obs[LOC_MAX_OBS];
     const size_t n = loc_obs_from_percepts(&loc->params, in->objects, in->image_width, in->image_height, obs,
                                            LOC_MAX_OBS);

@@ -36,7 +36,7 @@ void loc_points_from_field(loc_point_params_t *p, const field_t *f)
     p->floor_exp_q16 = 2 * FIX_ONE;     /* two sigma */
     p->effective = 4;
     p->min_range_mm = 100;
-    p->max_range_mm = 2500;
+    p->max_range_mm = 3500;
 }
 
 /* Squared distance from (x, y) to the segment a-b (exact in 64 bits; |coordinates| < 2^20). */
