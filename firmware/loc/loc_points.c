@@ -177,9 +177,21 @@ void loc_points_prepare(const loc_params_t *params, const loc_point_t *pts, size
 {
     /* e_k = d^2 / (2 sigma^2) in Q16 with d = 4 m (m the map entry): m^2 * 2^19 / sigma^2,
      * i.e. (m^2 * gain) >> 8 with gain = 2^27 / sigma^2. */
+    const uint64_t floor_q16 = (uint64_t)params->points.floor_exp_q16;
     for (size_t k = 0; k < n; k++) {
         const uint64_t s2 = (uint64_t)pts[k].sigma_mm * (uint64_t)pts[k].sigma_mm;
-        prep->gain[k] = (uint32_t)(((uint64_t)1 << 27) / s2);
+        const uint64_t gain = ((uint64_t)1 << 27) / s2;
+        prep->gain[k] = (uint32_t)gain;
+        /* Below m_floor the exponent is under the floor, so m^2 gain < (floor + 1) 2^8 <= 2^31
+         * (floor <= 64 in Q16): the per-particle product fits 32 bits. */
+        uint64_t m = gain > 0 ? fix_isqrt64((floor_q16 << 8) / gain) : 256;
+        while (m < 256 && ((m * m * gain) >> 8) < floor_q16) {
+            m++;
+        }
+        while (m > 0 && (((m - 1) * (m - 1) * gain) >> 8) >= floor_q16) {
+            m--;
+        }
+        prep->m_floor[k] = (uint32_t)m;
     }
     const uint32_t eff = params->points.effective;
     prep->scale_q16 = n <= eff ? FIX_ONE : (q16_t)(((uint32_t)eff << FIX_SHIFT) / (uint32_t)n);
@@ -198,8 +210,7 @@ q16_t loc_points_exponent_prepared(const loc_t *loc, const fix_pose_t *pose, con
         const int32_t gx = pose->x_mm + ((c14 * x - s14 * y + (1 << 13)) >> 14);
         const int32_t gy = pose->y_mm + ((s14 * x + c14 * y + (1 << 13)) >> 14);
         const uint32_t m = loc->map[pts[k].kind][loc_map_index(gx, gy)];
-        const uint64_t e = ((uint64_t)(m * m) * prep->gain[k]) >> 8;
-        sum += e < floor_q16 ? (uint32_t)e : floor_q16;
+        sum += m < prep->m_floor[k] ? (m * m * prep->gain[k]) >> 8 : floor_q16;
     }
     return (q16_t)(((uint64_t)sum * (uint32_t)prep->scale_q16) >> FIX_SHIFT);
 }
