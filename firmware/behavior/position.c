@@ -27,6 +27,39 @@ void position_default_params(position_params_t *p)
     p->arrive_mm = 100;
     p->side_max_mm_s = 250;
     p->defender_engage_x_mm = -1000;
+    p->guard_mm = 100;      /* the rule counts the centre 65 mm in; beliefs err by ~60 mm there */
+    p->guard_ahead_ms = 400;
+}
+
+void position_guard_box(const position_params_t *p, const bview_t *v, hal_walk_cmd_t *walk)
+{
+    const int32_t front = -field_2004.length_mm / 2 + field_2004.goalie_box_depth_mm + p->guard_mm;
+    const int32_t side = field_2004.goalie_box_half_width_mm + p->guard_mm;
+    const fix_pose_t *s = &v->self.pose;
+    int32_t fvx, fvy; /* the walk in the field (attack) frame */
+    fix_rotate(s->heading_bam, walk->vx_mm_s, walk->vy_mm_s, &fvx, &fvy);
+    const int32_t ax = s->x_mm + (int32_t)((int64_t)fvx * p->guard_ahead_ms / 1000);
+    const int32_t ay = s->y_mm + (int32_t)((int64_t)fvy * p->guard_ahead_ms / 1000);
+    const bool in_now = s->x_mm < front && fix_abs_sat(s->y_mm) < side;
+    if (!in_now && !(ax < front && fix_abs_sat(ay) < side)) {
+        return;
+    }
+    const int32_t speed = fix_max(fix_hypot(fvx, fvy), 250);
+    if (in_now) {
+        /* Out by the nearer face: the front, or the side the robot is on. */
+        if (front - s->x_mm <= side - fix_abs_sat(s->y_mm)) {
+            fvx = speed;
+            fvy = 0;
+        } else {
+            fvx = 0;
+            fvy = s->y_mm >= 0 ? speed : -speed;
+        }
+    } else if (s->x_mm >= front) {
+        fvx = fix_max(fvx, 0); /* in front of the box: no walking towards our goal line */
+    } else {
+        fvy = s->y_mm >= 0 ? fix_max(fvy, 0) : fix_min(fvy, 0); /* beside it: no walking inwards */
+    }
+    fix_rotate((bam_t)-s->heading_bam, fvx, fvy, &walk->vx_mm_s, &walk->vy_mm_s);
 }
 
 bool position_ball_in_own_box(const position_params_t *p, const bview_t *v)

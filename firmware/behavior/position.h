@@ -50,6 +50,8 @@ typedef struct {
     int32_t arrive_mm;
     int32_t side_max_mm_s;
     int32_t defender_engage_x_mm; /* a ball deeper in our half than this: the defender goes for it */
+    int32_t guard_mm;             /* position_guard_box: the box widened by this much */
+    int32_t guard_ahead_ms;       /* and the walk looked ahead this long */
 } position_params_t;
 
 void position_default_params(position_params_t *p);
@@ -61,6 +63,11 @@ void position_constrain(const position_params_t *p, const bview_t *v, int32_t *x
 /* The ball lies in (or within box_margin_mm of) our goalie box: the goalie's, field players keep
  * out and wait at the box's front. */
 bool position_ball_in_own_box(const position_params_t *p, const bview_t *v);
+/* The rule's last word on a field player's walk (attacking too): when the walk would take the
+ * body centre into our goalie box widened by guard_mm within guard_ahead_ms, the part of the
+ * velocity that goes in (field frame) is taken out, so the robot slides along the box's front
+ * or side; a robot already in it walks out to the nearer face. Turning is left alone. */
+void position_guard_box(const position_params_t *p, const bview_t *v, hal_walk_cmd_t *walk);
 /* Walk to the target facing the ball; returns the distance to it. */
 int32_t sk_position_walk(const position_params_t *p, const move_limits_t *m, const bview_t *v, int32_t x_mm,
                          int32_t y_mm, hal_walk_cmd_t *walk);

@@ -44,6 +44,7 @@ void loc_default_params(loc_params_t *params)
     params->reset_threshold_q16 = FIX_ONE / 10;
     params->max_reset_q16 = FIX_ONE / 2;
     params->outlier_exp_q16 = LOC_OUTLIER_EXP_Q16;
+    params->distance_outlier_exp_q16 = 3 * FIX_ONE;
     params->contact_trans_mm = 12;
     params->contact_rot_bam = 364; /* 2 deg */
     loc_percept_params_default(&params->percept);
@@ -56,6 +57,7 @@ loc_status_t loc_init(loc_t *loc, const loc_params_t *params)
         params->particle_count > LOC_MAX_PARTICLES || params->landmark_count == 0 ||
         params->landmark_count > LOC_MAX_LANDMARKS || params->field_half_length_mm <= 0 ||
         params->field_half_width_mm <= 0 || params->reset_threshold_q16 <= 0 || params->outlier_exp_q16 <= 0 ||
+        params->distance_outlier_exp_q16 <= 0 ||
         params->max_reset_q16 < 0 || params->max_reset_q16 > FIX_ONE) {
         return LOC_ERR_ARG;
     }
@@ -208,7 +210,12 @@ static q16_t loc_exponent_prepared(const loc_params_t *params, const fix_pose_t 
         int32_t ek = loc_half_z2(db, prep[k].lim_bearing, &prep[k].div_bearing);
         if (obs[k].has_distance) {
             int32_t dd = fix_sub_sat(obs[k].distance_mm, fix_hypot(dx, dy));
-            ek = fix_add_sat(ek, loc_half_z2(dd, prep[k].lim_distance, &prep[k].div_distance));
+            /* A distance wrong by metres with the bearing right is a bad percept (a goal whose
+             * foot the goalie hides reads metres long) far more often than a bad pose: the
+             * distance alone costs at most distance_outlier_exp_q16, so it cannot reset a cloud
+             * the bearing agrees with; a wrong bearing (a mirrored or lost robot) still can. */
+            const q16_t ed = loc_half_z2(dd, prep[k].lim_distance, &prep[k].div_distance);
+            ek = fix_add_sat(ek, ed < params->distance_outlier_exp_q16 ? ed : params->distance_outlier_exp_q16);
         }
         /* Outliers: a percept that no pose near this one explains (a goal whose foot a robot
          * hides, a beacon half occluded) is likelier a bad percept than a bad pose. The

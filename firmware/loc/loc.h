@@ -156,6 +156,8 @@ typedef struct {
     /* The most one observation's exponent may cost a particle (see loc_exponent in loc.c):
      * the Gaussian's floor, so an outlier percept cannot empty the cloud. */
     q16_t outlier_exp_q16;
+    /* The most an observation's distance residual alone may cost (a floor inside the floor). */
+    q16_t distance_outlier_exp_q16;
     loc_percept_params_t percept;
     loc_point_params_t points;
     uint64_t seed;

@@ -12,14 +12,13 @@
  *    For information only: stopped but still talking (its packets still claim the ball).
  * 2. One 120 s game, red positions by constraints and blue by potential fields (both play
  *    roles), sampled at every camera frame:
- *      team_no_field_player_in_own_box        no attacker and no robot walking to its
- *                                             positioning target gets its body centre more
+ *      team_no_field_player_in_own_box        no field player gets its body centre more
  *                                             than BOX_TOL_MM into its own goalie box (truth)
  *                                             while its localisation is within the box
  *                                             margin of the truth (the firmware keeps out by
  *                                             its belief: a robot lost by a metre can walk
- *                                             in, issue 17); a defender going for a ball
- *                                             beside its box is counted apart (printed);
+ *                                             in, issue 17); of those, a defender going for
+ *                                             the ball is also counted apart (printed);
  *      team_positions_keep_constraints        every supporter's and defender's target (bhv_out,
  *                                             attack frame) lies on the field within
  *                                             field_margin_mm and outside its own box by
@@ -217,12 +216,12 @@ static void game_frame(const sim_t *s, const position_params_t *pp, game_result_
             g->box_frames[positioned]++;
             g->box_depth_mm[positioned] = fmax(g->box_depth_mm[positioned], depth);
             const double err = hypot(r->fw.pose.pose.x_mm - me.x_mm, r->fw.pose.pose.y_mm - me.y_mm);
-            /* The rule the firmware keeps by its belief: an attacker, or a robot walking to its
-             * positioning target, stays out. A defender going for a ball beside its box may step
-             * in (issue 20's note: keeping it out lost the team its lead); counted apart. */
-            const bool kept = o->role == BHV_ROLE_ATTACKER || o->mode == BHV_POSITION;
-            g->box_frames_known += kept && err <= pp->box_margin_mm;
-            g->box_frames_engaging += !kept && err <= pp->box_margin_mm;
+            /* The rule the firmware keeps by its belief (position_guard_box, every field player
+             * of a roles team whatever its skill): out of the box. A defender going for the
+             * ball is counted apart as well, to show where the frames come from. */
+            const bool engaging = o->role == BHV_ROLE_DEFENDER && o->mode != BHV_POSITION;
+            g->box_frames_known += err <= pp->box_margin_mm;
+            g->box_frames_engaging += engaging && err <= pp->box_margin_mm;
             g->box_worst_err_mm = fmax(g->box_worst_err_mm, err);
         }
         if (!positioned || !o->target_valid) {
@@ -310,7 +309,7 @@ int main(void)
 
     const game_result_t g = game(&s, 120);
     printf("# own box (centre > %.0f mm in): attacking %u frames (deepest %.0f mm), positioned %u (deepest %.0f mm); "
-           "%u of them attacking or positioning with the belief within the box margin, %u a defender going for "
+           "%u of them with the belief within the box margin, %u of those a defender going for "
            "the ball (largest belief error %.0f mm)\n",
            BOX_TOL_MM, g.box_frames[0], g.box_depth_mm[0], g.box_frames[1], g.box_depth_mm[1], g.box_frames_known,
            g.box_frames_engaging, g.box_worst_err_mm);
@@ -318,7 +317,7 @@ int main(void)
            "line %u\n",
            g.targets, g.target_off_field, g.target_in_box, g.held, g.held_near_mate, g.held_on_kick_line);
     SIM_CHECK("team_no_field_player_in_own_box", g.frames > 3000 && g.box_frames_known == 0,
-              "%u frames of an attacker or a positioning robot with the centre more than %.0f mm inside its own "
+              "%u frames of a field player with the centre more than %.0f mm inside its own "
               "goalie box while its belief was within the box margin (%u attacking, %u positioned in all)",
               g.box_frames_known, BOX_TOL_MM, g.box_frames[0], g.box_frames[1]);
     SIM_CHECK("team_positions_keep_constraints", g.targets > 1000 && g.target_off_field + g.target_in_box == 0,

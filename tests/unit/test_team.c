@@ -239,13 +239,64 @@ static void test_walk_round_box(void **state)
     assert_true(abs(w.vy_mm_s) < w.vx_mm_s);
 }
 
+/* The box's last word on a walk (hand cases; the box is x < -1450, |y| < 650, widened by
+ * guard_mm, the walk looked ahead guard_ahead_ms):
+ *   far from it, or walking away: unchanged;
+ *   in front, facing our goal and walking at it: the forward part (towards the goal line) goes,
+ *   the sideways part stays;
+ *   beside it, walking inwards: the inward part goes;
+ *   inside: out by the nearer face. */
+static void test_guard_box(void **state)
+{
+    (void)state;
+    position_params_t p;
+    position_default_params(&p);
+    const int32_t front = -2100 + 650 + p.guard_mm, side = 650 + p.guard_mm;
+    bview_t v = view_of(3, 0, 0);
+    hal_walk_cmd_t w = {300, 100, 77};
+    position_guard_box(&p, &v, &w);
+    assert_int_equal(w.vx_mm_s, 300);
+    assert_int_equal(w.vy_mm_s, 100);
+    assert_int_equal(w.turn_bam_s, 77);
+    /* 50 mm in front of the widened box, facing -x (our goal): 300 mm/s ahead would reach 120 mm
+     * into it within 0.4 s; 100 mm/s to its left is -y in the field and stays. */
+    v = view_of(3, front + 50, 0);
+    v.self.pose.heading_bam = 32768;
+    w = (hal_walk_cmd_t){300, 100, 77};
+    position_guard_box(&p, &v, &w);
+    assert_true(abs(w.vx_mm_s) <= 1);
+    assert_true(abs(w.vy_mm_s - 100) <= 1);
+    assert_int_equal(w.turn_bam_s, 77);
+    /* The same robot walking backwards (away from the goal): unchanged. */
+    w = (hal_walk_cmd_t){-300, 0, 0};
+    position_guard_box(&p, &v, &w);
+    assert_int_equal(w.vx_mm_s, -300);
+    /* Beside the box on the +y side, facing -y (towards the box's side) at 250 mm/s: stopped. */
+    v = view_of(3, -1800, side + 40);
+    v.self.pose.heading_bam = -16384;
+    w = (hal_walk_cmd_t){250, 0, 0};
+    position_guard_box(&p, &v, &w);
+    assert_true(abs(w.vx_mm_s) <= 1 && abs(w.vy_mm_s) <= 1);
+    /* Inside, nearer the front (x -1500) than the side: out along +x at 250 mm/s at least; a
+     * robot facing +x walks forward. */
+    v = view_of(3, -1500, 100);
+    w = (hal_walk_cmd_t){0, 0, 0};
+    position_guard_box(&p, &v, &w);
+    assert_true(w.vx_mm_s >= 249 && abs(w.vy_mm_s) <= 1);
+    /* Inside, nearer the -y side: out along -y (to the robot's right when it faces +x). */
+    v = view_of(3, -2000, -600);
+    w = (hal_walk_cmd_t){0, 0, 0};
+    position_guard_box(&p, &v, &w);
+    assert_true(w.vy_mm_s <= -249 && abs(w.vx_mm_s) <= 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_time_to_ball),         cmocka_unit_test(test_roles),
         cmocka_unit_test(test_defender_hysteresis_and_alone), cmocka_unit_test(test_constraint_targets),
         cmocka_unit_test(test_constraints_hold_everywhere),   cmocka_unit_test(test_walk_to_target),
-        cmocka_unit_test(test_walk_round_box),
+        cmocka_unit_test(test_walk_round_box),       cmocka_unit_test(test_guard_box),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
