@@ -45,6 +45,7 @@ void loc_default_params(loc_params_t *params)
     params->max_reset_q16 = FIX_ONE / 2;
     params->outlier_exp_q16 = LOC_OUTLIER_EXP_Q16;
     params->distance_outlier_exp_q16 = 3 * FIX_ONE;
+    params->weak_gain_q16 = LOC_LIKELIHOOD_GAIN_Q16;
     params->contact_trans_mm = 12;
     params->contact_rot_bam = 364; /* 2 deg */
     loc_percept_params_default(&params->percept);
@@ -57,7 +58,7 @@ loc_status_t loc_init(loc_t *loc, const loc_params_t *params)
         params->particle_count > LOC_MAX_PARTICLES || params->landmark_count == 0 ||
         params->landmark_count > LOC_MAX_LANDMARKS || params->field_half_length_mm <= 0 ||
         params->field_half_width_mm <= 0 || params->reset_threshold_q16 <= 0 || params->outlier_exp_q16 <= 0 ||
-        params->distance_outlier_exp_q16 <= 0 ||
+        params->distance_outlier_exp_q16 <= 0 || params->weak_gain_q16 <= 0 || params->weak_gain_q16 > FIX_ONE ||
         params->max_reset_q16 < 0 || params->max_reset_q16 > FIX_ONE) {
         return LOC_ERR_ARG;
     }
@@ -459,7 +460,13 @@ loc_status_t loc_sense_points(loc_t *loc, const loc_obs_t *obs, size_t n, const 
      * cloud away (found by tools/loccheck: single-landmark resets left the estimate on the wrong
      * side of the landmark's circle); a kidnap lowers p frame after frame and still resets within
      * a few frames. */
-    loc->last_likelihood_q16 += fix_mul(LOC_LIKELIHOOD_GAIN_Q16, p - loc->last_likelihood_q16);
+    q16_t gain = loc->params.weak_gain_q16;
+    for (size_t k = 0; k < n; k++) {
+        if (!(loc->params.weak_landmark_mask & (1u << obs[k].landmark))) {
+            gain = LOC_LIKELIHOOD_GAIN_Q16;
+        }
+    }
+    loc->last_likelihood_q16 += fix_mul(gain, p - loc->last_likelihood_q16);
     const q16_t p_smooth = loc->last_likelihood_q16;
     uint32_t n_reset = 0;
     if (p_smooth < loc->params.reset_threshold_q16) {

@@ -136,6 +136,13 @@ typedef struct {
     uint16_t particle_count; /* 1..LOC_MAX_PARTICLES */
     uint8_t landmark_count;  /* 1..LOC_MAX_LANDMARKS */
     loc_landmark_t landmarks[LOC_MAX_LANDMARKS];
+    /* Bit k: landmark k's percepts are often wrong (the goals: partly hidden by the goalie or
+     * seen in part, their bearing and distance off by tens of degrees and metres). A frame that
+     * saw only such landmarks moves the reset likelihood by weak_gain_q16, not the usual 1/4:
+     * one bad goal over a few frames no longer throws half a good cloud away; a wrong belief
+     * that keeps disagreeing with them is still reset, more slowly. */
+    uint16_t weak_landmark_mask;
+    q16_t weak_gain_q16;
     /* Field area where a robot can be (resets and uniform spreads draw inside it). */
     int32_t field_half_length_mm;
     int32_t field_half_width_mm;

@@ -39,6 +39,7 @@ void loc_landmarks_from_field(loc_params_t *params, const field_t *f)
     };
     loc_percept_params_t *pp = &params->percept;
     memset(pp->landmark_of_obj, LOC_NO_LANDMARK, sizeof pp->landmark_of_obj);
+    params->weak_landmark_mask = 0;
     uint8_t n = 0;
     for (uint8_t i = 0; i < f->beacon_count && n < LOC_MAX_LANDMARKS; i++) {
         for (size_t k = 0; k < sizeof beacon_kinds / sizeof beacon_kinds[0]; k++) {
@@ -52,9 +53,13 @@ void loc_landmarks_from_field(loc_params_t *params, const field_t *f)
     for (uint8_t g = 0; g < FIELD_GOAL_COUNT && n < LOC_MAX_LANDMARKS; g++) {
         const uint8_t obj = f->goals[g].color == FIELD_CLASS_CYAN ? OBJ_GOAL_CYAN : OBJ_GOAL_YELLOW;
         pp->landmark_of_obj[obj] = n;
+        params->weak_landmark_mask |= (uint16_t)(1u << n);
         params->landmarks[n++] = (loc_landmark_t){f->goals[g].end_x_mm, 0}; /* centre of the mouth */
     }
     params->landmark_count = n;
+    /* tools/locgame: a goal percept was off by over 10 deg or 30 % of its distance in 7 % of
+     * all rows of ten games; beacons rarely. */
+    params->weak_gain_q16 = FIX_ONE / 16;
     params->field_half_length_mm = f->length_mm / 2;
     params->field_half_width_mm = f->width_mm / 2;
     loc_points_from_field(&params->points, f);

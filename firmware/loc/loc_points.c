@@ -31,8 +31,8 @@ void loc_points_from_field(loc_point_params_t *p, const field_t *f)
             }
         }
     }
-    p->sigma0_mm = 40;
-    p->sigma_per_mm_q16 = FIX_ONE / 20; /* 5 % of the ground distance */
+    p->sigma0_mm = 25;
+    p->sigma_per_mm_q16 = FIX_ONE / 33; /* 3 % of the ground distance */
     p->floor_exp_q16 = 2 * FIX_ONE;     /* two sigma */
     p->effective = 4;
     p->min_range_mm = 100;

@@ -5,9 +5,9 @@
  * Thresholds (the issue's aims, except where noted):
  *   loc_game_field_median   field players' median position error <= 120 mm;
  *   loc_game_field_p90      their 90th percentile <= 300 mm;
- *   loc_game_field_far      more than 1 m off in at most 3 % of their poses (the aim, 1 %, is
- *                           not met: seeds 1-10 give 2.4 %, mostly just after goals, when the
- *                           simulator puts every robot back unannounced, and after resets);
+ *   loc_game_field_far      more than 1 m off in at most 3 % of their poses (the aim is 1 %;
+ *                           seeds 11-30 give 1.3 %, a third of it just after goals, when the
+ *                           simulator puts every robot back unannounced);
  *   loc_game_goalie_median  goalies' median <= 70 mm (what they had before field points). */
 #include <math.h>
 #include <stdlib.h>

@@ -253,11 +253,13 @@ static void test_points_from_radial(void **state)
     assert_int_equal(pts[0].kind, LOC_PT_LINE);
     assert_int_equal(pts[0].x_mm, 630);
     assert_int_equal(pts[0].y_mm, 840);
-    assert_int_equal(pts[0].sigma_mm, 40 + 1000 / 20);
+    /* sigma = sigma0 + distance * per_mm (loc.h), to the mm */
+    const double per_mm = prm.points.sigma_per_mm_q16 / 65536.0;
+    assert_true(fabs(pts[0].sigma_mm - (prm.points.sigma0_mm + 1000 * per_mm)) <= 1.0);
     assert_int_equal(pts[1].kind, LOC_PT_WALL);
     assert_int_equal(pts[1].x_mm, 400);
     assert_int_equal(pts[1].y_mm, -300);
-    assert_int_equal(pts[1].sigma_mm, 40 + 500 / 20);
+    assert_true(fabs(pts[1].sigma_mm - (prm.points.sigma0_mm + 500 * per_mm)) <= 1.0);
     /* 30 lines with a stripe each: 16 points, evenly over them, first and in order. */
     rad.line_count = 30;
     for (int l = 0; l < 30; l++) {

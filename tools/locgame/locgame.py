@@ -61,6 +61,10 @@ def causes(r, a, b):
         why.append("goal: placed back at kick-off")
     if np.any(r["resets"][before] > 0):
         why.append("reset")
+    if "bad_percepts" in r.dtype.names:
+        bad = int(np.bitwise_or.reduce(r["bad_percepts"][before].astype(int)))
+        if bad:
+            why.append("bad percept (" + "/".join(n for bit, n in ((1, "beacon"), (2, "goal")) if bad & bit) + ")")
     if mirrored(r)[a]:
         why.append("mirrored")
     return ", ".join(why) if why else "unexplained"

@@ -11,7 +11,9 @@
  * the estimate's own sigma and confidence, and the causes tools/locgame/locgame.py explains
  * errors with: camera frames since localisation last had a landmark, particles reset in the
  * last frame, the accelerometer model's situation (0 playing, 1 hooked, 2 wall: a contact),
- * whether a kick is running, and goals (every robot is put back to its kick-off pose).
+ * whether a kick is running, goals (every robot is put back to its kick-off pose), and the worst
+ * landmark percept since the last row against the truth (bearing and distance error, and
+ * whether a beacon or a goal was badly off).
  */
 #include <math.h>
 #include <stdio.h>
@@ -29,6 +31,47 @@ static const char usage[] =
     "usage: locgame [--scenario FILE] [--seed N] [--duration S] [--table FILE] --csv FILE\n"
     "  plays the scenario's game and writes every robot's true and believed pose every 100 ms\n";
 
+/* The worst landmark percept of each robot since its last row, against the truth: the largest
+ * bearing error and distance error of the observations localisation was given (the same
+ * loc_obs_from_percepts call as loc_update's), and which kinds were that bad (1 beacon, 2 goal;
+ * bad: bearing off by more than BAD_BEARING_DEG or distance by more than BAD_DIST_SHARE). */
+#define BAD_BEARING_DEG 10.0
+#define BAD_DIST_SHARE 0.3
+
+typedef struct {
+    double bearing_deg, dist_mm;
+    unsigned bad_kinds;
+} percept_err_t;
+
+static percept_err_t g_perr[SIM_MAX_ROBOTS];
+
+static void check_percepts(const sim_t *s)
+{
+    for (int i = 0; i < s->p.robot_count; i++) {
+        const robot_t *fw = &s->robots[i].fw;
+        phys_pose_t pp;
+        sim_robot_pose(s, i, &pp);
+        loc_obs_t obs[LOC_MAX_OBS];
+        const size_t n = loc_obs_from_percepts(&fw->loc.params, &fw->vision_out.objects, fw->vision.cam.params.width,
+                                               fw->vision.cam.params.height, obs, LOC_MAX_OBS);
+        for (size_t k = 0; k < n; k++) {
+            const loc_landmark_t *lm = &fw->loc.params.landmarks[obs[k].landmark];
+            const double dx = lm->x_mm - pp.x_mm, dy = lm->y_mm - pp.y_mm;
+            const double eb = fabs(sim_wrap_pi(sim_bam_to_rad(obs[k].bearing_bam) - (atan2(dy, dx) - pp.heading_rad))) *
+                              180.0 / PI;
+            const double d = hypot(dx, dy);
+            const double ed = obs[k].has_distance ? fabs(obs[k].distance_mm - d) : 0.0;
+            percept_err_t *e = &g_perr[i];
+            e->bearing_deg = fmax(e->bearing_deg, eb);
+            e->dist_mm = fmax(e->dist_mm, ed);
+            if (eb > BAD_BEARING_DEG || ed > BAD_DIST_SHARE * d) {
+                /* beacons come first in the table, then the two goals (loc_landmarks_from_field) */
+                e->bad_kinds |= obs[k].landmark + FIELD_GOAL_COUNT >= fw->loc.params.landmark_count ? 2u : 1u;
+            }
+        }
+    }
+}
+
 static void write_rows(FILE *f, const sim_t *s, int goals)
 {
     for (int i = 0; i < s->p.robot_count; i++) {
@@ -42,11 +85,14 @@ static void write_rows(FILE *f, const sim_t *s, int goals)
         const double err = hypot(bx - pp.x_mm, by - pp.y_mm);
         /* The point-mirrored pose: the field seen from the other end (goal colours swapped). */
         const double mirror = hypot(bx + pp.x_mm, by + pp.y_mm);
-        fprintf(f, "%.3f,%d,%d,%.1f,%.1f,%.4f,%.1f,%.1f,%.4f,%.1f,%.2f,%.1f,%d,%.3f,%u,%u,%u,%d,%d,%d\n",
+        percept_err_t *pe = &g_perr[i];
+        fprintf(f, "%.3f,%d,%d,%.1f,%.1f,%.4f,%.1f,%.1f,%.4f,%.1f,%.2f,%.1f,%d,%.3f,%u,%u,%u,%d,%d,%d,%.1f,%.0f,%u\n",
                 (double)s->t_us * 1e-6, r->team, r->number, pp.x_mm, pp.y_mm, th, bx, by, bh, err,
                 fabs(sim_wrap_pi(bh - th)) * 180.0 / PI, mirror, fw->pose.sigma_pos_mm,
                 fw->pose.confidence_q16 / 65536.0, fw->loc.frames_since_obs, fw->loc_report.obs_used,
-                fw->loc_report.reset_count, (int)r->situation, s->t_us < r->kick_until_us, goals);
+                fw->loc_report.reset_count, (int)r->situation, s->t_us < r->kick_until_us, goals, pe->bearing_deg,
+                pe->dist_mm, pe->bad_kinds);
+        *pe = (percept_err_t){0, 0, 0};
     }
 }
 
@@ -124,12 +170,17 @@ int main(int argc, char **argv)
     FILE *f = out.fp;
     fputs("t_s,team,number,true_x_mm,true_y_mm,true_heading_rad,belief_x_mm,belief_y_mm,belief_heading_rad,"
           "err_mm,heading_err_deg,mirror_err_mm,sigma_mm,confidence,frames_since_landmark,landmarks,resets,"
-          "situation,kicking,goals\n",
+          "situation,kicking,goals,percept_bearing_err_deg,percept_dist_err_mm,bad_percepts\n",
           f);
     const int64_t end_us = (int64_t)(p.duration_s * 1e6);
     int64_t next_row_us = ROW_PERIOD_US;
+    uint32_t frames_seen = 0;
     while (s.t_us < end_us) {
         sim_step(&s);
+        if (s.cam_frames != frames_seen) {
+            frames_seen = s.cam_frames;
+            check_percepts(&s);
+        }
         if (s.t_us >= next_row_us) {
             write_rows(f, &s, s.score[0] + s.score[1]);
             next_row_us += ROW_PERIOD_US;
