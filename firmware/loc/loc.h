@@ -3,25 +3,37 @@
  * localisation CMPack used in this period; the team report (section 3) takes the robot's global
  * pose "from the localization subsystem" without describing it.
  *
- * Needs:    odometry deltas from the walk engine (egocentric motion since the last call);
+ * Needs:    odometry deltas from the walk engine (egocentric motion since the last call), and
+ *           whether something holds the body (contact: more motion noise);
  *           vision's landmark percepts (beacons, goals), which loc_percepts.c turns into
  *           observations with the noise of how each was measured (bearing, distance when
- *           trusted); the landmark table (global positions) from the field file.
+ *           trusted); radial vision's field points (the first field line and the first white
+ *           wall along each scan line), which loc_points.c scores on distance maps of the
+ *           field; the landmark table and the line geometry from the field file.
  * Provides: the pose estimate (global frame: field centre, x towards the opponent goal), its
  *           covariance and a confidence, every frame.
  * Params:   loc_params_t below.
  *
  * The filter, per camera frame:
  *   1. motion: every particle moves by the odometry delta plus Gaussian noise whose sigma grows
- *      with the motion (a fixed part, a part per mm travelled, a part per bam turned);
+ *      with the motion (a fixed part, a part per mm travelled, a part per bam turned), plus a
+ *      contact part when the body is blocked, hooked or at a wall;
  *   2. sensor: each particle's weight is exp(-sum_k e_k) with e_k = z_bearing^2/2 + z_dist^2/2,
  *      the residuals scaled by each observation's sigma (unnormalised Gaussians, so a perfect
- *      match weighs 1); weights are normalised by the smallest exponent before exp, so a frame
- *      with many observations cannot underflow every weight to zero;
- *   3. reset: the mean per-observation likelihood p = mean_i exp(-e_i / n_obs) measures how well
- *      the particles explain what the robot sees; below `reset_threshold` a share
- *      1 - p / reset_threshold of the particles (at most max_reset_q16) is replaced by poses drawn
- *      from the observations alone (SRL's rule), the rest are resampled (systematic resampling).
+ *      match weighs 1), each capped (the distance part alone and the whole observation: outlier
+ *      floors); the field points add sum_j min(floor, d_j^2 / (2 sigma_j^2)), d_j the distance
+ *      of point j, taken to the field by the particle's pose, to the nearest line (wall),
+ *      scaled so a frame's points count as at most `effective` observations; weights are
+ *      normalised by the smallest exponent before exp, so a frame with many observations
+ *      cannot underflow every weight to zero;
+ *   3. reset: the mean per-observation likelihood of the landmarks p = mean_i exp(-e_i / n_obs)
+ *      measures how well the particles explain what the robot sees (smoothed over frames, more
+ *      slowly when only weak landmarks, the goals, were seen); below `reset_threshold` a share
+ *      1 - p / reset_threshold of the particles (at most max_reset_q16) is replaced by poses
+ *      drawn from the observations (SRL's rule; each the best of a few candidates under the
+ *      landmarks and the points), the rest are resampled (systematic resampling). Points alone
+ *      resample but never reset: lines and walls are point-symmetric and cannot say where a
+ *      lost robot is.
  *
  * Fixed point: positions int32 mm, headings bam (65536 = one turn), weights Q16, exponents Q16.
  * No heap; capacities below; all state in loc_t, including the seeded generator.
