@@ -4,6 +4,7 @@
 #include "loc/loc.h"
 
 static loc_t bench_loc;
+static size_t bench_n_pts; /* field points a frame gives the filter: set by the setup */
 
 static void *loc_setup(uint16_t particles)
 {
@@ -35,6 +36,7 @@ static void *setup_points_200(void)
     (void)loc_init(&bench_loc, &prm);
     fix_pose_t p = {300, -200, 4000};
     loc_set_pose(&bench_loc, &p, 100, 500);
+    bench_n_pts = LOC_MAX_POINTS;
     return &bench_loc;
 }
 
@@ -47,20 +49,6 @@ static const loc_obs_t bench_obs[3] = {
     {3, true, -13489, 1710, 546, 257},
 };
 
-static void run_frame(uint32_t iters, void *ctx)
-{
-    loc_t *loc = ctx;
-    fix_odo_t od = {12, 0, 30};
-    loc_sense_report_t rep;
-    loc_estimate_t est;
-    for (uint32_t i = 0; i < iters; i++) {
-        loc_predict(loc, &od);
-        (void)loc_sense(loc, bench_obs, 3, &rep);
-        loc_estimate(loc, &est);
-        bench_sink_i32(est.pose.x_mm);
-    }
-}
-
 /* A full frame of points (LOC_MAX_POINTS, the most loc_update passes), lines and walls at
  * 0.5-3 m: the steady state's cost per particle and point. */
 static const loc_point_t bench_pts[LOC_MAX_POINTS] = {
@@ -72,7 +60,7 @@ static const loc_point_t bench_pts[LOC_MAX_POINTS] = {
     {2900, 1200, LOC_PT_WALL, 185},
 };
 
-static void run_frame_points(uint32_t iters, void *ctx)
+static void run_frame(uint32_t iters, void *ctx)
 {
     loc_t *loc = ctx;
     fix_odo_t od = {12, 0, 30};
@@ -80,11 +68,12 @@ static void run_frame_points(uint32_t iters, void *ctx)
     loc_estimate_t est;
     for (uint32_t i = 0; i < iters; i++) {
         loc_predict(loc, &od);
-        (void)loc_sense_points(loc, bench_obs, 3, bench_pts, LOC_MAX_POINTS, &rep);
+        (void)loc_sense_points(loc, bench_obs, 3, bench_pts, bench_n_pts, &rep);
         loc_estimate(loc, &est);
         bench_sink_i32(est.pose.x_mm);
     }
 }
+
 
 static void run_points_only(uint32_t iters, void *ctx)
 {
@@ -153,7 +142,7 @@ const bench_case_t bench_cases[] = {
     {"loc_frame_100", "frame", run_frame, .iters = 20, .setup = setup_100, .per = 100, .per_unit = "particle", .rate_hz = 30},
     {"loc_frame_200", "frame", run_frame, .iters = 20, .setup = setup_200, .per = 200, .per_unit = "particle", .rate_hz = 30},
     {"loc_frame_400", "frame", run_frame, .iters = 10, .setup = setup_400, .per = 400, .per_unit = "particle", .rate_hz = 30},
-    {"loc_frame_points16_200", "frame", run_frame_points, .iters = 20, .setup = setup_points_200, .per = 200, .per_unit = "particle", .rate_hz = 30},
+    {"loc_frame_points16_200", "frame", run_frame, .iters = 20, .setup = setup_points_200, .per = 200, .per_unit = "particle", .rate_hz = 30},
     {"loc_sense_points16_200", "frame", run_points_only, .iters = 20, .setup = setup_points_200, .per = 3200, .per_unit = "particle-point", .rate_hz = 30},
     {"loc_kidnap_200", "frame", run_kidnap, .iters = 20, .setup = setup_200, .per = 200, .per_unit = "particle", .rate_hz = 30},
 };

@@ -42,6 +42,15 @@ static inline long simtest_slurp(const char *path, unsigned char **out)
     return *out != NULL && (long)got == n ? n : -1;
 }
 
+/* The default game (4 against 4, cameras on, the real firmware) with this seed and colour table. */
+static inline void simtest_game_params(sim_params_t *p, uint64_t seed, const uint8_t *table, size_t table_len)
+{
+    sim_default_params(p);
+    p->seed = seed;
+    p->color_table = table;
+    p->color_table_len = table_len;
+}
+
 /* A physics-only world: one or two robots, no cameras, no firmware driving (tests script). */
 static inline void simtest_params(sim_params_t *p, int robots)
 {

@@ -42,10 +42,7 @@ int main(void)
         static sim_t s;
         sim_params_t p;
         char err[256];
-        sim_default_params(&p);
-        p.seed = seed;
-        p.color_table = table;
-        p.color_table_len = table_len;
+        simtest_game_params(&p, seed, table, table_len);
         if (table_len == 0 || sim_init(&s, &p, err, sizeof err) != 0) {
             SIM_CHECK("loc_game_setup", 0, "no colour table or sim_init failed");
             return 1;

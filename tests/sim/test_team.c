@@ -57,10 +57,7 @@ static int setup(sim_t *s, uint64_t seed, bool blue_potential)
 {
     sim_params_t p;
     char err[256];
-    sim_default_params(&p);
-    p.seed = seed;
-    p.color_table = table;
-    p.color_table_len = table_len;
+    simtest_game_params(&p, seed, table, table_len);
     p.potential[ROBOT_TEAM_BLUE] = blue_potential;
     if (sim_init(s, &p, err, sizeof err) != 0) {
         printf("# sim_init: %s\n", err);
