@@ -34,6 +34,7 @@ DEPFLAGS = -MMD -MP
 # Host. The firmware is also compiled with -mgeneral-regs-only, so any float that slips into
 # firmware/ is a compile error on the host too, not only in the MIPS disassembly check.
 HOST_CC := gcc
+HOST_CXX := g++
 HOST_CFLAGS := $(CSTD) $(WARN) -O2 -g -D_DEFAULT_SOURCE $(INC)
 HOST_FW_CFLAGS := $(call fw_flags,$(HOST_CFLAGS)) -mgeneral-regs-only
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer

@@ -144,7 +144,7 @@ static int tournament(const ga_t *ga, const int *rank, uint64_t *rng)
 
 ga_status_t ga_next(ga_t *ga, double wall_s)
 {
-    if (ga == NULL) {
+    if (ga == NULL || !ga_params_valid(&ga->params)) {
         return GA_ERR_ARG;
     }
     if (ga->gen >= GA_MAX_GEN) {
@@ -152,7 +152,7 @@ ga_status_t ga_next(ga_t *ga, double wall_s)
     }
     const ga_params_t *p = &ga->params;
     int rank[GA_MAX_POP];
-    for (int i = 0; i < p->pop; i++) {
+    for (int i = 0; i < GA_MAX_POP; i++) { /* every entry: the sort below reads only pop */
         rank[i] = i;
     }
     /* insertion sort by mean fitness, best first; ties by index (deterministic) */

@@ -54,7 +54,10 @@ static void join(const char *dir, const char *rel, char *out, size_t len)
             const size_t used = strlen(out);
             snprintf(out + used, len - used, "%s%.*s", used > 0 && out[used - 1] == '/' ? "" : "/", (int)n, p);
         }
-        p += n + (end != NULL);
+        if (end == NULL) {
+            break;
+        }
+        p = end + 1;
     }
 }
 

@@ -73,7 +73,7 @@ $(BUILD)/host/obj/host_sim/%.o: host_sim/%.c
 
 $(BUILD)/host/obj/host_sim/%.o: host_sim/%.cc
 	@mkdir -p $(@D)
-	g++ $(SIM_CXXFLAGS) $(DEPFLAGS) -c $< -o $@
+	$(HOST_CXX) $(SIM_CXXFLAGS) $(DEPFLAGS) -c $< -o $@
 
 $(BUILD)/host/obj/tests/sim/%.o: tests/sim/%.c
 	@mkdir -p $(@D)
@@ -102,7 +102,7 @@ SIM_DIGEST := $(BUILD)/host/bin/sim-digest
 $(BUILD)/host/obj/tests/check/sim_digest.o: tests/check/sim_digest.c | $(SIM_LCM_H)
 	@mkdir -p $(@D)
 	$(HOST_CC) $(SIM_CFLAGS) $(DEPFLAGS) -c $< -o $@
-$(SIM_DIGEST): $(BUILD)/host/obj/tests/check/sim_digest.o $(SIM_LIB) $(BUILD)/host/libtools.a $(BUILD)/host/libaccel.a $(HOST_FW_LIB) $(HOST_HAL_LIB)
+$(SIM_DIGEST): $(BUILD)/host/obj/tests/check/sim_digest.o $(SIM_LIB) $(BUILD)/host/libcommon.a $(BUILD)/host/libtools.a $(BUILD)/host/libaccel.a $(HOST_FW_LIB) $(HOST_HAL_LIB)
 	@mkdir -p $(@D)
 	$(HOST_CC) $(HOST_CFLAGS) $< $(SIM_LINK) -o $@
 all: $(SIM_DIGEST)
@@ -112,7 +112,7 @@ RENDER_REPLAY := $(BUILD)/host/bin/render-replay
 $(BUILD)/host/obj/tests/check/render_replay.o: tests/check/render_replay.c | $(SIM_LCM_H)
 	@mkdir -p $(@D)
 	$(HOST_CC) $(SIM_CFLAGS) $(DEPFLAGS) -c $< -o $@
-$(RENDER_REPLAY): $(BUILD)/host/obj/tests/check/render_replay.o $(SIM_LIB) $(BUILD)/host/libtools.a $(BUILD)/host/libaccel.a $(HOST_FW_LIB) $(HOST_HAL_LIB)
+$(RENDER_REPLAY): $(BUILD)/host/obj/tests/check/render_replay.o $(SIM_LIB) $(BUILD)/host/libcommon.a $(BUILD)/host/libtools.a $(BUILD)/host/libaccel.a $(HOST_FW_LIB) $(HOST_HAL_LIB)
 	@mkdir -p $(@D)
 	$(HOST_CC) $(HOST_CFLAGS) $< $(SIM_LINK) -o $@
 all: $(RENDER_REPLAY)

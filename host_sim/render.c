@@ -501,7 +501,13 @@ static inline __attribute__((always_inline)) int bg_roots(const bg_cand_t *c, in
         /* Branch-free (most candidates fall outside the row, unpredictably). */
         const double x = -(c[k].p * d0[c[k].m1] + c[k].q * d0[c[k].m2]) / c[k].b;
         roots[n] = x;
+#ifdef __clang_analyzer__
+        /* scan-build: the same count with a branch; the analyser takes the branch-free '&' of
+         * two comparisons for any int and reports roots[] read beyond n (a false report). */
+        n += x > 0 && x < RENDER_W;
+#else
         n += (x > 0) & (x < RENDER_W);
+#endif
     }
     for (int i = 1; i < n; i++) { /* insertion sort: a handful of roots per row */
         const double x = roots[i];
@@ -1006,8 +1012,10 @@ static inline __attribute__((always_inline)) void draw_box(const simcam_pose_t *
     if (v1 - 0.5 < 0 || v0 - 0.5 > RENDER_H - 1) {
         return;
     }
-    const int j0 = v0 - 0.5 > 0 ? iceil(v0 - 0.5) : 0;
-    const int j1 = v1 - 0.5 < RENDER_H - 1 ? ifloor(v1 - 0.5) : RENDER_H - 1;
+    /* Within 0..H-1 by the test above; clamped in ints too, for scan-build, which does not
+     * follow the doubles. */
+    const int j0 = v0 - 0.5 > 0 ? (iceil(v0 - 0.5) < RENDER_H ? iceil(v0 - 0.5) : RENDER_H - 1) : 0;
+    const int j1 = v1 - 0.5 < RENDER_H - 1 ? (ifloor(v1 - 0.5) > 0 ? ifloor(v1 - 0.5) : 0) : RENDER_H - 1;
     hull_edge_t edges[2 * BOX_MAX_PTS];
     const int ne = hull_edges(h, m, edges);
     /* The columns of each row (pixel centre v = j + 0.5) inside the polygon: the extremes of the
@@ -1015,6 +1023,14 @@ static inline __attribute__((always_inline)) void draw_box(const simcam_pose_t *
      * (a row meets about two edges, not all of them; min and max give the same values in any
      * order). */
     double rlo[RENDER_H], rhi[RENDER_H];
+#ifdef __clang_analyzer__
+    /* scan-build loses track of which rows the loop below sets (j0..j1, the only rows read) and
+     * reports rlo[] read uninitialised: for it alone, every row is set first. */
+    for (int j = 0; j < RENDER_H; j++) {
+        rlo[j] = DBL_MAX;
+        rhi[j] = -DBL_MAX;
+    }
+#endif
     for (int j = j0; j <= j1; j++) {
         rlo[j] = DBL_MAX;
         rhi[j] = -DBL_MAX;
@@ -1024,7 +1040,9 @@ static inline __attribute__((always_inline)) void draw_box(const simcam_pose_t *
         /* Its rows, one wider each way than v0 <= j + 0.5 <= v1 suggests; the test decides. */
         const int a = e->v0 - 1.5 > j0 ? (e->v0 - 1.5 < j1 ? ifloor(e->v0 - 1.5) : j1 + 1) : j0;
         const int z = e->v1 + 0.5 < j1 ? (e->v1 + 0.5 > j0 ? iceil(e->v1 + 0.5) : j0 - 1) : j1;
-        for (int j = a; j <= z; j++) {
+        /* j0 <= a and z <= j1 by construction (from doubles, which the static analyser does not
+         * follow): the loop says so once per edge, so only rows of rlo[] and rhi[] set above. */
+        for (int j = a < j0 ? j0 : a; j <= (z > j1 ? j1 : z); j++) {
             const double v = j + 0.5;
             if (v >= e->v0 && v <= e->v1) {
                 const double u = e->ua + v * e->slope;

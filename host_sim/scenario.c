@@ -58,7 +58,7 @@ static int get_num(ctx_t *c, const yaml_node_t *n, const char *key, double lo, d
 /* A whole number in [lo, hi]: 100.7 is refused, not truncated. */
 static int get_whole(ctx_t *c, const yaml_node_t *n, const char *key, double lo, double hi, double *out)
 {
-    double v;
+    double v = 0.0;
     if (get_num(c, n, key, lo, hi, &v) != 0) {
         return -1;
     }
@@ -382,7 +382,7 @@ static int walk_doc(ctx_t *c, sim_params_t *p, scenario_out_t *o)
         const yaml_node_t *v = yaml_document_get_node(c->doc, pr->value);
         const char *ks = scalar(k) != NULL ? scalar(k) : "?";
         int rc = 0;
-        double d;
+        double d = 0.0;
         if (strcmp(ks, "seed") == 0) {
             rc = get_whole(c, v, ks, 0, 4294967295.0, &d);
             p->seed = rc == 0 ? (uint64_t)d : p->seed;

@@ -581,8 +581,9 @@ static void cameras(sim_t *s)
     }
     cam_fate_t fate[SIM_MAX_ROBOTS];
     int job_of[SIM_MAX_ROBOTS];
+    const int nrob = s->p.robot_count; /* one count for both loops (fate[] is set in the first) */
     s->cam_njobs = 0;
-    for (int i = 0; i < s->p.robot_count; i++) {
+    for (int i = 0; i < nrob; i++) {
         sim_robot_t *r = &s->robots[i];
         fate[i] = cam_fate(s, i);
         job_of[i] = -1;
@@ -602,7 +603,7 @@ static void cameras(sim_t *s)
     if (s->cam_njobs > 0) {
         simpool_begin(s->pool, s->cam_njobs, render_job, s);
     }
-    for (int i = 0; i < s->p.robot_count; i++) {
+    for (int i = 0; i < nrob; i++) {
         sim_robot_t *r = &s->robots[i];
         if (fate[i] == CAM_DROPPED) {
             r->frame_index++;

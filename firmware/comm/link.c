@@ -117,6 +117,11 @@ comm_status_t link_on_packet(link_t *link, wm_t *wm, const uint8_t *buf, size_t 
     if (st != COMM_OK) {
         return st;
     }
+    /* comm_decode refuses a sender outside 1..FIELD_TEAM_SIZE and more than COMM_OPP_COUNT
+     * sightings; said again where they index arrays (the static analyser sees one file). */
+    if (m.sender < 1u || m.sender > FIELD_TEAM_SIZE || m.opp_count > WM_REPORT_OPPS) {
+        return COMM_DROP_RANGE;
+    }
     wm_report_t r;
     memset(&r, 0, sizeof r);
     r.t_us = m.t_us;

@@ -635,8 +635,15 @@ lm_status_t lm_separator_query(const lm_t *lm, const lm_rect_t *rect, lm_sep_t *
     if (st != LM_OK) {
         return st;
     }
+    /* lm_init refuses sep_dirs outside 1..LM_MAX_DIRS; said again here, where the divisions
+     * by it are (the static analyser sees one file at a time, and k, not c.k, after the walk,
+     * which is handed c). */
+    const uint32_t k = lm->params.sep_dirs;
+    if (k == 0u || k > LM_MAX_DIRS) {
+        return LM_ERR_ARG;
+    }
     lm_sep_ctx_t c;
-    c.k = lm->params.sep_dirs;
+    c.k = k;
     c.rx = lm->pose.x_mm;
     c.ry = lm->pose.y_mm;
     c.n = 0u;
@@ -658,9 +665,9 @@ lm_status_t lm_separator_query(const lm_t *lm, const lm_rect_t *rect, lm_sep_t *
     /* s_j = d_j - n_j . c, with the egocentric normal and rectangle centre. */
     uint32_t best = 0u;
     int64_t best_s = INT64_MIN;
-    for (uint32_t j = 0u; j < c.k; j++) {
+    for (uint32_t j = 0u; j < k; j++) {
         int32_t es, ec;
-        fix_sincos_q30((bam_t)(j * 65536u / c.k), &es, &ec);
+        fix_sincos_q30((bam_t)(j * 65536u / k), &es, &ec);
         int64_t s = c.dmin[j] - ((int64_t)ec * rect->cx_mm + (int64_t)es * rect->cy_mm);
         if (s > best_s) {
             best_s = s;
@@ -669,7 +676,7 @@ lm_status_t lm_separator_query(const lm_t *lm, const lm_rect_t *rect, lm_sep_t *
     }
     out->found = true;
     out->dir_index = best;
-    out->normal_bam = fix_bam_wrap((bam_t)(best * 65536u / c.k));
+    out->normal_bam = fix_bam_wrap((bam_t)(best * 65536u / k));
     out->dist_mm = (int32_t)fix_asr64(c.dmin[best], 30u) - 1;
     /* r in Q8 mm: r^2 = w h / pi, so (r * 2^8)^2 = w h * 2^16 / pi. */
     uint32_t r_q8 = fix_isqrt64((uint64_t)rect->width_mm * (uint64_t)rect->height_mm * 20861u);

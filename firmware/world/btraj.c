@@ -247,11 +247,16 @@ static void btraj_solve(const btraj_sums_t *s, const btraj_prep_t *pp, unsigned 
  * keeps the smallest chi2 per dof, the longer fit on ties. */
 static void btraj_best(const btraj_t *bt, unsigned lo, unsigned hi, btraj_fit_t *fit)
 {
+    /* Only prepared entries are read: 1 <= lo <= hi <= BTRAJ_CAPACITY (the callers' bounds,
+     * said again here for scan-build; a fit left invalid otherwise). */
+    if (lo < 1u || lo > hi || hi > BTRAJ_CAPACITY) {
+        return;
+    }
     btraj_prep_t pp;
     btraj_sums_t sums;
     memset(&sums, 0, sizeof sums);
     btraj_prepare(bt, hi, &pp);
-    for (unsigned k = 0; k < lo - 1u; k++) {
+    for (unsigned k = 0; k + 1u < lo; k++) {
         btraj_sums_add(&sums, &pp, k);
     }
     btraj_fit_t cur;

@@ -171,7 +171,7 @@ static int write_best(const char *path, const double *genes, double speed, int t
 static const char *arg(int argc, char **argv, const char *key, const char *def)
 {
     for (int i = 2; i + 1 < argc; i++) {
-        if (strcmp(argv[i], key) == 0) {
+        if (argv[i] != NULL && strcmp(argv[i], key) == 0) {
             return argv[i + 1];
         }
     }
@@ -181,7 +181,7 @@ static const char *arg(int argc, char **argv, const char *key, const char *def)
 static int flag(int argc, char **argv, const char *key)
 {
     for (int i = 2; i < argc; i++) {
-        if (strcmp(argv[i], key) == 0) {
+        if (argv[i] != NULL && strcmp(argv[i], key) == 0) {
             return 1;
         }
     }

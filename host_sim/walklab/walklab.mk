@@ -7,7 +7,7 @@
 #   make walklab                   both
 #   make walk-learn                three seeds x a few minutes; results under build/walk/
 
-WALKLAB_CXX := g++
+WALKLAB_CXX = $(HOST_CXX)
 WALKLAB_PKG_CFLAGS := $(patsubst -I%,-isystem %,$(shell pkg-config --cflags box2d cairo 2>/dev/null))
 WALKLAB_PKG_LIBS := $(shell pkg-config --libs box2d cairo 2>/dev/null)
 WALKLAB_CXXFLAGS := -std=c++17 -O2 -g -Wall -Wextra -Wshadow -Werror $(INC) -Ihost_sim/walklab \

@@ -26,7 +26,8 @@ int wl_plot_curve(const ga_t *ga, double hand_speed, const char *title, const ch
     cairo_set_font_size(c, 12);
     cairo_set_line_width(c, 1);
     char buf[64];
-    for (double v = 0; v <= ymax + 1e-9; v += 100) {
+    for (int iv = 0; iv * 100.0 <= ymax + 1e-9; iv++) {
+        const double v = iv * 100.0;
         cairo_set_source_rgb(c, 0.88, 0.88, 0.88);
         cairo_move_to(c, ml, PY(v));
         cairo_line_to(c, w - mr, PY(v));

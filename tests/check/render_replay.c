@@ -32,10 +32,16 @@ int main(int argc, char **argv)
     render_image_t *images = calloc(SIM_MAX_ROBOTS, sizeof *images);
     if (fread(&p.cam, sizeof p.cam, 1, fp) != 1) {
         fprintf(stderr, "render-replay: %s is empty\n", argv[1]);
+        fclose(fp);
+        free(r);
+        free(images);
         return 2;
     }
     if (r == NULL || images == NULL || render_init(r, p.field, &p.cam) != 0) {
         fprintf(stderr, "render-replay: render_init refused the camera parameters\n");
+        fclose(fp);
+        free(r);
+        free(images);
         return 2;
     }
     render_scene_t scene;
@@ -46,6 +52,9 @@ int main(int argc, char **argv)
         if (fread(&n, sizeof n, 1, fp) != 1 || n < 0 || n > SIM_MAX_ROBOTS ||
             fread(jobs, sizeof jobs[0], (size_t)n, fp) != (size_t)n) {
             fprintf(stderr, "render-replay: %s is truncated\n", argv[1]);
+            fclose(fp);
+            free(r);
+            free(images);
             return 2;
         }
         for (int k = 0; k < n; k++) {

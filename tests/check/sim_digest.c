@@ -14,6 +14,7 @@
  * scene and each camera's sim_cam_job_t; raw structs, for this machine only) for render-replay
  * (render_replay.c), which renders the game's views again without the game.
  */
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -94,9 +95,7 @@ int main(int argc, char **argv)
         sim_free(&s);
         return 1;
     }
-    if (jobs != NULL) {
-        fwrite(&p.cam, sizeof p.cam, 1, jobs);
-    }
+    bool jobs_failed = jobs != NULL && fwrite(&p.cam, sizeof p.cam, 1, jobs) != 1;
     const int64_t end_us = (int64_t)(p.duration_s * 1e6 + 0.5);
     while (s.t_us < end_us) {
         const uint32_t frames = s.cam_frames;
@@ -110,10 +109,10 @@ int main(int argc, char **argv)
             }
             printf("\n");
         }
-        if (s.cam_frames != frames && jobs != NULL) {
-            fwrite(&s.scene, sizeof s.scene, 1, jobs);
-            fwrite(&s.cam_njobs, sizeof s.cam_njobs, 1, jobs);
-            fwrite(s.cam_jobs, sizeof s.cam_jobs[0], (size_t)s.cam_njobs, jobs);
+        if (s.cam_frames != frames && jobs != NULL && !jobs_failed) {
+            jobs_failed = fwrite(&s.scene, sizeof s.scene, 1, jobs) != 1 ||
+                          fwrite(&s.cam_njobs, sizeof s.cam_njobs, 1, jobs) != 1 ||
+                          fwrite(s.cam_jobs, sizeof s.cam_jobs[0], (size_t)s.cam_njobs, jobs) != (size_t)s.cam_njobs;
         }
         if (s.cam_frames != frames && s.images != NULL) {
             for (int i = 0; i < p.robot_count; i++) {
@@ -127,7 +126,7 @@ int main(int argc, char **argv)
     }
     printf("end %lld score %d %d kicks %d\n", (long long)s.t_us, s.score[0], s.score[1], kicks);
     sim_free(&s);
-    if (jobs != NULL && fclose(jobs) != 0) {
+    if (jobs != NULL && (fclose(jobs) != 0 || jobs_failed)) {
         fprintf(stderr, "sim-digest: cannot write %s\n", jobs_path);
         return 1;
     }

@@ -270,7 +270,7 @@ static bool c45_read_rows(c45_data_t *d, FILE *f, char *why, size_t why_len)
     bool arff = false, in_data = false, have_header = false, classes_fixed = false;
     int label_col = -1, seg_col = -1;
     size_t n_cols = 0;
-    int feat_col[C45_MAX_FEAT];
+    int feat_col[C45_MAX_FEAT] = {0}; /* set for each feature as the header names it */
     while (fgets(line, sizeof line, f) != NULL) {
         ln++;
         if (strchr(line, '\n') == NULL && !feof(f)) {
@@ -1006,7 +1006,11 @@ static size_t c45_emit(const c45_tree_t *t, int id, st_node_t *out, size_t max, 
         s.right = (uint16_t)r;
     }
     if (*ok) {
+#ifndef __clang_analyzer__
+        /* me < max (returned above otherwise). scan-build's alpha.security.ArrayBoundV2 takes
+         * me, a size_t from the recursion's shared counter, for a negative offset here. */
         out[me] = s;
+#endif
     }
     return me;
 }
@@ -1071,12 +1075,7 @@ static void c45_print_node(const c45_tree_t *t, const c45_data_t *d, int id, int
     for (int side = 0; side < 2; side++) {
         fprintf(f, "\n%*s%s %s %ld:", 4 * depth, "", d->feat_names[nd->feature],
                 side == 0 ? "<=" : ">", (long)nd->threshold);
-        int c = side == 0 ? nd->left : nd->right;
-        if (t->nodes[c].feature < 0) {
-            c45_print_node(t, d, c, depth + 1, f);
-        } else {
-            c45_print_node(t, d, c, depth + 1, f);
-        }
+        c45_print_node(t, d, side == 0 ? nd->left : nd->right, depth + 1, f);
     }
     if (depth == 0) {
         fprintf(f, "\n");

@@ -76,7 +76,7 @@ uint8_t *pgm_read_file(const char *path, size_t *len)
         return NULL;
     }
     size_t cap = 1u << 16, n = 0;
-    uint8_t *buf = malloc(cap);
+    uint8_t *buf = calloc(cap, 1); /* zeroed: scan-build does not see fread fill it */
     while (buf != NULL) {
         size_t got = fread(buf + n, 1, cap - n, f);
         n += got;

@@ -397,6 +397,10 @@ int main(int argc, char **argv)
         return 1;
     }
     c45_data_t dcv = d;
+    if (d.n_rows == 0) {
+        fprintf(stderr, "stategame: no rows to cross-validate\n");
+        return 1;
+    }
     int32_t *fold = malloc(d.n_rows * sizeof *fold);
     if (fold == NULL) {
         return 1;

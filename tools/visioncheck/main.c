@@ -66,7 +66,7 @@ static int cmp_double(const void *a, const void *b)
 /* Nearest-rank percentile (p in 0..1) of |x| over the samples; NAN when empty. */
 static double pct_abs(const samples_t *s, double p)
 {
-    if (s->n == 0) {
+    if (s->n <= 0) {
         return (double)NAN;
     }
     static double tmp[MAX_SAMPLES];
@@ -82,7 +82,7 @@ static double pct_abs(const samples_t *s, double p)
 /* Median of the signed values (the bias). */
 static double median(const samples_t *s)
 {
-    if (s->n == 0) {
+    if (s->n <= 0) {
         return (double)NAN;
     }
     static double tmp[MAX_SAMPLES];
