@@ -129,7 +129,17 @@ bootstrap-sim:
 # make test's packages in one apt run: the builds, the simulator, and the --view window and
 # lcm-spy checks (a virtual X server, Java with Debian's lcm.jar).
 bootstrap-test:
-	@$(BOOTSTRAP) host cross sim view spy
+	@$(BOOTSTRAP) host cross sim view spy quality
+bootstrap-quality:
+	@$(BOOTSTRAP) host sim quality
+
+# ---- code quality: static analysis, coverage, one format (README: Code quality) ------------
+.PHONY: scan-build cppcheck analyze coverage format format-check bootstrap-quality
+scan-build: | bootstrap-quality
+	@tools/check/scan_build.sh
+cppcheck: | bootstrap-quality
+	@tools/check/cppcheck.sh
+analyze: scan-build cppcheck
 
 host: $(HOST_FW_LIB) $(HOST_HAL_LIB) $(HOST_REF_LIB) $(HOST_TOOLS_LIB) $(HOST_COMMON_LIB) $(TOOL_PROGS)
 

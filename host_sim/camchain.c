@@ -72,7 +72,7 @@ void simcam_ray(const simcam_pose_t *c, double u, double v, double d[3])
 
 int simcam_project(const simcam_pose_t *c, const double p[3], double *u, double *v)
 {
-    double q[3] = {p[0] - c->o[0], p[1] - c->o[1], p[2] - c->o[2]};
+    const double q[3] = {p[0] - c->o[0], p[1] - c->o[1], p[2] - c->o[2]};
     double xc = q[0] * c->fwd[0] + q[1] * c->fwd[1] + q[2] * c->fwd[2];
     if (xc <= 1.0) {
         return 0;

@@ -172,6 +172,7 @@ static void draw_trail(cairo_t *cr, const sim_t *s, const view_t *v)
     uint8_t rgb[3];
     render_mat_rgb(RMAT_BALL, rgb);
     cairo_set_line_width(cr, 2.0);
+    /* cppcheck-suppress knownConditionTrueFalse ; false report: n is trail_n, at most SIM_TRAIL_N */
     for (uint32_t k = 1; k < n; k++) {
         const uint32_t a = (s->trail_n - n + k - 1) % SIM_TRAIL_N, b = (s->trail_n - n + k) % SIM_TRAIL_N;
         double ax, ay, bx, by;

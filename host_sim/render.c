@@ -1499,6 +1499,7 @@ static inline __attribute__((always_inline)) void shade_row(uint8_t *restrict py
 RENDER_HOT static void shade(const render_t *r, const rays_t *rs, uint64_t noise_seed, render_image_t *out)
 {
     uint64_t x = noise_seed * 0x9e3779b97f4a7c15ull + 0x632be59bd9b4e019ull;
+    /* cppcheck-suppress knownConditionTrueFalse ; false report: one seed gives x == 0 (xorshift's stuck state) */
     x = x == 0 ? 1 : x;
     const float L2 = (float)(r->field->length_mm / 2.0);
     const float g = (float)(r->params.illum_gradient / (r->field->length_mm / 2.0));

@@ -517,9 +517,9 @@ static void sensors(sim_t *s)
         if (!r->scripted) {
             hal_commands_t out;
             const double t0 = wall_s();
-            const hal_status_t radio = hal_host_deliver_sensors(&r->hal, &r->fw, &f, &out);
+            const hal_status_t st = hal_host_deliver_sensors(&r->hal, &r->fw, &f, &out);
             s->fw_s += wall_s() - t0;
-            apply(s, i, &out, radio);
+            apply(s, i, &out, st);
         }
     }
 }
@@ -629,9 +629,9 @@ static void cameras(sim_t *s)
         if (!r->scripted) {
             hal_commands_t out;
             const double t0 = wall_s();
-            const hal_status_t radio = hal_host_deliver_camera(&r->hal, &r->fw, &f, &out);
+            const hal_status_t st = hal_host_deliver_camera(&r->hal, &r->fw, &f, &out);
             s->fw_s += wall_s() - t0;
-            apply(s, i, &out, radio);
+            apply(s, i, &out, st);
         }
     }
 }

@@ -52,6 +52,7 @@ static void mul_nn(const int32_t *a, const int32_t *b, unsigned n, unsigned frac
             tmp[i * n + j] = acc_result(&acc, frac);
         }
     }
+    /* cppcheck-suppress uninitvar ; the loops above write tmp[0 .. n*n), all that is copied */
     memcpy(out, tmp, n * n * sizeof tmp[0]);
 }
 
@@ -65,6 +66,7 @@ static void mul_nv(const int32_t *a, const int32_t *v, unsigned n, unsigned frac
         }
         tmp[i] = acc_result(&acc, frac);
     }
+    /* cppcheck-suppress uninitvar ; the loop above writes tmp[0 .. n), all that is copied */
     memcpy(out, tmp, n * sizeof tmp[0]);
 }
 
@@ -76,6 +78,7 @@ static void transpose_nn(const int32_t *a, unsigned n, int32_t *out)
             tmp[j * n + i] = a[i * n + j];
         }
     }
+    /* cppcheck-suppress uninitvar ; the loops above write tmp[0 .. n*n), all that is copied */
     memcpy(out, tmp, n * n * sizeof tmp[0]);
 }
 

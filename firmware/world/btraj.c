@@ -253,6 +253,11 @@ static void btraj_best(const btraj_t *bt, unsigned lo, unsigned hi, btraj_fit_t 
         return;
     }
     btraj_prep_t pp;
+#ifdef __clang_analyzer__
+    /* scan-build: its constraints do not relate two unknowns (lo <= hi), so it reads entries
+     * lo - 1 < hi as possibly unprepared; for it alone the whole table starts at zero. */
+    memset(&pp, 0, sizeof pp);
+#endif
     btraj_sums_t sums;
     memset(&sums, 0, sizeof sums);
     btraj_prepare(bt, hi, &pp);

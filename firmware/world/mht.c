@@ -472,6 +472,7 @@ mht_status_t mht_step(mht_t *mht, const mht_in_t *in, mht_out_t *out)
     }
     mht_best(mht, out);
     for (int r = 0; r < in->reading_count; r++) {
+        /* cppcheck-suppress uninitvar ; the loop over the readings above sets every assoc[r] */
         out->assoc[r] = assoc[r];
     }
     out->spawned_mask = spawned;

@@ -254,7 +254,9 @@ void wm_report(const wm_t *wm, int64_t now_us, wm_report_t *out)
     }
     opp_sighting_t recent[WM_REPORT_OPPS];
     size_t n = opp_recent(&wm->opp, OPP_SOURCE_OWN, now_us, recent, WM_REPORT_OPPS);
-    n = n < WM_REPORT_OPPS ? n : WM_REPORT_OPPS; /* opp_recent returns at most max */
+    if (n > WM_REPORT_OPPS) { /* opp_recent returns at most max: said for scan-build */
+        n = WM_REPORT_OPPS;
+    }
     out->opp_count = (uint8_t)n;
     for (size_t i = 0; i < n; i++) {
         out->opp[i] = (wm_report_opp_t){recent[i].x_mm, recent[i].y_mm, recent[i].t_us};

@@ -352,8 +352,8 @@ static void sa_substep(simaccel_t *s, const sa_gait_t *gait, double spec_body[3]
             double om_w[3];
             sa_mul(r, om, om_w);
             sa_cross(om_w, pw, vw);
-            double q[2] = { s->p[0] + pw[0], s->p[1] + pw[1] };
-            double qv[3] = { s->v[0] + vw[0], s->v[1] + vw[1], s->v[2] + vw[2] };
+            const double q[2] = { s->p[0] + pw[0], s->p[1] + pw[1] };
+            const double qv[3] = { s->v[0] + vw[0], s->v[1] + vw[1], s->v[2] + vw[2] };
             double pen = s->wall_n[0] * q[0] + s->wall_n[1] * q[1] - s->wall_d;
             if (pen <= 0.0) {
                 continue;
@@ -362,7 +362,7 @@ static void sa_substep(simaccel_t *s, const sa_gait_t *gait, double spec_body[3]
             double vn = s->wall_n[0] * qv[0] + s->wall_n[1] * qv[1];
             double fn = 2.0e4 * pen + 30.0 * vn;
             fn = fn > 0.0 ? fn : 0.0;
-            double tdir[2] = { -s->wall_n[1], s->wall_n[0] };
+            const double tdir[2] = { -s->wall_n[1], s->wall_n[0] };
             double vt = tdir[0] * qv[0] + tdir[1] * qv[1];
             double fr = -0.3 * fn * tanh(vt / 0.01);
             double fz = -0.3 * fn * tanh(qv[2] / 0.01);
@@ -387,7 +387,7 @@ static void sa_substep(simaccel_t *s, const sa_gait_t *gait, double spec_body[3]
             f[k] = 800.0 * d + 10.0 * dv;
         }
         double drive = 6.0;
-        double f2[2] = { -f[0] + drive * cos(s->drive_dir) - 20.0 * s->v2[0],
+        const double f2[2] = { -f[0] + drive * cos(s->drive_dir) - 20.0 * s->v2[0],
                          -f[1] + drive * sin(s->drive_dir) - 20.0 * s->v2[1] };
         for (int k = 0; k < 2; k++) {
             s->v2[k] += f2[k] / SA_M_OTHER * SA_DT;

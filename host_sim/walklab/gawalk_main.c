@@ -395,10 +395,10 @@ int main(int argc, char **argv)
               argc < 2 ? stderr : stdout);
         return argc < 2 ? 2 : 0;
     }
-    if (argc >= 2 && strcmp(argv[1], "run") == 0) {
+    if (strcmp(argv[1], "run") == 0) {
         return cmd_run(argc, argv);
     }
-    if (argc >= 2 && strcmp(argv[1], "jobs") == 0) {
+    if (strcmp(argv[1], "jobs") == 0) {
         return cmd_jobs(argc, argv);
     }
     if (argc >= 2 && strcmp(argv[1], "ingest") == 0) {

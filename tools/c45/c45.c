@@ -396,7 +396,7 @@ static bool c45_read_rows(c45_data_t *d, FILE *f, char *why, size_t why_len)
         if (c < 0) {
             char msg[96];
             snprintf(msg, sizeof msg, "label '%.32s' is not a declared class (or more than %d classes)",
-                     fields[label_col], C45_MAX_CLASSES);
+                     fields[label_col], (int)C45_MAX_CLASSES);
             return c45_refuse(why, why_len, ln, msg);
         }
         if (!c45_data_add(d, x, (uint8_t)c, seg)) {
@@ -714,7 +714,7 @@ static double c45_coeff(double cf)
     static const double conf[9] = { 0, 0.001, 0.005, 0.01, 0.05, 0.10, 0.20, 0.40, 1.00 };
     static const double dev[9] = { 4.0, 3.09, 2.58, 2.33, 1.65, 1.28, 0.84, 0.25, 0.00 };
     int i = 0;
-    while (i < 8 && cf > conf[i + 1]) {
+    while (i < 7 && cf > conf[i + 1]) { /* i + 1 <= 8: a CF above 1 extrapolates the last step */
         i++;
     }
     double z = dev[i] + (dev[i + 1] - dev[i]) * (cf - conf[i]) / (conf[i + 1] - conf[i]);

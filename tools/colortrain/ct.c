@@ -149,11 +149,13 @@ void ct_trainer_add_image(ct_trainer_t *t, const ct_colors_t *colors, const uint
 /* One axis: n cells `stride` apart starting at f. g = forward + backward - f. */
 static void ct_sweep_line(double *f, size_t n, size_t stride, double *tmp)
 {
+    /* cppcheck-suppress variableScope ; false report: a carries the sum from one cell to the next */
     double a = 0.0;
     for (size_t i = 0; i < n; i++) {
         a = f[i * stride] + 0.5 * a;
         tmp[i] = a;
     }
+    /* cppcheck-suppress variableScope ; false report: b carries the sum from one cell to the next */
     double b = 0.0;
     for (size_t i = n; i-- > 0u;) {
         double fi = f[i * stride];

@@ -180,6 +180,7 @@ bool pgm_read_yuv_example(const char *name, pgm_example_t *ex)
             memcpy(mem, yp, 3u * n);
             memcpy(ex->label, lp, n);
         }
+        /* cppcheck-suppress memleak ; false report: mem is ex->y, freed by pgm_example_free */
     }
     free(yb);
     free(lb);

@@ -260,6 +260,7 @@ static void wall_stats(const wallrec_t *w, double *median, double *max)
     for (int i = 0; i < w->trials; i++) {
         t[i] = w->t_s[i] < 0 ? 1e9 : w->t_s[i];
     }
+    /* cppcheck-suppress uninitvar ; t[0 .. trials) is set above, all that is sorted and read */
     qsort(t, (size_t)w->trials, sizeof t[0], cmp_d);
     *median = w->trials > 0 ? t[w->trials / 2] : -1;
     *max = w->trials > 0 ? t[w->trials - 1] : -1;

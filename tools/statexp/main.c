@@ -119,6 +119,7 @@ static double to_pct(uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES], double pct
     return all ? 100.0 * diag / all : 0.0;
 }
 
+/* cppcheck-suppress constParameter ; C11 does not convert double (*)[3] to const double (*)[3] */
 static double report_overall(double r[3][3])
 {
     return r == report_surface ? 84.9 : 92.3;

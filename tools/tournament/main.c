@@ -69,7 +69,6 @@ typedef struct {
 } team_stats_t;
 
 typedef struct {
-    const char *play[SIM_TEAMS], *pos[SIM_TEAMS];
     team_stats_t t[SIM_TEAMS];
     uint64_t samples;
     int last_touch;           /* robot index or NO_ROBOT */

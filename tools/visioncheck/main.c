@@ -107,7 +107,6 @@ typedef struct {
     rad_out_t rout;
     simcam_pose_t cam;
     uint64_t shots;
-    FILE *md;
     int dump; /* --dump: print each wall/stripe confusion and each unrelabelled robot to stdout */
 } vc_t;
 
