@@ -37,6 +37,13 @@ HOST_CC := gcc
 HOST_CXX := g++
 HOST_CFLAGS := $(CSTD) $(WARN) -O2 -g -D_DEFAULT_SOURCE $(INC)
 HOST_FW_CFLAGS := $(call fw_flags,$(HOST_CFLAGS)) -mgeneral-regs-only
+# make coverage builds the host variant in its own folder with COVERAGE=1: every host object
+# and program with gcc --coverage, the firmware at -O0 so that lines and branches are the
+# source's (tools/check/coverage.sh).
+ifeq ($(COVERAGE),1)
+HOST_CFLAGS += --coverage
+HOST_FW_CFLAGS += --coverage -O0
+endif
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 SAN_CFLAGS := $(CSTD) $(WARN) -O1 -g -D_DEFAULT_SOURCE $(INC) $(SAN_FLAGS)
 SAN_FW_CFLAGS := $(call fw_flags,$(SAN_CFLAGS))
@@ -140,6 +147,8 @@ scan-build: | bootstrap-quality
 cppcheck: | bootstrap-quality
 	@tools/check/cppcheck.sh
 analyze: scan-build cppcheck
+coverage: | bootstrap-quality
+	@tools/check/coverage.sh
 
 host: $(HOST_FW_LIB) $(HOST_HAL_LIB) $(HOST_REF_LIB) $(HOST_TOOLS_LIB) $(HOST_COMMON_LIB) $(TOOL_PROGS)
 

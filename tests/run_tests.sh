@@ -16,6 +16,10 @@
 #      the simulator itself under ASan + UBSan on a few scenarios (sim_san.sh), make
 #      same-game's verdicts (samegame_selftest.sh); the firmware's include path reaches hal.h
 #      and no platform or test header (boundaries.sh)
+#   4d. code quality: clang's analyzer and cppcheck with zero findings (tools/check/scan_build.sh,
+#      cppcheck.sh), proof that both refuse planted defects (tests/check/analysis_selftest.sh),
+#      the one format (tools/check/format_check.sh), each firmware module's coverage at or
+#      above its floor in tests/coverage_floor.tsv (tools/check/coverage.sh --check)
 #   5. the cycle counter's self-test against hand-counted assembly (make test-cycles)
 #   6. the simulator's scenario tests (make test-sim), when the simulator is built
 # A test program counts its cmocka cases; a program that crashes or that valgrind flags counts
@@ -173,6 +177,29 @@ for chk in bootstrap sim_cli view_xvfb spy state_data bad_inputs write_whole sim
   grep '^FAIL' "$logs/$chk.log" | sed 's/^/    /'
   grep '^   ' "$logs/$chk.log" | sed 's/^/   /' # a check's figures (the window's redraw rate)
 done
+
+phase 4d "4d. code quality: scan-build, cppcheck (and their self-test on planted defects), the one format, coverage floors"
+# scan_build.sh / cppcheck.sh: one line per finding and "...: N findings"; a gate counts one
+# pass or one failure. coverage.sh --check: one "ok/FAIL coverage MODULE" line per module.
+for gate in scan_build cppcheck format_check; do
+  [ -x "tools/check/$gate.sh" ] || continue
+  if JOBS=$JOBS tools/check/$gate.sh >"$logs/$gate.log" 2>&1; then
+    passed=$((passed + 1)); echo "   $(tail -n 1 "$logs/$gate.log")"
+  else
+    note_fail "tools/check/$gate.sh, see $logs/$gate.log"; grep -vE '^(pending|scan-build:|scan_build: [a-z]+ pass)' "$logs/$gate.log" | tail -n 15 | sed 's/^/    /'
+  fi
+done
+if tests/check/analysis_selftest.sh >"$logs/analysis_selftest.log" 2>&1; then :; fi
+p=$(grep -c '^ok ' "$logs/analysis_selftest.log"); f=$(grep -c '^FAIL ' "$logs/analysis_selftest.log")
+passed=$((passed + p)); failed=$((failed + f))
+echo "   analysis_selftest: $p passed, $f failed"; grep '^FAIL' "$logs/analysis_selftest.log" | sed 's/^/    /'
+JOBS=$JOBS tools/check/coverage.sh --check tests/coverage_floor.tsv >"$logs/coverage.log" 2>&1
+rc=$?
+p=$(grep -c '^ok coverage' "$logs/coverage.log"); f=$(grep -c '^FAIL coverage' "$logs/coverage.log")
+passed=$((passed + p)); failed=$((failed + f))
+[ "$rc" -ne 0 ] && [ "$f" -eq 0 ] && note_fail "tools/check/coverage.sh exited $rc, see $logs/coverage.log"
+echo "   coverage floors: $p passed, $f failed ($(grep -E '^all ' "$logs/coverage.log" | awk '{print "lines " $3 " %, branches " $5 " %"}'))"
+grep '^FAIL' "$logs/coverage.log" | sed 's/^/    /'
 
 if make -q test-cycles >/dev/null 2>&1 || [ $? -eq 1 ]; then
   phase 5 "5. cycle counter self-test"

@@ -85,7 +85,11 @@ int main(void)
      * class image at +208. */
     uint8_t pal[FIELD_CLASS_COUNT][3];
     const int n_colors = colors(pal);
-    const char *path = "build/host/simtests/test_render_seg.png";
+    /* In the build folder the tests run from (tests/sim/run.sh passes BUILD; make coverage's is
+     * build/cov). */
+    char path[512];
+    const char *build = getenv("BUILD");
+    snprintf(path, sizeof path, "%s/host/simtests/test_render_seg.png", build != NULL && build[0] != '\0' ? build : "build");
     char werr[256];
     const int wrote = draw_sheet_png(&s, path, werr, sizeof werr) == 0;
     cairo_surface_t *img = wrote ? cairo_image_surface_create_from_png(path) : NULL;
