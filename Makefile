@@ -149,6 +149,10 @@ cppcheck: | bootstrap-quality
 analyze: scan-build cppcheck
 coverage: | bootstrap-quality
 	@tools/check/coverage.sh
+format: | bootstrap-quality
+	@tools/check/format_check.sh --fix
+format-check: | bootstrap-quality
+	@tools/check/format_check.sh
 
 host: $(HOST_FW_LIB) $(HOST_HAL_LIB) $(HOST_REF_LIB) $(HOST_TOOLS_LIB) $(HOST_COMMON_LIB) $(TOOL_PROGS)
 
