@@ -34,8 +34,16 @@ DEPFLAGS = -MMD -MP
 # Host. The firmware is also compiled with -mgeneral-regs-only, so any float that slips into
 # firmware/ is a compile error on the host too, not only in the MIPS disassembly check.
 HOST_CC := gcc
+HOST_CXX := g++
 HOST_CFLAGS := $(CSTD) $(WARN) -O2 -g -D_DEFAULT_SOURCE $(INC)
 HOST_FW_CFLAGS := $(call fw_flags,$(HOST_CFLAGS)) -mgeneral-regs-only
+# make coverage builds the host variant in its own folder with COVERAGE=1: every host object
+# and program with gcc --coverage, the firmware at -O0 so that lines and branches are the
+# source's (tools/check/coverage.sh).
+ifeq ($(COVERAGE),1)
+HOST_CFLAGS += --coverage
+HOST_FW_CFLAGS += --coverage -O0
+endif
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 SAN_CFLAGS := $(CSTD) $(WARN) -O1 -g -D_DEFAULT_SOURCE $(INC) $(SAN_FLAGS)
 SAN_FW_CFLAGS := $(call fw_flags,$(SAN_CFLAGS))
@@ -128,7 +136,23 @@ bootstrap-sim:
 # make test's packages in one apt run: the builds, the simulator, and the --view window and
 # lcm-spy checks (a virtual X server, Java with Debian's lcm.jar).
 bootstrap-test:
-	@$(BOOTSTRAP) host cross sim view spy
+	@$(BOOTSTRAP) host cross sim view spy quality
+bootstrap-quality:
+	@$(BOOTSTRAP) host sim quality
+
+# ---- code quality: static analysis, coverage, one format (README: Code quality) ------------
+.PHONY: scan-build cppcheck analyze coverage format format-check bootstrap-quality
+scan-build: | bootstrap-quality
+	@tools/check/scan_build.sh
+cppcheck: | bootstrap-quality
+	@tools/check/cppcheck.sh
+analyze: scan-build cppcheck
+coverage: | bootstrap-quality
+	@tools/check/coverage.sh
+format: | bootstrap-quality
+	@tools/check/format_check.sh --fix
+format-check: | bootstrap-quality
+	@tools/check/format_check.sh
 
 host: $(HOST_FW_LIB) $(HOST_HAL_LIB) $(HOST_REF_LIB) $(HOST_TOOLS_LIB) $(HOST_COMMON_LIB) $(TOOL_PROGS)
 

@@ -260,6 +260,7 @@ static void wall_stats(const wallrec_t *w, double *median, double *max)
     for (int i = 0; i < w->trials; i++) {
         t[i] = w->t_s[i] < 0 ? 1e9 : w->t_s[i];
     }
+    /* cppcheck-suppress uninitvar ; t[0 .. trials) is set above, all that is sorted and read */
     qsort(t, (size_t)w->trials, sizeof t[0], cmp_d);
     *median = w->trials > 0 ? t[w->trials / 2] : -1;
     *max = w->trials > 0 ? t[w->trials - 1] : -1;
@@ -397,6 +398,10 @@ int main(int argc, char **argv)
         return 1;
     }
     c45_data_t dcv = d;
+    if (d.n_rows == 0) {
+        fprintf(stderr, "stategame: no rows to cross-validate\n");
+        return 1;
+    }
     int32_t *fold = malloc(d.n_rows * sizeof *fold);
     if (fold == NULL) {
         return 1;
