@@ -396,7 +396,9 @@ loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_rep
 loc_status_t loc_sense_points(loc_t *loc, const loc_obs_t *obs, size_t n, const loc_point_t *pts, size_t n_pts,
                               loc_sense_report_t *report)
 {
-    if (loc == NULL || !loc_obs_valid(&loc->params, obs, n) || !loc_points_valid(pts, n_pts)) {
+    /* A loc_t that loc_init never accepted (no particles) is refused, not divided by. */
+    if (loc == NULL || loc->params.particle_count == 0 || loc->params.particle_count > LOC_MAX_PARTICLES ||
+        !loc_obs_valid(&loc->params, obs, n) || !loc_points_valid(pts, n_pts)) {
         return LOC_ERR_ARG;
     }
     loc_sense_report_t rep = {0, 0, 0, 0};

@@ -302,7 +302,7 @@ static void rad_ray(const cam_t *cam, q16_t col, q16_t row, cam_ray_t *ray)
 {
     const cam_params_t *p = &cam->params;
     const int32_t (*m)[3] = cam->rot_q30.m;
-    q16_t d[3] = { FIX_ONE, -fix_div(fix_sub_sat(col, p->cx_q16), p->fx_q16),
+    const q16_t d[3] = { FIX_ONE, -fix_div(fix_sub_sat(col, p->cx_q16), p->fx_q16),
                    -fix_div(fix_sub_sat(row, p->cy_q16), p->fy_q16) };
     memset(ray, 0, sizeof *ray);
     for (int i = 0; i < 3; i++) {
