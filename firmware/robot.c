@@ -80,6 +80,9 @@ robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *para
         btraj_params_goalie(&wmp.traj);
     }
     (void)wm_init(&robot->wm, &wmp);
+    game_params_t gp;
+    game_default_params(&gp, (uint8_t)params->team, params->number);
+    (void)game_init(&robot->game, &gp);
     const comm_params_t cp = {.team = (uint8_t)params->team, .number = params->number};
     (void)link_init(&robot->link, &cp, HAL_RADIO_PERIOD_US);
 
@@ -188,7 +191,9 @@ static void robot_behave(robot_t *robot, int64_t t_us)
                            .kick = &robot->kick.state,
                            .link = &robot->link};
     bview_fill(&robot->view, &robot->view_params, &vi);
-    (void)bhv_update(&robot->bhv, &robot->view, &robot->bhv_out);
+    const bview_ball_t *ball = &robot->view.ball;
+    game_update(&robot->game, t_us, ball->field_valid, ball->field_x_mm, ball->field_y_mm, &robot->game_out);
+    (void)bhv_update_game(&robot->bhv, &robot->view, &robot->game_out, &robot->bhv_out);
     robot->counters.backoffs = robot->bhv.backoff.backoffs;
     if (robot->override.walk_valid) {
         robot->bhv_out.walk = robot->override.walk;
@@ -305,6 +310,75 @@ robot_status_t robot_on_radio(robot_t *robot, const hal_radio_packet_t *packet)
     if (link_on_packet(&robot->link, &robot->wm, packet->data, packet->len, now) != COMM_OK) {
         robot->counters.radio_dropped++;
         return ROBOT_ERR_PACKET;
+    }
+    return ROBOT_OK;
+}
+
+/* A pose of the attack frame in the field frame (localisation's). */
+static fix_pose_t robot_attack_to_field(const robot_t *robot, const fix_pose_t *a)
+{
+    const int32_t s = robot->attack_sign;
+    return (fix_pose_t){s * a->x_mm, s * a->y_mm, s > 0 ? a->heading_bam : (bam_t)(a->heading_bam + FIX_BAM_HALF)};
+}
+
+/* Localisation told where the referee has put the robot: at SET, a robot whose belief is not
+ * a legal kick-off position was placed on its placement pose; a robot whose penalty was
+ * lifted stands at the re-entry pose on the side away from the ball (the referee's rule), or,
+ * with no ball known, on the side its belief is on. */
+static void robot_game_priors(robot_t *robot, const game_events_t *ev)
+{
+    const int32_t s = robot->attack_sign;
+    const int32_t ax = s * robot->pose.pose.x_mm, ay = s * robot->pose.pose.y_mm;
+    const bool ours = robot->game.gc.kickoff_team == robot->params.team;
+    fix_pose_t a;
+    if (ev->placed && !game_pose_legal(robot->params.number, ours, ax, ay, 0)) {
+        game_placement_pose(robot->params.number, ours, &a);
+        const fix_pose_t f = robot_attack_to_field(robot, &a);
+        loc_set_pose(&robot->loc, &f, 250, (bam_t)(65536 * 20 / 360));
+        robot->counters.loc_priors++;
+    } else if (ev->reentered) {
+        const bview_ball_t *b = &robot->view.ball;
+        const int32_t side = b->field_valid ? (b->field_y_mm > 0 ? -1 : 1) : (ay >= 0 ? 1 : -1);
+        game_reentry_pose(side, &a);
+        const fix_pose_t f = robot_attack_to_field(robot, &a);
+        loc_set_pose(&robot->loc, &f, 200, (bam_t)(65536 * 15 / 360));
+        robot->counters.loc_priors++;
+    }
+}
+
+robot_status_t robot_on_game(robot_t *robot, const hal_gc_packet_t *packet, hal_commands_t *out)
+{
+    if (robot == NULL) {
+        return ROBOT_ERR_ARG;
+    }
+    if (out != NULL) {
+        hal_commands_clear(out);
+    }
+    if (packet == NULL || packet->len > HAL_GC_MAX_BYTES) {
+        robot->counters.game_refused++;
+        return ROBOT_ERR_PACKET;
+    }
+    const int64_t now = robot->hal != NULL ? hal_clock_us(robot->hal) : robot->last_camera_us;
+    game_events_t ev;
+    const game_status_t st = game_on_packet(&robot->game, packet->data, packet->len, now, &ev);
+    if (st != GAME_OK) {
+        robot->counters.game_refused++;
+        return st == GAME_ERR_STALE ? ROBOT_ERR_STALE : ROBOT_ERR_PACKET;
+    }
+    robot->counters.game_packets++;
+    robot->attack_sign = robot->game.attack_sign; /* the goal the team defends, half by half */
+    robot_game_priors(robot, &ev);
+    game_out_t g;
+    const bview_ball_t *b = &robot->view.ball;
+    game_update(&robot->game, now, b->field_valid, b->field_x_mm, b->field_y_mm, &g);
+    if (g.act == GAME_ACT_STAND) {
+        /* Legs still now: the walk engine would go on with the last command until the next
+         * camera frame, and a penalised robot gets none (it is off the field). */
+        robot->walk_cmd = (hal_walk_cmd_t){0, 0, 0};
+        if (out != NULL) {
+            out->walk_valid = true;
+            out->walk = robot->walk_cmd;
+        }
     }
     return ROBOT_OK;
 }

@@ -23,6 +23,10 @@
  *                   odometry), state detection (accelerometer window -> surface, playing /
  *                   hooked / wall)
  *   radio (robot_on_radio): teammates' packets -> link -> world model (drops counted)
+ *   game controller (robot_on_game): the referee's packets -> game (game/game.h): the state
+ *                   (stand, walk to the kick-off pose, play, hands off at the opponents'
+ *                   kick-off), the side attacked (halves), and localisation's priors when
+ *                   the referee has placed the robot (SET) or put it back after a penalty
  *
  * Needs:    hal.h frames; a colour table (bytes of a table file) in the parameters.
  * Provides: hal_commands_t answers (walk, kick, head, leg joints, radio).
@@ -43,6 +47,7 @@
 
 #include "behavior/bhv.h"
 #include "comm/link.h"
+#include "game/game.h"
 #include "localmodel/lm.h"
 #include "loc/loc.h"
 #include "motion/kick.h"
@@ -63,6 +68,7 @@ typedef enum {
     ROBOT_ERR_ARG,     /* null pointer or parameter out of range: state unchanged */
     ROBOT_ERR_PACKET,  /* malformed radio packet: dropped and counted */
     ROBOT_ERR_TABLE,   /* the colour table was refused: the robot runs blind (searches) */
+    ROBOT_ERR_STALE,   /* a game-controller packet older than the last: ignored */
 } robot_status_t;
 
 typedef struct {
@@ -90,6 +96,9 @@ typedef struct {
     uint32_t lm_errors;           /* lm_update refused the frame's points */
     uint32_t wm_errors;           /* wm_update refused the frame */
     uint32_t backoffs;            /* behaviour back-offs (hooked / wall) */
+    uint32_t game_packets;        /* game-controller packets taken */
+    uint32_t game_refused;        /* ... refused (malformed) or ignored (stale) */
+    uint32_t loc_priors;          /* kick-off or re-entry priors given to localisation */
 } robot_counters_t;
 
 /* Test and lab hook: a scripted walk and head command replaces the behaviour's (the walk engine,
@@ -131,12 +140,18 @@ typedef struct {
     bhv_out_t bhv_out;
     hal_walk_cmd_t walk_cmd;      /* what the behaviour asked for; the walk engine executes it */
     kick_t kick;                  /* the kick in progress, from the platform's sensor frames */
+    game_t game;                  /* the game controller's state as this robot heard it */
+    game_out_t game_out;          /* what it asked of the behaviour this frame */
 } robot_t;
 
 robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *params);
 void robot_on_camera(robot_t *robot, const hal_camera_frame_t *frame, hal_commands_t *out);
 void robot_on_sensors(robot_t *robot, const hal_sensor_frame_t *frame, hal_commands_t *out);
 robot_status_t robot_on_radio(robot_t *robot, const hal_radio_packet_t *packet);
+/* A game-controller packet (hal.h, game/gc.h). ROBOT_ERR_PACKET (malformed) or ROBOT_ERR_STALE
+ * leave every state as it was. When the robot is to stand (INITIAL, SET, FINISHED, penalised)
+ * it answers a halted walk in out (may be NULL) at once, not at the next camera frame. */
+robot_status_t robot_on_game(robot_t *robot, const hal_gc_packet_t *packet, hal_commands_t *out);
 /* Sets (or with NULL clears) the scripted command; see robot_override_t. */
 void robot_set_override(robot_t *robot, const robot_override_t *override);
 

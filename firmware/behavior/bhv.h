@@ -20,6 +20,9 @@
  *             sk_backoff     back off and turn away (hooked / wall), then a cooldown;
  *             look           glance at a landmark and give the head back;
  *             move.h         walking and head motions they are made of (track, scan, sweep).
+ *   game      bhv_game.c     the game controller's state over all of it (game.h): stand
+ *                            still, walk to the kick-off pose, keep off the ball at the
+ *                            opponents' kick-off;
  *   a kick    while the motion system kicks (view.kick.active) every role stands and
  *             follows the ball with its head.
  *
@@ -41,6 +44,7 @@
 #include "behavior/team.h"
 #include "behavior/bview.h"
 #include "fix/fix.h"
+#include "game/game.h"
 #include "hal.h"
 
 typedef enum {
@@ -102,6 +106,12 @@ typedef struct {
 void bhv_default_params(bhv_params_t *p, bhv_role_t role);
 bhv_status_t bhv_init(bhv_t *b, const bhv_params_t *p);
 bhv_status_t bhv_update(bhv_t *b, const bview_t *v, bhv_out_t *out);
+/* The game state's word over the roles (bhv_game.c, game.h): GAME_ACT_PLAY is bhv_update;
+ * STAND keeps the legs still, the head on the ball or looking for it; POSITION walks to
+ * g->target (attack frame; field players round their own box, facing the ball; the goalie
+ * straight, then to the target's heading) and never kicks. Standing or positioning, the
+ * robot tells its team it cannot reach the ball (COMM_TTB_MAX_MS). */
+bhv_status_t bhv_update_game(bhv_t *b, const bview_t *v, const game_out_t *g, bhv_out_t *out);
 
 /* The roles (role_field.c, role_goalie.c); bhv_update calls one of them. dt_us: time since
  * the previous frame (0 on the first). */

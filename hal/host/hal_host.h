@@ -48,4 +48,11 @@ hal_status_t hal_host_deliver_sensors(hal_t *hal, robot_t *robot, const hal_sens
 robot_status_t hal_host_deliver_radio(hal_t *hal, robot_t *robot, int64_t now_us,
                                       const hal_radio_packet_t *packet);
 
+/* A game-controller packet for `robot` at now_us (the clock is set first; on the robot it comes
+ * over the network, here from the simulator's referee). `out` is cleared and holds the robot's
+ * answer (a halted walk when it must stand), for the caller to apply. The robot's verdict;
+ * ROBOT_ERR_ARG for a null hal, robot or out. */
+robot_status_t hal_host_deliver_game(hal_t *hal, robot_t *robot, int64_t now_us, const hal_gc_packet_t *packet,
+                                     hal_commands_t *out);
+
 #endif /* HAL_HOST_H */

@@ -39,3 +39,14 @@ robot_status_t hal_host_deliver_radio(hal_t *hal, robot_t *robot, int64_t now_us
     hal_host_set_time(hal, now_us);
     return robot_on_radio(robot, packet);
 }
+
+robot_status_t hal_host_deliver_game(hal_t *hal, robot_t *robot, int64_t now_us, const hal_gc_packet_t *packet,
+                                     hal_commands_t *out)
+{
+    if (hal == NULL || robot == NULL || out == NULL) {
+        return ROBOT_ERR_ARG;
+    }
+    hal_host_set_time(hal, now_us);
+    hal_commands_clear(out);
+    return robot_on_game(robot, packet, out);
+}

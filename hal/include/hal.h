@@ -12,6 +12,7 @@
  *   platform -> robot_on_camera(robot, frame, out)    30 Hz, one YUV frame + head angles
  *   platform -> robot_on_sensors(robot, frame, out)  125 Hz, accelerometer + joint angles
  *   platform -> robot_on_radio(robot, packet)         when a teammate's packet arrives
+ *   platform -> robot_on_game(robot, packet, out)     when a game-controller packet arrives
  * and the robot answers through hal_commands_t `out` (walk, kick, head, leg joints, radio),
  * which the platform applies after the call. That answer is the robot's only way out: a team
  * packet leaves in out->radio, never by a call of its own; the one service the robot calls is
@@ -116,6 +117,37 @@ typedef struct {
     uint16_t len;
     uint8_t data[HAL_RADIO_MAX_BYTES];
 } hal_radio_packet_t;
+
+/* The game controller (the league's referee box): the game state, whose kick-off, the score
+ * and each robot's penalty, as a packet of bytes. On the robot it arrives over the wireless
+ * network (UDP broadcast, several times a second); on the host the simulator's referee sends
+ * it through hal/host (hal_host_deliver_game). The firmware decodes and checks it itself
+ * (firmware/game/gc.h: the wire format); hal.h gives the vocabulary and the call:
+ *   platform -> robot_on_game(robot, packet, out)    when a game-controller packet arrives
+ * States and penalties as the league's game controller numbers them. */
+typedef enum {
+    HAL_GAME_INITIAL = 0, /* before a half: stand still */
+    HAL_GAME_READY,       /* walk to the kick-off positions */
+    HAL_GAME_SET,         /* stand still; the referee places robots not in legal positions */
+    HAL_GAME_PLAYING,
+    HAL_GAME_FINISHED,    /* the half is over */
+    HAL_GAME_STATE_COUNT
+} hal_game_state_t;
+
+typedef enum {
+    HAL_PENALTY_NONE = 0,
+    HAL_PENALTY_ILLEGAL_DEFENDER, /* a field player in its own goalie box */
+    HAL_PENALTY_BALL_HOLDING,     /* holding the ball too long */
+    HAL_PENALTY_PUSHING,          /* pushing another robot too long */
+    HAL_PENALTY_LEAVING_FIELD,    /* the body left the field */
+    HAL_PENALTY_COUNT
+} hal_penalty_t;
+
+#define HAL_GC_MAX_BYTES 64
+typedef struct {
+    uint16_t len;
+    uint8_t data[HAL_GC_MAX_BYTES];
+} hal_gc_packet_t;
 
 /* What the robot answers to each call. `*_valid` flags say which parts were set this call; the
  * platform keeps the previous command for the parts not set. */
