@@ -176,6 +176,8 @@ static void robot_loc(robot_t *robot, const fix_odo_t *d)
 }
 
 /* The behaviour's view from every model, then the behaviour; a scripted override wins. */
+static void robot_reentry_prior(robot_t *robot);
+
 static void robot_behave(robot_t *robot, int64_t t_us)
 {
     const bview_in_t vi = {.t_us = t_us,
@@ -192,7 +194,13 @@ static void robot_behave(robot_t *robot, int64_t t_us)
                            .link = &robot->link};
     bview_fill(&robot->view, &robot->view_params, &vi);
     const bview_ball_t *ball = &robot->view.ball;
-    game_update(&robot->game, t_us, ball->field_valid, ball->field_x_mm, ball->field_y_mm, &robot->game_out);
+    if (robot->reentry_pending) {
+        robot_reentry_prior(robot);
+        bview_fill(&robot->view, &robot->view_params, &vi);
+    }
+    /* The kick-off's "played" needs a ball the robot sees: a remembered one may lie anywhere. */
+    game_update(&robot->game, t_us, ball->field_valid && ball->source == BVIEW_BALL_SEEN, ball->field_x_mm,
+                ball->field_y_mm, &robot->game_out);
     (void)bhv_update_game(&robot->bhv, &robot->view, &robot->game_out, &robot->bhv_out);
     robot->counters.backoffs = robot->bhv.backoff.backoffs;
     if (robot->override.walk_valid) {
@@ -323,8 +331,7 @@ static fix_pose_t robot_attack_to_field(const robot_t *robot, const fix_pose_t *
 
 /* Localisation told where the referee has put the robot: at SET, a robot whose belief is not
  * a legal kick-off position was placed on its placement pose; a robot whose penalty was
- * lifted stands at the re-entry pose on the side away from the ball (the referee's rule), or,
- * with no ball known, on the side its belief is on. */
+ * lifted stands at the re-entry pose. */
 static void robot_game_priors(robot_t *robot, const game_events_t *ev)
 {
     const int32_t s = robot->attack_sign;
@@ -337,13 +344,24 @@ static void robot_game_priors(robot_t *robot, const game_events_t *ev)
         loc_set_pose(&robot->loc, &f, 250, (bam_t)(65536 * 20 / 360));
         robot->counters.loc_priors++;
     } else if (ev->reentered) {
-        const bview_ball_t *b = &robot->view.ball;
-        const int32_t side = b->field_valid ? (b->field_y_mm > 0 ? -1 : 1) : (ay >= 0 ? 1 : -1);
-        game_reentry_pose(side, &a);
-        const fix_pose_t f = robot_attack_to_field(robot, &a);
-        loc_set_pose(&robot->loc, &f, 200, (bam_t)(65536 * 15 / 360));
-        robot->counters.loc_priors++;
+        /* At the next camera frame, after the frame's localisation update (which would
+         * otherwise move it by the odometry of the time off the field). */
+        robot->reentry_pending = true;
     }
+}
+
+/* The re-entry prior: the pose by the half-way line on the side line to its left as it attacks
+ * (the referee's rule, game.h); the estimate follows at once, so this frame's behaviour
+ * already starts from it. */
+static void robot_reentry_prior(robot_t *robot)
+{
+    robot->reentry_pending = false;
+    fix_pose_t a;
+    game_reentry_pose(1, &a);
+    const fix_pose_t f = robot_attack_to_field(robot, &a);
+    loc_set_pose(&robot->loc, &f, 200, (bam_t)(65536 * 15 / 360));
+    loc_estimate(&robot->loc, &robot->pose);
+    robot->counters.loc_priors++;
 }
 
 robot_status_t robot_on_game(robot_t *robot, const hal_gc_packet_t *packet, hal_commands_t *out)

@@ -142,6 +142,7 @@ typedef struct {
     kick_t kick;                  /* the kick in progress, from the platform's sensor frames */
     game_t game;                  /* the game controller's state as this robot heard it */
     game_out_t game_out;          /* what it asked of the behaviour this frame */
+    bool reentry_pending;         /* its penalty was lifted: the re-entry prior at the next frame */
 } robot_t;
 
 robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *params);

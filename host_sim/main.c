@@ -113,6 +113,47 @@ static const char *kick_name(int k)
     return k >= 0 && k < HAL_KICK_COUNT ? n[k] : "?";
 }
 
+static void fmt_clock(char *buf, size_t n, int half, double clock_s)
+{
+    snprintf(buf, n, "half %d %2d:%04.1f", half, (int)(clock_s / 60), fmod(clock_s, 60.0));
+}
+
+/* The referee's account: goals with their times, penalties, per robot its touches, penalties
+ * and placements. */
+static void referee_summary(FILE *fp, const sim_t *s)
+{
+    const ref_t *rf = &s->ref;
+    char c[48];
+    fprintf(fp, "match: %s after half %d (%.0f s halves), first kick-off %s (coin toss), %u kick-offs\n",
+            rf->over ? "finished" : "stopped", rf->half, s->p.referee.half_s, rf->first_kickoff_team ? "blue" : "red",
+            rf->kickoff_count);
+    for (uint32_t k = 0; k < rf->goal_count; k++) {
+        const ref_goal_t *g = &rf->goals[k];
+        fmt_clock(c, sizeof c, g->half, g->clock_s);
+        fprintf(fp, "goal: %s at %s (t = %.1f s)\n", g->team ? "blue" : "red", c, (double)g->t_us * 1e-6);
+    }
+    for (uint32_t k = 0; k < rf->pen_count; k++) {
+        const ref_penalty_t *pn = &rf->pens[k];
+        const sim_robot_t *r = &s->robots[pn->robot];
+        fmt_clock(c, sizeof c, pn->half, pn->clock_s);
+        fprintf(fp, "penalty: %s %u, %s at %s (t = %.1f s)\n", r->team ? "blue" : "red", r->number,
+                ref_penalty_name(pn->kind), c, (double)pn->t_us * 1e-6);
+    }
+    fprintf(fp, "referee: %u penalties, %u robots placed at SET, %u stuck balls moved, %u game-controller packets, "
+                "%u kick-offs with the defending team first at the ball within 10 s\n",
+            rf->pen_count, rf->placements, rf->stuck_moves, rf->packets_sent, rf->kickoff_violations);
+    fprintf(fp, "%-6s %3s %8s %9s %8s %8s %8s %8s %7s %9s %8s\n", "team", "no", "touches", "penalties", "defender",
+            "holding", "pushing", "leaving", "placed", "off_s", "restarts");
+    for (int i = 0; i < s->p.robot_count; i++) {
+        const sim_robot_t *r = &s->robots[i];
+        const ref_robot_t *q = &rf->robots[i];
+        const uint32_t *n = q->count;
+        fprintf(fp, "%-6s %3u %8u %9u %8u %8u %8u %8u %7u %9.1f %8u\n", r->team ? "blue" : "red", r->number, q->touches,
+                n[1] + n[2] + n[3] + n[4], n[HAL_PENALTY_ILLEGAL_DEFENDER], n[HAL_PENALTY_BALL_HOLDING],
+                n[HAL_PENALTY_PUSHING], n[HAL_PENALTY_LEAVING_FIELD], q->placed, q->off_s, r->stats.restarts);
+    }
+}
+
 static void summary(FILE *fp, const sim_t *s, double wall, double game)
 {
     fprintf(fp, "cmpack-sim summary: seed %llu, %.1f s game time, %d robots, cameras %s\n",
@@ -125,6 +166,9 @@ static void summary(FILE *fp, const sim_t *s, double wall, double game)
         fprintf(fp, "%-6s %3u %12.0f %9u/%-4u %15u %15u\n", r->team ? "blue" : "red", r->number,
                 r->stats.distance_mm, r->stats.kicks_made, r->stats.kicks_requested, r->stats.robot_collisions,
                 r->stats.wall_collisions);
+    }
+    if (s->p.referee.on) {
+        referee_summary(fp, s);
     }
     if (s->kick_events > 0) {
         fprintf(fp, "last kick: %s at t = %.2f s, %.0f mm\n", kick_name(s->last_kick.kick),
@@ -268,7 +312,8 @@ static int run(sim_t *sp, const sim_params_t *pp, const scenario_out_t *so, cons
             rc = write_failed(err);
         }
     }
-    while (rc == 0 && s->t_us < end_us) {
+    /* With the referee the match ends when the second half is finished (duration_s a cap). */
+    while (rc == 0 && s->t_us < end_us && !(p.referee.on && s->ref.over)) {
         sim_step(s);
         if (telem_error(s->telem, err, sizeof err) != 0) {
             fprintf(stderr, "\ncmpack-sim: %s\n", err);
@@ -308,8 +353,14 @@ static int run(sim_t *sp, const sim_params_t *pp, const scenario_out_t *so, cons
         if (!quiet && s->t_us % 100000 == 0 && now_s() >= next_progress) {
             next_progress += progress_every_s;
             const double g = (double)s->t_us * 1e-6, w = now_s() - t0;
-            fprintf(stderr, "%scmpack-sim: %6.1f / %.0f s game time, %5.1f x real time, red %d : %d blue%s", tty ? "\r" : "",
-                    g, p.duration_s, g / w, s->score[0], s->score[1], tty ? "   " : "\n");
+            if (p.referee.on) {
+                fprintf(stderr, "%scmpack-sim: %6.1f s game time, half %d %3.0f / %.0f s, %-8s %5.1f x real time, red %d : %d blue%s",
+                        tty ? "\r" : "", g, s->ref.half, s->ref.clock_s, p.referee.half_s, ref_state_name(s->ref.state),
+                        g / w, s->score[0], s->score[1], tty ? "   " : "\n");
+            } else {
+                fprintf(stderr, "%scmpack-sim: %6.1f / %.0f s game time, %5.1f x real time, red %d : %d blue%s",
+                        tty ? "\r" : "", g, p.duration_s, g / w, s->score[0], s->score[1], tty ? "   " : "\n");
+            }
             progress_lines++;
         }
     }

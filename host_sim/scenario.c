@@ -201,6 +201,112 @@ static int get_robots(ctx_t *c, const yaml_node_t *n, sim_params_t *p, own_fault
     return 0;
 }
 
+/* referee: on (a boolean), penalties (a boolean), the times in seconds (referee.h). */
+static int get_referee(ctx_t *c, const yaml_node_t *v, sim_params_t *p)
+{
+    if (v->type != YAML_MAPPING_NODE) {
+        return fail(c, v, "referee", "expected a mapping");
+    }
+    ref_params_t *r = &p->referee;
+    const num_key_t keys[] = {
+        {"half_s", &r->half_s, 1, 3600},          {"initial_s", &r->initial_s, 0, 600},
+        {"ready_s", &r->ready_s, 1, 600},         {"set_s", &r->set_s, 0, 600},
+        {"break_s", &r->break_s, 0, 3600},        {"penalty_s", &r->penalty_s, 0, 600},
+        {"packet_every_s", &r->packet_every_s, 0.01, 10},
+        {"illegal_defender_s", &r->defender_s, 0, 60}, {"ball_holding_s", &r->holding_s, 0.1, 60},
+        {"pushing_s", &r->pushing_s, 0.1, 60},    {"ball_stuck_s", &r->stuck_s, 1, 600},
+    };
+    const size_t nk = sizeof keys / sizeof keys[0];
+    for (yaml_node_pair_t *q = v->data.mapping.pairs.start; q < v->data.mapping.pairs.top; q++) {
+        const yaml_node_t *qk = yaml_document_get_node(c->doc, q->key);
+        const yaml_node_t *qv = yaml_document_get_node(c->doc, q->value);
+        const char *qs = scalar(qk) != NULL ? scalar(qk) : "?";
+        char full[96];
+        snprintf(full, sizeof full, "referee.%s", qs);
+        if (strcmp(qs, "on") == 0 || strcmp(qs, "penalties") == 0) {
+            if (get_bool(c, qv, full, qs[0] == 'o' ? &r->on : &r->penalties) != 0) {
+                return -1;
+            }
+            continue;
+        }
+        size_t i = 0;
+        while (i < nk && strcmp(qs, keys[i].key) != 0) {
+            i++;
+        }
+        if (i == nk) {
+            return fail(c, qk, full, "unknown key");
+        }
+        if (get_num(c, qv, full, keys[i].lo, keys[i].hi, keys[i].dst) != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* faults: a list of {robot, kind, from_s, to_s} (sim.h: sim_fault_t). Checked against the
+ * robots by sim_init (the list of robots may come later in the file). */
+static int get_faults(ctx_t *c, const yaml_node_t *n, sim_params_t *p)
+{
+    static const char *const kinds[SIM_FAULT_KINDS] = {"restart", "camera_drop", "camera_freeze", "radio_out", "stop"};
+    if (n->type != YAML_SEQUENCE_NODE) {
+        return fail(c, n, "faults", "expected a list of faults");
+    }
+    int count = 0;
+    for (yaml_node_item_t *it = n->data.sequence.items.start; it < n->data.sequence.items.top; it++) {
+        const yaml_node_t *f = yaml_document_get_node(c->doc, *it);
+        char sec[48];
+        snprintf(sec, sizeof sec, "faults[%d]", count);
+        if (count >= SIM_MAX_FAULTS) {
+            return fail(c, f, "faults", "more than 16 faults");
+        }
+        if (f->type != YAML_MAPPING_NODE) {
+            return fail(c, f, sec, "expected a mapping with robot, kind, from_s, to_s");
+        }
+        sim_fault_t ft = {-1, SIM_FAULT_KINDS, 0, 0};
+        for (yaml_node_pair_t *pr = f->data.mapping.pairs.start; pr < f->data.mapping.pairs.top; pr++) {
+            const yaml_node_t *k = yaml_document_get_node(c->doc, pr->key);
+            const yaml_node_t *v = yaml_document_get_node(c->doc, pr->value);
+            const char *ks = scalar(k) != NULL ? scalar(k) : "?";
+            char full[96];
+            snprintf(full, sizeof full, "%s.%s", sec, ks);
+            double d;
+            int rc = 0;
+            if (strcmp(ks, "robot") == 0) {
+                rc = get_whole(c, v, full, 0, SIM_MAX_ROBOTS - 1, &d);
+                ft.robot = (int)d;
+            } else if (strcmp(ks, "kind") == 0) {
+                const char *t = scalar(v);
+                int kk = 0;
+                while (kk < SIM_FAULT_KINDS && (t == NULL || strcmp(t, kinds[kk]) != 0)) {
+                    kk++;
+                }
+                if (kk == SIM_FAULT_KINDS) {
+                    return fail(c, v, full, "expected restart, camera_drop, camera_freeze, radio_out or stop");
+                }
+                ft.kind = (sim_fault_kind_t)kk;
+            } else if (strcmp(ks, "from_s") == 0) {
+                rc = get_num(c, v, full, 0, 86400, &ft.from_s);
+            } else if (strcmp(ks, "to_s") == 0) {
+                rc = get_num(c, v, full, 0, 86400, &ft.to_s);
+            } else {
+                return fail(c, k, full, "unknown key");
+            }
+            if (rc != 0) {
+                return -1;
+            }
+        }
+        if (ft.robot < 0 || ft.kind == SIM_FAULT_KINDS) {
+            return fail(c, f, sec, "needs robot and kind");
+        }
+        if (ft.to_s != 0 && ft.to_s <= ft.from_s) {
+            return fail(c, f, sec, "to_s must be after from_s (or 0: for good)");
+        }
+        p->faults[count++] = ft;
+    }
+    p->fault_count = count;
+    return 0;
+}
+
 static const char *const kick_names[HAL_KICK_COUNT] = {
     NULL, "forward", "head_right", "head_left", "hard_head_right", "hard_head_left",
 };
@@ -455,6 +561,10 @@ static int walk_doc(ctx_t *c, sim_params_t *p, scenario_out_t *o)
             rc = get_map(c, v, ks, keys, sizeof keys / sizeof keys[0]);
         } else if (strcmp(ks, "kicks") == 0) {
             rc = get_kicks(c, v, p);
+        } else if (strcmp(ks, "referee") == 0) {
+            rc = get_referee(c, v, p);
+        } else if (strcmp(ks, "faults") == 0) {
+            rc = get_faults(c, v, p);
         } else if (strcmp(ks, "robots") == 0) {
             rc = get_robots(c, v, p, &own);
         } else if (strcmp(ks, "output") == 0) {

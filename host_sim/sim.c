@@ -60,6 +60,33 @@ void sim_default_params(sim_params_t *p)
     scenario_defaults(p, &o);
 }
 
+/* The referee's numbers and the faults: 0, or -1 with what is wrong in err. */
+static int sim_check_extras(const sim_params_t *p, char *err, size_t err_len)
+{
+    const ref_params_t *r = &p->referee;
+    if (r->on && !(r->half_s > 0 && r->initial_s >= 0 && r->ready_s > 0 && r->set_s >= 0 && r->break_s >= 0 &&
+                   r->penalty_s >= 0 && r->packet_every_s > 0 && r->defender_s >= 0 && r->holding_s > 0 &&
+                   r->pushing_s > 0 && r->stuck_s > 0)) {
+        snprintf(err, err_len, "referee: a time out of range (half_s, ready_s, packet_every_s, holding_s, "
+                               "pushing_s, stuck_s > 0; the rest >= 0)");
+        return -1;
+    }
+    if (p->fault_count < 0 || p->fault_count > SIM_MAX_FAULTS) {
+        snprintf(err, err_len, "faults: %d (0..%d)", p->fault_count, SIM_MAX_FAULTS);
+        return -1;
+    }
+    for (int k = 0; k < p->fault_count; k++) {
+        const sim_fault_t *f = &p->faults[k];
+        if (f->robot < 0 || f->robot >= p->robot_count || f->kind < 0 || f->kind >= SIM_FAULT_KINDS ||
+            !(f->from_s >= 0) || !(f->to_s == 0 || f->to_s > f->from_s)) {
+            snprintf(err, err_len, "fault %d: robot %d (0..%d), from %g s, to %g s (0: for good, else after from)", k,
+                     f->robot, p->robot_count - 1, f->from_s, f->to_s);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 static void place_all(sim_t *s)
 {
     for (int i = 0; i < s->p.robot_count; i++) {
@@ -157,6 +184,7 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
                                    .all_chase = p->all_chase[st->team],
                                    .potential_fields = p->potential[st->team],
                                    .seed = p->seed};
+        r->rp = rp;
         const robot_status_t rs = robot_init(&r->fw, &r->hal, &rp);
         if (rs != ROBOT_OK) {
             snprintf(err, err_len, "robot %d: %s", i,
@@ -176,6 +204,10 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
         simaccel_init(&r->accel, &ap);
         r->situation = SIMACCEL_PLAYING;
         r->contact_free_s = 1e9;
+    }
+    if (sim_check_extras(p, err, err_len) != 0) {
+        sim_free(s);
+        return -1;
     }
     if (p->render) {
         s->render = malloc(sizeof *s->render);
@@ -197,6 +229,9 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
     fix_rng_seed_stream(&s->cam_fault_rng, p->seed, 0x63616d66u);
     s->scene.robot_count = p->robot_count;
     place_all(s);
+    if (p->referee.on) {
+        ref_init(s);
+    }
     return 0;
 }
 
@@ -344,6 +379,11 @@ static void apply(sim_t *s, int i, const hal_commands_t *out, hal_status_t radio
     if (radio != HAL_OK) {
         r->stats.radio_refused++; /* the HAL's queue refused the packet (full or too long) */
     }
+}
+
+void sim_apply(sim_t *s, int i, const hal_commands_t *out)
+{
+    apply(s, i, out, HAL_OK);
 }
 
 /* Poses of all robots at one sensor step, with their heading's cos and sin: the contact tests
@@ -514,7 +554,7 @@ static void sensors(sim_t *s)
         f.head.tilt_bam = sim_deg_to_bam(r->head[0] / DEG);
         f.head.pan_bam = sim_deg_to_bam(r->head[1] / DEG);
         f.head.nod_bam = sim_deg_to_bam(r->head[2] / DEG);
-        if (!r->scripted) {
+        if (!r->scripted && !r->stopped) {
             hal_commands_t out;
             const double t0 = wall_s();
             const hal_status_t radio = hal_host_deliver_sensors(&r->hal, &r->fw, &f, &out);
@@ -539,11 +579,17 @@ static void cam_body_of(const sim_t *s, int i, simcam_body_t *b)
     b->nod_rad = r->head[2];
 }
 
-typedef enum { CAM_FRESH, CAM_DROPPED, CAM_FROZEN } cam_fate_t;
+typedef enum { CAM_FRESH, CAM_DROPPED, CAM_FROZEN, CAM_OFF } cam_fate_t;
 
 /* What happens to robot i's frame (sim_cam_fault_t); no draw when its faults are off. */
 static cam_fate_t cam_fate(sim_t *s, int i)
 {
+    if (s->p.fault_count > 0 && sim_fault_on(s, i, SIM_FAULT_CAM_DROP)) {
+        return CAM_DROPPED;
+    }
+    if (s->p.fault_count > 0 && sim_fault_on(s, i, SIM_FAULT_CAM_FREEZE) && s->robots[i].frame_index > 0) {
+        return CAM_FROZEN;
+    }
     const sim_cam_fault_t *cf = &s->p.cam_fault[i];
     if (cf->drop <= 0 && cf->freeze <= 0) {
         return CAM_FRESH;
@@ -577,15 +623,21 @@ static void cameras(sim_t *s)
     for (int i = 0; i < s->p.robot_count; i++) {
         phys_pose_t pp;
         sim_robot_pose(s, i, &pp);
-        s->scene.robots[i] = (render_robot_t){pp.x_mm, pp.y_mm, pp.heading_rad, s->robots[i].team, 1};
+        /* A penalised robot is off the field: in no camera's picture. */
+        s->scene.robots[i] = (render_robot_t){pp.x_mm, pp.y_mm, pp.heading_rad, s->robots[i].team,
+                                              ref_robot_off(s, i) ? 0 : 1};
     }
     cam_fate_t fate[SIM_MAX_ROBOTS];
     int job_of[SIM_MAX_ROBOTS];
     s->cam_njobs = 0;
     for (int i = 0; i < s->p.robot_count; i++) {
         sim_robot_t *r = &s->robots[i];
-        fate[i] = cam_fate(s, i);
         job_of[i] = -1;
+        if (r->stopped || ref_robot_off(s, i)) {
+            fate[i] = CAM_OFF; /* stopped, or held by the referee off the field */
+            continue;
+        }
+        fate[i] = cam_fate(s, i);
         if (fate[i] == CAM_FRESH && s->render != NULL) {
             sim_cam_job_t *j = &s->cam_jobs[s->cam_njobs];
             simcam_body_t b;
@@ -607,6 +659,11 @@ static void cameras(sim_t *s)
         if (fate[i] == CAM_DROPPED) {
             r->frame_index++;
             r->stats.cam_dropped++;
+            continue;
+        }
+        if (fate[i] == CAM_OFF) {
+            r->frame_index++;
+            r->stats.cam_off++;
             continue;
         }
         r->stats.cam_frozen += fate[i] == CAM_FROZEN;
@@ -661,7 +718,8 @@ static void radio(sim_t *s)
     for (int i = 0; i < s->p.robot_count; i++) {
         hal_radio_packet_t pkt;
         while (hal_host_radio_pop(&s->robots[i].hal, &pkt)) {
-            if (s->robots[i].radio_silent) {
+            if (s->robots[i].radio_silent || s->robots[i].stopped ||
+                (s->p.fault_count > 0 && sim_fault_on(s, i, SIM_FAULT_RADIO_OUT))) {
                 continue; /* a broken radio: no copies, and no draws for them */
             }
             if (s->telem != NULL) {
@@ -691,6 +749,10 @@ static void radio(sim_t *s)
         sim_packet_t *e = &s->radio_q[q];
         if (e->due_us <= s->t_us) {
             sim_robot_t *to = &s->robots[e->to];
+            if (to->stopped || (s->p.fault_count > 0 && sim_fault_on(s, e->to, SIM_FAULT_RADIO_OUT))) {
+                to->stats.radio_lost++; /* its wireless is down: the copy is lost */
+                continue;
+            }
             to->stats.radio_delivered++;
             if (!to->scripted) {
                 const double t0 = wall_s();
@@ -732,6 +794,10 @@ static void check_goal(sim_t *s)
     /* Past the goal line by a whole ball: a goal for the team attacking that end. */
     const int end = bp.x_mm > 0 ? 1 : -1;
     const int scorer = end == s->p.red_attacks_x ? ROBOT_TEAM_RED : ROBOT_TEAM_BLUE;
+    if (s->p.referee.on) {
+        ref_goal(s, scorer); /* the score, the kick-off to the team that conceded, READY */
+        return;
+    }
     s->score[scorer]++;
     if (s->telem != NULL) {
         telem_score(s->telem, s->t_us, s->score[0], s->score[1]);
@@ -743,6 +809,9 @@ static void check_goal(sim_t *s)
 void sim_step(sim_t *s)
 {
     const double dt = (double)s->p.dt_us * 1e-6;
+    if (s->p.fault_count > 0) {
+        sim_faults_step(s);
+    }
     if (s->t_us >= s->next_sensor_us) {
         s->next_sensor_us += HAL_SENSOR_PERIOD_US;
         sensors(s);
@@ -764,7 +833,8 @@ void sim_step(sim_t *s)
             r->script_kick = HAL_KICK_NONE;
             apply(s, i, &out, HAL_OK); /* a script sends no packets */
         }
-        const bool kicking = s->t_us < r->kick_until_us;
+        /* Kicking, stopped or held off the field by the referee: the legs do not walk. */
+        const bool kicking = s->t_us < r->kick_until_us || r->stopped || ref_robot_off(s, i);
         const double vx = kicking ? 0 : r->walk.vx_mm_s, vy = kicking ? 0 : r->walk.vy_mm_s;
         const double w = kicking ? 0 : sim_bam_to_rad(r->walk.turn_bam_s);
         phys_robot_command(s->phys, r->body, vx, vy, w);
@@ -792,6 +862,9 @@ void sim_step(sim_t *s)
         r->stats.wall_collisions = ct.wall_contacts;
     }
     check_goal(s);
+    if (s->p.referee.on) {
+        ref_step(s);
+    }
     if (s->t_us % SIM_TRAIL_US == 0) {
         phys_pose_t bp;
         sim_ball(s, &bp);

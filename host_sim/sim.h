@@ -37,6 +37,7 @@
 #include "host/hal_host.h"
 #include "phys.h"
 #include "accel/simaccel.h"
+#include "referee.h"
 #include "render.h"
 #include "robot.h"
 #include "simpool.h"
@@ -87,6 +88,30 @@ typedef struct {
     double freeze; /* probability it repeats the previous picture, 0..1; drop + freeze <= 1 */
 } sim_cam_fault_t;
 
+/* Faults a scenario injects (faults: in the YAML), each in a test of its own
+ * (tests/sim/test_faults.c): robot `robot` (index in robots:) from from_s to to_s (game time;
+ * to_s 0: for good)
+ *   restart       its firmware restarts at from_s: robot_init again, every state lost;
+ *   camera_drop   no camera frame reaches its firmware;
+ *   camera_freeze every frame repeats the last picture taken before from_s;
+ *   radio_out     its wireless is down: no team packets out or in, no game-controller packets;
+ *   stop          its firmware stops (no calls, legs still) and the body stays where it is. */
+#define SIM_MAX_FAULTS 16
+typedef enum {
+    SIM_FAULT_RESTART = 0,
+    SIM_FAULT_CAM_DROP,
+    SIM_FAULT_CAM_FREEZE,
+    SIM_FAULT_RADIO_OUT,
+    SIM_FAULT_STOP,
+    SIM_FAULT_KINDS
+} sim_fault_kind_t;
+
+typedef struct {
+    int robot;
+    sim_fault_kind_t kind;
+    double from_s, to_s;
+} sim_fault_t;
+
 typedef struct {
     uint8_t team;   /* ROBOT_TEAM_RED / ROBOT_TEAM_BLUE */
     uint8_t number; /* 1..4, 1 = goalie */
@@ -118,6 +143,9 @@ typedef struct {
     bool potential[2];      /* per team: supporters by potential fields, not constraints */
     int threads;            /* threads rendering the cameras (simpool.h), 1..SIMPOOL_MAX_THREADS;
                                the game is the same, byte for byte, for any number */
+    ref_params_t referee;   /* the referee (referee.h); off: the ball back on the spot after a goal */
+    int fault_count;
+    sim_fault_t faults[SIM_MAX_FAULTS];
 } sim_params_t;
 
 typedef struct {
@@ -128,6 +156,9 @@ typedef struct {
     uint32_t wall_frames, hooked_frames; /* sensor frames spent in each situation */
     uint32_t cam_dropped, cam_frozen;    /* camera faults (sim_cam_fault_t) */
     uint32_t radio_refused;              /* packets the HAL or the firmware refused */
+    uint32_t cam_off;                    /* camera frames not taken: off the field or stopped */
+    uint32_t restarts;                   /* firmware restarts (faults) */
+    uint32_t game_refused;               /* game-controller packets the firmware refused */
 } sim_stats_t;
 
 typedef struct {
@@ -159,6 +190,8 @@ typedef struct sim_robot {
     hal_kick_t script_kick;
     bool radio_silent;        /* tests: its packets never leave it (a broken radio); it still hears */
     uint32_t frame_index;
+    robot_params_t rp;        /* its firmware's parameters (a restart uses them again) */
+    bool stopped;             /* a stop fault: its firmware is never called again */
     simaccel_t accel;         /* the accelerometer's physical model */
     int32_t accel_mm_s2[3];   /* its last sample as the firmware got it (for checks) */
     simaccel_situation_t situation;
@@ -176,7 +209,7 @@ typedef struct {
     uint64_t noise_seed;
 } sim_cam_job_t;
 
-typedef struct {
+typedef struct sim {
     sim_params_t p;
     phys_t *phys;
     render_t *render;
@@ -206,6 +239,8 @@ typedef struct {
     uint32_t radio_overflow;
     double wall_xy[2 * FIELD_MAX_OUTLINE]; /* the wall outline, for contact tests */
     size_t wall_n;
+    ref_t ref;                /* the referee (p.referee.on) */
+    bool fault_done[SIM_MAX_FAULTS]; /* one-off faults (restart, stop) taken */
     struct simpool *pool;     /* the render threads (when rendering) */
     sim_cam_job_t cam_jobs[SIM_MAX_ROBOTS];
     int cam_njobs;
@@ -233,6 +268,15 @@ void sim_ball(const sim_t *s, phys_pose_t *out);
 void sim_script(sim_t *s, int i, const hal_walk_cmd_t *walk, hal_kick_t kick);
 void sim_place_robot(sim_t *s, int i, double x_mm, double y_mm, double heading_rad);
 void sim_place_ball(sim_t *s, double x_mm, double y_mm, double vx_mm_s, double vy_mm_s);
+
+/* Fault `kind` is on for robot i now (faults.c). */
+bool sim_fault_on(const sim_t *s, int i, sim_fault_kind_t kind);
+/* The one-off faults due now (restart, stop); called at the start of each step. */
+void sim_faults_step(sim_t *s);
+/* Applies a firmware answer outside the frame calls (the referee's packets): walk and kick. */
+void sim_apply(sim_t *s, int i, const hal_commands_t *out);
+/* The sign of the end team t attacks: +1 the +x (yellow) goal. */
+int sim_attack_sign(const sim_t *s, int team);
 
 /* Degrees <-> binary angle units. */
 int32_t sim_deg_to_bam(double deg);

@@ -10,6 +10,7 @@
 
 #include "cmpack_ball_t.h"
 #include "cmpack_command_t.h"
+#include "cmpack_game_state_t.h"
 #include "cmpack_kick_t.h"
 #include "cmpack_percepts_t.h"
 #include "cmpack_robot_pose_t.h"
@@ -188,6 +189,31 @@ void telem_team_msg(telem_t *t, int64_t t_us, const uint8_t *packet, size_t len)
     /* The packet as the firmware encoded it (comm.h: an LCM cmpack.team_msg, fingerprint
      * first), so an LCM client decodes it with the type generated from team_msg.lcm. */
     emit_bytes(t, "TEAM_MSG", t_us, packet, len <= (size_t)HAL_RADIO_MAX_BYTES ? (int)len : 0);
+}
+
+void telem_game(telem_t *t, const struct sim *s)
+{
+    cmpack_game_state_t m;
+    memset(&m, 0, sizeof m);
+    const ref_t *rf = &s->ref;
+    m.t_us = s->t_us;
+    m.state = (int8_t)rf->state;
+    m.half = (int8_t)rf->half;
+    m.kickoff_team = (int8_t)rf->kickoff_team;
+    m.red_attacks_x = (int8_t)s->p.red_attacks_x;
+    m.clock_s = rf->clock_s;
+    m.half_s = s->p.referee.half_s;
+    m.score_red = s->score[0];
+    m.score_blue = s->score[1];
+    m.robot_count = (int8_t)s->p.robot_count;
+    for (int i = 0; i < s->p.robot_count && i < 8; i++) {
+        m.robot_team[i] = (int8_t)s->robots[i].team;
+        m.robot_number[i] = (int8_t)s->robots[i].number;
+        m.penalty[i] = (int8_t)rf->robots[i].penalty;
+        const double left = rf->robots[i].penalty != HAL_PENALTY_NONE ? (double)(rf->robots[i].until_us - s->t_us) * 1e-6 : 0;
+        m.penalty_secs[i] = (int16_t)(left > 0 ? left + 0.999 : 0);
+    }
+    emit(t, "GAME_STATE", s->t_us, cmpack_game_state_t_encode(t->buf, 0, (int)sizeof t->buf, &m));
 }
 
 void telem_pump(telem_t *t)

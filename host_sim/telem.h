@@ -38,6 +38,9 @@ void telem_kick(telem_t *t, int64_t t_us, int team, int number, int kick, double
                 double dist_mm, double stop_x, double stop_y);
 /* A radio packet a robot sent (len bytes, at most HAL_RADIO_MAX_BYTES), on channel TEAM_MSG. */
 void telem_team_msg(telem_t *t, int64_t t_us, const uint8_t *packet, size_t len);
+/* The referee's game state (channel GAME_STATE, cmpack.game_state_t; referee.h). */
+struct sim;
+void telem_game(telem_t *t, const struct sim *s);
 /* Drains the provider's queue (memq keeps what nobody handled). */
 void telem_pump(telem_t *t);
 uint64_t telem_messages(const telem_t *t);

@@ -13,7 +13,7 @@ void game_default_params(game_params_t *p, uint8_t team, uint8_t number)
     p->team = team;
     p->number = number;
     p->kickoff_wait_us = 10000000; /* the league's 10 s */
-    p->ball_played_mm = 200;
+    p->ball_played_mm = 300;
     p->stale_window = 1000;
 }
 
@@ -67,6 +67,7 @@ game_status_t game_on_packet(game_t *g, const uint8_t *data, size_t len, int64_t
         g->state_since_us = now_us;
         if (d.state == HAL_GAME_PLAYING) {
             g->ball_played = false;
+            g->anchor_valid = false;
         }
     }
     if (ev != NULL) {
@@ -104,12 +105,20 @@ void game_update(game_t *g, int64_t t_us, bool ball_valid, int32_t ball_x_mm, in
         out->ball_allowed = false;
         return;
     }
-    /* PLAYING: at the opponents' kick-off, hands off until the ball is played or time is up. */
+    /* PLAYING: at the opponents' kick-off, hands off until the ball is played or time is up.
+     * Played: the believed ball has moved ball_played_mm from where it was first believed
+     * after PLAYING began (a displacement, so a localisation offset common to both does not
+     * count as a kick). */
     if (!out->our_kickoff && !g->ball_played) {
+        if (ball_valid && !g->anchor_valid) {
+            g->anchor_valid = true;
+            g->anchor_x_mm = ball_x_mm;
+            g->anchor_y_mm = ball_y_mm;
+        }
+        const int64_t dx = (int64_t)ball_x_mm - g->anchor_x_mm, dy = (int64_t)ball_y_mm - g->anchor_y_mm;
         const int64_t r2 = (int64_t)g->params.ball_played_mm * g->params.ball_played_mm;
-        if (ball_valid && (int64_t)ball_x_mm * ball_x_mm + (int64_t)ball_y_mm * ball_y_mm > r2) {
-            g->ball_played = true;
-        } else if (t_us - g->state_since_us >= g->params.kickoff_wait_us) {
+        if ((ball_valid && g->anchor_valid && dx * dx + dy * dy > r2) ||
+            t_us - g->state_since_us >= g->params.kickoff_wait_us) {
             g->ball_played = true;
         }
     }

@@ -6,7 +6,8 @@
  *   READY                                   walk to its kick-off pose (game_kickoff_pose)
  *   PLAYING                                 play; at the opponents' kick-off keep off the ball
  *                                           (hold the kick-off pose) until the ball is played
- *                                           (it lies ball_played_mm from the centre spot) or
+ *                                           (it has moved ball_played_mm from where it was
+ *                                           first believed in PLAYING) or
  *                                           kickoff_wait_us have passed since PLAYING began
  *   no packet ever                          play (a game without a referee, `make sim`)
  *
@@ -49,7 +50,7 @@ typedef struct {
     uint8_t team;             /* 0 red, 1 blue */
     uint8_t number;           /* 1..FIELD_TEAM_SIZE */
     int64_t kickoff_wait_us;  /* the opponents' kick-off: hands off the ball this long */
-    int32_t ball_played_mm;   /* ... or until the ball is this far from the centre spot */
+    int32_t ball_played_mm;   /* ... or until the ball has moved this far */
     uint32_t stale_window;    /* a packet number this much below the last is stale; further
                                  below, the controller restarted and it is taken */
 } game_params_t;
@@ -68,6 +69,8 @@ typedef struct {
     gc_data_t gc;            /* the last accepted */
     int64_t state_since_us;  /* when gc.state began (by this robot's clock) */
     bool ball_played;        /* at the opponents' kick-off: latched */
+    bool anchor_valid;       /* the ball as first believed in PLAYING ... */
+    int32_t anchor_x_mm, anchor_y_mm; /* ... attack frame */
     int32_t attack_sign;     /* +1: attack +x, -1: -x; 0 before the first packet */
     uint32_t accepted, refused, stale;
 } game_t;
@@ -93,7 +96,8 @@ hal_penalty_t game_penalty(const game_t *g);
 /* The league's positions (attack frame). number 1..FIELD_TEAM_SIZE (others: the goalie's). */
 void game_kickoff_pose(uint8_t number, bool our_kickoff, fix_pose_t *pose);
 void game_placement_pose(uint8_t number, bool our_kickoff, fix_pose_t *pose);
-/* side +1: the +y side line, -1: the -y one; facing into the field. */
+/* side +1: the +y side line, -1: the -y one; facing into the field. The referee puts a robot
+ * back on side +1 (host_sim/referee.h). */
 void game_reentry_pose(int32_t side, fix_pose_t *pose);
 /* A legal kick-off position by the robot's own reckoning (attack frame, body centre): in its
  * own half, a field player out of its goalie box, at the opponents' kick-off out of the centre

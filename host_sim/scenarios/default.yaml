@@ -69,6 +69,30 @@ kicks:
   hard_head_left:  {angle_deg: -70.4, angle_sigma_deg: 10, dist_mm: 3070, dist_sigma_mm: 460,
                     zone_x0_mm: 170, zone_x1_mm: 300, zone_y0_mm: -110, zone_y1_mm: 110, duration_s: 0.5}
 
+# The referee (host_sim/referee.h): the league's game states (initial, ready, set, playing,
+# finished), two halves with the ends changed at half time, kick-off by a seeded coin toss and
+# then by the team that conceded, the placement at SET, penalties, the stuck ball; it sends the
+# game controller's packets. Off here: `make sim`'s game has no referee (a goal puts everyone
+# back on their start); host_sim/scenarios/match.yaml (make match) has it on.
+referee:
+  on: false
+  half_s: 600                # PLAYING time per half (the clock stops outside PLAYING)
+  initial_s: 2
+  ready_s: 30                # READY at most this long (sooner when every robot stands legal 1 s)
+  set_s: 3
+  break_s: 10                # FINISHED between the halves
+  penalty_s: 30              # off the field, then back at the half-way line
+  packet_every_s: 0.5        # the game controller's packets (and at once on every change)
+  penalties: true
+  illegal_defender_s: 1      # a field player in its own goalie box this long
+  ball_holding_s: 3          # the ball at the head or chest this long on end
+  pushing_s: 3               # the head against another robot, walking forward, this long
+  ball_stuck_s: 10           # untouched and still this long: to the nearest free spot
+
+# Faults (sim.h: sim_fault_t), a list of {robot: INDEX, kind: restart | camera_drop |
+# camera_freeze | radio_out | stop, from_s: S, to_s: S (0: for good)}; none here.
+faults: []
+
 # A robot may carry its own camera faults: camera_drop_rate, camera_freeze_rate (0..1).
 # At least one robot; each team and number once.
 robots:

@@ -161,7 +161,8 @@ static void test_game_states(void **state)
     assert_int_equal(o.act, GAME_ACT_PLAY);
 }
 
-/* The opponents' kick-off: hands off the ball until it is 200 mm from the spot or 10 s passed. */
+/* The opponents' kick-off: hands off the ball until it has moved 300 mm from where it was first
+ * believed or 10 s passed. */
 static void test_game_kickoff_wait(void **state)
 {
     (void)state;
@@ -174,14 +175,16 @@ static void test_game_kickoff_wait(void **state)
     make_packet(&d, b);
     game_on_packet(&g, b, sizeof b, 5000000, NULL);
     game_out_t o;
-    game_update(&g, 5000000 + 9990000, true, 150, 100, &o); /* 180 mm off, 9.99 s */
+    game_update(&g, 5000000 + 100000, true, 150, 100, &o);  /* believed 180 mm off the spot */
+    assert_int_equal(o.act, GAME_ACT_POSITION);
+    game_update(&g, 5000000 + 9990000, true, 350, 200, &o); /* moved 224 mm by 9.99 s */
     assert_int_equal(o.act, GAME_ACT_POSITION);
     assert_false(o.ball_allowed);
     /* Its target: out of the centre circle (300 mm) */
     assert_true((int64_t)o.target.x_mm * o.target.x_mm + (int64_t)o.target.y_mm * o.target.y_mm > 300 * 300);
     game_update(&g, 5000000 + 10000000, true, 150, 100, &o); /* 10 s */
     assert_int_equal(o.act, GAME_ACT_PLAY);
-    /* Again, played: the ball 250 mm away at 1 s; and it stays played when it rolls back. */
+    /* Again, played: the ball moved 310 mm at 1 s; and it stays played when it rolls back. */
     d.packet_number = 2;
     d.state = HAL_GAME_READY;
     make_packet(&d, b);
@@ -192,7 +195,7 @@ static void test_game_kickoff_wait(void **state)
     game_on_packet(&g, b, sizeof b, 21000000, NULL);
     game_update(&g, 21500000, true, 0, 0, &o);
     assert_int_equal(o.act, GAME_ACT_POSITION);
-    game_update(&g, 22000000, true, 0, -250, &o);
+    game_update(&g, 22000000, true, 0, -310, &o);
     assert_int_equal(o.act, GAME_ACT_PLAY);
     game_update(&g, 22100000, true, 0, 0, &o);
     assert_int_equal(o.act, GAME_ACT_PLAY);

@@ -73,7 +73,7 @@ typedef struct {
     team_stats_t t[SIM_TEAMS];
     uint64_t samples;
     int last_touch;           /* robot index or NO_ROBOT */
-} game_t;
+} tour_game_t;
 
 static const char *config_name(const sim_params_t *p, int team)
 {
@@ -104,7 +104,7 @@ static double box_depth_mm(const field_t *f, int x_sign, double x_mm, double y_m
     return fmin(front, side);
 }
 
-static void sample(const sim_t *s, game_t *g)
+static void sample(const sim_t *s, tour_game_t *g)
 {
     phys_pose_t bp;
     sim_ball(s, &bp);
@@ -164,7 +164,7 @@ static void sample(const sim_t *s, game_t *g)
 }
 
 /* After each step: the last robot to touch the ball (contacts begun, kicks made). */
-static void track_touch(const sim_t *s, game_t *g, uint32_t *ball_contacts, uint32_t *kick_events)
+static void track_touch(const sim_t *s, tour_game_t *g, uint32_t *ball_contacts, uint32_t *kick_events)
 {
     for (int i = 0; i < s->p.robot_count; i++) {
         phys_contacts_t ct;
@@ -180,7 +180,7 @@ static void track_touch(const sim_t *s, game_t *g, uint32_t *ball_contacts, uint
     }
 }
 
-static void write_positions(FILE *f, const sim_t *s, const game_t *g)
+static void write_positions(FILE *f, const sim_t *s, const tour_game_t *g)
 {
     phys_pose_t bp;
     sim_ball(s, &bp);
@@ -239,7 +239,7 @@ static void write_snapshot(FILE *f, const sim_t *s)
     }
 }
 
-static void write_game(FILE *f, const sim_t *s, const game_t *g, double radio_loss)
+static void write_game(FILE *f, const sim_t *s, const tour_game_t *g, double radio_loss)
 {
     static const char *const team_name[SIM_TEAMS] = {"red", "blue"};
     fputs("seed,duration_s,radio_loss,red_config,blue_config,samples", f);
@@ -456,7 +456,7 @@ int main(int argc, char **argv)
         }
         snap_open = true;
     }
-    static game_t g;
+    static tour_game_t g;
     g.last_touch = NO_ROBOT;
     g.t[0].sign = p.red_attacks_x < 0 ? -1 : 1;
     g.t[1].sign = -g.t[0].sign;
