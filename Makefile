@@ -126,9 +126,9 @@ bootstrap-cross:
 bootstrap-sim:
 	@$(BOOTSTRAP) host sim
 # make test's packages in one apt run: the builds, the simulator, and the --view window and
-# lcm-spy checks (a virtual X server, Java with Debian's lcm.jar).
+# lcm-spy checks (a virtual X server, Java with Debian's lcm.jar), ffmpeg for the replay's video.
 bootstrap-test:
-	@$(BOOTSTRAP) host cross sim view spy
+	@$(BOOTSTRAP) host cross sim view spy video
 
 host: $(HOST_FW_LIB) $(HOST_HAL_LIB) $(HOST_REF_LIB) $(HOST_TOOLS_LIB) $(HOST_COMMON_LIB) $(TOOL_PROGS)
 

@@ -1,5 +1,5 @@
 #!/bin/bash
-# run.sh PROGRAM... - runs the scenario tests (and the LCM-over-udpm and TEAM_MSG log checks), one line per check,
+# run.sh PROGRAM... - runs the scenario tests (and the LCM-over-udpm, TEAM_MSG log and replay video checks), one line per check,
 # then exactly "sim-tests: N passed, N failed"; exits non-zero when anything failed.
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
@@ -17,6 +17,7 @@ for prog in "$@"; do
 done
 "$here/lcm_udpm.sh" 2>&1 | grep -E '^(ok|FAIL)' | tee -a "$out"
 "$here/team_msg_log.sh" 2>&1 | grep -E '^(ok|FAIL)' | tee -a "$out"
+"$here/replay_video.sh" 2>&1 | grep -E '^(ok|FAIL)' | tee -a "$out"
 p=$(grep -c '^ok ' "$out")
 f=$(grep -c '^FAIL ' "$out")
 echo "sim-tests: $p passed, $f failed"

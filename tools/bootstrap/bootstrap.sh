@@ -1,7 +1,7 @@
 #!/bin/sh
 # One place that installs what the build needs on Debian 12, only when something is missing.
 # Called by the Makefile before any build; a second run with everything present costs one dpkg query.
-#   tools/bootstrap/bootstrap.sh PART...     PART: host cross sim fuzz analysis view spy formats all
+#   tools/bootstrap/bootstrap.sh PART...     PART: host cross sim fuzz analysis view spy formats video all
 #
 # Installing needs root: as root it runs apt-get itself, as a user through sudo; a user on a
 # machine without sudo gets one message saying what to run as root (the exact package list)
@@ -25,6 +25,8 @@ pkgs_view="xvfb xauth"
 pkgs_spy="liblcm-java libjchart2d-java default-jdk-headless default-jre"
 # make state-formats: the state data read by the tools they are for, Weka (J48) and scikit-learn.
 pkgs_formats="weka python3-sklearn"
+# make match's video of the field view and cmpack-replay's (MP4 through ffmpeg, checked by ffprobe).
+pkgs_video="ffmpeg"
 
 want=""
 for what in "$@"; do
@@ -37,8 +39,9 @@ for what in "$@"; do
     view)  want="$want $pkgs_view" ;;
     spy)   want="$want $pkgs_spy" ;;
     formats) want="$want $pkgs_formats" ;;
+    video) want="$want $pkgs_video" ;;
     all)   want="$want $pkgs_host $pkgs_cross $pkgs_sim" ;;
-    *) echo "bootstrap: unknown part '$what' (host cross sim fuzz analysis view spy formats all)" >&2; exit 2 ;;
+    *) echo "bootstrap: unknown part '$what' (host cross sim fuzz analysis view spy formats video all)" >&2; exit 2 ;;
   esac
 done
 
