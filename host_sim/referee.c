@@ -280,7 +280,10 @@ static void ref_watch_robot(sim_t *s, int i, const phys_pose_t *rp, const phys_p
     const ref_params_t *p = &s->p.referee;
     sim_robot_t *r = &s->robots[i];
     ref_robot_t *q = &s->ref.robots[i];
-    if (!ref_on_carpet(s, rp->x_mm, rp->y_mm)) {
+    /* Off the field: more than half the body (by its centre) past a goal line, into a goal
+     * (the walls keep it in elsewhere); a goalie backing onto its line is not. */
+    const double l2 = s->p.field->length_mm / 2.0 + s->p.body.half_length_mm;
+    if (fabs(rp->x_mm) > l2 || fabs(rp->y_mm) > s->p.field->width_mm / 2.0) {
         ref_take_off(s, i, HAL_PENALTY_LEAVING_FIELD);
         return;
     }

@@ -25,7 +25,9 @@
  *     ball holding       the ball touching the robot's head or chest for holding_s on end;
  *     pushing            its head against another robot's body while it walks forward, for
  *                        pushing_s on end;
- *     leaving the field  its body centre off the carpet (into a goal: the walls keep the rest).
+ *     leaving the field  its body centre past a goal line by more than half its length (into
+ *                        the goal; the walls keep it in elsewhere): the league's "more than two
+ *                        legs out".
  *   not modelled: the goalie's own rules (goalie pushing, leaving the box), obstruction,
  *               damage to the field, the request for pick-up, the kick-off's own-half rule
  *               after the ball is played, throw-ins (the wall keeps the ball in).

@@ -5,7 +5,7 @@
  * cmpack-sim --log writes it): the true robot poses (ROBOT_POSE), the ball (BALL), the score
  * (SCORE) and the referee's game state and penalties (GAME_STATE, host_sim/lcm/game_state_t.lcm).
  * One picture per ROBOT_POSE instant (every 100 ms of game time): a PNG sheet every
- * --sheet-every seconds under DIR (field_SSSSSS.png, game time in ms) and every picture into
+ * --sheet-every seconds under DIR (field_MMMMMMM.png, game time in ms) and every picture into
  * the video, an MP4 (H.264, 10 frames a second, so the video's duration is the game's) made
  * by Debian's ffmpeg reading raw frames on a pipe. Prints the frames and the video's length.
  * Exit status 0, 1 (a file could not be read or written, ffmpeg failed), 2 (usage).
@@ -297,7 +297,7 @@ int main(int argc, char **argv)
             if (out_dir != NULL && pending_us >= next_sheet_us) {
                 next_sheet_us += (int64_t)llround(sheet_every_s * 1e6);
                 char path[4096];
-                snprintf(path, sizeof path, "%s/field_%06lld.png", out_dir, (long long)(pending_us / 1000));
+                snprintf(path, sizeof path, "%s/field_%07lld.png", out_dir, (long long)(pending_us / 1000));
                 if (cairo_surface_write_to_png(surf, path) != CAIRO_STATUS_SUCCESS) {
                     fprintf(stderr, "cmpack-replay: cannot write %s\n", path);
                     rc = 1;
