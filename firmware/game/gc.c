@@ -71,7 +71,13 @@ gc_status_t gc_decode(const uint8_t *buf, size_t len, gc_data_t *out)
     if (len != GC_PACKET_BYTES) {
         return GC_ERR_LENGTH;
     }
-    if (memcmp(buf, gc_header, sizeof gc_header) != 0 || buf[4] != GC_VERSION || buf[5] != FIELD_TEAM_SIZE) {
+    /* By hand: the firmware links nothing of libc but memcpy, memset and memmove. */
+    for (size_t k = 0; k < sizeof gc_header; k++) {
+        if (buf[k] != gc_header[k]) {
+            return GC_ERR_HEADER;
+        }
+    }
+    if (buf[4] != GC_VERSION || buf[5] != FIELD_TEAM_SIZE) {
         return GC_ERR_HEADER;
     }
     if (buf[7] > 1 || buf[9] != 0) {

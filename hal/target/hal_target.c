@@ -29,6 +29,11 @@ static uint8_t cam_y[HAL_CAM_HEIGHT][HAL_CAM_WIDTH];
 static uint8_t cam_u[HAL_CAM_HEIGHT][HAL_CAM_WIDTH];
 static uint8_t cam_v[HAL_CAM_HEIGHT][HAL_CAM_WIDTH];
 static struct hal hal_target;
+/* The wireless stack's last game-controller datagram (the referee's UDP broadcast), put here by
+ * the network driver; len 0 when none has come since the robot took the last one. Not static:
+ * the driver outside this file writes it. */
+extern hal_gc_packet_t hal_target_gc_rx;
+hal_gc_packet_t hal_target_gc_rx;
 static robot_t robot_target;
 
 int64_t hal_clock_us(const hal_t *hal)
@@ -83,6 +88,11 @@ void hal_target_main(void)
             sens.t_us = hal_target.now_us;
             robot_on_sensors(&robot_target, &sens, &cmd);
             hal_target_apply(&hal_target, &cmd);
+        }
+        if (hal_target_gc_rx.len > 0) {
+            (void)robot_on_game(&robot_target, &hal_target_gc_rx, &cmd);
+            hal_target_apply(&hal_target, &cmd);
+            hal_target_gc_rx.len = 0;
         }
         cam.t_us = hal_target.now_us;
         cam.frame_index++;
