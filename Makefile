@@ -134,9 +134,9 @@ bootstrap-cross:
 bootstrap-sim:
 	@$(BOOTSTRAP) host sim
 # make test's packages in one apt run: the builds, the simulator, and the --view window and
-# lcm-spy checks (a virtual X server, Java with Debian's lcm.jar).
+# lcm-spy checks (a virtual X server, Java with Debian's lcm.jar), ffmpeg for the replay's video.
 bootstrap-test:
-	@$(BOOTSTRAP) host cross sim view spy quality
+	@$(BOOTSTRAP) host cross sim view spy video quality
 bootstrap-quality:
 	@$(BOOTSTRAP) host sim quality
 

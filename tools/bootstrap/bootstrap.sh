@@ -2,7 +2,7 @@
 # One place that installs what the build needs on Debian 12, only when something is missing.
 # Called by the Makefile before any build; a second run with everything present costs one dpkg query.
 #   tools/bootstrap/bootstrap.sh PART...     PART: host cross sim fuzz analysis view spy formats
-#                                            quality all
+#                                            quality video all
 #
 # Installing needs root: as root it runs apt-get itself, as a user through sudo; a user on a
 # machine without sudo gets one message saying what to run as root (the exact package list)
@@ -29,6 +29,8 @@ pkgs_formats="weka python3-sklearn"
 # make test's code-quality gates: clang's static analyzer (scan-build), cppcheck, the coverage
 # report (gcovr over gcc --coverage) and the one format (clang-format-14).
 pkgs_quality="clang-tools-14 cppcheck gcovr clang-format-14"
+# make match's video of the field view and cmpack-replay's (MP4 through ffmpeg, checked by ffprobe).
+pkgs_video="ffmpeg"
 
 want=""
 for what in "$@"; do
@@ -42,8 +44,9 @@ for what in "$@"; do
     spy)   want="$want $pkgs_spy" ;;
     formats) want="$want $pkgs_formats" ;;
     quality) want="$want $pkgs_quality" ;;
+    video) want="$want $pkgs_video" ;;
     all)   want="$want $pkgs_host $pkgs_cross $pkgs_sim" ;;
-    *) echo "bootstrap: unknown part '$what' (host cross sim fuzz analysis view spy formats quality all)" >&2; exit 2 ;;
+    *) echo "bootstrap: unknown part '$what' (host cross sim fuzz analysis view spy formats quality video all)" >&2; exit 2 ;;
   esac
 done
 
