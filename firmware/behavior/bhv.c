@@ -22,6 +22,8 @@ void bhv_default_params(bhv_params_t *p, bhv_role_t role)
     sk_backoff_default_params(&p->backoff);
     look_default_params(&p->look);
     p->goalie_range_mm = 600;
+    p->goalie_home_x_mm = -1950; /* 150 mm in front of the goal line, on the goal's axis */
+    p->goalie_min_conf_q16 = FIX_ONE / 4;
     p->search_turn_bam_s = MOVE_DEG(90);
     p->look_min_ball_mm = 700;
     p->team_play = false;

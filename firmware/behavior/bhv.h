@@ -76,6 +76,8 @@ typedef struct {
     sk_backoff_params_t backoff;
     look_params_t look;
     int32_t goalie_range_mm;     /* the goalie leaves its spot for balls closer than this */
+    int32_t goalie_home_x_mm;    /* its spot (attack frame, on the goal's axis) */
+    q16_t goalie_min_conf_q16;   /* below this localisation confidence it stands */
     int32_t search_turn_bam_s;   /* turning speed while searching (the goalie holds still) */
     int32_t look_min_ball_mm;    /* a field player glances at landmarks only with the ball this far */
     int32_t block_min_speed_mm_s; /* the goalie blocks a ball rolling at its goal this fast */

@@ -5,12 +5,20 @@
 #include "fix/fix.h"
 #include "fix/fix_pose.h"
 
-/* Hold: face the ball, walk back to the kick-off spot by the walk's dead reckoning. */
+/* Hold: face the ball, walk back to the spot in front of the goal by localisation; an unsure
+ * goalie stands. (It used to walk back to its kick-off spot by the walk's dead reckoning, which
+ * is lost once the robot is carried: placed at SET, or to the other end at half time, the
+ * referee's goalies walked into their own goal, 8 of 12 penalties in a match.) */
 static void goalie_hold(const bhv_params_t *p, const bview_t *v, hal_walk_cmd_t *walk)
 {
     walk->turn_bam_s = move_turn_towards(&p->move, v->ball.bearing_bam);
-    int32_t lx, ly; /* the spot (the dead reckoning's origin) in the egocentric frame */
-    fix_pose_to_ego(&v->self.odo, 0, 0, &lx, &ly);
+    if (v->self.confidence_q16 < p->goalie_min_conf_q16) {
+        walk->vx_mm_s = 0;
+        walk->vy_mm_s = 0;
+        return;
+    }
+    int32_t lx, ly; /* the spot in the egocentric frame */
+    fix_pose_to_ego(&v->self.pose, p->goalie_home_x_mm, 0, &lx, &ly);
     walk->vx_mm_s = fix_clamp(2 * lx, -p->move.max_fwd_mm_s, p->move.max_fwd_mm_s);
     walk->vy_mm_s = fix_clamp(2 * ly, -p->move.max_fwd_mm_s / 2, p->move.max_fwd_mm_s / 2);
 }

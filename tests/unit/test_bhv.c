@@ -153,18 +153,28 @@ static void test_goalie_holds_spot(void **state)
     start_role(&b, &p, BHV_ROLE_GOALIE);
     bhv_out_t out;
     bview_t in = ball_at(0, 2000);
-    in.self.odo.x_mm = 100;   /* 100 mm ahead of its spot, facing forward: walk back */
-    in.self.odo.y_mm = -50;   /* 50 mm right of it: step left */
+    /* Its spot is (-1950, 0) in the attack frame; it believes itself at (-1850, -50), facing
+     * +x, sure of it: 100 mm ahead of the spot (walk back) and 50 mm right of it (step left),
+     * at 2 mm/s per mm. */
+    in.self.pose = (fix_pose_t){-1850, -50, 0};
+    in.self.confidence_q16 = FIX_ONE / 2;
     bhv_update(&b, &in, &out);
     assert_int_equal(out.mode, BHV_HOLD);
     assert_int_equal(out.walk.vx_mm_s, -200);
     assert_int_equal(out.walk.vy_mm_s, 100);
     /* Facing left (90 deg): the spot 100 mm behind in x is 100 mm to the robot's right. */
-    in.self.odo.heading_bam = DEG(90);
-    in.self.odo.y_mm = 0;
+    in.self.pose = (fix_pose_t){-1850, 0, DEG(90)};
     bhv_update(&b, &in, &out);
     assert_true(out.walk.vx_mm_s >= -1 && out.walk.vx_mm_s <= 1);
     assert_true(out.walk.vy_mm_s >= 199 && out.walk.vy_mm_s <= 200);
+    /* Unsure where it is (confidence under a quarter): it stands, still facing the ball, and
+     * the walk's dead reckoning (lost when the robot is carried) is not used. */
+    in.self.confidence_q16 = FIX_ONE / 8;
+    in.self.odo = (fix_pose_t){300, 300, 0};
+    bhv_update(&b, &in, &out);
+    assert_int_equal(out.mode, BHV_HOLD);
+    assert_int_equal(out.walk.vx_mm_s, 0);
+    assert_int_equal(out.walk.vy_mm_s, 0);
     /* Searching goalie does not turn away from its goal. */
     in.ball.source = BVIEW_BALL_NONE;
     bhv_update(&b, &in, &out);

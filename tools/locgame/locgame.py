@@ -3,7 +3,8 @@
 against the truth, per role (goalie: number 1, field players: 2-4), as percentiles; the share of
 poses more than 1 m off; mirrored beliefs (nearer the point-mirrored true pose than the truth)
 and how long each was held; a plot of the error over time per robot with the bad moments
-marked; and for every episode more than 1 m off, what preceded it.
+marked; and for every episode more than 1 m off, what preceded it. Rows of a robot the
+referee holds off the field (penalised, in games with the referee) are left out.
 
     locgame.py --out DIR seed_1.csv [seed_2.csv ...]   -> DIR/loc_game.md, DIR/loc_game.png
     locgame.py --check-aim ...                          exit 1 when the field players miss the aim
@@ -27,6 +28,8 @@ AIM = {"median_mm": 120.0, "p90_mm": 300.0, "far_share": 0.01}
 def load(path):
     data = np.genfromtxt(path, delimiter=",", names=True)
     seed = os.path.basename(path).split("_")[-1].split(".")[0]
+    if "penalised" in data.dtype.names:
+        data = data[data["penalised"] == 0]  # held off the field by the referee: not playing
     return seed, data
 
 

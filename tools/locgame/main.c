@@ -86,12 +86,14 @@ static void write_rows(FILE *f, const sim_t *s, int goals)
         /* The point-mirrored pose: the field seen from the other end (goal colours swapped). */
         const double mirror = hypot(bx + pp.x_mm, by + pp.y_mm);
         percept_err_t *pe = &g_perr[i];
-        fprintf(f, "%.3f,%d,%d,%.1f,%.1f,%.4f,%.1f,%.1f,%.4f,%.1f,%.2f,%.1f,%d,%.3f,%u,%u,%u,%d,%d,%d,%.1f,%.0f,%u\n",
+        /* Penalised (the referee holds it off the field): its belief is no one's concern then. */
+        const int penalised = s->p.referee.on && s->ref.robots[i].penalty != HAL_PENALTY_NONE;
+        fprintf(f, "%.3f,%d,%d,%.1f,%.1f,%.4f,%.1f,%.1f,%.4f,%.1f,%.2f,%.1f,%d,%.3f,%u,%u,%u,%d,%d,%d,%.1f,%.0f,%u,%d\n",
                 (double)s->t_us * 1e-6, r->team, r->number, pp.x_mm, pp.y_mm, th, bx, by, bh, err,
                 fabs(sim_wrap_pi(bh - th)) * 180.0 / PI, mirror, fw->pose.sigma_pos_mm,
                 fw->pose.confidence_q16 / 65536.0, fw->loc.frames_since_obs, fw->loc_report.obs_used,
                 fw->loc_report.reset_count, (int)r->situation, s->t_us < r->kick_until_us, goals, pe->bearing_deg,
-                pe->dist_mm, pe->bad_kinds);
+                pe->dist_mm, pe->bad_kinds, penalised);
         *pe = (percept_err_t){0, 0, 0};
     }
 }
@@ -170,7 +172,7 @@ int main(int argc, char **argv)
     FILE *f = out.fp;
     fputs("t_s,team,number,true_x_mm,true_y_mm,true_heading_rad,belief_x_mm,belief_y_mm,belief_heading_rad,"
           "err_mm,heading_err_deg,mirror_err_mm,sigma_mm,confidence,frames_since_landmark,landmarks,resets,"
-          "situation,kicking,goals,percept_bearing_err_deg,percept_dist_err_mm,bad_percepts\n",
+          "situation,kicking,goals,percept_bearing_err_deg,percept_dist_err_mm,bad_percepts,penalised\n",
           f);
     const int64_t end_us = (int64_t)(p.duration_s * 1e6);
     int64_t next_row_us = ROW_PERIOD_US;
