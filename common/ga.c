@@ -12,10 +12,7 @@ uint64_t ga_splitmix(uint64_t *state)
     return z ^ (z >> 31);
 }
 
-static double unit(uint64_t *s)
-{
-    return (double)(ga_splitmix(s) >> 11) * (1.0 / 9007199254740992.0);
-}
+static double unit(uint64_t *s) { return (double)(ga_splitmix(s) >> 11) * (1.0 / 9007199254740992.0); }
 
 /* standard normal by Box-Muller (one value per call; deterministic) */
 static double gauss(uint64_t *s)
@@ -27,10 +24,7 @@ static double gauss(uint64_t *s)
     return sqrt(-2.0 * log(u1)) * cos(2.0 * 3.14159265358979323846 * u2);
 }
 
-static int below(uint64_t *s, int n)
-{
-    return (int)(ga_splitmix(s) % (uint64_t)n);
-}
+static int below(uint64_t *s, int n) { return (int)(ga_splitmix(s) % (uint64_t)n); }
 
 static double clamp01(double v) { return v < 0 ? 0 : (v > 1 ? 1 : v); }
 
@@ -50,12 +44,10 @@ void ga_default_params(ga_params_t *p, int genes)
 
 bool ga_params_valid(const ga_params_t *p)
 {
-    return p != NULL && p->pop >= 2 && p->pop <= GA_MAX_POP && p->genes >= 1 &&
-           p->genes <= GA_MAX_GENES && p->elite >= 0 && p->elite < p->pop &&
-           p->tournament >= 1 && p->tournament <= p->pop && p->p_cross >= 0 &&
-           p->p_cross <= 1 && p->p_mut >= 0 && p->p_mut <= 1 && p->sigma >= 0 &&
-           p->blx_alpha >= 0 && p->trials_new >= 1 && p->trials_reeval >= 0 &&
-           p->pop * (p->trials_new + p->trials_reeval) <= GA_MAX_JOBS;
+    return p != NULL && p->pop >= 2 && p->pop <= GA_MAX_POP && p->genes >= 1 && p->genes <= GA_MAX_GENES &&
+           p->elite >= 0 && p->elite < p->pop && p->tournament >= 1 && p->tournament <= p->pop && p->p_cross >= 0 &&
+           p->p_cross <= 1 && p->p_mut >= 0 && p->p_mut <= 1 && p->sigma >= 0 && p->blx_alpha >= 0 &&
+           p->trials_new >= 1 && p->trials_reeval >= 0 && p->pop * (p->trials_new + p->trials_reeval) <= GA_MAX_JOBS;
 }
 
 ga_status_t ga_init(ga_t *ga, const ga_params_t *p, uint64_t seed, const double *seed_genes)
@@ -81,10 +73,7 @@ ga_status_t ga_init(ga_t *ga, const ga_params_t *p, uint64_t seed, const double 
     return GA_OK;
 }
 
-double ga_mean_fitness(const ga_ind_t *ind)
-{
-    return ind->n_eval > 0 ? ind->fit_sum / ind->n_eval : -HUGE_VAL;
-}
+double ga_mean_fitness(const ga_ind_t *ind) { return ind->n_eval > 0 ? ind->fit_sum / ind->n_eval : -HUGE_VAL; }
 
 static uint64_t job_seed(const ga_t *ga, int ind, int trial)
 {
@@ -123,8 +112,7 @@ int ga_best(const ga_t *ga)
 {
     int b = -1;
     for (int i = 0; i < ga->params.pop; i++) {
-        if (ga->ind[i].n_eval > 0 &&
-            (b < 0 || ga_mean_fitness(&ga->ind[i]) > ga_mean_fitness(&ga->ind[b]))) {
+        if (ga->ind[i].n_eval > 0 && (b < 0 || ga_mean_fitness(&ga->ind[i]) > ga_mean_fitness(&ga->ind[b]))) {
             b = i;
         }
     }
@@ -216,8 +204,7 @@ ga_status_t ga_save(const ga_t *ga, FILE *f)
     put_d(f, p->p_mut);
     put_d(f, p->sigma);
     fprintf(f, " %d %d\n", p->trials_new, p->trials_reeval);
-    fprintf(f, "seed %llu rng %llu gen %d\n", (unsigned long long)ga->seed,
-            (unsigned long long)ga->rng, ga->gen);
+    fprintf(f, "seed %llu rng %llu gen %d\n", (unsigned long long)ga->seed, (unsigned long long)ga->rng, ga->gen);
     for (int i = 0; i < p->pop; i++) {
         fprintf(f, "ind %d %d", ga->ind[i].n_eval, ga->ind[i].want);
         put_d(f, ga->ind[i].fit_sum);
@@ -248,19 +235,16 @@ ga_status_t ga_load(ga_t *ga, FILE *f)
     ga_params_t *p = &tmp.params;
     unsigned long long seed, rng;
     if (fscanf(f, " gawalk-state %d", &ver) != 1 || ver != 1 ||
-        fscanf(f, " params %d %d %d %d %la %la %la %la %d %d", &p->pop, &p->genes, &p->elite,
-               &p->tournament, &p->p_cross, &p->blx_alpha, &p->p_mut, &p->sigma, &p->trials_new,
-               &p->trials_reeval) != 10 ||
-        !ga_params_valid(p) ||
-        fscanf(f, " seed %llu rng %llu gen %d", &seed, &rng, &tmp.gen) != 3 || tmp.gen < 0 ||
+        fscanf(f, " params %d %d %d %d %la %la %la %la %d %d", &p->pop, &p->genes, &p->elite, &p->tournament,
+               &p->p_cross, &p->blx_alpha, &p->p_mut, &p->sigma, &p->trials_new, &p->trials_reeval) != 10 ||
+        !ga_params_valid(p) || fscanf(f, " seed %llu rng %llu gen %d", &seed, &rng, &tmp.gen) != 3 || tmp.gen < 0 ||
         tmp.gen > GA_MAX_GEN) {
         return GA_ERR_FORMAT;
     }
     tmp.seed = (uint64_t)seed;
     tmp.rng = (uint64_t)rng;
     for (int i = 0; i < p->pop; i++) {
-        if (fscanf(f, " ind %d %d %la", &tmp.ind[i].n_eval, &tmp.ind[i].want,
-                   &tmp.ind[i].fit_sum) != 3 ||
+        if (fscanf(f, " ind %d %d %la", &tmp.ind[i].n_eval, &tmp.ind[i].want, &tmp.ind[i].fit_sum) != 3 ||
             tmp.ind[i].n_eval < 0 || tmp.ind[i].want < 0) {
             return GA_ERR_FORMAT;
         }

@@ -56,10 +56,10 @@ typedef struct {
 } ga_job_t;
 
 typedef struct {
-    double best;      /* best mean fitness after this generation's trials */
-    double mean;      /* population mean */
+    double best; /* best mean fitness after this generation's trials */
+    double mean; /* population mean */
     double best_genes[GA_MAX_GENES];
-    double wall_s;    /* cumulative wall time (reporting only; not part of the results) */
+    double wall_s; /* cumulative wall time (reporting only; not part of the results) */
 } ga_gen_stats_t;
 
 typedef struct {

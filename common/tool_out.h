@@ -33,8 +33,8 @@ static inline int tool_help(int argc, char **argv, const char *usage)
 
 /* A number: the whole text, finite, in [lo, hi]; whole_only refuses a fraction. 0, or -1
  * having said "TOOL: OPT 'TEXT' ..." on stderr. */
-static inline int tool_num(const char *tool, const char *opt, const char *text, double lo, double hi,
-                           int whole_only, double *out)
+static inline int tool_num(const char *tool, const char *opt, const char *text, double lo, double hi, int whole_only,
+                           double *out)
 {
     char *end;
     errno = 0;

@@ -7,16 +7,11 @@
 #include "fix/fix_trig.h"
 
 /* Static checks of the enums one module hands another by number. */
-_Static_assert((int)RAD_WALL == (int)LM_TYPE_WALL &&
-                   (int)RAD_STRIPE == (int)LM_TYPE_STRIPE &&
-                   (int)RAD_UNKNOWN_OBST == (int)LM_TYPE_UNKNOWN_OBST &&
-                   (int)RAD_RED_ROBOT == (int)LM_TYPE_RED_ROBOT &&
-                   (int)RAD_BLUE_ROBOT == (int)LM_TYPE_BLUE_ROBOT &&
-                   (int)RAD_BALL == (int)LM_TYPE_BALL &&
-                   (int)RAD_CYAN_GOAL == (int)LM_TYPE_CYAN_GOAL &&
-                   (int)RAD_YELLOW_GOAL == (int)LM_TYPE_YELLOW_GOAL &&
-                   (int)RAD_CLEAR == (int)LM_TYPE_CLEAR &&
-                   (int)RAD_TYPE_COUNT == (int)LM_TYPE_COUNT,
+_Static_assert((int)RAD_WALL == (int)LM_TYPE_WALL && (int)RAD_STRIPE == (int)LM_TYPE_STRIPE &&
+                   (int)RAD_UNKNOWN_OBST == (int)LM_TYPE_UNKNOWN_OBST && (int)RAD_RED_ROBOT == (int)LM_TYPE_RED_ROBOT &&
+                   (int)RAD_BLUE_ROBOT == (int)LM_TYPE_BLUE_ROBOT && (int)RAD_BALL == (int)LM_TYPE_BALL &&
+                   (int)RAD_CYAN_GOAL == (int)LM_TYPE_CYAN_GOAL && (int)RAD_YELLOW_GOAL == (int)LM_TYPE_YELLOW_GOAL &&
+                   (int)RAD_CLEAR == (int)LM_TYPE_CLEAR && (int)RAD_TYPE_COUNT == (int)LM_TYPE_COUNT,
                "radial vision's point types are the local model's");
 _Static_assert((int)ROBOT_TEAM_RED == 0 && (int)ROBOT_TEAM_BLUE == 1, "team numbers are the wire's and wm's colours");
 
@@ -106,9 +101,9 @@ static void robot_local_model(robot_t *robot, const hal_camera_frame_t *frame, c
 {
     rad_point_t pts[ROBOT_MAX_LM_POINTS];
     lm_obs_t obs[ROBOT_MAX_LM_POINTS];
-    const size_t n = robot->vision_out.radial_ok ? rad_points(&robot->vision_out.radial, ROBOT_CLEAR_STEP_MM, pts,
-                                                              ROBOT_MAX_LM_POINTS)
-                                                 : 0;
+    const size_t n = robot->vision_out.radial_ok
+                         ? rad_points(&robot->vision_out.radial, ROBOT_CLEAR_STEP_MM, pts, ROBOT_MAX_LM_POINTS)
+                         : 0;
     for (size_t i = 0; i < n; i++) {
         obs[i] = (lm_obs_t){pts[i].x_mm, pts[i].y_mm, (lm_type_t)pts[i].type};
     }
@@ -122,10 +117,7 @@ static void robot_local_model(robot_t *robot, const hal_camera_frame_t *frame, c
     }
 }
 
-static int32_t sat_var(int64_t v)
-{
-    return v > INT32_MAX ? INT32_MAX : (v < 0 ? 0 : (int32_t)v);
-}
+static int32_t sat_var(int64_t v) { return v > INT32_MAX ? INT32_MAX : (v < 0 ? 0 : (int32_t)v); }
 
 /* The world model's step (report 3): odometry, loc pose, the ball percept, opponents. */
 static void robot_world(robot_t *robot, int64_t t_us, const fix_odo_t *d)
@@ -238,8 +230,8 @@ static void robot_team_message(robot_t *robot, int64_t t_us, hal_commands_t *out
     const int32_t s = robot->attack_sign;
     const comm_intent_t intent = {
         .role = (uint8_t)b->role,
-        .action = b->mode == BHV_POSITION ? COMM_ACTION_POSITION
-                  : b->mode == BHV_SEARCH ? COMM_ACTION_SEARCH
+        .action = b->mode == BHV_POSITION  ? COMM_ACTION_POSITION
+                  : b->mode == BHV_SEARCH  ? COMM_ACTION_SEARCH
                   : b->mode == BHV_BACKOFF ? COMM_ACTION_BACKOFF
                                            : COMM_ACTION_GO_TO_BALL,
         .ttb_ms = b->ttb_ms,

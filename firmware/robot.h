@@ -65,23 +65,23 @@ typedef enum { ROBOT_TEAM_RED = 0, ROBOT_TEAM_BLUE = 1 } robot_team_t;
 
 typedef enum {
     ROBOT_OK = 0,
-    ROBOT_ERR_ARG,     /* null pointer or parameter out of range: state unchanged */
-    ROBOT_ERR_PACKET,  /* malformed radio packet: dropped and counted */
-    ROBOT_ERR_TABLE,   /* the colour table was refused: the robot runs blind (searches) */
-    ROBOT_ERR_STALE,   /* a game-controller packet older than the last: ignored */
+    ROBOT_ERR_ARG,    /* null pointer or parameter out of range: state unchanged */
+    ROBOT_ERR_PACKET, /* malformed radio packet: dropped and counted */
+    ROBOT_ERR_TABLE,  /* the colour table was refused: the robot runs blind (searches) */
+    ROBOT_ERR_STALE,  /* a game-controller packet older than the last: ignored */
 } robot_status_t;
 
 typedef struct {
     robot_team_t team;
-    uint8_t number;               /* 1..FIELD_TEAM_SIZE; 1 is the goalie */
-    bool swap_sides;              /* second half: attack the other goal */
-    const uint8_t *color_table;   /* table file bytes (vision/seg.h); NULL: none */
+    uint8_t number;             /* 1..FIELD_TEAM_SIZE; 1 is the goalie */
+    bool swap_sides;            /* second half: attack the other goal */
+    const uint8_t *color_table; /* table file bytes (vision/seg.h); NULL: none */
     size_t color_table_len;
-    uint64_t seed;                /* localisation particles */
-    int32_t max_fwd_mm_s;         /* forward speed of the gait in use (a learned gait is faster:
+    uint64_t seed;         /* localisation particles */
+    int32_t max_fwd_mm_s;  /* forward speed of the gait in use (a learned gait is faster:
                                      data/walk/best_gait.txt); 0 = the hand-tuned gait's */
-    bool all_chase;               /* no team play: every field player chases (the baseline team) */
-    bool potential_fields;        /* supporters by potential fields, not constraints (section 7) */
+    bool all_chase;        /* no team play: every field player chases (the baseline team) */
+    bool potential_fields; /* supporters by potential fields, not constraints (section 7) */
 } robot_params_t;
 
 typedef struct {
@@ -92,13 +92,13 @@ typedef struct {
     uint32_t radio_sent;
     uint32_t vision_errors;
     uint32_t kicks_requested;
-    uint32_t radar_errors;        /* rad_update refused the frame */
-    uint32_t lm_errors;           /* lm_update refused the frame's points */
-    uint32_t wm_errors;           /* wm_update refused the frame */
-    uint32_t backoffs;            /* behaviour back-offs (hooked / wall) */
-    uint32_t game_packets;        /* game-controller packets taken */
-    uint32_t game_refused;        /* ... refused (malformed) or ignored (stale) */
-    uint32_t loc_priors;          /* kick-off or re-entry priors given to localisation */
+    uint32_t radar_errors; /* rad_update refused the frame */
+    uint32_t lm_errors;    /* lm_update refused the frame's points */
+    uint32_t wm_errors;    /* wm_update refused the frame */
+    uint32_t backoffs;     /* behaviour back-offs (hooked / wall) */
+    uint32_t game_packets; /* game-controller packets taken */
+    uint32_t game_refused; /* ... refused (malformed) or ignored (stale) */
+    uint32_t loc_priors;   /* kick-off or re-entry priors given to localisation */
 } robot_counters_t;
 
 /* Test and lab hook: a scripted walk and head command replaces the behaviour's (the walk engine,
@@ -123,26 +123,26 @@ typedef struct {
     vision_t vision;
     vision_out_t vision_out;
     loc_t loc;
-    loc_estimate_t pose;          /* field frame */
+    loc_estimate_t pose; /* field frame */
     loc_sense_report_t loc_report;
     walk_t walk;
     walk_out_t walk_out;
-    fix_pose_t odom_at_camera;   /* walk odometry at the previous camera frame */
+    fix_pose_t odom_at_camera; /* walk odometry at the previous camera frame */
     st_t state;
     st_out_t state_out;
-    lm_t lm;                      /* local model, odometric frame */
+    lm_t lm; /* local model, odometric frame */
     wm_t wm;
     wm_out_t wm_out;
-    link_t link;                  /* team messages */
+    link_t link; /* team messages */
     bhv_t bhv;
     bview_params_t view_params;
-    bview_t view;                  /* what the behaviour saw this frame (telemetry, tests) */
+    bview_t view; /* what the behaviour saw this frame (telemetry, tests) */
     bhv_out_t bhv_out;
-    hal_walk_cmd_t walk_cmd;      /* what the behaviour asked for; the walk engine executes it */
-    kick_t kick;                  /* the kick in progress, from the platform's sensor frames */
-    game_t game;                  /* the game controller's state as this robot heard it */
-    game_out_t game_out;          /* what it asked of the behaviour this frame */
-    bool reentry_pending;         /* its penalty was lifted: the re-entry prior at the next frame */
+    hal_walk_cmd_t walk_cmd; /* what the behaviour asked for; the walk engine executes it */
+    kick_t kick;             /* the kick in progress, from the platform's sensor frames */
+    game_t game;             /* the game controller's state as this robot heard it */
+    game_out_t game_out;     /* what it asked of the behaviour this frame */
+    bool reentry_pending;    /* its penalty was lifted: the re-entry prior at the next frame */
 } robot_t;
 
 robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *params);

@@ -49,9 +49,6 @@ static inline uint8_t box_div(box_div_t dv, uint16_t sum, int s)
  * with one L = 19 for all, m_c = ceil(2^19 / c): y < 255.5 c, so y (m_c c - 2^19) < 255.5 c^2
  * < 2^19 (exact, as above) and y m_c < 2^32. */
 #define BLUR_HEAD_L 19
-static inline uint32_t box_head_m(int c)
-{
-    return ((1u << BLUR_HEAD_L) + (uint32_t)c - 1u) / (uint32_t)c;
-}
+static inline uint32_t box_head_m(int c) { return ((1u << BLUR_HEAD_L) + (uint32_t)c - 1u) / (uint32_t)c; }
 
 #endif /* SIM_BOXDIV_H */

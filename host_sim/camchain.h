@@ -31,20 +31,20 @@
 #define SIMCAM_VFOV_DEG 45.2
 
 typedef struct {
-    double o[3];    /* optical centre, world mm */
-    double fwd[3];  /* unit axes of the camera in world coordinates */
+    double o[3];   /* optical centre, world mm */
+    double fwd[3]; /* unit axes of the camera in world coordinates */
     double left[3];
     double up[3];
-    double f_px;    /* horizontal focal length fx in pixels */
-    double fy_px;   /* vertical focal length in pixels */
-    double cx, cy;  /* principal point in pixels */
+    double f_px;   /* horizontal focal length fx in pixels */
+    double fy_px;  /* vertical focal length in pixels */
+    double cx, cy; /* principal point in pixels */
     int width, height;
 } simcam_pose_t;
 
 typedef struct {
     double x_mm, y_mm, heading_rad;
-    double body_h_mm;  /* body centre above the ground */
-    double pitch_rad;  /* positive nose down */
+    double body_h_mm; /* body centre above the ground */
+    double pitch_rad; /* positive nose down */
     double tilt_rad, pan_rad, nod_rad;
 } simcam_body_t;
 

@@ -25,7 +25,6 @@ typedef enum {
 /* The first place holding `name` (a readable regular file): 0 with its path in out, or -1
  * with every path tried and why it failed ("PATH (No such file or directory); ...") in tried.
  * tried may be NULL. */
-int sim_find_file(sim_file_kind_t kind, const char *name, char *out, size_t out_len, char *tried,
-                  size_t tried_len);
+int sim_find_file(sim_file_kind_t kind, const char *name, char *out, size_t out_len, char *tried, size_t tried_len);
 
 #endif /* HOST_SIM_DATAPATH_H */

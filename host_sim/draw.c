@@ -24,8 +24,15 @@ typedef struct {
 } palette_t;
 
 static const palette_t palette_default = {{
-    {128, 128, 128}, {0, 128, 0}, {255, 255, 255}, {255, 128, 0}, {0, 192, 255},
-    {255, 255, 0}, {255, 0, 255}, {255, 0, 0}, {0, 0, 255},
+    {128, 128, 128},
+    {0, 128, 0},
+    {255, 255, 255},
+    {255, 128, 0},
+    {0, 192, 255},
+    {255, 255, 0},
+    {255, 0, 255},
+    {255, 0, 0},
+    {0, 0, 255},
 }};
 
 /* Reads `id (r g b) ...` lines (Tekkotsu colour-file syntax); '#' lines are comments. */
@@ -54,10 +61,7 @@ static void class_rgb(uint8_t cls, uint8_t rgb[3])
     memcpy(rgb, palette_default.rgb[cls < FIELD_CLASS_COUNT ? cls : 0], 3);
 }
 
-static uint8_t u8(double v)
-{
-    return v <= 0 ? 0 : (v >= 255 ? 255 : (uint8_t)(v + 0.5));
-}
+static uint8_t u8(double v) { return v <= 0 ? 0 : (v >= 255 ? 255 : (uint8_t)(v + 0.5)); }
 
 /* Field coordinates (mm) to sheet pixels: x right, y up. */
 typedef struct {
@@ -70,8 +74,7 @@ static void to_px(const view_t *v, double x, double y, double *px, double *py)
     *py = v->oy - y * v->scale;
 }
 
-static void robot_outline(cairo_t *cr, const view_t *v, double x, double y, double th,
-                          const phys_robot_params_t *b)
+static void robot_outline(cairo_t *cr, const view_t *v, double x, double y, double th, const phys_robot_params_t *b)
 {
     const double c = cos(th), s = sin(th);
     const double cx[4] = {b->half_length_mm, b->half_length_mm, -b->half_length_mm, -b->half_length_mm};
@@ -254,7 +257,8 @@ static void draw_role(cairo_t *cr, const sim_t *s, int i, const view_t *v)
     }
     cairo_set_font_size(cr, 13);
     cairo_set_source_rgb(cr, 1, 1, 0.6);
-    cairo_move_to(cr, x + 0.45 * s->p.body.half_length_mm * 2 * v->scale, y - 0.6 * s->p.body.half_width_mm * 2 * v->scale);
+    cairo_move_to(cr, x + 0.45 * s->p.body.half_length_mm * 2 * v->scale,
+                  y - 0.6 * s->p.body.half_width_mm * 2 * v->scale);
     cairo_show_text(cr, role_letter(b->role));
 }
 
@@ -536,8 +540,7 @@ int draw_robot_classes(const sim_t *s, int i, uint8_t *out)
         return -1;
     }
     const render_image_t *im = &s->images[i];
-    return seg_classify(&s->robots[i].fw.vision.table, im->y, im->u, im->v, RENDER_W, RENDER_H, RENDER_W, out) ==
-                   SEG_OK
+    return seg_classify(&s->robots[i].fw.vision.table, im->y, im->u, im->v, RENDER_W, RENDER_H, RENDER_W, out) == SEG_OK
                ? 0
                : -1;
 }
@@ -690,8 +693,7 @@ int draw_sheet_cairo(cairo_t *cr, const sim_t *s, draw_classes_t which, draw_lay
                                                    : "camera | truth (no colour table)";
             }
             char title[128];
-            snprintf(title, sizeof title, "%s %d: %s", s->robots[i].team ? "blue" : "red", s->robots[i].number,
-                     what);
+            snprintf(title, sizeof title, "%s %d: %s", s->robots[i].team ? "blue" : "red", s->robots[i].number, what);
             draw_camera(cr, &pal, im, cls, n, (i % cols) * panel_w, fh + l.lh + (i / cols) * panel_h, title);
         }
     }

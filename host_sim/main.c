@@ -139,8 +139,9 @@ static void referee_summary(FILE *fp, const sim_t *s)
         fprintf(fp, "penalty: %s %u, %s at %s (t = %.1f s)\n", r->team ? "blue" : "red", r->number,
                 ref_penalty_name(pn->kind), c, (double)pn->t_us * 1e-6);
     }
-    fprintf(fp, "referee: %u penalties, %u robots placed at SET, %u stuck balls moved, %u game-controller packets, "
-                "%u kick-offs with the defending team first at the ball within 10 s\n",
+    fprintf(fp,
+            "referee: %u penalties, %u robots placed at SET, %u stuck balls moved, %u game-controller packets, "
+            "%u kick-offs with the defending team first at the ball within 10 s\n",
             rf->pen_count, rf->placements, rf->stuck_moves, rf->packets_sent, rf->kickoff_violations);
     fprintf(fp, "%-6s %3s %8s %9s %8s %8s %8s %8s %7s %9s %8s\n", "team", "no", "touches", "penalties", "defender",
             "holding", "pushing", "leaving", "placed", "off_s", "restarts");
@@ -163,9 +164,8 @@ static void summary(FILE *fp, const sim_t *s, double wall, double game)
             "wall_contacts");
     for (int i = 0; i < s->p.robot_count; i++) {
         const sim_robot_t *r = &s->robots[i];
-        fprintf(fp, "%-6s %3u %12.0f %9u/%-4u %15u %15u\n", r->team ? "blue" : "red", r->number,
-                r->stats.distance_mm, r->stats.kicks_made, r->stats.kicks_requested, r->stats.robot_collisions,
-                r->stats.wall_collisions);
+        fprintf(fp, "%-6s %3u %12.0f %9u/%-4u %15u %15u\n", r->team ? "blue" : "red", r->number, r->stats.distance_mm,
+                r->stats.kicks_made, r->stats.kicks_requested, r->stats.robot_collisions, r->stats.wall_collisions);
     }
     if (s->p.referee.on) {
         referee_summary(fp, s);
@@ -176,8 +176,9 @@ static void summary(FILE *fp, const sim_t *s, double wall, double game)
     }
     const double pct = wall > 0 ? 100.0 / wall : 0.0;
     const double rest = wall - s->render_s - s->fw_s - s->accel_s - s->phys_s;
-    fprintf(fp, "speed: %.1f x real time (%.2f s wall); camera rendering %.2f s (%.0f%%), firmware %.2f s (%.0f%%), "
-                "accelerometer model %.2f s (%.0f%%), physics %.2f s (%.0f%%), the rest %.2f s (%.0f%%)\n",
+    fprintf(fp,
+            "speed: %.1f x real time (%.2f s wall); camera rendering %.2f s (%.0f%%), firmware %.2f s (%.0f%%), "
+            "accelerometer model %.2f s (%.0f%%), physics %.2f s (%.0f%%), the rest %.2f s (%.0f%%)\n",
             wall > 0 ? game / wall : 0.0, wall, s->render_s, pct * s->render_s, s->fw_s, pct * s->fw_s, s->accel_s,
             pct * s->accel_s, s->phys_s, pct * s->phys_s, rest, pct * rest);
 }
@@ -354,7 +355,9 @@ static int run(sim_t *sp, const sim_params_t *pp, const scenario_out_t *so, cons
             next_progress += progress_every_s;
             const double g = (double)s->t_us * 1e-6, w = now_s() - t0;
             if (p.referee.on) {
-                fprintf(stderr, "%scmpack-sim: %6.1f s game time, half %d %3.0f / %.0f s, %-8s %5.1f x real time, red %d : %d blue%s",
+                fprintf(stderr,
+                        "%scmpack-sim: %6.1f s game time, half %d %3.0f / %.0f s, %-8s %5.1f x real time, red %d : %d "
+                        "blue%s",
                         tty ? "\r" : "", g, s->ref.half, s->ref.clock_s, p.referee.half_s, ref_state_name(s->ref.state),
                         g / w, s->score[0], s->score[1], tty ? "   " : "\n");
             } else {
@@ -407,8 +410,9 @@ static int find_scenario(const char *arg, char *out, size_t out_len)
         sim_find_file(SIM_FILE_SCENARIO, name, out, out_len, more, sizeof more) == 0) {
         return 0;
     }
-    fprintf(stderr, "cmpack-sim: --scenario %s: no such file here, and no shipped scenario of that name; tried:\n"
-                    "    %s\n    %s\n",
+    fprintf(stderr,
+            "cmpack-sim: --scenario %s: no such file here, and no shipped scenario of that name; tried:\n"
+            "    %s\n    %s\n",
             arg, tried, more);
     return -1;
 }
@@ -515,9 +519,10 @@ int main(int argc, char **argv)
         char tried[4 * AFILE_PATH_MAX];
         if (sim_find_file(SIM_FILE_DATA, "tables/default.cmvt", shipped_table, sizeof shipped_table, tried,
                           sizeof tried) != 0) {
-            fprintf(stderr, "cmpack-sim: no colour table tables/default.cmvt where the shipped data lie; tried:\n"
-                            "    %s\n"
-                            "  pass --color-table FILE, or --color-table none to run the robots blind\n",
+            fprintf(stderr,
+                    "cmpack-sim: no colour table tables/default.cmvt where the shipped data lie; tried:\n"
+                    "    %s\n"
+                    "  pass --color-table FILE, or --color-table none to run the robots blind\n",
                     tried);
             return 2;
         }
@@ -525,8 +530,9 @@ int main(int argc, char **argv)
     }
     if (strcmp(table_path, "none") != 0) {
         if (sim_load_table(table_path, table_bytes, sizeof table_bytes, &p.color_table_len, err, sizeof err) != 0) {
-            fprintf(stderr, "cmpack-sim: --color-table %s\n"
-                            "            (pass another table, or --color-table none to run the robots blind)\n",
+            fprintf(stderr,
+                    "cmpack-sim: --color-table %s\n"
+                    "            (pass another table, or --color-table none to run the robots blind)\n",
                     err);
             return 2;
         }

@@ -31,7 +31,7 @@ typedef struct {
 typedef struct {
     double radius_mm;
     double mass_kg;
-    double restitution;     /* against walls and robots */
+    double restitution; /* against walls and robots */
     double friction;
     double roll_decel_mm_s2; /* rolling resistance: constant deceleration until rest */
 } phys_ball_params_t;
@@ -40,8 +40,8 @@ typedef struct {
     double half_length_mm, half_width_mm; /* body + legs footprint, centred on the body */
     double head_x_mm, head_radius_mm;     /* head circle ahead of the body centre */
     double mass_kg;
-    double max_accel_mm_s2;        /* the walk's acceleration limit (linear) */
-    double max_alpha_rad_s2;       /* angular acceleration limit */
+    double max_accel_mm_s2;  /* the walk's acceleration limit (linear) */
+    double max_alpha_rad_s2; /* angular acceleration limit */
     double friction;
 } phys_robot_params_t;
 
@@ -59,8 +59,7 @@ void phys_destroy(phys_t *p);
 bool phys_add_wall_loop(phys_t *p, const double *xy_mm, size_t n, double restitution);
 bool phys_set_ball(phys_t *p, const phys_ball_params_t *bp, double x_mm, double y_mm);
 /* Returns the robot index or -1. */
-int phys_add_robot(phys_t *p, const phys_robot_params_t *rp, double x_mm, double y_mm,
-                   double heading_rad);
+int phys_add_robot(phys_t *p, const phys_robot_params_t *rp, double x_mm, double y_mm, double heading_rad);
 
 /* The commanded egocentric velocity the robot's legs try to reach (x forward, y left). */
 void phys_robot_command(phys_t *p, int robot, double vx_mm_s, double vy_mm_s, double omega_rad_s);

@@ -12,9 +12,9 @@
 #include "telem.h"
 
 #define REF_PI 3.14159265358979323846
-#define REF_DT_US 10000          /* the referee looks every 10 ms */
-#define REF_TOUCH_MM 20.0        /* a gap this small touches */
-#define REF_STILL_MM_S 30.0      /* READY: slower than this stands still */
+#define REF_DT_US 10000     /* the referee looks every 10 ms */
+#define REF_TOUCH_MM 20.0   /* a gap this small touches */
+#define REF_STILL_MM_S 30.0 /* READY: slower than this stands still */
 #define REF_STUCK_MOVE_MM 50.0
 #define REF_FREE_WALL_MM 300.0
 #define REF_FREE_ROBOT_MM 400.0
@@ -32,10 +32,7 @@ const char *ref_penalty_name(hal_penalty_t p)
     return p < HAL_PENALTY_COUNT ? n[p] : "?";
 }
 
-bool ref_robot_off(const sim_t *s, int i)
-{
-    return s->p.referee.on && s->ref.robots[i].penalty != HAL_PENALTY_NONE;
-}
+bool ref_robot_off(const sim_t *s, int i) { return s->p.referee.on && s->ref.robots[i].penalty != HAL_PENALTY_NONE; }
 
 int sim_attack_sign(const sim_t *s, int team)
 {
@@ -250,7 +247,8 @@ static void ref_change_ends(sim_t *s)
 /* The nearest free spot to (x, y) on a 100 mm grid (referee.h); false when there is none. */
 static bool ref_free_spot(const sim_t *s, double x, double y, double *fx, double *fy)
 {
-    const double l2 = s->p.field->length_mm / 2.0 - REF_FREE_WALL_MM, w2 = s->p.field->width_mm / 2.0 - REF_FREE_WALL_MM;
+    const double l2 = s->p.field->length_mm / 2.0 - REF_FREE_WALL_MM,
+                 w2 = s->p.field->width_mm / 2.0 - REF_FREE_WALL_MM;
     double best = 1e18;
     for (double gx = -floor(l2 / 100) * 100; gx <= l2; gx += 100) {
         for (double gy = -floor(w2 / 100) * 100; gy <= w2; gy += 100) {

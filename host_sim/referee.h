@@ -48,12 +48,12 @@
 #define REF_MAX_PENALTIES 256
 
 typedef struct {
-    bool on;             /* off: the game without a referee (`make sim`'s) */
+    bool on; /* off: the game without a referee (`make sim`'s) */
     double half_s;
     double initial_s, ready_s, set_s, break_s;
     double penalty_s;
     double packet_every_s;
-    bool penalties;      /* the penalties at all */
+    bool penalties; /* the penalties at all */
     double defender_s, holding_s, pushing_s;
     double stuck_s;
 } ref_params_t;
@@ -61,19 +61,19 @@ typedef struct {
 typedef struct {
     hal_penalty_t penalty;
     int64_t until_us;
-    double box_s, hold_s, push_s;          /* how long each condition has held */
-    bool touching;                          /* the ball, at the last check */
-    uint32_t touches;                       /* times it came to touch the ball */
-    uint32_t count[HAL_PENALTY_COUNT];      /* penalties by kind */
-    uint32_t placed;                        /* placed at SET */
-    double off_s;                           /* time off the field, penalised */
+    double box_s, hold_s, push_s;      /* how long each condition has held */
+    bool touching;                     /* the ball, at the last check */
+    uint32_t touches;                  /* times it came to touch the ball */
+    uint32_t count[HAL_PENALTY_COUNT]; /* penalties by kind */
+    uint32_t placed;                   /* placed at SET */
+    double off_s;                      /* time off the field, penalised */
 } ref_robot_t;
 
 typedef struct {
     int64_t t_us;
-    int team;                 /* scorer */
+    int team; /* scorer */
     int half;
-    double clock_s;           /* PLAYING time into the half */
+    double clock_s; /* PLAYING time into the half */
 } ref_goal_t;
 
 typedef struct {
@@ -86,17 +86,17 @@ typedef struct {
 
 typedef struct {
     hal_game_state_t state;
-    int half;                 /* 1 or 2 */
-    int kickoff_team;         /* 0 red, 1 blue */
-    int first_kickoff_team;   /* the coin toss */
+    int half;               /* 1 or 2 */
+    int kickoff_team;       /* 0 red, 1 blue */
+    int first_kickoff_team; /* the coin toss */
     int64_t state_since_us;
     int64_t last_look_us, next_look_us; /* it looks every 10 ms */
-    double clock_s;           /* PLAYING time into the half */
-    bool over;                /* the second half is finished */
+    double clock_s;                     /* PLAYING time into the half */
+    bool over;                          /* the second half is finished */
     uint32_t packet_number;
     int64_t next_packet_us;
-    bool dirty;               /* something changed: a packet now */
-    double legal_still_s;     /* READY: every robot legal and still this long */
+    bool dirty;           /* something changed: a packet now */
+    double legal_still_s; /* READY: every robot legal and still this long */
     ref_robot_t robots[REF_MAX_ROBOTS];
     double anchor_x, anchor_y; /* the stuck-ball check: where the ball lay ... */
     int64_t anchor_us;         /* ... since when, untouched */
@@ -109,8 +109,8 @@ typedef struct {
     uint32_t pen_count;
     /* The kick-off in play: the first team to touch the ball after PLAYING began, and the
      * defending team's touches before the ball was played (kickers' touch) or 10 s passed. */
-    int first_touch_team;      /* -1: none yet */
-    uint32_t kicks_seen;       /* sim's kick events counted as touches */
+    int first_touch_team; /* -1: none yet */
+    uint32_t kicks_seen;  /* sim's kick events counted as touches */
     int64_t first_touch_us;
     uint32_t kickoff_count;
     uint32_t kickoff_violations;

@@ -21,56 +21,42 @@
 #endif
 
 const render_box_t render_robot_parts[RENDER_ROBOT_PARTS] = {
-    {-100, 100, -60, 60, 110, 220},       /* body */
-    {50, 80, 47.5, 77.5, 0, 120},         /* legs */
-    {50, 80, -77.5, -47.5, 0, 120},
-    {-80, -50, 47.5, 77.5, 0, 120},
-    {-80, -50, -77.5, -47.5, 0, 120},
-    {95, 165, -35, 35, 220, 300},         /* head */
+    {-100, 100, -60, 60, 110, 220}, /* body */
+    {50, 80, 47.5, 77.5, 0, 120},   /* legs */
+    {50, 80, -77.5, -47.5, 0, 120},   {-80, -50, 47.5, 77.5, 0, 120},
+    {-80, -50, -77.5, -47.5, 0, 120}, {95, 165, -35, 35, 220, 300}, /* head */
 };
 
 /* Material colours in sRGB, converted once to YUV (BT.601, full range, U = Cb, V = Cr). */
 static const uint8_t mat_rgb[RMAT_COUNT][3] = {
-    [RMAT_NONE] = {110, 105, 100},    [RMAT_OUTSIDE] = {90, 90, 95},
-    [RMAT_FLOOR] = {40, 125, 60},     [RMAT_LINE] = {235, 235, 235},
-    [RMAT_WALL] = {225, 225, 225},    [RMAT_GOAL_CYAN] = {40, 170, 220},
-    [RMAT_GOAL_YELLOW] = {235, 210, 40}, [RMAT_BALL] = {250, 120, 30},
-    [RMAT_BEACON_WHITE] = {230, 230, 230}, [RMAT_PINK] = {240, 90, 170},
-    [RMAT_BEACON_CYAN] = {40, 170, 220}, [RMAT_BEACON_YELLOW] = {235, 210, 40},
-    [RMAT_ROBOT_BODY] = {55, 55, 60}, [RMAT_RED] = {200, 30, 40},
-    [RMAT_BLUE] = {30, 50, 190},
+    [RMAT_NONE] = {110, 105, 100},       [RMAT_OUTSIDE] = {90, 90, 95},       [RMAT_FLOOR] = {40, 125, 60},
+    [RMAT_LINE] = {235, 235, 235},       [RMAT_WALL] = {225, 225, 225},       [RMAT_GOAL_CYAN] = {40, 170, 220},
+    [RMAT_GOAL_YELLOW] = {235, 210, 40}, [RMAT_BALL] = {250, 120, 30},        [RMAT_BEACON_WHITE] = {230, 230, 230},
+    [RMAT_PINK] = {240, 90, 170},        [RMAT_BEACON_CYAN] = {40, 170, 220}, [RMAT_BEACON_YELLOW] = {235, 210, 40},
+    [RMAT_ROBOT_BODY] = {55, 55, 60},    [RMAT_RED] = {200, 30, 40},          [RMAT_BLUE] = {30, 50, 190},
 };
 
 static const uint8_t mat_cls[RMAT_COUNT] = {
-    [RMAT_NONE] = FIELD_CLASS_UNKNOWN, [RMAT_OUTSIDE] = FIELD_CLASS_UNKNOWN,
-    [RMAT_FLOOR] = FIELD_CLASS_FLOOR, [RMAT_LINE] = FIELD_CLASS_WHITE,
-    [RMAT_WALL] = FIELD_CLASS_WHITE, [RMAT_GOAL_CYAN] = FIELD_CLASS_CYAN,
+    [RMAT_NONE] = FIELD_CLASS_UNKNOWN,       [RMAT_OUTSIDE] = FIELD_CLASS_UNKNOWN,
+    [RMAT_FLOOR] = FIELD_CLASS_FLOOR,        [RMAT_LINE] = FIELD_CLASS_WHITE,
+    [RMAT_WALL] = FIELD_CLASS_WHITE,         [RMAT_GOAL_CYAN] = FIELD_CLASS_CYAN,
     [RMAT_GOAL_YELLOW] = FIELD_CLASS_YELLOW, [RMAT_BALL] = FIELD_CLASS_ORANGE,
     [RMAT_BEACON_WHITE] = FIELD_CLASS_WHITE, [RMAT_PINK] = FIELD_CLASS_PINK,
-    [RMAT_BEACON_CYAN] = FIELD_CLASS_CYAN, [RMAT_BEACON_YELLOW] = FIELD_CLASS_YELLOW,
+    [RMAT_BEACON_CYAN] = FIELD_CLASS_CYAN,   [RMAT_BEACON_YELLOW] = FIELD_CLASS_YELLOW,
     [RMAT_ROBOT_BODY] = FIELD_CLASS_UNKNOWN, [RMAT_RED] = FIELD_CLASS_RED,
     [RMAT_BLUE] = FIELD_CLASS_BLUE,
 };
 
-uint8_t render_mat_class(render_mat_t m)
-{
-    return m < RMAT_COUNT ? mat_cls[m] : FIELD_CLASS_UNKNOWN;
-}
+uint8_t render_mat_class(render_mat_t m) { return m < RMAT_COUNT ? mat_cls[m] : FIELD_CLASS_UNKNOWN; }
 
-void render_mat_rgb(render_mat_t m, uint8_t rgb[3])
-{
-    memcpy(rgb, mat_rgb[m < RMAT_COUNT ? m : RMAT_NONE], 3);
-}
+void render_mat_rgb(render_mat_t m, uint8_t rgb[3]) { memcpy(rgb, mat_rgb[m < RMAT_COUNT ? m : RMAT_NONE], 3); }
 
 /* Bound of the Q8 noise tables: 125 code values. The tables reach 127 / 16 sigma (the gauss
  * table's bound), so this bites only for sigma > 15.7; the shading's 16-bit sums need the
  * headroom below 2^15. */
 #define RENDER_NOISE_MAX 32000
 
-static uint8_t clamp_u8(double v)
-{
-    return v <= 0.0 ? 0 : (v >= 255.0 ? 255 : (uint8_t)(v + 0.5));
-}
+static uint8_t clamp_u8(double v) { return v <= 0.0 ? 0 : (v >= 255.0 ? 255 : (uint8_t)(v + 0.5)); }
 
 /* floor and ceil for |x| < 2^31 by truncation (libm's are calls here: no SSE4.1 round). */
 static int ifloor(double x)
@@ -134,8 +120,12 @@ int render_init(render_t *r, const field_t *f, const render_params_t *p)
         if (i < RENDER_NOISE_N) {
             s = s * 6364136223846793005ull + 1442695040888963407ull;
             const int ny = yn * r->gauss[(s >> 20) & 4095], nc = cn * r->gauss[(s >> 40) & 4095];
-            r->noise_y[i] = (int16_t)(128 + (ny > RENDER_NOISE_MAX ? RENDER_NOISE_MAX : (ny < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : ny)));
-            r->noise_c[i] = (int16_t)(128 + (nc > RENDER_NOISE_MAX ? RENDER_NOISE_MAX : (nc < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : nc)));
+            r->noise_y[i] = (int16_t)(128 + (ny > RENDER_NOISE_MAX
+                                                 ? RENDER_NOISE_MAX
+                                                 : (ny < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : ny)));
+            r->noise_c[i] = (int16_t)(128 + (nc > RENDER_NOISE_MAX
+                                                 ? RENDER_NOISE_MAX
+                                                 : (nc < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : nc)));
         } else {
             r->noise_y[i] = r->noise_y[i - RENDER_NOISE_N];
             r->noise_c[i] = r->noise_c[i - RENDER_NOISE_N];
@@ -177,8 +167,9 @@ typedef struct {
 /* The points whose hull is the box's outline on screen, in continuous pixel coordinates
  * (u, v) (pixel centres at i + 0.5): the corners in front of the near plane and the points
  * where edges cross it. Returns how many (0: all of the box behind the near plane). */
-static inline __attribute__((always_inline)) int box_outline(const simcam_pose_t *c, double px, double py, double ch, double sh, const render_box_t *b,
-                       double uv[BOX_MAX_PTS][2])
+static inline __attribute__((always_inline)) int box_outline(const simcam_pose_t *c, double px, double py, double ch,
+                                                             double sh, const render_box_t *b,
+                                                             double uv[BOX_MAX_PTS][2])
 {
     double q[8][3]; /* corners in camera coordinates: forward, left, up */
     int ahead = 0;
@@ -224,8 +215,8 @@ static inline __attribute__((always_inline)) int box_outline(const simcam_pose_t
     return n;
 }
 
-static int screen_rect(const simcam_pose_t *c, double px, double py, double ch, double sh,
-                       const render_box_t *b, rect_t *out)
+static int screen_rect(const simcam_pose_t *c, double px, double py, double ch, double sh, const render_box_t *b,
+                       rect_t *out)
 {
     double uv[BOX_MAX_PTS][2];
     const int n = box_outline(c, px, py, ch, sh, b, uv);
@@ -350,7 +341,8 @@ enum { BG_CARPET, BG_GROUND, BG_XEXIT, BG_YEXIT, BG_HALL };
 
 /* The background class of one ray: carpet (lines come later), goal floor through a goal mouth,
  * the wall rectangle (exit test, camera inside), the floor outside, the hall. */
-static inline __attribute__((always_inline)) int bg_class(const render_t *r, const rays_t *rs, const double d[3], uint8_t *mat, uint8_t *obj)
+static inline __attribute__((always_inline)) int bg_class(const render_t *r, const rays_t *rs, const double d[3],
+                                                          uint8_t *mat, uint8_t *obj)
 {
     const field_t *f = r->field;
     const double L2 = f->length_mm / 2.0, W2 = f->width_mm / 2.0;
@@ -491,7 +483,8 @@ static int bg_cands(const render_t *r, const rays_t *rs, bg_cand_t *c)
 }
 
 /* The sorted roots in (0, W) of the frame's tests in row j, of first ray d0. */
-static inline __attribute__((always_inline)) int bg_roots(const bg_cand_t *c, int nc, int j, const double d0[3], double *roots)
+static inline __attribute__((always_inline)) int bg_roots(const bg_cand_t *c, int nc, int j, const double d0[3],
+                                                          double *roots)
 {
     int n = 0;
     for (int k = 0; k < nc; k++) {
@@ -565,7 +558,8 @@ static inline __attribute__((always_inline)) int span_add(double a, double b, sp
 /* The columns in [lo, hi] where A i^2 + B i + C <= 0: at most two spans (a negative A leaves
  * the outside of the roots). Roots by the cancellation-free form (q = -(B + sgn(B) sqrt(disc)) / 2,
  * roots q / A and C / q), which stays accurate when A is tiny against B. */
-static inline __attribute__((always_inline)) int quad_le0(double A, double B, double C, double lo, double hi, span_t *sp, int n)
+static inline __attribute__((always_inline)) int quad_le0(double A, double B, double C, double lo, double hi,
+                                                          span_t *sp, int n)
 {
     if (A == 0.0) {
         lin_le0(C, B, &lo, &hi);
@@ -580,7 +574,9 @@ static inline __attribute__((always_inline)) int quad_le0(double A, double B, do
     const double q = -0.5 * (B >= 0.0 ? B + sq : B - sq);
     double r1 = q / A, r2 = C / q;
     if (r1 > r2) {
-        const double t = r1; r1 = r2; r2 = t;
+        const double t = r1;
+        r1 = r2;
+        r2 = t;
     }
     if (A > 0.0) {
         return span_add(r1 > lo ? r1 : lo, r2 < hi ? r2 : hi, sp, n);
@@ -591,14 +587,15 @@ static inline __attribute__((always_inline)) int quad_le0(double A, double B, do
 
 /* One row's ray and its ground line: dz(i) = z0 + zu i, and N(i) for the origin. */
 typedef struct {
-    double z0, zu;       /* dz(i) */
+    double z0, zu;             /* dz(i) */
     double nx0, nxu, ny0, nyu; /* N(i) = o_xy dz(i) - oz d_xy(i), the ground point times dz */
-    double lo, hi;       /* the carpet columns */
+    double lo, hi;             /* the carpet columns */
 } ground_row_t;
 
 /* The spans of a disc of radius rad around (ax, ay): |N(i) - a dz(i)|^2 <= rad^2 dz(i)^2, or
  * (outside != 0) its outside, >= (the ring's inner edge). */
-static inline __attribute__((always_inline)) int disc_spans(const ground_row_t *g, double ax, double ay, double rad, int outside, span_t *sp, int n)
+static inline __attribute__((always_inline)) int disc_spans(const ground_row_t *g, double ax, double ay, double rad,
+                                                            int outside, span_t *sp, int n)
 {
     const double x0 = g->nx0 - ax * g->z0, xu = g->nxu - ax * g->zu;
     const double y0 = g->ny0 - ay * g->z0, yu = g->nyu - ay * g->zu;
@@ -610,7 +607,8 @@ static inline __attribute__((always_inline)) int disc_spans(const ground_row_t *
 }
 
 /* The spans of line l's capsule (half width hw). */
-static inline __attribute__((always_inline)) int capsule_spans(const ground_row_t *g, const field_line_t *l, double hw, span_t *sp, int n)
+static inline __attribute__((always_inline)) int capsule_spans(const ground_row_t *g, const field_line_t *l, double hw,
+                                                               span_t *sp, int n)
 {
     const double ax = l->a.x_mm, ay = l->a.y_mm, bx = l->b.x_mm, by = l->b.y_mm;
     const double len = sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay));
@@ -633,8 +631,7 @@ static inline __attribute__((always_inline)) int capsule_spans(const ground_row_
 }
 
 /* Whether the box [x0, x1] x [y0, y1] comes within m of the segment's box. */
-static int boxes_meet(double x0, double x1, double y0, double y1, double ax, double ay, double bx, double by,
-                      double m)
+static int boxes_meet(double x0, double x1, double y0, double y1, double ax, double ay, double bx, double by, double m)
 {
     return (ax < bx ? ax : bx) - m <= x1 && (ax > bx ? ax : bx) + m >= x0 && (ay < by ? ay : by) - m <= y1 &&
            (ay > by ? ay : by) + m >= y0;
@@ -662,8 +659,12 @@ static void line_rows(const render_t *r, const simcam_pose_t *c, line_rows_t *lr
         render_box_t b = {-R - m, R + m, -R - m, R + m, 0, 0};
         if (k < f->line_count) {
             const field_line_t *l = &f->lines[k];
-            b = (render_box_t){fmin(l->a.x_mm, l->b.x_mm) - m, fmax(l->a.x_mm, l->b.x_mm) + m,
-                               fmin(l->a.y_mm, l->b.y_mm) - m, fmax(l->a.y_mm, l->b.y_mm) + m, 0, 0};
+            b = (render_box_t){fmin(l->a.x_mm, l->b.x_mm) - m,
+                               fmax(l->a.x_mm, l->b.x_mm) + m,
+                               fmin(l->a.y_mm, l->b.y_mm) - m,
+                               fmax(l->a.y_mm, l->b.y_mm) + m,
+                               0,
+                               0};
         }
         rect_t rc;
         const int on = (k < f->line_count || R > 0) && screen_rect(c, 0, 0, 1, 0, &b, &rc);
@@ -672,8 +673,9 @@ static void line_rows(const render_t *r, const simcam_pose_t *c, line_rows_t *lr
     }
 }
 
-static inline __attribute__((always_inline)) int line_spans(const render_t *r, const line_rows_t *lr, int j, const rays_t *rs, const double d0[3], int a,
-                      int b, span_t *sp)
+static inline __attribute__((always_inline)) int line_spans(const render_t *r, const line_rows_t *lr, int j,
+                                                            const rays_t *rs, const double d0[3], int a, int b,
+                                                            span_t *sp)
 {
     const field_t *f = r->field;
     const double hw = f->line_width_mm / 2.0, R = f->center_circle_radius_mm;
@@ -720,8 +722,9 @@ static inline __attribute__((always_inline)) int line_spans(const render_t *r, c
 
 /* The carpet columns [a, b] of a row: floor, then the line spans over it; the depths come
  * from a loop without branches (single precision: the carpet is within a few metres, 1e-3 mm). */
-static inline __attribute__((always_inline)) void carpet_run(const render_t *r, const line_rows_t *lr, const rays_t *rs, const double d0[3], int row, int a, int b,
-                       render_image_t *out)
+static inline __attribute__((always_inline)) void carpet_run(const render_t *r, const line_rows_t *lr, const rays_t *rs,
+                                                             const double d0[3], int row, int a, int b,
+                                                             render_image_t *out)
 {
     const float noz = (float)-rs->o[2], z0 = (float)d0[2], zu = (float)rs->du[2];
     float *restrict dep = out->depth + row;
@@ -785,9 +788,9 @@ RENDER_HOT static void background(const render_t *r, const simcam_pose_t *c, con
                 fill(out, row + start, end - start, mat, obj);
                 /* depth = num / (c0 + i cu): the ground (-oz / dz) or a wall plane. */
                 const int axis = kind == BG_GROUND ? 2 : (kind == BG_XEXIT ? 0 : 1);
-                const double num = kind == BG_GROUND ? -rs->o[2]
-                                 : kind == BG_XEXIT ? (d[0] > 0 ? L2 : -L2) - rs->o[0]
-                                                    : (d[1] > 0 ? W2 : -W2) - rs->o[1];
+                const double num = kind == BG_GROUND  ? -rs->o[2]
+                                   : kind == BG_XEXIT ? (d[0] > 0 ? L2 : -L2) - rs->o[0]
+                                                      : (d[1] > 0 ? W2 : -W2) - rs->o[1];
                 const double c0 = d0[axis], cu = rs->du[axis];
                 if (kind == BG_HALL) {
                     for (int i = start; i < end; i++) {
@@ -832,7 +835,8 @@ static int ball_cols(const double q[3], double qq, const double d0[3], const dou
 {
     const double qd = q[0] * d0[0] + q[1] * d0[1] + q[2] * d0[2], qu = q[0] * du[0] + q[1] * du[1] + q[2] * du[2];
     const double dd = d0[0] * d0[0] + d0[1] * d0[1] + d0[2] * d0[2];
-    const double du2 = du[0] * du[0] + du[1] * du[1] + du[2] * du[2], dud = d0[0] * du[0] + d0[1] * du[1] + d0[2] * du[2];
+    const double du2 = du[0] * du[0] + du[1] * du[1] + du[2] * du[2],
+                 dud = d0[0] * du[0] + d0[1] * du[1] + d0[2] * du[2];
     const double A = qu * qu - qq * du2, B = 2.0 * (qd * qu - qq * dud), C = qd * qd - qq * dd;
     if (!(qq > 0 && A < -1e-6 * (qu * qu + qq * du2))) {
         return 1; /* the camera in the ball, or too little curvature to bound by: every column */
@@ -840,8 +844,9 @@ static int ball_cols(const double q[3], double qq, const double d0[3], const dou
     const double i0 = *lo, i1 = *hi;
     /* disc at column x, and the scale of its rounding (the terms' magnitudes). */
 #define BALL_DISC(x) (A * (x) * (x) + B * (x) + C)
-#define BALL_TOL(x) (1e-9 * ((fabs(qd) + fabs(x) * fabs(qu)) * (fabs(qd) + fabs(x) * fabs(qu)) + \
-                             qq * (dd + 2.0 * fabs(x) * fabs(dud) + (x) * (x) * du2)))
+#define BALL_TOL(x)                                                              \
+    (1e-9 * ((fabs(qd) + fabs(x) * fabs(qu)) * (fabs(qd) + fabs(x) * fabs(qu)) + \
+             qq * (dd + 2.0 * fabs(x) * fabs(dud) + (x) * (x)*du2)))
     const double disc = B * B - 4.0 * A * C;
     if (!(disc > 0)) {
         /* Negative everywhere: no column, if clearly so at the row's ends and the vertex. */
@@ -866,8 +871,8 @@ static int ball_cols(const double q[3], double qq, const double d0[3], const dou
     return 1;
 }
 
-RENDER_HOT static void draw_ball(const render_t *r, const render_scene_t *s, const simcam_pose_t *c,
-                      const rays_t *rs, render_image_t *out)
+RENDER_HOT static void draw_ball(const render_t *r, const render_scene_t *s, const simcam_pose_t *c, const rays_t *rs,
+                                 render_image_t *out)
 {
     const double R = r->field->ball_radius_mm;
     const render_box_t bb = {-R, R, -R, R, 0, 2 * R};
@@ -914,8 +919,8 @@ typedef struct {
 
 /* The non-horizontal edges of a convex polygon, for crossing them row by row. */
 typedef struct {
-    double v0, v1;     /* v range, v0 < v1 */
-    double ua, slope;  /* u at v = 0 along the edge's line, du / dv */
+    double v0, v1;    /* v range, v0 < v1 */
+    double ua, slope; /* u at v = 0 along the edge's line, du / dv */
 } hull_edge_t;
 
 static inline __attribute__((always_inline)) int hull_edges(double h[][2], int m, hull_edge_t *e)
@@ -983,8 +988,9 @@ static inline __attribute__((always_inline)) void box_run(const robot_rays_t *rr
  * t_a > t_b is num_a e_b > num_b e_a, linear in i, so along a row the entering face changes
  * only at the roots of these (at most three): the run splits there, and each piece has one
  * face and one division per pixel. */
-static inline __attribute__((always_inline)) void draw_box(const simcam_pose_t *c, const robot_rays_t *rr, const render_box_t *b,
-                     int body, uint8_t uni, uint8_t obj, render_image_t *out)
+static inline __attribute__((always_inline)) void draw_box(const simcam_pose_t *c, const robot_rays_t *rr,
+                                                           const render_box_t *b, int body, uint8_t uni, uint8_t obj,
+                                                           render_image_t *out)
 {
     const double lo[3] = {b->x0, b->y0, b->z0}, hi[3] = {b->x1, b->y1, b->z1};
     int ax[3], nf = 0;
@@ -1130,7 +1136,8 @@ static int robot_in_view(const simcam_pose_t *c, const render_robot_t *rb)
     }
     const double mx = 0.5 * (lo[0] + hi[0]), my = 0.5 * (lo[1] + hi[1]);
     const double rad = 0.5 * sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                                  (hi[2] - lo[2]) * (hi[2] - lo[2])) + 1.0;
+                                  (hi[2] - lo[2]) * (hi[2] - lo[2])) +
+                       1.0;
     const double ch = cos(rb->heading_rad), sh = sin(rb->heading_rad);
     const double q[3] = {rb->x_mm + ch * mx - sh * my - c->o[0], rb->y_mm + sh * mx + ch * my - c->o[1],
                          0.5 * (lo[2] + hi[2]) - c->o[2]};
@@ -1143,8 +1150,8 @@ static int robot_in_view(const simcam_pose_t *c, const render_robot_t *rb)
     return xc + rad > RENDER_NEAR_MM && (fabs(yc) - kx * xc) / sx <= rad && (fabs(zc) - ky * xc) / sy <= rad;
 }
 
-RENDER_HOT static void draw_robot(const simcam_pose_t *c, const rays_t *rs,
-                                                 const render_robot_t *rb, int idx, render_image_t *out)
+RENDER_HOT static void draw_robot(const simcam_pose_t *c, const rays_t *rs, const render_robot_t *rb, int idx,
+                                  render_image_t *out)
 {
     robot_rays_t rr;
     rr.x_mm = rb->x_mm;
@@ -1169,7 +1176,7 @@ RENDER_HOT static void draw_robot(const simcam_pose_t *c, const rays_t *rs,
 }
 
 RENDER_HOT static void draw_beacon(const simcam_pose_t *c, const rays_t *rs, const field_beacon_t *b, int idx,
-                        render_image_t *out)
+                                   render_image_t *out)
 {
     const double R = b->radius_mm, top = b->base_mm + 2.0 * b->band_mm;
     const render_box_t bb = {-R, R, -R, R, 0, top};
@@ -1196,9 +1203,10 @@ RENDER_HOT static void draw_beacon(const simcam_pose_t *c, const rays_t *rs, con
                 continue;
             }
             uint8_t cls = z < b->base_mm ? FIELD_CLASS_WHITE : (z < b->base_mm + b->band_mm ? b->lower : b->upper);
-            uint8_t mat = cls == FIELD_CLASS_PINK ? RMAT_PINK
-                        : cls == FIELD_CLASS_CYAN ? RMAT_BEACON_CYAN
-                        : cls == FIELD_CLASS_YELLOW ? RMAT_BEACON_YELLOW : RMAT_BEACON_WHITE;
+            uint8_t mat = cls == FIELD_CLASS_PINK     ? RMAT_PINK
+                          : cls == FIELD_CLASS_CYAN   ? RMAT_BEACON_CYAN
+                          : cls == FIELD_CLASS_YELLOW ? RMAT_BEACON_YELLOW
+                                                      : RMAT_BEACON_WHITE;
             put(out, p, t, mat, (uint8_t)(ROBJ_BEACON0 + idx));
         }
     }
@@ -1206,7 +1214,7 @@ RENDER_HOT static void draw_beacon(const simcam_pose_t *c, const rays_t *rs, con
 
 /* A goal's three walls: vertical rectangles seen from both sides. */
 RENDER_HOT static void draw_goal(const render_t *r, const simcam_pose_t *c, const rays_t *rs, int gi,
-                      render_image_t *out)
+                                 render_image_t *out)
 {
     const field_goal_t *g = &r->field->goals[gi];
     const double sx = g->end_x_mm > 0 ? 1.0 : -1.0;
@@ -1269,11 +1277,23 @@ typedef int8_t blur_mb16_t __attribute__((vector_size(16)));
  * punpckhbw), the zero byte on the side that makes each pair the byte's value in this byte
  * order. */
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
-#define BLUR_WIDEN_LO {16, 0, 17, 1, 18, 2, 19, 3, 20, 4, 21, 5, 22, 6, 23, 7}
-#define BLUR_WIDEN_HI {24, 8, 25, 9, 26, 10, 27, 11, 28, 12, 29, 13, 30, 14, 31, 15}
+#define BLUR_WIDEN_LO                                          \
+    {                                                          \
+        16, 0, 17, 1, 18, 2, 19, 3, 20, 4, 21, 5, 22, 6, 23, 7 \
+    }
+#define BLUR_WIDEN_HI                                                \
+    {                                                                \
+        24, 8, 25, 9, 26, 10, 27, 11, 28, 12, 29, 13, 30, 14, 31, 15 \
+    }
 #else
-#define BLUR_WIDEN_LO {0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23}
-#define BLUR_WIDEN_HI {8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31}
+#define BLUR_WIDEN_LO                                          \
+    {                                                          \
+        0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23 \
+    }
+#define BLUR_WIDEN_HI                                                \
+    {                                                                \
+        8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29, 14, 30, 15, 31 \
+    }
 #endif
 
 static blur_v8_t blur_widen(blur_b16_t b, blur_mb16_t mask)
@@ -1320,8 +1340,8 @@ static void blur_prefix(const uint8_t *px, uint16_t *ps)
 #endif
 
 /* px[k] = (hi[k] - lo[k] + n/2) / n for k < len: window sums are differences of prefix sums. */
-static inline __attribute__((always_inline)) void blur_div(uint8_t *restrict px, const uint16_t *restrict hi, const uint16_t *restrict lo, int len,
-                     box_div_t dv, int s)
+static inline __attribute__((always_inline)) void blur_div(uint8_t *restrict px, const uint16_t *restrict hi,
+                                                           const uint16_t *restrict lo, int len, box_div_t dv, int s)
 {
     for (int k = 0; k < len; k++) {
         px[k] = box_div(dv, (uint16_t)(hi[k] - lo[k]), s);
@@ -1329,15 +1349,28 @@ static inline __attribute__((always_inline)) void blur_div(uint8_t *restrict px,
 }
 
 /* The same with the shift as a constant in each call (gcc specialises blur_div per s). */
-static inline __attribute__((always_inline)) void blur_div_line(uint8_t *px, const uint16_t *hi, const uint16_t *lo, int len, box_div_t dv)
+static inline __attribute__((always_inline)) void blur_div_line(uint8_t *px, const uint16_t *hi, const uint16_t *lo,
+                                                                int len, box_div_t dv)
 {
     switch (dv.shift) { /* n in [2, 40]: s in [1, 6] */
-    case 1: blur_div(px, hi, lo, len, dv, 1); break;
-    case 2: blur_div(px, hi, lo, len, dv, 2); break;
-    case 3: blur_div(px, hi, lo, len, dv, 3); break;
-    case 4: blur_div(px, hi, lo, len, dv, 4); break;
-    case 5: blur_div(px, hi, lo, len, dv, 5); break;
-    default: blur_div(px, hi, lo, len, dv, 6); break;
+    case 1:
+        blur_div(px, hi, lo, len, dv, 1);
+        break;
+    case 2:
+        blur_div(px, hi, lo, len, dv, 2);
+        break;
+    case 3:
+        blur_div(px, hi, lo, len, dv, 3);
+        break;
+    case 4:
+        blur_div(px, hi, lo, len, dv, 4);
+        break;
+    case 5:
+        blur_div(px, hi, lo, len, dv, 5);
+        break;
+    default:
+        blur_div(px, hi, lo, len, dv, 6);
+        break;
     }
 }
 
@@ -1398,10 +1431,7 @@ RENDER_HOT static void blur_cols(uint8_t *plane, box_div_t dv)
     }
 }
 
-static int16_t clamp_i16(int16_t v, int16_t lo, int16_t hi)
-{
-    return v < lo ? lo : (v > hi ? hi : v);
-}
+static int16_t clamp_i16(int16_t v, int16_t lo, int16_t hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
 /* Each pixel's material YUV and class from its material: 16 pixels per byte shuffle (pshufb)
  * of a 16-entry table, where the processor has one (SSSE3), else a table load per pixel and
@@ -1410,20 +1440,20 @@ static int16_t clamp_i16(int16_t v, int16_t lo, int16_t hi)
 typedef uint8_t lut_v16_t __attribute__((vector_size(16)));
 static_assert(RMAT_COUNT <= 16 && RENDER_PIXELS % 16 == 0, "one shuffle per 16 pixels");
 /* One body for the SSSE3 and the AVX2 build (whose three-operand forms need no copies). */
-#define MAT_PLANES_BODY                                                                \
-    lut_v16_t t[4];                                                                    \
-    memcpy(t, r->mat_lut, sizeof t);                                                   \
-    for (int i = 0; i < RENDER_PIXELS; i += 16) {                                      \
-        lut_v16_t m, c;                                                                \
-        memcpy(&m, out->mat + i, sizeof m); /* material < 16: no index wraps */      \
-        c = __builtin_shuffle(t[0], m);                                                \
-        memcpy(out->y + i, &c, sizeof c);                                              \
-        c = __builtin_shuffle(t[1], m);                                                \
-        memcpy(out->u + i, &c, sizeof c);                                              \
-        c = __builtin_shuffle(t[2], m);                                                \
-        memcpy(out->v + i, &c, sizeof c);                                              \
-        c = __builtin_shuffle(t[3], m);                                                \
-        memcpy(out->cls + i, &c, sizeof c);                                            \
+#define MAT_PLANES_BODY                                                         \
+    lut_v16_t t[4];                                                             \
+    memcpy(t, r->mat_lut, sizeof t);                                            \
+    for (int i = 0; i < RENDER_PIXELS; i += 16) {                               \
+        lut_v16_t m, c;                                                         \
+        memcpy(&m, out->mat + i, sizeof m); /* material < 16: no index wraps */ \
+        c = __builtin_shuffle(t[0], m);                                         \
+        memcpy(out->y + i, &c, sizeof c);                                       \
+        c = __builtin_shuffle(t[1], m);                                         \
+        memcpy(out->u + i, &c, sizeof c);                                       \
+        c = __builtin_shuffle(t[2], m);                                         \
+        memcpy(out->v + i, &c, sizeof c);                                       \
+        c = __builtin_shuffle(t[3], m);                                         \
+        memcpy(out->cls + i, &c, sizeof c);                                     \
     }
 __attribute__((noinline, target("ssse3"))) static void mat_planes_ssse3(const render_t *r, render_image_t *out)
 {
@@ -1511,7 +1541,9 @@ RENDER_HOT static void shade(const render_t *r, const rays_t *rs, uint64_t noise
     for (int j = 0; j < RENDER_H; j++) {
         const int row = j * RENDER_W;
         const float dx0 = (float)(rs->d00[0] + j * rs->dv[0]);
-        x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
         const int16_t *restrict ny = r->noise_y + (x & (RENDER_NOISE_N - 1));
         const int16_t *restrict nu = r->noise_c + ((x >> 16) & (RENDER_NOISE_N - 1));
         const int16_t *restrict nv = r->noise_c + ((x >> 32) & (RENDER_NOISE_N - 1));

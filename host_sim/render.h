@@ -41,8 +41,8 @@
 #define RENDER_MAX_ROBOTS 16
 
 typedef enum {
-    RMAT_NONE = 0,     /* beyond the field: the hall */
-    RMAT_OUTSIDE,      /* floor outside the walls */
+    RMAT_NONE = 0, /* beyond the field: the hall */
+    RMAT_OUTSIDE,  /* floor outside the walls */
     RMAT_FLOOR,
     RMAT_LINE,
     RMAT_WALL,
@@ -61,9 +61,9 @@ typedef enum {
 
 typedef enum {
     ROBJ_NONE = 0,
-    ROBJ_FIELD = 1,   /* carpet and lines */
+    ROBJ_FIELD = 1, /* carpet and lines */
     ROBJ_WALL = 2,
-    ROBJ_GOAL0 = 3,   /* field->goals[0], then [1] */
+    ROBJ_GOAL0 = 3, /* field->goals[0], then [1] */
     ROBJ_BALL = 5,
     ROBJ_BEACON0 = 6, /* + beacon index */
     ROBJ_ROBOT0 = 16, /* + robot index in the scene */
@@ -82,10 +82,10 @@ typedef struct {
 } render_scene_t;
 
 typedef struct {
-    double y_noise, uv_noise;   /* sensor noise sigma in code values */
-    double illum_gradient;      /* relative brightness change from field centre to an end */
-    double vignette;            /* brightness loss in the image corners (0..1) */
-    double exposure_s;          /* for motion blur */
+    double y_noise, uv_noise; /* sensor noise sigma in code values */
+    double illum_gradient;    /* relative brightness change from field centre to an end */
+    double vignette;          /* brightness loss in the image corners (0..1) */
+    double exposure_s;        /* for motion blur */
 } render_params_t;
 
 /* One camera's output. */

@@ -9,7 +9,7 @@
 #include <string.h>
 #include <yaml.h>
 
-#define SCENARIO_MAX_DEPTH 16     /* nesting levels (the deepest real key is 3) */
+#define SCENARIO_MAX_DEPTH 16      /* nesting levels (the deepest real key is 3) */
 #define SCENARIO_MAX_BYTES 1048576 /* a scenario is a page of YAML */
 #define SCENARIO_MAX_EVENTS 100000
 
@@ -209,12 +209,17 @@ static int get_referee(ctx_t *c, const yaml_node_t *v, sim_params_t *p)
     }
     ref_params_t *r = &p->referee;
     const num_key_t keys[] = {
-        {"half_s", &r->half_s, 1, 3600},          {"initial_s", &r->initial_s, 0, 600},
-        {"ready_s", &r->ready_s, 1, 600},         {"set_s", &r->set_s, 0, 600},
-        {"break_s", &r->break_s, 0, 3600},        {"penalty_s", &r->penalty_s, 0, 600},
+        {"half_s", &r->half_s, 1, 3600},
+        {"initial_s", &r->initial_s, 0, 600},
+        {"ready_s", &r->ready_s, 1, 600},
+        {"set_s", &r->set_s, 0, 600},
+        {"break_s", &r->break_s, 0, 3600},
+        {"penalty_s", &r->penalty_s, 0, 600},
         {"packet_every_s", &r->packet_every_s, 0.01, 10},
-        {"illegal_defender_s", &r->defender_s, 0, 60}, {"ball_holding_s", &r->holding_s, 0.1, 60},
-        {"pushing_s", &r->pushing_s, 0.1, 60},    {"ball_stuck_s", &r->stuck_s, 1, 600},
+        {"illegal_defender_s", &r->defender_s, 0, 60},
+        {"ball_holding_s", &r->holding_s, 0.1, 60},
+        {"pushing_s", &r->pushing_s, 0.1, 60},
+        {"ball_stuck_s", &r->stuck_s, 1, 600},
     };
     const size_t nk = sizeof keys / sizeof keys[0];
     for (yaml_node_pair_t *q = v->data.mapping.pairs.start; q < v->data.mapping.pairs.top; q++) {
@@ -332,9 +337,9 @@ static int get_kicks(ctx_t *c, const yaml_node_t *n, sim_params_t *p)
         sim_kick_t *kk = &p->kicks[kick];
         const num_key_t keys[] = {
             {"angle_deg", &kk->angle_deg, -180, 180}, {"angle_sigma_deg", &kk->angle_sigma_deg, 0, 90},
-            {"dist_mm", &kk->dist_mm, 0, 10000}, {"dist_sigma_mm", &kk->dist_sigma_mm, 0, 5000},
-            {"zone_x0_mm", &kk->zone_x0, -500, 500}, {"zone_x1_mm", &kk->zone_x1, -500, 500},
-            {"zone_y0_mm", &kk->zone_y0, -500, 500}, {"zone_y1_mm", &kk->zone_y1, -500, 500},
+            {"dist_mm", &kk->dist_mm, 0, 10000},      {"dist_sigma_mm", &kk->dist_sigma_mm, 0, 5000},
+            {"zone_x0_mm", &kk->zone_x0, -500, 500},  {"zone_x1_mm", &kk->zone_x1, -500, 500},
+            {"zone_y0_mm", &kk->zone_y0, -500, 500},  {"zone_y1_mm", &kk->zone_y1, -500, 500},
             {"duration_s", &kk->duration_s, 0, 5},
         };
         if (get_map(c, v, sec, keys, sizeof keys / sizeof keys[0]) != 0) {
@@ -411,9 +416,12 @@ static int get_camera(ctx_t *c, const yaml_node_t *v, sim_params_t *p, sim_cam_f
     }
     render_params_t *cp = &p->cam;
     const num_key_t keys[] = {
-        {"y_noise", &cp->y_noise, 0, 100},          {"uv_noise", &cp->uv_noise, 0, 100},
-        {"illum_gradient", &cp->illum_gradient, -1, 1}, {"vignette", &cp->vignette, 0, 1},
-        {"exposure_s", &cp->exposure_s, 0, 1},       {"drop_rate", &global->drop, 0, 1},
+        {"y_noise", &cp->y_noise, 0, 100},
+        {"uv_noise", &cp->uv_noise, 0, 100},
+        {"illum_gradient", &cp->illum_gradient, -1, 1},
+        {"vignette", &cp->vignette, 0, 1},
+        {"exposure_s", &cp->exposure_s, 0, 1},
+        {"drop_rate", &global->drop, 0, 1},
         {"freeze_rate", &global->freeze, 0, 1},
     };
     const size_t nk = sizeof keys / sizeof keys[0];
@@ -536,18 +544,18 @@ static int walk_doc(ctx_t *c, sim_params_t *p, scenario_out_t *o)
             rc = get_physics(c, v, p);
         } else if (strcmp(ks, "ball") == 0) {
             const num_key_t keys[] = {
-                {"x_mm", &p->ball_x_mm, -2100, 2100}, {"y_mm", &p->ball_y_mm, -1350, 1350},
+                {"x_mm", &p->ball_x_mm, -2100, 2100},     {"y_mm", &p->ball_y_mm, -1350, 1350},
                 {"mass_kg", &p->ball.mass_kg, 0.001, 10}, {"restitution", &p->ball.restitution, 0, 1},
-                {"friction", &p->ball.friction, 0, 2}, {"roll_decel_mm_s2", &p->ball.roll_decel_mm_s2, 1, 100000},
+                {"friction", &p->ball.friction, 0, 2},    {"roll_decel_mm_s2", &p->ball.roll_decel_mm_s2, 1, 100000},
             };
             rc = get_map(c, v, ks, keys, sizeof keys / sizeof keys[0]);
         } else if (strcmp(ks, "walk") == 0) {
             sim_walk_t *w = &p->walk;
             const num_key_t keys[] = {
-                {"fwd_mm_s", &w->fwd_mm_s, 0, 2000}, {"back_mm_s", &w->back_mm_s, 0, 2000},
-                {"side_mm_s", &w->side_mm_s, 0, 2000}, {"turn_deg_s", &w->turn_deg_s, 0, 1000},
+                {"fwd_mm_s", &w->fwd_mm_s, 0, 2000},         {"back_mm_s", &w->back_mm_s, 0, 2000},
+                {"side_mm_s", &w->side_mm_s, 0, 2000},       {"turn_deg_s", &w->turn_deg_s, 0, 1000},
                 {"accel_mm_s2", &w->accel_mm_s2, 1, 100000}, {"alpha_deg_s2", &w->alpha_deg_s2, 1, 100000},
-                {"head_deg_s", &w->head_deg_s, 1, 5000}, {"body_h_mm", &w->body_h_mm, 50, 400},
+                {"head_deg_s", &w->head_deg_s, 1, 5000},     {"body_h_mm", &w->body_h_mm, 50, 400},
                 {"pitch_deg", &w->pitch_deg, -45, 45},
             };
             rc = get_map(c, v, ks, keys, sizeof keys / sizeof keys[0]);
@@ -657,8 +665,8 @@ int scenario_load(const char *path, sim_params_t *p, scenario_out_t *o, char *er
     return rc;
 }
 
-int scenario_load_text(const char *name, const char *text, size_t len, sim_params_t *p, scenario_out_t *o,
-                       char *err, size_t err_len)
+int scenario_load_text(const char *name, const char *text, size_t len, sim_params_t *p, scenario_out_t *o, char *err,
+                       size_t err_len)
 {
     /* A read-only memory stream: the same reader, pre-scan and messages as for a file. */
     FILE *fp = len > 0 ? fmemopen((void *)(uintptr_t)text, len, "rb") : NULL;

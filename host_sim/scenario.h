@@ -26,8 +26,8 @@ typedef struct {
  * before). Returns 0, or -1 with "FILE:LINE: key 'K': what is wrong" in err. */
 int scenario_load(const char *path, sim_params_t *p, scenario_out_t *o, char *err, size_t err_len);
 /* The same for a scenario held in memory (len bytes of YAML), named `name` in messages. */
-int scenario_load_text(const char *name, const char *text, size_t len, sim_params_t *p, scenario_out_t *o,
-                       char *err, size_t err_len);
+int scenario_load_text(const char *name, const char *text, size_t len, sim_params_t *p, scenario_out_t *o, char *err,
+                       size_t err_len);
 
 /* The built-in defaults: sim_base_params() and then default.yaml's text as compiled in. */
 void scenario_defaults(sim_params_t *p, scenario_out_t *o);

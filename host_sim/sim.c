@@ -22,15 +22,9 @@ static double wall_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int32_t sim_deg_to_bam(double deg)
-{
-    return (int32_t)lround(deg * 65536.0 / 360.0);
-}
+int32_t sim_deg_to_bam(double deg) { return (int32_t)lround(deg * 65536.0 / 360.0); }
 
-double sim_bam_to_rad(int32_t bam)
-{
-    return (double)bam * (2.0 * SIM_PI / 65536.0);
-}
+double sim_bam_to_rad(int32_t bam) { return (double)bam * (2.0 * SIM_PI / 65536.0); }
 
 double sim_wrap_pi(double a)
 {
@@ -47,9 +41,14 @@ void sim_base_params(sim_params_t *p)
 {
     memset(p, 0, sizeof *p);
     p->field = &field_2004; /* the field the scenario's positions are checked against */
-    p->body = (phys_robot_params_t){.half_length_mm = 110, .half_width_mm = 80, .head_x_mm = 140,
-                                    .head_radius_mm = 45, .mass_kg = 1.6, .max_accel_mm_s2 = 2000,
-                                    .max_alpha_rad_s2 = 1440 * DEG, .friction = 0.5};
+    p->body = (phys_robot_params_t){.half_length_mm = 110,
+                                    .half_width_mm = 80,
+                                    .head_x_mm = 140,
+                                    .head_radius_mm = 45,
+                                    .mass_kg = 1.6,
+                                    .max_accel_mm_s2 = 2000,
+                                    .max_alpha_rad_s2 = 1440 * DEG,
+                                    .friction = 0.5};
     p->accel_model = true;
     p->threads = 1;
 }
@@ -67,8 +66,9 @@ static int sim_check_extras(const sim_params_t *p, char *err, size_t err_len)
     if (r->on && !(r->half_s > 0 && r->initial_s >= 0 && r->ready_s > 0 && r->set_s >= 0 && r->break_s >= 0 &&
                    r->penalty_s >= 0 && r->packet_every_s > 0 && r->defender_s >= 0 && r->holding_s > 0 &&
                    r->pushing_s > 0 && r->stuck_s > 0)) {
-        snprintf(err, err_len, "referee: a time out of range (half_s, ready_s, packet_every_s, holding_s, "
-                               "pushing_s, stuck_s > 0; the rest >= 0)");
+        snprintf(err, err_len,
+                 "referee: a time out of range (half_s, ready_s, packet_every_s, holding_s, "
+                 "pushing_s, stuck_s > 0; the rest >= 0)");
         return -1;
     }
     if (p->fault_count < 0 || p->fault_count > SIM_MAX_FAULTS) {
@@ -151,8 +151,8 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
         sim_robot_t *r = &s->robots[i];
         if (st->number < 1 || st->number > FIELD_TEAM_SIZE || st->team > 1 ||
             !field_point_inside(p->field, (int32_t)st->x_mm, (int32_t)st->y_mm)) {
-            snprintf(err, err_len, "robot %d: team %u number %u at (%.0f, %.0f) mm is not a valid start",
-                     i, st->team, st->number, st->x_mm, st->y_mm);
+            snprintf(err, err_len, "robot %d: team %u number %u at (%.0f, %.0f) mm is not a valid start", i, st->team,
+                     st->number, st->x_mm, st->y_mm);
             phys_destroy(s->phys);
             s->phys = NULL;
             return -1;
@@ -249,15 +249,9 @@ void sim_free(sim_t *s)
     s->images = NULL;
 }
 
-void sim_robot_pose(const sim_t *s, int i, phys_pose_t *out)
-{
-    phys_robot_pose(s->phys, s->robots[i].body, out);
-}
+void sim_robot_pose(const sim_t *s, int i, phys_pose_t *out) { phys_robot_pose(s->phys, s->robots[i].body, out); }
 
-void sim_ball(const sim_t *s, phys_pose_t *out)
-{
-    phys_ball_pose(s->phys, out);
-}
+void sim_ball(const sim_t *s, phys_pose_t *out) { phys_ball_pose(s->phys, out); }
 
 void sim_script(sim_t *s, int i, const hal_walk_cmd_t *walk, hal_kick_t kick)
 {
@@ -278,17 +272,11 @@ void sim_place_robot(sim_t *s, int i, double x, double y, double heading)
     r->last_y = y;
 }
 
-void sim_place_ball(sim_t *s, double x, double y, double vx, double vy)
-{
-    phys_ball_set(s->phys, x, y, vx, vy);
-}
+void sim_place_ball(sim_t *s, double x, double y, double vx, double vy) { phys_ball_set(s->phys, x, y, vx, vy); }
 
 /* ---------------------------------------------------------------- commands and kicks */
 
-static double clampd(double v, double lo, double hi)
-{
-    return v < lo ? lo : (v > hi ? hi : v);
-}
+static double clampd(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
 /* A standard normal deviate from the kick stream (Box-Muller over two 32-bit draws). */
 static double kick_gauss(sim_t *s)
@@ -381,10 +369,7 @@ static void apply(sim_t *s, int i, const hal_commands_t *out, hal_status_t radio
     }
 }
 
-void sim_apply(sim_t *s, int i, const hal_commands_t *out)
-{
-    apply(s, i, out, HAL_OK);
-}
+void sim_apply(sim_t *s, int i, const hal_commands_t *out) { apply(s, i, out, HAL_OK); }
 
 /* Poses of all robots at one sensor step, with their heading's cos and sin: the contact tests
  * of every robot against every other read them (computed once, the same values as before). */
@@ -693,10 +678,7 @@ static void cameras(sim_t *s)
     }
 }
 
-static double radio_u01(sim_t *s)
-{
-    return (double)fix_rng_u32(&s->radio_rng) / 4294967296.0;
-}
+static double radio_u01(sim_t *s) { return (double)fix_rng_u32(&s->radio_rng) / 4294967296.0; }
 
 static void radio_enqueue(sim_t *s, int to, int64_t due_us, const hal_radio_packet_t *pkt)
 {
@@ -904,14 +886,22 @@ size_t sim_read_file(const char *path, uint8_t *buf, size_t cap)
 static const char *seg_reason(seg_status_t st)
 {
     switch (st) {
-    case SEG_OK: return "accepted";
-    case SEG_ERR_ARG: return "empty";
-    case SEG_ERR_MAGIC: return "not a colour table (no CMVT magic)";
-    case SEG_ERR_VERSION: return "a format version this firmware does not read";
-    case SEG_ERR_DIMS: return "Y/U/V bits other than 4/6/6 or a class count out of range";
-    case SEG_ERR_TRUNCATED: return "shorter than its header announces";
-    case SEG_ERR_CRC: return "CRC-32 mismatch (corrupt)";
-    case SEG_ERR_CELL: return "a cell holds a class id beyond the class count";
+    case SEG_OK:
+        return "accepted";
+    case SEG_ERR_ARG:
+        return "empty";
+    case SEG_ERR_MAGIC:
+        return "not a colour table (no CMVT magic)";
+    case SEG_ERR_VERSION:
+        return "a format version this firmware does not read";
+    case SEG_ERR_DIMS:
+        return "Y/U/V bits other than 4/6/6 or a class count out of range";
+    case SEG_ERR_TRUNCATED:
+        return "shorter than its header announces";
+    case SEG_ERR_CRC:
+        return "CRC-32 mismatch (corrupt)";
+    case SEG_ERR_CELL:
+        return "a cell holds a class id beyond the class count";
     }
     return "refused";
 }
@@ -940,8 +930,8 @@ int sim_load_table(const char *path, uint8_t *buf, size_t cap, size_t *len, char
     free(probe);
     if (st != SEG_OK) {
         const unsigned ver = n >= 6 ? (unsigned)buf[4] | (unsigned)buf[5] << 8 : 0u;
-        snprintf(err, err_len, "%s: colour table refused: %s (%zu bytes, version %u, this firmware reads %u)",
-                 path, seg_reason(st), n, ver, SEG_FILE_VERSION);
+        snprintf(err, err_len, "%s: colour table refused: %s (%zu bytes, version %u, this firmware reads %u)", path,
+                 seg_reason(st), n, ver, SEG_FILE_VERSION);
         return -1;
     }
     *len = n;

@@ -44,9 +44,9 @@
 
 #define SIM_MAX_ROBOTS 8
 #define SIM_TEAMS 2
-#define SIM_RADIO_QUEUE 512      /* packets in flight; more are dropped (sim_t.radio_overflow) */
-#define SIM_CONTACT_MM 15.0      /* a gap this small counts as touching */
-#define SIM_CONTACT_HOLD_S 0.25  /* the situation stays this long after the contact ends */
+#define SIM_RADIO_QUEUE 512     /* packets in flight; more are dropped (sim_t.radio_overflow) */
+#define SIM_CONTACT_MM 15.0     /* a gap this small counts as touching */
+#define SIM_CONTACT_HOLD_S 0.25 /* the situation stays this long after the contact ends */
 /* The recent past, kept for the pictures (draw.h) and nothing else: the ball's true position
  * every SIM_TRAIL_US for the last SIM_TRAIL_N samples (4 s), and the last SIM_KICKS_KEPT kicks. */
 #define SIM_TRAIL_N 40
@@ -132,18 +132,18 @@ typedef struct {
     phys_robot_params_t body;
     sim_kick_t kicks[HAL_KICK_COUNT];
     render_params_t cam;
-    bool render;            /* cameras on (off for physics-only tests) */
-    int red_attacks_x;      /* +1: red attacks the +x (yellow) goal; -1: the cyan one */
+    bool render;                /* cameras on (off for physics-only tests) */
+    int red_attacks_x;          /* +1: red attacks the +x (yellow) goal; -1: the cyan one */
     const uint8_t *color_table; /* table file bytes every robot's vision loads (NULL: blind) */
     size_t color_table_len;
     sim_radio_t radio;
-    bool accel_model;       /* simaccel (default); false: gravity + Box2D body acceleration */
+    bool accel_model;           /* simaccel (default); false: gravity + Box2D body acceleration */
     int32_t robot_max_fwd_mm_s; /* the gait's forward speed for the firmware (0: its default) */
-    bool all_chase[2];      /* per team (red, blue): no team play, every field player chases */
-    bool potential[2];      /* per team: supporters by potential fields, not constraints */
-    int threads;            /* threads rendering the cameras (simpool.h), 1..SIMPOOL_MAX_THREADS;
+    bool all_chase[2];          /* per team (red, blue): no team play, every field player chases */
+    bool potential[2];          /* per team: supporters by potential fields, not constraints */
+    int threads;                /* threads rendering the cameras (simpool.h), 1..SIMPOOL_MAX_THREADS;
                                the game is the same, byte for byte, for any number */
-    ref_params_t referee;   /* the referee (referee.h); off: the ball back on the spot after a goal */
+    ref_params_t referee;       /* the referee (referee.h); off: the ball back on the spot after a goal */
     int fault_count;
     sim_fault_t faults[SIM_MAX_FAULTS];
 } sim_params_t;
@@ -165,37 +165,37 @@ typedef struct {
     int64_t t_us;
     int robot;
     hal_kick_t kick;
-    double from_x, from_y;    /* ball position at the kick */
-    double angle_rad;         /* drawn direction, world frame, CCW */
-    double dist_mm;           /* drawn distance */
-    double stop_x, stop_y;    /* where the ball must stop (open field) */
+    double from_x, from_y; /* ball position at the kick */
+    double angle_rad;      /* drawn direction, world frame, CCW */
+    double dist_mm;        /* drawn distance */
+    double stop_x, stop_y; /* where the ball must stop (open field) */
 } sim_kick_event_t;
 
 typedef struct sim_robot {
     hal_t hal;
     robot_t fw;
-    int body;                 /* phys index */
+    int body; /* phys index */
     uint8_t team, number;
-    hal_walk_cmd_t walk;      /* last walk command (limited) */
+    hal_walk_cmd_t walk; /* last walk command (limited) */
     hal_head_t head_target;
-    double head[3];           /* current tilt, pan, nod (rad) */
-    double head_rate[3];      /* rad/s */
+    double head[3];      /* current tilt, pan, nod (rad) */
+    double head_rate[3]; /* rad/s */
     int64_t kick_until_us;
-    double odo[3];            /* pose integrated from the robot's own commands (x, y, th) */
+    double odo[3]; /* pose integrated from the robot's own commands (x, y, th) */
     double last_x, last_y;
-    double last_v[2];         /* for the accelerometer: world velocity at the last sensor frame */
+    double last_v[2]; /* for the accelerometer: world velocity at the last sensor frame */
     sim_stats_t stats;
-    bool scripted;            /* tests drive the robot directly, bypassing the firmware */
+    bool scripted; /* tests drive the robot directly, bypassing the firmware */
     hal_walk_cmd_t script_walk;
     hal_kick_t script_kick;
-    bool radio_silent;        /* tests: its packets never leave it (a broken radio); it still hears */
+    bool radio_silent; /* tests: its packets never leave it (a broken radio); it still hears */
     uint32_t frame_index;
-    robot_params_t rp;        /* its firmware's parameters (a restart uses them again) */
-    bool stopped;             /* a stop fault: its firmware is never called again */
-    simaccel_t accel;         /* the accelerometer's physical model */
-    int32_t accel_mm_s2[3];   /* its last sample as the firmware got it (for checks) */
+    robot_params_t rp;      /* its firmware's parameters (a restart uses them again) */
+    bool stopped;           /* a stop fault: its firmware is never called again */
+    simaccel_t accel;       /* the accelerometer's physical model */
+    int32_t accel_mm_s2[3]; /* its last sample as the firmware got it (for checks) */
     simaccel_situation_t situation;
-    double contact_free_s;    /* time since the last wall / robot contact */
+    double contact_free_s; /* time since the last wall / robot contact */
 } sim_robot_t;
 
 typedef struct telem telem_t;
@@ -213,7 +213,7 @@ typedef struct sim {
     sim_params_t p;
     phys_t *phys;
     render_t *render;
-    render_image_t *images;   /* one per robot (when rendering) */
+    render_image_t *images; /* one per robot (when rendering) */
     render_scene_t scene;
     sim_robot_t robots[SIM_MAX_ROBOTS];
     int64_t t_us;
@@ -226,22 +226,22 @@ typedef struct sim {
     sim_kick_event_t kicks[SIM_KICKS_KEPT]; /* kick k (counted from 0) at kicks[k % SIM_KICKS_KEPT] */
     double trail_xy[SIM_TRAIL_N][2];        /* sample k at trail_xy[k % SIM_TRAIL_N] */
     uint32_t trail_n;                       /* samples since the last kick-off (a goal restarts it) */
-    telem_t *telem;           /* may be NULL */
+    telem_t *telem;                         /* may be NULL */
     /* Wall-clock seconds by part, for the summary's account of where the time goes. */
-    double render_s;          /* rendering the cameras */
-    double fw_s;              /* in the firmware (camera and sensor callbacks, radio) */
-    double accel_s;           /* the accelerometer's body model */
-    double phys_s;            /* Box2D */
+    double render_s; /* rendering the cameras */
+    double fw_s;     /* in the firmware (camera and sensor callbacks, radio) */
+    double accel_s;  /* the accelerometer's body model */
+    double phys_s;   /* Box2D */
     fix_rng_t radio_rng;
-    fix_rng_t cam_fault_rng;  /* camera faults' own stream (drawn only when a fault is on) */
+    fix_rng_t cam_fault_rng; /* camera faults' own stream (drawn only when a fault is on) */
     sim_packet_t radio_q[SIM_RADIO_QUEUE];
     uint32_t radio_n;
     uint32_t radio_overflow;
     double wall_xy[2 * FIELD_MAX_OUTLINE]; /* the wall outline, for contact tests */
     size_t wall_n;
-    ref_t ref;                /* the referee (p.referee.on) */
+    ref_t ref;                       /* the referee (p.referee.on) */
     bool fault_done[SIM_MAX_FAULTS]; /* one-off faults (restart, stop) taken */
-    struct simpool *pool;     /* the render threads (when rendering) */
+    struct simpool *pool;            /* the render threads (when rendering) */
     sim_cam_job_t cam_jobs[SIM_MAX_ROBOTS];
     int cam_njobs;
 } sim_t;

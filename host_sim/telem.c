@@ -22,8 +22,8 @@ struct telem {
     lcm_t *lcm;
     lcm_eventlog_t *log; /* &log_state when logging, else NULL */
     lcm_eventlog_t log_state;
-    afile_t log_file;    /* the log is written whole or not at all */
-    int log_errno;       /* the first write error, 0 while all is well */
+    afile_t log_file; /* the log is written whole or not at all */
+    int log_errno;    /* the first write error, 0 while all is well */
     int64_t next_event;
     uint64_t messages;
     uint8_t buf[1024];
@@ -122,19 +122,22 @@ static void emit_bytes(telem_t *t, const char *channel, int64_t t_us, const uint
 }
 
 /* A message encoded into t->buf. */
-static void emit(telem_t *t, const char *channel, int64_t t_us, int len)
-{
-    emit_bytes(t, channel, t_us, t->buf, len);
-}
+static void emit(telem_t *t, const char *channel, int64_t t_us, int len) { emit_bytes(t, channel, t_us, t->buf, len); }
 
 void telem_robot(telem_t *t, int64_t t_us, const struct sim_robot *r, const phys_pose_t *truth)
 {
     cmpack_robot_pose_t m = {
-        .t_us = t_us, .team = (int8_t)r->team, .number = (int8_t)r->number,
-        .true_x_mm = truth->x_mm, .true_y_mm = truth->y_mm, .true_heading_rad = sim_wrap_pi(truth->heading_rad),
+        .t_us = t_us,
+        .team = (int8_t)r->team,
+        .number = (int8_t)r->number,
+        .true_x_mm = truth->x_mm,
+        .true_y_mm = truth->y_mm,
+        .true_heading_rad = sim_wrap_pi(truth->heading_rad),
         /* The firmware's localisation (robot.h: robot_t.pose, field frame). */
-        .belief_x_mm = r->fw.pose.pose.x_mm, .belief_y_mm = r->fw.pose.pose.y_mm,
-        .belief_heading_rad = sim_bam_to_rad(r->fw.pose.pose.heading_bam), .belief_source = 2,
+        .belief_x_mm = r->fw.pose.pose.x_mm,
+        .belief_y_mm = r->fw.pose.pose.y_mm,
+        .belief_heading_rad = sim_bam_to_rad(r->fw.pose.pose.heading_bam),
+        .belief_source = 2,
     };
     emit(t, "ROBOT_POSE", t_us, cmpack_robot_pose_t_encode(t->buf, 0, (int)sizeof t->buf, &m));
     /* The percepts the behaviour saw last frame (vision's, the goals by the attack side). */
@@ -142,10 +145,15 @@ void telem_robot(telem_t *t, int64_t t_us, const struct sim_robot *r, const phys
     const obj_percept_t *opp = &pc[r->fw.attack_sign > 0 ? OBJ_GOAL_YELLOW : OBJ_GOAL_CYAN];
     const obj_percept_t *own = &pc[r->fw.attack_sign > 0 ? OBJ_GOAL_CYAN : OBJ_GOAL_YELLOW];
     cmpack_percepts_t pcm = {
-        .t_us = t_us, .team = (int8_t)r->team, .number = (int8_t)r->number,
-        .ball_seen = pc[OBJ_BALL].visible, .ball_bearing_bam = pc[OBJ_BALL].bearing_bam,
-        .ball_distance_mm = pc[OBJ_BALL].distance_mm, .own_goal_seen = own->visible,
-        .own_goal_bearing_bam = own->bearing_bam, .opp_goal_seen = opp->visible,
+        .t_us = t_us,
+        .team = (int8_t)r->team,
+        .number = (int8_t)r->number,
+        .ball_seen = pc[OBJ_BALL].visible,
+        .ball_bearing_bam = pc[OBJ_BALL].bearing_bam,
+        .ball_distance_mm = pc[OBJ_BALL].distance_mm,
+        .own_goal_seen = own->visible,
+        .own_goal_bearing_bam = own->bearing_bam,
+        .opp_goal_seen = opp->visible,
         .opp_goal_bearing_bam = opp->bearing_bam,
     };
     emit(t, "PERCEPTS", t_us, cmpack_percepts_t_encode(t->buf, 0, (int)sizeof t->buf, &pcm));
@@ -154,18 +162,23 @@ void telem_robot(telem_t *t, int64_t t_us, const struct sim_robot *r, const phys
 void telem_command(telem_t *t, int64_t t_us, const struct sim_robot *r)
 {
     cmpack_command_t m = {
-        .t_us = t_us, .team = (int8_t)r->team, .number = (int8_t)r->number,
-        .vx_mm_s = r->walk.vx_mm_s, .vy_mm_s = r->walk.vy_mm_s, .turn_bam_s = r->walk.turn_bam_s,
-        .head_tilt_bam = r->head_target.tilt_bam, .head_pan_bam = r->head_target.pan_bam,
-        .head_nod_bam = r->head_target.nod_bam, .kicking = (int8_t)(t_us < r->kick_until_us),
+        .t_us = t_us,
+        .team = (int8_t)r->team,
+        .number = (int8_t)r->number,
+        .vx_mm_s = r->walk.vx_mm_s,
+        .vy_mm_s = r->walk.vy_mm_s,
+        .turn_bam_s = r->walk.turn_bam_s,
+        .head_tilt_bam = r->head_target.tilt_bam,
+        .head_pan_bam = r->head_target.pan_bam,
+        .head_nod_bam = r->head_target.nod_bam,
+        .kicking = (int8_t)(t_us < r->kick_until_us),
     };
     emit(t, "COMMAND", t_us, cmpack_command_t_encode(t->buf, 0, (int)sizeof t->buf, &m));
 }
 
 void telem_ball(telem_t *t, int64_t t_us, const phys_pose_t *b)
 {
-    cmpack_ball_t m = {.t_us = t_us, .x_mm = b->x_mm, .y_mm = b->y_mm, .vx_mm_s = b->vx_mm_s,
-                       .vy_mm_s = b->vy_mm_s};
+    cmpack_ball_t m = {.t_us = t_us, .x_mm = b->x_mm, .y_mm = b->y_mm, .vx_mm_s = b->vx_mm_s, .vy_mm_s = b->vy_mm_s};
     emit(t, "BALL", t_us, cmpack_ball_t_encode(t->buf, 0, (int)sizeof t->buf, &m));
 }
 
@@ -175,12 +188,17 @@ void telem_score(telem_t *t, int64_t t_us, int red, int blue)
     emit(t, "SCORE", t_us, cmpack_score_t_encode(t->buf, 0, (int)sizeof t->buf, &m));
 }
 
-void telem_kick(telem_t *t, int64_t t_us, int team, int number, int kick, double angle_rad,
-                double dist_mm, double stop_x, double stop_y)
+void telem_kick(telem_t *t, int64_t t_us, int team, int number, int kick, double angle_rad, double dist_mm,
+                double stop_x, double stop_y)
 {
-    cmpack_kick_t m = {.t_us = t_us, .team = (int8_t)team, .number = (int8_t)number,
-                       .kick = (int8_t)kick, .angle_rad = angle_rad, .dist_mm = dist_mm,
-                       .stop_x_mm = stop_x, .stop_y_mm = stop_y};
+    cmpack_kick_t m = {.t_us = t_us,
+                       .team = (int8_t)team,
+                       .number = (int8_t)number,
+                       .kick = (int8_t)kick,
+                       .angle_rad = angle_rad,
+                       .dist_mm = dist_mm,
+                       .stop_x_mm = stop_x,
+                       .stop_y_mm = stop_y};
     emit(t, "KICK", t_us, cmpack_kick_t_encode(t->buf, 0, (int)sizeof t->buf, &m));
 }
 
@@ -210,7 +228,9 @@ void telem_game(telem_t *t, const struct sim *s)
         m.robot_team[i] = (int8_t)s->robots[i].team;
         m.robot_number[i] = (int8_t)s->robots[i].number;
         m.penalty[i] = (int8_t)rf->robots[i].penalty;
-        const double left = rf->robots[i].penalty != HAL_PENALTY_NONE ? (double)(rf->robots[i].until_us - s->t_us) * 1e-6 : 0;
+        const double left = rf->robots[i].penalty != HAL_PENALTY_NONE
+                                ? (double)(rf->robots[i].until_us - s->t_us) * 1e-6
+                                : 0;
         m.penalty_secs[i] = (int16_t)(left > 0 ? left + 0.999 : 0);
     }
     emit(t, "GAME_STATE", s->t_us, cmpack_game_state_t_encode(t->buf, 0, (int)sizeof t->buf, &m));
@@ -224,7 +244,4 @@ void telem_pump(telem_t *t)
     }
 }
 
-uint64_t telem_messages(const telem_t *t)
-{
-    return t->messages;
-}
+uint64_t telem_messages(const telem_t *t) { return t->messages; }

@@ -34,8 +34,8 @@ void telem_robot(telem_t *t, int64_t t_us, const struct sim_robot *r, const phys
 void telem_command(telem_t *t, int64_t t_us, const struct sim_robot *r);
 void telem_ball(telem_t *t, int64_t t_us, const phys_pose_t *ball);
 void telem_score(telem_t *t, int64_t t_us, int red, int blue);
-void telem_kick(telem_t *t, int64_t t_us, int team, int number, int kick, double angle_rad,
-                double dist_mm, double stop_x, double stop_y);
+void telem_kick(telem_t *t, int64_t t_us, int team, int number, int kick, double angle_rad, double dist_mm,
+                double stop_x, double stop_y);
 /* A radio packet a robot sent (len bytes, at most HAL_RADIO_MAX_BYTES), on channel TEAM_MSG. */
 void telem_team_msg(telem_t *t, int64_t t_us, const uint8_t *packet, size_t len);
 /* The referee's game state (channel GAME_STATE, cmpack.game_state_t; referee.h). */

@@ -31,10 +31,7 @@ int view_frame(view_t *v, const sim_t *s)
     return 0;
 }
 
-void view_close(view_t *v)
-{
-    (void)v;
-}
+void view_close(view_t *v) { (void)v; }
 
 #else
 
@@ -46,7 +43,7 @@ void view_close(view_t *v)
 
 #define VIEW_SPEED_MIN (1.0 / 8.0)
 #define VIEW_SPEED_MAX 64.0
-#define VIEW_BEHIND_S 2.0 /* further behind the chosen speed than this (a slow machine): stop catching up */
+#define VIEW_BEHIND_S 2.0   /* further behind the chosen speed than this (a slow machine): stop catching up */
 #define VIEW_DRAW_SHARE 0.5 /* drawing takes at most this share of wall time (a slow machine draws less often) */
 
 /* Drawing: cairo paints the sheet (draw.h) at the window's own size straight into the window's
@@ -57,17 +54,17 @@ void view_close(view_t *v)
 struct view {
     view_params_t p;
     SDL_Window *win;
-    SDL_Surface *conv;     /* drawn here and blitted when the window's pixels are not XRGB8888 */
-    cairo_surface_t *bg;   /* the static layer at bg_w x bg_h, for the whole-sheet view */
+    SDL_Surface *conv;   /* drawn here and blitted when the window's pixels are not XRGB8888 */
+    cairo_surface_t *bg; /* the static layer at bg_w x bg_h, for the whole-sheet view */
     int bg_w, bg_h;
-    double speed;        /* 0: unlimited */
+    double speed;             /* 0: unlimited */
     int paused, quit, follow; /* follow: robot index shown large, -1 none */
-    double wall_anchor;  /* pacing: game time game_anchor_us is due at wall time wall_anchor */
+    double wall_anchor;       /* pacing: game time game_anchor_us is due at wall time wall_anchor */
     int64_t game_anchor_us;
     double next_draw, draw_cost_s;
     double sum_draw_s, opened_s;
     long frames;
-    int stats;           /* CMPACK_VIEW_STATS set: a line per frame and a summary at the end */
+    int stats; /* CMPACK_VIEW_STATS set: a line per frame and a summary at the end */
 };
 
 static double now_s(void)
@@ -129,8 +126,7 @@ view_t *view_open(const view_params_t *p, const sim_t *s, char *err, size_t err_
      * at its old size until the resize arrives (the first second came out cropped). */
     int w, h;
     first_size(&v->p, s, &w, &h);
-    v->win = SDL_CreateWindow("cmpack-sim", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, w, h,
-                              SDL_WINDOW_RESIZABLE);
+    v->win = SDL_CreateWindow("cmpack-sim", SDL_WINDOWPOS_CENTERED, SDL_WINDOWPOS_CENTERED, w, h, SDL_WINDOW_RESIZABLE);
     if (v->win == NULL || SDL_GetWindowSurface(v->win) == NULL) {
         snprintf(err, err_len, "--view: cannot create the window (SDL: %s); running headless", SDL_GetError());
         view_close(v);
@@ -149,8 +145,8 @@ void view_close(view_t *v)
     }
     if (v->stats && v->frames > 0) {
         const double t = now_s() - v->opened_s;
-        fprintf(stderr, "view: %ld frames in %.1f s (%.1f a second), drawing %.1f ms a frame on average\n",
-                v->frames, t, (double)v->frames / t, 1e3 * v->sum_draw_s / (double)v->frames);
+        fprintf(stderr, "view: %ld frames in %.1f s (%.1f a second), drawing %.1f ms a frame on average\n", v->frames,
+                t, (double)v->frames / t, 1e3 * v->sum_draw_s / (double)v->frames);
     }
     if (v->bg != NULL) {
         cairo_surface_destroy(v->bg);

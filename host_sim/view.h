@@ -24,9 +24,9 @@
 typedef struct view view_t;
 
 typedef struct {
-    double fps;         /* window redraws per second of wall time (default 15) */
-    double speed;       /* game seconds per wall second at start; 0 = as fast as possible */
-    int max_w, max_h;   /* the window is the sheet scaled down to fit in this (pixels) */
+    double fps;       /* window redraws per second of wall time (default 15) */
+    double speed;     /* game seconds per wall second at start; 0 = as fast as possible */
+    int max_w, max_h; /* the window is the sheet scaled down to fit in this (pixels) */
 } view_params_t;
 
 void view_default_params(view_params_t *p);

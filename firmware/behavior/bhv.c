@@ -75,8 +75,8 @@ bhv_status_t bhv_update(bhv_t *b, const bview_t *v, bhv_out_t *out)
     /* The role: the goalie's and the all-chase player's are fixed, team play assigns the rest. */
     out->ttb_ms = team_time_to_ball_ms(&b->params.move, v);
     out->role = b->params.role == BHV_ROLE_GOALIE ? BHV_ROLE_GOALIE
-                : b->params.team_play          ? team_update(&b->team, v, out->ttb_ms)
-                                               : BHV_ROLE_FIELD;
+                : b->params.team_play             ? team_update(&b->team, v, out->ttb_ms)
+                                                  : BHV_ROLE_FIELD;
     out->target_valid = false;
     if (v->kick.active) {
         /* The kick owns the legs: stand, follow the ball with the head, ask for nothing else. */
@@ -95,16 +95,16 @@ bhv_status_t bhv_update(bhv_t *b, const bview_t *v, bhv_out_t *out)
     } else {
         role_field_update(b, v, dt_us, out);
     }
-    if (!v->kick.active && (out->role == BHV_ROLE_ATTACKER || out->role == BHV_ROLE_SUPPORTER ||
-                            out->role == BHV_ROLE_DEFENDER)) {
+    if (!v->kick.active &&
+        (out->role == BHV_ROLE_ATTACKER || out->role == BHV_ROLE_SUPPORTER || out->role == BHV_ROLE_DEFENDER)) {
         /* Only the goalie may stand in our goalie box: whatever a field player's skill chose
          * (chasing, backing off, walking to its spot), the box has the last word. */
         position_guard_box(&b->params.position, v, &out->walk);
     }
     /* Head: a field player on its way to a far ball glances at a landmark when localisation
      * asks (look.h); the walk goes on towards the ball as decided. */
-    const bool on_the_way =
-        out->mode == BHV_CHASE || out->mode == BHV_GOTO_WM || out->mode == BHV_AVOID || out->mode == BHV_POSITION;
+    const bool on_the_way = out->mode == BHV_CHASE || out->mode == BHV_GOTO_WM || out->mode == BHV_AVOID ||
+                            out->mode == BHV_POSITION;
     const int32_t d = v->ball.source != BVIEW_BALL_NONE ? v->ball.dist_mm : -1;
     const look_in_t li = {.t_us = v->t_us,
                           .wanted = v->look_wanted,

@@ -66,8 +66,8 @@ typedef enum {
 } bhv_mode_t;
 
 typedef struct {
-    bhv_role_t role;             /* GOALIE or FIELD: the player's place; team play assigns the rest */
-    bool team_play;              /* a field player plays attacker / supporter / defender */
+    bhv_role_t role; /* GOALIE or FIELD: the player's place; team play assigns the rest */
+    bool team_play;  /* a field player plays attacker / supporter / defender */
     bhv_positioning_t positioning;
     team_params_t team;
     position_params_t position;
@@ -75,11 +75,11 @@ typedef struct {
     sk_attack_params_t attack;
     sk_backoff_params_t backoff;
     look_params_t look;
-    int32_t goalie_range_mm;     /* the goalie leaves its spot for balls closer than this */
-    int32_t goalie_home_x_mm;    /* its spot (attack frame, on the goal's axis) */
-    q16_t goalie_min_conf_q16;   /* below this localisation confidence it stands */
-    int32_t search_turn_bam_s;   /* turning speed while searching (the goalie holds still) */
-    int32_t look_min_ball_mm;    /* a field player glances at landmarks only with the ball this far */
+    int32_t goalie_range_mm;      /* the goalie leaves its spot for balls closer than this */
+    int32_t goalie_home_x_mm;     /* its spot (attack frame, on the goal's axis) */
+    q16_t goalie_min_conf_q16;    /* below this localisation confidence it stands */
+    int32_t search_turn_bam_s;    /* turning speed while searching (the goalie holds still) */
+    int32_t look_min_ball_mm;     /* a field player glances at landmarks only with the ball this far */
     int32_t block_min_speed_mm_s; /* the goalie blocks a ball rolling at its goal this fast */
 } bhv_params_t;
 
@@ -98,7 +98,7 @@ typedef struct {
 typedef struct {
     bhv_params_t params;
     int64_t last_t_us;
-    head_scan_t scan;            /* one head scan phase, shared by search and sweeps */
+    head_scan_t scan; /* one head scan phase, shared by search and sweeps */
     sk_attack_t attack;
     sk_backoff_t backoff;
     look_t look;

@@ -42,7 +42,7 @@ static bam_t bview_bearing_to(const loc_estimate_t *e, int32_t x_mm, int32_t y_m
 
 /* A goal: the percept's bearing when seen, else from a confident pose. */
 static void bview_goal(const bview_params_t *p, const bview_in_t *in, const obj_percept_t *pc, int32_t end_x_mm,
-                      bview_goal_t *g)
+                       bview_goal_t *g)
 {
     g->seen = pc->visible;
     g->valid = true;
@@ -181,7 +181,8 @@ void bview_fill(bview_t *v, const bview_params_t *p, const bview_in_t *in)
     const obj_percept_t *pc = in->vision->objects.percepts;
     const int32_t half = field_2004.length_mm / 2;
     bview_goal(p, in, &pc[in->attack_sign > 0 ? OBJ_GOAL_YELLOW : OBJ_GOAL_CYAN], in->attack_sign * half, &v->opp_goal);
-    bview_goal(p, in, &pc[in->attack_sign > 0 ? OBJ_GOAL_CYAN : OBJ_GOAL_YELLOW], -in->attack_sign * half, &v->own_goal);
+    bview_goal(p, in, &pc[in->attack_sign > 0 ? OBJ_GOAL_CYAN : OBJ_GOAL_YELLOW], -in->attack_sign * half,
+               &v->own_goal);
     bview_team(in, v);
     bview_obstacles(p, in->lm, v);
     v->body_valid = in->state->valid;

@@ -6,10 +6,10 @@
 
 void look_default_params(look_params_t *p)
 {
-    p->dwell_us = 450000;      /* 0.15 s there, about 0.15 s on it (4-5 frames), 0.15 s back */
+    p->dwell_us = 450000; /* 0.15 s there, about 0.15 s on it (4-5 frames), 0.15 s back */
     p->gap_us = 2500000;
     p->gap_unsure_us = 1200000;
-    p->tilt_bam = -910;        /* -5 deg: beacons and goals from 0.5 m to across the field */
+    p->tilt_bam = -910; /* -5 deg: beacons and goals from 0.5 m to across the field */
 }
 
 look_status_t look_init(look_t *l, const look_params_t *p)

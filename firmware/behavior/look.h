@@ -29,31 +29,31 @@ typedef enum {
 } look_status_t;
 
 typedef struct {
-    int32_t dwell_us;       /* time from the glance's start to the head's return */
-    int32_t gap_us;         /* between glances when localisation only lacks a recent landmark */
-    int32_t gap_unsure_us;  /* between glances when localisation is unsure */
-    int32_t tilt_bam;       /* head tilt while glancing: landmarks stand above the carpet */
+    int32_t dwell_us;      /* time from the glance's start to the head's return */
+    int32_t gap_us;        /* between glances when localisation only lacks a recent landmark */
+    int32_t gap_unsure_us; /* between glances when localisation is unsure */
+    int32_t tilt_bam;      /* head tilt while glancing: landmarks stand above the carpet */
 } look_params_t;
 
 typedef struct {
     int64_t t_us;
-    bool wanted;            /* localisation would like a landmark (none seen for a while) */
-    bool unsure;            /* ... and is unsure of the pose: glance more often */
-    bool allowed;           /* the ball is far enough that the head may leave it */
-    bool target_valid;      /* a landmark is within the head's reach */
+    bool wanted;                /* localisation would like a landmark (none seen for a while) */
+    bool unsure;                /* ... and is unsure of the pose: glance more often */
+    bool allowed;               /* the ball is far enough that the head may leave it */
+    bool target_valid;          /* a landmark is within the head's reach */
     int32_t target_bearing_bam; /* egocentric, CCW positive */
 } look_in_t;
 
 typedef struct {
     bool glancing;
-    hal_head_t head;        /* set when glancing */
+    hal_head_t head; /* set when glancing */
 } look_out_t;
 
 typedef struct {
     look_params_t params;
-    int64_t until_us;       /* the current glance ends then (0: none yet) */
-    int64_t next_us;        /* no new glance before then */
-    int32_t bearing_bam;    /* the current glance's target, held for the whole glance */
+    int64_t until_us;    /* the current glance ends then (0: none yet) */
+    int64_t next_us;     /* no new glance before then */
+    int32_t bearing_bam; /* the current glance's target, held for the whole glance */
     uint32_t glances;
 } look_t;
 

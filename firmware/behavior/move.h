@@ -12,7 +12,7 @@
 #include "hal.h"
 
 /* Degrees to bam, for parameters written in degrees. */
-#define MOVE_DEG(d) ((int32_t)((d) * 65536 / 360))
+#define MOVE_DEG(d) ((int32_t)((d)*65536 / 360))
 
 typedef struct {
     int32_t max_fwd_mm_s;   /* e.g. 400 */
@@ -20,7 +20,7 @@ typedef struct {
 } move_limits_t;
 
 typedef struct {
-    int32_t phase_bam;      /* a triangle wave's phase, half a turn per second */
+    int32_t phase_bam; /* a triangle wave's phase, half a turn per second */
 } head_scan_t;
 
 /* Turn rate proportional to the bearing (full rate at 45 deg), clamped. */

@@ -27,7 +27,7 @@ void position_default_params(position_params_t *p)
     p->arrive_mm = 100;
     p->side_max_mm_s = 250;
     p->defender_engage_x_mm = -1000;
-    p->guard_mm = 100;      /* the rule counts the centre 65 mm in; beliefs err by ~60 mm there */
+    p->guard_mm = 100; /* the rule counts the centre 65 mm in; beliefs err by ~60 mm there */
     p->guard_ahead_ms = 400;
 }
 
@@ -213,7 +213,8 @@ static void position_force(const position_params_t *p, bhv_role_t role, const bv
     if (y < -half_w + 300) {
         *fy += 1024;
     }
-    if (x < -half_l + field_2004.goalie_box_depth_mm + 300 && fix_abs_sat(y) < field_2004.goalie_box_half_width_mm + 300) {
+    if (x < -half_l + field_2004.goalie_box_depth_mm + 300 &&
+        fix_abs_sat(y) < field_2004.goalie_box_half_width_mm + 300) {
         *fx += 2048;
     }
     if (v->ball.field_valid) {
@@ -284,8 +285,8 @@ int32_t sk_position_walk(const position_params_t *p, const move_limits_t *m, con
     int32_t ex, ey;
     fix_pose_to_ego(&v->self.pose, x_mm, y_mm, &ex, &ey);
     const int32_t d = fix_hypot(ex, ey);
-    walk->turn_bam_s = move_turn_towards(m, v->ball.source != BVIEW_BALL_NONE ? v->ball.bearing_bam
-                                                                              : (d > p->arrive_mm ? fix_atan2(ey, ex) : 0));
+    walk->turn_bam_s = move_turn_towards(
+        m, v->ball.source != BVIEW_BALL_NONE ? v->ball.bearing_bam : (d > p->arrive_mm ? fix_atan2(ey, ex) : 0));
     if (d <= p->arrive_mm) {
         walk->vx_mm_s = 0;
         walk->vy_mm_s = 0;

@@ -44,10 +44,7 @@ static void sk_attack_kick(sk_attack_t *s, bool goal_known, int32_t goal_bam, ha
     s->close_ball_us = 0; /* one kick per close ball */
 }
 
-void sk_attack_forget(sk_attack_t *s)
-{
-    s->close_ball_us = 0;
-}
+void sk_attack_forget(sk_attack_t *s) { s->close_ball_us = 0; }
 
 bool sk_attack_lost(sk_attack_t *s, const bview_t *v, hal_kick_t *kick)
 {

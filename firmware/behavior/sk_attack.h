@@ -27,20 +27,20 @@
 #include "hal.h"
 
 typedef struct {
-    int32_t kick_dist_mm;   /* kick when the ball is this close (and ahead) */
-    int32_t kick_cone_bam;  /* ... and within this bearing */
-    int32_t lost_kick_us;   /* kick a ball lost close and ahead this recently */
-    int32_t sidestep_mm_s;  /* sideways speed around an obstacle */
-    bool avoid;             /* sidestep obstacles */
-    bool remember_close;    /* keep the close ball for sk_attack_lost */
-    int32_t align_dist_mm;  /* come round a ball nearer than this (0: never) */
-    int32_t align_tol_bam;  /* ... until the goal is this close behind it */
+    int32_t kick_dist_mm;    /* kick when the ball is this close (and ahead) */
+    int32_t kick_cone_bam;   /* ... and within this bearing */
+    int32_t lost_kick_us;    /* kick a ball lost close and ahead this recently */
+    int32_t sidestep_mm_s;   /* sideways speed around an obstacle */
+    bool avoid;              /* sidestep obstacles */
+    bool remember_close;     /* keep the close ball for sk_attack_lost */
+    int32_t align_dist_mm;   /* come round a ball nearer than this (0: never) */
+    int32_t align_tol_bam;   /* ... until the goal is this close behind it */
     int32_t align_side_mm_s; /* sideways speed while coming round */
 } sk_attack_params_t;
 
 typedef struct {
     sk_attack_params_t params;
-    int64_t close_ball_us;  /* last time the ball was seen close and ahead (0: never / spent) */
+    int64_t close_ball_us; /* last time the ball was seen close and ahead (0: never / spent) */
     int32_t close_goal_bearing_bam;
     bool close_goal_known;
     uint32_t kicks;

@@ -20,18 +20,18 @@
 #include "hal.h"
 
 typedef struct {
-    int32_t duration_us;     /* backing off: about a second */
-    int32_t back_mm_s;       /* backwards speed then (positive number) */
-    int32_t turn_bam_s;      /* turn rate then */
-    int32_t cooldown_us;     /* the body state is ignored this long after a back-off */
-    q16_t min_conf_q16;      /* voted confidence needed */
+    int32_t duration_us; /* backing off: about a second */
+    int32_t back_mm_s;   /* backwards speed then (positive number) */
+    int32_t turn_bam_s;  /* turn rate then */
+    int32_t cooldown_us; /* the body state is ignored this long after a back-off */
+    q16_t min_conf_q16;  /* voted confidence needed */
 } sk_backoff_params_t;
 
 typedef struct {
     sk_backoff_params_t params;
     int64_t until_us;
     int64_t cooldown_until_us;
-    int32_t turn_sign;       /* +1 CCW, -1 CW */
+    int32_t turn_sign; /* +1 CCW, -1 CW */
     uint32_t backoffs;
 } sk_backoff_t;
 

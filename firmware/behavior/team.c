@@ -64,7 +64,8 @@ bhv_role_t team_update(team_t *t, const bview_t *v, int32_t own_ttb_ms)
         } else if (m->known && m->role != BHV_ROLE_GOALIE && v->t_us - m->heard_us <= p->gone_after_us) {
             const int64_t age_ms = (v->t_us - m->heard_us) / 1000;
             const int64_t cost = (int64_t)m->ttb_ms + (age_ms > 0 ? age_ms : 0);
-            c[n++] = (team_cand_t){k, (int32_t)(cost > COMM_TTB_MAX_MS ? COMM_TTB_MAX_MS : cost), m->pose.x_mm, m->role};
+            c[n++] = (team_cand_t){k, (int32_t)(cost > COMM_TTB_MAX_MS ? COMM_TTB_MAX_MS : cost), m->pose.x_mm,
+                                   m->role};
         }
     }
     /* The attacker: least cost, the present attacker's less by the hysteresis, ties: number. */

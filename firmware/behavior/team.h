@@ -29,7 +29,7 @@
 /* The roles; their numbers are the wire's (comm_role_t, checked in team.c). */
 typedef enum {
     BHV_ROLE_GOALIE = 0,
-    BHV_ROLE_FIELD,     /* the all-chase field player: no team play */
+    BHV_ROLE_FIELD, /* the all-chase field player: no team play */
     BHV_ROLE_ATTACKER,
     BHV_ROLE_SUPPORTER,
     BHV_ROLE_DEFENDER,
@@ -45,7 +45,7 @@ typedef struct {
 typedef struct {
     team_params_t params;
     bhv_role_t role;
-    int64_t since_us;        /* when the present role began */
+    int64_t since_us; /* when the present role began */
     uint32_t changes;
 } team_t;
 

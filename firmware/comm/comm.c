@@ -7,8 +7,7 @@
 
 comm_status_t comm_init(comm_t *comm, const comm_params_t *params)
 {
-    if (comm == NULL || params == NULL || params->team > 1 || params->number < 1 ||
-        params->number > FIELD_TEAM_SIZE) {
+    if (comm == NULL || params == NULL || params->team > 1 || params->number < 1 || params->number > FIELD_TEAM_SIZE) {
         return COMM_ERR_ARG;
     }
     memset(comm, 0, sizeof(*comm));
@@ -25,8 +24,7 @@ size_t comm_msg_bytes(void)
 
 static bool comm_pos_ok(int32_t x, int32_t y)
 {
-    return x >= -COMM_POS_LIMIT_MM && x <= COMM_POS_LIMIT_MM && y >= -COMM_POS_LIMIT_MM &&
-           y <= COMM_POS_LIMIT_MM;
+    return x >= -COMM_POS_LIMIT_MM && x <= COMM_POS_LIMIT_MM && y >= -COMM_POS_LIMIT_MM && y <= COMM_POS_LIMIT_MM;
 }
 
 static bool comm_cov_ok(int32_t xx, int32_t xy, int32_t yy)
@@ -48,9 +46,8 @@ bool comm_msg_in_range(const comm_msg_t *m)
     const comm_ball_t *b = &m->ball;
     if (b->valid &&
         (!comm_pos_ok(b->x_mm, b->y_mm) || !comm_cov_ok(b->var_xx_mm2, b->var_xy_mm2, b->var_yy_mm2) ||
-         b->vx_mm_s < -COMM_VEL_LIMIT_MM_S || b->vx_mm_s > COMM_VEL_LIMIT_MM_S ||
-         b->vy_mm_s < -COMM_VEL_LIMIT_MM_S || b->vy_mm_s > COMM_VEL_LIMIT_MM_S || b->age_ms < 0 ||
-         b->age_ms > COMM_BALL_AGE_MAX_MS)) {
+         b->vx_mm_s < -COMM_VEL_LIMIT_MM_S || b->vx_mm_s > COMM_VEL_LIMIT_MM_S || b->vy_mm_s < -COMM_VEL_LIMIT_MM_S ||
+         b->vy_mm_s > COMM_VEL_LIMIT_MM_S || b->age_ms < 0 || b->age_ms > COMM_BALL_AGE_MAX_MS)) {
         return false;
     }
     if (m->opp_count > COMM_OPP_COUNT || m->intent.role >= COMM_ROLE_COUNT || m->intent.action >= COMM_ACTION_COUNT ||
@@ -67,8 +64,7 @@ bool comm_msg_in_range(const comm_msg_t *m)
     return true;
 }
 
-comm_status_t comm_encode(comm_t *comm, const comm_msg_t *msg, uint8_t *buf, size_t cap,
-                          size_t *len)
+comm_status_t comm_encode(comm_t *comm, const comm_msg_t *msg, uint8_t *buf, size_t cap, size_t *len)
 {
     if (comm == NULL || msg == NULL || buf == NULL || len == NULL || !comm_msg_in_range(msg) ||
         cap < comm_msg_bytes()) {
@@ -126,8 +122,7 @@ static comm_status_t comm_drop(comm_t *comm, comm_status_t why, comm_msg_t *out)
     return why;
 }
 
-comm_status_t comm_decode(comm_t *comm, const uint8_t *buf, size_t len, int64_t now_us,
-                          comm_msg_t *out)
+comm_status_t comm_decode(comm_t *comm, const uint8_t *buf, size_t len, int64_t now_us, comm_msg_t *out)
 {
     if (comm == NULL || out == NULL || (buf == NULL && len != 0)) {
         return COMM_ERR_ARG;

@@ -37,14 +37,14 @@
 
 #define COMM_OPP_COUNT 3
 #define COMM_MAX_SKEW_US 2000000
-#define COMM_POS_LIMIT_MM 5000      /* field 4.2 x 2.7 m: generous for global x, y */
-#define COMM_VAR_MAX_MM2 (1 << 26)  /* (8.2 m)^2 */
+#define COMM_POS_LIMIT_MM 5000     /* field 4.2 x 2.7 m: generous for global x, y */
+#define COMM_VAR_MAX_MM2 (1 << 26) /* (8.2 m)^2 */
 #define COMM_VAR_HEADING_MAX_BAM2 (1 << 30)
 #define COMM_VEL_LIMIT_MM_S 10000
 #define COMM_BALL_AGE_MAX_MS 60000
 #define COMM_OPP_AGE_MAX_MS 4000
-#define COMM_TTB_MAX_MS 30000      /* "cannot reach it": unknown ball, or far too far */
-#define COMM_MAX_BYTES 128          /* one encoded team_msg is COMM_MSG_BYTES <= this */
+#define COMM_TTB_MAX_MS 30000 /* "cannot reach it": unknown ball, or far too far */
+#define COMM_MAX_BYTES 128    /* one encoded team_msg is COMM_MSG_BYTES <= this */
 
 typedef enum {
     COMM_OK = 0,
@@ -83,7 +83,7 @@ typedef struct {
 /* Roles on the wire (the behaviour's bhv_role_t has the same numbers, checked there). */
 typedef enum {
     COMM_ROLE_GOALIE = 0,
-    COMM_ROLE_FIELD,     /* a field player of the all-chase team: no role play */
+    COMM_ROLE_FIELD, /* a field player of the all-chase team: no role play */
     COMM_ROLE_ATTACKER,
     COMM_ROLE_SUPPORTER,
     COMM_ROLE_DEFENDER,
@@ -100,9 +100,9 @@ typedef enum {
 } comm_action_t;
 
 typedef struct {
-    uint8_t role;      /* comm_role_t */
-    uint8_t action;    /* comm_action_t */
-    int32_t ttb_ms;    /* 0..COMM_TTB_MAX_MS */
+    uint8_t role;                     /* comm_role_t */
+    uint8_t action;                   /* comm_action_t */
+    int32_t ttb_ms;                   /* 0..COMM_TTB_MAX_MS */
     int32_t target_x_mm, target_y_mm; /* global */
 } comm_intent_t;
 
@@ -139,13 +139,11 @@ comm_status_t comm_init(comm_t *comm, const comm_params_t *params);
 size_t comm_msg_bytes(void);
 
 /* Encodes msg (its team, sender and seq are replaced by ours) into buf[0..cap). */
-comm_status_t comm_encode(comm_t *comm, const comm_msg_t *msg, uint8_t *buf, size_t cap,
-                          size_t *len);
+comm_status_t comm_encode(comm_t *comm, const comm_msg_t *msg, uint8_t *buf, size_t cap, size_t *len);
 
 /* Decodes and validates; COMM_OK fills *out and marks the sender heard. Otherwise *out is
  * zeroed, the reason is returned and counted. */
-comm_status_t comm_decode(comm_t *comm, const uint8_t *buf, size_t len, int64_t now_us,
-                          comm_msg_t *out);
+comm_status_t comm_decode(comm_t *comm, const uint8_t *buf, size_t len, int64_t now_us, comm_msg_t *out);
 
 /* The range check comm_decode applies (team/sender excluded), for encoders and tests. */
 bool comm_msg_in_range(const comm_msg_t *msg);

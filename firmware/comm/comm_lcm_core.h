@@ -41,55 +41,53 @@ static inline uint64_t comm_lcm_get_be(const uint8_t *b, int n)
 }
 
 /* One family per integer width. Return values follow LCM: bytes used, or -1. */
-#define COMM_LCM_INT_TYPE(T, N, UT)                                                              \
-    static inline uint64_t __##T##_hash_recursive(const __lcm_hash_ptr *p)                      \
-    {                                                                                            \
-        (void)p;                                                                                 \
-        return 0;                                                                                \
-    }                                                                                            \
-    static inline int __##T##_encoded_array_size(const T *p, int elements)                      \
-    {                                                                                            \
-        (void)p;                                                                                 \
-        return (N) * elements;                                                                   \
-    }                                                                                            \
-    static inline int __##T##_encode_array(void *_buf, int offset, int maxlen, const T *p,      \
-                                           int elements)                                         \
-    {                                                                                            \
-        if (elements < 0 || offset < 0 || maxlen < (N) * elements) {                             \
-            return -1;                                                                           \
-        }                                                                                        \
-        uint8_t *b = (uint8_t *)_buf + offset;                                                   \
-        for (int e = 0; e < elements; e++) {                                                     \
-            comm_lcm_put_be(b + (N) * e, (uint64_t)(UT)p[e], (N));                               \
-        }                                                                                        \
-        return (N) * elements;                                                                   \
-    }                                                                                            \
-    static inline int __##T##_decode_array(const void *_buf, int offset, int maxlen, T *p,      \
-                                           int elements)                                         \
-    {                                                                                            \
-        if (elements < 0 || offset < 0 || maxlen < (N) * elements) {                             \
-            return -1;                                                                           \
-        }                                                                                        \
-        const uint8_t *b = (const uint8_t *)_buf + offset;                                       \
-        for (int e = 0; e < elements; e++) {                                                     \
-            /* two's complement: the unsigned pattern converted back is the signed value */    \
-            UT u = (UT)comm_lcm_get_be(b + (N) * e, (N));                                        \
-            p[e] = (T)u;                                                                         \
-        }                                                                                        \
-        return (N) * elements;                                                                   \
-    }                                                                                            \
-    static inline int __##T##_decode_array_cleanup(T *p, int elements)                          \
-    {                                                                                            \
-        (void)p;                                                                                 \
-        (void)elements;                                                                          \
-        return 0;                                                                                \
-    }                                                                                            \
-    static inline int __##T##_clone_array(const T *p, T *q, int elements)                       \
-    {                                                                                            \
-        for (int e = 0; e < elements; e++) {                                                     \
-            q[e] = p[e];                                                                         \
-        }                                                                                        \
-        return 0;                                                                                \
+#define COMM_LCM_INT_TYPE(T, N, UT)                                                                      \
+    static inline uint64_t __##T##_hash_recursive(const __lcm_hash_ptr *p)                               \
+    {                                                                                                    \
+        (void)p;                                                                                         \
+        return 0;                                                                                        \
+    }                                                                                                    \
+    static inline int __##T##_encoded_array_size(const T *p, int elements)                               \
+    {                                                                                                    \
+        (void)p;                                                                                         \
+        return (N)*elements;                                                                             \
+    }                                                                                                    \
+    static inline int __##T##_encode_array(void *_buf, int offset, int maxlen, const T *p, int elements) \
+    {                                                                                                    \
+        if (elements < 0 || offset < 0 || maxlen < (N)*elements) {                                       \
+            return -1;                                                                                   \
+        }                                                                                                \
+        uint8_t *b = (uint8_t *)_buf + offset;                                                           \
+        for (int e = 0; e < elements; e++) {                                                             \
+            comm_lcm_put_be(b + (N)*e, (uint64_t)(UT)p[e], (N));                                         \
+        }                                                                                                \
+        return (N)*elements;                                                                             \
+    }                                                                                                    \
+    static inline int __##T##_decode_array(const void *_buf, int offset, int maxlen, T *p, int elements) \
+    {                                                                                                    \
+        if (elements < 0 || offset < 0 || maxlen < (N)*elements) {                                       \
+            return -1;                                                                                   \
+        }                                                                                                \
+        const uint8_t *b = (const uint8_t *)_buf + offset;                                               \
+        for (int e = 0; e < elements; e++) {                                                             \
+            /* two's complement: the unsigned pattern converted back is the signed value */              \
+            UT u = (UT)comm_lcm_get_be(b + (N)*e, (N));                                                  \
+            p[e] = (T)u;                                                                                 \
+        }                                                                                                \
+        return (N)*elements;                                                                             \
+    }                                                                                                    \
+    static inline int __##T##_decode_array_cleanup(T *p, int elements)                                   \
+    {                                                                                                    \
+        (void)p;                                                                                         \
+        (void)elements;                                                                                  \
+        return 0;                                                                                        \
+    }                                                                                                    \
+    static inline int __##T##_clone_array(const T *p, T *q, int elements)                                \
+    {                                                                                                    \
+        for (int e = 0; e < elements; e++) {                                                             \
+            q[e] = p[e];                                                                                 \
+        }                                                                                                \
+        return 0;                                                                                        \
     }
 
 COMM_LCM_INT_TYPE(int8_t, 1, uint8_t)

@@ -37,10 +37,7 @@ bool link_due(link_t *link, int64_t t_us)
     return true;
 }
 
-static int32_t link_clamp_pos(int32_t v)
-{
-    return fix_clamp(v, -COMM_POS_LIMIT_MM, COMM_POS_LIMIT_MM);
-}
+static int32_t link_clamp_pos(int32_t v) { return fix_clamp(v, -COMM_POS_LIMIT_MM, COMM_POS_LIMIT_MM); }
 
 static void link_clamp_cov(int32_t *xx, int32_t *xy, int32_t *yy)
 {
@@ -60,8 +57,8 @@ static int32_t link_age_ms(int64_t now_us, int64_t then_us, int32_t max_ms)
     return (int32_t)(age < 0 ? 0 : (age > max_ms ? max_ms : age));
 }
 
-comm_status_t link_make_packet(link_t *link, const wm_t *wm, const comm_intent_t *intent, int64_t now_us,
-                               uint8_t *buf, size_t cap, size_t *len)
+comm_status_t link_make_packet(link_t *link, const wm_t *wm, const comm_intent_t *intent, int64_t now_us, uint8_t *buf,
+                               size_t cap, size_t *len)
 {
     if (link == NULL || wm == NULL) {
         return COMM_ERR_ARG;
@@ -125,7 +122,7 @@ comm_status_t link_on_packet(link_t *link, wm_t *wm, const uint8_t *buf, size_t 
     wm_report_t r;
     memset(&r, 0, sizeof r);
     r.t_us = m.t_us;
-    r.pose = (wm_pose_t){m.pose.x_mm,       m.pose.y_mm,       m.pose.heading_bam,    m.pose.var_xx_mm2,
+    r.pose = (wm_pose_t){m.pose.x_mm,       m.pose.y_mm,       m.pose.heading_bam,     m.pose.var_xx_mm2,
                          m.pose.var_xy_mm2, m.pose.var_yy_mm2, m.pose.var_heading_bam2};
     r.ball_valid = m.ball.valid;
     if (m.ball.valid) {

@@ -25,8 +25,8 @@
 
 typedef struct {
     bool heard;
-    int64_t t_us;           /* the time its last accepted packet was sent */
-    comm_intent_t intent;   /* global frame */
+    int64_t t_us;         /* the time its last accepted packet was sent */
+    comm_intent_t intent; /* global frame */
 } link_mate_t;
 
 typedef struct {
@@ -42,8 +42,8 @@ comm_status_t link_init(link_t *link, const comm_params_t *params, int64_t perio
 bool link_due(link_t *link, int64_t t_us);
 /* Our packet: the world model's report and the behaviour's intent (NULL: none; ranges are
  * clamped to the wire's). */
-comm_status_t link_make_packet(link_t *link, const wm_t *wm, const comm_intent_t *intent, int64_t now_us,
-                               uint8_t *buf, size_t cap, size_t *len);
+comm_status_t link_make_packet(link_t *link, const wm_t *wm, const comm_intent_t *intent, int64_t now_us, uint8_t *buf,
+                               size_t cap, size_t *len);
 comm_status_t link_on_packet(link_t *link, wm_t *wm, const uint8_t *buf, size_t len, int64_t now_us);
 
 #endif /* CMPACK_LINK_H */

@@ -1,8 +1,7 @@
 /* field.c - geometry helpers over field_t; see field.h. */
 #include "field/field.h"
 
-field_status_t field_wall_outline(const field_t *f, field_pt_t *out, uint8_t *seg_class,
-                                  size_t max, size_t *count)
+field_status_t field_wall_outline(const field_t *f, field_pt_t *out, uint8_t *seg_class, size_t max, size_t *count)
 {
     if (f == NULL || out == NULL || count == NULL) {
         return FIELD_ERR_ARG;
@@ -21,14 +20,12 @@ field_status_t field_wall_outline(const field_t *f, field_pt_t *out, uint8_t *se
      * back along the -y side, up the -x end through the other notch. Segment i runs from
      * vertex i to vertex i + 1. */
     const field_pt_t v[FIELD_MAX_OUTLINE] = {
-        {-l2, w2}, {l2, w2}, {l2, hp}, {l2 + gp->depth_mm, hp},
-        {l2 + gp->depth_mm, -hp}, {l2, -hp}, {l2, -w2}, {-l2, -w2},
-        {-l2, -hn}, {-l2 - gn->depth_mm, -hn}, {-l2 - gn->depth_mm, hn}, {-l2, hn},
+        {-l2, w2}, {l2, w2},   {l2, hp},   {l2 + gp->depth_mm, hp},   {l2 + gp->depth_mm, -hp}, {l2, -hp},
+        {l2, -w2}, {-l2, -w2}, {-l2, -hn}, {-l2 - gn->depth_mm, -hn}, {-l2 - gn->depth_mm, hn}, {-l2, hn},
     };
     const uint8_t c[FIELD_MAX_OUTLINE] = {
-        FIELD_CLASS_WHITE, FIELD_CLASS_WHITE, gp->color, gp->color,
-        gp->color, FIELD_CLASS_WHITE, FIELD_CLASS_WHITE, FIELD_CLASS_WHITE,
-        gn->color, gn->color, gn->color, FIELD_CLASS_WHITE,
+        FIELD_CLASS_WHITE, FIELD_CLASS_WHITE, gp->color, gp->color, gp->color, FIELD_CLASS_WHITE,
+        FIELD_CLASS_WHITE, FIELD_CLASS_WHITE, gn->color, gn->color, gn->color, FIELD_CLASS_WHITE,
     };
     for (size_t i = 0; i < FIELD_MAX_OUTLINE; i++) {
         out[i] = v[i];

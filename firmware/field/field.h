@@ -54,11 +54,11 @@ typedef struct {
 /* A goal: its mouth lies in the end wall at x = end_x_mm, open over |y| < width/2, and a box
  * of depth_mm extends outwards (away from the field centre) with coloured back and side walls. */
 typedef struct {
-    int32_t end_x_mm;   /* x of the goal line / end wall: +length/2 or -length/2 */
-    int32_t width_mm;   /* inner width of the mouth */
-    int32_t depth_mm;   /* from the goal line to the back wall */
-    int32_t height_mm;  /* height of the goal's walls */
-    uint8_t color;      /* field_class_t: FIELD_CLASS_CYAN or FIELD_CLASS_YELLOW */
+    int32_t end_x_mm;  /* x of the goal line / end wall: +length/2 or -length/2 */
+    int32_t width_mm;  /* inner width of the mouth */
+    int32_t depth_mm;  /* from the goal line to the back wall */
+    int32_t height_mm; /* height of the goal's walls */
+    uint8_t color;     /* field_class_t: FIELD_CLASS_CYAN or FIELD_CLASS_YELLOW */
 } field_goal_t;
 
 /* A beacon: a vertical cylinder, white base from the ground to base_mm, then two colour bands
@@ -68,20 +68,20 @@ typedef struct {
     int32_t radius_mm;
     int32_t base_mm;
     int32_t band_mm;
-    uint8_t upper;      /* field_class_t */
+    uint8_t upper; /* field_class_t */
     uint8_t lower;
 } field_beacon_t;
 
 typedef struct {
     const char *name;
-    int32_t length_mm;        /* inside the end walls (goal line to goal line) */
-    int32_t width_mm;         /* inside the side walls */
+    int32_t length_mm; /* inside the end walls (goal line to goal line) */
+    int32_t width_mm;  /* inside the side walls */
     int32_t wall_height_mm;
     int32_t line_width_mm;
     int32_t center_circle_radius_mm; /* radius of the circle's centre line */
     int32_t ball_radius_mm;
-    int32_t goalie_box_depth_mm;      /* the goalie box in front of each goal: this deep ... */
-    int32_t goalie_box_half_width_mm; /* ... and |y| below this */
+    int32_t goalie_box_depth_mm;          /* the goalie box in front of each goal: this deep ... */
+    int32_t goalie_box_half_width_mm;     /* ... and |y| below this */
     field_goal_t goals[FIELD_GOAL_COUNT]; /* [0] at -x, [1] at +x */
     uint8_t beacon_count;
     field_beacon_t beacons[FIELD_MAX_BEACONS];
@@ -91,8 +91,8 @@ typedef struct {
 
 typedef enum {
     FIELD_OK = 0,
-    FIELD_ERR_ARG,   /* null pointer */
-    FIELD_ERR_FULL,  /* the output buffer is too small; nothing written */
+    FIELD_ERR_ARG,  /* null pointer */
+    FIELD_ERR_FULL, /* the output buffer is too small; nothing written */
 } field_status_t;
 
 extern const field_t field_2004;
@@ -103,8 +103,7 @@ extern const field_t field_2004;
  * `out`, sets *count. Vertex i to vertex (i+1) % count is one wall segment; seg_class (may be
  * NULL) receives its colour class (WHITE for field walls, the goal colour for goal walls).
  */
-field_status_t field_wall_outline(const field_t *f, field_pt_t *out, uint8_t *seg_class,
-                                  size_t max, size_t *count);
+field_status_t field_wall_outline(const field_t *f, field_pt_t *out, uint8_t *seg_class, size_t max, size_t *count);
 
 /* True when (x, y) lies in the goalie box at the end x_sign (-1: the -x goal, +1: the +x one). */
 bool field_in_goalie_box(const field_t *f, int32_t x_sign, int32_t x_mm, int32_t y_mm);

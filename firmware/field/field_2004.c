@@ -25,25 +25,28 @@ const field_t field_2004 = {
     .ball_radius_mm = 42,
     .goalie_box_depth_mm = L2 - BOX_X,
     .goalie_box_half_width_mm = BOX_Y,
-    .goals = {
-        {.end_x_mm = -L2, .width_mm = 600, .depth_mm = 300, .height_mm = 300, .color = FIELD_CLASS_CYAN},
-        {.end_x_mm = L2, .width_mm = 600, .depth_mm = 300, .height_mm = 300, .color = FIELD_CLASS_YELLOW},
-    },
+    .goals =
+        {
+            {.end_x_mm = -L2, .width_mm = 600, .depth_mm = 300, .height_mm = 300, .color = FIELD_CLASS_CYAN},
+            {.end_x_mm = L2, .width_mm = 600, .depth_mm = 300, .height_mm = 300, .color = FIELD_CLASS_YELLOW},
+        },
     .beacon_count = 4,
-    .beacons = {
-        {{-1350, W2 + 150}, 50, 200, 100, FIELD_CLASS_CYAN, FIELD_CLASS_PINK},
-        {{1350, W2 + 150}, 50, 200, 100, FIELD_CLASS_YELLOW, FIELD_CLASS_PINK},
-        {{-1350, -W2 - 150}, 50, 200, 100, FIELD_CLASS_PINK, FIELD_CLASS_CYAN},
-        {{1350, -W2 - 150}, 50, 200, 100, FIELD_CLASS_PINK, FIELD_CLASS_YELLOW},
-    },
+    .beacons =
+        {
+            {{-1350, W2 + 150}, 50, 200, 100, FIELD_CLASS_CYAN, FIELD_CLASS_PINK},
+            {{1350, W2 + 150}, 50, 200, 100, FIELD_CLASS_YELLOW, FIELD_CLASS_PINK},
+            {{-1350, -W2 - 150}, 50, 200, 100, FIELD_CLASS_PINK, FIELD_CLASS_CYAN},
+            {{1350, -W2 - 150}, 50, 200, 100, FIELD_CLASS_PINK, FIELD_CLASS_YELLOW},
+        },
     .line_count = 7,
-    .lines = {
-        {{0, -W2}, {0, W2}},                  /* centre line */
-        {{-L2, BOX_Y}, {-BOX_X, BOX_Y}},      /* cyan goalie box */
-        {{-BOX_X, BOX_Y}, {-BOX_X, -BOX_Y}},
-        {{-BOX_X, -BOX_Y}, {-L2, -BOX_Y}},
-        {{L2, BOX_Y}, {BOX_X, BOX_Y}},        /* yellow goalie box */
-        {{BOX_X, BOX_Y}, {BOX_X, -BOX_Y}},
-        {{BOX_X, -BOX_Y}, {L2, -BOX_Y}},
-    },
+    .lines =
+        {
+            {{0, -W2}, {0, W2}},             /* centre line */
+            {{-L2, BOX_Y}, {-BOX_X, BOX_Y}}, /* cyan goalie box */
+            {{-BOX_X, BOX_Y}, {-BOX_X, -BOX_Y}},
+            {{-BOX_X, -BOX_Y}, {-L2, -BOX_Y}},
+            {{L2, BOX_Y}, {BOX_X, BOX_Y}}, /* yellow goalie box */
+            {{BOX_X, BOX_Y}, {BOX_X, -BOX_Y}},
+            {{BOX_X, -BOX_Y}, {L2, -BOX_Y}},
+        },
 };

@@ -48,16 +48,10 @@ static inline int32_t fix_min(int32_t a, int32_t b) { return a < b ? a : b; }
 static inline int32_t fix_max(int32_t a, int32_t b) { return a > b ? a : b; }
 
 /* min(max(v, lo), hi); requires lo <= hi (if not, returns hi). Exact. */
-static inline int32_t fix_clamp(int32_t v, int32_t lo, int32_t hi)
-{
-    return fix_min(fix_max(v, lo), hi);
-}
+static inline int32_t fix_clamp(int32_t v, int32_t lo, int32_t hi) { return fix_min(fix_max(v, lo), hi); }
 
 /* |v|, with |INT32_MIN| saturating to INT32_MAX. Exact. */
-static inline int32_t fix_abs_sat(int32_t v)
-{
-    return v >= 0 ? v : (v == INT32_MIN ? INT32_MAX : -v);
-}
+static inline int32_t fix_abs_sat(int32_t v) { return v >= 0 ? v : (v == INT32_MIN ? INT32_MAX : -v); }
 
 /* a + b and a - b, saturating. Exact (for any int32 or q16 values). */
 static inline int32_t fix_add_sat(int32_t a, int32_t b) { return fix_sat32((int64_t)a + b); }
@@ -164,10 +158,7 @@ static inline int32_t fix_to_int_round(q16_t x) { return fix_round_shift32(x, FI
 static inline int32_t fix_to_int_floor(q16_t x) { return fix_asr32(x, FIX_SHIFT); }
 
 /* a * b in Q16, 64-bit product, correctly rounded (<= 0.5 LSB), saturating. No division. */
-static inline q16_t fix_mul(q16_t a, q16_t b)
-{
-    return fix_sat32(fix_round_shift64((int64_t)a * b, FIX_SHIFT));
-}
+static inline q16_t fix_mul(q16_t a, q16_t b) { return fix_sat32(fix_round_shift64((int64_t)a * b, FIX_SHIFT)); }
 
 /*
  * a / b in Q16, correctly rounded (<= 0.5 LSB), saturating. b == 0: FIX_MAX if a > 0,
@@ -208,10 +199,7 @@ static inline uint32_t fix_divide(const fix_divisor_t *dv, uint32_t n)
 /* ---------------------------------------------------------------- binary angles */
 
 /* a modulo one turn, in [-32768, 32767]. Exact. */
-static inline bam_t fix_bam_wrap(bam_t a)
-{
-    return (int32_t)(((uint32_t)a + 32768u) & 0xFFFFu) - 32768;
-}
+static inline bam_t fix_bam_wrap(bam_t a) { return (int32_t)(((uint32_t)a + 32768u) & 0xFFFFu) - 32768; }
 
 /*
  * Degree / millidegree conversions, rounded to nearest (ties away from zero). The input is

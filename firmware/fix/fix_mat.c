@@ -105,16 +105,34 @@ void fix_m4_transpose(const fix_m4_t *a, fix_m4_t *out) { transpose_nn(M2(a), 4u
 void fix_m4_add(const fix_m4_t *a, const fix_m4_t *b, fix_m4_t *out) { addsub_nn(M2(a), M2(b), 4u, false, M2(out)); }
 void fix_m4_sub(const fix_m4_t *a, const fix_m4_t *b, fix_m4_t *out) { addsub_nn(M2(a), M2(b), 4u, true, M2(out)); }
 
-void fix_m2i_mul_q(const fix_m2i_t *a, const fix_m2i_t *b, unsigned frac, fix_m2i_t *out) { mul_nn(M2(a), M2(b), 2u, frac, M2(out)); }
-void fix_m2i_mul_v_q(const fix_m2i_t *a, const fix_v2i_t *v, unsigned frac, fix_v2i_t *out) { mul_nv(M2(a), V2(v), 2u, frac, V2(out)); }
+void fix_m2i_mul_q(const fix_m2i_t *a, const fix_m2i_t *b, unsigned frac, fix_m2i_t *out)
+{
+    mul_nn(M2(a), M2(b), 2u, frac, M2(out));
+}
+void fix_m2i_mul_v_q(const fix_m2i_t *a, const fix_v2i_t *v, unsigned frac, fix_v2i_t *out)
+{
+    mul_nv(M2(a), V2(v), 2u, frac, V2(out));
+}
 void fix_m2i_transpose(const fix_m2i_t *a, fix_m2i_t *out) { transpose_nn(M2(a), 2u, M2(out)); }
-void fix_m2i_add(const fix_m2i_t *a, const fix_m2i_t *b, fix_m2i_t *out) { addsub_nn(M2(a), M2(b), 2u, false, M2(out)); }
+void fix_m2i_add(const fix_m2i_t *a, const fix_m2i_t *b, fix_m2i_t *out)
+{
+    addsub_nn(M2(a), M2(b), 2u, false, M2(out));
+}
 void fix_m2i_sub(const fix_m2i_t *a, const fix_m2i_t *b, fix_m2i_t *out) { addsub_nn(M2(a), M2(b), 2u, true, M2(out)); }
 
-void fix_m4i_mul_q(const fix_m4i_t *a, const fix_m4i_t *b, unsigned frac, fix_m4i_t *out) { mul_nn(M2(a), M2(b), 4u, frac, M2(out)); }
-void fix_m4i_mul_v_q(const fix_m4i_t *a, const fix_v4i_t *v, unsigned frac, fix_v4i_t *out) { mul_nv(M2(a), V2(v), 4u, frac, V2(out)); }
+void fix_m4i_mul_q(const fix_m4i_t *a, const fix_m4i_t *b, unsigned frac, fix_m4i_t *out)
+{
+    mul_nn(M2(a), M2(b), 4u, frac, M2(out));
+}
+void fix_m4i_mul_v_q(const fix_m4i_t *a, const fix_v4i_t *v, unsigned frac, fix_v4i_t *out)
+{
+    mul_nv(M2(a), V2(v), 4u, frac, V2(out));
+}
 void fix_m4i_transpose(const fix_m4i_t *a, fix_m4i_t *out) { transpose_nn(M2(a), 4u, M2(out)); }
-void fix_m4i_add(const fix_m4i_t *a, const fix_m4i_t *b, fix_m4i_t *out) { addsub_nn(M2(a), M2(b), 4u, false, M2(out)); }
+void fix_m4i_add(const fix_m4i_t *a, const fix_m4i_t *b, fix_m4i_t *out)
+{
+    addsub_nn(M2(a), M2(b), 4u, false, M2(out));
+}
 void fix_m4i_sub(const fix_m4i_t *a, const fix_m4i_t *b, fix_m4i_t *out) { addsub_nn(M2(a), M2(b), 4u, true, M2(out)); }
 
 void fix_m2i_sandwich_q(const fix_m2i_t *a, const fix_m2i_t *p, unsigned frac, fix_m2i_t *out)
@@ -146,8 +164,8 @@ static uint32_t div_wide(uint64_t n, uint64_t d, int shift)
     } else {
         sd = 0;
     }
-    uint64_t q = n / d;             /* = (n/d) * 2^(sn + sd), >= 2^30 */
-    int t = shift - sn - sd;        /* result = q * 2^t */
+    uint64_t q = n / d;      /* = (n/d) * 2^(sn + sd), >= 2^30 */
+    int t = shift - sn - sd; /* result = q * 2^t */
     if (t >= 0) {
         return (t >= 32 || q > ((uint64_t)0x80000000u >> t)) ? 0x80000000u : (uint32_t)(q << t);
     }
@@ -171,10 +189,7 @@ static int32_t div_wide_signed(int64_t num, uint64_t d, int shift, bool *ok)
 }
 
 /* det of a symmetric 2x2, exact: a, c > 0 so a*c in [0, 2^62), b^2 in [0, 2^62]. */
-static int64_t det_sym(int32_t a, int32_t b, int32_t c)
-{
-    return (int64_t)a * c - (int64_t)b * b;
-}
+static int64_t det_sym(int32_t a, int32_t b, int32_t c) { return (int64_t)a * c - (int64_t)b * b; }
 
 bool fix_m2_inv_sym(const fix_m2_t *a, fix_m2_t *inv)
 {

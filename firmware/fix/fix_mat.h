@@ -23,19 +23,35 @@
 
 #include "fix/fix.h"
 
-typedef struct { q16_t v[2]; } fix_v2_t;
-typedef struct { q16_t v[4]; } fix_v4_t;
-typedef struct { q16_t m[2][2]; } fix_m2_t;    /* m[row][col] */
-typedef struct { q16_t m[4][4]; } fix_m4_t;
+typedef struct {
+    q16_t v[2];
+} fix_v2_t;
+typedef struct {
+    q16_t v[4];
+} fix_v4_t;
+typedef struct {
+    q16_t m[2][2];
+} fix_m2_t; /* m[row][col] */
+typedef struct {
+    q16_t m[4][4];
+} fix_m4_t;
 
-typedef struct { int32_t v[2]; } fix_v2i_t;
-typedef struct { int32_t v[4]; } fix_v4i_t;
-typedef struct { int32_t m[2][2]; } fix_m2i_t;
-typedef struct { int32_t m[4][4]; } fix_m4i_t;
+typedef struct {
+    int32_t v[2];
+} fix_v2i_t;
+typedef struct {
+    int32_t v[4];
+} fix_v4i_t;
+typedef struct {
+    int32_t m[2][2];
+} fix_m2i_t;
+typedef struct {
+    int32_t m[4][4];
+} fix_m4i_t;
 
 /* ---- Q16 2x2 */
-void fix_m2_mul(const fix_m2_t *a, const fix_m2_t *b, fix_m2_t *out);    /* a*b, <= 0.5 LSB */
-void fix_m2_mul_v(const fix_m2_t *a, const fix_v2_t *v, fix_v2_t *out);  /* a*v, <= 0.5 LSB */
+void fix_m2_mul(const fix_m2_t *a, const fix_m2_t *b, fix_m2_t *out);   /* a*b, <= 0.5 LSB */
+void fix_m2_mul_v(const fix_m2_t *a, const fix_v2_t *v, fix_v2_t *out); /* a*v, <= 0.5 LSB */
 void fix_m2_transpose(const fix_m2_t *a, fix_m2_t *out);
 void fix_m2_add(const fix_m2_t *a, const fix_m2_t *b, fix_m2_t *out);
 void fix_m2_sub(const fix_m2_t *a, const fix_m2_t *b, fix_m2_t *out);

@@ -5,7 +5,7 @@
 
 #include "fix/fix.h"
 
-#define GAME_DEG(d) ((bam_t)((d) * 65536 / 360))
+#define GAME_DEG(d) ((bam_t)((d)*65536 / 360))
 
 void game_default_params(game_params_t *p, uint8_t team, uint8_t number)
 {

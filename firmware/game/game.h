@@ -41,37 +41,37 @@ typedef enum {
 } game_status_t;
 
 typedef enum {
-    GAME_ACT_PLAY = 0,  /* the behaviour as usual */
-    GAME_ACT_STAND,     /* legs still */
-    GAME_ACT_POSITION,  /* walk to (and hold) target, keep off the ball */
+    GAME_ACT_PLAY = 0, /* the behaviour as usual */
+    GAME_ACT_STAND,    /* legs still */
+    GAME_ACT_POSITION, /* walk to (and hold) target, keep off the ball */
 } game_act_t;
 
 typedef struct {
-    uint8_t team;             /* 0 red, 1 blue */
-    uint8_t number;           /* 1..FIELD_TEAM_SIZE */
-    int64_t kickoff_wait_us;  /* the opponents' kick-off: hands off the ball this long */
-    int32_t ball_played_mm;   /* ... or until the ball has moved this far */
-    uint32_t stale_window;    /* a packet number this much below the last is stale; further
+    uint8_t team;            /* 0 red, 1 blue */
+    uint8_t number;          /* 1..FIELD_TEAM_SIZE */
+    int64_t kickoff_wait_us; /* the opponents' kick-off: hands off the ball this long */
+    int32_t ball_played_mm;  /* ... or until the ball has moved this far */
+    uint32_t stale_window;   /* a packet number this much below the last is stale; further
                                  below, the controller restarted and it is taken */
 } game_params_t;
 
 typedef struct {
-    bool placed;          /* SET began */
-    bool reentered;       /* this robot's penalty was lifted */
-    bool penalised;       /* this robot was penalised */
-    bool sides_changed;   /* the goal it attacks is not the one before */
+    bool placed;        /* SET began */
+    bool reentered;     /* this robot's penalty was lifted */
+    bool penalised;     /* this robot was penalised */
+    bool sides_changed; /* the goal it attacks is not the one before */
     bool state_changed;
 } game_events_t;
 
 typedef struct {
     game_params_t params;
-    bool have_gc;            /* a packet accepted since init */
-    gc_data_t gc;            /* the last accepted */
-    int64_t state_since_us;  /* when gc.state began (by this robot's clock) */
-    bool ball_played;        /* at the opponents' kick-off: latched */
-    bool anchor_valid;       /* the ball as first believed in PLAYING ... */
+    bool have_gc;                     /* a packet accepted since init */
+    gc_data_t gc;                     /* the last accepted */
+    int64_t state_since_us;           /* when gc.state began (by this robot's clock) */
+    bool ball_played;                 /* at the opponents' kick-off: latched */
+    bool anchor_valid;                /* the ball as first believed in PLAYING ... */
     int32_t anchor_x_mm, anchor_y_mm; /* ... attack frame */
-    int32_t attack_sign;     /* +1: attack +x, -1: -x; 0 before the first packet */
+    int32_t attack_sign;              /* +1: attack +x, -1: -x; 0 before the first packet */
     uint32_t accepted, refused, stale;
 } game_t;
 
@@ -81,7 +81,7 @@ typedef struct {
     hal_game_state_t state;
     hal_penalty_t penalty;
     bool our_kickoff;
-    fix_pose_t target;       /* attack frame, for GAME_ACT_POSITION */
+    fix_pose_t target; /* attack frame, for GAME_ACT_POSITION */
 } game_out_t;
 
 void game_default_params(game_params_t *p, uint8_t team, uint8_t number);

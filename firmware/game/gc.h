@@ -40,30 +40,30 @@
 
 typedef enum {
     GC_OK = 0,
-    GC_ERR_ARG,     /* a null pointer, or a packet longer than the buffer given */
-    GC_ERR_LENGTH,  /* not GC_PACKET_BYTES long */
-    GC_ERR_HEADER,  /* not "RGme", or another version or team size */
-    GC_ERR_RANGE,   /* a value out of range or inconsistent */
+    GC_ERR_ARG,    /* a null pointer, or a packet longer than the buffer given */
+    GC_ERR_LENGTH, /* not GC_PACKET_BYTES long */
+    GC_ERR_HEADER, /* not "RGme", or another version or team size */
+    GC_ERR_RANGE,  /* a value out of range or inconsistent */
 } gc_status_t;
 
 typedef struct {
-    uint8_t penalty;      /* hal_penalty_t */
-    uint8_t secs_left;    /* until the penalty is lifted */
+    uint8_t penalty;   /* hal_penalty_t */
+    uint8_t secs_left; /* until the penalty is lifted */
 } gc_player_t;
 
 typedef struct {
-    uint8_t goal;         /* the goal it defends: 0 cyan (-x), 1 yellow (+x) */
+    uint8_t goal; /* the goal it defends: 0 cyan (-x), 1 yellow (+x) */
     uint8_t score;
     gc_player_t players[FIELD_TEAM_SIZE]; /* [number - 1] */
 } gc_team_t;
 
 typedef struct {
-    uint8_t state;        /* hal_game_state_t */
+    uint8_t state; /* hal_game_state_t */
     bool first_half;
     uint8_t kickoff_team; /* 0 red, 1 blue */
     uint16_t secs_remaining;
     uint32_t packet_number;
-    gc_team_t teams[2];   /* [0] red, [1] blue */
+    gc_team_t teams[2]; /* [0] red, [1] blue */
 } gc_data_t;
 
 /* d into GC_PACKET_BYTES bytes at buf (cap at least that): GC_OK, or GC_ERR_ARG / GC_ERR_RANGE

@@ -54,12 +54,11 @@ void loc_default_params(loc_params_t *params)
 
 loc_status_t loc_init(loc_t *loc, const loc_params_t *params)
 {
-    if (loc == NULL || params == NULL || params->particle_count == 0 ||
-        params->particle_count > LOC_MAX_PARTICLES || params->landmark_count == 0 ||
-        params->landmark_count > LOC_MAX_LANDMARKS || params->field_half_length_mm <= 0 ||
-        params->field_half_width_mm <= 0 || params->reset_threshold_q16 <= 0 || params->outlier_exp_q16 <= 0 ||
-        params->distance_outlier_exp_q16 <= 0 || params->weak_gain_q16 <= 0 || params->weak_gain_q16 > FIX_ONE ||
-        params->max_reset_q16 < 0 || params->max_reset_q16 > FIX_ONE) {
+    if (loc == NULL || params == NULL || params->particle_count == 0 || params->particle_count > LOC_MAX_PARTICLES ||
+        params->landmark_count == 0 || params->landmark_count > LOC_MAX_LANDMARKS ||
+        params->field_half_length_mm <= 0 || params->field_half_width_mm <= 0 || params->reset_threshold_q16 <= 0 ||
+        params->outlier_exp_q16 <= 0 || params->distance_outlier_exp_q16 <= 0 || params->weak_gain_q16 <= 0 ||
+        params->weak_gain_q16 > FIX_ONE || params->max_reset_q16 < 0 || params->max_reset_q16 > FIX_ONE) {
         return LOC_ERR_ARG;
     }
     const loc_point_params_t *pp = &params->points;
@@ -123,10 +122,7 @@ void loc_set_pose(loc_t *loc, const fix_pose_t *pose, int32_t sigma_mm, bam_t si
     }
 }
 
-void loc_predict(loc_t *loc, const fix_odo_t *odom)
-{
-    loc_predict_contact(loc, odom, false);
-}
+void loc_predict(loc_t *loc, const fix_odo_t *odom) { loc_predict_contact(loc, odom, false); }
 
 void loc_predict_contact(loc_t *loc, const fix_odo_t *odom, bool contact)
 {
@@ -135,8 +131,7 @@ void loc_predict_contact(loc_t *loc, const fix_odo_t *odom, bool contact)
     bam_t turn = fix_abs_sat(fix_bam_wrap(odom->dheading_bam));
     int32_t sigma_t = fix_add_sat(prm->trans_fixed_mm, fix_mul(prm->trans_per_mm_q16, dist));
     int32_t sigma_r = fix_add_sat(prm->rot_fixed_bam,
-                                  fix_add_sat(fix_mul(prm->rot_per_bam_q16, turn),
-                                              fix_mul(prm->rot_per_mm_q16, dist)));
+                                  fix_add_sat(fix_mul(prm->rot_per_bam_q16, turn), fix_mul(prm->rot_per_mm_q16, dist)));
     if (contact) {
         /* Pushed, hooked or against a wall the legs' odometry is not the body's motion: the
          * robot may slide or turn without it, or walk without moving. */
@@ -227,8 +222,7 @@ static q16_t loc_exponent_prepared(const loc_params_t *params, const fix_pose_t 
     return e > LOC_EXP_MAX ? LOC_EXP_MAX : e;
 }
 
-q16_t loc_obs_exponent_q16(const loc_params_t *params, const fix_pose_t *pose, const loc_obs_t *obs,
-                           size_t n)
+q16_t loc_obs_exponent_q16(const loc_params_t *params, const fix_pose_t *pose, const loc_obs_t *obs, size_t n)
 {
     loc_obs_prep_t prep[LOC_MAX_OBS];
     n = n < LOC_MAX_OBS ? n : LOC_MAX_OBS;
@@ -256,9 +250,8 @@ static bool loc_obs_valid(const loc_params_t *prm, const loc_obs_t *obs, size_t 
 static void loc_draw_from_obs(loc_t *loc, const loc_obs_t *o, fix_pose_t *pose)
 {
     const loc_landmark_t *lm = &loc->params.landmarks[o->landmark];
-    int32_t d = o->has_distance
-                    ? fix_max(0, fix_add_sat(o->distance_mm, loc_gauss(&loc->rng, o->sigma_distance_mm)))
-                    : loc_uniform(&loc->rng, LOC_RESET_MIN_DIST_MM, LOC_RESET_MAX_DIST_MM);
+    int32_t d = o->has_distance ? fix_max(0, fix_add_sat(o->distance_mm, loc_gauss(&loc->rng, o->sigma_distance_mm)))
+                                : loc_uniform(&loc->rng, LOC_RESET_MIN_DIST_MM, LOC_RESET_MAX_DIST_MM);
     bam_t phi = (bam_t)fix_rng_range(&loc->rng, 65536u); /* global direction robot -> landmark */
     int32_t ox, oy;
     fix_rotate(phi, d, 0, &ox, &oy);

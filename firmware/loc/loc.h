@@ -76,11 +76,11 @@ typedef struct {
 } loc_landmark_t;
 
 typedef struct {
-    uint8_t landmark;        /* index into loc_params_t.landmarks */
-    bool has_distance;       /* false: bearing only (distance untrusted) */
-    bam_t bearing_bam;       /* egocentric, counter-clockwise positive */
+    uint8_t landmark;  /* index into loc_params_t.landmarks */
+    bool has_distance; /* false: bearing only (distance untrusted) */
+    bam_t bearing_bam; /* egocentric, counter-clockwise positive */
     int32_t distance_mm;
-    bam_t sigma_bearing_bam; /* > 0 */
+    bam_t sigma_bearing_bam;   /* > 0 */
     int32_t sigma_distance_mm; /* > 0 when has_distance */
 } loc_obs_t;
 
@@ -113,11 +113,7 @@ typedef struct {
  * vision (egocentric, mm), with its noise. Lines and walls are point-symmetric about the
  * centre, so field points refine a pose and its heading but never tell the ends apart: that
  * stays the coloured landmarks' job. */
-typedef enum {
-    LOC_PT_LINE = 0,
-    LOC_PT_WALL,
-    LOC_PT_KINDS
-} loc_point_kind_t;
+typedef enum { LOC_PT_LINE = 0, LOC_PT_WALL, LOC_PT_KINDS } loc_point_kind_t;
 
 typedef struct {
     int32_t x_mm, y_mm;
@@ -140,8 +136,8 @@ typedef struct {
     int32_t sigma0_mm;
     q16_t sigma_per_mm_q16;
     q16_t floor_exp_q16;
-    uint8_t effective;                    /* 0: field points off */
-    int32_t min_range_mm, max_range_mm;   /* points nearer or farther are not used */
+    uint8_t effective;                  /* 0: field points off */
+    int32_t min_range_mm, max_range_mm; /* points nearer or farther are not used */
 } loc_point_params_t;
 
 typedef struct {
@@ -204,9 +200,9 @@ typedef struct {
     int64_t cov_xy_mm2;
     int64_t cov_yy_mm2;
     int64_t var_heading_bam2;
-    int32_t sigma_pos_mm;   /* sqrt of the larger eigenvalue of the position covariance */
+    int32_t sigma_pos_mm; /* sqrt of the larger eigenvalue of the position covariance */
     bam_t sigma_heading_bam;
-    q16_t confidence_q16;   /* 1 when tight and recently confirmed, falling with spread */
+    q16_t confidence_q16; /* 1 when tight and recently confirmed, falling with spread */
 } loc_estimate_t;
 
 typedef struct {
@@ -226,10 +222,10 @@ typedef struct {
 /* Sensible defaults for the 2004 field; landmarks must still be filled by the caller. */
 /* One camera frame's input and output (loc_update = predict, sense the percepts, estimate). */
 typedef struct {
-    fix_odo_t odom;              /* walk odometry since the previous frame */
-    bool contact;                /* something blocks or holds the body: odometry is unsure */
-    const obj_out_t *objects;     /* this frame's percepts */
-    const rad_out_t *radial;      /* this frame's radial vision, or NULL: no field points */
+    fix_odo_t odom;                     /* walk odometry since the previous frame */
+    bool contact;                       /* something blocks or holds the body: odometry is unsure */
+    const obj_out_t *objects;           /* this frame's percepts */
+    const rad_out_t *radial;            /* this frame's radial vision, or NULL: no field points */
     uint16_t image_width, image_height; /* to tell percepts cut by the image edge */
 } loc_in_t;
 
@@ -244,15 +240,14 @@ void loc_percept_params_default(loc_percept_params_t *params);
  * also the field's size and which percept is which landmark. */
 void loc_landmarks_from_field(loc_params_t *params, const field_t *field);
 /* The frame's landmark percepts as observations (beacons, then goals), at most max. */
-size_t loc_obs_from_percepts(const loc_params_t *params, const obj_out_t *objects, uint16_t img_w,
-                             uint16_t img_h, loc_obs_t *obs, size_t max);
+size_t loc_obs_from_percepts(const loc_params_t *params, const obj_out_t *objects, uint16_t img_w, uint16_t img_h,
+                             loc_obs_t *obs, size_t max);
 /* The field's lines, centre circle and white walls, and the default point noise. */
 void loc_points_from_field(loc_point_params_t *params, const field_t *field);
 /* The frame's field points from radial vision: per scan line the first stripe (the middle of
  * its white, on the line's centre) and the first wall (its foot), within the range; at most
  * max, spread evenly over the lines when there are more. */
-size_t loc_points_from_radial(const loc_point_params_t *params, const rad_out_t *radial, loc_point_t *pts,
-                              size_t max);
+size_t loc_points_from_radial(const loc_point_params_t *params, const rad_out_t *radial, loc_point_t *pts, size_t max);
 /* The map entry under a global point (clamped into the map), in mm. */
 int32_t loc_map_distance_mm(const loc_t *loc, loc_point_kind_t kind, int32_t x_mm, int32_t y_mm);
 loc_status_t loc_update(loc_t *loc, const loc_in_t *in, loc_out_t *out);
@@ -275,8 +270,7 @@ loc_status_t loc_sense_points(loc_t *loc, const loc_obs_t *obs, size_t n, const 
 void loc_estimate(const loc_t *loc, loc_estimate_t *out);
 
 /* The sensor model for one particle, exposed for tests: the exponent sum_k e_k in Q16. */
-q16_t loc_obs_exponent_q16(const loc_params_t *params, const fix_pose_t *pose, const loc_obs_t *obs,
-                           size_t n);
+q16_t loc_obs_exponent_q16(const loc_params_t *params, const fix_pose_t *pose, const loc_obs_t *obs, size_t n);
 /* The field points' exponent for one pose (scaled to `effective`), exposed for tests. */
 q16_t loc_points_exponent_q16(const loc_t *loc, const fix_pose_t *pose, const loc_point_t *pts, size_t n_pts);
 

@@ -17,9 +17,9 @@ void loc_percept_params_default(loc_percept_params_t *p)
     p->beacon_cut_sigma_bearing_bam = 910; /* 5 deg: the centroid is the visible part's */
     p->beacon_sigma0_mm = 40;
     p->beacon_sigma_div = 16;
-    p->goal_sigma_bearing_bam = 364;       /* 2 deg, plus the angle of the offset below */
-    p->goal_offset_mm = 150;               /* a quarter goal width: whole goal in view */
-    p->goal_cut_offset_mm = 300;           /* half the width: cut by the left or right edge */
+    p->goal_sigma_bearing_bam = 364; /* 2 deg, plus the angle of the offset below */
+    p->goal_offset_mm = 150;         /* a quarter goal width: whole goal in view */
+    p->goal_cut_offset_mm = 300;     /* half the width: cut by the left or right edge */
     p->goal_near_mm = 300;
     p->goal_sigma0_mm = 100;
     p->goal_sigma_div = 8;
@@ -83,8 +83,8 @@ static void loc_obs_of(const loc_percept_params_t *pp, bool goal, const obj_perc
     bool distance_ok;
     if (goal) {
         const int32_t d_mm = fix_max(p->distance_mm, pp->goal_near_mm);
-        o->sigma_bearing_bam =
-            (bam_t)(pp->goal_sigma_bearing_bam + fix_atan2(cut_x ? pp->goal_cut_offset_mm : pp->goal_offset_mm, d_mm));
+        o->sigma_bearing_bam = (bam_t)(pp->goal_sigma_bearing_bam +
+                                       fix_atan2(cut_x ? pp->goal_cut_offset_mm : pp->goal_offset_mm, d_mm));
         distance_ok = p->y_max + 1 < img_h;
         o->sigma_distance_mm = pp->goal_sigma0_mm + p->distance_mm / pp->goal_sigma_div;
     } else {
@@ -99,8 +99,8 @@ size_t loc_obs_from_percepts(const loc_params_t *params, const obj_out_t *object
                              loc_obs_t *obs, size_t max)
 {
     /* Beacons first, then goals, each in the percept order: the order loc_sense sees them in. */
-    static const uint8_t order[] = {OBJ_BEACON_PINK_CYAN, OBJ_BEACON_CYAN_PINK, OBJ_BEACON_PINK_YELLOW,
-                                    OBJ_BEACON_YELLOW_PINK, OBJ_GOAL_CYAN, OBJ_GOAL_YELLOW};
+    static const uint8_t order[] = {OBJ_BEACON_PINK_CYAN,   OBJ_BEACON_CYAN_PINK, OBJ_BEACON_PINK_YELLOW,
+                                    OBJ_BEACON_YELLOW_PINK, OBJ_GOAL_CYAN,        OBJ_GOAL_YELLOW};
     const loc_percept_params_t *pp = &params->percept;
     size_t n = 0;
     for (size_t k = 0; k < sizeof order && n < max; k++) {

@@ -6,9 +6,9 @@
 
 /* One frame's points prepared once, so each particle multiplies instead of dividing. */
 typedef struct {
-    uint32_t gain[LOC_MAX_POINTS]; /* 2^27 / sigma^2 */
+    uint32_t gain[LOC_MAX_POINTS];    /* 2^27 / sigma^2 */
     uint32_t m_floor[LOC_MAX_POINTS]; /* the smallest map entry that costs the floor */
-    q16_t scale_q16;               /* min(n, effective) / n */
+    q16_t scale_q16;                  /* min(n, effective) / n */
 } loc_point_prep_t;
 
 /* Both distance maps from params.points (loc_init). */

@@ -22,8 +22,8 @@ lm_params_t lm_params_default(void)
 {
     lm_params_t p = {
         .gen_lifetime_us = 3000000 / LM_GENERATIONS, /* report: 3 s horizon over k = 4 trees */
-        .horizon_us = 3000000,                      /* report: points older than 3 s ignored */
-        .min_weight_q16 = FIX_ONE,                  /* one fresh observation's worth */
+        .horizon_us = 3000000,                       /* report: points older than 3 s ignored */
+        .min_weight_q16 = FIX_ONE,                   /* one fresh observation's worth */
         .obstacle_threshold_q16 = FIX_HALF,
         .sep_dirs = 16u,
     };
@@ -32,9 +32,9 @@ lm_params_t lm_params_default(void)
 
 static bool lm_params_ok(const lm_params_t *p)
 {
-    return p->gen_lifetime_us > 0 && p->gen_lifetime_us <= 10000000 && p->horizon_us > 0 &&
-           p->horizon_us <= 10000000 && p->min_weight_q16 >= 0 && p->obstacle_threshold_q16 >= 0 &&
-           p->obstacle_threshold_q16 <= FIX_ONE && p->sep_dirs >= 1u && p->sep_dirs <= LM_MAX_DIRS;
+    return p->gen_lifetime_us > 0 && p->gen_lifetime_us <= 10000000 && p->horizon_us > 0 && p->horizon_us <= 10000000 &&
+           p->min_weight_q16 >= 0 && p->obstacle_threshold_q16 >= 0 && p->obstacle_threshold_q16 <= FIX_ONE &&
+           p->sep_dirs >= 1u && p->sep_dirs <= LM_MAX_DIRS;
 }
 
 /* The pose and its cached Q30 cosine and sine. */
@@ -50,7 +50,7 @@ lm_status_t lm_init(lm_t *lm, const lm_params_t *params)
         return LM_ERR_ARG;
     }
     lm->params = *params;
-    const fix_pose_t origin = { 0, 0, 0 };
+    const fix_pose_t origin = {0, 0, 0};
     lm_put_pose(lm, &origin);
     memset(&lm->g, 0, sizeof lm->g);
     /* The rings need no clearing: only spans inside live generations are ever read. */
@@ -174,10 +174,7 @@ static uint16_t lm_node_alloc(lm_t *lm)
 }
 
 /* Aligned origin of the 2^log2 cell holding v: floor(v / 2^log2) * 2^log2. */
-static int32_t lm_align(int32_t v, unsigned log2)
-{
-    return (int32_t)((uint32_t)v & ~((1u << log2) - 1u));
-}
+static int32_t lm_align(int32_t v, unsigned log2) { return (int32_t)((uint32_t)v & ~((1u << log2) - 1u)); }
 
 static bool lm_in_root(const lm_gen_t *g, int32_t x, int32_t y)
 {
@@ -223,8 +220,8 @@ static void lm_split(lm_t *lm, uint16_t ni, int32_t x0, int32_t y0, unsigned dep
             return;
         }
         int32_t mid = (axis == 0u ? x0 : y0) + (1 << (sz_l2 - 1u));
-        uint16_t head[2] = { (uint16_t)LM_NIL, (uint16_t)LM_NIL };
-        uint16_t cnt[2] = { 0u, 0u };
+        uint16_t head[2] = {(uint16_t)LM_NIL, (uint16_t)LM_NIL};
+        uint16_t cnt[2] = {0u, 0u};
         uint16_t p = n->head;
         while (p != LM_NIL) {
             lm_point_t *pt = &lm->points[p];
@@ -312,15 +309,11 @@ static void lm_tree_insert(lm_t *lm, lm_gen_t *g, uint16_t pi)
     }
 }
 
-static bool lm_obs_ok(const lm_obs_t *o)
-{
-    return (unsigned)o->type < (unsigned)LM_TYPE_COUNT;
-}
+static bool lm_obs_ok(const lm_obs_t *o) { return (unsigned)o->type < (unsigned)LM_TYPE_COUNT; }
 
 static bool lm_coord_ok(int64_t x, int64_t y)
 {
-    return x >= -LM_COORD_MAX_MM && x <= LM_COORD_MAX_MM && y >= -LM_COORD_MAX_MM &&
-           y <= LM_COORD_MAX_MM;
+    return x >= -LM_COORD_MAX_MM && x <= LM_COORD_MAX_MM && y >= -LM_COORD_MAX_MM && y <= LM_COORD_MAX_MM;
 }
 
 /* 0.1^(a_us / 1 s) in Q16 for 1 <= a_us <= 2^20, rounded; 65535 at most (u16). */
@@ -331,8 +324,7 @@ static uint16_t lm_factor_q16(uint32_t a_us)
 }
 
 /* Insert a checked odometric point at the model's current time. */
-static void lm_insert_checked(lm_t *lm, int32_t x, int32_t y, lm_type_t type, uint32_t frame_id,
-                              uint32_t *early)
+static void lm_insert_checked(lm_t *lm, int32_t x, int32_t y, lm_type_t type, uint32_t frame_id, uint32_t *early)
 {
     for (;;) {
         uint32_t free_pts = LM_MAX_POINTS - lm_point_count(lm);
@@ -396,8 +388,8 @@ lm_status_t lm_set_pose(lm_t *lm, const fix_pose_t *pose)
 
 static lm_status_t lm_moved_pose(const lm_t *lm, const fix_odo_t *odo, fix_pose_t *out)
 {
-    if (odo->dx_mm < -LM_COORD_MAX_MM || odo->dx_mm > LM_COORD_MAX_MM ||
-        odo->dy_mm < -LM_COORD_MAX_MM || odo->dy_mm > LM_COORD_MAX_MM) {
+    if (odo->dx_mm < -LM_COORD_MAX_MM || odo->dx_mm > LM_COORD_MAX_MM || odo->dy_mm < -LM_COORD_MAX_MM ||
+        odo->dy_mm > LM_COORD_MAX_MM) {
         return LM_ERR_RANGE;
     }
     int32_t dx, dy; /* |odo| <= LM_COORD_MAX_MM < 2^25: no saturation */
@@ -454,15 +446,14 @@ lm_status_t lm_update(lm_t *lm, const lm_in_t *in, lm_out_t *out)
             return LM_ERR_RANGE;
         }
     }
-    lm_out_t local = { 0u, 0u, 0u };
+    lm_out_t local = {0u, 0u, 0u};
     (void)lm_advance_impl(lm, in->t_us, &local.rotations); /* time checked above */
     lm_put_pose(lm, &pose);
     for (size_t i = 0; i < in->n_obs; i++) {
         const lm_obs_t *o = &in->obs[i];
         int32_t dx, dy;
         fix_rot_apply(&rot, o->x_mm, o->y_mm, &dx, &dy);
-        lm_insert_checked(lm, pose.x_mm + dx, pose.y_mm + dy, o->type,
-                          in->frame_id, &local.early_drops);
+        lm_insert_checked(lm, pose.x_mm + dx, pose.y_mm + dy, o->type, in->frame_id, &local.early_drops);
         local.inserted++;
     }
     if (out != NULL) {

@@ -55,18 +55,19 @@
 
 /* ---------------------------------------------------------------- capacities */
 
-#define LM_GENERATIONS 4           /* k in the report */
-#define LM_MAX_POINTS 16384u       /* power of two; <= 32768 (16-bit links) */
-#define LM_MAX_NODES 8192u         /* power of two; <= 32768 */
-#define LM_LEAF_POINTS 8u          /* bucket size before a leaf splits */
-#define LM_MIN_CELL_MM 16          /* a leaf this narrow on its split axis never splits */
-#define LM_ROOT_LOG2 10            /* first root of a tree: 1024 mm square */
-#define LM_MAX_ROOT_LOG2 27        /* 134 km square: holds every legal coordinate */
-#define LM_COORD_MAX_MM (1 << 24)  /* |x|, |y| of points and pose, odometric, in mm */
-#define LM_RECT_MAX_MM 20000       /* width, height, |cx|, |cy| of a query rectangle */
-#define LM_NODE_RESERVE 128u       /* free nodes one insert may need (growth + splits) */
-#define LM_MAX_DIRS 64u            /* separator directions */
-#define LM_OBS_FRAMES 128u         /* frame ids the clear rule tracks (multiple of 32): the newest
+#define LM_GENERATIONS 4          /* k in the report */
+#define LM_MAX_POINTS 16384u      /* power of two; <= 32768 (16-bit links) */
+#define LM_MAX_NODES 8192u        /* power of two; <= 32768 */
+#define LM_LEAF_POINTS 8u         /* bucket size before a leaf splits */
+#define LM_MIN_CELL_MM 16         /* a leaf this narrow on its split axis never splits */
+#define LM_ROOT_LOG2 10           /* first root of a tree: 1024 mm square */
+#define LM_MAX_ROOT_LOG2 27       /* 134 km square: holds every legal coordinate */
+#define LM_COORD_MAX_MM (1 << 24) /* |x|, |y| of points and pose, odometric, in mm */
+#define LM_RECT_MAX_MM 20000      /* width, height, |cx|, |cy| of a query rectangle */
+#define LM_NODE_RESERVE 128u      /* free nodes one insert may need (growth + splits) */
+#define LM_MAX_DIRS 64u           /* separator directions */
+#define LM_OBS_FRAMES \
+    128u /* frame ids the clear rule tracks (multiple of 32): the newest
                                     * 128 ids; the 3 s horizon at 30 fps is 90 frames */
 #define LM_NIL 0xFFFFu
 
@@ -91,22 +92,22 @@ typedef enum {
     LM_TYPE_BALL,
     LM_TYPE_CYAN_GOAL,
     LM_TYPE_YELLOW_GOAL,
-    LM_TYPE_CLEAR,        /* free carpet */
+    LM_TYPE_CLEAR, /* free carpet */
     LM_TYPE_COUNT
 } lm_type_t;
 
 /* The obstacle types (report 2.2: obstacles vs. what the robot may walk over or to) as a bit
  * mask over lm_type_t: wall, unknown obstacle, red and blue robots, both goals. */
-#define LM_OBSTACLE_MASK                                                                          \
-    ((1u << LM_TYPE_WALL) | (1u << LM_TYPE_UNKNOWN_OBST) | (1u << LM_TYPE_RED_ROBOT) |          \
-     (1u << LM_TYPE_BLUE_ROBOT) | (1u << LM_TYPE_CYAN_GOAL) | (1u << LM_TYPE_YELLOW_GOAL))
+#define LM_OBSTACLE_MASK                                                                                            \
+    ((1u << LM_TYPE_WALL) | (1u << LM_TYPE_UNKNOWN_OBST) | (1u << LM_TYPE_RED_ROBOT) | (1u << LM_TYPE_BLUE_ROBOT) | \
+     (1u << LM_TYPE_CYAN_GOAL) | (1u << LM_TYPE_YELLOW_GOAL))
 
 typedef struct {
-    int32_t gen_lifetime_us;        /* newest tree lives this long; default 3 s / 4 */
-    int32_t horizon_us;             /* obstacle query ignores older points; default 3 s */
-    q16_t min_weight_q16;           /* below this total weight a rectangle is unknown */
-    q16_t obstacle_threshold_q16;   /* obstacle probability >= this: obstacle */
-    uint32_t sep_dirs;              /* separator directions, 1..LM_MAX_DIRS */
+    int32_t gen_lifetime_us;      /* newest tree lives this long; default 3 s / 4 */
+    int32_t horizon_us;           /* obstacle query ignores older points; default 3 s */
+    q16_t min_weight_q16;         /* below this total weight a rectangle is unknown */
+    q16_t obstacle_threshold_q16; /* obstacle probability >= this: obstacle */
+    uint32_t sep_dirs;            /* separator directions, 1..LM_MAX_DIRS */
 } lm_params_t;
 
 /* One stored point (20 bytes). dt_code: bits 0..23 dt_us, the time after its generation's
@@ -123,8 +124,8 @@ typedef struct {
     uint16_t factor_q16;
 } lm_point_t;
 
-#define LM_EPOCH_LOG2 20   /* weight epochs of 2^20 us: factors stay >= 0.1^1.05 = 0.0895 */
-#define LM_EPOCHS_MAX 10u  /* 10 s lifetime / 2^20 us, rounded up */
+#define LM_EPOCH_LOG2 20  /* weight epochs of 2^20 us: factors stay >= 0.1^1.05 = 0.0895 */
+#define LM_EPOCHS_MAX 10u /* 10 s lifetime / 2^20 us, rounded up */
 #define LM_DT_MASK 0xFFFFFFu
 
 static inline unsigned lm_point_type(const lm_point_t *p) { return (p->dt_code >> 24) & 15u; }
@@ -149,9 +150,9 @@ typedef struct {
 
 typedef struct {
     uint32_t inserted;
-    uint32_t rotations;       /* generations started by age */
-    uint32_t early_drops;     /* oldest generation dropped because a ring was full */
-    uint32_t growths;         /* root doublings */
+    uint32_t rotations;   /* generations started by age */
+    uint32_t early_drops; /* oldest generation dropped because a ring was full */
+    uint32_t growths;     /* root doublings */
 } lm_stats_t;
 
 /* All bookkeeping (everything but the two rings): a rotation changes only this. */
@@ -167,7 +168,7 @@ typedef struct {
 
 typedef struct {
     lm_params_t params;
-    fix_pose_t pose; /* robot in the odometric frame */
+    fix_pose_t pose;                    /* robot in the odometric frame */
     int32_t pose_cos_q30, pose_sin_q30; /* of pose.heading_bam: each query needs them */
     lm_gens_t g;
     lm_point_t points[LM_MAX_POINTS];
@@ -253,27 +254,27 @@ typedef struct {
  * dist_mm = floor(d_j) - 1: conservative (<= true d_j) by at most 2.13 mm.
  */
 typedef struct {
-    bool found;             /* false: no obstacle point in the rectangle */
+    bool found; /* false: no obstacle point in the rectangle */
     uint32_t dir_index;
-    bam_t normal_bam;       /* egocentric */
-    int32_t dist_mm;        /* signed distance of the line from the robot along the normal */
+    bam_t normal_bam;        /* egocentric */
+    int32_t dist_mm;         /* signed distance of the line from the robot along the normal */
     q16_t free_fraction_q16; /* circle area on the robot's side, Q16 (approx, <= 2e-3) */
     uint32_t n_obstacles;
 } lm_sep_t;
 
 /* Precomputed rectangle in the odometric frame (the inclusion rule above). */
 typedef struct {
-    int32_t c_x_mm, c_y_mm;  /* centre */
+    int32_t c_x_mm, c_y_mm;   /* centre */
     int32_t cos_q30, sin_q30; /* of theta */
-    int64_t half_w_q30x2;    /* width_mm * 2^30 (compared with 2|u|) */
+    int64_t half_w_q30x2;     /* width_mm * 2^30 (compared with 2|u|) */
     int64_t half_h_q30x2;
-    int32_t cos_q15, sin_q15; /* round(cos_q30 / 2^15): the quick pre-test (lm_rect_contains) */
-    int32_t half_w_q15, half_h_q15; /* width_mm * 2^14, height_mm * 2^14 */
-    int32_t quick_margin_q15;       /* bound on the Q15 pre-test's error inside the box */
+    int32_t cos_q15, sin_q15;                       /* round(cos_q30 / 2^15): the quick pre-test (lm_rect_contains) */
+    int32_t half_w_q15, half_h_q15;                 /* width_mm * 2^14, height_mm * 2^14 */
+    int32_t quick_margin_q15;                       /* bound on the Q15 pre-test's error inside the box */
     int32_t min_x_mm, max_x_mm, min_y_mm, max_y_mm; /* conservative bounding box */
     int32_t in_min_x_mm, in_max_x_mm, in_min_y_mm, in_max_y_mm; /* inner box: inside the rule */
-    uint32_t box_w_mm, box_h_mm, in_w_mm; /* max - min of the boxes (the inner one is square) */
-    int32_t rob_x_mm, rob_y_mm, rob_cos_q30, rob_sin_q30; /* for egocentric output */
+    uint32_t box_w_mm, box_h_mm, in_w_mm;                       /* max - min of the boxes (the inner one is square) */
+    int32_t rob_x_mm, rob_y_mm, rob_cos_q30, rob_sin_q30;       /* for egocentric output */
 } lm_rect_geom_t;
 
 /* Obstacle-query accumulator (exposed so a brute-force scan shares the arithmetic): per
@@ -286,19 +287,19 @@ typedef struct {
 typedef struct {
     int64_t now_us;
     uint32_t horizon_us;
-    uint32_t frame0;          /* oldest tracked frame id */
+    uint32_t frame0;                    /* oldest tracked frame id */
     uint32_t type_w_q16[LM_TYPE_COUNT]; /* clear: every clear point's weight (see above) */
-    uint32_t n_used;          /* points with weight (clear ones included until finish) */
+    uint32_t n_used;                    /* points with weight (clear ones included until finish) */
     bool overflow;
     /* the current generation */
-    bool all_fresh;           /* every point of the generation is within the horizon */
-    bool one_epoch;           /* all_fresh and a single weight epoch: m_q28[0] weighs every point */
-    uint32_t age0_us;         /* now - generation start */
+    bool all_fresh;                          /* every point of the generation is within the horizon */
+    bool one_epoch;                          /* all_fresh and a single weight epoch: m_q28[0] weighs every point */
+    uint32_t age0_us;                        /* now - generation start */
     uint32_t m_q28[LM_EPOCHS_MAX];           /* 0.1^(age of each epoch's end) */
     uint32_t has_obst[LM_OBS_FRAMES / 32u];  /* the frame has an obstacle point */
     uint32_t has_clear[LM_OBS_FRAMES / 32u]; /* clear_w/clear_n of the frame are set */
     uint32_t clear_w[LM_OBS_FRAMES];
-    uint16_t clear_n[LM_OBS_FRAMES];         /* <= LM_MAX_POINTS <= 32768: fits */
+    uint16_t clear_n[LM_OBS_FRAMES]; /* <= LM_MAX_POINTS <= 32768: fits */
 } lm_obs_acc_t;
 
 /* ---------------------------------------------------------------- functions */
@@ -369,10 +370,7 @@ static inline bool lm_rect_exact(const lm_rect_geom_t *g, int32_t x_mm, int32_t 
 }
 
 /* Range tests as one unsigned compare: x - lo wraps above span when x < lo (|x - lo| < 2^26). */
-static inline bool lm_in_span(int32_t x, int32_t lo, uint32_t span)
-{
-    return (uint32_t)(x - lo) <= span;
-}
+static inline bool lm_in_span(int32_t x, int32_t lo, uint32_t span) { return (uint32_t)(x - lo) <= span; }
 
 static inline bool lm_rect_contains(const lm_rect_geom_t *g, int32_t x_mm, int32_t y_mm)
 {
@@ -380,8 +378,7 @@ static inline bool lm_rect_contains(const lm_rect_geom_t *g, int32_t x_mm, int32
     if (x_mm < g->min_x_mm || x_mm > g->max_x_mm || y_mm < g->min_y_mm || y_mm > g->max_y_mm) {
         return false;
     }
-    if (x_mm >= g->in_min_x_mm && x_mm <= g->in_max_x_mm && y_mm >= g->in_min_y_mm &&
-        y_mm <= g->in_max_y_mm) {
+    if (x_mm >= g->in_min_x_mm && x_mm <= g->in_max_x_mm && y_mm >= g->in_min_y_mm && y_mm <= g->in_max_y_mm) {
         return true;
     }
     return lm_rect_exact(g, x_mm, y_mm);
@@ -391,8 +388,7 @@ static inline bool lm_rect_contains(const lm_rect_geom_t *g, int32_t x_mm, int32
 void lm_to_ego(const lm_rect_geom_t *g, int32_t x_mm, int32_t y_mm, int32_t *ex, int32_t *ey);
 
 /* Every point inside: writes min(total, max_hits) hits (tree order), *n_total = all inside. */
-lm_status_t lm_query_rect(const lm_t *lm, const lm_rect_t *rect, lm_hit_t *hits, size_t max_hits,
-                          size_t *n_total);
+lm_status_t lm_query_rect(const lm_t *lm, const lm_rect_t *rect, lm_hit_t *hits, size_t max_hits, size_t *n_total);
 
 lm_status_t lm_obstacle_query(const lm_t *lm, const lm_rect_t *rect, lm_obstacle_t *out);
 lm_status_t lm_separator_query(const lm_t *lm, const lm_rect_t *rect, lm_sep_t *out);

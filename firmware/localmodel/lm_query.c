@@ -35,9 +35,9 @@ lm_status_t lm_rect_prepare(const lm_t *lm, const lm_rect_t *r, lm_rect_geom_t *
     if (lm == NULL || r == NULL || g == NULL) {
         return LM_ERR_ARG;
     }
-    if (r->width_mm <= 0 || r->height_mm <= 0 || r->width_mm > LM_RECT_MAX_MM ||
-        r->height_mm > LM_RECT_MAX_MM || r->cx_mm < -LM_RECT_MAX_MM || r->cx_mm > LM_RECT_MAX_MM ||
-        r->cy_mm < -LM_RECT_MAX_MM || r->cy_mm > LM_RECT_MAX_MM) {
+    if (r->width_mm <= 0 || r->height_mm <= 0 || r->width_mm > LM_RECT_MAX_MM || r->height_mm > LM_RECT_MAX_MM ||
+        r->cx_mm < -LM_RECT_MAX_MM || r->cx_mm > LM_RECT_MAX_MM || r->cy_mm < -LM_RECT_MAX_MM ||
+        r->cy_mm > LM_RECT_MAX_MM) {
         return LM_ERR_RECT;
     }
     int32_t rc = lm->pose_cos_q30, rs = lm->pose_sin_q30;
@@ -73,7 +73,7 @@ lm_status_t lm_rect_prepare(const lm_t *lm, const lm_rect_t *r, lm_rect_geom_t *
      * min(w, h) 2^29 / (|c| + |s|): every corner, so every point, of it meets the exact rule. */
     uint32_t cs = (uint32_t)((ac + as + 0xFFFF) >> 16); /* 2^14 .. 23171 */
     int32_t mn = r->width_mm < r->height_mm ? r->width_mm : r->height_mm;
-    int32_t pin = (int32_t)(((uint32_t)mn << 13) / cs);  /* <= 20000 * 2^13 < 2^28 */
+    int32_t pin = (int32_t)(((uint32_t)mn << 13) / cs); /* <= 20000 * 2^13 < 2^28 */
     g->in_min_x_mm = g->c_x_mm - pin;
     g->in_max_x_mm = g->c_x_mm + pin;
     g->in_min_y_mm = g->c_y_mm - pin;
@@ -118,16 +118,15 @@ static inline void lm_boxes_load(lm_boxes_t *b, const lm_rect_geom_t *g)
 }
 
 
-
 typedef struct {
     lm_rect_geom_t g;
-    lm_boxes_t b;   /* from g, once per query (lm_walk) */
+    lm_boxes_t b; /* from g, once per query (lm_walk) */
     lm_walk_kind_t kind;
     void *ctx;
     /* per generation, set by lm_walk */
     const lm_gen_t *gen;
-    uint32_t age0_us;  /* now - gen start */
-    bool all_fresh;    /* every point of the generation is within the horizon */
+    uint32_t age0_us; /* now - gen start */
+    bool all_fresh;   /* every point of the generation is within the horizon */
     uint32_t horizon_us;
 } lm_walk_t;
 
@@ -161,7 +160,7 @@ static uint32_t lm_multiplier_q28(int64_t x_us)
     }
     uint32_t y = (uint32_t)-x_us;
     uint64_t m = y <= 1000000u ? 10u * (uint64_t)fix_pow_tenth_q30(1000000u - y)
-                                : 100u * (uint64_t)fix_pow_tenth_q30(2000000u - y);
+                               : 100u * (uint64_t)fix_pow_tenth_q30(2000000u - y);
     return (uint32_t)((m + 2u) >> 2);
 }
 
@@ -332,8 +331,8 @@ LM_INLINE void lm_leaf_rect(const lm_t *lm, const lm_walk_t *w, uint16_t head, b
 
 /* A leaf's points for the obstacle query. Out of line, so its loop has the registers to itself
  * (inlined into the walk, gcc spilled the boxes and reloaded them for every point). */
-static __attribute__((noinline)) void lm_leaf_obst_pts(const lm_point_t *pts, uint16_t head,
-                                                       const lm_walk_t *w, bool inside)
+static __attribute__((noinline)) void lm_leaf_obst_pts(const lm_point_t *pts, uint16_t head, const lm_walk_t *w,
+                                                       bool inside)
 {
     lm_obs_acc_t *acc = w->ctx;
     const lm_boxes_t b = w->b;
@@ -388,8 +387,7 @@ LM_INLINE void lm_leaf_sep(const lm_t *lm, const lm_walk_t *w, uint16_t head, bo
 }
 
 /* kind is a constant in each caller (lm_walk_gen_*), so the switch folds away. */
-LM_INLINE void lm_leaf(const lm_t *lm, const lm_walk_t *w, lm_walk_kind_t kind,
-                       uint16_t head, bool inside)
+LM_INLINE void lm_leaf(const lm_t *lm, const lm_walk_t *w, lm_walk_kind_t kind, uint16_t head, bool inside)
 {
     switch (kind) {
     case LM_WALK_RECT:
@@ -407,12 +405,12 @@ LM_INLINE void lm_leaf(const lm_t *lm, const lm_walk_t *w, lm_walk_kind_t kind,
 /* ---------------------------------------------------------------- walk */
 
 
-static void lm_walk_sub_rect(const lm_t *lm, const lm_walk_t *w, unsigned l2,
-                             uint16_t ni, unsigned depth, int32_t x0, int32_t y0);
-static void lm_walk_sub_obst(const lm_t *lm, const lm_walk_t *w, unsigned l2,
-                             uint16_t ni, unsigned depth, int32_t x0, int32_t y0);
-static void lm_walk_sub_sep(const lm_t *lm, const lm_walk_t *w, unsigned l2,
-                             uint16_t ni, unsigned depth, int32_t x0, int32_t y0);
+static void lm_walk_sub_rect(const lm_t *lm, const lm_walk_t *w, unsigned l2, uint16_t ni, unsigned depth, int32_t x0,
+                             int32_t y0);
+static void lm_walk_sub_obst(const lm_t *lm, const lm_walk_t *w, unsigned l2, uint16_t ni, unsigned depth, int32_t x0,
+                             int32_t y0);
+static void lm_walk_sub_sep(const lm_t *lm, const lm_walk_t *w, unsigned l2, uint16_t ni, unsigned depth, int32_t x0,
+                            int32_t y0);
 
 /*
  * One tree. First, without a stack, down to the smallest node whose cell holds the whole box
@@ -466,8 +464,8 @@ static void lm_walk_gen(const lm_t *lm, const lm_walk_t *w)
  * classified before it is pushed: the parent overlaps the box, so a child does too unless its
  * split plane cuts the box off it (one compare), and only the inner-box flag facing the split
  * plane can change. Leaves are handled as they are popped (one inlined copy of the handler). */
-LM_INLINE void lm_walk_sub(const lm_t *lm, const lm_walk_t *w, lm_walk_kind_t kind, unsigned l2, uint16_t ni, unsigned depth, int32_t x0,
-                           int32_t y0)
+LM_INLINE void lm_walk_sub(const lm_t *lm, const lm_walk_t *w, lm_walk_kind_t kind, unsigned l2, uint16_t ni,
+                           unsigned depth, int32_t x0, int32_t y0)
 {
     const lm_rect_geom_t *g = &w->g; /* the bounds in locals: stores through the handlers'
                                       * context pointers would otherwise force reloads */
@@ -493,7 +491,7 @@ LM_INLINE void lm_walk_sub(const lm_t *lm, const lm_walk_t *w, lm_walk_kind_t ki
             depth++;
             if (t0) {
                 if (t1) {
-                    st[sp++] = (lm_frame_t){ c1 | depth << 16, on_x ? mid : x0, on_x ? y0 : mid };
+                    st[sp++] = (lm_frame_t){c1 | depth << 16, on_x ? mid : x0, on_x ? y0 : mid};
                 }
                 ni = c0;
                 continue;
@@ -516,20 +514,20 @@ LM_INLINE void lm_walk_sub(const lm_t *lm, const lm_walk_t *w, lm_walk_kind_t ki
     }
 }
 
-static void lm_walk_sub_rect(const lm_t *lm, const lm_walk_t *w, unsigned l2,
-                             uint16_t ni, unsigned depth, int32_t x0, int32_t y0)
+static void lm_walk_sub_rect(const lm_t *lm, const lm_walk_t *w, unsigned l2, uint16_t ni, unsigned depth, int32_t x0,
+                             int32_t y0)
 {
     lm_walk_sub(lm, w, LM_WALK_RECT, l2, ni, depth, x0, y0);
 }
 
-static void lm_walk_sub_obst(const lm_t *lm, const lm_walk_t *w, unsigned l2,
-                             uint16_t ni, unsigned depth, int32_t x0, int32_t y0)
+static void lm_walk_sub_obst(const lm_t *lm, const lm_walk_t *w, unsigned l2, uint16_t ni, unsigned depth, int32_t x0,
+                             int32_t y0)
 {
     lm_walk_sub(lm, w, LM_WALK_OBST, l2, ni, depth, x0, y0);
 }
 
-static void lm_walk_sub_sep(const lm_t *lm, const lm_walk_t *w, unsigned l2,
-                             uint16_t ni, unsigned depth, int32_t x0, int32_t y0)
+static void lm_walk_sub_sep(const lm_t *lm, const lm_walk_t *w, unsigned l2, uint16_t ni, unsigned depth, int32_t x0,
+                            int32_t y0)
 {
     lm_walk_sub(lm, w, LM_WALK_SEP, l2, ni, depth, x0, y0);
 }
@@ -566,8 +564,7 @@ static void lm_walk(const lm_t *lm, lm_walk_t *w, bool use_horizon)
 }
 
 /* A query's start: its arguments (out_ok: the caller's own), then the rectangle. */
-static lm_status_t lm_walk_start(const lm_t *lm, const lm_rect_t *rect, bool out_ok, lm_walk_kind_t kind,
-                                 lm_walk_t *w)
+static lm_status_t lm_walk_start(const lm_t *lm, const lm_rect_t *rect, bool out_ok, lm_walk_kind_t kind, lm_walk_t *w)
 {
     if (lm == NULL || rect == NULL || !out_ok) {
         return LM_ERR_ARG;
@@ -578,15 +575,14 @@ static lm_status_t lm_walk_start(const lm_t *lm, const lm_rect_t *rect, bool out
 
 /* ---------------------------------------------------------------- rectangle query */
 
-lm_status_t lm_query_rect(const lm_t *lm, const lm_rect_t *rect, lm_hit_t *hits, size_t max_hits,
-                          size_t *n_total)
+lm_status_t lm_query_rect(const lm_t *lm, const lm_rect_t *rect, lm_hit_t *hits, size_t max_hits, size_t *n_total)
 {
     lm_walk_t w;
     lm_status_t st = lm_walk_start(lm, rect, hits != NULL || max_hits == 0u, LM_WALK_RECT, &w);
     if (st != LM_OK) {
         return st;
     }
-    lm_rect_ctx_t c = { hits, max_hits, 0u };
+    lm_rect_ctx_t c = {hits, max_hits, 0u};
     w.ctx = &c;
     lm_walk(lm, &w, false);
     if (n_total != NULL) {

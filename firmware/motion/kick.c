@@ -3,10 +3,7 @@
 
 #include <string.h>
 
-void kick_init(kick_t *kick)
-{
-    memset(kick, 0, sizeof *kick);
-}
+void kick_init(kick_t *kick) { memset(kick, 0, sizeof *kick); }
 
 void kick_request(kick_t *kick, hal_kick_t kind)
 {

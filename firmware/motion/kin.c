@@ -2,15 +2,9 @@
 #include "motion/kin.h"
 
 /* Q30 product of a length (um) and a Q30 sine/cosine, rounded: |l| < 2^18, so < 2^48. */
-static int64_t mul_q30(int64_t len_um, int32_t s_q30)
-{
-    return fix_round_shift64(len_um * s_q30, 30u);
-}
+static int64_t mul_q30(int64_t len_um, int32_t s_q30) { return fix_round_shift64(len_um * s_q30, 30u); }
 
-static int32_t sat_i32(int64_t v)
-{
-    return fix_sat32(v);
-}
+static int32_t sat_i32(int64_t v) { return fix_sat32(v); }
 
 void kin_default_leg(kin_leg_params_t *p, bool hind)
 {
@@ -29,9 +23,8 @@ void kin_default_leg(kin_leg_params_t *p, bool hind)
 
 bool kin_params_valid(const kin_leg_params_t *p)
 {
-    if (p == NULL || p->upper_um <= 0 || p->lower_um <= 0 || p->upper_um > 200000 ||
-        p->lower_um > 200000 || p->reach_margin_um < 0 ||
-        p->reach_margin_um >= p->upper_um + p->lower_um) {
+    if (p == NULL || p->upper_um <= 0 || p->lower_um <= 0 || p->upper_um > 200000 || p->lower_um > 200000 ||
+        p->reach_margin_um < 0 || p->reach_margin_um >= p->upper_um + p->lower_um) {
         return false;
     }
     for (int i = 0; i < 3; i++) {
@@ -65,8 +58,7 @@ static int32_t scale_ratio(int32_t v, uint32_t num, uint32_t den)
     return (int32_t)(n >= 0 ? (n + half) / (int64_t)den : -((-n + half) / (int64_t)den));
 }
 
-unsigned kin_ik(const kin_leg_params_t *p, const kin_vec_t *foot, kin_joints_t *out,
-                kin_vec_t *reached)
+unsigned kin_ik(const kin_leg_params_t *p, const kin_vec_t *foot, kin_joints_t *out, kin_vec_t *reached)
 {
     if (foot == NULL || out == NULL || !kin_params_valid(p)) {
         return KIN_ERR_ARG;
@@ -81,8 +73,8 @@ unsigned kin_ik(const kin_leg_params_t *p, const kin_vec_t *foot, kin_joints_t *
         flags |= KIN_CLAMPED_REACH;
     }
     const int64_t l1 = p->upper_um, l2 = p->lower_um;
-    const int64_t m = 2 * l1 * l2;           /* < 2^37 */
-    const int64_t l1l2 = l1 * l1 + l2 * l2;  /* < 2^37 */
+    const int64_t m = 2 * l1 * l2;          /* < 2^37 */
+    const int64_t l1l2 = l1 * l1 + l2 * l2; /* < 2^37 */
     int64_t d2 = (int64_t)px * px + (int64_t)py * py + (int64_t)pz * pz;
     /* d^2 = L1^2 + L2^2 + 2 L1 L2 cos f (law of cosines, f = fold): X = d^2 - L1^2 - L2^2. The
      * fold range the knee allows (and the reach margin) bounds X. */
@@ -146,7 +138,7 @@ unsigned kin_ik(const kin_leg_params_t *p, const kin_vec_t *foot, kin_joints_t *
     /* rotator: angle of (p_x, p_z) = angle of (a, -|q|) + J1 */
     bam_t j1 = fix_bam_wrap(fix_atan2(pz, px) - fix_atan2(-(int32_t)q_abs, (int32_t)a));
     bam_t j3 = fold - p->knee_offset_bam;
-    bam_t j[3] = { j1, j2, j3 };
+    bam_t j[3] = {j1, j2, j3};
     for (int i = 0; i < 3; i++) {
         bam_t cl = fix_clamp(j[i], p->min_bam[i], p->max_bam[i]);
         if (cl != j[i]) {

@@ -45,10 +45,10 @@ typedef struct {
 } kin_vec_t;
 
 typedef struct {
-    int32_t upper_um;        /* hip to knee */
-    int32_t lower_um;        /* knee to foot-ball centre */
-    bam_t knee_offset_bam;   /* fold of the lower leg at J3 = 0 */
-    bam_t min_bam[3];        /* joint limits in the leg frame (J1 mirrored for hind legs) */
+    int32_t upper_um;      /* hip to knee */
+    int32_t lower_um;      /* knee to foot-ball centre */
+    bam_t knee_offset_bam; /* fold of the lower leg at J3 = 0 */
+    bam_t min_bam[3];      /* joint limits in the leg frame (J1 mirrored for hind legs) */
     bam_t max_bam[3];
     int32_t reach_margin_um; /* targets are kept this far inside full stretch */
 } kin_leg_params_t;
@@ -82,8 +82,7 @@ bool kin_params_valid(const kin_leg_params_t *p);
  * resolution (1 bam = 96 urad, 13 um at the 135 mm stretched leg) plus atan2's 1-bam error.
  */
 #define KIN_IK_BOUND_UM 25 /* measured worst 13.2 um over 2 x 10000 targets */
-unsigned kin_ik(const kin_leg_params_t *p, const kin_vec_t *foot, kin_joints_t *out,
-                kin_vec_t *reached);
+unsigned kin_ik(const kin_leg_params_t *p, const kin_vec_t *foot, kin_joints_t *out, kin_vec_t *reached);
 
 /* Forward kinematics (formula above); |error| <= 3 um against double for any angles (measured 2.03). */
 void kin_fk(const kin_leg_params_t *p, const kin_joints_t *j, kin_vec_t *foot);

@@ -6,8 +6,7 @@
 /* 2 pi / 65536 in Q30: rad per bam. */
 #define RAD_PER_BAM_Q30 102944
 
-static const hal_leg_t leg_order[HAL_LEG_COUNT] = { HAL_LEG_LF, HAL_LEG_RF, HAL_LEG_LH,
-                                                    HAL_LEG_RH };
+static const hal_leg_t leg_order[HAL_LEG_COUNT] = {HAL_LEG_LF, HAL_LEG_RF, HAL_LEG_LH, HAL_LEG_RH};
 
 static bool leg_is_hind(hal_leg_t leg) { return leg == HAL_LEG_LH || leg == HAL_LEG_RH; }
 static bool leg_is_left(hal_leg_t leg) { return leg == HAL_LEG_LF || leg == HAL_LEG_LH; }
@@ -38,35 +37,32 @@ void walk_default_params(walk_params_t *p)
     p->foot_radius_mm = 13;
     p->max_vx_mm_s = 400;
     p->max_vy_mm_s = 200;
-    p->max_turn_bam_s = 26000;       /* ~2.5 rad/s */
+    p->max_turn_bam_s = 26000; /* ~2.5 rad/s */
     p->max_acc_mm_s2 = 2000;
     p->max_turn_acc_bam_s2 = 80000;
 }
 
 bool walk_params_valid(const walk_params_t *p)
 {
-    if (p == NULL || p->period_us < 80000 || p->period_us > 2000000 || p->height_mm < 30 ||
-        p->height_mm > 200 || p->foot_radius_mm < 0 || p->foot_radius_mm > 50 ||
-        p->hop_mm < 0 || p->hop_mm > 50 || p->sway_mm < 0 || p->sway_mm > 50 ||
-        p->pitch_bam < -fix_deg_to_bam(45) || p->pitch_bam > fix_deg_to_bam(45) ||
-        p->max_vx_mm_s <= 0 || p->max_vx_mm_s > 2000 || p->max_vy_mm_s <= 0 ||
-        p->max_vy_mm_s > 2000 || p->max_turn_bam_s <= 0 || p->max_turn_bam_s > 200000 ||
-        p->max_acc_mm_s2 <= 0 || p->max_acc_mm_s2 > 100000 || p->max_turn_acc_bam_s2 <= 0 ||
-        p->max_turn_acc_bam_s2 > 10000000) {
+    if (p == NULL || p->period_us < 80000 || p->period_us > 2000000 || p->height_mm < 30 || p->height_mm > 200 ||
+        p->foot_radius_mm < 0 || p->foot_radius_mm > 50 || p->hop_mm < 0 || p->hop_mm > 50 || p->sway_mm < 0 ||
+        p->sway_mm > 50 || p->pitch_bam < -fix_deg_to_bam(45) || p->pitch_bam > fix_deg_to_bam(45) ||
+        p->max_vx_mm_s <= 0 || p->max_vx_mm_s > 2000 || p->max_vy_mm_s <= 0 || p->max_vy_mm_s > 2000 ||
+        p->max_turn_bam_s <= 0 || p->max_turn_bam_s > 200000 || p->max_acc_mm_s2 <= 0 || p->max_acc_mm_s2 > 100000 ||
+        p->max_turn_acc_bam_s2 <= 0 || p->max_turn_acc_bam_s2 > 10000000) {
         return false;
     }
     for (int k = 0; k < WALK_PAIR_COUNT; k++) {
         const walk_leg_params_t *l = &p->leg[k];
-        if (l->lift_phase_q16 < 0 || l->lift_phase_q16 >= 65536 ||
-            l->down_phase_q16 <= l->lift_phase_q16 || l->down_phase_q16 > 65536 ||
-            l->down_phase_q16 - l->lift_phase_q16 >= 65536 - 64 || /* keep some stance */
-            l->neutral_x_mm < -100 || l->neutral_x_mm > 100 || l->neutral_y_mm < -60 ||
-            l->neutral_y_mm > 60 || !kin_params_valid(&p->kin[k])) {
+        if (l->lift_phase_q16 < 0 || l->lift_phase_q16 >= 65536 || l->down_phase_q16 <= l->lift_phase_q16 ||
+            l->down_phase_q16 > 65536 || l->down_phase_q16 - l->lift_phase_q16 >= 65536 - 64 || /* keep some stance */
+            l->neutral_x_mm < -100 || l->neutral_x_mm > 100 || l->neutral_y_mm < -60 || l->neutral_y_mm > 60 ||
+            !kin_params_valid(&p->kin[k])) {
             return false;
         }
         for (int a = 0; a < 3; a++) {
-            if (l->lift_vel_mm_s[a] < -5000 || l->lift_vel_mm_s[a] > 5000 ||
-                l->down_vel_mm_s[a] < -5000 || l->down_vel_mm_s[a] > 5000) {
+            if (l->lift_vel_mm_s[a] < -5000 || l->lift_vel_mm_s[a] > 5000 || l->down_vel_mm_s[a] < -5000 ||
+                l->down_vel_mm_s[a] > 5000) {
                 return false;
             }
         }
@@ -87,10 +83,7 @@ walk_status_t walk_init(walk_t *w, const walk_params_t *params)
     return WALK_OK;
 }
 
-void walk_halt(walk_t *w)
-{
-    w->vel = (hal_walk_cmd_t){0, 0, 0};
-}
+void walk_halt(walk_t *w) { w->vel = (hal_walk_cmd_t){0, 0, 0}; }
 
 void walk_reset_odom(walk_t *w)
 {
@@ -124,10 +117,7 @@ bool walk_swing_progress(const walk_leg_params_t *lp, q16_t ph, q16_t *progress_
 static int32_t sat(int64_t v) { return fix_sat32(v); }
 
 /* nm -> mm, rounded to nearest (ties away from zero) */
-static int64_t nm_to_mm(int64_t nm)
-{
-    return nm >= 0 ? (nm + 500000) / 1000000 : -((-nm + 500000) / 1000000);
-}
+static int64_t nm_to_mm(int64_t nm) { return nm >= 0 ? (nm + 500000) / 1000000 : -((-nm + 500000) / 1000000); }
 
 /* Cubic Hermite from p0 to p1 with end tangents t0, t1 (already scaled by the duration). */
 static int32_t hermite(q16_t s, int32_t p0, int32_t t0, int32_t p1, int32_t t1)
@@ -142,10 +132,7 @@ static int32_t hermite(q16_t s, int32_t p0, int32_t t0, int32_t p1, int32_t t1)
 }
 
 /* mm/s * duration (s, Q16) -> um */
-static int32_t vel_times_q16(int64_t v_um_s, int32_t t_s_q16)
-{
-    return sat(fix_round_shift64(v_um_s * t_s_q16, 16u));
-}
+static int32_t vel_times_q16(int64_t v_um_s, int32_t t_s_q16) { return sat(fix_round_shift64(v_um_s * t_s_q16, 16u)); }
 
 static int32_t step_toward(int32_t cur, int32_t target, int32_t max_step)
 {
@@ -164,13 +151,10 @@ walk_status_t walk_update(walk_t *w, const walk_in_t *in, walk_out_t *out)
     /* 1. speed and acceleration limits: the executed velocity */
     int32_t dv = fix_max(1, fix_muldiv(p->max_acc_mm_s2, dt, 1000000));
     int32_t dw = fix_max(1, fix_muldiv(p->max_turn_acc_bam_s2, dt, 1000000));
-    w->vel.vx_mm_s = step_toward(w->vel.vx_mm_s,
-                                 fix_clamp(in->cmd.vx_mm_s, -p->max_vx_mm_s, p->max_vx_mm_s), dv);
-    w->vel.vy_mm_s = step_toward(w->vel.vy_mm_s,
-                                 fix_clamp(in->cmd.vy_mm_s, -p->max_vy_mm_s, p->max_vy_mm_s), dv);
-    w->vel.turn_bam_s = step_toward(
-        w->vel.turn_bam_s, fix_clamp(in->cmd.turn_bam_s, -p->max_turn_bam_s, p->max_turn_bam_s),
-        dw);
+    w->vel.vx_mm_s = step_toward(w->vel.vx_mm_s, fix_clamp(in->cmd.vx_mm_s, -p->max_vx_mm_s, p->max_vx_mm_s), dv);
+    w->vel.vy_mm_s = step_toward(w->vel.vy_mm_s, fix_clamp(in->cmd.vy_mm_s, -p->max_vy_mm_s, p->max_vy_mm_s), dv);
+    w->vel.turn_bam_s = step_toward(w->vel.turn_bam_s,
+                                    fix_clamp(in->cmd.turn_bam_s, -p->max_turn_bam_s, p->max_turn_bam_s), dw);
     const hal_walk_cmd_t v = w->vel;
 
     /* 2. odometry, midpoint rule: heading advances w dt, the step is rotated by the mean heading */
@@ -224,10 +208,9 @@ walk_status_t walk_update(walk_t *w, const walk_in_t *in, walk_out_t *out)
             out->stance_mask |= (uint8_t)(1u << leg);
         } else {
             int32_t lx = nx - dxs / 2, ly = ny - dys / 2, dnx = nx + dxs / 2, dny = ny + dys / 2;
-            fx = hermite(prog, lx, vel_times_q16((int64_t)lp->lift_vel_mm_s[0] * 1000, t_swing),
-                         dnx, vel_times_q16((int64_t)lp->down_vel_mm_s[0] * 1000, t_swing));
-            fy = hermite(prog, ly,
-                         vel_times_q16((int64_t)side * lp->lift_vel_mm_s[1] * 1000, t_swing), dny,
+            fx = hermite(prog, lx, vel_times_q16((int64_t)lp->lift_vel_mm_s[0] * 1000, t_swing), dnx,
+                         vel_times_q16((int64_t)lp->down_vel_mm_s[0] * 1000, t_swing));
+            fy = hermite(prog, ly, vel_times_q16((int64_t)side * lp->lift_vel_mm_s[1] * 1000, t_swing), dny,
                          vel_times_q16((int64_t)side * lp->down_vel_mm_s[1] * 1000, t_swing));
             fz = hermite(prog, 0, vel_times_q16((int64_t)lp->lift_vel_mm_s[2] * 1000, t_swing), 0,
                          vel_times_q16((int64_t)lp->down_vel_mm_s[2] * 1000, t_swing));
@@ -240,7 +223,7 @@ walk_status_t walk_update(walk_t *w, const walk_in_t *in, walk_out_t *out)
         int64_t bz = fix_round_shift64(rx * sp + rz * cp, 30u);
         int64_t hx = bx - (hind ? -WALK_HIP_X_MM : WALK_HIP_X_MM) * 1000;
         int64_t hy = ry - side * WALK_HIP_Y_MM_X10 * 100;
-        kin_vec_t target = { sat(hind ? -hx : hx), sat(left ? hy : -hy), sat(bz) };
+        kin_vec_t target = {sat(hind ? -hx : hx), sat(left ? hy : -hy), sat(bz)};
         kin_joints_t j;
         unsigned flags = kin_ik(&p->kin[pair], &target, &j, NULL);
         if ((flags & ~(unsigned)KIN_OK) != 0u) {

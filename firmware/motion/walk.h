@@ -42,12 +42,12 @@
 enum { WALK_PAIR_FRONT = 0, WALK_PAIR_HIND = 1, WALK_PAIR_COUNT = 2 };
 
 typedef struct {
-    int32_t neutral_x_mm;       /* foot neutral point from the hip, forward positive */
-    int32_t neutral_y_mm;       /* from the hip, outward positive */
-    int32_t lift_vel_mm_s[3];   /* foot velocity vs the body at lift-off: x fwd, y out, z up */
-    int32_t down_vel_mm_s[3];   /* at set-down */
-    q16_t lift_phase_q16;       /* phase of lift-off, [0, 65536) */
-    q16_t down_phase_q16;       /* phase of set-down, (lift, 65536] */
+    int32_t neutral_x_mm;     /* foot neutral point from the hip, forward positive */
+    int32_t neutral_y_mm;     /* from the hip, outward positive */
+    int32_t lift_vel_mm_s[3]; /* foot velocity vs the body at lift-off: x fwd, y out, z up */
+    int32_t down_vel_mm_s[3]; /* at set-down */
+    q16_t lift_phase_q16;     /* phase of lift-off, [0, 65536) */
+    q16_t down_phase_q16;     /* phase of set-down, (lift, 65536] */
 } walk_leg_params_t;
 
 typedef struct {
@@ -91,7 +91,7 @@ typedef enum {
 
 typedef struct {
     walk_params_t params;
-    uint32_t phase; /* 2^32 = one period */
+    uint32_t phase;     /* 2^32 = one period */
     hal_walk_cmd_t vel; /* executed (rate-limited) velocity */
     int64_t odom_x_nm;
     int64_t odom_y_nm;

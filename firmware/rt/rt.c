@@ -6,10 +6,7 @@
 
 /* Leading zeros of a non-zero 32-bit value: fix_bitlen32 (two compares and a byte table; MIPS
  * IV has no clz instruction). */
-static unsigned rt_clz32(uint32_t v)
-{
-    return 32u - fix_bitlen32(v);
-}
+static unsigned rt_clz32(uint32_t v) { return 32u - fix_bitlen32(v); }
 
 /* Leading zeros of a non-zero 64-bit value. */
 static unsigned rt_clz64(uint64_t v)

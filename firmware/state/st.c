@@ -8,7 +8,7 @@
 #include "fix/fix.h"
 #include "fix/fix_trig.h"
 
-const uint8_t st_dft_bin[ST_DFT_BINS] = { 2u, 4u };
+const uint8_t st_dft_bin[ST_DFT_BINS] = {2u, 4u};
 
 const char *const st_feature_names[ST_FEATURE_COUNT] = {
     "var_x",  "var_y",  "var_z",  "cor_xy", "cor_xz", "cor_yz", "mean_x", "mean_y", "mean_z",
@@ -145,8 +145,7 @@ static uint32_t st_sqrt_norm(uint64_t v, unsigned *k)
  *   Q / R <= (sa+1)(sb+1) / (sa sb - 2^16) <= 1 + 2^-29, so Q - R <= 2^-13.
  * floor(Q) then lies in (R - 1, R + 2^-13]: the bound in st.h.
  */
-static int32_t st_corr_q16(uint64_t a, uint32_t sa, unsigned ka, uint64_t b, uint32_t sb,
-                           unsigned kb, int64_t c)
+static int32_t st_corr_q16(uint64_t a, uint32_t sa, unsigned ka, uint64_t b, uint32_t sb, unsigned kb, int64_t c)
 {
     if (a == 0u || b == 0u || c == 0) {
         return 0;
@@ -185,8 +184,8 @@ bool st_features_from_sums(const st_sums_t *sums, uint32_t n, st_features_t *fea
         return false;
     }
     uint64_t v[3];
-    uint32_t sq[3] = { 0, 0, 0 };
-    unsigned k[3] = { 0, 0, 0 };
+    uint32_t sq[3] = {0, 0, 0};
+    unsigned k[3] = {0, 0, 0};
     for (int i = 0; i < 3; i++) {
         /* n Sxx - Sx^2 = n^2 var >= 0; |Sx| < 2^22 so Sx^2 < 2^44, n Sxx < 2^44. */
         int64_t vi = (int64_t)n * sums->s2[i] - (int64_t)sums->s[i] * sums->s[i];
@@ -196,7 +195,7 @@ bool st_features_from_sums(const st_sums_t *sums, uint32_t n, st_features_t *fea
             sq[i] = st_sqrt_norm(v[i], &k[i]);
         }
     }
-    static const uint8_t pa[3] = { 0, 0, 1 }, pb[3] = { 1, 2, 2 };
+    static const uint8_t pa[3] = {0, 0, 1}, pb[3] = {1, 2, 2};
     for (int p = 0; p < 3; p++) {
         int i = pa[p], j = pb[p];
         int64_t c = (int64_t)n * sums->sp[p] - (int64_t)sums->s[i] * sums->s[j];
@@ -204,7 +203,7 @@ bool st_features_from_sums(const st_sums_t *sums, uint32_t n, st_features_t *fea
     }
     for (int i = 0; i < 3; i++) {
         feat->f[ST_F_MEAN_X + i] = sums->s[i] / (int32_t)n; /* C truncates toward zero */
-        const uint64_t q = sums->jerk2[i] >> 7; /* a shift, not a divide by n - 1 */
+        const uint64_t q = sums->jerk2[i] >> 7;             /* a shift, not a divide by n - 1 */
         feat->f[ST_F_JERK_X + i] = q > (uint64_t)INT32_MAX ? INT32_MAX : (int32_t)q;
     }
     if (n == ST_WINDOW) {
@@ -221,9 +220,8 @@ bool st_features_from_sums(const st_sums_t *sums, uint32_t n, st_features_t *fea
 
 bool st_tree_check(const st_tree_t *tree)
 {
-    if (tree == NULL || tree->nodes == NULL || tree->node_count == 0u ||
-        tree->node_count > ST_TREE_MAX_NODES || tree->class_count == 0u ||
-        tree->class_count > ST_TREE_MAX_CLASSES) {
+    if (tree == NULL || tree->nodes == NULL || tree->node_count == 0u || tree->node_count > ST_TREE_MAX_NODES ||
+        tree->class_count == 0u || tree->class_count > ST_TREE_MAX_CLASSES) {
         return false;
     }
     for (uint32_t i = 0; i < tree->node_count; i++) {
@@ -232,8 +230,8 @@ bool st_tree_check(const st_tree_t *tree)
             if (nd->cls >= tree->class_count) {
                 return false;
             }
-        } else if (nd->feature >= ST_FEATURE_COUNT || nd->left <= i || nd->right <= i ||
-                   nd->left >= tree->node_count || nd->right >= tree->node_count) {
+        } else if (nd->feature >= ST_FEATURE_COUNT || nd->left <= i || nd->right <= i || nd->left >= tree->node_count ||
+                   nd->right >= tree->node_count) {
             return false;
         }
     }
@@ -307,8 +305,7 @@ st_status_t st_init(st_t *st, const st_params_t *params)
         return ST_ERR_ARG;
     }
     if (!st_tree_check(params->surface_tree) || !st_tree_check(params->game_tree) ||
-        params->surface_tree->class_count != ST_SURFACE_COUNT ||
-        params->game_tree->class_count != ST_GAME_COUNT) {
+        params->surface_tree->class_count != ST_SURFACE_COUNT || params->game_tree->class_count != ST_GAME_COUNT) {
         return ST_ERR_TABLE;
     }
     st->params = *params;

@@ -73,11 +73,24 @@ typedef enum { ST_SURFACE_CEMENT = 0, ST_SURFACE_FIELD, ST_SURFACE_CARPET, ST_SU
 typedef enum { ST_GAME_PLAYING = 0, ST_GAME_HOOKED, ST_GAME_WALL, ST_GAME_COUNT } st_game_t;
 
 enum {
-    ST_F_VAR_X = 0, ST_F_VAR_Y, ST_F_VAR_Z, ST_F_COR_XY, ST_F_COR_XZ, ST_F_COR_YZ,
-    ST_F_MEAN_X, ST_F_MEAN_Y, ST_F_MEAN_Z,
-    ST_F_AMP2_X, ST_F_AMP2_Y, ST_F_AMP2_Z,
-    ST_F_AMP4_X, ST_F_AMP4_Y, ST_F_AMP4_Z,
-    ST_F_JERK_X, ST_F_JERK_Y, ST_F_JERK_Z,
+    ST_F_VAR_X = 0,
+    ST_F_VAR_Y,
+    ST_F_VAR_Z,
+    ST_F_COR_XY,
+    ST_F_COR_XZ,
+    ST_F_COR_YZ,
+    ST_F_MEAN_X,
+    ST_F_MEAN_Y,
+    ST_F_MEAN_Z,
+    ST_F_AMP2_X,
+    ST_F_AMP2_Y,
+    ST_F_AMP2_Z,
+    ST_F_AMP4_X,
+    ST_F_AMP4_Y,
+    ST_F_AMP4_Z,
+    ST_F_JERK_X,
+    ST_F_JERK_Y,
+    ST_F_JERK_Z,
 };
 /* The trot's frequency and its harmonic as DFT bins of the window: 2 Hz and 4 Hz. */
 #define ST_DFT_BINS 2u
@@ -133,12 +146,12 @@ typedef struct {
 } st_t;
 
 typedef struct {
-    bool valid;          /* false until the window is full */
+    bool valid; /* false until the window is full */
     st_features_t feat;
     uint8_t surface_raw; /* this frame's tree output (st_surface_t) */
     uint8_t surface;     /* majority over the last vote_len frames */
     int32_t surface_conf_q16;
-    uint8_t game_raw;    /* st_game_t */
+    uint8_t game_raw; /* st_game_t */
     uint8_t game;
     int32_t game_conf_q16;
 } st_out_t;

@@ -32,11 +32,11 @@ typedef struct {
 } st_node_t;
 
 typedef struct {
-    const char *name;                /* "surface", "game" */
+    const char *name; /* "surface", "game" */
     const st_node_t *nodes;
     uint16_t node_count;
     uint8_t class_count;
-    const char *const *class_names;  /* class_count names, index = class */
+    const char *const *class_names; /* class_count names, index = class */
 } st_tree_t;
 
 /* True when the table is well formed: 1..ST_TREE_MAX_NODES nodes, features < ST_FEATURE_COUNT,

@@ -17,9 +17,9 @@ void cam_default_params(cam_params_t *params)
     params->cy_q16 = (HAL_CAM_HEIGHT - 1) * 32768;
     params->fx_q16 = CAM_FX_Q16;
     params->fy_q16 = CAM_FY_Q16;
-    params->neck_mm_q16[0] = 4423680; /* 67.5 */
-    params->neck_mm_q16[2] = 1277952; /* 19.5 */
-    params->nod_mm_q16[2] = 5242880;  /* 80 */
+    params->neck_mm_q16[0] = 4423680;   /* 67.5 */
+    params->neck_mm_q16[2] = 1277952;   /* 19.5 */
+    params->nod_mm_q16[2] = 5242880;    /* 80 */
     params->camera_mm_q16[0] = 5312348; /* 81.06 */
     params->camera_mm_q16[2] = -956826; /* -14.6 */
 }
@@ -35,20 +35,19 @@ void cam_init(cam_t *cam, const cam_params_t *params)
     } else {
         cam_default_params(&cam->params);
     }
-    cam_pose_t level = { { 0, 0, 0 }, 0, 0 };
+    cam_pose_t level = {{0, 0, 0}, 0, 0};
     cam_update(cam, &level);
 }
 
 /* r = r * q, Q30. */
 static void cam_mat_mul(cam_rot_t *rr, const cam_rot_t *qq)
 {
-    int32_t (*r)[3] = rr->m;
-    const int32_t (*q)[3] = qq->m;
+    int32_t(*r)[3] = rr->m;
+    const int32_t(*q)[3] = qq->m;
     int32_t out[3][3];
     for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++) {
-            int64_t s = (int64_t)r[i][0] * q[0][j] + (int64_t)r[i][1] * q[1][j] +
-                        (int64_t)r[i][2] * q[2][j];
+            int64_t s = (int64_t)r[i][0] * q[0][j] + (int64_t)r[i][1] * q[1][j] + (int64_t)r[i][2] * q[2][j];
             out[i][j] = fix_sat32(fix_round_shift64(s, 30));
         }
     }
@@ -59,7 +58,7 @@ static void cam_rot_y(cam_rot_t *q, bam_t a)
 {
     int32_t s, c;
     fix_sincos_q30(a, &s, &c);
-    int32_t m[3][3] = { { c, 0, s }, { 0, FIX_Q30_ONE, 0 }, { -s, 0, c } };
+    int32_t m[3][3] = {{c, 0, s}, {0, FIX_Q30_ONE, 0}, {-s, 0, c}};
     memcpy(q->m, m, sizeof m);
 }
 
@@ -67,14 +66,14 @@ static void cam_rot_z(cam_rot_t *q, bam_t a)
 {
     int32_t s, c;
     fix_sincos_q30(a, &s, &c);
-    int32_t m[3][3] = { { c, -s, 0 }, { s, c, 0 }, { 0, 0, FIX_Q30_ONE } };
+    int32_t m[3][3] = {{c, -s, 0}, {s, c, 0}, {0, 0, FIX_Q30_ONE}};
     memcpy(q->m, m, sizeof m);
 }
 
 /* out = r * v for Q30 r and Q16 v: Q16, rounded. */
 static void cam_mul_v(const cam_rot_t *rr, const q16_t v[3], q16_t out[3])
 {
-    const int32_t (*r)[3] = rr->m;
+    const int32_t(*r)[3] = rr->m;
     for (int i = 0; i < 3; i++) {
         int64_t s = (int64_t)r[i][0] * v[0] + (int64_t)r[i][1] * v[1] + (int64_t)r[i][2] * v[2];
         out[i] = fix_sat32(fix_round_shift64(s, 30));
@@ -84,7 +83,7 @@ static void cam_mul_v(const cam_rot_t *rr, const q16_t v[3], q16_t out[3])
 /* out = r^T * v. */
 static void cam_mul_tv(const cam_rot_t *rr, const q16_t v[3], q16_t out[3])
 {
-    const int32_t (*r)[3] = rr->m;
+    const int32_t(*r)[3] = rr->m;
     for (int i = 0; i < 3; i++) {
         int64_t s = (int64_t)r[0][i] * v[0] + (int64_t)r[1][i] * v[1] + (int64_t)r[2][i] * v[2];
         out[i] = fix_sat32(fix_round_shift64(s, 30));
@@ -107,7 +106,7 @@ void cam_update(cam_t *cam, const cam_pose_t *pose)
     }
     const cam_params_t *p = &cam->params;
     cam_rot_t r, q;
-    q16_t t[3] = { 0, 0, fix_from_int(pose->body_height_mm) };
+    q16_t t[3] = {0, 0, fix_from_int(pose->body_height_mm)};
     cam_rot_y(&r, pose->body_pitch_bam);
     cam_translate(&r, t, p->neck_mm_q16);
     cam_rot_y(&q, -pose->head.tilt_bam);
@@ -143,8 +142,7 @@ cam_status_t cam_pixel_to_ray(const cam_t *cam, q16_t col_q16, q16_t row_q16, ca
     return CAM_OK;
 }
 
-cam_status_t cam_ray_to_plane(const cam_t *cam, const cam_ray_t *ray, int32_t plane_z_mm,
-                              int32_t *x_mm, int32_t *y_mm)
+cam_status_t cam_ray_to_plane(const cam_t *cam, const cam_ray_t *ray, int32_t plane_z_mm, int32_t *x_mm, int32_t *y_mm)
 {
     if (cam == NULL || ray == NULL || x_mm == NULL || y_mm == NULL) {
         return CAM_ERR_ARG;
@@ -173,15 +171,15 @@ cam_status_t cam_ray_to_plane(const cam_t *cam, const cam_ray_t *ray, int32_t pl
     return CAM_OK;
 }
 
-cam_status_t cam_point_to_pixel(const cam_t *cam, int32_t x_mm, int32_t y_mm, int32_t z_mm,
-                                q16_t *col_q16, q16_t *row_q16)
+cam_status_t cam_point_to_pixel(const cam_t *cam, int32_t x_mm, int32_t y_mm, int32_t z_mm, q16_t *col_q16,
+                                q16_t *row_q16)
 {
     if (cam == NULL || col_q16 == NULL || row_q16 == NULL) {
         return CAM_ERR_ARG;
     }
-    q16_t v[3] = { fix_sub_sat(fix_from_int(x_mm), cam->pos_mm_q16[0]),
-                   fix_sub_sat(fix_from_int(y_mm), cam->pos_mm_q16[1]),
-                   fix_sub_sat(fix_from_int(z_mm), cam->pos_mm_q16[2]) };
+    q16_t v[3] = {fix_sub_sat(fix_from_int(x_mm), cam->pos_mm_q16[0]),
+                  fix_sub_sat(fix_from_int(y_mm), cam->pos_mm_q16[1]),
+                  fix_sub_sat(fix_from_int(z_mm), cam->pos_mm_q16[2])};
     q16_t c[3];
     cam_mul_tv(&cam->rot_q30, v, c);
     if (c[0] <= 0) {

@@ -40,25 +40,25 @@
 #include "hal.h"
 
 /* Defaults in Q16 (value * 65536, rounded): the formulas are in the header comment. */
-#define CAM_FX_Q16 12579205 /* 191.9434 px */
-#define CAM_FY_Q16 12595210 /* 192.1877 px */
+#define CAM_FX_Q16 12579205    /* 191.9434 px */
+#define CAM_FY_Q16 12595210    /* 192.1877 px */
 #define CAM_MAX_RANGE_MM 20000 /* ground points beyond this are reported as CAM_ERR_FAR */
 
 typedef enum {
     CAM_OK = 0,
-    CAM_ERR_ARG,     /* null pointer */
-    CAM_ERR_NO_HIT,  /* the ray does not reach the plane (at or above the horizon) */
-    CAM_ERR_FAR,     /* the hit is beyond CAM_MAX_RANGE_MM */
-    CAM_ERR_BEHIND,  /* the point is behind the camera (or in its plane) */
+    CAM_ERR_ARG,    /* null pointer */
+    CAM_ERR_NO_HIT, /* the ray does not reach the plane (at or above the horizon) */
+    CAM_ERR_FAR,    /* the hit is beyond CAM_MAX_RANGE_MM */
+    CAM_ERR_BEHIND, /* the point is behind the camera (or in its plane) */
 } cam_status_t;
 
 typedef struct {
     uint16_t width, height;
-    q16_t cx_q16, cy_q16; /* principal point, pixels */
-    q16_t fx_q16, fy_q16; /* focal lengths, pixels */
-    q16_t neck_mm_q16[3];     /* body centre to neck tilt joint */
-    q16_t nod_mm_q16[3];      /* tilt/pan joint to nod joint */
-    q16_t camera_mm_q16[3];   /* nod joint to camera */
+    q16_t cx_q16, cy_q16;   /* principal point, pixels */
+    q16_t fx_q16, fy_q16;   /* focal lengths, pixels */
+    q16_t neck_mm_q16[3];   /* body centre to neck tilt joint */
+    q16_t nod_mm_q16[3];    /* tilt/pan joint to nod joint */
+    q16_t camera_mm_q16[3]; /* nod joint to camera */
 } cam_params_t;
 
 typedef struct {
@@ -73,8 +73,8 @@ typedef struct {
 
 typedef struct {
     cam_params_t params;
-    cam_rot_t rot_q30;     /* E <- camera */
-    q16_t pos_mm_q16[3];   /* camera centre in E */
+    cam_rot_t rot_q30;   /* E <- camera */
+    q16_t pos_mm_q16[3]; /* camera centre in E */
 } cam_t;
 
 /* A ray in E: dir = rot * (1, -(c-cx)/fx, -(r-cy)/fy), Q16; bearing and elevation in bam. */
@@ -89,7 +89,7 @@ typedef struct {
 typedef struct {
     bool valid;
     q16_t row_at_col0_q16;
-    q16_t slope_q16;  /* rows per column */
+    q16_t slope_q16;      /* rows per column */
     bool up_is_row_minus; /* true when "above the horizon" means smaller rows (camera upright) */
 } cam_horizon_t;
 
@@ -100,11 +100,10 @@ void cam_update(cam_t *cam, const cam_pose_t *pose);
 
 cam_status_t cam_pixel_to_ray(const cam_t *cam, q16_t col_q16, q16_t row_q16, cam_ray_t *ray);
 /* Intersection of the ray with the horizontal plane z = plane_z_mm (0 = ground). */
-cam_status_t cam_ray_to_plane(const cam_t *cam, const cam_ray_t *ray, int32_t plane_z_mm,
-                              int32_t *x_mm, int32_t *y_mm);
+cam_status_t cam_ray_to_plane(const cam_t *cam, const cam_ray_t *ray, int32_t plane_z_mm, int32_t *x_mm, int32_t *y_mm);
 /* Pixel of an egocentric point (mm). Coordinates may lie outside the image. */
-cam_status_t cam_point_to_pixel(const cam_t *cam, int32_t x_mm, int32_t y_mm, int32_t z_mm,
-                                q16_t *col_q16, q16_t *row_q16);
+cam_status_t cam_point_to_pixel(const cam_t *cam, int32_t x_mm, int32_t y_mm, int32_t z_mm, q16_t *col_q16,
+                                q16_t *row_q16);
 void cam_horizon(const cam_t *cam, cam_horizon_t *hz);
 /* True when the ray of the pixel points above the horizontal (dir z > 0). */
 bool cam_above_horizon(const cam_t *cam, q16_t col_q16, q16_t row_q16);

@@ -37,15 +37,9 @@ void cmv_init(cmv_t *cmv, const cmv_params_t *params)
  * 4-byte-aligned addresses (the callers check), so each is one lw. */
 typedef uint32_t cmv_word_t __attribute__((may_alias));
 
-static inline uint32_t cmv_word(const uint8_t *p)
-{
-    return *(const cmv_word_t *)(const void *)p;
-}
+static inline uint32_t cmv_word(const uint8_t *p) { return *(const cmv_word_t *)(const void *)p; }
 
-static inline bool cmv_aligned(const uint8_t *p)
-{
-    return ((uintptr_t)p & 3u) == 0u;
-}
+static inline bool cmv_aligned(const uint8_t *p) { return ((uintptr_t)p & 3u) == 0u; }
 
 /*
  * The skip test. When classes 0 .. 2^j - 1 all form no regions (the default: unknown and
@@ -75,8 +69,7 @@ static bool cmv_skip_mask(uint32_t region_mask, uint32_t *m)
 
 /* First byte after p (p < end, *p == c) that is not c, or end. Equal spans go a word at a
  * time: XOR with c in every byte is zero exactly when the four bytes all equal c. */
-static inline const uint8_t *cmv_run_end(const uint8_t *p, const uint8_t *end,
-                                         const uint8_t *wlast, uint8_t c)
+static inline const uint8_t *cmv_run_end(const uint8_t *p, const uint8_t *end, const uint8_t *wlast, uint8_t c)
 {
     const uint8_t *q = p + 1;
     while (q != end && !cmv_aligned(q)) {
@@ -107,8 +100,7 @@ static inline const uint8_t *cmv_run_end(const uint8_t *p, const uint8_t *end,
 
 /* First pixel at or after p whose class byte has a bit of m set (so may form a region), or
  * end. Skippable pixels go 16 and then 4 at a time over aligned words. */
-static inline const uint8_t *cmv_skip(const uint8_t *p, const uint8_t *end, const uint8_t *wlast,
-                                      uint32_t m)
+static inline const uint8_t *cmv_skip(const uint8_t *p, const uint8_t *end, const uint8_t *wlast, uint32_t m)
 {
     uint8_t mb = (uint8_t)m;
     while (p != end && !cmv_aligned(p)) {
@@ -122,8 +114,7 @@ static inline const uint8_t *cmv_skip(const uint8_t *p, const uint8_t *end, cons
     }
     /* p is aligned, so p <= wlast */
     const uint8_t *bend = p + ((size_t)(wlast - p) & ~(size_t)15u);
-    while (p != bend &&
-           ((cmv_word(p) | cmv_word(p + 4) | cmv_word(p + 8) | cmv_word(p + 12)) & m) == 0u) {
+    while (p != bend && ((cmv_word(p) | cmv_word(p + 4) | cmv_word(p + 8) | cmv_word(p + 12)) & m) == 0u) {
         p += 16;
     }
     while (p != wlast) {
@@ -295,8 +286,7 @@ static void cmv_select(cmv_t *cmv)
             min_i = 0;
             for (size_t k = 1; k < CMV_MAX_REGIONS; k++) {
                 const cmv_region_t *m = &cmv->regions[min_i], *q = &cmv->regions[k];
-                if (q->area_px < m->area_px ||
-                    (q->area_px == m->area_px && q->first_run > m->first_run)) {
+                if (q->area_px < m->area_px || (q->area_px == m->area_px && q->first_run > m->first_run)) {
                     min_i = k;
                 }
             }
@@ -308,7 +298,7 @@ static void cmv_select(cmv_t *cmv)
 /* round(sum * 2^sh / a) with 32-bit divisions only (the robot has no 64-bit divide):
  * sum = q a + r gives sum 2^sh / a = q 2^sh + r 2^sh / a exactly, and r 2^sh + a / 2 < 2^32
  * because r < a <= CMV_MAX_WIDTH * CMV_MAX_HEIGHT < 2^16 and sh <= 16. */
-_Static_assert(CMV_MAX_WIDTH * CMV_MAX_HEIGHT < 65536, "cmv_mean_q needs areas below 2^16");
+_Static_assert(CMV_MAX_WIDTH *CMV_MAX_HEIGHT < 65536, "cmv_mean_q needs areas below 2^16");
 
 static uint32_t cmv_mean_q(uint32_t sum, uint32_t a, unsigned sh)
 {
@@ -337,10 +327,18 @@ static void cmv_measure(cmv_t *cmv)
         uint32_t len = (uint32_t)(r->x1 - r->x0) + 1u;
         cmv->sum_x2[k] += ((uint32_t)r->x0 + r->x1) * len; /* twice the sum of the columns */
         cmv->sum_y[k] += (uint32_t)r->y * len;
-        if (r->x0 < g->x_min) { g->x_min = r->x0; }
-        if (r->x1 > g->x_max) { g->x_max = r->x1; }
-        if (r->y < g->y_min) { g->y_min = r->y; }
-        if (r->y > g->y_max) { g->y_max = r->y; }
+        if (r->x0 < g->x_min) {
+            g->x_min = r->x0;
+        }
+        if (r->x1 > g->x_max) {
+            g->x_max = r->x1;
+        }
+        if (r->y < g->y_min) {
+            g->y_min = r->y;
+        }
+        if (r->y > g->y_max) {
+            g->y_max = r->y;
+        }
     }
     for (size_t k = 0; k < count; k++) {
         cmv_region_t *g = &cmv->regions[k];
@@ -370,8 +368,7 @@ static void cmv_measure(cmv_t *cmv)
 
 cmv_status_t cmv_update(cmv_t *cmv, const uint8_t *classes, uint16_t w, uint16_t h)
 {
-    if (cmv == NULL || classes == NULL || w == 0u || h == 0u || w > CMV_MAX_WIDTH ||
-        h > CMV_MAX_HEIGHT) {
+    if (cmv == NULL || classes == NULL || w == 0u || h == 0u || w > CMV_MAX_WIDTH || h > CMV_MAX_HEIGHT) {
         return CMV_ERR_ARG;
     }
     cmv->runs_overflow = cmv->regions_overflow = false;

@@ -70,8 +70,8 @@ typedef struct {
     cmv_params_t params;
     cmv_run_t runs[CMV_MAX_RUNS];
     uint16_t parent[CMV_MAX_RUNS];
-    uint32_t area[CMV_MAX_RUNS];    /* per root run: area of its region, pixels */
-    uint16_t label[CMV_MAX_RUNS];   /* per root run: region index + 1, 0 = none */
+    uint32_t area[CMV_MAX_RUNS];                              /* per root run: area of its region, pixels */
+    uint16_t label[CMV_MAX_RUNS];                             /* per root run: region index + 1, 0 = none */
     uint32_t sum_x2[CMV_MAX_REGIONS], sum_y[CMV_MAX_REGIONS]; /* centroid sums */
     size_t run_count;
     cmv_region_t regions[CMV_MAX_REGIONS];

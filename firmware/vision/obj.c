@@ -58,8 +58,7 @@ static void obj_set_position(obj_percept_t *p, int32_t x_mm, int32_t y_mm, obj_d
 }
 
 /* Camera centre plus d_mm along the ray (normalised here): egocentric x, y. */
-static void obj_along_ray(const cam_t *cam, const cam_ray_t *ray, int32_t d_mm, int32_t *x,
-                          int32_t *y)
+static void obj_along_ray(const cam_t *cam, const cam_ray_t *ray, int32_t d_mm, int32_t *x, int32_t *y)
 {
     int32_t n = fix_hypot(fix_hypot(ray->dir_q16[0], ray->dir_q16[1]), ray->dir_q16[2]);
     if (n == 0) {
@@ -96,8 +95,7 @@ static bam_t obj_angle(const q16_t a[3], const q16_t b[3])
  * extent (exact when those edges lie in a plane through the optical axis), and the angle
  * between those rays is the ball's angular diameter 2a: distance from the camera R / sin a.
  */
-static bool obj_ball(const obj_params_t *prm, const cmv_region_t *g, const cam_t *cam,
-                     obj_percept_t *p)
+static bool obj_ball(const obj_params_t *prm, const cmv_region_t *g, const cam_t *cam, obj_percept_t *p)
 {
     if (g->area_px < prm->ball_min_area_px) {
         return false;
@@ -123,8 +121,7 @@ static bool obj_ball(const obj_params_t *prm, const cmv_region_t *g, const cam_t
             ray.dir_q16[i] = e1[i] + e2[i];
         }
         ray.bearing_bam = fix_atan2(ray.dir_q16[1], ray.dir_q16[0]);
-        ray.elevation_bam =
-            fix_atan2(ray.dir_q16[2], fix_hypot(ray.dir_q16[0], ray.dir_q16[1]));
+        ray.elevation_bam = fix_atan2(ray.dir_q16[2], fix_hypot(ray.dir_q16[0], ray.dir_q16[1]));
     }
     bam_t half = obj_angle(e1, e2) / 2;
     q16_t sin_half = fix_sin(half);
@@ -172,8 +169,7 @@ static bool obj_ball(const obj_params_t *prm, const cmv_region_t *g, const cam_t
     return true;
 }
 
-static bool obj_goal(const obj_params_t *prm, const cmv_region_t *g, const cam_t *cam,
-                     obj_percept_t *p)
+static bool obj_goal(const obj_params_t *prm, const cmv_region_t *g, const cam_t *cam, obj_percept_t *p)
 {
     if (g->area_px < prm->goal_min_area_px) {
         return false;
@@ -189,7 +185,8 @@ static bool obj_goal(const obj_params_t *prm, const cmv_region_t *g, const cam_t
     if (st == CAM_OK) {
         /* Apparent height at that distance: fy * H / D pixels (pinhole, level enough). */
         int32_t dist = fix_hypot(x - fix_to_int_round(cam->pos_mm_q16[0]), y - fix_to_int_round(cam->pos_mm_q16[1]));
-        int32_t expect_px = dist > 0 ? fix_muldiv(fix_to_int_round(cam->params.fy_q16), prm->goal_height_mm, dist) : INT32_MAX / 4;
+        int32_t expect_px = dist > 0 ? fix_muldiv(fix_to_int_round(cam->params.fy_q16), prm->goal_height_mm, dist)
+                                     : INT32_MAX / 4;
         int32_t h_px = (int32_t)g->y_max - (int32_t)g->y_min + 1;
         if (h_px > expect_px + expect_px / 2 + 4) {
             return false;
@@ -209,8 +206,8 @@ static bool obj_goal(const obj_params_t *prm, const cmv_region_t *g, const cam_t
     return true;
 }
 
-static bool obj_beacon(const obj_params_t *prm, const cmv_region_t *top, const cmv_region_t *bot,
-                       const cam_t *cam, obj_percept_t *p)
+static bool obj_beacon(const obj_params_t *prm, const cmv_region_t *top, const cmv_region_t *bot, const cam_t *cam,
+                       obj_percept_t *p)
 {
     if (top->area_px < prm->beacon_min_area_px || bot->area_px < prm->beacon_min_area_px) {
         return false;
@@ -242,7 +239,8 @@ static bool obj_beacon(const obj_params_t *prm, const cmv_region_t *top, const c
         return false;
     }
     int32_t d = fix_muldiv(2 * prm->beacon_band_mm, FIX_ONE, tt - tb); /* horizontal, camera */
-    int32_t zc = fix_to_int_round(cam->pos_mm_q16[2]) + fix_to_int_round(fix_mul(tc, fix_from_int(d > 32767 ? 32767 : d)));
+    int32_t zc = fix_to_int_round(cam->pos_mm_q16[2]) +
+                 fix_to_int_round(fix_mul(tc, fix_from_int(d > 32767 ? 32767 : d)));
     if (zc - prm->beacon_centre_mm > prm->beacon_height_tol_mm ||
         prm->beacon_centre_mm - zc > prm->beacon_height_tol_mm) {
         return false;
@@ -286,7 +284,7 @@ void obj_update(obj_t *obj, const cmv_t *cmv, const cam_t *cam, obj_out_t *out)
         memset(&out->percepts[OBJ_BALL], 0, sizeof out->percepts[OBJ_BALL]);
         out->rejected++;
     }
-    const uint8_t goal_cls[2] = { SEG_CYAN, SEG_YELLOW };
+    const uint8_t goal_cls[2] = {SEG_CYAN, SEG_YELLOW};
     uint32_t band_used[2] = {0, 0}; /* goal-colour regions that are bands of accepted beacons */
     /* Beacons: every pink candidate with every goal-colour candidate, both stackings; the
      * largest accepted pair per type wins. */

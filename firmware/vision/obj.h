@@ -67,17 +67,17 @@ typedef struct {
 } obj_out_t;
 
 typedef struct {
-    int32_t ball_radius_mm;        /* 42 */
-    int32_t ground_max_mm;         /* ball: ground-plane distance used below this, 1500 */
-    q16_t size_tolerance_q16;      /* ball pixel radius / expected within [1/t, t], t = 1.6 */
-    uint32_t ball_min_area_px;     /* 4 */
-    uint32_t goal_min_area_px;     /* 40 */
-    uint32_t beacon_min_area_px;   /* 6 per colour */
-    int32_t beacon_band_mm;        /* height of each coloured band, 100 */
-    int32_t beacon_centre_mm;      /* height of the pink/colour boundary above ground, 300 */
-    int32_t beacon_height_tol_mm;  /* 120 */
-    int32_t beacon_radius_mm;      /* 50: size gives the near surface, percepts the axis */
-    int32_t goal_height_mm;        /* 300: a goal region much taller than this is not a goal */
+    int32_t ball_radius_mm;       /* 42 */
+    int32_t ground_max_mm;        /* ball: ground-plane distance used below this, 1500 */
+    q16_t size_tolerance_q16;     /* ball pixel radius / expected within [1/t, t], t = 1.6 */
+    uint32_t ball_min_area_px;    /* 4 */
+    uint32_t goal_min_area_px;    /* 40 */
+    uint32_t beacon_min_area_px;  /* 6 per colour */
+    int32_t beacon_band_mm;       /* height of each coloured band, 100 */
+    int32_t beacon_centre_mm;     /* height of the pink/colour boundary above ground, 300 */
+    int32_t beacon_height_tol_mm; /* 120 */
+    int32_t beacon_radius_mm;     /* 50: size gives the near surface, percepts the axis */
+    int32_t goal_height_mm;       /* 300: a goal region much taller than this is not a goal */
 } obj_params_t;
 
 typedef struct {

@@ -15,14 +15,14 @@
  * unknown hall behind it must end where the white does). Stripe: from the wall rule.
  */
 static const rad_rule_t rad_default_rules[RAD_OBJECT_TYPES] = {
-    [RAD_WALL] = { RAD_BIT(SEG_WHITE), SEG_WHITE },
-    [RAD_STRIPE] = { 0, SEG_WHITE },
-    [RAD_UNKNOWN_OBST] = { RAD_BIT(SEG_UNKNOWN), SEG_UNKNOWN },
-    [RAD_RED_ROBOT] = { RAD_BIT(SEG_RED) | RAD_BIT(SEG_UNKNOWN), SEG_RED },
-    [RAD_BLUE_ROBOT] = { RAD_BIT(SEG_BLUE) | RAD_BIT(SEG_UNKNOWN), SEG_BLUE },
-    [RAD_BALL] = { RAD_BIT(SEG_ORANGE), SEG_ORANGE },
-    [RAD_CYAN_GOAL] = { RAD_BIT(SEG_CYAN), SEG_CYAN },
-    [RAD_YELLOW_GOAL] = { RAD_BIT(SEG_YELLOW), SEG_YELLOW },
+    [RAD_WALL] = {RAD_BIT(SEG_WHITE), SEG_WHITE},
+    [RAD_STRIPE] = {0, SEG_WHITE},
+    [RAD_UNKNOWN_OBST] = {RAD_BIT(SEG_UNKNOWN), SEG_UNKNOWN},
+    [RAD_RED_ROBOT] = {RAD_BIT(SEG_RED) | RAD_BIT(SEG_UNKNOWN), SEG_RED},
+    [RAD_BLUE_ROBOT] = {RAD_BIT(SEG_BLUE) | RAD_BIT(SEG_UNKNOWN), SEG_BLUE},
+    [RAD_BALL] = {RAD_BIT(SEG_ORANGE), SEG_ORANGE},
+    [RAD_CYAN_GOAL] = {RAD_BIT(SEG_CYAN), SEG_CYAN},
+    [RAD_YELLOW_GOAL] = {RAD_BIT(SEG_YELLOW), SEG_YELLOW},
 };
 
 void rad_default_params(rad_params_t *params)
@@ -32,8 +32,8 @@ void rad_default_params(rad_params_t *params)
     }
     memset(params, 0, sizeof *params);
     params->min_range_mm = 0;
-    params->max_range_mm = 4000; /* beyond the field's diagonal from most places; 2.1: far = noisy */
-    params->k = 5;               /* report 2.1 */
+    params->max_range_mm = 4000;    /* beyond the field's diagonal from most places; 2.1: far = noisy */
+    params->k = 5;                  /* report 2.1 */
     params->wall_min_width_mm = 50; /* report 2.1 (measured as a face: radial.h step 4) */
     params->uniform_min_px = 4;
     /* ERS-7: body 200 mm long, uniform on its back and sides 110..220 mm up (host_sim/render.c
@@ -52,8 +52,8 @@ static bool rad_params_ok(const rad_params_t *p)
 {
     if (p->min_range_mm < 0 || p->max_range_mm <= p->min_range_mm || p->max_range_mm > 8000 ||
         p->wall_min_width_mm < 0 || p->robot_depth_mm < 0 || p->robot_depth_mm > 4000 ||
-        p->uniform_z_min_mm > p->uniform_z_max_mm || p->robot_join_mm < 0 ||
-        p->robot_join_mm > 4000 || p->ball_radius_mm < 0 || p->ball_radius_mm > 500) {
+        p->uniform_z_min_mm > p->uniform_z_max_mm || p->robot_join_mm < 0 || p->robot_join_mm > 4000 ||
+        p->ball_radius_mm < 0 || p->ball_radius_mm > 500) {
         return false;
     }
     for (int t = 0; t < RAD_OBJECT_TYPES; t++) {
@@ -113,7 +113,7 @@ static void rad_affine(const cam_t *cam, bam_t a, rad_affine_t *l)
 {
     int32_t s, c;
     fix_sincos_q30(a, &s, &c);
-    const int32_t (*m)[3] = cam->rot_q30.m;
+    const int32_t(*m)[3] = cam->rot_q30.m;
     const q16_t *p = cam->pos_mm_q16;
     for (int i = 0; i < 3; i++) {
         /* R^T (P - pos): column i of R dotted with the vector. Q30 * Q16 = Q46 -> Q20. */
@@ -146,8 +146,7 @@ static void rad_clip(int64_t a, int64_t b, int64_t *lo, int64_t *hi)
 }
 
 /* Pixel of P(r), r in Q8 mm, in Q16 (c(r).x >= RAD_MIN_DEPTH_MM is the caller's guarantee). */
-static void rad_pixel(const cam_params_t *cp, const rad_affine_t *l, int64_t r_q8, q16_t *col,
-                      q16_t *row)
+static void rad_pixel(const cam_params_t *cp, const rad_affine_t *l, int64_t r_q8, q16_t *col, q16_t *row)
 {
     int64_t x = l->c0[0] + fix_asr64(r_q8 * l->c1[0], 8);
     int64_t y = l->c0[1] + fix_asr64(r_q8 * l->c1[1], 8);
@@ -158,8 +157,7 @@ static void rad_pixel(const cam_params_t *cp, const rad_affine_t *l, int64_t r_q
 }
 
 /* The visible r-interval of the ray (radial.h step 2), Q8 mm; false if empty. */
-static bool rad_visible(const cam_t *cam, const rad_params_t *p, const rad_affine_t *l,
-                        int64_t *lo, int64_t *hi)
+static bool rad_visible(const cam_t *cam, const rad_params_t *p, const rad_affine_t *l, int64_t *lo, int64_t *hi)
 {
     const cam_params_t *cp = &cam->params;
     const int64_t *c0 = l->c0, *c1 = l->c1;
@@ -169,11 +167,9 @@ static bool rad_visible(const cam_t *cam, const rad_params_t *p, const rad_affin
     *hi = (int64_t)p->max_range_mm * 256;
     rad_clip(c0[0] - ((int64_t)RAD_MIN_DEPTH_MM << 20), c1[0], lo, hi);
     /* col = cx - fx y/x >= 0        <=>  cx x - fx y >= 0 (x > 0), etc. (Q16 * Q20) */
-    rad_clip(cp->cx_q16 * c0[0] - cp->fx_q16 * c0[1], cp->cx_q16 * c1[0] - cp->fx_q16 * c1[1], lo,
-             hi);
+    rad_clip(cp->cx_q16 * c0[0] - cp->fx_q16 * c0[1], cp->cx_q16 * c1[0] - cp->fx_q16 * c1[1], lo, hi);
     rad_clip(w1 * c0[0] + cp->fx_q16 * c0[1], w1 * c1[0] + cp->fx_q16 * c1[1], lo, hi);
-    rad_clip(cp->cy_q16 * c0[0] - cp->fy_q16 * c0[2], cp->cy_q16 * c1[0] - cp->fy_q16 * c1[2], lo,
-             hi);
+    rad_clip(cp->cy_q16 * c0[0] - cp->fy_q16 * c0[2], cp->cy_q16 * c1[0] - cp->fy_q16 * c1[2], lo, hi);
     rad_clip(h1 * c0[0] + cp->fy_q16 * c0[2], h1 * c1[0] + cp->fy_q16 * c1[2], lo, hi);
     return *lo <= *hi;
 }
@@ -181,16 +177,15 @@ static bool rad_visible(const cam_t *cam, const rad_params_t *p, const rad_affin
 /* Walk of the segment: one sample per pixel of the major axis, minor coordinate exact. */
 typedef struct {
     bool x_major;
-    int32_t m0;        /* major pixel of sample 0 */
-    int32_t step;      /* +1 or -1 */
-    int32_t n;         /* samples */
-    q16_t minor0_q16;  /* minor coordinate at sample 0 */
-    q16_t slope_q16;   /* minor change per sample */
+    int32_t m0;          /* major pixel of sample 0 */
+    int32_t step;        /* +1 or -1 */
+    int32_t n;           /* samples */
+    q16_t minor0_q16;    /* minor coordinate at sample 0 */
+    q16_t slope_q16;     /* minor change per sample */
     q16_t end_q16[2][2]; /* exact end points (col, row): the boundaries at the line's ends */
 } rad_walk_t;
 
-static void rad_walk_init(rad_walk_t *w, const cam_params_t *cp, q16_t c0, q16_t r0, q16_t c1,
-                          q16_t r1)
+static void rad_walk_init(rad_walk_t *w, const cam_params_t *cp, q16_t c0, q16_t r0, q16_t c1, q16_t r1)
 {
     int64_t dc = (int64_t)c1 - c0, dr = (int64_t)r1 - r0;
     int64_t adc = dc < 0 ? -dc : dc, adr = dr < 0 ? -dr : dr;
@@ -227,9 +222,8 @@ static void rad_walk_pos(const rad_walk_t *w, int32_t i, q16_t *col, q16_t *row)
 }
 
 /* Read the line into rad->runs; returns the samples read. */
-static inline __attribute__((always_inline)) int32_t
-rad_read(rad_t *rad, const rad_walk_t *w, const rad_in_t *in, bool lazy, uint16_t *run_count,
-         bool *truncated)
+static inline __attribute__((always_inline)) int32_t rad_read(rad_t *rad, const rad_walk_t *w, const rad_in_t *in,
+                                                              bool lazy, uint16_t *run_count, bool *truncated)
 {
     const uint16_t width = in->width, height = in->height;
     const uint8_t *cls_img = in->classes;
@@ -301,9 +295,9 @@ rad_read(rad_t *rad, const rad_walk_t *w, const rad_in_t *in, bool lazy, uint16_
 static void rad_ray(const cam_t *cam, q16_t col, q16_t row, cam_ray_t *ray)
 {
     const cam_params_t *p = &cam->params;
-    const int32_t (*m)[3] = cam->rot_q30.m;
-    const q16_t d[3] = { FIX_ONE, -fix_div(fix_sub_sat(col, p->cx_q16), p->fx_q16),
-                   -fix_div(fix_sub_sat(row, p->cy_q16), p->fy_q16) };
+    const int32_t(*m)[3] = cam->rot_q30.m;
+    const q16_t d[3] = {FIX_ONE, -fix_div(fix_sub_sat(col, p->cx_q16), p->fx_q16),
+                        -fix_div(fix_sub_sat(row, p->cy_q16), p->fy_q16)};
     memset(ray, 0, sizeof *ray);
     for (int i = 0; i < 3; i++) {
         int64_t v = (int64_t)m[i][0] * d[0] + (int64_t)m[i][1] * d[1] + (int64_t)m[i][2] * d[2];
@@ -339,8 +333,7 @@ static void rad_boundary_pos(const rad_walk_t *w, int32_t i, bool after, q16_t *
 }
 
 /* Ground point of the boundary before (or after) sample i (rad_boundary_pos). */
-static bool rad_boundary(const cam_t *cam, const rad_walk_t *w, int32_t i, bool after,
-                         int32_t *x, int32_t *y)
+static bool rad_boundary(const cam_t *cam, const rad_walk_t *w, int32_t i, bool after, int32_t *x, int32_t *y)
 {
     q16_t c, r;
     rad_boundary_pos(w, i, after, &c, &r);
@@ -358,10 +351,7 @@ static int32_t rad_boundary_dist(const cam_t *cam, const rad_walk_t *w, int32_t 
 
 /* ------------------------------------------------------------------ IdentifyObjects */
 
-static bool rad_ok(uint16_t mask, uint8_t cls)
-{
-    return cls < 16u && (((unsigned)mask >> cls) & 1u) != 0u;
-}
+static bool rad_ok(uint16_t mask, uint8_t cls) { return cls < 16u && (((unsigned)mask >> cls) & 1u) != 0u; }
 
 typedef struct {
     rad_object_t obj[RAD_OBJECT_TYPES];
@@ -378,9 +368,8 @@ static void rad_keep(rad_found_t *f, const rad_object_t *o)
 }
 
 /* Fill the image part and near/far distances of an object made of runs fb..lb. */
-static void rad_make(const rad_t *rad, const cam_t *cam, const rad_walk_t *w,
-                     const rad_line_t *line, int fb, int lb, uint16_t best, uint16_t other,
-                     rad_object_t *o)
+static void rad_make(const rad_t *rad, const cam_t *cam, const rad_walk_t *w, const rad_line_t *line, int fb, int lb,
+                     uint16_t best, uint16_t other, rad_object_t *o)
 {
     const rad_run_t *a = &rad->runs[fb], *b = &rad->runs[lb];
     memset(o, 0, sizeof *o);
@@ -433,8 +422,8 @@ static int32_t rad_face_mm(const cam_t *cam, int32_t xn, int32_t yn, int32_t xf,
  * centre: it crosses the centre's height R / sin b before it, then falls R / tan b). With
  * sin b = -dz / |d| and cos b = h / |d| (h = |(dx, dy)|): tan(b / 2) = -dz / (|d| + h).
  * Moves the ground point (x, y) that far along the ray's horizontal direction. */
-static void rad_ball_contact(const cam_t *cam, const rad_walk_t *w, uint16_t first, int32_t r_mm,
-                             int32_t *x, int32_t *y)
+static void rad_ball_contact(const cam_t *cam, const rad_walk_t *w, uint16_t first, int32_t r_mm, int32_t *x,
+                             int32_t *y)
 {
     q16_t c, r;
     rad_boundary_pos(w, first, false, &c, &r);
@@ -456,8 +445,8 @@ static void rad_ball_contact(const cam_t *cam, const rad_walk_t *w, uint16_t fir
  * robot_depth_mm beyond that foot (horizontal distance from the camera). One ray per run, at
  * its middle sample. So the window follows the robot's size at any range, and a uniform of a
  * robot further away (its ray is above the band there) is not counted. */
-static void rad_peek(const rad_t *rad, const cam_t *cam, const rad_walk_t *w, uint16_t run_count,
-                     int from, int32_t nx, int32_t ny, uint32_t *red, uint32_t *blue)
+static void rad_peek(const rad_t *rad, const cam_t *cam, const rad_walk_t *w, uint16_t run_count, int from, int32_t nx,
+                     int32_t ny, uint32_t *red, uint32_t *blue)
 {
     const rad_params_t *p = &rad->params;
     *red = *blue = 0;
@@ -491,8 +480,8 @@ static void rad_peek(const rad_t *rad, const cam_t *cam, const rad_walk_t *w, ui
     }
 }
 
-static void rad_identify(const rad_t *rad, const cam_t *cam, const rad_walk_t *w, int32_t n,
-                         uint16_t run_count, rad_line_t *line)
+static void rad_identify(const rad_t *rad, const cam_t *cam, const rad_walk_t *w, int32_t n, uint16_t run_count,
+                         rad_line_t *line)
 {
     const rad_params_t *p = &rad->params;
     const rad_run_t *runs = rad->runs;
@@ -517,9 +506,8 @@ static void rad_identify(const rad_t *rad, const cam_t *cam, const rad_walk_t *w
                     /* White: a gap of up to RAD_WHITE_GAP_PX unknown pixels between white
                      * runs (noise, shading on a wall) does not end the set; it counts as
                      * other pixels. */
-                    if (t == RAD_WALL && runs[j].cls == SEG_UNKNOWN &&
-                        runs[j].len <= RAD_WHITE_GAP_PX && j + 1 < run_count &&
-                        runs[j + 1].cls == SEG_WHITE && fb >= 0) {
+                    if (t == RAD_WALL && runs[j].cls == SEG_UNKNOWN && runs[j].len <= RAD_WHITE_GAP_PX &&
+                        j + 1 < run_count && runs[j + 1].cls == SEG_WHITE && fb >= 0) {
                         other += runs[j].len;
                         continue;
                     }
@@ -548,8 +536,7 @@ static void rad_identify(const rad_t *rad, const cam_t *cam, const rad_walk_t *w
                 }
                 int32_t fx, fy;
                 bool wide = true; /* far boundary above the horizon: the white reaches it */
-                if (o.distance_mm != RAD_DIST_UNKNOWN &&
-                    rad_boundary(cam, w, o.last, true, &fx, &fy)) {
+                if (o.distance_mm != RAD_DIST_UNKNOWN && rad_boundary(cam, w, o.last, true, &fx, &fy)) {
                     o.face_mm = rad_face_mm(cam, o.x_mm, o.y_mm, fx, fy);
                     wide = o.face_mm >= p->wall_min_width_mm;
                 }
@@ -559,8 +546,7 @@ static void rad_identify(const rad_t *rad, const cam_t *cam, const rad_walk_t *w
                 if (!wide && j < run_count && runs[j].cls == SEG_UNKNOWN && green < p->k) {
                     wide = true;
                     o.off_carpet = true;
-                } else if (!wide && j == run_count && !line->truncated &&
-                           line->far_mm < p->max_range_mm &&
+                } else if (!wide && j == run_count && !line->truncated && line->far_mm < p->max_range_mm &&
                            o.face_mm >= p->wall_min_width_mm / 2) {
                     wide = true;
                     o.off_carpet = true;
@@ -624,9 +610,7 @@ static void rad_identify(const rad_t *rad, const cam_t *cam, const rad_walk_t *w
         int32_t near = rad_boundary_dist(cam, w, 0, false);
         int32_t far = line->object_count > 0
                           ? line->objects[0].distance_mm
-                          : rad_boundary_dist(cam, w,
-                                              runs[last_floor].first + runs[last_floor].len - 1,
-                                              true);
+                          : rad_boundary_dist(cam, w, runs[last_floor].first + runs[last_floor].len - 1, true);
         if (near != RAD_DIST_UNKNOWN && far != RAD_DIST_UNKNOWN && far >= near) {
             line->clear_valid = true;
             line->clear_near_mm = near;
@@ -652,8 +636,7 @@ static int rad_robot_near(const rad_line_t *l, int32_t x, int32_t y, int32_t joi
 {
     for (int k = 0; k < l->object_count; k++) {
         const rad_object_t *o = &l->objects[k];
-        if ((o->type == RAD_RED_ROBOT || o->type == RAD_BLUE_ROBOT) &&
-            o->distance_mm != RAD_DIST_UNKNOWN &&
+        if ((o->type == RAD_RED_ROBOT || o->type == RAD_BLUE_ROBOT) && o->distance_mm != RAD_DIST_UNKNOWN &&
             fix_hypot(fix_sat32((int64_t)o->x_mm - x), fix_sat32((int64_t)o->y_mm - y)) <= join_mm) {
             *blue = o->type == RAD_BLUE_ROBOT;
             return k;
@@ -678,7 +661,7 @@ static void rad_relabel_across(const rad_params_t *p, rad_out_t *out)
                 continue;
             }
             const rad_object_t *o = &l->objects[u];
-            int votes[2] = { 0, 0 };
+            int votes[2] = {0, 0};
             for (int d = -1; d <= 1; d += 2) {
                 int j = i + d;
                 bool blue = false;
@@ -728,16 +711,16 @@ static bool rad_corner(const cam_t *cam, int32_t max_range_mm, q16_t col, q16_t 
 
 static bool rad_in_ok(const rad_in_t *in)
 {
-    if (in->cam == NULL || in->width == 0 || in->height == 0 ||
-        in->width != in->cam->params.width || in->height != in->cam->params.height) {
+    if (in->cam == NULL || in->width == 0 || in->height == 0 || in->width != in->cam->params.width ||
+        in->height != in->cam->params.height) {
         return false;
     }
     if (in->classes != NULL) {
         return true;
     }
     const hal_camera_frame_t *f = in->frame;
-    return f != NULL && in->table != NULL && f->y != NULL && f->u != NULL && f->v != NULL &&
-           f->width == in->width && f->height == in->height && f->stride >= f->width;
+    return f != NULL && in->table != NULL && f->y != NULL && f->u != NULL && f->v != NULL && f->width == in->width &&
+           f->height == in->height && f->stride >= f->width;
 }
 
 rad_status_t rad_update(rad_t *rad, const rad_in_t *in, rad_out_t *out)
@@ -756,9 +739,9 @@ rad_status_t rad_update(rad_t *rad, const rad_in_t *in, rad_out_t *out)
     rad->frames++;
 
     /* 1. corners */
-    const q16_t cc[2] = { 0, fix_from_int(cp->width - 1) };
-    const q16_t rr[2] = { 0, fix_from_int(cp->height - 1) };
-    const int32_t (*m)[3] = cam->rot_q30.m;
+    const q16_t cc[2] = {0, fix_from_int(cp->width - 1)};
+    const q16_t rr[2] = {0, fix_from_int(cp->height - 1)};
+    const int32_t(*m)[3] = cam->rot_q30.m;
     bam_t axis = fix_atan2(m[1][0], m[0][0]);
     int32_t lo = INT32_MAX, hi = INT32_MIN;
     for (int k = 0; k < 4; k++) {
@@ -813,8 +796,7 @@ rad_status_t rad_update(rad_t *rad, const rad_in_t *in, rad_out_t *out)
     return RAD_OK;
 }
 
-size_t rad_points(const rad_out_t *out, int32_t clear_step_mm, rad_point_t *points,
-                  size_t max_points)
+size_t rad_points(const rad_out_t *out, int32_t clear_step_mm, rad_point_t *points, size_t max_points)
 {
     if (out == NULL || points == NULL || clear_step_mm <= 0) {
         return 0;

@@ -96,12 +96,12 @@
 #include "vision/cam.h"
 #include "vision/seg.h"
 
-#define RAD_ANGLES 72          /* scan angles, every 5 degrees (report 2.1) */
+#define RAD_ANGLES 72 /* scan angles, every 5 degrees (report 2.1) */
 #define RAD_MAX_LINES RAD_ANGLES
-#define RAD_MAX_RUNS 64        /* runs kept per line */
-#define RAD_MIN_DEPTH_MM 10    /* ground points closer than this to the camera plane: not seen */
-#define RAD_WHITE_GAP_PX 2     /* unknown pixels bridged inside a white set (step 4) */
-#define RAD_DIST_UNKNOWN (-1)  /* a boundary whose ray missed the ground (rounding at the horizon) */
+#define RAD_MAX_RUNS 64       /* runs kept per line */
+#define RAD_MIN_DEPTH_MM 10   /* ground points closer than this to the camera plane: not seen */
+#define RAD_WHITE_GAP_PX 2    /* unknown pixels bridged inside a white set (step 4) */
+#define RAD_DIST_UNKNOWN (-1) /* a boundary whose ray missed the ground (rounding at the horizon) */
 
 /* Same order and values as lm_type_t (localmodel/lm.h). */
 typedef enum {
@@ -134,51 +134,51 @@ typedef struct {
 } rad_rule_t;
 
 typedef struct {
-    int32_t min_range_mm;       /* nearest ground point scanned, 0 */
-    int32_t max_range_mm;       /* farthest ground point scanned and corner clip, 4000 */
-    uint16_t k;                 /* best pixels minus others, 5 (report) */
-    int32_t wall_min_width_mm;  /* 50 (report), measured as a face (step 4) */
-    uint16_t uniform_min_px;    /* uniform pixels needed to relabel, 4 */
-    int32_t robot_depth_mm;     /* peek-ahead: uniform up to this far beyond the foot, 350 */
+    int32_t min_range_mm;                       /* nearest ground point scanned, 0 */
+    int32_t max_range_mm;                       /* farthest ground point scanned and corner clip, 4000 */
+    uint16_t k;                                 /* best pixels minus others, 5 (report) */
+    int32_t wall_min_width_mm;                  /* 50 (report), measured as a face (step 4) */
+    uint16_t uniform_min_px;                    /* uniform pixels needed to relabel, 4 */
+    int32_t robot_depth_mm;                     /* peek-ahead: uniform up to this far beyond the foot, 350 */
     int32_t uniform_z_min_mm, uniform_z_max_mm; /* height band of the uniform, 100..240 */
-    int32_t robot_join_mm;      /* peek across: near points this close are one robot, 200 */
-    int32_t ball_radius_mm;     /* 42: ball distance is to its contact point (step 5) */
-    bool stop_at_wall;          /* drop objects beyond the first wall, true */
+    int32_t robot_join_mm;                      /* peek across: near points this close are one robot, 200 */
+    int32_t ball_radius_mm;                     /* 42: ball distance is to its contact point (step 5) */
+    bool stop_at_wall;                          /* drop objects beyond the first wall, true */
     rad_rule_t rules[RAD_OBJECT_TYPES];
 } rad_params_t;
 
 /* One run of one class along a line, in walk order (near to far). */
 typedef struct {
     uint8_t cls;
-    uint16_t first; /* index of its first sample on the line */
-    uint16_t len;   /* samples */
+    uint16_t first;          /* index of its first sample on the line */
+    uint16_t len;            /* samples */
     uint16_t c0, r0, c1, r1; /* pixel of its first and last sample */
 } rad_run_t;
 
 typedef struct {
     rad_type_t type;
-    bool relabelled;       /* an unknown obstacle the peek-ahead (or across) made a robot */
-    bool across;           /* relabelled from the neighbouring line's robot */
-    bool clipped_near;     /* starts at the line's first sample: may extend closer */
-    int32_t distance_mm;   /* ground distance of the near boundary from the origin */
-    int32_t x_mm, y_mm;    /* egocentric ground point of the near boundary */
-    int32_t far_mm;        /* same for the far boundary, RAD_DIST_UNKNOWN if it missed */
-    bam_t angle_bam;       /* the scan angle */
-    uint16_t first, last;  /* sample indices of its first and last best-class pixel */
-    uint16_t c0, r0, c1, r1; /* image run: first and last best-class pixel */
+    bool relabelled;            /* an unknown obstacle the peek-ahead (or across) made a robot */
+    bool across;                /* relabelled from the neighbouring line's robot */
+    bool clipped_near;          /* starts at the line's first sample: may extend closer */
+    int32_t distance_mm;        /* ground distance of the near boundary from the origin */
+    int32_t x_mm, y_mm;         /* egocentric ground point of the near boundary */
+    int32_t far_mm;             /* same for the far boundary, RAD_DIST_UNKNOWN if it missed */
+    bam_t angle_bam;            /* the scan angle */
+    uint16_t first, last;       /* sample indices of its first and last best-class pixel */
+    uint16_t c0, r0, c1, r1;    /* image run: first and last best-class pixel */
     uint16_t best_px, other_px; /* counts over the ok set that made it */
-    int32_t face_mm;       /* wall/stripe: height of the white as a face at its near end */
-    bool off_carpet;       /* wall by its far end off the carpet, not by its face (step 4) */
+    int32_t face_mm;            /* wall/stripe: height of the white as a face at its near end */
+    bool off_carpet;            /* wall by its far end off the carpet, not by its face (step 4) */
 } rad_object_t;
 
 typedef struct {
-    uint8_t angle_idx;     /* 0..71: angle = idx * 5 deg */
+    uint8_t angle_idx; /* 0..71: angle = idx * 5 deg */
     bam_t angle_bam;
-    int32_t near_mm, far_mm; /* ground range of the visible segment (r at its ends) */
+    int32_t near_mm, far_mm;              /* ground range of the visible segment (r at its ends) */
     q16_t c0_q16, r0_q16, c1_q16, r1_q16; /* image end points (near, far), Q16 px */
-    uint16_t samples;      /* pixels walked; 0: the ray is not in the image */
+    uint16_t samples;                     /* pixels walked; 0: the ray is not in the image */
     uint16_t run_count;
-    bool truncated;        /* RAD_MAX_RUNS reached: the rest of the line was not read */
+    bool truncated; /* RAD_MAX_RUNS reached: the rest of the line was not read */
     uint8_t object_count;
     rad_object_t objects[RAD_MAX_OBJECTS];
     bool clear_valid;
@@ -189,7 +189,7 @@ typedef struct {
     uint8_t line_count;
     rad_line_t lines[RAD_MAX_LINES];
     int32_t span_lo_bam, span_hi_bam; /* corner bearings (unsnapped), lo <= hi, may exceed +-half */
-    uint32_t samples;      /* pixels walked in all lines */
+    uint32_t samples;                 /* pixels walked in all lines */
     uint32_t truncated_lines;
 } rad_out_t;
 
@@ -225,7 +225,6 @@ bam_t rad_angle_bam(int32_t idx);
 /* Points for the local model: every object's near point, then clear points every
  * clear_step_mm (> 0) along each clear extent, its far end included. Returns the number
  * written (at most max_points; the rest is dropped, objects first so they survive). */
-size_t rad_points(const rad_out_t *out, int32_t clear_step_mm, rad_point_t *points,
-                  size_t max_points);
+size_t rad_points(const rad_out_t *out, int32_t clear_step_mm, rad_point_t *points, size_t max_points);
 
 #endif /* CMPACK_VISION_RADIAL_H */

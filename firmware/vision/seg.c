@@ -8,9 +8,8 @@
 /* CRC-32, reflected polynomial 0xEDB88320, four bits per step (a 16-entry table keeps it
  * small; loading happens once, not per frame). */
 static const uint32_t seg_crc_nibble[16] = {
-    0x00000000u, 0x1DB71064u, 0x3B6E20C8u, 0x26D930ACu, 0x76DC4190u, 0x6B6B51F4u,
-    0x4DB26158u, 0x5005713Cu, 0xEDB88320u, 0xF00F9344u, 0xD6D6A3E8u, 0xCB61B38Cu,
-    0x9B64C2B0u, 0x86D3D2D4u, 0xA00AE278u, 0xBDBDF21Cu,
+    0x00000000u, 0x1DB71064u, 0x3B6E20C8u, 0x26D930ACu, 0x76DC4190u, 0x6B6B51F4u, 0x4DB26158u, 0x5005713Cu,
+    0xEDB88320u, 0xF00F9344u, 0xD6D6A3E8u, 0xCB61B38Cu, 0x9B64C2B0u, 0x86D3D2D4u, 0xA00AE278u, 0xBDBDF21Cu,
 };
 
 uint32_t seg_crc32(uint32_t crc, const uint8_t *bytes, size_t len)
@@ -34,10 +33,7 @@ void seg_table_init(seg_table_t *table)
 }
 
 /* The magic, compared by hand: the robot image may use no libc beyond memcpy/memset/memmove. */
-static bool seg_is_magic(const uint8_t *p)
-{
-    return p[0] == 'C' && p[1] == 'M' && p[2] == 'V' && p[3] == 'T';
-}
+static bool seg_is_magic(const uint8_t *p) { return p[0] == 'C' && p[1] == 'M' && p[2] == 'V' && p[3] == 'T'; }
 
 static uint32_t seg_rd_u16(const uint8_t *p) { return (uint32_t)p[0] | (uint32_t)p[1] << 8; }
 static uint32_t seg_rd_u32(const uint8_t *p)
@@ -60,8 +56,7 @@ seg_status_t seg_table_load(seg_table_t *table, const uint8_t *bytes, size_t len
         return SEG_ERR_VERSION;
     }
     unsigned n = bytes[9];
-    if (bytes[6] != SEG_Y_BITS || bytes[7] != SEG_U_BITS || bytes[8] != SEG_V_BITS || n == 0u ||
-        n > SEG_MAX_CLASSES) {
+    if (bytes[6] != SEG_Y_BITS || bytes[7] != SEG_U_BITS || bytes[8] != SEG_V_BITS || n == 0u || n > SEG_MAX_CLASSES) {
         return SEG_ERR_DIMS;
     }
     size_t total = SEG_FILE_BYTES(n);
@@ -89,8 +84,8 @@ seg_status_t seg_table_load(seg_table_t *table, const uint8_t *bytes, size_t len
     return SEG_OK;
 }
 
-static void seg_row_bytes(const uint8_t *lut, const uint8_t *y, const uint8_t *u,
-                          const uint8_t *v, uint16_t w, uint8_t *out)
+static void seg_row_bytes(const uint8_t *lut, const uint8_t *y, const uint8_t *u, const uint8_t *v, uint16_t w,
+                          uint8_t *out)
 {
     for (uint16_t c = 0; c < w; c++) {
         out[c] = lut[seg_index(y[c], u[c], v[c])];
@@ -110,20 +105,20 @@ static void seg_row_bytes(const uint8_t *lut, const uint8_t *y, const uint8_t *u
 typedef uint32_t seg_word_t __attribute__((may_alias));
 
 /* Four pixels from three words: see the comment above. */
-#define SEG_QUAD(wy, wu, wv, o)                                                          \
-    do {                                                                                 \
+#define SEG_QUAD(wy, wu, wv, o)                                                         \
+    do {                                                                                \
         uint32_t ev_ = (((wy) << 8) & m_y) | (((wu) << 4) & m_u) | (((wv) >> 2) & m_v); \
-        uint32_t od_ = ((wy) & m_y) | (((wu) >> 4) & m_u) | (((wv) >> 10) & m_v);       \
-        (o)[0] = lut[ev_ & 0xFFFFu];                                                     \
-        (o)[1] = lut[od_ & 0xFFFFu];                                                     \
-        (o)[2] = lut[ev_ >> 16];                                                         \
-        (o)[3] = lut[od_ >> 16];                                                         \
+        uint32_t od_ = ((wy)&m_y) | (((wu) >> 4) & m_u) | (((wv) >> 10) & m_v);         \
+        (o)[0] = lut[ev_ & 0xFFFFu];                                                    \
+        (o)[1] = lut[od_ & 0xFFFFu];                                                    \
+        (o)[2] = lut[ev_ >> 16];                                                        \
+        (o)[3] = lut[od_ >> 16];                                                        \
     } while (0)
 
 /* n16 blocks of 16 pixels; pointer-bumping loop so the overhead is 4 adds and a branch per
  * 16 pixels (mips4 has no register+register addressing for integer loads). */
-static void seg_run_words(const uint8_t *lut, const seg_word_t *y, const seg_word_t *u,
-                          const seg_word_t *v, size_t n16, uint8_t *out)
+static void seg_run_words(const uint8_t *lut, const seg_word_t *y, const seg_word_t *u, const seg_word_t *v, size_t n16,
+                          uint8_t *out)
 {
     const uint32_t m_y = 0xF000F000u, m_u = 0x0FC00FC0u, m_v = 0x003F003Fu;
     const seg_word_t *end = y + 4u * n16;
@@ -139,11 +134,10 @@ static void seg_run_words(const uint8_t *lut, const seg_word_t *y, const seg_wor
     }
 }
 
-seg_status_t seg_classify(const seg_table_t *table, const uint8_t *y, const uint8_t *u,
-                          const uint8_t *v, uint16_t w, uint16_t h, uint16_t stride, uint8_t *out)
+seg_status_t seg_classify(const seg_table_t *table, const uint8_t *y, const uint8_t *u, const uint8_t *v, uint16_t w,
+                          uint16_t h, uint16_t stride, uint8_t *out)
 {
-    if (table == NULL || y == NULL || u == NULL || v == NULL || out == NULL || w == 0u ||
-        h == 0u || stride < w) {
+    if (table == NULL || y == NULL || u == NULL || v == NULL || out == NULL || w == 0u || h == 0u || stride < w) {
         return SEG_ERR_ARG;
     }
     const uint8_t *lut = table->cells;
@@ -170,8 +164,7 @@ seg_status_t seg_classify(const seg_table_t *table, const uint8_t *y, const uint
                           (const seg_word_t *)(const void *)(v + in_off), head, o);
         }
         size_t done = head * 16u;
-        seg_row_bytes(lut, y + in_off + done, u + in_off + done, v + in_off + done,
-                      (uint16_t)(w - done), o + done);
+        seg_row_bytes(lut, y + in_off + done, u + in_off + done, v + in_off + done, (uint16_t)(w - done), o + done);
     }
     return SEG_OK;
 }

@@ -98,7 +98,7 @@ uint32_t seg_crc32(uint32_t crc, const uint8_t *bytes, size_t len);
  * loop does; both give identical output. Returns SEG_ERR_ARG (nothing written) on null
  * pointers, w or h of 0, or stride < w.
  */
-seg_status_t seg_classify(const seg_table_t *table, const uint8_t *y, const uint8_t *u,
-                          const uint8_t *v, uint16_t w, uint16_t h, uint16_t stride, uint8_t *out);
+seg_status_t seg_classify(const seg_table_t *table, const uint8_t *y, const uint8_t *u, const uint8_t *v, uint16_t w,
+                          uint16_t h, uint16_t stride, uint8_t *out);
 
 #endif /* CMPACK_VISION_SEG_H */

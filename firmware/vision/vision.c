@@ -54,22 +54,20 @@ vision_status_t vision_process(vision_t *vision, const hal_camera_frame_t *frame
     if (!vision->table.loaded) {
         return VISION_ERR_TABLE;
     }
-    if (seg_classify(&vision->table, frame->y, frame->u, frame->v, frame->width, frame->height,
-                     frame->stride, vision->classes) != SEG_OK) {
+    if (seg_classify(&vision->table, frame->y, frame->u, frame->v, frame->width, frame->height, frame->stride,
+                     vision->classes) != SEG_OK) {
         return VISION_ERR_ARG;
     }
     cmv_update(&vision->cmv, vision->classes, frame->width, frame->height);
-    cam_pose_t pose = { frame->head, frame->body_height_mm, frame->body_pitch_bam };
+    cam_pose_t pose = {frame->head, frame->body_height_mm, frame->body_pitch_bam};
     cam_update(&vision->cam, &pose);
     obj_update(&vision->obj, &vision->cmv, &vision->cam, &out->objects);
     cam_horizon(&vision->cam, &out->horizon);
     out->radial_ok = false;
     out->radial.line_count = 0;
     if (vision->radial_enabled) {
-        const rad_in_t ri = {.cam = &vision->cam,
-                             .classes = vision->classes,
-                             .width = frame->width,
-                             .height = frame->height};
+        const rad_in_t ri = {
+            .cam = &vision->cam, .classes = vision->classes, .width = frame->width, .height = frame->height};
         out->radial_ok = rad_update(&vision->rad, &ri, &out->radial) == RAD_OK;
         if (!out->radial_ok) {
             out->radial.line_count = 0;

@@ -45,7 +45,7 @@ typedef struct {
     cam_params_t cam;
     obj_params_t obj;
     rad_params_t radial;
-    bool radial_enabled;  /* radial scan lines after the objects (report 2.1); default on */
+    bool radial_enabled; /* radial scan lines after the objects (report 2.1); default on */
 } vision_params_t;
 
 typedef struct {
@@ -54,7 +54,7 @@ typedef struct {
     bool runs_overflow, regions_overflow;
     uint32_t frame_index;
     /* Radial vision on this frame's class image: obstacles, walls, stripes, robots, carpet. */
-    bool radial_ok;       /* false: disabled, or rad_update refused the frame (lines empty) */
+    bool radial_ok; /* false: disabled, or rad_update refused the frame (lines empty) */
     rad_out_t radial;
 } vision_out_t;
 

@@ -54,8 +54,8 @@ static const btraj_entry_t *btraj_at(const btraj_t *bt, unsigned k_from_newest)
 btraj_status_t btraj_add(btraj_t *bt, const btraj_entry_t *entry)
 {
     if (bt == NULL || entry == NULL || entry->sigma_mm < 1 || entry->sigma_mm > BTRAJ_SIGMA_MAX_MM ||
-        entry->x_mm < -BTRAJ_POS_LIMIT_MM || entry->x_mm > BTRAJ_POS_LIMIT_MM ||
-        entry->y_mm < -BTRAJ_POS_LIMIT_MM || entry->y_mm > BTRAJ_POS_LIMIT_MM) {
+        entry->x_mm < -BTRAJ_POS_LIMIT_MM || entry->x_mm > BTRAJ_POS_LIMIT_MM || entry->y_mm < -BTRAJ_POS_LIMIT_MM ||
+        entry->y_mm > BTRAJ_POS_LIMIT_MM) {
         return BTRAJ_ERR_ARG;
     }
     if (bt->count > 0 && entry->t_us <= btraj_at(bt, 0)->t_us) {
@@ -142,8 +142,7 @@ static void btraj_prepare(const btraj_t *bt, unsigned m, btraj_prep_t *pp)
         int32_t sig = fix_min(e->sigma_mm, 32 * smin);
         /* (smin / sigma)^2 in Q20, >= 1024 because sigma <= 32 smin (relative error of a
          * weight <= 5e-4, of the weights of a 13:1 sigma range <= 8e-5) */
-        pp->w[k] = (int32_t)btraj_div_round((int64_t)smin * smin << BTRAJ_W_SHIFT,
-                                            (int64_t)sig * sig);
+        pp->w[k] = (int32_t)btraj_div_round((int64_t)smin * smin << BTRAJ_W_SHIFT, (int64_t)sig * sig);
         /* 2^30 / sigma rounded, >= 107374 (sigma <= 10000): relative error <= 4.7e-6 */
         pp->rsig[k] = (int32_t)((((uint32_t)1 << 30) + (uint32_t)sig / 2u) / (uint32_t)sig);
     }
@@ -179,16 +178,15 @@ static void btraj_sums_add(btraj_sums_t *s, const btraj_prep_t *pp, unsigned k)
  * ..., cancels catastrophically in 64 bits), each residual scaled by the precomputed
  * 2^31 / sigma: no division per entry.
  */
-static void btraj_solve(const btraj_sums_t *s, const btraj_prep_t *pp, unsigned n,
-                        btraj_fit_t *fit)
+static void btraj_solve(const btraj_sums_t *s, const btraj_prep_t *pp, unsigned n, btraj_fit_t *fit)
 {
     int64_t S = s->S;
     int32_t tc = (int32_t)btraj_div_round(s->Su, S);
-    int64_t Su = s->Su - (int64_t)tc * S;                 /* |Su'| <= S / 2 */
+    int64_t Su = s->Su - (int64_t)tc * S; /* |Su'| <= S / 2 */
     int64_t Suu = s->Suu - 2 * (int64_t)tc * s->Su + (int64_t)tc * tc * S;
     /* Su' / S in Q16: |Su' / S| <= 1/2, so <= 2^15 */
     int64_t frac = btraj_div_round(Su * 65536, S);
-    int64_t D = Suu - btraj_div_round(Su * Su, S);       /* Su'^2 <= 2^50 */
+    int64_t D = Suu - btraj_div_round(Su * Su, S); /* Su'^2 <= 2^50 */
     int64_t a16[2], A12[2];
     for (unsigned ax = 0; ax < 2; ax++) {
         int64_t Sy = s->Sy[ax];
@@ -229,16 +227,13 @@ static void btraj_solve(const btraj_sums_t *s, const btraj_prep_t *pp, unsigned 
      * intercept: the line at the newest entry, u = -t_c. */
     fit->vx_mm_s_q4 = fix_sat32(fix_round_shift64(a16[0] * 1000 * BTRAJ_T_PER_MS, BTRAJ_A_SHIFT));
     fit->vy_mm_s_q4 = fix_sat32(fix_round_shift64(a16[1] * 1000 * BTRAJ_T_PER_MS, BTRAJ_A_SHIFT));
-    fit->x_mm_q4 = fix_sat32(
-        fix_round_shift64(A12[0] + fix_round_shift64(a16[0] * -tc, BTRAJ_A_SHIFT - 12), 12));
-    fit->y_mm_q4 = fix_sat32(
-        fix_round_shift64(A12[1] + fix_round_shift64(a16[1] * -tc, BTRAJ_A_SHIFT - 12), 12));
+    fit->x_mm_q4 = fix_sat32(fix_round_shift64(A12[0] + fix_round_shift64(a16[0] * -tc, BTRAJ_A_SHIFT - 12), 12));
+    fit->y_mm_q4 = fix_sat32(fix_round_shift64(A12[1] + fix_round_shift64(a16[1] * -tc, BTRAJ_A_SHIFT - 12), 12));
     fit->chi2_q16 = fix_sat32(chi);
     int64_t dof = 2 * (int64_t)n - 4;
     /* n >= BTRAJ_MIN_FIT: dof >= 2; a 32-bit division whenever the result can be unsaturated */
-    fit->chi2_dof_q16 = chi < (int64_t)FIX_MAX
-                            ? (q16_t)(((uint32_t)chi + (uint32_t)dof / 2u) / (uint32_t)dof)
-                            : fix_sat32((chi + dof / 2) / dof);
+    fit->chi2_dof_q16 = chi < (int64_t)FIX_MAX ? (q16_t)(((uint32_t)chi + (uint32_t)dof / 2u) / (uint32_t)dof)
+                                               : fix_sat32((chi + dof / 2) / dof);
     fit->n = (uint8_t)n;
     fit->valid = true;
 }

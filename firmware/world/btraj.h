@@ -41,8 +41,8 @@
 #include "fix/fix.h"
 
 #define BTRAJ_CAPACITY 32
-#define BTRAJ_MIN_FIT 3              /* a line with chi2 needs 2n - 4 > 0 */
-#define BTRAJ_MAX_SPAN_MS 4000       /* entries older than this (from the newest) are not used */
+#define BTRAJ_MIN_FIT 3        /* a line with chi2 needs 2n - 4 > 0 */
+#define BTRAJ_MAX_SPAN_MS 4000 /* entries older than this (from the newest) are not used */
 #define BTRAJ_POS_LIMIT_MM 16000
 #define BTRAJ_SIGMA_MAX_MM 10000
 
@@ -62,14 +62,14 @@ typedef struct {
 
 typedef struct {
     bool valid;
-    uint8_t n;              /* entries used */
-    int64_t t_us;           /* time of the newest entry: where the intercept is */
-    int32_t vx_mm_s_q4;     /* velocity, mm/s * 16 */
+    uint8_t n;          /* entries used */
+    int64_t t_us;       /* time of the newest entry: where the intercept is */
+    int32_t vx_mm_s_q4; /* velocity, mm/s * 16 */
     int32_t vy_mm_s_q4;
-    int32_t x_mm_q4;        /* fitted position at t_us, mm * 16 */
+    int32_t x_mm_q4; /* fitted position at t_us, mm * 16 */
     int32_t y_mm_q4;
-    q16_t chi2_q16;         /* both axes, saturating at FIX_MAX */
-    q16_t chi2_dof_q16;     /* chi2 / (2n - 4) */
+    q16_t chi2_q16;     /* both axes, saturating at FIX_MAX */
+    q16_t chi2_dof_q16; /* chi2 / (2n - 4) */
 } btraj_fit_t;
 
 typedef struct {
@@ -79,8 +79,8 @@ typedef struct {
     uint8_t count;
 } btraj_t;
 
-void btraj_params_default(btraj_params_t *params);       /* 10, 25 */
-void btraj_params_goalie(btraj_params_t *params);        /* 5, 25 */
+void btraj_params_default(btraj_params_t *params);                    /* 10, 25 */
+void btraj_params_goalie(btraj_params_t *params);                     /* 5, 25 */
 btraj_status_t btraj_init(btraj_t *bt, const btraj_params_t *params); /* NULL: default */
 void btraj_clear(btraj_t *bt);
 

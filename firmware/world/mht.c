@@ -18,9 +18,9 @@ void mht_params_default(mht_params_t *params)
     params->friction_tau_ms = 1300;
     /* Unmodelled accelerations (bumps, robots brushing it); kicks start new hypotheses. */
     params->accel_sigma_mm_s2 = 600;
-    params->odo_trans_frac_q16 = FIX_ONE / 10;  /* 10 % of each step's translation */
-    params->odo_rot_frac_q16 = FIX_ONE / 10;    /* 10 % of each step's rotation */
-    params->gate_d2_q16 = 9 * FIX_ONE;          /* 3 standard deviations, see mht.h */
+    params->odo_trans_frac_q16 = FIX_ONE / 10; /* 10 % of each step's translation */
+    params->odo_rot_frac_q16 = FIX_ONE / 10;   /* 10 % of each step's rotation */
+    params->gate_d2_q16 = 9 * FIX_ONE;         /* 3 standard deviations, see mht.h */
     params->init_vel_sigma_mm_s = 1500;
     /* "Covers the field": a position std of about 1.5 m on both axes. */
     params->prune_var_mm2 = 2 * 1500 * 1500;
@@ -28,12 +28,11 @@ void mht_params_default(mht_params_t *params)
 
 bool mht_params_valid(const mht_params_t *p)
 {
-    return p != NULL && p->friction_tau_ms >= 100 && p->friction_tau_ms <= 100000 &&
-           p->accel_sigma_mm_s2 >= 0 && p->accel_sigma_mm_s2 <= 20000 &&
-           p->odo_trans_frac_q16 >= 0 && p->odo_trans_frac_q16 <= FIX_ONE &&
+    return p != NULL && p->friction_tau_ms >= 100 && p->friction_tau_ms <= 100000 && p->accel_sigma_mm_s2 >= 0 &&
+           p->accel_sigma_mm_s2 <= 20000 && p->odo_trans_frac_q16 >= 0 && p->odo_trans_frac_q16 <= FIX_ONE &&
            p->odo_rot_frac_q16 >= 0 && p->odo_rot_frac_q16 <= FIX_ONE && p->gate_d2_q16 > 0 &&
-           p->init_vel_sigma_mm_s > 0 && p->init_vel_sigma_mm_s <= 8000 &&
-           p->prune_var_mm2 > 0 && p->prune_var_mm2 <= INT32_MAX / 32;
+           p->init_vel_sigma_mm_s > 0 && p->init_vel_sigma_mm_s <= 8000 && p->prune_var_mm2 > 0 &&
+           p->prune_var_mm2 <= INT32_MAX / 32;
 }
 
 mht_status_t mht_init(mht_t *mht, const mht_params_t *params)
@@ -63,12 +62,12 @@ void mht_clear(mht_t *mht)
 
 bool mht_reading_valid(const mht_reading_t *z)
 {
-    if (z == NULL || z->x_mm < -MHT_POS_LIMIT_MM || z->x_mm > MHT_POS_LIMIT_MM ||
-        z->y_mm < -MHT_POS_LIMIT_MM || z->y_mm > MHT_POS_LIMIT_MM) {
+    if (z == NULL || z->x_mm < -MHT_POS_LIMIT_MM || z->x_mm > MHT_POS_LIMIT_MM || z->y_mm < -MHT_POS_LIMIT_MM ||
+        z->y_mm > MHT_POS_LIMIT_MM) {
         return false;
     }
-    if (z->var_xx_mm2 < MHT_R_MIN_MM2 || z->var_xx_mm2 > MHT_R_MAX_MM2 ||
-        z->var_yy_mm2 < MHT_R_MIN_MM2 || z->var_yy_mm2 > MHT_R_MAX_MM2) {
+    if (z->var_xx_mm2 < MHT_R_MIN_MM2 || z->var_xx_mm2 > MHT_R_MAX_MM2 || z->var_yy_mm2 < MHT_R_MIN_MM2 ||
+        z->var_yy_mm2 > MHT_R_MAX_MM2) {
         return false;
     }
     /* Positive definite: det > 0 (exact in 64 bits: each factor < 2^27). */
@@ -99,8 +98,7 @@ static void mht_load_p(const mht_filter_t *f, fix_m4i_t *m)
     }
 }
 
-void mht_filter_start(mht_filter_t *f, const mht_params_t *params, const mht_reading_t *z,
-                      int64_t t_us)
+void mht_filter_start(mht_filter_t *f, const mht_params_t *params, const mht_reading_t *z, int64_t t_us)
 {
     memset(f, 0, sizeof(*f));
     f->x_q8[0] = z->x_mm * (1 << MHT_POS_SHIFT);
@@ -117,14 +115,10 @@ void mht_filter_start(mht_filter_t *f, const mht_params_t *params, const mht_rea
     f->active = true;
 }
 
-static int32_t mht_mul_f(int64_t a, int64_t b)
-{
-    return fix_sat32(fix_round_shift64(a * b, MHT_F_SHIFT));
-}
+static int32_t mht_mul_f(int64_t a, int64_t b) { return fix_sat32(fix_round_shift64(a * b, MHT_F_SHIFT)); }
 
 /* One propagation over dt_us <= min(MHT_MAX_SUBSTEP_US, tau / 4) (so x = dt / tau <= 1/4). */
-static void mht_propagate_once(mht_filter_t *flt, const mht_params_t *params,
-                               const fix_odo_t *motion, int32_t dt_us)
+static void mht_propagate_once(mht_filter_t *flt, const mht_params_t *params, const fix_odo_t *motion, int32_t dt_us)
 {
     /* x = dt / tau; phi(x) = (1 - e^-x) / x by its series (Horner, truncation x^6/5040 < 5e-8
      * at x = 1/4); a = dt phi(x) = tau (1 - f); f = e^-x = 1 - x phi(x). All Q28. */
@@ -184,8 +178,7 @@ static void mht_propagate_once(mht_filter_t *flt, const mht_params_t *params,
     int64_t rad_q16 = (int64_t)fix_abs_sat(fix_bam_wrap(motion->dheading_bam)) * MHT_TWO_PI_Q16;
     rad_q16 = fix_round_shift64(rad_q16, 16);
     int64_t range_q8 = fix_hypot(flt->x_q8[0], flt->x_q8[1]);
-    int64_t sr_q8 = fix_round_shift64(
-        fix_round_shift64(params->odo_rot_frac_q16 * rad_q16, 16) * range_q8, 16);
+    int64_t sr_q8 = fix_round_shift64(fix_round_shift64(params->odo_rot_frac_q16 * rad_q16, 16) * range_q8, 16);
     int64_t qodo = fix_round_shift64(st_q8 * st_q8 + sr_q8 * sr_q8, q8sq_to_q4);
 
     int32_t qpos = fix_sat32(qpp + qodo);
@@ -198,12 +191,10 @@ static void mht_propagate_once(mht_filter_t *flt, const mht_params_t *params,
     mht_store_p(flt, &FPFt);
 }
 
-mht_status_t mht_filter_propagate(mht_filter_t *f, const mht_params_t *params,
-                                  const fix_odo_t *motion, int32_t dt_us)
+mht_status_t mht_filter_propagate(mht_filter_t *f, const mht_params_t *params, const fix_odo_t *motion, int32_t dt_us)
 {
-    if (f == NULL || motion == NULL || !mht_params_valid(params) || dt_us < 0 ||
-        dt_us > MHT_MAX_GAP_US || motion->dx_mm < -MHT_POS_LIMIT_MM ||
-        motion->dx_mm > MHT_POS_LIMIT_MM || motion->dy_mm < -MHT_POS_LIMIT_MM ||
+    if (f == NULL || motion == NULL || !mht_params_valid(params) || dt_us < 0 || dt_us > MHT_MAX_GAP_US ||
+        motion->dx_mm < -MHT_POS_LIMIT_MM || motion->dx_mm > MHT_POS_LIMIT_MM || motion->dy_mm < -MHT_POS_LIMIT_MM ||
         motion->dy_mm > MHT_POS_LIMIT_MM) {
         return MHT_ERR_ARG;
     }
@@ -223,8 +214,7 @@ mht_status_t mht_filter_propagate(mht_filter_t *f, const mht_params_t *params,
     return MHT_OK;
 }
 
-static void mht_s_and_r(const mht_filter_t *f, const mht_reading_t *z, fix_m2i_t *S, fix_v2i_t *r,
-                        fix_v2i_t *r_q8)
+static void mht_s_and_r(const mht_filter_t *f, const mht_reading_t *z, fix_m2i_t *S, fix_v2i_t *r, fix_v2i_t *r_q8)
 {
     const int32_t k = 1 << MHT_COV_SHIFT;
     S->m[0][0] = fix_sat32((int64_t)f->p_q4[0][0] + (int64_t)z->var_xx_mm2 * k);
@@ -309,10 +299,7 @@ mht_status_t mht_filter_update(mht_filter_t *f, const mht_reading_t *z, int64_t 
     return MHT_OK;
 }
 
-int64_t mht_filter_trace_q4(const mht_filter_t *f)
-{
-    return (int64_t)f->p_q4[0][0] + f->p_q4[1][1];
-}
+int64_t mht_filter_trace_q4(const mht_filter_t *f) { return (int64_t)f->p_q4[0][0] + f->p_q4[1][1]; }
 
 void mht_best(const mht_t *mht, mht_out_t *out)
 {
@@ -390,9 +377,9 @@ mht_status_t mht_step(mht_t *mht, const mht_in_t *in, mht_out_t *out)
     if (mht == NULL || in == NULL || out == NULL) {
         return MHT_ERR_ARG;
     }
-    bool ok = in->reading_count <= MHT_MAX_READINGS &&
-              in->motion.dx_mm >= -MHT_POS_LIMIT_MM && in->motion.dx_mm <= MHT_POS_LIMIT_MM &&
-              in->motion.dy_mm >= -MHT_POS_LIMIT_MM && in->motion.dy_mm <= MHT_POS_LIMIT_MM;
+    bool ok = in->reading_count <= MHT_MAX_READINGS && in->motion.dx_mm >= -MHT_POS_LIMIT_MM &&
+              in->motion.dx_mm <= MHT_POS_LIMIT_MM && in->motion.dy_mm >= -MHT_POS_LIMIT_MM &&
+              in->motion.dy_mm <= MHT_POS_LIMIT_MM;
     for (int i = 0; ok && i < in->reading_count; i++) {
         ok = mht_reading_valid(&in->readings[i]);
     }
@@ -463,8 +450,8 @@ mht_status_t mht_step(mht_t *mht, const mht_in_t *in, mht_out_t *out)
     const int32_t lim = MHT_POS_LIMIT_MM * (1 << MHT_POS_SHIFT);
     for (int i = 0; i < MHT_CAPACITY; i++) {
         mht_filter_t *f = &mht->filters[i];
-        if (f->active && (mht_filter_trace_q4(f) > prune_q4 || f->x_q8[0] < -lim ||
-                          f->x_q8[0] > lim || f->x_q8[1] < -lim || f->x_q8[1] > lim)) {
+        if (f->active && (mht_filter_trace_q4(f) > prune_q4 || f->x_q8[0] < -lim || f->x_q8[0] > lim ||
+                          f->x_q8[1] < -lim || f->x_q8[1] > lim)) {
             f->active = false;
             pruned = (uint8_t)(pruned | (1u << i));
             mht->counters.pruned++;

@@ -70,8 +70,8 @@
 #define MHT_POS_LIMIT_MM 20000 /* readings and states beyond +-20 m are invalid / pruned */
 #define MHT_R_MIN_MM2 1        /* reading variance limits, mm^2 */
 #define MHT_R_MAX_MM2 (1 << 26)
-#define MHT_MAX_SUBSTEP_US 250000   /* a longer dt is propagated in steps of at most this */
-#define MHT_MAX_GAP_US 10000000     /* a gap longer than this clears the bank */
+#define MHT_MAX_SUBSTEP_US 250000      /* a longer dt is propagated in steps of at most this */
+#define MHT_MAX_GAP_US 10000000        /* a gap longer than this clears the bank */
 #define MHT_VAR_MAX_Q4 (INT32_MAX / 2) /* diagonal clamp: defined behaviour if ever reached */
 
 /* Documented bounds of the fixed-point filter against the double reference (test_mht.c). */
@@ -86,13 +86,13 @@ typedef enum {
 } mht_status_t;
 
 typedef struct {
-    int32_t friction_tau_ms;      /* rolling-friction time constant (> 0) */
-    int32_t accel_sigma_mm_s2;    /* process noise: white acceleration, mm/s^2 */
-    q16_t odo_trans_frac_q16;     /* odometry translation error, fraction of |d| */
-    q16_t odo_rot_frac_q16;       /* odometry rotation error, fraction of |dtheta| */
-    q16_t gate_d2_q16;            /* squared Mahalanobis gate */
-    int32_t init_vel_sigma_mm_s;  /* velocity std of a new filter */
-    int32_t prune_var_mm2;        /* prune when var_xx + var_yy exceeds this */
+    int32_t friction_tau_ms;     /* rolling-friction time constant (> 0) */
+    int32_t accel_sigma_mm_s2;   /* process noise: white acceleration, mm/s^2 */
+    q16_t odo_trans_frac_q16;    /* odometry translation error, fraction of |d| */
+    q16_t odo_rot_frac_q16;      /* odometry rotation error, fraction of |dtheta| */
+    q16_t gate_d2_q16;           /* squared Mahalanobis gate */
+    int32_t init_vel_sigma_mm_s; /* velocity std of a new filter */
+    int32_t prune_var_mm2;       /* prune when var_xx + var_yy exceeds this */
 } mht_params_t;
 
 /* A ball reading: position and its covariance (symmetric positive definite), mm and mm^2. */
@@ -105,8 +105,8 @@ typedef struct {
 } mht_reading_t;
 
 typedef struct {
-    int32_t x_q8[4];     /* px, py (mm * 2^8), vx, vy (mm/s * 2^8) */
-    int32_t p_q4[4][4];  /* covariance * 2^4, exactly symmetric */
+    int32_t x_q8[4];    /* px, py (mm * 2^8), vx, vy (mm/s * 2^8) */
+    int32_t p_q4[4][4]; /* covariance * 2^4, exactly symmetric */
     int64_t last_update_us;
     uint32_t updates;
     bool active;
@@ -122,12 +122,12 @@ typedef struct {
 /* The answer of one step. assoc[i]: slot that took reading i (updated or newly started),
  * -1 if the reading was dropped (bank full of more likely filters). */
 typedef struct {
-    bool valid;               /* at least one filter */
-    uint8_t best;             /* slot of the most likely filter */
-    uint8_t count;            /* active filters */
+    bool valid;    /* at least one filter */
+    uint8_t best;  /* slot of the most likely filter */
+    uint8_t count; /* active filters */
     int8_t assoc[MHT_MAX_READINGS];
-    uint8_t spawned_mask;     /* bit i: reading i started a new filter */
-    uint8_t pruned_mask;      /* bit s: slot s was pruned or evicted in this step */
+    uint8_t spawned_mask; /* bit i: reading i started a new filter */
+    uint8_t pruned_mask;  /* bit s: slot s was pruned or evicted in this step */
     int32_t x_mm, y_mm, vx_mm_s, vy_mm_s;
     int32_t var_xx_mm2, var_xy_mm2, var_yy_mm2;
     int64_t last_update_us;
@@ -139,9 +139,9 @@ typedef struct {
     uint32_t spawned;
     uint32_t pruned;
     uint32_t evicted;
-    uint32_t dropped;   /* readings refused because the bank was full of likelier filters */
-    uint32_t rejected;  /* steps refused (bad input) */
-    uint32_t numeric;   /* updates refused by mht_filter_update (numeric guard) */
+    uint32_t dropped;  /* readings refused because the bank was full of likelier filters */
+    uint32_t rejected; /* steps refused (bad input) */
+    uint32_t numeric;  /* updates refused by mht_filter_update (numeric guard) */
 } mht_counters_t;
 
 typedef struct {
@@ -170,11 +170,9 @@ void mht_clear(mht_t *mht);
 
 /* ---- one filter (used by the bank; public for tests, benchmarks and the replay tool) */
 bool mht_reading_valid(const mht_reading_t *z);
-void mht_filter_start(mht_filter_t *f, const mht_params_t *params, const mht_reading_t *z,
-                      int64_t t_us);
+void mht_filter_start(mht_filter_t *f, const mht_params_t *params, const mht_reading_t *z, int64_t t_us);
 /* dt_us in [0, MHT_MAX_SUBSTEP_US]. */
-mht_status_t mht_filter_propagate(mht_filter_t *f, const mht_params_t *params,
-                                  const fix_odo_t *motion, int32_t dt_us);
+mht_status_t mht_filter_propagate(mht_filter_t *f, const mht_params_t *params, const fix_odo_t *motion, int32_t dt_us);
 /* Squared Mahalanobis distance of z, Q16 (FIX_MAX if S is not positive definite). */
 q16_t mht_filter_distance(const mht_filter_t *f, const mht_reading_t *z);
 mht_status_t mht_filter_update(mht_filter_t *f, const mht_reading_t *z, int64_t t_us);

@@ -3,10 +3,7 @@
 
 #include <string.h>
 
-void opp_init(opp_t *opp)
-{
-    memset(opp, 0, sizeof(*opp));
-}
+void opp_init(opp_t *opp) { memset(opp, 0, sizeof(*opp)); }
 
 /* Field by field into a zeroed slot: the store's bytes (padding too) depend only on the data,
  * so two stores fed the same sightings compare equal byte for byte. */
@@ -80,8 +77,7 @@ static void opp_insert_sorted(opp_sighting_t *out, size_t *n, size_t max, const 
     }
 }
 
-size_t opp_query_rect(const opp_t *opp, const opp_rect_t *rect, int64_t now_us,
-                      opp_sighting_t *hits, size_t max_hits)
+size_t opp_query_rect(const opp_t *opp, const opp_rect_t *rect, int64_t now_us, opp_sighting_t *hits, size_t max_hits)
 {
     if (opp == NULL || rect == NULL) {
         return 0;
@@ -100,8 +96,7 @@ size_t opp_query_rect(const opp_t *opp, const opp_rect_t *rect, int64_t now_us,
     return found;
 }
 
-size_t opp_recent(const opp_t *opp, uint8_t source, int64_t now_us, opp_sighting_t *out,
-                  size_t max)
+size_t opp_recent(const opp_t *opp, uint8_t source, int64_t now_us, opp_sighting_t *out, size_t max)
 {
     size_t n = 0;
     if (opp == NULL || out == NULL || max == 0) {

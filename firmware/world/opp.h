@@ -61,11 +61,9 @@ size_t opp_alive(const opp_t *opp, int64_t now_us, opp_sighting_t *out, size_t m
 
 /* Sightings inside rect not older than OPP_KEEP_US, newest first, at most max_hits written
  * (hits may be NULL with max_hits 0). Returns the number found (may exceed max_hits). */
-size_t opp_query_rect(const opp_t *opp, const opp_rect_t *rect, int64_t now_us,
-                      opp_sighting_t *hits, size_t max_hits);
+size_t opp_query_rect(const opp_t *opp, const opp_rect_t *rect, int64_t now_us, opp_sighting_t *hits, size_t max_hits);
 
 /* The newest sightings from `source`, newest first, up to max. Returns how many. */
-size_t opp_recent(const opp_t *opp, uint8_t source, int64_t now_us, opp_sighting_t *out,
-                  size_t max);
+size_t opp_recent(const opp_t *opp, uint8_t source, int64_t now_us, opp_sighting_t *out, size_t max);
 
 #endif /* CMPACK_OPP_H */

@@ -36,9 +36,8 @@ wm_status_t wm_init(wm_t *wm, const wm_params_t *params)
 
 static bool wm_pose_valid(const wm_pose_t *p)
 {
-    return p->x_mm >= -WM_POS_LIMIT_MM && p->x_mm <= WM_POS_LIMIT_MM &&
-           p->y_mm >= -WM_POS_LIMIT_MM && p->y_mm <= WM_POS_LIMIT_MM && p->var_xx_mm2 >= 1 &&
-           p->var_yy_mm2 >= 1 && p->var_xx_mm2 <= WM_VAR_MAX_MM2 &&
+    return p->x_mm >= -WM_POS_LIMIT_MM && p->x_mm <= WM_POS_LIMIT_MM && p->y_mm >= -WM_POS_LIMIT_MM &&
+           p->y_mm <= WM_POS_LIMIT_MM && p->var_xx_mm2 >= 1 && p->var_yy_mm2 >= 1 && p->var_xx_mm2 <= WM_VAR_MAX_MM2 &&
            p->var_yy_mm2 <= WM_VAR_MAX_MM2 &&
            (int64_t)p->var_xx_mm2 * p->var_yy_mm2 > (int64_t)p->var_xy_mm2 * p->var_xy_mm2 &&
            p->var_heading_bam2 >= 0 && p->var_heading_bam2 <= WM_VAR_HEADING_MAX_BAM2;
@@ -83,10 +82,7 @@ static void wm_own_global(const wm_t *wm, const mht_out_t *o, wm_ball_t *b)
     b->last_seen_us = o->last_update_us;
 }
 
-static int64_t wm_trace(const wm_ball_t *b)
-{
-    return (int64_t)b->var_xx_mm2 + b->var_yy_mm2;
-}
+static int64_t wm_trace(const wm_ball_t *b) { return (int64_t)b->var_xx_mm2 + b->var_yy_mm2; }
 
 static void wm_choose(const wm_t *wm, const mht_out_t *own, const mht_out_t *team, wm_ball_t *b)
 {
@@ -118,8 +114,7 @@ static void wm_choose(const wm_t *wm, const mht_out_t *own, const mht_out_t *tea
 
 wm_status_t wm_update(wm_t *wm, const wm_in_t *in, wm_out_t *out)
 {
-    if (wm == NULL || in == NULL || out == NULL || !wm_pose_valid(&in->pose) ||
-        in->opp_count > WM_MAX_OPP_READINGS) {
+    if (wm == NULL || in == NULL || out == NULL || !wm_pose_valid(&in->pose) || in->opp_count > WM_MAX_OPP_READINGS) {
         return WM_ERR_ARG;
     }
     if (in->t_us < wm->t_us) {
@@ -160,8 +155,7 @@ wm_status_t wm_update(wm_t *wm, const wm_in_t *in, wm_out_t *out)
     if (res.own.valid && res.own.last_update_us == in->t_us && in->ball_count > 0) {
         wm_ball_t g;
         wm_own_global(wm, &res.own, &g);
-        btraj_entry_t e = {in->t_us, g.x_mm, g.y_mm,
-                           fix_max(1, (int32_t)fix_isqrt64((uint64_t)(wm_trace(&g) / 2)))};
+        btraj_entry_t e = {in->t_us, g.x_mm, g.y_mm, fix_max(1, (int32_t)fix_isqrt64((uint64_t)(wm_trace(&g) / 2)))};
         if (e.sigma_mm > BTRAJ_SIGMA_MAX_MM) {
             e.sigma_mm = BTRAJ_SIGMA_MAX_MM;
         }
@@ -173,18 +167,11 @@ wm_status_t wm_update(wm_t *wm, const wm_in_t *in, wm_out_t *out)
     return WM_OK;
 }
 
-void wm_ball(const wm_t *wm, wm_ball_t *ball)
-{
-    *ball = wm->last.ball;
-}
+void wm_ball(const wm_t *wm, wm_ball_t *ball) { *ball = wm->last.ball; }
 
-size_t wm_opponents(const wm_t *wm, opp_sighting_t *out, size_t max)
-{
-    return opp_alive(&wm->opp, wm->t_us, out, max);
-}
+size_t wm_opponents(const wm_t *wm, opp_sighting_t *out, size_t max) { return opp_alive(&wm->opp, wm->t_us, out, max); }
 
-size_t wm_opponents_in_rect(const wm_t *wm, const opp_rect_t *rect, opp_sighting_t *hits,
-                            size_t max_hits)
+size_t wm_opponents_in_rect(const wm_t *wm, const opp_rect_t *rect, opp_sighting_t *hits, size_t max_hits)
 {
     return opp_query_rect(&wm->opp, rect, wm->t_us, hits, max_hits);
 }

@@ -40,10 +40,10 @@
 #include "world/opp.h"
 
 #define WM_MAX_OPP_READINGS 4
-#define WM_REPORT_OPPS 3              /* opponent sightings in a report, newest first */
+#define WM_REPORT_OPPS 3 /* opponent sightings in a report, newest first */
 /* Ranges the model accepts (a pose beyond them is refused; reports are clamped by the link). */
-#define WM_POS_LIMIT_MM 5000          /* field 4.2 x 2.7 m: generous for global x, y */
-#define WM_VAR_MAX_MM2 (1 << 26)      /* (8.2 m)^2 */
+#define WM_POS_LIMIT_MM 5000     /* field 4.2 x 2.7 m: generous for global x, y */
+#define WM_VAR_MAX_MM2 (1 << 26) /* (8.2 m)^2 */
 #define WM_VAR_HEADING_MAX_BAM2 (1 << 30)
 
 typedef enum { WM_OK = 0, WM_ERR_ARG, WM_ERR_TIME } wm_status_t;
@@ -72,17 +72,17 @@ typedef struct {
 
 typedef struct {
     wm_ball_source_t source;
-    int32_t x_mm, y_mm;         /* global */
-    int32_t ego_x_mm, ego_y_mm; /* egocentric */
-    int32_t vx_mm_s, vy_mm_s;   /* global, from the chosen filter */
+    int32_t x_mm, y_mm;                         /* global */
+    int32_t ego_x_mm, ego_y_mm;                 /* egocentric */
+    int32_t vx_mm_s, vy_mm_s;                   /* global, from the chosen filter */
     int32_t var_xx_mm2, var_xy_mm2, var_yy_mm2; /* global */
     int64_t last_seen_us;
 } wm_ball_t;
 
 typedef struct {
     wm_ball_t ball;
-    btraj_fit_t traj;  /* valid when enough history */
-    mht_out_t own;     /* the own bank's step */
+    btraj_fit_t traj; /* valid when enough history */
+    mht_out_t own;    /* the own bank's step */
     mht_out_t team;
 } wm_out_t;
 
@@ -100,7 +100,7 @@ typedef struct {
     mht_params_t team;
     btraj_params_t traj;
     wm_percept_params_t percept;
-    uint8_t team_color;       /* 0 red, 1 blue: opponents wear the other uniform */
+    uint8_t team_color; /* 0 red, 1 blue: opponents wear the other uniform */
 } wm_params_t;
 
 /* One camera frame from percepts. */
@@ -108,14 +108,14 @@ typedef struct {
     int64_t t_us;
     fix_odo_t motion;
     wm_pose_t pose;
-    const obj_percept_t *ball;   /* this frame's ball percept */
-    const rad_out_t *radial;     /* this frame's radial vision */
+    const obj_percept_t *ball; /* this frame's ball percept */
+    const rad_out_t *radial;   /* this frame's radial vision */
 } wm_percepts_in_t;
 
 /* What a robot tells its teammates (report section 3), global frame, absolute times. */
 typedef struct {
     int32_t x_mm, y_mm;
-    int64_t t_us;                /* when it was seen */
+    int64_t t_us; /* when it was seen */
 } wm_report_opp_t;
 
 typedef struct {
@@ -125,7 +125,7 @@ typedef struct {
     int32_t ball_x_mm, ball_y_mm;
     int32_t ball_vx_mm_s, ball_vy_mm_s;
     int32_t ball_var_xx_mm2, ball_var_xy_mm2, ball_var_yy_mm2;
-    int64_t ball_seen_us;        /* its last reading */
+    int64_t ball_seen_us; /* its last reading */
     uint8_t opp_count;
     wm_report_opp_t opp[WM_REPORT_OPPS];
 } wm_report_t;
@@ -161,8 +161,7 @@ void wm_ball(const wm_t *wm, wm_ball_t *ball);
 size_t wm_opponents(const wm_t *wm, opp_sighting_t *out, size_t max);
 
 /* Opponents seen (own or teammates') in the last 4 s inside rect; see opp_query_rect. */
-size_t wm_opponents_in_rect(const wm_t *wm, const opp_rect_t *rect, opp_sighting_t *hits,
-                            size_t max_hits);
+size_t wm_opponents_in_rect(const wm_t *wm, const opp_rect_t *rect, opp_sighting_t *hits, size_t max_hits);
 
 /* The frame's percepts as readings (wm_percepts.c), then wm_update. */
 wm_status_t wm_update_percepts(wm_t *wm, const wm_percepts_in_t *in, wm_out_t *out);

@@ -13,10 +13,7 @@ void wm_percept_params_default(wm_percept_params_t *p)
     p->opp_merge_mm = 300;
 }
 
-static int32_t wm_sat_var(int64_t v)
-{
-    return v > INT32_MAX ? INT32_MAX : (v < 0 ? 0 : (int32_t)v);
-}
+static int32_t wm_sat_var(int64_t v) { return v > INT32_MAX ? INT32_MAX : (v < 0 ? 0 : (int32_t)v); }
 
 /* Up to WM_MAX_OPP_READINGS opponents from the radial robot objects of the other team's
  * uniform, nearest first per line, sightings within opp_merge_mm of a kept one merged. */

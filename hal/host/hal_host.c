@@ -3,20 +3,11 @@
 
 #include <string.h>
 
-void hal_host_init(hal_t *hal)
-{
-    memset(hal, 0, sizeof(*hal));
-}
+void hal_host_init(hal_t *hal) { memset(hal, 0, sizeof(*hal)); }
 
-void hal_host_set_time(hal_t *hal, int64_t now_us)
-{
-    hal->now_us = now_us;
-}
+void hal_host_set_time(hal_t *hal, int64_t now_us) { hal->now_us = now_us; }
 
-int64_t hal_clock_us(const hal_t *hal)
-{
-    return hal->now_us;
-}
+int64_t hal_clock_us(const hal_t *hal) { return hal->now_us; }
 
 /* The queue behind hal_host_apply_radio: the platform's own, not a service of the robot's
  * (the robot's packets arrive in its answers). */

@@ -39,14 +39,11 @@ hal_status_t hal_host_apply_radio(hal_t *hal, const hal_commands_t *cmd);
  * cleared, the robot answers in it, and its radio part is queued (hal_host_apply_radio). The
  * return is that queueing's status; the rest of `out` is the caller's to apply. HAL_ERR_ARG,
  * robot not called, for a null pointer. */
-hal_status_t hal_host_deliver_camera(hal_t *hal, robot_t *robot, const hal_camera_frame_t *frame,
-                                     hal_commands_t *out);
-hal_status_t hal_host_deliver_sensors(hal_t *hal, robot_t *robot, const hal_sensor_frame_t *frame,
-                                      hal_commands_t *out);
+hal_status_t hal_host_deliver_camera(hal_t *hal, robot_t *robot, const hal_camera_frame_t *frame, hal_commands_t *out);
+hal_status_t hal_host_deliver_sensors(hal_t *hal, robot_t *robot, const hal_sensor_frame_t *frame, hal_commands_t *out);
 /* A teammate's packet for `robot` at now_us (the clock is set first: the robot time-stamps
  * what it learns by it). The robot's verdict; ROBOT_ERR_ARG for a null hal or robot. */
-robot_status_t hal_host_deliver_radio(hal_t *hal, robot_t *robot, int64_t now_us,
-                                      const hal_radio_packet_t *packet);
+robot_status_t hal_host_deliver_radio(hal_t *hal, robot_t *robot, int64_t now_us, const hal_radio_packet_t *packet);
 
 /* A game-controller packet for `robot` at now_us (the clock is set first; on the robot it comes
  * over the network, here from the simulator's referee). `out` is cleared and holds the robot's

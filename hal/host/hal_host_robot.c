@@ -6,8 +6,7 @@
 
 #include <stddef.h>
 
-hal_status_t hal_host_deliver_camera(hal_t *hal, robot_t *robot, const hal_camera_frame_t *frame,
-                                     hal_commands_t *out)
+hal_status_t hal_host_deliver_camera(hal_t *hal, robot_t *robot, const hal_camera_frame_t *frame, hal_commands_t *out)
 {
     if (hal == NULL || robot == NULL || frame == NULL || out == NULL) {
         return HAL_ERR_ARG;
@@ -18,8 +17,7 @@ hal_status_t hal_host_deliver_camera(hal_t *hal, robot_t *robot, const hal_camer
     return hal_host_apply_radio(hal, out);
 }
 
-hal_status_t hal_host_deliver_sensors(hal_t *hal, robot_t *robot, const hal_sensor_frame_t *frame,
-                                      hal_commands_t *out)
+hal_status_t hal_host_deliver_sensors(hal_t *hal, robot_t *robot, const hal_sensor_frame_t *frame, hal_commands_t *out)
 {
     if (hal == NULL || robot == NULL || frame == NULL || out == NULL) {
         return HAL_ERR_ARG;
@@ -30,8 +28,7 @@ hal_status_t hal_host_deliver_sensors(hal_t *hal, robot_t *robot, const hal_sens
     return hal_host_apply_radio(hal, out);
 }
 
-robot_status_t hal_host_deliver_radio(hal_t *hal, robot_t *robot, int64_t now_us,
-                                      const hal_radio_packet_t *packet)
+robot_status_t hal_host_deliver_radio(hal_t *hal, robot_t *robot, int64_t now_us, const hal_radio_packet_t *packet)
 {
     if (hal == NULL || robot == NULL) {
         return ROBOT_ERR_ARG;

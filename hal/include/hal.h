@@ -79,8 +79,8 @@ typedef struct {
     uint32_t frame_index;
     int64_t t_us;
     hal_head_t head;
-    int32_t body_height_mm;  /* height of the body centre above the ground (vision/cam.h) */
-    int32_t body_pitch_bam;  /* body pitch, positive nose down */
+    int32_t body_height_mm; /* height of the body centre above the ground (vision/cam.h) */
+    int32_t body_pitch_bam; /* body pitch, positive nose down */
 } hal_camera_frame_t;
 
 /* One sensor frame. Accelerometer axes egocentric: x forward, y left, z up; a robot at rest
@@ -130,7 +130,7 @@ typedef enum {
     HAL_GAME_READY,       /* walk to the kick-off positions */
     HAL_GAME_SET,         /* stand still; the referee places robots not in legal positions */
     HAL_GAME_PLAYING,
-    HAL_GAME_FINISHED,    /* the half is over */
+    HAL_GAME_FINISHED, /* the half is over */
     HAL_GAME_STATE_COUNT
 } hal_game_state_t;
 

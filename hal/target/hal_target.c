@@ -36,10 +36,7 @@ extern hal_gc_packet_t hal_target_gc_rx;
 hal_gc_packet_t hal_target_gc_rx;
 static robot_t robot_target;
 
-int64_t hal_clock_us(const hal_t *hal)
-{
-    return hal->now_us;
-}
+int64_t hal_clock_us(const hal_t *hal) { return hal->now_us; }
 
 /* The wireless stack's queue, fed only from the robot's answers (hal_target_apply). */
 static hal_status_t radio_push(hal_t *hal, const hal_radio_packet_t *pkt)

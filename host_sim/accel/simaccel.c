@@ -18,16 +18,16 @@
  * soft pile, more damped, with millimetre texture; the field carpet of 2004 a little thicker
  * and softer than the laboratory's. */
 const simaccel_surface_t simaccel_surfaces[SIMACCEL_SURFACE_COUNT] = {
-    { "cement", 1.5e5, 15.0, 5.0e4, 15.0, 0.9, 0.1e-3, 4e-3 },
-    { "field", 2.0e4, 40.0, 8.0e3, 30.0, 0.8, 1.0e-3, 6e-3 },
-    { "carpet", 3.0e4, 30.0, 1.0e4, 25.0, 0.7, 0.6e-3, 10e-3 },
+    {"cement", 1.5e5, 15.0, 5.0e4, 15.0, 0.9, 0.1e-3, 4e-3},
+    {"field", 2.0e4, 40.0, 8.0e3, 30.0, 0.8, 1.0e-3, 6e-3},
+    {"carpet", 3.0e4, 30.0, 1.0e4, 25.0, 0.7, 0.6e-3, 10e-3},
 };
 
-static const double sa_hip[4][2] = { { 0.065, 0.0625 }, { 0.065, -0.0625 }, { -0.065, 0.0625 }, { -0.065, -0.0625 } };
+static const double sa_hip[4][2] = {{0.065, 0.0625}, {0.065, -0.0625}, {-0.065, 0.0625}, {-0.065, -0.0625}};
 /* dt / I of the body's box inertia (1.4 kg, 0.26 x 0.12 x 0.10 m): the angular update multiplies. */
-static const double sa_dt_per_inertia[3] = { SA_DT / (1.4 / 12.0 * (0.12 * 0.12 + 0.10 * 0.10)),
-                                             SA_DT / (1.4 / 12.0 * (0.26 * 0.26 + 0.10 * 0.10)),
-                                             SA_DT / (1.4 / 12.0 * (0.26 * 0.26 + 0.12 * 0.12)) };
+static const double sa_dt_per_inertia[3] = {SA_DT / (1.4 / 12.0 * (0.12 * 0.12 + 0.10 * 0.10)),
+                                            SA_DT / (1.4 / 12.0 * (0.26 * 0.26 + 0.10 * 0.10)),
+                                            SA_DT / (1.4 / 12.0 * (0.26 * 0.26 + 0.12 * 0.12))};
 
 /* floor(x) for finite |x| < 2^62 by truncation (libm's floor is a call here, there being no
  * SSE4.1 round in the baseline): the same value but for -0.0, which gives +0.0; every use
@@ -52,10 +52,7 @@ static uint64_t sa_next(uint64_t *s)
     return x * 2685821657736338717ull;
 }
 
-static double sa_uniform(uint64_t *s)
-{
-    return (double)(sa_next(s) >> 11) * (1.0 / 9007199254740992.0);
-}
+static double sa_uniform(uint64_t *s) { return (double)(sa_next(s) >> 11) * (1.0 / 9007199254740992.0); }
 
 static double sa_gauss(uint64_t *s)
 {
@@ -112,9 +109,15 @@ static void sa_rot(const double ang[3], double r[3][3])
 {
     double cr = cos(ang[0]), sr = sin(ang[0]), cp = cos(ang[1]), sp = sin(ang[1]);
     double cy = cos(ang[2]), sy = sin(ang[2]);
-    r[0][0] = cy * cp; r[0][1] = cy * sp * sr - sy * cr; r[0][2] = cy * sp * cr + sy * sr;
-    r[1][0] = sy * cp; r[1][1] = sy * sp * sr + cy * cr; r[1][2] = sy * sp * cr - cy * sr;
-    r[2][0] = -sp;     r[2][1] = cp * sr;                r[2][2] = cp * cr;
+    r[0][0] = cy * cp;
+    r[0][1] = cy * sp * sr - sy * cr;
+    r[0][2] = cy * sp * cr + sy * sr;
+    r[1][0] = sy * cp;
+    r[1][1] = sy * sp * sr + cy * cr;
+    r[1][2] = sy * sp * cr - cy * sr;
+    r[2][0] = -sp;
+    r[2][1] = cp * sr;
+    r[2][2] = cp * cr;
 }
 
 static void sa_mul(double r[3][3], const double a[3], double out[3])
@@ -209,17 +212,17 @@ static double sa_bump(const simaccel_t *s)
 
 /* ---------------------------------------------------------------- set-up */
 
-void simaccel_params_default(simaccel_params_t *p, simaccel_surface_id_t surface,
-                             simaccel_situation_t situation, uint64_t seed)
+void simaccel_params_default(simaccel_params_t *p, simaccel_surface_id_t surface, simaccel_situation_t situation,
+                             uint64_t seed)
 {
     memset(p, 0, sizeof *p);
     p->surface = simaccel_surfaces[surface < SIMACCEL_SURFACE_COUNT ? surface : 0];
     p->situation = situation;
     p->seed = seed ? seed : 1u;
-    p->period_s = 0.5;   /* assumed: trot period of the CMPack'04 walk */
+    p->period_s = 0.5; /* assumed: trot period of the CMPack'04 walk */
     p->duty = 0.55;
     p->lift_m = 0.02;
-    p->lean_m = 0.012;   /* about 5 degrees nose down */
+    p->lean_m = 0.012; /* about 5 degrees nose down */
     p->k_leg_n_m = 2500.0;
     p->c_leg_ns_m = 10.0;
     p->noise_mm_s2 = 30.0;
@@ -282,8 +285,8 @@ static void sa_substep(simaccel_t *s, const sa_gait_t *gait, double spec_body[3]
     const simaccel_surface_t *g = &p->surface;
     double r[3][3];
     sa_rot(s->ang, r);
-    double fb[3] = { s->ext_f[0], s->ext_f[1], s->ext_f[2] - SA_M_BODY * SA_G };
-    double tq[3] = { 0, 0, 0 };
+    double fb[3] = {s->ext_f[0], s->ext_f[1], s->ext_f[2] - SA_M_BODY * SA_G};
+    double tq[3] = {0, 0, 0};
     const double bump = sa_bump(s);
     for (int i = 0; i < 4; i++) {
         double c_b[3], c_w[3], cmdp[3], cmdv[3];
@@ -298,7 +301,7 @@ static void sa_substep(simaccel_t *s, const sa_gait_t *gait, double spec_body[3]
         for (int k = 0; k < 3; k++) {
             fs[k] = p->k_leg_n_m * (cmdp[k] - s->fp[i][k]) + p->c_leg_ns_m * (cmdv[k] - s->fv[i][k]);
         }
-        double ff[3] = { fs[0], fs[1], fs[2] - SA_M_FOOT * SA_G };
+        double ff[3] = {fs[0], fs[1], fs[2] - SA_M_FOOT * SA_G};
         double gh = sa_ground(s, i, s->fp[i][0], s->fp[i][1]);
         double pen = gh - s->fp[i][2];
         if (pen > 0.0) {
@@ -332,8 +335,8 @@ static void sa_substep(simaccel_t *s, const sa_gait_t *gait, double spec_body[3]
             s->fp[i][k] += s->fv[i][k] * SA_DT;
         }
         /* reaction on the body at the hip */
-        double hip_b[3] = { sa_hip[i][0], sa_hip[i][1], 0.0 }, hip_w[3], t[3];
-        double fr[3] = { -fs[0], -fs[1], -fs[2] };
+        double hip_b[3] = {sa_hip[i][0], sa_hip[i][1], 0.0}, hip_w[3], t[3];
+        double fr[3] = {-fs[0], -fs[1], -fs[2]};
         sa_mul(r, hip_b, hip_w);
         sa_cross(hip_w, fr, t);
         for (int k = 0; k < 3; k++) {
@@ -343,17 +346,19 @@ static void sa_substep(simaccel_t *s, const sa_gait_t *gait, double spec_body[3]
     }
     /* situations */
     if (p->situation == SIMACCEL_WALL) {
-        static const double pts[3][3] = { { 0.12, 0.0, 0.02 }, { 0.10, 0.06, 0.0 }, { 0.10, -0.06, 0.0 } };
+        static const double pts[3][3] = {{0.12, 0.0, 0.02}, {0.10, 0.06, 0.0}, {0.10, -0.06, 0.0}};
         bool touching = false;
         for (int j = 0; j < 3; j++) {
             double pw[3], vw[3], om[3];
             sa_mul(r, pts[j], pw);
-            om[0] = s->w[0]; om[1] = s->w[1]; om[2] = s->w[2];
+            om[0] = s->w[0];
+            om[1] = s->w[1];
+            om[2] = s->w[2];
             double om_w[3];
             sa_mul(r, om, om_w);
             sa_cross(om_w, pw, vw);
-            const double q[2] = { s->p[0] + pw[0], s->p[1] + pw[1] };
-            const double qv[3] = { s->v[0] + vw[0], s->v[1] + vw[1], s->v[2] + vw[2] };
+            const double q[2] = {s->p[0] + pw[0], s->p[1] + pw[1]};
+            const double qv[3] = {s->v[0] + vw[0], s->v[1] + vw[1], s->v[2] + vw[2]};
             double pen = s->wall_n[0] * q[0] + s->wall_n[1] * q[1] - s->wall_d;
             if (pen <= 0.0) {
                 continue;
@@ -362,11 +367,11 @@ static void sa_substep(simaccel_t *s, const sa_gait_t *gait, double spec_body[3]
             double vn = s->wall_n[0] * qv[0] + s->wall_n[1] * qv[1];
             double fn = 2.0e4 * pen + 30.0 * vn;
             fn = fn > 0.0 ? fn : 0.0;
-            const double tdir[2] = { -s->wall_n[1], s->wall_n[0] };
+            const double tdir[2] = {-s->wall_n[1], s->wall_n[0]};
             double vt = tdir[0] * qv[0] + tdir[1] * qv[1];
             double fr = -0.3 * fn * tanh(vt / 0.01);
             double fz = -0.3 * fn * tanh(qv[2] / 0.01);
-            double f[3] = { -fn * s->wall_n[0] + fr * tdir[0], -fn * s->wall_n[1] + fr * tdir[1], fz };
+            double f[3] = {-fn * s->wall_n[0] + fr * tdir[0], -fn * s->wall_n[1] + fr * tdir[1], fz};
             double t[3];
             sa_cross(pw, f, t);
             for (int k = 0; k < 3; k++) {
@@ -376,19 +381,19 @@ static void sa_substep(simaccel_t *s, const sa_gait_t *gait, double spec_body[3]
         }
         s->wall_free_s = touching ? 0.0 : s->wall_free_s + SA_DT;
     } else if (p->situation == SIMACCEL_HOOKED) {
-        double kb[3] = { 0.13, 0.0, 0.0 }, kw[3], om[3] = { s->w[0], s->w[1], s->w[2] }, om_w[3], vk[3];
+        double kb[3] = {0.13, 0.0, 0.0}, kw[3], om[3] = {s->w[0], s->w[1], s->w[2]}, om_w[3], vk[3];
         sa_mul(r, kb, kw);
         sa_mul(r, om, om_w);
         sa_cross(om_w, kw, vk);
-        double f[3] = { 0, 0, 0 };
+        double f[3] = {0, 0, 0};
         for (int k = 0; k < 2; k++) {
             double d = s->q2[k] - (s->p[k] + kw[k]);
             double dv = s->v2[k] - (s->v[k] + vk[k]);
             f[k] = 800.0 * d + 10.0 * dv;
         }
         double drive = 6.0;
-        const double f2[2] = { -f[0] + drive * cos(s->drive_dir) - 20.0 * s->v2[0],
-                         -f[1] + drive * sin(s->drive_dir) - 20.0 * s->v2[1] };
+        const double f2[2] = {-f[0] + drive * cos(s->drive_dir) - 20.0 * s->v2[0],
+                              -f[1] + drive * sin(s->drive_dir) - 20.0 * s->v2[1]};
         for (int k = 0; k < 2; k++) {
             s->v2[k] += f2[k] / SA_M_OTHER * SA_DT;
             s->q2[k] += s->v2[k] * SA_DT;
@@ -414,18 +419,17 @@ static void sa_substep(simaccel_t *s, const sa_gait_t *gait, double spec_body[3]
         s->ang[k] += s->w[k] * SA_DT; /* small roll/pitch: body rates ~ Euler rates */
     }
     /* specific force in body axes: R^T (a - g), g = (0, 0, -G) */
-    double sf[3] = { a[0], a[1], a[2] + SA_G };
+    double sf[3] = {a[0], a[1], a[2] + SA_G};
     sa_mul_t(r, sf, spec_body);
     s->have_prev = true;
 }
 
-void simaccel_step(simaccel_t *s, const simaccel_cmd_t *cmd, const double ext_force_n[3],
-                   int32_t accel_mm_s2[3])
+void simaccel_step(simaccel_t *s, const simaccel_cmd_t *cmd, const double ext_force_n[3], int32_t accel_mm_s2[3])
 {
     for (int k = 0; k < 3; k++) {
         s->ext_f[k] = ext_force_n ? ext_force_n[k] : 0.0;
     }
-    double acc[3] = { 0, 0, 0 };
+    double acc[3] = {0, 0, 0};
     sa_gait_t gait;
     sa_gait(s, cmd, &gait);
     for (int n = 0; n < SA_SUBSTEPS; n++) {

@@ -38,13 +38,13 @@ typedef enum { SIMACCEL_PLAYING = 0, SIMACCEL_HOOKED, SIMACCEL_WALL, SIMACCEL_SI
 
 typedef struct {
     const char *name;
-    double k_n_m;          /* normal stiffness under one foot, N/m */
-    double c_ns_m;         /* normal damping, N s/m */
-    double kt_n_m;         /* tangential stiffness (pile shear / pad), N/m */
-    double ct_ns_m;        /* tangential damping, N s/m */
-    double mu;             /* Coulomb friction foot-surface */
-    double texture_m;      /* height variation amplitude, m */
-    double wavelength_m;   /* texture correlation length, m */
+    double k_n_m;        /* normal stiffness under one foot, N/m */
+    double c_ns_m;       /* normal damping, N s/m */
+    double kt_n_m;       /* tangential stiffness (pile shear / pad), N/m */
+    double ct_ns_m;      /* tangential damping, N s/m */
+    double mu;           /* Coulomb friction foot-surface */
+    double texture_m;    /* height variation amplitude, m */
+    double wavelength_m; /* texture correlation length, m */
 } simaccel_surface_t;
 
 extern const simaccel_surface_t simaccel_surfaces[SIMACCEL_SURFACE_COUNT];
@@ -53,20 +53,20 @@ typedef struct {
     simaccel_surface_t surface;
     simaccel_situation_t situation;
     uint64_t seed;
-    double period_s;       /* gait period (trot), s */
-    double duty;           /* stance fraction of each foot */
-    double lift_m;         /* swing foot lift */
-    double lean_m;         /* front legs shorter by this much than the rear: nose-down stance */
-    double k_leg_n_m;      /* servo stiffness at the foot */
+    double period_s;  /* gait period (trot), s */
+    double duty;      /* stance fraction of each foot */
+    double lift_m;    /* swing foot lift */
+    double lean_m;    /* front legs shorter by this much than the rear: nose-down stance */
+    double k_leg_n_m; /* servo stiffness at the foot */
     double c_leg_ns_m;
-    double noise_mm_s2;    /* sensor noise, standard deviation */
-    double lsb_mm_s2;      /* quantisation step */
-    double range_mm_s2;    /* sensor clips at +- this */
+    double noise_mm_s2; /* sensor noise, standard deviation */
+    double lsb_mm_s2;   /* quantisation step */
+    double range_mm_s2; /* sensor clips at +- this */
 } simaccel_params_t;
 
 typedef struct {
     hal_walk_cmd_t walk;
-    bool kick;             /* true while a kick motion runs (all feet down, lunge) */
+    bool kick; /* true while a kick motion runs (all feet down, lunge) */
 } simaccel_cmd_t;
 
 typedef struct {
@@ -76,8 +76,8 @@ typedef struct {
     bool contact[4];
     double cmd_prev[4][3];
     bool have_prev;
-    double phase;                    /* gait phase in [0, 1) */
-    double kick_t;                   /* time into the current kick, < 0 when none */
+    double phase;  /* gait phase in [0, 1) */
+    double kick_t; /* time into the current kick, < 0 when none */
     double t_s;
     /* wall: n . q <= d for the body's front points */
     double wall_n[2], wall_d, wall_free_s;
@@ -96,13 +96,12 @@ typedef struct {
     double inv_wavelength, inv_stance, inv_swing, inv_kt; /* of par: products instead of divisions */
 } simaccel_t;
 
-void simaccel_params_default(simaccel_params_t *p, simaccel_surface_id_t surface,
-                             simaccel_situation_t situation, uint64_t seed);
+void simaccel_params_default(simaccel_params_t *p, simaccel_surface_id_t surface, simaccel_situation_t situation,
+                             uint64_t seed);
 void simaccel_init(simaccel_t *s, const simaccel_params_t *p);
 /* Advances one sensor period (8 ms, 32 steps) under `cmd`, with an optional external force on
  * the body (world frame, N; NULL = none), and writes the accelerometer sample (mm/s^2). */
-void simaccel_step(simaccel_t *s, const simaccel_cmd_t *cmd, const double ext_force_n[3],
-                   int32_t accel_mm_s2[3]);
+void simaccel_step(simaccel_t *s, const simaccel_cmd_t *cmd, const double ext_force_n[3], int32_t accel_mm_s2[3]);
 
 /* A command source for experiments: marching in place (march = true) or an attacker's mix of
  * walking, turning and kicks, the same for every situation. Seeded, deterministic. */

@@ -148,8 +148,7 @@ static int load_state(const char *path)
     return rc;
 }
 
-static int write_best(const char *path, const double *genes, double speed, int trials,
-                       double hand)
+static int write_best(const char *path, const double *genes, double speed, int trials, double hand)
 {
     char err[AFILE_PATH_MAX + 128];
     afile_t af;
@@ -158,10 +157,8 @@ static int write_best(const char *path, const double *genes, double speed, int t
         return -1;
     }
     FILE *f = af.fp;
-    fprintf(f, "# gawalk best gait (walk lab, seed %llu, after %d generations)\n",
-            (unsigned long long)ga.seed, ga.gen);
-    fprintf(f, "# measured_forward_speed_mm_s %.1f (mean of %d fresh noisy trials)\n", speed,
-            trials);
+    fprintf(f, "# gawalk best gait (walk lab, seed %llu, after %d generations)\n", (unsigned long long)ga.seed, ga.gen);
+    fprintf(f, "# measured_forward_speed_mm_s %.1f (mean of %d fresh noisy trials)\n", speed, trials);
     fprintf(f, "# hand_tuned_speed_mm_s %.1f\n", hand);
     fprintf(f, "measured_forward_speed_mm_s %.1f\n", speed);
     wl_genes_write(f, genes);
@@ -194,8 +191,8 @@ static void progress(double hand, double t0_wall, int *matched)
     if (*matched < 0 && hand > 0 && h->best >= hand) {
         *matched = ga.gen;
     }
-    printf("gen %3d  best %7.1f  mean %7.1f  mm/s  time %7.1f s%s\n", ga.gen, h->best, h->mean,
-           h->wall_s, *matched == ga.gen ? "  <- matches the hand-tuned gait" : "");
+    printf("gen %3d  best %7.1f  mean %7.1f  mm/s  time %7.1f s%s\n", ga.gen, h->best, h->mean, h->wall_s,
+           *matched == ga.gen ? "  <- matches the hand-tuned gait" : "");
     (void)t0_wall;
     fflush(stdout);
 }
@@ -229,8 +226,8 @@ static int cmd_run(int argc, char **argv)
     const int check_trials = 10;
     double hand = mean_speed(hg, check_trials);
     printf("hand-tuned gait: %.1f mm/s (mean of %d noisy trials); seed %llu, population %d, "
-           "%d workers\n", hand, check_trials, (unsigned long long)ga.seed, ga.params.pop,
-           workers);
+           "%d workers\n",
+           hand, check_trials, (unsigned long long)ga.seed, ga.params.pop, workers);
     int matched = -1;
     for (int g = 0; g < ga.gen; g++) {
         if (matched < 0 && ga.hist[g].best >= hand) {
@@ -265,8 +262,8 @@ static int cmd_run(int argc, char **argv)
         hand_t = ga.hist[matched - 1].wall_s;
     }
     printf("result: seed %llu  best %.1f mm/s (fresh trials)  hand %.1f mm/s  gain %+.1f %%  "
-           "matched at gen %d (%.1f s)\n", (unsigned long long)ga.seed, speed, hand,
-           100.0 * (speed - hand) / hand, matched, hand_t);
+           "matched at gen %d (%.1f s)\n",
+           (unsigned long long)ga.seed, speed, hand, 100.0 * (speed - hand) / hand, matched, hand_t);
     const char *bp = arg(argc, argv, "--best", NULL);
     int rc = 0;
     if (bp != NULL && write_best(bp, best, speed, check_trials, hand) != 0) {
@@ -275,8 +272,7 @@ static int cmd_run(int argc, char **argv)
     const char *png = arg(argc, argv, "--png", NULL);
     if (png != NULL) {
         char title[128];
-        snprintf(title, sizeof title, "GA walk learning, walk lab, seed %llu",
-                 (unsigned long long)ga.seed);
+        snprintf(title, sizeof title, "GA walk learning, walk lab, seed %llu", (unsigned long long)ga.seed);
         if (wl_plot_curve(&ga, hand, title, png) != 0) {
             rc = 1; /* tool_out_png said which file and why */
         }
@@ -295,8 +291,8 @@ static int cmd_jobs(int argc, char **argv)
     static ga_job_t jobs[GA_MAX_JOBS];
     size_t n = ga_jobs(&ga, jobs, GA_MAX_JOBS);
     for (size_t j = 0; j < n; j++) {
-        printf("%s --seed %llu --tag %d:%d --genes ", trial_bin,
-               (unsigned long long)jobs[j].seed, jobs[j].ind, jobs[j].trial);
+        printf("%s --seed %llu --tag %d:%d --genes ", trial_bin, (unsigned long long)jobs[j].seed, jobs[j].ind,
+               jobs[j].trial);
         for (int k = 0; k < ga.params.genes; k++) {
             printf("%s%.17g", k ? "," : "", ga.ind[jobs[j].ind].g[k]);
         }

@@ -36,9 +36,9 @@ typedef struct {
 } wl_noise_t;
 
 typedef struct {
-    double speed_mm_s;   /* forward speed over the measured window, body centre */
+    double speed_mm_s; /* forward speed over the measured window, body centre */
     double distance_mm;
-    bool fell;           /* body pitch beyond 40 deg or body on the ground */
+    bool fell; /* body pitch beyond 40 deg or body on the ground */
     double fell_at_s;
     double max_pitch_deg;
     double min_height_mm;
@@ -57,8 +57,8 @@ void wl_noise_from_seed(uint64_t seed, wl_noise_t *n);
 
 /* Runs one trial of `params` commanded at vx_cmd_mm_s. Returns 0, or -1 if the params are
  * invalid for the walk engine (result: fell, speed 0). */
-int wl_trial(const wl_config_t *cfg, const walk_params_t *params, int32_t vx_cmd_mm_s,
-             const wl_noise_t *noise, wl_result_t *res);
+int wl_trial(const wl_config_t *cfg, const walk_params_t *params, int32_t vx_cmd_mm_s, const wl_noise_t *noise,
+             wl_result_t *res);
 
 /* The GA's fitness of one trial: speed (mm/s), 0 if the gait fell. */
 double wl_fitness(const wl_result_t *r);

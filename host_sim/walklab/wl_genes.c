@@ -6,16 +6,25 @@
 #include <string.h>
 
 const wl_gene_range_t wl_gene_ranges[WLG_COUNT] = {
-    { "period_ms", 200, 700 },      { "height_mm", 70, 120 },       { "pitch_deg", -5, 15 },
-    { "hop_mm", 0, 10 },            { "vx_cmd_mm_s", 100, 600 },
-    { "front_neutral_x_mm", -30, 40 }, { "front_lift_phase", 0, 0.3 },
-    { "front_swing_frac", 0.3, 0.7 }, { "front_lift_vz_mm_s", 0, 900 },
-    { "front_down_vz_mm_s", -900, 0 }, { "front_lift_vx_mm_s", -600, 400 },
-    { "front_down_vx_mm_s", -600, 400 },
-    { "hind_neutral_x_mm", -40, 30 }, { "hind_lift_phase", 0, 0.3 },
-    { "hind_swing_frac", 0.3, 0.7 }, { "hind_lift_vz_mm_s", 0, 900 },
-    { "hind_down_vz_mm_s", -900, 0 }, { "hind_lift_vx_mm_s", -600, 400 },
-    { "hind_down_vx_mm_s", -600, 400 },
+    {"period_ms", 200, 700},
+    {"height_mm", 70, 120},
+    {"pitch_deg", -5, 15},
+    {"hop_mm", 0, 10},
+    {"vx_cmd_mm_s", 100, 600},
+    {"front_neutral_x_mm", -30, 40},
+    {"front_lift_phase", 0, 0.3},
+    {"front_swing_frac", 0.3, 0.7},
+    {"front_lift_vz_mm_s", 0, 900},
+    {"front_down_vz_mm_s", -900, 0},
+    {"front_lift_vx_mm_s", -600, 400},
+    {"front_down_vx_mm_s", -600, 400},
+    {"hind_neutral_x_mm", -40, 30},
+    {"hind_lift_phase", 0, 0.3},
+    {"hind_swing_frac", 0.3, 0.7},
+    {"hind_lift_vz_mm_s", 0, 900},
+    {"hind_down_vz_mm_s", -900, 0},
+    {"hind_lift_vx_mm_s", -600, 400},
+    {"hind_down_vx_mm_s", -600, 400},
 };
 
 static double value(const double *g, int i)

@@ -13,9 +13,25 @@
 #include "motion/walk.h"
 
 enum {
-    WLG_PERIOD, WLG_HEIGHT, WLG_PITCH, WLG_HOP, WLG_VX,
-    WLG_F_NX, WLG_F_LIFT, WLG_F_SWING, WLG_F_LVZ, WLG_F_DVZ, WLG_F_LVX, WLG_F_DVX,
-    WLG_H_NX, WLG_H_LIFT, WLG_H_SWING, WLG_H_LVZ, WLG_H_DVZ, WLG_H_LVX, WLG_H_DVX,
+    WLG_PERIOD,
+    WLG_HEIGHT,
+    WLG_PITCH,
+    WLG_HOP,
+    WLG_VX,
+    WLG_F_NX,
+    WLG_F_LIFT,
+    WLG_F_SWING,
+    WLG_F_LVZ,
+    WLG_F_DVZ,
+    WLG_F_LVX,
+    WLG_F_DVX,
+    WLG_H_NX,
+    WLG_H_LIFT,
+    WLG_H_SWING,
+    WLG_H_LVZ,
+    WLG_H_DVZ,
+    WLG_H_LVX,
+    WLG_H_DVX,
     WLG_COUNT
 };
 

@@ -54,7 +54,7 @@ int wl_plot_curve(const ga_t *ga, double hand_speed, const char *title, const ch
     cairo_rectangle(c, ml, mt, pw, ph);
     cairo_stroke(c);
     if (hand_speed > 0) {
-        const double dash[] = { 6, 4 };
+        const double dash[] = {6, 4};
         cairo_set_dash(c, dash, 2, 0);
         cairo_set_source_rgb(c, 0.2, 0.6, 0.2);
         cairo_move_to(c, ml, PY(hand_speed));
@@ -64,7 +64,7 @@ int wl_plot_curve(const ga_t *ga, double hand_speed, const char *title, const ch
         cairo_move_to(c, w - mr - 150, PY(hand_speed) - 6);
         cairo_show_text(c, "hand-tuned gait");
     }
-    const double col[2][3] = { { 0.8, 0.1, 0.1 }, { 0.1, 0.3, 0.8 } };
+    const double col[2][3] = {{0.8, 0.1, 0.1}, {0.1, 0.3, 0.8}};
     for (int k = 0; k < 2; k++) {
         cairo_set_source_rgb(c, col[k][0], col[k][1], col[k][2]);
         cairo_set_line_width(c, 2);

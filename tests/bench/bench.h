@@ -32,15 +32,15 @@
 typedef void (*bench_fn)(uint32_t iters, void *ctx);
 
 typedef struct {
-    const char *name;      /* case name, no spaces */
-    const char *unit;      /* what one iteration is: "frame", "call", "point" */
-    bench_fn run;          /* does `iters` iterations */
+    const char *name; /* case name, no spaces */
+    const char *unit; /* what one iteration is: "frame", "call", "point" */
+    bench_fn run;     /* does `iters` iterations */
     /* optional, zero = default */
-    uint32_t iters;        /* iterations the runner measures; 0 = runner picks (about 4 M insns) */
-    uint32_t per;          /* items per iteration (e.g. 33280 pixels per frame); 0 = none */
-    void *(*setup)(void);  /* called once before run(), outside the measurement; returns ctx */
-    const char *per_unit;  /* name of one item when per != 0 ("pixel") */
-    uint32_t rate_hz;      /* how often the robot does one unit: 30 (camera), 125 (sensor) */
+    uint32_t iters;       /* iterations the runner measures; 0 = runner picks (about 4 M insns) */
+    uint32_t per;         /* items per iteration (e.g. 33280 pixels per frame); 0 = none */
+    void *(*setup)(void); /* called once before run(), outside the measurement; returns ctx */
+    const char *per_unit; /* name of one item when per != 0 ("pixel") */
+    uint32_t rate_hz;     /* how often the robot does one unit: 30 (camera), 125 (sensor) */
 } bench_case_t;
 
 extern const bench_case_t bench_cases[];
@@ -49,21 +49,12 @@ extern const size_t bench_case_count;
 /* Result sink (defined in bench_main.c): keeps computed values alive. */
 extern volatile uint32_t bench_sink;
 
-static inline void bench_sink_u32(uint32_t v)
-{
-    bench_sink ^= v;
-}
+static inline void bench_sink_u32(uint32_t v) { bench_sink ^= v; }
 
-static inline void bench_sink_i32(int32_t v)
-{
-    bench_sink ^= (uint32_t)v;
-}
+static inline void bench_sink_i32(int32_t v) { bench_sink ^= (uint32_t)v; }
 
 /* Tell the compiler the memory behind p may be read and changed here (keeps loops honest). */
-static inline void bench_clobber(const void *p)
-{
-    __asm__ volatile("" : : "r"(p) : "memory");
-}
+static inline void bench_clobber(const void *p) { __asm__ volatile("" : : "r"(p) : "memory"); }
 
 /* Deterministic pseudo-random numbers for bench data (xorshift32; state must not be 0). */
 static inline uint32_t bench_rand_u32(uint32_t *state)

@@ -32,13 +32,13 @@ static int64_t t_step;
 static uint32_t n_in_frame;
 static uint32_t frame_id;
 
-static const lm_rect_t query = { 300, 0, 400, 400, 0 };
-static const lm_rect_t far_query = { 5000, 5000, 400, 400, 0 };
+static const lm_rect_t query = {300, 0, 400, 400, 0};
+static const lm_rect_t far_query = {5000, 5000, 400, 400, 0};
 
 static void add_one(void)
 {
-    lm_obs_t o = { bench_rand_range(&rng_state, -1500, 1500), bench_rand_range(&rng_state, -1500, 1500),
-                   (lm_type_t)bench_rand_range(&rng_state, 0, LM_TYPE_COUNT - 1) };
+    lm_obs_t o = {bench_rand_range(&rng_state, -1500, 1500), bench_rand_range(&rng_state, -1500, 1500),
+                  (lm_type_t)bench_rand_range(&rng_state, 0, LM_TYPE_COUNT - 1)};
     if (++n_in_frame == 40u) {
         n_in_frame = 0u;
         frame_id++;
@@ -57,7 +57,7 @@ static void *fill(uint32_t n)
     for (uint32_t i = 0; i < n; i++) {
         add_one();
     }
-    fix_pose_t pose = { 20, -30, 1000 };
+    fix_pose_t pose = {20, -30, 1000};
     (void)lm_set_pose(&lm, &pose);
     saved = lm.g;
     return &lm;
@@ -172,8 +172,8 @@ static void *fill_oracle(bool box_only)
         oracle_n[k] = 0u;
         for (uint32_t s = gen->pt_start; s != gen->pt_end; s++) {
             const lm_point_t *p = &lm.points[s & (LM_MAX_POINTS - 1u)];
-            bool take = box_only ? p->x_mm >= g.min_x_mm && p->x_mm <= g.max_x_mm &&
-                                       p->y_mm >= g.min_y_mm && p->y_mm <= g.max_y_mm
+            bool take = box_only ? p->x_mm >= g.min_x_mm && p->x_mm <= g.max_x_mm && p->y_mm >= g.min_y_mm &&
+                                       p->y_mm <= g.max_y_mm
                                  : lm_rect_contains(&g, p->x_mm, p->y_mm);
             if (take && oracle_n[k] < ORACLE_MAX) {
                 oracle_idx[k][oracle_n[k]++] = (uint16_t)(s & (LM_MAX_POINTS - 1u));
@@ -297,23 +297,24 @@ static void run_obst_brute_cold(uint32_t iters, void *ctx)
     }
 }
 
-#define LM_CASES(N, SETUP)                                                                     \
-    { "lm_insert_" N, "point", run_insert, .iters = 2048, .setup = SETUP, .rate_hz = 1200 },   \
-    { "lm_rotate_" N, "rotation", run_rotate, .setup = SETUP },                                \
-    { "lm_rect_" N, "query", run_rect, .setup = SETUP },                                       \
-    { "lm_rect_brute_" N, "query", run_rect_brute, .setup = SETUP },                           \
-    { "lm_obst_" N, "query", run_obst, .setup = SETUP },                                       \
-    { "lm_obst_empty_" N, "query", run_obst_empty, .setup = SETUP },                           \
-    { "lm_obst_brute_" N, "query", run_obst_brute, .setup = SETUP }
+#define LM_CASES(N, SETUP)                                                                                           \
+    {"lm_insert_" N, "point", run_insert, .iters = 2048, .setup = SETUP, .rate_hz = 1200},                           \
+        {"lm_rotate_" N, "rotation", run_rotate, .setup = SETUP}, {"lm_rect_" N, "query", run_rect, .setup = SETUP}, \
+        {"lm_rect_brute_" N, "query", run_rect_brute, .setup = SETUP},                                               \
+        {"lm_obst_" N, "query", run_obst, .setup = SETUP},                                                           \
+        {"lm_obst_empty_" N, "query", run_obst_empty, .setup = SETUP},                                               \
+    {                                                                                                                \
+        "lm_obst_brute_" N, "query", run_obst_brute, .setup = SETUP                                                  \
+    }
 
 const bench_case_t bench_cases[] = {
     LM_CASES("1k", fill_1k),
     LM_CASES("4k", fill_4k),
-    { "lm_obst_oracle_box_4k", "query", run_obst_oracle_box, .setup = fill_oracle_box },
-    { "lm_obst_oracle_in_4k", "query", run_obst_oracle_in, .setup = fill_oracle_in },
-    { "lm_evict_4k", "pass", run_evict, .iters = 8, .setup = fill_4k },
-    { "lm_obst_cold_4k", "query", run_obst_cold, .iters = 8, .setup = fill_4k },
-    { "lm_obst_brute_cold_4k", "query", run_obst_brute_cold, .iters = 8, .setup = fill_4k },
+    {"lm_obst_oracle_box_4k", "query", run_obst_oracle_box, .setup = fill_oracle_box},
+    {"lm_obst_oracle_in_4k", "query", run_obst_oracle_in, .setup = fill_oracle_in},
+    {"lm_evict_4k", "pass", run_evict, .iters = 8, .setup = fill_4k},
+    {"lm_obst_cold_4k", "query", run_obst_cold, .iters = 8, .setup = fill_4k},
+    {"lm_obst_brute_cold_4k", "query", run_obst_brute_cold, .iters = 8, .setup = fill_4k},
     LM_CASES("16k", fill_16k),
 };
 const size_t bench_case_count = sizeof bench_cases / sizeof bench_cases[0];

@@ -136,14 +136,23 @@ static void run_kidnap(uint32_t iters, void *ctx)
 }
 
 const bench_case_t bench_cases[] = {
-    {"loc_predict_200", "frame", run_predict, .iters = 20, .setup = setup_200, .per = 200, .per_unit = "particle", .rate_hz = 30},
-    {"loc_sense3_200", "frame", run_sense, .iters = 20, .setup = setup_200, .per = 200, .per_unit = "particle", .rate_hz = 30},
-    {"loc_estimate_200", "frame", run_estimate, .iters = 20, .setup = setup_200, .per = 200, .per_unit = "particle", .rate_hz = 30},
-    {"loc_frame_100", "frame", run_frame, .iters = 20, .setup = setup_100, .per = 100, .per_unit = "particle", .rate_hz = 30},
-    {"loc_frame_200", "frame", run_frame, .iters = 20, .setup = setup_200, .per = 200, .per_unit = "particle", .rate_hz = 30},
-    {"loc_frame_400", "frame", run_frame, .iters = 10, .setup = setup_400, .per = 400, .per_unit = "particle", .rate_hz = 30},
-    {"loc_frame_points16_200", "frame", run_frame, .iters = 20, .setup = setup_points_200, .per = 200, .per_unit = "particle", .rate_hz = 30},
-    {"loc_sense_points16_200", "frame", run_points_only, .iters = 20, .setup = setup_points_200, .per = 3200, .per_unit = "particle-point", .rate_hz = 30},
-    {"loc_kidnap_200", "frame", run_kidnap, .iters = 20, .setup = setup_200, .per = 200, .per_unit = "particle", .rate_hz = 30},
+    {"loc_predict_200", "frame", run_predict, .iters = 20, .setup = setup_200, .per = 200, .per_unit = "particle",
+     .rate_hz = 30},
+    {"loc_sense3_200", "frame", run_sense, .iters = 20, .setup = setup_200, .per = 200, .per_unit = "particle",
+     .rate_hz = 30},
+    {"loc_estimate_200", "frame", run_estimate, .iters = 20, .setup = setup_200, .per = 200, .per_unit = "particle",
+     .rate_hz = 30},
+    {"loc_frame_100", "frame", run_frame, .iters = 20, .setup = setup_100, .per = 100, .per_unit = "particle",
+     .rate_hz = 30},
+    {"loc_frame_200", "frame", run_frame, .iters = 20, .setup = setup_200, .per = 200, .per_unit = "particle",
+     .rate_hz = 30},
+    {"loc_frame_400", "frame", run_frame, .iters = 10, .setup = setup_400, .per = 400, .per_unit = "particle",
+     .rate_hz = 30},
+    {"loc_frame_points16_200", "frame", run_frame, .iters = 20, .setup = setup_points_200, .per = 200,
+     .per_unit = "particle", .rate_hz = 30},
+    {"loc_sense_points16_200", "frame", run_points_only, .iters = 20, .setup = setup_points_200, .per = 3200,
+     .per_unit = "particle-point", .rate_hz = 30},
+    {"loc_kidnap_200", "frame", run_kidnap, .iters = 20, .setup = setup_200, .per = 200, .per_unit = "particle",
+     .rate_hz = 30},
 };
 const size_t bench_case_count = sizeof bench_cases / sizeof bench_cases[0];

@@ -48,8 +48,8 @@ int main(int argc, char **argv)
     if (argc == 2 && strcmp(argv[1], "list") == 0) {
         for (size_t i = 0; i < bench_case_count; i++) {
             const bench_case_t *c = &bench_cases[i];
-            printf("%s %s %u %u %s %u\n", c->name, c->unit ? c->unit : "iter", (unsigned)c->iters,
-                   (unsigned)c->per, c->per_unit ? c->per_unit : "-", (unsigned)c->rate_hz);
+            printf("%s %s %u %u %s %u\n", c->name, c->unit ? c->unit : "iter", (unsigned)c->iters, (unsigned)c->per,
+                   c->per_unit ? c->per_unit : "-", (unsigned)c->rate_hz);
         }
         return 0;
     }

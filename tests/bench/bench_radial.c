@@ -38,7 +38,7 @@ static void *setup_view(int view)
     plane_y = frame.y;
     plane_u = frame.u;
     plane_v = frame.v;
-    cam_pose_t pose = { frame.head, frame.body_height_mm, frame.body_pitch_bam };
+    cam_pose_t pose = {frame.head, frame.body_height_mm, frame.body_pitch_bam};
     cam_update(&vision.cam, &pose);
     seg_classify(&vision.table, plane_y, plane_u, plane_v, BW, BH, BW, vision.classes);
     rad_init(&rad, NULL);
@@ -52,7 +52,7 @@ static void *setup_robot(void) { return setup_view(BENCH_SCENE_ROBOT); }
 static void run_rad(uint32_t iters, void *ctx)
 {
     vision_t *v = ctx;
-    rad_in_t in = { &v->cam, v->classes, BW, BH, NULL, NULL };
+    rad_in_t in = {&v->cam, v->classes, BW, BH, NULL, NULL};
     for (uint32_t i = 0; i < iters; i++) {
         bench_clobber(v->classes);
         rad_update(&rad, &in, &rad_out);
@@ -63,7 +63,7 @@ static void run_rad(uint32_t iters, void *ctx)
 static void run_rad_lazy(uint32_t iters, void *ctx)
 {
     vision_t *v = ctx;
-    rad_in_t in = { &v->cam, NULL, BW, BH, &frame, &v->table };
+    rad_in_t in = {&v->cam, NULL, BW, BH, &frame, &v->table};
     for (uint32_t i = 0; i < iters; i++) {
         bench_clobber(plane_y);
         rad_update(&rad, &in, &rad_out);
@@ -84,7 +84,7 @@ static void run_seg(uint32_t iters, void *ctx)
 static void run_seg_rad(uint32_t iters, void *ctx)
 {
     vision_t *v = ctx;
-    rad_in_t in = { &v->cam, v->classes, BW, BH, NULL, NULL };
+    rad_in_t in = {&v->cam, v->classes, BW, BH, NULL, NULL};
     for (uint32_t i = 0; i < iters; i++) {
         bench_clobber(plane_y);
         seg_classify(&v->table, plane_y, plane_u, plane_v, BW, BH, BW, v->classes);
@@ -94,13 +94,11 @@ static void run_seg_rad(uint32_t iters, void *ctx)
 }
 
 const bench_case_t bench_cases[] = {
-    { "rad_frame", "frame", run_rad, .iters = 16, .setup = setup, .rate_hz = 30 },
-    { "rad_frame_goal", "frame", run_rad, .iters = 16, .setup = setup_goal, .rate_hz = 30 },
-    { "rad_frame_robot", "frame", run_rad, .iters = 16, .setup = setup_robot, .rate_hz = 30 },
-    { "rad_lazy_frame", "frame", run_rad_lazy, .iters = 16, .setup = setup, .rate_hz = 30 },
-    { "seg_frame", "frame", run_seg, .iters = 4, .per = BN, .setup = setup, .per_unit = "pixel",
-      .rate_hz = 30 },
-    { "seg_rad_frame", "frame", run_seg_rad, .iters = 4, .per = BN, .setup = setup,
-      .per_unit = "pixel", .rate_hz = 30 },
+    {"rad_frame", "frame", run_rad, .iters = 16, .setup = setup, .rate_hz = 30},
+    {"rad_frame_goal", "frame", run_rad, .iters = 16, .setup = setup_goal, .rate_hz = 30},
+    {"rad_frame_robot", "frame", run_rad, .iters = 16, .setup = setup_robot, .rate_hz = 30},
+    {"rad_lazy_frame", "frame", run_rad_lazy, .iters = 16, .setup = setup, .rate_hz = 30},
+    {"seg_frame", "frame", run_seg, .iters = 4, .per = BN, .setup = setup, .per_unit = "pixel", .rate_hz = 30},
+    {"seg_rad_frame", "frame", run_seg_rad, .iters = 4, .per = BN, .setup = setup, .per_unit = "pixel", .rate_hz = 30},
 };
 const size_t bench_case_count = sizeof bench_cases / sizeof bench_cases[0];

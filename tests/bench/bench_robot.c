@@ -43,7 +43,7 @@ static void one_frame(void)
 {
     hal_commands_t out;
     for (int k = 0; k < 4; k++) {
-        hal_sensor_frame_t s = { 0 };
+        hal_sensor_frame_t s = {0};
         t_us += 8000;
         s.t_us = t_us;
         s.accel_mm_s2[2] = 9807; /* at rest: state detection still runs its window */
@@ -61,7 +61,7 @@ static void *setup(bool four_views)
 {
     size_t len = 0;
     const uint8_t *table = bench_scene_table(&len);
-    robot_params_t p = { 0 };
+    robot_params_t p = {0};
     p.team = ROBOT_TEAM_RED;
     p.number = 2;
     p.color_table = table;
@@ -101,7 +101,7 @@ static void run_frame(uint32_t iters, void *ctx)
 }
 
 const bench_case_t bench_cases[] = {
-    { "robot_frame", "frame", run_frame, .iters = 64, .setup = setup_goal, .rate_hz = 30 },
-    { "robot_frame_views", "frame", run_frame, .iters = 64, .setup = setup_views, .rate_hz = 30 },
+    {"robot_frame", "frame", run_frame, .iters = 64, .setup = setup_goal, .rate_hz = 30},
+    {"robot_frame_views", "frame", run_frame, .iters = 64, .setup = setup_views, .rate_hz = 30},
 };
 const size_t bench_case_count = sizeof bench_cases / sizeof bench_cases[0];

@@ -32,7 +32,7 @@ typedef struct {
     double x_mm, y_mm, heading_deg;
     double tilt_deg, pan_deg, nod_deg;
     double ball_x_mm, ball_y_mm;
-    int others;                  /* robots besides the camera's own */
+    int others; /* robots besides the camera's own */
     render_robot_t other[2];
 } bs_view_t;
 
@@ -51,8 +51,8 @@ static const bs_view_t bs_views[BENCH_SCENE_VIEWS] = {
     [BENCH_SCENE_BALL] = {"ball", -450, -150, 0, -30, 0, 0, 0, -140, 0, {{0}}},
     /* A blue opponent 850 mm ahead, turned so its side patch shows, the ball before it, a red
      * team mate ahead to the right (side on), the yellow goal behind them. */
-    [BENCH_SCENE_ROBOT] = {"robot", 400, 0, 0, -12, 0, 0, 900, -180, 2,
-                           {{1250, 60, 2.0, 1, 1}, {1500, -550, 1.2, 0, 1}}},
+    [BENCH_SCENE_ROBOT] =
+        {"robot", 400, 0, 0, -12, 0, 0, 900, -180, 2, {{1250, 60, 2.0, 1, 1}, {1500, -550, 1.2, 0, 1}}},
     /* The +y side wall at about 40 deg incidence, head 15 deg down, a beacon near the right
      * edge. */
     [BENCH_SCENE_WALL] = {"wall", 700, 700, 50, -15, 0, 0, 900, 1000, 0, {{0}}},
@@ -81,10 +81,7 @@ static void bs_fail(const char *what)
     abort();
 }
 
-const char *bench_scene_name(int view)
-{
-    return view >= 0 && view < BENCH_SCENE_VIEWS ? bs_views[view].name : "?";
-}
+const char *bench_scene_name(int view) { return view >= 0 && view < BENCH_SCENE_VIEWS ? bs_views[view].name : "?"; }
 
 const uint8_t *bench_scene_table(size_t *len)
 {
@@ -104,8 +101,8 @@ const hal_camera_frame_t *bench_scene_frame(int view)
     if (!bs_render_ready) {
         /* The game's camera parameters (sim.c sim_defaults): noise sigma 3 (Y) / 2 (UV) code
          * values, 8% illumination gradient, 30% vignetting. No motion blur: head at rest. */
-        const render_params_t rp = {.y_noise = 3, .uv_noise = 2, .illum_gradient = 0.08,
-                                    .vignette = 0.3, .exposure_s = 1.0 / 60};
+        const render_params_t rp = {
+            .y_noise = 3, .uv_noise = 2, .illum_gradient = 0.08, .vignette = 0.3, .exposure_s = 1.0 / 60};
         if (render_init(&bs_render, &field_2004, &rp) != 0) {
             bs_fail("render_init failed");
         }
@@ -121,10 +118,13 @@ const hal_camera_frame_t *bench_scene_frame(int view)
     for (int i = 0; i < w->others; i++) {
         sc.robots[1 + i] = w->other[i];
     }
-    const simcam_body_t body = {.x_mm = w->x_mm, .y_mm = w->y_mm,
+    const simcam_body_t body = {.x_mm = w->x_mm,
+                                .y_mm = w->y_mm,
                                 .heading_rad = w->heading_deg * BS_DEG,
-                                .body_h_mm = BS_BODY_H_MM, .pitch_rad = BS_PITCH_DEG * BS_DEG,
-                                .tilt_rad = w->tilt_deg * BS_DEG, .pan_rad = w->pan_deg * BS_DEG,
+                                .body_h_mm = BS_BODY_H_MM,
+                                .pitch_rad = BS_PITCH_DEG * BS_DEG,
+                                .tilt_rad = w->tilt_deg * BS_DEG,
+                                .pan_rad = w->pan_deg * BS_DEG,
                                 .nod_rad = w->nod_deg * BS_DEG};
     simcam_pose_t cp;
     simcam_chain(&body, RENDER_W, RENDER_H, &cp);
@@ -144,10 +144,7 @@ const hal_camera_frame_t *bench_scene_frame(int view)
     return &f->frame;
 }
 
-const uint8_t *bench_scene_truth(int view)
-{
-    return bench_scene_frame(view) != NULL ? bs_frames[view].truth : NULL;
-}
+const uint8_t *bench_scene_truth(int view) { return bench_scene_frame(view) != NULL ? bs_frames[view].truth : NULL; }
 
 const hal_camera_frame_t *bench_scene_setup(vision_t *v, int view)
 {

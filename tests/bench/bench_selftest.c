@@ -59,9 +59,8 @@ static void run_touch(uint32_t iters, void *ctx)
 }
 
 const bench_case_t bench_cases[] = {
-    { "empty", "iter", run_empty },
-    { "sum_33280", "frame", run_sum, .per = PLANE_BYTES, .setup = setup_plane, .per_unit = "byte",
-      .rate_hz = 30 },
-    { "touch_512k", "pass", run_touch, .iters = 8 },
+    {"empty", "iter", run_empty},
+    {"sum_33280", "frame", run_sum, .per = PLANE_BYTES, .setup = setup_plane, .per_unit = "byte", .rate_hz = 30},
+    {"touch_512k", "pass", run_touch, .iters = 8},
 };
 const size_t bench_case_count = sizeof bench_cases / sizeof bench_cases[0];

@@ -66,8 +66,8 @@ static void run_features(uint32_t iters, void *ctx)
 }
 
 const bench_case_t bench_cases[] = {
-    { "st_frame", "frame", run_frame, .setup = setup, .rate_hz = 125 },
-    { "st_push", "call", run_push, .setup = setup, .rate_hz = 125 },
-    { "st_features", "call", run_features, .setup = setup, .rate_hz = 125 },
+    {"st_frame", "frame", run_frame, .setup = setup, .rate_hz = 125},
+    {"st_push", "call", run_push, .setup = setup, .rate_hz = 125},
+    {"st_features", "call", run_features, .setup = setup, .rate_hz = 125},
 };
 const size_t bench_case_count = sizeof bench_cases / sizeof bench_cases[0];

@@ -18,15 +18,22 @@ static void *setup(void)
     view.number = 3;
     view.self.pose = (fix_pose_t){-600, 400, 3000};
     view.self.confidence_q16 = FIX_ONE;
-    view.ball = (bview_ball_t){.source = BVIEW_BALL_OWN, .x_mm = 1100, .y_mm = -300, .bearing_bam = -2900,
-                               .dist_mm = 1140, .field_valid = true, .field_x_mm = 400, .field_y_mm = 200};
+    view.ball = (bview_ball_t){.source = BVIEW_BALL_OWN,
+                               .x_mm = 1100,
+                               .y_mm = -300,
+                               .bearing_bam = -2900,
+                               .dist_mm = 1140,
+                               .field_valid = true,
+                               .field_x_mm = 400,
+                               .field_y_mm = 200};
     view.opp_goal = (bview_goal_t){true, false, -1500};
     for (uint8_t n = 1; n <= 4; n++) {
-        view.mates[n] = (bview_mate_t){.known = true,
-                                       .pose = {bench_rand_range(&s, -1500, 1500), bench_rand_range(&s, -1000, 1000), 0},
-                                       .heard_us = view.t_us - 100000,
-                                       .role = n == 1 ? BHV_ROLE_GOALIE : (n == 2 ? BHV_ROLE_ATTACKER : BHV_ROLE_DEFENDER),
-                                       .ttb_ms = bench_rand_range(&s, 500, 5000)};
+        view.mates[n] = (bview_mate_t){
+            .known = true,
+            .pose = {bench_rand_range(&s, -1500, 1500), bench_rand_range(&s, -1000, 1000), 0},
+            .heard_us = view.t_us - 100000,
+            .role = n == 1 ? BHV_ROLE_GOALIE : (n == 2 ? BHV_ROLE_ATTACKER : BHV_ROLE_DEFENDER),
+            .ttb_ms = bench_rand_range(&s, 500, 5000)};
     }
     view.mates[3].pose = view.self.pose;
     view.opp_count = 8;

@@ -44,25 +44,13 @@ static void *setup_view(int view)
     return &bv_ctx;
 }
 
-static void *setup_goal(void)
-{
-    return setup_view(BENCH_SCENE_GOAL);
-}
+static void *setup_goal(void) { return setup_view(BENCH_SCENE_GOAL); }
 
-static void *setup_ball(void)
-{
-    return setup_view(BENCH_SCENE_BALL);
-}
+static void *setup_ball(void) { return setup_view(BENCH_SCENE_BALL); }
 
-static void *setup_robot(void)
-{
-    return setup_view(BENCH_SCENE_ROBOT);
-}
+static void *setup_robot(void) { return setup_view(BENCH_SCENE_ROBOT); }
 
-static void *setup_wall(void)
-{
-    return setup_view(BENCH_SCENE_WALL);
-}
+static void *setup_wall(void) { return setup_view(BENCH_SCENE_WALL); }
 
 static void *setup_all(void)
 {
@@ -78,8 +66,7 @@ static void *setup_all(void)
  * image; the sink takes the last stage's result, so neither stage can be dropped. Always inlined
  * into run_seg and run_seg_cmv, which pass a constant: the test folds away and each measured loop
  * is the code it was as a function of its own (the same instructions, the same counts). */
-static inline __attribute__((always_inline)) void run_seg_stages(uint32_t iters, const bv_ctx_t *c,
-                                                                 bool with_cmv)
+static inline __attribute__((always_inline)) void run_seg_stages(uint32_t iters, const bv_ctx_t *c, bool with_cmv)
 {
     vision_t *v = c->v;
     for (uint32_t i = 0; i < iters; i++) {
@@ -97,15 +84,9 @@ static inline __attribute__((always_inline)) void run_seg_stages(uint32_t iters,
     }
 }
 
-static void run_seg(uint32_t iters, void *ctx)
-{
-    run_seg_stages(iters, ctx, false);
-}
+static void run_seg(uint32_t iters, void *ctx) { run_seg_stages(iters, ctx, false); }
 
-static void run_seg_cmv(uint32_t iters, void *ctx)
-{
-    run_seg_stages(iters, ctx, true);
-}
+static void run_seg_cmv(uint32_t iters, void *ctx) { run_seg_stages(iters, ctx, true); }
 
 static void run_vision(uint32_t iters, void *ctx)
 {
@@ -122,24 +103,22 @@ static void run_vision(uint32_t iters, void *ctx)
     }
 }
 
-#define BV_VIEW_CASES(V)                                                                        \
-    { "seg_" #V, "frame", run_seg, .iters = 4, .per = BN, .setup = setup_##V,                   \
-      .per_unit = "pixel", .rate_hz = 30 },                                                     \
-    { "segcmv_" #V, "frame", run_seg_cmv, .iters = 4, .per = BN, .setup = setup_##V,            \
-      .per_unit = "pixel", .rate_hz = 30 },                                                     \
-    { "vision_" #V, "frame", run_vision, .iters = 4, .per = BN, .setup = setup_##V,             \
-      .per_unit = "pixel", .rate_hz = 30 }
+#define BV_VIEW_CASES(V)                                                                                          \
+    {"seg_" #V, "frame", run_seg, .iters = 4, .per = BN, .setup = setup_##V, .per_unit = "pixel", .rate_hz = 30}, \
+        {"segcmv_" #V,        "frame",      run_seg_cmv, .iters = 4, .per = BN, .setup = setup_##V,               \
+         .per_unit = "pixel", .rate_hz = 30},                                                                     \
+    {                                                                                                             \
+        "vision_" #V, "frame", run_vision, .iters = 4, .per = BN, .setup = setup_##V, .per_unit = "pixel",        \
+                                           .rate_hz = 30                                                          \
+    }
 
 const bench_case_t bench_cases[] = {
     BV_VIEW_CASES(goal),
     BV_VIEW_CASES(ball),
     BV_VIEW_CASES(robot),
     BV_VIEW_CASES(wall),
-    { "seg_views", "4frames", run_seg, .iters = 2, .per = 4 * BN, .setup = setup_all,
-      .per_unit = "pixel" },
-    { "segcmv_views", "4frames", run_seg_cmv, .iters = 2, .per = 4 * BN, .setup = setup_all,
-      .per_unit = "pixel" },
-    { "vision_views", "4frames", run_vision, .iters = 2, .per = 4 * BN, .setup = setup_all,
-      .per_unit = "pixel" },
+    {"seg_views", "4frames", run_seg, .iters = 2, .per = 4 * BN, .setup = setup_all, .per_unit = "pixel"},
+    {"segcmv_views", "4frames", run_seg_cmv, .iters = 2, .per = 4 * BN, .setup = setup_all, .per_unit = "pixel"},
+    {"vision_views", "4frames", run_vision, .iters = 2, .per = 4 * BN, .setup = setup_all, .per_unit = "pixel"},
 };
 const size_t bench_case_count = sizeof bench_cases / sizeof bench_cases[0];

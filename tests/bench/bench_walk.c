@@ -18,7 +18,7 @@ static void *setup_walk(void)
 static void run_walk(uint32_t iters, void *ctx)
 {
     walk_t *w = ctx;
-    walk_in_t in = { { 250, 30, 3000 }, HAL_SENSOR_PERIOD_US };
+    walk_in_t in = {{250, 30, 3000}, HAL_SENSOR_PERIOD_US};
     walk_out_t out;
     for (uint32_t i = 0; i < iters; i++) {
         bench_clobber(w);
@@ -32,7 +32,7 @@ static void run_ik(uint32_t iters, void *ctx)
     (void)ctx;
     kin_leg_params_t p;
     kin_default_leg(&p, false);
-    kin_vec_t t = { 20000, 8000, -90000 };
+    kin_vec_t t = {20000, 8000, -90000};
     kin_joints_t j;
     for (uint32_t i = 0; i < iters; i++) {
         bench_clobber(&t);
@@ -42,8 +42,7 @@ static void run_ik(uint32_t iters, void *ctx)
 }
 
 const bench_case_t bench_cases[] = {
-    { "walk_step", "tick", run_walk, .setup = setup_walk, .per = 4, .per_unit = "leg",
-      .rate_hz = 125 },
-    { "kin_ik", "leg", run_ik },
+    {"walk_step", "tick", run_walk, .setup = setup_walk, .per = 4, .per_unit = "leg", .rate_hz = 125},
+    {"kin_ik", "leg", run_ik},
 };
 const size_t bench_case_count = sizeof bench_cases / sizeof bench_cases[0];

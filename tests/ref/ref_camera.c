@@ -64,8 +64,7 @@ static void ref_apply_rotz(double m[4][4], double a)
     ref_mat_mul_into(m, t);
 }
 
-void ref_cam_pose(ref_cam_t *c, double tilt, double pan, double nod, double body_height_mm,
-                  double body_pitch)
+void ref_cam_pose(ref_cam_t *c, double tilt, double pan, double nod, double body_height_mm, double body_pitch)
 {
     ref_mat_identity(c->m);
     ref_apply_trans(c->m, 0.0, 0.0, body_height_mm);
@@ -92,14 +91,13 @@ void ref_cam_position(const ref_cam_t *c, double p[3])
 
 void ref_cam_ray(const ref_cam_t *c, double col, double row, double d[3])
 {
-    double v[3] = { 1.0, -(col - c->cx) / c->fx, -(row - c->cy) / c->fy };
+    double v[3] = {1.0, -(col - c->cx) / c->fx, -(row - c->cy) / c->fy};
     for (int i = 0; i < 3; i++) {
         d[i] = c->m[i][0] * v[0] + c->m[i][1] * v[1] + c->m[i][2] * v[2];
     }
 }
 
-bool ref_cam_ray_plane(const ref_cam_t *c, const double d[3], double plane_z, double *x,
-                       double *y)
+bool ref_cam_ray_plane(const ref_cam_t *c, const double d[3], double plane_z, double *x, double *y)
 {
     double t = (plane_z - c->m[2][3]) / d[2];
     if (!(t > 0.0) || !isfinite(t)) {

@@ -15,15 +15,13 @@ typedef struct {
 } ref_cam_t;
 
 /* tilt, pan, nod, body pitch (nose down) in radians; body centre height in mm. */
-void ref_cam_pose(ref_cam_t *c, double tilt, double pan, double nod, double body_height_mm,
-                  double body_pitch);
+void ref_cam_pose(ref_cam_t *c, double tilt, double pan, double nod, double body_height_mm, double body_pitch);
 /* Camera centre in egocentric coordinates. */
 void ref_cam_position(const ref_cam_t *c, double p[3]);
 /* Egocentric direction of the ray through pixel (col, row), camera-frame x = 1. */
 void ref_cam_ray(const ref_cam_t *c, double col, double row, double d[3]);
 /* Ray hits plane z = plane_z: false if it never does (going up or level). */
-bool ref_cam_ray_plane(const ref_cam_t *c, const double d[3], double plane_z, double *x,
-                       double *y);
+bool ref_cam_ray_plane(const ref_cam_t *c, const double d[3], double plane_z, double *x, double *y);
 /* Pixel of an egocentric point; false when behind the camera. */
 bool ref_cam_project(const ref_cam_t *c, const double p[3], double *col, double *row);
 /* Row of the horizon at a column (rays level); false when undefined. */

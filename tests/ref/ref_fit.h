@@ -8,8 +8,8 @@
 #define REF_FIT_H
 
 typedef struct {
-    double a;    /* slope, y units per t unit */
-    double b;    /* intercept at t = 0 */
+    double a; /* slope, y units per t unit */
+    double b; /* intercept at t = 0 */
     double chi2;
 } ref_fit_t;
 

@@ -4,8 +4,7 @@
 #include <math.h>
 #include <string.h>
 
-void ref_kf_start(ref_kf_t *kf, const ref_kf_params_t *p, double zx, double zy,
-                  double rxx, double rxy, double ryy)
+void ref_kf_start(ref_kf_t *kf, const ref_kf_params_t *p, double zx, double zy, double rxx, double rxy, double ryy)
 {
     const double R[2][2] = {{rxx, rxy}, {rxy, ryy}};
     memset(kf, 0, sizeof(*kf));
@@ -18,8 +17,7 @@ void ref_kf_start(ref_kf_t *kf, const ref_kf_params_t *p, double zx, double zy,
     kf->P[2][2] = kf->P[3][3] = p->init_vel_sigma * p->init_vel_sigma;
 }
 
-void ref_kf_propagate(ref_kf_t *kf, const ref_kf_params_t *p, double dx, double dy,
-                      double dtheta, double dt)
+void ref_kf_propagate(ref_kf_t *kf, const ref_kf_params_t *p, double dx, double dy, double dtheta, double dt)
 {
     double f = exp(-dt / p->tau_s);
     double a = p->tau_s * (1.0 - f);
@@ -79,8 +77,7 @@ static void ref_s_inv(const ref_kf_t *kf, const double R[2][2], double Si[2][2])
     Si[1][1] = s00 / det;
 }
 
-double ref_kf_distance2(const ref_kf_t *kf, double zx, double zy, double rxx, double rxy,
-                        double ryy)
+double ref_kf_distance2(const ref_kf_t *kf, double zx, double zy, double rxx, double rxy, double ryy)
 {
     const double R[2][2] = {{rxx, rxy}, {rxy, ryy}};
     double Si[2][2];

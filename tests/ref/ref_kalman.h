@@ -10,8 +10,8 @@
 #include <stdbool.h>
 
 typedef struct {
-    double tau_s;          /* rolling-friction time constant */
-    double accel_sigma;    /* mm/s^2 */
+    double tau_s;       /* rolling-friction time constant */
+    double accel_sigma; /* mm/s^2 */
     double odo_trans_frac;
     double odo_rot_frac;
     double init_vel_sigma; /* mm/s */
@@ -22,13 +22,10 @@ typedef struct {
     double P[4][4]; /* mm^2 ... */
 } ref_kf_t;
 
-void ref_kf_start(ref_kf_t *kf, const ref_kf_params_t *p, double zx, double zy,
-                  double rxx, double rxy, double ryy);
+void ref_kf_start(ref_kf_t *kf, const ref_kf_params_t *p, double zx, double zy, double rxx, double rxy, double ryy);
 /* robot moved (dx, dy) mm in its previous frame and turned dtheta rad; dt seconds */
-void ref_kf_propagate(ref_kf_t *kf, const ref_kf_params_t *p, double dx, double dy,
-                      double dtheta, double dt);
-double ref_kf_distance2(const ref_kf_t *kf, double zx, double zy, double rxx, double rxy,
-                        double ryy);
+void ref_kf_propagate(ref_kf_t *kf, const ref_kf_params_t *p, double dx, double dy, double dtheta, double dt);
+double ref_kf_distance2(const ref_kf_t *kf, double zx, double zy, double rxx, double rxy, double ryy);
 void ref_kf_update(ref_kf_t *kf, double zx, double zy, double rxx, double rxy, double ryy);
 /* Cholesky succeeds: positive definite */
 bool ref_is_pd(const double *m, int n);

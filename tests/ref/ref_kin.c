@@ -16,18 +16,30 @@ static void rot_x(double a, mat3 r)
 {
     double c = cos(a), s = sin(a);
     /* positive a moves -z toward +y: the abductor's outward sense */
-    r[0][0] = 1; r[0][1] = 0; r[0][2] = 0;
-    r[1][0] = 0; r[1][1] = c; r[1][2] = -s;
-    r[2][0] = 0; r[2][1] = s; r[2][2] = c;
+    r[0][0] = 1;
+    r[0][1] = 0;
+    r[0][2] = 0;
+    r[1][0] = 0;
+    r[1][1] = c;
+    r[1][2] = -s;
+    r[2][0] = 0;
+    r[2][1] = s;
+    r[2][2] = c;
 }
 
 static void rot_y(double a, mat3 r)
 {
     double c = cos(a), s = sin(a);
     /* positive a moves -z toward +x: the rotator's and the knee's sense */
-    r[0][0] = c; r[0][1] = 0; r[0][2] = -s;
-    r[1][0] = 0; r[1][1] = 1; r[1][2] = 0;
-    r[2][0] = s; r[2][1] = 0; r[2][2] = c;
+    r[0][0] = c;
+    r[0][1] = 0;
+    r[0][2] = -s;
+    r[1][0] = 0;
+    r[1][1] = 1;
+    r[1][2] = 0;
+    r[2][0] = s;
+    r[2][1] = 0;
+    r[2][2] = c;
 }
 
 static void mul_v(mat3 r, const double v[3], double out[3])
@@ -44,7 +56,7 @@ void ref_kin_fk(const ref_kin_leg_t *leg, const double j_rad[3], double foot_mm[
     rot_y(j_rad[0], r1);
     rot_x(j_rad[1], r2);
     rot_y(j_rad[2] + leg->knee_offset_rad, rk);
-    double low[3] = { 0, 0, -leg->lower_mm }, t[3];
+    double low[3] = {0, 0, -leg->lower_mm}, t[3];
     mul_v(rk, low, t);
     t[2] -= leg->upper_mm;
     double u[3];

@@ -17,15 +17,14 @@ static int64_t ref_round30(int64_t v)
     return v < 0 ? -r : r;
 }
 
-static void ref_centre(const ref_lm_pose_t *p, const ref_lm_rect_t *r, const ref_lm_trig_t *t,
-                       int64_t *cx, int64_t *cy)
+static void ref_centre(const ref_lm_pose_t *p, const ref_lm_rect_t *r, const ref_lm_trig_t *t, int64_t *cx, int64_t *cy)
 {
     *cx = p->x_mm + ref_round30((int64_t)t->rc * r->cx_mm - (int64_t)t->rs * r->cy_mm);
     *cy = p->y_mm + ref_round30((int64_t)t->rs * r->cx_mm + (int64_t)t->rc * r->cy_mm);
 }
 
-bool ref_lm_inside_exact(const ref_lm_pose_t *pose, const ref_lm_rect_t *r, const ref_lm_trig_t *t,
-                         int32_t x_mm, int32_t y_mm)
+bool ref_lm_inside_exact(const ref_lm_pose_t *pose, const ref_lm_rect_t *r, const ref_lm_trig_t *t, int32_t x_mm,
+                         int32_t y_mm)
 {
     int64_t cx, cy;
     ref_centre(pose, r, t, &cx, &cy);
@@ -33,17 +32,12 @@ bool ref_lm_inside_exact(const ref_lm_pose_t *pose, const ref_lm_rect_t *r, cons
     int64_t u = (int64_t)t->c * dx + (int64_t)t->s * dy;
     int64_t v = -(int64_t)t->s * dx + (int64_t)t->c * dy;
     /* 2|u| <= w 2^30 and 2|v| <= h 2^30 */
-    return llabs(u) * 2 <= (int64_t)r->width_mm * 1073741824LL &&
-           llabs(v) * 2 <= (int64_t)r->height_mm * 1073741824LL;
+    return llabs(u) * 2 <= (int64_t)r->width_mm * 1073741824LL && llabs(v) * 2 <= (int64_t)r->height_mm * 1073741824LL;
 }
 
-static double ref_rad(int32_t bam)
-{
-    return (double)bam * (2.0 * REF_PI / 65536.0);
-}
+static double ref_rad(int32_t bam) { return (double)bam * (2.0 * REF_PI / 65536.0); }
 
-int ref_lm_inside_double(const ref_lm_pose_t *pose, const ref_lm_rect_t *r, int32_t x_mm,
-                         int32_t y_mm, double band_mm)
+int ref_lm_inside_double(const ref_lm_pose_t *pose, const ref_lm_rect_t *r, int32_t x_mm, int32_t y_mm, double band_mm)
 {
     double h = ref_rad(pose->heading_bam), th = ref_rad(pose->heading_bam + r->heading_bam);
     double cx = pose->x_mm + cos(h) * r->cx_mm - sin(h) * r->cy_mm;
@@ -66,13 +60,12 @@ void ref_lm_ego(const ref_lm_pose_t *pose, double x, double y, double *ex, doubl
     *ey = -sin(h) * dx + cos(h) * dy;
 }
 
-void ref_lm_obstacle(const ref_lm_pt_t *pts, size_t n, const ref_lm_pose_t *pose,
-                     const ref_lm_rect_t *r, const ref_lm_trig_t *trig, int64_t now_us,
-                     int64_t horizon_us, const bool *is_obstacle, int n_types, int clear_type,
-                     uint32_t frame_newest, uint32_t frame_window, ref_lm_obstacle_t *out)
+void ref_lm_obstacle(const ref_lm_pt_t *pts, size_t n, const ref_lm_pose_t *pose, const ref_lm_rect_t *r,
+                     const ref_lm_trig_t *trig, int64_t now_us, int64_t horizon_us, const bool *is_obstacle,
+                     int n_types, int clear_type, uint32_t frame_newest, uint32_t frame_window, ref_lm_obstacle_t *out)
 {
     memset(out, 0, sizeof *out);
-    double err[16] = { 0 };
+    double err[16] = {0};
     /* Pass 1: frames with an obstacle point in the rectangle and the horizon. */
     static uint32_t obst_frames[65536];
     size_t n_of = 0;
@@ -134,9 +127,9 @@ void ref_lm_obstacle(const ref_lm_pt_t *pts, size_t n, const ref_lm_pose_t *pose
     out->obstacle_bound = (e_obs + out->obstacle_prob * e_tot) / wlo + 0.5 / 65536.0;
 }
 
-void ref_lm_separator(const ref_lm_pt_t *pts, size_t n, const ref_lm_pose_t *pose,
-                      const ref_lm_rect_t *r, const ref_lm_trig_t *trig, int64_t now_us,
-                      int64_t horizon_us, const bool *is_obstacle, unsigned k, ref_lm_sep_t *out)
+void ref_lm_separator(const ref_lm_pt_t *pts, size_t n, const ref_lm_pose_t *pose, const ref_lm_rect_t *r,
+                      const ref_lm_trig_t *trig, int64_t now_us, int64_t horizon_us, const bool *is_obstacle,
+                      unsigned k, ref_lm_sep_t *out)
 {
     memset(out, 0, sizeof *out);
     for (unsigned j = 0; j < k; j++) {

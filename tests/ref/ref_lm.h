@@ -18,7 +18,7 @@
 #include <stdint.h>
 
 typedef struct {
-    int32_t x_mm, y_mm;   /* odometric */
+    int32_t x_mm, y_mm; /* odometric */
     int64_t t_us;
     uint32_t frame_id;
     int type;
@@ -38,10 +38,9 @@ typedef struct {
     int32_t rc, rs, c, s;
 } ref_lm_trig_t;
 
-bool ref_lm_inside_exact(const ref_lm_pose_t *pose, const ref_lm_rect_t *r, const ref_lm_trig_t *t,
-                         int32_t x_mm, int32_t y_mm);
-int ref_lm_inside_double(const ref_lm_pose_t *pose, const ref_lm_rect_t *r, int32_t x_mm,
-                         int32_t y_mm, double band_mm);
+bool ref_lm_inside_exact(const ref_lm_pose_t *pose, const ref_lm_rect_t *r, const ref_lm_trig_t *t, int32_t x_mm,
+                         int32_t y_mm);
+int ref_lm_inside_double(const ref_lm_pose_t *pose, const ref_lm_rect_t *r, int32_t x_mm, int32_t y_mm, double band_mm);
 void ref_lm_ego(const ref_lm_pose_t *pose, double x, double y, double *ex, double *ey);
 
 typedef struct {
@@ -58,10 +57,9 @@ typedef struct {
  * The clear rule applies to frame ids f with (frame_newest - f) mod 2^32 < frame_window (the
  * firmware's documented window); points of other frames neither shadow nor are shadowed, and
  * out->untracked says such a clear or obstacle point was used. */
-void ref_lm_obstacle(const ref_lm_pt_t *pts, size_t n, const ref_lm_pose_t *pose,
-                     const ref_lm_rect_t *r, const ref_lm_trig_t *trig, int64_t now_us,
-                     int64_t horizon_us, const bool *is_obstacle, int n_types, int clear_type,
-                     uint32_t frame_newest, uint32_t frame_window, ref_lm_obstacle_t *out);
+void ref_lm_obstacle(const ref_lm_pt_t *pts, size_t n, const ref_lm_pose_t *pose, const ref_lm_rect_t *r,
+                     const ref_lm_trig_t *trig, int64_t now_us, int64_t horizon_us, const bool *is_obstacle,
+                     int n_types, int clear_type, uint32_t frame_newest, uint32_t frame_window, ref_lm_obstacle_t *out);
 
 typedef struct {
     bool found;
@@ -72,8 +70,8 @@ typedef struct {
     unsigned n_obstacles;
 } ref_lm_sep_t;
 
-void ref_lm_separator(const ref_lm_pt_t *pts, size_t n, const ref_lm_pose_t *pose,
-                      const ref_lm_rect_t *r, const ref_lm_trig_t *trig, int64_t now_us,
-                      int64_t horizon_us, const bool *is_obstacle, unsigned k, ref_lm_sep_t *out);
+void ref_lm_separator(const ref_lm_pt_t *pts, size_t n, const ref_lm_pose_t *pose, const ref_lm_rect_t *r,
+                      const ref_lm_trig_t *trig, int64_t now_us, int64_t horizon_us, const bool *is_obstacle,
+                      unsigned k, ref_lm_sep_t *out);
 
 #endif /* REF_LM_H */

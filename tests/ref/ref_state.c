@@ -5,7 +5,7 @@
 
 void ref_st_features(const int32_t *a, size_t n, double var[3], double cor[3])
 {
-    double mean[3] = { 0, 0, 0 };
+    double mean[3] = {0, 0, 0};
     for (size_t i = 0; i < n; i++) {
         for (int k = 0; k < 3; k++) {
             mean[k] += (double)a[3u * i + (size_t)k];
@@ -14,7 +14,7 @@ void ref_st_features(const int32_t *a, size_t n, double var[3], double cor[3])
     for (int k = 0; k < 3; k++) {
         mean[k] /= (double)n;
     }
-    double c[3][3] = { { 0 } };
+    double c[3][3] = {{0}};
     for (size_t i = 0; i < n; i++) {
         double d[3];
         for (int k = 0; k < 3; k++) {
@@ -29,15 +29,15 @@ void ref_st_features(const int32_t *a, size_t n, double var[3], double cor[3])
     for (int k = 0; k < 3; k++) {
         var[k] = c[k][k] / (double)n;
     }
-    static const int pa[3] = { 0, 0, 1 }, pb[3] = { 1, 2, 2 };
+    static const int pa[3] = {0, 0, 1}, pb[3] = {1, 2, 2};
     for (int p = 0; p < 3; p++) {
         double den = sqrt(c[pa[p]][pa[p]] * c[pb[p]][pb[p]]);
         cor[p] = den > 0.0 ? c[pa[p]][pb[p]] / den : 0.0;
     }
 }
 
-void ref_st_extra(const int32_t *a, size_t n, const int *bins, size_t n_bins, double mean[3],
-                  double amp[][3], double jerk[3], double abs_sum[3])
+void ref_st_extra(const int32_t *a, size_t n, const int *bins, size_t n_bins, double mean[3], double amp[][3],
+                  double jerk[3], double abs_sum[3])
 {
     const double two_pi = 6.283185307179586476925;
     for (int k = 0; k < 3; k++) {

@@ -16,7 +16,7 @@ void ref_st_features(const int32_t *a, size_t n, double var[3], double cor[3]);
  * amp[b][axis] = 2 |X_k| / n with X_k = sum_t a_t exp(-2 pi i k t / n), k = bins[b] (t from the
  * first sample; |X| does not depend on the origin); mean squared consecutive difference; and
  * sum |a_t| per axis (for the DFT's error bound). bins: at most 4. */
-void ref_st_extra(const int32_t *a, size_t n, const int *bins, size_t n_bins, double mean[3],
-                  double amp[][3], double jerk[3], double abs_sum[3]);
+void ref_st_extra(const int32_t *a, size_t n, const int *bins, size_t n_bins, double mean[3], double amp[][3],
+                  double jerk[3], double abs_sum[3]);
 
 #endif

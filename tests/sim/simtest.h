@@ -12,17 +12,17 @@
 
 static int simtest_failed;
 
-#define SIM_CHECK(name, cond, ...)                  \
-    do {                                            \
-        if (cond) {                                 \
-            printf("ok %s\n", name);                \
-        } else {                                    \
-            printf("FAIL %s: ", name);              \
-            printf(__VA_ARGS__);                    \
-            printf("\n");                           \
-            simtest_failed++;                       \
-        }                                           \
-        fflush(stdout);                             \
+#define SIM_CHECK(name, cond, ...)     \
+    do {                               \
+        if (cond) {                    \
+            printf("ok %s\n", name);   \
+        } else {                       \
+            printf("FAIL %s: ", name); \
+            printf(__VA_ARGS__);       \
+            printf("\n");              \
+            simtest_failed++;          \
+        }                              \
+        fflush(stdout);                \
     } while (0)
 
 /* The whole file at path in a new buffer (*out, one byte longer, for the caller to free): its
@@ -85,8 +85,7 @@ static inline bool simtest_vision_init(simtest_vision_t *sv)
 
 /* Renders `sc` from the body pose `b` (head at rest: no motion blur; noise from `seed`) into
  * sv->img and runs vision_process on the frame into sv->out. */
-static inline void simtest_shoot(simtest_vision_t *sv, const simcam_body_t *b, const render_scene_t *sc,
-                                 uint64_t seed)
+static inline void simtest_shoot(simtest_vision_t *sv, const simcam_body_t *b, const render_scene_t *sc, uint64_t seed)
 {
     simcam_pose_t cam;
     simcam_chain(b, RENDER_W, RENDER_H, &cam);

@@ -52,7 +52,8 @@ static uint64_t run(uint64_t seed, const char *log_path)
 int main(void)
 {
     /* Run from the repository root (make test-sim); logs go under build/. */
-    const char *a = "build/simtests-det-a.lcmlog", *b = "build/simtests-det-b.lcmlog", *c = "build/simtests-det-c.lcmlog";
+    const char *a = "build/simtests-det-a.lcmlog", *b = "build/simtests-det-b.lcmlog",
+               *c = "build/simtests-det-c.lcmlog";
     const uint64_t ha = run(7, a), hb = run(7, b), hc = run(8, c);
     unsigned char *da = NULL, *db = NULL, *dc = NULL;
     const long na = simtest_slurp(a, &da), nb = simtest_slurp(b, &db), nc = simtest_slurp(c, &dc);

@@ -15,12 +15,12 @@
 static sim_t s;
 
 typedef struct {
-    uint32_t kicks_after;          /* kicks that touched the ball after the fault began */
-    double walked_after_mm;        /* by the faulty robot after the fault ended */
-    double ball_moved_mm;          /* the ball's path after the fault began */
-    uint32_t frames_in_fault;      /* the faulty robot's firmware camera frames during the fault */
-    int mates_attacking_in_fault;  /* frames (of 30 Hz) a teammate of it was the attacker */
-    double loc_err_end_mm;         /* its belief against the truth at the end */
+    uint32_t kicks_after;         /* kicks that touched the ball after the fault began */
+    double walked_after_mm;       /* by the faulty robot after the fault ended */
+    double ball_moved_mm;         /* the ball's path after the fault began */
+    uint32_t frames_in_fault;     /* the faulty robot's firmware camera frames during the fault */
+    int mates_attacking_in_fault; /* frames (of 30 Hz) a teammate of it was the attacker */
+    double loc_err_end_mm;        /* its belief against the truth at the end */
 } fault_run_t;
 
 static int run(sim_fault_kind_t kind, int robot, double to_s, fault_run_t *r)
@@ -85,8 +85,8 @@ static int run(sim_fault_kind_t kind, int robot, double to_s, fault_run_t *r)
     r->loc_err_end_mm = hypot(bel->x_mm - rp.x_mm, bel->y_mm - rp.y_mm);
     printf("# %d: kicks after %u, ball moved %.0f mm, robot walked %.0f mm after, %u frames in the fault, "
            "mates attacking %d frames, belief %.0f mm off at the end, clock %.1f s\n",
-           kind, r->kicks_after, r->ball_moved_mm, r->walked_after_mm, r->frames_in_fault,
-           r->mates_attacking_in_fault, r->loc_err_end_mm, s.ref.clock_s);
+           kind, r->kicks_after, r->ball_moved_mm, r->walked_after_mm, r->frames_in_fault, r->mates_attacking_in_fault,
+           r->loc_err_end_mm, s.ref.clock_s);
     return 0;
 }
 
@@ -95,9 +95,10 @@ int main(void)
     fault_run_t r;
     /* Red 4 (index 3), a field player, in each. */
     int rc = run(SIM_FAULT_RESTART, 3, 0, &r);
-    SIM_CHECK("fault_restart", rc == 0 && s.robots[3].stats.restarts == 1 && r.kicks_after > 0 &&
-                                   s.robots[3].fw.counters.camera_frames < s.cam_frames - 300 &&
-                                   s.robots[3].fw.counters.game_packets > 0 && r.ball_moved_mm > 2000,
+    SIM_CHECK("fault_restart",
+              rc == 0 && s.robots[3].stats.restarts == 1 && r.kicks_after > 0 &&
+                  s.robots[3].fw.counters.camera_frames < s.cam_frames - 300 &&
+                  s.robots[3].fw.counters.game_packets > 0 && r.ball_moved_mm > 2000,
               "restarts %u, its frames %u of %u, kicks after %u, ball moved %.0f mm", s.robots[3].stats.restarts,
               s.robots[3].fw.counters.camera_frames, s.cam_frames, r.kicks_after, r.ball_moved_mm);
     sim_free(&s);
@@ -109,24 +110,27 @@ int main(void)
     sim_free(&s);
 
     rc = run(SIM_FAULT_CAM_FREEZE, 3, FAULT_TO_S, &r);
-    SIM_CHECK("fault_camera_freeze", rc == 0 && r.frames_in_fault >= 290 && s.robots[3].stats.cam_frozen >= 290 &&
-                                         r.walked_after_mm > 300 && r.kicks_after > 0,
+    SIM_CHECK("fault_camera_freeze",
+              rc == 0 && r.frames_in_fault >= 290 && s.robots[3].stats.cam_frozen >= 290 && r.walked_after_mm > 300 &&
+                  r.kicks_after > 0,
               "frames %u, frozen %u, walked after %.0f mm, kicks %u", r.frames_in_fault, s.robots[3].stats.cam_frozen,
               r.walked_after_mm, r.kicks_after);
     sim_free(&s);
 
     rc = run(SIM_FAULT_RADIO_OUT, 3, FAULT_TO_S, &r);
     /* Its teammates hear nothing from it: one of them attacks (team.h: gone after a while). */
-    SIM_CHECK("fault_radio_out", rc == 0 && r.mates_attacking_in_fault > 30 && r.kicks_after > 0 &&
-                                     s.robots[3].fw.counters.game_packets > 0,
+    SIM_CHECK("fault_radio_out",
+              rc == 0 && r.mates_attacking_in_fault > 30 && r.kicks_after > 0 &&
+                  s.robots[3].fw.counters.game_packets > 0,
               "mates attacking %d frames, kicks %u", r.mates_attacking_in_fault, r.kicks_after);
     sim_free(&s);
 
     rc = run(SIM_FAULT_STOP, 3, 0, &r);
     phys_pose_t a;
     sim_robot_pose(&s, 3, &a);
-    SIM_CHECK("fault_stop", rc == 0 && s.robots[3].stopped && r.mates_attacking_in_fault > 100 && r.kicks_after > 0 &&
-                                s.ref.clock_s > 20,
+    SIM_CHECK("fault_stop",
+              rc == 0 && s.robots[3].stopped && r.mates_attacking_in_fault > 100 && r.kicks_after > 0 &&
+                  s.ref.clock_s > 20,
               "stopped %d, mates attacking %d frames, kicks %u, clock %.1f s", s.robots[3].stopped,
               r.mates_attacking_in_fault, r.kicks_after, s.ref.clock_s);
     sim_free(&s);

@@ -89,8 +89,8 @@ int main(void)
             contact_frames += s.robots[0].situation != SIMACCEL_PLAYING;
         }
     }
-    printf("# free play: HOOKED/WALL (conf >= 0.6) in %d of %d sensor frames (%.1f %%), contact in %d\n",
-           false_frames, valid_frames, 100.0 * false_frames / (valid_frames > 0 ? valid_frames : 1), contact_frames);
+    printf("# free play: HOOKED/WALL (conf >= 0.6) in %d of %d sensor frames (%.1f %%), contact in %d\n", false_frames,
+           valid_frames, 100.0 * false_frames / (valid_frames > 0 ? valid_frames : 1), contact_frames);
     /* The raw classifier is wrong in about half of these frames (printed above; its tree is
      * trained on tools/statexp's command mix); the behaviour must not back off anyway, because
      * it also asks the local model for an obstacle in front. */

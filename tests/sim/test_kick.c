@@ -55,11 +55,11 @@ static double kick_once(hal_kick_t kick, uint64_t seed, sim_kick_event_t *ev, do
 
 int main(void)
 {
-    static const char *const names[HAL_KICK_COUNT] = {"", "forward", "head_right", "head_left", "hard_head_right",
-                                                      "hard_head_left"};
+    static const char *const names[HAL_KICK_COUNT] = {"",          "forward",         "head_right",
+                                                      "head_left", "hard_head_right", "hard_head_left"};
     /* Report Fig. 4(b): angle (deg, + = right) and distance (m). */
-    static const double fig4b[HAL_KICK_COUNT][2] = {{0, 0}, {2.1, 2.2}, {72.6, 1.64}, {-70.4, 1.64},
-                                                     {72.6, 3.07}, {-70.4, 3.07}};
+    static const double fig4b[HAL_KICK_COUNT][2] = {{0, 0},        {2.1, 2.2},   {72.6, 1.64},
+                                                    {-70.4, 1.64}, {72.6, 3.07}, {-70.4, 3.07}};
     for (int kick = HAL_KICK_FORWARD; kick < HAL_KICK_COUNT; kick++) {
         double worst = 0, sum_ang = 0, sum_dist = 0;
         int n = 0, open = 0;
@@ -72,7 +72,8 @@ int main(void)
             worst = e > worst ? e : worst;
             open += e >= 0;
             /* Robot-relative angle in the report's convention: heading was +mean (CW turned). */
-            const double heading = (kick >= HAL_KICK_HARD_HEAD_RIGHT ? atan2(2700.0, 4200.0) : 0.0) + fig4b[kick][0] * PI / 180.0;
+            const double heading = (kick >= HAL_KICK_HARD_HEAD_RIGHT ? atan2(2700.0, 4200.0) : 0.0) +
+                                   fig4b[kick][0] * PI / 180.0;
             double rel = heading - ev.angle_rad;
             rel = atan2(sin(rel), cos(rel));
             sum_ang += rel * 180.0 / PI;
@@ -82,14 +83,14 @@ int main(void)
         char name[64];
         snprintf(name, sizeof name, "kick_stops_at_drawn_effect_%s", names[kick]);
         SIM_CHECK(name, worst < 15.0 && open >= trials / 2,
-                  "worst rest point %.1f mm from the drawn stop point (limit 15), %d of %d in open field", worst,
-                  open, trials);
+                  "worst rest point %.1f mm from the drawn stop point (limit 15), %d of %d in open field", worst, open,
+                  trials);
         /* 24 draws: the mean's standard error is sigma/sqrt(24) ~ 2 deg / 6%: allow 3 sigma. */
         const double mean_ang = sum_ang / n, mean_dist = sum_dist / n / 1000.0;
         snprintf(name, sizeof name, "kick_effect_matches_fig4b_%s", names[kick]);
-        SIM_CHECK(name, fabs(mean_ang - fig4b[kick][0]) < 6.5 && fabs(mean_dist - fig4b[kick][1]) < 0.2 * fig4b[kick][1],
-                  "mean %.1f deg / %.2f m, report %.1f deg / %.2f m", mean_ang, mean_dist, fig4b[kick][0],
-                  fig4b[kick][1]);
+        SIM_CHECK(
+            name, fabs(mean_ang - fig4b[kick][0]) < 6.5 && fabs(mean_dist - fig4b[kick][1]) < 0.2 * fig4b[kick][1],
+            "mean %.1f deg / %.2f m, report %.1f deg / %.2f m", mean_ang, mean_dist, fig4b[kick][0], fig4b[kick][1]);
     }
     /* A kick with the ball outside its zone does nothing to the ball. */
     static sim_t s;
@@ -106,8 +107,8 @@ int main(void)
     }
     phys_pose_t b;
     sim_ball(&s, &b);
-    SIM_CHECK("kick_outside_zone_misses", s.kick_events == 0 && fabs(b.x_mm - 600) < 1e-3 &&
-                                             s.robots[0].stats.kicks_requested == 1,
+    SIM_CHECK("kick_outside_zone_misses",
+              s.kick_events == 0 && fabs(b.x_mm - 600) < 1e-3 && s.robots[0].stats.kicks_requested == 1,
               "events %u, ball at %.1f", s.kick_events, b.x_mm);
     sim_free(&s);
     return simtest_failed ? 1 : 0;

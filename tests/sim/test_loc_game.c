@@ -76,8 +76,8 @@ int main(void)
     }
     const double med = quantile(field_err, nf, 0.5), p90 = quantile(field_err, nf, 0.9);
     const double far_pct = 100.0 * (double)far / (double)nf, gmed = quantile(goalie_err, ng, 0.5);
-    printf("# field players: median %.0f mm, p90 %.0f mm, > 1 m %.2f %% (%zu poses); goalies: median %.0f mm\n",
-           med, p90, far_pct, nf, gmed);
+    printf("# field players: median %.0f mm, p90 %.0f mm, > 1 m %.2f %% (%zu poses); goalies: median %.0f mm\n", med,
+           p90, far_pct, nf, gmed);
     SIM_CHECK("loc_game_field_median", med <= 120.0, "median %.0f mm > 120", med);
     SIM_CHECK("loc_game_field_p90", p90 <= 300.0, "p90 %.0f mm > 300", p90);
     SIM_CHECK("loc_game_field_far", far_pct <= 3.0, "%.2f %% of poses more than 1 m off > 3 %%", far_pct);

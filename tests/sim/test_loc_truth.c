@@ -65,7 +65,7 @@ int main(void)
         ov.walk = tr < 8 ? (hal_walk_cmd_t){200, 0, 0} : (hal_walk_cmd_t){0, 0, 8192}; /* 8 s on, 90 deg */
         ov.head_valid = true;
         ov.head = (t >= 10 && t < 16) ? (hal_head_t){sim_deg_to_bam(-75), 0, sim_deg_to_bam(-15)}
-                          : (hal_head_t){sim_deg_to_bam(-5), sim_deg_to_bam(75 * sin(2 * PI * t / 3.0)), 0};
+                                      : (hal_head_t){sim_deg_to_bam(-5), sim_deg_to_bam(75 * sin(2 * PI * t / 3.0)), 0};
         robot_set_override(&s.robots[0].fw, &ov);
         sim_step(&s);
         const robot_t *fw = &s.robots[0].fw;
@@ -104,7 +104,8 @@ int main(void)
     sim_free(&s);
     const double mp = cnt ? sum_pos / cnt : 1e9, mh = cnt ? sum_head / cnt : 1e9;
     printf("# loc: mean %.0f mm %.1f deg; kidnap recovered after %.2f s; head down sigma %.0f -> %.0f mm, "
-           "confidence %.3f -> %.3f\n", mp, mh, recovered_s, sigma_down0, sigma_down1, conf_down0, conf_down1);
+           "confidence %.3f -> %.3f\n",
+           mp, mh, recovered_s, sigma_down0, sigma_down1, conf_down0, conf_down1);
     SIM_CHECK("loc_route_mean_error", mp < 150 && mh < 10, "mean %.0f mm (< 150), %.1f deg (< 10)", mp, mh);
     SIM_CHECK("loc_kidnap_recovery", recovered_s >= 0 && recovered_s < 5,
               "under 200 mm for 1 s after %.2f s (-1: never; < 5)", recovered_s);

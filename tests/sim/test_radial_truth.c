@@ -63,8 +63,8 @@ int main(void)
         const double med = m > 0 ? rel[(m - 1) / 2] : 1;
         char name[64];
         snprintf(name, sizeof name, "radial_wall_%.0fmm", d);
-        SIM_CHECK(name, m >= 5 && med < 0.05 && worst < 1000, "%d lines with a wall, median error %.1f %%, worst %.0f mm",
-                  m, 100 * med, worst);
+        SIM_CHECK(name, m >= 5 && med < 0.05 && worst < 1000,
+                  "%d lines with a wall, median error %.1f %%, worst %.0f mm", m, 100 * med, worst);
         snprintf(name, sizeof name, "radial_no_line_wall_%.0fmm", d);
         SIM_CHECK(name, line_walls == 0, "%d walls start on a field line's pixel", line_walls);
     }

@@ -16,10 +16,7 @@
 static uint8_t table[1 << 17];
 static size_t table_len;
 
-static void load_table(void)
-{
-    table_len = sim_read_file("data/tables/default.cmvt", table, sizeof table);
-}
+static void load_table(void) { table_len = sim_read_file("data/tables/default.cmvt", table, sizeof table); }
 
 /* Three red robots and one blue one; red 3 faces its own goal with the ball behind it. */
 static void game_params(sim_params_t *p, double loss, double delay_ms, double dup)
@@ -39,8 +36,8 @@ static void game_params(sim_params_t *p, double loss, double delay_ms, double du
 
 typedef struct {
     double mean_err, max_err_after, known_frac;
-    double mate_err;   /* mean error of the seeing teammates' own beliefs (wm_ball) vs truth */
-    double vs_mates;   /* mean distance of the blind robot's ball to the nearer teammate's belief */
+    double mate_err; /* mean error of the seeing teammates' own beliefs (wm_ball) vs truth */
+    double vs_mates; /* mean distance of the blind robot's ball to the nearer teammate's belief */
     int own_seen;
 } blind_result_t;
 
@@ -164,17 +161,18 @@ int main(void)
     SIM_CHECK("radio_copies_to_teammates_only", sent == 14 * 80 && blue_sent == 2 * 80,
               "copies %u (expected %u), blue %u (expected 160)", sent, 14 * 80, blue_sent);
     /* Loss 0.3 of 1120 copies: mean 336, sigma sqrt(1120 * 0.21) = 15.3; 4 sigma. */
-    SIM_CHECK("radio_loss_fraction", fabs((double)lost - 336.0) < 4 * 15.3, "lost %u of %u (expected 336 +- 61)",
-              lost, sent);
+    SIM_CHECK("radio_loss_fraction", fabs((double)lost - 336.0) < 4 * 15.3, "lost %u of %u (expected 336 +- 61)", lost,
+              sent);
     /* Delivered = (sent - lost) + dup, less what is still in flight (200 ms at the end). */
     const uint32_t through = sent - lost;
     SIM_CHECK("radio_duplicates", fabs((double)dup - 0.1 * through) < 4 * sqrt(through * 0.09),
               "duplicated %u of %u delivered (expected 10 percent)", dup, through);
-    SIM_CHECK("radio_delivered_counts", delivered_red + delivered_blue <= through + dup &&
-                                            delivered_red + delivered_blue + 2 * 14 * 2 >= through + dup,
+    SIM_CHECK("radio_delivered_counts",
+              delivered_red + delivered_blue <= through + dup &&
+                  delivered_red + delivered_blue + 2 * 14 * 2 >= through + dup,
               "delivered %u + %u, through %u + dup %u", delivered_red, delivered_blue, through, dup);
-    printf("# channel: %u copies, %u lost (%.1f %%), %u duplicated, %u delivered\n", sent, lost,
-           100.0 * lost / sent, dup, delivered_red + delivered_blue);
+    printf("# channel: %u copies, %u lost (%.1f %%), %u duplicated, %u delivered\n", sent, lost, 100.0 * lost / sent,
+           dup, delivered_red + delivered_blue);
 
     if (table_len == 0) {
         SIM_CHECK("radio_colour_table", false, "data/tables/default.cmvt not found (run from the repo root)");

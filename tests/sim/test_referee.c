@@ -53,14 +53,14 @@ static void match(void)
     }
     hal_game_state_t last = s.ref.state;
     int order_bad = 0, transitions = 0;
-    double max_still_speed = 0;    /* INITIAL, SET, FINISHED past 0.5 s: the fastest robot */
+    double max_still_speed = 0; /* INITIAL, SET, FINISHED past 0.5 s: the fastest robot */
     int ready_legal_min = 8, ready_count = 0, set_illegal = 0;
     int forced_goal = 0, goal_kickoff_ok = -1;
     int first_half_sign = s.p.red_attacks_x, first_kick = s.ref.kickoff_team, second_kick = -1, second_sign = 0;
     int early_touch = 0, kickoffs = 0;
     int touch_team = -1;
     uint32_t kicks_seen = 0;
-    uint32_t max_stand_cmd = 0;    /* firmware's walk command while it must stand */
+    uint32_t max_stand_cmd = 0; /* firmware's walk command while it must stand */
     while (!s.ref.over && s.t_us < 600000000) {
         const hal_game_state_t before = s.ref.state;
         int ready_legal = 0;
@@ -125,7 +125,8 @@ static void match(void)
                 phys_pose_t rp;
                 sim_robot_pose(&s, i, &rp);
                 const double hx = rp.x_mm + 140 * cos(rp.heading_rad), hy = rp.y_mm + 140 * sin(rp.heading_rad);
-                if (hypot(bp.x_mm - hx, bp.y_mm - hy) < 45 + 42 + 20 || hypot(bp.x_mm - rp.x_mm, bp.y_mm - rp.y_mm) < 160) {
+                if (hypot(bp.x_mm - hx, bp.y_mm - hy) < 45 + 42 + 20 ||
+                    hypot(bp.x_mm - rp.x_mm, bp.y_mm - rp.y_mm) < 160) {
                     touch_team = s.robots[i].team;
                     early_touch += touch_team != s.ref.kickoff_team && in_state < 10.0;
                 }
@@ -217,8 +218,8 @@ static int penalty_run(const char *name, hal_penalty_t want, double x0, double y
 static void penalties(void)
 {
     /* Illegal defender: red 2 walks into its own box (red defends -x): 1 s inside. */
-    penalty_run("referee_penalty_illegal_defender", HAL_PENALTY_ILLEGAL_DEFENDER, -1300, 300, 3.14159, (hal_walk_cmd_t){200, 0, 0},
-                0, 1000, false);
+    penalty_run("referee_penalty_illegal_defender", HAL_PENALTY_ILLEGAL_DEFENDER, -1300, 300, 3.14159,
+                (hal_walk_cmd_t){200, 0, 0}, 0, 1000, false);
     /* Leaving the field: into the cyan goal's mouth past the goal line. */
     penalty_run("referee_penalty_leaving_field", HAL_PENALTY_LEAVING_FIELD, -2000, 0, 3.14159,
                 (hal_walk_cmd_t){400, 0, 0}, 0, 1000, false);
@@ -271,8 +272,8 @@ static void reentry(void)
     phys_pose_t rp;
     sim_robot_pose(&s, 2, &rp);
     const int sg = s.p.red_attacks_x;
-    SIM_CHECK("referee_penalty_off_30s_and_back", penalised && fabs(off_s - 30.0) < 0.05 && sg * rp.x_mm < 0 &&
-                                                      sg * rp.x_mm > -400 && fabs(rp.y_mm) > 900,
+    SIM_CHECK("referee_penalty_off_30s_and_back",
+              penalised && fabs(off_s - 30.0) < 0.05 && sg * rp.x_mm < 0 && sg * rp.x_mm > -400 && fabs(rp.y_mm) > 900,
               "penalised %d, off %.2f s, back at (%.0f, %.0f)", penalised, off_s, rp.x_mm, rp.y_mm);
     SIM_CHECK("referee_penalised_firmware_stands", max_cmd == 0, "walk command up to %d while penalised", max_cmd);
     /* One camera frame later the belief is at the re-entry pose (the side by the ball). */
@@ -322,9 +323,9 @@ static void stuck(void)
         nearest = fmin(nearest, hypot(rp.x_mm - bp.x_mm, rp.y_mm - bp.y_mm));
     }
     const double took = (double)(s.t_us - t0) * 1e-6;
-    SIM_CHECK("referee_stuck_ball_moved", s.ref.stuck_moves == 1 && fabs(took - 10.0) < 0.1 && fabs(bp.x_mm) <= 1800 &&
-                                              fabs(bp.y_mm) <= 1050 && nearest >= 400 &&
-                                              hypot(bp.x_mm - 1800, bp.y_mm - 1050) < 150,
+    SIM_CHECK("referee_stuck_ball_moved",
+              s.ref.stuck_moves == 1 && fabs(took - 10.0) < 0.1 && fabs(bp.x_mm) <= 1800 && fabs(bp.y_mm) <= 1050 &&
+                  nearest >= 400 && hypot(bp.x_mm - 1800, bp.y_mm - 1050) < 150,
               "moved %u times after %.2f s to (%.0f, %.0f), nearest robot %.0f mm", s.ref.stuck_moves, took, bp.x_mm,
               bp.y_mm, nearest);
     sim_free(&s);

@@ -37,8 +37,8 @@ static int first_diff(const render_image_t *a, const render_image_t *b)
 {
     const void *pa[] = {a->y, a->u, a->v, a->mat, a->obj, a->cls, a->depth};
     const void *pb[] = {b->y, b->u, b->v, b->mat, b->obj, b->cls, b->depth};
-    const size_t n[] = {RENDER_PIXELS, RENDER_PIXELS, RENDER_PIXELS, RENDER_PIXELS, RENDER_PIXELS, RENDER_PIXELS,
-                        sizeof a->depth};
+    const size_t n[] = {RENDER_PIXELS, RENDER_PIXELS, RENDER_PIXELS,  RENDER_PIXELS,
+                        RENDER_PIXELS, RENDER_PIXELS, sizeof a->depth};
     for (int k = 0; k < 7; k++) {
         if (memcmp(pa[k], pb[k], n[k]) != 0) {
             return k;

@@ -150,7 +150,8 @@ static int cast(const sim_t *s, int self, const double o[3], const double d[3])
         phys_pose_t rp;
         sim_robot_pose(s, r, &rp);
         const double c = cos(rp.heading_rad), sn = sin(rp.heading_rad);
-        const double lo[3] = {c * (o[0] - rp.x_mm) + sn * (o[1] - rp.y_mm), -sn * (o[0] - rp.x_mm) + c * (o[1] - rp.y_mm), o[2]};
+        const double lo[3] = {c * (o[0] - rp.x_mm) + sn * (o[1] - rp.y_mm),
+                              -sn * (o[0] - rp.x_mm) + c * (o[1] - rp.y_mm), o[2]};
         const double ld[3] = {c * d[0] + sn * d[1], -sn * d[0] + c * d[1], d[2]};
         for (int k = 0; k < RENDER_ROBOT_PARTS; k++) {
             const render_box_t *b = &render_robot_parts[k];
@@ -210,9 +211,8 @@ int main(void)
     /* Poses: towards the ball and a robot, at the yellow goal and beacons, steeply down at
      * lines, panned and nodded, across the field at the far wall. */
     const pose_t poses[] = {
-        {-700, 100, 0.1, -0.35, 0.2, 0.1},   {1300, 0, 0.05, -0.2, 0.3, 0.0},
-        {-200, -300, 1.2, -0.9, -0.4, 0.3},  {0, 900, -1.57, -0.1, 0.0, 0.2},
-        {-1800, -1000, 0.6, -0.5, 0.8, -0.2}, {400, 200, 3.0, -0.3, -1.2, 0.4},
+        {-700, 100, 0.1, -0.35, 0.2, 0.1}, {1300, 0, 0.05, -0.2, 0.3, 0.0},      {-200, -300, 1.2, -0.9, -0.4, 0.3},
+        {0, 900, -1.57, -0.1, 0.0, 0.2},   {-1800, -1000, 0.6, -0.5, 0.8, -0.2}, {400, 200, 3.0, -0.3, -1.2, 0.4},
     };
     const int np = (int)(sizeof poses / sizeof poses[0]);
     sim_place_ball(&s, -300, 150, 0, 0);
@@ -239,7 +239,8 @@ int main(void)
         }
         phys_pose_t rp;
         sim_robot_pose(&s, 0, &rp);
-        const pose_t at = {rp.x_mm, rp.y_mm, rp.heading_rad, s.robots[0].head[0], s.robots[0].head[1], s.robots[0].head[2]};
+        const pose_t at = {
+            rp.x_mm, rp.y_mm, rp.heading_rad, s.robots[0].head[0], s.robots[0].head[1], s.robots[0].head[2]};
         m4 m;
         camera(&at, p.walk.body_h_mm, m);
         for (int j = 0; j < RENDER_H; j++) {
@@ -264,30 +265,36 @@ int main(void)
                 const int got = s.images[0].cls[j * RENDER_W + i];
                 if (got != want) {
                     if (mismatched == 0) {
-                        first_i = i; first_j = j; first_pose = k; first_got = got; first_want = want;
+                        first_i = i;
+                        first_j = j;
+                        first_pose = k;
+                        first_got = got;
+                        first_want = want;
                     }
                     mismatched++;
                 }
             }
         }
     }
-    SIM_CHECK("rendered_label_matches_ray_geometry", mismatched == 0 && compared > np * RENDER_PIXELS * 8 / 10,
-              "%ld of %ld pixels differ (%ld edge pixels skipped); first: pose %d pixel (%d, %d) renderer %d, geometry %d",
-              mismatched, compared, edges, first_pose, first_i, first_j, first_got, first_want);
+    SIM_CHECK(
+        "rendered_label_matches_ray_geometry", mismatched == 0 && compared > np * RENDER_PIXELS * 8 / 10,
+        "%ld of %ld pixels differ (%ld edge pixels skipped); first: pose %d pixel (%d, %d) renderer %d, geometry %d",
+        mismatched, compared, edges, first_pose, first_i, first_j, first_got, first_want);
     /* The chain at zero angles by hand: lens at body centre + (67.5 + 81.06, 0, 19.5 + 80 - 14.6). */
     simcam_body_t b = {100, -50, 0, 160, 0, 0, 0, 0};
     simcam_pose_t cp;
     simcam_chain(&b, RENDER_W, RENDER_H, &cp);
     SIM_CHECK("head_chain_zero_pose_by_hand",
-              fabs(cp.o[0] - (100 + 148.56)) < 1e-9 && fabs(cp.o[1] + 50) < 1e-9 && fabs(cp.o[2] - (160 + 84.9)) < 1e-9 &&
-                  fabs(cp.fwd[0] - 1) < 1e-12,
+              fabs(cp.o[0] - (100 + 148.56)) < 1e-9 && fabs(cp.o[1] + 50) < 1e-9 &&
+                  fabs(cp.o[2] - (160 + 84.9)) < 1e-9 && fabs(cp.fwd[0] - 1) < 1e-12,
               "lens at (%.3f, %.3f, %.3f)", cp.o[0], cp.o[1], cp.o[2]);
     /* The classes the image shows for each material, against the agreed ids. */
-    SIM_CHECK("class_ids_agreed", render_mat_class(RMAT_BALL) == 3 && render_mat_class(RMAT_GOAL_CYAN) == 4 &&
-                                      render_mat_class(RMAT_GOAL_YELLOW) == 5 && render_mat_class(RMAT_PINK) == 6 &&
-                                      render_mat_class(RMAT_RED) == 7 && render_mat_class(RMAT_BLUE) == 8 &&
-                                      render_mat_class(RMAT_ROBOT_BODY) == 0 && render_mat_class(RMAT_FLOOR) == 1 &&
-                                      render_mat_class(RMAT_LINE) == 2,
+    SIM_CHECK("class_ids_agreed",
+              render_mat_class(RMAT_BALL) == 3 && render_mat_class(RMAT_GOAL_CYAN) == 4 &&
+                  render_mat_class(RMAT_GOAL_YELLOW) == 5 && render_mat_class(RMAT_PINK) == 6 &&
+                  render_mat_class(RMAT_RED) == 7 && render_mat_class(RMAT_BLUE) == 8 &&
+                  render_mat_class(RMAT_ROBOT_BODY) == 0 && render_mat_class(RMAT_FLOOR) == 1 &&
+                  render_mat_class(RMAT_LINE) == 2,
               "material -> class table differs from 0 unknown .. 8 blue");
     sim_free(&s);
     return simtest_failed ? 1 : 0;

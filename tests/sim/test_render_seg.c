@@ -21,7 +21,8 @@ static int colors(uint8_t rgb[FIELD_CLASS_COUNT][3])
     int n = 0;
     while (fgets(line, sizeof line, fp) != NULL) {
         int id, r, g, b;
-        if (line[0] != '#' && sscanf(line, "%d (%d %d %d)", &id, &r, &g, &b) == 4 && id >= 0 && id < FIELD_CLASS_COUNT) {
+        if (line[0] != '#' && sscanf(line, "%d (%d %d %d)", &id, &r, &g, &b) == 4 && id >= 0 &&
+            id < FIELD_CLASS_COUNT) {
             rgb[id][0] = (uint8_t)r, rgb[id][1] = (uint8_t)g, rgb[id][2] = (uint8_t)b;
             n++;
         }
@@ -57,7 +58,8 @@ int main(void)
         for (int j = 0; j < RENDER_H; j++) {
             for (int x = 0; x < RENDER_W; x++) {
                 const int q = j * RENDER_W + x;
-                const uint32_t cell = ((uint32_t)im->y[q] >> 4) << 12 | ((uint32_t)im->u[q] >> 2) << 6 | (uint32_t)im->v[q] >> 2;
+                const uint32_t cell = ((uint32_t)im->y[q] >> 4) << 12 | ((uint32_t)im->u[q] >> 2) << 6 |
+                                      (uint32_t)im->v[q] >> 2;
                 lookups_differ += seg[q] != cells[cell];
                 const uint8_t c = im->cls[q];
                 const int edge = x == 0 || j == 0 || x + 1 == RENDER_W || j + 1 == RENDER_H || im->cls[q - 1] != c ||
@@ -89,7 +91,8 @@ int main(void)
      * build/cov). */
     char path[512];
     const char *build = getenv("BUILD");
-    snprintf(path, sizeof path, "%s/host/simtests/test_render_seg.png", build != NULL && build[0] != '\0' ? build : "build");
+    snprintf(path, sizeof path, "%s/host/simtests/test_render_seg.png",
+             build != NULL && build[0] != '\0' ? build : "build");
     char werr[256];
     const int wrote = draw_sheet_png(&s, path, werr, sizeof werr) == 0;
     cairo_surface_t *img = wrote ? cairo_image_surface_create_from_png(path) : NULL;

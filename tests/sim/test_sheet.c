@@ -81,8 +81,13 @@ int main(void)
     }
     /* A kick by blue 2, just now, from (1800, -400) towards (800, -1000). */
     s.t_us = 2000000;
-    s.kicks[0] = (sim_kick_event_t){.t_us = 1900000, .robot = 1, .kick = HAL_KICK_FORWARD, .from_x = 1800,
-                                    .from_y = -400, .stop_x = 800, .stop_y = -1000};
+    s.kicks[0] = (sim_kick_event_t){.t_us = 1900000,
+                                    .robot = 1,
+                                    .kick = HAL_KICK_FORWARD,
+                                    .from_x = 1800,
+                                    .from_y = -400,
+                                    .stop_x = 800,
+                                    .stop_y = -1000};
     s.kick_events = 1;
 
     /* Team play's intent (bhv_out_t, attack frame): red 2 supports, bound for (1000, 600); blue 2
@@ -109,9 +114,9 @@ int main(void)
     const int ring = (int)(42 * 1.6 * scale + 0.5); /* the own-ball ring: 1.6 ball radii */
     int x, y;
     to_sheet(0, -300, &x, &y);
-    SIM_CHECK("sheet_own_believed_ball_at_pose_plus_filter", near_colour(x + ring, y, 1, red, 12) &&
-                                                                  near_colour(x - ring, y, 1, red, 12) &&
-                                                                  near_colour(x, y - ring, 1, red, 12),
+    SIM_CHECK("sheet_own_believed_ball_at_pose_plus_filter",
+              near_colour(x + ring, y, 1, red, 12) && near_colour(x - ring, y, 1, red, 12) &&
+                  near_colour(x, y - ring, 1, red, 12),
               "no red ring of %d px around (%d, %d)", ring, x, y);
     int c[3];
     pixel(x, y, c);

@@ -72,10 +72,7 @@ static void count_frame(freeplay_t *fp, int robots)
     }
 }
 
-static double pct(int a, int b)
-{
-    return 100.0 * a / (b > 0 ? b : 1);
-}
+static double pct(int a, int b) { return 100.0 * a / (b > 0 ? b : 1); }
 
 static void game_free_play(void)
 {
@@ -98,8 +95,8 @@ static void game_free_play(void)
     }
     printf("# game 2v2, 12 s: free-play frames %d, false HOOKED/WALL (conf >= 0.6) %d (%.1f %%); contact frames %d\n",
            fp.free_frames, fp.false_frames, pct(fp.false_frames, fp.free_frames), fp.contact_frames);
-    SIM_CHECK("state_game_free_play_false_contact_under_10pct", fp.free_frames > 2000 &&
-                  pct(fp.false_frames, fp.free_frames) < FREE_MAX_PCT,
+    SIM_CHECK("state_game_free_play_false_contact_under_10pct",
+              fp.free_frames > 2000 && pct(fp.false_frames, fp.free_frames) < FREE_MAX_PCT,
               "%d of %d free frames (%.1f %%)", fp.false_frames, fp.free_frames, pct(fp.false_frames, fp.free_frames));
     sim_free(&s);
 }
@@ -146,8 +143,7 @@ static double wall_push(double heading_deg, int speed_mm_s, uint64_t seed, doubl
     char err[256];
     base_params(&p, 1, seed);
     /* The head 515 mm from the end wall (x = 2100 beside the goal), as in test_game_wall. */
-    p.start[0] = (sim_start_t){ROBOT_TEAM_RED, 3, 1700, 300,
-                               heading_deg};
+    p.start[0] = (sim_start_t){ROBOT_TEAM_RED, 3, 1700, 300, heading_deg};
     p.ball_x_mm = -1500;
     p.ball_y_mm = -1000;
     *contact_s = -1;

@@ -98,7 +98,7 @@ static bool clear_winner(const sim_t *s, int att)
 typedef enum { LEAVE_STOP_SILENT, LEAVE_SILENT, LEAVE_STOP_TALKING } leave_t;
 
 typedef struct {
-    int leaver;          /* robot index, -1: the roles never settled */
+    int leaver; /* robot index, -1: the roles never settled */
     double t_leave_s;
     double taken_after_s; /* another red field player said ATTACKER this long after; -1: never */
     double one_attacker;  /* of the frames 2.2-4 s after (the leaver gone to all), those with
@@ -165,12 +165,12 @@ static handover_t handover(sim_t *s, leave_t how, uint64_t seed)
 
 typedef struct {
     uint32_t frames;
-    uint32_t box_frames[2];     /* field-player frames with the centre > BOX_TOL_MM in: attacking, positioned */
+    uint32_t box_frames[2]; /* field-player frames with the centre > BOX_TOL_MM in: attacking, positioned */
     double box_depth_mm[2];
-    uint32_t box_frames_known;  /* ... of those, attacking or positioning, with the belief within
+    uint32_t box_frames_known;    /* ... of those, attacking or positioning, with the belief within
                                    box_margin_mm of the truth */
     uint32_t box_frames_engaging; /* ... a defender going for the ball, belief within the margin */
-    double box_worst_err_mm;    /* the largest belief error among the box frames */
+    double box_worst_err_mm;      /* the largest belief error among the box frames */
     uint32_t targets, target_off_field, target_in_box;
     uint32_t held;              /* frames of a positioned robot within arrive_mm + 100 mm of its target */
     uint32_t held_near_mate;    /* ... within mate_min_mm / 2 of a teammate (truth) */
@@ -248,7 +248,8 @@ static void game_frame(const sim_t *s, const position_params_t *pp, game_result_
                     hypot(m.x_mm - me.x_mm, m.y_mm - me.y_mm) < pp->mate_min_mm / 2.0;
         }
         g->held_near_mate += near;
-        g->held_on_kick_line += seg_dist(ax, ay, sign * ball.x_mm, sign * ball.y_mm, half_l, 0) < pp->kick_line_mm / 2.0;
+        g->held_on_kick_line += seg_dist(ax, ay, sign * ball.x_mm, sign * ball.y_mm, half_l, 0) <
+                                pp->kick_line_mm / 2.0;
     }
 }
 

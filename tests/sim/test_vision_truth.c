@@ -58,8 +58,8 @@ int main(void)
         char name[64];
         snprintf(name, sizeof name, "ball_distance_%.0fmm", d);
         SIM_CHECK(name, b->visible && fabs(err) < 0.10 * d && fabs(err) < 1000 && fabs(berr) < 2,
-                  "visible %d, distance %d mm (true %.0f), bearing %.2f deg (true 0)", b->visible, b->distance_mm,
-                  d, berr);
+                  "visible %d, distance %d mm (true %.0f), bearing %.2f deg (true 0)", b->visible, b->distance_mm, d,
+                  berr);
     }
 
     /* Beacon field_2004.beacons[3] (pink over yellow, at (1350, -1500)) from (300, -300), turned

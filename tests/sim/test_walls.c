@@ -31,9 +31,9 @@ static double outside_mm(const sim_t *s, int i)
  * goal boxes as hand-written rectangles, crossing test + distance to every edge. */
 static double inside_depth(double x, double y)
 {
-    static const double v[12][2] = {{-2100, 1350}, {2100, 1350}, {2100, 300}, {2400, 300}, {2400, -300},
-                                     {2100, -300}, {2100, -1350}, {-2100, -1350}, {-2100, -300}, {-2400, -300},
-                                     {-2400, 300}, {-2100, 300}};
+    static const double v[12][2] = {{-2100, 1350}, {2100, 1350},  {2100, 300},   {2400, 300},
+                                    {2400, -300},  {2100, -300},  {2100, -1350}, {-2100, -1350},
+                                    {-2100, -300}, {-2400, -300}, {-2400, 300},  {-2100, 300}};
     int inside = 0;
     double dmin = 1e9;
     for (int i = 0; i < 12; i++) {
@@ -90,9 +90,11 @@ int main(void)
         sim_robot_pose(&s, 1, &a1);
         closest = fmin(closest, hypot(a0.x_mm - a1.x_mm, a0.y_mm - a1.y_mm));
     }
-    SIM_CHECK("robots_cannot_pass_each_other", closest > 370 - 8 && closest < 380, "centres came to %.1f mm (contact at 370)", closest);
-    SIM_CHECK("robot_collisions_counted", s.robots[0].stats.robot_collisions >= 1 && s.robots[1].stats.robot_collisions >= 1,
-              "contacts %u / %u", s.robots[0].stats.robot_collisions, s.robots[1].stats.robot_collisions);
+    SIM_CHECK("robots_cannot_pass_each_other", closest > 370 - 8 && closest < 380,
+              "centres came to %.1f mm (contact at 370)", closest);
+    SIM_CHECK("robot_collisions_counted",
+              s.robots[0].stats.robot_collisions >= 1 && s.robots[1].stats.robot_collisions >= 1, "contacts %u / %u",
+              s.robots[0].stats.robot_collisions, s.robots[1].stats.robot_collisions);
     /* Odometry: each believes it walked 400 mm/s x 4 s = 1600 mm; truth: at most ~415 mm. */
     phys_pose_t t0;
     sim_robot_pose(&s, 0, &t0);

@@ -11,7 +11,7 @@
 
 #include "behavior/bhv.h"
 
-#define DEG(d) ((int32_t)((d) * 65536 / 360))
+#define DEG(d) ((int32_t)((d)*65536 / 360))
 
 /* Nothing seen, known or detected at t_us: every input field zero but the time. */
 static bview_t nothing_seen(int64_t t_us)
@@ -87,8 +87,8 @@ static void test_chase_turns_to_side_ball(void **state)
     bhv_out_t out;
     bview_t in = ball_at(90, 800);
     bhv_update(&b, &in, &out);
-    assert_int_equal(out.walk.vx_mm_s, 0);               /* beyond 60 deg: turn first */
-    assert_int_equal(out.walk.turn_bam_s, DEG(180));     /* saturated, counter-clockwise */
+    assert_int_equal(out.walk.vx_mm_s, 0);           /* beyond 60 deg: turn first */
+    assert_int_equal(out.walk.turn_bam_s, DEG(180)); /* saturated, counter-clockwise */
     in = ball_at(-30, 800);
     bhv_update(&b, &in, &out);
     /* 30 deg of 60 left: half speed; turn rate 180 * 30 / 45 = 120 deg/s clockwise. */
@@ -106,7 +106,7 @@ static void test_kick_choice(void **state)
     bview_t in = ball_at(5, 150);
     bhv_update(&b, &in, &out);
     assert_int_equal(out.kick, HAL_KICK_FORWARD); /* goal unseen: forward */
-    goal_seen(&in, DEG(80)); /* goal to the left: the head-left kick (-70 deg = left) */
+    goal_seen(&in, DEG(80));                      /* goal to the left: the head-left kick (-70 deg = left) */
     bhv_update(&b, &in, &out);
     assert_int_equal(out.kick, HAL_KICK_HEAD_LEFT);
     in.opp_goal.bearing_bam = DEG(-75);
@@ -396,10 +396,10 @@ static void test_team_box_and_defender(void **state)
     assert_int_equal(out.kick, HAL_KICK_NONE);
     /* Player 2 defends (3 attacks, 4 is further upfield); the ball at x = -1200 outside the
      * box: it goes for the ball (chase), still a defender. */
-    in.mates[3] = (bview_mate_t){.known = true, .pose = {-1100, 300, 0}, .heard_us = in.t_us, .role = BHV_ROLE_ATTACKER,
-                                 .ttb_ms = 100};
-    in.mates[4] = (bview_mate_t){.known = true, .pose = {500, 0, 0}, .heard_us = in.t_us, .role = BHV_ROLE_SUPPORTER,
-                                 .ttb_ms = 9000};
+    in.mates[3] = (bview_mate_t){
+        .known = true, .pose = {-1100, 300, 0}, .heard_us = in.t_us, .role = BHV_ROLE_ATTACKER, .ttb_ms = 100};
+    in.mates[4] = (bview_mate_t){
+        .known = true, .pose = {500, 0, 0}, .heard_us = in.t_us, .role = BHV_ROLE_SUPPORTER, .ttb_ms = 9000};
     in.ball.field_x_mm = -1200;
     in.ball.field_y_mm = 900;
     assert_int_equal(bhv_update(&b, &in, &out), BHV_OK);

@@ -49,11 +49,13 @@ static void check_against_ref(const btraj_t *bt, uint8_t n)
     double vx = f.vx_mm_s_q4 / 16.0, vy = f.vy_mm_s_q4 / 16.0;
     assert_true(fabs(vx - fx.a) <= 0.05 + 1e-4 * fabs(fx.a));
     assert_true(fabs(vy - fy.a) <= 0.05 + 1e-4 * fabs(fy.a));
-    if (fabs(f.x_mm_q4 / 16.0 - fx.b) > 0.1) print_message("n %u x0 %.4f ref %.4f vx %.3f ref %.3f\n", n, f.x_mm_q4 / 16.0, fx.b, vx, fx.a);
+    if (fabs(f.x_mm_q4 / 16.0 - fx.b) > 0.1)
+        print_message("n %u x0 %.4f ref %.4f vx %.3f ref %.3f\n", n, f.x_mm_q4 / 16.0, fx.b, vx, fx.a);
     assert_true(fabs(f.x_mm_q4 / 16.0 - fx.b) <= 0.1);
     assert_true(fabs(f.y_mm_q4 / 16.0 - fy.b) <= 0.1);
     double chi = fx.chi2 + fy.chi2;
-    if (fabs(f.chi2_q16 / 65536.0 - chi) > 1e-3 * chi + 3.0 / 65536.0) print_message("n %u chi %.6f ref %.6f\n", n, f.chi2_q16 / 65536.0, chi);
+    if (fabs(f.chi2_q16 / 65536.0 - chi) > 1e-3 * chi + 3.0 / 65536.0)
+        print_message("n %u chi %.6f ref %.6f\n", n, f.chi2_q16 / 65536.0, chi);
     assert_true(fabs(f.chi2_q16 / 65536.0 - chi) <= 1e-3 * chi + 3.0 / 65536.0);
 }
 
@@ -130,7 +132,8 @@ static void test_best_fit_after_deflection(void **state)
     }
     btraj_fit_t f;
     assert_int_equal(btraj_estimate(&bt, &f), BTRAJ_OK);
-    print_message("deflection: best n %u chi2/dof %.3f, vy %.1f mm/s\n", f.n, f.chi2_dof_q16 / 65536.0, f.vy_mm_s_q4 / 16.0);
+    print_message("deflection: best n %u chi2/dof %.3f, vy %.1f mm/s\n", f.n, f.chi2_dof_q16 / 65536.0,
+                  f.vy_mm_s_q4 / 16.0);
     assert_int_equal(f.n, 9); /* the corner point lies on the new line too */
     assert_true(abs(f.vx_mm_s_q4) <= 16);
     assert_true(abs(f.vy_mm_s_q4 + 16 * 40000 / 33) <= 16 * 2);

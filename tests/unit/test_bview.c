@@ -25,10 +25,7 @@ static fix_pose_t odo;
 static kick_state_t kick;
 static link_t link;
 
-static int32_t bam_of(double rad)
-{
-    return (int32_t)lround(remainder(rad, 2 * M_PI) * 32768.0 / M_PI);
-}
+static int32_t bam_of(double rad) { return (int32_t)lround(remainder(rad, 2 * M_PI) * 32768.0 / M_PI); }
 
 static bview_in_t setup(int32_t attack_sign)
 {
@@ -48,8 +45,18 @@ static bview_in_t setup(int32_t attack_sign)
     memset(&body, 0, sizeof body);
     memset(&kick, 0, sizeof kick);
     memset(&link, 0, sizeof link);
-    return (bview_in_t){.t_us = 1000000, .number = 3, .attack_sign = attack_sign, .vision = &vision, .loc = &loc,
-                        .pose = &pose, .wm = &wm, .lm = &lm, .state = &body, .odo = &odo, .kick = &kick, .link = &link};
+    return (bview_in_t){.t_us = 1000000,
+                        .number = 3,
+                        .attack_sign = attack_sign,
+                        .vision = &vision,
+                        .loc = &loc,
+                        .pose = &pose,
+                        .wm = &wm,
+                        .lm = &lm,
+                        .state = &body,
+                        .odo = &odo,
+                        .kick = &kick,
+                        .link = &link};
 }
 
 static void test_attack_frame_and_goals(void **state)
@@ -57,7 +64,7 @@ static void test_attack_frame_and_goals(void **state)
     (void)state;
     bview_params_t p;
     bview_default_params(&p);
-    bview_in_t in = setup(-1); /* attacks -x: the cyan goal */
+    bview_in_t in = setup(-1);                               /* attacks -x: the cyan goal */
     vision.objects.percepts[OBJ_GOAL_YELLOW].visible = true; /* its own goal, seen */
     vision.objects.percepts[OBJ_GOAL_YELLOW].bearing_bam = 1234;
     bview_t v;
@@ -178,7 +185,8 @@ static void test_rolling_ball_fit(void **state)
 
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_attack_frame_and_goals), cmocka_unit_test(test_ball_sources),
-                                       cmocka_unit_test(test_look_wish), cmocka_unit_test(test_rolling_ball_fit)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_attack_frame_and_goals),
+                                       cmocka_unit_test(test_ball_sources), cmocka_unit_test(test_look_wish),
+                                       cmocka_unit_test(test_rolling_ball_fit)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

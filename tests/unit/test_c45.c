@@ -17,8 +17,8 @@
 #include "../tools/c45/c45.h"
 #include "state/st.h"
 
-static const char *const cls2[] = { "a", "b" };
-static const char *const f2[] = { "f0", "f1" };
+static const char *const cls2[] = {"a", "b"};
+static const char *const f2[] = {"f0", "f1"};
 
 static void data_from(c45_data_t *d, size_t nf, const int32_t *x, const uint8_t *y, size_t n)
 {
@@ -109,8 +109,8 @@ static void test_threshold_on_value(void **state)
 static void test_average_gain_condition(void **state)
 {
     (void)state;
-    const int32_t x[16] = { 0, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 2, 1, 2, 1, 2 };
-    const uint8_t y[8] = { 0, 0, 0, 0, 1, 1, 1, 1 };
+    const int32_t x[16] = {0, 1, 1, 1, 1, 1, 1, 2, 1, 1, 1, 2, 1, 2, 1, 2};
+    const uint8_t y[8] = {0, 0, 0, 0, 1, 1, 1, 1};
     c45_data_t d;
     data_from(&d, 2, x, y, 8);
     const c45_params_t p = params_with(1, false);
@@ -129,8 +129,8 @@ static void test_average_gain_condition(void **state)
 static void test_min_cases(void **state)
 {
     (void)state;
-    const int32_t x[5] = { 1, 2, 3, 4, 5 };
-    const uint8_t y[5] = { 0, 0, 0, 0, 1 };
+    const int32_t x[5] = {1, 2, 3, 4, 5};
+    const uint8_t y[5] = {0, 0, 0, 0, 1};
     c45_data_t d;
     data_from(&d, 1, x, y, 5);
     c45_params_t p = params_with(1, false);
@@ -197,8 +197,8 @@ static void test_pruning(void **state)
 static void test_r8_threshold_penalty(void **state)
 {
     (void)state;
-    const int32_t x[10] = { 1, 2, 3, 4, 5, 6, 7, 8, 9, 10 };
-    const uint8_t y[10] = { 0, 0, 1, 0, 1, 1, 0, 1, 0, 1 };
+    const int32_t x[10] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+    const uint8_t y[10] = {0, 0, 1, 0, 1, 1, 0, 1, 0, 1};
     c45_data_t d;
     data_from(&d, 1, x, y, 10);
     c45_params_t p = params_with(1, false);
@@ -253,8 +253,8 @@ static void test_r8_min_split(void **state)
 static void test_r8_collapse(void **state)
 {
     (void)state;
-    const int32_t x[5] = { 1, 2, 3, 4, 5 };
-    const uint8_t y[5] = { 0, 0, 0, 0, 1 };
+    const int32_t x[5] = {1, 2, 3, 4, 5};
+    const uint8_t y[5] = {0, 0, 0, 0, 1};
     c45_data_t d;
     data_from(&d, 1, x, y, 5);
     c45_params_t p;
@@ -270,11 +270,10 @@ static void test_r8_collapse(void **state)
 }
 
 /* Counts rows down the tree and checks each reachable node's stored counts against them. */
-static void check_counts(const c45_tree_t *t, const c45_data_t *d, int id, const size_t *rows,
-                         size_t n)
+static void check_counts(const c45_tree_t *t, const c45_data_t *d, int id, const size_t *rows, size_t n)
 {
     const c45_node_t *nd = &t->nodes[id];
-    uint32_t counts[C45_MAX_CLASSES] = { 0 };
+    uint32_t counts[C45_MAX_CLASSES] = {0};
     for (size_t i = 0; i < n; i++) {
         counts[d->y[rows[i]]]++;
     }
@@ -353,11 +352,11 @@ static size_t check_agreement(const c45_data_t *d, st_node_t *nodes)
     size_t n = c45_export(&t, nodes, ST_TREE_MAX_NODES);
     assert_true(n > 0);
     assert_int_equal(n, c45_tree_size(&t));
-    static const char *const names[8] = { "0", "1", "2", "3", "4", "5", "6", "7" };
-    st_tree_t st = { "test", nodes, (uint16_t)n, (uint8_t)d->n_classes, names };
+    static const char *const names[8] = {"0", "1", "2", "3", "4", "5", "6", "7"};
+    st_tree_t st = {"test", nodes, (uint16_t)n, (uint8_t)d->n_classes, names};
     assert_true(st_tree_check(&st));
     for (size_t i = 0; i < d->n_rows; i++) {
-        int32_t f[ST_FEATURE_COUNT] = { 0 };
+        int32_t f[ST_FEATURE_COUNT] = {0};
         memcpy(f, &d->x[i * d->n_feat], d->n_feat * sizeof f[0]);
         assert_int_equal(st_tree_eval(&st, f), c45_classify(&t, &d->x[i * d->n_feat]));
     }
@@ -371,8 +370,8 @@ static st_node_t big_nodes[ST_TREE_MAX_NODES];
 static void test_firmware_agrees_random(void **state)
 {
     (void)state;
-    static const char *const fn[6] = { "var_x", "var_y", "var_z", "cor_xy", "cor_xz", "cor_yz" };
-    static const char *const cn[3] = { "cement", "field", "carpet" };
+    static const char *const fn[6] = {"var_x", "var_y", "var_z", "cor_xy", "cor_xz", "cor_yz"};
+    static const char *const cn[3] = {"cement", "field", "carpet"};
     c45_data_t d;
     c45_data_init(&d, 6, fn, 3, cn);
     uint32_t s = 12345u;
@@ -439,13 +438,13 @@ static void test_committed_tables(void **state)
 static void test_csv_arff_roundtrip(void **state)
 {
     (void)state;
-    const int32_t x[6] = { -5, 7, 2147483647, -2147483647, 0, 3 };
-    const uint8_t y[3] = { 1, 0, 1 };
+    const int32_t x[6] = {-5, 7, 2147483647, -2147483647, 0, 3};
+    const uint8_t y[3] = {1, 0, 1};
     c45_data_t d;
     data_from(&d, 2, x, y, 3); /* segments 0, 1, 0 */
     /* The files' order by hand: class a's only row (1) at 0 of the way, class b's rows 0 and 2
      * at 0 and 1/2: rows 1, 0, 2. */
-    static const size_t order[3] = { 1, 0, 2 };
+    static const size_t order[3] = {1, 0, 2};
     for (int fmt = 0; fmt < 2; fmt++) {
         FILE *f = tmpfile(), *g = tmpfile();
         assert_non_null(f);
@@ -476,10 +475,10 @@ static void test_csv_arff_roundtrip(void **state)
     }
     c45_data_free(&d);
     static const char *const bad[] = {
-        "f0,label,segment\n1,a\n",           /* short row */
-        "f0,label,segment\nx,a,0\n",         /* not an integer */
+        "f0,label,segment\n1,a\n",                 /* short row */
+        "f0,label,segment\nx,a,0\n",               /* not an integer */
         "# classes: a\nf0,label,segment\n1,z,0\n", /* undeclared class */
-        "f0,segment\n1,0\n",                 /* no label column */
+        "f0,segment\n1,0\n",                       /* no label column */
         /* rows read before a bad declaration must be freed (valgrind / ASan see a leak): */
         "f0,label,segment\n1,a,0\n2,a,0\n@attribute c {a\n",
         /* ARFF declarations, then a CSV header naming fewer columns than declared: the rows
@@ -504,16 +503,16 @@ static void test_csv_arff_roundtrip(void **state)
 static void test_files_for_other_tools(void **state)
 {
     (void)state;
-    static const char *const fn[2] = { "f0", "f1" };
-    static const char *const cn[3] = { "a", "b", "c" };
+    static const char *const fn[2] = {"f0", "f1"};
+    static const char *const cn[3] = {"a", "b", "c"};
     c45_data_t d;
     c45_data_init(&d, 2, fn, 3, cn);
     for (int i = 0; i < 10; i++) {
-        const int32_t x[2] = { i, 100 + i };
+        const int32_t x[2] = {i, 100 + i};
         assert_true(c45_data_add(&d, x, (uint8_t)(i < 5 ? 0 : (i < 8 ? 1 : 2)), 20 + i));
     }
     /* By hand: a's rows at 0, 1/5, ... 4/5 of the way, b's at 0, 1/3, 2/3, c's at 0, 1/2. */
-    static const size_t want[10] = { 0, 5, 8, 1, 6, 2, 9, 3, 7, 4 };
+    static const size_t want[10] = {0, 5, 8, 1, 6, 2, 9, 3, 7, 4};
     size_t *order = c45_file_order(&d);
     assert_non_null(order);
     assert_memory_equal(order, want, sizeof want);
@@ -545,8 +544,8 @@ static void test_files_for_other_tools(void **state)
     fclose(f);
     assert_string_equal(buf, "segment\n20\n25\n28\n21\n26\n22\n29\n23\n27\n24\n");
     /* A folds file of the wrong length or with a bad id is refused and changes nothing. */
-    static const char *const bad[] = { "segment\n1\n2\n", "segment\n1\n2\n3\n4\n5\n6\n7\n8\n9\nx\n",
-                                       "segment\n1\n2\n3\n4\n5\n6\n7\n8\n9\n10\n11\n" };
+    static const char *const bad[] = {"segment\n1\n2\n", "segment\n1\n2\n3\n4\n5\n6\n7\n8\n9\nx\n",
+                                      "segment\n1\n2\n3\n4\n5\n6\n7\n8\n9\n10\n11\n"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         f = tmpfile();
         fputs(bad[i], f);

@@ -47,7 +47,7 @@ static void test_level_pose_by_hand(void **state)
     (void)state;
     cam_t cam;
     cam_init(&cam, NULL);
-    cam_pose_t pose = { { 0, 0, 0 }, 100, 0 };
+    cam_pose_t pose = {{0, 0, 0}, 100, 0};
     cam_update(&cam, &pose);
     /* x = 67.5 + 81.06, z = 100 + 19.5 + 80 - 14.6 */
     assert_true(fabs(q16d(cam.pos_mm_q16[0]) - 148.56) < 0.01);
@@ -55,8 +55,7 @@ static void test_level_pose_by_hand(void **state)
     assert_true(fabs(q16d(cam.pos_mm_q16[2]) - 184.9) < 0.01);
     /* The pixel fy rows below the centre looks 45 deg down: hits the ground 184.9 mm ahead. */
     cam_ray_t ray;
-    assert_int_equal(cam_pixel_to_ray(&cam, 103 * 65536 + 32768, CAM_FY_Q16 + 79 * 65536 + 32768,
-                                      &ray), CAM_OK);
+    assert_int_equal(cam_pixel_to_ray(&cam, 103 * 65536 + 32768, CAM_FY_Q16 + 79 * 65536 + 32768, &ray), CAM_OK);
     assert_true(abs(ray.elevation_bam + 8192) <= 2);
     assert_true(abs(ray.bearing_bam) <= 1);
     int32_t x, y;
@@ -111,10 +110,9 @@ static void test_position_and_rays_vs_ref(void **state)
             worst_ang = fmax(worst_ang, fmax(fabs(db), fabs(bam_rad(ray.elevation_bam) - elev)));
         }
     }
-    print_message("camera position err %.4f mm, ray err %.2e, angle err %.2e rad\n", worst_pos,
-                  worst_dir, worst_ang);
-    assert_true(worst_pos < 0.01);  /* Q16 mm + Q30 rotations: ~1e-4 mm expected */
-    assert_true(worst_dir < 1e-4);  /* 4 LSB of Q16 */
+    print_message("camera position err %.4f mm, ray err %.2e, angle err %.2e rad\n", worst_pos, worst_dir, worst_ang);
+    assert_true(worst_pos < 0.01); /* Q16 mm + Q30 rotations: ~1e-4 mm expected */
+    assert_true(worst_dir < 1e-4); /* 4 LSB of Q16 */
     assert_true(worst_ang < 2.0 * 2.0 * 3.14159265358979323846 / 65536.0); /* 2 bam */
 }
 
@@ -149,12 +147,12 @@ static void test_ground_and_projection_vs_ref(void **state)
                 worst_rel = fmax(worst_rel, e / (1.0 + dist));
                 hits++;
                 /* Back to the pixel. */
-                double pt[3] = { gx, gy, 0.0 }, pc, pr;
+                double pt[3] = {gx, gy, 0.0}, pc, pr;
                 assert_true(ref_cam_project(&ref, pt, &pc, &pr));
                 q16_t fc, fr;
                 assert_int_equal(cam_point_to_pixel(&cam, x, y, 0, &fc, &fr), CAM_OK);
                 double rc, rr;
-                double pt2[3] = { (double)x, (double)y, 0.0 };
+                double pt2[3] = {(double)x, (double)y, 0.0};
                 ref_cam_project(&ref, pt2, &rc, &rr);
                 worst_px = fmax(worst_px, fmax(fabs(q16d(fc) - rc), fabs(q16d(fr) - rr)));
             } else if (!ref_hit) {
@@ -162,8 +160,7 @@ static void test_ground_and_projection_vs_ref(void **state)
             }
         }
     }
-    print_message("ground hits %d, worst err/(1+dist) %.2e, reprojection err %.4f px\n", hits,
-                  worst_rel, worst_px);
+    print_message("ground hits %d, worst err/(1+dist) %.2e, reprojection err %.4f px\n", hits, worst_rel, worst_px);
     assert_true(hits > 500);
     assert_true(worst_px < 0.01);
 }
@@ -215,7 +212,7 @@ static void test_behind_and_null(void **state)
     assert_int_equal(cam_point_to_pixel(NULL, 500, 0, 0, &c, &r), CAM_ERR_ARG);
     assert_int_equal(cam_pixel_to_ray(&cam, 0, 0, NULL), CAM_ERR_ARG);
     /* A very shallow ray: the hit is beyond the range limit. */
-    cam_pose_t pose = { { 0, 0, 0 }, 100, 0 };
+    cam_pose_t pose = {{0, 0, 0}, 100, 0};
     cam_update(&cam, &pose);
     cam_ray_t ray;
     cam_pixel_to_ray(&cam, 103 * 65536, 80 * 65536, &ray); /* half a row below the horizon */

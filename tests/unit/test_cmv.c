@@ -68,8 +68,7 @@ static size_t flood(uint16_t w, uint16_t h, uint32_t mask)
             r->x1 = x > r->x1 ? x : r->x1;
             r->y0 = y < r->y0 ? y : r->y0;
             r->y1 = y > r->y1 ? y : r->y1;
-            int nb[4] = { x > 0 ? p - 1 : -1, x < w - 1 ? p + 1 : -1, y > 0 ? p - w : -1,
-                          y < h - 1 ? p + w : -1 };
+            int nb[4] = {x > 0 ? p - 1 : -1, x < w - 1 ? p + 1 : -1, y > 0 ? p - w : -1, y < h - 1 ? p + w : -1};
             for (int k = 0; k < 4; k++) {
                 if (nb[k] >= 0 && !seen[nb[k]] && img[nb[k]] == r->cls) {
                     seen[nb[k]] = 1;
@@ -154,8 +153,8 @@ static uint8_t shifted[W * H + 8] __attribute__((aligned(4)));
 static void test_speckle_alignment_and_masks(void **state)
 {
     (void)state;
-    static const uint32_t masks[] = { 0x1FCu, 0x1F0u, 0x1FFu, 0x3u, 0x0u, 0xFFFFu };
-    static const uint16_t widths[] = { W, 207, 206, 205, 13, 5, 3, 2, 1 };
+    static const uint32_t masks[] = {0x1FCu, 0x1F0u, 0x1FFu, 0x3u, 0x0u, 0xFFFFu};
+    static const uint16_t widths[] = {W, 207, 206, 205, 13, 5, 3, 2, 1};
     uint32_t s = 77u;
     for (size_t mi = 0; mi < sizeof masks / sizeof masks[0]; mi++) {
         for (size_t wi = 0; wi < sizeof widths / sizeof widths[0]; wi++) {
@@ -166,10 +165,10 @@ static void test_speckle_alignment_and_masks(void **state)
                 uint32_t r = rnd(&s) % 1000u;
                 /* 65 % floor, 32.5 % unknown, the rest region classes and odd bytes, and long
                  * spans of one class now and then */
-                img[i] = r < 650u ? SEG_FLOOR
-                       : r < 975u ? SEG_UNKNOWN
-                       : r < 995u ? (uint8_t)(2u + r % 7u)
-                                  : (uint8_t)(9u + r % 23u);
+                img[i] = r < 650u   ? SEG_FLOOR
+                         : r < 975u ? SEG_UNKNOWN
+                         : r < 995u ? (uint8_t)(2u + r % 7u)
+                                    : (uint8_t)(9u + r % 23u);
             }
             for (int b = 0; b < 6; b++) {
                 int y = (int)(rnd(&s) % h), x = (int)(rnd(&s) % w);
@@ -202,11 +201,7 @@ static void test_drawn_shapes(void **state)
     (void)state;
     /* U shape (joins only at the bottom), a ring, a diagonal (not 4-connected), small image */
     static const char *pic[] = {
-        "3.3..444..6.",
-        "3.3..4.4...6",
-        "333..444..6.",
-        "..........66",
-        "5.5.5.....6.",
+        "3.3..444..6.", "3.3..4.4...6", "333..444..6.", "..........66", "5.5.5.....6.",
     };
     uint16_t w = 12, h = 5;
     for (int r = 0; r < h; r++) {
@@ -240,7 +235,7 @@ static void test_min_area_filter(void **state)
 {
     (void)state;
     memset(img, SEG_FLOOR, sizeof img);
-    img[5] = SEG_ORANGE;                      /* 1 px */
+    img[5] = SEG_ORANGE;                              /* 1 px */
     img[W * 10 + 10] = img[W * 10 + 11] = SEG_ORANGE; /* 2 px */
     cmv_params_t p;
     cmv_default_params(&p);

@@ -44,8 +44,7 @@ static const char *colors_text(void)
 }
 
 /* Brute force: W_c(x) = sum_e w_e 0.5^(|dy|+|du|+|dv|) over the whole table. */
-static void brute_force(const uint8_t (*ex)[4], const double *wts, size_t n_ex, size_t classes,
-                        double *w)
+static void brute_force(const uint8_t (*ex)[4], const double *wts, size_t n_ex, size_t classes, double *w)
 {
     memset(w, 0, sizeof(double) * classes * CT_CELLS);
     for (size_t e = 0; e < n_ex; e++) {
@@ -54,8 +53,7 @@ static void brute_force(const uint8_t (*ex)[4], const double *wts, size_t n_ex, 
             for (int u = 0; u < 64; u++) {
                 for (int v = 0; v < 64; v++) {
                     int d = abs(y - ey) + abs(u - eu) + abs(v - ev);
-                    w[(size_t)ex[e][3] * CT_CELLS + (size_t)((y * 64 + u) * 64 + v)] +=
-                        wts[ex[e][3]] * ldexp(1.0, -d);
+                    w[(size_t)ex[e][3] * CT_CELLS + (size_t)((y * 64 + u) * 64 + v)] += wts[ex[e][3]] * ldexp(1.0, -d);
                 }
             }
         }
@@ -68,7 +66,7 @@ static void test_sweeps_match_brute_force(void **state)
     ct_colors_t colors;
     char err[128];
     assert_true(ct_colors_parse(colors_text(), &colors, err, sizeof err));
-    double wts[4] = { 1.0, 0.5, 1.0, 2.0 };
+    double wts[4] = {1.0, 0.5, 1.0, 2.0};
     double *ref = malloc(sizeof(double) * 4 * CT_CELLS);
     uint8_t *cells = malloc(CT_CELLS);
     assert_non_null(ref);
@@ -156,8 +154,8 @@ static void test_color_file(void **state)
     char err[128];
     parse_committed_colors(&c);
     assert_int_equal(c.count, SEG_CLASS_COUNT);
-    const char *names[SEG_CLASS_COUNT] = { "unknown", "floor", "white", "orange", "cyan",
-                                           "yellow", "pink", "red", "blue" };
+    const char *names[SEG_CLASS_COUNT] = {"unknown", "floor", "white", "orange", "cyan",
+                                          "yellow",  "pink",  "red",   "blue"};
     for (size_t i = 0; i < SEG_CLASS_COUNT; i++) {
         assert_string_equal(c.colors[i].name, names[i]);
     }
@@ -190,8 +188,7 @@ static void test_crc_check_value(void **state)
     (void)state;
     /* The CRC-32 check value of "123456789" (IEEE 802.3 / zlib). */
     assert_int_equal(seg_crc32(0u, (const uint8_t *)"123456789", 9), 0xCBF43926u);
-    assert_int_equal(seg_crc32(seg_crc32(0u, (const uint8_t *)"1234", 4),
-                               (const uint8_t *)"56789", 5), 0xCBF43926u);
+    assert_int_equal(seg_crc32(seg_crc32(0u, (const uint8_t *)"1234", 4), (const uint8_t *)"56789", 5), 0xCBF43926u);
 }
 
 static void test_table_file_loads_in_firmware(void **state)
@@ -270,9 +267,8 @@ static void test_tmap_malformed(void **state)
     static uint8_t f[64 + CT_CELLS], cells[CT_CELLS];
     memset(cells, 0xAB, sizeof cells);
     const char *bad[] = {
-        "TMAQ\nYUV'8\n16 64 64\n", "TMAP\nYUV'8 \n16 64 64\n", "TMAP\nYUV8\r\n16 64 64\n",
-        "TMAP\nYUV'8\n16 32 32\n", "TMAP\nYUV'8\n8 64 64\n",   "TMAP\nYUV'8\n16 64\n",
-        "TMAP\nRGB8\n16 64 64\n",
+        "TMAQ\nYUV'8\n16 64 64\n", "TMAP\nYUV'8 \n16 64 64\n", "TMAP\nYUV8\r\n16 64 64\n", "TMAP\nYUV'8\n16 32 32\n",
+        "TMAP\nYUV'8\n8 64 64\n",  "TMAP\nYUV'8\n16 64\n",     "TMAP\nRGB8\n16 64 64\n",
     };
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         size_t h = strlen(bad[k]);
@@ -287,7 +283,7 @@ static void test_tmap_malformed(void **state)
     memset(f + h, 2, CT_CELLS);
     assert_true(ct_tmap_parse(f, h + CT_CELLS, cells, NULL));
     assert_int_equal(cells[12345], 2);
-    assert_false(ct_tmap_parse(f, h + CT_CELLS - 1u, cells, NULL)); /* one cell short */
+    assert_false(ct_tmap_parse(f, h + CT_CELLS - 1u, cells, NULL));     /* one cell short */
     assert_true(ct_tmap_parse(f, h + CT_CELLS - 1u + 2u, cells, NULL)); /* extra ignored */
 }
 

@@ -85,25 +85,25 @@ static void test_layout_and_round_trip(void **state)
     /* 8 + 1+1+4+8 + 2+2+2+12+4 + 1+2+2+2+2+12+4 + 1+6+6+12 + 1+1+2+2+2 = 102 bytes */
     assert_int_equal(len, 102);
     assert_int_equal(comm_msg_bytes(), 102);
-    assert_int_equal(buf[8], 0);                 /* team */
-    assert_int_equal(buf[9], 3);                 /* sender */
-    assert_int_equal(be(buf + 10, 4), 0);        /* seq */
-    assert_int_equal(be(buf + 14, 4), 0);        /* t_us high word */
-    assert_int_equal(be(buf + 18, 4), NOW);      /* t_us low word */
+    assert_int_equal(buf[8], 0);                       /* team */
+    assert_int_equal(buf[9], 3);                       /* sender */
+    assert_int_equal(be(buf + 10, 4), 0);              /* seq */
+    assert_int_equal(be(buf + 14, 4), 0);              /* t_us high word */
+    assert_int_equal(be(buf + 18, 4), NOW);            /* t_us low word */
     assert_int_equal(be(buf + 22, 2), 0x10000 - 1200); /* pose_x, two's complement */
     assert_int_equal(be(buf + 26, 2), 0x10000 - 8000); /* heading */
     assert_int_equal(be(buf + 28, 4), 2500);
     assert_int_equal(be(buf + 32, 4), 0xFFFFFFFFu - 99u); /* -100 */
-    assert_int_equal(buf[44], 1);                /* ball_valid */
+    assert_int_equal(buf[44], 1);                         /* ball_valid */
     assert_int_equal(be(buf + 45, 2), 500);
-    assert_int_equal(be(buf + 65, 4), 40);       /* ball age */
-    assert_int_equal(buf[69], 2);                /* opp_count */
-    assert_int_equal(be(buf + 70, 2), 1000);     /* opp_x[0] */
-    assert_int_equal(be(buf + 82, 4), 100);      /* opp_age[0] */
+    assert_int_equal(be(buf + 65, 4), 40);   /* ball age */
+    assert_int_equal(buf[69], 2);            /* opp_count */
+    assert_int_equal(be(buf + 70, 2), 1000); /* opp_x[0] */
+    assert_int_equal(be(buf + 82, 4), 100);  /* opp_age[0] */
     assert_int_equal(buf[94], COMM_ROLE_SUPPORTER);
     assert_int_equal(buf[95], COMM_ACTION_POSITION);
-    assert_int_equal(be(buf + 96, 2), 2500);     /* ttb_ms */
-    assert_int_equal(be(buf + 98, 2), 700);      /* target_x */
+    assert_int_equal(be(buf + 96, 2), 2500); /* ttb_ms */
+    assert_int_equal(be(buf + 98, 2), 700);  /* target_x */
     assert_int_equal(be(buf + 100, 2), 0x10000 - 900);
 
     comm_t rx;
@@ -151,10 +151,10 @@ static void test_drops(void **state)
     size_t len = encode(0, 3, &m, buf);
     memset(buf + len, 0, 1);
 
-    expect_drop(buf, len - 1, NOW, COMM_DROP_LENGTH);  /* truncated */
-    expect_drop(buf, 5, NOW, COMM_DROP_LENGTH);        /* shorter than a fingerprint */
+    expect_drop(buf, len - 1, NOW, COMM_DROP_LENGTH); /* truncated */
+    expect_drop(buf, 5, NOW, COMM_DROP_LENGTH);       /* shorter than a fingerprint */
     expect_drop(buf, 0, NOW, COMM_DROP_LENGTH);
-    expect_drop(buf, len + 1, NOW, COMM_DROP_LENGTH);  /* trailing byte */
+    expect_drop(buf, len + 1, NOW, COMM_DROP_LENGTH); /* trailing byte */
     memcpy(bad, buf, len);
     bad[3] ^= 0x10;
     expect_drop(bad, len, NOW, COMM_DROP_FINGERPRINT);

@@ -88,12 +88,12 @@ static void test_point_inside(void **state)
     (void)state;
     const field_t *f = &field_2004;
     assert_true(field_point_inside(f, 0, 0));
-    assert_true(field_point_inside(f, 2100, 1350));   /* corner, on the wall */
+    assert_true(field_point_inside(f, 2100, 1350)); /* corner, on the wall */
     assert_false(field_point_inside(f, 2101, 1350));
-    assert_true(field_point_inside(f, 2350, 0));      /* inside the yellow goal */
-    assert_true(field_point_inside(f, -2400, -300));  /* back corner of the cyan goal */
+    assert_true(field_point_inside(f, 2350, 0));     /* inside the yellow goal */
+    assert_true(field_point_inside(f, -2400, -300)); /* back corner of the cyan goal */
     assert_false(field_point_inside(f, -2401, 0));
-    assert_false(field_point_inside(f, 2200, 400));   /* beside the goal, behind the end wall */
+    assert_false(field_point_inside(f, 2200, 400)); /* beside the goal, behind the end wall */
     assert_false(field_point_inside(NULL, 0, 0));
 }
 

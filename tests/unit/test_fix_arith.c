@@ -14,9 +14,33 @@
 #include "fix/fix.h"
 
 static const int32_t edge32[] = {
-    0, 1, -1, 2, -2, 3, -3, 32767, -32768, 32768, -32769, 65535, 65536, -65536, 65537, -65537,
-    0x3FFFFFFF, -0x40000000, 0x40000000, INT32_MAX, INT32_MIN, INT32_MAX - 1, INT32_MIN + 1,
-    123456789, -987654321, 0x7FFF8000, -0x7FFF8000,
+    0,
+    1,
+    -1,
+    2,
+    -2,
+    3,
+    -3,
+    32767,
+    -32768,
+    32768,
+    -32769,
+    65535,
+    65536,
+    -65536,
+    65537,
+    -65537,
+    0x3FFFFFFF,
+    -0x40000000,
+    0x40000000,
+    INT32_MAX,
+    INT32_MIN,
+    INT32_MAX - 1,
+    INT32_MIN + 1,
+    123456789,
+    -987654321,
+    0x7FFF8000,
+    -0x7FFF8000,
 };
 #define N_EDGE (sizeof edge32 / sizeof edge32[0])
 
@@ -176,7 +200,7 @@ static void test_shifts(void **state)
     assert_true(fix_round_shift64(INT64_MAX, 64) == 0);
     assert_int_equal(fix_round_shift32(-3, 1), -2); /* -1.5 -> -2: away from zero */
     assert_int_equal(fix_round_shift32(3, 1), 2);
-    assert_int_equal(fix_round_shift32(-5, 2), -1);  /* -1.25 */
+    assert_int_equal(fix_round_shift32(-5, 2), -1); /* -1.25 */
     assert_int_equal(fix_round_shift32(INT32_MIN, 31), -1);
     assert_int_equal(fix_round_shift32(INT32_MAX, 31), 1);
     for (int i = 0; i < 200000; i++) {
@@ -214,16 +238,13 @@ static void test_mul(void **state)
     assert_true(maxerr <= 0.5);
     assert_int_equal(fix_mul(FIX_ONE, FIX_ONE), FIX_ONE);
     assert_int_equal(fix_mul(-FIX_ONE, FIX_HALF), -FIX_HALF);
-    assert_int_equal(fix_mul(1, 32768), 1);   /* 0.5 LSB rounds away */
+    assert_int_equal(fix_mul(1, 32768), 1); /* 0.5 LSB rounds away */
     assert_int_equal(fix_mul(-1, 32768), -1);
     assert_int_equal(fix_mul(INT32_MIN, INT32_MIN), INT32_MAX);
     print_message("fix_mul max |err| %.4f LSB (bound 0.5)\n", maxerr);
 }
 
-static int64_t ref_div_q16(int32_t a, int32_t b)
-{
-    return ref_sat(ref_div_round((int64_t)a * 65536, b));
-}
+static int64_t ref_div_q16(int32_t a, int32_t b) { return ref_sat(ref_div_round((int64_t)a * 65536, b)); }
 
 static void test_div(void **state)
 {
@@ -287,7 +308,7 @@ static void test_muldiv(void **state)
     assert_int_equal(fix_muldiv(INT32_MIN, -1, 1), INT32_MAX);
     assert_int_equal(fix_muldiv(INT32_MIN, 1, 1), INT32_MIN);
     assert_int_equal(fix_muldiv(1500, 65536, 1000), 98304); /* 1.5 m as Q16 */
-    assert_int_equal(fix_muldiv(-1, 1, 2), -1);              /* -0.5 -> -1 */
+    assert_int_equal(fix_muldiv(-1, 1, 2), -1);             /* -0.5 -> -1 */
     assert_int_equal(fix_muldiv(1, 1, -2), -1);
     assert_int_equal(fix_muldiv(-1, -1, -3), 0);
     for (size_t i = 0; i < N_EDGE; i++) {
@@ -314,8 +335,19 @@ static void check_divisor(uint32_t d)
 {
     fix_divisor_t dv;
     assert_true(fix_divisor_init(&dv, d));
-    const uint32_t edge[] = { 0u, 1u, 2u, d - 1u, d, d + 1u, 2u * d - 1u, 2u * d, UINT32_MAX,
-                              UINT32_MAX - 1u, UINT32_MAX / d * d, UINT32_MAX / d * d - 1u, 0x80000000u };
+    const uint32_t edge[] = {0u,
+                             1u,
+                             2u,
+                             d - 1u,
+                             d,
+                             d + 1u,
+                             2u * d - 1u,
+                             2u * d,
+                             UINT32_MAX,
+                             UINT32_MAX - 1u,
+                             UINT32_MAX / d * d,
+                             UINT32_MAX / d * d - 1u,
+                             0x80000000u};
     for (size_t k = 0; k < sizeof edge / sizeof edge[0]; k++) {
         assert_int_equal(fix_divide(&dv, edge[k]), edge[k] / d);
     }
@@ -336,7 +368,7 @@ static void test_divisor(void **state)
             check_divisor(p - 1u);
         }
     }
-    const uint32_t odd[] = { 3u, 5u, 7u, 10u, 641u, 1000u, 6700417u, UINT32_MAX, UINT32_MAX - 1u };
+    const uint32_t odd[] = {3u, 5u, 7u, 10u, 641u, 1000u, 6700417u, UINT32_MAX, UINT32_MAX - 1u};
     for (size_t k = 0; k < sizeof odd / sizeof odd[0]; k++) {
         check_divisor(odd[k]);
     }
@@ -344,7 +376,7 @@ static void test_divisor(void **state)
         uint32_t d = trand() >> (trand() % 32u);
         check_divisor(d == 0u ? 1u : d);
     }
-    fix_divisor_t dv = { 7u, 1u, 2u };
+    fix_divisor_t dv = {7u, 1u, 2u};
     assert_false(fix_divisor_init(&dv, 0u)); /* refused, untouched */
     assert_int_equal(dv.mul, 7u);
     assert_int_equal(dv.sh1, 1u);
@@ -374,10 +406,7 @@ static void test_int_conv(void **state)
     }
 }
 
-static double ref_round_away(double x)
-{
-    return x < 0 ? -floor(-x + 0.5) : floor(x + 0.5);
-}
+static double ref_round_away(double x) { return x < 0 ? -floor(-x + 0.5) : floor(x + 0.5); }
 
 static int32_t ref_wrap(int64_t a)
 {
@@ -442,11 +471,9 @@ static void test_bam(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_sat_minmax), cmocka_unit_test(test_bitlen),
-        cmocka_unit_test(test_shifts),     cmocka_unit_test(test_mul),
-        cmocka_unit_test(test_div),        cmocka_unit_test(test_muldiv),
-        cmocka_unit_test(test_divisor),
-        cmocka_unit_test(test_int_conv),   cmocka_unit_test(test_bam),
+        cmocka_unit_test(test_sat_minmax), cmocka_unit_test(test_bitlen),   cmocka_unit_test(test_shifts),
+        cmocka_unit_test(test_mul),        cmocka_unit_test(test_div),      cmocka_unit_test(test_muldiv),
+        cmocka_unit_test(test_divisor),    cmocka_unit_test(test_int_conv), cmocka_unit_test(test_bam),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

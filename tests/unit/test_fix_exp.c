@@ -67,8 +67,8 @@ static void test_pow_tenth(void **state)
     (void)state;
     assert_int_equal(fix_pow_tenth_q16(0), FIX_ONE);
     assert_int_equal(fix_pow_tenth_q16(-100), FIX_ONE);
-    assert_int_equal(fix_pow_tenth_q16(1000), 6554);  /* 6553.6 */
-    assert_int_equal(fix_pow_tenth_q16(2000), 655);   /* 655.36 */
+    assert_int_equal(fix_pow_tenth_q16(1000), 6554); /* 6553.6 */
+    assert_int_equal(fix_pow_tenth_q16(2000), 655);  /* 655.36 */
     assert_int_equal(fix_pow_tenth_q16(INT32_MAX), 0);
     double emax = 0.0;
     for (int32_t t = 0; t <= 6000; t++) {

@@ -22,10 +22,7 @@ static uint32_t trand(void)
     return (uint32_t)((tstate * 2685821657736338717u) >> 32);
 }
 /* uniform int in [-lim, lim] */
-static int32_t trand_lim(int32_t lim)
-{
-    return (int32_t)((int64_t)(trand() % (2u * (uint32_t)lim + 1u)) - lim);
-}
+static int32_t trand_lim(int32_t lim) { return (int32_t)((int64_t)(trand() % (2u * (uint32_t)lim + 1u)) - lim); }
 static double dsat(double v) { return v > 2147483647.0 ? 2147483647.0 : (v < -2147483648.0 ? -2147483648.0 : v); }
 
 /* exact reference for one element: products < 2^48 keep every double sum exact */
@@ -211,9 +208,9 @@ static void test_inverse(void **state)
     (void)state;
     fix_m2_t inv = {{{7, 7}, {7, 7}}}, keep = inv;
     fix_m2_t bad1 = {{{0, 0}, {0, FIX_ONE}}};
-    fix_m2_t bad2 = {{{FIX_ONE, FIX_ONE}, {FIX_ONE, FIX_ONE}}}; /* singular */
+    fix_m2_t bad2 = {{{FIX_ONE, FIX_ONE}, {FIX_ONE, FIX_ONE}}};         /* singular */
     fix_m2_t bad3 = {{{FIX_ONE, 2 * FIX_ONE}, {2 * FIX_ONE, FIX_ONE}}}; /* indefinite */
-    fix_m2_t bad4 = {{{1, 0}, {0, 1}}}; /* inverse = 2^32 in Q16: saturates */
+    fix_m2_t bad4 = {{{1, 0}, {0, 1}}};                                 /* inverse = 2^32 in Q16: saturates */
     assert_false(fix_m2_inv_sym(&bad1, &inv));
     assert_false(fix_m2_inv_sym(&bad2, &inv));
     assert_false(fix_m2_inv_sym(&bad3, &inv));
@@ -261,8 +258,7 @@ static void test_inverse(void **state)
             }
         }
     }
-    print_message("inv_sym max |err| - 2^-29|x| = %.4f LSB (bound 0.5); inv*S vs I %.3f of tol\n",
-                  emax, idmax);
+    print_message("inv_sym max |err| - 2^-29|x| = %.4f LSB (bound 0.5); inv*S vs I %.3f of tol\n", emax, idmax);
 }
 
 static double ref_maha(double r0, double r1, double a, double b, double c)
@@ -307,10 +303,11 @@ static void test_mahalanobis(void **state)
         rand_spd(lo, 100.0, &a, &b, &c);
         fix_m2_t sq = {{{(q16_t)(a * 65536.0), (q16_t)(b * 65536.0)}, {(q16_t)(b * 65536.0), (q16_t)(c * 65536.0)}}};
         double sig = sqrt(lo * 100.0);
-        fix_v2_t rq = {{(q16_t)(trand_lim(5000) / 1000.0 * sig * 65536.0),
-                        (q16_t)(trand_lim(5000) / 1000.0 * sig * 65536.0)}};
-        double ref = ref_maha(rq.v[0] / 65536.0, rq.v[1] / 65536.0, sq.m[0][0] / 65536.0,
-                              sq.m[0][1] / 65536.0, sq.m[1][1] / 65536.0) * 65536.0;
+        fix_v2_t rq = {
+            {(q16_t)(trand_lim(5000) / 1000.0 * sig * 65536.0), (q16_t)(trand_lim(5000) / 1000.0 * sig * 65536.0)}};
+        double ref = ref_maha(rq.v[0] / 65536.0, rq.v[1] / 65536.0, sq.m[0][0] / 65536.0, sq.m[0][1] / 65536.0,
+                              sq.m[1][1] / 65536.0) *
+                     65536.0;
         double got = fix_m2_mahalanobis(&rq, &sq);
         if (ref < 2147483647.0) {
             double e = fabs(got - ref) - 0.5;
@@ -321,8 +318,8 @@ static void test_mahalanobis(void **state)
             double bound = ref * (ldexp(1.0, -29) + ldexp(1.0, 1 - bb) * 10.0);
             worst_q16 = fmax(worst_q16, e / bound);
             if (!(e <= bound)) {
-                print_message("maha q16 r=(%d,%d) S=(%d,%d,%d) got %.1f ref %.3f\n", rq.v[0], rq.v[1],
-                              sq.m[0][0], sq.m[0][1], sq.m[1][1], got, ref);
+                print_message("maha q16 r=(%d,%d) S=(%d,%d,%d) got %.1f ref %.3f\n", rq.v[0], rq.v[1], sq.m[0][0],
+                              sq.m[0][1], sq.m[1][1], got, ref);
             }
             assert_true(e <= bound);
         }
@@ -341,8 +338,8 @@ static void test_mahalanobis(void **state)
             assert_true(e <= refi * (ldexp(1.0, -29) + ldexp(1.0, -13) * sqrt(20.0)));
         }
     }
-    print_message("mahalanobis max rel err beyond 0.5 LSB: Q16 %.3g (%.2f of bound), int %.3g\n",
-                  rel_q16, worst_q16, rel_int);
+    print_message("mahalanobis max rel err beyond 0.5 LSB: Q16 %.3g (%.2f of bound), int %.3g\n", rel_q16, worst_q16,
+                  rel_int);
 }
 
 static void test_gain_and_sandwich(void **state)
@@ -398,8 +395,7 @@ static void test_gain_and_sandwich(void **state)
             emax = fmax(emax, e);
             if (!(e <= tol_rel * kmax + 1e-6)) {
                 print_message("gain P=(%d,%d,%d,%d) S=(%d,%d,%d) q=%d got %d ref %.3f\n", pp.m[0][0], pp.m[0][1],
-                              pp.m[1][0], pp.m[1][1], ss.m[0][0], ss.m[0][1], ss.m[1][1], q,
-                              k.m[q / 2][q % 2], ref[q]);
+                              pp.m[1][0], pp.m[1][1], ss.m[0][0], ss.m[0][1], ss.m[1][1], q, k.m[q / 2][q % 2], ref[q]);
             }
             assert_true(e <= tol_rel * kmax + 1e-6);
         }
@@ -426,8 +422,8 @@ static void test_gain_and_sandwich(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_products),   cmocka_unit_test(test_saturation_and_elementwise),
-        cmocka_unit_test(test_inverse),    cmocka_unit_test(test_mahalanobis),
+        cmocka_unit_test(test_products),          cmocka_unit_test(test_saturation_and_elementwise),
+        cmocka_unit_test(test_inverse),           cmocka_unit_test(test_mahalanobis),
         cmocka_unit_test(test_gain_and_sandwich),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

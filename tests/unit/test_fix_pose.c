@@ -13,10 +13,7 @@
 
 #define TAU 6.283185307179586
 
-static double rad_of(bam_t a)
-{
-    return a * TAU / 65536.0;
-}
+static double rad_of(bam_t a) { return a * TAU / 65536.0; }
 
 static uint64_t rng = 0x9e3779b97f4a7c15ull;
 static int32_t uniform(int32_t lo, int32_t hi)
@@ -82,7 +79,7 @@ static void test_saturates(void **state)
 
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_quarter_turn_by_hand), cmocka_unit_test(test_against_double),
-                                       cmocka_unit_test(test_saturates)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_quarter_turn_by_hand),
+                                       cmocka_unit_test(test_against_double), cmocka_unit_test(test_saturates)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -88,8 +88,7 @@ static void test_known_answer(void **state)
 {
     (void)state;
     /* pcg32-demo (pcg-c-basic), pcg32_srandom_r(&rng, 42u, 54u), round 1 */
-    static const uint32_t published[6] = {0xa15c02b7u, 0x7b47f409u, 0xba1d3330u,
-                                          0x83d2f293u, 0xbfa4784bu, 0xcbed606eu};
+    static const uint32_t published[6] = {0xa15c02b7u, 0x7b47f409u, 0xba1d3330u, 0x83d2f293u, 0xbfa4784bu, 0xcbed606eu};
     fix_rng_t rng;
     ref_pcg_t ref;
     fix_rng_seed_stream(&rng, 42u, 54u);
@@ -195,16 +194,14 @@ static void test_range_uniform(void **state)
     }
     double x16 = chi2(c16, 16u, 160000u);
     assert_true(x16 < 37.70);
-    print_message("chi2: range(10) %.2f (<27.88), range(3*2^30) %.2f (<13.82), q16 %.2f (<37.70)\n",
-                  c10, x3, x16);
+    print_message("chi2: range(10) %.2f (<27.88), range(3*2^30) %.2f (<13.82), q16 %.2f (<37.70)\n", c10, x3, x16);
 }
 
 /* exact upper-tail quantile z with 0.5 erfc(z / sqrt 2) = q, Newton on the log */
 static double ref_z(double q)
 {
     double z = sqrt(-2.0 * log(q));
-    z -= (2.515517 + 0.802853 * z + 0.010328 * z * z) /
-         (1.0 + 1.432788 * z + 0.189269 * z * z + 0.001308 * z * z * z);
+    z -= (2.515517 + 0.802853 * z + 0.010328 * z * z) / (1.0 + 1.432788 * z + 0.189269 * z * z + 0.001308 * z * z * z);
     for (int i = 0; i < 8; i++) {
         double t = 0.5 * erfc(z / sqrt(2.0));
         double phi = exp(-0.5 * z * z) / sqrt(2.0 * 3.14159265358979323846);
@@ -289,8 +286,8 @@ static void test_gauss_samples(void **state)
         t3 += fabs(z) > 3.0;
     }
     double mean = s1 / n, var = s2 / n - mean * mean;
-    print_message("gauss n=%d mean %.5f var %.5f tails %.5f %.5f %.6f\n", n, mean, var,
-                  (double)t1 / n, (double)t2 / n, (double)t3 / n);
+    print_message("gauss n=%d mean %.5f var %.5f tails %.5f %.5f %.6f\n", n, mean, var, (double)t1 / n, (double)t2 / n,
+                  (double)t3 / n);
     /* sampling limits at about 4.5 standard errors (fixed seed: deterministic) */
     assert_true(fabs(mean) < 4.5 / sqrt(n));
     assert_true(fabs(var - 1.0) < 0.01);
@@ -302,8 +299,8 @@ static void test_gauss_samples(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_known_answer),    cmocka_unit_test(test_determinism),
-        cmocka_unit_test(test_range_uniform),   cmocka_unit_test(test_gauss_transform),
+        cmocka_unit_test(test_known_answer),  cmocka_unit_test(test_determinism),
+        cmocka_unit_test(test_range_uniform), cmocka_unit_test(test_gauss_transform),
         cmocka_unit_test(test_gauss_samples),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

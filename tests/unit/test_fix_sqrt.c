@@ -142,7 +142,7 @@ static void test_hypot(void **state)
     assert_int_equal(fix_hypot(INT32_MIN, INT32_MIN), INT32_MAX);
     assert_int_equal(fix_hypot(0, -INT32_MAX), INT32_MAX);
     assert_int_equal(fix_hypot(1518500249, 1518500249), 2147483647); /* 2147483646.3 */
-    assert_int_equal(fix_hypot(32767, 32767), 46340);                 /* 46339.54 */
+    assert_int_equal(fix_hypot(32767, 32767), 46340);                /* 46339.54 */
     assert_int_equal(fix_hypot(32768, 0), 32768);
     assert_int_equal(fix_hypot(1, 1), 1);
     assert_int_equal(fix_hypot(1, 2), 2); /* 2.236 */

@@ -107,8 +107,9 @@ static void test_atan2(void **state)
     assert_int_equal(fix_atan2(INT32_MIN, 0), -FIX_BAM_QUARTER);
     assert_int_equal(fix_atan2(0, INT32_MIN), -FIX_BAM_HALF);
     assert_int_equal(fix_atan2(INT32_MAX, INT32_MAX), 8192);
-    const int32_t edge[] = {0, 1, -1, 2, -2, 100, -100, 65535, 65536, -65536, 65537, 1 << 20,
-                            INT32_MAX, INT32_MIN, INT32_MIN + 1, INT32_MAX - 1, 12345678, -7654321};
+    const int32_t edge[] = {0,        1,       -1,    2,       -2,        100,       -100,          65535,
+                            65536,    -65536,  65537, 1 << 20, INT32_MAX, INT32_MIN, INT32_MIN + 1, INT32_MAX - 1,
+                            12345678, -7654321};
     size_t ne = sizeof edge / sizeof edge[0];
     for (size_t i = 0; i < ne; i++) {
         for (size_t j = 0; j < ne; j++) {

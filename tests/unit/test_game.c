@@ -78,10 +78,10 @@ static void test_gc_refuses(void **state)
         uint8_t v;
         gc_status_t want;
     } bad[] = {
-        {0, 'X', GC_ERR_HEADER}, {4, 2, GC_ERR_HEADER},  {5, 3, GC_ERR_HEADER},  {6, 5, GC_ERR_RANGE},
-        {7, 2, GC_ERR_RANGE},    {8, 2, GC_ERR_RANGE},   {9, 1, GC_ERR_RANGE},   {10, 0x11, GC_ERR_RANGE},
-        {16, 1, GC_ERR_RANGE},   {17, 0, GC_ERR_RANGE},  {18, 100, GC_ERR_RANGE}, {19, 1, GC_ERR_RANGE},
-        {20, 5, GC_ERR_RANGE},   {21, 9, GC_ERR_RANGE},  {25, 121, GC_ERR_RANGE}, {29, 1, GC_ERR_RANGE},
+        {0, 'X', GC_ERR_HEADER}, {4, 2, GC_ERR_HEADER}, {5, 3, GC_ERR_HEADER},   {6, 5, GC_ERR_RANGE},
+        {7, 2, GC_ERR_RANGE},    {8, 2, GC_ERR_RANGE},  {9, 1, GC_ERR_RANGE},    {10, 0x11, GC_ERR_RANGE},
+        {16, 1, GC_ERR_RANGE},   {17, 0, GC_ERR_RANGE}, {18, 100, GC_ERR_RANGE}, {19, 1, GC_ERR_RANGE},
+        {20, 5, GC_ERR_RANGE},   {21, 9, GC_ERR_RANGE}, {25, 121, GC_ERR_RANGE}, {29, 1, GC_ERR_RANGE},
     };
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         hand_packet(b);
@@ -175,7 +175,7 @@ static void test_game_kickoff_wait(void **state)
     make_packet(&d, b);
     game_on_packet(&g, b, sizeof b, 5000000, NULL);
     game_out_t o;
-    game_update(&g, 5000000 + 100000, true, 150, 100, &o);  /* believed 180 mm off the spot */
+    game_update(&g, 5000000 + 100000, true, 150, 100, &o); /* believed 180 mm off the spot */
     assert_int_equal(o.act, GAME_ACT_POSITION);
     game_update(&g, 5000000 + 9990000, true, 350, 200, &o); /* moved 224 mm by 9.99 s */
     assert_int_equal(o.act, GAME_ACT_POSITION);
@@ -263,9 +263,9 @@ static void test_game_positions_legal(void **state)
     }
     assert_false(game_pose_legal(2, false, -100, 100, 0)); /* in the circle at their kick-off */
     assert_true(game_pose_legal(2, true, -100, 100, 0));
-    assert_false(game_pose_legal(2, true, 100, 0, 0));    /* the opponents' half */
-    assert_false(game_pose_legal(3, true, -1800, 0, 0));  /* a field player in its box */
-    assert_true(game_pose_legal(1, true, -1800, 0, 0));   /* the goalie may */
+    assert_false(game_pose_legal(2, true, 100, 0, 0));   /* the opponents' half */
+    assert_false(game_pose_legal(3, true, -1800, 0, 0)); /* a field player in its box */
+    assert_true(game_pose_legal(1, true, -1800, 0, 0));  /* the goalie may */
     fix_pose_t r;
     game_reentry_pose(1, &r);
     assert_true(r.x_mm < 0 && r.x_mm > -400 && r.y_mm > 900 && r.y_mm < 1350);
@@ -344,10 +344,10 @@ static void test_robot_on_game(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_gc_decode_by_hand), cmocka_unit_test(test_gc_refuses),
-        cmocka_unit_test(test_game_states),       cmocka_unit_test(test_game_kickoff_wait),
+        cmocka_unit_test(test_gc_decode_by_hand),  cmocka_unit_test(test_gc_refuses),
+        cmocka_unit_test(test_game_states),        cmocka_unit_test(test_game_kickoff_wait),
         cmocka_unit_test(test_game_bad_and_stale), cmocka_unit_test(test_game_positions_legal),
-        cmocka_unit_test(test_bhv_game),          cmocka_unit_test(test_robot_on_game),
+        cmocka_unit_test(test_bhv_game),           cmocka_unit_test(test_robot_on_game),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

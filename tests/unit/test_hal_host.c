@@ -122,8 +122,13 @@ static void test_robot_counts_frames(void **state)
     const robot_params_t ok = {.team = ROBOT_TEAM_RED, .number = 2};
     hal_host_init(&hal);
     assert_int_equal(robot_init(&robot, &hal, &ok), ROBOT_OK);
-    hal_camera_frame_t frame = {.y = plane, .u = plane, .v = plane, .width = HAL_CAM_WIDTH,
-                                .height = HAL_CAM_HEIGHT, .stride = HAL_CAM_WIDTH, .t_us = 1000};
+    hal_camera_frame_t frame = {.y = plane,
+                                .u = plane,
+                                .v = plane,
+                                .width = HAL_CAM_WIDTH,
+                                .height = HAL_CAM_HEIGHT,
+                                .stride = HAL_CAM_WIDTH,
+                                .t_us = 1000};
     hal_commands_t out;
     robot_on_camera(&robot, &frame, &out);
     assert_int_equal(robot.counters.camera_frames, 1);
@@ -152,8 +157,13 @@ static void test_deliver_sets_clock_calls_robot_queues_its_packet(void **state)
     hal_host_init(&hal_b);
     assert_int_equal(robot_init(&a, &hal_a, &pa), ROBOT_OK);
     assert_int_equal(robot_init(&b, &hal_b, &pb), ROBOT_OK);
-    hal_camera_frame_t frame = {.y = plane, .u = plane, .v = plane, .width = HAL_CAM_WIDTH,
-                                .height = HAL_CAM_HEIGHT, .stride = HAL_CAM_WIDTH, .body_height_mm = 160};
+    hal_camera_frame_t frame = {.y = plane,
+                                .u = plane,
+                                .v = plane,
+                                .width = HAL_CAM_WIDTH,
+                                .height = HAL_CAM_HEIGHT,
+                                .stride = HAL_CAM_WIDTH,
+                                .body_height_mm = 160};
     hal_commands_t out;
     uint32_t packets = 0;
     /* One second of camera frames: the robot answers with a team packet at 8 Hz. */

@@ -72,9 +72,8 @@ static void ref_foot_of(const ref_kin_leg_t *r, const kin_joints_t *j, double fo
 
 /* What a flagged IK answer must still be: angles within the joint limits, and `reached` the
  * foot position those angles give (by the reference FK, left in foot_mm for further checks). */
-static void assert_flagged_answer_usable(const kin_leg_params_t *p, const ref_kin_leg_t *r,
-                                         const kin_joints_t *j, const kin_vec_t *reached,
-                                         double foot_mm[3])
+static void assert_flagged_answer_usable(const kin_leg_params_t *p, const ref_kin_leg_t *r, const kin_joints_t *j,
+                                         const kin_vec_t *reached, double foot_mm[3])
 {
     assert_in_limits(p, j);
     ref_foot_of(r, j, foot_mm);
@@ -87,7 +86,7 @@ static void test_fk_zero_pose_by_hand(void **state)
     (void)state;
     kin_leg_params_t p;
     kin_default_leg(&p, false);
-    kin_joints_t j = { { 0, 0, 0 } };
+    kin_joints_t j = {{0, 0, 0}};
     kin_vec_t f;
     kin_fk(&p, &j, &f);
     /* x = 65.434 sin 4.4088 deg = 5.0302 mm, z = -(69.5 + 65.434 cos 4.4088 deg) = -134.740 mm
@@ -150,8 +149,7 @@ static void test_ik_roundtrip_within_bound(void **state)
                 continue; /* nearly stretched: inside the reach margin */
             }
             ref_kin_fk(&r, jr, fr);
-            kin_vec_t t = { (int32_t)lround(fr[0] * 1000), (int32_t)lround(fr[1] * 1000),
-                            (int32_t)lround(fr[2] * 1000) };
+            kin_vec_t t = {(int32_t)lround(fr[0] * 1000), (int32_t)lround(fr[1] * 1000), (int32_t)lround(fr[2] * 1000)};
             double d = sqrt(fr[0] * fr[0] + fr[1] * fr[1] + fr[2] * fr[2]);
             if (d > r.upper_mm + r.lower_mm - 1.0) {
                 continue;
@@ -174,8 +172,8 @@ static void test_ik_roundtrip_within_bound(void **state)
             tested++;
         }
         assert_true(tested > 5000);
-        print_message("kin ik->fk %s: worst %.1f um over %d targets (bound %d um)\n",
-                      hind ? "hind" : "front", worst, tested, KIN_IK_BOUND_UM);
+        print_message("kin ik->fk %s: worst %.1f um over %d targets (bound %d um)\n", hind ? "hind" : "front", worst,
+                      tested, KIN_IK_BOUND_UM);
         assert_true(worst <= KIN_IK_BOUND_UM);
     }
 }
@@ -187,8 +185,7 @@ static void test_unreachable_far_is_clamped(void **state)
     kin_leg_params_t p;
     ref_kin_leg_t r;
     default_legs(false, &p, &r);
-    const kin_vec_t far[] = { { 0, 0, -300000 }, { 120000, 30000, -200000 },
-                              { -90000, 10000, -150000 }, { 0, 0, -134800 } };
+    const kin_vec_t far[] = {{0, 0, -300000}, {120000, 30000, -200000}, {-90000, 10000, -150000}, {0, 0, -134800}};
     for (size_t k = 0; k < sizeof far / sizeof far[0]; k++) {
         kin_joints_t j;
         kin_vec_t got;
@@ -202,9 +199,9 @@ static void test_unreachable_far_is_clamped(void **state)
             assert_true(fabs(d - shell) < 0.1);
             /* same direction as the target */
             double tn = sqrt((double)far[k].x_um * far[k].x_um + (double)far[k].y_um * far[k].y_um +
-                             (double)far[k].z_um * far[k].z_um) / 1000.0;
-            double dot = (fo[0] * far[k].x_um + fo[1] * far[k].y_um + fo[2] * far[k].z_um) /
-                         1000.0 / (tn * d);
+                             (double)far[k].z_um * far[k].z_um) /
+                        1000.0;
+            double dot = (fo[0] * far[k].x_um + fo[1] * far[k].y_um + fo[2] * far[k].z_um) / 1000.0 / (tn * d);
             assert_true(dot > 0.99999);
         }
     }
@@ -219,13 +216,13 @@ static void test_unreachable_other_cases(void **state)
     ref_kin_leg_t r;
     default_legs(true, &p, &r);
     const kin_vec_t bad[] = {
-        { 0, 0, 0 },                          /* at the hip */
-        { 1000, 0, -5000 },                   /* far inside the full fold */
-        { 0, 120000, -20000 },                /* far sideways: reach and abductor */
-        { 0, -90000, -60000 },                /* inward: below the abductor's -10 deg */
-        { -20000, 0, 110000 },                /* above the hip, behind: J1 beyond its limit */
-        { INT32_MAX, INT32_MIN, INT32_MAX },  /* absurd */
-        { INT32_MIN, INT32_MIN, INT32_MIN },
+        {0, 0, 0},                         /* at the hip */
+        {1000, 0, -5000},                  /* far inside the full fold */
+        {0, 120000, -20000},               /* far sideways: reach and abductor */
+        {0, -90000, -60000},               /* inward: below the abductor's -10 deg */
+        {-20000, 0, 110000},               /* above the hip, behind: J1 beyond its limit */
+        {INT32_MAX, INT32_MIN, INT32_MAX}, /* absurd */
+        {INT32_MIN, INT32_MIN, INT32_MIN},
     };
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         kin_joints_t j;
@@ -243,8 +240,8 @@ static void test_bad_arguments_leave_output(void **state)
     (void)state;
     kin_leg_params_t p;
     kin_default_leg(&p, false);
-    kin_vec_t t = { 0, 0, -100000 };
-    kin_joints_t j = { { 11, 22, 33 } };
+    kin_vec_t t = {0, 0, -100000};
+    kin_joints_t j = {{11, 22, 33}};
     kin_leg_params_t badp = p;
     badp.lower_um = 0;
     assert_int_equal(kin_ik(&badp, &t, &j, NULL), KIN_ERR_ARG);
@@ -264,7 +261,7 @@ static void test_bad_arguments_leave_output(void **state)
 static void test_hal_mapping(void **state)
 {
     (void)state;
-    kin_joints_t j = { { 1000, 200, 3000 } };
+    kin_joints_t j = {{1000, 200, 3000}};
     int32_t h[3];
     kin_leg_to_hal(&j, false, h);
     assert_int_equal(h[0], 1000);
@@ -276,7 +273,7 @@ static void test_hal_mapping(void **state)
     assert_int_equal(h[2], 3000);
     kin_leg_params_t p;
     kin_default_leg(&p, true);
-    kin_joints_t lim = { { p.max_bam[0], 0, 0 } };
+    kin_joints_t lim = {{p.max_bam[0], 0, 0}};
     kin_leg_to_hal(&lim, true, h);
     assert_int_equal(h[0], -fix_deg_to_bam(130));
 }

@@ -23,7 +23,7 @@ static int64_t ins_t[1u << 17];
 /* Every stored point, via a rectangle around the robot that holds all test coordinates. */
 static size_t all_points(void)
 {
-    lm_rect_t r = { 0, 0, LM_RECT_MAX_MM, LM_RECT_MAX_MM, 0 };
+    lm_rect_t r = {0, 0, LM_RECT_MAX_MM, LM_RECT_MAX_MM, 0};
     size_t n = 0;
     assert_int_equal(lm_query_rect(&lm, &r, hits, LM_MAX_POINTS, &n), LM_OK);
     return n;
@@ -87,9 +87,8 @@ static void test_ageing_exact(void **state)
     for (int step = 0; step < 500; step++) {
         int64_t t = t0 + (int64_t)step * 10000;
         for (int j = 0; j < 3; j++) {
-            lm_obs_t o = { (int32_t)fix_rng_range(&rng, 4000u) - 2000,
-                           (int32_t)fix_rng_range(&rng, 4000u) - 2000,
-                           (lm_type_t)fix_rng_range(&rng, LM_TYPE_COUNT) };
+            lm_obs_t o = {(int32_t)fix_rng_range(&rng, 4000u) - 2000, (int32_t)fix_rng_range(&rng, 4000u) - 2000,
+                          (lm_type_t)fix_rng_range(&rng, LM_TYPE_COUNT)};
             assert_int_equal(lm_insert(&lm, &o, t, (uint32_t)step), LM_OK);
             ins_t[n_ins++] = t;
         }
@@ -119,7 +118,7 @@ static void test_rotate_touches_only_bookkeeping(void **state)
     uint32_t n_ins = 0;
     for (int g = 0; g < 4; g++) {
         for (int i = 0; i < 100; i++) {
-            lm_obs_t o = { i * 10, g * 100, LM_TYPE_WALL };
+            lm_obs_t o = {i * 10, g * 100, LM_TYPE_WALL};
             int64_t t = (int64_t)g * 750000 + i;
             assert_int_equal(lm_insert(&lm, &o, t, 0u), LM_OK);
             ins_t[n_ins++] = t;
@@ -142,11 +141,11 @@ static void test_growth_beyond_root(void **state)
 {
     (void)state;
     init_default();
-    const int32_t xy[][2] = { { 5, 5 }, { -5, -5 }, { 1023, 0 }, { 1024, 0 }, { -1, 1 },
-                              { 9000, -9000 }, { -9999, 9999 }, { 0, 0 }, { 17, -9999 } };
+    const int32_t xy[][2] = {{5, 5},        {-5, -5},      {1023, 0}, {1024, 0},  {-1, 1},
+                             {9000, -9000}, {-9999, 9999}, {0, 0},    {17, -9999}};
     size_t n = sizeof xy / sizeof xy[0];
     for (size_t i = 0; i < n; i++) {
-        lm_obs_t o = { xy[i][0], xy[i][1], LM_TYPE_BALL };
+        lm_obs_t o = {xy[i][0], xy[i][1], LM_TYPE_BALL};
         assert_int_equal(lm_insert(&lm, &o, 0, 0u), LM_OK);
         ins_t[i] = 0;
         expect_alive[i] = 1;
@@ -166,14 +165,14 @@ static void test_growth_beyond_root(void **state)
     }
     check_alive((uint32_t)n);
     /* The extremes of the legal range, too. */
-    lm_obs_t far1 = { LM_COORD_MAX_MM, -LM_COORD_MAX_MM, LM_TYPE_WALL };
-    lm_obs_t far2 = { -LM_COORD_MAX_MM, LM_COORD_MAX_MM, LM_TYPE_WALL };
+    lm_obs_t far1 = {LM_COORD_MAX_MM, -LM_COORD_MAX_MM, LM_TYPE_WALL};
+    lm_obs_t far2 = {-LM_COORD_MAX_MM, LM_COORD_MAX_MM, LM_TYPE_WALL};
     assert_int_equal(lm_insert(&lm, &far1, 0, 0u), LM_OK);
     assert_int_equal(lm_insert(&lm, &far2, 0, 0u), LM_OK);
     assert_true(g->root_log2 <= LM_MAX_ROOT_LOG2);
-    fix_pose_t pose = { LM_COORD_MAX_MM, -LM_COORD_MAX_MM, 0 };
+    fix_pose_t pose = {LM_COORD_MAX_MM, -LM_COORD_MAX_MM, 0};
     assert_int_equal(lm_set_pose(&lm, &pose), LM_OK);
-    lm_rect_t r = { 0, 0, 100, 100, 0 };
+    lm_rect_t r = {0, 0, 100, 100, 0};
     size_t got = 0;
     assert_int_equal(lm_query_rect(&lm, &r, hits, 4, &got), LM_OK);
     assert_int_equal(got, 1);
@@ -192,8 +191,8 @@ static void test_point_ring_full(void **state)
     uint32_t n_ins = 0;
     for (int g = 0; g < 3; g++) {
         for (int i = 0; i < 6000; i++) {
-            lm_obs_t o = { (int32_t)fix_rng_range(&rng, 6000u) - 3000,
-                           (int32_t)fix_rng_range(&rng, 6000u) - 3000, LM_TYPE_WALL };
+            lm_obs_t o = {(int32_t)fix_rng_range(&rng, 6000u) - 3000, (int32_t)fix_rng_range(&rng, 6000u) - 3000,
+                          LM_TYPE_WALL};
             int64_t t = (int64_t)g * 750000 + i;
             assert_int_equal(lm_insert(&lm, &o, t, 0u), LM_OK);
             ins_t[n_ins++] = t;
@@ -209,7 +208,7 @@ static void test_point_ring_full(void **state)
     /* Everything in one generation: the newest itself is dropped and a fresh tree begins. */
     init_default();
     for (uint32_t i = 0; i < LM_MAX_POINTS + 5u; i++) {
-        lm_obs_t o = { (int32_t)(i % 128u) * 20, (int32_t)(i / 128u) * 20, LM_TYPE_WALL };
+        lm_obs_t o = {(int32_t)(i % 128u) * 20, (int32_t)(i / 128u) * 20, LM_TYPE_WALL};
         assert_int_equal(lm_insert(&lm, &o, 0, 0u), LM_OK);
         ins_t[i] = 0;
         expect_alive[i] = (uint8_t)(i >= LM_MAX_POINTS);
@@ -232,8 +231,7 @@ static void test_node_ring_full(void **state)
             t += 750000; /* a new generation every 400 clusters */
         }
         for (int i = 0; i < 9; i++) {
-            lm_obs_t o = { (cluster % 40 - 20) * 450 + (i % 3), (cluster / 40 % 40 - 20) * 450 + i / 3,
-                           LM_TYPE_WALL };
+            lm_obs_t o = {(cluster % 40 - 20) * 450 + (i % 3), (cluster / 40 % 40 - 20) * 450 + i / 3, LM_TYPE_WALL};
             assert_int_equal(lm_insert(&lm, &o, t, 0u), LM_OK);
             ins_t[n_ins++] = t;
             if (lm.g.stats.early_drops != 0u) {
@@ -264,11 +262,11 @@ static void test_point_packing(void **state)
     assert_int_equal(lm_init(&lm, &p), LM_OK);
     uint32_t n = 0;
     for (int64_t t = 0; t < 10000000; t += 104729) { /* a prime step: all epochs, odd us */
-        lm_obs_t o = { (int32_t)(n % 97u) * 10, (int32_t)(n / 97u) * 10, (lm_type_t)(n % LM_TYPE_COUNT) };
+        lm_obs_t o = {(int32_t)(n % 97u) * 10, (int32_t)(n / 97u) * 10, (lm_type_t)(n % LM_TYPE_COUNT)};
         assert_int_equal(lm_insert(&lm, &o, 5000000 + t, 0xFFFFFFF0u + n), LM_OK);
         ins_t[n++] = 5000000 + t;
     }
-    lm_obs_t last = { 5, 5, LM_TYPE_CLEAR };
+    lm_obs_t last = {5, 5, LM_TYPE_CLEAR};
     assert_int_equal(lm_insert(&lm, &last, 5000000 + 9999999, 0xFFFFFFF0u + n), LM_OK);
     ins_t[n++] = 5000000 + 9999999;
     assert_int_equal(lm.g.stats.rotations, 0);
@@ -289,7 +287,7 @@ static void test_bad_input(void **state)
     (void)state;
     lm_params_t p = lm_params_default();
     init_default();
-    lm_obs_t o = { 10, 10, LM_TYPE_WALL };
+    lm_obs_t o = {10, 10, LM_TYPE_WALL};
     assert_int_equal(lm_insert(&lm, &o, 1000, 1u), LM_OK);
     memcpy(&lm_copy, &lm, sizeof lm);
 
@@ -304,18 +302,18 @@ static void test_bad_input(void **state)
     assert_int_equal(lm_init(&lm, &bad), LM_ERR_ARG);
     assert_int_equal(lm_init(NULL, &p), LM_ERR_ARG);
 
-    lm_obs_t bt = { 0, 0, LM_TYPE_COUNT };
+    lm_obs_t bt = {0, 0, LM_TYPE_COUNT};
     assert_int_equal(lm_insert(&lm, &bt, 2000, 1u), LM_ERR_TYPE);
     bt.type = (lm_type_t)-1;
     assert_int_equal(lm_insert(&lm, &bt, 2000, 1u), LM_ERR_TYPE);
-    lm_obs_t far = { LM_COORD_MAX_MM + 1, 0, LM_TYPE_WALL };
+    lm_obs_t far = {LM_COORD_MAX_MM + 1, 0, LM_TYPE_WALL};
     assert_int_equal(lm_insert(&lm, &far, 2000, 1u), LM_ERR_RANGE);
     assert_int_equal(lm_insert(&lm, &o, 999, 1u), LM_ERR_TIME);
     assert_int_equal(lm_insert(&lm, NULL, 2000, 1u), LM_ERR_ARG);
 
     /* lm_update checks everything first: one bad point among good ones changes nothing. */
-    lm_obs_t frame[3] = { { 100, 0, LM_TYPE_CLEAR }, { 200, 0, LM_TYPE_WALL }, { 0, 0, LM_TYPE_COUNT } };
-    lm_in_t in = { 5000, { 50, 0, 1000 }, 2u, frame, 3 };
+    lm_obs_t frame[3] = {{100, 0, LM_TYPE_CLEAR}, {200, 0, LM_TYPE_WALL}, {0, 0, LM_TYPE_COUNT}};
+    lm_in_t in = {5000, {50, 0, 1000}, 2u, frame, 3};
     assert_int_equal(lm_update(&lm, &in, NULL), LM_ERR_TYPE);
     frame[2].x_mm = LM_COORD_MAX_MM; /* ego in range, odometric beyond after the turn */
     frame[2].y_mm = LM_COORD_MAX_MM;
@@ -325,15 +323,18 @@ static void test_bad_input(void **state)
     frame[2].x_mm = 0;
     frame[2].y_mm = 0;
     assert_int_equal(lm_update(&lm, &in, NULL), LM_ERR_TIME);
-    fix_odo_t odo = { LM_COORD_MAX_MM + 1, 0, 0 };
+    fix_odo_t odo = {LM_COORD_MAX_MM + 1, 0, 0};
     assert_int_equal(lm_move(&lm, &odo), LM_ERR_RANGE);
-    fix_pose_t pose = { 0, -LM_COORD_MAX_MM - 1, 0 };
+    fix_pose_t pose = {0, -LM_COORD_MAX_MM - 1, 0};
     assert_int_equal(lm_set_pose(&lm, &pose), LM_ERR_RANGE);
 
     /* Rectangles: negative, zero, absurd size, centre too far. */
-    lm_rect_t rects[] = { { 0, 0, -10, 10, 0 }, { 0, 0, 10, 0, 0 }, { 0, 0, LM_RECT_MAX_MM + 1, 10, 0 },
-                          { 0, 0, 10, INT32_MAX, 0 }, { LM_RECT_MAX_MM + 1, 0, 10, 10, 0 },
-                          { 0, INT32_MIN, 10, 10, 0 } };
+    lm_rect_t rects[] = {{0, 0, -10, 10, 0},
+                         {0, 0, 10, 0, 0},
+                         {0, 0, LM_RECT_MAX_MM + 1, 10, 0},
+                         {0, 0, 10, INT32_MAX, 0},
+                         {LM_RECT_MAX_MM + 1, 0, 10, 10, 0},
+                         {0, INT32_MIN, 10, 10, 0}};
     for (size_t i = 0; i < sizeof rects / sizeof rects[0]; i++) {
         size_t n = 7;
         lm_obstacle_t ob;

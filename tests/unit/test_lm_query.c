@@ -43,16 +43,16 @@ static void setup_model(void)
 
 static void add_point(int32_t x, int32_t y, lm_type_t type, int64_t t, uint32_t frame)
 {
-    lm_obs_t o = { x, y, type };
+    lm_obs_t o = {x, y, type};
     assert_int_equal(lm_insert(&lm, &o, t, frame), LM_OK);
-    pts[npts] = (ref_lm_pt_t){ x, y, t, frame, (int)type, (uint32_t)npts };
+    pts[npts] = (ref_lm_pt_t){x, y, t, frame, (int)type, (uint32_t)npts};
     npts++;
 }
 
 static void ref_frame(const lm_rect_t *r, ref_lm_pose_t *rp, ref_lm_rect_t *rr, ref_lm_trig_t *tr)
 {
-    *rp = (ref_lm_pose_t){ lm.pose.x_mm, lm.pose.y_mm, lm.pose.heading_bam };
-    *rr = (ref_lm_rect_t){ r->cx_mm, r->cy_mm, r->width_mm, r->height_mm, r->heading_bam };
+    *rp = (ref_lm_pose_t){lm.pose.x_mm, lm.pose.y_mm, lm.pose.heading_bam};
+    *rr = (ref_lm_rect_t){r->cx_mm, r->cy_mm, r->width_mm, r->height_mm, r->heading_bam};
     fix_sincos_q30(lm.pose.heading_bam, &tr->rs, &tr->rc);
     fix_sincos_q30(fix_bam_wrap(lm.pose.heading_bam + r->heading_bam), &tr->s, &tr->c);
 }
@@ -66,8 +66,8 @@ static void check_obstacle_vs_ref(const lm_rect_t *r, int32_t horizon_us, lm_obs
     ref_lm_rect_t rr;
     ref_lm_trig_t tr;
     ref_frame(r, &rp, &rr, &tr);
-    ref_lm_obstacle(pts, npts, &rp, &rr, &tr, lm.g.now_us, horizon_us, obst_table, LM_TYPE_COUNT,
-                    LM_TYPE_CLEAR, lm.g.last_frame_id, LM_OBS_FRAMES, ref);
+    ref_lm_obstacle(pts, npts, &rp, &rr, &tr, lm.g.now_us, horizon_us, obst_table, LM_TYPE_COUNT, LM_TYPE_CLEAR,
+                    lm.g.last_frame_id, LM_OBS_FRAMES, ref);
     assert_int_equal(ob->n_used, ref->n_used);
     assert_int_equal(ob->n_clear_ignored, ref->n_clear_ignored);
     assert_int_equal(ob->frames_overflow, ref->untracked);
@@ -141,9 +141,9 @@ static void test_rect_random_clouds(void **state)
             add_point(x, y, (lm_type_t)rnd(&rng, 0, LM_TYPE_COUNT - 1), 0, (uint32_t)i);
         }
         for (int q = 0; q < 30; q++) {
-            fix_pose_t pose = { rnd(&rng, -2000, 2000), rnd(&rng, -2000, 2000), rnd(&rng, -32768, 32767) };
-            lm_rect_t r = { rnd(&rng, -3000, 3000), rnd(&rng, -3000, 3000), rnd(&rng, 1, 4000),
-                            rnd(&rng, 1, 4000), rnd(&rng, -32768, 32767) };
+            fix_pose_t pose = {rnd(&rng, -2000, 2000), rnd(&rng, -2000, 2000), rnd(&rng, -32768, 32767)};
+            lm_rect_t r = {rnd(&rng, -3000, 3000), rnd(&rng, -3000, 3000), rnd(&rng, 1, 4000), rnd(&rng, 1, 4000),
+                           rnd(&rng, -32768, 32767)};
             if (q % 3 == 0) {
                 /* Axis-aligned in the odometric frame with edges on the 50 mm grid: many
                  * points lie exactly on the boundary (closed rule: they are inside). */
@@ -164,7 +164,7 @@ static void test_rect_random_clouds(void **state)
         }
     }
     assert_true(total_hits > 5000); /* the rectangles did find points */
-    assert_true(band > 0);           /* and boundary cases were exercised */
+    assert_true(band > 0);          /* and boundary cases were exercised */
 }
 
 /* Truncated output: the count is the full count, the first max_hits hits are written. */
@@ -175,7 +175,7 @@ static void test_rect_truncation(void **state)
     for (int i = 0; i < 50; i++) {
         add_point(i * 10, 0, LM_TYPE_WALL, 0, 0u);
     }
-    lm_rect_t r = { 245, 0, 600, 10, 0 };
+    lm_rect_t r = {245, 0, 600, 10, 0};
     size_t n = 0;
     memset(hits, 0xA5, sizeof hits[0] * 12);
     assert_int_equal(lm_query_rect(&lm, &r, hits, 10, &n), LM_OK);
@@ -191,41 +191,41 @@ static void test_motion_changes_ego(void **state)
     (void)state;
     setup_model();
     add_point(1000, 0, LM_TYPE_RED_ROBOT, 0, 0u);
-    lm_rect_t ahead = { 500, 0, 1000, 200, 0 }; /* in front of the robot, 0..1000 mm */
+    lm_rect_t ahead = {500, 0, 1000, 200, 0}; /* in front of the robot, 0..1000 mm */
     size_t n = 0;
     assert_int_equal(lm_query_rect(&lm, &ahead, hits, 4, &n), LM_OK);
     assert_int_equal(n, 1);
     assert_int_equal(hits[0].ego_x_mm, 1000);
     assert_int_equal(hits[0].ego_y_mm, 0);
-    fix_odo_t fwd = { 300, 0, 0 };
+    fix_odo_t fwd = {300, 0, 0};
     assert_int_equal(lm_move(&lm, &fwd), LM_OK);
     assert_int_equal(lm_query_rect(&lm, &ahead, hits, 4, &n), LM_OK);
     assert_int_equal(n, 1);
     assert_int_equal(hits[0].ego_x_mm, 700);
-    fix_odo_t left = { 0, 0, 16384 }; /* turn left 90 deg: the point is now on the right */
+    fix_odo_t left = {0, 0, 16384}; /* turn left 90 deg: the point is now on the right */
     assert_int_equal(lm_move(&lm, &left), LM_OK);
     assert_int_equal(lm_query_rect(&lm, &ahead, hits, 4, &n), LM_OK);
     assert_int_equal(n, 0);
-    lm_rect_t right = { 0, -700, 100, 100, 0 };
+    lm_rect_t right = {0, -700, 100, 100, 0};
     assert_int_equal(lm_query_rect(&lm, &right, hits, 4, &n), LM_OK);
     assert_int_equal(n, 1);
     assert_int_equal(hits[0].ego_x_mm, 0);
     assert_int_equal(hits[0].ego_y_mm, -700);
     /* Forward 200 mm along the new heading (odometric +y): robot at (300, 200). */
-    fix_odo_t fwd2 = { 200, 0, 0 };
+    fix_odo_t fwd2 = {200, 0, 0};
     assert_int_equal(lm_move(&lm, &fwd2), LM_OK);
     assert_int_equal(lm.pose.x_mm, 300);
     assert_int_equal(lm.pose.y_mm, 200);
-    lm_rect_t r2 = { -200, -700, 10, 10, 0 };
+    lm_rect_t r2 = {-200, -700, 10, 10, 0};
     assert_int_equal(lm_query_rect(&lm, &r2, hits, 4, &n), LM_OK);
     assert_int_equal(n, 1);
     assert_int_equal(hits[0].ego_x_mm, -200);
     assert_int_equal(hits[0].ego_y_mm, -700);
     /* The same through lm_update: egocentric points go in where the robot now stands. */
-    lm_obs_t seen = { 100, 0, LM_TYPE_BALL };
-    lm_in_t in = { 10, { 0, 0, 0 }, 1u, &seen, 1 };
+    lm_obs_t seen = {100, 0, LM_TYPE_BALL};
+    lm_in_t in = {10, {0, 0, 0}, 1u, &seen, 1};
     assert_int_equal(lm_update(&lm, &in, NULL), LM_OK);
-    lm_rect_t r3 = { 100, 0, 4, 4, 0 };
+    lm_rect_t r3 = {100, 0, 4, 4, 0};
     assert_int_equal(lm_query_rect(&lm, &r3, hits, 4, &n), LM_OK);
     assert_int_equal(n, 1);
     assert_int_equal(hits[0].type, LM_TYPE_BALL);
@@ -270,14 +270,14 @@ static void test_obstacle_vs_double(void **state)
     (void)state;
     fix_rng_t rng;
     fix_rng_seed(&rng, 42u);
-    unsigned n_ignored = 0, n_verdicts[3] = { 0, 0, 0 };
+    unsigned n_ignored = 0, n_verdicts[3] = {0, 0, 0};
     for (int round = 0; round < 4; round++) {
         fill_timed(&rng, 5000000 + round * 777, 110, 12, 1500);
         for (int q = 0; q < 50; q++) {
-            fix_pose_t pose = { rnd(&rng, -1000, 1000), rnd(&rng, -1000, 1000), rnd(&rng, -32768, 32767) };
+            fix_pose_t pose = {rnd(&rng, -1000, 1000), rnd(&rng, -1000, 1000), rnd(&rng, -32768, 32767)};
             assert_int_equal(lm_set_pose(&lm, &pose), LM_OK);
-            lm_rect_t r = { rnd(&rng, -1500, 1500), rnd(&rng, -1500, 1500), rnd(&rng, 50, 1500),
-                            rnd(&rng, 50, 1500), rnd(&rng, -32768, 32767) };
+            lm_rect_t r = {rnd(&rng, -1500, 1500), rnd(&rng, -1500, 1500), rnd(&rng, 50, 1500), rnd(&rng, 50, 1500),
+                           rnd(&rng, -32768, 32767)};
             lm_obstacle_t ob;
             ref_lm_obstacle_t ref;
             check_obstacle_vs_ref(&r, lm.params.horizon_us, &ob, &ref);
@@ -290,7 +290,7 @@ static void test_obstacle_vs_double(void **state)
                 continue;
             }
             /* The verdict follows the documented rule on the firmware's own numbers. */
-            lm_verdict_t v = ob.total_weight_q16 < lm.params.min_weight_q16 ? LM_UNKNOWN
+            lm_verdict_t v = ob.total_weight_q16 < lm.params.min_weight_q16             ? LM_UNKNOWN
                              : ob.obstacle_prob_q16 >= lm.params.obstacle_threshold_q16 ? LM_OBSTACLE
                                                                                         : LM_FREE;
             assert_int_equal(ob.verdict, v);
@@ -326,8 +326,8 @@ static void test_obstacle_long_generations(void **state)
         }
         keep_stored(t0);
         for (int q = 0; q < 40; q++) {
-            lm_rect_t r = { rnd(&rng, -400, 400), rnd(&rng, -400, 400), rnd(&rng, 50, 1200),
-                            rnd(&rng, 50, 1200), rnd(&rng, -32768, 32767) };
+            lm_rect_t r = {rnd(&rng, -400, 400), rnd(&rng, -400, 400), rnd(&rng, 50, 1200), rnd(&rng, 50, 1200),
+                           rnd(&rng, -32768, 32767)};
             lm_obstacle_t ob;
             ref_lm_obstacle_t ref;
             check_obstacle_vs_ref(&r, p.horizon_us, &ob, &ref);
@@ -349,13 +349,13 @@ static void test_obstacle_by_hand(void **state)
     lm_params_t p = lm_params_default();
     p.gen_lifetime_us = 5000000; /* keep everything stored; the horizon must do the ignoring */
     assert_int_equal(lm_init(&lm, &p), LM_OK);
-    lm_obs_t old = { 100, 0, LM_TYPE_WALL }, clr = { 110, 0, LM_TYPE_CLEAR };
-    lm_obs_t wall = { 120, 0, LM_TYPE_WALL }, shadow = { 90, 0, LM_TYPE_CLEAR };
+    lm_obs_t old = {100, 0, LM_TYPE_WALL}, clr = {110, 0, LM_TYPE_CLEAR};
+    lm_obs_t wall = {120, 0, LM_TYPE_WALL}, shadow = {90, 0, LM_TYPE_CLEAR};
     assert_int_equal(lm_insert(&lm, &old, 0, 1u), LM_OK);
     assert_int_equal(lm_insert(&lm, &clr, 2500000, 2u), LM_OK);
     assert_int_equal(lm_insert(&lm, &shadow, 3500000, 3u), LM_OK);
     assert_int_equal(lm_insert(&lm, &wall, 3500000, 3u), LM_OK);
-    lm_rect_t r = { 100, 0, 100, 100, 0 };
+    lm_rect_t r = {100, 0, 100, 100, 0};
     lm_obstacle_t ob;
     assert_int_equal(lm_obstacle_query(&lm, &r, &ob), LM_OK);
     /* weights 1 (wall) and 0.1 (clear, 1 s): obstacle 1/1.1 = 0.90909 */
@@ -370,7 +370,7 @@ static void test_obstacle_by_hand(void **state)
     assert_int_equal(lm_obstacle_query(&lm, &r, &ob), LM_OK);
     assert_int_equal(ob.verdict, LM_UNKNOWN);
     /* Empty rectangle: unknown, zero weight. */
-    lm_rect_t empty = { -500, 0, 100, 100, 0 };
+    lm_rect_t empty = {-500, 0, 100, 100, 0};
     assert_int_equal(lm_obstacle_query(&lm, &empty, &ob), LM_OK);
     assert_int_equal(ob.total_weight_q16, 0);
     assert_int_equal(ob.verdict, LM_UNKNOWN);
@@ -382,7 +382,7 @@ static void test_obstacle_by_hand(void **state)
 static void test_obstacle_frame_window(void **state)
 {
     (void)state;
-    const uint32_t base[] = { 0u, 0xFFFFFF00u }; /* the second run crosses the 2^32 wrap */
+    const uint32_t base[] = {0u, 0xFFFFFF00u}; /* the second run crosses the 2^32 wrap */
     for (size_t run = 0; run < 2; run++) {
         setup_model();
         int nf = (int)LM_OBS_FRAMES + 40;
@@ -392,7 +392,7 @@ static void test_obstacle_frame_window(void **state)
         /* An obstacle in the oldest frame (untracked) and one in the newest (tracked). */
         add_point(1, 0, LM_TYPE_WALL, (int64_t)nf * 1000, base[run]);
         add_point(2, 0, LM_TYPE_WALL, (int64_t)nf * 1000, base[run] + (uint32_t)nf - 1u);
-        lm_rect_t r = { 25, 5, 60, 20, 0 };
+        lm_rect_t r = {25, 5, 60, 20, 0};
         lm_obstacle_t ob;
         assert_int_equal(lm_obstacle_query(&lm, &r, &ob), LM_OK);
         assert_true(ob.frames_overflow);
@@ -403,8 +403,8 @@ static void test_obstacle_frame_window(void **state)
         ref_lm_trig_t tr;
         ref_frame(&r, &rp, &rr, &tr);
         ref_lm_obstacle_t ref;
-        ref_lm_obstacle(pts, npts, &rp, &rr, &tr, lm.g.now_us, lm.params.horizon_us, obst_table,
-                        LM_TYPE_COUNT, LM_TYPE_CLEAR, lm.g.last_frame_id, LM_OBS_FRAMES, &ref);
+        ref_lm_obstacle(pts, npts, &rp, &rr, &tr, lm.g.now_us, lm.params.horizon_us, obst_table, LM_TYPE_COUNT,
+                        LM_TYPE_CLEAR, lm.g.last_frame_id, LM_OBS_FRAMES, &ref);
         assert_true(ref.untracked);
         assert_int_equal(ob.n_used, ref.n_used);
         assert_int_equal(ob.n_clear_ignored, ref.n_clear_ignored);
@@ -436,11 +436,11 @@ static void test_separator_vs_brute(void **state)
     for (int round = 0; round < 3; round++) {
         fill_timed(&rng, 100000, 100, 8, 1200);
         for (int q = 0; q < 70; q++) {
-            fix_pose_t pose = { rnd(&rng, -800, 800), rnd(&rng, -800, 800), rnd(&rng, -32768, 32767) };
+            fix_pose_t pose = {rnd(&rng, -800, 800), rnd(&rng, -800, 800), rnd(&rng, -32768, 32767)};
             assert_int_equal(lm_set_pose(&lm, &pose), LM_OK);
             lm.params.sep_dirs = (uint32_t)rnd(&rng, 1, (int32_t)LM_MAX_DIRS);
-            lm_rect_t r = { rnd(&rng, -1000, 1500), rnd(&rng, -1200, 1200), rnd(&rng, 100, 1500),
-                            rnd(&rng, 100, 1500), rnd(&rng, -32768, 32767) };
+            lm_rect_t r = {rnd(&rng, -1000, 1500), rnd(&rng, -1200, 1200), rnd(&rng, 100, 1500), rnd(&rng, 100, 1500),
+                           rnd(&rng, -32768, 32767)};
             lm_sep_t sp;
             assert_int_equal(lm_separator_query(&lm, &r, &sp), LM_OK);
             ref_lm_pose_t rp;
@@ -494,7 +494,7 @@ static void test_separator_by_hand(void **state)
     add_point(500, -100, LM_TYPE_BLUE_ROBOT, 0, 0u);
     add_point(600, 100, LM_TYPE_WALL, 0, 0u);
     add_point(300, 0, LM_TYPE_BALL, 0, 0u); /* not an obstacle */
-    lm_rect_t r = { 500, 0, 600, 600, 0 };
+    lm_rect_t r = {500, 0, 600, 600, 0};
     lm_sep_t sp;
     assert_int_equal(lm_separator_query(&lm, &r, &sp), LM_OK);
     /* normals: +x: d = 500, s = 500 - 500 = 0; +y: d = -100, s = -100; -x: d = -600,
@@ -519,11 +519,11 @@ static void test_rect_boundary_dense(void **state)
     size_t total = 0;
     for (int round = 0; round < 6; round++) {
         setup_model();
-        fix_pose_t pose = { rnd(&rng, -500, 500), rnd(&rng, -500, 500), rnd(&rng, -32768, 32767) };
+        fix_pose_t pose = {rnd(&rng, -500, 500), rnd(&rng, -500, 500), rnd(&rng, -32768, 32767)};
         int big = round >= 4;
-        lm_rect_t r = { big ? 0 : rnd(&rng, -300, 300), big ? 0 : rnd(&rng, -300, 300),
-                        big ? LM_RECT_MAX_MM : rnd(&rng, 50, 600), big ? LM_RECT_MAX_MM - 7 : rnd(&rng, 50, 600),
-                        round == 5 ? 8192 : rnd(&rng, -32768, 32767) };
+        lm_rect_t r = {big ? 0 : rnd(&rng, -300, 300), big ? 0 : rnd(&rng, -300, 300),
+                       big ? LM_RECT_MAX_MM : rnd(&rng, 50, 600), big ? LM_RECT_MAX_MM - 7 : rnd(&rng, 50, 600),
+                       round == 5 ? 8192 : rnd(&rng, -32768, 32767)};
         assert_int_equal(lm_set_pose(&lm, &pose), LM_OK);
         /* the rectangle's corner (+w/2, +h/2) in the odometric frame, then a 120 x 120 grid */
         ref_lm_pose_t rp;
@@ -537,8 +537,7 @@ static void test_rect_boundary_dense(void **state)
         double kx = cx + cos(th) * r.width_mm / 2 - sin(th) * r.height_mm / 2;
         double ky = cy + sin(th) * r.width_mm / 2 + cos(th) * r.height_mm / 2;
         for (int i = 0; i < 120 * 120; i++) {
-            add_point((int32_t)lround(kx) - 60 + i % 120, (int32_t)lround(ky) - 60 + i / 120,
-                      LM_TYPE_WALL, 0, 0u);
+            add_point((int32_t)lround(kx) - 60 + i % 120, (int32_t)lround(ky) - 60 + i / 120, LM_TYPE_WALL, 0, 0u);
         }
         size_t band = 0;
         check_rect(&r, &band);
@@ -594,10 +593,21 @@ static void test_ratio_vs_muldiv(void **state)
     (void)state;
     fix_rng_t rng;
     fix_rng_seed(&rng, 5u);
-    const uint32_t edge[][2] = { { 0, 1 }, { 1, 1 }, { 1, 2 }, { 1, 3 }, { 2, 3 }, { 1, 131072 },
-                                 { 1, 131071 }, { 1u << 30, 1u << 30 }, { 1, 1u << 30 },
-                                 { (1u << 30) - 1u, 1u << 30 }, { 3, 7 }, { 65535, 65536 },
-                                 { 0x7FFFFFFFu, 0x7FFFFFFFu }, { 1, 0x7FFFFFFFu }, { 0x40000001u, 0x7FFFFFFFu } };
+    const uint32_t edge[][2] = {{0, 1},
+                                {1, 1},
+                                {1, 2},
+                                {1, 3},
+                                {2, 3},
+                                {1, 131072},
+                                {1, 131071},
+                                {1u << 30, 1u << 30},
+                                {1, 1u << 30},
+                                {(1u << 30) - 1u, 1u << 30},
+                                {3, 7},
+                                {65535, 65536},
+                                {0x7FFFFFFFu, 0x7FFFFFFFu},
+                                {1, 0x7FFFFFFFu},
+                                {0x40000001u, 0x7FFFFFFFu}};
     for (size_t i = 0; i < sizeof edge / sizeof edge[0]; i++) {
         assert_int_equal(lm_ratio_q16(edge[i][0], edge[i][1]),
                          fix_muldiv((int32_t)edge[i][0], FIX_ONE, (int32_t)edge[i][1]));

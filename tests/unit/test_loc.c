@@ -31,14 +31,16 @@ static void params_four_beacons(loc_params_t *prm, uint16_t count)
 
 static double wrap_rad(double a)
 {
-    while (a > PI) a -= 2 * PI;
-    while (a < -PI) a += 2 * PI;
+    while (a > PI)
+        a -= 2 * PI;
+    while (a < -PI)
+        a += 2 * PI;
     return a;
 }
 
 /* The true observation of landmark k from a pose, in double precision. */
-static loc_obs_t true_obs(const loc_params_t *prm, double x, double y, double h_rad, uint8_t k,
-                          double noise_b, double noise_d)
+static loc_obs_t true_obs(const loc_params_t *prm, double x, double y, double h_rad, uint8_t k, double noise_b,
+                          double noise_d)
 {
     double dx = prm->landmarks[k].x_mm - x, dy = prm->landmarks[k].y_mm - y;
     loc_obs_t o;
@@ -74,13 +76,19 @@ static void test_motion_model_mean_and_spread(void **state)
     for (int i = 0; i < n; i++) {
         double gx = g_loc.p.x_mm[i], gy = g_loc.p.y_mm[i];
         double bx = gx * cos(h0) + gy * sin(h0), by = -gx * sin(h0) + gy * cos(h0);
-        sum_b[0] += bx; sum_b[1] += by;
-        sq_b[0] += (bx - 100) * (bx - 100); sq_b[1] += (by - 20) * (by - 20);
+        sum_b[0] += bx;
+        sum_b[1] += by;
+        sq_b[0] += (bx - 100) * (bx - 100);
+        sq_b[1] += (by - 20) * (by - 20);
         double dh = wrap_rad((g_loc.p.heading_bam[i] - start.heading_bam) / BAM_PER_RAD) * BAM_PER_RAD;
-        sh += dh; sqh += (dh - od.dheading_bam) * (dh - od.dheading_bam);
+        sh += dh;
+        sqh += (dh - od.dheading_bam) * (dh - od.dheading_bam);
     }
     double ex = 0, ey = 0;
-    for (int i = 0; i < n; i++) { ex += g_loc.p.x_mm[i]; ey += g_loc.p.y_mm[i]; }
+    for (int i = 0; i < n; i++) {
+        ex += g_loc.p.x_mm[i];
+        ey += g_loc.p.y_mm[i];
+    }
     /* Mean within 4 standard errors; spread within 15 percent (512 samples: ~3 percent s.e.). */
     assert_true(fabs(ex / n - mx) < 4 * sigma_t / sqrt(n) + 1.0);
     assert_true(fabs(ey / n - my) < 4 * sigma_t / sqrt(n) + 1.0);
@@ -264,7 +272,7 @@ static void test_reset_triggers_and_does_not(void **state)
         }
     }
     assert_true(first > 0 && first < 10); /* several frames, not one, and not many */
-    assert_true(rep.reset_count <= 100); /* max_reset = 1/2 of 200 */
+    assert_true(rep.reset_count <= 100);  /* max_reset = 1/2 of 200 */
     /* Still there: the reset particles explain the view, the cloud follows them, the estimate
      * is at the kidnapped pose (within 200 mm and 10 deg) and the resets stop. */
     for (int f = 0; f < 15; f++) {
@@ -304,8 +312,7 @@ static void test_bad_input_changes_nothing(void **state)
 
 /* From a uniform prior, a robot standing still and seeing two beacons per frame (alternating
  * pairs, as a head scan would) is found within a few frames. */
-static void run_convergence(uint64_t seed, double x, double y, double h, double *err_mm, double *err_deg,
-                            int *frames)
+static void run_convergence(uint64_t seed, double x, double y, double h, double *err_mm, double *err_deg, int *frames)
 {
     loc_params_t prm;
     params_four_beacons(&prm, 200);
@@ -343,8 +350,8 @@ static void test_global_localisation_converges(void **state)
         double e_mm, e_deg;
         int frames;
         run_convergence((uint64_t)i + 1, poses[i][0], poses[i][1], poses[i][2], &e_mm, &e_deg, &frames);
-        print_message("pose %d: error %.0f mm %.1f deg after 60 frames; under 200 mm after %d frames\n",
-                      i, e_mm, e_deg, frames);
+        print_message("pose %d: error %.0f mm %.1f deg after 60 frames; under 200 mm after %d frames\n", i, e_mm, e_deg,
+                      frames);
         assert_true(e_mm < 100);
         assert_true(e_deg < 5);
         assert_true(frames > 0 && frames <= 30);

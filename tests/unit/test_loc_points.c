@@ -27,14 +27,12 @@ typedef struct {
 
 /* The field by hand (field_2004.c's numbers, not its code). */
 static const seg_t lines_ref[] = {
-    {0, -1350, 0, 1350},
-    {-2100, 650, -1450, 650}, {-1450, 650, -1450, -650}, {-1450, -650, -2100, -650},
-    {2100, 650, 1450, 650}, {1450, 650, 1450, -650}, {1450, -650, 2100, -650},
+    {0, -1350, 0, 1350},    {-2100, 650, -1450, 650}, {-1450, 650, -1450, -650}, {-1450, -650, -2100, -650},
+    {2100, 650, 1450, 650}, {1450, 650, 1450, -650},  {1450, -650, 2100, -650},
 };
 static const seg_t walls_ref[] = {
-    {-2100, 1350, 2100, 1350}, {-2100, -1350, 2100, -1350},
-    {2100, 1350, 2100, 300}, {2100, -300, 2100, -1350},
-    {-2100, 1350, -2100, 300}, {-2100, -300, -2100, -1350},
+    {-2100, 1350, 2100, 1350}, {-2100, -1350, 2100, -1350}, {2100, 1350, 2100, 300},
+    {2100, -300, 2100, -1350}, {-2100, 1350, -2100, 300},   {-2100, -300, -2100, -1350},
 };
 #define N_LINES (sizeof lines_ref / sizeof lines_ref[0])
 #define N_WALLS (sizeof walls_ref / sizeof walls_ref[0])
@@ -116,7 +114,7 @@ static void test_exponent_matches_formula(void **state)
     field_params(&prm);
     assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
     const loc_point_t pts[6] = {
-        {1000, 0, LOC_PT_LINE, 80},  {800, 300, LOC_PT_LINE, 60},   {1200, -400, LOC_PT_WALL, 100},
+        {1000, 0, LOC_PT_LINE, 80},   {800, 300, LOC_PT_LINE, 60},   {1200, -400, LOC_PT_WALL, 100},
         {600, -250, LOC_PT_WALL, 50}, {1500, 200, LOC_PT_LINE, 120}, {400, 500, LOC_PT_WALL, 70},
     };
     const fix_pose_t poses[3] = {{-1000, 600, 0}, {-1112, 592, 2000}, {500, -700, -20000}};
@@ -127,7 +125,8 @@ static void test_exponent_matches_formula(void **state)
             const double gx = poses[pi].x_mm + cos(h) * pts[k].x_mm - sin(h) * pts[k].y_mm;
             const double gy = poses[pi].y_mm + sin(h) * pts[k].x_mm + cos(h) * pts[k].y_mm;
             const double cx = floor((gx + 2688) / 32) * 32 + 16 - 2688, cy = floor((gy + 1920) / 32) * 32 + 16 - 1920;
-            const double d = ref_dist((loc_point_kind_t)pts[k].kind, cx, cy), s2 = 2.0 * pts[k].sigma_mm * pts[k].sigma_mm;
+            const double d = ref_dist((loc_point_kind_t)pts[k].kind, cx, cy),
+                         s2 = 2.0 * pts[k].sigma_mm * pts[k].sigma_mm;
             const double fl = prm.points.floor_exp_q16 / 65536.0;
             sum += fmin(fl, d * d / s2);
             lo += fmin(fl, fmax(d - 3, 0) * fmax(d - 3, 0) / s2);
@@ -241,7 +240,8 @@ static void test_points_from_radial(void **state)
     memset(&rad, 0, sizeof rad);
     rad.line_count = 2;
     rad.lines[0].object_count = 2;
-    rad.lines[0].objects[0] = (rad_object_t){.type = RAD_STRIPE, .distance_mm = 1000, .x_mm = 600, .y_mm = 800, .far_mm = 1100};
+    rad.lines[0].objects[0] = (rad_object_t){
+        .type = RAD_STRIPE, .distance_mm = 1000, .x_mm = 600, .y_mm = 800, .far_mm = 1100};
     rad.lines[0].objects[1] = (rad_object_t){.type = RAD_WALL, .distance_mm = 3600, .x_mm = 0, .y_mm = 3600};
     rad.lines[1].object_count = 2;
     rad.lines[1].objects[0] = (rad_object_t){.type = RAD_RED_ROBOT, .distance_mm = 300, .x_mm = 300, .y_mm = 0};
@@ -264,7 +264,8 @@ static void test_points_from_radial(void **state)
     rad.line_count = 30;
     for (int l = 0; l < 30; l++) {
         rad.lines[l].object_count = 1;
-        rad.lines[l].objects[0] = (rad_object_t){.type = RAD_STRIPE, .distance_mm = 500 + l, .x_mm = 500 + l, .far_mm = -1};
+        rad.lines[l].objects[0] = (rad_object_t){
+            .type = RAD_STRIPE, .distance_mm = 500 + l, .x_mm = 500 + l, .far_mm = -1};
     }
     const size_t m = loc_points_from_radial(&prm.points, &rad, pts, LOC_MAX_POINTS);
     assert_int_equal(m, LOC_MAX_POINTS);

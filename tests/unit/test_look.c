@@ -20,8 +20,12 @@ static look_params_t params(void)
 
 static look_in_t want(int64_t t_us, int32_t bearing_bam)
 {
-    const look_in_t in = {.t_us = t_us, .wanted = true, .unsure = false, .allowed = true,
-                          .target_valid = true, .target_bearing_bam = bearing_bam};
+    const look_in_t in = {.t_us = t_us,
+                          .wanted = true,
+                          .unsure = false,
+                          .allowed = true,
+                          .target_valid = true,
+                          .target_bearing_bam = bearing_bam};
     return in;
 }
 

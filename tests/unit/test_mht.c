@@ -116,8 +116,7 @@ static void run_long(uint64_t seed, int steps, double *max_dp, double *max_dv, d
     const double dt = dt_us / 1e6;
     for (int k = 1; k <= steps; k++) {
         /* robot motion: random walk command, integer odometry as the firmware gets it */
-        fix_odo_t m = {(int32_t)lround(grand() * 8.0), (int32_t)lround(grand() * 4.0),
-                          (bam_t)lround(grand() * 150.0)};
+        fix_odo_t m = {(int32_t)lround(grand() * 8.0), (int32_t)lround(grand() * 4.0), (bam_t)lround(grand() * 150.0)};
         double th = m.dheading_bam * 2.0 * PI / 65536.0;
         /* truth: friction, then expressed in the new robot frame */
         double fr = exp(-dt / rp.tau_s);
@@ -180,7 +179,8 @@ static void test_long_runs_match_double_reference(void **state)
         worst_rel = fmax(worst_rel, rel);
     }
     print_message("long runs (4 x 3000 steps): max |dpos| %.4f mm, |dvel| %.4f mm/s, "
-                  "rel var %.2e\n", worst_p, worst_v, worst_rel);
+                  "rel var %.2e\n",
+                  worst_p, worst_v, worst_rel);
     assert_true(worst_p <= MHT_DOC_POS_ERR_MM);
     assert_true(worst_v <= MHT_DOC_VEL_ERR_MM_S);
     assert_true(worst_rel <= 0.01);
@@ -235,14 +235,13 @@ static void test_distance_matches_reference(void **state)
     rng_s = 77;
     for (int k = 0; k < 200; k++) {
         int32_t v = 50 + (int32_t)(urand() * 20000);
-        mht_reading_t z0 = reading((int32_t)(urand() * 4000 - 2000), (int32_t)(urand() * 4000 - 2000),
-                                   v, v / 3, v * 2);
+        mht_reading_t z0 = reading((int32_t)(urand() * 4000 - 2000), (int32_t)(urand() * 4000 - 2000), v, v / 3, v * 2);
         mht_filter_t f;
         ref_kf_t r;
         mht_filter_start(&f, &p, &z0, 0);
         ref_kf_start(&r, &rp, z0.x_mm, z0.y_mm, v, v / 3, v * 2);
-        mht_reading_t z = reading(z0.x_mm + (int32_t)(grand() * 300), z0.y_mm + (int32_t)(grand() * 300),
-                                  v / 2, 0, v / 2);
+        mht_reading_t z = reading(z0.x_mm + (int32_t)(grand() * 300), z0.y_mm + (int32_t)(grand() * 300), v / 2, 0,
+                                  v / 2);
         double want = ref_kf_distance2(&r, z.x_mm, z.y_mm, v / 2, 0, v / 2);
         double got = mht_filter_distance(&f, &z) / 65536.0;
         assert_true(fabs(got - want) <= 1e-3 * want + 1e-4);
@@ -335,11 +334,11 @@ static void test_bad_input_leaves_state(void **state)
     step_one_reading(&m, &in, &out, reading(500, 0, 400, 0, 400));
     mht_t copy = m;
     const mht_reading_t bad[] = {
-        {500, 0, 0, 0, 400},         /* zero variance */
-        {500, 0, 400, 400, 400},     /* singular */
-        {500, 0, 400, 500, 400},     /* indefinite */
-        {500, 0, -5, 0, 400},        /* negative */
-        {30000, 0, 400, 0, 400},     /* out of range */
+        {500, 0, 0, 0, 400},     /* zero variance */
+        {500, 0, 400, 400, 400}, /* singular */
+        {500, 0, 400, 500, 400}, /* indefinite */
+        {500, 0, -5, 0, 400},    /* negative */
+        {30000, 0, 400, 0, 400}, /* out of range */
         {0, 0, MHT_R_MAX_MM2 + 1, 0, 400},
     };
     in.t_us = 2000000;
@@ -413,8 +412,8 @@ static void test_bank_with_clutter(void **state)
     bank_run(&b, 5, &near2, &seen2);
     assert_memory_equal(&a, &b, sizeof a); /* same seed, same bytes */
     print_message("bank with clutter: best within 150 mm in %d of %d steps, spawned %u "
-                  "evicted %u pruned %u\n", near, seen, a.counters.spawned, a.counters.evicted,
-                  a.counters.pruned);
+                  "evicted %u pruned %u\n",
+                  near, seen, a.counters.spawned, a.counters.evicted, a.counters.pruned);
     assert_true(near >= seen * 9 / 10);
 }
 

@@ -27,10 +27,10 @@ static void test_parse(void **state)
     assert_int_equal(in.readings[0].var_xy_mm2, 10);
     assert_int_equal(in.readings[1].x_mm, -20);
     assert_int_equal(in.readings[1].var_yy_mm2, 500);
-    assert_int_equal(ballreplay_parse("0,0,0,0,5\n", &in), -1);               /* n > 4 */
-    assert_int_equal(ballreplay_parse("0,0,0,0,1,1,2,3\n", &in), -1);         /* short reading */
-    assert_int_equal(ballreplay_parse("0,0,0x,0,0\n", &in), -1);              /* not a number */
-    assert_int_equal(ballreplay_parse("0,99999999999,0,0,0\n", &in), -1);     /* beyond int32 */
+    assert_int_equal(ballreplay_parse("0,0,0,0,5\n", &in), -1);           /* n > 4 */
+    assert_int_equal(ballreplay_parse("0,0,0,0,1,1,2,3\n", &in), -1);     /* short reading */
+    assert_int_equal(ballreplay_parse("0,0,0x,0,0\n", &in), -1);          /* not a number */
+    assert_int_equal(ballreplay_parse("0,99999999999,0,0,0\n", &in), -1); /* beyond int32 */
 }
 
 static void test_replay_matches_direct_steps(void **state)
@@ -66,9 +66,9 @@ static void test_replay_matches_direct_steps(void **state)
         mht_out_t o;
         assert_int_equal(mht_step(&bank, &steps[k], &o), MHT_OK);
         char want[512];
-        snprintf(want, sizeof want, "%lld,0,%u,%d,%d,%d,%d,%d,%d,%d,%d", (long long)steps[k].t_us,
-                 (unsigned)o.count, o.valid ? 1 : 0, (int)o.x_mm, (int)o.y_mm, (int)o.vx_mm_s,
-                 (int)o.vy_mm_s, (int)o.var_xx_mm2, (int)o.var_xy_mm2, (int)o.var_yy_mm2);
+        snprintf(want, sizeof want, "%lld,0,%u,%d,%d,%d,%d,%d,%d,%d,%d", (long long)steps[k].t_us, (unsigned)o.count,
+                 o.valid ? 1 : 0, (int)o.x_mm, (int)o.y_mm, (int)o.vx_mm_s, (int)o.vy_mm_s, (int)o.var_xx_mm2,
+                 (int)o.var_xy_mm2, (int)o.var_yy_mm2);
         assert_non_null(fgets(line, sizeof line, out));
         assert_memory_equal(line, want, strlen(want));
     }

@@ -31,8 +31,7 @@ typedef struct {
 
 static void pose_both(cam_t *cam, ref_cam_t *ref, int tilt_deg, int pan_deg, int nod_deg)
 {
-    cam_pose_t p = { { fix_deg_to_bam(tilt_deg), fix_deg_to_bam(pan_deg), fix_deg_to_bam(nod_deg) },
-                     110, 0 };
+    cam_pose_t p = {{fix_deg_to_bam(tilt_deg), fix_deg_to_bam(pan_deg), fix_deg_to_bam(nod_deg)}, 110, 0};
     cam_init(cam, NULL);
     cam_update(cam, &p);
     ref_cam_pose(ref, tilt_deg * PI / 180.0, pan_deg * PI / 180.0, nod_deg * PI / 180.0, 110.0, 0.0);
@@ -50,7 +49,7 @@ static void render(const ref_cam_t *ref, const scene_obj_t *o, size_t n)
             uint8_t cls = d[2] < 0.0 ? SEG_FLOOR : SEG_UNKNOWN;
             for (size_t k = 0; k < n; k++) {
                 if (o[k].kind == 1) { /* sphere radius 42 at height 42 */
-                    double m[3] = { c[0] - o[k].x, c[1] - o[k].y, c[2] - 42.0 };
+                    double m[3] = {c[0] - o[k].x, c[1] - o[k].y, c[2] - 42.0};
                     double a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
                     double b = 2 * (m[0] * d[0] + m[1] * d[1] + m[2] * d[2]);
                     double q = m[0] * m[0] + m[1] * m[1] + m[2] * m[2] - 42.0 * 42.0;
@@ -100,22 +99,20 @@ static void run(const cam_t *cam, obj_out_t *out)
 
 static double bam_deg(int32_t b) { return b * 360.0 / 65536.0; }
 
-static void check_ball(double bx, double by, int tilt, int pan, obj_dist_src_t want_src,
-                       double tol_rel)
+static void check_ball(double bx, double by, int tilt, int pan, obj_dist_src_t want_src, double tol_rel)
 {
     cam_t cam;
     ref_cam_t ref;
     pose_both(&cam, &ref, tilt, pan, 0);
-    scene_obj_t s = { 1, bx, by, 0, 0 };
+    scene_obj_t s = {1, bx, by, 0, 0};
     render(&ref, &s, 1);
     obj_out_t out;
     run(&cam, &out);
     const obj_percept_t *p = &out.percepts[OBJ_BALL];
     assert_true(p->visible);
     double dist = hypot(bx, by), bear = atan2(by, bx) * 180.0 / PI;
-    print_message("ball at %.0f mm %.1f deg: seen %d mm %.2f deg (source %d, conf %.2f)\n", dist,
-                  bear, p->distance_mm, bam_deg(p->bearing_bam), p->distance_source,
-                  p->confidence_q16 / 65536.0);
+    print_message("ball at %.0f mm %.1f deg: seen %d mm %.2f deg (source %d, conf %.2f)\n", dist, bear, p->distance_mm,
+                  bam_deg(p->bearing_bam), p->distance_source, p->confidence_q16 / 65536.0);
     assert_int_equal(p->distance_source, want_src);
     assert_true(fabs(p->distance_mm - dist) < tol_rel * dist + 5.0);
     assert_true(fabs(bam_deg(p->bearing_bam) - bear) < 1.5);
@@ -143,7 +140,14 @@ static void test_beacons(void **state)
     cam_t cam;
     ref_cam_t ref;
     pose_both(&cam, &ref, 0, 20, 10);
-    scene_obj_t s[2] = { { 2, 1400, 500, SEG_PINK, SEG_CYAN, }, { 2, 1500, 300, SEG_YELLOW, SEG_PINK } };
+    scene_obj_t s[2] = {{
+                            2,
+                            1400,
+                            500,
+                            SEG_PINK,
+                            SEG_CYAN,
+                        },
+                        {2, 1500, 300, SEG_YELLOW, SEG_PINK}};
     render(&ref, s, 2);
     obj_out_t out;
     run(&cam, &out);
@@ -155,8 +159,8 @@ static void test_beacons(void **state)
     assert_false(out.percepts[OBJ_BEACON_PINK_YELLOW].visible);
     /* the size method sees the cylinder's front surface: 50 mm nearer than its axis */
     double da = hypot(1400, 500), db = hypot(1500, 300);
-    print_message("beacons %.0f / %.0f mm: seen %d / %d mm, %.1f / %.1f deg\n", da, db,
-                  a->distance_mm, b->distance_mm, bam_deg(a->bearing_bam), bam_deg(b->bearing_bam));
+    print_message("beacons %.0f / %.0f mm: seen %d / %d mm, %.1f / %.1f deg\n", da, db, a->distance_mm, b->distance_mm,
+                  bam_deg(a->bearing_bam), bam_deg(b->bearing_bam));
     assert_true(fabs(a->distance_mm - da) < 0.08 * da);
     assert_true(fabs(b->distance_mm - db) < 0.08 * db);
     assert_true(fabs(bam_deg(a->bearing_bam) - atan2(500, 1400) * 180 / PI) < 2.0);
@@ -169,7 +173,7 @@ static void test_goal(void **state)
     cam_t cam;
     ref_cam_t ref;
     pose_both(&cam, &ref, -5, 10, 0);
-    scene_obj_t s = { 3, 2000, 250, SEG_YELLOW, 0 };
+    scene_obj_t s = {3, 2000, 250, SEG_YELLOW, 0};
     render(&ref, &s, 1);
     obj_out_t out;
     run(&cam, &out);
@@ -201,7 +205,7 @@ static void test_implausible_regions_rejected(void **state)
     assert_true(out.rejected >= 1u);
     /* an orange disk far too large for where it touches the ground (3x the expected radius) */
     pose_both(&cam, &ref, -20, 0, 0);
-    scene_obj_t s = { 1, 900, 0, 0, 0 };
+    scene_obj_t s = {1, 900, 0, 0, 0};
     render(&ref, &s, 1);
     run(&cam, &out);
     assert_true(out.percepts[OBJ_BALL].visible); /* the rendered ball itself is plausible */
@@ -238,7 +242,7 @@ static void test_vision_pipeline_end_to_end(void **state)
     static vision_t vision;
     vision_init(&vision, NULL);
     static uint8_t y[W * H], u[W * H], v[W * H];
-    hal_camera_frame_t f = { y, u, v, W, H, W, 7, 0, { 0, 0, 0 }, 110, 0 };
+    hal_camera_frame_t f = {y, u, v, W, H, W, 7, 0, {0, 0, 0}, 110, 0};
     vision_out_t out;
     assert_int_equal(vision_process(&vision, &f, &out), VISION_ERR_TABLE);
     /* a table: U > 160 is orange, everything else floor (built by the format in seg.h) */
@@ -257,8 +261,8 @@ static void test_vision_pipeline_end_to_end(void **state)
     cam_t cam;
     ref_cam_t ref;
     pose_both(&cam, &ref, -30, 0, 0);
-    f.head = (hal_head_t){ fix_deg_to_bam(-30), 0, 0 };
-    scene_obj_t s = { 1, 500, 0, 0, 0 };
+    f.head = (hal_head_t){fix_deg_to_bam(-30), 0, 0};
+    scene_obj_t s = {1, 500, 0, 0, 0};
     render(&ref, &s, 1);
     for (int i = 0; i < W * H; i++) {
         y[i] = 120;

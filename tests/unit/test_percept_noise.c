@@ -42,10 +42,7 @@ static obj_percept_t seen(int32_t dist_mm, bam_t bearing_bam)
     return o;
 }
 
-static int32_t deg_bam(double d)
-{
-    return (int32_t)lround(d * 65536.0 / 360.0);
-}
+static int32_t deg_bam(double d) { return (int32_t)lround(d * 65536.0 / 360.0); }
 
 /* The field's beacon with these colours, found here by scanning the field file. */
 static uint8_t beacon_index(uint8_t upper, uint8_t lower)

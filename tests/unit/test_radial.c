@@ -46,12 +46,13 @@ static fx_t fx; /* big: static, reset by each test's setup */
 static void pose(double tilt_deg, double pan_deg, double nod_deg, int32_t height_mm)
 {
     cam_init(&fx.cam, NULL);
-    cam_pose_t p = { { fix_deg_to_bam((int32_t)tilt_deg), fix_deg_to_bam((int32_t)pan_deg),
-                       fix_deg_to_bam((int32_t)nod_deg) },
-                     height_mm, 0 };
+    cam_pose_t p = {
+        {fix_deg_to_bam((int32_t)tilt_deg), fix_deg_to_bam((int32_t)pan_deg), fix_deg_to_bam((int32_t)nod_deg)},
+        height_mm,
+        0};
     cam_update(&fx.cam, &p);
-    ref_cam_pose(&fx.ref, bam_rad(p.head.tilt_bam), bam_rad(p.head.pan_bam),
-                 bam_rad(p.head.nod_bam), (double)height_mm, 0.0);
+    ref_cam_pose(&fx.ref, bam_rad(p.head.tilt_bam), bam_rad(p.head.pan_bam), bam_rad(p.head.nod_bam), (double)height_mm,
+                 0.0);
 }
 
 static int setup(void **state)
@@ -116,7 +117,7 @@ static int put(uint8_t *pat, int at, int len, uint8_t cls)
 
 static rad_in_t input(void)
 {
-    rad_in_t in = { &fx.cam, fx.img, W, H, NULL, NULL };
+    rad_in_t in = {&fx.cam, fx.img, W, H, NULL, NULL};
     return in;
 }
 
@@ -237,8 +238,8 @@ static void test_span_of_angles_vs_reference(void **state)
     check_span(-20, 0, 0, 110);
     check_span(-40, 30, 10, 100);
     check_span(-10, -60, 0, 120);
-    check_span(-30, 88, -10, 90); /* looking left: angles around 90 deg */
-    check_span(0, 0, 0, 110);     /* level: top corners clipped at max range */
+    check_span(-30, 88, -10, 90);  /* looking left: angles around 90 deg */
+    check_span(0, 0, 0, 110);      /* level: top corners clipped at max range */
     check_span(-60, -88, 20, 110); /* looking right and down, span across -90 */
 }
 
@@ -253,8 +254,8 @@ static void check_lines_on_rays(void)
         }
         visible++;
         double a = bam_rad(l->angle_bam);
-        const q16_t ends[2][2] = { { l->c0_q16, l->r0_q16 }, { l->c1_q16, l->r1_q16 } };
-        const int32_t want[2] = { l->near_mm, l->far_mm };
+        const q16_t ends[2][2] = {{l->c0_q16, l->r0_q16}, {l->c1_q16, l->r1_q16}};
+        const int32_t want[2] = {l->near_mm, l->far_mm};
         for (int e = 0; e < 2; e++) {
             double c = q16d(ends[e][0]), r = q16d(ends[e][1]), x, y;
             assert_true(c >= -0.01 && c <= W - 1 + 0.01 && r >= -0.01 && r <= H - 1 + 0.01);
@@ -273,8 +274,8 @@ static void check_lines_on_rays(void)
 static void test_lines_lie_on_ground_rays(void **state)
 {
     (void)state;
-    const double poses[][4] = { { -20, 0, 0, 110 }, { -40, 30, 10, 100 }, { 0, 0, 0, 110 },
-                                { -60, -70, 30, 120 }, { -10, 45, -15, 90 } };
+    const double poses[][4] = {
+        {-20, 0, 0, 110}, {-40, 30, 10, 100}, {0, 0, 0, 110}, {-60, -70, 30, 120}, {-10, 45, -15, 90}};
     for (size_t k = 0; k < sizeof poses / sizeof poses[0]; k++) {
         pose(poses[k][0], poses[k][1], poses[k][2], (int32_t)poses[k][3]);
         memset(fx.img, SEG_FLOOR, sizeof fx.img);
@@ -319,7 +320,7 @@ static void test_horizon_inside_image(void **state)
  * 0 deg enters through the right edge and leaves through the top row at about 1 m. */
 static double ref_edge_distance(double a, int axis, double value, double lo, double hi)
 {
-    double p[3] = { lo * cos(a), lo * sin(a), 0.0 }, px[2];
+    double p[3] = {lo * cos(a), lo * sin(a), 0.0}, px[2];
     assert_true(ref_cam_project(&fx.ref, p, &px[0], &px[1]));
     bool lo_below = px[axis] < value;
     for (int it = 0; it < 60; it++) { /* bisect where the projection crosses the edge */
@@ -369,7 +370,7 @@ static void test_line_leaving_the_image(void **state)
 
 static void check_ring_distance(rad_type_t type, uint8_t cls, double d_mm)
 {
-    ring_t rings[1] = { { d_mm, 1e9, cls } };
+    ring_t rings[1] = {{d_mm, 1e9, cls}};
     draw_rings(rings, 1, SEG_FLOOR, cls);
     run();
     int checked = 0;
@@ -398,13 +399,13 @@ static void check_ring_distance(rad_type_t type, uint8_t cls, double d_mm)
 static void test_distances_vs_reference_camera(void **state)
 {
     (void)state;
-    const double d[] = { 450, 600, 800, 1000, 1300, 1700 };
+    const double d[] = {450, 600, 800, 1000, 1300, 1700};
     for (size_t i = 0; i < sizeof d / sizeof d[0]; i++) {
         check_ring_distance(RAD_UNKNOWN_OBST, SEG_UNKNOWN, d[i]);
         check_ring_distance(RAD_CYAN_GOAL, SEG_CYAN, d[i]);
     }
     pose(-50, 20, 5, 100); /* looking down: the near field */
-    const double dn[] = { 300, 340, 380, 420 };
+    const double dn[] = {300, 340, 380, 420};
     for (size_t i = 0; i < sizeof dn / sizeof dn[0]; i++) {
         check_ring_distance(RAD_YELLOW_GOAL, SEG_YELLOW, dn[i]);
     }
@@ -490,10 +491,7 @@ static void test_k_rule(void **state)
  * meets first; above the face the unknown hall. */
 static void draw_face_behind(double wall_x_mm, double height_mm, double carpet_to_mm);
 
-static void draw_face(double wall_x_mm, double height_mm)
-{
-    draw_face_behind(wall_x_mm, height_mm, 0);
-}
+static void draw_face(double wall_x_mm, double height_mm) { draw_face_behind(wall_x_mm, height_mm, 0); }
 
 /* The same with carpet behind the face up to x = carpet_to_mm (a low kerb on the field). */
 static void draw_face_behind(double wall_x_mm, double height_mm, double carpet_to_mm)
@@ -543,7 +541,7 @@ static void test_wall_width_rule(void **state)
         double h;
         rad_type_t want;
         double carpet_to;
-    } faces[] = { { 100, RAD_WALL, 0 }, { 60, RAD_WALL, 0 }, { 40, RAD_STRIPE, 800 } };
+    } faces[] = {{100, RAD_WALL, 0}, {60, RAD_WALL, 0}, {40, RAD_STRIPE, 800}};
     /* the 40 mm face has carpet behind it (to 800 mm, the ray over its top meets the
      * ground at 500 Hc / (Hc - 40) = 650 mm: about 10 rows, at least k, fewer than its ~15
      * white rows): its far end is on the carpet, the width decides */
@@ -575,14 +573,13 @@ static void test_wall_width_rule(void **state)
      * (a line crossed at 10 deg: 25 / sin 10 = 144 mm), carpet beyond: the ground width
      * (150 mm) passed the old rule; as a face it is Hc (Df - Dn) / Df, by hand from the
      * reference camera: a stripe */
-    const double len[2] = { 60, 150 };
+    const double len[2] = {60, 150};
     for (int i = 0; i < 2; i++) {
         /* carpet after the line (its far end on the field): 6.5 rows of it, at least k and
          * fewer than the line's own rows, so the white-versus-green rule passes and the width
          * decides; then the unknown hall */
         double band = 6.5 * row_footprint_mm(700 + len[i]);
-        ring_t rings[2] = { { 700, 700 + len[i], SEG_WHITE },
-                            { 700 + len[i] + band, 1e9, SEG_UNKNOWN } };
+        ring_t rings[2] = {{700, 700 + len[i], SEG_WHITE}, {700 + len[i] + band, 1e9, SEG_UNKNOWN}};
         draw_rings(rings, 2, SEG_FLOOR, SEG_UNKNOWN);
         run();
         const rad_line_t *l = centre();
@@ -717,10 +714,10 @@ static void test_peek_ahead_relabels_robots(void **state)
         int at, len;
         rad_type_t want;
     } cases[] = {
-        { SEG_RED, in_row, 6, RAD_RED_ROBOT },
-        { SEG_BLUE, in_row, 6, RAD_BLUE_ROBOT },
-        { SEG_RED, in_row, 3, RAD_UNKNOWN_OBST },  /* 3 < uniform_min_px */
-        { SEG_BLUE, out_row, 8, RAD_UNKNOWN_OBST }, /* under the band: not its uniform */
+        {SEG_RED, in_row, 6, RAD_RED_ROBOT},
+        {SEG_BLUE, in_row, 6, RAD_BLUE_ROBOT},
+        {SEG_RED, in_row, 3, RAD_UNKNOWN_OBST},   /* 3 < uniform_min_px */
+        {SEG_BLUE, out_row, 8, RAD_UNKNOWN_OBST}, /* under the band: not its uniform */
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         int at = put(pat, 0, 15, SEG_FLOOR);
@@ -794,9 +791,11 @@ static void test_peek_across_lines(void **state)
 static void test_order_and_stop_at_wall(void **state)
 {
     (void)state;
-    ring_t rings[5] = { { 400, 442, SEG_ORANGE }, { 500, 700, SEG_YELLOW },
-                        { 800, 1200, SEG_WHITE }, { 1250, 1800, SEG_CYAN },
-                        { 1800, 1e9, SEG_UNKNOWN } }; /* white: cyan after, not the hall */
+    ring_t rings[5] = {{400, 442, SEG_ORANGE},
+                       {500, 700, SEG_YELLOW},
+                       {800, 1200, SEG_WHITE},
+                       {1250, 1800, SEG_CYAN},
+                       {1800, 1e9, SEG_UNKNOWN}}; /* white: cyan after, not the hall */
     draw_rings(rings, 5, SEG_FLOOR, SEG_UNKNOWN);
     run();
     const rad_line_t *l = centre();
@@ -826,7 +825,7 @@ static void test_order_and_stop_at_wall(void **state)
 static void test_image_without_floor(void **state)
 {
     (void)state;
-    const uint8_t fills[2] = { SEG_UNKNOWN, SEG_WHITE };
+    const uint8_t fills[2] = {SEG_UNKNOWN, SEG_WHITE};
     for (int f = 0; f < 2; f++) {
         memset(fx.img, fills[f], sizeof fx.img);
         run();
@@ -976,7 +975,7 @@ static void test_bad_input_leaves_state(void **state)
 static void test_deterministic(void **state)
 {
     (void)state;
-    ring_t rings[3] = { { 500, 560, SEG_UNKNOWN }, { 560, 600, SEG_RED }, { 900, 1000, SEG_WHITE } };
+    ring_t rings[3] = {{500, 560, SEG_UNKNOWN}, {560, 600, SEG_RED}, {900, 1000, SEG_WHITE}};
     pose(-30, 15, 5, 105);
     draw_rings(rings, 3, SEG_FLOOR, SEG_UNKNOWN);
     static rad_out_t a, b;
@@ -995,7 +994,7 @@ static void test_deterministic(void **state)
 static void test_points_for_local_model(void **state)
 {
     (void)state;
-    ring_t rings[1] = { { 1000, 1e9, SEG_UNKNOWN } };
+    ring_t rings[1] = {{1000, 1e9, SEG_UNKNOWN}};
     draw_rings(rings, 1, SEG_FLOOR, SEG_UNKNOWN);
     run();
     static rad_point_t pts[1024];

@@ -75,8 +75,18 @@ static void test_unsigned_identity_random(void **state)
 static void test_unsigned_edges(void **state)
 {
     (void)state;
-    const uint64_t v[] = {1, 2, 3, 7, 0xffffffffu, 0x100000000u, 0x100000001u, UINT64_MAX,
-                          UINT64_MAX - 1, UINT64_C(1) << 63, (UINT64_C(1) << 63) + 1, 1000000007u};
+    const uint64_t v[] = {1,
+                          2,
+                          3,
+                          7,
+                          0xffffffffu,
+                          0x100000000u,
+                          0x100000001u,
+                          UINT64_MAX,
+                          UINT64_MAX - 1,
+                          UINT64_C(1) << 63,
+                          (UINT64_C(1) << 63) + 1,
+                          1000000007u};
     for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
         for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
             check_unsigned(v[i], v[j]);

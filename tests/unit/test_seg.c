@@ -40,8 +40,8 @@ static uint8_t naive(uint8_t py, uint8_t pu, uint8_t pv)
     return table.cells[yi * 64u * 64u + ui * 64u + vi];
 }
 
-static void check_case(size_t off_y, size_t off_u, size_t off_v, size_t off_out, uint16_t w,
-                       uint16_t h, uint16_t stride, uint32_t seed)
+static void check_case(size_t off_y, size_t off_u, size_t off_v, size_t off_out, uint16_t w, uint16_t h,
+                       uint16_t stride, uint32_t seed)
 {
     uint32_t s = seed;
     for (size_t i = 0; i < sizeof y; i++) {
@@ -50,8 +50,7 @@ static void check_case(size_t off_y, size_t off_u, size_t off_v, size_t off_out,
         v[i] = (uint8_t)rnd(&s);
     }
     memset(out, 0xEE, sizeof out);
-    assert_int_equal(seg_classify(&table, y + off_y, u + off_u, v + off_v, w, h, stride,
-                                  out + off_out), SEG_OK);
+    assert_int_equal(seg_classify(&table, y + off_y, u + off_u, v + off_v, w, h, stride, out + off_out), SEG_OK);
     for (uint16_t r = 0; r < h; r++) {
         for (uint16_t c = 0; c < w; c++) {
             size_t i = (size_t)r * stride + c;
@@ -68,11 +67,11 @@ static void test_classify_matches_naive(void **state)
 {
     (void)state;
     random_table(1u);
-    check_case(0, 0, 0, 0, 208, 160, 208, 11u);  /* the camera frame: word path, one run */
-    check_case(0, 0, 0, 0, 200, 100, 208, 12u);  /* stride > w, w % 16 != 0 */
-    check_case(1, 0, 0, 0, 208, 20, 208, 13u);   /* misaligned Y: byte path */
-    check_case(0, 0, 0, 3, 64, 20, 64, 14u);     /* misaligned output */
-    check_case(0, 2, 0, 0, 17, 9, 19, 15u);      /* odd everything */
+    check_case(0, 0, 0, 0, 208, 160, 208, 11u); /* the camera frame: word path, one run */
+    check_case(0, 0, 0, 0, 200, 100, 208, 12u); /* stride > w, w % 16 != 0 */
+    check_case(1, 0, 0, 0, 208, 20, 208, 13u);  /* misaligned Y: byte path */
+    check_case(0, 0, 0, 3, 64, 20, 64, 14u);    /* misaligned output */
+    check_case(0, 2, 0, 0, 17, 9, 19, 15u);     /* odd everything */
     check_case(0, 0, 0, 0, 1, 1, 1, 16u);
     random_table(2u);
     check_case(0, 0, 0, 0, 208, 160, 208, 17u);
@@ -198,12 +197,12 @@ static void test_load_each_defect(void **state)
     expect_rejected(len, SEG_ERR_DIMS);
     /* truncation at every interesting length */
     len = make_file(9, 1u);
-    size_t cuts[] = { 0, 3, 4, 11, 12, 100, 12 + 16 * 9, len - 5u, len - 1u };
+    size_t cuts[] = {0, 3, 4, 11, 12, 100, 12 + 16 * 9, len - 5u, len - 1u};
     for (size_t k = 0; k < sizeof cuts / sizeof cuts[0]; k++) {
         expect_rejected(cuts[k], SEG_ERR_TRUNCATED);
     }
     /* a flipped bit anywhere after the header checks: CRC */
-    size_t flips[] = { 10, 12, 12 + 16 * 9, 12 + 16 * 9 + 40000, len - 4u, len - 1u };
+    size_t flips[] = {10, 12, 12 + 16 * 9, 12 + 16 * 9 + 40000, len - 4u, len - 1u};
     for (size_t k = 0; k < sizeof flips / sizeof flips[0]; k++) {
         len = make_file(9, 1u);
         file[flips[k]] ^= 0x10;

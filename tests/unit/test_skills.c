@@ -20,12 +20,12 @@
 static const move_limits_t limits = {400, DEG(180)};
 
 /* A fresh sk_attack with its default parameters p, and the walk and kick it writes. */
-#define ATTACK_CASE(p, s, w, k)                                                                    \
-    sk_attack_params_t p;                                                                          \
-    sk_attack_default_params(&p);                                                                  \
-    sk_attack_t s;                                                                                 \
-    sk_attack_init(&s, &p);                                                                        \
-    hal_walk_cmd_t w = {0, 0, 0};                                                                  \
+#define ATTACK_CASE(p, s, w, k)   \
+    sk_attack_params_t p;         \
+    sk_attack_default_params(&p); \
+    sk_attack_t s;                \
+    sk_attack_init(&s, &p);       \
+    hal_walk_cmd_t w = {0, 0, 0}; \
     hal_kick_t k = HAL_KICK_NONE
 
 static bview_t seen_ball(int64_t t_us, int32_t bearing_bam, int32_t dist_mm)
@@ -45,7 +45,7 @@ static void test_attack_kicks_in_zone(void **state)
     ATTACK_CASE(p, s, w, k);
     bview_t v = seen_ball(1000, DEG(19), p.kick_dist_mm); /* on the zone's edge: kick */
     assert_int_equal(sk_attack_seen(&s, &limits, &v, &w, &k), SK_ATTACK_KICK);
-    assert_int_equal(k, HAL_KICK_FORWARD); /* no goal known */
+    assert_int_equal(k, HAL_KICK_FORWARD);        /* no goal known */
     v = seen_ball(2000, DEG(21), p.kick_dist_mm); /* outside the 20 deg cone: turn to it */
     k = HAL_KICK_NONE;
     assert_int_equal(sk_attack_seen(&s, &limits, &v, &w, &k), SK_ATTACK_CHASE);
@@ -73,7 +73,7 @@ static void test_attack_sidesteps(void **state)
     assert_int_equal(sk_attack_seen(&s, &limits, &v, &w, &k), SK_ATTACK_AVOID);
     assert_int_equal(w.vy_mm_s, p.sidestep_mm_s); /* to the freer left */
     assert_int_equal(w.vx_mm_s, 100);             /* a quarter of the speed */
-    p.avoid = false;                               /* the goalie's attack stays on its line */
+    p.avoid = false;                              /* the goalie's attack stays on its line */
     sk_attack_init(&s, &p);
     w = (hal_walk_cmd_t){0, 0, 0};
     assert_int_equal(sk_attack_seen(&s, &limits, &v, &w, &k), SK_ATTACK_CHASE);
@@ -115,7 +115,7 @@ static void test_attack_comes_round(void **state)
     v.opp_goal.bearing_bam = DEG(30);
     assert_int_equal(sk_attack_seen(&s, &limits, &v, &w, &k), SK_ATTACK_ALIGN);
     assert_int_equal(w.vy_mm_s, -p.align_side_mm_s);
-    assert_int_equal(w.vx_mm_s, 150); /* 2 (450 - 350) = 200, capped */
+    assert_int_equal(w.vx_mm_s, 150);   /* 2 (450 - 350) = 200, capped */
     v.opp_goal.bearing_bam = DEG(-150); /* the goal behind the robot: go round too, to the left */
     w = (hal_walk_cmd_t){0, 0, 0};
     assert_int_equal(sk_attack_seen(&s, &limits, &v, &w, &k), SK_ATTACK_ALIGN);
@@ -147,7 +147,7 @@ static void test_backoff_cycle(void **state)
     v.body_game = ST_GAME_HOOKED;
     v.body_conf_q16 = p.min_conf_q16;
     assert_false(sk_backoff_update(&s, &v, &w, &h)); /* nothing in front: not trusted */
-    v.obstacle_ahead = true;                          /* free_side 0, no ball: turn CCW */
+    v.obstacle_ahead = true;                         /* free_side 0, no ball: turn CCW */
     assert_true(sk_backoff_update(&s, &v, &w, &h));
     assert_int_equal(w.vx_mm_s, -p.back_mm_s);
     assert_int_equal(w.turn_bam_s, p.turn_bam_s);
@@ -218,10 +218,13 @@ static void test_kick_edges(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_attack_kicks_in_zone), cmocka_unit_test(test_attack_sidesteps),
-        cmocka_unit_test(test_attack_lost_under_chin), cmocka_unit_test(test_attack_comes_round),
+        cmocka_unit_test(test_attack_kicks_in_zone),
+        cmocka_unit_test(test_attack_sidesteps),
+        cmocka_unit_test(test_attack_lost_under_chin),
+        cmocka_unit_test(test_attack_comes_round),
         cmocka_unit_test(test_backoff_cycle),
-        cmocka_unit_test(test_move_and_head), cmocka_unit_test(test_kick_edges),
+        cmocka_unit_test(test_move_and_head),
+        cmocka_unit_test(test_kick_edges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

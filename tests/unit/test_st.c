@@ -49,7 +49,7 @@ static void check_against_ref(const int32_t *a, size_t n, const st_features_t *f
 {
     double var[3], cor[3], mean[3], amp[ST_DFT_BINS][3], jerk[3], abs_sum[3];
     ref_st_features(a, n, var, cor);
-    static const int kbin[ST_DFT_BINS] = { 2, 4 };
+    static const int kbin[ST_DFT_BINS] = {2, 4};
     ref_st_extra(a, n, kbin, ST_DFT_BINS, mean, amp, jerk, abs_sum);
     for (int k = 0; k < 3; k++) {
         /* mean truncated toward zero: |f - mean| < 1; jerk: floor, v - 1 < f <= v */
@@ -57,7 +57,7 @@ static void check_against_ref(const int32_t *a, size_t n, const st_features_t *f
         assert_true(fabs(mean[k]) >= fabs((double)f->f[ST_F_MEAN_X + k]) - 1e-9);
         if (n > 1) {
             double fj = (double)f->f[ST_F_JERK_X + k];
-            jerk[k] *= (double)(n - 1) / 128.0; /* st.h: the sum over the pairs / 128 */
+            jerk[k] *= (double)(n - 1) / 128.0;       /* st.h: the sum over the pairs / 128 */
             if (f->f[ST_F_JERK_X + k] == INT32_MAX) { /* saturated (st.h) */
                 assert_true(jerk[k] >= (double)INT32_MAX);
                 continue;
@@ -101,10 +101,18 @@ static void test_incremental_equals_recompute(void **state)
         for (int k = 0; k < 3; k++) {
             int32_t v;
             switch (kind) {
-            case 0: v = (int32_t)fix_rng_range(&rng, 2001u) - 1000; break;               /* noise */
-            case 1: v = (fix_rng_u32(&rng) & 1u) ? ST_ACCEL_LIMIT_MM_S2 : -ST_ACCEL_LIMIT_MM_S2; break;
-            case 2: v = k == 2 ? 9807 : (int32_t)fix_rng_range(&rng, 5u); break;          /* near-constant */
-            default: v = (int32_t)fix_rng_range(&rng, 65535u) - 32767; break;             /* full range */
+            case 0:
+                v = (int32_t)fix_rng_range(&rng, 2001u) - 1000;
+                break; /* noise */
+            case 1:
+                v = (fix_rng_u32(&rng) & 1u) ? ST_ACCEL_LIMIT_MM_S2 : -ST_ACCEL_LIMIT_MM_S2;
+                break;
+            case 2:
+                v = k == 2 ? 9807 : (int32_t)fix_rng_range(&rng, 5u);
+                break; /* near-constant */
+            default:
+                v = (int32_t)fix_rng_range(&rng, 65535u) - 32767;
+                break; /* full range */
             }
             hist[t][k] = v;
         }
@@ -136,7 +144,7 @@ static void test_hand_alternating(void **state)
     st_window_init(&w);
     for (int i = 0; i < (int)ST_WINDOW; i++) {
         int32_t x = (i % 2 == 0) ? 1000 : -1000;
-        int32_t a[3] = { x, x, -x };
+        int32_t a[3] = {x, x, -x};
         st_window_push(&w, a);
     }
     st_features_t f;
@@ -150,7 +158,7 @@ static void test_hand_alternating(void **state)
     /* constant axis: variance 0, correlations with it 0 */
     st_window_init(&w);
     for (int i = 0; i < (int)ST_WINDOW; i++) {
-        int32_t a[3] = { i, 9807, 2 * i };
+        int32_t a[3] = {i, 9807, 2 * i};
         st_window_push(&w, a);
     }
     assert_true(st_features_from_sums(&w.sums, ST_WINDOW, &f));
@@ -174,8 +182,8 @@ static void test_sinusoid_bins(void **state)
     st_window_init(&w);
     const double pi = 3.14159265358979323846;
     for (int t = 0; t < 3 * (int)ST_WINDOW + 17; t++) {
-        int32_t a[3] = { (int32_t)lround(3000.0 * sin(2.0 * pi * 2.0 * t / 125.0 + 0.3)),
-                         (int32_t)lround(500.0 * cos(2.0 * pi * 4.0 * t / 125.0)), 9807 };
+        int32_t a[3] = {(int32_t)lround(3000.0 * sin(2.0 * pi * 2.0 * t / 125.0 + 0.3)),
+                        (int32_t)lround(500.0 * cos(2.0 * pi * 4.0 * t / 125.0)), 9807};
         st_window_push(&w, a);
     }
     st_features_t f;
@@ -188,11 +196,11 @@ static void test_sinusoid_bins(void **state)
     const double bx = 2.0 * (1.2e-4 * 125.0 * 3000.0 + 1.5) / 125.0 + 1.03 + 1.0; /* + lround's 0.5 twice */
     const double by = 2.0 * (1.2e-4 * 125.0 * 500.0 + 1.5) / 125.0 + 1.03 + 1.0;
     const double bz = 2.0 * (1.2e-4 * 125.0 * 9807.0 + 1.5) / 125.0 + 1.03;
-    assert_true(fabs(amp[0] - 3000.0) <= bx);     /* amp2_x */
-    assert_true(amp[3] <= bx);                    /* amp4_x */
-    assert_true(fabs(amp[4] - 500.0) <= by);      /* amp4_y */
-    assert_true(amp[1] <= by);                    /* amp2_y */
-    assert_true(amp[2] <= bz && amp[5] <= bz);    /* z */
+    assert_true(fabs(amp[0] - 3000.0) <= bx);  /* amp2_x */
+    assert_true(amp[3] <= bx);                 /* amp4_x */
+    assert_true(fabs(amp[4] - 500.0) <= by);   /* amp4_y */
+    assert_true(amp[1] <= by);                 /* amp2_y */
+    assert_true(amp[2] <= bz && amp[5] <= bz); /* z */
     assert_true(abs(f.f[ST_F_MEAN_X]) <= 1 && abs(f.f[ST_F_MEAN_Y]) <= 1);
     assert_int_equal(f.f[ST_F_MEAN_Z], 9807);
     /* jerk of A sin(w t): mean of (2 A sin(w/2))^2 cos^2 = 2 A^2 sin^2(w/2), w = 2 pi 2 / 125,
@@ -207,32 +215,29 @@ static void test_clamp(void **state)
     (void)state;
     st_window_t w;
     st_window_init(&w);
-    int32_t big[3] = { 1000000, -1000000, 5 };
+    int32_t big[3] = {1000000, -1000000, 5};
     assert_true(st_window_push(&w, big));
     assert_int_equal(w.sums.s[0], ST_ACCEL_LIMIT_MM_S2);
     assert_int_equal(w.sums.s[1], -ST_ACCEL_LIMIT_MM_S2);
-    int32_t ok[3] = { ST_ACCEL_LIMIT_MM_S2, -ST_ACCEL_LIMIT_MM_S2, 0 };
+    int32_t ok[3] = {ST_ACCEL_LIMIT_MM_S2, -ST_ACCEL_LIMIT_MM_S2, 0};
     assert_false(st_window_push(&w, ok));
     assert_int_equal(w.count, 2);
-    assert_false(st_features_from_sums(&w.sums, 0u, &(st_features_t){ { 0 } }));
+    assert_false(st_features_from_sums(&w.sums, 0u, &(st_features_t){{0}}));
 }
 
 /* Hand tree: var_z <= 1000 -> cement(0); else cor_xy <= 0 -> field(1) else carpet(2). */
 static const st_node_t hand_nodes[] = {
-    { 1000, ST_F_VAR_Z, 0, 1, 2 },
-    { 0, ST_TREE_LEAF, 0, 0, 0 },
-    { 0, ST_F_COR_XY, 1, 3, 4 },
-    { 0, ST_TREE_LEAF, 1, 0, 0 },
-    { 0, ST_TREE_LEAF, 2, 0, 0 },
+    {1000, ST_F_VAR_Z, 0, 1, 2}, {0, ST_TREE_LEAF, 0, 0, 0}, {0, ST_F_COR_XY, 1, 3, 4},
+    {0, ST_TREE_LEAF, 1, 0, 0},  {0, ST_TREE_LEAF, 2, 0, 0},
 };
-static const char *const hand_classes[] = { "cement", "field", "carpet" };
-static const st_tree_t hand_tree = { "hand", hand_nodes, 5, 3, hand_classes };
+static const char *const hand_classes[] = {"cement", "field", "carpet"};
+static const st_tree_t hand_tree = {"hand", hand_nodes, 5, 3, hand_classes};
 
 static void test_tree_eval_and_check(void **state)
 {
     (void)state;
     assert_true(st_tree_check(&hand_tree));
-    int32_t f[ST_FEATURE_COUNT] = { 0, 0, 1000, 5, 0, 0 };
+    int32_t f[ST_FEATURE_COUNT] = {0, 0, 1000, 5, 0, 0};
     assert_int_equal(st_tree_eval(&hand_tree, f), 0); /* equal to threshold goes left */
     f[2] = 1001;
     assert_int_equal(st_tree_eval(&hand_tree, f), 2);
@@ -240,7 +245,7 @@ static void test_tree_eval_and_check(void **state)
     assert_int_equal(st_tree_eval(&hand_tree, f), 1);
     st_node_t bad[5];
     memcpy(bad, hand_nodes, sizeof bad);
-    st_tree_t t = { "bad", bad, 5, 3, hand_classes };
+    st_tree_t t = {"bad", bad, 5, 3, hand_classes};
     bad[2].left = 1; /* child not after parent: could loop */
     assert_false(st_tree_check(&t));
     memcpy(bad, hand_nodes, sizeof bad);
@@ -265,12 +270,12 @@ static void test_vote_hysteresis(void **state)
     st_vote_t v;
     st_vote_init(&v, 4);
     assert_int_equal(st_vote_push(&v, 1), 1);
-    assert_int_equal(st_vote_push(&v, 2), 1); /* 1:1 tie keeps the output */
-    assert_int_equal(st_vote_push(&v, 2), 2); /* 2 has more */
+    assert_int_equal(st_vote_push(&v, 2), 1);      /* 1:1 tie keeps the output */
+    assert_int_equal(st_vote_push(&v, 2), 2);      /* 2 has more */
     assert_int_equal(st_vote_conf_q16(&v), 43690); /* 2 of 3 */
-    assert_int_equal(st_vote_push(&v, 1), 2); /* 2:2 tie keeps 2 */
-    assert_int_equal(st_vote_push(&v, 1), 2); /* ring drops the first 1: {2,2,1,1} */
-    assert_int_equal(st_vote_push(&v, 1), 1); /* drops a 2: {2,1,1,1} */
+    assert_int_equal(st_vote_push(&v, 1), 2);      /* 2:2 tie keeps 2 */
+    assert_int_equal(st_vote_push(&v, 1), 2);      /* ring drops the first 1: {2,2,1,1} */
+    assert_int_equal(st_vote_push(&v, 1), 1);      /* drops a 2: {2,1,1,1} */
     assert_int_equal(st_vote_conf_q16(&v), 49152);
     assert_int_equal(st_vote_push(&v, 9), 1); /* out-of-range class ignored */
     assert_int_equal(v.count, 4);
@@ -294,8 +299,8 @@ static void test_module_and_bad_input(void **state)
     p.surface_tree = &hand_tree;
     assert_int_equal(st_init(&st, NULL), ST_ERR_ARG);
     assert_memory_equal(&st, &copy, sizeof st);
-    st_node_t broken[1] = { { 0, 4, 0, 0, 0 } };
-    st_tree_t bt = { "b", broken, 1, 3, hand_classes };
+    st_node_t broken[1] = {{0, 4, 0, 0, 0}};
+    st_tree_t bt = {"b", broken, 1, 3, hand_classes};
     bad.game_tree = &bt;
     assert_int_equal(st_init(&st, &bad), ST_ERR_TABLE);
     assert_memory_equal(&st, &copy, sizeof st);

@@ -61,7 +61,7 @@ static void test_time_to_ball(void **state)
     (void)state;
     bview_t v = view_of(2, 0, 0);
     assert_int_equal(team_time_to_ball_ms(&limits, &v), COMM_TTB_MAX_MS); /* unknown ball */
-    ball(&v, 1200, 0); /* 1.2 m ahead at 400 mm/s: 3 s */
+    ball(&v, 1200, 0);                                                    /* 1.2 m ahead at 400 mm/s: 3 s */
     assert_int_equal(team_time_to_ball_ms(&limits, &v), 3000);
     ball(&v, 0, 800); /* 0.8 m to the left: 2 s walk + a quarter turn at 180 deg/s = 0.5 s */
     assert_in_range(team_time_to_ball_ms(&limits, &v), 2499, 2501);
@@ -80,7 +80,7 @@ static void test_roles(void **state)
     team_t t;
     team_init(&t, &p, BHV_ROLE_SUPPORTER);
     bview_t v = view_of(2, -1000, 0);
-    mate(&v, 1, -1900, 0, BHV_ROLE_GOALIE, 100, 0);    /* the goalie never counts */
+    mate(&v, 1, -1900, 0, BHV_ROLE_GOALIE, 100, 0); /* the goalie never counts */
     mate(&v, 3, 0, 300, BHV_ROLE_SUPPORTER, 3000, 0);
     mate(&v, 4, 500, -300, BHV_ROLE_SUPPORTER, 500, 0);
     /* 4 is fastest; of 2 and 3, 2 is nearer our goal: it defends. */
@@ -293,10 +293,14 @@ static void test_guard_box(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_time_to_ball),         cmocka_unit_test(test_roles),
-        cmocka_unit_test(test_defender_hysteresis_and_alone), cmocka_unit_test(test_constraint_targets),
-        cmocka_unit_test(test_constraints_hold_everywhere),   cmocka_unit_test(test_walk_to_target),
-        cmocka_unit_test(test_walk_round_box),       cmocka_unit_test(test_guard_box),
+        cmocka_unit_test(test_time_to_ball),
+        cmocka_unit_test(test_roles),
+        cmocka_unit_test(test_defender_hysteresis_and_alone),
+        cmocka_unit_test(test_constraint_targets),
+        cmocka_unit_test(test_constraints_hold_everywhere),
+        cmocka_unit_test(test_walk_to_target),
+        cmocka_unit_test(test_walk_round_box),
+        cmocka_unit_test(test_guard_box),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

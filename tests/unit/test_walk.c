@@ -23,16 +23,14 @@ static double bam_to_rad(double b) { return b * (2.0 * M_PI / 65536.0); }
 
 /* Foot-ball centre of hal leg `leg` in the ground-aligned body frame (mm, x fwd, y left, z up
  * from the ground), from the HAL joint angles alone, by the double model. */
-static void foot_ground(const walk_params_t *p, const int32_t *hal, hal_leg_t leg,
-                        double body_h_mm, double g[3])
+static void foot_ground(const walk_params_t *p, const int32_t *hal, hal_leg_t leg, double body_h_mm, double g[3])
 {
     bool hind = leg == HAL_LEG_LH || leg == HAL_LEG_RH;
     bool left = leg == HAL_LEG_LF || leg == HAL_LEG_LH;
     const kin_leg_params_t *kp = &p->kin[hind ? 1 : 0];
-    ref_kin_leg_t r = { kp->upper_um / 1000.0, kp->lower_um / 1000.0,
-                        bam_to_rad(kp->knee_offset_bam) };
+    ref_kin_leg_t r = {kp->upper_um / 1000.0, kp->lower_um / 1000.0, bam_to_rad(kp->knee_offset_bam)};
     const int32_t *j = &hal[leg * 3];
-    double jr[3] = { bam_to_rad(hind ? -j[0] : j[0]), bam_to_rad(j[1]), bam_to_rad(j[2]) };
+    double jr[3] = {bam_to_rad(hind ? -j[0] : j[0]), bam_to_rad(j[1]), bam_to_rad(j[2])};
     double f[3];
     ref_kin_fk(&r, jr, f);
     double bx = (hind ? -f[0] : f[0]) + (hind ? -65.0 : 65.0);
@@ -98,9 +96,9 @@ static void test_stance_counts_over_a_period(void **state)
     }
     static walk_t w;
     assert_int_equal(walk_init(&w, &p), WALK_OK);
-    walk_in_t in = { { 0, 0, 0 }, DT_US };
+    walk_in_t in = {{0, 0, 0}, DT_US};
     walk_out_t out;
-    int down[4] = { 0 };
+    int down[4] = {0};
     for (int t = 0; t < 40; t++) {
         assert_int_equal(walk_update(&w, &in, &out), WALK_OK);
         for (int l = 0; l < 4; l++) {
@@ -126,7 +124,7 @@ static void test_stance_foot_moves_with_ground(void **state)
     walk_default_params(&p);
     static walk_t w;
     assert_int_equal(walk_init(&w, &p), WALK_OK);
-    walk_in_t in = { { 250, 0, 0 }, DT_US };
+    walk_in_t in = {{250, 0, 0}, DT_US};
     walk_out_t out, prev;
     for (int t = 0; t < 100; t++) {
         walk_update(&w, &in, &out); /* reach 250 mm/s (2000 mm/s^2: 0.125 s) */
@@ -170,7 +168,7 @@ static void test_swing_apex_by_hand(void **state)
     p.leg[0].down_vel_mm_s[2] = -400;
     static walk_t w;
     assert_int_equal(walk_init(&w, &p), WALK_OK);
-    walk_in_t in = { { 0, 0, 0 }, DT_US };
+    walk_in_t in = {{0, 0, 0}, DT_US};
     walk_out_t out;
     for (int t = 0; t < 10; t++) {
         walk_update(&w, &in, &out); /* phase 10/40 = 1/4: LF mid-swing */
@@ -195,7 +193,7 @@ static void test_odometry_arc_closed_form(void **state)
     static walk_t w;
     assert_int_equal(walk_init(&w, &p), WALK_OK);
     const int32_t v = 200, turn = 5215; /* 0.49999 rad/s */
-    walk_in_t in = { { v, 0, turn }, DT_US };
+    walk_in_t in = {{v, 0, turn}, DT_US};
     walk_out_t out;
     const int ticks = 1000; /* 8 s: 4 rad, most of a circle */
     for (int t = 0; t < ticks; t++) {
@@ -205,8 +203,8 @@ static void test_odometry_arc_closed_form(void **state)
     double x = r * sin(om * tt), y = r * (1 - cos(om * tt));
     double h = om * tt * 65536.0 / (2 * M_PI);
     h = fmod(h + 32768.0, 65536.0) - 32768.0;
-    print_message("odometry arc: (%d, %d) mm vs (%.2f, %.2f), heading %d vs %.1f bam\n",
-                  out.odom.x_mm, out.odom.y_mm, x, y, out.odom.heading_bam, h);
+    print_message("odometry arc: (%d, %d) mm vs (%.2f, %.2f), heading %d vs %.1f bam\n", out.odom.x_mm, out.odom.y_mm,
+                  x, y, out.odom.heading_bam, h);
     assert_true(fabs(out.odom.x_mm - x) <= 1.0);
     assert_true(fabs(out.odom.y_mm - y) <= 1.0);
     assert_true(fabs(out.odom.heading_bam - h) <= 1.0);
@@ -219,15 +217,15 @@ static void test_odometry_ramp_double_integration(void **state)
     (void)state;
     walk_params_t p;
     walk_default_params(&p);
-    p.max_acc_mm_s2 = 500;        /* 4 mm/s per tick */
+    p.max_acc_mm_s2 = 500;         /* 4 mm/s per tick */
     p.max_turn_acc_bam_s2 = 12500; /* 100 bam/s per tick */
     static walk_t w;
     assert_int_equal(walk_init(&w, &p), WALK_OK);
     double x = 0, y = 0, hd = 0, vx = 0, vy = 0, om = 0;
     walk_out_t out;
     for (int t = 0; t < 900; t++) {
-        hal_walk_cmd_t c = { t < 400 ? 300 : -100, t < 600 ? 80 : 0, t < 300 ? 9000 : -3000 };
-        walk_in_t in = { c, DT_US };
+        hal_walk_cmd_t c = {t < 400 ? 300 : -100, t < 600 ? 80 : 0, t < 300 ? 9000 : -3000};
+        walk_in_t in = {c, DT_US};
         walk_update(&w, &in, &out);
         double dv = 500 * DT_US * 1e-6, dw = 12500 * DT_US * 1e-6;
         vx += fmax(-dv, fmin(dv, c.vx_mm_s - vx));
@@ -241,8 +239,8 @@ static void test_odometry_ramp_double_integration(void **state)
         assert_int_equal(out.executed.turn_bam_s, (int32_t)lround(om));
     }
     double h = fmod(hd * 65536.0 / (2 * M_PI) + 32768.0, 65536.0) - 32768.0;
-    print_message("odometry ramp: (%d, %d) mm vs (%.2f, %.2f), heading %d vs %.1f bam\n",
-                  out.odom.x_mm, out.odom.y_mm, x, y, out.odom.heading_bam, h);
+    print_message("odometry ramp: (%d, %d) mm vs (%.2f, %.2f), heading %d vs %.1f bam\n", out.odom.x_mm, out.odom.y_mm,
+                  x, y, out.odom.heading_bam, h);
     assert_true(fabs(out.odom.x_mm - x) <= 1.0);
     assert_true(fabs(out.odom.y_mm - y) <= 1.0);
     assert_true(fabs(out.odom.heading_bam - h) <= 1.0);
@@ -255,7 +253,7 @@ static void test_speed_limits_and_joint_limits(void **state)
     walk_default_params(&p);
     static walk_t w;
     assert_int_equal(walk_init(&w, &p), WALK_OK);
-    walk_in_t in = { { 100000, -100000, INT32_MAX }, DT_US };
+    walk_in_t in = {{100000, -100000, INT32_MAX}, DT_US};
     walk_out_t out;
     kin_leg_params_t f, h;
     kin_default_leg(&f, false);
@@ -280,7 +278,7 @@ static void test_speed_limits_and_joint_limits(void **state)
     walk_default_params(&p);
     p.height_mm = 190;
     assert_int_equal(walk_init(&w, &p), WALK_OK);
-    walk_in_t still = { { 0, 0, 0 }, DT_US };
+    walk_in_t still = {{0, 0, 0}, DT_US};
     walk_update(&w, &still, &out);
     assert_int_equal(out.clamp_mask, 0x0F);
     assert_int_equal(w.clamp_count, 1);
@@ -293,11 +291,11 @@ static void test_bad_input_leaves_state(void **state)
     walk_default_params(&p);
     static walk_t w, copy;
     assert_int_equal(walk_init(&w, &p), WALK_OK);
-    walk_in_t in = { { 100, 0, 0 }, DT_US };
+    walk_in_t in = {{100, 0, 0}, DT_US};
     walk_out_t out;
     walk_update(&w, &in, &out);
     copy = w;
-    walk_in_t bad = { { 100, 0, 0 }, 0 };
+    walk_in_t bad = {{100, 0, 0}, 0};
     assert_int_equal(walk_update(&w, &bad, &out), WALK_ERR_ARG);
     bad.dt_us = -5;
     assert_int_equal(walk_update(&w, &bad, &out), WALK_ERR_ARG);
@@ -327,8 +325,8 @@ static void test_deterministic(void **state)
         s ^= s << 13;
         s ^= s >> 17;
         s ^= s << 5;
-        walk_in_t in = { { (int32_t)(s % 600) - 300, (int32_t)(s >> 8) % 200 - 100,
-                           (int32_t)(s >> 12) % 40000 - 20000 }, DT_US };
+        walk_in_t in = {{(int32_t)(s % 600) - 300, (int32_t)(s >> 8) % 200 - 100, (int32_t)(s >> 12) % 40000 - 20000},
+                        DT_US};
         walk_out_t oa, ob;
         memset(&oa, 0, sizeof oa);
         memset(&ob, 0, sizeof ob);

@@ -73,8 +73,8 @@ static int lucky_streak(const ga_t *ga)
     int best = 0, cur = 0;
     for (int g = 0; g < ga->gen; g++) {
         bool lucky = ga->hist[g].best > 1.5;
-        bool same = g > 0 && memcmp(ga->hist[g].best_genes, ga->hist[g - 1].best_genes,
-                                    sizeof ga->hist[g].best_genes) == 0;
+        bool same = g > 0 &&
+                    memcmp(ga->hist[g].best_genes, ga->hist[g - 1].best_genes, sizeof ga->hist[g].best_genes) == 0;
         cur = lucky ? (same ? cur + 1 : 1) : 0;
         best = cur > best ? cur : best;
     }
@@ -104,15 +104,14 @@ static void test_reevaluation_defeats_luck(void **state)
         frac_without += ga_b.hist[g].best > 1.5;
     }
     print_message("lucky individual on top: longest streak %d / %d generations, %d / %d of the "
-                  "last 40 (with / without re-evaluation)\n", with, without, frac_with,
-                  frac_without);
+                  "last 40 (with / without re-evaluation)\n",
+                  with, without, frac_with, frac_without);
     assert_true(frac_without == 40); /* once lucky, always on top */
     assert_true(frac_with <= 20);
     assert_true(with < without);
     /* and what it reports at the end is a truly good gait, not a lucky one */
     assert_true(ga_a.hist[79].best < 1.5);
-    print_message("true fitness of the final best: %.4f (optimum 1)\n",
-                  sphere(ga_a.hist[79].best_genes, 6));
+    print_message("true fitness of the final best: %.4f (optimum 1)\n", sphere(ga_a.hist[79].best_genes, 6));
     assert_true(sphere(ga_a.hist[79].best_genes, 6) > 0.99);
 }
 

@@ -107,7 +107,11 @@ static void test_teammate_ball_through_lossy_channel(void **state)
     init(&a, 2);
     init(&b, 3);
     uint64_t rng = 12345;
-    struct { int64_t at; size_t len; uint8_t data[COMM_MAX_BYTES]; } q[16];
+    struct {
+        int64_t at;
+        size_t len;
+        uint8_t data[COMM_MAX_BYTES];
+    } q[16];
     int qn = 0;
     int known = 0, checked = 0;
     double worst = 0;
@@ -152,8 +156,7 @@ static void test_teammate_ball_through_lossy_channel(void **state)
             }
         }
     }
-    print_message("teammate ball: known %d of %d frames, worst error %.0f mm\n", known, checked,
-                  worst);
+    print_message("teammate ball: known %d of %d frames, worst error %.0f mm\n", known, checked, worst);
     assert_int_equal(known, checked);
     assert_true(worst < 200);
 }

@@ -30,10 +30,7 @@ static int next_int(const char **p, long long *v)
     return 0;
 }
 
-static int fits32(long long v)
-{
-    return v >= INT32_MIN && v <= INT32_MAX;
-}
+static int fits32(long long v) { return v >= INT32_MIN && v <= INT32_MAX; }
 
 int ballreplay_parse(const char *line, mht_in_t *in)
 {
@@ -66,8 +63,7 @@ int ballreplay_parse(const char *line, mht_in_t *in)
                 return -1;
             }
         }
-        in->readings[r] = (mht_reading_t){(int32_t)z[0], (int32_t)z[1], (int32_t)z[2],
-                                          (int32_t)z[3], (int32_t)z[4]};
+        in->readings[r] = (mht_reading_t){(int32_t)z[0], (int32_t)z[1], (int32_t)z[2], (int32_t)z[3], (int32_t)z[4]};
     }
     return 1;
 }
@@ -99,9 +95,9 @@ int ballreplay_run(FILE *in, FILE *out, const mht_params_t *params, ballreplay_s
         if (st != MHT_OK) {
             stats->rejected++;
         }
-        fprintf(out, "%lld,%d,%u,%d,%d,%d,%d,%d,%d,%d,%d", (long long)step.t_us, (int)st,
-                (unsigned)o.count, o.valid ? 1 : 0, (int)o.x_mm, (int)o.y_mm, (int)o.vx_mm_s,
-                (int)o.vy_mm_s, (int)o.var_xx_mm2, (int)o.var_xy_mm2, (int)o.var_yy_mm2);
+        fprintf(out, "%lld,%d,%u,%d,%d,%d,%d,%d,%d,%d,%d", (long long)step.t_us, (int)st, (unsigned)o.count,
+                o.valid ? 1 : 0, (int)o.x_mm, (int)o.y_mm, (int)o.vx_mm_s, (int)o.vy_mm_s, (int)o.var_xx_mm2,
+                (int)o.var_xy_mm2, (int)o.var_yy_mm2);
         for (int r = 0; r < MHT_MAX_READINGS; r++) {
             fprintf(out, ",%d", r < step.reading_count && st == MHT_OK ? (int)o.assoc[r] : -1);
         }

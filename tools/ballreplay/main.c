@@ -98,8 +98,7 @@ int main(int argc, char **argv)
     }
     ballreplay_stats_t st;
     int rc = ballreplay_run(in, files[1] != NULL ? out.fp : stdout, &p, &st);
-    fprintf(stderr, "ballreplay: %u rows, %u malformed, %u rejected by the bank\n", st.rows,
-            st.bad_rows, st.rejected);
+    fprintf(stderr, "ballreplay: %u rows, %u malformed, %u rejected by the bank\n", st.rows, st.bad_rows, st.rejected);
     if (in != stdin) {
         fclose(in);
     }

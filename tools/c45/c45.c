@@ -550,7 +550,7 @@ static int c45_grow(c45_ctx_t *cx, size_t *rows, size_t n)
     if (id < 0) {
         return -1;
     }
-    uint32_t counts[C45_MAX_CLASSES] = { 0 };
+    uint32_t counts[C45_MAX_CLASSES] = {0};
     for (size_t i = 0; i < n; i++) {
         counts[d->y[rows[i]]]++;
     }
@@ -560,7 +560,7 @@ static int c45_grow(c45_ctx_t *cx, size_t *rows, size_t n)
             best_c = (uint8_t)c;
         }
     }
-    c45_node_t nd = { -1, 0, -1, -1, best_c, (uint32_t)n, (uint32_t)n - counts[best_c] };
+    c45_node_t nd = {-1, 0, -1, -1, best_c, (uint32_t)n, (uint32_t)n - counts[best_c]};
     cx->t->nodes[id] = nd;
     const uint32_t m_leaf = cx->p->min_cases ? cx->p->min_cases : 1u;
     if (counts[best_c] == n || n < 2u * m_leaf) {
@@ -587,7 +587,7 @@ static int c45_grow(c45_ctx_t *cx, size_t *rows, size_t n)
             cx->pairs[i].c = d->y[rows[i]];
         }
         qsort(cx->pairs, n, sizeof cx->pairs[0], c45_pair_cmp);
-        uint32_t left[C45_MAX_CLASSES] = { 0 }, right[C45_MAX_CLASSES];
+        uint32_t left[C45_MAX_CLASSES] = {0}, right[C45_MAX_CLASSES];
         memcpy(right, counts, sizeof right);
         double best = -1.0, best_split = 0.0;
         int32_t best_t = 0;
@@ -711,8 +711,8 @@ double c45_binomial_upper_exact(uint32_t errors, uint32_t n, double cf)
 /* C4.5's deviate for a confidence CF: linear interpolation in Release 8's table (stats.c). */
 static double c45_coeff(double cf)
 {
-    static const double conf[9] = { 0, 0.001, 0.005, 0.01, 0.05, 0.10, 0.20, 0.40, 1.00 };
-    static const double dev[9] = { 4.0, 3.09, 2.58, 2.33, 1.65, 1.28, 0.84, 0.25, 0.00 };
+    static const double conf[9] = {0, 0.001, 0.005, 0.01, 0.05, 0.10, 0.20, 0.40, 1.00};
+    static const double dev[9] = {4.0, 3.09, 2.58, 2.33, 1.65, 1.28, 0.84, 0.25, 0.00};
     int i = 0;
     while (i < 7 && cf > conf[i + 1]) { /* i + 1 <= 8: a CF above 1 extrapolates the last step */
         i++;
@@ -736,8 +736,7 @@ double c45_binomial_upper(uint32_t errors, uint32_t n, double cf)
         return (e + 0.67 * (dn - e)) / dn;
     }
     const double c = c45_coeff(cf);
-    double pr = (e + 0.5 + c / 2.0 + sqrt(c * ((e + 0.5) * (1.0 - (e + 0.5) / dn) + c / 4.0))) /
-                (dn + c);
+    double pr = (e + 0.5 + c / 2.0 + sqrt(c * ((e + 0.5) * (1.0 - (e + 0.5) / dn) + c / 4.0))) / (dn + c);
     return pr;
 }
 
@@ -811,10 +810,10 @@ static size_t c45_partition(const c45_data_t *d, const c45_node_t *nd, size_t *r
 }
 
 /* Class counts of rows: majority (lowest index on ties; `fallback` for no rows) and errors. */
-static void c45_count_rows(const c45_data_t *d, const size_t *rows, size_t n, uint8_t fallback,
-                           uint8_t *cls, uint32_t *errors)
+static void c45_count_rows(const c45_data_t *d, const size_t *rows, size_t n, uint8_t fallback, uint8_t *cls,
+                           uint32_t *errors)
 {
-    uint32_t counts[C45_MAX_CLASSES] = { 0 };
+    uint32_t counts[C45_MAX_CLASSES] = {0};
     for (size_t i = 0; i < n; i++) {
         counts[d->y[rows[i]]]++;
     }
@@ -834,8 +833,7 @@ static void c45_count_rows(const c45_data_t *d, const size_t *rows, size_t n, ui
 /* Predicted errors when `rows` are sent down the subtree `id`, each leaf taking the majority of
  * what reaches it (Weka's getEstimatedErrorsForBranch, C4.5 Release 8's EstimateErrors with
  * UpdateTree off). Reorders rows. */
-static double c45_branch_est(const c45_tree_t *t, const c45_data_t *d, int id, size_t *rows,
-                             size_t n, double cf)
+static double c45_branch_est(const c45_tree_t *t, const c45_data_t *d, int id, size_t *rows, size_t n, double cf)
 {
     const c45_node_t *nd = &t->nodes[id];
     if (nd->feature < 0) {
@@ -848,14 +846,12 @@ static double c45_branch_est(const c45_tree_t *t, const c45_data_t *d, int id, s
         return (double)n * c45_binomial_upper(e, (uint32_t)n, cf);
     }
     size_t nl = c45_partition(d, nd, rows, n);
-    return c45_branch_est(t, d, nd->left, rows, nl, cf) +
-           c45_branch_est(t, d, nd->right, rows + nl, n - nl, cf);
+    return c45_branch_est(t, d, nd->left, rows, nl, cf) + c45_branch_est(t, d, nd->right, rows + nl, n - nl, cf);
 }
 
 /* Re-counts the subtree's nodes from `rows` (after a branch was raised to a node with more
  * cases). An empty node keeps its parent's majority. Reorders rows. */
-static void c45_redistribute(c45_tree_t *t, const c45_data_t *d, int id, size_t *rows, size_t n,
-                             uint8_t fallback)
+static void c45_redistribute(c45_tree_t *t, const c45_data_t *d, int id, size_t *rows, size_t n, uint8_t fallback)
 {
     c45_node_t *nd = &t->nodes[id];
     c45_count_rows(d, rows, n, fallback, &nd->cls, &nd->n_errors);
@@ -881,8 +877,7 @@ static double c45_subtree_est(const c45_tree_t *t, int id, double cf)
 /* Release 8 pruning (prune.c; Weka's C45PruneableClassifierTree.prune): bottom-up, each node
  * becomes a leaf, or is replaced by its larger branch grown over all of the node's cases
  * (subtree raising), or kept, whichever predicts the fewest errors (0.1 tolerance each). */
-static void c45_prune_raise(c45_tree_t *t, const c45_data_t *d, int id, size_t *rows, size_t n,
-                            double cf)
+static void c45_prune_raise(c45_tree_t *t, const c45_data_t *d, int id, size_t *rows, size_t n, double cf)
 {
     for (;;) {
         c45_node_t *nd = &t->nodes[id];
@@ -915,8 +910,7 @@ static void c45_prune_raise(c45_tree_t *t, const c45_data_t *d, int id, size_t *
     }
 }
 
-bool c45_train(c45_tree_t *t, const c45_data_t *d, const size_t *rows, size_t n_rows,
-               const c45_params_t *p)
+bool c45_train(c45_tree_t *t, const c45_data_t *d, const size_t *rows, size_t n_rows, const c45_params_t *p)
 {
     memset(t, 0, sizeof *t);
     t->n_feat = d->n_feat;
@@ -925,7 +919,7 @@ bool c45_train(c45_tree_t *t, const c45_data_t *d, const size_t *rows, size_t n_
     size_t *idx = malloc((n ? n : 1) * sizeof *idx);
     size_t *scratch = malloc((n ? n : 1) * sizeof *scratch);
     c45_pair_t *pairs = malloc((n ? n : 1) * sizeof *pairs);
-    c45_ctx_t cx = { d, p, t, pairs, scratch, true };
+    c45_ctx_t cx = {d, p, t, pairs, scratch, true};
     if (idx == NULL || scratch == NULL || pairs == NULL) {
         cx.ok = false;
     } else {
@@ -978,8 +972,7 @@ static size_t c45_count(const c45_tree_t *t, int id, bool leaves_only)
     if (nd->feature < 0) {
         return 1;
     }
-    return (leaves_only ? 0u : 1u) + c45_count(t, nd->left, leaves_only) +
-           c45_count(t, nd->right, leaves_only);
+    return (leaves_only ? 0u : 1u) + c45_count(t, nd->left, leaves_only) + c45_count(t, nd->right, leaves_only);
 }
 
 size_t c45_tree_leaves(const c45_tree_t *t) { return t->nodes ? c45_count(t, t->root, true) : 0; }
@@ -987,8 +980,7 @@ size_t c45_tree_size(const c45_tree_t *t) { return t->nodes ? c45_count(t, t->ro
 
 /* ---------------------------------------------------------------- export */
 
-static size_t c45_emit(const c45_tree_t *t, int id, st_node_t *out, size_t max, size_t *next,
-                       bool *ok)
+static size_t c45_emit(const c45_tree_t *t, int id, st_node_t *out, size_t max, size_t *next, bool *ok)
 {
     size_t me = (*next)++;
     if (me >= max) {
@@ -996,7 +988,7 @@ static size_t c45_emit(const c45_tree_t *t, int id, st_node_t *out, size_t max, 
         return me;
     }
     const c45_node_t *nd = &t->nodes[id];
-    st_node_t s = { 0, ST_TREE_LEAF, nd->cls, 0, 0 };
+    st_node_t s = {0, ST_TREE_LEAF, nd->cls, 0, 0};
     if (nd->feature >= 0) {
         size_t l = c45_emit(t, nd->left, out, max, next, ok);
         size_t r = c45_emit(t, nd->right, out, max, next, ok);
@@ -1029,39 +1021,37 @@ size_t c45_export(const c45_tree_t *t, st_node_t *out, size_t max)
     return ok ? next : 0;
 }
 
-bool c45_write_table_c(const c45_tree_t *t, const c45_data_t *d, const char *name,
-                       const char *source_note, FILE *f)
+bool c45_write_table_c(const c45_tree_t *t, const c45_data_t *d, const char *name, const char *source_note, FILE *f)
 {
     static st_node_t nodes[ST_TREE_MAX_NODES];
     size_t n = c45_export(t, nodes, ST_TREE_MAX_NODES);
     if (n == 0) {
         return false;
     }
-    fprintf(f, "/*\n * st_tree_%s.c - GENERATED by tools/c45 (c45 train ... --table); do not edit.\n"
-               " * %s\n * %zu nodes, %zu leaves. Node: { threshold, feature, class, left, right };\n"
-               " * f[feature] <= threshold goes left. Features (state/st.h): ",
+    fprintf(f,
+            "/*\n * st_tree_%s.c - GENERATED by tools/c45 (c45 train ... --table); do not edit.\n"
+            " * %s\n * %zu nodes, %zu leaves. Node: { threshold, feature, class, left, right };\n"
+            " * f[feature] <= threshold goes left. Features (state/st.h): ",
             name, source_note ? source_note : "", n, c45_tree_leaves(t));
     for (size_t j = 0; j < d->n_feat; j++) {
         fprintf(f, "%s%zu=%s", j ? ", " : "", j, d->feat_names[j]);
     }
-    fprintf(f, ".\n */\n#include \"state/st_tree.h\"\n\nstatic const st_node_t st_nodes_%s[%zu] = {\n",
-            name, n);
+    fprintf(f, ".\n */\n#include \"state/st_tree.h\"\n\nstatic const st_node_t st_nodes_%s[%zu] = {\n", name, n);
     for (size_t i = 0; i < n; i++) {
         if (nodes[i].feature == ST_TREE_LEAF) {
             fprintf(f, "    { 0, ST_TREE_LEAF, %u, 0, 0 }, /* %zu: %s */\n", nodes[i].cls, i,
                     d->class_names[nodes[i].cls]);
         } else {
-            fprintf(f, "    { %ld, %u, %u, %u, %u }, /* %zu: %s */\n", (long)nodes[i].threshold,
-                    nodes[i].feature, nodes[i].cls, nodes[i].left, nodes[i].right, i,
-                    d->feat_names[nodes[i].feature]);
+            fprintf(f, "    { %ld, %u, %u, %u, %u }, /* %zu: %s */\n", (long)nodes[i].threshold, nodes[i].feature,
+                    nodes[i].cls, nodes[i].left, nodes[i].right, i, d->feat_names[nodes[i].feature]);
         }
     }
     fprintf(f, "};\n\nstatic const char *const st_classes_%s[%zu] = { ", name, d->n_classes);
     for (size_t c = 0; c < d->n_classes; c++) {
         fprintf(f, "%s\"%s\"", c ? ", " : "", d->class_names[c]);
     }
-    fprintf(f, " };\n\nconst st_tree_t st_tree_%s = { \"%s\", st_nodes_%s, %zu, %zu, st_classes_%s };\n",
-            name, name, name, n, d->n_classes, name);
+    fprintf(f, " };\n\nconst st_tree_t st_tree_%s = { \"%s\", st_nodes_%s, %zu, %zu, st_classes_%s };\n", name, name,
+            name, n, d->n_classes, name);
     return ferror(f) == 0;
 }
 
@@ -1073,8 +1063,8 @@ static void c45_print_node(const c45_tree_t *t, const c45_data_t *d, int id, int
         return;
     }
     for (int side = 0; side < 2; side++) {
-        fprintf(f, "\n%*s%s %s %ld:", 4 * depth, "", d->feat_names[nd->feature],
-                side == 0 ? "<=" : ">", (long)nd->threshold);
+        fprintf(f, "\n%*s%s %s %ld:", 4 * depth, "", d->feat_names[nd->feature], side == 0 ? "<=" : ">",
+                (long)nd->threshold);
         c45_print_node(t, d, side == 0 ? nd->left : nd->right, depth + 1, f);
     }
     if (depth == 0) {
@@ -1082,15 +1072,11 @@ static void c45_print_node(const c45_tree_t *t, const c45_data_t *d, int id, int
     }
 }
 
-void c45_print(const c45_tree_t *t, const c45_data_t *d, FILE *f)
-{
-    c45_print_node(t, d, t->root, 0, f);
-}
+void c45_print(const c45_tree_t *t, const c45_data_t *d, FILE *f) { c45_print_node(t, d, t->root, 0, f); }
 
 /* ---------------------------------------------------------------- cross-validation */
 
-size_t c45_cv_segments(const c45_data_t *d, const c45_params_t *p,
-                       uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES])
+size_t c45_cv_segments(const c45_data_t *d, const c45_params_t *p, uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES])
 {
     memset(conf, 0, sizeof(uint32_t) * C45_MAX_CLASSES * C45_MAX_CLASSES);
     size_t *rows = malloc((d->n_rows ? d->n_rows : 1) * sizeof *rows);

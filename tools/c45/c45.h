@@ -63,7 +63,7 @@ typedef struct {
     int feature;       /* -1: leaf */
     int32_t threshold; /* x[feature] <= threshold -> left */
     int left, right;
-    uint8_t cls;       /* majority class of the node's training cases */
+    uint8_t cls; /* majority class of the node's training cases */
     uint32_t n_cases, n_errors;
 } c45_node_t;
 
@@ -124,8 +124,7 @@ bool c45_read_folds(c45_data_t *d, FILE *f, char *why, size_t why_len);
 bool c45_has_folds(const c45_data_t *d);
 
 /* Learning. rows == NULL means all rows. Returns false on allocation failure. */
-bool c45_train(c45_tree_t *t, const c45_data_t *d, const size_t *rows, size_t n_rows,
-               const c45_params_t *p);
+bool c45_train(c45_tree_t *t, const c45_data_t *d, const size_t *rows, size_t n_rows, const c45_params_t *p);
 void c45_tree_free(c45_tree_t *t);
 uint8_t c45_classify(const c45_tree_t *t, const int32_t *x);
 /* Number of leaves / reachable nodes. */
@@ -143,13 +142,11 @@ double c45_binomial_upper_exact(uint32_t errors, uint32_t n, double cf);
  * in `max` or the tree has more than ST_FEATURE_COUNT features / too many classes for st_tree. */
 size_t c45_export(const c45_tree_t *t, st_node_t *out, size_t max);
 /* Writes the table as a C source defining `const st_tree_t st_tree_<name>`. */
-bool c45_write_table_c(const c45_tree_t *t, const c45_data_t *d, const char *name,
-                       const char *source_note, FILE *f);
+bool c45_write_table_c(const c45_tree_t *t, const c45_data_t *d, const char *name, const char *source_note, FILE *f);
 void c45_print(const c45_tree_t *t, const c45_data_t *d, FILE *f);
 
 /* Cross-validation over segment ids (report 4.2): for each distinct id s, train on the rows
  * with seg != s, test on seg == s. conf[true][predicted] counts. Returns the fold count. */
-size_t c45_cv_segments(const c45_data_t *d, const c45_params_t *p,
-                       uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES]);
+size_t c45_cv_segments(const c45_data_t *d, const c45_params_t *p, uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES]);
 
 #endif

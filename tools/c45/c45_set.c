@@ -18,8 +18,8 @@ static bool write_one(const c45_data_t *d, const char *tool, const char *dir, co
     if (f == NULL) {
         return false;
     }
-    bool ok = kind == SET_CSV ? c45_write_csv(d, f) : (kind == SET_ARFF ? c45_write_arff(d, relation, f)
-                                                                        : c45_write_folds(d, f));
+    bool ok = kind == SET_CSV ? c45_write_csv(d, f)
+                              : (kind == SET_ARFF ? c45_write_arff(d, relation, f) : c45_write_folds(d, f));
     if (!ok) {
         /* out of memory for the row order: nothing written, the file is dropped */
         afile_abort(&af);

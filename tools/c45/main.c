@@ -22,7 +22,8 @@
 #include "c45.h"
 
 static const char usage_text[] =
-    "usage: c45 train DATA [--m N] [--cf CF] [--no-prune] [--book] [--no-mdl] [--no-raise] [--table OUT.c --name NAME] [--print]\n"
+    "usage: c45 train DATA [--m N] [--cf CF] [--no-prune] [--book] [--no-mdl] [--no-raise] [--table OUT.c --name NAME] "
+    "[--print]\n"
     "       c45 cv DATA [--folds F] [options]  cross-validation over the segment ids (from F,\n"
     "                                    default DATA's NAME.folds.csv beside it)\n"
     "       c45 convert DATA OUT.csv|OUT.arff  (and OUT.folds.csv when DATA has segment ids)\n"
@@ -107,8 +108,7 @@ static int write_data(const c45_data_t *d, const char *path, out_kind_t kind)
     return 0;
 }
 
-static int write_table(const c45_tree_t *t, const c45_data_t *d, const char *path, const char *name,
-                       const char *note)
+static int write_table(const c45_tree_t *t, const c45_data_t *d, const char *path, const char *name, const char *note)
 {
     char err[AFILE_PATH_MAX + 128];
     afile_t f;

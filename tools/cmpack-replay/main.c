@@ -36,7 +36,7 @@ typedef struct {
     bool seen;
     int team, number;
     double x, y, th;
-    int penalty;      /* hal_penalty_t */
+    int penalty; /* hal_penalty_t */
     int penalty_secs;
 } rp_robot_t;
 
@@ -167,7 +167,8 @@ static void rp_draw(cairo_t *cr, const rp_state_t *st)
                  g->state >= 0 && g->state < 5 ? rp_states[g->state] : "?", g->kickoff_team ? "blue" : "red",
                  (double)st->t_us * 1e-6);
     } else {
-        snprintf(line, sizeof line, "red %d : %d blue   t = %.1f s", st->score[0], st->score[1], (double)st->t_us * 1e-6);
+        snprintf(line, sizeof line, "red %d : %d blue   t = %.1f s", st->score[0], st->score[1],
+                 (double)st->t_us * 1e-6);
     }
     cairo_move_to(cr, 10, 20);
     cairo_show_text(cr, line);

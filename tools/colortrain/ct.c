@@ -13,7 +13,7 @@ bool ct_colors_parse(const char *text, ct_colors_t *out, char *err, size_t err_l
 {
     ct_colors_t c;
     memset(&c, 0, sizeof c);
-    bool seen[SEG_MAX_CLASSES] = { false };
+    bool seen[SEG_MAX_CLASSES] = {false};
     int line_no = 0;
     const char *p = text;
     while (p != NULL && *p != '\0') {
@@ -42,8 +42,7 @@ bool ct_colors_parse(const char *text, ct_colors_t *out, char *err, size_t err_l
         int id, r, g, b, min_area, used = 0;
         char name[64];
         double merge, weight = 1.0, conf = 0.5;
-        int k = sscanf(s, "%d (%d %d %d) \"%63[^\"]\" %d %lf%n", &id, &r, &g, &b, name, &min_area,
-                       &merge, &used);
+        int k = sscanf(s, "%d (%d %d %d) \"%63[^\"]\" %d %lf%n", &id, &r, &g, &b, name, &min_area, &merge, &used);
         if (k != 7) {
             snprintf(err, err_len, "line %d: expected id (r g b) \"name\" min_area merge", line_no);
             return false;
@@ -56,9 +55,8 @@ bool ct_colors_parse(const char *text, ct_colors_t *out, char *err, size_t err_l
         if (m >= 2) {
             conf = extra[1];
         }
-        if (id < 0 || id >= SEG_MAX_CLASSES || seen[id] || r < 0 || r > 255 || g < 0 ||
-            g > 255 || b < 0 || b > 255 || strlen(name) >= SEG_NAME_LEN || !(weight >= 0.0) ||
-            !(conf >= 0.0 && conf <= 1.0)) {
+        if (id < 0 || id >= SEG_MAX_CLASSES || seen[id] || r < 0 || r > 255 || g < 0 || g > 255 || b < 0 || b > 255 ||
+            strlen(name) >= SEG_NAME_LEN || !(weight >= 0.0) || !(conf >= 0.0 && conf <= 1.0)) {
             snprintf(err, err_len, "line %d: bad or duplicate value", line_no);
             return false;
         }
@@ -101,9 +99,8 @@ size_t ct_colors_format(const ct_colors_t *c, char *buf, size_t cap)
     n = (size_t)k;
     for (size_t i = 0; i < c->count; i++) {
         const ct_color_t *e = &c->colors[i];
-        k = snprintf(buf + n, cap - n, "%u (%u %u %u) \"%s\" %d %g %g %g\n", (unsigned)e->id,
-                     (unsigned)e->r, (unsigned)e->g, (unsigned)e->b, e->name, e->min_area,
-                     e->merge, e->weight, e->confidence);
+        k = snprintf(buf + n, cap - n, "%u (%u %u %u) \"%s\" %d %g %g %g\n", (unsigned)e->id, (unsigned)e->r,
+                     (unsigned)e->g, (unsigned)e->b, e->name, e->min_area, e->merge, e->weight, e->confidence);
         if (k < 0 || (size_t)k >= cap - n) {
             return 0;
         }
@@ -117,8 +114,7 @@ size_t ct_colors_format(const ct_colors_t *c, char *buf, size_t cap)
 bool ct_trainer_init(ct_trainer_t *t, size_t classes)
 {
     t->classes = classes;
-    t->w = classes > 0u && classes <= SEG_MAX_CLASSES ? calloc(classes * CT_CELLS, sizeof(double))
-                                                      : NULL;
+    t->w = classes > 0u && classes <= SEG_MAX_CLASSES ? calloc(classes * CT_CELLS, sizeof(double)) : NULL;
     return t->w != NULL;
 }
 
@@ -135,8 +131,8 @@ void ct_trainer_add(ct_trainer_t *t, uint8_t y, uint8_t u, uint8_t v, uint8_t cl
     }
 }
 
-void ct_trainer_add_image(ct_trainer_t *t, const ct_colors_t *colors, const uint8_t *y,
-                          const uint8_t *u, const uint8_t *v, const uint8_t *labels, size_t n)
+void ct_trainer_add_image(ct_trainer_t *t, const ct_colors_t *colors, const uint8_t *y, const uint8_t *u,
+                          const uint8_t *v, const uint8_t *labels, size_t n)
 {
     for (size_t i = 0; i < n; i++) {
         uint8_t c = labels[i];
@@ -231,8 +227,7 @@ size_t ct_table_write(const ct_colors_t *colors, const uint8_t *cells, uint8_t *
     buf[8] = SEG_V_BITS;
     buf[9] = (uint8_t)n;
     for (size_t c = 0; c < n; c++) {
-        memcpy(buf + SEG_FILE_HEADER_BYTES + SEG_NAME_LEN * c, colors->colors[c].name,
-               strlen(colors->colors[c].name));
+        memcpy(buf + SEG_FILE_HEADER_BYTES + SEG_NAME_LEN * c, colors->colors[c].name, strlen(colors->colors[c].name));
     }
     memcpy(buf + SEG_FILE_HEADER_BYTES + SEG_NAME_LEN * n, cells, CT_CELLS);
     ct_put_u32(buf + total - 4u, seg_crc32(0u, buf, total - 4u));
@@ -284,7 +279,7 @@ bool ct_tmap_parse(const uint8_t *bytes, size_t len, uint8_t *cells, ct_tmap_kin
         return false;
     }
     at += n;
-    int d[3] = { 0, 0, 0 };
+    int d[3] = {0, 0, 0};
     if (sscanf(line, "%d %d %d", &d[0], &d[1], &d[2]) < 1) {
         /* Tekkotsu ignores the sscanf count; unread sizes stay 0 and then mismatch */
     }

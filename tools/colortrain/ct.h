@@ -59,8 +59,8 @@ void ct_trainer_free(ct_trainer_t *t);
 /* Fill stage: add one example pixel (weight in the pixel's cell). Ignores cls >= classes. */
 void ct_trainer_add(ct_trainer_t *t, uint8_t y, uint8_t u, uint8_t v, uint8_t cls, double weight);
 /* Add every labelled pixel of an image (labels >= classes, e.g. 255, are skipped). */
-void ct_trainer_add_image(ct_trainer_t *t, const ct_colors_t *colors, const uint8_t *y,
-                          const uint8_t *u, const uint8_t *v, const uint8_t *labels, size_t n);
+void ct_trainer_add_image(ct_trainer_t *t, const ct_colors_t *colors, const uint8_t *y, const uint8_t *u,
+                          const uint8_t *v, const uint8_t *labels, size_t n);
 /* The six sweeps: afterwards w holds the decayed sums. */
 void ct_trainer_spread(ct_trainer_t *t);
 /* Label the cells: among the classes whose share of the cell's total weight exceeds their

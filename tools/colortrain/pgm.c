@@ -49,8 +49,7 @@ bool pgm_parse(const uint8_t *bytes, size_t len, uint16_t *w, uint16_t *h, const
     }
     size_t i = 2;
     unsigned ww, hh, maxval;
-    if (!pgm_number(bytes, len, &i, &ww) || !pgm_number(bytes, len, &i, &hh) ||
-        !pgm_number(bytes, len, &i, &maxval)) {
+    if (!pgm_number(bytes, len, &i, &ww) || !pgm_number(bytes, len, &i, &hh) || !pgm_number(bytes, len, &i, &maxval)) {
         return false;
     }
     if (maxval != 255u || ww == 0u || hh == 0u || ww > PGM_MAX_DIM || hh > 3u * PGM_MAX_DIM) {
@@ -102,8 +101,7 @@ uint8_t *pgm_read_file(const char *path, size_t *len)
     return buf;
 }
 
-static bool pgm_write_file(const char *path, uint16_t w, uint32_t h, const uint8_t *const *rows,
-                           size_t nrows)
+static bool pgm_write_file(const char *path, uint16_t w, uint32_t h, const uint8_t *const *rows, size_t nrows)
 {
     afile_t f;
     char err[AFILE_PATH_MAX + 128];
@@ -121,12 +119,11 @@ static bool pgm_write_file(const char *path, uint16_t w, uint32_t h, const uint8
     return afile_commit(&f, err, sizeof err) == 0;
 }
 
-bool pgm_write_yuv_example(const char *name, uint16_t w, uint16_t h, const uint8_t *y,
-                           const uint8_t *u, const uint8_t *v, uint16_t stride,
-                           const uint8_t *labels)
+bool pgm_write_yuv_example(const char *name, uint16_t w, uint16_t h, const uint8_t *y, const uint8_t *u,
+                           const uint8_t *v, uint16_t stride, const uint8_t *labels)
 {
-    if (name == NULL || y == NULL || u == NULL || v == NULL || labels == NULL || w == 0u ||
-        h == 0u || stride < w || strlen(name) > 4000u) {
+    if (name == NULL || y == NULL || u == NULL || v == NULL || labels == NULL || w == 0u || h == 0u || stride < w ||
+        strlen(name) > 4000u) {
         return false;
     }
     const uint8_t **rows = malloc(sizeof *rows * 3u * h);
@@ -164,8 +161,8 @@ bool pgm_read_yuv_example(const char *name, pgm_example_t *ex)
     uint8_t *lb = pgm_read_file(path, &llen);
     uint16_t yw, yh, lw, lh;
     const uint8_t *yp, *lp;
-    bool ok = yb != NULL && lb != NULL && pgm_parse(yb, ylen, &yw, &yh, &yp) &&
-              pgm_parse(lb, llen, &lw, &lh, &lp) && yw == lw && yh == 3u * lh;
+    bool ok = yb != NULL && lb != NULL && pgm_parse(yb, ylen, &yw, &yh, &yp) && pgm_parse(lb, llen, &lw, &lh, &lp) &&
+              yw == lw && yh == 3u * lh;
     if (ok) {
         size_t n = (size_t)lw * lh;
         uint8_t *mem = malloc(4u * n);

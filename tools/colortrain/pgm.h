@@ -18,9 +18,9 @@
 #define PGM_MAX_DIM 4096u
 
 typedef struct {
-    uint16_t width, height;  /* of one plane */
-    uint8_t *y, *u, *v;      /* width * height each (malloc'd, pgm_example_free) */
-    uint8_t *label;          /* width * height */
+    uint16_t width, height; /* of one plane */
+    uint8_t *y, *u, *v;     /* width * height each (malloc'd, pgm_example_free) */
+    uint8_t *label;         /* width * height */
 } pgm_example_t;
 
 /* Parse a P5 image from bytes; *pixels points into `bytes`. Returns false on a malformed
@@ -32,9 +32,8 @@ uint8_t *pgm_read_file(const char *path, size_t *len);
 
 /* Write one example pair: `name` is the path prefix (NAME_yuv.pgm, NAME_label.pgm are written).
  * Planes are `stride` bytes per row; labels are w bytes per row. Returns false on I/O errors. */
-bool pgm_write_yuv_example(const char *name, uint16_t w, uint16_t h, const uint8_t *y,
-                           const uint8_t *u, const uint8_t *v, uint16_t stride,
-                           const uint8_t *labels);
+bool pgm_write_yuv_example(const char *name, uint16_t w, uint16_t h, const uint8_t *y, const uint8_t *u,
+                           const uint8_t *v, uint16_t stride, const uint8_t *labels);
 
 /* Read a pair written as above; false if either file is missing or malformed or the sizes
  * disagree. */

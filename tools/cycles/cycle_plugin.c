@@ -45,9 +45,9 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_version = QEMU_PLUGIN_VERSION;
 #define WAYS 4u
 
 typedef struct {
-    uint32_t sets;     /* power of two */
-    uint64_t *tag;     /* sets * WAYS, line address + 1 (0 = invalid), index 0 = most recent */
-    uint8_t *dirty;    /* parallel to tag */
+    uint32_t sets;  /* power of two */
+    uint64_t *tag;  /* sets * WAYS, line address + 1 (0 = invalid), index 0 = most recent */
+    uint8_t *dirty; /* parallel to tag */
 } cache_t;
 
 static struct {
@@ -212,8 +212,8 @@ static void on_tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
         struct qemu_plugin_insn *insn = qemu_plugin_tb_get_insn(tb, i);
         qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &st.insns, 1);
         if (prof != NULL) {
-            qemu_plugin_register_vcpu_insn_exec_inline(
-                insn, QEMU_PLUGIN_INLINE_ADD_U64, prof_counter(qemu_plugin_insn_vaddr(insn)), 1);
+            qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64,
+                                                       prof_counter(qemu_plugin_insn_vaddr(insn)), 1);
         }
         /* Integer divides are counted apart: the R7000 takes tens of cycles for one, where the
          * instruction count charges one. SPECIAL (opcode 0) with function DIV 0x1a / DIVU 0x1b. */
@@ -231,16 +231,13 @@ static void on_tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
         uint64_t line = va >> LINE_SHIFT;
         uint64_t last = (va + qemu_plugin_insn_size(insn) - 1) >> LINE_SHIFT;
         if (line != prev_line) {
-            qemu_plugin_register_vcpu_insn_exec_cb(insn, on_ifetch, QEMU_PLUGIN_CB_NO_REGS,
-                                                   (void *)(uintptr_t)line);
+            qemu_plugin_register_vcpu_insn_exec_cb(insn, on_ifetch, QEMU_PLUGIN_CB_NO_REGS, (void *)(uintptr_t)line);
         }
         if (last != line) { /* never for 4-byte MIPS instructions */
-            qemu_plugin_register_vcpu_insn_exec_cb(insn, on_ifetch, QEMU_PLUGIN_CB_NO_REGS,
-                                                   (void *)(uintptr_t)last);
+            qemu_plugin_register_vcpu_insn_exec_cb(insn, on_ifetch, QEMU_PLUGIN_CB_NO_REGS, (void *)(uintptr_t)last);
         }
         prev_line = last;
-        qemu_plugin_register_vcpu_mem_cb(insn, on_mem, QEMU_PLUGIN_CB_NO_REGS, QEMU_PLUGIN_MEM_RW,
-                                         NULL);
+        qemu_plugin_register_vcpu_mem_cb(insn, on_mem, QEMU_PLUGIN_CB_NO_REGS, QEMU_PLUGIN_MEM_RW, NULL);
     }
 }
 
@@ -264,10 +261,10 @@ static void on_atexit(qemu_plugin_id_t id, void *udata)
     char buf[512];
     snprintf(buf, sizeof buf,
              "insns=%" PRIu64 "\ndivs=%" PRIu64 "\nifetch=%" PRIu64 "\nl1i_miss=%" PRIu64 "\nloads=%" PRIu64
-             "\nstores=%" PRIu64 "\nl1d_miss=%" PRIu64 "\nl1d_wb=%" PRIu64 "\nl2_miss=%" PRIu64
-             "\nl2_wb=%" PRIu64 "\ncache=%s\n",
-             st.insns, st.divs, st.ifetch, st.l1i_miss, st.loads, st.stores, st.l1d_miss, st.l1d_wb,
-             st.l2_miss, st.l2_wb, cache_on ? "on" : "off");
+             "\nstores=%" PRIu64 "\nl1d_miss=%" PRIu64 "\nl1d_wb=%" PRIu64 "\nl2_miss=%" PRIu64 "\nl2_wb=%" PRIu64
+             "\ncache=%s\n",
+             st.insns, st.divs, st.ifetch, st.l1i_miss, st.loads, st.stores, st.l1d_miss, st.l1d_wb, st.l2_miss,
+             st.l2_wb, cache_on ? "on" : "off");
     if (out_path) {
         FILE *f = fopen(out_path, "w");
         if (f) {
@@ -280,8 +277,7 @@ static void on_atexit(qemu_plugin_id_t id, void *udata)
     qemu_plugin_outs(buf);
 }
 
-QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_t *info, int argc,
-                                           char **argv)
+QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_t *info, int argc, char **argv)
 {
     (void)info;
     for (int i = 0; i < argc; i++) {
@@ -299,8 +295,7 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_
                 abort();
             }
         } else {
-            fprintf(stderr, "cycle_plugin: unknown argument '%s' (want out=FILE, cache=on|off, profile=FILE)\n",
-                    a);
+            fprintf(stderr, "cycle_plugin: unknown argument '%s' (want out=FILE, cache=on|off, profile=FILE)\n", a);
             return 1;
         }
     }

@@ -37,9 +37,8 @@ typedef struct {
 
 /* The route: 1.6 x 1.0 m rectangle from (-800, -500) heading 0, left turns, one leg sideways. */
 static const seg_t route[] = {
-    {0, 8, {200, 0, 0}},        {8, 2, {0, 0, 8192}},  {10, 5, {200, 0, 0}},
-    {15, 2, {0, 0, 8192}},      {17, 8, {200, 0, 0}},  {25, 2, {0, 0, 8192}},
-    {27, 1, {0, 0, 0}},         {28, 4, {0, -250, 0}}, {32, 2, {0, 0, 8192}},
+    {0, 8, {200, 0, 0}},   {8, 2, {0, 0, 8192}}, {10, 5, {200, 0, 0}},  {15, 2, {0, 0, 8192}}, {17, 8, {200, 0, 0}},
+    {25, 2, {0, 0, 8192}}, {27, 1, {0, 0, 0}},   {28, 4, {0, -250, 0}}, {32, 2, {0, 0, 8192}},
 };
 #define ROUTE_S 34.0
 #define ROUTE_N ((int)(sizeof route / sizeof route[0]))
@@ -136,9 +135,10 @@ static int run(const run_cfg_t *cfg, const uint8_t *table, size_t table_len, run
             sm->tx = pp.x_mm;
             sm->ty = pp.y_mm;
             if (getenv("LOCCHECK_TRACE") != NULL) {
-                printf("%.3f err %.0f hd %.1f sig %.0f conf %.2f obs %d reset %d lik %.3f est %.0f %.0f true %.0f %.0f\n",
-                       sm->t_s, sm->pos_mm, sm->head_deg, sm->sigma_mm, sm->conf, sm->obs, sm->resets, sm->lik,
-                       sm->ex, sm->ey, sm->tx, sm->ty);
+                printf(
+                    "%.3f err %.0f hd %.1f sig %.0f conf %.2f obs %d reset %d lik %.3f est %.0f %.0f true %.0f %.0f\n",
+                    sm->t_s, sm->pos_mm, sm->head_deg, sm->sigma_mm, sm->conf, sm->obs, sm->resets, sm->lik, sm->ex,
+                    sm->ey, sm->tx, sm->ty);
                 for (int k = 1; k < OBJ_COUNT; k++) {
                     const obj_percept_t *pc = &fw->vision_out.objects.percepts[k];
                     if (pc->visible) {
@@ -283,8 +283,9 @@ int main(int argc, char **argv)
             all_pm, all_hm);
 
     fprintf(md, "\n## 2. Kidnapping (reflected through the field centre, heading + 180 deg)\n\n");
-    fprintf(md, "| seed | kidnap at s | error just after mm | under 200 mm after s | stays under 200 mm (1 s) after s |\n"
-                "|---|---|---|---|---|\n");
+    fprintf(md,
+            "| seed | kidnap at s | error just after mm | under 200 mm after s | stays under 200 mm (1 s) after s |\n"
+            "|---|---|---|---|---|\n");
     int kid_n = 0, kid_ok = 0;
     double kid_worst = 0;
     for (int sd = 1; sd <= seeds; sd++) {
@@ -308,8 +309,10 @@ int main(int argc, char **argv)
             fprintf(md, "| %d | %.2f | %.0f | %.2f | %.2f |\n", sd, t0, after, first, stable);
         }
     }
-    fprintf(md, "\nRecovered (under 200 mm for at least 1 s) within 5 s: %d of %d kidnaps; slowest %.2f s (-1: never within 15 s). "
-                "The first time under 200 mm is no measure: the estimate sweeps through the truth while it jumps.\n",
+    fprintf(md,
+            "\nRecovered (under 200 mm for at least 1 s) within 5 s: %d of %d kidnaps; slowest %.2f s (-1: never "
+            "within 15 s). "
+            "The first time under 200 mm is no measure: the estimate sweeps through the truth while it jumps.\n",
             kid_ok, kid_n, kid_worst >= 1e9 ? -1.0 : kid_worst);
 
     fprintf(md, "\n## 3. No landmarks: head down at the carpet from 10 s\n\n");

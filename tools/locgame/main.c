@@ -88,12 +88,12 @@ static void write_rows(FILE *f, const sim_t *s, int goals)
         percept_err_t *pe = &g_perr[i];
         /* Penalised (the referee holds it off the field): its belief is no one's concern then. */
         const int penalised = s->p.referee.on && s->ref.robots[i].penalty != HAL_PENALTY_NONE;
-        fprintf(f, "%.3f,%d,%d,%.1f,%.1f,%.4f,%.1f,%.1f,%.4f,%.1f,%.2f,%.1f,%d,%.3f,%u,%u,%u,%d,%d,%d,%.1f,%.0f,%u,%d\n",
-                (double)s->t_us * 1e-6, r->team, r->number, pp.x_mm, pp.y_mm, th, bx, by, bh, err,
-                fabs(sim_wrap_pi(bh - th)) * 180.0 / PI, mirror, fw->pose.sigma_pos_mm,
-                fw->pose.confidence_q16 / 65536.0, fw->loc.frames_since_obs, fw->loc_report.obs_used,
-                fw->loc_report.reset_count, (int)r->situation, s->t_us < r->kick_until_us, goals, pe->bearing_deg,
-                pe->dist_mm, pe->bad_kinds, penalised);
+        fprintf(
+            f, "%.3f,%d,%d,%.1f,%.1f,%.4f,%.1f,%.1f,%.4f,%.1f,%.2f,%.1f,%d,%.3f,%u,%u,%u,%d,%d,%d,%.1f,%.0f,%u,%d\n",
+            (double)s->t_us * 1e-6, r->team, r->number, pp.x_mm, pp.y_mm, th, bx, by, bh, err,
+            fabs(sim_wrap_pi(bh - th)) * 180.0 / PI, mirror, fw->pose.sigma_pos_mm, fw->pose.confidence_q16 / 65536.0,
+            fw->loc.frames_since_obs, fw->loc_report.obs_used, fw->loc_report.reset_count, (int)r->situation,
+            s->t_us < r->kick_until_us, goals, pe->bearing_deg, pe->dist_mm, pe->bad_kinds, penalised);
         *pe = (percept_err_t){0, 0, 0};
     }
 }
@@ -193,8 +193,8 @@ int main(int argc, char **argv)
         sim_free(&s);
         return 1;
     }
-    printf("locgame: seed %llu, %.0f s, score %d:%d -> %s\n", (unsigned long long)p.seed, p.duration_s,
-           s.score[0], s.score[1], csv);
+    printf("locgame: seed %llu, %.0f s, score %d:%d -> %s\n", (unsigned long long)p.seed, p.duration_s, s.score[0],
+           s.score[1], csv);
     sim_free(&s);
     return 0;
 }

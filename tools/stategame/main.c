@@ -52,7 +52,7 @@
 static const char *const game_names[3] = {"playing", "hooked", "wall"};
 
 /* Ball starts, cycled over the games: kick-off, corners, along the walls (field 4.2 x 2.7 m). */
-static const double ball_starts[][2] = {{0, 0},       {1750, 1100},  {-1750, -1100}, {0, 1150},
+static const double ball_starts[][2] = {{0, 0},        {1750, 1100},  {-1750, -1100}, {0, 1150},
                                         {-1750, 1100}, {1750, -1100}, {0, -1150},     {1800, 0}};
 #define BALL_STARTS ((int)(sizeof ball_starts / sizeof ball_starts[0]))
 
@@ -67,7 +67,7 @@ typedef struct {
 /* One tree's in-play record: the firmware's (voted st_out_t) or a c45 tree with its own vote. */
 typedef struct {
     st_vote_t vote[SIM_MAX_ROBOTS];
-    uint32_t free_frames, free_false;   /* PLAYING for a whole window; voted contact, conf >= 0.6 */
+    uint32_t free_frames, free_false;             /* PLAYING for a whole window; voted contact, conf >= 0.6 */
     uint32_t contact_frames[3], contact_right[3]; /* per situation: voted = situation */
 } inplay_t;
 
@@ -180,9 +180,8 @@ static void wall_pushes(const opts_t *o, const c45_tree_t *tree, wallrec_t *fw, 
 {
     static sim_t s;
     static const double starts[][3] = {
-        {1550, 800, 0},    {1550, -300, 20},  {-1550, 500, 180}, {-1550, -700, 160}, {300, 800, 90},
-        {-500, 800, 70},   {900, -800, -90},  {-900, -800, -110}, {1550, 200, -25},  {-1550, 0, 200},
-        {0, -800, -80},    {1200, 800, 100},
+        {1550, 800, 0},   {1550, -300, 20},   {-1550, 500, 180}, {-1550, -700, 160}, {300, 800, 90}, {-500, 800, 70},
+        {900, -800, -90}, {-900, -800, -110}, {1550, 200, -25},  {-1550, 0, 200},    {0, -800, -80}, {1200, 800, 100},
     };
     static const double speeds[] = {300, 200, 350, 150};
     const int n = (int)(sizeof starts / sizeof starts[0]);
@@ -470,26 +469,29 @@ int main(int argc, char **argv)
         return 1;
     }
     fprintf(f, "### Game states in the simulator's own games (tools/stategame)\n\n");
-    fprintf(f, "%d games of %d s (seeds %llu..%llu, 4 against 4, cameras on, the whole firmware playing); "
-               "label = the simulator's contact situation, held >= %d frames; a row every %d / %d / %d frames (playing / hooked / wall).\n"
-               "Sensor frames in the recorded games: playing %u, hooked %u, wall %u.\n\n",
+    fprintf(f,
+            "%d games of %d s (seeds %llu..%llu, 4 against 4, cameras on, the whole firmware playing); "
+            "label = the simulator's contact situation, held >= %d frames; a row every %d / %d / %d frames (playing / "
+            "hooked / wall).\n"
+            "Sensor frames in the recorded games: playing %u, hooked %u, wall %u.\n\n",
             o.games, o.seconds, (unsigned long long)o.seed, (unsigned long long)(o.seed + (uint64_t)o.games - 1),
             o.hold, o.stride[0], o.stride[1], o.stride[2], rec_frames[0], rec_frames[1], rec_frames[2]);
-    fprintf(f, "C4.5 (-m 2, CF 0.25), %zu-fold cross-validation over contiguous 30 s segments "
-               "(whole game periods per fold), %zu windows; tree on all data: %zu nodes, %zu leaves.\n\n",
+    fprintf(f,
+            "C4.5 (-m 2, CF 0.25), %zu-fold cross-validation over contiguous 30 s segments "
+            "(whole game periods per fold), %zu windows; tree on all data: %zu nodes, %zu leaves.\n\n",
             folds, d.n_rows, c45_tree_size(&tree), c45_tree_leaves(&tree));
     fprintf(f, "| true \\ classified as | playing | hooked | wall | windows |\n|---|---|---|---|---|\n");
     for (int a = 0; a < 3; a++) {
-        fprintf(f, "| %s | %.1f%% | %.1f%% | %.1f%% | %u |\n", game_names[a], pct[a][0], pct[a][1], pct[a][2],
-                rows[a]);
+        fprintf(f, "| %s | %.1f%% | %.1f%% | %.1f%% | %u |\n", game_names[a], pct[a][0], pct[a][1], pct[a][2], rows[a]);
     }
     fprintf(f, "| **overall correct** | **%.1f%%** | | | %zu |\n\n", acc, d.n_rows);
     fprintf(f, "Counts (rows true, columns classified):\n\n| | playing | hooked | wall |\n|---|---|---|---|\n");
     for (int a = 0; a < 3; a++) {
         fprintf(f, "| %s | %u | %u | %u |\n", game_names[a], conf[a][0], conf[a][1], conf[a][2]);
     }
-    fprintf(f, "\n### In play\n\n%d games never trained on (seeds %llu..%llu), the firmware's features every sensor "
-               "frame, 25-frame vote; plus %d pushes into the wall (override walk 150..350 mm/s).\n\n",
+    fprintf(f,
+            "\n### In play\n\n%d games never trained on (seeds %llu..%llu), the firmware's features every sensor "
+            "frame, 25-frame vote; plus %d pushes into the wall (override walk 150..350 mm/s).\n\n",
             o.eval_games, (unsigned long long)(o.seed + (uint64_t)o.games),
             (unsigned long long)(o.seed + (uint64_t)(o.games + o.eval_games) - 1), wfw.trials);
     fprintf(f, "| tree | false HOOKED/WALL (conf >= 0.6) in free play | hooked frames voted HOOKED | wall frames "

@@ -27,14 +27,14 @@
 
 #define SEG_FRAMES (30u * 125u)
 
-static const char *const surf_names[3] = { "cement", "field", "carpet" };
-static const char *const game_names[3] = { "playing", "hooked", "wall" };
+static const char *const surf_names[3] = {"cement", "field", "carpet"};
+static const char *const game_names[3] = {"playing", "hooked", "wall"};
 /* Team report Table 1, rows = true class, columns = classified as, percent. */
-static double report_surface[3][3] = { { 91.0, 3.1, 5.9 }, { 4.8, 81.1, 14.1 }, { 7.1, 11.7, 81.2 } };
-static double report_game[3][3] = { { 97.8, 1.8, 0.4 }, { 1.4, 92.4, 6.2 }, { 0.3, 15.7, 84.0 } };
+static double report_surface[3][3] = {{91.0, 3.1, 5.9}, {4.8, 81.1, 14.1}, {7.1, 11.7, 81.2}};
+static double report_game[3][3] = {{97.8, 1.8, 0.4}, {1.4, 92.4, 6.2}, {0.3, 15.7, 84.0}};
 
-static void run_class(c45_data_t *d, uint8_t cls, simaccel_surface_id_t surf, simaccel_situation_t sit,
-                      bool march, uint64_t seed, uint32_t seconds, uint32_t stride)
+static void run_class(c45_data_t *d, uint8_t cls, simaccel_surface_id_t surf, simaccel_situation_t sit, bool march,
+                      uint64_t seed, uint32_t seconds, uint32_t stride)
 {
     simaccel_params_t p;
     simaccel_params_default(&p, surf, sit, seed);
@@ -120,20 +120,18 @@ static double to_pct(uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES], double pct
 }
 
 /* cppcheck-suppress constParameter ; C11 does not convert double (*)[3] to const double (*)[3] */
-static double report_overall(double r[3][3])
-{
-    return r == report_surface ? 84.9 : 92.3;
-}
+static double report_overall(double r[3][3]) { return r == report_surface ? 84.9 : 92.3; }
 
 static void md_table(FILE *f, const char *title, const char *note, const char *const *names, double sim[3][3],
                      double sim_all, double rep[3][3], double rep_all, size_t rows)
 {
-    fprintf(f, "### %s\n\nSimulation (%zu windows, 10-fold over 30 s segments%s) | report Table 1\n\n", title, rows, note);
+    fprintf(f, "### %s\n\nSimulation (%zu windows, 10-fold over 30 s segments%s) | report Table 1\n\n", title, rows,
+            note);
     fprintf(f, "| true \\ classified as | %s | %s | %s | | report: %s | %s | %s |\n|---|---|---|---|---|---|---|---|\n",
             names[0], names[1], names[2], names[0], names[1], names[2]);
     for (int a = 0; a < 3; a++) {
-        fprintf(f, "| %s | %.1f%% | %.1f%% | %.1f%% | | %.1f%% | %.1f%% | %.1f%% |\n", names[a], sim[a][0],
-                sim[a][1], sim[a][2], rep[a][0], rep[a][1], rep[a][2]);
+        fprintf(f, "| %s | %.1f%% | %.1f%% | %.1f%% | | %.1f%% | %.1f%% | %.1f%% |\n", names[a], sim[a][0], sim[a][1],
+                sim[a][2], rep[a][0], rep[a][1], rep[a][2]);
     }
     fprintf(f, "| **overall correct** | **%.1f%%** | | | | **%.1f%%** | | |\n\n", sim_all, rep_all);
 }
@@ -155,8 +153,8 @@ static void print_table(const char *title, const char *const *names, double m[3]
     printf("overall correct %.1f%%\n\n", all);
 }
 
-static void draw_matrix(cairo_t *cr, double x0, double y0, const char *title, const char *const *names,
-                        double m[3][3], double all)
+static void draw_matrix(cairo_t *cr, double x0, double y0, const char *title, const char *const *names, double m[3][3],
+                        double all)
 {
     const double cw = 78, ch = 30;
     cairo_set_source_rgb(cr, 0, 0, 0);
@@ -194,7 +192,8 @@ static void draw_matrix(cairo_t *cr, double x0, double y0, const char *title, co
 static const char statexp_usage[] =
     "usage: statexp [--out DIR] [--seed N] [--stride FRAMES] [--seconds S] [--vote WINDOWS]\n"
     "  the report's section 4.2 experiment (surface and state detection, 10-fold C4.5);\n"
-    "  tables under DIR (default build/state); --stride 1..10000 (25), --seconds 30..86400 (300),\n  --vote 1..64 windows (5)\n";
+    "  tables under DIR (default build/state); --stride 1..10000 (25), --seconds 30..86400 (300),\n  --vote 1..64 "
+    "windows (5)\n";
 
 int main(int argc, char **argv)
 {
@@ -212,13 +211,17 @@ int main(int argc, char **argv)
         double v = 0;
         if (strcmp(argv[i], "--out") == 0) {
             out = argv[i + 1];
-        } else if (strcmp(argv[i], "--seed") == 0 && tool_num("statexp", argv[i], argv[i + 1], 0, 4294967295.0, 1, &v) == 0) {
+        } else if (strcmp(argv[i], "--seed") == 0 &&
+                   tool_num("statexp", argv[i], argv[i + 1], 0, 4294967295.0, 1, &v) == 0) {
             seed = (uint64_t)v;
-        } else if (strcmp(argv[i], "--stride") == 0 && tool_num("statexp", argv[i], argv[i + 1], 1, 10000, 1, &v) == 0) {
+        } else if (strcmp(argv[i], "--stride") == 0 &&
+                   tool_num("statexp", argv[i], argv[i + 1], 1, 10000, 1, &v) == 0) {
             stride = (uint32_t)v;
-        } else if (strcmp(argv[i], "--vote") == 0 && tool_num("statexp", argv[i], argv[i + 1], 1, ST_VOTE_MAX, 1, &v) == 0) {
+        } else if (strcmp(argv[i], "--vote") == 0 &&
+                   tool_num("statexp", argv[i], argv[i + 1], 1, ST_VOTE_MAX, 1, &v) == 0) {
             vote = (uint32_t)v;
-        } else if (strcmp(argv[i], "--seconds") == 0 && tool_num("statexp", argv[i], argv[i + 1], 30, 86400, 1, &v) == 0) {
+        } else if (strcmp(argv[i], "--seconds") == 0 &&
+                   tool_num("statexp", argv[i], argv[i + 1], 30, 86400, 1, &v) == 0) {
             seconds = (uint32_t)v;
         } else {
             fputs(statexp_usage, stderr);
@@ -239,7 +242,8 @@ int main(int argc, char **argv)
     for (uint8_t c = 0; c < 3; c++) {
         run_class(&dg, c, SIMACCEL_FIELD, (simaccel_situation_t)c, false, seed * 100u + 10u + c, seconds, stride);
     }
-    if (!c45_write_set(&ds, "statexp", out, "surface", "surface") || !c45_write_set(&dg, "statexp", out, "game", "game")) {
+    if (!c45_write_set(&ds, "statexp", out, "surface", "surface") ||
+        !c45_write_set(&dg, "statexp", out, "game", "game")) {
         fprintf(stderr, "statexp: cannot write under %s (does it exist?)\n", out);
         return 1;
     }
@@ -249,8 +253,8 @@ int main(int argc, char **argv)
     size_t fs = c45_cv_segments(&ds, &p, cs), fg = c45_cv_segments(&dg, &p, cg);
     double ps[3][3], pg[3][3];
     double as = to_pct(cs, ps), ag = to_pct(cg, pg);
-    printf("statexp: seed %llu, %u s per class, a row every %u frames; %zu / %zu folds\n\n",
-           (unsigned long long)seed, seconds, stride, fs, fg);
+    printf("statexp: seed %llu, %u s per class, a row every %u frames; %zu / %zu folds\n\n", (unsigned long long)seed,
+           seconds, stride, fs, fg);
     print_table("Surface recognition (simulation)", surf_names, ps, as);
     print_table("Surface recognition (report Table 1)", surf_names, report_surface, 84.9);
     print_table("State detection (simulation)", game_names, pg, ag);
@@ -274,14 +278,14 @@ int main(int argc, char **argv)
                 (unsigned long long)seed, stride, seconds);
         md_table(f, "Surface recognition (marching in place)", "", surf_names, ps, as, report_surface,
                  report_overall(report_surface), ds.n_rows);
-        md_table(f, "State detection (field carpet)", "", game_names, pg, ag, report_game,
-                 report_overall(report_game), dg.n_rows);
+        md_table(f, "State detection (field carpet)", "", game_names, pg, ag, report_game, report_overall(report_game),
+                 dg.n_rows);
         char note[96];
         snprintf(note, sizeof note, "; vote over the last %u windows, %.1f s", vote, vote * stride / 125.0);
         md_table(f, "Surface recognition, voted", note, surf_names, pvs, avs, report_surface,
                  report_overall(report_surface), ds.n_rows);
-        md_table(f, "State detection, voted", note, game_names, pvg, avg, report_game,
-                 report_overall(report_game), dg.n_rows);
+        md_table(f, "State detection, voted", note, game_names, pvg, avg, report_game, report_overall(report_game),
+                 dg.n_rows);
     }
     if (tool_out_close("statexp", &md_file) != 0) {
         return 1;

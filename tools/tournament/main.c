@@ -52,26 +52,26 @@ static const char usage[] =
 
 /* What one team did over the game; counts are camera-frame samples unless named otherwise. */
 typedef struct {
-    int sign;                 /* +1: attacks +x (field frame), -1: attacks -x */
+    int sign; /* +1: attacks +x (field frame), -1: attacks -x */
     int goals, own_goals;
-    uint64_t ball_own_half;   /* the ball's centre in this team's own half (attack frame x < 0) */
-    double ball_x_sum_mm;     /* the ball's x in this team's attack frame, summed */
-    uint64_t crowd;           /* two or more of the team within CROWD_MM of the ball */
-    double mate_dist_sum_mm;  /* mean pairwise distance of the field players, summed */
+    uint64_t ball_own_half;  /* the ball's centre in this team's own half (attack frame x < 0) */
+    double ball_x_sum_mm;    /* the ball's x in this team's attack frame, summed */
+    uint64_t crowd;          /* two or more of the team within CROWD_MM of the ball */
+    double mate_dist_sum_mm; /* mean pairwise distance of the field players, summed */
     uint64_t mate_dist_n;
-    uint64_t multi_attack;    /* two or more field players attacking (ATTACKER, or FIELD) */
-    uint64_t no_attack;       /* no field player attacking */
-    uint32_t handovers;       /* the set of attacking field players changed */
-    unsigned attack_set;      /* bit per robot index: attacking at the last sample */
-    uint64_t box;             /* field-player samples with the body centre in its own box */
-    uint64_t box_attacking;   /* ... of them while attacking */
-    double box_depth_max_mm;  /* the deepest a field player's centre got into its own box */
+    uint64_t multi_attack;   /* two or more field players attacking (ATTACKER, or FIELD) */
+    uint64_t no_attack;      /* no field player attacking */
+    uint32_t handovers;      /* the set of attacking field players changed */
+    unsigned attack_set;     /* bit per robot index: attacking at the last sample */
+    uint64_t box;            /* field-player samples with the body centre in its own box */
+    uint64_t box_attacking;  /* ... of them while attacking */
+    double box_depth_max_mm; /* the deepest a field player's centre got into its own box */
 } team_stats_t;
 
 typedef struct {
     team_stats_t t[SIM_TEAMS];
     uint64_t samples;
-    int last_touch;           /* robot index or NO_ROBOT */
+    int last_touch; /* robot index or NO_ROBOT */
 } tour_game_t;
 
 static const char *config_name(const sim_params_t *p, int team)
@@ -85,10 +85,7 @@ static const char *role_name(bhv_role_t r)
     return (unsigned)r < BHV_ROLE_COUNT ? names[r] : "unknown";
 }
 
-static bool attacking(bhv_role_t r)
-{
-    return r == BHV_ROLE_ATTACKER || r == BHV_ROLE_FIELD;
-}
+static bool attacking(bhv_role_t r) { return r == BHV_ROLE_ATTACKER || r == BHV_ROLE_FIELD; }
 
 /* How deep (mm) the point is inside the goalie box at the end x_sign * length/2: the distance to
  * the nearest of its field-side edges; <= 0 outside. */
@@ -265,9 +262,9 @@ static void write_game(FILE *f, const sim_t *s, const tour_game_t *g, double rad
         }
         fprintf(f, ",%d,%d,%u,%.4f,%.0f,%.4f,%.0f,%.4f,%.4f,%u,%u,%llu,%llu,%.0f", t->goals, t->own_goals, kicks,
                 (double)t->ball_own_half / n, t->ball_x_sum_mm / n, (double)t->crowd / n,
-                t->mate_dist_n > 0 ? t->mate_dist_sum_mm / (double)t->mate_dist_n : 0.0,
-                (double)t->multi_attack / n, (double)t->no_attack / n, changes, t->handovers,
-                (unsigned long long)t->box, (unsigned long long)t->box_attacking, t->box_depth_max_mm);
+                t->mate_dist_n > 0 ? t->mate_dist_sum_mm / (double)t->mate_dist_n : 0.0, (double)t->multi_attack / n,
+                (double)t->no_attack / n, changes, t->handovers, (unsigned long long)t->box,
+                (unsigned long long)t->box_attacking, t->box_depth_max_mm);
     }
     fputc('\n', f);
 }

@@ -94,8 +94,8 @@ static double median(const samples_t *s)
 /* ------------------------------------------------------------------ one shot: render + firmware */
 
 typedef struct {
-    double x, y, th;          /* robot pose, world mm / rad */
-    double tilt, pan, nod;    /* head joints, rad */
+    double x, y, th;       /* robot pose, world mm / rad */
+    double tilt, pan, nod; /* head joints, rad */
 } view_t;
 
 typedef struct {
@@ -193,10 +193,7 @@ static int count_obj(const render_image_t *img, int obj)
     return n;
 }
 
-static int on_carpet(double x, double y, double margin)
-{
-    return fabs(x) <= 2100 - margin && fabs(y) <= 1350 - margin;
-}
+static int on_carpet(double x, double y, double margin) { return fabs(x) <= 2100 - margin && fabs(y) <= 1350 - margin; }
 
 /* ------------------------------------------------------------------ tables */
 
@@ -204,9 +201,9 @@ static int on_carpet(double x, double y, double margin)
 
 typedef struct {
     const char *label[NBINS];
-    samples_t dist[NBINS];   /* signed error, mm */
-    samples_t rel[NBINS];    /* signed error / truth */
-    samples_t bear[NBINS];   /* signed error, deg */
+    samples_t dist[NBINS]; /* signed error, mm */
+    samples_t rel[NBINS];  /* signed error / truth */
+    samples_t bear[NBINS]; /* signed error, deg */
     int in_view[NBINS], detected[NBINS], false_pos[NBINS];
     int nbins;
 } table_t;
@@ -221,10 +218,9 @@ static void print_percept_table(FILE *md, const char *title, const table_t *t)
         if (t->in_view[b] == 0 && t->false_pos[b] == 0) {
             continue;
         }
-        fprintf(md, "| %s | %d | %d | %.2f | %d | %.0f | %.0f | %.1f | %.1f | %+.0f | %.2f | %.2f |\n",
-                t->label[b], t->in_view[b], t->detected[b],
-                t->in_view[b] ? (double)t->detected[b] / t->in_view[b] : (double)NAN, t->false_pos[b],
-                pct_abs(&t->dist[b], 0.5), pct_abs(&t->dist[b], 0.9), 100 * pct_abs(&t->rel[b], 0.5),
+        fprintf(md, "| %s | %d | %d | %.2f | %d | %.0f | %.0f | %.1f | %.1f | %+.0f | %.2f | %.2f |\n", t->label[b],
+                t->in_view[b], t->detected[b], t->in_view[b] ? (double)t->detected[b] / t->in_view[b] : (double)NAN,
+                t->false_pos[b], pct_abs(&t->dist[b], 0.5), pct_abs(&t->dist[b], 0.9), 100 * pct_abs(&t->rel[b], 0.5),
                 100 * pct_abs(&t->rel[b], 0.9), median(&t->dist[b]), pct_abs(&t->bear[b], 0.5),
                 pct_abs(&t->bear[b], 0.9));
     }
@@ -323,8 +319,8 @@ static void check_landmarks(vc_t *vc, table_t *goal, table_t *beacon)
                         int bin = (int)(d / 1000);
                         bin = bin > 4 ? 4 : bin;
                         const obj_percept_t *pc =
-                            &vc->vout.objects.percepts[f->goals[g].color == FIELD_CLASS_CYAN ? OBJ_GOAL_CYAN
-                                                                                               : OBJ_GOAL_YELLOW];
+                            &vc->vout.objects
+                                 .percepts[f->goals[g].color == FIELD_CLASS_CYAN ? OBJ_GOAL_CYAN : OBJ_GOAL_YELLOW];
                         if (count_obj(&vc->img, ROBJ_GOAL0 + g) < 40) {
                             goal->false_pos[bin] += pc->visible;
                             continue;
@@ -421,7 +417,8 @@ static double ray_rect(const double o[2], const double d[2], double x0, double x
 static double truth_robot(const double o[2], const double d[2], const render_robot_t *rb)
 {
     const double c = cos(rb->heading_rad), s = sin(rb->heading_rad);
-    const double lo[2] = {c * (o[0] - rb->x_mm) + s * (o[1] - rb->y_mm), -s * (o[0] - rb->x_mm) + c * (o[1] - rb->y_mm)};
+    const double lo[2] = {c * (o[0] - rb->x_mm) + s * (o[1] - rb->y_mm),
+                          -s * (o[0] - rb->x_mm) + c * (o[1] - rb->y_mm)};
     const double ld[2] = {c * d[0] + s * d[1], -s * d[0] + c * d[1]};
     double best = -1;
     for (int p = 0; p < RENDER_ROBOT_PARTS; p++) {
@@ -475,7 +472,7 @@ static int rad_bin(double d_mm)
 
 typedef struct {
     table_t wall, robot, ball;
-    int conf[3][3];          /* truth wall / stripe / other  x  detected wall / stripe / none */
+    int conf[3][3]; /* truth wall / stripe / other  x  detected wall / stripe / none */
     int robot_objs, robot_right, robot_wrong, robot_unknown;
 } radial_stats_t;
 
@@ -512,8 +509,8 @@ static void dump_line(const vc_t *vc, const rad_line_t *ln)
             }
             if (x != prev) {
                 if (prev >= 0) {
-                    printf(" %c%d", pass == 0 ? (prev < 9 ? cls_ch[prev] : '?') : (prev < RMAT_COUNT ? mat_ch[prev] : '?'),
-                           len);
+                    printf(" %c%d",
+                           pass == 0 ? (prev < 9 ? cls_ch[prev] : '?') : (prev < RMAT_COUNT ? mat_ch[prev] : '?'), len);
                 }
                 prev = x;
                 len = 0;
@@ -524,17 +521,15 @@ static void dump_line(const vc_t *vc, const rad_line_t *ln)
     }
 }
 
-static void dump_object(const vc_t *vc, const view_t *v, const rad_line_t *ln, const rad_object_t *ob,
-                        const char *what)
+static void dump_object(const vc_t *vc, const view_t *v, const rad_line_t *ln, const rad_object_t *ob, const char *what)
 {
     printf("%s: view x %.0f y %.0f th %.0f tilt %.0f pan %.0f | line %d deg near %d far %d n %u | "
            "obj type %d first %u last %u dist %d far %d width %d face %d off %d best %u other %u\n",
-           what, v->x, v->y, v->th / DEG, v->tilt / DEG, v->pan / DEG, ln->angle_idx * 5, ln->near_mm,
-           ln->far_mm, ln->samples, ob->type, ob->first, ob->last, ob->distance_mm, ob->far_mm,
-           ob->far_mm - ob->distance_mm, ob->face_mm, ob->off_carpet, ob->best_px, ob->other_px);
-    printf("    camera at (%.0f, %.0f, %.0f) mm egocentric; near point (%d, %d)\n",
-           vc->vis.cam.pos_mm_q16[0] / 65536.0, vc->vis.cam.pos_mm_q16[1] / 65536.0,
-           vc->vis.cam.pos_mm_q16[2] / 65536.0, ob->x_mm, ob->y_mm);
+           what, v->x, v->y, v->th / DEG, v->tilt / DEG, v->pan / DEG, ln->angle_idx * 5, ln->near_mm, ln->far_mm,
+           ln->samples, ob->type, ob->first, ob->last, ob->distance_mm, ob->far_mm, ob->far_mm - ob->distance_mm,
+           ob->face_mm, ob->off_carpet, ob->best_px, ob->other_px);
+    printf("    camera at (%.0f, %.0f, %.0f) mm egocentric; near point (%d, %d)\n", vc->vis.cam.pos_mm_q16[0] / 65536.0,
+           vc->vis.cam.pos_mm_q16[1] / 65536.0, vc->vis.cam.pos_mm_q16[2] / 65536.0, ob->x_mm, ob->y_mm);
     dump_line(vc, ln);
     if (ob->type == RAD_UNKNOWN_OBST) {
         /* where the uniform is in the image: material (truth) and class (firmware) pixels */
@@ -690,7 +685,7 @@ static void check_radial(vc_t *vc, radial_stats_t *st)
                 view_t v = {-1200, 0, 0, 0, 0, 0};
                 const double a = bb * 20 * DEG;
                 render_scene_t rs = scene_ball(-3000, 3000);
-    rs.robot_count = 1;
+                rs.robot_count = 1;
                 rs.robots[0] = (render_robot_t){v.x + dd * cos(a), v.y + dd * sin(a), h * 60 * DEG,
                                                 (uint8_t)((h + bb + 3) % 2), 1};
                 aim(&v, rs.robots[0].x_mm, rs.robots[0].y_mm, 0, 0);
@@ -748,17 +743,14 @@ static void print_radial_table(FILE *md, const char *title, const table_t *t)
 static void type_rgb(rad_type_t t, double rgb[3])
 {
     static const double c[RAD_TYPE_COUNT][3] = {
-        [RAD_WALL] = {1, 1, 1},        [RAD_STRIPE] = {1, 0, 1},      [RAD_UNKNOWN_OBST] = {0.6, 0.6, 0.6},
+        [RAD_WALL] = {1, 1, 1},          [RAD_STRIPE] = {1, 0, 1},         [RAD_UNKNOWN_OBST] = {0.6, 0.6, 0.6},
         [RAD_RED_ROBOT] = {1, 0.1, 0.1}, [RAD_BLUE_ROBOT] = {0.2, 0.4, 1}, [RAD_BALL] = {1, 0.55, 0},
-        [RAD_CYAN_GOAL] = {0, 1, 1},   [RAD_YELLOW_GOAL] = {1, 1, 0}, [RAD_CLEAR] = {0, 1, 0},
+        [RAD_CYAN_GOAL] = {0, 1, 1},     [RAD_YELLOW_GOAL] = {1, 1, 0},    [RAD_CLEAR] = {0, 1, 0},
     };
     memcpy(rgb, c[t], sizeof c[t]);
 }
 
-static uint8_t clamp8(double x)
-{
-    return (uint8_t)(x < 0 ? 0 : (x > 255 ? 255 : x + 0.5));
-}
+static uint8_t clamp8(double x) { return (uint8_t)(x < 0 ? 0 : (x > 255 ? 255 : x + 0.5)); }
 
 static int write_fig1(vc_t *vc, const char *path)
 {
@@ -833,8 +825,8 @@ static int write_fig1(vc_t *vc, const char *path)
         cairo_stroke(cr);
     }
     /* Legend. */
-    static const char *names[RAD_TYPE_COUNT] = {"wall", "stripe", "unknown", "red robot", "blue robot",
-                                                 "ball", "cyan goal", "yellow goal", "clear"};
+    static const char *names[RAD_TYPE_COUNT] = {"wall", "stripe",    "unknown",     "red robot", "blue robot",
+                                                "ball", "cyan goal", "yellow goal", "clear"};
     cairo_select_font_face(cr, "sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(cr, 13);
     for (int t = 0; t < RAD_CLEAR; t++) {
@@ -863,9 +855,10 @@ int main(int argc, char **argv)
 {
     const char *table_path = "data/tables/default.cmvt", *out = "build/check";
     static vc_t vc;
-    if (tool_help(argc, argv, "usage: visioncheck [--table FILE] [--out DIR] [--dump]\n"
-                              "  percepts and radial vision against the simulator's truth; report\n"
-                              "  DIR/vision.md (default build/check); --dump writes the frames too\n")) {
+    if (tool_help(argc, argv,
+                  "usage: visioncheck [--table FILE] [--out DIR] [--dump]\n"
+                  "  percepts and radial vision against the simulator's truth; report\n"
+                  "  DIR/vision.md (default build/check); --dump writes the frames too\n")) {
         return 0;
     }
     for (int i = 1; i < argc; i += 2) {
@@ -911,15 +904,18 @@ int main(int argc, char **argv)
     check_radial(&vc, &rs);
 
     fprintf(md, "# Vision against the simulator's ground truth\n\n");
-    fprintf(md, "Generated by `make vision-check` (tools/visioncheck/main.c): %llu rendered frames "
-                "(host_sim/render, noise on), run through the firmware's vision_process and rad_update "
-                "with %s. Errors are measured minus true; percentiles of the absolute error "
-                "(nearest rank); bias is the median signed error. Truth definitions: see the header of "
-                "tools/visioncheck/main.c.\n",
+    fprintf(md,
+            "Generated by `make vision-check` (tools/visioncheck/main.c): %llu rendered frames "
+            "(host_sim/render, noise on), run through the firmware's vision_process and rad_update "
+            "with %s. Errors are measured minus true; percentiles of the absolute error "
+            "(nearest rank); bias is the median signed error. Truth definitions: see the header of "
+            "tools/visioncheck/main.c.\n",
             (unsigned long long)vc.shots, table_path);
     fprintf(md, "\n## (a) Percepts (issue 3)\n");
-    print_percept_table(md, "Ball (distance to the ball centre on the ground; robot 1.6-1.7 m from the cyan "
-                            "end, bearings -30..30 deg, head aimed with pan offsets -12/0/+12 deg)", &ball);
+    print_percept_table(md,
+                        "Ball (distance to the ball centre on the ground; robot 1.6-1.7 m from the cyan "
+                        "end, bearings -30..30 deg, head aimed with pan offsets -12/0/+12 deg)",
+                        &ball);
     print_percept_table(md, "Goals (distance to the mouth centre; 7 x 5 poses x 8 headings x 3 pans, tilt -5 deg)",
                         &goal);
     print_percept_table(md, "Beacons (distance to the beacon axis; same poses)", &beacon);
@@ -940,7 +936,9 @@ int main(int argc, char **argv)
     fprintf(md, "\nStripes taken for walls: %d of %d (%.2f %%).\n", rs.conf[1][0], stripes,
             stripes ? 100.0 * rs.conf[1][0] / stripes : 0.0);
     fprintf(md, "\n### Robots: unknown obstacles relabelled by the peek-ahead\n\n");
-    fprintf(md, "| robot objects on rays hitting a robot | right uniform | still unknown | wrong uniform | share right |\n");
+    fprintf(
+        md,
+        "| robot objects on rays hitting a robot | right uniform | still unknown | wrong uniform | share right |\n");
     fprintf(md, "|---|---|---|---|---|\n| %d | %d | %d | %d | %.2f |\n", rs.robot_objs, rs.robot_right,
             rs.robot_unknown, rs.robot_wrong, rs.robot_objs ? (double)rs.robot_right / rs.robot_objs : 0.0);
     snprintf(path, sizeof path, "%s/radial_fig1.png", out);
@@ -950,7 +948,7 @@ int main(int argc, char **argv)
     if (tool_out_close("visioncheck", &md_file) != 0) {
         return 1;
     }
-    printf("visioncheck: %llu frames, tables in %s/vision.md, picture %s%s\n", (unsigned long long)vc.shots,
-           out, path, fig == 0 ? "" : " (FAILED)");
+    printf("visioncheck: %llu frames, tables in %s/vision.md, picture %s%s\n", (unsigned long long)vc.shots, out, path,
+           fig == 0 ? "" : " (FAILED)");
     return fig == 0 ? 0 : 1;
 }
