@@ -250,8 +250,11 @@ static bool ref_free_spot(const sim_t *s, double x, double y, double *fx, double
     const double l2 = s->p.field->length_mm / 2.0 - REF_FREE_WALL_MM,
                  w2 = s->p.field->width_mm / 2.0 - REF_FREE_WALL_MM;
     double best = 1e18;
-    for (double gx = -floor(l2 / 100) * 100; gx <= l2; gx += 100) {
-        for (double gy = -floor(w2 / 100) * 100; gy <= w2; gy += 100) {
+    const int nx = (int)floor(l2 / 100), ny = (int)floor(w2 / 100);
+    for (int ix = -nx; ix <= nx; ix++) {
+        const double gx = ix * 100.0;
+        for (int iy = -ny; iy <= ny; iy++) {
+            const double gy = iy * 100.0;
             const double d = hypot(gx - x, gy - y);
             if (d >= best || ref_in_own_box(s, 0, gx, gy) || ref_in_own_box(s, 1, gx, gy)) {
                 continue;

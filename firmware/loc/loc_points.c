@@ -59,7 +59,8 @@ static uint64_t loc_seg_dist2(const field_line_t *s, int64_t x, int64_t y)
 
 static uint8_t loc_map_entry(uint32_t dist_mm)
 {
-    const uint32_t m = (dist_mm + LOC_MAP_UNIT_MM / 2) / LOC_MAP_UNIT_MM;
+    /* dist_mm may be UINT32_MAX (nothing of that kind on the field): no rounding overflow. */
+    const uint32_t m = dist_mm / LOC_MAP_UNIT_MM + (dist_mm % LOC_MAP_UNIT_MM >= LOC_MAP_UNIT_MM / 2 ? 1u : 0u);
     return (uint8_t)(m > 255u ? 255u : m);
 }
 

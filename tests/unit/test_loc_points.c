@@ -339,6 +339,82 @@ static void test_contact_widens_the_motion(void **state)
     }
 }
 
+/* Every parameter out of its range is refused by loc_init, one at a time (loc.h's ranges), and
+ * a field with no lines, no circle and no walls gives maps of "far" (255 units) everywhere. */
+static void test_params_out_of_range_refused(void **state)
+{
+    (void)state;
+    loc_params_t good;
+    field_params(&good);
+    assert_int_equal(loc_init(&g_loc, &good), LOC_OK);
+    for (int c = 0; c < 21; c++) {
+        loc_params_t q = good;
+        switch (c) {
+        case 0: q.particle_count = 0; break;
+        case 1: q.particle_count = LOC_MAX_PARTICLES + 1; break;
+        case 2: q.landmark_count = 0; break;
+        case 3: q.landmark_count = LOC_MAX_LANDMARKS + 1; break;
+        case 4: q.field_half_length_mm = 0; break;
+        case 5: q.field_half_width_mm = 0; break;
+        case 6: q.reset_threshold_q16 = 0; break;
+        case 7: q.distance_outlier_exp_q16 = 0; break;
+        case 8: q.weak_gain_q16 = 0; break;
+        case 9: q.weak_gain_q16 = 65537; break;
+        case 10: q.max_reset_q16 = -1; break;
+        case 11: q.max_reset_q16 = 65537; break;
+        case 12: q.points.line_count = LOC_MAX_SEGMENTS + 1; break;
+        case 13: q.points.wall_count = LOC_MAX_SEGMENTS + 1; break;
+        case 14: q.points.sigma0_mm = 0; break;
+        case 15: q.points.sigma_per_mm_q16 = -1; break;
+        case 16: q.points.floor_exp_q16 = 65 * 65536; break;
+        case 17: q.points.min_range_mm = -1; break;
+        case 18: q.points.max_range_mm = q.points.min_range_mm - 1; break;
+        case 19: q.field_half_width_mm = 1920; break; /* wider than the maps */
+        default: q.outlier_exp_q16 = 0; break;
+        }
+        if (loc_init(&g_loc, &q) != LOC_ERR_ARG) {
+            fail_msg("case %d accepted", c);
+        }
+    }
+    /* Out-of-range points, one field at a time. */
+    assert_int_equal(loc_init(&g_loc, &good), LOC_OK);
+    loc_sense_report_t rep;
+    const loc_point_t ok = {800, 100, LOC_PT_LINE, 50};
+    for (int c = 0; c < 6; c++) {
+        loc_point_t b = ok;
+        switch (c) {
+        case 0: b.sigma_mm = (1 << 13) + 1; break;
+        case 1: b.x_mm = -(1 << 16) - 1; break;
+        case 2: b.y_mm = (1 << 16) + 1; break;
+        case 3: b.y_mm = -(1 << 16) - 1; break;
+        case 4: b.sigma_mm = -5; break;
+        default: b.kind = 200; break;
+        }
+        if (loc_sense_points(&g_loc, NULL, 0, &b, 1, &rep) != LOC_ERR_ARG) {
+            fail_msg("point case %d accepted", c);
+        }
+    }
+    /* Points off (effective 0): a frame of points changes nothing and reports none used. */
+    loc_params_t off = good;
+    off.points.effective = 0;
+    assert_int_equal(loc_init(&g_loc, &off), LOC_OK);
+    memcpy(&g_copy, &g_loc, sizeof g_loc);
+    assert_int_equal(loc_sense_points(&g_loc, NULL, 0, &ok, 1, &rep), LOC_OK);
+    assert_int_equal(rep.points_used, 0);
+    assert_memory_equal(&g_copy, &g_loc, sizeof g_loc);
+    /* An empty field: nothing to be near. */
+    static field_t empty;
+    memcpy(&empty, &field_2004, sizeof empty);
+    empty.line_count = 0;
+    empty.center_circle_radius_mm = 0;
+    loc_params_t e = good;
+    loc_points_from_field(&e.points, &empty);
+    e.points.wall_count = 0;
+    assert_int_equal(loc_init(&g_loc, &e), LOC_OK);
+    assert_int_equal(loc_map_distance_mm(&g_loc, LOC_PT_LINE, 0, 0), 255 * LOC_MAP_UNIT_MM);
+    assert_int_equal(loc_map_distance_mm(&g_loc, LOC_PT_WALL, 2100, 1350), 255 * LOC_MAP_UNIT_MM);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -348,6 +424,7 @@ int main(void)
         cmocka_unit_test(test_points_from_radial),
         cmocka_unit_test(test_bad_points_change_nothing),
         cmocka_unit_test(test_contact_widens_the_motion),
+        cmocka_unit_test(test_params_out_of_range_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
