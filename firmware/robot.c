@@ -28,7 +28,9 @@ robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *para
     if (params->number < 1 || params->number > FIELD_TEAM_SIZE ||
         (params->team != ROBOT_TEAM_RED && params->team != ROBOT_TEAM_BLUE) ||
         (params->color_table == NULL && params->color_table_len != 0) || params->max_fwd_mm_s < 0 ||
-        params->max_fwd_mm_s > 2000) {
+        params->max_fwd_mm_s > 2000 || (params->kick_lib == NULL && params->kick_lib_len != 0) ||
+        (params->lab_mode != KLAB_OFF && params->lab_mode != KLAB_ANGLE && params->lab_mode != KLAB_DISTANCE) ||
+        (params->lab_mode != KLAB_OFF && (params->lab_kick <= HAL_KICK_NONE || params->lab_kick >= HAL_KICK_COUNT))) {
         return ROBOT_ERR_ARG;
     }
     memset(robot, 0, sizeof(*robot));
@@ -58,8 +60,18 @@ robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *para
     st_params_default(&sp);
     (void)st_init(&robot->state, &sp);
 
+    /* The kick library: the one the robot learned (params), else the built-in one. */
+    klib_defaults(&robot->kicks);
+    robot->kick_lib_result = (klib_result_t){KLIB_OK, 0};
+    if (params->kick_lib != NULL) {
+        robot->kick_lib_result = klib_parse(&robot->kicks, params->kick_lib, params->kick_lib_len);
+    }
     bhv_params_t bp;
     bhv_default_params(&bp, params->number == 1 ? BHV_ROLE_GOALIE : BHV_ROLE_FIELD);
+    sk_attack_use_library(&bp.attack, &robot->kicks);
+    if (params->lab_mode != KLAB_OFF) {
+        klab_default_params(&bp.lab, params->lab_mode, params->lab_kick);
+    }
     if (params->max_fwd_mm_s > 0) {
         bp.move.max_fwd_mm_s = params->max_fwd_mm_s;
     }
@@ -87,7 +99,7 @@ robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *para
         vision_load_table(&robot->vision, params->color_table, params->color_table_len) != SEG_OK) {
         return ROBOT_ERR_TABLE;
     }
-    return ROBOT_OK;
+    return robot->kick_lib_result.status == KLIB_OK ? ROBOT_OK : ROBOT_ERR_KICKLIB;
 }
 
 /* The walk odometry since the previous camera frame, in the robot's frame at that frame. */

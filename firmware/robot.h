@@ -24,9 +24,11 @@
  *                   hooked / wall)
  *   radio (robot_on_radio): teammates' packets -> link -> world model (drops counted)
  *
- * Needs:    hal.h frames; a colour table (bytes of a table file) in the parameters.
+ * Needs:    hal.h frames; a colour table (bytes of a table file) and a kick library (bytes of a
+ *           library file, motion/klib.h: what the robot learned its kicks do) in the parameters.
  * Provides: hal_commands_t answers (walk, kick, head, leg joints, radio).
- * Params:   robot_params_t (team, player number, colour table, seed, gait speed); every
+ * Params:   robot_params_t (team, player number, colour table, kick library, seed, gait speed,
+ *           kick lab mode); every
  *           module's own parameters are its defaults.
  *
  * Frames: loc and the world model work in the field frame of firmware/field (x towards the
@@ -46,6 +48,7 @@
 #include "localmodel/lm.h"
 #include "loc/loc.h"
 #include "motion/kick.h"
+#include "motion/klib.h"
 #include "motion/walk.h"
 #include "state/st.h"
 #include "vision/radial.h"
@@ -63,6 +66,8 @@ typedef enum {
     ROBOT_ERR_ARG,     /* null pointer or parameter out of range: state unchanged */
     ROBOT_ERR_PACKET,  /* malformed radio packet: dropped and counted */
     ROBOT_ERR_TABLE,   /* the colour table was refused: the robot runs blind (searches) */
+    ROBOT_ERR_KICKLIB, /* the kick library was refused (robot_t.kick_lib_result says why): the
+                          robot runs with the built-in one (klib_defaults) */
 } robot_status_t;
 
 typedef struct {
@@ -76,6 +81,10 @@ typedef struct {
                                      data/walk/best_gait.txt); 0 = the hand-tuned gait's */
     bool all_chase;               /* no team play: every field player chases (the baseline team) */
     bool potential_fields;        /* supporters by potential fields, not constraints (section 7) */
+    const uint8_t *kick_lib;      /* kick library file bytes (motion/klib.h); NULL: the built-in */
+    size_t kick_lib_len;
+    klab_mode_t lab_mode;         /* the kick lab (behavior/klab.h); KLAB_OFF in a game */
+    hal_kick_t lab_kick;          /* ... the kick it measures */
 } robot_params_t;
 
 typedef struct {
@@ -131,6 +140,8 @@ typedef struct {
     bhv_out_t bhv_out;
     hal_walk_cmd_t walk_cmd;      /* what the behaviour asked for; the walk engine executes it */
     kick_t kick;                  /* the kick in progress, from the platform's sensor frames */
+    klib_t kicks;                 /* the kick library in use (the behaviour's kick choice) */
+    klib_result_t kick_lib_result; /* what klib_parse said of params.kick_lib */
 } robot_t;
 
 robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *params);

@@ -25,6 +25,8 @@ static const char usage[] =
     "  --scenario FILE   scenario (YAML), a path or the name of a shipped one (default, train);\n"
     "                    without it: host_sim/scenarios/default.yaml, built in (`make sim`'s game)\n"
     "  --seed N          random seed (overrides the scenario's)\n"
+    "  --kick-lib F      kick library every robot loads (motion/klib.h; default: the learned\n"
+    "                    data/kicks/kicks.txt as built in; none: the firmware's built-in one)\n"
     "  --color-table F   colour table every robot loads (default: tables/default.cmvt of the\n"
     "                    data beside the binary, or under PREFIX/share/cmpack04 when installed;\n"
     "                    'none' runs the robots blind)\n"
@@ -369,6 +371,7 @@ int main(int argc, char **argv)
     double duration = -1;
     const char *table_path = NULL; /* NULL: the shipped table, found by datapath.h */
     const char *gait_path = NULL;
+    const char *kick_lib_path = NULL; /* NULL: the learned library as built in */
     int realtime = 0, quiet = 0, no_render = 0, want_view = 0, fast = 0;
     double threads = simpool_cpus();
     for (int i = 1; i < argc; i++) {
@@ -400,6 +403,8 @@ int main(int argc, char **argv)
             }
         } else if (strcmp(a, "--gait") == 0 && need_arg(i, argc, a)) {
             gait_path = argv[++i];
+        } else if (strcmp(a, "--kick-lib") == 0 && need_arg(i, argc, a)) {
+            kick_lib_path = argv[++i];
         } else if (strcmp(a, "--color-table") == 0 && need_arg(i, argc, a)) {
             table_path = argv[++i];
         } else if (strcmp(a, "--out") == 0 && need_arg(i, argc, a)) {
@@ -480,6 +485,18 @@ int main(int argc, char **argv)
             return 2;
         }
         p.color_table = table_bytes;
+    }
+    static uint8_t kick_lib_bytes[KLIB_MAX_BYTES];
+    if (kick_lib_path != NULL && strcmp(kick_lib_path, "none") == 0) {
+        p.kick_lib = NULL;
+        p.kick_lib_len = 0;
+    } else if (kick_lib_path != NULL) {
+        if (sim_load_kick_lib(kick_lib_path, kick_lib_bytes, sizeof kick_lib_bytes, &p.kick_lib_len, err, sizeof err) !=
+            0) {
+            fprintf(stderr, "cmpack-sim: --kick-lib %s\n", err);
+            return 2;
+        }
+        p.kick_lib = kick_lib_bytes;
     }
     /* Everything that can refuse the run does so before a file or folder is created. */
     static sim_t s;

@@ -457,6 +457,15 @@ static int walk_doc(ctx_t *c, sim_params_t *p, scenario_out_t *o)
             rc = get_kicks(c, v, p);
         } else if (strcmp(ks, "robots") == 0) {
             rc = get_robots(c, v, p, &own);
+        } else if (strcmp(ks, "lab") == 0) {
+            /* The kick lab (tools/kicklab): trials per kick and procedure. */
+            double trials = p->lab_trials;
+            const num_key_t keys[] = {{"trials", &trials, 1, 10000}};
+            rc = get_map(c, v, ks, keys, 1);
+            if (rc == 0 && trials != floor(trials)) {
+                return fail(c, v, "lab.trials", "expected a whole number");
+            }
+            p->lab_trials = (int)trials;
         } else if (strcmp(ks, "output") == 0) {
             const num_key_t keys[] = {{"picture_every_s", &o->picture_every_s, 0, 3600},
                                       {"train_every_s", &o->train_every_s, 0, 3600}};
@@ -573,4 +582,7 @@ void scenario_defaults(sim_params_t *p, scenario_out_t *o)
         fprintf(stderr, "cmpack-sim: the built-in defaults are refused (a build defect): %s\n", err);
         abort();
     }
+    /* The kick library the robots learned (data/kicks/kicks.txt, compiled in like default.yaml). */
+    p->kick_lib = scenario_default_kicks;
+    p->kick_lib_len = scenario_default_kicks_len;
 }

@@ -36,5 +36,8 @@ void scenario_defaults(sim_params_t *p, scenario_out_t *o);
 #define SCENARIO_DEFAULT_NAME "host_sim/scenarios/default.yaml (built in)"
 extern const char scenario_default_yaml[];
 extern const size_t scenario_default_yaml_len;
+/* data/kicks/kicks.txt's bytes (the learned kick library, motion/klib.h), from the same file. */
+extern const uint8_t scenario_default_kicks[];
+extern const size_t scenario_default_kicks_len;
 
 #endif /* HOST_SIM_SCENARIO_H */

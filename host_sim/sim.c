@@ -156,12 +156,17 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
                                    .max_fwd_mm_s = p->robot_max_fwd_mm_s,
                                    .all_chase = p->all_chase[st->team],
                                    .potential_fields = p->potential[st->team],
+                                   .kick_lib = p->kick_lib,
+                                   .kick_lib_len = p->kick_lib_len,
+                                   .lab_mode = p->lab_mode,
+                                   .lab_kick = p->lab_kick,
                                    .seed = p->seed};
         const robot_status_t rs = robot_init(&r->fw, &r->hal, &rp);
         if (rs != ROBOT_OK) {
             snprintf(err, err_len, "robot %d: %s", i,
-                     rs == ROBOT_ERR_TABLE ? "the colour table was refused (corrupt or wrong format)"
-                                           : "robot_init refused its parameters (team, number, speed)");
+                     rs == ROBOT_ERR_TABLE     ? "the colour table was refused (corrupt or wrong format)"
+                     : rs == ROBOT_ERR_KICKLIB ? "the kick library was refused (corrupt or wrong format)"
+                                               : "robot_init refused its parameters (team, number, speed, lab)");
             phys_destroy(s->phys);
             s->phys = NULL;
             return -1;
@@ -868,6 +873,28 @@ int sim_load_table(const char *path, uint8_t *buf, size_t cap, size_t *len, char
         const unsigned ver = n >= 6 ? (unsigned)buf[4] | (unsigned)buf[5] << 8 : 0u;
         snprintf(err, err_len, "%s: colour table refused: %s (%zu bytes, version %u, this firmware reads %u)",
                  path, seg_reason(st), n, ver, SEG_FILE_VERSION);
+        return -1;
+    }
+    *len = n;
+    return 0;
+}
+
+int sim_load_kick_lib(const char *path, uint8_t *buf, size_t cap, size_t *len, char *err, size_t err_len)
+{
+    FILE *fp = fopen(path, "rb");
+    if (fp == NULL) {
+        snprintf(err, err_len, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    const size_t n = fread(buf, 1, cap, fp);
+    const int more = fgetc(fp) != EOF, bad = ferror(fp);
+    fclose(fp);
+    klib_t lib;
+    const klib_result_t r = bad || more ? (klib_result_t){KLIB_ERR_ARG, 0} : klib_parse(&lib, buf, n);
+    if (bad || more || r.status != KLIB_OK) {
+        snprintf(err, err_len, "%s: kick library refused: %s (status %d, line %u)", path,
+                 bad ? "read error" : more ? "larger than any kick library" : "see motion/klib.h", (int)r.status,
+                 (unsigned)r.line);
         return -1;
     }
     *len = n;

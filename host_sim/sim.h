@@ -118,6 +118,12 @@ typedef struct {
     bool potential[2];      /* per team: supporters by potential fields, not constraints */
     int threads;            /* threads rendering the cameras (simpool.h), 1..SIMPOOL_MAX_THREADS;
                                the game is the same, byte for byte, for any number */
+    const uint8_t *kick_lib; /* the kick library file every robot loads (NULL: its built-in);
+                               the defaults hold data/kicks/kicks.txt as compiled in */
+    size_t kick_lib_len;
+    klab_mode_t lab_mode;   /* the kick lab (tools/kicklab): every robot runs this procedure */
+    hal_kick_t lab_kick;
+    int lab_trials;         /* the scenario's trials per kick and procedure (lab.trials) */
 } sim_params_t;
 
 typedef struct {
@@ -248,5 +254,8 @@ size_t sim_read_file(const char *path, uint8_t *buf, size_t cap);
  * (seg_table_load). 0 with its length in *len, or -1 with "PATH: reason" in err: missing,
  * larger than cap, or refused (magic, version, dimensions, size, CRC, a cell). */
 int sim_load_table(const char *path, uint8_t *buf, size_t cap, size_t *len, char *err, size_t err_len);
+
+/* The same for a kick library file (motion/klib.h): 0 with *len, or -1 with "PATH: reason". */
+int sim_load_kick_lib(const char *path, uint8_t *buf, size_t cap, size_t *len, char *err, size_t err_len);
 
 #endif /* HOST_SIM_SIM_H */

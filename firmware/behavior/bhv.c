@@ -35,7 +35,8 @@ bhv_status_t bhv_init(bhv_t *b, const bhv_params_t *p)
 {
     if (b == 0 || p == 0 || (p->role != BHV_ROLE_GOALIE && p->role != BHV_ROLE_FIELD) ||
         (p->positioning != BHV_POS_CONSTRAINT && p->positioning != BHV_POS_POTENTIAL) || p->move.max_fwd_mm_s < 0 ||
-        p->move.max_turn_bam_s < 0 || p->attack.kick_dist_mm < 0 || p->attack.kick_cone_bam < 0) {
+        p->move.max_turn_bam_s < 0 || p->attack.kick_dist_mm < 0 || p->attack.kick_cone_bam < 0 ||
+        (p->lab.mode != KLAB_OFF && !klab_params_ok(&p->lab))) {
         return BHV_ERR_ARG;
     }
     look_t look;
@@ -49,6 +50,10 @@ bhv_status_t bhv_init(bhv_t *b, const bhv_params_t *p)
     sk_attack_init(&b->attack, &p->attack);
     sk_backoff_init(&b->backoff, &p->backoff);
     b->look = look;
+    memset(&b->lab, 0, sizeof b->lab);
+    if (p->lab.mode != KLAB_OFF) {
+        (void)klab_init(&b->lab, &p->lab); /* its parameters were checked above */
+    }
     team_init(&b->team, &p->team,
               p->role == BHV_ROLE_GOALIE ? BHV_ROLE_GOALIE : (p->team_play ? BHV_ROLE_ATTACKER : BHV_ROLE_FIELD));
     return BHV_OK;
@@ -59,6 +64,20 @@ static bool bhv_defender_engages(const position_params_t *p, const bview_t *v)
 {
     return v->ball.source != BVIEW_BALL_NONE && v->ball.field_valid && v->ball.field_x_mm < p->defender_engage_x_mm &&
            !position_ball_in_own_box(p, v);
+}
+
+/* The kick lab has the robot (klab.h): its commands, and a mode for the telemetry. */
+static void bhv_lab(bhv_t *b, const bview_t *v, bhv_out_t *out)
+{
+    klab_out_t lo;
+    (void)klab_update(&b->lab, v, &lo);
+    out->walk = lo.walk;
+    out->head = lo.head;
+    out->kick = lo.kick;
+    out->role = BHV_ROLE_FIELD;
+    out->mode = lo.phase == KLAB_APPROACH || lo.phase == KLAB_FIND ? BHV_CHASE
+                : lo.phase == KLAB_KICKED                         ? BHV_KICK
+                                                                  : BHV_HOLD;
 }
 
 bhv_status_t bhv_update(bhv_t *b, const bview_t *v, bhv_out_t *out)
@@ -76,6 +95,10 @@ bhv_status_t bhv_update(bhv_t *b, const bview_t *v, bhv_out_t *out)
                 : b->params.team_play          ? team_update(&b->team, v, out->ttb_ms)
                                                : BHV_ROLE_FIELD;
     out->target_valid = false;
+    if (b->params.lab.mode != KLAB_OFF) {
+        bhv_lab(b, v, out);
+        return BHV_OK;
+    }
     if (v->kick.active) {
         /* The kick owns the legs: stand, follow the ball with the head, ask for nothing else. */
         if (v->ball.source == BVIEW_BALL_SEEN) {

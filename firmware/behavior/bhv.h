@@ -22,6 +22,8 @@
  *             move.h         walking and head motions they are made of (track, scan, sweep).
  *   a kick    while the motion system kicks (view.kick.active) every role stands and
  *             follows the ball with its head.
+ *   lab mode  (params.lab.mode) no role: the kick lab's procedure (klab.h, report section 6)
+ *             has the robot, kicking and measuring.
  *
  * Needs:    bview_t once per camera frame.
  * Provides: bhv_out_t (walk command, head angles, kick request) in hal.h units, and the mode.
@@ -33,6 +35,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "behavior/klab.h"
 #include "behavior/look.h"
 #include "behavior/move.h"
 #include "behavior/position.h"
@@ -75,6 +78,7 @@ typedef struct {
     int32_t search_turn_bam_s;   /* turning speed while searching (the goalie holds still) */
     int32_t look_min_ball_mm;    /* a field player glances at landmarks only with the ball this far */
     int32_t block_min_speed_mm_s; /* the goalie blocks a ball rolling at its goal this fast */
+    klab_params_t lab;           /* the kick lab (mode KLAB_OFF in a game) */
 } bhv_params_t;
 
 typedef struct {
@@ -97,6 +101,7 @@ typedef struct {
     sk_backoff_t backoff;
     look_t look;
     team_t team;
+    klab_t lab;
 } bhv_t;
 
 void bhv_default_params(bhv_params_t *p, bhv_role_t role);

@@ -17,6 +17,23 @@ void sk_attack_default_params(sk_attack_params_t *p)
     p->align_dist_mm = 600;
     p->align_tol_bam = MOVE_DEG(20);
     p->align_side_mm_s = 200;
+    /* Forward and the two head kicks: the hard head kicks send the ball as far as a wall. */
+    for (int k = 0; k < HAL_KICK_COUNT; k++) {
+        p->kick_use[k] = k == HAL_KICK_FORWARD || k == HAL_KICK_HEAD_LEFT || k == HAL_KICK_HEAD_RIGHT;
+    }
+    klib_t lib;
+    klib_defaults(&lib);
+    sk_attack_use_library(p, &lib);
+}
+
+void sk_attack_use_library(sk_attack_params_t *p, const klib_t *lib)
+{
+    for (int k = HAL_KICK_NONE + 1; k < HAL_KICK_COUNT; k++) {
+        const klib_entry_t *e = klib_find(lib, (hal_kick_t)k);
+        if (e != NULL) {
+            p->kick_angle_bam[k] = klib_angle_bam(e);
+        }
+    }
 }
 
 void sk_attack_init(sk_attack_t *s, const sk_attack_params_t *p)
@@ -28,18 +45,43 @@ void sk_attack_init(sk_attack_t *s, const sk_attack_params_t *p)
     s->kicks = 0;
 }
 
-hal_kick_t sk_attack_choose_kick(int32_t goal_bearing_bam)
+/* How far a goal at off_bam is from the nearest kick in use (*kick: that kick). */
+static int32_t sk_attack_kick_miss(const sk_attack_params_t *p, int32_t off_bam, hal_kick_t *kick)
 {
-    /* Fig. 4(b): forward 2.1 deg, head kicks -70.4 (left) and +72.6 (right) in the report's
-     * convention (+ = to the robot's right). A goal more than 50 deg to the left (CCW,
-     * positive bearing) is nearer the left head kick's 70 deg than the forward kick's 0. */
-    const int32_t g = fix_bam_wrap(goal_bearing_bam);
-    return g > MOVE_DEG(50) ? HAL_KICK_HEAD_LEFT : (g < -MOVE_DEG(50) ? HAL_KICK_HEAD_RIGHT : HAL_KICK_FORWARD);
+    int32_t best = INT32_MAX;
+    *kick = HAL_KICK_FORWARD;
+    for (int k = HAL_KICK_NONE + 1; k < HAL_KICK_COUNT; k++) {
+        const int32_t miss = fix_abs_sat(fix_bam_wrap(off_bam - p->kick_angle_bam[k]));
+        if (p->kick_use[k] && miss < best) {
+            best = miss;
+            *kick = (hal_kick_t)k;
+        }
+    }
+    return best;
+}
+
+/* The widest kick in use, |mean direction|. */
+static int32_t sk_attack_fan(const sk_attack_params_t *p)
+{
+    int32_t fan = 0;
+    for (int k = HAL_KICK_NONE + 1; k < HAL_KICK_COUNT; k++) {
+        if (p->kick_use[k]) {
+            fan = fix_max(fan, fix_abs_sat(fix_bam_wrap(p->kick_angle_bam[k])));
+        }
+    }
+    return fan;
+}
+
+hal_kick_t sk_attack_choose_kick(const sk_attack_params_t *p, int32_t goal_bearing_bam)
+{
+    hal_kick_t k;
+    (void)sk_attack_kick_miss(p, goal_bearing_bam, &k);
+    return k;
 }
 
 static void sk_attack_kick(sk_attack_t *s, bool goal_known, int32_t goal_bam, hal_kick_t *kick)
 {
-    *kick = goal_known ? sk_attack_choose_kick(goal_bam) : HAL_KICK_FORWARD;
+    *kick = goal_known ? sk_attack_choose_kick(&s->params, goal_bam) : HAL_KICK_FORWARD;
     s->kicks++;
     s->close_ball_us = 0; /* one kick per close ball */
 }
@@ -77,11 +119,13 @@ sk_attack_mode_t sk_attack_seen(sk_attack_t *s, const move_limits_t *m, const bv
         sk_attack_kick(s, v->opp_goal.valid, v->opp_goal.bearing_bam, kick);
         return SK_ATTACK_KICK;
     }
-    /* Come round the ball: the goal neither behind it nor a head kick's side. */
+    /* Come round the ball: the goal within the kicks' fan but on no kick's line (more than
+     * align_tol from every kick's mean direction, from the kick library); a goal beyond the
+     * widest kick is not worth coming round for. */
     if (p->align_dist_mm > 0 && v->opp_goal.valid && dist < p->align_dist_mm) {
         const int32_t off = fix_bam_wrap(v->opp_goal.bearing_bam - bearing);
-        const int32_t aoff = fix_abs_sat(off);
-        if (aoff > p->align_tol_bam && (aoff < MOVE_DEG(50) || aoff > MOVE_DEG(90))) {
+        hal_kick_t nearest;
+        if (sk_attack_kick_miss(p, off, &nearest) > p->align_tol_bam && fix_abs_sat(off) < sk_attack_fan(p)) {
             /* Sideways away from the goal's side turns the robot round the ball (it keeps facing
              * the ball), so the goal comes round behind it; hold about 350 mm off. */
             walk->vy_mm_s = off > 0 ? -p->align_side_mm_s : p->align_side_mm_s;

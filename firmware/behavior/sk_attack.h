@@ -4,9 +4,10 @@
  *   ball close and ahead  (within kick_dist_mm and kick_cone_bam) kick: the kick whose
  *                         effect is nearest the goal's bearing (sk_attack_choose_kick);
  *   ball near, the goal   come round the ball (walk sideways round it, facing it) until the
- *   not behind it         goal is behind it within align_tol_bam, when the goal's bearing is
- *                         more than align_tol_bam from the ball's and not in a head kick's
- *                         reach (50..90 deg aside): a forward kick then goes at the goal;
+ *   on no kick's line     goal is on a kick's line within align_tol_bam, when the goal's
+ *                         bearing from the ball's is within the kicks' fan (the widest kick
+ *                         in use) but more than align_tol_bam from every kick's mean
+ *                         direction (the kick library, motion/klib.h);
  *   else                  chase: turn to the ball, walk faster the better it is ahead, slower
  *                         near it so it is not pushed away; with an obstacle ahead (and the
  *                         ball not right ahead and near) sidestep to the freer side;
@@ -25,6 +26,7 @@
 #include "behavior/move.h"
 #include "behavior/bview.h"
 #include "hal.h"
+#include "motion/klib.h"
 
 typedef struct {
     int32_t kick_dist_mm;   /* kick when the ball is this close (and ahead) */
@@ -36,6 +38,10 @@ typedef struct {
     int32_t align_dist_mm;  /* come round a ball nearer than this (0: never) */
     int32_t align_tol_bam;  /* ... until the goal is this close behind it */
     int32_t align_side_mm_s; /* sideways speed while coming round */
+    /* The kicks it chooses from and their mean directions (egocentric, CCW), from the kick
+     * library the robot learned (motion/klib.h, sk_attack_use_library; report 6.3). */
+    bool kick_use[HAL_KICK_COUNT];
+    int32_t kick_angle_bam[HAL_KICK_COUNT];
 } sk_attack_params_t;
 
 typedef struct {
@@ -57,7 +63,11 @@ sk_attack_mode_t sk_attack_seen(sk_attack_t *s, const move_limits_t *m, const bv
 bool sk_attack_lost(sk_attack_t *s, const bview_t *v, hal_kick_t *kick);
 /* Forget the close ball (a kick is running). */
 void sk_attack_forget(sk_attack_t *s);
-/* The kick that sends the ball closest to a goal at goal_bearing_bam (egocentric, CCW). */
-hal_kick_t sk_attack_choose_kick(int32_t goal_bearing_bam);
+/* The kick directions from a kick library (the kicks in use stay as they are). */
+void sk_attack_use_library(sk_attack_params_t *p, const klib_t *lib);
+/* Of the kicks in use, the one whose mean direction is nearest a goal at goal_bearing_bam
+ * (egocentric, CCW; report 6.3: the kick whose effect matches the desired trajectory);
+ * FORWARD when none is in use. */
+hal_kick_t sk_attack_choose_kick(const sk_attack_params_t *p, int32_t goal_bearing_bam);
 
 #endif /* CMPACK_SK_ATTACK_H */

@@ -69,6 +69,11 @@ kicks:
   hard_head_left:  {angle_deg: -70.4, angle_sigma_deg: 10, dist_mm: 3070, dist_sigma_mm: 460,
                     zone_x0_mm: 170, zone_x1_mm: 300, zone_y0_mm: -110, zone_y1_mm: 110, duration_s: 0.5}
 
+# The kick lab (make kick-lab, tools/kicklab, scenarios/kicklab.yaml): trials per kick and
+# procedure; a game ignores it.
+lab:
+  trials: 40
+
 # A robot may carry its own camera faults: camera_drop_rate, camera_freeze_rate (0..1).
 # At least one robot; each team and number once.
 robots:

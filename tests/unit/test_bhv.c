@@ -214,9 +214,20 @@ static void test_kick_side_convention(void **state)
     (void)state;
     /* Goal 80 deg to the left (CCW, positive): HEAD_LEFT, whose mean angle is -70.4 deg in
      * the report's convention (+ = right), i.e. 70.4 deg to the left. Mirror for the right. */
-    assert_int_equal(sk_attack_choose_kick(DEG(80)), HAL_KICK_HEAD_LEFT);
-    assert_int_equal(sk_attack_choose_kick(DEG(-80)), HAL_KICK_HEAD_RIGHT);
-    assert_int_equal(sk_attack_choose_kick(DEG(10)), HAL_KICK_FORWARD);
+    sk_attack_params_t ap;
+    sk_attack_default_params(&ap); /* the built-in library: the report's Fig. 4(b) */
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(80)), HAL_KICK_HEAD_LEFT);
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(-80)), HAL_KICK_HEAD_RIGHT);
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(10)), HAL_KICK_FORWARD);
+    /* Nearest mean direction (report 6.3): 2.1 deg right and 70.4 left meet at 34.15 deg left;
+     * 2.1 right and 72.6 right at 37.35 deg right. */
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(33)), HAL_KICK_FORWARD);
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(35)), HAL_KICK_HEAD_LEFT);
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(-37)), HAL_KICK_FORWARD);
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(-38)), HAL_KICK_HEAD_RIGHT);
+    /* No kick in use: forward. */
+    memset(ap.kick_use, 0, sizeof ap.kick_use);
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(80)), HAL_KICK_FORWARD);
     /* The goal from localisation is used when it is not seen. */
     bhv_t b;
     bhv_params_t p;
