@@ -60,18 +60,6 @@ static int32_t sk_attack_kick_miss(const sk_attack_params_t *p, int32_t off_bam,
     return best;
 }
 
-/* The widest kick in use, |mean direction|. */
-static int32_t sk_attack_fan(const sk_attack_params_t *p)
-{
-    int32_t fan = 0;
-    for (int k = HAL_KICK_NONE + 1; k < HAL_KICK_COUNT; k++) {
-        if (p->kick_use[k]) {
-            fan = fix_max(fan, fix_abs_sat(fix_bam_wrap(p->kick_angle_bam[k])));
-        }
-    }
-    return fan;
-}
-
 hal_kick_t sk_attack_choose_kick(const sk_attack_params_t *p, int32_t goal_bearing_bam)
 {
     hal_kick_t k;
@@ -119,13 +107,12 @@ sk_attack_mode_t sk_attack_seen(sk_attack_t *s, const move_limits_t *m, const bv
         sk_attack_kick(s, v->opp_goal.valid, v->opp_goal.bearing_bam, kick);
         return SK_ATTACK_KICK;
     }
-    /* Come round the ball: the goal within the kicks' fan but on no kick's line (more than
-     * align_tol from every kick's mean direction, from the kick library); a goal beyond the
-     * widest kick is not worth coming round for. */
+    /* Come round the ball: the goal on no kick's line (more than align_tol from every kick's
+     * mean direction, from the kick library). */
     if (p->align_dist_mm > 0 && v->opp_goal.valid && dist < p->align_dist_mm) {
         const int32_t off = fix_bam_wrap(v->opp_goal.bearing_bam - bearing);
         hal_kick_t nearest;
-        if (sk_attack_kick_miss(p, off, &nearest) > p->align_tol_bam && fix_abs_sat(off) < sk_attack_fan(p)) {
+        if (sk_attack_kick_miss(p, off, &nearest) > p->align_tol_bam) {
             /* Sideways away from the goal's side turns the robot round the ball (it keeps facing
              * the ball), so the goal comes round behind it; hold about 350 mm off. */
             walk->vy_mm_s = off > 0 ? -p->align_side_mm_s : p->align_side_mm_s;

@@ -5,9 +5,9 @@
  *                         effect is nearest the goal's bearing (sk_attack_choose_kick);
  *   ball near, the goal   come round the ball (walk sideways round it, facing it) until the
  *   on no kick's line     goal is on a kick's line within align_tol_bam, when the goal's
- *                         bearing from the ball's is within the kicks' fan (the widest kick
- *                         in use) but more than align_tol_bam from every kick's mean
- *                         direction (the kick library, motion/klib.h);
+ *                         bearing from the ball's is more than align_tol_bam from every kick's
+ *                         mean direction (the kick library, motion/klib.h): forward, or a
+ *                         head kick's about 70 deg aside;
  *   else                  chase: turn to the ball, walk faster the better it is ahead, slower
  *                         near it so it is not pushed away; with an obstacle ahead (and the
  *                         ball not right ahead and near) sidestep to the freer side;

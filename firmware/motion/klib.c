@@ -83,6 +83,20 @@ static bool klib_word(klib_line_t *l, const uint8_t **w, size_t *n)
     return *n > 0;
 }
 
+/* Fields apart by single spaces: none leading, trailing or doubled. */
+static bool klib_spaced(const klib_line_t *l)
+{
+    if (l->p < l->end && (l->p[0] == ' ' || l->end[-1] == ' ')) {
+        return false;
+    }
+    for (const uint8_t *c = l->p; c + 1 < l->end; c++) {
+        if (c[0] == ' ' && c[1] == ' ') {
+            return false;
+        }
+    }
+    return true;
+}
+
 static bool klib_is(const uint8_t *w, size_t n, const char *s)
 {
     size_t i = 0;
@@ -250,7 +264,7 @@ klib_result_t klib_parse(klib_t *lib, const uint8_t *bytes, size_t len)
         }
         const uint8_t *w;
         size_t n;
-        if (!klib_word(&l, &w, &n)) {
+        if (!klib_spaced(&l) || !klib_word(&l, &w, &n)) {
             r.status = KLIB_ERR_SYNTAX;
             return r;
         }

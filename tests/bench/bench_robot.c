@@ -14,6 +14,9 @@
  *   robot_frame_views  the four rendered views (goal, ball, robot, wall) in turn: localisation
  *                      keeps meeting views from four different poses and resets particles,
  *                      its worst case
+ *   robot_frame_lab_distance  the four views in turn with the robot in the kick lab's distance
+ *                      mode (behavior/klab.h) instead of a role: the lab's procedure in the
+ *                      whole firmware's frame (compare robot_frame_views)
  *
  * Not included: teammates' radio packets (robot_on_radio, about one per frame).
  */
@@ -57,7 +60,7 @@ static void one_frame(void)
     robot_on_camera(&robot, &f, &out);
 }
 
-static void *setup(bool four_views)
+static void *setup(bool four_views, klab_mode_t lab)
 {
     size_t len = 0;
     const uint8_t *table = bench_scene_table(&len);
@@ -67,6 +70,8 @@ static void *setup(bool four_views)
     p.color_table = table;
     p.color_table_len = len;
     p.seed = 1u;
+    p.lab_mode = lab;
+    p.lab_kick = lab != KLAB_OFF ? HAL_KICK_FORWARD : HAL_KICK_NONE;
     if (robot_init(&robot, NULL, &p) != ROBOT_OK) {
         __builtin_trap(); /* the default table is refused: nothing worth measuring */
     }
@@ -87,8 +92,9 @@ static void *setup(bool four_views)
     return &robot;
 }
 
-static void *setup_goal(void) { return setup(false); }
-static void *setup_views(void) { return setup(true); }
+static void *setup_goal(void) { return setup(false, KLAB_OFF); }
+static void *setup_views(void) { return setup(true, KLAB_OFF); }
+static void *setup_lab(void) { return setup(true, KLAB_DISTANCE); }
 
 static void run_frame(uint32_t iters, void *ctx)
 {
@@ -103,5 +109,6 @@ static void run_frame(uint32_t iters, void *ctx)
 const bench_case_t bench_cases[] = {
     { "robot_frame", "frame", run_frame, .iters = 64, .setup = setup_goal, .rate_hz = 30 },
     { "robot_frame_views", "frame", run_frame, .iters = 64, .setup = setup_views, .rate_hz = 30 },
+    { "robot_frame_lab_distance", "frame", run_frame, .iters = 64, .setup = setup_lab, .rate_hz = 30 },
 };
 const size_t bench_case_count = sizeof bench_cases / sizeof bench_cases[0];
