@@ -62,9 +62,31 @@ static int32_t sk_attack_kick_miss(const sk_attack_params_t *p, int32_t off_bam,
 
 hal_kick_t sk_attack_choose_kick(const sk_attack_params_t *p, int32_t goal_bearing_bam)
 {
-    hal_kick_t k;
-    (void)sk_attack_kick_miss(p, goal_bearing_bam, &k);
-    return k;
+    /* Report 6.3: the kick whose effect matches the desired trajectory; when none does, other
+     * behaviours first (coming round the ball, sk_attack_seen). A kick that must go now: the
+     * straightest kick in use, unless the goal lies on a side kick's line within align_tol or
+     * beyond it (the widest such kick): a goal past the head kick's line is still nearer its
+     * ball than the forward kick's. */
+    const int32_t g = fix_bam_wrap(goal_bearing_bam);
+    hal_kick_t straight = HAL_KICK_FORWARD, wide = HAL_KICK_NONE;
+    int32_t straight_abs = INT32_MAX, wide_abs = -1;
+    for (int k = HAL_KICK_NONE + 1; k < HAL_KICK_COUNT; k++) {
+        const int32_t a = fix_bam_wrap(p->kick_angle_bam[k]), aa = fix_abs_sat(a);
+        if (p->kick_use[k] && aa < straight_abs) {
+            straight_abs = aa;
+            straight = (hal_kick_t)k;
+        }
+    }
+    for (int k = HAL_KICK_NONE + 1; k < HAL_KICK_COUNT; k++) {
+        const int32_t a = fix_bam_wrap(p->kick_angle_bam[k]), aa = fix_abs_sat(a);
+        const int32_t beyond = a >= 0 ? g - a : a - g; /* > 0: the goal past the line, outwards */
+        if (p->kick_use[k] && (hal_kick_t)k != straight && aa > straight_abs && beyond >= -p->align_tol_bam &&
+            (g >= 0) == (a >= 0) && aa > wide_abs) {
+            wide_abs = aa;
+            wide = (hal_kick_t)k;
+        }
+    }
+    return wide != HAL_KICK_NONE ? wide : straight;
 }
 
 static void sk_attack_kick(sk_attack_t *s, bool goal_known, int32_t goal_bam, hal_kick_t *kick)

@@ -1,8 +1,9 @@
 /*
  * sk_attack.h - skill: go to the seen ball and kick it towards a direction (the opponent goal).
  *
- *   ball close and ahead  (within kick_dist_mm and kick_cone_bam) kick: the kick whose
- *                         effect is nearest the goal's bearing (sk_attack_choose_kick);
+ *   ball close and ahead  (within kick_dist_mm and kick_cone_bam) kick: the side kick whose
+ *                         learned line the goal reaches (within align_tol_bam), else the
+ *                         straightest (sk_attack_choose_kick);
  *   ball near, the goal   come round the ball (walk sideways round it, facing it) until the
  *   on no kick's line     goal is on a kick's line within align_tol_bam, when the goal's
  *                         bearing from the ball's is more than align_tol_bam from every kick's
@@ -65,9 +66,9 @@ bool sk_attack_lost(sk_attack_t *s, const bview_t *v, hal_kick_t *kick);
 void sk_attack_forget(sk_attack_t *s);
 /* The kick directions from a kick library (the kicks in use stay as they are). */
 void sk_attack_use_library(sk_attack_params_t *p, const klib_t *lib);
-/* Of the kicks in use, the one whose mean direction is nearest a goal at goal_bearing_bam
- * (egocentric, CCW; report 6.3: the kick whose effect matches the desired trajectory);
- * FORWARD when none is in use. */
+/* The kick for a goal at goal_bearing_bam (egocentric, CCW), from the kicks in use and their
+ * learned directions: the widest side kick whose line the goal reaches within align_tol_bam (or
+ * passes), else the straightest kick in use (FORWARD when none is in use). */
 hal_kick_t sk_attack_choose_kick(const sk_attack_params_t *p, int32_t goal_bearing_bam);
 
 #endif /* CMPACK_SK_ATTACK_H */

@@ -219,12 +219,24 @@ static void test_kick_side_convention(void **state)
     assert_int_equal(sk_attack_choose_kick(&ap, DEG(80)), HAL_KICK_HEAD_LEFT);
     assert_int_equal(sk_attack_choose_kick(&ap, DEG(-80)), HAL_KICK_HEAD_RIGHT);
     assert_int_equal(sk_attack_choose_kick(&ap, DEG(10)), HAL_KICK_FORWARD);
-    /* Nearest mean direction (report 6.3): 2.1 deg right and 70.4 left meet at 34.15 deg left;
-     * 2.1 right and 72.6 right at 37.35 deg right. */
-    assert_int_equal(sk_attack_choose_kick(&ap, DEG(33)), HAL_KICK_FORWARD);
-    assert_int_equal(sk_attack_choose_kick(&ap, DEG(35)), HAL_KICK_HEAD_LEFT);
-    assert_int_equal(sk_attack_choose_kick(&ap, DEG(-37)), HAL_KICK_FORWARD);
-    assert_int_equal(sk_attack_choose_kick(&ap, DEG(-38)), HAL_KICK_HEAD_RIGHT);
+    /* A head kick from 20 deg (align_tol) short of its line outwards: 70.4 - 20 = 50.4 deg
+     * left, 72.6 - 20 = 52.6 deg right; between, the forward kick; a goal behind the robot on
+     * the left is still the left head kick's. */
+    assert_int_equal(ap.align_tol_bam, DEG(20));
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(50)), HAL_KICK_FORWARD);
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(51)), HAL_KICK_HEAD_LEFT);
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(-52)), HAL_KICK_FORWARD);
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(-53)), HAL_KICK_HEAD_RIGHT);
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(150)), HAL_KICK_HEAD_LEFT);
+    /* The hard head kicks in use too: the same lines, the same choice order (wider first, then
+     * the lower kick number): a tie keeps the first found. */
+    ap.kick_use[HAL_KICK_HARD_HEAD_LEFT] = true;
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(80)), HAL_KICK_HEAD_LEFT);
+    ap.kick_use[HAL_KICK_HARD_HEAD_LEFT] = false;
+    /* A library with the head left kick at 45 deg left: chosen from 25 deg on. */
+    ap.kick_angle_bam[HAL_KICK_HEAD_LEFT] = DEG(45);
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(24)), HAL_KICK_FORWARD);
+    assert_int_equal(sk_attack_choose_kick(&ap, DEG(26)), HAL_KICK_HEAD_LEFT);
     /* No kick in use: forward. */
     memset(ap.kick_use, 0, sizeof ap.kick_use);
     assert_int_equal(sk_attack_choose_kick(&ap, DEG(80)), HAL_KICK_FORWARD);
