@@ -22,15 +22,9 @@ static double wall_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int32_t sim_deg_to_bam(double deg)
-{
-    return (int32_t)lround(deg * 65536.0 / 360.0);
-}
+int32_t sim_deg_to_bam(double deg) { return (int32_t)lround(deg * 65536.0 / 360.0); }
 
-double sim_bam_to_rad(int32_t bam)
-{
-    return (double)bam * (2.0 * SIM_PI / 65536.0);
-}
+double sim_bam_to_rad(int32_t bam) { return (double)bam * (2.0 * SIM_PI / 65536.0); }
 
 double sim_wrap_pi(double a)
 {
@@ -47,9 +41,14 @@ void sim_base_params(sim_params_t *p)
 {
     memset(p, 0, sizeof *p);
     p->field = &field_2004; /* the field the scenario's positions are checked against */
-    p->body = (phys_robot_params_t){.half_length_mm = 110, .half_width_mm = 80, .head_x_mm = 140,
-                                    .head_radius_mm = 45, .mass_kg = 1.6, .max_accel_mm_s2 = 2000,
-                                    .max_alpha_rad_s2 = 1440 * DEG, .friction = 0.5};
+    p->body = (phys_robot_params_t){.half_length_mm = 110,
+                                    .half_width_mm = 80,
+                                    .head_x_mm = 140,
+                                    .head_radius_mm = 45,
+                                    .mass_kg = 1.6,
+                                    .max_accel_mm_s2 = 2000,
+                                    .max_alpha_rad_s2 = 1440 * DEG,
+                                    .friction = 0.5};
     p->accel_model = true;
     p->threads = 1;
 }
@@ -58,6 +57,34 @@ void sim_default_params(sim_params_t *p)
 {
     scenario_out_t o;
     scenario_defaults(p, &o);
+}
+
+/* The referee's numbers and the faults: 0, or -1 with what is wrong in err. */
+static int sim_check_extras(const sim_params_t *p, char *err, size_t err_len)
+{
+    const ref_params_t *r = &p->referee;
+    if (r->on && !(r->half_s > 0 && r->initial_s >= 0 && r->ready_s > 0 && r->set_s >= 0 && r->break_s >= 0 &&
+                   r->penalty_s >= 0 && r->packet_every_s > 0 && r->defender_s >= 0 && r->holding_s > 0 &&
+                   r->pushing_s > 0 && r->stuck_s > 0)) {
+        snprintf(err, err_len,
+                 "referee: a time out of range (half_s, ready_s, packet_every_s, holding_s, "
+                 "pushing_s, stuck_s > 0; the rest >= 0)");
+        return -1;
+    }
+    if (p->fault_count < 0 || p->fault_count > SIM_MAX_FAULTS) {
+        snprintf(err, err_len, "faults: %d (0..%d)", p->fault_count, SIM_MAX_FAULTS);
+        return -1;
+    }
+    for (int k = 0; k < p->fault_count; k++) {
+        const sim_fault_t *f = &p->faults[k];
+        if (f->robot < 0 || f->robot >= p->robot_count || f->kind < 0 || f->kind >= SIM_FAULT_KINDS ||
+            !(f->from_s >= 0) || !(f->to_s == 0 || f->to_s > f->from_s)) {
+            snprintf(err, err_len, "fault %d: robot %d (0..%d), from %g s, to %g s (0: for good, else after from)", k,
+                     f->robot, p->robot_count - 1, f->from_s, f->to_s);
+            return -1;
+        }
+    }
+    return 0;
 }
 
 static void place_all(sim_t *s)
@@ -124,8 +151,8 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
         sim_robot_t *r = &s->robots[i];
         if (st->number < 1 || st->number > FIELD_TEAM_SIZE || st->team > 1 ||
             !field_point_inside(p->field, (int32_t)st->x_mm, (int32_t)st->y_mm)) {
-            snprintf(err, err_len, "robot %d: team %u number %u at (%.0f, %.0f) mm is not a valid start",
-                     i, st->team, st->number, st->x_mm, st->y_mm);
+            snprintf(err, err_len, "robot %d: team %u number %u at (%.0f, %.0f) mm is not a valid start", i, st->team,
+                     st->number, st->x_mm, st->y_mm);
             phys_destroy(s->phys);
             s->phys = NULL;
             return -1;
@@ -161,6 +188,7 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
                                    .lab_mode = p->lab_mode,
                                    .lab_kick = p->lab_kick,
                                    .seed = p->seed};
+        r->rp = rp;
         const robot_status_t rs = robot_init(&r->fw, &r->hal, &rp);
         if (rs != ROBOT_OK) {
             snprintf(err, err_len, "robot %d: %s", i,
@@ -182,6 +210,10 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
         r->situation = SIMACCEL_PLAYING;
         r->contact_free_s = 1e9;
     }
+    if (sim_check_extras(p, err, err_len) != 0) {
+        sim_free(s);
+        return -1;
+    }
     if (p->render) {
         s->render = malloc(sizeof *s->render);
         s->images = calloc((size_t)(p->robot_count > 0 ? p->robot_count : 1), sizeof *s->images);
@@ -202,6 +234,9 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
     fix_rng_seed_stream(&s->cam_fault_rng, p->seed, 0x63616d66u);
     s->scene.robot_count = p->robot_count;
     place_all(s);
+    if (p->referee.on) {
+        ref_init(s);
+    }
     return 0;
 }
 
@@ -219,15 +254,9 @@ void sim_free(sim_t *s)
     s->images = NULL;
 }
 
-void sim_robot_pose(const sim_t *s, int i, phys_pose_t *out)
-{
-    phys_robot_pose(s->phys, s->robots[i].body, out);
-}
+void sim_robot_pose(const sim_t *s, int i, phys_pose_t *out) { phys_robot_pose(s->phys, s->robots[i].body, out); }
 
-void sim_ball(const sim_t *s, phys_pose_t *out)
-{
-    phys_ball_pose(s->phys, out);
-}
+void sim_ball(const sim_t *s, phys_pose_t *out) { phys_ball_pose(s->phys, out); }
 
 void sim_script(sim_t *s, int i, const hal_walk_cmd_t *walk, hal_kick_t kick)
 {
@@ -248,17 +277,11 @@ void sim_place_robot(sim_t *s, int i, double x, double y, double heading)
     r->last_y = y;
 }
 
-void sim_place_ball(sim_t *s, double x, double y, double vx, double vy)
-{
-    phys_ball_set(s->phys, x, y, vx, vy);
-}
+void sim_place_ball(sim_t *s, double x, double y, double vx, double vy) { phys_ball_set(s->phys, x, y, vx, vy); }
 
 /* ---------------------------------------------------------------- commands and kicks */
 
-static double clampd(double v, double lo, double hi)
-{
-    return v < lo ? lo : (v > hi ? hi : v);
-}
+static double clampd(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
 /* A standard normal deviate from the kick stream (Box-Muller over two 32-bit draws). */
 static double kick_gauss(sim_t *s)
@@ -350,6 +373,8 @@ static void apply(sim_t *s, int i, const hal_commands_t *out, hal_status_t radio
         r->stats.radio_refused++; /* the HAL's queue refused the packet (full or too long) */
     }
 }
+
+void sim_apply(sim_t *s, int i, const hal_commands_t *out) { apply(s, i, out, HAL_OK); }
 
 /* Poses of all robots at one sensor step, with their heading's cos and sin: the contact tests
  * of every robot against every other read them (computed once, the same values as before). */
@@ -519,12 +544,12 @@ static void sensors(sim_t *s)
         f.head.tilt_bam = sim_deg_to_bam(r->head[0] / DEG);
         f.head.pan_bam = sim_deg_to_bam(r->head[1] / DEG);
         f.head.nod_bam = sim_deg_to_bam(r->head[2] / DEG);
-        if (!r->scripted) {
+        if (!r->scripted && !r->stopped) {
             hal_commands_t out;
             const double t0 = wall_s();
-            const hal_status_t radio = hal_host_deliver_sensors(&r->hal, &r->fw, &f, &out);
+            const hal_status_t st = hal_host_deliver_sensors(&r->hal, &r->fw, &f, &out);
             s->fw_s += wall_s() - t0;
-            apply(s, i, &out, radio);
+            apply(s, i, &out, st);
         }
     }
 }
@@ -544,11 +569,17 @@ static void cam_body_of(const sim_t *s, int i, simcam_body_t *b)
     b->nod_rad = r->head[2];
 }
 
-typedef enum { CAM_FRESH, CAM_DROPPED, CAM_FROZEN } cam_fate_t;
+typedef enum { CAM_FRESH, CAM_DROPPED, CAM_FROZEN, CAM_OFF } cam_fate_t;
 
 /* What happens to robot i's frame (sim_cam_fault_t); no draw when its faults are off. */
 static cam_fate_t cam_fate(sim_t *s, int i)
 {
+    if (s->p.fault_count > 0 && sim_fault_on(s, i, SIM_FAULT_CAM_DROP)) {
+        return CAM_DROPPED;
+    }
+    if (s->p.fault_count > 0 && sim_fault_on(s, i, SIM_FAULT_CAM_FREEZE) && s->robots[i].frame_index > 0) {
+        return CAM_FROZEN;
+    }
     const sim_cam_fault_t *cf = &s->p.cam_fault[i];
     if (cf->drop <= 0 && cf->freeze <= 0) {
         return CAM_FRESH;
@@ -582,15 +613,22 @@ static void cameras(sim_t *s)
     for (int i = 0; i < s->p.robot_count; i++) {
         phys_pose_t pp;
         sim_robot_pose(s, i, &pp);
-        s->scene.robots[i] = (render_robot_t){pp.x_mm, pp.y_mm, pp.heading_rad, s->robots[i].team, 1};
+        /* A penalised robot is off the field: in no camera's picture. */
+        s->scene.robots[i] = (render_robot_t){pp.x_mm, pp.y_mm, pp.heading_rad, s->robots[i].team,
+                                              ref_robot_off(s, i) ? 0 : 1};
     }
     cam_fate_t fate[SIM_MAX_ROBOTS];
     int job_of[SIM_MAX_ROBOTS];
+    const int nrob = s->p.robot_count; /* one count for both loops (fate[] is set in the first) */
     s->cam_njobs = 0;
-    for (int i = 0; i < s->p.robot_count; i++) {
+    for (int i = 0; i < nrob; i++) {
         sim_robot_t *r = &s->robots[i];
-        fate[i] = cam_fate(s, i);
         job_of[i] = -1;
+        if (r->stopped || ref_robot_off(s, i)) {
+            fate[i] = CAM_OFF; /* stopped, or held by the referee off the field */
+            continue;
+        }
+        fate[i] = cam_fate(s, i);
         if (fate[i] == CAM_FRESH && s->render != NULL) {
             sim_cam_job_t *j = &s->cam_jobs[s->cam_njobs];
             simcam_body_t b;
@@ -607,11 +645,16 @@ static void cameras(sim_t *s)
     if (s->cam_njobs > 0) {
         simpool_begin(s->pool, s->cam_njobs, render_job, s);
     }
-    for (int i = 0; i < s->p.robot_count; i++) {
+    for (int i = 0; i < nrob; i++) {
         sim_robot_t *r = &s->robots[i];
         if (fate[i] == CAM_DROPPED) {
             r->frame_index++;
             r->stats.cam_dropped++;
+            continue;
+        }
+        if (fate[i] == CAM_OFF) {
+            r->frame_index++;
+            r->stats.cam_off++;
             continue;
         }
         r->stats.cam_frozen += fate[i] == CAM_FROZEN;
@@ -633,17 +676,14 @@ static void cameras(sim_t *s)
         if (!r->scripted) {
             hal_commands_t out;
             const double t0 = wall_s();
-            const hal_status_t radio = hal_host_deliver_camera(&r->hal, &r->fw, &f, &out);
+            const hal_status_t st = hal_host_deliver_camera(&r->hal, &r->fw, &f, &out);
             s->fw_s += wall_s() - t0;
-            apply(s, i, &out, radio);
+            apply(s, i, &out, st);
         }
     }
 }
 
-static double radio_u01(sim_t *s)
-{
-    return (double)fix_rng_u32(&s->radio_rng) / 4294967296.0;
-}
+static double radio_u01(sim_t *s) { return (double)fix_rng_u32(&s->radio_rng) / 4294967296.0; }
 
 static void radio_enqueue(sim_t *s, int to, int64_t due_us, const hal_radio_packet_t *pkt)
 {
@@ -666,7 +706,8 @@ static void radio(sim_t *s)
     for (int i = 0; i < s->p.robot_count; i++) {
         hal_radio_packet_t pkt;
         while (hal_host_radio_pop(&s->robots[i].hal, &pkt)) {
-            if (s->robots[i].radio_silent) {
+            if (s->robots[i].radio_silent || s->robots[i].stopped ||
+                (s->p.fault_count > 0 && sim_fault_on(s, i, SIM_FAULT_RADIO_OUT))) {
                 continue; /* a broken radio: no copies, and no draws for them */
             }
             if (s->telem != NULL) {
@@ -696,6 +737,10 @@ static void radio(sim_t *s)
         sim_packet_t *e = &s->radio_q[q];
         if (e->due_us <= s->t_us) {
             sim_robot_t *to = &s->robots[e->to];
+            if (to->stopped || (s->p.fault_count > 0 && sim_fault_on(s, e->to, SIM_FAULT_RADIO_OUT))) {
+                to->stats.radio_lost++; /* its wireless is down: the copy is lost */
+                continue;
+            }
             to->stats.radio_delivered++;
             if (!to->scripted) {
                 const double t0 = wall_s();
@@ -737,6 +782,10 @@ static void check_goal(sim_t *s)
     /* Past the goal line by a whole ball: a goal for the team attacking that end. */
     const int end = bp.x_mm > 0 ? 1 : -1;
     const int scorer = end == s->p.red_attacks_x ? ROBOT_TEAM_RED : ROBOT_TEAM_BLUE;
+    if (s->p.referee.on) {
+        ref_goal(s, scorer); /* the score, the kick-off to the team that conceded, READY */
+        return;
+    }
     s->score[scorer]++;
     if (s->telem != NULL) {
         telem_score(s->telem, s->t_us, s->score[0], s->score[1]);
@@ -748,6 +797,9 @@ static void check_goal(sim_t *s)
 void sim_step(sim_t *s)
 {
     const double dt = (double)s->p.dt_us * 1e-6;
+    if (s->p.fault_count > 0) {
+        sim_faults_step(s);
+    }
     if (s->t_us >= s->next_sensor_us) {
         s->next_sensor_us += HAL_SENSOR_PERIOD_US;
         sensors(s);
@@ -769,7 +821,8 @@ void sim_step(sim_t *s)
             r->script_kick = HAL_KICK_NONE;
             apply(s, i, &out, HAL_OK); /* a script sends no packets */
         }
-        const bool kicking = s->t_us < r->kick_until_us;
+        /* Kicking, stopped or held off the field by the referee: the legs do not walk. */
+        const bool kicking = s->t_us < r->kick_until_us || r->stopped || ref_robot_off(s, i);
         const double vx = kicking ? 0 : r->walk.vx_mm_s, vy = kicking ? 0 : r->walk.vy_mm_s;
         const double w = kicking ? 0 : sim_bam_to_rad(r->walk.turn_bam_s);
         phys_robot_command(s->phys, r->body, vx, vy, w);
@@ -797,6 +850,9 @@ void sim_step(sim_t *s)
         r->stats.wall_collisions = ct.wall_contacts;
     }
     check_goal(s);
+    if (s->p.referee.on) {
+        ref_step(s);
+    }
     if (s->t_us % SIM_TRAIL_US == 0) {
         phys_pose_t bp;
         sim_ball(s, &bp);
@@ -835,14 +891,22 @@ size_t sim_read_file(const char *path, uint8_t *buf, size_t cap)
 static const char *seg_reason(seg_status_t st)
 {
     switch (st) {
-    case SEG_OK: return "accepted";
-    case SEG_ERR_ARG: return "empty";
-    case SEG_ERR_MAGIC: return "not a colour table (no CMVT magic)";
-    case SEG_ERR_VERSION: return "a format version this firmware does not read";
-    case SEG_ERR_DIMS: return "Y/U/V bits other than 4/6/6 or a class count out of range";
-    case SEG_ERR_TRUNCATED: return "shorter than its header announces";
-    case SEG_ERR_CRC: return "CRC-32 mismatch (corrupt)";
-    case SEG_ERR_CELL: return "a cell holds a class id beyond the class count";
+    case SEG_OK:
+        return "accepted";
+    case SEG_ERR_ARG:
+        return "empty";
+    case SEG_ERR_MAGIC:
+        return "not a colour table (no CMVT magic)";
+    case SEG_ERR_VERSION:
+        return "a format version this firmware does not read";
+    case SEG_ERR_DIMS:
+        return "Y/U/V bits other than 4/6/6 or a class count out of range";
+    case SEG_ERR_TRUNCATED:
+        return "shorter than its header announces";
+    case SEG_ERR_CRC:
+        return "CRC-32 mismatch (corrupt)";
+    case SEG_ERR_CELL:
+        return "a cell holds a class id beyond the class count";
     }
     return "refused";
 }
@@ -871,8 +935,8 @@ int sim_load_table(const char *path, uint8_t *buf, size_t cap, size_t *len, char
     free(probe);
     if (st != SEG_OK) {
         const unsigned ver = n >= 6 ? (unsigned)buf[4] | (unsigned)buf[5] << 8 : 0u;
-        snprintf(err, err_len, "%s: colour table refused: %s (%zu bytes, version %u, this firmware reads %u)",
-                 path, seg_reason(st), n, ver, SEG_FILE_VERSION);
+        snprintf(err, err_len, "%s: colour table refused: %s (%zu bytes, version %u, this firmware reads %u)", path,
+                 seg_reason(st), n, ver, SEG_FILE_VERSION);
         return -1;
     }
     *len = n;
@@ -893,8 +957,10 @@ int sim_load_kick_lib(const char *path, uint8_t *buf, size_t cap, size_t *len, c
     const klib_result_t r = bad || more ? (klib_result_t){KLIB_ERR_ARG, 0} : klib_parse(&lib, buf, n);
     if (bad || more || r.status != KLIB_OK) {
         snprintf(err, err_len, "%s: kick library refused: %s (status %d, line %u)", path,
-                 bad ? "read error" : more ? "larger than any kick library" : "see motion/klib.h", (int)r.status,
-                 (unsigned)r.line);
+                 bad    ? "read error"
+                 : more ? "larger than any kick library"
+                        : "see motion/klib.h",
+                 (int)r.status, (unsigned)r.line);
         return -1;
     }
     *len = n;

@@ -20,6 +20,9 @@
  *             sk_backoff     back off and turn away (hooked / wall), then a cooldown;
  *             look           glance at a landmark and give the head back;
  *             move.h         walking and head motions they are made of (track, scan, sweep).
+ *   game      bhv_game.c     the game controller's state over all of it (game.h): stand
+ *                            still, walk to the kick-off pose, keep off the ball at the
+ *                            opponents' kick-off;
  *   a kick    while the motion system kicks (view.kick.active) every role stands and
  *             follows the ball with its head.
  *   lab mode  (params.lab.mode) no role: the kick lab's procedure (klab.h, report section 6)
@@ -44,6 +47,7 @@
 #include "behavior/team.h"
 #include "behavior/bview.h"
 #include "fix/fix.h"
+#include "game/game.h"
 #include "hal.h"
 
 typedef enum {
@@ -65,8 +69,8 @@ typedef enum {
 } bhv_mode_t;
 
 typedef struct {
-    bhv_role_t role;             /* GOALIE or FIELD: the player's place; team play assigns the rest */
-    bool team_play;              /* a field player plays attacker / supporter / defender */
+    bhv_role_t role; /* GOALIE or FIELD: the player's place; team play assigns the rest */
+    bool team_play;  /* a field player plays attacker / supporter / defender */
     bhv_positioning_t positioning;
     team_params_t team;
     position_params_t position;
@@ -74,11 +78,13 @@ typedef struct {
     sk_attack_params_t attack;
     sk_backoff_params_t backoff;
     look_params_t look;
-    int32_t goalie_range_mm;     /* the goalie leaves its spot for balls closer than this */
-    int32_t search_turn_bam_s;   /* turning speed while searching (the goalie holds still) */
-    int32_t look_min_ball_mm;    /* a field player glances at landmarks only with the ball this far */
+    int32_t goalie_range_mm;      /* the goalie leaves its spot for balls closer than this */
+    int32_t goalie_home_x_mm;     /* its spot (attack frame, on the goal's axis) */
+    q16_t goalie_min_conf_q16;    /* below this localisation confidence it stands */
+    int32_t search_turn_bam_s;    /* turning speed while searching (the goalie holds still) */
+    int32_t look_min_ball_mm;     /* a field player glances at landmarks only with the ball this far */
     int32_t block_min_speed_mm_s; /* the goalie blocks a ball rolling at its goal this fast */
-    klab_params_t lab;           /* the kick lab (mode KLAB_OFF in a game) */
+    klab_params_t lab;            /* the kick lab (mode KLAB_OFF in a game) */
 } bhv_params_t;
 
 typedef struct {
@@ -96,7 +102,7 @@ typedef struct {
 typedef struct {
     bhv_params_t params;
     int64_t last_t_us;
-    head_scan_t scan;            /* one head scan phase, shared by search and sweeps */
+    head_scan_t scan; /* one head scan phase, shared by search and sweeps */
     sk_attack_t attack;
     sk_backoff_t backoff;
     look_t look;
@@ -107,6 +113,12 @@ typedef struct {
 void bhv_default_params(bhv_params_t *p, bhv_role_t role);
 bhv_status_t bhv_init(bhv_t *b, const bhv_params_t *p);
 bhv_status_t bhv_update(bhv_t *b, const bview_t *v, bhv_out_t *out);
+/* The game state's word over the roles (bhv_game.c, game.h): GAME_ACT_PLAY is bhv_update;
+ * STAND keeps the legs still, the head on the ball or looking for it; POSITION walks to
+ * g->target (attack frame; field players round their own box, facing the ball; the goalie
+ * straight, then to the target's heading) and never kicks. Standing or positioning, the
+ * robot tells its team it cannot reach the ball (COMM_TTB_MAX_MS). */
+bhv_status_t bhv_update_game(bhv_t *b, const bview_t *v, const game_out_t *g, bhv_out_t *out);
 
 /* The roles (role_field.c, role_goalie.c); bhv_update calls one of them. dt_us: time since
  * the previous frame (0 on the first). */

@@ -22,10 +22,7 @@ khist_status_t khist_init(khist_t *h, const khist_params_t *p)
     return KHIST_OK;
 }
 
-void khist_clear(khist_t *h)
-{
-    h->n = 0;
-}
+void khist_clear(khist_t *h) { h->n = 0; }
 
 khist_status_t khist_push(khist_t *h, int64_t t_us, bool seen, int32_t x_mm, int32_t y_mm)
 {

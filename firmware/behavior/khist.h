@@ -24,7 +24,7 @@
 #include <stdint.h>
 
 #define KHIST_FRAMES 25
-#define KHIST_MAX_ABS_MM 16000   /* positions are clamped to this */
+#define KHIST_MAX_ABS_MM 16000     /* positions are clamped to this */
 #define KHIST_MAX_SPAN_US 16000000 /* older entries' times are clamped to this before the newest */
 
 typedef enum {
@@ -35,13 +35,13 @@ typedef enum {
 } khist_status_t;
 
 typedef struct {
-    uint32_t min_seen;       /* frames with the ball a fit needs (report: 20) */
-    int32_t min_speed_mm_s;  /* a slower ball has not been kicked */
+    uint32_t min_seen;      /* frames with the ball a fit needs (report: 20) */
+    int32_t min_speed_mm_s; /* a slower ball has not been kicked */
 } khist_params_t;
 
 typedef struct {
     int64_t t_us;
-    int32_t x_mm, y_mm;      /* egocentric: x forward, y left */
+    int32_t x_mm, y_mm; /* egocentric: x forward, y left */
     bool seen;
 } khist_entry_t;
 
@@ -53,10 +53,10 @@ typedef struct {
 
 typedef struct {
     khist_status_t status;
-    uint32_t frames;         /* frames in the window (KHIST_FRAMES once full) */
-    uint32_t seen;           /* ... of them with the ball */
-    int32_t angle_bam;       /* the trajectory's direction, egocentric, CCW (valid when OK) */
-    int32_t speed_mm_s;      /* the fitted speed along it (when OK or NO_MOTION) */
+    uint32_t frames;    /* frames in the window (KHIST_FRAMES once full) */
+    uint32_t seen;      /* ... of them with the ball */
+    int32_t angle_bam;  /* the trajectory's direction, egocentric, CCW (valid when OK) */
+    int32_t speed_mm_s; /* the fitted speed along it (when OK or NO_MOTION) */
 } khist_fit_t;
 
 void khist_default_params(khist_params_t *p);

@@ -11,8 +11,8 @@ void klab_default_params(klab_params_t *p, klab_mode_t mode, hal_kick_t kick)
     memset(p, 0, sizeof *p);
     p->mode = mode;
     p->kick = kick;
-    p->settle_frames = 10;  /* a third of a second: the hand that put the ball down is gone */
-    p->delay_us = 1000000;  /* report 6.1: t_delay = t_kick + 1.0 s */
+    p->settle_frames = 10; /* a third of a second: the hand that put the ball down is gone */
+    p->delay_us = 1000000; /* report 6.1: t_delay = t_kick + 1.0 s */
     /* "Slightly larger t_delay values are used for kicks with a lot of head movement": the head
      * kicks strike with the head, which then has to find the ball again. */
     p->head_extra_us[HAL_KICK_HEAD_RIGHT] = 200000;
@@ -22,15 +22,15 @@ void klab_default_params(klab_params_t *p, klab_mode_t mode, hal_kick_t kick)
     p->kick_timeout_us = 3000000;
     khist_default_params(&p->hist);
     sk_attack_default_params(&p->attack);
-    p->attack.avoid = false;         /* an empty field */
+    p->attack.avoid = false; /* an empty field */
     p->attack.remember_close = false;
-    p->attack.align_dist_mm = 0;     /* kick the way the robot faces: the trial is the kick's */
-    p->move.max_fwd_mm_s = 300;      /* a slow approach puts the ball in the kick's zone */
+    p->attack.align_dist_mm = 0; /* kick the way the robot faces: the trial is the kick's */
+    p->move.max_fwd_mm_s = 300;  /* a slow approach puts the ball in the kick's zone */
     p->move.max_turn_bam_s = MOVE_DEG(120);
     p->localise_us = 6000000;
     p->look_us = 1000000;
-    p->near_mm = 500;                /* report 6.2: "closer than 50 cm" */
-    p->min_travel_mm = 300;          /* the weakest kick rolls the ball over a metre */
+    p->near_mm = 500;                       /* report 6.2: "closer than 50 cm" */
+    p->min_travel_mm = 300;                 /* the weakest kick rolls the ball over a metre */
     p->attack.kick_cone_bam = MOVE_DEG(10); /* straight at it: the kick's zone is narrow */
     p->find_timeout_us = 30000000;
     p->search_turn_bam_s = MOVE_DEG(60);
@@ -38,9 +38,9 @@ void klab_default_params(klab_params_t *p, klab_mode_t mode, hal_kick_t kick)
 
 bool klab_params_ok(const klab_params_t *p)
 {
-    if (p == NULL || (p->mode != KLAB_ANGLE && p->mode != KLAB_DISTANCE) ||
-        p->kick <= HAL_KICK_NONE || p->kick >= HAL_KICK_COUNT || p->delay_us < 0 || p->kick_timeout_us <= 0 ||
-        p->localise_us < 0 || p->look_us <= 0 || p->near_mm <= 0 || p->find_timeout_us <= 0 || p->min_travel_mm < 0 ||
+    if (p == NULL || (p->mode != KLAB_ANGLE && p->mode != KLAB_DISTANCE) || p->kick <= HAL_KICK_NONE ||
+        p->kick >= HAL_KICK_COUNT || p->delay_us < 0 || p->kick_timeout_us <= 0 || p->localise_us < 0 ||
+        p->look_us <= 0 || p->near_mm <= 0 || p->find_timeout_us <= 0 || p->min_travel_mm < 0 ||
         p->attack.kick_dist_mm <= 0 || p->move.max_fwd_mm_s < 0) {
         return false;
     }
@@ -99,10 +99,7 @@ static void klab_finish(klab_t *lab, klab_verdict_t verdict, int64_t t_us)
     klab_phase(lab, lab->params.mode == KLAB_ANGLE ? KLAB_WAIT : KLAB_APPROACH, t_us);
 }
 
-static bool klab_seen(const bview_t *v)
-{
-    return v->ball.source == BVIEW_BALL_SEEN;
-}
+static bool klab_seen(const bview_t *v) { return v->ball.source == BVIEW_BALL_SEEN; }
 
 /* Head on the ball when seen; else where it was last seen (the robot stands). */
 static void klab_head_on_ball(klab_t *lab, const bview_t *v, klab_out_t *out)
@@ -170,7 +167,8 @@ static void klab_angle(klab_t *lab, const bview_t *v, klab_out_t *out)
     lab->cur.seen = f.seen;
     lab->cur.angle_bam = f.angle_bam;
     lab->cur.speed_mm_s = f.speed_mm_s;
-    klab_finish(lab, f.status == KHIST_OK ? KLAB_KEPT : (f.status == KHIST_NO_MOTION ? KLAB_NO_MOTION : KLAB_FEW_FRAMES),
+    klab_finish(lab,
+                f.status == KHIST_OK ? KLAB_KEPT : (f.status == KHIST_NO_MOTION ? KLAB_NO_MOTION : KLAB_FEW_FRAMES),
                 v->t_us);
 }
 
@@ -272,7 +270,8 @@ static void klab_distance(klab_t *lab, const bview_t *v, int64_t dt_us, klab_out
         break;
     case KLAB_LOOK:
         if (lab->ball_known) {
-            head_track(fix_atan2(lab->ball_y_mm, lab->ball_x_mm), fix_hypot(lab->ball_x_mm, lab->ball_y_mm), &lab->head);
+            head_track(fix_atan2(lab->ball_y_mm, lab->ball_x_mm), fix_hypot(lab->ball_x_mm, lab->ball_y_mm),
+                       &lab->head);
         }
         out->head = lab->head;
         /* The head reaches the ball in the first third; the percepts after it count. */

@@ -51,60 +51,60 @@ typedef enum {
 
 typedef enum {
     KLAB_KEPT = 0,
-    KLAB_FEW_FRAMES,    /* angle: fewer than min_seen of the 25 frames with the ball */
-    KLAB_NO_MOTION,     /* the ball did not move (the kick missed it): angle, slower than
+    KLAB_FEW_FRAMES, /* angle: fewer than min_seen of the 25 frames with the ball */
+    KLAB_NO_MOTION,  /* the ball did not move (the kick missed it): angle, slower than
                            hist.min_speed_mm_s; distance, travelled less than min_travel_mm */
-    KLAB_NO_KICK,       /* the kick never ran (kick_timeout_us) */
-    KLAB_LOST_BALL,     /* distance: the ball not found again (find_timeout_us), or not seen at the end */
+    KLAB_NO_KICK,    /* the kick never ran (kick_timeout_us) */
+    KLAB_LOST_BALL,  /* distance: the ball not found again (find_timeout_us), or not seen at the end */
     KLAB_VERDICT_COUNT
 } klab_verdict_t;
 
 typedef enum {
-    KLAB_WAIT = 0,   /* angle: waiting for a ball within range */
-    KLAB_APPROACH,   /* distance: walking to the ball to kick it */
-    KLAB_KICKED,     /* the kick running, and (angle) t_delay */
-    KLAB_LOCALISE1,  /* distance: standing after the kick */
-    KLAB_FIND,       /* distance: to the ball until closer than near_mm */
-    KLAB_LOCALISE2,  /* distance: standing by the ball */
-    KLAB_LOOK,       /* distance: looking at the ball */
+    KLAB_WAIT = 0,  /* angle: waiting for a ball within range */
+    KLAB_APPROACH,  /* distance: walking to the ball to kick it */
+    KLAB_KICKED,    /* the kick running, and (angle) t_delay */
+    KLAB_LOCALISE1, /* distance: standing after the kick */
+    KLAB_FIND,      /* distance: to the ball until closer than near_mm */
+    KLAB_LOCALISE2, /* distance: standing by the ball */
+    KLAB_LOOK,      /* distance: looking at the ball */
 } klab_phase_t;
 
 typedef struct {
     klab_mode_t mode;
-    hal_kick_t kick;             /* the kick under test */
-    uint32_t settle_frames;      /* the ball within range this many frames running before a kick */
-    int32_t delay_us;            /* report: t_delay = t_kick + 1.0 s */
+    hal_kick_t kick;                       /* the kick under test */
+    uint32_t settle_frames;                /* the ball within range this many frames running before a kick */
+    int32_t delay_us;                      /* report: t_delay = t_kick + 1.0 s */
     int32_t head_extra_us[HAL_KICK_COUNT]; /* more for kicks with much head movement */
-    int32_t kick_timeout_us;     /* a kick requested but not run by then: discarded */
+    int32_t kick_timeout_us;               /* a kick requested but not run by then: discarded */
     khist_params_t hist;
-    sk_attack_params_t attack;   /* kicking range and approach (no alignment, no avoiding) */
+    sk_attack_params_t attack; /* kicking range and approach (no alignment, no avoiding) */
     move_limits_t move;
-    int32_t localise_us;         /* stand and localise */
-    int32_t look_us;             /* then look at the ball (distance, the end) */
-    int32_t near_mm;             /* report: approach until closer than 50 cm */
-    int32_t min_travel_mm;       /* a shorter travel is a missed kick, not a weak one */
+    int32_t localise_us;   /* stand and localise */
+    int32_t look_us;       /* then look at the ball (distance, the end) */
+    int32_t near_mm;       /* report: approach until closer than 50 cm */
+    int32_t min_travel_mm; /* a shorter travel is a missed kick, not a weak one */
     int32_t find_timeout_us;
     int32_t search_turn_bam_s;
 } klab_params_t;
 
 typedef struct {
-    uint32_t trial;              /* counted from 0 */
+    uint32_t trial; /* counted from 0 */
     klab_mode_t mode;
     hal_kick_t kick;
     klab_verdict_t verdict;
-    int64_t t_us;                /* when it ended */
+    int64_t t_us; /* when it ended */
     /* angle */
-    uint32_t frames, seen;       /* the window's frames, and those with the ball */
-    int32_t angle_bam;           /* egocentric, CCW (KEPT) */
+    uint32_t frames, seen; /* the window's frames, and those with the ball */
+    int32_t angle_bam;     /* egocentric, CCW (KEPT) */
     int32_t speed_mm_s;
     /* distance (attack frame, as the robot believes it) */
     int32_t kick_ball_x_mm, kick_ball_y_mm; /* the ball at the kick, egocentric */
-    fix_pose_t initial;          /* the robot after localising, at the kick */
+    fix_pose_t initial;                     /* the robot after localising, at the kick */
     q16_t initial_conf_q16, final_conf_q16;
     int32_t final_x_mm, final_y_mm; /* the ball at the end */
     int32_t disp_x_mm, disp_y_mm;   /* final - initial, in the robot's frame at the kick */
-    int32_t dist_mm;             /* the ball's travel (KEPT) */
-    int32_t travel_angle_bam;    /* its direction, egocentric at the kick, CCW */
+    int32_t dist_mm;                /* the ball's travel (KEPT) */
+    int32_t travel_angle_bam;       /* its direction, egocentric at the kick, CCW */
 } klab_result_t;
 
 typedef struct {
@@ -113,15 +113,15 @@ typedef struct {
     sk_attack_t attack;
     head_scan_t scan;
     klab_phase_t phase;
-    int64_t phase_us;            /* when the phase began */
+    int64_t phase_us; /* when the phase began */
     int64_t last_t_us;
-    uint32_t in_range;           /* frames running with the ball within range */
-    uint32_t kicks_before;       /* kick_state.kicks at the request */
+    uint32_t in_range;     /* frames running with the ball within range */
+    uint32_t kicks_before; /* kick_state.kicks at the request */
     bool kick_started;
-    hal_head_t head;             /* the last head command (held while the ball is not seen) */
-    bool ball_known;             /* the last seen ball (egocentric; the robot stands) */
+    hal_head_t head; /* the last head command (held while the ball is not seen) */
+    bool ball_known; /* the last seen ball (egocentric; the robot stands) */
     int32_t ball_x_mm, ball_y_mm;
-    int64_t look_sx, look_sy;    /* the ball percepts summed while looking */
+    int64_t look_sx, look_sy; /* the ball percepts summed while looking */
     int32_t look_n;
     klab_result_t cur;
     klab_result_t results[KLAB_MAX_RESULTS]; /* result k at results[k % KLAB_MAX_RESULTS] */

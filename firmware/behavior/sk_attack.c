@@ -16,6 +16,8 @@ void sk_attack_default_params(sk_attack_params_t *p)
     p->remember_close = true;
     p->align_dist_mm = 600;
     p->align_tol_bam = MOVE_DEG(20);
+    p->head_side_min_bam = MOVE_DEG(50);
+    p->head_side_max_bam = MOVE_DEG(90);
     p->align_side_mm_s = 200;
     /* Forward and the two head kicks: the hard head kicks send the ball as far as a wall. */
     for (int k = 0; k < HAL_KICK_COUNT; k++) {
@@ -43,21 +45,6 @@ void sk_attack_init(sk_attack_t *s, const sk_attack_params_t *p)
     s->close_goal_bearing_bam = 0;
     s->close_goal_known = false;
     s->kicks = 0;
-}
-
-/* How far a goal at off_bam is from the nearest kick in use (*kick: that kick). */
-static int32_t sk_attack_kick_miss(const sk_attack_params_t *p, int32_t off_bam, hal_kick_t *kick)
-{
-    int32_t best = INT32_MAX;
-    *kick = HAL_KICK_FORWARD;
-    for (int k = HAL_KICK_NONE + 1; k < HAL_KICK_COUNT; k++) {
-        const int32_t miss = fix_abs_sat(fix_bam_wrap(off_bam - p->kick_angle_bam[k]));
-        if (p->kick_use[k] && miss < best) {
-            best = miss;
-            *kick = (hal_kick_t)k;
-        }
-    }
-    return best;
 }
 
 hal_kick_t sk_attack_choose_kick(const sk_attack_params_t *p, int32_t goal_bearing_bam)
@@ -96,10 +83,7 @@ static void sk_attack_kick(sk_attack_t *s, bool goal_known, int32_t goal_bam, ha
     s->close_ball_us = 0; /* one kick per close ball */
 }
 
-void sk_attack_forget(sk_attack_t *s)
-{
-    s->close_ball_us = 0;
-}
+void sk_attack_forget(sk_attack_t *s) { s->close_ball_us = 0; }
 
 bool sk_attack_lost(sk_attack_t *s, const bview_t *v, hal_kick_t *kick)
 {
@@ -129,12 +113,15 @@ sk_attack_mode_t sk_attack_seen(sk_attack_t *s, const move_limits_t *m, const bv
         sk_attack_kick(s, v->opp_goal.valid, v->opp_goal.bearing_bam, kick);
         return SK_ATTACK_KICK;
     }
-    /* Come round the ball: the goal on no kick's line (more than align_tol from every kick's
-     * mean direction, from the kick library). */
+    /* Come round the ball: the goal neither behind it (within align_tol) nor on a head kick's
+     * side (head_side_min..max, where the learned head-kick lines lie). Coming round until the
+     * goal is within align_tol of a learned line instead (the lines +-20 deg: 53..93 deg here)
+     * took more goals in 20 short games (5 -> 11, p = 0.11) but doubled the field players'
+     * poses over 1 m off in play (24 seeds: 1.03 -> 1.62 %): issue 19's selection decides. */
     if (p->align_dist_mm > 0 && v->opp_goal.valid && dist < p->align_dist_mm) {
         const int32_t off = fix_bam_wrap(v->opp_goal.bearing_bam - bearing);
-        hal_kick_t nearest;
-        if (sk_attack_kick_miss(p, off, &nearest) > p->align_tol_bam) {
+        const int32_t aoff = fix_abs_sat(off);
+        if (aoff > p->align_tol_bam && (aoff < p->head_side_min_bam || aoff > p->head_side_max_bam)) {
             /* Sideways away from the goal's side turns the robot round the ball (it keeps facing
              * the ball), so the goal comes round behind it; hold about 350 mm off. */
             walk->vy_mm_s = off > 0 ? -p->align_side_mm_s : p->align_side_mm_s;

@@ -5,10 +5,9 @@
  *                         learned line the goal reaches (within align_tol_bam), else the
  *                         straightest (sk_attack_choose_kick);
  *   ball near, the goal   come round the ball (walk sideways round it, facing it) until the
- *   on no kick's line     goal is on a kick's line within align_tol_bam, when the goal's
- *                         bearing from the ball's is more than align_tol_bam from every kick's
- *                         mean direction (the kick library, motion/klib.h): forward, or a
- *                         head kick's about 70 deg aside;
+ *   on no kick's side     goal is within align_tol_bam behind it, or on a head kick's side
+ *                         (head_side_min..max_bam from the ball's bearing, where the learned
+ *                         head-kick lines of the kick library, motion/klib.h, lie);
  *   else                  chase: turn to the ball, walk faster the better it is ahead, slower
  *                         near it so it is not pushed away; with an obstacle ahead (and the
  *                         ball not right ahead and near) sidestep to the freer side;
@@ -30,15 +29,16 @@
 #include "motion/klib.h"
 
 typedef struct {
-    int32_t kick_dist_mm;   /* kick when the ball is this close (and ahead) */
-    int32_t kick_cone_bam;  /* ... and within this bearing */
-    int32_t lost_kick_us;   /* kick a ball lost close and ahead this recently */
-    int32_t sidestep_mm_s;  /* sideways speed around an obstacle */
-    bool avoid;             /* sidestep obstacles */
-    bool remember_close;    /* keep the close ball for sk_attack_lost */
-    int32_t align_dist_mm;  /* come round a ball nearer than this (0: never) */
-    int32_t align_tol_bam;  /* ... until the goal is this close behind it */
-    int32_t align_side_mm_s; /* sideways speed while coming round */
+    int32_t kick_dist_mm;                         /* kick when the ball is this close (and ahead) */
+    int32_t kick_cone_bam;                        /* ... and within this bearing */
+    int32_t lost_kick_us;                         /* kick a ball lost close and ahead this recently */
+    int32_t sidestep_mm_s;                        /* sideways speed around an obstacle */
+    bool avoid;                                   /* sidestep obstacles */
+    bool remember_close;                          /* keep the close ball for sk_attack_lost */
+    int32_t align_dist_mm;                        /* come round a ball nearer than this (0: never) */
+    int32_t align_tol_bam;                        /* ... until the goal is this close behind it */
+    int32_t head_side_min_bam, head_side_max_bam; /* ... or this far aside: a head kick's */
+    int32_t align_side_mm_s;                      /* sideways speed while coming round */
     /* The kicks it chooses from and their mean directions (egocentric, CCW), from the kick
      * library the robot learned (motion/klib.h, sk_attack_use_library; report 6.3). */
     bool kick_use[HAL_KICK_COUNT];
@@ -47,7 +47,7 @@ typedef struct {
 
 typedef struct {
     sk_attack_params_t params;
-    int64_t close_ball_us;  /* last time the ball was seen close and ahead (0: never / spent) */
+    int64_t close_ball_us; /* last time the ball was seen close and ahead (0: never / spent) */
     int32_t close_goal_bearing_bam;
     bool close_goal_known;
     uint32_t kicks;

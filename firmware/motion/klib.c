@@ -145,7 +145,9 @@ static bool klib_hex32(klib_line_t *l, uint32_t *out)
     uint32_t v = 0;
     for (size_t i = 0; i < n; i++) {
         const uint8_t c = w[i];
-        const uint32_t d = c >= '0' && c <= '9' ? (uint32_t)(c - '0') : c >= 'a' && c <= 'f' ? (uint32_t)(c - 'a' + 10) : 16u;
+        const uint32_t d = c >= '0' && c <= '9'   ? (uint32_t)(c - '0')
+                           : c >= 'a' && c <= 'f' ? (uint32_t)(c - 'a' + 10)
+                                                  : 16u;
         if (d > 15u) {
             return false;
         }
@@ -303,10 +305,7 @@ klib_result_t klib_parse(klib_t *lib, const uint8_t *bytes, size_t len)
 
 /* ---------------------------------------------------------------- statistics */
 
-void klib_acc_init(klib_acc_t *a)
-{
-    memset(a, 0, sizeof *a);
-}
+void klib_acc_init(klib_acc_t *a) { memset(a, 0, sizeof *a); }
 
 bool klib_acc_add(klib_acc_t *a, int32_t v)
 {

@@ -41,11 +41,11 @@
 
 #define KLIB_VERSION 1
 #define KLIB_MAX_KICKS 16
-#define KLIB_NAME_MAX 16      /* bytes with the terminating 0 */
-#define KLIB_MAX_BYTES 4096   /* a larger file is refused */
+#define KLIB_NAME_MAX 16    /* bytes with the terminating 0 */
+#define KLIB_MAX_BYTES 4096 /* a larger file is refused */
 #define KLIB_MAX_DIST_MM 20000
-#define KLIB_MAX_N 100000     /* trials a file may claim per value */
-#define KLIB_ACC_MAX_N 4096   /* values an accumulator takes */
+#define KLIB_MAX_N 100000        /* trials a file may claim per value */
+#define KLIB_ACC_MAX_N 4096      /* values an accumulator takes */
 #define KLIB_ACC_MAX_ABS 1048576 /* |value| an accumulator takes (2^20: 1 km, or any angle) */
 
 typedef enum {
@@ -67,8 +67,8 @@ typedef enum {
 
 typedef struct {
     char name[KLIB_NAME_MAX];
-    hal_kick_t kick;           /* the HAL kick of that name, HAL_KICK_NONE for others */
-    int32_t angle_right_cdeg;  /* file units: + = to the robot's right */
+    hal_kick_t kick;          /* the HAL kick of that name, HAL_KICK_NONE for others */
+    int32_t angle_right_cdeg; /* file units: + = to the robot's right */
     int32_t angle_sd_cdeg;
     int32_t angle_n;
     int32_t dist_mm;
@@ -102,10 +102,10 @@ const char *klib_kick_name(hal_kick_t kick);
 typedef struct {
     int32_t n;
     int64_t sum;
-    int64_t sum_d;         /* of value - first value (keeps the squares small) */
-    uint64_t sum_sq;       /* of (value - first value)^2: < 2^42 each, < 2^54 in all */
+    int64_t sum_d;   /* of value - first value (keeps the squares small) */
+    uint64_t sum_sq; /* of (value - first value)^2: < 2^42 each, < 2^54 in all */
     int32_t first;
-    bool overflow;         /* a value was refused: more than KLIB_ACC_MAX_N, or |v| > KLIB_ACC_MAX_ABS */
+    bool overflow; /* a value was refused: more than KLIB_ACC_MAX_N, or |v| > KLIB_ACC_MAX_ABS */
 } klib_acc_t;
 
 void klib_acc_init(klib_acc_t *a);

@@ -6,8 +6,7 @@
 
 #include <stddef.h>
 
-hal_status_t hal_host_deliver_camera(hal_t *hal, robot_t *robot, const hal_camera_frame_t *frame,
-                                     hal_commands_t *out)
+hal_status_t hal_host_deliver_camera(hal_t *hal, robot_t *robot, const hal_camera_frame_t *frame, hal_commands_t *out)
 {
     if (hal == NULL || robot == NULL || frame == NULL || out == NULL) {
         return HAL_ERR_ARG;
@@ -18,8 +17,7 @@ hal_status_t hal_host_deliver_camera(hal_t *hal, robot_t *robot, const hal_camer
     return hal_host_apply_radio(hal, out);
 }
 
-hal_status_t hal_host_deliver_sensors(hal_t *hal, robot_t *robot, const hal_sensor_frame_t *frame,
-                                      hal_commands_t *out)
+hal_status_t hal_host_deliver_sensors(hal_t *hal, robot_t *robot, const hal_sensor_frame_t *frame, hal_commands_t *out)
 {
     if (hal == NULL || robot == NULL || frame == NULL || out == NULL) {
         return HAL_ERR_ARG;
@@ -30,12 +28,22 @@ hal_status_t hal_host_deliver_sensors(hal_t *hal, robot_t *robot, const hal_sens
     return hal_host_apply_radio(hal, out);
 }
 
-robot_status_t hal_host_deliver_radio(hal_t *hal, robot_t *robot, int64_t now_us,
-                                      const hal_radio_packet_t *packet)
+robot_status_t hal_host_deliver_radio(hal_t *hal, robot_t *robot, int64_t now_us, const hal_radio_packet_t *packet)
 {
     if (hal == NULL || robot == NULL) {
         return ROBOT_ERR_ARG;
     }
     hal_host_set_time(hal, now_us);
     return robot_on_radio(robot, packet);
+}
+
+robot_status_t hal_host_deliver_game(hal_t *hal, robot_t *robot, int64_t now_us, const hal_gc_packet_t *packet,
+                                     hal_commands_t *out)
+{
+    if (hal == NULL || robot == NULL || out == NULL) {
+        return ROBOT_ERR_ARG;
+    }
+    hal_host_set_time(hal, now_us);
+    hal_commands_clear(out);
+    return robot_on_game(robot, packet, out);
 }

@@ -96,8 +96,8 @@ static void run_distance(uint32_t iters, void *ctx)
 }
 
 const bench_case_t bench_cases[] = {
-    { "klab_angle_frame", "frame", run_angle, .setup = setup_angle, .rate_hz = 30 },
-    { "khist_fit_25", "call", run_fit, .setup = setup_fit },
-    { "klab_distance_frame", "frame", run_distance, .setup = setup_distance, .rate_hz = 30 },
+    {"klab_angle_frame", "frame", run_angle, .setup = setup_angle, .rate_hz = 30},
+    {"khist_fit_25", "call", run_fit, .setup = setup_fit},
+    {"klab_distance_frame", "frame", run_distance, .setup = setup_distance, .rate_hz = 30},
 };
 const size_t bench_case_count = sizeof bench_cases / sizeof bench_cases[0];

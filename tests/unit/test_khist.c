@@ -59,10 +59,7 @@ static khist_t fresh(void)
     return h;
 }
 
-static double bam_to_deg(int32_t b)
-{
-    return b * 360.0 / 65536.0;
-}
+static double bam_to_deg(int32_t b) { return b * 360.0 / 65536.0; }
 
 static void test_angles_against_reference(void **state)
 {
@@ -199,7 +196,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_angles_against_reference), cmocka_unit_test(test_twenty_of_twenty_five),
-        cmocka_unit_test(test_window_is_the_last_25), cmocka_unit_test(test_short_history_and_no_motion),
+        cmocka_unit_test(test_window_is_the_last_25),    cmocka_unit_test(test_short_history_and_no_motion),
         cmocka_unit_test(test_bad_input_leaves_state),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

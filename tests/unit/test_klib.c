@@ -121,9 +121,16 @@ static void test_every_malformed_case(void **state)
     /* Syntax: an unknown keyword, a bad number, a missing and an extra field, two spaces, an
      * upper-case or too long name, an empty line. */
     const char *const syntax[] = {
-        "kicks forward 1 1 1 1 1 1\n", "kick kick2 12a 1 1 1 1 1\n", "kick kick2 1 1 1 1 1\n",
-        "kick kick2 1 1 1 1 1 1 1\n", "kick kick2  1 1 1 1 1 1\n", "kick Kick2 1 1 1 1 1 1\n",
-        "kick a_name_of_sixteen 1 1 1 1 1 1\n", "\n", "kick kick2 - 1 1 1 1 1\n", "kick kick2 1 1 1 1 1 1 \n",
+        "kicks forward 1 1 1 1 1 1\n",
+        "kick kick2 12a 1 1 1 1 1\n",
+        "kick kick2 1 1 1 1 1\n",
+        "kick kick2 1 1 1 1 1 1 1\n",
+        "kick kick2  1 1 1 1 1 1\n",
+        "kick Kick2 1 1 1 1 1 1\n",
+        "kick a_name_of_sixteen 1 1 1 1 1 1\n",
+        "\n",
+        "kick kick2 - 1 1 1 1 1\n",
+        "kick kick2 1 1 1 1 1 1 \n",
     };
     for (size_t i = 0; i < sizeof syntax / sizeof syntax[0]; i++) {
         n = make_file(f, sizeof f, syntax[i], 6, 0);
@@ -131,9 +138,9 @@ static void test_every_malformed_case(void **state)
     }
     /* Ranges: each field one past its bound. */
     const char *const range[] = {
-        "kick k 18001 1 1 1 1 1\n", "kick k -18001 1 1 1 1 1\n", "kick k 1 -1 1 1 1 1\n", "kick k 1 18001 1 1 1 1\n",
-        "kick k 1 1 100001 1 1 1\n", "kick k 1 1 1 20001 1 1\n", "kick k 1 1 1 1 -1 1\n", "kick k 1 1 1 1 1 -5\n",
-        "kick k 1 1 1 99999999999 1 1\n",
+        "kick k 18001 1 1 1 1 1\n", "kick k -18001 1 1 1 1 1\n", "kick k 1 -1 1 1 1 1\n",
+        "kick k 1 18001 1 1 1 1\n", "kick k 1 1 100001 1 1 1\n", "kick k 1 1 1 20001 1 1\n",
+        "kick k 1 1 1 1 -1 1\n",    "kick k 1 1 1 1 1 -5\n",     "kick k 1 1 1 99999999999 1 1\n",
     };
     for (size_t i = 0; i < sizeof range / sizeof range[0]; i++) {
         n = make_file(f, sizeof f, range[i], 6, 0);
@@ -215,7 +222,7 @@ static void test_statistics_against_double(void **state)
         klib_acc_add(&a, w[i]);
     }
     assert_true(klib_acc_result(&a, &mean, &sd));
-    assert_int_equal(mean, -7083); /* -7082.5 rounded away from zero */
+    assert_int_equal(mean, -7083);        /* -7082.5 rounded away from zero */
     assert_true(fabs(sd - 242.54) < 0.6); /* sqrt(176475 / 3) by hand */
     /* One value: no spread. Out of range: refused, and the accumulator spent. */
     klib_acc_init(&a);
@@ -238,8 +245,10 @@ static void test_statistics_against_double(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_reads_the_numbers_written), cmocka_unit_test(test_writer_round_trip),
-        cmocka_unit_test(test_every_malformed_case), cmocka_unit_test(test_statistics_against_double),
+        cmocka_unit_test(test_reads_the_numbers_written),
+        cmocka_unit_test(test_writer_round_trip),
+        cmocka_unit_test(test_every_malformed_case),
+        cmocka_unit_test(test_statistics_against_double),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

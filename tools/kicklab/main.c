@@ -59,11 +59,16 @@ typedef struct {
 static setup_t setup_of(hal_kick_t k)
 {
     switch (k) {
-    case HAL_KICK_HEAD_RIGHT: return (setup_t){-1000, -300, 70};
-    case HAL_KICK_HEAD_LEFT: return (setup_t){-1000, 300, -70};
-    case HAL_KICK_HARD_HEAD_RIGHT: return (setup_t){-1800, -700, 95};
-    case HAL_KICK_HARD_HEAD_LEFT: return (setup_t){-1800, 700, -95};
-    default: return (setup_t){-1500, 0, 0};
+    case HAL_KICK_HEAD_RIGHT:
+        return (setup_t){-1000, -300, 70};
+    case HAL_KICK_HEAD_LEFT:
+        return (setup_t){-1000, 300, -70};
+    case HAL_KICK_HARD_HEAD_RIGHT:
+        return (setup_t){-1800, -700, 95};
+    case HAL_KICK_HARD_HEAD_LEFT:
+        return (setup_t){-1800, 700, -95};
+    default:
+        return (setup_t){-1500, 0, 0};
     }
 }
 
@@ -125,10 +130,7 @@ static int cmd_jobs(const char *scenario)
 }
 
 /* The report's convention: + = to the robot's right, degrees in (-180, 180]. */
-static double right_deg_of_bam(int32_t bam)
-{
-    return -(double)bam * 360.0 / 65536.0;
-}
+static double right_deg_of_bam(int32_t bam) { return -(double)bam * 360.0 / 65536.0; }
 
 static int cmd_trial(const char *scenario, const char *table, hal_kick_t kick, klab_mode_t mode, int trial)
 {
@@ -174,7 +176,8 @@ static int cmd_trial(const char *scenario, const char *table, hal_kick_t kick, k
     const int64_t limit_us = mode == KLAB_ANGLE ? 20000000 : 120000000;
     const klab_t *lab = &sim.robots[0].fw.bhv.lab;
     uint32_t seen_kicks = 0;
-    double kick_heading = 0, true_angle = (double)NAN, true_dist = (double)NAN, stop_x = (double)NAN, stop_y = (double)NAN;
+    double kick_heading = 0, true_angle = (double)NAN, true_dist = (double)NAN, stop_x = (double)NAN,
+           stop_y = (double)NAN;
     double kick_x = 0, kick_y = 0;
     while (lab->results_n == 0 && sim.t_us < limit_us) {
         sim_step(&sim);
@@ -199,7 +202,8 @@ static int cmd_trial(const char *scenario, const char *table, hal_kick_t kick, k
      * attacks +x). */
     phys_pose_t bp;
     sim_ball(&sim, &bp);
-    const double travel = seen_kicks > 0 ? hypot(bp.x_mm - sim.kicks[0].from_x, bp.y_mm - sim.kicks[0].from_y) : (double)NAN;
+    const double travel = seen_kicks > 0 ? hypot(bp.x_mm - sim.kicks[0].from_x, bp.y_mm - sim.kicks[0].from_y)
+                                         : (double)NAN;
     const double init_err = r != NULL && mode == KLAB_DISTANCE && seen_kicks > 0
                                 ? hypot(r->initial.x_mm - kick_x, r->initial.y_mm - kick_y)
                                 : (double)NAN;
@@ -209,22 +213,27 @@ static int cmd_trial(const char *scenario, const char *table, hal_kick_t kick, k
     if (getenv("KICKLAB_DEBUG") != NULL && r != NULL && seen_kicks > 0) {
         int32_t kx, ky;
         fix_pose_to_global(&r->initial, r->kick_ball_x_mm, r->kick_ball_y_mm, &kx, &ky);
-        fprintf(stderr, "robot true %.0f %.0f %.1f believed %d %d %.1f | ball at kick true %.0f %.0f believed %d %d | final true %.0f %.0f believed %d %d\n",
-                kick_x, kick_y, kick_heading / DEG, r->initial.x_mm, r->initial.y_mm, r->initial.heading_bam * 360.0 / 65536,
-                sim.kicks[0].from_x, sim.kicks[0].from_y, kx, ky, bp.x_mm, bp.y_mm, r->final_x_mm, r->final_y_mm);
+        fprintf(stderr,
+                "robot true %.0f %.0f %.1f believed %d %d %.1f | ball at kick true %.0f %.0f believed %d %d | final "
+                "true %.0f %.0f believed %d %d\n",
+                kick_x, kick_y, kick_heading / DEG, r->initial.x_mm, r->initial.y_mm,
+                r->initial.heading_bam * 360.0 / 65536, sim.kicks[0].from_x, sim.kicks[0].from_y, kx, ky, bp.x_mm,
+                bp.y_mm, r->final_x_mm, r->final_y_mm);
     }
     const char *verdict = r != NULL && r->verdict < KLAB_VERDICT_COUNT ? verdict_names[r->verdict] : "lab_timeout";
     const field_t *f = p.field;
     /* Where the truth's ball would stop: in open field, or against a wall (then the distance
      * the robot finds is short of the draw). */
-    const int open = isfinite(stop_x) && fabs(stop_x) < f->length_mm / 2.0 - 100 && fabs(stop_y) < f->width_mm / 2.0 - 100;
+    const int open = isfinite(stop_x) && fabs(stop_x) < f->length_mm / 2.0 - 100 &&
+                     fabs(stop_y) < f->width_mm / 2.0 - 100;
     printf("%s,%s,%d,%llu,%s,%d", klib_kick_name(kick), mode == KLAB_ANGLE ? "angle" : "distance", trial,
            (unsigned long long)p.seed, verdict, r != NULL && r->verdict == KLAB_KEPT);
     if (r != NULL) {
-        printf(",%.2f,%u,%u,%d,%d,%.2f,%d,%d,%d,%d,%.3f,%.3f", mode == KLAB_ANGLE ? right_deg_of_bam(r->angle_bam) : (double)NAN,
-               r->frames, r->seen, r->speed_mm_s, r->dist_mm,
-               mode == KLAB_DISTANCE ? right_deg_of_bam(r->travel_angle_bam) : (double)NAN, r->disp_x_mm, r->disp_y_mm,
-               r->kick_ball_x_mm, r->kick_ball_y_mm, r->initial_conf_q16 / 65536.0, r->final_conf_q16 / 65536.0);
+        printf(",%.2f,%u,%u,%d,%d,%.2f,%d,%d,%d,%d,%.3f,%.3f",
+               mode == KLAB_ANGLE ? right_deg_of_bam(r->angle_bam) : (double)NAN, r->frames, r->seen, r->speed_mm_s,
+               r->dist_mm, mode == KLAB_DISTANCE ? right_deg_of_bam(r->travel_angle_bam) : (double)NAN, r->disp_x_mm,
+               r->disp_y_mm, r->kick_ball_x_mm, r->kick_ball_y_mm, r->initial_conf_q16 / 65536.0,
+               r->final_conf_q16 / 65536.0);
     } else {
         printf(",nan,0,0,0,0,nan,0,0,0,0,0,0");
     }
@@ -332,7 +341,8 @@ static int cmd_merge(const char *lib_path, const char *csv_path, int nfiles, cha
             continue;
         }
         if (rows[i].proc == 0) {
-            (void)klib_acc_add(&ang[rows[i].kick], (int32_t)lround(100.0 * atof(field_of(rows[i].text, 6, b, sizeof b))));
+            (void)klib_acc_add(&ang[rows[i].kick],
+                               (int32_t)lround(100.0 * atof(field_of(rows[i].text, 6, b, sizeof b))));
         } else {
             (void)klib_acc_add(&dist[rows[i].kick], atoi(field_of(rows[i].text, 10, b, sizeof b)));
         }
@@ -403,7 +413,8 @@ int main(int argc, char **argv)
         } else if (strcmp(a, "--kick") == 0) {
             kick = kick_by_name(v);
             if (kick == HAL_KICK_NONE) {
-                fprintf(stderr, "kicklab: --kick '%s': forward, head_right, head_left, hard_head_right, hard_head_left\n", v);
+                fprintf(stderr,
+                        "kicklab: --kick '%s': forward, head_right, head_left, hard_head_right, hard_head_left\n", v);
                 return 2;
             }
         } else if (strcmp(a, "--proc") == 0) {
