@@ -28,9 +28,11 @@
  *                   kick-off), the side attacked (halves), and localisation's priors when
  *                   the referee has placed the robot (SET) or put it back after a penalty
  *
- * Needs:    hal.h frames; a colour table (bytes of a table file) in the parameters.
+ * Needs:    hal.h frames; a colour table (bytes of a table file) and a kick library (bytes of a
+ *           library file, motion/klib.h: what the robot learned its kicks do) in the parameters.
  * Provides: hal_commands_t answers (walk, kick, head, leg joints, radio).
- * Params:   robot_params_t (team, player number, colour table, seed, gait speed); every
+ * Params:   robot_params_t (team, player number, colour table, kick library, seed, gait speed,
+ *           kick lab mode); every
  *           module's own parameters are its defaults.
  *
  * Frames: loc and the world model work in the field frame of firmware/field (x towards the
@@ -51,6 +53,7 @@
 #include "localmodel/lm.h"
 #include "loc/loc.h"
 #include "motion/kick.h"
+#include "motion/klib.h"
 #include "motion/walk.h"
 #include "state/st.h"
 #include "vision/radial.h"
@@ -65,10 +68,12 @@ typedef enum { ROBOT_TEAM_RED = 0, ROBOT_TEAM_BLUE = 1 } robot_team_t;
 
 typedef enum {
     ROBOT_OK = 0,
-    ROBOT_ERR_ARG,    /* null pointer or parameter out of range: state unchanged */
-    ROBOT_ERR_PACKET, /* malformed radio packet: dropped and counted */
-    ROBOT_ERR_TABLE,  /* the colour table was refused: the robot runs blind (searches) */
-    ROBOT_ERR_STALE,  /* a game-controller packet older than the last: ignored */
+    ROBOT_ERR_ARG,     /* null pointer or parameter out of range: state unchanged */
+    ROBOT_ERR_PACKET,  /* malformed radio packet: dropped and counted */
+    ROBOT_ERR_TABLE,   /* the colour table was refused: the robot runs blind (searches) */
+    ROBOT_ERR_STALE,   /* a game-controller packet older than the last: ignored */
+    ROBOT_ERR_KICKLIB, /* the kick library was refused (robot_t.kick_lib_result says why): the
+                          robot runs with the built-in one (klib_defaults) */
 } robot_status_t;
 
 typedef struct {
@@ -77,11 +82,15 @@ typedef struct {
     bool swap_sides;            /* second half: attack the other goal */
     const uint8_t *color_table; /* table file bytes (vision/seg.h); NULL: none */
     size_t color_table_len;
-    uint64_t seed;         /* localisation particles */
-    int32_t max_fwd_mm_s;  /* forward speed of the gait in use (a learned gait is faster:
+    uint64_t seed;           /* localisation particles */
+    int32_t max_fwd_mm_s;    /* forward speed of the gait in use (a learned gait is faster:
                                      data/walk/best_gait.txt); 0 = the hand-tuned gait's */
-    bool all_chase;        /* no team play: every field player chases (the baseline team) */
-    bool potential_fields; /* supporters by potential fields, not constraints (section 7) */
+    bool all_chase;          /* no team play: every field player chases (the baseline team) */
+    bool potential_fields;   /* supporters by potential fields, not constraints (section 7) */
+    const uint8_t *kick_lib; /* kick library file bytes (motion/klib.h); NULL: the built-in */
+    size_t kick_lib_len;
+    klab_mode_t lab_mode; /* the kick lab (behavior/klab.h); KLAB_OFF in a game */
+    hal_kick_t lab_kick;  /* ... the kick it measures */
 } robot_params_t;
 
 typedef struct {
@@ -138,11 +147,13 @@ typedef struct {
     bview_params_t view_params;
     bview_t view; /* what the behaviour saw this frame (telemetry, tests) */
     bhv_out_t bhv_out;
-    hal_walk_cmd_t walk_cmd; /* what the behaviour asked for; the walk engine executes it */
-    kick_t kick;             /* the kick in progress, from the platform's sensor frames */
-    game_t game;             /* the game controller's state as this robot heard it */
-    game_out_t game_out;     /* what it asked of the behaviour this frame */
-    bool reentry_pending;    /* its penalty was lifted: the re-entry prior at the next frame */
+    hal_walk_cmd_t walk_cmd;       /* what the behaviour asked for; the walk engine executes it */
+    kick_t kick;                   /* the kick in progress, from the platform's sensor frames */
+    klib_t kicks;                  /* the kick library in use (the behaviour's kick choice) */
+    klib_result_t kick_lib_result; /* what klib_parse said of params.kick_lib */
+    game_t game;                   /* the game controller's state as this robot heard it */
+    game_out_t game_out;           /* what it asked of the behaviour this frame */
+    bool reentry_pending;          /* its penalty was lifted: the re-entry prior at the next frame */
 } robot_t;
 
 robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *params);

@@ -16,7 +16,26 @@ void sk_attack_default_params(sk_attack_params_t *p)
     p->remember_close = true;
     p->align_dist_mm = 600;
     p->align_tol_bam = MOVE_DEG(20);
+    p->head_side_min_bam = MOVE_DEG(50);
+    p->head_side_max_bam = MOVE_DEG(90);
     p->align_side_mm_s = 200;
+    /* Forward and the two head kicks: the hard head kicks send the ball as far as a wall. */
+    for (int k = 0; k < HAL_KICK_COUNT; k++) {
+        p->kick_use[k] = k == HAL_KICK_FORWARD || k == HAL_KICK_HEAD_LEFT || k == HAL_KICK_HEAD_RIGHT;
+    }
+    klib_t lib;
+    klib_defaults(&lib);
+    sk_attack_use_library(p, &lib);
+}
+
+void sk_attack_use_library(sk_attack_params_t *p, const klib_t *lib)
+{
+    for (int k = HAL_KICK_NONE + 1; k < HAL_KICK_COUNT; k++) {
+        const klib_entry_t *e = klib_find(lib, (hal_kick_t)k);
+        if (e != NULL) {
+            p->kick_angle_bam[k] = klib_angle_bam(e);
+        }
+    }
 }
 
 void sk_attack_init(sk_attack_t *s, const sk_attack_params_t *p)
@@ -28,18 +47,38 @@ void sk_attack_init(sk_attack_t *s, const sk_attack_params_t *p)
     s->kicks = 0;
 }
 
-hal_kick_t sk_attack_choose_kick(int32_t goal_bearing_bam)
+hal_kick_t sk_attack_choose_kick(const sk_attack_params_t *p, int32_t goal_bearing_bam)
 {
-    /* Fig. 4(b): forward 2.1 deg, head kicks -70.4 (left) and +72.6 (right) in the report's
-     * convention (+ = to the robot's right). A goal more than 50 deg to the left (CCW,
-     * positive bearing) is nearer the left head kick's 70 deg than the forward kick's 0. */
+    /* Report 6.3: the kick whose effect matches the desired trajectory; when none does, other
+     * behaviours first (coming round the ball, sk_attack_seen). A kick that must go now: the
+     * straightest kick in use, unless the goal lies on a side kick's line within align_tol or
+     * beyond it (the widest such kick): a goal past the head kick's line is still nearer its
+     * ball than the forward kick's. */
     const int32_t g = fix_bam_wrap(goal_bearing_bam);
-    return g > MOVE_DEG(50) ? HAL_KICK_HEAD_LEFT : (g < -MOVE_DEG(50) ? HAL_KICK_HEAD_RIGHT : HAL_KICK_FORWARD);
+    hal_kick_t straight = HAL_KICK_FORWARD, wide = HAL_KICK_NONE;
+    int32_t straight_abs = INT32_MAX, wide_abs = -1;
+    for (int k = HAL_KICK_NONE + 1; k < HAL_KICK_COUNT; k++) {
+        const int32_t a = fix_bam_wrap(p->kick_angle_bam[k]), aa = fix_abs_sat(a);
+        if (p->kick_use[k] && aa < straight_abs) {
+            straight_abs = aa;
+            straight = (hal_kick_t)k;
+        }
+    }
+    for (int k = HAL_KICK_NONE + 1; k < HAL_KICK_COUNT; k++) {
+        const int32_t a = fix_bam_wrap(p->kick_angle_bam[k]), aa = fix_abs_sat(a);
+        const int32_t beyond = a >= 0 ? g - a : a - g; /* > 0: the goal past the line, outwards */
+        if (p->kick_use[k] && (hal_kick_t)k != straight && aa > straight_abs && beyond >= -p->align_tol_bam &&
+            (g >= 0) == (a >= 0) && aa > wide_abs) {
+            wide_abs = aa;
+            wide = (hal_kick_t)k;
+        }
+    }
+    return wide != HAL_KICK_NONE ? wide : straight;
 }
 
 static void sk_attack_kick(sk_attack_t *s, bool goal_known, int32_t goal_bam, hal_kick_t *kick)
 {
-    *kick = goal_known ? sk_attack_choose_kick(goal_bam) : HAL_KICK_FORWARD;
+    *kick = goal_known ? sk_attack_choose_kick(&s->params, goal_bam) : HAL_KICK_FORWARD;
     s->kicks++;
     s->close_ball_us = 0; /* one kick per close ball */
 }
@@ -74,11 +113,15 @@ sk_attack_mode_t sk_attack_seen(sk_attack_t *s, const move_limits_t *m, const bv
         sk_attack_kick(s, v->opp_goal.valid, v->opp_goal.bearing_bam, kick);
         return SK_ATTACK_KICK;
     }
-    /* Come round the ball: the goal neither behind it nor a head kick's side. */
+    /* Come round the ball: the goal neither behind it (within align_tol) nor on a head kick's
+     * side (head_side_min..max, where the learned head-kick lines lie). Coming round until the
+     * goal is within align_tol of a learned line instead (the lines +-20 deg: 53..93 deg here)
+     * took more goals in 20 short games (5 -> 11, p = 0.11) but doubled the field players'
+     * poses over 1 m off in play (24 seeds: 1.03 -> 1.62 %): issue 19's selection decides. */
     if (p->align_dist_mm > 0 && v->opp_goal.valid && dist < p->align_dist_mm) {
         const int32_t off = fix_bam_wrap(v->opp_goal.bearing_bam - bearing);
         const int32_t aoff = fix_abs_sat(off);
-        if (aoff > p->align_tol_bam && (aoff < MOVE_DEG(50) || aoff > MOVE_DEG(90))) {
+        if (aoff > p->align_tol_bam && (aoff < p->head_side_min_bam || aoff > p->head_side_max_bam)) {
             /* Sideways away from the goal's side turns the robot round the ball (it keeps facing
              * the ball), so the goal comes round behind it; hold about 350 mm off. */
             walk->vy_mm_s = off > 0 ? -p->align_side_mm_s : p->align_side_mm_s;

@@ -1,12 +1,13 @@
 /*
  * sk_attack.h - skill: go to the seen ball and kick it towards a direction (the opponent goal).
  *
- *   ball close and ahead  (within kick_dist_mm and kick_cone_bam) kick: the kick whose
- *                         effect is nearest the goal's bearing (sk_attack_choose_kick);
+ *   ball close and ahead  (within kick_dist_mm and kick_cone_bam) kick: the side kick whose
+ *                         learned line the goal reaches (within align_tol_bam), else the
+ *                         straightest (sk_attack_choose_kick);
  *   ball near, the goal   come round the ball (walk sideways round it, facing it) until the
- *   not behind it         goal is behind it within align_tol_bam, when the goal's bearing is
- *                         more than align_tol_bam from the ball's and not in a head kick's
- *                         reach (50..90 deg aside): a forward kick then goes at the goal;
+ *   on no kick's side     goal is within align_tol_bam behind it, or on a head kick's side
+ *                         (head_side_min..max_bam from the ball's bearing, where the learned
+ *                         head-kick lines of the kick library, motion/klib.h, lie);
  *   else                  chase: turn to the ball, walk faster the better it is ahead, slower
  *                         near it so it is not pushed away; with an obstacle ahead (and the
  *                         ball not right ahead and near) sidestep to the freer side;
@@ -25,17 +26,23 @@
 #include "behavior/move.h"
 #include "behavior/bview.h"
 #include "hal.h"
+#include "motion/klib.h"
 
 typedef struct {
-    int32_t kick_dist_mm;    /* kick when the ball is this close (and ahead) */
-    int32_t kick_cone_bam;   /* ... and within this bearing */
-    int32_t lost_kick_us;    /* kick a ball lost close and ahead this recently */
-    int32_t sidestep_mm_s;   /* sideways speed around an obstacle */
-    bool avoid;              /* sidestep obstacles */
-    bool remember_close;     /* keep the close ball for sk_attack_lost */
-    int32_t align_dist_mm;   /* come round a ball nearer than this (0: never) */
-    int32_t align_tol_bam;   /* ... until the goal is this close behind it */
-    int32_t align_side_mm_s; /* sideways speed while coming round */
+    int32_t kick_dist_mm;                         /* kick when the ball is this close (and ahead) */
+    int32_t kick_cone_bam;                        /* ... and within this bearing */
+    int32_t lost_kick_us;                         /* kick a ball lost close and ahead this recently */
+    int32_t sidestep_mm_s;                        /* sideways speed around an obstacle */
+    bool avoid;                                   /* sidestep obstacles */
+    bool remember_close;                          /* keep the close ball for sk_attack_lost */
+    int32_t align_dist_mm;                        /* come round a ball nearer than this (0: never) */
+    int32_t align_tol_bam;                        /* ... until the goal is this close behind it */
+    int32_t head_side_min_bam, head_side_max_bam; /* ... or this far aside: a head kick's */
+    int32_t align_side_mm_s;                      /* sideways speed while coming round */
+    /* The kicks it chooses from and their mean directions (egocentric, CCW), from the kick
+     * library the robot learned (motion/klib.h, sk_attack_use_library; report 6.3). */
+    bool kick_use[HAL_KICK_COUNT];
+    int32_t kick_angle_bam[HAL_KICK_COUNT];
 } sk_attack_params_t;
 
 typedef struct {
@@ -57,7 +64,11 @@ sk_attack_mode_t sk_attack_seen(sk_attack_t *s, const move_limits_t *m, const bv
 bool sk_attack_lost(sk_attack_t *s, const bview_t *v, hal_kick_t *kick);
 /* Forget the close ball (a kick is running). */
 void sk_attack_forget(sk_attack_t *s);
-/* The kick that sends the ball closest to a goal at goal_bearing_bam (egocentric, CCW). */
-hal_kick_t sk_attack_choose_kick(int32_t goal_bearing_bam);
+/* The kick directions from a kick library (the kicks in use stay as they are). */
+void sk_attack_use_library(sk_attack_params_t *p, const klib_t *lib);
+/* The kick for a goal at goal_bearing_bam (egocentric, CCW), from the kicks in use and their
+ * learned directions: the widest side kick whose line the goal reaches within align_tol_bam (or
+ * passes), else the straightest kick in use (FORWARD when none is in use). */
+hal_kick_t sk_attack_choose_kick(const sk_attack_params_t *p, int32_t goal_bearing_bam);
 
 #endif /* CMPACK_SK_ATTACK_H */

@@ -93,6 +93,11 @@ referee:
 # camera_freeze | radio_out | stop, from_s: S, to_s: S (0: for good)}; none here.
 faults: []
 
+# The kick lab (make kick-lab, tools/kicklab, scenarios/kicklab.yaml): trials per kick and
+# procedure; a game ignores it.
+lab:
+  trials: 40
+
 # A robot may carry its own camera faults: camera_drop_rate, camera_freeze_rate (0..1).
 # At least one robot; each team and number once.
 robots:
