@@ -350,27 +350,69 @@ static void test_params_out_of_range_refused(void **state)
     for (int c = 0; c < 21; c++) {
         loc_params_t q = good;
         switch (c) {
-        case 0: q.particle_count = 0; break;
-        case 1: q.particle_count = LOC_MAX_PARTICLES + 1; break;
-        case 2: q.landmark_count = 0; break;
-        case 3: q.landmark_count = LOC_MAX_LANDMARKS + 1; break;
-        case 4: q.field_half_length_mm = 0; break;
-        case 5: q.field_half_width_mm = 0; break;
-        case 6: q.reset_threshold_q16 = 0; break;
-        case 7: q.distance_outlier_exp_q16 = 0; break;
-        case 8: q.weak_gain_q16 = 0; break;
-        case 9: q.weak_gain_q16 = 65537; break;
-        case 10: q.max_reset_q16 = -1; break;
-        case 11: q.max_reset_q16 = 65537; break;
-        case 12: q.points.line_count = LOC_MAX_SEGMENTS + 1; break;
-        case 13: q.points.wall_count = LOC_MAX_SEGMENTS + 1; break;
-        case 14: q.points.sigma0_mm = 0; break;
-        case 15: q.points.sigma_per_mm_q16 = -1; break;
-        case 16: q.points.floor_exp_q16 = 65 * 65536; break;
-        case 17: q.points.min_range_mm = -1; break;
-        case 18: q.points.max_range_mm = q.points.min_range_mm - 1; break;
-        case 19: q.field_half_width_mm = 1920; break; /* wider than the maps */
-        default: q.outlier_exp_q16 = 0; break;
+        case 0:
+            q.particle_count = 0;
+            break;
+        case 1:
+            q.particle_count = LOC_MAX_PARTICLES + 1;
+            break;
+        case 2:
+            q.landmark_count = 0;
+            break;
+        case 3:
+            q.landmark_count = LOC_MAX_LANDMARKS + 1;
+            break;
+        case 4:
+            q.field_half_length_mm = 0;
+            break;
+        case 5:
+            q.field_half_width_mm = 0;
+            break;
+        case 6:
+            q.reset_threshold_q16 = 0;
+            break;
+        case 7:
+            q.distance_outlier_exp_q16 = 0;
+            break;
+        case 8:
+            q.weak_gain_q16 = 0;
+            break;
+        case 9:
+            q.weak_gain_q16 = 65537;
+            break;
+        case 10:
+            q.max_reset_q16 = -1;
+            break;
+        case 11:
+            q.max_reset_q16 = 65537;
+            break;
+        case 12:
+            q.points.line_count = LOC_MAX_SEGMENTS + 1;
+            break;
+        case 13:
+            q.points.wall_count = LOC_MAX_SEGMENTS + 1;
+            break;
+        case 14:
+            q.points.sigma0_mm = 0;
+            break;
+        case 15:
+            q.points.sigma_per_mm_q16 = -1;
+            break;
+        case 16:
+            q.points.floor_exp_q16 = 65 * 65536;
+            break;
+        case 17:
+            q.points.min_range_mm = -1;
+            break;
+        case 18:
+            q.points.max_range_mm = q.points.min_range_mm - 1;
+            break;
+        case 19:
+            q.field_half_width_mm = 1920;
+            break; /* wider than the maps */
+        default:
+            q.outlier_exp_q16 = 0;
+            break;
         }
         if (loc_init(&g_loc, &q) != LOC_ERR_ARG) {
             fail_msg("case %d accepted", c);
@@ -383,12 +425,24 @@ static void test_params_out_of_range_refused(void **state)
     for (int c = 0; c < 6; c++) {
         loc_point_t b = ok;
         switch (c) {
-        case 0: b.sigma_mm = (1 << 13) + 1; break;
-        case 1: b.x_mm = -(1 << 16) - 1; break;
-        case 2: b.y_mm = (1 << 16) + 1; break;
-        case 3: b.y_mm = -(1 << 16) - 1; break;
-        case 4: b.sigma_mm = -5; break;
-        default: b.kind = 200; break;
+        case 0:
+            b.sigma_mm = (1 << 13) + 1;
+            break;
+        case 1:
+            b.x_mm = -(1 << 16) - 1;
+            break;
+        case 2:
+            b.y_mm = (1 << 16) + 1;
+            break;
+        case 3:
+            b.y_mm = -(1 << 16) - 1;
+            break;
+        case 4:
+            b.sigma_mm = -5;
+            break;
+        default:
+            b.kind = 200;
+            break;
         }
         if (loc_sense_points(&g_loc, NULL, 0, &b, 1, &rep) != LOC_ERR_ARG) {
             fail_msg("point case %d accepted", c);
