@@ -911,18 +911,30 @@ static const char *seg_reason(seg_status_t st)
     return "refused";
 }
 
-int sim_load_table(const char *path, uint8_t *buf, size_t cap, size_t *len, char *err, size_t err_len)
+/* The whole file at path into buf (at most cap bytes): its length in *n, or -1 with why in err
+ * (cannot open, a read error, or more than cap bytes: "larger than any <what>"). */
+static int sim_read_capped(const char *path, uint8_t *buf, size_t cap, size_t *n, const char *what, char *err,
+                           size_t err_len)
 {
     FILE *fp = fopen(path, "rb");
     if (fp == NULL) {
         snprintf(err, err_len, "%s: %s", path, strerror(errno));
         return -1;
     }
-    const size_t n = fread(buf, 1, cap, fp);
+    *n = fread(buf, 1, cap, fp);
     const int more = fgetc(fp) != EOF, bad = ferror(fp);
     fclose(fp);
     if (bad || more) {
-        snprintf(err, err_len, "%s: %s", path, bad ? "read error" : "larger than any colour table");
+        snprintf(err, err_len, "%s: %s%s", path, bad ? "read error" : "larger than any ", bad ? "" : what);
+        return -1;
+    }
+    return 0;
+}
+
+int sim_load_table(const char *path, uint8_t *buf, size_t cap, size_t *len, char *err, size_t err_len)
+{
+    size_t n = 0;
+    if (sim_read_capped(path, buf, cap, &n, "colour table", err, err_len) != 0) {
         return -1;
     }
     seg_table_t *probe = malloc(sizeof *probe);
@@ -945,22 +957,15 @@ int sim_load_table(const char *path, uint8_t *buf, size_t cap, size_t *len, char
 
 int sim_load_kick_lib(const char *path, uint8_t *buf, size_t cap, size_t *len, char *err, size_t err_len)
 {
-    FILE *fp = fopen(path, "rb");
-    if (fp == NULL) {
-        snprintf(err, err_len, "%s: %s", path, strerror(errno));
+    size_t n = 0;
+    if (sim_read_capped(path, buf, cap, &n, "kick library", err, err_len) != 0) {
         return -1;
     }
-    const size_t n = fread(buf, 1, cap, fp);
-    const int more = fgetc(fp) != EOF, bad = ferror(fp);
-    fclose(fp);
     klib_t lib;
-    const klib_result_t r = bad || more ? (klib_result_t){KLIB_ERR_ARG, 0} : klib_parse(&lib, buf, n);
-    if (bad || more || r.status != KLIB_OK) {
-        snprintf(err, err_len, "%s: kick library refused: %s (status %d, line %u)", path,
-                 bad    ? "read error"
-                 : more ? "larger than any kick library"
-                        : "see motion/klib.h",
-                 (int)r.status, (unsigned)r.line);
+    const klib_result_t r = klib_parse(&lib, buf, n);
+    if (r.status != KLIB_OK) {
+        snprintf(err, err_len, "%s: kick library refused: see motion/klib.h (status %d, line %u)", path, (int)r.status,
+                 (unsigned)r.line);
         return -1;
     }
     *len = n;
