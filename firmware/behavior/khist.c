@@ -35,7 +35,7 @@ khist_status_t khist_push(khist_t *h, int64_t t_us, bool seen, int32_t x_mm, int
     e->x_mm = seen ? fix_clamp(x_mm, -KHIST_MAX_ABS_MM, KHIST_MAX_ABS_MM) : 0;
     e->y_mm = seen ? fix_clamp(y_mm, -KHIST_MAX_ABS_MM, KHIST_MAX_ABS_MM) : 0;
     /* Wraps only after 2^32 frames (four years at 30 Hz); the ring index stays consistent. */
-    h->n = h->n + 1 == 0 ? KHIST_FRAMES : h->n + 1;
+    h->n = h->n == UINT32_MAX ? KHIST_FRAMES : h->n + 1;
     return KHIST_OK;
 }
 
@@ -51,10 +51,10 @@ static void khist_scale(int64_t *a, int64_t *b)
 khist_fit_t khist_fit(const khist_t *h)
 {
     khist_fit_t f = {KHIST_TOO_FEW, 0, 0, 0, 0};
-    f.frames = h->n < KHIST_FRAMES ? h->n : KHIST_FRAMES;
-    if (f.frames == 0) {
+    if (h->n == 0) {
         return f;
     }
+    f.frames = h->n < KHIST_FRAMES ? h->n : KHIST_FRAMES;
     const uint32_t first = h->n - f.frames;
     const int64_t t_new = h->e[(h->n - 1) % KHIST_FRAMES].t_us;
     /* Exact integer sums over the seen entries: t in us before the newest (< 2^24), x, y in mm

@@ -6,8 +6,9 @@
 #include "fix/fix.h"
 #include "vision/seg.h" /* seg_crc32: the one CRC-32 of the firmware's data files */
 
-static const char *const klib_hal_names[HAL_KICK_COUNT] = {
-    NULL, "forward", "head_right", "head_left", "hard_head_right", "hard_head_left",
+/* Arrays, not pointers to literals: every name is read by index within its array's bounds. */
+static const char klib_hal_names[HAL_KICK_COUNT][KLIB_NAME_MAX] = {
+    "", "forward", "head_right", "head_left", "hard_head_right", "hard_head_left",
 };
 
 const char *klib_kick_name(hal_kick_t kick)
@@ -21,7 +22,7 @@ static void klib_set(klib_entry_t *e, hal_kick_t kick, int32_t angle_cdeg, int32
     memset(e, 0, sizeof *e);
     const char *n = klib_hal_names[kick];
     size_t i = 0;
-    for (; n[i] != '\0' && i < KLIB_NAME_MAX - 1; i++) {
+    for (; i < KLIB_NAME_MAX - 1 && n[i] != '\0'; i++) {
         e->name[i] = n[i];
     }
     e->kick = kick;
