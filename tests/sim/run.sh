@@ -17,6 +17,7 @@ for prog in "$@"; do
 done
 "$here/lcm_udpm.sh" 2>&1 | grep -E '^(ok|FAIL)' | tee -a "$out"
 "$here/team_msg_log.sh" 2>&1 | grep -E '^(ok|FAIL)' | tee -a "$out"
+"$here/kicklab_trials.sh" 2>&1 | grep -E '^(ok|FAIL)' | tee -a "$out"
 "$here/replay_video.sh" 2>&1 | grep -E '^(ok|FAIL)' | tee -a "$out"
 p=$(grep -c '^ok ' "$out")
 f=$(grep -c '^FAIL ' "$out")

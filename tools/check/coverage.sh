@@ -22,7 +22,7 @@ find "$B" -name '*.gcda' -delete 2>/dev/null
 mkdir -p "$B"/logs
 sim_tests=$(make --no-print-directory -s BUILD=$B print-SIM_TESTS | sed 's/^SIM_TESTS=//')
 # shellcheck disable=SC2086
-if ! make --no-print-directory -j"$JOBS" BUILD=$B COVERAGE=1 unit-host $sim_tests $B/host/bin/cmpack-sim \
+if ! make --no-print-directory -j"$JOBS" BUILD=$B COVERAGE=1 unit-host $sim_tests $B/host/bin/cmpack-sim $B/host/bin/kicklab $B/host/bin/cmpack-replay \
       >"$B"/logs/build.log 2>&1; then
   echo "coverage: the instrumented build failed, see $B/logs/build.log"; tail -n 20 "$B"/logs/build.log; exit 2
 fi
