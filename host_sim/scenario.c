@@ -75,32 +75,6 @@ typedef struct {
     double lo, hi;
 } num_key_t;
 
-/* A mapping of numeric keys; anything else is an error. */
-static int get_map(ctx_t *c, const yaml_node_t *n, const char *section, const num_key_t *keys, size_t nk)
-{
-    if (n == NULL || n->type != YAML_MAPPING_NODE) {
-        return fail(c, n, section, "expected a mapping");
-    }
-    for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top; pr++) {
-        const yaml_node_t *k = yaml_document_get_node(c->doc, pr->key);
-        const yaml_node_t *v = yaml_document_get_node(c->doc, pr->value);
-        const char *ks = scalar(k);
-        size_t i = 0;
-        while (i < nk && (ks == NULL || strcmp(ks, keys[i].key) != 0)) {
-            i++;
-        }
-        char full[128];
-        snprintf(full, sizeof full, "%s.%s", section, ks != NULL ? ks : "?");
-        if (i == nk) {
-            return fail(c, k, full, "unknown key");
-        }
-        if (get_num(c, v, full, keys[i].lo, keys[i].hi, keys[i].dst) != 0) {
-            return -1;
-        }
-    }
-    return 0;
-}
-
 static int get_bool(ctx_t *c, const yaml_node_t *n, const char *key, bool *out)
 {
     const char *s = scalar(n);
@@ -113,6 +87,55 @@ static int get_bool(ctx_t *c, const yaml_node_t *n, const char *key, bool *out)
         return 0;
     }
     return fail(c, n, key, "expected true or false");
+}
+
+typedef struct {
+    const char *key;
+    bool *dst;
+} bool_key_t;
+
+/* A mapping of numeric keys and boolean keys (bools may be NULL, nb 0); anything else is an
+ * error. */
+static int get_keys(ctx_t *c, const yaml_node_t *n, const char *section, const num_key_t *keys, size_t nk,
+                    const bool_key_t *bools, size_t nb)
+{
+    if (n == NULL || n->type != YAML_MAPPING_NODE) {
+        return fail(c, n, section, "expected a mapping");
+    }
+    for (yaml_node_pair_t *pr = n->data.mapping.pairs.start; pr < n->data.mapping.pairs.top; pr++) {
+        const yaml_node_t *k = yaml_document_get_node(c->doc, pr->key);
+        const yaml_node_t *v = yaml_document_get_node(c->doc, pr->value);
+        const char *ks = scalar(k);
+        char full[128];
+        snprintf(full, sizeof full, "%s.%s", section, ks != NULL ? ks : "?");
+        size_t b = 0;
+        while (b < nb && (ks == NULL || strcmp(ks, bools[b].key) != 0)) {
+            b++;
+        }
+        if (b < nb) {
+            if (get_bool(c, v, full, bools[b].dst) != 0) {
+                return -1;
+            }
+            continue;
+        }
+        size_t i = 0;
+        while (i < nk && (ks == NULL || strcmp(ks, keys[i].key) != 0)) {
+            i++;
+        }
+        if (i == nk) {
+            return fail(c, k, full, "unknown key");
+        }
+        if (get_num(c, v, full, keys[i].lo, keys[i].hi, keys[i].dst) != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* A mapping of numeric keys only. */
+static int get_map(ctx_t *c, const yaml_node_t *n, const char *section, const num_key_t *keys, size_t nk)
+{
+    return get_keys(c, n, section, keys, nk, NULL, 0);
 }
 
 /* Which robots' camera faults the scenario set itself (the rest take camera.drop_rate ...). */
@@ -204,9 +227,6 @@ static int get_robots(ctx_t *c, const yaml_node_t *n, sim_params_t *p, own_fault
 /* referee: on (a boolean), penalties (a boolean), the times in seconds (referee.h). */
 static int get_referee(ctx_t *c, const yaml_node_t *v, sim_params_t *p)
 {
-    if (v->type != YAML_MAPPING_NODE) {
-        return fail(c, v, "referee", "expected a mapping");
-    }
     ref_params_t *r = &p->referee;
     const num_key_t keys[] = {
         {"half_s", &r->half_s, 1, 3600},
@@ -221,31 +241,8 @@ static int get_referee(ctx_t *c, const yaml_node_t *v, sim_params_t *p)
         {"pushing_s", &r->pushing_s, 0.1, 60},
         {"ball_stuck_s", &r->stuck_s, 1, 600},
     };
-    const size_t nk = sizeof keys / sizeof keys[0];
-    for (yaml_node_pair_t *q = v->data.mapping.pairs.start; q < v->data.mapping.pairs.top; q++) {
-        const yaml_node_t *qk = yaml_document_get_node(c->doc, q->key);
-        const yaml_node_t *qv = yaml_document_get_node(c->doc, q->value);
-        const char *qs = scalar(qk) != NULL ? scalar(qk) : "?";
-        char full[96];
-        snprintf(full, sizeof full, "referee.%s", qs);
-        if (strcmp(qs, "on") == 0 || strcmp(qs, "penalties") == 0) {
-            if (get_bool(c, qv, full, qs[0] == 'o' ? &r->on : &r->penalties) != 0) {
-                return -1;
-            }
-            continue;
-        }
-        size_t i = 0;
-        while (i < nk && strcmp(qs, keys[i].key) != 0) {
-            i++;
-        }
-        if (i == nk) {
-            return fail(c, qk, full, "unknown key");
-        }
-        if (get_num(c, qv, full, keys[i].lo, keys[i].hi, keys[i].dst) != 0) {
-            return -1;
-        }
-    }
-    return 0;
+    const bool_key_t bools[] = {{"on", &r->on}, {"penalties", &r->penalties}};
+    return get_keys(c, v, "referee", keys, sizeof keys / sizeof keys[0], bools, sizeof bools / sizeof bools[0]);
 }
 
 /* faults: a list of {robot, kind, from_s, to_s} (sim.h: sim_fault_t). Checked against the
@@ -411,9 +408,6 @@ static int check_unique_keys(ctx_t *c, const yaml_node_t *n)
 /* camera: "render" (a boolean), the image keys and the global camera faults. */
 static int get_camera(ctx_t *c, const yaml_node_t *v, sim_params_t *p, sim_cam_fault_t *global)
 {
-    if (v->type != YAML_MAPPING_NODE) {
-        return fail(c, v, "camera", "expected a mapping");
-    }
     render_params_t *cp = &p->cam;
     const num_key_t keys[] = {
         {"y_noise", &cp->y_noise, 0, 100},
@@ -424,29 +418,9 @@ static int get_camera(ctx_t *c, const yaml_node_t *v, sim_params_t *p, sim_cam_f
         {"drop_rate", &global->drop, 0, 1},
         {"freeze_rate", &global->freeze, 0, 1},
     };
-    const size_t nk = sizeof keys / sizeof keys[0];
-    for (yaml_node_pair_t *q = v->data.mapping.pairs.start; q < v->data.mapping.pairs.top; q++) {
-        const yaml_node_t *qk = yaml_document_get_node(c->doc, q->key);
-        const yaml_node_t *qv = yaml_document_get_node(c->doc, q->value);
-        const char *qs = scalar(qk) != NULL ? scalar(qk) : "?";
-        char full[96];
-        snprintf(full, sizeof full, "camera.%s", qs);
-        if (strcmp(qs, "render") == 0) {
-            if (get_bool(c, qv, full, &p->render) != 0) {
-                return -1;
-            }
-            continue;
-        }
-        size_t i = 0;
-        while (i < nk && strcmp(qs, keys[i].key) != 0) {
-            i++;
-        }
-        if (i == nk) {
-            return fail(c, qk, full, "unknown key");
-        }
-        if (get_num(c, qv, full, keys[i].lo, keys[i].hi, keys[i].dst) != 0) {
-            return -1;
-        }
+    const bool_key_t bools[] = {{"render", &p->render}};
+    if (get_keys(c, v, "camera", keys, sizeof keys / sizeof keys[0], bools, 1) != 0) {
+        return -1;
     }
     if (global->drop + global->freeze > 1) {
         return fail(c, v, "camera", "drop_rate + freeze_rate is more than 1");
