@@ -15,9 +15,7 @@
 # Every suppression is inline, on the line before the finding, with its reason:
 #   /* cppcheck-suppress ID ; reason */
 # The one global one is missingIncludeSystem (the system headers are not cppcheck's to read:
-# its own library files describe libc and POSIX). tools/check/analysis_pending.txt lists
-# findings in files another engineer is editing (tool, file, id, why): shown, not counted; an
-# entry that matches nothing is stale and counts.
+# its own library files describe libc and POSIX).
 #
 #   tools/check/cppcheck.sh [--robot FILE...] [--host FILE...]    (default: the whole tree)
 # Prints one line per finding, "file:line: cppcheck(run) [id] message", and "cppcheck: N findings";
@@ -74,23 +72,7 @@ else
   extra=0
 fi
 
-pending=tools/check/analysis_pending.txt
-n=0
-while IFS= read -r l; do
-  file=${l%%:*}
-  id=$(sed -n 's/^[^[]*\[\([^]]*\)\].*/\1/p' <<<"$l")
-  if [ -f "$pending" ] && awk -F'\t' -v f="$file" -v t="$id" '$1 == "cppcheck" && $2 == f && $3 == t { hit = 1 } END { exit !hit }' "$pending"; then
-    echo "pending: $l"
-  else
-    echo "$l"; n=$((n + 1))
-  fi
-done <"$out/found.txt"
-if [ -f "$pending" ] && [ ${#robot[@]} -eq 2 ] && [ ${#host[@]} -eq 4 ]; then
-  while IFS=$'\t' read -r tool file id why; do
-    [ "$tool" = cppcheck ] || continue
-    awk -v f="$file" -v t="[$id]" 'index($0, f ":") == 1 && index($0, t) { hit = 1 } END { exit !hit }' "$out/found.txt" ||
-      { echo "stale: $pending names $file [$id], which has no such finding now: delete the line"; n=$((n + 1)); }
-  done <"$pending"
-fi
+cat "$out/found.txt"
+n=$(wc -l <"$out/found.txt")
 echo "cppcheck: $n findings ($((SECONDS - t0)) s)"
 [ "$n" -eq 0 ] && [ "$extra" -eq 0 ]

@@ -14,13 +14,11 @@
 # identical branches, a test for zero after a division, float loop counters, stream and
 # allocation-size misuse in the host programs, unreachable code.
 # There is no global suppression list: a finding is fixed, or the code says next to the line why
-# it is right (an assertion the analyser can see, with a comment). The one exception is
-# tools/check/analysis_pending.txt: findings in files another engineer is editing right now,
-# listed by tool, file and kind (no line numbers), reported on every run and to be fixed there.
+# it is right (an assertion the analyser can see, with a comment).
 #
 # Output: one line a finding, "file:line:col: scan-build [bug type] description"; the HTML
 # reports in DIR/report-host and DIR/report-robot (scan-view can open them). Exit 1 on any
-# finding not pending, on a pending entry that matches nothing (stale), or when a build fails.
+# finding or when a build fails.
 #
 #   tools/check/scan_build.sh [--dir DIR] [--pass host|robot|both] [MAKE_TARGET...]
 # MAKE_TARGET: what to build instead of the default (relative to the pass's BUILD, written
@@ -60,7 +58,6 @@ security.FloatLoopCounter optin.portability.UnixAPI"
 checker_args=()
 for c in $SCAN_CHECKERS; do checker_args+=(-enable-checker "$c"); done
 
-pending=tools/check/analysis_pending.txt
 found="$dir/findings.txt"
 rm -rf "$dir"
 mkdir -p "$dir"
@@ -118,27 +115,9 @@ run_pass() {
 case "$pass" in host|both) run_pass host -- ;; esac
 case "$pass" in robot|both) run_pass robot --analyzer-target=mipsel-linux-gnu -- ;; esac
 
-# The pending list: "scan-build<TAB>file<TAB>bug type<TAB>why". A finding whose file and bug type
-# match is shown as pending; an entry no finding matches is stale and fails (delete it).
 sort -u -o "$found" "$found"
-new=0
-while IFS= read -r l; do
-  file=${l%%:*}
-  type=$(sed -n 's/^[^[]*\[\([^]]*\)\].*/\1/p' <<<"$l")
-  if [ -f "$pending" ] && awk -F'\t' -v f="$file" -v t="$type" '$1 == "scan-build" && $2 == f && $3 == t { hit = 1 } END { exit !hit }' "$pending"; then
-    echo "pending: $l"
-  else
-    echo "$l"
-    new=$((new + 1))
-  fi
-done <"$found"
-if [ -f "$pending" ] && [ ${#targets[@]} -eq 0 ]; then
-  while IFS=$'\t' read -r tool file type why; do
-    [ "$tool" = scan-build ] || continue
-    awk -v f="$file" -v t="[$type]" 'index($0, f ":") == 1 && index($0, t) { hit = 1 } END { exit !hit }' "$found" ||
-      { echo "stale: $pending names $file [$type], which has no such finding now: delete the line"; new=$((new + 1)); }
-  done <"$pending"
-fi
+cat "$found"
+new=$(wc -l <"$found")
 echo "scan_build: $new findings"
 [ "$new" -eq 0 ] || status=1
 exit $status
