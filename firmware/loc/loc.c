@@ -63,7 +63,7 @@ loc_status_t loc_init(loc_t *loc, const loc_params_t *params)
     }
     const loc_point_params_t *pp = &params->points;
     if (pp->effective > 0 &&
-        (!loc_points_fit_map(pp, params->field_half_length_mm, params->field_half_width_mm) ||
+        (!loc_points_fit_map(params->field_half_length_mm, params->field_half_width_mm) ||
          pp->line_count > LOC_MAX_SEGMENTS || pp->wall_count > LOC_MAX_SEGMENTS || pp->sigma0_mm <= 0 ||
          pp->sigma_per_mm_q16 < 0 || pp->floor_exp_q16 <= 0 || pp->floor_exp_q16 > LOC_EXP_MAX ||
          pp->min_range_mm < 0 || pp->max_range_mm < pp->min_range_mm)) {

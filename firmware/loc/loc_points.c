@@ -108,9 +108,8 @@ int32_t loc_map_distance_mm(const loc_t *loc, loc_point_kind_t kind, int32_t x_m
     return (int32_t)loc->map[kind][loc_map_index(x_mm, y_mm)] * LOC_MAP_UNIT_MM;
 }
 
-bool loc_points_fit_map(const loc_point_params_t *p, int32_t half_length_mm, int32_t half_width_mm)
+bool loc_points_fit_map(int32_t half_length_mm, int32_t half_width_mm)
 {
-    (void)p;
     /* A robot's points reach past the wall: the map keeps 256 mm beyond the field's area. */
     return half_length_mm + 256 <= LOC_MAP_HALF_X_MM && half_width_mm + 256 <= LOC_MAP_HALF_Y_MM;
 }
