@@ -90,6 +90,9 @@ static void klab_finish(klab_t *lab, klab_verdict_t verdict, int64_t t_us)
     r->mode = lab->params.mode;
     r->kick = lab->params.kick;
     r->verdict = verdict;
+    if (lab->params.mode == KLAB_ANGLE || lab->phase == KLAB_APPROACH || lab->phase == KLAB_KICKED) {
+        r->angle_verdict = verdict; /* a distance trial that ended before its angle fit: the same reason */
+    }
     r->t_us = t_us;
     lab->results[lab->results_n % KLAB_MAX_RESULTS] = *r;
     lab->results_n++;
@@ -137,6 +140,28 @@ static bool klab_kick_done(klab_t *lab, const bview_t *v, int64_t *ended_us)
 
 /* ---------------------------------------------------------------- 6.1: trajectory angle */
 
+/* t_delay after the kick ended (at ended_us): the kick's duration + delay_us + head_extra_us. */
+static bool klab_delay_over(const klab_t *lab, const bview_t *v, int64_t ended_us)
+{
+    const klab_params_t *p = &lab->params;
+    return v->t_us - ended_us >= (int64_t)p->delay_us + p->head_extra_us[p->kick];
+}
+
+/* The line fitted to the ball history into the trial's result: its verdict on the angle (the
+ * 20-of-25 rule, a ball that did not move). Both procedures: the distance trial's robot also
+ * stands and watches the ball roll after its kick. */
+static klab_verdict_t klab_fit_angle(klab_t *lab)
+{
+    const khist_fit_t f = khist_fit(&lab->hist);
+    lab->cur.frames = f.frames;
+    lab->cur.seen = f.seen;
+    lab->cur.angle_bam = f.angle_bam;
+    lab->cur.speed_mm_s = f.speed_mm_s;
+    lab->cur.angle_verdict = f.status == KHIST_OK ? KLAB_KEPT
+                                                  : (f.status == KHIST_NO_MOTION ? KLAB_NO_MOTION : KLAB_FEW_FRAMES);
+    return lab->cur.angle_verdict;
+}
+
 static void klab_angle(klab_t *lab, const bview_t *v, klab_out_t *out)
 {
     const klab_params_t *p = &lab->params;
@@ -159,17 +184,10 @@ static void klab_angle(klab_t *lab, const bview_t *v, klab_out_t *out)
     if (!klab_kick_done(lab, v, &ended_us)) {
         return;
     }
-    if (v->t_us - ended_us < (int64_t)p->delay_us + p->head_extra_us[p->kick]) {
+    if (!klab_delay_over(lab, v, ended_us)) {
         return;
     }
-    const khist_fit_t f = khist_fit(&lab->hist);
-    lab->cur.frames = f.frames;
-    lab->cur.seen = f.seen;
-    lab->cur.angle_bam = f.angle_bam;
-    lab->cur.speed_mm_s = f.speed_mm_s;
-    klab_finish(lab,
-                f.status == KHIST_OK ? KLAB_KEPT : (f.status == KHIST_NO_MOTION ? KLAB_NO_MOTION : KLAB_FEW_FRAMES),
-                v->t_us);
+    klab_finish(lab, klab_fit_angle(lab), v->t_us);
 }
 
 /* ---------------------------------------------------------------- 6.2: distance */
@@ -226,6 +244,7 @@ static void klab_distance(klab_t *lab, const bview_t *v, int64_t dt_us, klab_out
 {
     const klab_params_t *p = &lab->params;
     const int64_t in_phase = v->t_us - lab->phase_us;
+    (void)khist_push(&lab->hist, v->t_us, klab_seen(v), v->ball.x_mm, v->ball.y_mm);
     if (klab_seen(v)) {
         lab->ball_known = true;
         lab->ball_x_mm = v->ball.x_mm;
@@ -237,8 +256,11 @@ static void klab_distance(klab_t *lab, const bview_t *v, int64_t dt_us, klab_out
         klab_approach(lab, v, dt_us, out);
         break;
     case KLAB_KICKED:
+        /* The kick, then t_delay watching the ball roll (the robot stands, as in 6.1): the
+         * trajectory's angle from the same fit, then localise. */
         klab_head_on_ball(lab, v, out);
-        if (klab_kick_done(lab, v, &ended_us)) {
+        if (klab_kick_done(lab, v, &ended_us) && klab_delay_over(lab, v, ended_us)) {
+            (void)klab_fit_angle(lab);
             klab_phase(lab, KLAB_LOCALISE1, v->t_us);
         }
         break;

@@ -62,7 +62,7 @@ typedef enum {
 typedef enum {
     KLAB_WAIT = 0,  /* angle: waiting for a ball within range */
     KLAB_APPROACH,  /* distance: walking to the ball to kick it */
-    KLAB_KICKED,    /* the kick running, and (angle) t_delay */
+    KLAB_KICKED,    /* the kick running, and t_delay (both procedures fit the angle then) */
     KLAB_LOCALISE1, /* distance: standing after the kick */
     KLAB_FIND,      /* distance: to the ball until closer than near_mm */
     KLAB_LOCALISE2, /* distance: standing by the ball */
@@ -93,9 +93,12 @@ typedef struct {
     hal_kick_t kick;
     klab_verdict_t verdict;
     int64_t t_us; /* when it ended */
-    /* angle */
+    /* the trajectory angle, measured in both procedures (a distance trial's robot watches its
+     * kicked ball too): angle_verdict is KEPT when the fit passed; an angle trial's is its
+     * verdict, a distance trial's the fit's (or the trial's, when it ended before the fit) */
+    klab_verdict_t angle_verdict;
     uint32_t frames, seen; /* the window's frames, and those with the ball */
-    int32_t angle_bam;     /* egocentric, CCW (KEPT) */
+    int32_t angle_bam;     /* egocentric, CCW (angle_verdict KEPT) */
     int32_t speed_mm_s;
     /* distance (attack frame, as the robot believes it) */
     int32_t kick_ball_x_mm, kick_ball_y_mm; /* the ball at the kick, egocentric */

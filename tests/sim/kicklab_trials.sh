@@ -3,7 +3,8 @@
 # simulator, a few trials of every kick: each kept, and what the robot measured with its own
 # vision and localisation against the simulator's hidden draw for that very trial (columns
 # truth_* of tools/kicklab's row, which the robot never sees): the trajectory angle within
-# 2 deg, the distance the ball travelled within 10 %. (The library's figures over 40 trials
+# 2 deg (the angle trials' and the distance trials', which fit it too), the distance the ball
+# travelled within 10 %. (The library's figures over 40 trials
 # are make kick-lab's; here each trial is checked on its own.) Prints "ok NAME" / "FAIL NAME".
 set -u
 BUILD=${BUILD:-build}
@@ -25,12 +26,12 @@ done
 import csv, math, sys
 # tools/kicklab/main.c's row: kick,proc,trial,seed,verdict,kept,angle_right_deg,frames,seen,
 # speed_mm_s,dist_mm,...,truth_angle_right_deg (18),truth_dist_mm,truth_open_field,
-# truth_travel_mm (21),...
+# truth_travel_mm (21),...,angle_verdict (26),angle_kept (27)
 rows = list(csv.reader(open(sys.argv[1])))
-bad_kept = [r[:3] for r in rows if r[4] != "kept"]
+bad_kept = [r[:3] for r in rows if r[4] != "kept" or r[27] != "1"]
 print(("ok" if not bad_kept and len(rows) == 30 else "FAIL") + " kicklab_trials_kept" +
       ("" if not bad_kept and len(rows) == 30 else f": {len(rows)} rows, not kept: {bad_kept}"))
-ang = [(r[0], r[2], float(r[6]), float(r[18])) for r in rows if r[1] == "angle" and r[4] == "kept"]
+ang = [(r[0], r[1] + " " + r[2], float(r[6]), float(r[18])) for r in rows if r[27] == "1"]
 worst_a = max((abs(m - t), k, n) for k, n, m, t in ang) if ang else (math.inf, "", "")
 print(("ok" if worst_a[0] <= 2.0 else "FAIL") + " kicklab_angle_matches_each_draw" +
       ("" if worst_a[0] <= 2.0 else f": {worst_a[1]} trial {worst_a[2]} off by {worst_a[0]:.2f} deg"))

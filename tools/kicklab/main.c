@@ -12,7 +12,9 @@
  *       simulator's hidden truth for the comparison (the robot never sees it)
  *   kicklab merge --lib OUT.txt --csv OUT.csv ROWS.csv...
  *       every trial row, sorted (kick, procedure, trial), into OUT.csv with a header; the kept
- *       trials into the library (the firmware's klib_acc / klib_format) OUT.txt
+ *       trials into the library (the firmware's klib_acc / klib_format) OUT.txt: the angle from
+ *       every trial whose angle fit was kept (both procedures), the distance from the distance
+ *       trials
  *   kicklab defaults --lib OUT.txt
  *       the firmware's built-in library (the report's Fig. 4(b)) in the file format
  *   kicklab truth [--scenario FILE]
@@ -230,15 +232,19 @@ static int cmd_trial(const char *scenario, const char *table, hal_kick_t kick, k
            (unsigned long long)p.seed, verdict, r != NULL && r->verdict == KLAB_KEPT);
     if (r != NULL) {
         printf(",%.2f,%u,%u,%d,%d,%.2f,%d,%d,%d,%d,%.3f,%.3f",
-               mode == KLAB_ANGLE ? right_deg_of_bam(r->angle_bam) : (double)NAN, r->frames, r->seen, r->speed_mm_s,
-               r->dist_mm, mode == KLAB_DISTANCE ? right_deg_of_bam(r->travel_angle_bam) : (double)NAN, r->disp_x_mm,
-               r->disp_y_mm, r->kick_ball_x_mm, r->kick_ball_y_mm, r->initial_conf_q16 / 65536.0,
-               r->final_conf_q16 / 65536.0);
+               mode == KLAB_ANGLE || r->angle_verdict == KLAB_KEPT ? right_deg_of_bam(r->angle_bam) : (double)NAN,
+               r->frames, r->seen, r->speed_mm_s, r->dist_mm,
+               mode == KLAB_DISTANCE ? right_deg_of_bam(r->travel_angle_bam) : (double)NAN, r->disp_x_mm, r->disp_y_mm,
+               r->kick_ball_x_mm, r->kick_ball_y_mm, r->initial_conf_q16 / 65536.0, r->final_conf_q16 / 65536.0);
     } else {
         printf(",nan,0,0,0,0,nan,0,0,0,0,0,0");
     }
-    printf(",%.2f,%.0f,%d,%.0f,%.0f,%.0f,%u,%.1f\n", true_angle, true_dist, open, travel, init_err, final_err,
+    printf(",%.2f,%.0f,%d,%.0f,%.0f,%.0f,%u,%.1f", true_angle, true_dist, open, travel, init_err, final_err,
            sim.kick_events, (double)sim.t_us * 1e-6);
+    /* The angle's own verdict: a distance trial measures the trajectory angle too. */
+    printf(",%s,%d\n",
+           r != NULL && r->angle_verdict < KLAB_VERDICT_COUNT ? verdict_names[r->angle_verdict] : "lab_timeout",
+           r != NULL && r->angle_verdict == KLAB_KEPT);
     sim_free(&sim);
     return 0;
 }
@@ -247,7 +253,9 @@ static const char header[] =
     "kick,proc,trial,seed,verdict,kept,angle_right_deg,frames,seen,speed_mm_s,dist_mm,travel_right_deg,"
     "disp_x_mm,disp_y_mm,kick_ball_x_mm,kick_ball_y_mm,initial_conf,final_conf,"
     "truth_angle_right_deg,truth_dist_mm,truth_open_field,truth_travel_mm,truth_initial_err_mm,truth_final_err_mm,"
-    "kicks_made,sim_s\n";
+    "kicks_made,sim_s,angle_verdict,angle_kept\n";
+
+#define ANGLE_KEPT_COL 27 /* the header's angle_kept, 0-based */
 
 typedef struct {
     int kick, proc, trial;
@@ -335,15 +343,15 @@ static int cmd_merge(const char *lib_path, const char *csv_path, int nfiles, cha
         klib_acc_init(&ang[k]);
         klib_acc_init(&dist[k]);
     }
+    /* The angle from every trial whose fit was kept (angle and distance trials: both watch the
+     * kicked ball roll), the distance from the kept distance trials. */
     for (int i = 0; i < n; i++) {
         char b[64];
-        if (atoi(field_of(rows[i].text, 5, b, sizeof b)) != 1) {
-            continue;
-        }
-        if (rows[i].proc == 0) {
+        if (atoi(field_of(rows[i].text, ANGLE_KEPT_COL, b, sizeof b)) == 1) {
             (void)klib_acc_add(&ang[rows[i].kick],
                                (int32_t)lround(100.0 * atof(field_of(rows[i].text, 6, b, sizeof b))));
-        } else {
+        }
+        if (rows[i].proc == 1 && atoi(field_of(rows[i].text, 5, b, sizeof b)) == 1) {
             (void)klib_acc_add(&dist[rows[i].kick], atoi(field_of(rows[i].text, 10, b, sizeof b)));
         }
     }
