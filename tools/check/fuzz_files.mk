@@ -39,3 +39,20 @@ fuzz-scenario: $(FUZZ_SCEN)
 	@mkdir -p $(BUILD)/fuzz/corpus-scenario
 	$(FUZZ_SCEN) -max_total_time=$(FUZZ_TIME) -print_final_stats=1 -max_len=4096 \
 	    $(BUILD)/fuzz/corpus-scenario tests/fuzz/corpus/scenario
+
+# fuzz_klib (tests/fuzz/fuzz_klib.c): the kick library reader and writer (motion/klib.h); the
+# seed corpus tests/fuzz/corpus/klib is data/kicks/kicks.txt and a few cuts of it.
+#   make fuzz-klib FUZZ_TIME=120        new inputs in build/fuzz/corpus-klib
+FUZZ_KLIB := $(BUILD)/fuzz/fuzz_klib
+FUZZ_KLIB_SRC := tests/fuzz/fuzz_klib.c firmware/motion/klib.c firmware/vision/seg.c firmware/fix/fix.c
+FUZZ_KLIB_CFLAGS := $(CSTD) $(WARN) -O1 -g $(INC) -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+.PHONY: fuzz-klib
+$(FUZZ_KLIB): $(FUZZ_KLIB_SRC)
+	@$(BOOTSTRAP) fuzz
+	@mkdir -p $(@D)
+	clang $(FUZZ_KLIB_CFLAGS) $(FUZZ_KLIB_SRC) -o $@
+
+fuzz-klib: $(FUZZ_KLIB)
+	@mkdir -p $(BUILD)/fuzz/corpus-klib
+	$(FUZZ_KLIB) -max_total_time=$(FUZZ_TIME) -print_final_stats=1 -max_len=4160 $(BUILD)/fuzz/corpus-klib \
+	    tests/fuzz/corpus/klib
