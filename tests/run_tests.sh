@@ -22,6 +22,7 @@
 #      above its floor in tests/coverage_floor.tsv (tools/check/coverage.sh --check)
 #   5. the cycle counter's self-test against hand-counted assembly (make test-cycles)
 #   6. the simulator's scenario tests (make test-sim), when the simulator is built
+#   6b. the kick lab with both hidden truths (make kick-lab-check, tools/kicklab/kicklab.mk)
 # A test program counts its cmocka cases; a program that crashes or that valgrind flags counts
 # one failure more. Each phase ends with a line giving its time; the build and the long phases
 # show a running count (one line rewritten in place on a terminal, whole lines every 20 s in a
@@ -224,6 +225,22 @@ if make -q test-sim >/dev/null 2>&1 || [ $? -eq 1 ]; then
     note_fail "make test-sim exited $rc, see $logs/sim.log"; tail -n 20 "$logs/sim.log" | sed 's/^/    /'
   fi
   grep -E '^(ok|FAIL|not ok)' "$logs/sim.log" | sed 's/^/   /'
+fi
+
+if make -q kick-lab-check >/dev/null 2>&1 || [ $? -eq 1 ]; then
+  phase 6b "6b. the kick lab, both hidden truths (make kick-lab-check: 800 trials), log $logs/kicklab.log"
+  # kicklab.py --check prints two verdict lines per truth (the bounds, the measurement
+  # against its own draws); each counts one pass or one failure.
+  make --no-print-directory kick-lab-check JOBS="$JOBS" >"$logs/kicklab.log" 2>&1
+  rc=$?
+  p=$(grep -cE '^(Measurement check|Check) .*: passed$' "$logs/kicklab.log")
+  f=$(grep -cE '^(Measurement check|Check) .*: FAILED' "$logs/kicklab.log")
+  passed=$((passed + p)); failed=$((failed + f))
+  if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
+    note_fail "make kick-lab-check exited $rc, see $logs/kicklab.log"; tail -n 15 "$logs/kicklab.log" | sed 's/^/    /'
+  fi
+  echo "   kick-lab-check: $p passed, $f failed"
+  grep -E '^(Measurement check|Check) ' "$logs/kicklab.log" | cut -c1-200 | sed 's/^/   /'
 fi
 phase_end
 
