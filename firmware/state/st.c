@@ -8,11 +8,12 @@
 #include "fix/fix.h"
 #include "fix/fix_trig.h"
 
-const uint8_t st_dft_bin[ST_DFT_BINS] = {2u, 4u};
+const uint8_t st_dft_bin[ST_DFT_BINS] = {2u, 4u, 8u};
+const uint8_t st_dft_feature_index[ST_DFT_BINS] = {ST_F_AMP2_X, ST_F_AMP4_X, ST_F_AMP8_X};
 
 const char *const st_feature_names[ST_FEATURE_COUNT] = {
-    "var_x",  "var_y",  "var_z",  "cor_xy", "cor_xz", "cor_yz", "mean_x", "mean_y", "mean_z",
-    "amp2_x", "amp2_y", "amp2_z", "amp4_x", "amp4_y", "amp4_z", "jerk_x", "jerk_y", "jerk_z",
+    "var_x",  "var_y",  "var_z",  "cor_xy", "cor_xz", "cor_yz", "mean_x", "mean_y", "mean_z", "amp2_x", "amp2_y",
+    "amp2_z", "amp4_x", "amp4_y", "amp4_z", "jerk_x", "jerk_y", "jerk_z", "amp8_x", "amp8_y", "amp8_z",
 };
 
 /* ---------------------------------------------------------------- window */
@@ -209,7 +210,7 @@ bool st_features_from_sums(const st_sums_t *sums, uint32_t n, st_features_t *fea
     if (n == ST_WINDOW) {
         for (uint32_t b = 0; b < ST_DFT_BINS; b++) {
             for (int i = 0; i < 3; i++) {
-                feat->f[ST_F_AMP2_X + 3u * b + (uint32_t)i] = st_dft_feature(sums->dft_re[b][i], sums->dft_im[b][i]);
+                feat->f[st_dft_feature_index[b] + (uint32_t)i] = st_dft_feature(sums->dft_re[b][i], sums->dft_im[b][i]);
             }
         }
     }

@@ -26,8 +26,8 @@
  *            st.c at st_corr_q16). Variances are exact (floor), so |var - v_exact| < 1.
  * Input range: each axis is clamped to +-ST_ACCEL_LIMIT_MM_S2 (beyond the ERS-7 sensor's range);
  *   clamped samples are counted in st_t.clamped.
- *   Features beyond the report's six (issue 23), each from running sums updated with only the
- *   newest and the oldest sample, exact integers (no drift):
+ *   Features beyond the report's six (issue 23), f[6..20], each from running sums updated with
+ *   only the newest and the oldest sample, exact integers (no drift):
  *   f[6..8]   mean_x, mean_y, mean_z in mm/s^2: Sx / n truncated toward zero (the stance's
  *             tilt against gravity and the push of a wall or a robot); exact to < 1.
  *   f[9..11]  amp2_x, amp2_y, amp2_z: energy of the window's 2 Hz component, the trot's
@@ -37,6 +37,8 @@
  *             divide; the trees only compare), saturated at INT32_MAX.
  *   f[12..14] amp4_x, amp4_y, amp4_z: the same at 4 Hz, the step impacts of the diagonal pairs
  *             (the gait's second harmonic).
+ *   f[18..20] amp8_x, amp8_y, amp8_z: the same at 8 Hz (the fourth harmonic: the sharpness of
+ *             the step impacts, which the surface's stiffness and a wall or robot change).
  *             X_k is kept as a sliding DFT bin without recursion: the sample in ring slot j is
  *             weighted by the Q14 twiddle of angle 2 pi k j / n, since slot j always holds a
  *             time t = j (mod n); |X| does not depend on where the ring starts. Bound against
@@ -91,10 +93,15 @@ enum {
     ST_F_JERK_X,
     ST_F_JERK_Y,
     ST_F_JERK_Z,
+    ST_F_AMP8_X,
+    ST_F_AMP8_Y,
+    ST_F_AMP8_Z,
 };
-/* The trot's frequency and its harmonic as DFT bins of the window: 2 Hz and 4 Hz. */
-#define ST_DFT_BINS 2u
+/* The trot's frequency and two harmonics as DFT bins of the window: 2 Hz, 4 Hz and 8 Hz, and the
+ * first feature index of each bin's three axes. */
+#define ST_DFT_BINS 3u
 extern const uint8_t st_dft_bin[ST_DFT_BINS];
+extern const uint8_t st_dft_feature_index[ST_DFT_BINS];
 /* Feature names in f[] order (the trainer's column names). */
 extern const char *const st_feature_names[ST_FEATURE_COUNT];
 

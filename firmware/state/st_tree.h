@@ -21,7 +21,7 @@
 #define ST_TREE_LEAF 0xFFu
 #define ST_TREE_MAX_NODES 4096u
 #define ST_TREE_MAX_CLASSES 8u
-#define ST_FEATURE_COUNT 18u /* state/st.h lists them */
+#define ST_FEATURE_COUNT 21u /* state/st.h lists them */
 
 typedef struct {
     int32_t threshold; /* inner node: f[feature] <= threshold -> left */

@@ -19,9 +19,11 @@ if ! "$BUILD/host/bin/statexp" --out "$tmp" --seconds 30 >"$tmp/statexp.out" 2>&
   echo "FAIL state_data_statexp: $(tail -n 3 "$tmp/statexp.out")"
   exit 0
 fi
-python3 - "$tmp" tests/data/state <<'PY'
+# the firmware's feature count (st_tree.h): every CSV has that many columns and the label
+n_feat=$(sed -n 's/^#define ST_FEATURE_COUNT \([0-9]*\)u.*/\1/p' firmware/state/st_tree.h)
+python3 - "$tmp" tests/data/state "$n_feat" <<'PY'
 import csv, sys
-tmp, committed = sys.argv[1], sys.argv[2]
+tmp, committed, n_feat = sys.argv[1], sys.argv[2], int(sys.argv[3])
 def say(name, good, why):
     print(('ok %s' % name) if good else ('FAIL %s: %s' % (name, why)))
 
@@ -39,7 +41,7 @@ def check_files(stem, classes, where):
     head, data = rows(stem + '.csv')
     fh, seg = folds(stem + '.folds.csv')
     say('state_csv_header_%s' % where, head[0] == 'var_x' and head[-1] == 'label' and 'segment' not in head
-        and len(head) == 19, 'header %s' % head)
+        and len(head) == n_feat + 1, 'header %s' % head)
     first = [r[-1] for r in data[:len(classes)]]
     say('state_csv_first_rows_every_class_%s' % where, first == classes, 'first rows\' classes %s' % first)
     say('state_folds_row_for_row_%s' % where, fh == 'segment' and len(seg) == len(data),

@@ -12,7 +12,7 @@
  * is 0) of n samples a[3 i + 0..2] (row-major). */
 void ref_st_features(const int32_t *a, size_t n, double var[3], double cor[3]);
 
-/* The features beyond the report's (st.h f[6..17]), by definition, one pass each: mean per axis;
+/* The features beyond the report's (st.h f[6..20]), by definition, one pass each: mean per axis;
  * amp[b][axis] = 2 |X_k| / n with X_k = sum_t a_t exp(-2 pi i k t / n), k = bins[b] (t from the
  * first sample; |X| does not depend on the origin); mean squared consecutive difference; and
  * sum |a_t| per axis (for the DFT's error bound). bins: at most 4. */

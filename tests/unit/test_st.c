@@ -49,7 +49,8 @@ static void check_against_ref(const int32_t *a, size_t n, const st_features_t *f
 {
     double var[3], cor[3], mean[3], amp[ST_DFT_BINS][3], jerk[3], abs_sum[3];
     ref_st_features(a, n, var, cor);
-    static const int kbin[ST_DFT_BINS] = {2, 4};
+    static const int kbin[ST_DFT_BINS] = {2, 4, 8};
+    static const int first[ST_DFT_BINS] = {ST_F_AMP2_X, ST_F_AMP4_X, ST_F_AMP8_X}; /* st.h's layout */
     ref_st_extra(a, n, kbin, ST_DFT_BINS, mean, amp, jerk, abs_sum);
     for (int k = 0; k < 3; k++) {
         /* mean truncated toward zero: |f - mean| < 1; jerk: floor, v - 1 < f <= v */
@@ -66,7 +67,7 @@ static void check_against_ref(const int32_t *a, size_t n, const st_features_t *f
             assert_true(fj > jerk[k] - 1.0 - 1e-6 * (1.0 + jerk[k]));
         }
         for (size_t b = 0; b < ST_DFT_BINS; b++) {
-            double got = 128.0 * sqrt((double)f->f[ST_F_AMP2_X + 3 * (int)b + k]) / (double)n;
+            double got = 128.0 * sqrt((double)f->f[first[b] + k]) / (double)n;
             if (n != ST_WINDOW) {
                 assert_true(got == 0.0);
                 continue;
@@ -172,9 +173,10 @@ static void test_hand_alternating(void **state)
 }
 
 /* A 2 Hz sinusoid of amplitude 3000 mm/s^2 on x (the trot's frequency; 62.5 samples a period),
- * 500 mm/s^2 at 4 Hz on y, gravity on z, slid over three windows: amp2_x = 3000^2 and amp4_y =
- * 500^2 within st.h's bound, the other bins near 0 (whole periods in the window: no leakage),
- * means 0, 0, 9807 within 1 (sum of a whole number of periods). */
+ * 500 mm/s^2 at 4 Hz on y, gravity plus 400 mm/s^2 at 8 Hz on z, slid over three windows:
+ * amp2_x = 3000^2, amp4_y = 500^2 and amp8_z = 400^2 within st.h's bound, the other bins near 0
+ * (whole periods in the window: no leakage), means 0, 0, 9807 within 1 (sum of a whole number of
+ * periods). */
 static void test_sinusoid_bins(void **state)
 {
     (void)state;
@@ -183,31 +185,40 @@ static void test_sinusoid_bins(void **state)
     const double pi = 3.14159265358979323846;
     for (int t = 0; t < 3 * (int)ST_WINDOW + 17; t++) {
         int32_t a[3] = {(int32_t)lround(3000.0 * sin(2.0 * pi * 2.0 * t / 125.0 + 0.3)),
-                        (int32_t)lround(500.0 * cos(2.0 * pi * 4.0 * t / 125.0)), 9807};
+                        (int32_t)lround(500.0 * cos(2.0 * pi * 4.0 * t / 125.0)),
+                        9807 + (int32_t)lround(400.0 * sin(2.0 * pi * 8.0 * t / 125.0 - 1.1))};
         st_window_push(&w, a);
     }
     st_features_t f;
     assert_true(st_features_from_sums(&w.sums, ST_WINDOW, &f));
-    double amp[6];
-    for (int i = 0; i < 6; i++) { /* st.h: the amplitude read back, 128 sqrt(f) / n */
-        amp[i] = 128.0 * sqrt((double)f.f[ST_F_AMP2_X + i]) / 125.0;
+    /* amp[bin][axis], bins 2, 4, 8 Hz; st.h: the amplitude read back, 128 sqrt(f) / n */
+    static const int first[3] = {ST_F_AMP2_X, ST_F_AMP4_X, ST_F_AMP8_X};
+    double amp[3][3];
+    for (int b = 0; b < 3; b++) {
+        for (int k = 0; k < 3; k++) {
+            amp[b][k] = 128.0 * sqrt((double)f.f[first[b] + k]) / 125.0;
+        }
     }
-    /* bound with sum|a| <= 125 * 3000 (x), 125 * 500 (y), 125 * 9807 (z) */
-    const double bx = 2.0 * (1.2e-4 * 125.0 * 3000.0 + 1.5) / 125.0 + 1.03 + 1.0; /* + lround's 0.5 twice */
+    /* bound with sum|a| <= 125 * 3000 (x), 125 * 500 (y), 125 * (9807 + 400) (z), + lround's 0.5
+     * per sample: at most 0.5 on the amplitude 2 |X| / n, twice for safety */
+    const double bx = 2.0 * (1.2e-4 * 125.0 * 3000.0 + 1.5) / 125.0 + 1.03 + 1.0;
     const double by = 2.0 * (1.2e-4 * 125.0 * 500.0 + 1.5) / 125.0 + 1.03 + 1.0;
-    const double bz = 2.0 * (1.2e-4 * 125.0 * 9807.0 + 1.5) / 125.0 + 1.03;
-    assert_true(fabs(amp[0] - 3000.0) <= bx);  /* amp2_x */
-    assert_true(amp[3] <= bx);                 /* amp4_x */
-    assert_true(fabs(amp[4] - 500.0) <= by);   /* amp4_y */
-    assert_true(amp[1] <= by);                 /* amp2_y */
-    assert_true(amp[2] <= bz && amp[5] <= bz); /* z */
+    const double bz = 2.0 * (1.2e-4 * 125.0 * 10207.0 + 1.5) / 125.0 + 1.03 + 1.0;
+    const double want[3][3] = {{3000.0, 0.0, 0.0}, {0.0, 500.0, 0.0}, {0.0, 0.0, 400.0}};
+    const double bound[3] = {bx, by, bz};
+    for (int b = 0; b < 3; b++) {
+        for (int k = 0; k < 3; k++) {
+            assert_true(fabs(amp[b][k] - want[b][k]) <= bound[k]);
+        }
+    }
     assert_true(abs(f.f[ST_F_MEAN_X]) <= 1 && abs(f.f[ST_F_MEAN_Y]) <= 1);
-    assert_int_equal(f.f[ST_F_MEAN_Z], 9807);
+    assert_true(abs(f.f[ST_F_MEAN_Z] - 9807) <= 1);
     /* jerk of A sin(w t): mean of (2 A sin(w/2))^2 cos^2 = 2 A^2 sin^2(w/2), w = 2 pi 2 / 125,
      * over 124 pairs, / 128 (st.h) */
     const double jx = 2.0 * 3000.0 * 3000.0 * pow(sin(pi * 2.0 / 125.0), 2.0) * 124.0 / 128.0;
     assert_true(fabs((double)f.f[ST_F_JERK_X] - jx) < 0.01 * jx);
-    assert_int_equal(f.f[ST_F_JERK_Z], 0);
+    const double jz = 2.0 * 400.0 * 400.0 * pow(sin(pi * 8.0 / 125.0), 2.0) * 124.0 / 128.0;
+    assert_true(fabs((double)f.f[ST_F_JERK_Z] - jz) < 0.01 * jz);
 }
 
 static void test_clamp(void **state)

@@ -46,7 +46,7 @@
 
 #include "state/st_tree.h"
 
-#define C45_MAX_FEAT 24
+#define C45_MAX_FEAT 32
 #define C45_MAX_CLASSES ST_TREE_MAX_CLASSES
 #define C45_NAME_LEN 32
 

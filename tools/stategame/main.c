@@ -44,6 +44,9 @@
 #include "tool_out.h"
 #include "sim.h"
 
+/* c45_data_init keeps at most C45_MAX_FEAT features: every feature of the firmware must fit. */
+_Static_assert(ST_FEATURE_COUNT <= C45_MAX_FEAT, "c45 holds fewer features than the firmware computes");
+
 #define PI 3.14159265358979323846
 #define SEG_S 30.0
 #define FOLDS 10
@@ -62,6 +65,7 @@ typedef struct {
     int games, eval_games, seconds;
     uint64_t seed;
     int stride[3], hold; /* per class: playing, hooked, wall */
+    int train_pushes;    /* 1: record the training wall pushes too */
 } opts_t;
 
 /* One tree's in-play record: the firmware's (voted st_out_t) or a c45 tree with its own vote. */
@@ -175,21 +179,33 @@ static int run_game(const opts_t *o, int game, uint64_t seed, c45_data_t *rec, i
 }
 
 /* Pushes into the wall: one robot, override walk straight at a wall from 500 mm away. Time from
- * the first WALL contact to the firmware's (fw) / the new tree's (nw) voted WALL, conf >= 0.6. */
-static void wall_pushes(const opts_t *o, const c45_tree_t *tree, wallrec_t *fw, wallrec_t *nw)
+ * the first WALL contact to the firmware's (fw) / the new tree's (nw) voted WALL, conf >= 0.6.
+ * With `rec` set, the training pushes instead (other starts, headings and seeds than the
+ * evaluation's): every frame's row as in run_game (held >= hold, per-class stride), until 4 s
+ * after the first contact; push k is segment seg0 + k * SIM_MAX_ROBOTS (its own fold). */
+static const double push_eval_starts[][3] = {
+    {1550, 800, 0},   {1550, -300, 20},   {-1550, 500, 180}, {-1550, -700, 160}, {300, 800, 90}, {-500, 800, 70},
+    {900, -800, -90}, {-900, -800, -110}, {1550, 200, -25},  {-1550, 0, 200},    {0, -800, -80}, {1200, 800, 100},
+};
+static const double push_train_starts[][3] = {
+    {1500, 600, 10},  {1500, -600, -15},  {-1500, 300, 170}, {-1500, -400, 190}, {600, 800, 80},   {-200, 800, 95},
+    {500, -800, -75}, {-600, -800, -100}, {1500, -100, 30},  {-1500, 700, 150},  {200, -800, -95}, {-1100, 800, 110},
+    {1450, 350, -5},  {-1450, -200, 175}, {1000, -800, -60}, {-800, 800, 60},    {1500, 900, 40},  {-1500, -900, 220},
+};
+
+static void wall_pushes(const opts_t *o, const c45_tree_t *tree, wallrec_t *fw, wallrec_t *nw, c45_data_t *rec,
+                        int32_t seg0)
 {
     static sim_t s;
-    static const double starts[][3] = {
-        {1550, 800, 0},   {1550, -300, 20},   {-1550, 500, 180}, {-1550, -700, 160}, {300, 800, 90}, {-500, 800, 70},
-        {900, -800, -90}, {-900, -800, -110}, {1550, 200, -25},  {-1550, 0, 200},    {0, -800, -80}, {1200, 800, 100},
-    };
-    static const double speeds[] = {300, 200, 350, 150};
-    const int n = (int)(sizeof starts / sizeof starts[0]);
+    static const double speeds[] = {300, 200, 350, 150, 250};
+    const double(*starts)[3] = rec != NULL ? push_train_starts : push_eval_starts;
+    const int n = rec != NULL ? (int)(sizeof push_train_starts / sizeof push_train_starts[0])
+                              : (int)(sizeof push_eval_starts / sizeof push_eval_starts[0]);
     for (int k = 0; k < n; k++) {
         sim_params_t p;
         char err[256];
         sim_default_params(&p);
-        p.seed = o->seed * 7u + (uint64_t)k;
+        p.seed = o->seed * 7u + (uint64_t)k + (rec != NULL ? 1000u : 0u);
         p.robot_count = 1;
         p.color_table = o->table; /* the firmware's commands run on camera frames */
         p.color_table_len = o->table_len;
@@ -203,14 +219,16 @@ static void wall_pushes(const opts_t *o, const c45_tree_t *tree, wallrec_t *fw, 
         robot_override_t ov;
         memset(&ov, 0, sizeof ov);
         ov.walk_valid = true;
-        ov.walk = (hal_walk_cmd_t){(int32_t)speeds[k % 4], 0, 0};
+        ov.walk = (hal_walk_cmd_t){(int32_t)speeds[rec != NULL ? k % 5 : k % 4], 0, 0};
         ov.head_valid = true;
         ov.head = (hal_head_t){sim_deg_to_bam(-10), 0, 0};
         robot_set_override(&s.robots[0].fw, &ov);
         st_vote_t v;
         st_vote_init(&v, 25);
         double t_contact = -1, t_fw = -1, t_nw = -1;
-        while (s.t_us < 12000000 && (t_fw < 0 || t_nw < 0)) {
+        int held = 0, frame = 0;
+        simaccel_situation_t last = SIMACCEL_PLAYING;
+        while (s.t_us < 12000000 && (rec != NULL || t_fw < 0 || t_nw < 0)) {
             const int64_t due = s.next_sensor_us;
             sim_step(&s);
             if (s.next_sensor_us == due) {
@@ -218,10 +236,26 @@ static void wall_pushes(const opts_t *o, const c45_tree_t *tree, wallrec_t *fw, 
             }
             const double t = (double)due * 1e-6;
             const st_out_t *so = &s.robots[0].fw.state_out;
-            if (t_contact < 0 && s.robots[0].situation == SIMACCEL_WALL) {
+            const simaccel_situation_t sit = s.robots[0].situation;
+            held = sit == last ? held + 1 : 1;
+            last = sit;
+            if (t_contact < 0 && sit == SIMACCEL_WALL) {
                 t_contact = t;
             }
             if (!so->valid) {
+                continue;
+            }
+            if (rec != NULL) {
+                if (held >= o->hold) {
+                    if (frame++ % o->stride[sit] == 0) {
+                        c45_data_add(rec, so->feat.f, (uint8_t)sit, seg0 + (int32_t)k * SIM_MAX_ROBOTS);
+                    }
+                } else {
+                    frame = 0;
+                }
+                if (t_contact >= 0 && t - t_contact > 4.0) {
+                    break;
+                }
                 continue;
             }
             const uint8_t c = st_vote_push(&v, c45_classify(tree, so->feat.f));
@@ -236,7 +270,7 @@ static void wall_pushes(const opts_t *o, const c45_tree_t *tree, wallrec_t *fw, 
             }
         }
         sim_free(&s);
-        if (t_contact < 0) {
+        if (t_contact < 0 || rec != NULL) {
             continue;
         }
         fw->t_s[fw->trials++] = t_fw;
@@ -281,7 +315,8 @@ static void md_inplay(FILE *f, const char *name, const inplay_t *ip, const wallr
 
 static const char stategame_usage[] =
     "usage: stategame [--table CMVT] [--out DIR] [--games N] [--seconds S] [--eval-games N]\n"
-    "                 [--seed N] [--stride-playing K] [--stride-hooked K] [--stride-wall K] [--hold FRAMES]\n"
+    "                 [--seed N] [--stride-playing K] [--stride-hooked K] [--stride-wall K] [--hold FRAMES]\n          "
+    "       [--train-pushes 0|1]\n"
     "  trains the game-state tree on the simulator's own games and checks it (report under DIR)\n";
 
 static int usage(void)
@@ -304,7 +339,7 @@ static int int_opt(const char *opt, const char *text, double lo, double hi, int 
 int main(int argc, char **argv)
 {
     const char *out = "build/state", *table_path = "data/tables/default.cmvt";
-    opts_t o = {NULL, 0, 10, 4, 60, 1, {100, 100, 20}, 63};
+    opts_t o = {NULL, 0, 10, 4, 60, 1, {100, 100, 20}, 63, 1};
     if (tool_help(argc, argv, stategame_usage)) {
         return 0;
     }
@@ -347,6 +382,10 @@ int main(int argc, char **argv)
             if (int_opt(a, v, 1, 100000, &o.stride[2]) != 0) {
                 return 2;
             }
+        } else if (strcmp(a, "--train-pushes") == 0) {
+            if (int_opt(a, v, 0, 1, &o.train_pushes) != 0) {
+                return 2;
+            }
         } else if (strcmp(a, "--hold") == 0) {
             if (int_opt(a, v, 1, 100000, &o.hold) != 0) {
                 return 2;
@@ -378,6 +417,11 @@ int main(int argc, char **argv)
             return 1;
         }
         fprintf(stderr, "stategame: game %d/%d recorded, %zu rows\n", g + 1, o.games, d.n_rows);
+    }
+    if (o.train_pushes) { /* the pushes' segments after every game's: (games * segs + k) robots */
+        const int32_t segs = (int32_t)ceil(o.seconds / SEG_S);
+        wall_pushes(&o, NULL, NULL, NULL, &d, (int32_t)o.games * segs * SIM_MAX_ROBOTS);
+        fprintf(stderr, "stategame: training wall pushes recorded, %zu rows\n", d.n_rows);
     }
     uint32_t rows[3] = {0, 0, 0};
     for (size_t i = 0; i < d.n_rows; i++) {
@@ -448,7 +492,7 @@ int main(int argc, char **argv)
     wallrec_t wfw, wnw;
     memset(&wfw, 0, sizeof wfw);
     memset(&wnw, 0, sizeof wnw);
-    wall_pushes(&o, &tree, &wfw, &wnw);
+    wall_pushes(&o, &tree, &wfw, &wnw, NULL, 0);
     double m0, x0, m1, x1;
     wall_stats(&wfw, &m0, &x0);
     wall_stats(&wnw, &m1, &x1);

@@ -15,21 +15,21 @@ GROUPS = [
     ("2 Hz amplitude", ["amp2_x", "amp2_y", "amp2_z"]),
     ("4 Hz amplitude", ["amp4_x", "amp4_y", "amp4_z"]),
     ("jerk", ["jerk_x", "jerk_y", "jerk_z"]),
+    ("8 Hz amplitude", ["amp8_x", "amp8_y", "amp8_z"]),
 ]
 
 
 def cv(c45, src, keep, tmp):
+    """c45 cv on the columns in keep (and the label), with the folds file of src."""
     with open(src) as f:
-        lines = f.read().splitlines()
-    head = lines[0]
-    rows = list(csv.reader(lines[1:]))
-    cols = [i for i, n in enumerate(rows[0]) if n in keep or n in ("label", "segment")]
+        rows = list(csv.reader(f))
+    cols = [i for i, n in enumerate(rows[0]) if n in keep or n == "label"]
     path = os.path.join(tmp, "d.csv")
     with open(path, "w") as g:
-        g.write(head + "\n")
         for r in rows:
             g.write(",".join(r[i] for i in cols) + "\n")
-    out = subprocess.run([c45, "cv", path], check=True, capture_output=True, text=True).stdout
+    folds = os.path.splitext(src)[0] + ".folds.csv"
+    out = subprocess.run([c45, "cv", path, "--folds", folds], check=True, capture_output=True, text=True).stdout
     return float(out.strip().splitlines()[-1].split()[1].rstrip("%"))
 
 

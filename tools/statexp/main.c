@@ -25,6 +25,9 @@
 #include "tool_out.h"
 #include "state/st.h"
 
+/* c45_data_init keeps at most C45_MAX_FEAT features: every feature of the firmware must fit. */
+_Static_assert(ST_FEATURE_COUNT <= C45_MAX_FEAT, "c45 holds fewer features than the firmware computes");
+
 #define SEG_FRAMES (30u * 125u)
 
 static const char *const surf_names[3] = {"cement", "field", "carpet"};
