@@ -249,6 +249,65 @@ uint8_t st_tree_eval(const st_tree_t *tree, const int32_t f[ST_FEATURE_COUNT])
     return nodes[i].cls;
 }
 
+bool st_forest_check(const st_forest_t *forest)
+{
+    if (forest == NULL || forest->trees == NULL || forest->tree_count == 0u ||
+        forest->tree_count > ST_FOREST_MAX_TREES || forest->class_count == 0u ||
+        forest->class_count > ST_TREE_MAX_CLASSES) {
+        return false;
+    }
+    for (uint32_t k = 0; k < forest->tree_count; k++) {
+        if (!st_tree_check(&forest->trees[k]) || forest->trees[k].class_count != forest->class_count) {
+            return false;
+        }
+    }
+    return true;
+}
+
+/* The plurality of votes[0..classes), ties to the lowest index (the trainer's rule, c45.h). */
+static uint8_t st_plurality(const uint8_t *votes, uint32_t classes)
+{
+    uint8_t best = 0;
+    for (uint8_t c = 1; c < classes; c++) {
+        if (votes[c] > votes[best]) {
+            best = c;
+        }
+    }
+    return best;
+}
+
+uint8_t st_forest_eval(const st_forest_t *forest, const int32_t f[ST_FEATURE_COUNT])
+{
+    uint8_t votes[ST_TREE_MAX_CLASSES];
+    memset(votes, 0, sizeof votes);
+    for (uint32_t k = 0; k < forest->tree_count; k++) {
+        votes[st_tree_eval(&forest->trees[k], f)]++;
+    }
+    return st_plurality(votes, forest->class_count);
+}
+
+void st_forest_run_init(st_forest_run_t *run)
+{
+    memset(run, 0, sizeof *run);
+    memset(run->last, ST_TREE_LEAF, sizeof run->last);
+}
+
+uint8_t st_forest_step(const st_forest_t *forest, st_forest_run_t *run, const int32_t f[ST_FEATURE_COUNT],
+                       uint8_t per_step)
+{
+    for (uint32_t i = 0; i < per_step && i < forest->tree_count; i++) {
+        const uint8_t k = run->next;
+        const uint8_t c = st_tree_eval(&forest->trees[k], f);
+        if (run->last[k] != ST_TREE_LEAF) {
+            run->votes[run->last[k]]--;
+        }
+        run->last[k] = c;
+        run->votes[c]++;
+        run->next = (uint8_t)(k + 1u == forest->tree_count ? 0u : k + 1u);
+    }
+    return st_plurality(run->votes, forest->class_count);
+}
+
 /* ---------------------------------------------------------------- vote */
 
 void st_vote_init(st_vote_t *v, uint8_t len)
@@ -295,22 +354,26 @@ int32_t st_vote_conf_q16(const st_vote_t *v)
 
 void st_params_default(st_params_t *params)
 {
-    params->surface_tree = &st_tree_surface;
-    params->game_tree = &st_tree_game;
+    params->surface_forest = &st_forest_surface;
+    params->game_forest = &st_forest_game;
+    params->trees_per_frame = 4u;
     params->vote_len = 25u;
 }
 
 st_status_t st_init(st_t *st, const st_params_t *params)
 {
-    if (st == NULL || params == NULL || params->vote_len == 0u || params->vote_len > ST_VOTE_MAX) {
+    if (st == NULL || params == NULL || params->vote_len == 0u || params->vote_len > ST_VOTE_MAX ||
+        params->trees_per_frame == 0u || params->trees_per_frame > ST_FOREST_MAX_TREES) {
         return ST_ERR_ARG;
     }
-    if (!st_tree_check(params->surface_tree) || !st_tree_check(params->game_tree) ||
-        params->surface_tree->class_count != ST_SURFACE_COUNT || params->game_tree->class_count != ST_GAME_COUNT) {
+    if (!st_forest_check(params->surface_forest) || !st_forest_check(params->game_forest) ||
+        params->surface_forest->class_count != ST_SURFACE_COUNT || params->game_forest->class_count != ST_GAME_COUNT) {
         return ST_ERR_TABLE;
     }
     st->params = *params;
     st_window_init(&st->win);
+    st_forest_run_init(&st->surface_run);
+    st_forest_run_init(&st->game_run);
     st_vote_init(&st->surface_vote, params->vote_len);
     st_vote_init(&st->game_vote, params->vote_len);
     st->clamped = 0;
@@ -331,10 +394,11 @@ st_status_t st_update(st_t *st, const hal_sensor_frame_t *frame, st_out_t *out)
     }
     st_features_from_sums(&st->win.sums, ST_WINDOW, &out->feat);
     out->valid = true;
-    out->surface_raw = st_tree_eval(st->params.surface_tree, out->feat.f);
+    const uint8_t per = st->params.trees_per_frame;
+    out->surface_raw = st_forest_step(st->params.surface_forest, &st->surface_run, out->feat.f, per);
     out->surface = st_vote_push(&st->surface_vote, out->surface_raw);
     out->surface_conf_q16 = st_vote_conf_q16(&st->surface_vote);
-    out->game_raw = st_tree_eval(st->params.game_tree, out->feat.f);
+    out->game_raw = st_forest_step(st->params.game_forest, &st->game_run, out->feat.f, per);
     out->game = st_vote_push(&st->game_vote, out->game_raw);
     out->game_conf_q16 = st_vote_conf_q16(&st->game_vote);
     return ST_OK;

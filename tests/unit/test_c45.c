@@ -404,9 +404,86 @@ static void test_firmware_agrees_random(void **state)
     c45_data_free(&d);
 }
 
-/* The committed data set and the committed default tables: retraining on the data reproduces
- * the table node by node, and the firmware agrees with the trainer on every row. */
-static void check_committed(const char *path, const st_tree_t *table)
+/* Bagging on the noisy data of test_firmware_agrees_random: a forest of one is c45_train's tree
+ * and its cross-validation c45_cv_segments'; a forest of 7 is the same again from the same seed,
+ * its trees differ (their bootstrap samples do), its class is the plurality of its trees'
+ * (recounted here), and its exported tables give the same classes in the firmware. */
+static void test_forest_bagging(void **state)
+{
+    (void)state;
+    static const char *const fn[6] = {"a", "b", "c", "d", "e", "f"};
+    static const char *const cn[3] = {"x", "y", "z"};
+    c45_data_t d;
+    c45_data_init(&d, 6, fn, 3, cn);
+    uint32_t s = 99u;
+    for (int i = 0; i < 600; i++) {
+        int32_t x[6];
+        uint8_t c = (uint8_t)(i % 3);
+        for (int k = 0; k < 6; k++) {
+            s ^= s << 13;
+            s ^= s >> 17;
+            s ^= s << 5;
+            x[k] = (int32_t)(s % 50u) + (k == c ? 20 : 0);
+        }
+        assert_true(c45_data_add(&d, x, c, i / 60));
+    }
+    c45_params_t p;
+    c45_params_default(&p);
+    static c45_forest_t one, a, b;
+    c45_tree_t t;
+    assert_true(c45_train(&t, &d, NULL, 0, &p));
+    assert_true(c45_forest_train(&one, &d, NULL, 0, &p, 1, 5u));
+    static st_node_t n1[ST_TREE_MAX_NODES], n2[ST_TREE_MAX_NODES];
+    size_t k1 = c45_export(&t, n1, ST_TREE_MAX_NODES), k2 = c45_export(&one.trees[0], n2, ST_TREE_MAX_NODES);
+    assert_int_equal(k1, k2);
+    assert_memory_equal(n1, n2, k1 * sizeof n1[0]);
+    uint32_t c1[C45_MAX_CLASSES][C45_MAX_CLASSES], c2[C45_MAX_CLASSES][C45_MAX_CLASSES];
+    assert_int_equal(c45_cv_segments(&d, &p, c1), 10);
+    assert_int_equal(c45_cv_segments_forest(&d, &p, 1, 5u, c2), 10);
+    assert_memory_equal(c1, c2, sizeof c1);
+    assert_true(c45_forest_train(&a, &d, NULL, 0, &p, 7, 5u));
+    assert_true(c45_forest_train(&b, &d, NULL, 0, &p, 7, 5u));
+    static st_node_t tab[7][ST_TREE_MAX_NODES];
+    static st_tree_t trees[7];
+    static const char *const names[3] = {"x", "y", "z"};
+    size_t differ = 0;
+    for (size_t k = 0; k < 7; k++) {
+        size_t na = c45_export(&a.trees[k], tab[k], ST_TREE_MAX_NODES);
+        size_t nb = c45_export(&b.trees[k], n2, ST_TREE_MAX_NODES);
+        assert_int_equal(na, nb);
+        assert_memory_equal(tab[k], n2, na * sizeof n2[0]);
+        trees[k] = (st_tree_t){"t", tab[k], (uint16_t)na, 3, names};
+        differ += na != k1 || memcmp(tab[k], n1, na * sizeof n1[0]) != 0;
+    }
+    assert_true(differ >= 6);
+    const st_forest_t fw = {"t", trees, 7, 3, names};
+    assert_true(st_forest_check(&fw));
+    for (size_t i = 0; i < d.n_rows; i++) {
+        const int32_t *x = &d.x[i * d.n_feat];
+        uint32_t votes[3] = {0, 0, 0};
+        for (size_t k = 0; k < 7; k++) {
+            votes[c45_classify(&a.trees[k], x)]++;
+        }
+        uint8_t want = votes[1] > votes[0] ? 1 : 0;
+        want = votes[2] > votes[want] ? 2 : want;
+        assert_int_equal(c45_forest_classify(&a, x), want);
+        int32_t f[ST_FEATURE_COUNT] = {0};
+        memcpy(f, x, 6 * sizeof f[0]);
+        assert_int_equal(st_forest_eval(&fw, f), want);
+    }
+    c45_forest_free(&b);
+    assert_false(c45_forest_train(&b, &d, NULL, 0, &p, 0, 5u));
+    assert_false(c45_forest_train(&b, &d, NULL, 0, &p, C45_MAX_TREES + 1u, 5u));
+    c45_tree_free(&t);
+    c45_forest_free(&one);
+    c45_forest_free(&a);
+    c45_data_free(&d);
+}
+
+/* The committed data set and the committed default forests: retraining on the data (the
+ * forest's tree count, C45_FOREST_SEED) reproduces every tree's table node by node, and the
+ * firmware's forest agrees with the trainer's on every row. */
+static void check_committed(const char *path, const st_forest_t *forest)
 {
     FILE *f = fopen(path, "r");
     assert_non_null(f);
@@ -415,24 +492,33 @@ static void check_committed(const char *path, const st_tree_t *table)
     fclose(f);
     assert_true(d.n_rows > 100);
     assert_int_equal(d.n_feat, ST_FEATURE_COUNT);
-    assert_int_equal(d.n_classes, table->class_count);
+    assert_int_equal(d.n_classes, forest->class_count);
+    assert_true(st_forest_check(forest));
     for (size_t c = 0; c < d.n_classes; c++) {
-        assert_string_equal(d.class_names[c], table->class_names[c]);
+        assert_string_equal(d.class_names[c], forest->class_names[c]);
     }
-    size_t n = check_agreement(&d, big_nodes);
-    assert_int_equal(n, table->node_count);
-    assert_memory_equal(big_nodes, table->nodes, n * sizeof big_nodes[0]);
+    c45_params_t p;
+    c45_params_default(&p);
+    static c45_forest_t fo;
+    assert_true(c45_forest_train(&fo, &d, NULL, 0, &p, forest->tree_count, C45_FOREST_SEED));
+    assert_int_equal(fo.count, forest->tree_count);
+    for (size_t k = 0; k < fo.count; k++) {
+        size_t n = c45_export(&fo.trees[k], big_nodes, ST_TREE_MAX_NODES);
+        assert_int_equal(n, forest->trees[k].node_count);
+        assert_memory_equal(big_nodes, forest->trees[k].nodes, n * sizeof big_nodes[0]);
+    }
     for (size_t i = 0; i < d.n_rows; i++) {
-        assert_true(st_tree_eval(table, &d.x[i * d.n_feat]) < table->class_count);
+        assert_int_equal(st_forest_eval(forest, &d.x[i * d.n_feat]), c45_forest_classify(&fo, &d.x[i * d.n_feat]));
     }
+    c45_forest_free(&fo);
     c45_data_free(&d);
 }
 
 static void test_committed_tables(void **state)
 {
     (void)state;
-    check_committed("tests/data/state/surface.csv", &st_tree_surface);
-    check_committed("tests/data/state/game.csv", &st_tree_game);
+    check_committed("tests/data/state/surface.csv", &st_forest_surface);
+    check_committed("tests/data/state/game.csv", &st_forest_game);
 }
 
 static void test_csv_arff_roundtrip(void **state)
@@ -574,6 +660,7 @@ int main(void)
         cmocka_unit_test(test_pruning),
         cmocka_unit_test(test_firmware_agrees_random),
         cmocka_unit_test(test_committed_tables),
+        cmocka_unit_test(test_forest_bagging),
         cmocka_unit_test(test_csv_arff_roundtrip),
         cmocka_unit_test(test_files_for_other_tools),
     };

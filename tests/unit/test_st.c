@@ -271,8 +271,81 @@ static void test_tree_eval_and_check(void **state)
     t.node_count = 0;
     assert_false(st_tree_check(&t));
     assert_false(st_tree_check(NULL));
-    assert_true(st_tree_check(&st_tree_surface));
-    assert_true(st_tree_check(&st_tree_game));
+    assert_true(st_forest_check(&st_forest_surface));
+    assert_true(st_forest_check(&st_forest_game));
+}
+
+/* Leaf-only trees of one class each, and a forest of hand_tree and those. */
+static const st_node_t leaf_nodes[3][1] = {
+    {{0, ST_TREE_LEAF, 0, 0, 0}}, {{0, ST_TREE_LEAF, 1, 0, 0}}, {{0, ST_TREE_LEAF, 2, 0, 0}}};
+static const st_tree_t hand_trees[4] = {
+    {"hand", hand_nodes, 5, 3, hand_classes},
+    {"c1", leaf_nodes[1], 1, 3, hand_classes},
+    {"c2", leaf_nodes[2], 1, 3, hand_classes},
+    {"c1", leaf_nodes[1], 1, 3, hand_classes},
+};
+static const st_forest_t hand_forest = {"hand", hand_trees, 4, 3, hand_classes};
+static const st_forest_t hand_one = {"hand", &hand_tree, 1, 3, hand_classes};
+
+/* Plurality with ties to the lowest class (hand-counted), the round-robin run against a brute
+ * recount of every tree's class at its latest evaluation, and the checks. */
+static void test_forest(void **state)
+{
+    (void)state;
+    assert_true(st_forest_check(&hand_forest));
+    int32_t cement[ST_FEATURE_COUNT] = {0}, carpet[ST_FEATURE_COUNT] = {0};
+    carpet[ST_F_VAR_Z] = 5000;
+    carpet[ST_F_COR_XY] = 7;
+    /* cement: 0, 1, 2, 1 -> field by 2 of 4; carpet: 2, 1, 2, 1 -> tie 2:2, the lower (field) */
+    assert_int_equal(st_forest_eval(&hand_forest, cement), 1);
+    assert_int_equal(st_forest_eval(&hand_forest, carpet), 1);
+    const st_forest_t three = {"h3", hand_trees, 3, 3, hand_classes};
+    assert_int_equal(st_forest_eval(&three, carpet), 2); /* 2, 1, 2 */
+    assert_int_equal(st_forest_eval(&three, cement), 0); /* 0, 1, 2: a three-way tie -> 0 */
+    /* round robin, 3 trees a step over 4 trees, inputs alternating */
+    st_forest_run_t run;
+    st_forest_run_init(&run);
+    uint8_t latest[4] = {0xFF, 0xFF, 0xFF, 0xFF};
+    uint32_t next = 0;
+    for (int step = 0; step < 12; step++) {
+        const int32_t *f = (step % 3 == 0) ? carpet : cement;
+        for (int i = 0; i < 3; i++) {
+            latest[next] = st_tree_eval(&hand_trees[next], f);
+            next = (next + 1u) % 4u;
+        }
+        uint32_t votes[3] = {0, 0, 0};
+        for (int k = 0; k < 4; k++) {
+            if (latest[k] != 0xFF) {
+                votes[latest[k]]++;
+            }
+        }
+        uint8_t want = 0;
+        for (uint8_t c = 1; c < 3; c++) {
+            want = votes[c] > votes[want] ? c : want;
+        }
+        assert_int_equal(st_forest_step(&hand_forest, &run, f, 3), want);
+        assert_memory_equal(run.last, latest, 4);
+    }
+    /* per_step beyond the forest's size evaluates each tree once */
+    st_forest_run_init(&run);
+    assert_int_equal(st_forest_step(&hand_forest, &run, carpet, 32), 1);
+    assert_int_equal(run.next, 0);
+    /* checks: no trees, too many, a class count differing from a tree's, a broken tree */
+    st_forest_t bad = hand_forest;
+    bad.tree_count = 0;
+    assert_false(st_forest_check(&bad));
+    bad.tree_count = ST_FOREST_MAX_TREES + 1u;
+    assert_false(st_forest_check(&bad));
+    bad = hand_forest;
+    bad.class_count = 2;
+    assert_false(st_forest_check(&bad));
+    st_node_t broken[1] = {{0, 4, 0, 0, 0}};
+    const st_tree_t bt[2] = {{"h", hand_nodes, 5, 3, hand_classes}, {"b", broken, 1, 3, hand_classes}};
+    bad.trees = bt;
+    bad.tree_count = 2;
+    bad.class_count = 3;
+    assert_false(st_forest_check(&bad));
+    assert_false(st_forest_check(NULL));
 }
 
 static void test_vote_hysteresis(void **state)
@@ -306,16 +379,22 @@ static void test_module_and_bad_input(void **state)
     bad.vote_len = ST_VOTE_MAX + 1u;
     assert_int_equal(st_init(&st, &bad), ST_ERR_ARG);
     bad = p;
-    bad.game_tree = &hand_tree;
-    p.surface_tree = &hand_tree;
+    bad.trees_per_frame = 0;
+    assert_int_equal(st_init(&st, &bad), ST_ERR_ARG);
+    bad.trees_per_frame = ST_FOREST_MAX_TREES + 1u;
+    assert_int_equal(st_init(&st, &bad), ST_ERR_ARG);
+    bad = p;
+    bad.game_forest = &hand_one;
+    p.surface_forest = &hand_one;
     assert_int_equal(st_init(&st, NULL), ST_ERR_ARG);
     assert_memory_equal(&st, &copy, sizeof st);
     st_node_t broken[1] = {{0, 4, 0, 0, 0}};
     st_tree_t bt = {"b", broken, 1, 3, hand_classes};
-    bad.game_tree = &bt;
+    const st_forest_t bf = {"b", &bt, 1, 3, hand_classes};
+    bad.game_forest = &bf;
     assert_int_equal(st_init(&st, &bad), ST_ERR_TABLE);
     assert_memory_equal(&st, &copy, sizeof st);
-    p.game_tree = &hand_tree;
+    p.game_forest = &hand_one;
     assert_int_equal(st_init(&st, &p), ST_OK);
     hal_sensor_frame_t fr;
     memset(&fr, 0, sizeof fr);
@@ -343,6 +422,7 @@ int main(void)
         cmocka_unit_test(test_hand_alternating),
         cmocka_unit_test(test_sinusoid_bins),
         cmocka_unit_test(test_clamp),
+        cmocka_unit_test(test_forest),
         cmocka_unit_test(test_tree_eval_and_check),
         cmocka_unit_test(test_vote_hysteresis),
         cmocka_unit_test(test_module_and_bad_input),

@@ -145,8 +145,33 @@ size_t c45_export(const c45_tree_t *t, st_node_t *out, size_t max);
 bool c45_write_table_c(const c45_tree_t *t, const c45_data_t *d, const char *name, const char *source_note, FILE *f);
 void c45_print(const c45_tree_t *t, const c45_data_t *d, FILE *f);
 
+/* A bagged ensemble of C4.5 trees (Breiman 1996, "Bagging predictors"): tree k is grown by
+ * c45_train on a bootstrap sample of the training rows (n draws with replacement by xorshift64*
+ * seeded from `seed` and k); a case's class is the plurality of the trees' classes, a tie going
+ * to the lowest class index (st_forest.h does the same). count == 1 is the plain tree on the
+ * rows as given (no resampling), so a forest of one is c45_train's tree. */
+#define C45_MAX_TREES ST_FOREST_MAX_TREES
+typedef struct {
+    c45_tree_t trees[C45_MAX_TREES];
+    size_t count;
+} c45_forest_t;
+/* count 1..C45_MAX_TREES; false on allocation failure (nothing left allocated). */
+bool c45_forest_train(c45_forest_t *fo, const c45_data_t *d, const size_t *rows, size_t n_rows, const c45_params_t *p,
+                      size_t count, uint64_t seed);
+void c45_forest_free(c45_forest_t *fo);
+uint8_t c45_forest_classify(const c45_forest_t *fo, const int32_t *x);
+/* Writes the forest as a C source defining `const st_forest_t st_forest_<name>` (its trees'
+ * tables as c45_write_table_c's, st_forest.h). */
+bool c45_write_forest_c(const c45_forest_t *fo, const c45_data_t *d, const char *name, const char *source_note,
+                        FILE *f);
+/* The seed of the committed forests and of the experiments' cross-validation. */
+#define C45_FOREST_SEED 2004u
+
 /* Cross-validation over segment ids (report 4.2): for each distinct id s, train on the rows
  * with seg != s, test on seg == s. conf[true][predicted] counts. Returns the fold count. */
 size_t c45_cv_segments(const c45_data_t *d, const c45_params_t *p, uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES]);
+/* The same with a forest of `count` trees per fold (seed as c45_forest_train). */
+size_t c45_cv_segments_forest(const c45_data_t *d, const c45_params_t *p, size_t count, uint64_t seed,
+                              uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES]);
 
 #endif

@@ -1,16 +1,19 @@
 /*
  * c45 - the C4.5 trainer's command line (the learner is c45.c, see c45.h).
  *
- *   c45 train DATA [--m N] [--cf CF] [--no-prune] [--book] [--no-mdl] [--no-raise] [--table OUT.c --name NAME] [--print]
- *   c45 cv DATA [--folds F] [--m N] [--cf CF] [--no-prune] [--book] [--no-mdl] [--no-raise]
+ *   c45 train DATA [--m N] [--cf CF] [--no-prune] [--book] [--no-mdl] [--no-raise] [--trees K]
+ *                  [--table OUT.c --name NAME] [--print]
+ *   c45 cv DATA [--folds F] [--m N] [--cf CF] [--no-prune] [--book] [--no-mdl] [--no-raise] [--trees K]
  *                                              cross-validation over the segment ids
  *   c45 convert DATA OUT.{csv,arff}            (and OUT's fold ids beside it, OUT.folds.csv)
  * The segment ids (the folds) of DATA come from DATA itself (a `segment` column: files of
  * earlier releases) or from the folds file beside it: DATA's name with .csv / .arff replaced
  * by .folds.csv (c45.h), or --folds F.
  * Defaults follow C4.5 Release 8 (Weka's J48 -C 0.25 -M 2); --book is the 1993 book's Release 5,
- * --no-mdl drops only the threshold correction. DATA is CSV or ARFF (c45.h). --table writes the firmware table (st_tree.h) defining
- * st_tree_NAME, e.g. firmware/state/st_tree_surface.c.
+ * --no-mdl drops only the threshold correction. DATA is CSV or ARFF (c45.h). --trees K grows a
+ * bagged forest of K trees (c45_forest_train, seed C45_FOREST_SEED; 1, the default, is the plain
+ * tree). --table writes the firmware's forest (st_tree.h) defining st_forest_NAME, e.g.
+ * firmware/state/st_tree_surface.c.
  */
 #include <errno.h>
 #include <math.h>
@@ -22,8 +25,8 @@
 #include "c45.h"
 
 static const char usage_text[] =
-    "usage: c45 train DATA [--m N] [--cf CF] [--no-prune] [--book] [--no-mdl] [--no-raise] [--table OUT.c --name NAME] "
-    "[--print]\n"
+    "usage: c45 train DATA [--m N] [--cf CF] [--no-prune] [--book] [--no-mdl] [--no-raise] [--trees K]\n"
+    "                 [--table OUT.c --name NAME] [--print]\n"
     "       c45 cv DATA [--folds F] [options]  cross-validation over the segment ids (from F,\n"
     "                                    default DATA's NAME.folds.csv beside it)\n"
     "       c45 convert DATA OUT.csv|OUT.arff  (and OUT.folds.csv when DATA has segment ids)\n"
@@ -31,6 +34,7 @@ static const char usage_text[] =
     "  --cf CF     pruning confidence, 0 < CF <= 0.5 (default 0.25)\n"
     "  --book      the 1993 book's Release 5 (default: Release 8, as Weka's J48)\n"
     "  --no-mdl    Release 8 without its threshold correction; --no-raise: no subtree raising\n"
+    "  --trees K   a forest of K bagged trees (1..32, default 1: the plain tree)\n"
     "  --help      this text\n";
 
 static int usage(void)
@@ -108,7 +112,7 @@ static int write_data(const c45_data_t *d, const char *path, out_kind_t kind)
     return 0;
 }
 
-static int write_table(const c45_tree_t *t, const c45_data_t *d, const char *path, const char *name, const char *note)
+static int write_table(const c45_forest_t *t, const c45_data_t *d, const char *path, const char *name, const char *note)
 {
     char err[AFILE_PATH_MAX + 128];
     afile_t f;
@@ -116,7 +120,7 @@ static int write_table(const c45_tree_t *t, const c45_data_t *d, const char *pat
         fprintf(stderr, "c45: cannot write %s\n", err);
         return 1;
     }
-    if (!c45_write_table_c(t, d, name, note, f.fp)) {
+    if (!c45_write_forest_c(t, d, name, note, f.fp)) {
         afile_abort(&f);
         fprintf(stderr, "c45: cannot write %s (tree too large for the firmware table, or a write failed)\n", path);
         return 1;
@@ -141,6 +145,7 @@ int main(int argc, char **argv)
     }
     const char *cmd = argv[1], *data = argv[2], *table = NULL, *name = NULL, *folds = NULL;
     bool print = false;
+    uint32_t trees = 1;
     c45_params_t p;
     c45_params_default(&p);
     if (strcmp(cmd, "convert") == 0 && argc != 4) {
@@ -165,6 +170,11 @@ int main(int argc, char **argv)
             p.mdl_penalty = false;
         } else if (strcmp(argv[i], "--book") == 0) {
             c45_params_book(&p); /* Release 5 as in the 1993 book; options after it still apply */
+        } else if (strcmp(argv[i], "--trees") == 0 && i + 1 < argc) {
+            if (parse_m(argv[++i], &trees) != 0 || trees > C45_MAX_TREES) {
+                fprintf(stderr, "c45: --trees must be 1..%u\n", (unsigned)C45_MAX_TREES);
+                return 2;
+            }
         } else if (strcmp(argv[i], "--table") == 0 && i + 1 < argc) {
             table = argv[++i];
         } else if (strcmp(argv[i], "--name") == 0 && i + 1 < argc) {
@@ -226,7 +236,7 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "cv") == 0) {
         uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES];
-        const size_t n_folds = c45_cv_segments(&d, &p, conf);
+        const size_t n_folds = c45_cv_segments_forest(&d, &p, trees, C45_FOREST_SEED, conf);
         uint32_t ok = 0, all = 0;
         printf("%zu folds; rows true class, columns predicted\n", n_folds);
         for (size_t a = 0; a < d.n_classes; a++) {
@@ -245,29 +255,41 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "train") != 0) {
         return usage();
     }
-    c45_tree_t t;
-    if (!c45_train(&t, &d, NULL, 0, &p)) {
+    static c45_forest_t fo;
+    if (!c45_forest_train(&fo, &d, NULL, 0, &p, trees, C45_FOREST_SEED)) {
         fprintf(stderr, "c45: out of memory\n");
+        c45_data_free(&d);
         return 1;
     }
     uint32_t ok = 0;
     for (size_t i = 0; i < d.n_rows; i++) {
-        ok += c45_classify(&t, &d.x[i * d.n_feat]) == d.y[i];
+        ok += c45_forest_classify(&fo, &d.x[i * d.n_feat]) == d.y[i];
     }
-    printf("c45: %zu rows, %zu nodes, %zu leaves, training accuracy %.1f%%\n", d.n_rows, c45_tree_size(&t),
-           c45_tree_leaves(&t), 100.0 * ok / (double)(d.n_rows ? d.n_rows : 1));
+    size_t nodes = 0, leaves = 0;
+    for (size_t k = 0; k < fo.count; k++) {
+        nodes += c45_tree_size(&fo.trees[k]);
+        leaves += c45_tree_leaves(&fo.trees[k]);
+    }
+    printf("c45: %zu rows, %zu tree%s, %zu nodes, %zu leaves, training accuracy %.1f%%\n", d.n_rows, fo.count,
+           fo.count == 1 ? "" : "s", nodes, leaves, 100.0 * ok / (double)(d.n_rows ? d.n_rows : 1));
     if (print) {
-        c45_print(&t, &d, stdout);
+        for (size_t k = 0; k < fo.count; k++) {
+            c45_print(&fo.trees[k], &d, stdout);
+        }
     }
     int rc = 0;
     if (table != NULL) {
         char note[512];
         const bool r8 = p.mdl_penalty && p.min_split_frac > 0.0 && p.collapse && p.subtree_raising;
-        snprintf(note, sizeof note, "From %s: %zu rows, C4.5 %s, -m %u, CF %.2f%s.", data, d.n_rows,
-                 r8 ? "Release 8" : "Release 5 / modified", p.min_cases, p.cf, p.prune ? "" : ", unpruned");
-        rc = write_table(&t, &d, table, name ? name : "tree", note);
+        char bag[96] = "";
+        if (fo.count > 1) {
+            snprintf(bag, sizeof bag, ", %zu trees bagged (seed %u)", fo.count, (unsigned)C45_FOREST_SEED);
+        }
+        snprintf(note, sizeof note, "From %s: %zu rows, C4.5 %s, -m %u, CF %.2f%s%s.", data, d.n_rows,
+                 r8 ? "Release 8" : "Release 5 / modified", p.min_cases, p.cf, p.prune ? "" : ", unpruned", bag);
+        rc = write_table(&fo, &d, table, name ? name : "tree", note);
     }
-    c45_tree_free(&t);
+    c45_forest_free(&fo);
     c45_data_free(&d);
     return rc;
 }

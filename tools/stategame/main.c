@@ -7,7 +7,7 @@
  *
  *   stategame [--table data/tables/default.cmvt] [--out build/state] [--games N] [--seconds S]
  *             [--eval-games N] [--seed N] [--stride-playing K] [--stride-hooked K] [--stride-wall K]
- *             [--hold F]
+ *             [--hold F] [--train-pushes 0|1] [--trees K]
  *
  * 1. Record: N games (seeds seed..seed+N-1, S seconds each, 4 against 4, cameras on, the whole
  *    firmware playing). Every sensor frame of every robot gives the firmware's own window
@@ -20,15 +20,19 @@
  *    recognised within 2 s, so its rows are weighted 5x).
  *    Segment id = (game * segments_per_game + floor(t / 30 s)) * robots + robot: 30 s per
  *    robot and game. The ball starts at kick-off or, in some games, in a corner or at a wall,
- *    where play (and contact) crowds.
- * 2. Train: C4.5 (tools/c45, -m 2, CF 0.25); 10-fold cross-validation over contiguous 30 s
+ *    where play (and contact) crowds. With --train-pushes 1 (default) also 18 pushes into the
+ *    wall (other starts, headings, speeds and seeds than step 3's), each its own segment:
+ *    without them the games hold too few wall windows for a push to be recognised in time.
+ * 2. Train: a forest of K bagged C4.5 trees (tools/c45, Release 8, -m 2, CF 0.25; --trees K,
+ *    default 31, as the firmware's); 10-fold cross-validation over contiguous 30 s
  *    segments as report 4.2 does: a fold holds whole game periods (all robots of one game's 30 s
  *    period go to the same fold, since two hooked robots record the same coupling), fold =
  *    (segment id / robots) mod 10. Prints and writes the confusion matrix and accuracy.
  * 3. In play: E further games (seeds after the training ones, never trained on) and a set of
  *    pushes into the wall (one robot, the walk override at 150..350 mm/s, several headings and
- *    walls). For the tree linked into the firmware (the committed one) and the tree just trained
- *    (evaluated on the same firmware features, with the firmware's own 25-frame vote): false
+ *    walls). For the forest linked into the firmware (the committed one) and the forest just
+ *    trained (its tables run on the same firmware features by the firmware's st_forest_step,
+ *    default trees per frame, and its 25-frame vote): false
  *    HOOKED/WALL with vote confidence >= 0.6 in free play (situation PLAYING for a whole
  *    window), frames classified correctly while in contact, and the time from first wall contact
  *    to WALL with confidence >= 0.6.
@@ -66,10 +70,18 @@ typedef struct {
     uint64_t seed;
     int stride[3], hold; /* per class: playing, hooked, wall */
     int train_pushes;    /* 1: record the training wall pushes too */
+    int trees;           /* bagged trees in the forest trained here (c45_forest_train) */
 } opts_t;
 
-/* One tree's in-play record: the firmware's (voted st_out_t) or a c45 tree with its own vote. */
+/* The forest trained here as the firmware's tables (c45_export), run as the firmware runs it:
+ * st_forest_step with the default trees per frame. */
+static st_node_t forest_nodes[C45_MAX_TREES][ST_TREE_MAX_NODES];
+static st_tree_t forest_trees[C45_MAX_TREES];
+
+/* One forest's in-play record: the firmware's (voted st_out_t) or the new forest, stepped and
+ * voted as the firmware does. */
 typedef struct {
+    st_forest_run_t run[SIM_MAX_ROBOTS];
     st_vote_t vote[SIM_MAX_ROBOTS];
     uint32_t free_frames, free_false;             /* PLAYING for a whole window; voted contact, conf >= 0.6 */
     uint32_t contact_frames[3], contact_right[3]; /* per situation: voted = situation */
@@ -79,6 +91,13 @@ typedef struct {
     int trials, detected;
     double t_s[64];
 } wallrec_t;
+
+static uint8_t trees_per_frame(void)
+{
+    st_params_t p;
+    st_params_default(&p);
+    return p.trees_per_frame;
+}
 
 static void game_params(sim_params_t *p, const opts_t *o, uint64_t seed, int game)
 {
@@ -91,14 +110,14 @@ static void game_params(sim_params_t *p, const opts_t *o, uint64_t seed, int gam
     p->ball_y_mm = ball_starts[game % BALL_STARTS][1];
 }
 
-/* Voted class of a c45 tree on this frame's features (the firmware's vote rule, st_vote). */
-static void inplay_frame(inplay_t *ip, int i, const c45_tree_t *tree, const st_out_t *so, simaccel_situation_t sit,
+/* Voted class of a forest on this frame's features (the firmware's st_forest_step and vote). */
+static void inplay_frame(inplay_t *ip, int i, const st_forest_t *tree, const st_out_t *so, simaccel_situation_t sit,
                          int held)
 {
     uint8_t cls;
     int32_t conf;
     if (tree != NULL) {
-        cls = st_vote_push(&ip->vote[i], c45_classify(tree, so->feat.f));
+        cls = st_vote_push(&ip->vote[i], st_forest_step(tree, &ip->run[i], so->feat.f, trees_per_frame()));
         conf = st_vote_conf_q16(&ip->vote[i]);
     } else {
         cls = so->game;
@@ -119,7 +138,7 @@ static void inplay_frame(inplay_t *ip, int i, const c45_tree_t *tree, const st_o
  * `rec` is set, rows go into it; `fw` and `nw` collect the in-play record of the firmware's tree
  * and of `tree`. */
 static int run_game(const opts_t *o, int game, uint64_t seed, c45_data_t *rec, inplay_t *fw, inplay_t *nw,
-                    const c45_tree_t *tree, uint32_t situ_frames[3])
+                    const st_forest_t *tree, uint32_t situ_frames[3])
 {
     static sim_t s;
     sim_params_t p;
@@ -138,6 +157,7 @@ static int run_game(const opts_t *o, int game, uint64_t seed, c45_data_t *rec, i
         last[i] = SIMACCEL_PLAYING;
         if (nw != NULL) {
             st_vote_init(&nw->vote[i], 25);
+            st_forest_run_init(&nw->run[i]);
         }
     }
     const int64_t end_us = (int64_t)o->seconds * 1000000;
@@ -193,7 +213,7 @@ static const double push_train_starts[][3] = {
     {1450, 350, -5},  {-1450, -200, 175}, {1000, -800, -60}, {-800, 800, 60},    {1500, 900, 40},  {-1500, -900, 220},
 };
 
-static void wall_pushes(const opts_t *o, const c45_tree_t *tree, wallrec_t *fw, wallrec_t *nw, c45_data_t *rec,
+static void wall_pushes(const opts_t *o, const st_forest_t *tree, wallrec_t *fw, wallrec_t *nw, c45_data_t *rec,
                         int32_t seg0)
 {
     static sim_t s;
@@ -225,6 +245,8 @@ static void wall_pushes(const opts_t *o, const c45_tree_t *tree, wallrec_t *fw, 
         robot_set_override(&s.robots[0].fw, &ov);
         st_vote_t v;
         st_vote_init(&v, 25);
+        st_forest_run_t run;
+        st_forest_run_init(&run);
         double t_contact = -1, t_fw = -1, t_nw = -1;
         int held = 0, frame = 0;
         simaccel_situation_t last = SIMACCEL_PLAYING;
@@ -258,7 +280,7 @@ static void wall_pushes(const opts_t *o, const c45_tree_t *tree, wallrec_t *fw, 
                 }
                 continue;
             }
-            const uint8_t c = st_vote_push(&v, c45_classify(tree, so->feat.f));
+            const uint8_t c = st_vote_push(&v, st_forest_step(tree, &run, so->feat.f, trees_per_frame()));
             if (t_contact >= 0 && t_nw < 0 && c == ST_GAME_WALL && st_vote_conf_q16(&v) >= CONF_MIN) {
                 t_nw = t - t_contact;
             }
@@ -315,9 +337,10 @@ static void md_inplay(FILE *f, const char *name, const inplay_t *ip, const wallr
 
 static const char stategame_usage[] =
     "usage: stategame [--table CMVT] [--out DIR] [--games N] [--seconds S] [--eval-games N]\n"
-    "                 [--seed N] [--stride-playing K] [--stride-hooked K] [--stride-wall K] [--hold FRAMES]\n          "
-    "       [--train-pushes 0|1]\n"
-    "  trains the game-state tree on the simulator's own games and checks it (report under DIR)\n";
+    "                 [--seed N] [--stride-playing K] [--stride-hooked K] [--stride-wall K] [--hold FRAMES]\n"
+    "                 [--train-pushes 0|1] [--trees K]\n"
+    "  trains the game-state forest (K bagged C4.5 trees, default 31) on the simulator's own games\n"
+    "  and checks it (report under DIR)\n";
 
 static int usage(void)
 {
@@ -339,7 +362,7 @@ static int int_opt(const char *opt, const char *text, double lo, double hi, int 
 int main(int argc, char **argv)
 {
     const char *out = "build/state", *table_path = "data/tables/default.cmvt";
-    opts_t o = {NULL, 0, 10, 4, 60, 1, {100, 100, 20}, 63, 1};
+    opts_t o = {NULL, 0, 10, 4, 60, 1, {100, 100, 20}, 63, 1, 31};
     if (tool_help(argc, argv, stategame_usage)) {
         return 0;
     }
@@ -380,6 +403,10 @@ int main(int argc, char **argv)
             }
         } else if (strcmp(a, "--stride-wall") == 0) {
             if (int_opt(a, v, 1, 100000, &o.stride[2]) != 0) {
+                return 2;
+            }
+        } else if (strcmp(a, "--trees") == 0) {
+            if (int_opt(a, v, 1, C45_MAX_TREES, &o.trees) != 0) {
                 return 2;
             }
         } else if (strcmp(a, "--train-pushes") == 0) {
@@ -435,9 +462,27 @@ int main(int argc, char **argv)
     /* 2. train and cross-validate */
     c45_params_t cp;
     c45_params_default(&cp);
-    c45_tree_t tree;
-    if (!c45_train(&tree, &d, NULL, 0, &cp)) {
+    /* in the files' row order, so the forest is the one `c45 train` grows from game_sim.csv
+     * (bootstrap samples draw row numbers): make state-game-tables commits that one */
+    static c45_forest_t fo;
+    size_t *order = c45_file_order(&d);
+    const bool trained = order != NULL &&
+                         c45_forest_train(&fo, &d, order, d.n_rows, &cp, (size_t)o.trees, C45_FOREST_SEED);
+    free(order);
+    if (!trained) {
         fprintf(stderr, "stategame: training failed\n");
+        return 1;
+    }
+    size_t nodes = 0, leaves = 0;
+    for (size_t k = 0; k < fo.count; k++) {
+        const size_t n = c45_export(&fo.trees[k], forest_nodes[k], ST_TREE_MAX_NODES);
+        forest_trees[k] = (st_tree_t){"game", forest_nodes[k], (uint16_t)n, 3, game_names};
+        nodes += n;
+        leaves += c45_tree_leaves(&fo.trees[k]);
+    }
+    const st_forest_t tree = {"game", forest_trees, (uint8_t)fo.count, 3, game_names};
+    if (!st_forest_check(&tree)) {
+        fprintf(stderr, "stategame: the forest does not fit the firmware's tables\n");
         return 1;
     }
     c45_data_t dcv = d;
@@ -454,7 +499,7 @@ int main(int argc, char **argv)
     }
     dcv.seg = fold;
     uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES];
-    const size_t folds = c45_cv_segments(&dcv, &cp, conf);
+    const size_t folds = c45_cv_segments_forest(&dcv, &cp, (size_t)o.trees, C45_FOREST_SEED, conf);
     free(fold);
     double pct[3][3], all_ok = 0, all = 0;
     for (int a = 0; a < 3; a++) {
@@ -475,8 +520,7 @@ int main(int argc, char **argv)
         printf("%10s %8.1f%% %8.1f%% %8.1f%%   (%u windows)\n", game_names[a], pct[a][0], pct[a][1], pct[a][2],
                rows[a]);
     }
-    printf("overall correct %.1f%%; tree of %zu nodes, %zu leaves\n", acc, c45_tree_size(&tree),
-           c45_tree_leaves(&tree));
+    printf("overall correct %.1f%%; %zu trees, %zu nodes, %zu leaves\n", acc, fo.count, nodes, leaves);
 
     /* 3. in play, on games never trained on, and wall pushes */
     inplay_t ifw, inw;
@@ -521,9 +565,9 @@ int main(int argc, char **argv)
             o.games, o.seconds, (unsigned long long)o.seed, (unsigned long long)(o.seed + (uint64_t)o.games - 1),
             o.hold, o.stride[0], o.stride[1], o.stride[2], rec_frames[0], rec_frames[1], rec_frames[2]);
     fprintf(f,
-            "C4.5 (-m 2, CF 0.25), %zu-fold cross-validation over contiguous 30 s segments "
-            "(whole game periods per fold), %zu windows; tree on all data: %zu nodes, %zu leaves.\n\n",
-            folds, d.n_rows, c45_tree_size(&tree), c45_tree_leaves(&tree));
+            "C4.5 Release 8 (-m 2, CF 0.25), %zu bagged trees; %zu-fold cross-validation over contiguous 30 s "
+            "segments (whole game periods per fold), %zu windows; forest on all data: %zu nodes, %zu leaves.\n\n",
+            fo.count, folds, d.n_rows, nodes, leaves);
     fprintf(f, "| true \\ classified as | playing | hooked | wall | windows |\n|---|---|---|---|---|\n");
     for (int a = 0; a < 3; a++) {
         fprintf(f, "| %s | %.1f%% | %.1f%% | %.1f%% | %u |\n", game_names[a], pct[a][0], pct[a][1], pct[a][2], rows[a]);
@@ -543,7 +587,7 @@ int main(int argc, char **argv)
     md_inplay(f, "linked in the firmware (st_tree_game.c as built)", &ifw, &wfw);
     md_inplay(f, "trained here", &inw, &wnw);
     const int rc = tool_out_close("stategame", &md_file) == 0 ? 0 : 1;
-    c45_tree_free(&tree);
+    c45_forest_free(&fo);
     c45_data_free(&d);
     return rc;
 }

@@ -21,4 +21,4 @@ state-game-tables: state-game $(BUILD)/host/bin/c45
 	cp $(BUILD)/state/game_sim.csv tests/data/state/game.csv
 	cp $(BUILD)/state/game_sim.arff tests/data/state/game.arff
 	cp $(BUILD)/state/game_sim.folds.csv tests/data/state/game.folds.csv
-	$(BUILD)/host/bin/c45 train tests/data/state/game.csv --table firmware/state/st_tree_game.c --name game
+	$(BUILD)/host/bin/c45 train tests/data/state/game.csv --trees $(ST_TREES) --table firmware/state/st_tree_game.c --name game

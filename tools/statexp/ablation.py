@@ -1,13 +1,17 @@
 #!/usr/bin/env python3
 """ablation.py - what each feature group adds to the trees (issue 23).
 
-    tools/statexp/ablation.py C45 DIR     (DIR holds statexp's surface.csv and game.csv)
+    tools/statexp/ablation.py C45 DIR [TABLES]   (DIR holds statexp's surface.csv and game.csv;
+                                                  TABLES the firmware's st_tree_*.c, default
+                                                  firmware/state)
 
 For each data set: 10-fold CV over the 30 s segments (c45 cv, Release 8 defaults) with the
 report's six features, with all features, with all but one group, and with the six plus one
-group. Writes DIR/ablation.md (a markdown table) and prints it.
+group (single trees: what each group adds to one C4.5 tree). Then which features the
+firmware's forests split on: the share of their inner nodes testing each group. Writes
+DIR/ablation.md (markdown tables) and prints it.
 """
-import csv, os, subprocess, sys, tempfile
+import csv, os, re, subprocess, sys, tempfile
 
 GROUPS = [
     ("report: var, cor", ["var_x", "var_y", "var_z", "cor_xy", "cor_xz", "cor_yz"]),
@@ -51,6 +55,15 @@ def main():
         for name, g in GROUPS:
             r = both([n for n in allf if n not in g])
             lines.append("| all but %s | %.1f%% | %.1f%% |" % (name, r[0], r[1]))
+    tables = sys.argv[3] if len(sys.argv) > 3 else "firmware/state"
+    lines += ["", "| feature group | inner nodes of the surface forest | of the game forest |", "|---|---|---|"]
+    shares = []
+    for which in ("surface", "game"):
+        with open(os.path.join(tables, "st_tree_%s.c" % which)) as f:
+            names = re.findall(r"^    \{ -?\d+, \d+, \d+, \d+, \d+ \}, /\* \d+: (\w+) \*/$", f.read(), re.M)
+        shares.append({g: sum(n in fs for n in names) / max(1, len(names)) for g, fs in GROUPS})
+    for g, _ in GROUPS:
+        lines.append("| %s | %.1f%% | %.1f%% |" % (g, 100 * shares[0][g], 100 * shares[1][g]))
     text = "\n".join(lines) + "\n"
     with open(os.path.join(d, "ablation.md"), "w") as f:
         f.write(text)

@@ -1,7 +1,7 @@
 /*
  * statexp - the report's section 4.2 experiment in simulation.
  *
- *   statexp [--out DIR] [--seed N] [--stride FRAMES] [--seconds S] [--vote WINDOWS]
+ *   statexp [--out DIR] [--seed N] [--stride FRAMES] [--seconds S] [--vote WINDOWS] [--trees K]
  *
  * Surfaces: S seconds (default 300, five minutes) marching in place on cement, the RoboCup field
  * carpet and the laboratory carpet (host_sim/accel physics); game states: S seconds each of
@@ -11,7 +11,8 @@
  * one 30-second segment. 10-fold cross-validation over the ten segments (train on nine, test on
  * the tenth) with tools/c45 gives the confusion matrices of Table 1; the same folds again with
  * each test segment's windows in time order smoothed by the firmware's vote over the last
- * WINDOWS windows (default 5: 1 s at the default stride). Writes DIR/surface.{csv,arff,folds.csv},
+ * WINDOWS windows (default 5: 1 s at the default stride). Each fold's classifier is a forest of
+ * K bagged C4.5 trees (tools/c45/c45.h, default 31, as the firmware's; --trees 1: one tree). Writes DIR/surface.{csv,arff,folds.csv},
  * DIR/game.{csv,arff,folds.csv} (tools/c45/c45_set.h), DIR/tables.md and DIR/tables.png (cairo).
  */
 #include <cairo.h>
@@ -68,7 +69,7 @@ static void run_class(c45_data_t *d, uint8_t cls, simaccel_surface_id_t surf, si
 
 /* The same folds as c45_cv_segments, each test segment's windows classified in time order and
  * smoothed by the firmware's vote (st_vote) over the last `vote_rows` windows of the segment. */
-static void cv_voted(const c45_data_t *d, const c45_params_t *p, uint8_t vote_rows,
+static void cv_voted(const c45_data_t *d, const c45_params_t *p, size_t trees, uint8_t vote_rows,
                      uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES])
 {
     memset(conf, 0, sizeof(uint32_t) * C45_MAX_CLASSES * C45_MAX_CLASSES);
@@ -84,8 +85,8 @@ static void cv_voted(const c45_data_t *d, const c45_params_t *p, uint8_t vote_ro
                 rows[n++] = i;
             }
         }
-        c45_tree_t t;
-        if (n == d->n_rows || !c45_train(&t, d, rows, n, p)) {
+        static c45_forest_t t;
+        if (n == d->n_rows || !c45_forest_train(&t, d, rows, n, p, trees, C45_FOREST_SEED)) {
             continue;
         }
         st_vote_t v;
@@ -98,9 +99,9 @@ static void cv_voted(const c45_data_t *d, const c45_params_t *p, uint8_t vote_ro
                 st_vote_init(&v, vote_rows);
                 cls_prev = d->y[i];
             }
-            conf[d->y[i]][st_vote_push(&v, c45_classify(&t, &d->x[i * d->n_feat]))]++;
+            conf[d->y[i]][st_vote_push(&v, c45_forest_classify(&t, &d->x[i * d->n_feat]))]++;
         }
-        c45_tree_free(&t);
+        c45_forest_free(&t);
     }
     free(rows);
 }
@@ -193,16 +194,16 @@ static void draw_matrix(cairo_t *cr, double x0, double y0, const char *title, co
 }
 
 static const char statexp_usage[] =
-    "usage: statexp [--out DIR] [--seed N] [--stride FRAMES] [--seconds S] [--vote WINDOWS]\n"
+    "usage: statexp [--out DIR] [--seed N] [--stride FRAMES] [--seconds S] [--vote WINDOWS] [--trees K]\n"
     "  the report's section 4.2 experiment (surface and state detection, 10-fold C4.5);\n"
     "  tables under DIR (default build/state); --stride 1..10000 (25), --seconds 30..86400 (300),\n  --vote 1..64 "
-    "windows (5)\n";
+    "windows (5),\n  --trees 1..32 bagged C4.5 trees a classifier (31; 1 = the plain tree)\n";
 
 int main(int argc, char **argv)
 {
     const char *out = "build/state";
     uint64_t seed = 1;
-    uint32_t stride = 25, seconds = 300, vote = 5;
+    uint32_t stride = 25, seconds = 300, vote = 5, trees = 31;
     if (tool_help(argc, argv, statexp_usage)) {
         return 0;
     }
@@ -223,6 +224,9 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--vote") == 0 &&
                    tool_num("statexp", argv[i], argv[i + 1], 1, ST_VOTE_MAX, 1, &v) == 0) {
             vote = (uint32_t)v;
+        } else if (strcmp(argv[i], "--trees") == 0 &&
+                   tool_num("statexp", argv[i], argv[i + 1], 1, C45_MAX_TREES, 1, &v) == 0) {
+            trees = (uint32_t)v;
         } else if (strcmp(argv[i], "--seconds") == 0 &&
                    tool_num("statexp", argv[i], argv[i + 1], 30, 86400, 1, &v) == 0) {
             seconds = (uint32_t)v;
@@ -253,18 +257,19 @@ int main(int argc, char **argv)
     c45_params_t p;
     c45_params_default(&p);
     uint32_t cs[C45_MAX_CLASSES][C45_MAX_CLASSES], cg[C45_MAX_CLASSES][C45_MAX_CLASSES];
-    size_t fs = c45_cv_segments(&ds, &p, cs), fg = c45_cv_segments(&dg, &p, cg);
+    size_t fs = c45_cv_segments_forest(&ds, &p, trees, C45_FOREST_SEED, cs);
+    size_t fg = c45_cv_segments_forest(&dg, &p, trees, C45_FOREST_SEED, cg);
     double ps[3][3], pg[3][3];
     double as = to_pct(cs, ps), ag = to_pct(cg, pg);
-    printf("statexp: seed %llu, %u s per class, a row every %u frames; %zu / %zu folds\n\n", (unsigned long long)seed,
-           seconds, stride, fs, fg);
+    printf("statexp: seed %llu, %u s per class, a row every %u frames, %u tree%s a classifier; %zu / %zu folds\n\n",
+           (unsigned long long)seed, seconds, stride, trees, trees == 1 ? "" : "s (bagged)", fs, fg);
     print_table("Surface recognition (simulation)", surf_names, ps, as);
     print_table("Surface recognition (report Table 1)", surf_names, report_surface, 84.9);
     print_table("State detection (simulation)", game_names, pg, ag);
     print_table("State detection (report Table 1)", game_names, report_game, 92.3);
     uint32_t cvs[C45_MAX_CLASSES][C45_MAX_CLASSES], cvg[C45_MAX_CLASSES][C45_MAX_CLASSES];
-    cv_voted(&ds, &p, (uint8_t)vote, cvs);
-    cv_voted(&dg, &p, (uint8_t)vote, cvg);
+    cv_voted(&ds, &p, trees, (uint8_t)vote, cvs);
+    cv_voted(&dg, &p, trees, (uint8_t)vote, cvg);
     double pvs[3][3], pvg[3][3];
     double avs = to_pct(cvs, pvs), avg = to_pct(cvg, pvg);
     printf("Voted over the last %u windows of a segment (%.1f s):\n", vote, vote * stride / 125.0);
@@ -277,8 +282,8 @@ int main(int argc, char **argv)
         return 1;
     }
     {
-        fprintf(f, "<!-- generated by build/host/bin/statexp --seed %llu --stride %u --seconds %u -->\n\n",
-                (unsigned long long)seed, stride, seconds);
+        fprintf(f, "<!-- generated by build/host/bin/statexp --seed %llu --stride %u --seconds %u --trees %u -->\n\n",
+                (unsigned long long)seed, stride, seconds, trees);
         md_table(f, "Surface recognition (marching in place)", "", surf_names, ps, as, report_surface,
                  report_overall(report_surface), ds.n_rows);
         md_table(f, "State detection (field carpet)", "", game_names, pg, ag, report_game, report_overall(report_game),

@@ -7,6 +7,9 @@
 #                       its data set to tests/data/state/ (review, then commit both). The game tree
 #                       is trained on the simulator's own games: `make state-game-tables`
 #                       (tools/stategame), not on this experiment's command mix.
+# Trees in each of the firmware's forests (bagged C4.5, tools/c45/c45.h); statexp's default too.
+ST_TREES ?= 31
+
 ACCEL_SRC := $(sort $(wildcard host_sim/accel/*.c))
 ACCEL_CAIRO_CFLAGS := $(shell pkg-config --cflags cairo 2>/dev/null)
 ACCEL_CAIRO_LIBS := $(shell pkg-config --libs cairo 2>/dev/null)
@@ -28,7 +31,7 @@ state: $(BUILD)/host/bin/statexp
 state-tables: state $(BUILD)/host/bin/c45
 	@mkdir -p tests/data/state
 	cp $(BUILD)/state/surface.csv $(BUILD)/state/surface.folds.csv tests/data/state/
-	$(BUILD)/host/bin/c45 train tests/data/state/surface.csv --table firmware/state/st_tree_surface.c --name surface
+	$(BUILD)/host/bin/c45 train tests/data/state/surface.csv --trees $(ST_TREES) --table firmware/state/st_tree_surface.c --name surface
 
 # make state-formats: `make state`'s files read by the tools they are for, as they are (Weka's
 # CSV loader and J48, scikit-learn's GroupKFold over the folds file): tests/check/state_formats.sh.
