@@ -270,8 +270,12 @@ int main(int argc, char **argv)
         nodes += c45_tree_size(&fo.trees[k]);
         leaves += c45_tree_leaves(&fo.trees[k]);
     }
-    printf("c45: %zu rows, %zu tree%s, %zu nodes, %zu leaves, training accuracy %.1f%%\n", d.n_rows, fo.count,
-           fo.count == 1 ? "" : "s", nodes, leaves, 100.0 * ok / (double)(d.n_rows ? d.n_rows : 1));
+    char trees_text[32] = ""; /* one tree: the line as before forests (tests/check/state_formats.sh reads it) */
+    if (fo.count > 1) {
+        snprintf(trees_text, sizeof trees_text, "%zu trees, ", fo.count);
+    }
+    printf("c45: %zu rows, %s%zu nodes, %zu leaves, training accuracy %.1f%%\n", d.n_rows, trees_text, nodes, leaves,
+           100.0 * ok / (double)(d.n_rows ? d.n_rows : 1));
     if (print) {
         for (size_t k = 0; k < fo.count; k++) {
             c45_print(&fo.trees[k], &d, stdout);
