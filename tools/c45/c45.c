@@ -1135,37 +1135,46 @@ static uint64_t c45_xs64(uint64_t *s)
     return *s * 0x2545f4914f6cdd1dull;
 }
 
-bool c45_forest_train(c45_forest_t *fo, const c45_data_t *d, const size_t *rows, size_t n_rows, const c45_params_t *p,
-                      size_t count, uint64_t seed)
+bool c45_forest_train_tree(c45_tree_t *t, const c45_data_t *d, const size_t *rows, size_t n_rows, const c45_params_t *p,
+                           size_t count, uint64_t seed, size_t k)
 {
-    memset(fo, 0, sizeof *fo);
-    const size_t n = rows ? n_rows : d->n_rows;
-    if (count == 0 || count > C45_MAX_TREES) {
+    memset(t, 0, sizeof *t);
+    if (count == 0 || count > C45_MAX_TREES || k >= count) {
         return false;
     }
     if (count == 1) {
-        fo->count = c45_train(&fo->trees[0], d, rows, n_rows, p) ? 1 : 0;
-        return fo->count == 1;
+        return c45_train(t, d, rows, n_rows, p);
     }
+    const size_t n = rows ? n_rows : d->n_rows;
     size_t *bs = malloc((n ? n : 1) * sizeof *bs);
     if (bs == NULL) {
         return false;
     }
+    uint64_t s = c45_mix64(seed * 0x9e3779b97f4a7c15ull + k + 1u) | 1u;
+    for (size_t i = 0; i < n; i++) {
+        const size_t j = (size_t)(c45_xs64(&s) % (uint64_t)(n ? n : 1)); /* bias < n / 2^64 */
+        bs[i] = rows ? rows[j] : j;
+    }
+    const bool ok = c45_train(t, d, bs, n, p);
+    free(bs);
+    return ok;
+}
+
+bool c45_forest_train(c45_forest_t *fo, const c45_data_t *d, const size_t *rows, size_t n_rows, const c45_params_t *p,
+                      size_t count, uint64_t seed)
+{
+    memset(fo, 0, sizeof *fo);
+    if (count == 0 || count > C45_MAX_TREES) {
+        return false;
+    }
     for (size_t k = 0; k < count; k++) {
-        uint64_t s = c45_mix64(seed * 0x9e3779b97f4a7c15ull + k + 1u) | 1u;
-        for (size_t i = 0; i < n; i++) {
-            const size_t j = (size_t)(c45_xs64(&s) % (uint64_t)(n ? n : 1)); /* bias < n / 2^64 */
-            bs[i] = rows ? rows[j] : j;
-        }
-        if (!c45_train(&fo->trees[k], d, bs, n, p)) {
+        if (!c45_forest_train_tree(&fo->trees[k], d, rows, n_rows, p, count, seed, k)) {
             c45_tree_free(&fo->trees[k]);
             c45_forest_free(fo);
-            free(bs);
             return false;
         }
         fo->count = k + 1;
     }
-    free(bs);
     return true;
 }
 

@@ -158,6 +158,9 @@ typedef struct {
 /* count 1..C45_MAX_TREES; false on allocation failure (nothing left allocated). */
 bool c45_forest_train(c45_forest_t *fo, const c45_data_t *d, const size_t *rows, size_t n_rows, const c45_params_t *p,
                       size_t count, uint64_t seed);
+/* Tree k alone of the forest c45_forest_train grows with the same arguments (the same tree). */
+bool c45_forest_train_tree(c45_tree_t *t, const c45_data_t *d, const size_t *rows, size_t n_rows, const c45_params_t *p,
+                           size_t count, uint64_t seed, size_t k);
 void c45_forest_free(c45_forest_t *fo);
 uint8_t c45_forest_classify(const c45_forest_t *fo, const int32_t *x);
 /* Writes the forest as a C source defining `const st_forest_t st_forest_<name>` (its trees'
