@@ -3,8 +3,9 @@
 #   make state          run the report's section 4.2 experiment: build/state/{surface,game}.{csv,arff,
 #                       folds.csv} (for Weka and scikit-learn as they are: tools/c45/c45.h), tables.md,
 #                       tables.png
-#   make state-tables   retrain the committed surface tree firmware/state/st_tree_surface.c and copy
-#                       its data set to tests/data/state/ (review, then commit both). The game tree
+#                       (about 90 s: 31 trees per fold, 10 folds, two tasks, one window and voted)
+#   make state-tables   retrain the committed surface forest firmware/state/st_tree_surface.c and copy
+#                       its data set to tests/data/state/ (review, then commit both). The game forest
 #                       is trained on the simulator's own games: `make state-game-tables`
 #                       (tools/stategame), not on this experiment's command mix.
 # Trees in each of the firmware's forests (bagged C4.5, tools/c45/c45.h); statexp's default too.
@@ -26,7 +27,7 @@ $(BUILD)/host/bin/statexp: $(BUILD)/host/obj/tools/statexp/main.o $(BUILD)/host/
 .PHONY: state state-tables
 state: $(BUILD)/host/bin/statexp
 	@mkdir -p $(BUILD)/state
-	$(BUILD)/host/bin/statexp --out $(BUILD)/state
+	$(BUILD)/host/bin/statexp --out $(BUILD)/state --trees $(ST_TREES)
 
 state-tables: state $(BUILD)/host/bin/c45
 	@mkdir -p tests/data/state
