@@ -1,4 +1,4 @@
-/* test_state_game.c - the game-state classifier in play (issue 9): the committed tree
+/* test_state_game.c - the game-state classifier in play (issue 9): the committed forest
  * (firmware/state/st_tree_game.c, trained by tools/stategame on the simulator's own games) as the
  * firmware runs it, against the simulator's contact situation (Box2D contacts; sim.h).
  *
@@ -8,9 +8,10 @@
  *      voted state says HOOKED or WALL with confidence >= 0.6 in under FREE_MAX_PCT of the frames;
  *   2. free walking (one robot, override: forward 100 / 250 mm/s alternating every second,
  *      turning 60 / -40 deg/s; the command mix that fooled the statexp tree): the same bound.
- *   The goal is 5 %; the tree trained on the simulator's games (tools/stategame, 10 games) gives
- *   5.5 % and 6.7 % here (the statexp tree: 15.4 % and 35.0 %), so the bound is 10 % until a
- *   better-trained tree earns 5 %: it catches a return to the old tree, not the last point.
+ *   The goal was 5 %; the first tree trained on the simulator's games gave 5.5 % and 6.7 % here
+ *   (the statexp tree: 15.4 % and 35.0 %), the 31-tree forest of issue 23 3.3 % and 0.0 %. The
+ *   bound stays 10 %: it catches a return to the old tree. Issue 23's aim (2 %) is measured by
+ *   make state-game over 240 000 frames of four games, not by these 12 s.
  *   3. pushes into the wall (one robot, override walk 300 and 200 mm/s straight at the wall,
  *      from 400 mm, at 0 and 25 deg to the wall's normal): the voted state says WALL with
  *      confidence >= 0.6 within 2 s of the first contact the simulator reports.
@@ -22,7 +23,7 @@
 #include "simtest.h"
 
 #define CONF_MIN (FIX_ONE * 6 / 10)
-#define FREE_MAX_PCT 10.0 /* goal 5.0, see above */
+#define FREE_MAX_PCT 10.0 /* see above */
 
 static uint8_t table[1 << 18];
 static size_t table_len;
