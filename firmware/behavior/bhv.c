@@ -68,6 +68,25 @@ static bool bhv_defender_engages(const position_params_t *p, const bview_t *v)
            !position_ball_in_own_box(p, v);
 }
 
+/* The supporter joins the attacker at a ball near it (contested, when asked). */
+static bool bhv_supporter_engages(const position_params_t *p, const bview_t *v)
+{
+    if (p->support_engage_mm <= 0 || v->ball.source == BVIEW_BALL_NONE || v->ball.dist_mm > p->support_engage_mm ||
+        position_ball_in_own_box(p, v)) {
+        return false;
+    }
+    if (p->engage_contest_mm <= 0) {
+        return true;
+    }
+    for (uint8_t i = 0; i < v->opp_count; i++) {
+        if (fix_hypot(v->opps[i].x_mm - v->ball.field_x_mm, v->opps[i].y_mm - v->ball.field_y_mm) <
+            p->engage_contest_mm) {
+            return v->ball.field_valid;
+        }
+    }
+    return false;
+}
+
 /* The kick lab has the robot (klab.h): its commands, and a mode for the telemetry. */
 static void bhv_lab(bhv_t *b, const bview_t *v, bhv_out_t *out)
 {
@@ -112,7 +131,7 @@ bhv_status_t bhv_update(bhv_t *b, const bview_t *v, bhv_out_t *out)
         out->mode = BHV_KICK;
     } else if (out->role == BHV_ROLE_GOALIE) {
         role_goalie_update(b, v, dt_us, out);
-    } else if (out->role == BHV_ROLE_SUPPORTER ||
+    } else if ((out->role == BHV_ROLE_SUPPORTER && !bhv_supporter_engages(&b->params.position, v)) ||
                (out->role == BHV_ROLE_DEFENDER && !bhv_defender_engages(&b->params.position, v))) {
         role_support_update(b, v, dt_us, out);
     } else {

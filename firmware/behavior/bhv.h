@@ -12,7 +12,9 @@
  *                            model's ball when not seen; search when nothing is known; glance at
  *                            landmarks on the way when localisation asks;
  *             role_support.c supporter and defender: walk to the positioning target facing
- *                            the ball (position.h: constraint-based or potential fields);
+ *                            the ball (position.h: constraint-based or potential fields); a
+ *                            supporter near the ball and a defender at a ball deep in our
+ *                            half play it with role_field.c's skills;
  *             role_goalie.c  hold its spot facing the ball, step across to block a ball rolling
  *                            at the goal (the trajectory fit), clear a ball in the goalie box.
  *   skills    sk_attack      go to the seen ball and kick it towards the goal (chase, sidestep

@@ -14,10 +14,10 @@ static bool position_in_box(const position_params_t *p, int32_t x, int32_t y)
 
 void position_default_params(position_params_t *p)
 {
-    p->support_upfield_mm = 700;
-    p->support_side_mm = 800;
+    p->support_upfield_mm = -600; /* behind the ball: upfield (+700) lost to the pack, below */
+    p->support_side_mm = 500;
     p->support_max_x_mm = 1300;
-    p->support_min_x_mm = -600;
+    p->support_min_x_mm = -1400;
     p->kick_line_mm = 350;
     p->mate_min_mm = 600;
     p->field_margin_mm = 200;
@@ -27,6 +27,8 @@ void position_default_params(position_params_t *p)
     p->arrive_mm = 100;
     p->side_max_mm_s = 250;
     p->defender_engage_x_mm = -1000;
+    p->support_engage_mm = 700;
+    p->engage_contest_mm = 0;
     p->guard_mm = 100; /* the rule counts the centre 65 mm in; beliefs err by ~60 mm there */
     p->guard_ahead_ms = 400;
 }

@@ -5,11 +5,14 @@
  * Constraint-based (what CMPack used at the competition): a target point by role, the robot
  * walks straight to it while facing the ball.
  *   defender   midway between the ball and the centre of the goal it defends;
- *   supporter  upfield of the ball by support_upfield_mm, on the other side of the ball from
+ *   supporter  support_upfield_mm along the field from the ball (default 600 mm behind it:
+ *              the report's "upfield" point, 700 mm ahead, stood out of play while three
+ *              opponents won the ball, README "Team play"), on the other side of the ball from
  *              the attacker by support_side_mm (towards the field's middle when the attacker
- *              is level with the ball); special cases: a ball deep in the opponent's half
- *              keeps the supporter at support_max_x_mm (in front of the goal, not behind the
- *              ball), a ball deep in our half keeps it at least at support_min_x_mm.
+ *              is level with the ball), x within support_min_x_mm..support_max_x_mm; a ball
+ *              within support_engage_mm of the supporter it plays as a second attacker (only
+ *              when an opponent is within engage_contest_mm of the ball, if that is set), the
+ *              ball loose behind the attacker being the one it is there for.
  * Potential fields (the team's earlier method): from where the robot stands, steps down the
  * slope of a potential: attraction to the role's point above and to its distance from the
  * ball, repulsion from teammates, opponents, the walls, its own goalie box and the attacker's
@@ -50,6 +53,8 @@ typedef struct {
     int32_t arrive_mm;
     int32_t side_max_mm_s;
     int32_t defender_engage_x_mm; /* a ball deeper in our half than this: the defender goes for it */
+    int32_t support_engage_mm;    /* a ball this near: the supporter plays it too (0: never) */
+    int32_t engage_contest_mm;    /* ... only when an opponent is this near the ball (0: always) */
     int32_t guard_mm;             /* position_guard_box: the box widened by this much */
     int32_t guard_ahead_ms;       /* and the walk looked ahead this long */
 } position_params_t;

@@ -14,6 +14,7 @@ void team_default_params(team_params_t *p)
     p->hysteresis_ms = 800;
     p->gone_after_us = 1000000; /* 8 packets lost in a row: at 30 % loss about once in 30 min */
     p->order_margin_mm = 300;
+    p->alone_engage_ms = 2000;
 }
 
 void team_init(team_t *t, const team_params_t *p, bhv_role_t first)
@@ -79,7 +80,13 @@ bhv_role_t team_update(team_t *t, const bview_t *v, int32_t own_ttb_ms)
         }
     }
     bhv_role_t role;
-    if (n == 0 || c[a].number == v->number) {
+    if (n == 1 && p->alone_engage_ms > 0) {
+        const bhv_role_t by_number = v->number == 2   ? BHV_ROLE_DEFENDER
+                                     : v->number == 4 ? BHV_ROLE_SUPPORTER
+                                                      : BHV_ROLE_ATTACKER;
+        const int32_t keep_ms = t->role == BHV_ROLE_ATTACKER ? p->hysteresis_ms : 0;
+        role = own_ttb_ms <= p->alone_engage_ms + keep_ms ? BHV_ROLE_ATTACKER : by_number;
+    } else if (n == 0 || c[a].number == v->number) {
         role = BHV_ROLE_ATTACKER;
     } else {
         /* The nearest other robot to our goal (least x) among the rest defends. */

@@ -12,8 +12,11 @@
  *              keeping it unless the other is order_margin_mm nearer; one robot left: defender
  *              while the ball is in its own half (with order_margin_mm of hysteresis), else
  *              supporter;
- *   gone       a teammate not heard from for gone_after_us counts as off the field; with the
- *              radio lost every robot is alone and attacks.
+ *   gone       a teammate not heard from for gone_after_us counts as off the field;
+ *   alone      no teammate heard (the radio lost, or all gone): each robot decides from its own
+ *              belief by its number, so that the three do not all attack: player 2 defends,
+ *              4 supports, 3 attacks, and any of them attacks a ball it can reach within
+ *              alone_engage_ms (the present attacker: plus the hysteresis); 0: alone, attack.
  *
  * Needs:    the view (teammates' intents and poses), this robot's own time to the ball.
  * Provides: the role; team_time_to_ball_ms (the estimate every robot sends).
@@ -40,6 +43,7 @@ typedef struct {
     int32_t hysteresis_ms;
     int64_t gone_after_us;
     int32_t order_margin_mm;
+    int32_t alone_engage_ms;
 } team_params_t;
 
 typedef struct {

@@ -404,7 +404,7 @@ static void test_team_box_and_defender(void **state)
     p.team_play = true;
     assert_int_equal(bhv_init(&b, &p), BHV_OK);
     bview_t in = ball_at(180, 800); /* behind it, 800 mm */
-    in.number = 2;
+    in.number = 3;
     in.self.pose = (fix_pose_t){-1000, 0, 0};
     in.self.confidence_q16 = FIX_ONE;
     in.ball.field_valid = true;
@@ -412,13 +412,14 @@ static void test_team_box_and_defender(void **state)
     in.ball.field_y_mm = 100;
     bhv_out_t out;
     assert_int_equal(bhv_update(&b, &in, &out), BHV_OK);
-    assert_int_equal(out.role, BHV_ROLE_ATTACKER); /* alone: attacks */
+    assert_int_equal(out.role, BHV_ROLE_ATTACKER); /* alone, player 3: attacks (team.h) */
     assert_int_equal(out.mode, BHV_POSITION);
     assert_true(out.target_valid);
     assert_int_equal(out.target_x_mm, -2100 + 650 + p.position.box_margin_mm);
     assert_int_equal(out.kick, HAL_KICK_NONE);
     /* Player 2 defends (3 attacks, 4 is further upfield); the ball at x = -1200 outside the
      * box: it goes for the ball (chase), still a defender. */
+    in.number = 2;
     in.mates[3] = (bview_mate_t){
         .known = true, .pose = {-1100, 300, 0}, .heard_us = in.t_us, .role = BHV_ROLE_ATTACKER, .ttb_ms = 100};
     in.mates[4] = (bview_mate_t){
@@ -431,6 +432,52 @@ static void test_team_box_and_defender(void **state)
     in.ball.field_x_mm = 200; /* upfield: the defender positions */
     assert_int_equal(bhv_update(&b, &in, &out), BHV_OK);
     assert_int_equal(out.mode, BHV_POSITION);
+}
+
+/* Team play: the supporter walks to its point, but plays a ball within support_engage_mm (and,
+ * when engage_contest_mm is set, only one an opponent is near). */
+static void test_supporter_engages(void **state)
+{
+    (void)state;
+    bhv_t b;
+    bhv_params_t p;
+    bhv_default_params(&p, BHV_ROLE_FIELD);
+    p.team_play = true;
+    assert_int_equal(bhv_init(&b, &p), BHV_OK);
+    bview_t in = ball_at(0, p.position.support_engage_mm + 50); /* straight ahead, just too far */
+    in.number = 4;
+    in.self.pose = (fix_pose_t){0, 0, 0};
+    in.self.confidence_q16 = FIX_ONE;
+    in.ball.field_valid = true;
+    in.ball.field_x_mm = in.ball.dist_mm;
+    in.ball.field_y_mm = 0;
+    /* 3 attacks (it is at the ball), 2 is nearer our goal: 4 supports. */
+    in.mates[3] = (bview_mate_t){.known = true,
+                                 .pose = {in.ball.dist_mm - 200, 100, 0},
+                                 .heard_us = in.t_us,
+                                 .role = BHV_ROLE_ATTACKER,
+                                 .ttb_ms = 100};
+    in.mates[2] = (bview_mate_t){
+        .known = true, .pose = {-1500, 0, 0}, .heard_us = in.t_us, .role = BHV_ROLE_DEFENDER, .ttb_ms = 9000};
+    bhv_out_t out;
+    assert_int_equal(bhv_update(&b, &in, &out), BHV_OK);
+    assert_int_equal(out.role, BHV_ROLE_SUPPORTER);
+    assert_int_equal(out.mode, BHV_POSITION);
+    in.ball.dist_mm = p.position.support_engage_mm; /* within reach: it chases too */
+    in.ball.x_mm = in.ball.dist_mm;
+    in.ball.field_x_mm = in.ball.dist_mm;
+    assert_int_equal(bhv_update(&b, &in, &out), BHV_OK);
+    assert_int_equal(out.role, BHV_ROLE_SUPPORTER);
+    assert_int_equal(out.mode, BHV_CHASE);
+    assert_true(out.walk.vx_mm_s > 0);
+    /* Contested only: no opponent near the ball, it keeps its point; one 300 mm off, it plays. */
+    b.params.position.engage_contest_mm = 400;
+    assert_int_equal(bhv_update(&b, &in, &out), BHV_OK);
+    assert_int_equal(out.mode, BHV_POSITION);
+    in.opp_count = 1;
+    in.opps[0] = (bview_opp_t){in.ball.field_x_mm + 300, 0, in.t_us};
+    assert_int_equal(bhv_update(&b, &in, &out), BHV_OK);
+    assert_int_equal(out.mode, BHV_CHASE);
 }
 
 int main(void)
@@ -450,6 +497,7 @@ int main(void)
         cmocka_unit_test(test_backoff_when_wall),
         cmocka_unit_test(test_stands_while_kicking),
         cmocka_unit_test(test_team_box_and_defender),
+        cmocka_unit_test(test_supporter_engages),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -118,9 +118,33 @@ static void test_defender_hysteresis_and_alone(void **state)
     assert_int_equal(team_update(&t, &v, 4000), BHV_ROLE_DEFENDER);
     ball(&v, 400, 0); /* in their half by more than the margin: support */
     assert_int_equal(team_update(&t, &v, 4000), BHV_ROLE_SUPPORTER);
-    /* The radio lost: every teammate gone, every field player attacks. */
+    /* The radio lost: every teammate gone. Player 3 attacks by its number; with the rule off,
+     * every field player attacks. */
     mate(&v, 2, 1000, 0, BHV_ROLE_ATTACKER, 100, p.gone_after_us + 1);
     assert_int_equal(team_update(&t, &v, 4000), BHV_ROLE_ATTACKER);
+    t.params.alone_engage_ms = 0;
+    v.number = 2;
+    assert_int_equal(team_update(&t, &v, 4000), BHV_ROLE_ATTACKER);
+}
+
+/* Alone (no teammate heard): each decides by its number, a ball within reach is attacked. */
+static void test_alone_by_number(void **state)
+{
+    (void)state;
+    team_params_t p;
+    team_default_params(&p);
+    team_t t;
+    const bhv_role_t by_number[5] = {0, 0, BHV_ROLE_DEFENDER, BHV_ROLE_ATTACKER, BHV_ROLE_SUPPORTER};
+    for (uint8_t n = 2; n <= 4; n++) {
+        team_init(&t, &p, BHV_ROLE_SUPPORTER);
+        bview_t v = view_of(n, 0, 0);
+        mate(&v, 1, -1900, 0, BHV_ROLE_GOALIE, 100, 0); /* the goalie heard: not a field player */
+        assert_int_equal(team_update(&t, &v, p.alone_engage_ms + 1), by_number[n]);
+        assert_int_equal(team_update(&t, &v, p.alone_engage_ms), BHV_ROLE_ATTACKER);
+        /* The attacker keeps the ball until its time is the hysteresis beyond the reach. */
+        assert_int_equal(team_update(&t, &v, p.alone_engage_ms + p.hysteresis_ms), BHV_ROLE_ATTACKER);
+        assert_int_equal(team_update(&t, &v, p.alone_engage_ms + p.hysteresis_ms + 1), by_number[n]);
+    }
 }
 
 /* Every constraint of position.h on a target (attack frame). */
@@ -155,10 +179,26 @@ static void test_constraint_targets(void **state)
     position_target(&p, BHV_POS_CONSTRAINT, BHV_ROLE_DEFENDER, &v, &x, &y);
     assert_int_equal(x, -900);
     assert_int_equal(y, 300);
-    /* Supporter: 700 upfield, 800 to the other side of the ball from the attacker (its right). */
+    /* Supporter: 600 behind the ball, 500 to the other side of it from the attacker (its
+     * right): (-300, 100); 781 mm from the ball, 721 from the attacker: no constraint moves it. */
     position_target(&p, BHV_POS_CONSTRAINT, BHV_ROLE_SUPPORTER, &v, &x, &y);
+    assert_int_equal(x, -300);
+    assert_int_equal(y, 100);
+    /* The upfield supporter (700 ahead, 800 aside): (1000, -200). */
+    position_params_t up = p;
+    up.support_upfield_mm = 700;
+    up.support_side_mm = 800;
+    position_target(&up, BHV_POS_CONSTRAINT, BHV_ROLE_SUPPORTER, &v, &x, &y);
     assert_int_equal(x, 1000);
     assert_int_equal(y, -200);
+    /* Deep in our half: 600 behind a ball at x -1200 is -1800, support_min_x_mm makes it -1400,
+     * y 600 - 500 = 100 lies before the goal, inside the box and its margin: the box's front
+     * (-2100 + 650 + 250) has the last word. */
+    ball(&v, -1200, 600);
+    position_target(&p, BHV_POS_CONSTRAINT, BHV_ROLE_SUPPORTER, &v, &x, &y);
+    assert_int_equal(x, -2100 + 650 + p.box_margin_mm);
+    assert_int_equal(y, 100);
+    assert_constrained(&p, &v, x, y);
     /* A ball at our goal: the defender's point lies in the box; it stops in front of the box. */
     ball(&v, -2000, 100);
     position_target(&p, BHV_POS_CONSTRAINT, BHV_ROLE_DEFENDER, &v, &x, &y);
@@ -296,6 +336,7 @@ int main(void)
         cmocka_unit_test(test_time_to_ball),
         cmocka_unit_test(test_roles),
         cmocka_unit_test(test_defender_hysteresis_and_alone),
+        cmocka_unit_test(test_alone_by_number),
         cmocka_unit_test(test_constraint_targets),
         cmocka_unit_test(test_constraints_hold_everywhere),
         cmocka_unit_test(test_walk_to_target),

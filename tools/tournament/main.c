@@ -16,7 +16,9 @@
  *                  team are within 500 mm of the ball, the mean distance between its field
  *                  players, how often two or more of them attack at once (or none does), role
  *                  changes and attacker hand-overs, and field players' frames with the body
- *                  centre inside their own goalie box (with the deepest intrusion);
+ *                  centre inside their own goalie box (with the deepest intrusion); with the
+ *                  referee on (a match scenario, ended by its second half) only PLAYING frames
+ *                  are sampled, and each team's penalties and seconds penalised are added;
  *   POS.csv        every --every seconds (default 0.5) each robot's true position (field and
  *                  its team's attack frame) with its role, mode and target: the heat maps;
  *   SHEET.csv      one moment for the field sheet: the first camera frame at or after
@@ -47,6 +49,7 @@ static const char usage[] =
     "                  --csv GAME.csv [--positions POS.csv] [--every S]\n"
     "                  [--snapshot SHEET.csv] [--snapshot-s T]\n"
     "  plays one game (the scenario's, with these overrides) and writes its measured results\n"
+    "  (--duration: the seconds of play; with the referee on, its two halves)\n"
     "  (GAME.csv, one row), sampled robot positions with roles (POS.csv, every S s, default 0.5)\n"
     "  and one typical moment for a field sheet (SHEET.csv, at or after T s, default 60)\n";
 
@@ -78,6 +81,7 @@ static const char *config_name(const sim_params_t *p, int team)
 {
     return p->all_chase[team] ? "all_chase" : (p->potential[team] ? "roles-potential" : "roles-constraint");
 }
+
 
 static const char *role_name(bhv_role_t r)
 {
@@ -244,27 +248,32 @@ static void write_game(FILE *f, const sim_t *s, const tour_game_t *g, double rad
         fprintf(f,
                 ",%s_goals,%s_own_goals,%s_kicks,%s_ball_own_half,%s_ball_x_mm,%s_crowd,%s_mate_dist_mm,"
                 "%s_multi_attack,%s_no_attack,%s_role_changes,%s_handovers,%s_box_frames,%s_box_attacking,"
-                "%s_box_depth_max_mm",
-                n, n, n, n, n, n, n, n, n, n, n, n, n, n);
+                "%s_box_depth_max_mm,%s_penalties,%s_penalised_s",
+                n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n);
     }
     fputc('\n', f);
     const double n = g->samples > 0 ? (double)g->samples : 1.0;
-    fprintf(f, "%llu,%.1f,%.3f,%s,%s,%llu", (unsigned long long)s->p.seed, s->p.duration_s, radio_loss,
+    fprintf(f, "%llu,%.1f,%.3f,%s,%s,%llu", (unsigned long long)s->p.seed, (double)s->t_us * 1e-6, radio_loss,
             config_name(&s->p, 0), config_name(&s->p, 1), (unsigned long long)g->samples);
     for (int team = 0; team < SIM_TEAMS; team++) {
         const team_stats_t *t = &g->t[team];
-        uint32_t changes = 0, kicks = 0;
+        uint32_t changes = 0, kicks = 0, penalties = 0;
+        double penalised_s = 0;
         for (int i = 0; i < s->p.robot_count; i++) {
             if (s->robots[i].team == team) {
                 kicks += s->robots[i].stats.kicks_made;
+                for (int k = 0; k < HAL_PENALTY_COUNT; k++) {
+                    penalties += k != HAL_PENALTY_NONE ? s->ref.robots[i].count[k] : 0;
+                }
+                penalised_s += s->ref.robots[i].off_s;
                 changes += s->robots[i].number != 1 ? s->robots[i].fw.bhv.team.changes : 0;
             }
         }
-        fprintf(f, ",%d,%d,%u,%.4f,%.0f,%.4f,%.0f,%.4f,%.4f,%u,%u,%llu,%llu,%.0f", t->goals, t->own_goals, kicks,
-                (double)t->ball_own_half / n, t->ball_x_sum_mm / n, (double)t->crowd / n,
+        fprintf(f, ",%d,%d,%u,%.4f,%.0f,%.4f,%.0f,%.4f,%.4f,%u,%u,%llu,%llu,%.0f,%u,%.1f", t->goals, t->own_goals,
+                kicks, (double)t->ball_own_half / n, t->ball_x_sum_mm / n, (double)t->crowd / n,
                 t->mate_dist_n > 0 ? t->mate_dist_sum_mm / (double)t->mate_dist_n : 0.0, (double)t->multi_attack / n,
                 (double)t->no_attack / n, changes, t->handovers, (unsigned long long)t->box,
-                (unsigned long long)t->box_attacking, t->box_depth_max_mm);
+                (unsigned long long)t->box_attacking, t->box_depth_max_mm, penalties, penalised_s);
     }
     fputc('\n', f);
 }
@@ -356,7 +365,9 @@ static int setup(const opts_t *o, sim_params_t *p)
     if (o->seed >= 0) {
         p->seed = (uint64_t)o->seed;
     }
-    if (o->duration_s > 0) {
+    if (o->duration_s > 0 && p->referee.on) {
+        p->referee.half_s = o->duration_s / 2; /* seconds of play: two halves (duration_s the cap) */
+    } else if (o->duration_s > 0) {
         p->duration_s = o->duration_s;
     }
     if (o->radio_loss >= 0) {
@@ -462,7 +473,8 @@ int main(int argc, char **argv)
     const int64_t every_us = (int64_t)llround(o.every_s * 1e6);
     const int64_t snap_us = (int64_t)llround(o.snapshot_s * 1e6);
     int64_t next_pos_us = every_us;
-    while (s.t_us < end_us) {
+    /* With the referee the game ends when its second half is finished (duration_s a cap). */
+    while (s.t_us < end_us && !(p.referee.on && s.ref.over)) {
         sim_step(&s);
         /* Touches first: a contact in the step that scored came before the goal's reset. */
         track_touch(&s, &g, ball_contacts, &kick_events);
@@ -480,7 +492,10 @@ int main(int argc, char **argv)
         }
         if (s.cam_frames != cam_frames) {
             cam_frames = s.cam_frames;
-            sample(&s, &g);
+            /* With the referee only play counts: not the walks to kick-off, nor half time. */
+            if (!p.referee.on || s.ref.state == HAL_GAME_PLAYING) {
+                sample(&s, &g);
+            }
             if (snap_open && !snapped && s.t_us >= snap_us && typical(&s)) {
                 write_snapshot(snap_f.fp, &s);
                 snapped = true;
@@ -510,7 +525,7 @@ int main(int argc, char **argv)
     }
     if (rc == 0) {
         printf("tournament: seed %llu, %.1f s, red %s %d : %d blue %s -> %s\n", (unsigned long long)p.seed,
-               p.duration_s, config_name(&p, 0), s.score[0], s.score[1], config_name(&p, 1), o.csv);
+               (double)s.t_us * 1e-6, config_name(&p, 0), s.score[0], s.score[1], config_name(&p, 1), o.csv);
     }
 done:
     sim_free(&s);

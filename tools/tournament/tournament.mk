@@ -13,7 +13,10 @@
 #
 #   TOURNAMENT_PAIRS        seeds per comparison (default 20: 40 games)
 #   TOURNAMENT_RADIO_PAIRS  seeds of the radio-lost run (default 5: 10 games)
-#   TOURNAMENT_S            game length in seconds (default 300)
+#   TOURNAMENT_SCENARIO     the games' scenario (default host_sim/scenarios/tournament.yaml: a
+#                           match with the referee, two halves; default.yaml: no referee)
+#   TOURNAMENT_S            seconds of play a game (default 300; with the referee two halves of
+#                           150 s, the walks to kick-off and half time on top)
 #   TOURNAMENT_ONLY         the comparisons to play (default all three)
 #   TOURNAMENT_PARALLEL     extra GNU parallel options, e.g. more machines (README, Team play):
 #                           TOURNAMENT_PARALLEL='--sshlogin 2/:,8/me@box --workdir $(CURDIR)'
@@ -25,6 +28,7 @@ TOURNAMENT_DIR := $(BUILD)/tournament
 TOURNAMENT_PAIRS ?= 20
 TOURNAMENT_RADIO_PAIRS ?= 5
 TOURNAMENT_S ?= 300
+TOURNAMENT_SCENARIO ?= host_sim/scenarios/tournament.yaml
 TOURNAMENT_ONLY ?= roles_vs_chase constraint_vs_potential radio_lost
 TOURNAMENT_PARALLEL ?=
 # With other machines, each job's three files come back (parallel warns about --return locally).
@@ -40,7 +44,7 @@ tournament: $(TOURNAMENT_BIN)
 	tools/tournament/jobs.sh $(TOURNAMENT_PAIRS) $(TOURNAMENT_RADIO_PAIRS) $(TOURNAMENT_ONLY) | \
 		parallel --colsep ' ' --halt now,fail=1 -j $(JOBS) $(TOURNAMENT_PARALLEL) \
 		$(if $(TOURNAMENT_PARALLEL),$(TOURNAMENT_RETURN)) \
-		'mkdir -p $(TOURNAMENT_DIR)/{1} && $(TOURNAMENT_BIN) --seed {2} --duration $(TOURNAMENT_S) \
+		'mkdir -p $(TOURNAMENT_DIR)/{1} && $(TOURNAMENT_BIN) --scenario $(TOURNAMENT_SCENARIO) --seed {2} --duration $(TOURNAMENT_S) \
 		--red {3} --red-pos {4} --blue {5} --blue-pos {6} --radio-loss {7} \
 		--csv $(TOURNAMENT_DIR)/{1}/game_{2}_{8}.csv --positions $(TOURNAMENT_DIR)/{1}/pos_{2}_{8}.csv \
 		--snapshot $(TOURNAMENT_DIR)/{1}/sheet_{2}_{8}.csv'
