@@ -17,8 +17,11 @@
  *                                             while its localisation is within the box
  *                                             margin of the truth (the firmware keeps out by
  *                                             its belief: a robot lost by a metre can walk
- *                                             in, issue 17); of those, a defender going for
- *                                             the ball is also counted apart (printed);
+ *                                             in, issue 17; once its belief is right again it
+ *                                             needs time to walk out, so a frame counts once
+ *                                             the belief has been within the margin for
+ *                                             KNOWN_S); of those, a defender going for the
+ *                                             ball is also counted apart (printed);
  *      team_positions_keep_constraints        every supporter's and defender's target (bhv_out,
  *                                             attack frame) lies on the field within
  *                                             field_margin_mm and outside its own box by
@@ -39,6 +42,11 @@
  * ERS-7), so a robot facing the line with its centre up to 65 mm in has only its front legs
  * over it; deeper, all four feet are in. */
 #define BOX_TOL_MM 65.0
+/* How long the belief must have been right before a box frame counts against the rule: the
+ * guard walks a robot out at 250 mm/s at least (position_guard_box), so in 1 s it brings one
+ * from 315 mm deep to BOX_TOL_MM. A robot lost by a metre that walked deep in and then has its
+ * belief corrected by a reset is on its way out, not breaking the rule. */
+#define KNOWN_S 1.0
 
 static uint8_t table[1 << 17];
 static size_t table_len;
@@ -168,9 +176,10 @@ typedef struct {
     uint32_t box_frames[2]; /* field-player frames with the centre > BOX_TOL_MM in: attacking, positioned */
     double box_depth_mm[2];
     uint32_t box_frames_known;    /* ... of those, attacking or positioning, with the belief within
-                                   box_margin_mm of the truth */
+                                   box_margin_mm of the truth for KNOWN_S */
     uint32_t box_frames_engaging; /* ... a defender going for the ball, belief within the margin */
     double box_worst_err_mm;      /* the largest belief error among the box frames */
+    int64_t right_since_us[PHYS_MAX_ROBOTS]; /* belief within the margin since (-1: it is not) */
     uint32_t targets, target_off_field, target_in_box;
     uint32_t held;              /* frames of a positioned robot within arrive_mm + 100 mm of its target */
     uint32_t held_near_mate;    /* ... within mate_min_mm / 2 of a teammate (truth) */
@@ -209,16 +218,22 @@ static void game_frame(const sim_t *s, const position_params_t *pp, game_result_
         phys_pose_t me;
         sim_robot_pose(s, i, &me);
         const double depth = box_depth_mm(f, -sign, me.x_mm, me.y_mm);
+        const double err = hypot(r->fw.pose.pose.x_mm - me.x_mm, r->fw.pose.pose.y_mm - me.y_mm);
+        if (err > pp->box_margin_mm) {
+            g->right_since_us[i] = -1;
+        } else if (g->right_since_us[i] < 0) {
+            g->right_since_us[i] = s->t_us;
+        }
+        const bool known = g->right_since_us[i] >= 0 && (double)(s->t_us - g->right_since_us[i]) >= KNOWN_S * 1e6;
         if (depth > BOX_TOL_MM) {
             g->box_frames[positioned]++;
             g->box_depth_mm[positioned] = fmax(g->box_depth_mm[positioned], depth);
-            const double err = hypot(r->fw.pose.pose.x_mm - me.x_mm, r->fw.pose.pose.y_mm - me.y_mm);
             /* The rule the firmware keeps by its belief (position_guard_box, every field player
              * of a roles team whatever its skill): out of the box. A defender going for the
              * ball is counted apart as well, to show where the frames come from. */
             const bool engaging = o->role == BHV_ROLE_DEFENDER && o->mode != BHV_POSITION;
-            g->box_frames_known += err <= pp->box_margin_mm;
-            g->box_frames_engaging += engaging && err <= pp->box_margin_mm;
+            g->box_frames_known += known;
+            g->box_frames_engaging += engaging && known;
             g->box_worst_err_mm = fmax(g->box_worst_err_mm, err);
         }
         if (!positioned || !o->target_valid) {
@@ -257,6 +272,9 @@ static game_result_t game(sim_t *s, double seconds)
 {
     game_result_t g;
     memset(&g, 0, sizeof g);
+    for (int i = 0; i < PHYS_MAX_ROBOTS; i++) {
+        g.right_since_us[i] = -1;
+    }
     position_params_t pp;
     position_default_params(&pp);
     if (setup(s, 1, true) != 0) {
@@ -307,17 +325,17 @@ int main(void)
 
     const game_result_t g = game(&s, 120);
     printf("# own box (centre > %.0f mm in): attacking %u frames (deepest %.0f mm), positioned %u (deepest %.0f mm); "
-           "%u of them with the belief within the box margin, %u of those a defender going for "
+           "%u of them with the belief within the box margin for %.1f s, %u of those a defender going for "
            "the ball (largest belief error %.0f mm)\n",
            BOX_TOL_MM, g.box_frames[0], g.box_depth_mm[0], g.box_frames[1], g.box_depth_mm[1], g.box_frames_known,
-           g.box_frames_engaging, g.box_worst_err_mm);
+           KNOWN_S, g.box_frames_engaging, g.box_worst_err_mm);
     printf("# targets %u: off the field %u, in the own box %u; held %u frames: near a teammate %u, on the kick "
            "line %u\n",
            g.targets, g.target_off_field, g.target_in_box, g.held, g.held_near_mate, g.held_on_kick_line);
     SIM_CHECK("team_no_field_player_in_own_box", g.frames > 3000 && g.box_frames_known == 0,
               "%u frames of a field player with the centre more than %.0f mm inside its own "
-              "goalie box while its belief was within the box margin (%u attacking, %u positioned in all)",
-              g.box_frames_known, BOX_TOL_MM, g.box_frames[0], g.box_frames[1]);
+              "goalie box while its belief had been within the box margin for %.1f s (%u attacking, %u positioned in all)",
+              g.box_frames_known, BOX_TOL_MM, KNOWN_S, g.box_frames[0], g.box_frames[1]);
     SIM_CHECK("team_positions_keep_constraints", g.targets > 1000 && g.target_off_field + g.target_in_box == 0,
               "%u targets: %u off the field, %u in the own box", g.targets, g.target_off_field, g.target_in_box);
     /* Against the truth the constraints hold only as well as the beliefs they were computed
