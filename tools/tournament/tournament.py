@@ -167,6 +167,8 @@ FIGURES = [
     ("field-player seconds with the centre in its own box, per game", "box_frames", "sec"),
     ("... of them attacking", "box_attacking", "sec"),
     ("deepest into its own box, mm (max over games)", "box_depth_max_mm", "max"),
+    ("penalties per game (the referee's)", "penalties", "{:.1f}"),
+    ("robot-seconds penalised per game", "penalised_s", "{:.0f}"),
 ]
 
 
