@@ -106,6 +106,7 @@ void loc_spread_uniform(loc_t *loc)
         loc->p.heading_bam[i] = fix_bam_wrap((bam_t)fix_rng_range(&loc->rng, 65536u));
         loc->p.weight_q16[i] = FIX_ONE;
     }
+    loc->trig_valid = false;
 }
 
 void loc_set_pose(loc_t *loc, const fix_pose_t *pose, int32_t sigma_mm, bam_t sigma_bam)
@@ -120,6 +121,7 @@ void loc_set_pose(loc_t *loc, const fix_pose_t *pose, int32_t sigma_mm, bam_t si
         loc->p.heading_bam[i] = fix_bam_wrap(pose->heading_bam + loc_gauss(&loc->rng, sigma_bam));
         loc->p.weight_q16[i] = FIX_ONE;
     }
+    loc->trig_valid = false;
 }
 
 void loc_predict(loc_t *loc, const fix_odo_t *odom) { loc_predict_contact(loc, odom, false); }
@@ -142,16 +144,28 @@ void loc_predict_contact(loc_t *loc, const fix_odo_t *odom, bool contact)
         int32_t dx = fix_add_sat(odom->dx_mm, loc_gauss(&loc->rng, sigma_t));
         int32_t dy = fix_add_sat(odom->dy_mm, loc_gauss(&loc->rng, sigma_t));
         bam_t dh = odom->dheading_bam + loc_gauss(&loc->rng, sigma_r);
+        fix_rot_t rot;
+        if (loc->trig_valid) {
+            rot.sin_q30 = loc->p.sin_q30[i];
+            rot.cos_q30 = loc->p.cos_q30[i];
+        } else {
+            rot = fix_rot(loc->p.heading_bam[i]);
+        }
         int32_t gx, gy;
-        fix_rotate(loc->p.heading_bam[i], dx, dy, &gx, &gy);
+        fix_rot_apply(&rot, dx, dy, &gx, &gy);
         int32_t x = fix_add_sat(loc->p.x_mm[i], gx);
         int32_t y = fix_add_sat(loc->p.y_mm[i], gy);
         /* The field is walled: a particle outside it is a robot that cannot exist. */
         loc_clamp_to_field(prm, &x, &y);
         loc->p.x_mm[i] = x;
         loc->p.y_mm[i] = y;
-        loc->p.heading_bam[i] = fix_bam_wrap(loc->p.heading_bam[i] + dh);
+        const bam_t h = fix_bam_wrap(loc->p.heading_bam[i] + dh);
+        loc->p.heading_bam[i] = h;
+        /* The frame's one rotation of this particle: the points, the resampling and the
+         * estimate use it (and the next frame's motion, if no sensor update intervenes). */
+        fix_sincos_q30(h, &loc->p.sin_q30[i], &loc->p.cos_q30[i]);
     }
+    loc->trig_valid = true;
     loc->frames_since_obs++;
 }
 
@@ -204,7 +218,9 @@ static q16_t loc_exponent_prepared(const loc_params_t *params, const fix_pose_t 
         bam_t predicted = fix_atan2(dy, dx) - pose->heading_bam;
         bam_t db = fix_bam_wrap(obs[k].bearing_bam - predicted);
         int32_t ek = loc_half_z2(db, prep[k].lim_bearing, &prep[k].div_bearing);
-        if (obs[k].has_distance) {
+        /* The distance can only add to ek, so once the bearing alone costs the floor the
+         * observation costs the floor whatever the distance: skip its square root. */
+        if (obs[k].has_distance && ek < params->outlier_exp_q16) {
             int32_t dd = fix_sub_sat(obs[k].distance_mm, fix_hypot(dx, dy));
             /* A distance wrong by metres with the bearing right is a bad percept (a goal whose
              * foot the goalie hides reads metres long) far more often than a bad pose: the
@@ -296,6 +312,8 @@ static void loc_reset_particle(loc_t *loc, const loc_obs_t *obs, const loc_obs_p
                                const loc_frame_points_t *fp, const uint8_t *src, uint32_t n_src, uint32_t slot)
 {
     fix_pose_t best = {0, 0, 0};
+    fix_rot_t best_rot = {0, FIX_Q30_ONE};
+    bool best_rot_known = false;
     q16_t best_e = FIX_MAX;
     for (int c = 0; c < LOC_RESET_CANDIDATES; c++) {
         fix_pose_t cand;
@@ -310,18 +328,31 @@ static void loc_reset_particle(loc_t *loc, const loc_obs_t *obs, const loc_obs_p
         /* Scored by everything the frame saw: a pose on the landmark's circle that also lays the
          * seen lines and walls on the field's beats one that only matches the landmark. */
         q16_t e = loc_exponent_prepared(&loc->params, &cand, obs, prep, n);
-        if (fp->n > 0) {
-            e = fix_add_sat(e, loc_points_exponent_prepared(loc, &cand, fp->pts, fp->n, fp->prep));
+        /* The points only add to e: a candidate the landmarks already rank no better than the
+         * best so far cannot win (strict <), so its points are not scored. */
+        fix_rot_t rot = {0, FIX_Q30_ONE};
+        if (fp->n > 0 && e < best_e) {
+            rot = fix_rot(cand.heading_bam);
+            e = fix_add_sat(e, loc_points_exponent_prepared(loc, &cand, &rot, fp->pts, fp->n, fp->prep));
         }
         if (e < best_e) {
             best_e = e;
             best = cand;
+            best_rot = rot;
+            best_rot_known = fp->n > 0;
         }
     }
     loc->scratch.x_mm[slot] = best.x_mm;
     loc->scratch.y_mm[slot] = best.y_mm;
     loc->scratch.heading_bam[slot] = best.heading_bam;
     loc->scratch.weight_q16[slot] = FIX_ONE;
+    if (loc->trig_valid) {
+        if (!best_rot_known) {
+            best_rot = fix_rot(best.heading_bam);
+        }
+        loc->scratch.sin_q30[slot] = best_rot.sin_q30;
+        loc->scratch.cos_q30[slot] = best_rot.cos_q30;
+    }
 }
 
 /* Systematic resampling of n_keep particles into scratch[0, n_keep), roughened by up to
@@ -342,16 +373,22 @@ static void loc_resample(loc_t *loc, uint32_t w_sum, uint32_t n_keep, int32_t ro
             }
             int32_t x = loc->p.x_mm[i], y = loc->p.y_mm[i];
             bam_t h = loc->p.heading_bam[i];
+            int32_t s = loc->p.sin_q30[i], c = loc->p.cos_q30[i];
             if (rough_mm > 0) {
                 x = fix_add_sat(x, loc_gauss(&loc->rng, rough_mm));
                 y = fix_add_sat(y, loc_gauss(&loc->rng, rough_mm));
                 h = fix_bam_wrap(h + loc_gauss(&loc->rng, rough_bam));
                 loc_clamp_to_field(&loc->params, &x, &y);
+                if (loc->trig_valid) {
+                    fix_sincos_q30(h, &s, &c);
+                }
             }
             loc->scratch.x_mm[k] = x;
             loc->scratch.y_mm[k] = y;
             loc->scratch.heading_bam[k] = h;
             loc->scratch.weight_q16[k] = FIX_ONE;
+            loc->scratch.sin_q30[k] = s;
+            loc->scratch.cos_q30[k] = c;
             u += w_sum;
         }
     }
@@ -363,6 +400,8 @@ static void loc_commit_scratch(loc_t *loc, uint32_t count)
     memcpy(loc->p.y_mm, loc->scratch.y_mm, count * sizeof(int32_t));
     memcpy(loc->p.heading_bam, loc->scratch.heading_bam, count * sizeof(bam_t));
     memcpy(loc->p.weight_q16, loc->scratch.weight_q16, count * sizeof(q16_t));
+    memcpy(loc->p.sin_q30, loc->scratch.sin_q30, count * sizeof(int32_t));
+    memcpy(loc->p.cos_q30, loc->scratch.cos_q30, count * sizeof(int32_t));
 }
 
 static bool loc_points_valid(const loc_point_t *pts, size_t n)
@@ -410,6 +449,13 @@ loc_status_t loc_sense_points(loc_t *loc, const loc_obs_t *obs, size_t n, const 
     loc_obs_prepare(obs, n, prep);
     loc_point_prep_t pt_prep;
     loc_points_prepare(&loc->params, pts, n_pts, &pt_prep);
+    if (n_pts > 0 && !loc->trig_valid) {
+        /* A cloud set without a motion update since (loc_set_pose): its rotations, once. */
+        for (uint32_t i = 0; i < count; i++) {
+            fix_sincos_q30(loc->p.heading_bam[i], &loc->p.sin_q30[i], &loc->p.cos_q30[i]);
+        }
+        loc->trig_valid = true;
+    }
     /* The mean per-observation likelihood of the landmarks (absolute: it decides the resets),
      * and every particle's whole exponent, landmarks and points, for its weight. */
     uint64_t like_sum = 0;
@@ -423,7 +469,8 @@ loc_status_t loc_sense_points(loc_t *loc, const loc_obs_t *obs, size_t n, const 
             like_sum += (uint32_t)fix_exp_neg_q16((q16_t)fix_divide(&per_obs, (uint32_t)e));
         }
         if (n_pts > 0) {
-            e = fix_add_sat(e, loc_points_exponent_prepared(loc, &pose, pts, n_pts, &pt_prep));
+            const fix_rot_t rot = {loc->p.sin_q30[i], loc->p.cos_q30[i]};
+            e = fix_add_sat(e, loc_points_exponent_prepared(loc, &pose, &rot, pts, n_pts, &pt_prep));
         }
         loc->scratch_exp_q16[i] = e;
         e_min = e < e_min ? e : e_min;
@@ -507,25 +554,66 @@ static uint32_t loc_mode_cell(const loc_params_t *prm, int32_t x_mm, int32_t y_m
     return (uint32_t)(cy * LOC_MODE_NX + cx);
 }
 
+/* Fields up to this half size keep every particle, every mean and every mode cell within
+ * 2^14 mm of each other, so the estimate's products fit 32 bits (loc_narrow_field). */
+#define LOC_NARROW_HALF_MM 4096
+
+static bool loc_narrow_field(const loc_params_t *prm)
+{
+    return prm->field_half_length_mm <= LOC_NARROW_HALF_MM && prm->field_half_width_mm <= LOC_NARROW_HALF_MM;
+}
+
+/* floor(w * v / 2^16) for 0 <= w <= 2^16 and |v| <= 2^30, in 32 bits: with v = 2^16 h + l
+ * (h = v >> 16, 0 <= l < 2^16), w v / 2^16 = w h + w l / 2^16 exactly, |w h| <= 2^30 and
+ * w l < 2^32. */
+static int32_t loc_mul_w_q16(int32_t w, int32_t v)
+{
+    const int32_t h = fix_asr32(v, 16);
+    const uint32_t l = (uint32_t)v & 0xFFFFu;
+    return w * h + (int32_t)(((uint32_t)w * l) >> 16);
+}
+
 /* Weighted mean pose of the particles within radius_mm of (cx, cy), all of them when
  * radius_mm < 0; false when no weight falls inside. */
 static bool loc_mean_near(const loc_t *loc, int32_t cx, int32_t cy, int32_t radius_mm, fix_pose_t *out)
 {
     const uint32_t count = loc->params.particle_count;
     const int64_t r2 = (int64_t)radius_mm * radius_mm;
+    /* Narrow: |dx|, |dy| < 2^14 (squares sum below 2^29), w x below 2^28. */
+    const bool narrow = loc_narrow_field(&loc->params) && cx >= -2 * LOC_NARROW_HALF_MM &&
+                        cx <= 2 * LOC_NARROW_HALF_MM && cy >= -2 * LOC_NARROW_HALF_MM && cy <= 2 * LOC_NARROW_HALF_MM;
     int64_t sx = 0, sy = 0, sc = 0, ss = 0, w_sum = 0;
     for (uint32_t i = 0; i < count; i++) {
-        int64_t dx = (int64_t)loc->p.x_mm[i] - cx, dy = (int64_t)loc->p.y_mm[i] - cy;
-        if (radius_mm >= 0 && dx * dx + dy * dy > r2) {
-            continue;
+        if (radius_mm >= 0) {
+            bool outside;
+            if (narrow) {
+                const int32_t dx = loc->p.x_mm[i] - cx, dy = loc->p.y_mm[i] - cy;
+                outside = (int64_t)(dx * dx + dy * dy) > r2;
+            } else {
+                const int64_t dx = (int64_t)loc->p.x_mm[i] - cx, dy = (int64_t)loc->p.y_mm[i] - cy;
+                outside = dx * dx + dy * dy > r2;
+            }
+            if (outside) {
+                continue;
+            }
         }
-        int64_t w = loc->p.weight_q16[i];
+        const int32_t w = loc->p.weight_q16[i]; /* 0 .. 2^16 */
         int32_t s, c;
-        fix_sincos_q30(loc->p.heading_bam[i], &s, &c);
-        sx += w * loc->p.x_mm[i];
-        sy += w * loc->p.y_mm[i];
-        sc += (w * c) >> 16; /* Q30 * Q16 >> 16: Q30 sums, at most 2^39 */
-        ss += (w * s) >> 16;
+        if (loc->trig_valid) {
+            s = loc->p.sin_q30[i];
+            c = loc->p.cos_q30[i];
+        } else {
+            fix_sincos_q30(loc->p.heading_bam[i], &s, &c);
+        }
+        if (narrow) {
+            sx += w * loc->p.x_mm[i];
+            sy += w * loc->p.y_mm[i];
+        } else {
+            sx += (int64_t)w * loc->p.x_mm[i];
+            sy += (int64_t)w * loc->p.y_mm[i];
+        }
+        sc += loc_mul_w_q16(w, c); /* Q30 * Q16 >> 16: Q30 sums, at most 2^39 */
+        ss += loc_mul_w_q16(w, s);
         w_sum += w;
     }
     if (w_sum == 0) {
@@ -594,15 +682,28 @@ void loc_estimate(const loc_t *loc, loc_estimate_t *out)
         w_sum = 1;
     }
     int64_t cxx = 0, cxy = 0, cyy = 0, chh = 0;
+    const bool narrow = loc_narrow_field(prm);
     for (uint32_t i = 0; i < count; i++) {
-        int64_t w = loc->p.weight_q16[i];
-        int64_t dx = (int64_t)loc->p.x_mm[i] - out->pose.x_mm;
-        int64_t dy = (int64_t)loc->p.y_mm[i] - out->pose.y_mm;
-        int64_t dh = fix_bam_wrap(loc->p.heading_bam[i] - out->pose.heading_bam);
-        cxx += (w * dx * dx) >> 16; /* |d| < 2^13 mm: w d^2 < 2^42 */
-        cxy += (w * dx * dy) >> 16;
-        cyy += (w * dy * dy) >> 16;
-        chh += (w * dh * dh) >> 16;
+        const int32_t w32 = loc->p.weight_q16[i]; /* 0 .. 2^16 */
+        const int32_t dh32 = fix_bam_wrap(loc->p.heading_bam[i] - out->pose.heading_bam);
+        /* w |dh| <= 2^31: unsigned; its product with |dh| is the same as w dh^2. */
+        const uint32_t wdh = (uint32_t)w32 * (uint32_t)(dh32 < 0 ? -dh32 : dh32);
+        chh += (int64_t)(((uint64_t)wdh * (uint32_t)(dh32 < 0 ? -dh32 : dh32)) >> 16);
+        if (narrow) {
+            /* |d| < 2^14 mm: w d < 2^30, one 32 x 32 -> 64 bit product each. */
+            const int32_t dx = loc->p.x_mm[i] - out->pose.x_mm, dy = loc->p.y_mm[i] - out->pose.y_mm;
+            const int32_t wdx = w32 * dx, wdy = w32 * dy;
+            cxx += ((int64_t)wdx * dx) >> 16;
+            cxy += ((int64_t)wdx * dy) >> 16;
+            cyy += ((int64_t)wdy * dy) >> 16;
+        } else {
+            const int64_t w = w32;
+            const int64_t dx = (int64_t)loc->p.x_mm[i] - out->pose.x_mm;
+            const int64_t dy = (int64_t)loc->p.y_mm[i] - out->pose.y_mm;
+            cxx += (w * dx * dx) >> 16;
+            cxy += (w * dx * dy) >> 16;
+            cyy += (w * dy * dy) >> 16;
+        }
     }
     int64_t wn = w_sum >> 16 > 0 ? w_sum >> 16 : 1;
     out->cov_xx_mm2 = cxx / wn;

@@ -183,6 +183,11 @@ typedef struct {
     int32_t y_mm[LOC_MAX_PARTICLES];
     bam_t heading_bam[LOC_MAX_PARTICLES];
     q16_t weight_q16[LOC_MAX_PARTICLES];
+    /* sin and cos of heading_bam (Q30, fix_sincos_q30), a cache that loc_t.trig_valid vouches
+     * for: each particle's heading is turned into a rotation once per frame, in loc_predict,
+     * and the sensor update, the resampling and the estimate reuse it. */
+    int32_t sin_q30[LOC_MAX_PARTICLES];
+    int32_t cos_q30[LOC_MAX_PARTICLES];
 } loc_particles_t;
 
 /* What the last sensor update did, for telemetry and tests. */
@@ -211,6 +216,9 @@ typedef struct {
     fix_rng_t rng;
     q16_t last_likelihood_q16; /* smoothed mean likelihood of recent sensor updates */
     uint32_t frames_since_obs;
+    /* p.sin_q30 / p.cos_q30 hold the sine and cosine of every particle's heading. Code that
+     * writes p.heading_bam directly (a test setting up a cloud) sets it false. */
+    bool trig_valid;
     /* scratch for one sensor update: exponents and the resampling copy */
     q16_t scratch_exp_q16[LOC_MAX_PARTICLES];
     loc_particles_t scratch;

@@ -197,12 +197,11 @@ void loc_points_prepare(const loc_params_t *params, const loc_point_t *pts, size
     prep->scale_q16 = n <= eff ? FIX_ONE : (q16_t)(((uint32_t)eff << FIX_SHIFT) / (uint32_t)n);
 }
 
-q16_t loc_points_exponent_prepared(const loc_t *loc, const fix_pose_t *pose, const loc_point_t *pts, size_t n,
-                                   const loc_point_prep_t *prep)
+q16_t loc_points_exponent_prepared(const loc_t *loc, const fix_pose_t *pose, const fix_rot_t *rot,
+                                   const loc_point_t *pts, size_t n, const loc_point_prep_t *prep)
 {
     /* Q14 sine and cosine: 32-bit products for points under 2^17 mm away. */
-    const fix_rot_t r = fix_rot(pose->heading_bam);
-    const int32_t s14 = r.sin_q30 >> 16, c14 = r.cos_q30 >> 16;
+    const int32_t s14 = rot->sin_q30 >> 16, c14 = rot->cos_q30 >> 16;
     const uint32_t floor_q16 = (uint32_t)loc->params.points.floor_exp_q16;
     uint32_t sum = 0;
     for (size_t k = 0; k < n; k++) {
@@ -220,5 +219,6 @@ q16_t loc_points_exponent_q16(const loc_t *loc, const fix_pose_t *pose, const lo
     loc_point_prep_t prep;
     n_pts = n_pts < LOC_MAX_POINTS ? n_pts : LOC_MAX_POINTS;
     loc_points_prepare(&loc->params, pts, n_pts, &prep);
-    return loc_points_exponent_prepared(loc, pose, pts, n_pts, &prep);
+    const fix_rot_t rot = fix_rot(pose->heading_bam);
+    return loc_points_exponent_prepared(loc, pose, &rot, pts, n_pts, &prep);
 }

@@ -16,7 +16,8 @@ void loc_points_build_maps(loc_t *loc);
 /* True when the field and 256 mm around it lie inside the maps. */
 bool loc_points_fit_map(int32_t half_length_mm, int32_t half_width_mm);
 void loc_points_prepare(const loc_params_t *params, const loc_point_t *pts, size_t n, loc_point_prep_t *prep);
-q16_t loc_points_exponent_prepared(const loc_t *loc, const fix_pose_t *pose, const loc_point_t *pts, size_t n,
-                                   const loc_point_prep_t *prep);
+/* rot: the sine and cosine of pose->heading_bam (fix_rot). */
+q16_t loc_points_exponent_prepared(const loc_t *loc, const fix_pose_t *pose, const fix_rot_t *rot,
+                                   const loc_point_t *pts, size_t n, const loc_point_prep_t *prep);
 
 #endif /* CMPACK_LOC_POINTS_H */
