@@ -20,7 +20,8 @@
 #      cppcheck.sh), proof that both refuse planted defects (tests/check/analysis_selftest.sh),
 #      the one format (tools/check/format_check.sh), each firmware module's coverage at or
 #      above its floor in tests/coverage_floor.tsv (tools/check/coverage.sh --check)
-#   5. the cycle counter's self-test against hand-counted assembly (make test-cycles)
+#   5. the cycle counter's self-test against hand-counted assembly (make test-cycles), the
+#      budget check's self-test and make cycles held to the budget table (tests/bench/budget.tsv)
 #   6. the simulator's scenario tests (make test-sim), when the simulator is built
 # A test program counts its cmocka cases; a program that crashes or that valgrind flags counts
 # one failure more. Each phase ends with a line giving its time; the build and the long phases
@@ -208,6 +209,22 @@ if make -q test-cycles >/dev/null 2>&1 || [ $? -eq 1 ]; then
   else
     note_fail "make test-cycles, see $logs/cycles.log"; tail -n 20 "$logs/cycles.log" | sed 's/^/    /'
   fi
+  # The budget table (tests/bench/budget.tsv): its self-test on planted figures, then make
+  # cycles' own figures held to it, one check per row.
+  make --no-print-directory test-cycles-budget >"$logs/cycles_budget_selftest.log" 2>&1
+  p=$(grep -c '^PASS' "$logs/cycles_budget_selftest.log"); f=$(grep -c '^FAIL' "$logs/cycles_budget_selftest.log")
+  passed=$((passed + p)); failed=$((failed + f))
+  [ "$p" -gt 0 ] || note_fail "make test-cycles-budget ran no check, see $logs/cycles_budget_selftest.log"
+  echo "   budget self-test: $p passed, $f failed"; grep '^FAIL' "$logs/cycles_budget_selftest.log" | sed 's/^/    /'
+  make --no-print-directory cycles-budget >"$logs/cycles_budget.log" 2>&1
+  rc=$?
+  p=$(grep -c '^ok budget' "$logs/cycles_budget.log"); f=$(grep -c '^FAIL budget' "$logs/cycles_budget.log")
+  passed=$((passed + p)); failed=$((failed + f))
+  if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
+    note_fail "make cycles-budget exited $rc, see $logs/cycles_budget.log"; tail -n 20 "$logs/cycles_budget.log" | sed 's/^/    /'
+  fi
+  echo "   cycle budgets: $p within, $f over (build/cycles/cycles.json against tests/bench/budget.tsv)"
+  grep '^FAIL' "$logs/cycles_budget.log" | sed 's/^/    /'
 fi
 
 if make -q test-sim >/dev/null 2>&1 || [ $? -eq 1 ]; then

@@ -38,8 +38,22 @@ q16_t fix_rng_q16_unit(fix_rng_t *rng);
  */
 q16_t fix_rng_gauss_q16(fix_rng_t *rng);
 
-/* The transform behind fix_rng_gauss_q16, exposed for tests: top bit = sign, low 31 bits k
- * give tail mass (2k+1)/2^33, result = -sign * Phi^-1(tail mass). */
+/*
+ * Standard normal in Q16 by the ziggurat (Marsaglia and Tsang 2000; fix_rng.c: 128 layers, one
+ * draw and one multiply in 98.8 % of calls, wedges by rejection, the tail beyond 3.44 by the
+ * inverse CDF of fix_rng_gauss_q16). Tested by its layers against the paper's recurrence and
+ * by its sample quantiles against the normal's (test_fix_rng.c). Cheaper than
+ * fix_rng_gauss_q16 on the robot (README, issue 22), but another stream of deviates: not yet
+ * what localisation draws (its games' accuracy was not shown to be the same).
+ */
+q16_t fix_rng_gauss_zig_q16(fix_rng_t *rng);
+
+/* The ziggurat's fast path, exposed for tests: true and *z when draw u falls inside its layer's
+ * inner rectangle (layer u & 127, sign bit 7, position u >> 8 of 2^24), false otherwise. */
+bool fix_gauss_zig_fast(uint32_t u, q16_t *z);
+
+/* The transform behind fix_rng_gauss_q16 and the ziggurat's tail, exposed for tests: top bit =
+ * sign, low 31 bits k give tail mass (2k+1)/2^33, result = -sign * Phi^-1(tail mass). */
 q16_t fix_gauss_icdf_u32(uint32_t u);
 
 #endif /* CMPACK_FIX_RNG_H */

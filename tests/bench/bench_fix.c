@@ -164,6 +164,19 @@ static void run_gauss(uint32_t iters, void *ctx)
     bench_sink_u32(acc);
 }
 
+/* The ziggurat, the same way (issue 22: measured against the inverse CDF above). */
+static void run_gauss_zig(uint32_t iters, void *ctx)
+{
+    (void)ctx;
+    fix_rng_t rng;
+    fix_rng_seed(&rng, 1u);
+    uint32_t acc = 0;
+    for (uint32_t i = 0; i < iters; i++) {
+        acc += (uint32_t)fix_rng_gauss_zig_q16(&rng);
+    }
+    bench_sink_u32(acc);
+}
+
 const bench_case_t bench_cases[] = {
     {"fix_sin", "call", run_sin, .setup = setup},
     {"fix_sin_q30", "call", run_sin_q30, .setup = setup},
@@ -177,5 +190,6 @@ const bench_case_t bench_cases[] = {
     {"fix_m2i_mahalanobis", "call", run_mahalanobis, .setup = setup},
     {"fix_pow_tenth", "call", run_exp, .setup = setup},
     {"fix_rng_gauss", "call", run_gauss},
+    {"fix_rng_gauss_zig", "call", run_gauss_zig},
 };
 const size_t bench_case_count = sizeof bench_cases / sizeof bench_cases[0];

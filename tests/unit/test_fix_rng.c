@@ -1,7 +1,8 @@
 /*
  * test_fix_rng.c - PCG32 against its published vector and an independent implementation,
  * determinism, chi-squared uniformity of fix_rng_range, the normal generator's transform
- * against the exact inverse CDF, and its sample moments and tails.
+ * against the exact inverse CDF, the ziggurat's layers against the paper's recurrence, and the
+ * normal deviates' sample moments, quantiles and tails.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -296,12 +297,95 @@ static void test_gauss_samples(void **state)
     assert_true(fabs((double)t3 / n - 0.0026998) < 4.5 * sqrt(0.0027 * 0.9973 / n));
 }
 
+/* The ziggurat's layers from the paper's constants (Marsaglia and Tsang 2000: r, v for 128
+ * layers), recomputed here in double: x[127] = r, x[i-1] = f^-1(f(x[i]) + v / x[i]); the base
+ * layer's pseudo-width is v / f(r). */
+static void ref_zig_edges(double x[128], double *base_w)
+{
+    const double r = 3.442619855899, v = 9.91256303526217e-3;
+    x[0] = 0.0;
+    x[127] = r;
+    for (int i = 127; i > 1; i--) {
+        x[i - 1] = sqrt(-2.0 * log(v / x[i] + exp(-0.5 * x[i] * x[i])));
+    }
+    *base_w = v / exp(-0.5 * r * r);
+}
+
+static void test_gauss_zig_layers(void **state)
+{
+    (void)state;
+    double x[128], base_w;
+    ref_zig_edges(x, &base_w);
+    /* the top layer's area closes the recurrence: x1 (1 - f(x1)) = v */
+    assert_true(fabs(x[1] * (1.0 - exp(-0.5 * x[1] * x[1])) - 9.91256303526217e-3) < 1e-9);
+    for (uint32_t i = 0; i < 128; i++) {
+        const double w = i == 0 ? base_w : x[i];
+        const double inner = i == 0 ? x[127] : x[i - 1]; /* the inner rectangle's edge */
+        uint32_t first_slow = 1u << 24;
+        for (uint32_t m = 0; m < (1u << 24); m += (m < 64u || m > (1u << 24) - 64u) ? 1u : 997u) {
+            q16_t z, zn;
+            const bool fast = fix_gauss_zig_fast((m << 8) | i, &z);
+            assert_int_equal(fast, fix_gauss_zig_fast((m << 8) | 128u | i, &zn));
+            if (fast) {
+                assert_int_equal(zn, -z);
+                /* x = m / 2^24 of the layer's width, truncated to Q16 (plus the table's rounding) */
+                const double want = m / 16777216.0 * w;
+                assert_true(z / 65536.0 <= want + 1e-7 && z / 65536.0 > want - 1.0 / 65536.0 - 1e-6);
+                assert_true(want <= inner + 1e-7);     /* under the curve for sure */
+                assert_true(first_slow == (1u << 24)); /* the fast part is one interval from 0 */
+            } else if (first_slow == (1u << 24)) {
+                first_slow = m;
+            }
+        }
+        /* and the interval is all of the inner rectangle (to the sweep's step) */
+        if (i != 1u) {
+            assert_true(first_slow / 16777216.0 * w >= inner - 998.0 / 16777216.0 * w);
+        } else {
+            assert_int_equal(first_slow, 0); /* the top layer is all wedge */
+        }
+    }
+}
+
+/* The ziggurat's sample quantiles against the normal's (1M draws, fixed seed): the fraction below
+ * Phi^-1(p) within 4.5 standard errors, in the body and both tails (the tail beyond the
+ * ziggurat's r = 3.44 comes from the inverse CDF). */
+static void test_gauss_quantiles(void **state)
+{
+    (void)state;
+    static const double p[] = {1e-4, 1e-3, 0.01, 0.05, 0.1,  0.2,  0.3,   0.4,   0.5,
+                               0.6,  0.7,  0.8,  0.9,  0.95, 0.99, 0.999, 0.9999};
+    enum { NQ = sizeof p / sizeof p[0] };
+    double zq[NQ];
+    for (int k = 0; k < NQ; k++) {
+        zq[k] = p[k] < 0.5 ? -ref_z(p[k]) : (p[k] > 0.5 ? ref_z(1.0 - p[k]) : 0.0);
+    }
+    int below[NQ] = {0};
+    fix_rng_t rng;
+    fix_rng_seed(&rng, 2024u);
+    const int n = 1000000;
+    q16_t zmax = 0;
+    for (int j = 0; j < n; j++) {
+        const q16_t z = fix_rng_gauss_zig_q16(&rng);
+        zmax = z > zmax ? z : (-z > zmax ? -z : zmax);
+        for (int k = 0; k < NQ; k++) {
+            below[k] += z / 65536.0 < zq[k];
+        }
+    }
+    for (int k = 0; k < NQ; k++) {
+        const double f = (double)below[k] / n, se = sqrt(p[k] * (1.0 - p[k]) / n);
+        print_message("P(z < %+.4f): %.6f, normal %.6f (%.1f se)\n", zq[k], f, p[k], (f - p[k]) / se);
+        assert_true(fabs(f - p[k]) < 4.5 * se);
+    }
+    assert_true(zmax / 65536.0 > 3.9 && zmax / 65536.0 < 6.4); /* the tail is reached, and bounded */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_known_answer),  cmocka_unit_test(test_determinism),
-        cmocka_unit_test(test_range_uniform), cmocka_unit_test(test_gauss_transform),
-        cmocka_unit_test(test_gauss_samples),
+        cmocka_unit_test(test_known_answer),    cmocka_unit_test(test_determinism),
+        cmocka_unit_test(test_range_uniform),   cmocka_unit_test(test_gauss_transform),
+        cmocka_unit_test(test_gauss_samples),   cmocka_unit_test(test_gauss_zig_layers),
+        cmocka_unit_test(test_gauss_quantiles),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

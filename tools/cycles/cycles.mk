@@ -3,6 +3,9 @@
 #   make cycles        build the plugin and every tests/bench/bench_<name>.c, run them, print the
 #                      table, write $(BUILD)/cycles/cycles.json and cycles.csv
 #   make test-cycles   the counter's self-test (hand-counted MIPS assembly), part of `make test`
+#   make cycles-budget make cycles, then every figure against the budget table
+#                      (tests/bench/budget.tsv; tools/cycles/budget.py), part of `make test`
+#   make test-cycles-budget  the budget check's self-test (planted over-budget figures)
 #   make cycles-build  build only (plugin + bench programs)
 #
 # Uses from the including Makefile: BUILD, ERS7_CC, ERS7_CFLAGS and the rule for
@@ -104,3 +107,13 @@ cycles-profile: cycles-build
 	$(CYCLES_PYTHON) tools/cycles/profile.py --plugin $(CYCLES_PLUGIN) --qemu $(CYCLES_QEMU) \
 	    $(if $(ANNOTATE),--annotate $(ANNOTATE)) $(if $(CALLERS),--callers $(CALLERS)) \
 	    $(CASE) $(if $(BENCH),$(CYCLES_BDIR)/bench_$(BENCH),$(CYCLES_BENCH_BINS))
+
+# The budget table: make cycles' figures held to tests/bench/budget.tsv (deterministic counts,
+# so a module over its budget fails, naming the case, the figure and the budget).
+CYCLES_BUDGET := tests/bench/budget.tsv
+.PHONY: cycles-budget test-cycles-budget
+cycles-budget: cycles
+	$(CYCLES_PYTHON) tools/cycles/budget.py --table $(CYCLES_BUDGET) --json $(CYCLES_DIR)/cycles.json
+
+test-cycles-budget: tools/cycles/budget.py tests/cycles/budget_selftest.py $(CYCLES_BUDGET)
+	$(CYCLES_PYTHON) tests/cycles/budget_selftest.py --table $(CYCLES_BUDGET) --work $(CYCLES_DIR)/budget_selftest

@@ -28,6 +28,28 @@ for idx in range(513):
     g.append(rnd(-nd.inv_cdf(q)*65536) if q<0.5 else 0)
 OUT.append(emit("fix_gauss_icdf_q16","int32_t",g,8))
 
+# Ziggurat of the normal's right half (Marsaglia and Tsang 2000, "The ziggurat method for
+# generating random variables", J. Stat. Softw. 5(8)): 128 layers of area v, base layer's edge r,
+# their recurrence x_(i-1) = f^-1(f(x_i) + v / x_i), f(x) = exp(-x^2/2). Layer i (1..127) has
+# right edge x_i (x_127 = r); layer 0 is the base strip, pseudo-width v / f(r), with the tail.
+#   fix_zig_w[i] = x_i * 2^24 (layer 0: v / f(r)): x = m * w >> 32 for a 24-bit m is Q16
+#   fix_zig_k[i] = 2^24 x_(i-1) / x_i (layer 0: 2^24 r f(r) / v; layer 1: 0): m below it is
+#                  inside the layer's inner rectangle
+#   fix_zig_f[i] = f(x_i) * 2^16 (layer 0: f(0) = 1)
+ZR, ZV = 3.442619855899, 9.91256303526217e-3
+zx = [0.0] * 128
+zx[127] = ZR
+for i in range(127, 1, -1):
+    zx[i - 1] = math.sqrt(-2.0 * math.log(ZV / zx[i] + math.exp(-0.5 * zx[i] ** 2)))
+zq = ZV / math.exp(-0.5 * ZR * ZR)
+zw = [rnd(zq * 2**24)] + [rnd(zx[i] * 2**24) for i in range(1, 128)]
+zk = [int(math.floor(ZR / zq * 2**24)), 0] + [int(math.floor(zx[i - 1] / zx[i] * 2**24)) for i in range(2, 128)]
+zf = [65536] + [rnd(math.exp(-0.5 * zx[i] ** 2) * 65536) for i in range(1, 128)]
+OUT.append(emit("fix_zig_w", "uint32_t", zw, 6))
+OUT.append(emit("fix_zig_k", "uint32_t", zk, 6))
+OUT.append(emit("fix_zig_f", "uint32_t", zf, 8))
+ZIG_TAIL_K = rnd(NormalDist().cdf(-ZR) * 2**32)  # tail mass above r, in draws of 2^-32
+
 if __name__ == "__main__":
     import glob, sys
     if "--check" in sys.argv:
@@ -37,3 +59,4 @@ if __name__ == "__main__":
         print("fixgen: %d tables, %s" % (len(OUT), "all match firmware/fix" if not missing else "differ: " + ", ".join(missing)))
         sys.exit(1 if missing else 0)
     print("\n\n".join(OUT))
+    print("#define FIX_ZIG_TAIL_K %du" % ZIG_TAIL_K)
