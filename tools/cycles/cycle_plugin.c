@@ -17,6 +17,9 @@
  *   l2_wb      dirty L2 lines written back to SDRAM
  * With profile=FILE, also each executed instruction's guest address and execution count, one
  * "0xADDR COUNT" line per instruction (tools/cycles/profile.py folds them into functions).
+ * With misses=FILE, each instruction's L1 misses (its fetch and its data access, I and D
+ * together) and the L2 misses among them, one "0xADDR L1 L2" line per instruction that missed
+ * (profile.py --misses). The totals are the same with or without it.
  *
  * Cache model (RM7000 as on the ERS-7, see tests/bench/README.md):
  *   L1I 16 KB 4-way, L1D 16 KB 4-way, unified L2 256 KB 4-way, 32-byte lines, true LRU.
@@ -58,6 +61,7 @@ static cache_t l1i, l1d, l2;
 static int cache_on = 1;
 static char *out_path;
 static char *profile_path;
+static char *misses_path;
 
 /* Profile: one counter per guest instruction address, open addressing. Entries never move,
  * since the inline adds keep pointers to them. */
@@ -81,6 +85,35 @@ static uint64_t *prof_counter(uint64_t vaddr)
     fprintf(stderr, "cycle_plugin: profile table full\n");
     abort();
 }
+
+/* Misses by instruction (misses=FILE): the L1 and L2 misses of each instruction's own fetch
+ * and data accesses, so that profile.py can say which function's memory costs the cycles. */
+typedef struct {
+    uint64_t vaddr_plus1; /* 0 = empty */
+    uint64_t l1, l2;
+} miss_slot_t;
+static miss_slot_t *miss_tab;
+static miss_slot_t *miss_cur; /* the instruction whose access is being modelled, or NULL */
+
+static miss_slot_t *miss_slot(uint64_t vaddr)
+{
+    uint64_t h = (vaddr >> 2) * 0x9E3779B97F4A7C15ull;
+    for (uint32_t i = 0; i < PROF_SLOTS; i++) {
+        miss_slot_t *s = &miss_tab[(h + i) & (PROF_SLOTS - 1u)];
+        if (s->vaddr_plus1 == vaddr + 1 || s->vaddr_plus1 == 0) {
+            s->vaddr_plus1 = vaddr + 1;
+            return s;
+        }
+    }
+    fprintf(stderr, "cycle_plugin: misses table full\n");
+    abort();
+}
+
+/* An instruction fetch's user data when misses are attributed: its line and its slot. */
+typedef struct {
+    uint64_t line;
+    miss_slot_t *slot;
+} fetch_ud_t;
 
 static void cache_init(cache_t *c, uint32_t bytes)
 {
@@ -136,6 +169,9 @@ static void l2_read(uint64_t line)
     int vd;
     if (!cache_access(&l2, line, 0, &v, &vd)) {
         st.l2_miss++;
+        if (miss_cur != NULL) {
+            miss_cur->l2++;
+        }
     }
     if (vd) {
         st.l2_wb++;
@@ -160,6 +196,9 @@ static void ifetch_line(uint64_t line)
     st.ifetch++;
     if (!cache_access(&l1i, line, 0, &v, &vd)) {
         st.l1i_miss++;
+        if (miss_cur != NULL) {
+            miss_cur->l1++;
+        }
         l2_read(line);
     }
 }
@@ -170,6 +209,9 @@ static void data_line(uint64_t line, int store)
     int vd;
     if (!cache_access(&l1d, line, store, &v, &vd)) {
         st.l1d_miss++;
+        if (miss_cur != NULL) {
+            miss_cur->l1++;
+        }
         l2_read(line);
     }
     if (vd) {
@@ -184,10 +226,19 @@ static void on_ifetch(unsigned int vcpu, void *udata)
     ifetch_line((uint64_t)(uintptr_t)udata);
 }
 
+static void on_ifetch_attr(unsigned int vcpu, void *udata)
+{
+    (void)vcpu;
+    const fetch_ud_t *u = udata;
+    miss_cur = u->slot;
+    ifetch_line(u->line);
+    miss_cur = NULL;
+}
+
 static void on_mem(unsigned int vcpu, qemu_plugin_meminfo_t info, uint64_t vaddr, void *udata)
 {
     (void)vcpu;
-    (void)udata;
+    miss_cur = udata; /* NULL unless misses are attributed */
     int store = qemu_plugin_mem_is_store(info);
     uint64_t size = 1ull << qemu_plugin_mem_size_shift(info);
     uint64_t first = vaddr >> LINE_SHIFT;
@@ -201,6 +252,22 @@ static void on_mem(unsigned int vcpu, qemu_plugin_meminfo_t info, uint64_t vaddr
     if (last != first) { /* cannot happen for aligned MIPS accesses; handled anyway */
         data_line(last, store);
     }
+    miss_cur = NULL;
+}
+
+static void register_fetch(struct qemu_plugin_insn *insn, uint64_t line)
+{
+    if (miss_tab == NULL) {
+        qemu_plugin_register_vcpu_insn_exec_cb(insn, on_ifetch, QEMU_PLUGIN_CB_NO_REGS, (void *)(uintptr_t)line);
+        return;
+    }
+    fetch_ud_t *u = malloc(sizeof *u); /* one per translation, kept: the callback holds it */
+    if (u == NULL) {
+        abort();
+    }
+    u->line = line;
+    u->slot = miss_slot(qemu_plugin_insn_vaddr(insn));
+    qemu_plugin_register_vcpu_insn_exec_cb(insn, on_ifetch_attr, QEMU_PLUGIN_CB_NO_REGS, u);
 }
 
 static void on_tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
@@ -231,13 +298,14 @@ static void on_tb_trans(qemu_plugin_id_t id, struct qemu_plugin_tb *tb)
         uint64_t line = va >> LINE_SHIFT;
         uint64_t last = (va + qemu_plugin_insn_size(insn) - 1) >> LINE_SHIFT;
         if (line != prev_line) {
-            qemu_plugin_register_vcpu_insn_exec_cb(insn, on_ifetch, QEMU_PLUGIN_CB_NO_REGS, (void *)(uintptr_t)line);
+            register_fetch(insn, line);
         }
         if (last != line) { /* never for 4-byte MIPS instructions */
-            qemu_plugin_register_vcpu_insn_exec_cb(insn, on_ifetch, QEMU_PLUGIN_CB_NO_REGS, (void *)(uintptr_t)last);
+            register_fetch(insn, last);
         }
         prev_line = last;
-        qemu_plugin_register_vcpu_mem_cb(insn, on_mem, QEMU_PLUGIN_CB_NO_REGS, QEMU_PLUGIN_MEM_RW, NULL);
+        qemu_plugin_register_vcpu_mem_cb(insn, on_mem, QEMU_PLUGIN_CB_NO_REGS, QEMU_PLUGIN_MEM_RW,
+                                         miss_tab != NULL ? miss_slot(va) : NULL);
     }
 }
 
@@ -253,6 +321,20 @@ static void on_atexit(qemu_plugin_id_t id, void *udata)
             for (uint32_t i = 0; i < PROF_SLOTS; i++) {
                 if (prof[i].vaddr_plus1 != 0 && prof[i].count != 0) {
                     fprintf(f, "0x%" PRIx64 " %" PRIu64 "\n", prof[i].vaddr_plus1 - 1, prof[i].count);
+                }
+            }
+            fclose(f);
+        }
+    }
+    if (miss_tab != NULL) {
+        FILE *f = fopen(misses_path, "w");
+        if (f == NULL) {
+            qemu_plugin_outs("cycle_plugin: cannot open misses= file\n");
+        } else {
+            for (uint32_t i = 0; i < PROF_SLOTS; i++) {
+                if (miss_tab[i].vaddr_plus1 != 0 && (miss_tab[i].l1 | miss_tab[i].l2) != 0) {
+                    fprintf(f, "0x%" PRIx64 " %" PRIu64 " %" PRIu64 "\n", miss_tab[i].vaddr_plus1 - 1, miss_tab[i].l1,
+                            miss_tab[i].l2);
                 }
             }
             fclose(f);
@@ -294,8 +376,15 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_
             if (prof == NULL) {
                 abort();
             }
+        } else if (strncmp(a, "misses=", 7) == 0 && a[7] != '\0') {
+            misses_path = strdup(a + 7);
+            miss_tab = calloc(PROF_SLOTS, sizeof *miss_tab);
+            if (miss_tab == NULL) {
+                abort();
+            }
         } else {
-            fprintf(stderr, "cycle_plugin: unknown argument '%s' (want out=FILE, cache=on|off, profile=FILE)\n", a);
+            fprintf(stderr,
+                    "cycle_plugin: unknown argument '%s' (want out=FILE, cache=on|off, profile=FILE, misses=FILE)\n", a);
             return 1;
         }
     }

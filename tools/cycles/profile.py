@@ -37,6 +37,21 @@ def run(runner, binary, case, iters):
     return counts
 
 
+def run_misses(runner, binary, case, iters):
+    """Per-instruction misses of one run (the cache model on): address -> (L1, L2)."""
+    path = os.path.join(runner.tmpdir, f"miss{iters}.txt")
+    try:
+        runner.counted(binary, ["run", case, cycles.it(iters)], cache=True, extra=f"misses={path}")
+    except cycles.RunError as e:
+        sys.exit(str(e))
+    counts = {}
+    with open(path) as f:
+        for line in f:
+            a, l1, l2 = line.split()
+            counts[int(a, 16)] = (int(l1), int(l2))
+    return counts
+
+
 def find_binary(runner, binaries, case):
     """The bench program whose case list has CASE."""
     for b in binaries:
@@ -66,6 +81,8 @@ def main():
     ap.add_argument("--iters", type=int, default=200)
     ap.add_argument("--annotate", default="")
     ap.add_argument("--callers", default="", help="who calls this function, and how often")
+    ap.add_argument("--misses", action="store_true",
+                    help="also the cache misses per function and their estimated cycles")
     ap.add_argument("case")
     ap.add_argument("binaries", nargs="+", help="bench programs: the one that lists CASE is used")
     a = ap.parse_args()
@@ -74,6 +91,9 @@ def main():
         a.binary = find_binary(runner, a.binaries, a.case)
         c1 = run(runner, a.binary, a.case, 1)
         cn = run(runner, a.binary, a.case, 1 + a.iters)
+        if a.misses:
+            m1 = run_misses(runner, a.binary, a.case, 1)
+            mn = run_misses(runner, a.binary, a.case, 1 + a.iters)
     per_insn = {addr: (cn.get(addr, 0) - c1.get(addr, 0)) / a.iters for addr in set(cn) | set(c1)}
     addrs, names = symbols(a.nm, a.binary)
     per_func = collections.Counter()
@@ -85,6 +105,22 @@ def main():
     for name, c in per_func.most_common():
         if c >= 0.5:
             print(f"  {c:10.1f}  {100 * c / total:5.1f} %  {name}")
+    if a.misses:
+        miss_func = collections.defaultdict(lambda: [0.0, 0.0])
+        for addr in set(mn) | set(m1):
+            i = bisect.bisect_right(addrs, addr) - 1
+            f = miss_func[names[i] if i >= 0 else "?"]
+            for k in (0, 1):
+                f[k] += (mn.get(addr, (0, 0))[k] - m1.get(addr, (0, 0))[k]) / a.iters
+        l1c, l2c = cycles.P_L2, cycles.P_MEM  # the table's cycle model
+        rows = sorted(miss_func.items(), key=lambda kv: -(l1c * kv[1][0] + l2c * kv[1][1]))
+        tot1, tot2 = sum(v[0] for v in miss_func.values()), sum(v[1] for v in miss_func.values())
+        print(f"{a.case}: {tot1:.1f} L1 misses, {tot2:.1f} L2 misses per iteration "
+              f"({l1c * tot1 + l2c * tot2:.0f} cycles at {l1c} and {l2c})")
+        for name, (m1_, m2_) in rows:
+            cyc = l1c * m1_ + l2c * m2_
+            if cyc >= 50:
+                print(f"  {cyc:10.0f} cycles  {m1_:9.1f} L1  {m2_:8.1f} L2  {name}")
     if a.callers:
         target = addrs[names.index(a.callers)] if a.callers in names else None
         if target is None:
