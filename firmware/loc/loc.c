@@ -13,8 +13,10 @@
 #define LOC_EXP_MAX ((q16_t)(64 * FIX_ONE))
 /* The default outlier floor: 8, an error of four sigma in one component. */
 #define LOC_OUTLIER_EXP_Q16 (8 * FIX_ONE)
-/* Candidates drawn per reset particle; the best under all observations is kept. */
+/* Candidates drawn per reset particle at most; the best under all observations is kept. */
 #define LOC_RESET_CANDIDATES 4
+/* The default of loc_params_t.reset_candidate_budget. */
+#define LOC_RESET_CANDIDATE_BUDGET 128
 /* Bearing-only observations: the distance is drawn uniformly in this range. */
 #define LOC_RESET_MIN_DIST_MM 200
 #define LOC_RESET_MAX_DIST_MM 3500
@@ -48,6 +50,7 @@ void loc_default_params(loc_params_t *params)
     params->weak_gain_q16 = LOC_LIKELIHOOD_GAIN_Q16;
     params->contact_trans_mm = 12;
     params->contact_rot_bam = 364; /* 2 deg */
+    params->reset_candidate_budget = LOC_RESET_CANDIDATE_BUDGET;
     loc_percept_params_default(&params->percept);
     params->seed = 1;
 }
@@ -58,7 +61,8 @@ loc_status_t loc_init(loc_t *loc, const loc_params_t *params)
         params->landmark_count == 0 || params->landmark_count > LOC_MAX_LANDMARKS ||
         params->field_half_length_mm <= 0 || params->field_half_width_mm <= 0 || params->reset_threshold_q16 <= 0 ||
         params->outlier_exp_q16 <= 0 || params->distance_outlier_exp_q16 <= 0 || params->weak_gain_q16 <= 0 ||
-        params->weak_gain_q16 > FIX_ONE || params->max_reset_q16 < 0 || params->max_reset_q16 > FIX_ONE) {
+        params->weak_gain_q16 > FIX_ONE || params->max_reset_q16 < 0 || params->max_reset_q16 > FIX_ONE ||
+        params->reset_candidate_budget == 0) {
         return LOC_ERR_ARG;
     }
     const loc_point_params_t *pp = &params->points;
@@ -309,13 +313,14 @@ typedef struct {
 } loc_frame_points_t;
 
 static void loc_reset_particle(loc_t *loc, const loc_obs_t *obs, const loc_obs_prep_t *prep, size_t n,
-                               const loc_frame_points_t *fp, const uint8_t *src, uint32_t n_src, uint32_t slot)
+                               const loc_frame_points_t *fp, const uint8_t *src, uint32_t n_src, uint32_t slot,
+                               uint32_t candidates)
 {
     fix_pose_t best = {0, 0, 0};
     fix_rot_t best_rot = {0, FIX_Q30_ONE};
     bool best_rot_known = false;
     q16_t best_e = FIX_MAX;
-    for (int c = 0; c < LOC_RESET_CANDIDATES; c++) {
+    for (uint32_t c = 0; c < candidates; c++) {
         fix_pose_t cand;
         /* A few tries to land inside the field; the last try is clamped into it. */
         for (int t = 0; t < 4; t++) {
@@ -533,8 +538,16 @@ loc_status_t loc_sense_points(loc_t *loc, const loc_obs_t *obs, size_t n, const 
     uint8_t src[LOC_MAX_OBS];
     const loc_frame_points_t fp = {pts, n_pts, &pt_prep};
     const uint32_t n_src = n_reset > 0 ? loc_reset_sources(obs, n, src) : 0;
+    /* The frame's candidates are bounded (reset_candidate_budget): a few resets get the best of
+     * LOC_RESET_CANDIDATES each, a lost robot's many resets fewer each (at least one), so a
+     * reset frame costs at most the budget's candidates, not n_reset * LOC_RESET_CANDIDATES.
+     * The budget's remainder goes to the first of them. */
+    const uint32_t budget = loc->params.reset_candidate_budget;
+    const uint32_t per = n_reset > 0 ? budget / n_reset : 0, extra = n_reset > 0 ? budget % n_reset : 0;
     for (uint32_t k = n_keep; k < count; k++) {
-        loc_reset_particle(loc, obs, prep, n, &fp, src, n_src, k);
+        uint32_t c = per + (k - n_keep < extra ? 1u : 0u);
+        c = c < 1u ? 1u : (c > LOC_RESET_CANDIDATES ? LOC_RESET_CANDIDATES : c);
+        loc_reset_particle(loc, obs, prep, n, &fp, src, n_src, k, c);
     }
     loc_commit_scratch(loc, count);
 

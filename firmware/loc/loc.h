@@ -168,6 +168,10 @@ typedef struct {
      * and the largest share of particles replaced in one frame. */
     q16_t reset_threshold_q16;
     q16_t max_reset_q16;
+    /* Reset candidates scored per frame at most (>= 1): each reset particle is the best of up
+     * to 4 poses drawn from the observations, fewer when many particles reset at once (at least
+     * one each), so that a lost robot's frame has a bounded cost. */
+    uint16_t reset_candidate_budget;
     /* The most one observation's exponent may cost a particle (see loc_exponent in loc.c):
      * the Gaussian's floor, so an outlier percept cannot empty the cloud. */
     q16_t outlier_exp_q16;

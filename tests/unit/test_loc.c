@@ -224,6 +224,49 @@ static void test_reset_draws_from_ranged_observations(void **state)
     }
 }
 
+/* The mean exponent, under the frame's observations, of the particles a reset drew, after one
+ * kidnapped frame with the given candidate budget (the same seed and frame every time). */
+static double reset_quality(uint16_t budget, uint16_t *n_reset)
+{
+    loc_params_t prm;
+    params_four_beacons(&prm, 200);
+    prm.reset_candidate_budget = budget;
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    const fix_pose_t wrong = {1800, 1200, 0};
+    loc_set_pose(&g_loc, &wrong, 0, 0);
+    loc_obs_t o[3] = {true_obs(&prm, -600, -300, 1.0, 0, 0, 0), true_obs(&prm, -600, -300, 1.0, 2, 0, 0),
+                      true_obs(&prm, -600, -300, 1.0, 3, 0, 0)};
+    loc_sense_report_t rep = {0};
+    assert_int_equal(loc_sense(&g_loc, o, 3, &rep), LOC_OK);
+    double sum = 0.0;
+    for (uint32_t i = 200u - rep.reset_count; i < 200u; i++) {
+        const fix_pose_t p = {g_loc.p.x_mm[i], g_loc.p.y_mm[i], g_loc.p.heading_bam[i]};
+        sum += loc_obs_exponent_q16(&prm, &p, o, 3) / 65536.0;
+    }
+    *n_reset = rep.reset_count;
+    return rep.reset_count > 0 ? sum / rep.reset_count : 0.0;
+}
+
+/* The candidate budget bounds a reset frame's work and keeps its point: with a budget of one
+ * candidate per reset particle the resets are plain draws from the observations; with four
+ * each (the most) every reset particle is the best of four, so the reset particles explain the
+ * observations better on average (the minimum of four draws is stochastically smaller). A
+ * budget of 0 is refused. */
+static void test_reset_candidate_budget(void **state)
+{
+    (void)state;
+    uint16_t n1 = 0, n4 = 0;
+    const double q1 = reset_quality(1, &n1); /* fewer than the resets: one each */
+    const double q4 = reset_quality(1000, &n4);
+    assert_true(n1 >= 90 && n1 == n4);
+    print_message("reset particles' mean exponent: %.2f with one candidate, %.2f with four\n", q1, q4);
+    assert_true(q4 < 0.9 * q1);
+    loc_params_t prm;
+    params_four_beacons(&prm, 200);
+    prm.reset_candidate_budget = 0;
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_ERR_ARG);
+}
+
 static void test_reset_triggers_and_does_not(void **state)
 {
     (void)state;
@@ -412,6 +455,7 @@ int main(void)
         cmocka_unit_test(test_resampling_keeps_the_weights_meaning),
         cmocka_unit_test(test_reset_triggers_and_does_not),
         cmocka_unit_test(test_reset_draws_from_ranged_observations),
+        cmocka_unit_test(test_reset_candidate_budget),
         cmocka_unit_test(test_bad_input_changes_nothing),
         cmocka_unit_test(test_global_localisation_converges),
         cmocka_unit_test(test_covariance_grows_without_landmarks),
