@@ -384,7 +384,8 @@ QEMU_PLUGIN_EXPORT int qemu_plugin_install(qemu_plugin_id_t id, const qemu_info_
             }
         } else {
             fprintf(stderr,
-                    "cycle_plugin: unknown argument '%s' (want out=FILE, cache=on|off, profile=FILE, misses=FILE)\n", a);
+                    "cycle_plugin: unknown argument '%s' (want out=FILE, cache=on|off, profile=FILE, misses=FILE)\n",
+                    a);
             return 1;
         }
     }
