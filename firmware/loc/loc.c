@@ -16,7 +16,7 @@
 /* Candidates drawn per reset particle at most; the best under all observations is kept. */
 #define LOC_RESET_CANDIDATES 4
 /* The default of loc_params_t.reset_candidate_budget. */
-#define LOC_RESET_CANDIDATE_BUDGET 128
+#define LOC_RESET_CANDIDATE_BUDGET 256
 /* Bearing-only observations: the distance is drawn uniformly in this range. */
 #define LOC_RESET_MIN_DIST_MM 200
 #define LOC_RESET_MAX_DIST_MM 3500
