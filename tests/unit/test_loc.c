@@ -401,6 +401,67 @@ static void test_global_localisation_converges(void **state)
     }
 }
 
+/* The estimate of a cloud on a narrow field (its sums in 32-bit products) and on a wide one
+ * (64-bit), each against the weighted mean and covariance in double precision: every particle
+ * lies within the mean's radius of the mode, so the estimate is the whole cloud's mean; and
+ * the cached rotations give what fresh ones give. */
+static void check_estimate_against_double(int32_t half_length_mm, int32_t half_width_mm, int32_t cx, int32_t cy)
+{
+    loc_params_t prm;
+    params_four_beacons(&prm, 300);
+    prm.field_half_length_mm = half_length_mm;
+    prm.field_half_width_mm = half_width_mm;
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    const fix_pose_t p0 = {cx, cy, 3000};
+    loc_set_pose(&g_loc, &p0, 60, 400);
+    double sw = 0, sx = 0, sy = 0, sc = 0, ss = 0;
+    for (uint32_t i = 0; i < 300; i++) {
+        g_loc.p.weight_q16[i] = (q16_t)(20000 + (int32_t)((i * 7919u) % 45537u)); /* up to 2^16 */
+        const double w = g_loc.p.weight_q16[i], h = g_loc.p.heading_bam[i] / BAM_PER_RAD;
+        sw += w;
+        sx += w * g_loc.p.x_mm[i];
+        sy += w * g_loc.p.y_mm[i];
+        sc += w * cos(h);
+        ss += w * sin(h);
+    }
+    const double mx = sx / sw, my = sy / sw, mh = atan2(ss, sc);
+    double cxx = 0, cxy = 0, cyy = 0;
+    for (uint32_t i = 0; i < 300; i++) {
+        const double w = g_loc.p.weight_q16[i], dx = g_loc.p.x_mm[i] - mx, dy = g_loc.p.y_mm[i] - my;
+        cxx += w * dx * dx;
+        cxy += w * dx * dy;
+        cyy += w * dy * dy;
+    }
+    loc_estimate_t est;
+    loc_estimate(&g_loc, &est); /* rotations computed afresh (no motion update yet) */
+    assert_true(fabs(est.pose.x_mm - mx) <= 1.0 && fabs(est.pose.y_mm - my) <= 1.0);
+    assert_true(fabs(wrap_rad(est.pose.heading_bam / BAM_PER_RAD - mh)) * BAM_PER_RAD <= 2.0);
+    /* the estimate centres on its own (rounded) mean: a 1 mm shift changes cov by < 1 mm * 2 * 60 */
+    assert_true(fabs((double)est.cov_xx_mm2 - cxx / sw) <= 130.0 && fabs((double)est.cov_yy_mm2 - cyy / sw) <= 130.0);
+    assert_true(fabs((double)est.cov_xy_mm2 - cxy / sw) <= 130.0);
+    /* a motion update of zero caches every particle's rotation: the same estimate */
+    const fix_odo_t still = {0, 0, 0};
+    g_loc.params.trans_fixed_mm = 0;
+    g_loc.params.rot_fixed_bam = 0;
+    loc_predict(&g_loc, &still);
+    loc_estimate_t est2;
+    loc_estimate(&g_loc, &est2);
+    assert_int_equal(est.pose.x_mm, est2.pose.x_mm);
+    assert_int_equal(est.pose.y_mm, est2.pose.y_mm);
+    assert_int_equal(est.pose.heading_bam, est2.pose.heading_bam);
+    assert_true(est.cov_xx_mm2 == est2.cov_xx_mm2 && est.cov_xy_mm2 == est2.cov_xy_mm2 &&
+                est.cov_yy_mm2 == est2.cov_yy_mm2 && est.var_heading_bam2 == est2.var_heading_bam2);
+    assert_int_equal(est.sigma_pos_mm, est2.sigma_pos_mm);
+}
+
+static void test_estimate_narrow_and_wide_fields(void **state)
+{
+    (void)state;
+    check_estimate_against_double(2100, 1350, 300, -200);   /* the 2004 field: 32-bit sums */
+    check_estimate_against_double(2100, 1350, -2000, 1300); /* at a corner */
+    check_estimate_against_double(9000, 6000, 8500, -5500); /* a wide field: 64-bit sums */
+}
+
 static void test_covariance_grows_without_landmarks(void **state)
 {
     (void)state;
@@ -459,6 +520,7 @@ int main(void)
         cmocka_unit_test(test_bad_input_changes_nothing),
         cmocka_unit_test(test_global_localisation_converges),
         cmocka_unit_test(test_covariance_grows_without_landmarks),
+        cmocka_unit_test(test_estimate_narrow_and_wide_fields),
         cmocka_unit_test(test_same_seed_same_particles),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
