@@ -4,8 +4,9 @@
  * One iteration is one 33 ms frame as the platform drives it: four 8 ms sensor ticks
  * (robot_on_sensors: walk engine, state detection) and one camera frame (robot_on_camera:
  * vision, radial vision, local model update and queries, localisation, world model, behaviour,
- * radio message). A field player (number 2, red), the default colour table. Set-up plays 120
- * frames (4 s) first, so the local model holds its steady 3 s of points.
+ * radio message). A field player (number 3, red: alone, with no teammate heard, it attacks),
+ * the default colour table. Set-up plays 120 frames (4 s) first, so the local model holds its
+ * steady 3 s of points.
  *
  *   robot_frame        the goal view (bench_scene.h: the yellow goal and a beacon) every frame,
  *                      each time from another of four buffers, so the frame comes from memory
@@ -66,7 +67,7 @@ static void *setup(bool four_views, klab_mode_t lab)
     const uint8_t *table = bench_scene_table(&len);
     robot_params_t p = {0};
     p.team = ROBOT_TEAM_RED;
-    p.number = 2;
+    p.number = 3; /* alone number 2 defends (team.c) and its views reset little: not the worst case */
     p.color_table = table;
     p.color_table_len = len;
     p.seed = 1u;

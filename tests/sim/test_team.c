@@ -175,10 +175,10 @@ typedef struct {
     uint32_t frames;
     uint32_t box_frames[2]; /* field-player frames with the centre > BOX_TOL_MM in: attacking, positioned */
     double box_depth_mm[2];
-    uint32_t box_frames_known;    /* ... of those, attacking or positioning, with the belief within
+    uint32_t box_frames_known;               /* ... of those, attacking or positioning, with the belief within
                                    box_margin_mm of the truth for KNOWN_S */
-    uint32_t box_frames_engaging; /* ... a defender going for the ball, belief within the margin */
-    double box_worst_err_mm;      /* the largest belief error among the box frames */
+    uint32_t box_frames_engaging;            /* ... a defender going for the ball, belief within the margin */
+    double box_worst_err_mm;                 /* the largest belief error among the box frames */
     int64_t right_since_us[PHYS_MAX_ROBOTS]; /* belief within the margin since (-1: it is not) */
     uint32_t targets, target_off_field, target_in_box;
     uint32_t held;              /* frames of a positioned robot within arrive_mm + 100 mm of its target */
@@ -332,10 +332,11 @@ int main(void)
     printf("# targets %u: off the field %u, in the own box %u; held %u frames: near a teammate %u, on the kick "
            "line %u\n",
            g.targets, g.target_off_field, g.target_in_box, g.held, g.held_near_mate, g.held_on_kick_line);
-    SIM_CHECK("team_no_field_player_in_own_box", g.frames > 3000 && g.box_frames_known == 0,
-              "%u frames of a field player with the centre more than %.0f mm inside its own "
-              "goalie box while its belief had been within the box margin for %.1f s (%u attacking, %u positioned in all)",
-              g.box_frames_known, BOX_TOL_MM, KNOWN_S, g.box_frames[0], g.box_frames[1]);
+    SIM_CHECK(
+        "team_no_field_player_in_own_box", g.frames > 3000 && g.box_frames_known == 0,
+        "%u frames of a field player with the centre more than %.0f mm inside its own "
+        "goalie box while its belief had been within the box margin for %.1f s (%u attacking, %u positioned in all)",
+        g.box_frames_known, BOX_TOL_MM, KNOWN_S, g.box_frames[0], g.box_frames[1]);
     SIM_CHECK("team_positions_keep_constraints", g.targets > 1000 && g.target_off_field + g.target_in_box == 0,
               "%u targets: %u off the field, %u in the own box", g.targets, g.target_off_field, g.target_in_box);
     /* Against the truth the constraints hold only as well as the beliefs they were computed
