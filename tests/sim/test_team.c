@@ -175,8 +175,8 @@ typedef struct {
     uint32_t frames;
     uint32_t box_frames[2]; /* field-player frames with the centre > BOX_TOL_MM in: attacking, positioned */
     double box_depth_mm[2];
-    uint32_t box_frames_known;               /* ... of those, attacking or positioning, with the belief within
-                                   box_margin_mm of the truth for KNOWN_S */
+    /* ... of those, attacking or positioning, with the belief within box_margin_mm of the truth for KNOWN_S */
+    uint32_t box_frames_known;
     uint32_t box_frames_engaging;            /* ... a defender going for the ball, belief within the margin */
     double box_worst_err_mm;                 /* the largest belief error among the box frames */
     int64_t right_since_us[PHYS_MAX_ROBOTS]; /* belief within the margin since (-1: it is not) */
