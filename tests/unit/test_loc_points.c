@@ -230,6 +230,40 @@ static void test_points_pull_the_cloud_to_the_truth(void **state)
     }
 }
 
+/* A cloud set by loc_set_pose has no rotations cached (trig_valid false): the first points
+ * update computes them, and weighs as a cloud whose cache was filled by hand with
+ * fix_sincos_q30 does, byte for byte. No report asked for: the same update. Nothing to sense:
+ * the cloud is left as it was. */
+static void test_points_without_a_motion_update(void **state)
+{
+    (void)state;
+    loc_params_t prm;
+    field_params(&prm);
+    prm.seed = 5;
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    const fix_pose_t start = {-600, 250, (bam_t)lround(0.4 * BAM_PER_RAD)};
+    loc_set_pose(&g_loc, &start, 200, (bam_t)lround(0.2 * BAM_PER_RAD));
+    assert_false(g_loc.trig_valid);
+    memcpy(&g_copy, &g_loc, sizeof g_loc);
+    for (uint32_t i = 0; i < g_copy.params.particle_count; i++) {
+        fix_sincos_q30(g_copy.p.heading_bam[i], &g_copy.p.sin_q30[i], &g_copy.p.cos_q30[i]);
+    }
+    g_copy.trig_valid = true;
+    loc_point_t pts[LOC_MAX_POINTS];
+    const size_t n = seen_points(-700, 300, 0.35, pts, LOC_MAX_POINTS);
+    assert_true(n >= 6);
+    assert_int_equal(loc_sense_points(&g_loc, NULL, 0, pts, n, NULL), LOC_OK);
+    loc_sense_report_t rep;
+    assert_int_equal(loc_sense_points(&g_copy, NULL, 0, pts, n, &rep), LOC_OK);
+    assert_int_equal(rep.points_used, n);
+    assert_true(g_loc.trig_valid);
+    assert_memory_equal(&g_loc.p, &g_copy.p, sizeof g_loc.p);
+    assert_memory_equal(&g_loc.rng, &g_copy.rng, sizeof g_loc.rng);
+    memcpy(&g_copy, &g_loc, sizeof g_loc);
+    assert_int_equal(loc_sense_points(&g_loc, NULL, 0, NULL, 0, NULL), LOC_OK);
+    assert_memory_equal(&g_copy, &g_loc, sizeof g_loc);
+}
+
 /* Radial vision's objects as points: a stripe's middle, a wall's foot, the range, the noise. */
 static void test_points_from_radial(void **state)
 {
@@ -475,6 +509,7 @@ int main(void)
         cmocka_unit_test(test_map_matches_geometry),
         cmocka_unit_test(test_exponent_matches_formula),
         cmocka_unit_test(test_points_pull_the_cloud_to_the_truth),
+        cmocka_unit_test(test_points_without_a_motion_update),
         cmocka_unit_test(test_points_from_radial),
         cmocka_unit_test(test_bad_points_change_nothing),
         cmocka_unit_test(test_contact_widens_the_motion),
