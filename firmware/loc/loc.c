@@ -15,8 +15,10 @@
 #define LOC_OUTLIER_EXP_Q16 (8 * FIX_ONE)
 /* Candidates drawn per reset particle at most; the best under all observations is kept. */
 #define LOC_RESET_CANDIDATES 4
-/* The default of loc_params_t.reset_candidate_budget. */
-#define LOC_RESET_CANDIDATE_BUDGET 256
+/* The default of loc_params_t.reset_candidate_budget: every reset keeps its 4 candidates up to
+ * 128 resets a frame (a kidnap resets 100). A tighter budget cost localisation in play with the
+ * team's roles (README, issue 22). */
+#define LOC_RESET_CANDIDATE_BUDGET (128 * LOC_RESET_CANDIDATES)
 /* Bearing-only observations: the distance is drawn uniformly in this range. */
 #define LOC_RESET_MIN_DIST_MM 200
 #define LOC_RESET_MAX_DIST_MM 3500
