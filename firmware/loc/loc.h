@@ -168,6 +168,10 @@ typedef struct {
      * and the largest share of particles replaced in one frame. */
     q16_t reset_threshold_q16;
     q16_t max_reset_q16;
+    /* Reset candidates scored per frame at most (>= 1): each reset particle is the best of up
+     * to 4 poses drawn from the observations, fewer when many particles reset at once (at least
+     * one each), so that a lost robot's frame has a bounded cost. */
+    uint16_t reset_candidate_budget;
     /* The most one observation's exponent may cost a particle (see loc_exponent in loc.c):
      * the Gaussian's floor, so an outlier percept cannot empty the cloud. */
     q16_t outlier_exp_q16;
@@ -183,6 +187,11 @@ typedef struct {
     int32_t y_mm[LOC_MAX_PARTICLES];
     bam_t heading_bam[LOC_MAX_PARTICLES];
     q16_t weight_q16[LOC_MAX_PARTICLES];
+    /* sin and cos of heading_bam (Q30, fix_sincos_q30), a cache that loc_t.trig_valid vouches
+     * for: each particle's heading is turned into a rotation once per frame, in loc_predict,
+     * and the sensor update, the resampling and the estimate reuse it. */
+    int32_t sin_q30[LOC_MAX_PARTICLES];
+    int32_t cos_q30[LOC_MAX_PARTICLES];
 } loc_particles_t;
 
 /* What the last sensor update did, for telemetry and tests. */
@@ -211,6 +220,9 @@ typedef struct {
     fix_rng_t rng;
     q16_t last_likelihood_q16; /* smoothed mean likelihood of recent sensor updates */
     uint32_t frames_since_obs;
+    /* p.sin_q30 / p.cos_q30 hold the sine and cosine of every particle's heading. Code that
+     * writes p.heading_bam directly (a test setting up a cloud) sets it false. */
+    bool trig_valid;
     /* scratch for one sensor update: exponents and the resampling copy */
     q16_t scratch_exp_q16[LOC_MAX_PARTICLES];
     loc_particles_t scratch;

@@ -224,6 +224,49 @@ static void test_reset_draws_from_ranged_observations(void **state)
     }
 }
 
+/* The mean exponent, under the frame's observations, of the particles a reset drew, after one
+ * kidnapped frame with the given candidate budget (the same seed and frame every time). */
+static double reset_quality(uint16_t budget, uint16_t *n_reset)
+{
+    loc_params_t prm;
+    params_four_beacons(&prm, 200);
+    prm.reset_candidate_budget = budget;
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    const fix_pose_t wrong = {1800, 1200, 0};
+    loc_set_pose(&g_loc, &wrong, 0, 0);
+    loc_obs_t o[3] = {true_obs(&prm, -600, -300, 1.0, 0, 0, 0), true_obs(&prm, -600, -300, 1.0, 2, 0, 0),
+                      true_obs(&prm, -600, -300, 1.0, 3, 0, 0)};
+    loc_sense_report_t rep = {0};
+    assert_int_equal(loc_sense(&g_loc, o, 3, &rep), LOC_OK);
+    double sum = 0.0;
+    for (uint32_t i = 200u - rep.reset_count; i < 200u; i++) {
+        const fix_pose_t p = {g_loc.p.x_mm[i], g_loc.p.y_mm[i], g_loc.p.heading_bam[i]};
+        sum += loc_obs_exponent_q16(&prm, &p, o, 3) / 65536.0;
+    }
+    *n_reset = rep.reset_count;
+    return rep.reset_count > 0 ? sum / rep.reset_count : 0.0;
+}
+
+/* The candidate budget bounds a reset frame's work and keeps its point: with a budget of one
+ * candidate per reset particle the resets are plain draws from the observations; with four
+ * each (the most) every reset particle is the best of four, so the reset particles explain the
+ * observations better on average (the minimum of four draws is stochastically smaller). A
+ * budget of 0 is refused. */
+static void test_reset_candidate_budget(void **state)
+{
+    (void)state;
+    uint16_t n1 = 0, n4 = 0;
+    const double q1 = reset_quality(1, &n1); /* fewer than the resets: one each */
+    const double q4 = reset_quality(1000, &n4);
+    assert_true(n1 >= 90 && n1 == n4);
+    print_message("reset particles' mean exponent: %.2f with one candidate, %.2f with four\n", q1, q4);
+    assert_true(q4 < 0.9 * q1);
+    loc_params_t prm;
+    params_four_beacons(&prm, 200);
+    prm.reset_candidate_budget = 0;
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_ERR_ARG);
+}
+
 static void test_reset_triggers_and_does_not(void **state)
 {
     (void)state;
@@ -358,6 +401,67 @@ static void test_global_localisation_converges(void **state)
     }
 }
 
+/* The estimate of a cloud on a narrow field (its sums in 32-bit products) and on a wide one
+ * (64-bit), each against the weighted mean and covariance in double precision: every particle
+ * lies within the mean's radius of the mode, so the estimate is the whole cloud's mean; and
+ * the cached rotations give what fresh ones give. */
+static void check_estimate_against_double(int32_t half_length_mm, int32_t half_width_mm, int32_t cx, int32_t cy)
+{
+    loc_params_t prm;
+    params_four_beacons(&prm, 300);
+    prm.field_half_length_mm = half_length_mm;
+    prm.field_half_width_mm = half_width_mm;
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    const fix_pose_t p0 = {cx, cy, 3000};
+    loc_set_pose(&g_loc, &p0, 60, 400);
+    double sw = 0, sx = 0, sy = 0, sc = 0, ss = 0;
+    for (uint32_t i = 0; i < 300; i++) {
+        g_loc.p.weight_q16[i] = (q16_t)(20000 + (int32_t)((i * 7919u) % 45537u)); /* up to 2^16 */
+        const double w = g_loc.p.weight_q16[i], h = g_loc.p.heading_bam[i] / BAM_PER_RAD;
+        sw += w;
+        sx += w * g_loc.p.x_mm[i];
+        sy += w * g_loc.p.y_mm[i];
+        sc += w * cos(h);
+        ss += w * sin(h);
+    }
+    const double mx = sx / sw, my = sy / sw, mh = atan2(ss, sc);
+    double cxx = 0, cxy = 0, cyy = 0;
+    for (uint32_t i = 0; i < 300; i++) {
+        const double w = g_loc.p.weight_q16[i], dx = g_loc.p.x_mm[i] - mx, dy = g_loc.p.y_mm[i] - my;
+        cxx += w * dx * dx;
+        cxy += w * dx * dy;
+        cyy += w * dy * dy;
+    }
+    loc_estimate_t est;
+    loc_estimate(&g_loc, &est); /* rotations computed afresh (no motion update yet) */
+    assert_true(fabs(est.pose.x_mm - mx) <= 1.0 && fabs(est.pose.y_mm - my) <= 1.0);
+    assert_true(fabs(wrap_rad(est.pose.heading_bam / BAM_PER_RAD - mh)) * BAM_PER_RAD <= 2.0);
+    /* the estimate centres on its own (rounded) mean: a 1 mm shift changes cov by < 1 mm * 2 * 60 */
+    assert_true(fabs((double)est.cov_xx_mm2 - cxx / sw) <= 130.0 && fabs((double)est.cov_yy_mm2 - cyy / sw) <= 130.0);
+    assert_true(fabs((double)est.cov_xy_mm2 - cxy / sw) <= 130.0);
+    /* a motion update of zero caches every particle's rotation: the same estimate */
+    const fix_odo_t still = {0, 0, 0};
+    g_loc.params.trans_fixed_mm = 0;
+    g_loc.params.rot_fixed_bam = 0;
+    loc_predict(&g_loc, &still);
+    loc_estimate_t est2;
+    loc_estimate(&g_loc, &est2);
+    assert_int_equal(est.pose.x_mm, est2.pose.x_mm);
+    assert_int_equal(est.pose.y_mm, est2.pose.y_mm);
+    assert_int_equal(est.pose.heading_bam, est2.pose.heading_bam);
+    assert_true(est.cov_xx_mm2 == est2.cov_xx_mm2 && est.cov_xy_mm2 == est2.cov_xy_mm2 &&
+                est.cov_yy_mm2 == est2.cov_yy_mm2 && est.var_heading_bam2 == est2.var_heading_bam2);
+    assert_int_equal(est.sigma_pos_mm, est2.sigma_pos_mm);
+}
+
+static void test_estimate_narrow_and_wide_fields(void **state)
+{
+    (void)state;
+    check_estimate_against_double(2100, 1350, 300, -200);   /* the 2004 field: 32-bit sums */
+    check_estimate_against_double(2100, 1350, -2000, 1300); /* at a corner */
+    check_estimate_against_double(9000, 6000, 8500, -5500); /* a wide field: 64-bit sums */
+}
+
 static void test_covariance_grows_without_landmarks(void **state)
 {
     (void)state;
@@ -412,9 +516,11 @@ int main(void)
         cmocka_unit_test(test_resampling_keeps_the_weights_meaning),
         cmocka_unit_test(test_reset_triggers_and_does_not),
         cmocka_unit_test(test_reset_draws_from_ranged_observations),
+        cmocka_unit_test(test_reset_candidate_budget),
         cmocka_unit_test(test_bad_input_changes_nothing),
         cmocka_unit_test(test_global_localisation_converges),
         cmocka_unit_test(test_covariance_grows_without_landmarks),
+        cmocka_unit_test(test_estimate_narrow_and_wide_fields),
         cmocka_unit_test(test_same_seed_same_particles),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
