@@ -49,7 +49,8 @@ static void check_against_ref(const int32_t *a, size_t n, const st_features_t *f
 {
     double var[3], cor[3], mean[3], amp[ST_DFT_BINS][3], jerk[3], abs_sum[3];
     ref_st_features(a, n, var, cor);
-    static const int kbin[ST_DFT_BINS] = {2, 4};
+    static const int kbin[ST_DFT_BINS] = {2, 4, 8};
+    static const int first[ST_DFT_BINS] = {ST_F_AMP2_X, ST_F_AMP4_X, ST_F_AMP8_X}; /* st.h's layout */
     ref_st_extra(a, n, kbin, ST_DFT_BINS, mean, amp, jerk, abs_sum);
     for (int k = 0; k < 3; k++) {
         /* mean truncated toward zero: |f - mean| < 1; jerk: floor, v - 1 < f <= v */
@@ -66,7 +67,7 @@ static void check_against_ref(const int32_t *a, size_t n, const st_features_t *f
             assert_true(fj > jerk[k] - 1.0 - 1e-6 * (1.0 + jerk[k]));
         }
         for (size_t b = 0; b < ST_DFT_BINS; b++) {
-            double got = 128.0 * sqrt((double)f->f[ST_F_AMP2_X + 3 * (int)b + k]) / (double)n;
+            double got = 128.0 * sqrt((double)f->f[first[b] + k]) / (double)n;
             if (n != ST_WINDOW) {
                 assert_true(got == 0.0);
                 continue;
@@ -172,9 +173,10 @@ static void test_hand_alternating(void **state)
 }
 
 /* A 2 Hz sinusoid of amplitude 3000 mm/s^2 on x (the trot's frequency; 62.5 samples a period),
- * 500 mm/s^2 at 4 Hz on y, gravity on z, slid over three windows: amp2_x = 3000^2 and amp4_y =
- * 500^2 within st.h's bound, the other bins near 0 (whole periods in the window: no leakage),
- * means 0, 0, 9807 within 1 (sum of a whole number of periods). */
+ * 500 mm/s^2 at 4 Hz on y, gravity plus 400 mm/s^2 at 8 Hz on z, slid over three windows:
+ * amp2_x = 3000^2, amp4_y = 500^2 and amp8_z = 400^2 within st.h's bound, the other bins near 0
+ * (whole periods in the window: no leakage), means 0, 0, 9807 within 1 (sum of a whole number of
+ * periods). */
 static void test_sinusoid_bins(void **state)
 {
     (void)state;
@@ -183,31 +185,40 @@ static void test_sinusoid_bins(void **state)
     const double pi = 3.14159265358979323846;
     for (int t = 0; t < 3 * (int)ST_WINDOW + 17; t++) {
         int32_t a[3] = {(int32_t)lround(3000.0 * sin(2.0 * pi * 2.0 * t / 125.0 + 0.3)),
-                        (int32_t)lround(500.0 * cos(2.0 * pi * 4.0 * t / 125.0)), 9807};
+                        (int32_t)lround(500.0 * cos(2.0 * pi * 4.0 * t / 125.0)),
+                        9807 + (int32_t)lround(400.0 * sin(2.0 * pi * 8.0 * t / 125.0 - 1.1))};
         st_window_push(&w, a);
     }
     st_features_t f;
     assert_true(st_features_from_sums(&w.sums, ST_WINDOW, &f));
-    double amp[6];
-    for (int i = 0; i < 6; i++) { /* st.h: the amplitude read back, 128 sqrt(f) / n */
-        amp[i] = 128.0 * sqrt((double)f.f[ST_F_AMP2_X + i]) / 125.0;
+    /* amp[bin][axis], bins 2, 4, 8 Hz; st.h: the amplitude read back, 128 sqrt(f) / n */
+    static const int first[3] = {ST_F_AMP2_X, ST_F_AMP4_X, ST_F_AMP8_X};
+    double amp[3][3];
+    for (int b = 0; b < 3; b++) {
+        for (int k = 0; k < 3; k++) {
+            amp[b][k] = 128.0 * sqrt((double)f.f[first[b] + k]) / 125.0;
+        }
     }
-    /* bound with sum|a| <= 125 * 3000 (x), 125 * 500 (y), 125 * 9807 (z) */
-    const double bx = 2.0 * (1.2e-4 * 125.0 * 3000.0 + 1.5) / 125.0 + 1.03 + 1.0; /* + lround's 0.5 twice */
+    /* bound with sum|a| <= 125 * 3000 (x), 125 * 500 (y), 125 * (9807 + 400) (z), + lround's 0.5
+     * per sample: at most 0.5 on the amplitude 2 |X| / n, twice for safety */
+    const double bx = 2.0 * (1.2e-4 * 125.0 * 3000.0 + 1.5) / 125.0 + 1.03 + 1.0;
     const double by = 2.0 * (1.2e-4 * 125.0 * 500.0 + 1.5) / 125.0 + 1.03 + 1.0;
-    const double bz = 2.0 * (1.2e-4 * 125.0 * 9807.0 + 1.5) / 125.0 + 1.03;
-    assert_true(fabs(amp[0] - 3000.0) <= bx);  /* amp2_x */
-    assert_true(amp[3] <= bx);                 /* amp4_x */
-    assert_true(fabs(amp[4] - 500.0) <= by);   /* amp4_y */
-    assert_true(amp[1] <= by);                 /* amp2_y */
-    assert_true(amp[2] <= bz && amp[5] <= bz); /* z */
+    const double bz = 2.0 * (1.2e-4 * 125.0 * 10207.0 + 1.5) / 125.0 + 1.03 + 1.0;
+    const double want[3][3] = {{3000.0, 0.0, 0.0}, {0.0, 500.0, 0.0}, {0.0, 0.0, 400.0}};
+    const double bound[3] = {bx, by, bz};
+    for (int b = 0; b < 3; b++) {
+        for (int k = 0; k < 3; k++) {
+            assert_true(fabs(amp[b][k] - want[b][k]) <= bound[k]);
+        }
+    }
     assert_true(abs(f.f[ST_F_MEAN_X]) <= 1 && abs(f.f[ST_F_MEAN_Y]) <= 1);
-    assert_int_equal(f.f[ST_F_MEAN_Z], 9807);
+    assert_true(abs(f.f[ST_F_MEAN_Z] - 9807) <= 1);
     /* jerk of A sin(w t): mean of (2 A sin(w/2))^2 cos^2 = 2 A^2 sin^2(w/2), w = 2 pi 2 / 125,
      * over 124 pairs, / 128 (st.h) */
     const double jx = 2.0 * 3000.0 * 3000.0 * pow(sin(pi * 2.0 / 125.0), 2.0) * 124.0 / 128.0;
     assert_true(fabs((double)f.f[ST_F_JERK_X] - jx) < 0.01 * jx);
-    assert_int_equal(f.f[ST_F_JERK_Z], 0);
+    const double jz = 2.0 * 400.0 * 400.0 * pow(sin(pi * 8.0 / 125.0), 2.0) * 124.0 / 128.0;
+    assert_true(fabs((double)f.f[ST_F_JERK_Z] - jz) < 0.01 * jz);
 }
 
 static void test_clamp(void **state)
@@ -260,8 +271,81 @@ static void test_tree_eval_and_check(void **state)
     t.node_count = 0;
     assert_false(st_tree_check(&t));
     assert_false(st_tree_check(NULL));
-    assert_true(st_tree_check(&st_tree_surface));
-    assert_true(st_tree_check(&st_tree_game));
+    assert_true(st_forest_check(&st_forest_surface));
+    assert_true(st_forest_check(&st_forest_game));
+}
+
+/* Leaf-only trees of one class each, and a forest of hand_tree and those. */
+static const st_node_t leaf_nodes[3][1] = {
+    {{0, ST_TREE_LEAF, 0, 0, 0}}, {{0, ST_TREE_LEAF, 1, 0, 0}}, {{0, ST_TREE_LEAF, 2, 0, 0}}};
+static const st_tree_t hand_trees[4] = {
+    {"hand", hand_nodes, 5, 3, hand_classes},
+    {"c1", leaf_nodes[1], 1, 3, hand_classes},
+    {"c2", leaf_nodes[2], 1, 3, hand_classes},
+    {"c1", leaf_nodes[1], 1, 3, hand_classes},
+};
+static const st_forest_t hand_forest = {"hand", hand_trees, 4, 3, hand_classes};
+static const st_forest_t hand_one = {"hand", &hand_tree, 1, 3, hand_classes};
+
+/* Plurality with ties to the lowest class (hand-counted), the round-robin run against a brute
+ * recount of every tree's class at its latest evaluation, and the checks. */
+static void test_forest(void **state)
+{
+    (void)state;
+    assert_true(st_forest_check(&hand_forest));
+    int32_t cement[ST_FEATURE_COUNT] = {0}, carpet[ST_FEATURE_COUNT] = {0};
+    carpet[ST_F_VAR_Z] = 5000;
+    carpet[ST_F_COR_XY] = 7;
+    /* cement: 0, 1, 2, 1 -> field by 2 of 4; carpet: 2, 1, 2, 1 -> tie 2:2, the lower (field) */
+    assert_int_equal(st_forest_eval(&hand_forest, cement), 1);
+    assert_int_equal(st_forest_eval(&hand_forest, carpet), 1);
+    const st_forest_t three = {"h3", hand_trees, 3, 3, hand_classes};
+    assert_int_equal(st_forest_eval(&three, carpet), 2); /* 2, 1, 2 */
+    assert_int_equal(st_forest_eval(&three, cement), 0); /* 0, 1, 2: a three-way tie -> 0 */
+    /* round robin, 3 trees a step over 4 trees, inputs alternating */
+    st_forest_run_t run;
+    st_forest_run_init(&run);
+    uint8_t latest[4] = {0xFF, 0xFF, 0xFF, 0xFF};
+    uint32_t next = 0;
+    for (int step = 0; step < 12; step++) {
+        const int32_t *f = (step % 3 == 0) ? carpet : cement;
+        for (int i = 0; i < 3; i++) {
+            latest[next] = st_tree_eval(&hand_trees[next], f);
+            next = (next + 1u) % 4u;
+        }
+        uint32_t votes[3] = {0, 0, 0};
+        for (int k = 0; k < 4; k++) {
+            if (latest[k] != 0xFF) {
+                votes[latest[k]]++;
+            }
+        }
+        uint8_t want = 0;
+        for (uint8_t c = 1; c < 3; c++) {
+            want = votes[c] > votes[want] ? c : want;
+        }
+        assert_int_equal(st_forest_step(&hand_forest, &run, f, 3), want);
+        assert_memory_equal(run.last, latest, 4);
+    }
+    /* per_step beyond the forest's size evaluates each tree once */
+    st_forest_run_init(&run);
+    assert_int_equal(st_forest_step(&hand_forest, &run, carpet, 32), 1);
+    assert_int_equal(run.next, 0);
+    /* checks: no trees, too many, a class count differing from a tree's, a broken tree */
+    st_forest_t bad = hand_forest;
+    bad.tree_count = 0;
+    assert_false(st_forest_check(&bad));
+    bad.tree_count = ST_FOREST_MAX_TREES + 1u;
+    assert_false(st_forest_check(&bad));
+    bad = hand_forest;
+    bad.class_count = 2;
+    assert_false(st_forest_check(&bad));
+    st_node_t broken[1] = {{0, 4, 0, 0, 0}};
+    const st_tree_t bt[2] = {{"h", hand_nodes, 5, 3, hand_classes}, {"b", broken, 1, 3, hand_classes}};
+    bad.trees = bt;
+    bad.tree_count = 2;
+    bad.class_count = 3;
+    assert_false(st_forest_check(&bad));
+    assert_false(st_forest_check(NULL));
 }
 
 static void test_vote_hysteresis(void **state)
@@ -295,16 +379,22 @@ static void test_module_and_bad_input(void **state)
     bad.vote_len = ST_VOTE_MAX + 1u;
     assert_int_equal(st_init(&st, &bad), ST_ERR_ARG);
     bad = p;
-    bad.game_tree = &hand_tree;
-    p.surface_tree = &hand_tree;
+    bad.trees_per_frame = 0;
+    assert_int_equal(st_init(&st, &bad), ST_ERR_ARG);
+    bad.trees_per_frame = ST_FOREST_MAX_TREES + 1u;
+    assert_int_equal(st_init(&st, &bad), ST_ERR_ARG);
+    bad = p;
+    bad.game_forest = &hand_one;
+    p.surface_forest = &hand_one;
     assert_int_equal(st_init(&st, NULL), ST_ERR_ARG);
     assert_memory_equal(&st, &copy, sizeof st);
     st_node_t broken[1] = {{0, 4, 0, 0, 0}};
     st_tree_t bt = {"b", broken, 1, 3, hand_classes};
-    bad.game_tree = &bt;
+    const st_forest_t bf = {"b", &bt, 1, 3, hand_classes};
+    bad.game_forest = &bf;
     assert_int_equal(st_init(&st, &bad), ST_ERR_TABLE);
     assert_memory_equal(&st, &copy, sizeof st);
-    p.game_tree = &hand_tree;
+    p.game_forest = &hand_one;
     assert_int_equal(st_init(&st, &p), ST_OK);
     hal_sensor_frame_t fr;
     memset(&fr, 0, sizeof fr);
@@ -332,6 +422,7 @@ int main(void)
         cmocka_unit_test(test_hand_alternating),
         cmocka_unit_test(test_sinusoid_bins),
         cmocka_unit_test(test_clamp),
+        cmocka_unit_test(test_forest),
         cmocka_unit_test(test_tree_eval_and_check),
         cmocka_unit_test(test_vote_hysteresis),
         cmocka_unit_test(test_module_and_bad_input),
