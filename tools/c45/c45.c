@@ -1076,9 +1076,8 @@ void c45_print(const c45_tree_t *t, const c45_data_t *d, FILE *f) { c45_print_no
 
 /* ---------------------------------------------------------------- cross-validation */
 
-size_t c45_cv_segments(const c45_data_t *d, const c45_params_t *p, uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES])
+size_t c45_cv_folds(const c45_data_t *d, c45_fold_fn fold, void *ctx)
 {
-    memset(conf, 0, sizeof(uint32_t) * C45_MAX_CLASSES * C45_MAX_CLASSES);
     size_t *rows = malloc((d->n_rows ? d->n_rows : 1) * sizeof *rows);
     if (rows == NULL) {
         return 0;
@@ -1100,20 +1099,43 @@ size_t c45_cv_segments(const c45_data_t *d, const c45_params_t *p, uint32_t conf
         if (n_test == 0 || n == 0) {
             continue;
         }
-        c45_tree_t t;
-        if (!c45_train(&t, d, rows, n, p)) {
+        if (!fold(d, rows, n, s, ctx)) {
             break;
         }
-        for (size_t i = 0; i < d->n_rows; i++) {
-            if (d->seg[i] == s) {
-                conf[d->y[i]][c45_classify(&t, &d->x[i * d->n_feat])]++;
-            }
-        }
-        c45_tree_free(&t);
         folds++;
     }
     free(rows);
     return folds;
+}
+
+typedef struct {
+    const c45_params_t *p;
+    size_t count; /* trees of a forest; 0: one tree */
+    uint64_t seed;
+    uint32_t (*conf)[C45_MAX_CLASSES];
+} c45_cv_ctx_t;
+
+static bool c45_fold_tree(const c45_data_t *d, const size_t *train, size_t n_train, int32_t test_seg, void *ctx)
+{
+    const c45_cv_ctx_t *c = ctx;
+    c45_tree_t t;
+    if (!c45_train(&t, d, train, n_train, c->p)) {
+        return false;
+    }
+    for (size_t i = 0; i < d->n_rows; i++) {
+        if (d->seg[i] == test_seg) {
+            c->conf[d->y[i]][c45_classify(&t, &d->x[i * d->n_feat])]++;
+        }
+    }
+    c45_tree_free(&t);
+    return true;
+}
+
+size_t c45_cv_segments(const c45_data_t *d, const c45_params_t *p, uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES])
+{
+    memset(conf, 0, sizeof(uint32_t) * C45_MAX_CLASSES * C45_MAX_CLASSES);
+    c45_cv_ctx_t c = {p, 0, 0, conf};
+    return c45_cv_folds(d, c45_fold_tree, &c);
 }
 
 /* ---------------------------------------------------------------- forests (bagging) */
@@ -1252,45 +1274,28 @@ bool c45_write_forest_c(const c45_forest_t *fo, const c45_data_t *d, const char 
     return ferror(f) == 0;
 }
 
+static bool c45_fold_forest(const c45_data_t *d, const size_t *train, size_t n_train, int32_t test_seg, void *ctx)
+{
+    const c45_cv_ctx_t *c = ctx;
+    c45_forest_t *fo = malloc(sizeof *fo);
+    if (fo == NULL || !c45_forest_train(fo, d, train, n_train, c->p, c->count, c->seed)) {
+        free(fo);
+        return false;
+    }
+    for (size_t i = 0; i < d->n_rows; i++) {
+        if (d->seg[i] == test_seg) {
+            c->conf[d->y[i]][c45_forest_classify(fo, &d->x[i * d->n_feat])]++;
+        }
+    }
+    c45_forest_free(fo);
+    free(fo);
+    return true;
+}
+
 size_t c45_cv_segments_forest(const c45_data_t *d, const c45_params_t *p, size_t count, uint64_t seed,
                               uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES])
 {
     memset(conf, 0, sizeof(uint32_t) * C45_MAX_CLASSES * C45_MAX_CLASSES);
-    size_t *rows = malloc((d->n_rows ? d->n_rows : 1) * sizeof *rows);
-    if (rows == NULL) {
-        return 0;
-    }
-    int32_t seg_max = -1;
-    for (size_t i = 0; i < d->n_rows; i++) {
-        seg_max = d->seg[i] > seg_max ? d->seg[i] : seg_max;
-    }
-    size_t folds = 0;
-    for (int32_t s = 0; s <= seg_max; s++) {
-        size_t n = 0, n_test = 0;
-        for (size_t i = 0; i < d->n_rows; i++) {
-            if (d->seg[i] != s) {
-                rows[n++] = i;
-            } else {
-                n_test++;
-            }
-        }
-        if (n_test == 0 || n == 0) {
-            continue;
-        }
-        c45_forest_t *fo = malloc(sizeof *fo);
-        if (fo == NULL || !c45_forest_train(fo, d, rows, n, p, count, seed)) {
-            free(fo);
-            break;
-        }
-        for (size_t i = 0; i < d->n_rows; i++) {
-            if (d->seg[i] == s) {
-                conf[d->y[i]][c45_forest_classify(fo, &d->x[i * d->n_feat])]++;
-            }
-        }
-        c45_forest_free(fo);
-        free(fo);
-        folds++;
-    }
-    free(rows);
-    return folds;
+    c45_cv_ctx_t c = {p, count, seed, conf};
+    return c45_cv_folds(d, c45_fold_forest, &c);
 }

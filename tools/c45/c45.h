@@ -170,8 +170,14 @@ bool c45_write_forest_c(const c45_forest_t *fo, const c45_data_t *d, const char 
 /* The seed of the committed forests and of the experiments' cross-validation. */
 #define C45_FOREST_SEED 2004u
 
-/* Cross-validation over segment ids (report 4.2): for each distinct id s, train on the rows
- * with seg != s, test on seg == s. conf[true][predicted] counts. Returns the fold count. */
+/* The folds of the cross-validation over segment ids (report 4.2): for each distinct id s with
+ * rows both in it and out of it, fold(d, train, n_train, s, ctx) gets the rows with seg != s to
+ * train on and tests on the rows with seg == s itself; it returns false to stop. Returns the
+ * folds that returned true (0 when out of memory). */
+typedef bool (*c45_fold_fn)(const c45_data_t *d, const size_t *train, size_t n_train, int32_t test_seg, void *ctx);
+size_t c45_cv_folds(const c45_data_t *d, c45_fold_fn fold, void *ctx);
+/* Cross-validation over segment ids with one tree a fold: conf[true][predicted] counts.
+ * Returns the fold count. */
 size_t c45_cv_segments(const c45_data_t *d, const c45_params_t *p, uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES]);
 /* The same with a forest of `count` trees per fold (seed as c45_forest_train). */
 size_t c45_cv_segments_forest(const c45_data_t *d, const c45_params_t *p, size_t count, uint64_t seed,

@@ -67,43 +67,45 @@ static void run_class(c45_data_t *d, uint8_t cls, simaccel_surface_id_t surf, si
     free(s);
 }
 
-/* The same folds as c45_cv_segments, each test segment's windows classified in time order and
- * smoothed by the firmware's vote (st_vote) over the last `vote_rows` windows of the segment. */
+/* The same folds as c45_cv_segments (c45_cv_folds), each test segment's windows classified in
+ * time order and smoothed by the firmware's vote (st_vote) over the last `vote_rows` windows of
+ * the segment. */
+typedef struct {
+    const c45_params_t *p;
+    size_t trees;
+    uint8_t vote_rows;
+    uint32_t (*conf)[C45_MAX_CLASSES];
+} voted_ctx_t;
+
+static bool fold_voted(const c45_data_t *d, const size_t *train, size_t n_train, int32_t test_seg, void *ctx)
+{
+    const voted_ctx_t *c = ctx;
+    static c45_forest_t t;
+    if (!c45_forest_train(&t, d, train, n_train, c->p, c->trees, C45_FOREST_SEED)) {
+        return true; /* a fold that cannot be trained adds nothing; the others still count */
+    }
+    st_vote_t v;
+    uint8_t cls_prev = 0xFFu;
+    for (size_t i = 0; i < d->n_rows; i++) {
+        if (d->seg[i] != test_seg) {
+            continue;
+        }
+        if (d->y[i] != cls_prev) { /* a class's own segment starts: a fresh vote */
+            st_vote_init(&v, c->vote_rows);
+            cls_prev = d->y[i];
+        }
+        c->conf[d->y[i]][st_vote_push(&v, c45_forest_classify(&t, &d->x[i * d->n_feat]))]++;
+    }
+    c45_forest_free(&t);
+    return true;
+}
+
 static void cv_voted(const c45_data_t *d, const c45_params_t *p, size_t trees, uint8_t vote_rows,
                      uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES])
 {
     memset(conf, 0, sizeof(uint32_t) * C45_MAX_CLASSES * C45_MAX_CLASSES);
-    size_t *rows = malloc(d->n_rows * sizeof *rows);
-    int32_t seg_max = -1;
-    for (size_t i = 0; i < d->n_rows; i++) {
-        seg_max = d->seg[i] > seg_max ? d->seg[i] : seg_max;
-    }
-    for (int32_t s = 0; s <= seg_max && rows != NULL; s++) {
-        size_t n = 0;
-        for (size_t i = 0; i < d->n_rows; i++) {
-            if (d->seg[i] != s) {
-                rows[n++] = i;
-            }
-        }
-        static c45_forest_t t;
-        if (n == d->n_rows || !c45_forest_train(&t, d, rows, n, p, trees, C45_FOREST_SEED)) {
-            continue;
-        }
-        st_vote_t v;
-        uint8_t cls_prev = 0xFFu;
-        for (size_t i = 0; i < d->n_rows; i++) {
-            if (d->seg[i] != s) {
-                continue;
-            }
-            if (d->y[i] != cls_prev) { /* a class's own segment s starts: a fresh vote */
-                st_vote_init(&v, vote_rows);
-                cls_prev = d->y[i];
-            }
-            conf[d->y[i]][st_vote_push(&v, c45_forest_classify(&t, &d->x[i * d->n_feat]))]++;
-        }
-        c45_forest_free(&t);
-    }
-    free(rows);
+    voted_ctx_t c = {p, trees, vote_rows, conf};
+    (void)c45_cv_folds(d, fold_voted, &c);
 }
 
 static double to_pct(uint32_t conf[C45_MAX_CLASSES][C45_MAX_CLASSES], double pct[3][3])
