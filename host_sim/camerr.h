@@ -39,6 +39,9 @@ typedef struct {
     bool calibrated;         /* each firmware is given its robot's joint offsets and mounting as
                                 its calibration: a perfect calibration (an upper bound for any
                                 calibration tool); the body's motion and the noise stay */
+    char calib_file[256];    /* each firmware's calibration from this file instead (a calibration
+                                tool's, common/camcalib_file.h; "{robot}" is replaced by the robot's
+                                index in the scenario); "" none */
 } camerr_params_t;
 
 typedef struct {

@@ -94,10 +94,17 @@ typedef struct {
     bool *dst;
 } bool_key_t;
 
-/* A mapping of numeric keys and boolean keys (bools may be NULL, nb 0); anything else is an
- * error. */
-static int get_keys(ctx_t *c, const yaml_node_t *n, const char *section, const num_key_t *keys, size_t nk,
-                    const bool_key_t *bools, size_t nb)
+/* A string key: its text, at most cap - 1 bytes, into dst. */
+typedef struct {
+    const char *key;
+    char *dst;
+    size_t cap;
+} str_key_t;
+
+/* A mapping of numeric, boolean and string keys (bools and strs may be NULL with nb, ns 0);
+ * anything else is an error. */
+static int get_keys_str(ctx_t *c, const yaml_node_t *n, const char *section, const num_key_t *keys, size_t nk,
+                        const bool_key_t *bools, size_t nb, const str_key_t *strs, size_t ns)
 {
     if (n == NULL || n->type != YAML_MAPPING_NODE) {
         return fail(c, n, section, "expected a mapping");
@@ -118,6 +125,18 @@ static int get_keys(ctx_t *c, const yaml_node_t *n, const char *section, const n
             }
             continue;
         }
+        size_t t = 0;
+        while (t < ns && (ks == NULL || strcmp(ks, strs[t].key) != 0)) {
+            t++;
+        }
+        if (t < ns) {
+            const char *sv = scalar(v);
+            if (sv == NULL || sv[0] == '\0' || strlen(sv) >= strs[t].cap) {
+                return fail(c, v, full, "expected a non-empty string (shorter than 256 bytes)");
+            }
+            memcpy(strs[t].dst, sv, strlen(sv) + 1);
+            continue;
+        }
         size_t i = 0;
         while (i < nk && (ks == NULL || strcmp(ks, keys[i].key) != 0)) {
             i++;
@@ -130,6 +149,12 @@ static int get_keys(ctx_t *c, const yaml_node_t *n, const char *section, const n
         }
     }
     return 0;
+}
+
+static int get_keys(ctx_t *c, const yaml_node_t *n, const char *section, const num_key_t *keys, size_t nk,
+                    const bool_key_t *bools, size_t nb)
+{
+    return get_keys_str(c, n, section, keys, nk, bools, nb, NULL, 0);
 }
 
 /* A mapping of numeric keys only. */
@@ -426,8 +451,13 @@ static int get_camera(ctx_t *c, const yaml_node_t *v, sim_params_t *p, sim_cam_f
     };
     const bool_key_t bools[] = {
         {"render", &p->render}, {"body_motion", &p->camerr.body_motion}, {"calibrated", &p->camerr.calibrated}};
-    if (get_keys(c, v, "camera", keys, sizeof keys / sizeof keys[0], bools, 3) != 0) {
+    /* A calibration tool's files (tools/camcalib, common/camcalib_file.h), read by sim_init. */
+    const str_key_t strs[] = {{"calib_file", p->camerr.calib_file, sizeof p->camerr.calib_file}};
+    if (get_keys_str(c, v, "camera", keys, sizeof keys / sizeof keys[0], bools, 3, strs, 1) != 0) {
         return -1;
+    }
+    if (p->camerr.calibrated && p->camerr.calib_file[0] != '\0') {
+        return fail(c, v, "camera", "calibrated (perfect) and calib_file (a tool's) exclude each other");
     }
     if (global->drop + global->freeze > 1) {
         return fail(c, v, "camera", "drop_rate + freeze_rate is more than 1");

@@ -9,6 +9,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "afile.h"
+#include "camcalib_file.h"
 #include "scenario.h"
 #include "telem.h"
 
@@ -183,6 +185,16 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
         memset(&calib, 0, sizeof calib);
         if (p->camerr.calibrated) {
             camerr_perfect_calib(&r->cerr, &calib);
+        } else if (p->camerr.calib_file[0] != '\0') {
+            char path[AFILE_PATH_MAX] = "", why[512] = "";
+            if (camcalib_path(p->camerr.calib_file, i, path, sizeof path) != 0 ||
+                camcalib_load(path, &calib, why, sizeof why) != CAMCALIB_OK) {
+                snprintf(err, err_len, "robot %d: camera calibration: %s", i,
+                         path[0] != '\0' ? why : "the file pattern is too long");
+                phys_destroy(s->phys);
+                s->phys = NULL;
+                return -1;
+            }
         }
         const robot_params_t rp = {.team = (robot_team_t)st->team,
                                    .number = st->number,

@@ -1,0 +1,313 @@
+/*
+ * camcalib - the calibration frames of a robot's camera (issue 28), in the simulator: the robot
+ * stands still at known field poses with its head held at known joint angles, as teams calibrate
+ * on the field before a game, and each frame's field-line features go to a text file that
+ * tools/camcalib/camcalib.py fits (least squares, scipy) to the camera's mounting and head joint
+ * offsets.
+ *
+ *   camcalib frames --scenario FILE [--seed N] --robot I [--table FILE] --out FEATURES
+ *   camcalib truth  --scenario FILE [--seed N] --robot I      the hidden errors (for checks only)
+ *   camcalib project --scenario FILE [--seed N] --robot I     reference projections (model check)
+ *
+ * frames: every pose of the calibration set is rendered by host_sim/render from the robot's true
+ * camera (host_sim/camerr: its hidden joint offsets and mounting, drawn from the scenario's seed
+ * as the game draws them; standing, so the body does not move), and classified by the firmware's
+ * own colour segmentation (vision/seg.c, the colour table). The features are the midpoints of
+ * white runs along rows and along columns that carpet bounds on both sides and that are short
+ * (chords across a field line, not along one): a chord's midpoint lies on the line's centre line,
+ * so the model needs no line width. With each frame go the robot's field pose (known: it was
+ * placed there) and the head joints as the firmware reads them: the mean of 32 readings (a quarter
+ * of a second of standing still), rounded to binary angles as the frame carries them.
+ *
+ * Output (FEATURES), text:
+ *   F index x_mm y_mm heading_deg body_h_mm pitch_deg tilt_deg pan_deg nod_deg
+ *   P col row             a feature of the frame above (firmware pixels: centres at whole numbers)
+ * truth: the nine hidden values in the calibration file's keys (common/camcalib_file.h).
+ * project: per pose an F line with the joints read without noise (true + offset), then
+ *   Q x_mm y_mm z_mm col row   a field point where the simulator's true camera puts it.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "camcalib_file.h"
+#include "camerr.h"
+#include "render.h"
+#include "scenario.h"
+#include "sim.h"
+#include "vision/seg.h"
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+#define CC_READINGS 32 /* joint readings averaged per pose */
+#define CC_RUN_MAX 40  /* a longer white run goes along a line, not across it */
+
+/* The calibration set: where the robot stands and where its head looks. */
+typedef struct {
+    double x_mm, y_mm, heading_deg;
+} cc_spot_t;
+
+/* Three spots that see field lines at 0.3-2 m: behind the centre circle facing it, before the
+ * yellow goalie box, and beside the centre circle facing across the field. */
+static const cc_spot_t cc_spots[] = {{-700, 0, 0}, {900, 300, 0}, {-250, -750, 90}};
+
+/* Head angles (tilt, pan, nod; deg): pans to both sides (a tilt offset then turns the picture
+ * about another axis than the mounting's pitch does) and nods up with the tilt down (a pan offset
+ * then turns it about another axis than the mounting's yaw). Every one looks at the ground. */
+static const double cc_heads[][3] = {
+    {-10, 0, 0},   {-30, 0, 0},    {-50, 0, 0},   {-10, -40, 0},  {-10, 40, 0},
+    {-30, -45, 0}, {-30, 45, 0},   {-45, 0, 30},  {-45, -40, 30}, {-45, 40, 30},
+    {-60, 0, 40},  {-60, -30, 40}, {-60, 30, 40}, {-25, -20, 10}, {-25, 20, 10},
+};
+
+#define CC_SPOTS (int)(sizeof cc_spots / sizeof cc_spots[0])
+#define CC_HEADS (int)(sizeof cc_heads / sizeof cc_heads[0])
+
+static int usage(void)
+{
+    fprintf(stderr, "usage: camcalib frames|truth|project --scenario FILE [--seed N] --robot I "
+                    "[--table FILE] [--out FILE]\n");
+    return 2;
+}
+
+/* An angle as the camera frame carries it: binary angles (render_hal_frame's rounding). */
+static double bam_deg(double rad) { return (double)sim_deg_to_bam(rad / DEG) * (360.0 / 65536.0); }
+
+static void body_at(const sim_params_t *sp, const cc_spot_t *s, const double head_deg[3], simcam_body_t *b)
+{
+    b->x_mm = s->x_mm;
+    b->y_mm = s->y_mm;
+    b->heading_rad = s->heading_deg * DEG;
+    b->body_h_mm = sp->walk.body_h_mm;
+    b->pitch_rad = sp->walk.pitch_deg * DEG;
+    b->tilt_rad = head_deg[0] * DEG;
+    b->pan_rad = head_deg[1] * DEG;
+    b->nod_rad = head_deg[2] * DEG;
+}
+
+/* Midpoints of white runs bounded by carpet: `n` pixels from `cls` at start, `step` apart (a row
+ * or a column); the other coordinate is `fixed`. */
+static void runs(FILE *fp, const uint8_t *cls, int n, int step, int fixed, int along_rows)
+{
+    int k = 0;
+    while (k < n) {
+        if (cls[k * step] != FIELD_CLASS_WHITE) {
+            k++;
+            continue;
+        }
+        const int a = k;
+        while (k < n && cls[k * step] == FIELD_CLASS_WHITE) {
+            k++;
+        }
+        const int b = k - 1; /* the run is a..b */
+        if (a > 0 && k < n && b - a + 1 <= CC_RUN_MAX && cls[(a - 1) * step] == FIELD_CLASS_FLOOR &&
+            cls[k * step] == FIELD_CLASS_FLOOR) {
+            const double mid = 0.5 * (a + b);
+            if (along_rows) {
+                fprintf(fp, "P %.1f %d\n", mid, fixed);
+            } else {
+                fprintf(fp, "P %d %.1f\n", fixed, mid);
+            }
+        }
+    }
+}
+
+static int frames(const sim_params_t *sp, camerr_robot_t *er, const char *table_path, const char *out)
+{
+    static uint8_t table_bytes[1 << 18];
+    static seg_table_t table;
+    static render_t render;
+    static render_image_t img;
+    static uint8_t cls[RENDER_PIXELS];
+    static uint8_t col[RENDER_H];
+    char err[512];
+    size_t tlen = 0;
+    if (sim_load_table(table_path, table_bytes, sizeof table_bytes, &tlen, err, sizeof err) != 0) {
+        fprintf(stderr, "camcalib: %s\n", err);
+        return 1;
+    }
+    seg_table_init(&table);
+    if (seg_table_load(&table, table_bytes, tlen) != SEG_OK) {
+        fprintf(stderr, "camcalib: %s: the colour table is refused\n", table_path);
+        return 1;
+    }
+    if (render_init(&render, &field_2004, &sp->cam) != 0) {
+        fprintf(stderr, "camcalib: render_init refused the scenario's camera\n");
+        return 1;
+    }
+    FILE *fp = fopen(out, "w");
+    if (fp == NULL) {
+        fprintf(stderr, "camcalib: %s: cannot write\n", out);
+        return 1;
+    }
+    fprintf(fp,
+            "# camcalib frames: seed %llu; F index x_mm y_mm heading_deg body_h_mm pitch_deg tilt_deg pan_deg "
+            "nod_deg, then P col row\n",
+            (unsigned long long)sp->seed);
+    /* No ball or robot in the picture: the field is cleared for calibration. */
+    render_scene_t scene;
+    memset(&scene, 0, sizeof scene);
+    scene.ball_x_mm = -5000;
+    scene.ball_y_mm = -5000;
+    int index = 0;
+    for (int s = 0; s < CC_SPOTS; s++) {
+        for (int h = 0; h < CC_HEADS; h++, index++) {
+            simcam_body_t b, bt;
+            simcam_errors_t e;
+            body_at(sp, &cc_spots[s], cc_heads[h], &b);
+            camerr_true_body(er, &sp->camerr, NULL, &b, &bt, &e); /* standing: no body motion */
+            simcam_pose_t cam;
+            simcam_chain_err(&bt, &e, RENDER_W, RENDER_H, &cam);
+            const double rate[2] = {0, 0};
+            render_frame(&render, &scene, -1, &cam, rate, sp->seed * 7919u + (uint64_t)index, &img);
+            if (seg_classify(&table, img.y, img.u, img.v, RENDER_W, RENDER_H, RENDER_W, cls) != SEG_OK) {
+                fclose(fp);
+                return 1;
+            }
+            const double head_true[3] = {b.tilt_rad, b.pan_rad, b.nod_rad};
+            double mean[3] = {0, 0, 0};
+            /* The head has come to rest before the readings count: the readings lag the joints
+             * (camerr's latency), so the first ones after a move are of the previous pose. */
+            for (int k = 0; k < CAMERR_LAG_MAX; k++) {
+                double read[3];
+                camerr_sense_head(er, &sp->camerr, head_true, read);
+            }
+            for (int k = 0; k < CC_READINGS; k++) {
+                double read[3];
+                camerr_sense_head(er, &sp->camerr, head_true, read);
+                for (int j = 0; j < 3; j++) {
+                    mean[j] += read[j] / CC_READINGS;
+                }
+            }
+            fprintf(fp, "F %d %.1f %.1f %.3f %.3f %.4f %.6f %.6f %.6f\n", index, b.x_mm, b.y_mm,
+                    cc_spots[s].heading_deg, b.body_h_mm, sp->walk.pitch_deg, bam_deg(mean[0]), bam_deg(mean[1]),
+                    bam_deg(mean[2]));
+            for (int r = 0; r < RENDER_H; r++) {
+                runs(fp, cls + r * RENDER_W, RENDER_W, 1, r, 1);
+            }
+            for (int c = 0; c < RENDER_W; c++) {
+                for (int r = 0; r < RENDER_H; r++) {
+                    col[r] = cls[r * RENDER_W + c];
+                }
+                runs(fp, col, RENDER_H, 1, c, 0);
+            }
+        }
+    }
+    const int bad = ferror(fp) != 0;
+    if (fclose(fp) != 0 || bad) {
+        fprintf(stderr, "camcalib: %s: write error\n", out);
+        return 1;
+    }
+    return 0;
+}
+
+static void truth(const camerr_robot_t *er)
+{
+    static const char *const keys[9] = {"tilt_offset_deg", "pan_offset_deg",  "nod_offset_deg",
+                                        "mount_roll_deg",  "mount_pitch_deg", "mount_yaw_deg",
+                                        "mount_fwd_mm",    "mount_left_mm",   "mount_up_mm"};
+    printf("%s %d\n", CAMCALIB_MAGIC, CAMCALIB_VERSION);
+    for (int k = 0; k < 3; k++) {
+        printf("%s %.9f\n", keys[k], er->joint_offset_rad[k] / DEG);
+    }
+    for (int k = 0; k < 3; k++) {
+        printf("%s %.9f\n", keys[3 + k], er->mount_rot_rad[k] / DEG);
+    }
+    for (int k = 0; k < 3; k++) {
+        printf("%s %.9f\n", keys[6 + k], er->mount_mm[k]);
+    }
+}
+
+/* Field points the true camera sees, from the simulator's double chain with the robot's errors. */
+static void project(const sim_params_t *sp, const camerr_robot_t *er)
+{
+    int index = 0;
+    for (int s = 0; s < CC_SPOTS; s++) {
+        for (int h = 0; h < CC_HEADS; h++, index++) {
+            simcam_body_t b, bt;
+            simcam_errors_t e;
+            body_at(sp, &cc_spots[s], cc_heads[h], &b);
+            camerr_true_body(er, &sp->camerr, NULL, &b, &bt, &e);
+            simcam_pose_t cam;
+            simcam_chain_err(&bt, &e, RENDER_W, RENDER_H, &cam);
+            printf("F %d %.1f %.1f %.3f %.3f %.4f %.9f %.9f %.9f\n", index, b.x_mm, b.y_mm, cc_spots[s].heading_deg,
+                   b.body_h_mm, sp->walk.pitch_deg, (b.tilt_rad + er->joint_offset_rad[0]) / DEG,
+                   (b.pan_rad + er->joint_offset_rad[1]) / DEG, (b.nod_rad + er->joint_offset_rad[2]) / DEG);
+            for (int gx = -2000; gx <= 2000; gx += 250) {
+                for (int gy = -1250; gy <= 1250; gy += 250) {
+                    for (int z = 0; z <= 200; z += 200) {
+                        const double p[3] = {gx, gy, z};
+                        double u, v;
+                        if (simcam_project(&cam, p, &u, &v) && u >= 0 && u <= RENDER_W && v >= 0 && v <= RENDER_H) {
+                            /* simcam's pixel centres are at +0.5, the firmware's at whole numbers. */
+                            printf("Q %d %d %d %.9f %.9f\n", gx, gy, z, u - 0.5, v - 0.5);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        return usage();
+    }
+    const char *cmd = argv[1], *scenario = NULL, *table = "data/tables/default.cmvt", *out = NULL;
+    long long seed = -1, robot = -1;
+    for (int i = 2; i < argc; i++) {
+        if (i + 1 >= argc) {
+            return usage();
+        }
+        char *end = NULL;
+        if (strcmp(argv[i], "--scenario") == 0) {
+            scenario = argv[++i];
+        } else if (strcmp(argv[i], "--table") == 0) {
+            table = argv[++i];
+        } else if (strcmp(argv[i], "--out") == 0) {
+            out = argv[++i];
+        } else if (strcmp(argv[i], "--seed") == 0) {
+            seed = strtoll(argv[++i], &end, 10);
+            if (*end != '\0' || seed < 0) {
+                return usage();
+            }
+        } else if (strcmp(argv[i], "--robot") == 0) {
+            robot = strtoll(argv[++i], &end, 10);
+            if (*end != '\0' || robot < 0 || robot >= SIM_MAX_ROBOTS) {
+                return usage();
+            }
+        } else {
+            return usage();
+        }
+    }
+    if (scenario == NULL || robot < 0) {
+        return usage();
+    }
+    static sim_params_t sp;
+    scenario_out_t so;
+    char err[512];
+    sim_default_params(&sp);
+    if (scenario_load(scenario, &sp, &so, err, sizeof err) != 0) {
+        fprintf(stderr, "camcalib: %s\n", err);
+        return 2;
+    }
+    if (seed >= 0) {
+        sp.seed = (uint64_t)seed;
+    }
+    camerr_robot_t er;
+    camerr_robot_init(&er, &sp.camerr, sp.seed, (int)robot, NULL);
+    if (strcmp(cmd, "frames") == 0 && out != NULL) {
+        return frames(&sp, &er, table, out);
+    }
+    if (strcmp(cmd, "truth") == 0) {
+        truth(&er);
+        return 0;
+    }
+    if (strcmp(cmd, "project") == 0) {
+        project(&sp, &er);
+        return 0;
+    }
+    return usage();
+}
