@@ -13,10 +13,10 @@ joint angles (as read), and per frame the midpoints of chords across the white f
 model is the camera of firmware/vision/cam.h in double precision (written here from that
 header's definition, checked against host_sim/camchain.c by check-model): the kinematic chain
 with the joints read less their offsets and the mounting after the chain's last offset, a pinhole.
-The field model is firmware/field/field_2004.c's centre lines: seven straight lines and the
-centre circle (a 72-gon: its chords are within 0.3 mm of the circle). Each feature's residual is
-its image distance (px) to the nearest projected centre line, so the cost is in pixels,
-where the features' errors are alike at every range.
+The field model is firmware/field/field_2004.c's lines, 25 mm wide: seven straight lines and the
+centre circle (72-gons: their chords are within 0.3 mm of the circles). Each feature's residual is
+its image distance (px) from the model's chord midpoint on the nearest line (chord_residual), so
+the cost is in pixels, where the features' errors are alike at every range.
 
 Observability (cam.h's chain): a nod offset is exactly a mounting pitch plus a displacement. The
 reading less the offset, Ry(-(nod - o)) = Ry(-nod) Ry(o), and Ry(o) T(L) = T(Ry(o) L) Ry(o) with
@@ -45,7 +45,7 @@ NOD = (0.0, 0.0, 80.0)
 LENS = (81.06, 0.0, -14.6)
 
 # firmware/field/field_2004.c
-L2, W2, BOX_X, BOX_Y, CIRCLE_R = 2100.0, 1350.0, 2100.0 - 650.0, 650.0, 300.0
+L2, W2, BOX_X, BOX_Y, CIRCLE_R, LINE_W = 2100.0, 1350.0, 2100.0 - 650.0, 650.0, 300.0, 25.0
 LINES = [((0, -W2), (0, W2)),
          ((-L2, BOX_Y), (-BOX_X, BOX_Y)), ((-BOX_X, BOX_Y), (-BOX_X, -BOX_Y)), ((-BOX_X, -BOX_Y), (-L2, -BOX_Y)),
          ((L2, BOX_Y), (BOX_X, BOX_Y)), ((BOX_X, BOX_Y), (BOX_X, -BOX_Y)), ((BOX_X, -BOX_Y), (L2, -BOX_Y))]
@@ -62,11 +62,20 @@ GATE_PX = 3.0         # after the first fit, features farther than this from eve
 
 
 def segments():
-    seg = [(a[0], a[1], b[0], b[1]) for a, b in LINES]
+    """The field's lines as rows (centre line x0 y0 x1 y1, then its two edges the same way, the
+    edges offset by half the line's width to the same sides)."""
+    hw = LINE_W / 2.0
+    seg = []
+    for (ax, ay), (bx, by) in LINES:
+        n = np.array([-(by - ay), bx - ax]) / math.hypot(bx - ax, by - ay)
+        seg.append((ax, ay, bx, by, ax + hw * n[0], ay + hw * n[1], bx + hw * n[0], by + hw * n[1],
+                    ax - hw * n[0], ay - hw * n[1], bx - hw * n[0], by - hw * n[1]))
     t = np.linspace(0, 2 * math.pi, CIRCLE_N + 1)
     for k in range(CIRCLE_N):
-        seg.append((CIRCLE_R * math.cos(t[k]), CIRCLE_R * math.sin(t[k]),
-                    CIRCLE_R * math.cos(t[k + 1]), CIRCLE_R * math.sin(t[k + 1])))
+        row = []
+        for r in (CIRCLE_R, CIRCLE_R + hw, CIRCLE_R - hw):
+            row += [r * math.cos(t[k]), r * math.sin(t[k]), r * math.cos(t[k + 1]), r * math.sin(t[k + 1])]
+        seg.append(tuple(row))
     return np.array(seg, dtype=float)
 
 
@@ -119,8 +128,9 @@ def ground(r, t, px):
     return t[None, :2] + s[:, None] * d[:, :2]
 
 
-def image_segments(r, t, seg):
-    """The field's centre lines in the image, clipped to NEAR_MM in front; NaN where behind."""
+def image_segment(r, t, seg):
+    """Ground segments (x0 y0 x1 y1 rows) in the image, clipped to NEAR_MM in front; NaN where
+    behind."""
     a = np.column_stack([seg[:, 0], seg[:, 1], np.zeros(len(seg))])
     b = np.column_stack([seg[:, 2], seg[:, 3], np.zeros(len(seg))])
     ca, cb = to_cam(r, t, a), to_cam(r, t, b)
@@ -137,21 +147,63 @@ def image_segments(r, t, seg):
     return pa, pb
 
 
-def line_dist(p, pa, pb):
-    """Each point's distance to the nearest of the segments (pa -> pb)."""
+def image_lines(r, t, seg):
+    """The centre lines and both edges of every line in the image."""
+    return tuple(image_segment(r, t, seg[:, 4 * q:4 * q + 4]) for q in range(3))
+
+
+def seg_dist(p, pa, pb):
+    """Each point's distance to each segment (pa -> pb), N x M; inf for a segment behind."""
     ab = pb - pa
     ap = p[:, None, :] - pa[None, :, :]
     l2 = np.maximum((ab ** 2).sum(axis=1), 1e-12)
     u = np.clip((ap * ab[None]).sum(axis=2) / l2[None], 0.0, 1.0)
-    foot = pa[None] + u[:, :, None] * ab[None]
-    d = np.hypot(p[:, None, 0] - foot[:, :, 0], p[:, None, 1] - foot[:, :, 1])
-    d = np.where(np.isnan(d), np.inf, d)
-    # Unsigned: a sign (the side of the line) would flip where the nearest segment changes
-    # (at a line's end, between two lines), and the finite differences would see a jump there.
-    return np.min(d, axis=1)
+    fx = pa[None, :, 0] + u * ab[None, :, 0]
+    fy = pa[None, :, 1] + u * ab[None, :, 1]
+    d = np.hypot(p[:, None, 0] - fx, p[:, None, 1] - fy)
+    return np.where(np.isnan(d), np.inf, d)
+
+
+def unit(a, b):
+    d = b - a
+    return d / np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12)[:, None]
+
+
+def chord_residual(p, along_col, img):
+    """A feature's residual: the chord's midpoint against the model's. A chord along a row (a
+    column) across a line ends on the line's two projected edges, so the model's midpoint is
+    halfway between the edges' crossings of the feature's row (column); perspective makes that
+    differ from the projected centre line by up to 0.3 px at 0.3 m. The offset along the row is
+    scaled by the sine of the line's angle to it: a distance across the line, the same weight for
+    a feature whichever the line's direction. Beyond a segment's ends the distance past the end
+    is added (hypot), and the residual is the least over the segments: a continuous function of
+    the calibration, as the finite differences of the Jacobian need (a residual that jumped where
+    the nearest line changes would swamp them)."""
+    (ca, cb), (ea, eb), (fa, fb) = img
+    px, py = p[:, 0:1], p[:, 1:2]
+    col = along_col[:, None]
+    dc = unit(ca, cb)
+    length = np.hypot(cb[:, 0] - ca[:, 0], cb[:, 1] - ca[:, 1])
+    u = (px - ca[None, :, 0]) * dc[None, :, 0] + (py - ca[None, :, 1]) * dc[None, :, 1]
+    past = np.maximum(0.0, np.maximum(-u, u - length[None, :]))
+    # A row chord moves along x: a line's crossing of the row is offset from the feature by its
+    # signed distance over its direction's y share (x share for a column chord).
+    off = 0.0
+    for a, b in ((ea, eb), (fa, fb)):
+        d = unit(a, b)
+        sd = d[None, :, 0] * (py - a[None, :, 1]) - d[None, :, 1] * (px - a[None, :, 0])
+        share = np.where(col, d[None, :, 0], d[None, :, 1])
+        share = np.where(np.abs(share) > 1e-6, share, 1e-6)
+        off = off + 0.5 * sd / share
+    across = off * np.abs(np.where(col, dc[None, :, 0], dc[None, :, 1]))
+    r = np.hypot(across, past)
+    r = np.where(np.isfinite(r), r, 1e3)
+    return np.min(r, axis=1)
 
 
 def load_frames(path):
+    """Frames (F lines) and each frame's rows: R/C features as (col, row, 0 row chord / 1 column
+    chord), Q reference points as (x, y, z, col, row)."""
     frames, pts = [], []
     with open(path) as fp:
         for line in fp:
@@ -161,9 +213,11 @@ def load_frames(path):
             if w[0] == "F":
                 frames.append(tuple(float(v) for v in w[2:10]))
                 pts.append([])
-            elif w[0] in ("P", "Q"):
-                pts[-1].append(tuple(float(v) for v in w[1:]))
-    return frames, [np.array(p, dtype=float).reshape(-1, 2 if not p or len(p[0]) == 2 else 5) for p in pts]
+            elif w[0] in ("R", "C"):
+                pts[-1].append((float(w[1]), float(w[2]), 0.0 if w[0] == "R" else 1.0))
+            elif w[0] == "Q":
+                pts[-1].append(tuple(float(v) for v in w[1:6]))
+    return frames, [np.array(p, dtype=float).reshape(-1, 3 if not p or len(p[0]) == 3 else 5) for p in pts]
 
 
 def full(x):
@@ -181,14 +235,14 @@ class Problem:
             if len(p) == 0:
                 continue
             r, t = camera(fr, zero)
-            g = ground(r, t, p)
+            g = ground(r, t, p[:, :2])
             keep = (np.abs(g[:, 0]) < L2 - FIELD_MARGIN) & (np.abs(g[:, 1]) < W2 - FIELD_MARGIN) & \
                    (np.hypot(g[:, 0] - t[0], g[:, 1] - t[1]) < RANGE_MM)
             if keep.sum() < 10:
                 continue
             # The lines near the view (nominal camera, 40 px around the image): the rest never
             # come nearest.
-            pa, pb = image_segments(r, t, seg)
+            pa, pb = image_segment(r, t, seg[:, 0:4])
             lo = np.minimum(pa, pb)
             hi = np.maximum(pa, pb)
             near = ~np.isnan(lo[:, 0]) & (hi[:, 0] > -40) & (lo[:, 0] < W + 40) & (hi[:, 1] > -40) & \
@@ -200,21 +254,19 @@ class Problem:
             self.segs.append(seg[near])
         self.mask = [np.ones(len(p), dtype=bool) for p in self.pts]
 
+    def frame_residuals(self, cal, i):
+        r, t = camera(self.frames[i], cal)
+        p = self.pts[i]
+        return chord_residual(p[:, :2], p[:, 2] > 0.5, image_lines(r, t, self.segs[i]))
+
     def residuals(self, x):
         cal = full(x)
-        out = []
-        for fr, p, s, m in zip(self.frames, self.pts, self.segs, self.mask):
-            r, t = camera(fr, cal)
-            pa, pb = image_segments(r, t, s)
-            out.append(line_dist(p[m], pa, pb))
-        return np.concatenate(out)
+        return np.concatenate([self.frame_residuals(cal, i)[m] for i, m in enumerate(self.mask)])
 
     def gate(self, x, px):
         cal = full(x)
-        for i, (fr, p, s) in enumerate(zip(self.frames, self.pts, self.segs)):
-            r, t = camera(fr, cal)
-            pa, pb = image_segments(r, t, s)
-            self.mask[i] = np.abs(line_dist(p, pa, pb)) < px
+        for i in range(len(self.frames)):
+            self.mask[i] = self.frame_residuals(cal, i) < px
 
 
 def fit(args):
@@ -236,7 +288,7 @@ def fit(args):
     rms = math.sqrt(float(np.mean(res ** 2)))
     med = float(np.median(np.abs(res)))
     r0 = Problem(frames, pts).residuals(x0)
-    rms0 = math.sqrt(float(np.mean(np.minimum(np.abs(r0), 10.0) ** 2)))
+    rms0 = math.sqrt(float(np.mean(np.minimum(r0, 10.0) ** 2)))
     # Standard errors from the Jacobian at the solution (s^2 (J^T J)^-1). The features of a frame
     # are not independent (row and column chords share pixels, a frame's segmentation errors
     # are alike), so these are lower bounds; the simulator's checks measure the real error.

@@ -16,12 +16,15 @@
  * white runs along rows and along columns that carpet bounds on both sides and that are short
  * (chords across a field line, not along one): a chord's midpoint lies on the line's centre line,
  * so the model needs no line width. With each frame go the robot's field pose (known: it was
- * placed there) and the head joints as the firmware reads them: the mean of 32 readings (a quarter
- * of a second of standing still), rounded to binary angles as the frame carries them.
+ * placed there) and the head joints as the firmware reads them: the mean of CC_READINGS readings
+ * (each 0.3 deg of noise in realcam.yaml; 32 readings left 0.05 deg per pose, which the fit of the
+ * nearly degenerate pan offset and mounting yaw turned into 0.2 deg), rounded to binary angles as
+ * the frame carries them.
  *
  * Output (FEATURES), text:
  *   F index x_mm y_mm heading_deg body_h_mm pitch_deg tilt_deg pan_deg nod_deg
- *   P col row             a feature of the frame above (firmware pixels: centres at whole numbers)
+ *   R col row             a feature of the frame above: the midpoint of a white run along a row
+ *   C col row             the same along a column (firmware pixels: centres at whole numbers)
  * truth: the nine hidden values in the calibration file's keys (common/camcalib_file.h).
  * project: per pose an F line with the joints read without noise (true + offset), then
  *   Q x_mm y_mm z_mm col row   a field point where the simulator's true camera puts it.
@@ -40,8 +43,8 @@
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
-#define CC_READINGS 32 /* joint readings averaged per pose */
-#define CC_RUN_MAX 40  /* a longer white run goes along a line, not across it */
+#define CC_READINGS 250 /* joint readings averaged per pose: 2 s of standing still */
+#define CC_RUN_MAX 40   /* a longer white run goes along a line, not across it */
 
 /* The calibration set: where the robot stands and where its head looks. */
 typedef struct {
@@ -53,12 +56,13 @@ typedef struct {
 static const cc_spot_t cc_spots[] = {{-700, 0, 0}, {900, 300, 0}, {-250, -750, 90}};
 
 /* Head angles (tilt, pan, nod; deg): pans to both sides (a tilt offset then turns the picture
- * about another axis than the mounting's pitch does) and nods up with the tilt down (a pan offset
- * then turns it about another axis than the mounting's yaw). Every one looks at the ground. */
+ * about another axis than the mounting's pitch does), and nods over the joint's range, -15 to 45
+ * deg, with the tilt making up for it (a pan offset then turns the picture about another axis
+ * than the mounting's yaw). Every one looks at the ground. */
 static const double cc_heads[][3] = {
-    {-10, 0, 0},   {-30, 0, 0},    {-50, 0, 0},   {-10, -40, 0},  {-10, 40, 0},
-    {-30, -45, 0}, {-30, 45, 0},   {-45, 0, 30},  {-45, -40, 30}, {-45, 40, 30},
-    {-60, 0, 40},  {-60, -30, 40}, {-60, 30, 40}, {-25, -20, 10}, {-25, 20, 10},
+    {-10, 0, 0},   {-30, 0, 0},  {-50, 0, 0},    {-10, -40, 0}, {-10, 40, 0},   {-30, -45, 0},
+    {-30, 45, 0},  {-45, 0, 30}, {-45, -40, 30}, {-45, 40, 30}, {-65, 0, 45},   {-65, -30, 45},
+    {-65, 30, 45}, {0, 0, -15},  {0, -40, -15},  {0, 40, -15},  {-25, -20, 10}, {-25, 20, 10},
 };
 
 #define CC_SPOTS (int)(sizeof cc_spots / sizeof cc_spots[0])
@@ -105,9 +109,9 @@ static void runs(FILE *fp, const uint8_t *cls, int n, int step, int fixed, int a
             cls[k * step] == FIELD_CLASS_FLOOR) {
             const double mid = 0.5 * (a + b);
             if (along_rows) {
-                fprintf(fp, "P %.1f %d\n", mid, fixed);
+                fprintf(fp, "R %.1f %d\n", mid, fixed);
             } else {
-                fprintf(fp, "P %d %.1f\n", fixed, mid);
+                fprintf(fp, "C %d %.1f\n", fixed, mid);
             }
         }
     }
@@ -143,7 +147,7 @@ static int frames(const sim_params_t *sp, camerr_robot_t *er, const char *table_
     }
     fprintf(fp,
             "# camcalib frames: seed %llu; F index x_mm y_mm heading_deg body_h_mm pitch_deg tilt_deg pan_deg "
-            "nod_deg, then P col row\n",
+            "nod_deg, then R|C col row\n",
             (unsigned long long)sp->seed);
     /* No ball or robot in the picture: the field is cleared for calibration. */
     render_scene_t scene;
