@@ -1,5 +1,5 @@
 #!/bin/bash
-# run.sh PROGRAM... - runs the scenario tests (and the LCM-over-udpm, TEAM_MSG log, kick lab, 3-D walk lab and replay video checks), one line per check,
+# run.sh PROGRAM... - runs the scenario tests (and the LCM-over-udpm, TEAM_MSG log, kick lab, 3-D walk lab, replay video and camera calibration checks), one line per check,
 # then exactly "sim-tests: N passed, N failed"; exits non-zero when anything failed.
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
@@ -20,6 +20,7 @@ done
 "$here/kicklab_trials.sh" 2>&1 | grep -E '^(ok|FAIL)' | tee -a "$out"
 "$here/walklab_3d.sh" 2>&1 | grep -E '^(ok|FAIL)' | tee -a "$out"
 "$here/replay_video.sh" 2>&1 | grep -E '^(ok|FAIL)' | tee -a "$out"
+"$here/camcalib.sh" 2>&1 | grep -E '^(ok|FAIL)' | tee -a "$out"
 p=$(grep -c '^ok ' "$out")
 f=$(grep -c '^FAIL ' "$out")
 echo "sim-tests: $p passed, $f failed"

@@ -173,7 +173,8 @@ def chord_residual(p, along_col, img):
     """A feature's residual: the chord's midpoint against the model's. A chord along a row (a
     column) across a line ends on the line's two projected edges, so the model's midpoint is
     halfway between the edges' crossings of the feature's row (column); perspective makes that
-    differ from the projected centre line by up to 0.3 px at 0.3 m. The offset along the row is
+    differ from the projected centre line (by about f h w^2 / D^3 for a line of half-width w at
+    D from a camera h high: a few tenths of a pixel at 0.3 m). The offset along the row is
     scaled by the sine of the line's angle to it: a distance across the line, the same weight for
     a feature whichever the line's direction. Beyond a segment's ends the distance past the end
     is added (hypot), and the residual is the least over the segments: a continuous function of

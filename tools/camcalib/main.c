@@ -14,12 +14,12 @@
  * as the game draws them; standing, so the body does not move), and classified by the firmware's
  * own colour segmentation (vision/seg.c, the colour table). The features are the midpoints of
  * white runs along rows and along columns that carpet bounds on both sides and that are short
- * (chords across a field line, not along one): a chord's midpoint lies on the line's centre line,
- * so the model needs no line width. With each frame go the robot's field pose (known: it was
+ * (chords across a field line, not along one; camcalib.py models a chord's midpoint between the
+ * line's projected edges). With each frame go the robot's field pose (known: it was
  * placed there) and the head joints as the firmware reads them: the mean of CC_READINGS readings
- * (each 0.3 deg of noise in realcam.yaml; 32 readings left 0.05 deg per pose, which the fit of the
- * nearly degenerate pan offset and mounting yaw turned into 0.2 deg), rounded to binary angles as
- * the frame carries them.
+ * (each reading is noisy, and the fit of the nearly degenerate pan offset and mounting yaw
+ * magnifies a pose's reading error: README, "The camera as a robot has it"), rounded to binary
+ * angles as the frame carries them.
  *
  * Output (FEATURES), text:
  *   F index x_mm y_mm heading_deg body_h_mm pitch_deg tilt_deg pan_deg nod_deg

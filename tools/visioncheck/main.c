@@ -33,6 +33,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "afile.h"
+#include "camcalib_file.h"
 #include "scenario.h"
 #include "sim.h"
 #include "tool_out.h"
@@ -115,11 +117,13 @@ typedef struct {
     camerr_params_t cep;
     camerr_robot_t cer[SIM_MAX_ROBOTS];
     simaccel_t body;
+    bool calib_file;                   /* camera.calib_file: each robot's calibration from its file */
+    cam_calib_t calib[SIM_MAX_ROBOTS]; /* (a calibration tool's, tools/camcalib) */
 } vc_t;
 
 #define VC_TROT_MM_S 200
 
-static void realcam_init(vc_t *vc, const camerr_params_t *p, uint64_t seed)
+static int realcam_init(vc_t *vc, const camerr_params_t *p, uint64_t seed)
 {
     vc->realcam = camerr_any(p);
     vc->cep = *p;
@@ -129,6 +133,17 @@ static void realcam_init(vc_t *vc, const camerr_params_t *p, uint64_t seed)
     for (int i = 0; i < SIM_MAX_ROBOTS; i++) {
         camerr_robot_init(&vc->cer[i], p, seed, i, &vc->body);
     }
+    vc->calib_file = p->calib_file[0] != '\0';
+    for (int i = 0; vc->calib_file && i < SIM_MAX_ROBOTS; i++) {
+        char path[AFILE_PATH_MAX] = "", why[512] = "";
+        if (camcalib_path(p->calib_file, i, path, sizeof path) != 0 ||
+            camcalib_load(path, &vc->calib[i], why, sizeof why) != CAMCALIB_OK) {
+            fprintf(stderr, "visioncheck: robot %d: camera calibration: %s\n", i,
+                    path[0] != '\0' ? why : "the file pattern is too long");
+            return -1;
+        }
+    }
+    return 0;
 }
 
 /* The camera under the picture and the frame the firmware is told of (b: nominal, true head). */
@@ -144,6 +159,8 @@ static void realcam_shot(vc_t *vc, simcam_body_t *b)
     camerr_robot_t *e = &vc->cer[vc->shots % SIM_MAX_ROBOTS];
     if (vc->cep.calibrated) {
         camerr_perfect_calib(e, &vc->vis.cam.params.calib); /* this robot's calibration */
+    } else if (vc->calib_file) {
+        vc->vis.cam.params.calib = vc->calib[vc->shots % SIM_MAX_ROBOTS]; /* its file's */
     }
     simcam_body_t bt;
     simcam_errors_t err;
@@ -943,7 +960,9 @@ int main(int argc, char **argv)
             fprintf(stderr, "visioncheck: %s\n", err);
             return 2;
         }
-        realcam_init(&vc, &sp.camerr, sp.seed);
+        if (realcam_init(&vc, &sp.camerr, sp.seed) != 0) {
+            return 2;
+        }
     }
     if (render_init(&vc.render, &field_2004, &sp.cam) != 0) {
         fprintf(stderr, "visioncheck: render_init failed\n");
@@ -985,6 +1004,7 @@ int main(int argc, char **argv)
                 vc.cep.joint_offset_deg, vc.cep.mount_deg, vc.cep.mount_mm,
                 vc.cep.calibrated ? "each robot's firmware has its joint offsets and mounting as its calibration "
                                     "(a perfect one)"
+                : vc.calib_file   ? "each robot's firmware has the calibration of its file (camera.calib_file)"
                                   : "it has no calibration");
     }
     fprintf(md, "\n## (a) Percepts (issue 3)\n");
