@@ -136,9 +136,10 @@ bootstrap-cross:
 bootstrap-sim:
 	@$(BOOTSTRAP) host sim
 # make test's packages in one apt run: the builds, the simulator, and the --view window and
-# lcm-spy checks (a virtual X server, Java with Debian's lcm.jar), ffmpeg for the replay's video.
+# lcm-spy checks (a virtual X server, Java with Debian's lcm.jar), ffmpeg for the replay's video,
+# numpy and scipy for the camera calibration's check (tests/sim/camcalib.sh).
 bootstrap-test:
-	@$(BOOTSTRAP) host cross sim view spy video quality
+	@$(BOOTSTRAP) host cross sim view spy video quality analysis
 bootstrap-quality:
 	@$(BOOTSTRAP) host sim quality
 

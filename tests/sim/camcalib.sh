@@ -29,7 +29,7 @@ else
 fi
 sed 's/^/# /' "$tmp/model.txt"
 
-cases="2:1 5:7"
+cases="2:3 5:7" # robot:seed; make camcalib calibrates seed 1 (realcam.yaml's)
 for c in $cases; do
   r=${c%%:*}
   s=${c##*:}

@@ -15,6 +15,7 @@ $(eval $(call sim_tool,camcalib))
 
 .PHONY: camcalib
 camcalib: $(CAMCALIB_BIN)
+	@$(BOOTSTRAP) host sim analysis
 	@mkdir -p $(BUILD)/camcalib
 	@printf '%s\n' $(CAMCALIB_ROBOTS) | parallel --halt now,fail=1 -j $(JOBS) \
 		'$(CAMCALIB_BIN) frames --scenario $(CAMCALIB_SCENARIO) $(if $(CAMCALIB_SEED),--seed $(CAMCALIB_SEED)) --robot {} --out $(BUILD)/camcalib/frames_{}.txt && \
