@@ -30,6 +30,7 @@ mounting's yaw): the poses nod to 30 and 40 deg. The fit reports the correlation
 """
 import argparse
 import math
+import os
 import sys
 
 import numpy as np
@@ -298,13 +299,18 @@ def fit(args):
     se = np.sqrt(np.diag(cov))
     corr = cov / np.outer(se, se)
     cal = full(sol.x)
-    with open(args.out, "w") as fp:
+    # Whole or not at all (as common/afile.h for the C tools): a temporary file beside it, renamed.
+    tmp = args.out + ".tmp"
+    with open(tmp, "w") as fp:
         fp.write("# camera calibration of one robot (tools/camcalib/camcalib.py, issue 28), from %s\n" % args.features)
         fp.write("# least squares on the field lines; the nod offset is held at 0, the mounting takes it\n")
         fp.write("cmpack04-camcalib 1\n")
         for key, v in zip(KEYS, cal):
             fp.write("%s %.4f\n" % (key, v))
         fp.write("residual_px %.3f\nframes %d\nfeatures %d\n" % (rms, len(pr.frames), n))
+        fp.flush()
+        os.fsync(fp.fileno())
+    os.replace(tmp, args.out)
     print("camcalib: %s: %d frames, %d features (%d gated out), residual rms %.3f px, median |r| %.3f px "
           "(nominal camera: rms %.2f px, each clipped at 10 px)" % (args.features, len(pr.frames), n, n_all - n,
                                                                     rms, med, rms0))

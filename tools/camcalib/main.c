@@ -34,6 +34,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "afile.h"
 #include "camcalib_file.h"
 #include "camerr.h"
 #include "render.h"
@@ -140,11 +141,12 @@ static int frames(const sim_params_t *sp, camerr_robot_t *er, const char *table_
         fprintf(stderr, "camcalib: render_init refused the scenario's camera\n");
         return 1;
     }
-    FILE *fp = fopen(out, "w");
-    if (fp == NULL) {
-        fprintf(stderr, "camcalib: %s: cannot write\n", out);
+    afile_t file;
+    if (afile_open(&file, out, err, sizeof err) != 0) {
+        fprintf(stderr, "camcalib: %s\n", err);
         return 1;
     }
+    FILE *fp = file.fp;
     fprintf(fp,
             "# camcalib frames: seed %llu; F index x_mm y_mm heading_deg body_h_mm pitch_deg tilt_deg pan_deg "
             "nod_deg, then R|C col row\n",
@@ -166,7 +168,7 @@ static int frames(const sim_params_t *sp, camerr_robot_t *er, const char *table_
             const double rate[2] = {0, 0};
             render_frame(&render, &scene, -1, &cam, rate, sp->seed * 7919u + (uint64_t)index, &img);
             if (seg_classify(&table, img.y, img.u, img.v, RENDER_W, RENDER_H, RENDER_W, cls) != SEG_OK) {
-                fclose(fp);
+                afile_abort(&file);
                 return 1;
             }
             const double head_true[3] = {b.tilt_rad, b.pan_rad, b.nod_rad};
@@ -198,9 +200,8 @@ static int frames(const sim_params_t *sp, camerr_robot_t *er, const char *table_
             }
         }
     }
-    const int bad = ferror(fp) != 0;
-    if (fclose(fp) != 0 || bad) {
-        fprintf(stderr, "camcalib: %s: write error\n", out);
+    if (afile_commit(&file, err, sizeof err) != 0) {
+        fprintf(stderr, "camcalib: %s\n", err);
         return 1;
     }
     return 0;
@@ -273,13 +274,15 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--out") == 0) {
             out = argv[++i];
         } else if (strcmp(argv[i], "--seed") == 0) {
-            seed = strtoll(argv[++i], &end, 10);
-            if (*end != '\0' || seed < 0) {
+            const char *a = argv[++i];
+            seed = strtoll(a, &end, 10);
+            if (end == a || *end != '\0' || seed < 0) {
                 return usage();
             }
         } else if (strcmp(argv[i], "--robot") == 0) {
-            robot = strtoll(argv[++i], &end, 10);
-            if (*end != '\0' || robot < 0 || robot >= SIM_MAX_ROBOTS) {
+            const char *a = argv[++i];
+            robot = strtoll(a, &end, 10);
+            if (end == a || *end != '\0' || robot < 0 || robot >= SIM_MAX_ROBOTS) {
                 return usage();
             }
         } else {
