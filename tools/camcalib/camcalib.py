@@ -26,7 +26,7 @@ file's camera is the robot's camera, its nod offset is not the robot's. The tilt
 camera about the neck's axis, which the pan turns against the camera's axes (at pan 0 it is the
 mounting's pitch again, about another point): the poses pan to +-45 deg. The pan offset turns it
 about the pan axis, which the nod tilts against the camera's up axis (at nod 0 it is the
-mounting's yaw): the poses nod to 30 and 40 deg. The fit reports the correlations left.
+mounting's yaw): the poses nod from -15 to 45 deg. The fit reports the correlations left.
 """
 import argparse
 import math
