@@ -207,22 +207,27 @@ camcalib_status_t camcalib_load(const char *path, cam_calib_t *out, char *err, s
     return camcalib_parse(buf, n, path, out, err, err_len);
 }
 
-int camcalib_path(const char *pattern, int robot, char *out, size_t out_len)
+int camcalib_path(const char *pattern, int robot, unsigned long long seed, char *out, size_t out_len)
 {
     if (pattern == NULL || out == NULL || out_len == 0) {
         return -1;
     }
-    const size_t tl = strlen(CAMCALIB_ROBOT_TOKEN);
+    const size_t rl = strlen(CAMCALIB_ROBOT_TOKEN), sl = strlen(CAMCALIB_SEED_TOKEN);
     size_t o = 0;
     for (const char *p = pattern; *p != '\0';) {
-        char num[16];
+        char num[24];
         const char *piece = p;
         size_t pl = 1;
-        if (strncmp(p, CAMCALIB_ROBOT_TOKEN, tl) == 0) {
+        if (strncmp(p, CAMCALIB_ROBOT_TOKEN, rl) == 0) {
             snprintf(num, sizeof num, "%d", robot);
             piece = num;
             pl = strlen(num);
-            p += tl;
+            p += rl;
+        } else if (strncmp(p, CAMCALIB_SEED_TOKEN, sl) == 0) {
+            snprintf(num, sizeof num, "%llu", seed);
+            piece = num;
+            pl = strlen(num);
+            p += sl;
         } else {
             p++;
         }

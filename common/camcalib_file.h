@@ -30,6 +30,7 @@
 #define CAMCALIB_VERSION 1
 #define CAMCALIB_MAX_BYTES 4096
 #define CAMCALIB_ROBOT_TOKEN "{robot}" /* in a file pattern: the robot's index in the scenario */
+#define CAMCALIB_SEED_TOKEN "{seed}"   /* and the scenario's seed (a simulated robot's errors are drawn from it) */
 
 typedef enum {
     CAMCALIB_OK = 0,
@@ -48,8 +49,9 @@ camcalib_status_t camcalib_parse(const char *text, size_t len, const char *name,
 /* The same for the file at path. */
 camcalib_status_t camcalib_load(const char *path, cam_calib_t *out, char *err, size_t err_len);
 
-/* The file of robot `robot`: pattern with each CAMCALIB_ROBOT_TOKEN replaced by its index (a
- * pattern without the token is one file for every robot). 0, or -1 when it does not fit. */
-int camcalib_path(const char *pattern, int robot, char *out, size_t out_len);
+/* The file of robot `robot` in a game of `seed`: pattern with each CAMCALIB_ROBOT_TOKEN replaced
+ * by the robot's index and each CAMCALIB_SEED_TOKEN by the seed (a pattern without them is one
+ * file for every robot and seed). 0, or -1 (out "") when it does not fit. */
+int camcalib_path(const char *pattern, int robot, unsigned long long seed, char *out, size_t out_len);
 
 #endif /* CMPACK_CAMCALIB_FILE_H */

@@ -41,7 +41,7 @@ typedef struct {
                                 calibration tool); the body's motion and the noise stay */
     char calib_file[256];    /* each firmware's calibration from this file instead (a calibration
                                 tool's, common/camcalib_file.h; "{robot}" is replaced by the robot's
-                                index in the scenario); "" none */
+                                index in the scenario, "{seed}" by the seed); "" none */
 } camerr_params_t;
 
 typedef struct {

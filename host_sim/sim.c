@@ -187,7 +187,7 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
             camerr_perfect_calib(&r->cerr, &calib);
         } else if (p->camerr.calib_file[0] != '\0') {
             char path[AFILE_PATH_MAX] = "", why[512] = "";
-            if (camcalib_path(p->camerr.calib_file, i, path, sizeof path) != 0 ||
+            if (camcalib_path(p->camerr.calib_file, i, (unsigned long long)p->seed, path, sizeof path) != 0 ||
                 camcalib_load(path, &calib, why, sizeof why) != CAMCALIB_OK) {
                 snprintf(err, err_len, "robot %d: camera calibration: %s", i,
                          path[0] != '\0' ? why : "the file pattern is too long");

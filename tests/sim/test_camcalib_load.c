@@ -1,5 +1,5 @@
 /* test_camcalib_load.c - the simulator's camera.calib_file (issue 28): a scenario naming one
- * calibration file per robot gives each robot's firmware its own file's values (degrees to
+ * calibration file per robot and seed (the game's seed 3 here) gives each robot's firmware its own file's values (degrees to
  * binary angles at 65536 per turn, mm to Q16, as common/camcalib_file.h defines them); a corrupt
  * or missing file stops the set-up with a message naming the robot, the file and the key, and
  * nothing crashes; a scenario asking for the perfect calibration and a file at once is refused. */
@@ -16,7 +16,7 @@ static char dir[64];
 static void write_robot(int i, const char *text)
 {
     char path[128];
-    snprintf(path, sizeof path, "%s/robot_%d.txt", dir, i);
+    snprintf(path, sizeof path, "%s/robot_%d_s3.txt", dir, i);
     FILE *fp = fopen(path, "w");
     if (fp != NULL) {
         fputs(text, fp);
@@ -64,7 +64,7 @@ int main(void)
         write_good(i);
     }
     char yaml[256], err[512] = "";
-    snprintf(yaml, sizeof yaml, "camera:\n  joint_offset_deg: 1.0\n  calib_file: %s/robot_{robot}.txt\n", dir);
+    snprintf(yaml, sizeof yaml, "camera:\n  joint_offset_deg: 1.0\n  calib_file: %s/robot_{robot}_s{seed}.txt\n", dir);
     int rc = setup(yaml, table, tn, err, sizeof err);
     int bad = 0, robots = 0;
     if (rc == 0) {
@@ -89,7 +89,7 @@ int main(void)
         sim_free(&s);
     }
     SIM_CHECK("camcalib_load_range_refused",
-              rc == -1 && strstr(err, "robot 3") != NULL && strstr(err, "robot_3.txt") != NULL &&
+              rc == -1 && strstr(err, "robot 3") != NULL && strstr(err, "robot_3_s3.txt") != NULL &&
                   strstr(err, "tilt_offset_deg") != NULL,
               "rc %d: %s", rc, err);
     printf("# %s\n", err);
@@ -100,7 +100,7 @@ int main(void)
     }
     SIM_CHECK("camcalib_load_missing_key_refused", rc == -1 && strstr(err, "missing") != NULL, "rc %d: %s", rc, err);
     char path[128];
-    snprintf(path, sizeof path, "%s/robot_3.txt", dir);
+    snprintf(path, sizeof path, "%s/robot_3_s3.txt", dir);
     unlink(path);
     rc = setup(yaml, table, tn, err, sizeof err);
     if (rc == 0) {
@@ -117,7 +117,7 @@ int main(void)
     SIM_CHECK("camcalib_load_excludes_perfect", rc == -2 && strstr(err, "exclude") != NULL, "rc %d: %s", rc, err);
 
     for (int i = 0; i < SIM_MAX_ROBOTS; i++) {
-        snprintf(path, sizeof path, "%s/robot_%d.txt", dir, i);
+        snprintf(path, sizeof path, "%s/robot_%d_s3.txt", dir, i);
         unlink(path);
     }
     rmdir(dir);

@@ -2,7 +2,7 @@
  * test_camcalib_file.c - the camera calibration file (common/camcalib_file.c, issue 28): a good
  * file against values converted by hand (65536 binary angles per turn, Q16 mm), and every kind
  * of corrupt file refused with its status and a message naming the key, the caller's
- * calibration left as it was.
+ * calibration left as it was; the file pattern's {robot} and {seed}.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -164,15 +164,17 @@ static void test_load_and_path(void **state)
     assert_memory_equal(&c, &before, sizeof c);
 
     char out[32];
-    assert_int_equal(camcalib_path("cal/robot_{robot}.txt", 7, out, sizeof out), 0);
+    assert_int_equal(camcalib_path("cal/robot_{robot}.txt", 7, 1, out, sizeof out), 0);
     assert_string_equal(out, "cal/robot_7.txt");
-    assert_int_equal(camcalib_path("{robot}/r{robot}", 12, out, sizeof out), 0);
+    assert_int_equal(camcalib_path("{robot}/r{robot}", 12, 1, out, sizeof out), 0);
     assert_string_equal(out, "12/r12");
-    assert_int_equal(camcalib_path("one.txt", 3, out, sizeof out), 0);
+    assert_int_equal(camcalib_path("s{seed}/r{robot}{x}", 3, 18446744073709551615ull, out, sizeof out), 0);
+    assert_string_equal(out, "s18446744073709551615/r3{x}");
+    assert_int_equal(camcalib_path("one.txt", 3, 5, out, sizeof out), 0);
     assert_string_equal(out, "one.txt");
-    assert_int_equal(camcalib_path("a_rather_long_name_{robot}.txt", 3, out, 16), -1);
+    assert_int_equal(camcalib_path("a_rather_long_name_{robot}.txt", 3, 1, out, 16), -1);
     assert_string_equal(out, "");
-    assert_int_equal(camcalib_path(NULL, 0, out, sizeof out), -1);
+    assert_int_equal(camcalib_path(NULL, 0, 0, out, sizeof out), -1);
 }
 
 int main(void)

@@ -8,6 +8,7 @@
  *   camcalib frames --scenario FILE [--seed N] --robot I [--table FILE] --out FEATURES
  *   camcalib truth  --scenario FILE [--seed N] --robot I      the hidden errors (for checks only)
  *   camcalib project --scenario FILE [--seed N] --robot I     reference projections (model check)
+ *   camcalib seed --scenario FILE [--seed N]                   the seed the robots' errors are drawn from
  *
  * frames: every pose of the calibration set is rendered by host_sim/render from the robot's true
  * camera (host_sim/camerr: its hidden joint offsets and mounting, drawn from the scenario's seed
@@ -71,7 +72,7 @@ static const double cc_heads[][3] = {
 
 static int usage(void)
 {
-    fprintf(stderr, "usage: camcalib frames|truth|project --scenario FILE [--seed N] --robot I "
+    fprintf(stderr, "usage: camcalib frames|truth|project|seed --scenario FILE [--seed N] --robot I "
                     "[--table FILE] [--out FILE]\n");
     return 2;
 }
@@ -289,7 +290,7 @@ int main(int argc, char **argv)
             return usage();
         }
     }
-    if (scenario == NULL || robot < 0) {
+    if (scenario == NULL || (robot < 0 && strcmp(cmd, "seed") != 0)) {
         return usage();
     }
     static sim_params_t sp;
@@ -302,6 +303,10 @@ int main(int argc, char **argv)
     }
     if (seed >= 0) {
         sp.seed = (uint64_t)seed;
+    }
+    if (strcmp(cmd, "seed") == 0) {
+        printf("%llu\n", (unsigned long long)sp.seed);
+        return 0;
     }
     camerr_robot_t er;
     camerr_robot_init(&er, &sp.camerr, sp.seed, (int)robot, NULL);
