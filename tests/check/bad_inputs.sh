@@ -139,9 +139,18 @@ expect tournament_no_csv 2 "--csv GAME.csv is needed" "$T" --seed 3
 expect tournament_table 2 "none.cmvt: No such file" "$T" --csv "$tmp/g.csv" --table "$tmp/none.cmvt"
 if [ -e "$tmp/g.csv" ]; then bad tournament_leaves_nothing "$tmp/g.csv written"; else ok tournament_leaves_nothing; fi
 
+# The camera calibration tool (tools/camcalib).
+CC=$BIN/camcalib
+expect camcalib_no_scenario 2 "^usage: camcalib" "$CC" frames --robot 0 --out "$tmp/f.txt"
+expect camcalib_bad_robot 2 "^usage: camcalib" "$CC" truth --scenario host_sim/scenarios/realcam.yaml --robot 8
+expect camcalib_scenario 2 "none.yaml: cannot open" "$CC" truth --scenario "$tmp/none.yaml" --robot 0
+expect camcalib_table 1 "none.cmvt" "$CC" frames --scenario host_sim/scenarios/realcam.yaml --robot 0 \
+  --table "$tmp/none.cmvt" --out "$tmp/f.txt"
+if [ -e "$tmp/f.txt" ]; then bad camcalib_leaves_nothing "$tmp/f.txt written"; else ok camcalib_leaves_nothing; fi
+
 # --- --help: usage on stdout, exit 0, nothing started ---------------------------------------
 for prog in cmpack-sim c45 colortrain ballreplay statexp loccheck locgame stategame visioncheck gawalk walklab-trial \
-    tournament; do
+    tournament camcalib; do
   rm -rf "$tmp/helpcwd"; mkdir -p "$tmp/helpcwd"
   # Run from an empty folder: a program that starts its experiment instead writes or fails there.
   if (cd "$tmp/helpcwd" && timeout 5 "$OLDPWD/$BIN/$prog" --help >"$tmp/out" 2>"$tmp/err"); then

@@ -55,6 +55,8 @@ refused devfull_ballreplay_stdout /dev/full "cannot write standard output: No sp
   sh -c "'$BIN/ballreplay' '$tmp/ball.csv' >/dev/full"
 refused devfull_c45_arff /dev/full "cannot write /dev/full: No space left on device" \
   "$BIN/c45" convert "$tmp/data.csv" /dev/full
+refused devfull_camcalib /dev/full "/dev/full: No space left on device" \
+  "$BIN/camcalib" frames --scenario host_sim/scenarios/realcam.yaml --robot 0 --out /dev/full
 
 if [ -z "${WRITE_WHOLE_IN_NS:-}" ]; then
   [ "$fails" -eq 0 ]; exit
@@ -108,6 +110,9 @@ refused full_colortrain "$F/t.cmvt" "cannot write $F/t.cmvt: No space left on de
   "$BIN/colortrain" --colors data/colors.txt --out "$F/t.cmvt" "${pair%_yuv.pgm}"
 fill 0
 refused full_loccheck "$F/loc.md" "cannot write $F/loc.md" "$BIN/loccheck" --out "$F" --seeds 1
+fill 8
+refused full_camcalib "$F/frames.txt" "$F/frames.txt: No space left on device" \
+  "$BIN/camcalib" frames --scenario host_sim/scenarios/realcam.yaml --robot 0 --out "$F/frames.txt"
 
 # An existing file that cannot be replaced whole stays as it was.
 rm -f "$F/filler"

@@ -70,10 +70,14 @@ static const double cc_heads[][3] = {
 #define CC_SPOTS (int)(sizeof cc_spots / sizeof cc_spots[0])
 #define CC_HEADS (int)(sizeof cc_heads / sizeof cc_heads[0])
 
+#define CC_USAGE                                                                                                   \
+    "usage: camcalib frames|truth|project|seed --scenario FILE [--seed N] --robot I [--table FILE] [--out FILE]\n" \
+    "  frames: the calibration frames' features into --out; truth: the robot's hidden errors;\n"                   \
+    "  project: reference projections of field points; seed: the seed the errors are drawn from\n"
+
 static int usage(void)
 {
-    fprintf(stderr, "usage: camcalib frames|truth|project|seed --scenario FILE [--seed N] --robot I "
-                    "[--table FILE] [--out FILE]\n");
+    fputs(CC_USAGE, stderr);
     return 2;
 }
 
@@ -260,6 +264,10 @@ int main(int argc, char **argv)
 {
     if (argc < 2) {
         return usage();
+    }
+    if (strcmp(argv[1], "--help") == 0) {
+        fputs(CC_USAGE, stdout);
+        return 0;
     }
     const char *cmd = argv[1], *scenario = NULL, *table = "data/tables/default.cmvt", *out = NULL;
     long long seed = -1, robot = -1;
