@@ -9,6 +9,9 @@
 #   displacements (the nod offset moved into the mounting, computed here by hand: the chain's
 #   Ry(-(nod - o)) = Ry(-nod) Ry(o), so the fit's mounting is Ry(o) R and Ry(o) (L + m) - L),
 #   with the residual reported and under 0.6 px;
+# - the firmware's own fixed-point camera (vision/cam.c) given the estimated file through the
+#   simulator's parser puts field points within 1.5 px of where the true camera draws them, 95 %
+#   within 0.5 px, at head angles the calibration did not use (camcalib verify);
 # - the simulator refuses a corrupt calibration file named by camera.calib_file with a message
 #   naming the file and the key.
 # Prints "ok NAME" / "FAIL NAME".
@@ -103,6 +106,20 @@ ok = worst_res < 0.6
 print(("ok" if ok else "FAIL") + " camcalib_residual_reported" + ("" if ok else f": residual {worst_res} px"))
 print(f"# worst: angles {worst_deg:.3f} deg, displacements {worst_mm:.3f} mm, residual {worst_res:.3f} px")
 PY
+
+# The firmware's camera with each estimate, at other head angles (camcalib verify).
+vbad=""
+for c in $cases; do
+  r=${c%%:*}
+  s=${c##*:}
+  line=$("$cc" verify --scenario "$scenario" --seed "$s" --robot "$r" --calib "$tmp/est_$r.txt" 2>&1)
+  echo "# robot $r seed $s: $line"
+  read -r p95 mx unc <<<"$(echo "$line" | sed -n 's/.*calibrated median [0-9.]* p95 \([0-9.]*\) max \([0-9.]*\) px; uncalibrated median \([0-9.]*\).*/\1 \2 \3/p')"
+  if [ -z "${mx:-}" ] || ! awk -v p="$p95" -v m="$mx" -v u="$unc" 'BEGIN { exit !(p < 0.5 && m < 1.5 && u > 1.0) }'; then
+    vbad="$vbad robot $r seed $s: $line;"
+  fi
+done
+if [ -z "$vbad" ]; then echo "ok camcalib_firmware_camera_matches"; else echo "FAIL camcalib_firmware_camera_matches:$vbad"; fi
 
 # A corrupt calibration file stops the simulator with a message (its robot, file, line and key).
 printf 'cmpack04-camcalib 1\ntilt_offset_deg 0.5\npan_offset_deg zero\n' >"$tmp/bad_0.txt"

@@ -9,6 +9,9 @@
  *   camcalib truth  --scenario FILE [--seed N] --robot I      the hidden errors (for checks only)
  *   camcalib project --scenario FILE [--seed N] --robot I     reference projections (model check)
  *   camcalib seed --scenario FILE [--seed N]                   the seed the robots' errors are drawn from
+ *   camcalib verify --scenario FILE [--seed N] --robot I --calib FILE
+ *                                  the firmware's camera with the file's calibration against the
+ *                                  true camera, at head angles the calibration did not use
  *
  * frames: every pose of the calibration set is rendered by host_sim/render from the robot's true
  * camera (host_sim/camerr: its hidden joint offsets and mounting, drawn from the scenario's seed
@@ -29,6 +32,11 @@
  * truth: the nine hidden values in the calibration file's keys (common/camcalib_file.h).
  * project: per pose an F line with the joints read without noise (true + offset), then
  *   Q x_mm y_mm z_mm col row   a field point where the simulator's true camera puts it.
+ * verify: the file read by common/camcalib_file.c into the firmware's fixed-point camera
+ *   (vision/cam.c), the joints read without noise; every ground point of a 100 mm grid that the
+ *   true camera (host_sim's double chain with the hidden errors) sees at 0.3-3 m, from a 7 x 9 x
+ *   6 grid of head angles, is projected by both; prints the median, 95th percentile and largest
+ *   pixel distance, with the file's calibration and with none.
  */
 #include <math.h>
 #include <stdio.h>
@@ -41,6 +49,7 @@
 #include "render.h"
 #include "scenario.h"
 #include "sim.h"
+#include "vision/cam.h"
 #include "vision/seg.h"
 
 #define PI 3.14159265358979323846
@@ -70,10 +79,12 @@ static const double cc_heads[][3] = {
 #define CC_SPOTS (int)(sizeof cc_spots / sizeof cc_spots[0])
 #define CC_HEADS (int)(sizeof cc_heads / sizeof cc_heads[0])
 
-#define CC_USAGE                                                                                                   \
-    "usage: camcalib frames|truth|project|seed --scenario FILE [--seed N] --robot I [--table FILE] [--out FILE]\n" \
-    "  frames: the calibration frames' features into --out; truth: the robot's hidden errors;\n"                   \
-    "  project: reference projections of field points; seed: the seed the errors are drawn from\n"
+#define CC_USAGE                                                                                             \
+    "usage: camcalib frames|truth|project|seed|verify --scenario FILE [--seed N] --robot I [--table FILE]\n" \
+    "                [--out FILE] [--calib FILE]\n"                                                          \
+    "  frames: the calibration frames' features into --out; truth: the robot's hidden errors;\n"             \
+    "  project: reference projections of field points; seed: the seed the errors are drawn from;\n"          \
+    "  verify: the firmware's camera with --calib's calibration against the true camera\n"
 
 static int usage(void)
 {
@@ -260,6 +271,88 @@ static void project(const sim_params_t *sp, const camerr_robot_t *er)
     }
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+#define CC_VERIFY_MAX 200000
+
+/* Pixel distances between the firmware's camera with `calib` and the true camera, over the
+ * verification poses: median, p95, max into out[3]; the count returned. */
+static int verify_one(const sim_params_t *sp, const camerr_robot_t *er, const cam_calib_t *calib, double out[3])
+{
+    static double d[CC_VERIFY_MAX];
+    int n = 0;
+    cam_params_t cp;
+    cam_default_params(&cp);
+    cp.calib = *calib;
+    cam_t cam;
+    cam_init(&cam, &cp);
+    const cc_spot_t spot = {0, 0, 0};
+    for (int t = -70; t <= -10; t += 10) {
+        for (int pan = -80; pan <= 80; pan += 20) {
+            for (int nod = -10; nod <= 40; nod += 10) {
+                const double head[3] = {t, pan, nod};
+                simcam_body_t b, bt;
+                simcam_errors_t e;
+                body_at(sp, &spot, head, &b);
+                camerr_true_body(er, &sp->camerr, NULL, &b, &bt, &e);
+                simcam_pose_t truth;
+                simcam_chain_err(&bt, &e, RENDER_W, RENDER_H, &truth);
+                const cam_pose_t pose = {{sim_deg_to_bam((b.tilt_rad + er->joint_offset_rad[0]) / DEG),
+                                          sim_deg_to_bam((b.pan_rad + er->joint_offset_rad[1]) / DEG),
+                                          sim_deg_to_bam((b.nod_rad + er->joint_offset_rad[2]) / DEG)},
+                                         (int32_t)lround(b.body_h_mm),
+                                         sim_deg_to_bam(sp->walk.pitch_deg)};
+                cam_update(&cam, &pose);
+                for (int gx = -3000; gx <= 3000; gx += 100) {
+                    for (int gy = -3000; gy <= 3000; gy += 100) {
+                        const double r = hypot(gx, gy);
+                        const double p[3] = {gx, gy, 0};
+                        double u, v;
+                        q16_t c, w;
+                        if (r < 300 || r > 3000 || n >= CC_VERIFY_MAX || !simcam_project(&truth, p, &u, &v) || u < 0 ||
+                            u > RENDER_W || v < 0 || v > RENDER_H ||
+                            cam_point_to_pixel(&cam, gx, gy, 0, &c, &w) != CAM_OK) {
+                            continue;
+                        }
+                        /* simcam's pixel centres are at +0.5, the firmware's at whole numbers. */
+                        d[n++] = hypot(c / 65536.0 - (u - 0.5), w / 65536.0 - (v - 0.5));
+                    }
+                }
+            }
+        }
+    }
+    qsort(d, (size_t)n, sizeof d[0], cmp_double);
+    out[0] = n > 0 ? d[(n - 1) / 2] : (double)NAN;
+    out[1] = n > 0 ? d[(int)ceil(0.95 * n) - 1] : (double)NAN;
+    out[2] = n > 0 ? d[n - 1] : (double)NAN;
+    return n;
+}
+
+static int verify(const sim_params_t *sp, const camerr_robot_t *er, const char *path)
+{
+    cam_calib_t calib, none;
+    char err[512];
+    if (camcalib_load(path, &calib, err, sizeof err) != CAMCALIB_OK) {
+        fprintf(stderr, "camcalib: %s\n", err);
+        return 1;
+    }
+    memset(&none, 0, sizeof none);
+    cam_calib_t perfect;
+    camerr_perfect_calib(er, &perfect); /* the hidden errors in the firmware's units: the floor */
+    double a[3], z[3], f[3];
+    const int n = verify_one(sp, er, &calib, a);
+    verify_one(sp, er, &none, z);
+    verify_one(sp, er, &perfect, f);
+    printf("verify %d points: calibrated median %.3f p95 %.3f max %.3f px; uncalibrated median %.3f p95 %.3f max "
+           "%.3f px; perfect median %.3f p95 %.3f max %.3f px\n",
+           n, a[0], a[1], a[2], z[0], z[1], z[2], f[0], f[1], f[2]);
+    return n > 0 ? 0 : 1;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -269,7 +362,7 @@ int main(int argc, char **argv)
         fputs(CC_USAGE, stdout);
         return 0;
     }
-    const char *cmd = argv[1], *scenario = NULL, *table = "data/tables/default.cmvt", *out = NULL;
+    const char *cmd = argv[1], *scenario = NULL, *table = "data/tables/default.cmvt", *out = NULL, *calib = NULL;
     long long seed = -1, robot = -1;
     for (int i = 2; i < argc; i++) {
         if (i + 1 >= argc) {
@@ -282,6 +375,8 @@ int main(int argc, char **argv)
             table = argv[++i];
         } else if (strcmp(argv[i], "--out") == 0) {
             out = argv[++i];
+        } else if (strcmp(argv[i], "--calib") == 0) {
+            calib = argv[++i];
         } else if (strcmp(argv[i], "--seed") == 0) {
             const char *a = argv[++i];
             seed = strtoll(a, &end, 10);
@@ -328,6 +423,9 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "project") == 0) {
         project(&sp, &er);
         return 0;
+    }
+    if (strcmp(cmd, "verify") == 0 && calib != NULL) {
+        return verify(&sp, &er, calib);
     }
     return usage();
 }
