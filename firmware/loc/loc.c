@@ -33,6 +33,25 @@
 #define LOC_MODE_NX 24
 #define LOC_MODE_NY 16
 #define LOC_MODE_RADIUS_MM 400
+/* KLD-sampling's defaults (loc_params_t.kld_min_particles, kld_epsilon_q16). */
+#define LOC_KLD_MIN_PARTICLES 100
+#define LOC_KLD_EPSILON_Q16 (FIX_ONE * 15 / 100)
+
+/* KLD-sampling's bound (Fox 2003, eq. 12): n = chi2_(k-1, 1-delta) / (2 epsilon), the chi-square
+ * quantile by the Wilson-Hilferty transformation, chi2_(k-1, 1-delta) ~ (k-1) (1 - 2/(9(k-1)) +
+ * sqrt(2/(9(k-1))) z_(1-delta))^3, delta = 0.01 (z = 2.3263478740). The table holds
+ * ceil(256 chi2_(k-1, 1-delta) / 2) for k = 1..LOC_KLD_KMAX (k = 1: 0), so that
+ * n = ceil(table[k-1] / (256 epsilon)); test_loc_kld recomputes it in double precision. */
+static const uint16_t loc_kld_half_chi2_q8[LOC_KLD_KMAX] = {
+    0,     843,   1181,  1456,  1704,  1935,  2156,  2369,  2576,  2778,  2975,  3169,  3360,  3548,  3734,  3918,
+    4100,  4280,  4459,  4636,  4812,  4987,  5161,  5333,  5505,  5676,  5846,  6015,  6183,  6351,  6518,  6684,
+    6849,  7014,  7179,  7343,  7506,  7669,  7832,  7994,  8155,  8317,  8477,  8638,  8798,  8957,  9117,  9276,
+    9434,  9593,  9750,  9908,  10066, 10223, 10380, 10536, 10692, 10848, 11004, 11160, 11315, 11470, 11625, 11780,
+    11934, 12089, 12243, 12396, 12550, 12704, 12857, 13010, 13163, 13316, 13468, 13621, 13773, 13925, 14077, 14229,
+    14380, 14532, 14683, 14835, 14986, 15137, 15287, 15438, 15588, 15739, 15889, 16039, 16189, 16339, 16489, 16639,
+    16788, 16938, 17087, 17236, 17385, 17534, 17683, 17832, 17981, 18130, 18278, 18426, 18575, 18723, 18871, 19019,
+    19167, 19315, 19463, 19611, 19758, 19906, 20053, 20200, 20348, 20495, 20642, 20789, 20936, 21083, 21230, 21376,
+};
 
 void loc_default_params(loc_params_t *params)
 {
@@ -53,6 +72,8 @@ void loc_default_params(loc_params_t *params)
     params->contact_trans_mm = 12;
     params->contact_rot_bam = 364; /* 2 deg */
     params->reset_candidate_budget = LOC_RESET_CANDIDATE_BUDGET;
+    params->kld_min_particles = LOC_KLD_MIN_PARTICLES;
+    params->kld_epsilon_q16 = LOC_KLD_EPSILON_Q16;
     loc_percept_params_default(&params->percept);
     params->seed = 1;
 }
@@ -64,7 +85,7 @@ loc_status_t loc_init(loc_t *loc, const loc_params_t *params)
         params->field_half_length_mm <= 0 || params->field_half_width_mm <= 0 || params->reset_threshold_q16 <= 0 ||
         params->outlier_exp_q16 <= 0 || params->distance_outlier_exp_q16 <= 0 || params->weak_gain_q16 <= 0 ||
         params->weak_gain_q16 > FIX_ONE || params->max_reset_q16 < 0 || params->max_reset_q16 > FIX_ONE ||
-        params->reset_candidate_budget == 0) {
+        params->reset_candidate_budget == 0 || (params->kld_min_particles > 0 && params->kld_epsilon_q16 <= 0)) {
         return LOC_ERR_ARG;
     }
     const loc_point_params_t *pp = &params->points;
@@ -108,6 +129,7 @@ static void loc_clamp_to_field(const loc_params_t *prm, int32_t *x_mm, int32_t *
 void loc_spread_uniform(loc_t *loc)
 {
     const loc_params_t *prm = &loc->params;
+    loc->count = prm->particle_count;
     for (uint32_t i = 0; i < prm->particle_count; i++) {
         loc->p.x_mm[i] = loc_uniform(&loc->rng, -prm->field_half_length_mm, prm->field_half_length_mm);
         loc->p.y_mm[i] = loc_uniform(&loc->rng, -prm->field_half_width_mm, prm->field_half_width_mm);
@@ -120,6 +142,7 @@ void loc_spread_uniform(loc_t *loc)
 void loc_set_pose(loc_t *loc, const fix_pose_t *pose, int32_t sigma_mm, bam_t sigma_bam)
 {
     const loc_params_t *prm = &loc->params;
+    loc->count = prm->particle_count;
     for (uint32_t i = 0; i < prm->particle_count; i++) {
         int32_t x = fix_add_sat(pose->x_mm, loc_gauss(&loc->rng, sigma_mm));
         int32_t y = fix_add_sat(pose->y_mm, loc_gauss(&loc->rng, sigma_mm));
@@ -148,7 +171,7 @@ void loc_predict_contact(loc_t *loc, const fix_odo_t *odom, bool contact)
         sigma_t = fix_add_sat(sigma_t, prm->contact_trans_mm);
         sigma_r = fix_add_sat(sigma_r, prm->contact_rot_bam);
     }
-    for (uint32_t i = 0; i < prm->particle_count; i++) {
+    for (uint32_t i = 0; i < loc->count; i++) {
         int32_t dx = fix_add_sat(odom->dx_mm, loc_gauss(&loc->rng, sigma_t));
         int32_t dy = fix_add_sat(odom->dy_mm, loc_gauss(&loc->rng, sigma_t));
         bam_t dh = odom->dheading_bam + loc_gauss(&loc->rng, sigma_r);
@@ -418,7 +441,7 @@ static void loc_reset_particle(loc_t *loc, const loc_obs_t *obs, const loc_obs_p
  * cum * n_keep against u0 + k W in 64 bits, so nothing is rounded. */
 static void loc_resample(loc_t *loc, uint32_t w_sum, uint32_t n_keep, int32_t rough_mm, int32_t rough_bam)
 {
-    const uint32_t count = loc->params.particle_count;
+    const uint32_t count = loc->count;
     if (n_keep > 0 && w_sum > 0) {
         uint64_t u = fix_rng_range(&loc->rng, w_sum);
         uint64_t cum = 0;
@@ -454,6 +477,7 @@ static void loc_resample(loc_t *loc, uint32_t w_sum, uint32_t n_keep, int32_t ro
 
 static void loc_commit_scratch(loc_t *loc, uint32_t count)
 {
+    loc->count = (uint16_t)count;
     memcpy(loc->p.x_mm, loc->scratch.x_mm, count * sizeof(int32_t));
     memcpy(loc->p.y_mm, loc->scratch.y_mm, count * sizeof(int32_t));
     memcpy(loc->p.heading_bam, loc->scratch.heading_bam, count * sizeof(bam_t));
@@ -478,6 +502,66 @@ static bool loc_points_valid(const loc_point_t *pts, size_t n)
     return true;
 }
 
+uint32_t loc_kld_bound(const loc_params_t *params, uint32_t k)
+{
+    const uint32_t max = params->particle_count;
+    if (params->kld_min_particles == 0 || k > LOC_KLD_KMAX) {
+        return max;
+    }
+    /* ceil(table / (256 epsilon)) with epsilon = kld_epsilon_q16 / 2^16: table 2^8 / eps_q16,
+     * at most 21376 * 256 < 2^23, a 32-bit division. */
+    const uint32_t eps = (uint32_t)params->kld_epsilon_q16;
+    const uint32_t n = ((uint32_t)loc_kld_half_chi2_q8[k - 1] * 256u + eps - 1u) / eps;
+    return n < params->kld_min_particles ? params->kld_min_particles : (n > max ? max : n);
+}
+
+/* The bin of a pose (clamped into the grid), as a bit index. */
+static uint32_t loc_kld_bin(const loc_params_t *prm, int32_t x_mm, int32_t y_mm, bam_t heading_bam)
+{
+    const int32_t bx = fix_clamp(fix_asr32(x_mm + prm->field_half_length_mm, LOC_KLD_BIN_SHIFT), 0, LOC_KLD_NX - 1);
+    const int32_t by = fix_clamp(fix_asr32(y_mm + prm->field_half_width_mm, LOC_KLD_BIN_SHIFT), 0, LOC_KLD_NY - 1);
+    const uint32_t bh = (uint32_t)(uint16_t)heading_bam >> LOC_KLD_HEADING_SHIFT;
+    return ((uint32_t)(by * LOC_KLD_NX + bx) * LOC_KLD_NH) + bh;
+}
+
+/* KLD-sampling (Fox 2003, table 1) on systematic resampling: the particles a resampling of
+ * particle_count would copy are counted into bins, and the next cloud has loc_kld_bound(k) of
+ * them for the k bins they occupy. Fox draws one sample at a time until the count meets the
+ * bound; systematic resampling fixes its count first, so the bins come from a dry run with
+ * the pointers at the middle of their strides (no draw: the generator's stream is untouched).
+ * The frame's reset particles enter the bins in the next frame. Cost: one pass over the
+ * cloud and the pointers, whatever the spread. */
+static uint32_t loc_kld_next_count(const loc_t *loc, uint32_t w_sum)
+{
+    const loc_params_t *prm = &loc->params;
+    const uint32_t max = prm->particle_count, count = loc->count;
+    if (prm->kld_min_particles == 0 || w_sum == 0) {
+        return prm->kld_min_particles == 0 ? max : count;
+    }
+    uint32_t bits[(LOC_KLD_NX * LOC_KLD_NY * LOC_KLD_NH + 31) / 32];
+    memset(bits, 0, sizeof bits);
+    uint32_t k = 0, i = 0, last = UINT32_MAX;
+    uint64_t u = w_sum / 2;
+    uint64_t cum = (uint64_t)(uint32_t)loc->p.weight_q16[0] * max;
+    for (uint32_t j = 0; j < max && k <= LOC_KLD_KMAX; j++) {
+        while (cum <= u && i + 1 < count) {
+            i++;
+            cum += (uint64_t)(uint32_t)loc->p.weight_q16[i] * max;
+        }
+        if (i != last) {
+            last = i;
+            const uint32_t b = loc_kld_bin(prm, loc->p.x_mm[i], loc->p.y_mm[i], loc->p.heading_bam[i]);
+            const uint32_t m = 1u << (b & 31u);
+            if (!(bits[b >> 5] & m)) {
+                bits[b >> 5] |= m;
+                k++;
+            }
+        }
+        u += w_sum;
+    }
+    return loc_kld_bound(prm, k);
+}
+
 loc_status_t loc_sense(loc_t *loc, const loc_obs_t *obs, size_t n, loc_sense_report_t *report)
 {
     return loc_sense_points(loc, obs, n, NULL, 0, report);
@@ -488,10 +572,11 @@ loc_status_t loc_sense_points(loc_t *loc, const loc_obs_t *obs, size_t n, const 
 {
     /* A loc_t that loc_init never accepted (no particles) is refused, not divided by. */
     if (loc == NULL || loc->params.particle_count == 0 || loc->params.particle_count > LOC_MAX_PARTICLES ||
-        !loc_obs_valid(&loc->params, obs, n) || !loc_points_valid(pts, n_pts)) {
+        loc->count == 0 || loc->count > loc->params.particle_count || !loc_obs_valid(&loc->params, obs, n) ||
+        !loc_points_valid(pts, n_pts)) {
         return LOC_ERR_ARG;
     }
-    loc_sense_report_t rep = {0, 0, 0, 0};
+    loc_sense_report_t rep = {0, 0, 0, 0, loc->count};
     if (loc->params.points.effective == 0) {
         n_pts = 0;
     }
@@ -501,7 +586,7 @@ loc_status_t loc_sense_points(loc_t *loc, const loc_obs_t *obs, size_t n, const 
         }
         return LOC_OK;
     }
-    const uint32_t count = loc->params.particle_count;
+    const uint32_t count = loc->count;
     q16_t e_min = FIX_MAX;
     loc_obs_prep_t prep[LOC_MAX_OBS];
     loc_obs_prepare(obs, n, prep);
@@ -541,11 +626,14 @@ loc_status_t loc_sense_points(loc_t *loc, const loc_obs_t *obs, size_t n, const 
     }
     rep.obs_used = (uint8_t)n;
     rep.points_used = (uint8_t)n_pts;
+    /* The next cloud's size (KLD-sampling; the present count when off). */
+    const uint32_t next = loc_kld_next_count(loc, w_sum);
+    rep.particle_count = (uint16_t)next;
     if (n == 0) {
         /* Points alone: weigh and resample; no reset, no roughening, and the landmark
          * likelihood and its age stay as they were. */
-        loc_resample(loc, w_sum, count, 0, 0);
-        loc_commit_scratch(loc, count);
+        loc_resample(loc, w_sum, next, 0, 0);
+        loc_commit_scratch(loc, next);
         if (report != NULL) {
             *report = rep;
         }
@@ -572,9 +660,9 @@ loc_status_t loc_sense_points(loc_t *loc, const loc_obs_t *obs, size_t n, const 
     if (p_smooth < loc->params.reset_threshold_q16) {
         q16_t share = FIX_ONE - fix_div(p_smooth, loc->params.reset_threshold_q16);
         share = share > loc->params.max_reset_q16 ? loc->params.max_reset_q16 : share;
-        n_reset = (uint32_t)(((uint64_t)count * (uint32_t)share + FIX_HALF) >> FIX_SHIFT);
+        n_reset = (uint32_t)(((uint64_t)next * (uint32_t)share + FIX_HALF) >> FIX_SHIFT);
     }
-    uint32_t n_keep = count - n_reset;
+    uint32_t n_keep = next - n_reset;
     /* Roughening (Gordon, Salmond and Smith 1993): when this frame's observations are unlikely
      * under the cloud, the resampled particles are jittered by up to LOC_ROUGHEN_MM /
      * LOC_ROUGHEN_BAM, growing with 1 - p / threshold. The cloud is then overconfident (odometry
@@ -598,12 +686,12 @@ loc_status_t loc_sense_points(loc_t *loc, const loc_obs_t *obs, size_t n, const 
     const uint32_t budget = loc->params.reset_candidate_budget;
     const uint32_t per = n_reset > 0 ? budget / n_reset : 0, extra = n_reset > 0 ? budget % n_reset : 0;
     const bool coarse = n_reset > 0 && loc_coarse_ok(&loc->params);
-    for (uint32_t k = n_keep; k < count; k++) {
+    for (uint32_t k = n_keep; k < next; k++) {
         uint32_t c = per + (k - n_keep < extra ? 1u : 0u);
         c = c < 1u ? 1u : (c > LOC_RESET_CANDIDATES ? LOC_RESET_CANDIDATES : c);
         loc_reset_particle(loc, obs, prep, n, &fp, src, n_src, k, c, coarse);
     }
-    loc_commit_scratch(loc, count);
+    loc_commit_scratch(loc, next);
 
     loc->frames_since_obs = 0;
     rep.reset_count = (uint16_t)n_reset;
@@ -644,7 +732,7 @@ static int32_t loc_mul_w_q16(int32_t w, int32_t v)
  * radius_mm < 0; false when no weight falls inside. */
 static bool loc_mean_near(const loc_t *loc, int32_t cx, int32_t cy, int32_t radius_mm, fix_pose_t *out)
 {
-    const uint32_t count = loc->params.particle_count;
+    const uint32_t count = loc->count;
     const int64_t r2 = (int64_t)radius_mm * radius_mm;
     /* Narrow: |dx|, |dy| < 2^14 (squares sum below 2^29), w x below 2^28. */
     const bool narrow = loc_narrow_field(&loc->params) && cx >= -2 * LOC_NARROW_HALF_MM &&
@@ -700,7 +788,7 @@ static bool loc_mean_near(const loc_t *loc, int32_t cx, int32_t cy, int32_t radi
 void loc_estimate(const loc_t *loc, loc_estimate_t *out)
 {
     const loc_params_t *prm = &loc->params;
-    const uint32_t count = prm->particle_count;
+    const uint32_t count = loc->count;
     int64_t w_sum = 0;
     /* The mean of a multimodal cloud lies between its modes, where no particle is: the pose is
      * the mean of the particles near the densest part instead. Densest part: the 3 x 3 block

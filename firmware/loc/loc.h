@@ -64,6 +64,16 @@
 #define LOC_MAP_NX 168
 #define LOC_MAP_NY 120
 #define LOC_MAP_UNIT_MM 4
+/* KLD-sampling's bins (loc_params_t.kld_min_particles): 256 mm in x and y over a grid of
+ * 24 x 16 (a 6 x 4 m field; larger fields fold into the border bins), 16 headings of 22.5 deg.
+ * Beyond LOC_KLD_KMAX occupied bins the bound is particle_count. */
+#define LOC_KLD_BIN_SHIFT 8
+#define LOC_KLD_BIN_MM (1 << LOC_KLD_BIN_SHIFT)
+#define LOC_KLD_NX 24
+#define LOC_KLD_NY 16
+#define LOC_KLD_HEADING_SHIFT 12
+#define LOC_KLD_NH (65536 >> LOC_KLD_HEADING_SHIFT)
+#define LOC_KLD_KMAX 128
 
 typedef enum {
     LOC_OK = 0,
@@ -172,6 +182,15 @@ typedef struct {
      * to 4 poses drawn from the observations, fewer when many particles reset at once (at least
      * one each), so that a lost robot's frame has a bounded cost. */
     uint16_t reset_candidate_budget;
+    /* KLD-sampling (Fox 2003, "Adapting the sample size in particle filters through
+     * KLD-sampling", IJRR 22(12)): each resampling keeps as many particles as it takes for the
+     * sample-based posterior to lie within kld_epsilon_q16 (Kullback-Leibler distance) of the
+     * true one with probability 0.99, counted from the bins (LOC_KLD_BIN_MM in x and y,
+     * 65536 >> LOC_KLD_HEADING_SHIFT bam in heading) the resampled cloud occupies; at least
+     * kld_min_particles, at most particle_count. kld_min_particles 0 (or >= particle_count):
+     * the count is fixed at particle_count. */
+    uint16_t kld_min_particles;
+    q16_t kld_epsilon_q16;
     /* The most one observation's exponent may cost a particle (see loc_exponent in loc.c):
      * the Gaussian's floor, so an outlier percept cannot empty the cloud. */
     q16_t outlier_exp_q16;
@@ -200,6 +219,7 @@ typedef struct {
     uint8_t points_used;
     q16_t mean_likelihood_q16; /* p above (landmarks only) */
     uint16_t reset_count;      /* particles drawn from the observations */
+    uint16_t particle_count;   /* particles after the update (KLD-sampling: may be fewer) */
 } loc_sense_report_t;
 
 typedef struct {
@@ -217,6 +237,9 @@ typedef struct {
 typedef struct {
     loc_params_t params;
     loc_particles_t p;
+    /* Particles in use, p[0, count): params.particle_count but after a KLD-sampling
+     * resampling (params.kld_min_particles > 0), which may keep fewer. */
+    uint16_t count;
     fix_rng_t rng;
     q16_t last_likelihood_q16; /* smoothed mean likelihood of recent sensor updates */
     uint32_t frames_since_obs;
@@ -285,5 +308,8 @@ void loc_estimate(const loc_t *loc, loc_estimate_t *out);
 q16_t loc_obs_exponent_q16(const loc_params_t *params, const fix_pose_t *pose, const loc_obs_t *obs, size_t n);
 /* The field points' exponent for one pose (scaled to `effective`), exposed for tests. */
 q16_t loc_points_exponent_q16(const loc_t *loc, const fix_pose_t *pose, const loc_point_t *pts, size_t n_pts);
+/* KLD-sampling's bound for k occupied bins, exposed for tests: the particles the next cloud
+ * keeps, within [kld_min_particles, particle_count] (particle_count when KLD is off). */
+uint32_t loc_kld_bound(const loc_params_t *params, uint32_t k);
 
 #endif /* LOC_H */

@@ -29,6 +29,14 @@ static void params_four_beacons(loc_params_t *prm, uint16_t count)
     prm->landmarks[3] = (loc_landmark_t){1350, -1550};
 }
 
+/* The same with the particle count fixed (KLD-sampling off): the tests of SRL's shares and
+ * resets count particles of a cloud of known size. */
+static void params_fixed_count(loc_params_t *prm, uint16_t count)
+{
+    params_four_beacons(prm, count);
+    prm->kld_min_particles = 0;
+}
+
 static double wrap_rad(double a)
 {
     while (a > PI)
@@ -168,7 +176,7 @@ static void test_resampling_keeps_the_weights_meaning(void **state)
 {
     (void)state;
     loc_params_t prm;
-    params_four_beacons(&prm, 400);
+    params_fixed_count(&prm, 400);
     prm.landmarks[0] = (loc_landmark_t){1000, 0};
     assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
     /* Half the particles at x=0, half at x=500, all facing the landmark. The clusters are
@@ -202,7 +210,7 @@ static void test_reset_draws_from_ranged_observations(void **state)
 {
     (void)state;
     loc_params_t prm;
-    params_four_beacons(&prm, 200);
+    params_fixed_count(&prm, 200);
     prm.max_reset_q16 = 65536; /* let the whole cloud reset */
     assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
     const fix_pose_t wrong = {1800, 1200, 0};
@@ -229,7 +237,7 @@ static void test_reset_draws_from_ranged_observations(void **state)
 static double reset_quality(uint16_t budget, uint16_t *n_reset)
 {
     loc_params_t prm;
-    params_four_beacons(&prm, 200);
+    params_fixed_count(&prm, 200);
     prm.reset_candidate_budget = budget;
     assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
     const fix_pose_t wrong = {1800, 1200, 0};
@@ -271,7 +279,7 @@ static void test_reset_triggers_and_does_not(void **state)
 {
     (void)state;
     loc_params_t prm;
-    params_four_beacons(&prm, 200);
+    params_fixed_count(&prm, 200);
     assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
     fix_pose_t truth = {300, -200, 4000};
     loc_set_pose(&g_loc, &truth, 0, 0);
@@ -507,6 +515,181 @@ static void test_same_seed_same_particles(void **state)
     assert_memory_equal(&a.p, &b.p, sizeof a.p);
 }
 
+/* KLD-sampling's bound (Fox 2003, eq. 12 with the Wilson-Hilferty quantile) in double
+ * precision: n = (k-1) / (2 eps) (1 - 2/(9(k-1)) + sqrt(2/(9(k-1))) z)^3, z the normal's 0.99
+ * quantile, clamped to [min, max]; the firmware's table rounds chi2/2 up to 1/256, so its n may
+ * exceed this one's ceiling by at most 1/(256 eps) + 1. */
+static double kld_ref(uint32_t k, double eps)
+{
+    if (k < 2) {
+        return 0.0;
+    }
+    const double z = 2.3263478740408408, a = 2.0 / (9.0 * (k - 1));
+    const double c = 1.0 - a + sqrt(a) * z;
+    return (k - 1) / (2.0 * eps) * c * c * c;
+}
+
+static void test_kld_bound_against_double(void **state)
+{
+    (void)state;
+    loc_params_t prm;
+    params_four_beacons(&prm, LOC_MAX_PARTICLES);
+    const q16_t eps_q16[] = {FIX_ONE / 100, FIX_ONE * 15 / 100, FIX_ONE / 2, FIX_ONE};
+    for (size_t e = 0; e < sizeof eps_q16 / sizeof eps_q16[0]; e++) {
+        prm.kld_epsilon_q16 = eps_q16[e];
+        prm.kld_min_particles = 1;
+        const double eps = eps_q16[e] / 65536.0;
+        for (uint32_t k = 1; k <= LOC_KLD_KMAX + 5; k++) {
+            const uint32_t n = loc_kld_bound(&prm, k);
+            if (k > LOC_KLD_KMAX) {
+                assert_int_equal(n, LOC_MAX_PARTICLES);
+                continue;
+            }
+            double ref = ceil(kld_ref(k, eps));
+            ref = ref < 1 ? 1 : (ref > LOC_MAX_PARTICLES ? LOC_MAX_PARTICLES : ref);
+            assert_true(n >= ref);
+            assert_true(n <= ref + 1.0 / (256.0 * eps) + 1.0);
+        }
+    }
+    /* The clamps, and KLD off. */
+    prm.kld_epsilon_q16 = FIX_ONE * 15 / 100;
+    prm.kld_min_particles = 100;
+    assert_int_equal(loc_kld_bound(&prm, 1), 100);
+    assert_int_equal(loc_kld_bound(&prm, LOC_KLD_KMAX + 1), LOC_MAX_PARTICLES);
+    prm.kld_min_particles = 0;
+    assert_int_equal(loc_kld_bound(&prm, 2), LOC_MAX_PARTICLES);
+    prm.kld_min_particles = 10;
+    prm.kld_epsilon_q16 = 0;
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_ERR_ARG);
+}
+
+/* The bin of a pose as the firmware defines it, in double precision. */
+static int kld_bin_ref(const loc_params_t *prm, double x, double y, double h_bam)
+{
+    int bx = (int)floor((x + prm->field_half_length_mm) / LOC_KLD_BIN_MM);
+    int by = (int)floor((y + prm->field_half_width_mm) / LOC_KLD_BIN_MM);
+    bx = bx < 0 ? 0 : (bx > LOC_KLD_NX - 1 ? LOC_KLD_NX - 1 : bx);
+    by = by < 0 ? 0 : (by > LOC_KLD_NY - 1 ? LOC_KLD_NY - 1 : by);
+    double hw = fmod(h_bam, 65536.0);
+    hw = hw < 0 ? hw + 65536.0 : hw;
+    return (by * LOC_KLD_NX + bx) * LOC_KLD_NH + (int)floor(hw / (65536.0 / LOC_KLD_NH));
+}
+
+/* A cloud of m clusters of equal weight, each in its own bin, keeps loc_kld_bound(m) particles
+ * (counted by brute force over the clusters' bins); every cluster outweighs a resampling
+ * stride, so every one is copied and counted. The clusters sit on a circle around the landmark,
+ * each facing it at the observed distance: every particle explains the observation equally. */
+static void kld_clusters(uint32_t m, uint32_t *count, uint32_t *expected)
+{
+    loc_params_t prm;
+    params_four_beacons(&prm, 240);
+    prm.landmarks[0] = (loc_landmark_t){0, 0};
+    prm.reset_threshold_q16 = 1; /* no resets: the count alone is tested */
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    int bins[64];
+    uint32_t distinct = 0;
+    for (uint32_t i = 0; i < prm.particle_count; i++) {
+        const uint32_t c = i % m;
+        const double a = 2.0 * PI * (c + 0.5) / m;
+        const double x = 1000.0 * cos(a), y = 1000.0 * sin(a);
+        const double h = wrap_rad(a + PI) * BAM_PER_RAD; /* facing the landmark */
+        g_loc.p.x_mm[i] = (int32_t)lround(x);
+        g_loc.p.y_mm[i] = (int32_t)lround(y);
+        g_loc.p.heading_bam[i] = (bam_t)lround(h);
+        if (i < m) {
+            const int b = kld_bin_ref(&prm, g_loc.p.x_mm[i], g_loc.p.y_mm[i], g_loc.p.heading_bam[i]);
+            bool seen = false;
+            for (uint32_t j = 0; j < distinct; j++) {
+                seen = seen || bins[j] == b;
+            }
+            if (!seen) {
+                bins[distinct++] = b;
+            }
+        }
+    }
+    g_loc.trig_valid = false;
+    loc_obs_t o = {0, true, 0, 1000, 2000, 500}; /* ahead at 1 m, loosely */
+    loc_sense_report_t rep;
+    assert_int_equal(loc_sense(&g_loc, &o, 1, &rep), LOC_OK);
+    assert_int_equal(rep.reset_count, 0);
+    assert_int_equal(rep.particle_count, g_loc.count);
+    *count = g_loc.count;
+    *expected = loc_kld_bound(&prm, distinct);
+}
+
+static void test_kld_count_follows_the_bins(void **state)
+{
+    (void)state;
+    const uint32_t ms[] = {1, 3, 8, 16, 24, 40};
+    for (size_t i = 0; i < sizeof ms / sizeof ms[0]; i++) {
+        uint32_t count, expected;
+        kld_clusters(ms[i], &count, &expected);
+        print_message("KLD: %u clusters keep %u particles\n", ms[i], count);
+        assert_int_equal(count, expected);
+    }
+}
+
+/* A settled cloud shrinks to the minimum, a set pose or a uniform spread restores the maximum,
+ * and a kidnapped robot's resets grow the cloud back within a few frames. */
+static void test_kld_shrinks_and_grows(void **state)
+{
+    (void)state;
+    loc_params_t prm;
+    params_four_beacons(&prm, 200);
+    assert_true(prm.kld_min_particles > 0 && prm.kld_min_particles < 200);
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    assert_int_equal(g_loc.count, 200);
+    const double x = 300, y = -200, h = 0.5;
+    fix_pose_t truth = {300, -200, (bam_t)lround(h * BAM_PER_RAD)};
+    loc_set_pose(&g_loc, &truth, 20, 100);
+    loc_obs_t o[2] = {true_obs(&prm, x, y, h, 0, 0, 0), true_obs(&prm, x, y, h, 1, 0, 0)};
+    loc_sense_report_t rep;
+    fix_odo_t still = {0, 0, 0};
+    loc_predict(&g_loc, &still);
+    assert_int_equal(loc_sense(&g_loc, o, 2, &rep), LOC_OK);
+    assert_int_equal(g_loc.count, prm.kld_min_particles);
+    assert_int_equal(rep.particle_count, prm.kld_min_particles);
+    /* The smaller cloud still tracks the robot. */
+    loc_estimate_t est;
+    for (int f = 0; f < 10; f++) {
+        loc_predict(&g_loc, &still);
+        assert_int_equal(loc_sense(&g_loc, o, 2, &rep), LOC_OK);
+    }
+    loc_estimate(&g_loc, &est);
+    assert_true(hypot(est.pose.x_mm - x, est.pose.y_mm - y) < 60);
+    /* Kidnapped to the mirror pose: resets spread the cloud over many bins and it grows. */
+    const double kx = -x, ky = -y, kh = wrap_rad(h + PI);
+    loc_obs_t k[2] = {true_obs(&prm, kx, ky, kh, 2, 0, 0), true_obs(&prm, kx, ky, kh, 3, 0, 0)};
+    uint32_t most = 0;
+    int back = -1;
+    for (int f = 0; f < 60; f++) {
+        loc_predict(&g_loc, &still);
+        assert_int_equal(loc_sense(&g_loc, k, 2, &rep), LOC_OK);
+        most = g_loc.count > most ? g_loc.count : most;
+        loc_estimate(&g_loc, &est);
+        if (back < 0 && hypot(est.pose.x_mm - kx, est.pose.y_mm - ky) < 200) {
+            back = f + 1;
+        }
+    }
+    print_message("KLD kidnap: back under 200 mm after %d frames, at most %u particles\n", back, most);
+    assert_true(most > prm.kld_min_particles);
+    assert_true(back > 0 && back <= 30);
+    /* A set pose and a uniform spread start from the maximum. */
+    loc_set_pose(&g_loc, &truth, 20, 100);
+    assert_int_equal(g_loc.count, 200);
+    loc_predict(&g_loc, &still);
+    assert_int_equal(loc_sense(&g_loc, o, 2, &rep), LOC_OK);
+    loc_spread_uniform(&g_loc);
+    assert_int_equal(g_loc.count, 200);
+    /* KLD off: the count stays. */
+    prm.kld_min_particles = 0;
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    loc_set_pose(&g_loc, &truth, 20, 100);
+    loc_predict(&g_loc, &still);
+    assert_int_equal(loc_sense(&g_loc, o, 2, &rep), LOC_OK);
+    assert_int_equal(g_loc.count, 200);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -522,6 +705,9 @@ int main(void)
         cmocka_unit_test(test_covariance_grows_without_landmarks),
         cmocka_unit_test(test_estimate_narrow_and_wide_fields),
         cmocka_unit_test(test_same_seed_same_particles),
+        cmocka_unit_test(test_kld_bound_against_double),
+        cmocka_unit_test(test_kld_count_follows_the_bins),
+        cmocka_unit_test(test_kld_shrinks_and_grows),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
