@@ -35,7 +35,7 @@
 #define LOC_MODE_RADIUS_MM 400
 /* KLD-sampling's defaults (loc_params_t.kld_min_particles, kld_epsilon_q16). */
 #define LOC_KLD_MIN_PARTICLES 100
-#define LOC_KLD_EPSILON_Q16 (FIX_ONE * 15 / 100)
+#define LOC_KLD_EPSILON_Q16 (FIX_ONE * 10 / 100)
 
 /* KLD-sampling's bound (Fox 2003, eq. 12): n = chi2_(k-1, 1-delta) / (2 epsilon), the chi-square
  * quantile by the Wilson-Hilferty transformation, chi2_(k-1, 1-delta) ~ (k-1) (1 - 2/(9(k-1)) +
