@@ -535,8 +535,11 @@ static uint32_t loc_kld_next_count(const loc_t *loc, uint32_t w_sum)
 {
     const loc_params_t *prm = &loc->params;
     const uint32_t max = prm->particle_count, count = loc->count;
-    if (prm->kld_min_particles == 0 || w_sum == 0) {
-        return prm->kld_min_particles == 0 ? max : count;
+    if (prm->kld_min_particles == 0 || prm->kld_min_particles >= max) {
+        return max; /* KLD off, or its minimum is the maximum */
+    }
+    if (w_sum == 0) {
+        return count;
     }
     uint32_t bits[(LOC_KLD_NX * LOC_KLD_NY * LOC_KLD_NH + 31) / 32];
     memset(bits, 0, sizeof bits);
