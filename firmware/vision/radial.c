@@ -3,6 +3,8 @@
  */
 #include "vision/radial.h"
 
+#include "rt/rt.h"
+
 #include <string.h>
 
 #define RAD_BIT(c) ((uint16_t)(1u << (c)))
@@ -88,16 +90,20 @@ bam_t rad_angle_bam(int32_t idx)
 }
 
 /* Floor and ceiling of a / b for b > 0. */
+/* Quotient and remainder from one division (rt_divmod64: C's truncating a / b and a % b;
+ * written as / and %, the robot's ABI makes two calls of the same long division). */
 static int64_t rad_floor_div(int64_t a, int64_t b)
 {
-    int64_t q = a / b;
-    return (a % b != 0 && a < 0) ? q - 1 : q;
+    int64_t r;
+    int64_t q = rt_divmod64(a, b, &r);
+    return (r != 0 && a < 0) ? q - 1 : q;
 }
 
 static int64_t rad_ceil_div(int64_t a, int64_t b)
 {
-    int64_t q = a / b;
-    return (a % b != 0 && a > 0) ? q + 1 : q;
+    int64_t r;
+    int64_t q = rt_divmod64(a, b, &r);
+    return (r != 0 && a > 0) ? q + 1 : q;
 }
 
 /* ------------------------------------------------------------------ the image of a ground ray */
