@@ -40,9 +40,35 @@ static int32_t acc_result(const acc_t *acc, unsigned frac)
 
 /* ---------------------------------------------------------------- generic n x n kernels */
 
+/* Every entry strictly within 2^30 in magnitude: each product is below 2^60 and a sum of up to
+ * four below 2^62, so a plain int64 sum is exact and lies where acc_result takes its
+ * unsaturated branch (hi below 2^60): its result is fix_sat32(fix_round_shift64(sum, frac)),
+ * the same bits at a third of the accumulator's cost. */
+static bool small30(const int32_t *m, unsigned cnt)
+{
+    uint32_t big = 0;
+    for (unsigned i = 0; i < cnt; i++) {
+        big |= (uint32_t)((uint32_t)m[i] + ((1u << 30) - 1u) >= 0x7FFFFFFFu);
+    }
+    return big == 0u;
+}
+
 static void mul_nn(const int32_t *a, const int32_t *b, unsigned n, unsigned frac, int32_t *out)
 {
     int32_t tmp[16];
+    if (small30(a, n * n) && small30(b, n * n)) {
+        for (unsigned i = 0; i < n; i++) {
+            for (unsigned j = 0; j < n; j++) {
+                int64_t sum = 0;
+                for (unsigned k = 0; k < n; k++) {
+                    sum += (int64_t)a[i * n + k] * b[k * n + j];
+                }
+                tmp[i * n + j] = fix_sat32(fix_round_shift64(sum, frac));
+            }
+        }
+        memcpy(out, tmp, n * n * sizeof tmp[0]);
+        return;
+    }
     for (unsigned i = 0; i < n; i++) {
         for (unsigned j = 0; j < n; j++) {
             acc_t acc = {0, 0};
@@ -59,6 +85,17 @@ static void mul_nn(const int32_t *a, const int32_t *b, unsigned n, unsigned frac
 static void mul_nv(const int32_t *a, const int32_t *v, unsigned n, unsigned frac, int32_t *out)
 {
     int32_t tmp[4];
+    if (small30(a, n * n) && small30(v, n)) { /* as in mul_nn */
+        for (unsigned i = 0; i < n; i++) {
+            int64_t sum = 0;
+            for (unsigned k = 0; k < n; k++) {
+                sum += (int64_t)a[i * n + k] * v[k];
+            }
+            tmp[i] = fix_sat32(fix_round_shift64(sum, frac));
+        }
+        memcpy(out, tmp, n * sizeof tmp[0]);
+        return;
+    }
     for (unsigned i = 0; i < n; i++) {
         acc_t acc = {0, 0};
         for (unsigned k = 0; k < n; k++) {

@@ -127,6 +127,117 @@ static void test_products(void **state)
     print_message("m4/m2 product max |err| %.4f LSB (bound 0.5)\n", emax);
 }
 
+/* Exact reference for one element at any magnitude: the products summed in 128-bit two's
+ * complement (two uint64 words), rounded half away from zero by 2^frac, saturated to int32. */
+static int32_t ref_dot128(const int32_t *a, size_t as, const int32_t *b, size_t bs, unsigned n, unsigned frac)
+{
+    uint64_t lo = 0, hi = 0;
+    for (unsigned k = 0; k < n; k++) {
+        const int64_t p = (int64_t)a[k * as] * b[k * bs];
+        const uint64_t old = lo;
+        lo += (uint64_t)p;
+        hi += (lo < old ? 1u : 0u) + (p < 0 ? UINT64_MAX : 0u);
+    }
+    const bool neg = (hi >> 63) != 0u;
+    if (neg) { /* magnitude: two's complement negation of (hi, lo) */
+        lo = ~lo + 1u;
+        hi = ~hi + (lo == 0u ? 1u : 0u);
+    }
+    if (frac > 0u) { /* + 2^(frac-1), then >> frac */
+        const uint64_t add = (uint64_t)1 << (frac - 1u);
+        const uint64_t old = lo;
+        lo += add;
+        hi += lo < old ? 1u : 0u;
+        lo = (lo >> frac) | (hi << (64u - frac));
+        hi >>= frac;
+    }
+    if (hi != 0u || lo > (neg ? 2147483648u : 2147483647u)) {
+        return neg ? INT32_MIN : INT32_MAX;
+    }
+    return neg ? (int32_t)(0u - (uint32_t)lo) : (int32_t)lo;
+}
+
+/* The products' plain int64 path (every entry within 2^30) against the exact 128-bit
+ * reference, at its edges (2^30 - 1 takes it, 2^30 does not) and at random magnitudes on both
+ * sides of them, for the fractional shifts the filters use and the extremes. */
+static void test_products_fast_path_exact(void **state)
+{
+    (void)state;
+    const int32_t edge[] = {(1 << 30) - 1, -((1 << 30) - 1), 1 << 30, -(1 << 30), (1 << 30) + 1,
+                            INT32_MAX,     INT32_MIN,        0,       1,          -1};
+    const unsigned fracs[] = {0u, 1u, 16u, 30u, 31u, 32u, 48u, 62u};
+    for (int it = 0; it < 40000; it++) {
+        fix_m4i_t a, b, c;
+        fix_v4i_t v, w;
+        const int mode = it % 4; /* 0: edge values, 1: within 2^30, 2: near 2^30, 3: anything */
+        for (int i = 0; i < 4; i++) {
+            for (int j = 0; j < 4; j++) {
+                for (int m = 0; m < 2; m++) {
+                    int32_t x;
+                    if (mode == 0) {
+                        x = edge[trand() % (sizeof edge / sizeof edge[0])];
+                    } else if (mode == 1) {
+                        x = trand_lim((1 << 30) - 1);
+                    } else if (mode == 2) {
+                        x = (int32_t)((1 << 30) - 4 + (int32_t)(trand() % 8u)) * ((trand() & 1u) ? -1 : 1);
+                    } else {
+                        x = (int32_t)trand();
+                    }
+                    if (m == 0) {
+                        a.m[i][j] = x;
+                    } else {
+                        b.m[i][j] = x;
+                    }
+                }
+            }
+            v.v[i] = b.m[i][0];
+        }
+        unsigned frac = fracs[trand() % (sizeof fracs / sizeof fracs[0])];
+        /* The accumulator's saturated branch (a sum of 2^62 or more) is exact only for frac <= 30
+         * (fix_mat.c): with an entry of 2^30 or more, the shifts above 30 are not compared. */
+        bool small = true;
+        for (int i = 0; i < 16; i++) {
+            small = small && a.m[i / 4][i % 4] > -(1 << 30) && a.m[i / 4][i % 4] < (1 << 30) &&
+                    b.m[i / 4][i % 4] > -(1 << 30) && b.m[i / 4][i % 4] < (1 << 30);
+        }
+        if (!small && frac > 30u) {
+            frac = 30u;
+        }
+        fix_m4i_mul_q(&a, &b, frac, &c);
+        fix_m4i_mul_v_q(&a, &v, frac, &w);
+        for (int i = 0; i < 4; i++) {
+            for (int j = 0; j < 4; j++) {
+                assert_int_equal(c.m[i][j], ref_dot128(&a.m[i][0], 1, &b.m[0][j], 4, 4u, frac));
+            }
+            assert_int_equal(w.v[i], ref_dot128(&a.m[i][0], 1, &v.v[0], 1, 4u, frac));
+        }
+        fix_m2i_t a2 = {{{a.m[0][0], a.m[0][1]}, {a.m[1][0], a.m[1][1]}}};
+        fix_m2i_t b2 = {{{b.m[0][0], b.m[0][1]}, {b.m[1][0], b.m[1][1]}}}, c2;
+        fix_m2i_mul_q(&a2, &b2, frac, &c2);
+        for (int i = 0; i < 2; i++) {
+            for (int j = 0; j < 2; j++) {
+                assert_int_equal(c2.m[i][j], ref_dot128(&a2.m[i][0], 1, &b2.m[0][j], 2, 2u, frac));
+            }
+        }
+    }
+    /* Hand cases at the edge: 4 (2^30 - 1)^2 = 2^62 - 2^33 + 4, and 4 (2^30)^2 = 2^62. */
+    fix_m4i_t a, c;
+    for (int i = 0; i < 16; i++) {
+        a.m[i / 4][i % 4] = (1 << 30) - 1;
+    }
+    fix_m4i_mul_q(&a, &a, 62u, &c);
+    assert_int_equal(c.m[2][3], 1);
+    fix_m4i_mul_q(&a, &a, 32u, &c);
+    assert_int_equal(c.m[2][3], (1 << 30) - 2);
+    fix_m4i_mul_q(&a, &a, 16u, &c);
+    assert_int_equal(c.m[2][3], INT32_MAX);
+    for (int i = 0; i < 16; i++) {
+        a.m[i / 4][i % 4] = 1 << 30;
+    }
+    fix_m4i_mul_q(&a, &a, 32u, &c);
+    assert_int_equal(c.m[0][0], 1 << 30);
+}
+
 static void test_saturation_and_elementwise(void **state)
 {
     (void)state;
@@ -422,8 +533,11 @@ static void test_gain_and_sandwich(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_products),          cmocka_unit_test(test_saturation_and_elementwise),
-        cmocka_unit_test(test_inverse),           cmocka_unit_test(test_mahalanobis),
+        cmocka_unit_test(test_products),
+        cmocka_unit_test(test_products_fast_path_exact),
+        cmocka_unit_test(test_saturation_and_elementwise),
+        cmocka_unit_test(test_inverse),
+        cmocka_unit_test(test_mahalanobis),
         cmocka_unit_test(test_gain_and_sandwich),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
