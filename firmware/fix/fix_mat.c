@@ -66,6 +66,7 @@ static void mul_nn(const int32_t *a, const int32_t *b, unsigned n, unsigned frac
                 tmp[i * n + j] = fix_sat32(fix_round_shift64(sum, frac));
             }
         }
+        /* cppcheck-suppress uninitvar ; the loops above write tmp[0 .. n*n), all that is copied */
         memcpy(out, tmp, n * n * sizeof tmp[0]);
         return;
     }
@@ -93,6 +94,7 @@ static void mul_nv(const int32_t *a, const int32_t *v, unsigned n, unsigned frac
             }
             tmp[i] = fix_sat32(fix_round_shift64(sum, frac));
         }
+        /* cppcheck-suppress uninitvar ; the loop above writes tmp[0 .. n), all that is copied */
         memcpy(out, tmp, n * sizeof tmp[0]);
         return;
     }

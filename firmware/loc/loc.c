@@ -505,13 +505,14 @@ static bool loc_points_valid(const loc_point_t *pts, size_t n)
 uint32_t loc_kld_bound(const loc_params_t *params, uint32_t k)
 {
     const uint32_t max = params->particle_count;
-    if (params->kld_min_particles == 0 || k > LOC_KLD_KMAX) {
+    /* KLD off, more bins than the table, or an epsilon loc_init refuses: the maximum. */
+    if (params->kld_min_particles == 0 || k > LOC_KLD_KMAX || params->kld_epsilon_q16 <= 0) {
         return max;
     }
     /* ceil(table / (256 epsilon)) with epsilon = kld_epsilon_q16 / 2^16: table 2^8 / eps_q16,
-     * at most 21376 * 256 < 2^23, a 32-bit division. */
+     * at most 21376 * 256 < 2^23, a 32-bit division. No bin (k = 0) bounds like one: 0. */
     const uint32_t eps = (uint32_t)params->kld_epsilon_q16;
-    const uint32_t n = ((uint32_t)loc_kld_half_chi2_q8[k - 1] * 256u + eps - 1u) / eps;
+    const uint32_t n = k == 0u ? 0u : ((uint32_t)loc_kld_half_chi2_q8[k - 1u] * 256u + eps - 1u) / eps;
     return n < params->kld_min_particles ? params->kld_min_particles : (n > max ? max : n);
 }
 

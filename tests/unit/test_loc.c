@@ -555,11 +555,13 @@ static void test_kld_bound_against_double(void **state)
     prm.kld_epsilon_q16 = FIX_ONE * 15 / 100;
     prm.kld_min_particles = 100;
     assert_int_equal(loc_kld_bound(&prm, 1), 100);
+    assert_int_equal(loc_kld_bound(&prm, 0), 100);
     assert_int_equal(loc_kld_bound(&prm, LOC_KLD_KMAX + 1), LOC_MAX_PARTICLES);
     prm.kld_min_particles = 0;
     assert_int_equal(loc_kld_bound(&prm, 2), LOC_MAX_PARTICLES);
     prm.kld_min_particles = 10;
     prm.kld_epsilon_q16 = 0;
+    assert_int_equal(loc_kld_bound(&prm, 2), LOC_MAX_PARTICLES);
     assert_int_equal(loc_init(&g_loc, &prm), LOC_ERR_ARG);
 }
 
