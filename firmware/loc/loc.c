@@ -41,7 +41,7 @@
  * quantile by the Wilson-Hilferty transformation, chi2_(k-1, 1-delta) ~ (k-1) (1 - 2/(9(k-1)) +
  * sqrt(2/(9(k-1))) z_(1-delta))^3, delta = 0.01 (z = 2.3263478740). The table holds
  * ceil(256 chi2_(k-1, 1-delta) / 2) for k = 1..LOC_KLD_KMAX (k = 1: 0), so that
- * n = ceil(table[k-1] / (256 epsilon)); test_loc_kld recomputes it in double precision. */
+ * n = ceil(table[k-1] / (256 epsilon)); test_loc recomputes it in double precision. */
 static const uint16_t loc_kld_half_chi2_q8[LOC_KLD_KMAX] = {
     0,     843,   1181,  1456,  1704,  1935,  2156,  2369,  2576,  2778,  2975,  3169,  3360,  3548,  3734,  3918,
     4100,  4280,  4459,  4636,  4812,  4987,  5161,  5333,  5505,  5676,  5846,  6015,  6183,  6351,  6518,  6684,

@@ -34,6 +34,9 @@
  *      landmarks and the points), the rest are resampled (systematic resampling). Points alone
  *      resample but never reset: lines and walls are point-symmetric and cannot say where a
  *      lost robot is.
+ *   4. size (KLD-sampling, Fox 2003): the resampled cloud has as many particles as the bins its
+ *      copies occupy call for (few when the robot is sure, particle_count at most), counted
+ *      before the resampling and the resets (loc_params_t.kld_min_particles).
  *
  * Fixed point: positions int32 mm, headings bam (65536 = one turn), weights Q16, exponents Q16.
  * No heap; capacities below; all state in loc_t, including the seeded generator.
