@@ -449,6 +449,37 @@ static bool wall_near(const sim_t *s, double x, double y, double lim)
     return false;
 }
 
+/* The normal of the wall segment nearest robot i's head, pointing from the robot into the wall,
+ * as an angle relative to the robot's heading (rad): the accelerometer model's wall then stands
+ * where the field's does, so a head-on push and a glancing one feel as they are. */
+static double wall_rel_heading_rad(const sim_t *s, const pose_cache_t *pc, int i)
+{
+    const phys_pose_t *pp = &pc->pose[i];
+    const double c = pc->c[i], sn = pc->sn[i];
+    const double hx = pp->x_mm + c * s->p.body.head_x_mm, hy = pp->y_mm + sn * s->p.body.head_x_mm;
+    double best = INFINITY, nx = c, ny = sn;
+    for (size_t k = 0; k < s->wall_n; k++) {
+        const size_t j = (k + 1) % s->wall_n;
+        const double ax = s->wall_xy[2 * k], ay = s->wall_xy[2 * k + 1];
+        const double ex = s->wall_xy[2 * j] - ax, ey = s->wall_xy[2 * j + 1] - ay;
+        const double len2 = ex * ex + ey * ey;
+        if (len2 <= 0) {
+            continue;
+        }
+        const double t = clampd(((hx - ax) * ex + (hy - ay) * ey) / len2, 0, 1);
+        const double qx = ax + t * ex, qy = ay + t * ey;
+        const double d2 = (hx - qx) * (hx - qx) + (hy - qy) * (hy - qy);
+        if (d2 < best) {
+            best = d2;
+            const double inv = 1.0 / sqrt(len2);
+            const double sgn = (-ey * (qx - pp->x_mm) + ex * (qy - pp->y_mm)) >= 0 ? 1.0 : -1.0;
+            nx = -ey * inv * sgn;
+            ny = ex * inv * sgn;
+        }
+    }
+    return atan2(ny * c - nx * sn, nx * c + ny * sn);
+}
+
 /* The point is closer than lim to robot j's body box (inside counts as 0). */
 static bool box_near(const sim_t *s, const pose_cache_t *pc, int j, double x, double y, double lim)
 {
@@ -536,6 +567,10 @@ static void sensor_task(void *ctx, int i)
     memset(&f, 0, sizeof f);
     f.t_us = s->t_us;
     const simaccel_situation_t now = contact_situation(s, &ss->pc, i);
+    if (now == SIMACCEL_WALL) {
+        r->accel.wall_rel_rad = wall_rel_heading_rad(s, &ss->pc, i);
+        r->accel.wall_rel_known = true;
+    }
     if (now != SIMACCEL_PLAYING) {
         r->contact_free_s = 0;
         set_situation(r, now);

@@ -233,8 +233,10 @@ void simaccel_params_default(simaccel_params_t *p, simaccel_surface_id_t surface
 
 static void sa_place_wall(simaccel_t *s)
 {
-    /* a wall just touching the body's front, its normal within +-40 degrees of the heading */
-    double a = s->ang[2] + (sa_uniform(&s->rng) - 0.5) * 1.4;
+    /* a wall just touching the body's front, its normal within +-40 degrees of the heading, or
+     * where the world's wall is (the draw is made either way: the stream stays the same) */
+    const double drawn_rad = (sa_uniform(&s->rng) - 0.5) * 1.4;
+    double a = s->ang[2] + (s->wall_rel_known ? s->wall_rel_rad : drawn_rad);
     s->wall_n[0] = cos(a);
     s->wall_n[1] = sin(a);
     double fx = s->p[0] + 0.12 * cos(s->ang[2]), fy = s->p[1] + 0.12 * sin(s->ang[2]);

@@ -81,6 +81,10 @@ typedef struct {
     double t_s;
     /* wall: n . q <= d for the body's front points */
     double wall_n[2], wall_d, wall_free_s;
+    /* The wall's normal (into the wall) relative to the heading when the world knows it (the
+     * field simulator's geometry); otherwise each wall is drawn within +-40 deg of the heading. */
+    double wall_rel_rad;
+    bool wall_rel_known;
     /* hooked: the other robot */
     double q2[2], v2[2], drive_dir, drive_rate;
     double acc_sum[3];
