@@ -288,6 +288,9 @@ void robot_on_camera(robot_t *robot, const hal_camera_frame_t *frame, hal_comman
     robot_team_message(robot, frame->t_us, out);
 }
 
+/* Eight camera periods (30 Hz) with no frame: the camera is taken for gone. */
+#define ROBOT_CAMERA_STALE_US 266000
+
 void robot_on_sensors(robot_t *robot, const hal_sensor_frame_t *frame, hal_commands_t *out)
 {
     hal_commands_clear(out);
@@ -301,6 +304,14 @@ void robot_on_sensors(robot_t *robot, const hal_sensor_frame_t *frame, hal_comma
     robot->counters.sensor_frames++;
     robot->last_sensor_us = frame->t_us;
 
+    if (robot->counters.camera_frames > 0 && frame->t_us - robot->last_camera_us > ROBOT_CAMERA_STALE_US) {
+        /* No picture for a while (a camera fault): the last walk was chosen on a world that is
+         * gone, and walking it on blind took robots across the field into a penalty. Stand
+         * until the camera is back. */
+        robot->walk_cmd = (hal_walk_cmd_t){0, 0, 0};
+        out->walk_valid = true;
+        out->walk = robot->walk_cmd;
+    }
     if (kick_on_sensors(&robot->kick, frame->kick_active, frame->t_us)) {
         /* The kick owns the legs: no walk tick, no odometry (the body stands while it kicks). */
         walk_halt(&robot->walk);

@@ -57,6 +57,7 @@ bhv_status_t bhv_init(bhv_t *b, const bhv_params_t *p)
     sk_backoff_init(&b->backoff, &p->backoff);
     b->look = look;
     b->look_beside_ball = false;
+    b->placed = false;
     memset(&b->lab, 0, sizeof b->lab);
     if (p->lab.mode != KLAB_OFF) {
         (void)klab_init(&b->lab, &p->lab); /* its parameters were checked above */

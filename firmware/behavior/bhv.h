@@ -112,6 +112,7 @@ typedef struct {
     sk_backoff_t backoff;
     look_t look;
     bool look_beside_ball; /* the current glance began beside the ball, starved of landmarks */
+    bool placed;           /* at its kick-off pose (READY): it holds until well off it */
     team_t team;
     klab_t lab;
 } bhv_t;

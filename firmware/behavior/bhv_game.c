@@ -17,6 +17,8 @@ static void bhv_game_head(bhv_t *b, const bview_t *v, int64_t dt_us, hal_head_t 
     }
 }
 
+#define PLACED_HOLD 2
+
 /* To a pose in the attack frame: walk to it (turning towards it), then turn to its heading.
  * The goalie's way into its own box; field players use sk_position_walk. */
 static void bhv_walk_to_pose(const bhv_params_t *p, const bview_t *v, const fix_pose_t *t, hal_walk_cmd_t *walk)
@@ -37,6 +39,7 @@ bhv_status_t bhv_update_game(bhv_t *b, const bview_t *v, const game_out_t *g, bh
         return BHV_ERR_ARG;
     }
     if (g->act == GAME_ACT_PLAY) {
+        b->placed = false;
         return bhv_update(b, v, out);
     }
     const int64_t dt_us = b->last_t_us > 0 && v->t_us > b->last_t_us ? v->t_us - b->last_t_us : 0;
@@ -50,6 +53,7 @@ bhv_status_t bhv_update_game(bhv_t *b, const bview_t *v, const game_out_t *g, bh
     sk_attack_forget(&b->attack);
     bhv_game_head(b, v, dt_us, &out->head);
     if (g->act == GAME_ACT_STAND) {
+        b->placed = false;
         out->mode = BHV_HOLD;
         return BHV_OK;
     }
@@ -60,8 +64,16 @@ bhv_status_t bhv_update_game(bhv_t *b, const bview_t *v, const game_out_t *g, bh
     if (b->params.role == BHV_ROLE_GOALIE) {
         bhv_walk_to_pose(&b->params, v, &g->target, &out->walk);
     } else {
-        /* Round its own goalie box on the way, facing the ball (at the centre spot). */
-        (void)sk_position_walk(&b->params.position, &b->params.move, v, g->target.x_mm, g->target.y_mm, &out->walk);
+        /* Round its own goalie box on the way, facing the ball (at the centre spot). Once there
+         * it holds until its belief is PLACED_HOLD times the arrival radius off: with a single
+         * radius a belief jittering across it walked the robot in pulses, and the referee, who
+         * waits for every robot to stand still, let READY run to its end. */
+        position_params_t pp = b->params.position;
+        if (b->placed) {
+            pp.arrive_mm = PLACED_HOLD * pp.arrive_mm;
+        }
+        const int32_t d = sk_position_walk(&pp, &b->params.move, v, g->target.x_mm, g->target.y_mm, &out->walk);
+        b->placed = d <= pp.arrive_mm;
         position_guard_box(&b->params.position, v, &out->walk);
     }
     return BHV_OK;

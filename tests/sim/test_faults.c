@@ -128,11 +128,14 @@ int main(void)
     rc = run(SIM_FAULT_STOP, 3, 0, &r);
     phys_pose_t a;
     sim_robot_pose(&s, 3, &a);
+    /* The game goes on: the clock ran, or a goal was scored (whose READY and SET stop the clock
+     * for some 15 s, so a goal in the 45 s can leave it under 20 s). */
+    const int goals = s.score[0] + s.score[1];
     SIM_CHECK("fault_stop",
               rc == 0 && s.robots[3].stopped && r.mates_attacking_in_fault > 100 && r.kicks_after > 0 &&
-                  s.ref.clock_s > 20,
-              "stopped %d, mates attacking %d frames, kicks %u, clock %.1f s", s.robots[3].stopped,
-              r.mates_attacking_in_fault, r.kicks_after, s.ref.clock_s);
+                  (s.ref.clock_s > 20 || goals > 0),
+              "stopped %d, mates attacking %d frames, kicks %u, clock %.1f s, goals %d", s.robots[3].stopped,
+              r.mates_attacking_in_fault, r.kicks_after, s.ref.clock_s, goals);
     sim_free(&s);
     return simtest_failed != 0;
 }

@@ -1,7 +1,7 @@
 /* test_robot.c - the composed firmware (robot.c) at its boundary: bad parameters and a corrupt
  * colour table get a status, arbitrary radio bytes are dropped and counted without harm, a
  * teammate's real packet is taken and the robot's own echo is not, team messages go out at 8 Hz,
- * and the walk engine answers every sensor frame. Expectations come from the interface contract
+ * the walk engine answers every sensor frame, and a robot whose camera is gone stands. Expectations come from the interface contract
  * (hal.h, robot.h) and from counting by hand, not from the code's own output. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -205,8 +205,12 @@ static void test_kick_stops_the_walk_and_its_odometry(void **state)
     const fix_pose_t before = g_a.walk_out.odom;
     assert_true(before.x_mm > 150);
     sf.kick_active = true;
-    for (; k <= 175; k++) { /* a 0.6 s kick */
+    for (; k <= 175; k++) { /* a 0.6 s kick; the camera runs on */
         sf.t_us = (int64_t)k * HAL_SENSOR_PERIOD_US;
+        if (k % 4 == 1) {
+            hal_camera_frame_t f = grey_frame(sf.t_us);
+            robot_on_camera(&g_a, &f, &out);
+        }
         robot_on_sensors(&g_a, &sf, &out);
         assert_false(out.legs_valid);
     }
@@ -221,6 +225,53 @@ static void test_kick_stops_the_walk_and_its_odometry(void **state)
     assert_int_equal(g_a.walk_out.executed.vx_mm_s, 16);
 }
 
+/* The camera gone (no frame for more than eight 30 Hz periods): the sensor path tells the
+ * platform to stand instead of walking on with the last frame's command; when frames come back,
+ * the behaviour's walk is resumed. The limit is robot.c's ROBOT_CAMERA_STALE_US, 266 ms. */
+static void test_camera_gone_stops_the_walk(void **state)
+{
+    (void)state;
+    init_pair();
+    const robot_override_t ov = {.walk_valid = true, .walk = {300, 0, 0}};
+    robot_set_override(&g_a, &ov);
+    hal_commands_t out;
+    hal_sensor_frame_t sf;
+    memset(&sf, 0, sizeof sf);
+    sf.accel_mm_s2[2] = 9807;
+    int k = 1;
+    int64_t last_cam_us = 0;
+    for (; k <= 100; k++) {
+        sf.t_us = (int64_t)k * HAL_SENSOR_PERIOD_US;
+        if (k % 4 == 1) {
+            hal_camera_frame_t f = grey_frame(sf.t_us);
+            robot_on_camera(&g_a, &f, &out);
+            last_cam_us = sf.t_us;
+        }
+        robot_on_sensors(&g_a, &sf, &out);
+        assert_false(out.walk_valid); /* the camera path owns the walk command */
+    }
+    assert_int_equal(g_a.walk_out.executed.vx_mm_s, 300);
+    for (; k <= 250; k++) { /* 1.2 s without a picture */
+        sf.t_us = (int64_t)k * HAL_SENSOR_PERIOD_US;
+        robot_on_sensors(&g_a, &sf, &out);
+        const bool stale = sf.t_us - last_cam_us > 266000;
+        assert_int_equal(out.walk_valid, stale);
+        if (stale) {
+            assert_int_equal(out.walk.vx_mm_s, 0);
+            assert_int_equal(out.walk.vy_mm_s, 0);
+            assert_int_equal(out.walk.turn_bam_s, 0);
+        }
+    }
+    assert_int_equal(g_a.walk_out.executed.vx_mm_s, 0); /* 300 mm/s at 2000 mm/s^2: 0.15 s to stop */
+    sf.t_us = (int64_t)k * HAL_SENSOR_PERIOD_US;
+    hal_camera_frame_t f = grey_frame(sf.t_us);
+    robot_on_camera(&g_a, &f, &out);
+    assert_true(out.walk_valid);
+    assert_int_equal(out.walk.vx_mm_s, 300);
+    robot_on_sensors(&g_a, &sf, &out);
+    assert_false(out.walk_valid);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -229,6 +280,7 @@ int main(void)
         cmocka_unit_test(test_radio_garbage_dropped_teammate_taken_echo_refused),
         cmocka_unit_test(test_walk_engine_answers_every_sensor_frame),
         cmocka_unit_test(test_kick_stops_the_walk_and_its_odometry),
+        cmocka_unit_test(test_camera_gone_stops_the_walk),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
