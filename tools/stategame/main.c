@@ -15,10 +15,12 @@
  *    (sim_robot_t.situation, from the Box2D contacts: the label). A row is written when the
  *    situation has held for at least F frames (default 63, over half the 125-sample window, so
  *    the label is the situation of most of the window's samples), every K-th frame (100 for
- *    playing, 25 for hooked, 20 for wall: windows 8 ms apart are nearly identical, so the stride
+ *    playing, 40 for hooked, 14 for wall: windows 8 ms apart are nearly identical, so the stride
  *    thins correlated rows; wall contact is rare in play (about 2 % of the frames) and must be
- *    recognised within 2 s, so its rows are weighted 5x; hooked rows 4x, since at 1x the forest
- *    took 85 % of them for playing and voted HOOKED in 12 % of hooked frames in play).
+ *    recognised within 1 s, so its rows are weighted 7x (at 5x the slowest push took 1.25 s);
+ *    hooked rows 2.5x, since at 1x the forest
+ *    took 85 % of them for playing and voted HOOKED in 12 % of hooked frames in play, and at 4x
+ *    it took free play for contact in over 2 % of frames).
  *    Segment id = (game * segments_per_game + floor(t / 30 s)) * robots + robot: 30 s per
  *    robot and game. The ball starts at kick-off or, in some games, in a corner or at a wall,
  *    where play (and contact) crowds. With --train-pushes 1 (default) also 18 pushes into the
@@ -363,7 +365,7 @@ static int int_opt(const char *opt, const char *text, double lo, double hi, int 
 int main(int argc, char **argv)
 {
     const char *out = "build/state", *table_path = "data/tables/default.cmvt";
-    opts_t o = {NULL, 0, 10, 4, 60, 1, {100, 25, 20}, 63, 1, 31};
+    opts_t o = {NULL, 0, 10, 4, 60, 1, {100, 40, 14}, 63, 1, 31};
     if (tool_help(argc, argv, stategame_usage)) {
         return 0;
     }
