@@ -223,7 +223,8 @@ static int frames(const sim_params_t *sp, camerr_robot_t *er, const char *table_
     return 0;
 }
 
-static void truth(const camerr_robot_t *er)
+/* The hidden errors in the calibration file's keys (for the checks; a calibration never reads them). */
+static void print_truth(const camerr_robot_t *er)
 {
     static const char *const keys[9] = {"tilt_offset_deg", "pan_offset_deg",  "nod_offset_deg",
                                         "mount_roll_deg",  "mount_pitch_deg", "mount_yaw_deg",
@@ -417,7 +418,7 @@ int main(int argc, char **argv)
         return frames(&sp, &er, table, out);
     }
     if (strcmp(cmd, "truth") == 0) {
-        truth(&er);
+        print_truth(&er);
         return 0;
     }
     if (strcmp(cmd, "project") == 0) {
