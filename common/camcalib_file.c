@@ -193,7 +193,7 @@ camcalib_status_t camcalib_load(const char *path, cam_calib_t *out, char *err, s
     if (fp == NULL) {
         return cc_fail(CAMCALIB_ERR_IO, err, err_len, "%s: cannot open: %s", path, strerror(errno));
     }
-    char buf[CAMCALIB_MAX_BYTES + 1];
+    char buf[CAMCALIB_MAX_BYTES + 1] = {0}; /* set: the analyser cannot see fread fill n bytes */
     const size_t n = fread(buf, 1, sizeof buf, fp);
     const bool bad = ferror(fp) != 0;
     fclose(fp);
