@@ -179,29 +179,41 @@ static void test_walk_engine_answers_every_sensor_frame(void **state)
     assert_true(g_a.walk_out.odom.heading_bam != 0);
 }
 
+/* Robot a walks at 300 mm/s by the override for 0.8 s, a camera frame every fourth sensor frame;
+ * the sensor path leaves the walk command to the camera path. Returns the next sensor frame's
+ * number; *last_cam_us is the last camera frame's time. */
+static int walk_300(hal_commands_t *out, hal_sensor_frame_t *sf, int64_t *last_cam_us)
+{
+    init_pair();
+    const robot_override_t ov = {.walk_valid = true, .walk = {300, 0, 0}};
+    robot_set_override(&g_a, &ov);
+    memset(sf, 0, sizeof *sf);
+    sf->accel_mm_s2[2] = 9807;
+    int k = 1;
+    for (; k <= 100; k++) {
+        sf->t_us = (int64_t)k * HAL_SENSOR_PERIOD_US;
+        if (k % 4 == 1) {
+            hal_camera_frame_t f = grey_frame(sf->t_us);
+            robot_on_camera(&g_a, &f, out);
+            *last_cam_us = sf->t_us;
+        }
+        robot_on_sensors(&g_a, sf, out);
+        assert_false(out->walk_valid);
+    }
+    assert_int_equal(g_a.walk_out.executed.vx_mm_s, 300);
+    return k;
+}
+
 /* While the motion system kicks (hal_sensor_frame_t.kick_active) the body stands: the walk
  * engine gives no leg angles, its odometry stays where it was, and afterwards it restarts from
  * standing (a walk at full speed before the kick is not resumed at full speed). */
 static void test_kick_stops_the_walk_and_its_odometry(void **state)
 {
     (void)state;
-    init_pair();
-    const robot_override_t ov = {.walk_valid = true, .walk = {300, 0, 0}};
-    robot_set_override(&g_a, &ov);
     hal_commands_t out;
     hal_sensor_frame_t sf;
-    memset(&sf, 0, sizeof sf);
-    sf.accel_mm_s2[2] = 9807;
-    int k = 1;
-    for (; k <= 100; k++) { /* 0.8 s of walking */
-        sf.t_us = (int64_t)k * HAL_SENSOR_PERIOD_US;
-        if (k % 4 == 1) {
-            hal_camera_frame_t f = grey_frame(sf.t_us);
-            robot_on_camera(&g_a, &f, &out);
-        }
-        robot_on_sensors(&g_a, &sf, &out);
-    }
-    assert_int_equal(g_a.walk_out.executed.vx_mm_s, 300);
+    int64_t last_cam_us;
+    int k = walk_300(&out, &sf, &last_cam_us);
     const fix_pose_t before = g_a.walk_out.odom;
     assert_true(before.x_mm > 150);
     sf.kick_active = true;
@@ -231,26 +243,10 @@ static void test_kick_stops_the_walk_and_its_odometry(void **state)
 static void test_camera_gone_stops_the_walk(void **state)
 {
     (void)state;
-    init_pair();
-    const robot_override_t ov = {.walk_valid = true, .walk = {300, 0, 0}};
-    robot_set_override(&g_a, &ov);
     hal_commands_t out;
     hal_sensor_frame_t sf;
-    memset(&sf, 0, sizeof sf);
-    sf.accel_mm_s2[2] = 9807;
-    int k = 1;
-    int64_t last_cam_us = 0;
-    for (; k <= 100; k++) {
-        sf.t_us = (int64_t)k * HAL_SENSOR_PERIOD_US;
-        if (k % 4 == 1) {
-            hal_camera_frame_t f = grey_frame(sf.t_us);
-            robot_on_camera(&g_a, &f, &out);
-            last_cam_us = sf.t_us;
-        }
-        robot_on_sensors(&g_a, &sf, &out);
-        assert_false(out.walk_valid); /* the camera path owns the walk command */
-    }
-    assert_int_equal(g_a.walk_out.executed.vx_mm_s, 300);
+    int64_t last_cam_us;
+    int k = walk_300(&out, &sf, &last_cam_us);
     for (; k <= 250; k++) { /* 1.2 s without a picture */
         sf.t_us = (int64_t)k * HAL_SENSOR_PERIOD_US;
         robot_on_sensors(&g_a, &sf, &out);

@@ -107,6 +107,18 @@ static void body_at(const sim_params_t *sp, const cc_spot_t *s, const double hea
     b->nod_rad = head_deg[2] * DEG;
 }
 
+/* Calibration pose (spot s, head h): the nominal body, and the camera the robot really has there
+ * (the simulator's double chain with its errors; standing, so no body motion). */
+static void true_camera(const sim_params_t *sp, const camerr_robot_t *er, int s, int h, simcam_body_t *b,
+                        simcam_pose_t *cam)
+{
+    simcam_body_t bt;
+    simcam_errors_t e;
+    body_at(sp, &cc_spots[s], cc_heads[h], b);
+    camerr_true_body(er, &sp->camerr, NULL, b, &bt, &e);
+    simcam_chain_err(&bt, &e, RENDER_W, RENDER_H, cam);
+}
+
 /* Midpoints of white runs bounded by carpet: `n` pixels from `cls` at start, `step` apart (a row
  * or a column); the other coordinate is `fixed`. */
 static void runs(FILE *fp, const uint8_t *cls, int n, int step, int fixed, int along_rows)
@@ -175,12 +187,9 @@ static int frames(const sim_params_t *sp, camerr_robot_t *er, const char *table_
     int index = 0;
     for (int s = 0; s < CC_SPOTS; s++) {
         for (int h = 0; h < CC_HEADS; h++, index++) {
-            simcam_body_t b, bt;
-            simcam_errors_t e;
-            body_at(sp, &cc_spots[s], cc_heads[h], &b);
-            camerr_true_body(er, &sp->camerr, NULL, &b, &bt, &e); /* standing: no body motion */
+            simcam_body_t b;
             simcam_pose_t cam;
-            simcam_chain_err(&bt, &e, RENDER_W, RENDER_H, &cam);
+            true_camera(sp, er, s, h, &b, &cam);
             const double rate[2] = {0, 0};
             render_frame(&render, &scene, -1, &cam, rate, sp->seed * 7919u + (uint64_t)index, &img);
             if (seg_classify(&table, img.y, img.u, img.v, RENDER_W, RENDER_H, RENDER_W, cls) != SEG_OK) {
@@ -247,12 +256,9 @@ static void project(const sim_params_t *sp, const camerr_robot_t *er)
     int index = 0;
     for (int s = 0; s < CC_SPOTS; s++) {
         for (int h = 0; h < CC_HEADS; h++, index++) {
-            simcam_body_t b, bt;
-            simcam_errors_t e;
-            body_at(sp, &cc_spots[s], cc_heads[h], &b);
-            camerr_true_body(er, &sp->camerr, NULL, &b, &bt, &e);
+            simcam_body_t b;
             simcam_pose_t cam;
-            simcam_chain_err(&bt, &e, RENDER_W, RENDER_H, &cam);
+            true_camera(sp, er, s, h, &b, &cam);
             printf("F %d %.1f %.1f %.3f %.3f %.4f %.9f %.9f %.9f\n", index, b.x_mm, b.y_mm, cc_spots[s].heading_deg,
                    b.body_h_mm, sp->walk.pitch_deg, (b.tilt_rad + er->joint_offset_rad[0]) / DEG,
                    (b.pan_rad + er->joint_offset_rad[1]) / DEG, (b.nod_rad + er->joint_offset_rad[2]) / DEG);
