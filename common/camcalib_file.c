@@ -1,6 +1,8 @@
 /* camcalib_file.c - a robot's camera calibration file; see camcalib_file.h. */
 #include "camcalib_file.h"
 
+#include "afile.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -240,4 +242,19 @@ int camcalib_path(const char *pattern, int robot, unsigned long long seed, char 
     }
     out[o] = '\0';
     return 0;
+}
+
+camcalib_status_t camcalib_load_robot(const char *pattern, int robot, unsigned long long seed, cam_calib_t *out,
+                                      char *err, size_t err_len)
+{
+    char path[AFILE_PATH_MAX] = "", why[512] = "";
+    if (camcalib_path(pattern, robot, seed, path, sizeof path) != 0) {
+        return cc_fail(CAMCALIB_ERR_ARG, err, err_len, "robot %d: camera calibration: the file pattern is too long",
+                       robot);
+    }
+    const camcalib_status_t st = camcalib_load(path, out, why, sizeof why);
+    if (st != CAMCALIB_OK) {
+        return cc_fail(st, err, err_len, "robot %d: camera calibration: %s", robot, why);
+    }
+    return CAMCALIB_OK;
 }

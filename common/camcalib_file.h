@@ -54,4 +54,9 @@ camcalib_status_t camcalib_load(const char *path, cam_calib_t *out, char *err, s
  * file for every robot and seed). 0, or -1 (out "") when it does not fit. */
 int camcalib_path(const char *pattern, int robot, unsigned long long seed, char *out, size_t out_len);
 
+/* Robot `robot`'s calibration in a game of `seed`: camcalib_path, then camcalib_load; on any
+ * error *out is untouched and err says "robot N: camera calibration: why". */
+camcalib_status_t camcalib_load_robot(const char *pattern, int robot, unsigned long long seed, cam_calib_t *out,
+                                      char *err, size_t err_len);
+
 #endif /* CMPACK_CAMCALIB_FILE_H */

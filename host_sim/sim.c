@@ -9,7 +9,6 @@
 #include <string.h>
 #include <time.h>
 
-#include "afile.h"
 #include "camcalib_file.h"
 #include "scenario.h"
 #include "telem.h"
@@ -186,11 +185,8 @@ int sim_init(sim_t *s, const sim_params_t *p, char *err, size_t err_len)
         if (p->camerr.calibrated) {
             camerr_perfect_calib(&r->cerr, &calib);
         } else if (p->camerr.calib_file[0] != '\0') {
-            char path[AFILE_PATH_MAX] = "", why[512] = "";
-            if (camcalib_path(p->camerr.calib_file, i, (unsigned long long)p->seed, path, sizeof path) != 0 ||
-                camcalib_load(path, &calib, why, sizeof why) != CAMCALIB_OK) {
-                snprintf(err, err_len, "robot %d: camera calibration: %s", i,
-                         path[0] != '\0' ? why : "the file pattern is too long");
+            if (camcalib_load_robot(p->camerr.calib_file, i, (unsigned long long)p->seed, &calib, err, err_len) !=
+                CAMCALIB_OK) {
                 phys_destroy(s->phys);
                 s->phys = NULL;
                 return -1;
@@ -429,11 +425,16 @@ static bool len_below(double dx, double dy, double lim)
 }
 
 /* The point (px, py) is closer than lim to the segment a-b. */
+/* Where on segment a + t e (t in [0, 1]) the point p is nearest: t. */
+static double seg_t(double px, double py, double ax, double ay, double ex, double ey)
+{
+    return clampd(((px - ax) * ex + (py - ay) * ey) / (ex * ex + ey * ey), 0, 1);
+}
+
 static bool seg_near(double px, double py, double ax, double ay, double bx, double by, double lim)
 {
     const double ex = bx - ax, ey = by - ay;
-    double t = ((px - ax) * ex + (py - ay) * ey) / (ex * ex + ey * ey);
-    t = clampd(t, 0, 1);
+    const double t = seg_t(px, py, ax, ay, ex, ey);
     return len_below(px - ax - t * ex, py - ay - t * ey, lim);
 }
 
@@ -466,7 +467,7 @@ static double wall_rel_heading_rad(const sim_t *s, const pose_cache_t *pc, int i
         if (len2 <= 0) {
             continue;
         }
-        const double t = clampd(((hx - ax) * ex + (hy - ay) * ey) / len2, 0, 1);
+        const double t = seg_t(hx, hy, ax, ay, ex, ey);
         const double qx = ax + t * ex, qy = ay + t * ey;
         const double d2 = (hx - qx) * (hx - qx) + (hy - qy) * (hy - qy);
         if (d2 < best) {

@@ -89,9 +89,9 @@ bam_t rad_angle_bam(int32_t idx)
     return fix_bam_wrap((i * 65536 + RAD_ANGLES / 2) / RAD_ANGLES);
 }
 
-/* Floor and ceiling of a / b for b > 0. */
-/* Quotient and remainder from one division (rt_divmod64: C's truncating a / b and a % b;
- * written as / and %, the robot's ABI makes two calls of the same long division). */
+/* Floor and ceiling of a / b for b > 0, quotient and remainder from one division (rt_divmod64:
+ * C's truncating a / b and a % b; written as / and %, the robot's ABI makes two calls of the
+ * same long division). */
 static int64_t rad_floor_div(int64_t a, int64_t b)
 {
     int64_t r;

@@ -135,11 +135,10 @@ static int realcam_init(vc_t *vc, const camerr_params_t *p, uint64_t seed)
     }
     vc->calib_file = p->calib_file[0] != '\0';
     for (int i = 0; vc->calib_file && i < SIM_MAX_ROBOTS; i++) {
-        char path[AFILE_PATH_MAX] = "", why[512] = "";
-        if (camcalib_path(p->calib_file, i, (unsigned long long)seed, path, sizeof path) != 0 ||
-            camcalib_load(path, &vc->calib[i], why, sizeof why) != CAMCALIB_OK) {
-            fprintf(stderr, "visioncheck: robot %d: camera calibration: %s\n", i,
-                    path[0] != '\0' ? why : "the file pattern is too long");
+        char why[768] = "";
+        if (camcalib_load_robot(p->calib_file, i, (unsigned long long)seed, &vc->calib[i], why, sizeof why) !=
+            CAMCALIB_OK) {
+            fprintf(stderr, "visioncheck: %s\n", why);
             return -1;
         }
     }
