@@ -67,6 +67,9 @@
 #define LOC_MAP_NX 168
 #define LOC_MAP_NY 120
 #define LOC_MAP_UNIT_MM 4
+/* A map column's length, a power of two >= LOC_MAP_NY: cell (ix, iy) at ix * 128 + iy takes a
+ * shift where iy * LOC_MAP_NX took a multiply (43 KB for both maps instead of 40 KB). */
+#define LOC_MAP_COL_SHIFT 7
 /* KLD-sampling's bins (loc_params_t.kld_min_particles): 256 mm in x and y over a grid of
  * 24 x 16 (a 6 x 4 m field; larger fields fold into the border bins), 16 headings of 22.5 deg.
  * Beyond LOC_KLD_KMAX occupied bins the bound is particle_count. */
@@ -253,8 +256,9 @@ typedef struct {
     q16_t scratch_exp_q16[LOC_MAX_PARTICLES];
     loc_particles_t scratch;
     /* Distance of each map cell's centre to the nearest line / wall foot, in LOC_MAP_UNIT_MM,
-     * built by loc_init from params.points. Cell (ix, iy) is [iy * LOC_MAP_NX + ix]. */
-    uint8_t map[LOC_PT_KINDS][LOC_MAP_NX * LOC_MAP_NY];
+     * built by loc_init from params.points. Cell (ix, iy) is [(ix << LOC_MAP_COL_SHIFT) + iy];
+     * entries iy >= LOC_MAP_NY of a column are never read. */
+    uint8_t map[LOC_PT_KINDS][LOC_MAP_NX << LOC_MAP_COL_SHIFT];
 } loc_t;
 
 /* Sensible defaults for the 2004 field; landmarks must still be filled by the caller. */

@@ -13,6 +13,10 @@
 #define LOC_MAP_HALF_X_MM (LOC_MAP_NX << (LOC_MAP_CELL_SHIFT - 1))
 #define LOC_MAP_HALF_Y_MM (LOC_MAP_NY << (LOC_MAP_CELL_SHIFT - 1))
 #define LOC_MAP_CELL_MM (1 << LOC_MAP_CELL_SHIFT)
+_Static_assert(LOC_MAP_NY <= (1 << LOC_MAP_COL_SHIFT), "a map column holds LOC_MAP_NY cells");
+
+/* Poses within 2^14 mm of the centre take loc_points_exponent_prepared's one-shift cells. */
+#define LOC_POINTS_NEAR_MM (1 << 14)
 
 void loc_points_from_field(loc_point_params_t *p, const field_t *f)
 {
@@ -68,6 +72,7 @@ static uint8_t loc_map_entry(uint32_t dist_mm)
 void loc_points_build_maps(loc_t *loc)
 {
     const loc_point_params_t *p = &loc->params.points;
+    memset(loc->map, 255, sizeof loc->map); /* the columns' unread tails too: no stale bytes */
     for (int32_t iy = 0; iy < LOC_MAP_NY; iy++) {
         const int32_t y = iy * LOC_MAP_CELL_MM + LOC_MAP_CELL_MM / 2 - LOC_MAP_HALF_Y_MM;
         for (int32_t ix = 0; ix < LOC_MAP_NX; ix++) {
@@ -90,8 +95,8 @@ void loc_points_build_maps(loc_t *loc)
                 best = d2 < best ? d2 : best;
             }
             const uint32_t d_wall = best == UINT64_MAX ? UINT32_MAX : fix_isqrt64(best);
-            loc->map[LOC_PT_LINE][iy * LOC_MAP_NX + ix] = loc_map_entry(d_line);
-            loc->map[LOC_PT_WALL][iy * LOC_MAP_NX + ix] = loc_map_entry(d_wall);
+            loc->map[LOC_PT_LINE][(ix << LOC_MAP_COL_SHIFT) + iy] = loc_map_entry(d_line);
+            loc->map[LOC_PT_WALL][(ix << LOC_MAP_COL_SHIFT) + iy] = loc_map_entry(d_wall);
         }
     }
 }
@@ -100,7 +105,7 @@ static uint32_t loc_map_index(int32_t x_mm, int32_t y_mm)
 {
     const int32_t ix = fix_clamp((x_mm + LOC_MAP_HALF_X_MM) >> LOC_MAP_CELL_SHIFT, 0, LOC_MAP_NX - 1);
     const int32_t iy = fix_clamp((y_mm + LOC_MAP_HALF_Y_MM) >> LOC_MAP_CELL_SHIFT, 0, LOC_MAP_NY - 1);
-    return (uint32_t)(iy * LOC_MAP_NX + ix);
+    return (uint32_t)((ix << LOC_MAP_COL_SHIFT) + iy);
 }
 
 int32_t loc_map_distance_mm(const loc_t *loc, loc_point_kind_t kind, int32_t x_mm, int32_t y_mm)
@@ -206,6 +211,30 @@ q16_t loc_points_exponent_prepared(const loc_t *loc, const fix_pose_t *pose, con
     const int32_t s14 = rot->sin_q30 >> 16, c14 = rot->cos_q30 >> 16;
     const uint32_t floor_q16 = (uint32_t)loc->params.points.floor_exp_q16;
     uint32_t sum = 0;
+    if (pose->x_mm >= -LOC_POINTS_NEAR_MM && pose->x_mm <= LOC_POINTS_NEAR_MM && pose->y_mm >= -LOC_POINTS_NEAR_MM &&
+        pose->y_mm <= LOC_POINTS_NEAR_MM) {
+        /* The cell of the point's rounded field position in one shift: floor(floor(n / a) / b)
+         * = floor(n / (a b)) for a, b > 0, so ((p + 2^13) >> 14) + pose + half, shifted by 5,
+         * is (2^14 (pose + half) + 2^13 + p) >> 19: the same cell as loc_map_index's. |p| <=
+         * 2^14 * 2^16 * sqrt 2 (loc_points_valid) and |2^14 (pose + half)| < 2^28.3 with |pose|
+         * <= LOC_POINTS_NEAR_MM: the sum fits 32 bits. */
+        const uint32_t kx = ((uint32_t)(pose->x_mm + LOC_MAP_HALF_X_MM) << 14) + (1u << 13);
+        const uint32_t ky = ((uint32_t)(pose->y_mm + LOC_MAP_HALF_Y_MM) << 14) + (1u << 13);
+        /* The rotation by three products (Gauss's for complex numbers): with k = c (x + y),
+         * c x - s y = k - y (c + s) and s x + c y = k + x (s - c). The terms may wrap in 32 bits,
+         * the sums do not (above), so modulo 2^32 they are exact. */
+        const uint32_t c = (uint32_t)c14, cps = (uint32_t)(c14 + s14), smc = (uint32_t)(s14 - c14);
+        for (size_t k = 0; k < n; k++) {
+            const uint32_t x = (uint32_t)pts[k].x_mm, y = (uint32_t)pts[k].y_mm;
+            const uint32_t kk = c * (x + y);
+            const int32_t px = (int32_t)(kx + kk - y * cps), py = (int32_t)(ky + kk + x * smc);
+            const int32_t ix = fix_clamp(px >> (14 + LOC_MAP_CELL_SHIFT), 0, LOC_MAP_NX - 1);
+            const int32_t iy = fix_clamp(py >> (14 + LOC_MAP_CELL_SHIFT), 0, LOC_MAP_NY - 1);
+            const uint32_t m = prep->map[k][(ix << LOC_MAP_COL_SHIFT) + iy];
+            sum += m < prep->m_floor[k] ? (m * m * prep->gain[k]) >> 8 : floor_q16;
+        }
+        return (q16_t)(((uint64_t)sum * (uint32_t)prep->scale_q16) >> FIX_SHIFT);
+    }
     for (size_t k = 0; k < n; k++) {
         const int32_t x = pts[k].x_mm, y = pts[k].y_mm;
         const int32_t gx = pose->x_mm + ((c14 * x - s14 * y + (1 << 13)) >> 14);

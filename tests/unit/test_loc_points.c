@@ -140,6 +140,80 @@ static void test_exponent_matches_formula(void **state)
     }
 }
 
+/* The exponent bit for bit against its definition, evaluated here the plain way in 64 bits: a
+ * point lands in the cell of pose + round((c x - s y) / 2^14, ...) with c, s the heading's Q14
+ * cosine and sine (fix_rot's Q30 >> 16), floor division by the cell; its term is
+ * min(floor, (m^2 gain) >> 8), m the map entry, gain = 2^27 / sigma^2; the sum is scaled by
+ * min(n, effective) / n in Q16. Poses near the centre and beyond 2^14 mm (the two ways
+ * loc_points_exponent_prepared computes the cell), points near and far (up to the 2^16 mm that
+ * loc_points_valid admits), off the map on every side. */
+static int64_t floor_div(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+static int32_t ref_exponent(const loc_t *loc, const fix_pose_t *pose, const loc_point_t *pts, size_t n)
+{
+    const fix_rot_t rot = fix_rot(pose->heading_bam);
+    const int64_t c = rot.cos_q30 / 65536 - (rot.cos_q30 % 65536 < 0 ? 1 : 0); /* floor, as >> 16 */
+    const int64_t s = rot.sin_q30 / 65536 - (rot.sin_q30 % 65536 < 0 ? 1 : 0);
+    const int64_t fl = loc->params.points.floor_exp_q16;
+    int64_t sum = 0;
+    for (size_t k = 0; k < n; k++) {
+        const int64_t gx = pose->x_mm + floor_div(c * pts[k].x_mm - s * pts[k].y_mm + 8192, 16384);
+        const int64_t gy = pose->y_mm + floor_div(s * pts[k].x_mm + c * pts[k].y_mm + 8192, 16384);
+        const int64_t ix = llabs(gx) > 100000 ? (gx < 0 ? -1 : 1000) : floor_div(gx + 2688, 32);
+        const int64_t iy = llabs(gy) > 100000 ? (gy < 0 ? -1 : 1000) : floor_div(gy + 1920, 32);
+        const int32_t cx = (int32_t)((ix < 0 ? 0 : (ix > 167 ? 167 : ix)) * 32 + 16 - 2688);
+        const int32_t cy = (int32_t)((iy < 0 ? 0 : (iy > 119 ? 119 : iy)) * 32 + 16 - 1920);
+        const int64_t m = loc_map_distance_mm(loc, (loc_point_kind_t)pts[k].kind, cx, cy) / LOC_MAP_UNIT_MM;
+        const int64_t gain = (INT64_C(1) << 27) / ((int64_t)pts[k].sigma_mm * pts[k].sigma_mm);
+        const int64_t term = (m * m * gain) >> 8;
+        sum += term < fl ? term : fl;
+    }
+    const int64_t eff = loc->params.points.effective;
+    const int64_t scale = (int64_t)n <= eff ? 65536 : (eff << 16) / (int64_t)n;
+    return (int32_t)((sum * scale) >> 16);
+}
+
+static void test_exponent_bit_exact(void **state)
+{
+    (void)state;
+    loc_params_t prm;
+    field_params(&prm);
+    assert_int_equal(loc_init(&g_loc, &prm), LOC_OK);
+    uint32_t seed = 2022;
+    static const int32_t edge[] = {-16385, -16384, 16384, 16385, 0, -2688, 2687, -1920, 1919, 40000, -40000};
+    for (int i = 0; i < 20000; i++) {
+        loc_point_t pts[LOC_MAX_POINTS];
+        const size_t n = 1u + lcg(&seed) % LOC_MAX_POINTS;
+        const bool far = (i & 3) == 0;
+        for (size_t k = 0; k < n; k++) {
+            const uint32_t r = far ? (1u << 17) + 1u : 7001u;
+            pts[k].x_mm = (int32_t)(lcg(&seed) % r) - (int32_t)(r / 2u);
+            pts[k].y_mm = (int32_t)(lcg(&seed) % r) - (int32_t)(r / 2u);
+            pts[k].kind = (uint8_t)(lcg(&seed) % LOC_PT_KINDS);
+            pts[k].sigma_mm = 1 + (int32_t)(lcg(&seed) % (i % 5 == 0 ? (1u << 13) : 200u));
+        }
+        fix_pose_t pose;
+        if (i % 7 == 0) {
+            pose.x_mm = edge[lcg(&seed) % (sizeof edge / sizeof edge[0])];
+            pose.y_mm = edge[lcg(&seed) % (sizeof edge / sizeof edge[0])];
+        } else {
+            pose.x_mm = (int32_t)(lcg(&seed) % 50001u) - 25000;
+            pose.y_mm = (int32_t)(lcg(&seed) % 50001u) - 25000;
+            if (i % 2 == 0) {
+                pose.x_mm /= 8;
+                pose.y_mm /= 8;
+            }
+        }
+        pose.heading_bam = (bam_t)(int32_t)(lcg(&seed) % 65536u - 32768);
+        const q16_t got = loc_points_exponent_q16(&g_loc, &pose, pts, n);
+        const int32_t want = ref_exponent(&g_loc, &pose, pts, n);
+        if (got != want) {
+            fail_msg("case %d: pose (%d, %d, %d), %zu points: exponent %d, definition %d", i, pose.x_mm, pose.y_mm,
+                     pose.heading_bam, n, got, want);
+        }
+    }
+}
+
 /* What a robot at (x, y, h) sees along a ground ray at egocentric angle a: the first crossing of
  * a line or the circle, and of a wall, within 3.5 m (-1: none). */
 static double ray_hit(const seg_t *segs, size_t n, bool circle, double x, double y, double dir)
@@ -526,6 +600,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_map_matches_geometry),
         cmocka_unit_test(test_exponent_matches_formula),
+        cmocka_unit_test(test_exponent_bit_exact),
         cmocka_unit_test(test_points_pull_the_cloud_to_the_truth),
         cmocka_unit_test(test_points_without_a_motion_update),
         cmocka_unit_test(test_points_from_radial),
