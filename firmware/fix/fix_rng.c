@@ -1,63 +1,31 @@
 /*
- * fix_rng.c - xoshiro128** (Blackman and Vigna 2021; see fix_rng.h), bounded draws, normal
- * deviates.
+ * fix_rng.c - PCG32 (XSH RR 64/32) from O'Neill's description, bounded draws, normal deviates.
  */
 #include "fix/fix.h"
 
-#define RNG_SM_GAMMA 0x9e3779b97f4a7c15u /* SplitMix64's increment (Steele, Lea and Flood 2014) */
+#define PCG_MULT 6364136223846793005u
+#define PCG_DEFAULT_STREAM 0x6d1f1ce5ca5cadedu /* pcg32's default increment 0xda3e39cb94b95bdb >> 1 */
 
-/* SplitMix64's output function (a bijection of 64-bit words: xor-shifts and odd multipliers). */
-static uint64_t rng_sm_mix(uint64_t z)
-{
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
-    return z ^ (z >> 31);
-}
+static void pcg_step(fix_rng_t *rng) { rng->state = rng->state * PCG_MULT + rng->inc; }
 
 void fix_rng_seed_stream(fix_rng_t *rng, uint64_t seed, uint64_t stream)
 {
-    const uint64_t a = rng_sm_mix(seed + RNG_SM_GAMMA);
-    const uint64_t b = rng_sm_mix(stream + 2u * RNG_SM_GAMMA) ^ rng_sm_mix(a);
-    rng->s[0] = (uint32_t)a;
-    rng->s[1] = (uint32_t)(a >> 32);
-    rng->s[2] = (uint32_t)b;
-    rng->s[3] = (uint32_t)(b >> 32);
-    if ((a | b) == 0u) {
-        rng->s[0] = 1u; /* the one state the generator cannot leave */
-    }
+    rng->state = 0u;
+    rng->inc = (stream << 1) | 1u;
+    pcg_step(rng);
+    rng->state += seed;
+    pcg_step(rng);
 }
 
-void fix_rng_seed(fix_rng_t *rng, uint64_t seed) { fix_rng_seed_stream(rng, seed, 0u); }
+void fix_rng_seed(fix_rng_t *rng, uint64_t seed) { fix_rng_seed_stream(rng, seed, PCG_DEFAULT_STREAM); }
 
-void fix_rng_set_state(fix_rng_t *rng, const uint32_t s[4])
-{
-    for (unsigned i = 0; i < 4u; i++) {
-        rng->s[i] = s[i];
-    }
-    if ((s[0] | s[1] | s[2] | s[3]) == 0u) {
-        rng->s[0] = 1u;
-    }
-}
-
-static uint32_t rng_rotl(uint32_t x, unsigned k) { return (x << k) | (x >> (32u - k)); }
-
-/* xoshiro128**'s next() as the authors publish it (prng.di.unimi.it/xoshiro128starstar.c). */
 uint32_t fix_rng_u32(fix_rng_t *rng)
 {
-    uint32_t s0 = rng->s[0], s1 = rng->s[1], s2 = rng->s[2], s3 = rng->s[3];
-    const uint32_t result = rng_rotl(s1 * 5u, 7u) * 9u;
-    const uint32_t t = s1 << 9;
-    s2 ^= s0;
-    s3 ^= s1;
-    s1 ^= s2;
-    s0 ^= s3;
-    s2 ^= t;
-    s3 = rng_rotl(s3, 11u);
-    rng->s[0] = s0;
-    rng->s[1] = s1;
-    rng->s[2] = s2;
-    rng->s[3] = s3;
-    return result;
+    uint64_t old = rng->state;
+    pcg_step(rng);
+    uint32_t xs = (uint32_t)(((old >> 18) ^ old) >> 27);
+    uint32_t rot = (uint32_t)(old >> 59);
+    return (xs >> rot) | (xs << ((0u - rot) & 31u));
 }
 
 /*

@@ -1,12 +1,8 @@
 /*
- * fix_rng.h - seeded deterministic random numbers: xoshiro128** (Blackman and Vigna 2021,
- * "Scrambled linear pseudorandom number generators", ACM Trans. Math. Softw. 47(4), art. 36):
- * 128 bits of state in four 32-bit words, period 2^128 - 1, all of its arithmetic 32-bit
- * (shifts, xors, rotations, multiplies by 5 and 9), where PCG32 needed a 64-bit multiply that
- * the robot's o32 code builds from three 32-bit ones. Seeded by SplitMix64 (Steele, Lea and
- * Flood 2014, "Fast splittable pseudorandom number generators", OOPSLA), as the authors advise.
+ * fix_rng.h - seeded deterministic random numbers: PCG32 (O'Neill 2014, "PCG XSH RR 64/32":
+ * 64-bit LCG state, multiplier 6364136223846793005, xorshift-high + random rotation output).
  * State lives in the caller's struct, so eight simulated robots never share a stream.
- * Checked against the authors' reference code (test_fix_rng.c).
+ * Checked against the published pcg32 demo vector (initstate 42, initseq 54).
  */
 #ifndef CMPACK_FIX_RNG_H
 #define CMPACK_FIX_RNG_H
@@ -14,20 +10,15 @@
 #include "fix/fix.h"
 
 typedef struct {
-    uint32_t s[4]; /* never all zero */
+    uint64_t state;
+    uint64_t inc; /* stream selector, always odd */
 } fix_rng_t;
 
-/* Seed with the default stream (0). Same seed -> same sequence. */
+/* Seed with the default stream (pcg's default increment). Same seed -> same sequence. */
 void fix_rng_seed(fix_rng_t *rng, uint64_t seed);
 
-/* Independent streams per robot: the state is (a, b ^ m(a)) with a = m(seed + g) and
- * b = m(stream + 2 g), m SplitMix64's output mix and g its increment 0x9e3779b97f4a7c15; so
- * distinct (seed, stream) pairs give distinct states (m is a bijection), far apart in the
- * period. */
+/* pcg32_srandom_r(initstate = seed, initseq = stream): independent streams per robot. */
 void fix_rng_seed_stream(fix_rng_t *rng, uint64_t seed, uint64_t stream);
-
-/* The state as the reference code's s[0..3] (for tests against it). */
-void fix_rng_set_state(fix_rng_t *rng, const uint32_t s[4]);
 
 /* Next 32 uniform bits. */
 uint32_t fix_rng_u32(fix_rng_t *rng);

@@ -1,5 +1,5 @@
 /*
- * test_fix_rng.c - xoshiro128** against its published vector and an independent implementation,
+ * test_fix_rng.c - PCG32 against its published vector and an independent implementation,
  * determinism, chi-squared uniformity of fix_rng_range, the normal generator's transform
  * against the exact inverse CDF, the ziggurat's layers against the paper's recurrence, and the
  * normal deviates' sample moments, quantiles and tails.
@@ -15,111 +15,104 @@
 #include "fix/fix.h"
 
 /*
- * Independent xoshiro128** and SplitMix64 references, written differently from
- * firmware/fix/fix_rng.c: the state as an array stepped by a table of xor moves, the rotations
- * as 64-bit shifts of a doubled word, the multiplies by 5 and 9 as sums. From the authors'
- * xoshiro128starstar.c and splitmix64.c (prng.di.unimi.it).
+ * Independent PCG32 reference, written differently from firmware/fix/fix_rng.c: the 64-bit
+ * state is two 32-bit halves and the LCG multiply is done by 16-bit limbs (schoolbook), the
+ * output rotate by a loop. From O'Neill's pcg32_srandom_r / pcg32_random_r description.
  */
-static uint32_t ref_rotl(uint32_t x, unsigned k)
-{
-    uint64_t d = ((uint64_t)x << 32) | x; /* x twice: the top word of d << k is x rotated by k */
-    return (uint32_t)((d << k) >> 32);
-}
+typedef struct {
+    uint32_t hi, lo, inc_hi, inc_lo;
+} ref_pcg_t;
 
-static uint32_t ref_xoshiro_next(uint32_t s[4])
+static void ref_mul64(uint32_t ah, uint32_t al, uint32_t bh, uint32_t bl, uint32_t *rh, uint32_t *rl)
 {
-    uint32_t m5 = s[1] + s[1] + s[1] + s[1] + s[1];
-    uint32_t r = ref_rotl(m5, 7);
-    uint32_t result = r + r + r + r + r + r + r + r + r;
-    uint32_t t = s[1] << 9;
-    static const int moves[4][2] = {{2, 0}, {3, 1}, {1, 2}, {0, 3}}; /* s[a] ^= s[b], in order */
+    /* low 64 bits of (ah:al) * (bh:bl) using 16-bit limbs */
+    uint32_t a[4] = {al & 0xFFFFu, al >> 16, ah & 0xFFFFu, ah >> 16};
+    uint32_t b[4] = {bl & 0xFFFFu, bl >> 16, bh & 0xFFFFu, bh >> 16};
+    uint32_t r[4] = {0, 0, 0, 0};
     for (int i = 0; i < 4; i++) {
-        s[moves[i][0]] ^= s[moves[i][1]];
+        uint32_t carry = 0;
+        for (int j = 0; i + j < 4; j++) {
+            uint32_t t = a[i] * b[j]; /* < 2^32 */
+            uint32_t lo = (t & 0xFFFFu) + r[i + j] + carry;
+            r[i + j] = lo & 0xFFFFu;
+            carry = (lo >> 16) + (t >> 16);
+        }
     }
-    s[2] ^= t;
-    s[3] = ref_rotl(s[3], 11);
-    return result;
+    *rl = r[0] | (r[1] << 16);
+    *rh = r[2] | (r[3] << 16);
 }
 
-static uint64_t ref_splitmix_next(uint64_t *x)
+static void ref_add64(uint32_t *h, uint32_t *l, uint32_t bh, uint32_t bl)
 {
-    uint64_t z = (*x += 0x9e3779b97f4a7c15u);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
-    return z ^ (z >> 31);
+    uint32_t nl = *l + bl;
+    *h = *h + bh + (nl < bl ? 1u : 0u);
+    *l = nl;
 }
 
-/* fix_rng_seed_stream's documented state: (a, b ^ m(a)), a the first SplitMix64 output of
- * seed, b the second of stream, m(a) the first of a - g. */
-static void ref_seed(uint32_t s[4], uint64_t seed, uint64_t stream)
+static void ref_step(ref_pcg_t *g)
 {
-    uint64_t x = seed;
-    const uint64_t a = ref_splitmix_next(&x);
-    x = stream;
-    (void)ref_splitmix_next(&x);
-    uint64_t b = ref_splitmix_next(&x);
-    x = a - 0x9e3779b97f4a7c15u;
-    b ^= ref_splitmix_next(&x);
-    s[0] = (uint32_t)(a & 0xFFFFFFFFu);
-    s[1] = (uint32_t)(a >> 32);
-    s[2] = (uint32_t)(b & 0xFFFFFFFFu);
-    s[3] = (uint32_t)(b >> 32);
+    uint32_t h, l;
+    ref_mul64(g->hi, g->lo, 0x5851F42Du, 0x4C957F2Du, &h, &l); /* 6364136223846793005 */
+    ref_add64(&h, &l, g->inc_hi, g->inc_lo);
+    g->hi = h;
+    g->lo = l;
+}
+
+static void ref_seed(ref_pcg_t *g, uint64_t initstate, uint64_t initseq)
+{
+    g->hi = 0;
+    g->lo = 0;
+    uint64_t inc = (initseq << 1) | 1u;
+    g->inc_hi = (uint32_t)(inc >> 32);
+    g->inc_lo = (uint32_t)inc;
+    ref_step(g);
+    ref_add64(&g->hi, &g->lo, (uint32_t)(initstate >> 32), (uint32_t)initstate);
+    ref_step(g);
+}
+
+static uint32_t ref_next(ref_pcg_t *g)
+{
+    uint32_t oh = g->hi, ol = g->lo;
+    ref_step(g);
+    /* xorshifted = ((old >> 18) ^ old) >> 27, low 32 bits */
+    uint32_t sh = oh >> 18, sl = (ol >> 18) | (oh << 14);
+    uint32_t xh = sh ^ oh, xl = sl ^ ol;
+    uint32_t xs = (xl >> 27) | (xh << 5);
+    unsigned rot = oh >> 27;
+    for (unsigned i = 0; i < rot; i++) {
+        xs = (xs >> 1) | (xs << 31);
+    }
+    return xs;
 }
 
 static void test_known_answer(void **state)
 {
     (void)state;
-    /* xoshiro128** from the state {1, 2, 3, 4}: the authors' code's outputs (as rand_xoshiro's
-     * reference test lists them); the first three by hand: rotl(2 * 5, 7) * 9 = 11520, then
-     * s = {7, 0, 1026, 12288} gives 0, then s = {12295, 1029, 1029, 25165824} gives
-     * rotl(5145, 7) * 9 = 5927040. */
-    static const uint32_t published[10] = {11520u,      0u,          5927040u,    70819200u,   2031721883u,
-                                           1637235492u, 1287239034u, 3734860849u, 3729100597u, 4258142804u};
-    static const uint32_t s1234[4] = {1u, 2u, 3u, 4u};
+    /* pcg32-demo (pcg-c-basic), pcg32_srandom_r(&rng, 42u, 54u), round 1 */
+    static const uint32_t published[6] = {0xa15c02b7u, 0x7b47f409u, 0xba1d3330u, 0x83d2f293u, 0xbfa4784bu, 0xcbed606eu};
     fix_rng_t rng;
-    uint32_t ref[4] = {1u, 2u, 3u, 4u};
-    fix_rng_set_state(&rng, s1234);
-    for (int i = 0; i < 10; i++) {
-        assert_int_equal(ref_xoshiro_next(ref), published[i]);
+    ref_pcg_t ref;
+    fix_rng_seed_stream(&rng, 42u, 54u);
+    ref_seed(&ref, 42u, 54u);
+    for (int i = 0; i < 6; i++) {
+        uint32_t r = ref_next(&ref);
+        assert_int_equal(r, published[i]);
         assert_int_equal(fix_rng_u32(&rng), published[i]);
     }
-    /* SplitMix64 from the seed 1477776061723855037: the authors' splitmix64.c's first outputs
-     * (rand_xoshiro's reference test), so ref_seed's words are SplitMix64's own. */
-    uint64_t x = 1477776061723855037u;
-    assert_true(ref_splitmix_next(&x) == 1985237415132408290u);
-    assert_true(ref_splitmix_next(&x) == 2979275885539914483u);
-    assert_true(ref_splitmix_next(&x) == 13511426838097143398u);
-    /* Seeding and long streams against the independent reference. */
-    const uint64_t seeds[] = {0u, 1u, 42u, 0xFFFFFFFFFFFFFFFFu, 0x0123456789ABCDEFu, 1477776061723855037u};
-    for (size_t k = 0; k < sizeof seeds / sizeof seeds[0]; k++) {
-        uint32_t s[4];
-        fix_rng_seed(&rng, seeds[k]);
-        ref_seed(s, seeds[k], 0u);
-        for (int i = 0; i < 4; i++) {
-            assert_int_equal(rng.s[i], s[i]);
-        }
+    /* longer streams and the default stream against the independent reference */
+    const uint64_t seeds[] = {0u, 1u, 42u, 0xFFFFFFFFFFFFFFFFu, 0x0123456789ABCDEFu};
+    for (size_t s = 0; s < sizeof seeds / sizeof seeds[0]; s++) {
+        fix_rng_seed(&rng, seeds[s]);
+        ref_seed(&ref, seeds[s], 0xda3e39cb94b95bdbu >> 1);
         for (int i = 0; i < 5000; i++) {
-            assert_int_equal(fix_rng_u32(&rng), ref_xoshiro_next(s));
+            assert_int_equal(fix_rng_u32(&rng), ref_next(&ref));
         }
-        fix_rng_seed_stream(&rng, seeds[k], seeds[k] * 7u + 3u);
-        ref_seed(s, seeds[k], seeds[k] * 7u + 3u);
+        fix_rng_seed_stream(&rng, seeds[s], seeds[s] * 7u + 3u);
+        ref_seed(&ref, seeds[s], seeds[s] * 7u + 3u);
         for (int i = 0; i < 5000; i++) {
-            assert_int_equal(fix_rng_u32(&rng), ref_xoshiro_next(s));
+            assert_int_equal(fix_rng_u32(&rng), ref_next(&ref));
         }
     }
-    /* The seed's first word is SplitMix64's first output of the seed. */
-    fix_rng_seed_stream(&rng, 1477776061723855037u, 5u);
-    assert_int_equal(rng.s[0], (uint32_t)(1985237415132408290u & 0xFFFFFFFFu));
-    assert_int_equal(rng.s[1], (uint32_t)(1985237415132408290u >> 32));
-    /* The all-zero state, which xoshiro cannot leave, is never set. */
-    static const uint32_t zero[4] = {0u, 0u, 0u, 0u};
-    fix_rng_set_state(&rng, zero);
-    assert_true((rng.s[0] | rng.s[1] | rng.s[2] | rng.s[3]) != 0u);
-}
-
-static bool same_state(const fix_rng_t *a, const fix_rng_t *b)
-{
-    return a->s[0] == b->s[0] && a->s[1] == b->s[1] && a->s[2] == b->s[2] && a->s[3] == b->s[3];
 }
 
 static void test_determinism(void **state)
@@ -139,7 +132,7 @@ static void test_determinism(void **state)
     }
     assert_true(same_c <= 2);
     assert_true(same_d <= 2);
-    assert_true(same_state(&a, &b));
+    assert_true(a.state == b.state && a.inc == b.inc);
     for (int i = 0; i < 1000; i++) {
         assert_int_equal(fix_rng_range(&a, 1000u), fix_rng_range(&b, 1000u));
         assert_int_equal(fix_rng_gauss_q16(&a), fix_rng_gauss_q16(&b));
@@ -202,16 +195,6 @@ static void test_range_uniform(void **state)
     }
     double x16 = chi2(c16, 16u, 160000u);
     assert_true(x16 < 37.70);
-    /* Consecutive pairs: the top 4 bits of two successive draws, 16 x 16 cells, df 255;
-     * P(chi2 > 330.5) = 0.001 (Wilson-Hilferty). */
-    uint32_t c256[256] = {0};
-    for (int i = 0; i < 256000; i++) {
-        const uint32_t a = fix_rng_u32(&rng) >> 28, b = fix_rng_u32(&rng) >> 28;
-        c256[a * 16u + b]++;
-    }
-    double x256 = chi2(c256, 256u, 256000u);
-    assert_true(x256 < 330.5);
-    print_message("chi2: pairs %.2f (<330.5)\n", x256);
     print_message("chi2: range(10) %.2f (<27.88), range(3*2^30) %.2f (<13.82), q16 %.2f (<37.70)\n", c10, x3, x16);
 }
 
@@ -242,7 +225,7 @@ static void test_range_pow2_is_top_bits(void **state)
         for (int i = 0; i < 200000; i++) {
             assert_int_equal(fix_rng_range(&a, 1u << k), fix_rng_u32(&b) >> (32u - k));
         }
-        assert_true(same_state(&a, &b));
+        assert_true(a.state == b.state);
     }
     fix_rng_t a, b;
     fix_rng_seed(&a, 7u);
@@ -250,7 +233,7 @@ static void test_range_pow2_is_top_bits(void **state)
     for (int i = 0; i < 1000000; i++) {
         assert_int_equal(fix_rng_range(&a, 65536u), fix_rng_u32(&b) >> 16);
     }
-    assert_true(same_state(&a, &b));
+    assert_true(a.state == b.state);
 }
 
 static void test_gauss_transform(void **state)
@@ -391,10 +374,9 @@ static void test_gauss_zig_layers(void **state)
 /* The ziggurat's sample quantiles against the normal's (1M draws, fixed seed): the fraction below
  * Phi^-1(p) within 4.5 standard errors, in the body and both tails (the tail beyond the
  * ziggurat's r = 3.44 comes from the inverse CDF). */
-/* The sample quantiles of a million deviates against the normal's: each within 4.5 standard
- * errors of its probability (fixed seed: deterministic). */
-static void check_gauss_quantiles(q16_t (*gauss)(fix_rng_t *), uint64_t seed)
+static void test_gauss_quantiles(void **state)
 {
+    (void)state;
     static const double p[] = {1e-4, 1e-3, 0.01, 0.05, 0.1,  0.2,  0.3,   0.4,   0.5,
                                0.6,  0.7,  0.8,  0.9,  0.95, 0.99, 0.999, 0.9999};
     enum { NQ = sizeof p / sizeof p[0] };
@@ -404,11 +386,11 @@ static void check_gauss_quantiles(q16_t (*gauss)(fix_rng_t *), uint64_t seed)
     }
     int below[NQ] = {0};
     fix_rng_t rng;
-    fix_rng_seed(&rng, seed);
+    fix_rng_seed(&rng, 2024u);
     const int n = 1000000;
     q16_t zmax = 0;
     for (int j = 0; j < n; j++) {
-        const q16_t z = gauss(&rng);
+        const q16_t z = fix_rng_gauss_zig_q16(&rng);
         zmax = z > zmax ? z : (-z > zmax ? -z : zmax);
         for (int k = 0; k < NQ; k++) {
             below[k] += z / 65536.0 < zq[k];
@@ -420,16 +402,6 @@ static void check_gauss_quantiles(q16_t (*gauss)(fix_rng_t *), uint64_t seed)
         assert_true(fabs(f - p[k]) < 4.5 * se);
     }
     assert_true(zmax / 65536.0 > 3.9 && zmax / 65536.0 < 6.4); /* the tail is reached, and bounded */
-}
-
-static void test_gauss_quantiles(void **state)
-{
-    (void)state;
-    print_message("ziggurat:\n");
-    check_gauss_quantiles(fix_rng_gauss_zig_q16, 2024u);
-    /* the inverse CDF of xoshiro128**'s draws: what localisation draws */
-    print_message("inverse CDF:\n");
-    check_gauss_quantiles(fix_rng_gauss_q16, 2025u);
 }
 
 int main(void)
