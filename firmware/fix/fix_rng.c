@@ -23,8 +23,11 @@ uint32_t fix_rng_u32(fix_rng_t *rng)
 {
     uint64_t old = rng->state;
     pcg_step(rng);
-    uint32_t xs = (uint32_t)(((old >> 18) ^ old) >> 27);
-    uint32_t rot = (uint32_t)(old >> 59);
+    /* ((old >> 18) ^ old) >> 27, low 32 bits, in the halves (h, l) of old: bits 27..58 of old
+     * are (l >> 27) | (h << 5), those of old >> 18 (bits 45..76 of old) are h >> 13. */
+    const uint32_t h = (uint32_t)(old >> 32), l = (uint32_t)old;
+    uint32_t xs = ((l >> 27) | (h << 5)) ^ (h >> 13);
+    uint32_t rot = h >> 27;
     return (xs >> rot) | (xs << ((0u - rot) & 31u));
 }
 
