@@ -47,6 +47,15 @@ void ksel_default_params(ksel_params_t *p)
     p->goal_half_mm = f->goals[1].width_mm / 2 - f->ball_radius_mm;
     p->wall_x_mm = f->length_mm / 2 - f->ball_radius_mm;
     p->wall_y_mm = f->width_mm / 2 - f->ball_radius_mm;
+    /* The ball against the walls: default.yaml's ball (restitution 0.6, friction 0.2 against
+     * walls of the same friction), a kick followed through two bounces. */
+    p->wall_restitution_q16 = FIX_ONE * 6 / 10;
+    p->wall_friction_q16 = FIX_ONE / 5;
+    p->wall_bounces = 2;
+    /* A ball left at a wall is worth less than its distance says: in the games before this
+     * cost, 52 % of the kicks were made at a wall and 61 % ended there. */
+    p->wall_margin_mm = 300;
+    p->wall_cost_q16 = FIX_ONE * 3 / 2;
     /* An ERS-7 is about 300 mm long and 180 wide: a ball within half its width and the ball's
      * radius of its centre meets it. */
     p->block_radius_mm = 90 + f->ball_radius_mm;
@@ -92,6 +101,9 @@ static bool params_ok(const ksel_params_t *p)
 {
     if (p->goal_x_mm <= 0 || p->goal_x_mm > 10000 || p->goal_half_mm <= 0 || p->goal_half_mm > 2000 ||
         p->wall_x_mm <= 0 || p->wall_x_mm > 10000 || p->wall_y_mm <= 0 || p->wall_y_mm > 10000 ||
+        p->wall_restitution_q16 < 0 || p->wall_restitution_q16 > FIX_ONE || p->wall_friction_q16 < 0 ||
+        p->wall_friction_q16 > FIX_ONE || p->wall_bounces < 0 || p->wall_bounces > KSEL_MAX_BOUNCES ||
+        p->wall_margin_mm < 0 || p->wall_margin_mm > 2000 || p->wall_cost_q16 < 0 || p->wall_cost_q16 > 4 * FIX_ONE ||
         p->block_radius_mm < 0 || p->block_radius_mm > 2000 || p->p_min_q16 < 0 || p->p_min_q16 > FIX_ONE ||
         p->p_tol_q16 < 0 || p->progress_tol_mm < 0 || p->heading_tol_bam < 0 || p->min_angle_sd_bam <= 0 ||
         p->turn_radius_mm < 0 || p->turn_radius_mm > 2000 || p->robot_wall_x_mm <= 0 || p->robot_wall_x_mm > 10000 ||
@@ -133,13 +145,14 @@ ksel_status_t ksel_init(ksel_t *s, const ksel_params_t *p)
     return KSEL_OK;
 }
 
-/* The nearest opponent in the way of a ball from B along (c, s) (Q16), closer than limit_mm:
- * its distance along the line, else limit_mm. */
-static int32_t opp_stop_mm(const ksel_params_t *p, const ksel_in_t *in, int32_t c, int32_t s, int32_t limit_mm)
+/* The nearest opponent in the way of a ball from (ox, oy) along (c, s) (Q16), closer than
+ * limit_mm: its distance along the line, else limit_mm. */
+static int32_t opp_stop_from(const ksel_params_t *p, const ksel_in_t *in, int32_t ox, int32_t oy, int32_t c,
+                             int32_t s, int32_t limit_mm)
 {
     int32_t best = limit_mm;
     for (uint8_t i = 0; i < in->opp_count; i++) {
-        const int32_t rx = in->opp_x_mm[i] - in->ball_x_mm, ry = in->opp_y_mm[i] - in->ball_y_mm;
+        const int32_t rx = in->opp_x_mm[i] - ox, ry = in->opp_y_mm[i] - oy;
         const int32_t along = (int32_t)(((int64_t)rx * c + (int64_t)ry * s) >> 16);
         const int32_t across = (int32_t)(((int64_t)rx * s - (int64_t)ry * c) >> 16);
         if (along > 0 && along < best && fix_abs_sat(across) < p->block_radius_mm) {
@@ -149,32 +162,101 @@ static int32_t opp_stop_mm(const ksel_params_t *p, const ksel_in_t *in, int32_t 
     return best;
 }
 
-/* How far a ball from B along (c, s) rolls before the field's rectangle stops it. */
-static int32_t wall_stop_mm(const ksel_params_t *p, const ksel_in_t *in, int32_t c, int32_t s)
+static int32_t opp_stop_mm(const ksel_params_t *p, const ksel_in_t *in, int32_t c, int32_t s, int32_t limit_mm)
+{
+    return opp_stop_from(p, in, in->ball_x_mm, in->ball_y_mm, c, s, limit_mm);
+}
+
+/* How far a ball from (x, y) along (c, s) rolls before the field's rectangle: the distance, and
+ * whether the wall it meets is an end wall (|x| = wall_x) rather than a side wall. */
+static int32_t wall_hit_mm(const ksel_params_t *p, int32_t x, int32_t y, int32_t c, int32_t s, bool *end_wall)
 {
     int32_t sx = FAR_MM, sy = FAR_MM;
     if (c != 0) {
-        const int32_t gap = (c > 0 ? p->wall_x_mm : -p->wall_x_mm) - in->ball_x_mm;
-        sx = gap * 65536 / c;
+        sx = fix_clamp(((c > 0 ? p->wall_x_mm : -p->wall_x_mm) - x) * 65536 / c, 0, FAR_MM);
     }
     if (s != 0) {
-        const int32_t gap = (s > 0 ? p->wall_y_mm : -p->wall_y_mm) - in->ball_y_mm;
-        sy = gap * 65536 / s;
+        sy = fix_clamp(((s > 0 ? p->wall_y_mm : -p->wall_y_mm) - y) * 65536 / s, 0, FAR_MM);
     }
-    return fix_clamp(fix_min(sx, sy), 0, FAR_MM);
+    *end_wall = sx <= sy;
+    return fix_min(sx, sy);
 }
 
-/* |G - B| - |G - E|, the ball stopping along phi after min(dist, wall, opponent). */
-static int32_t progress_along(const ksel_params_t *p, const ksel_in_t *in, int32_t phi_bam, int32_t dist_mm,
-                              int32_t gb_mm)
+/* The speed a ball keeps through a bounce (ksel.h): the normal part n reversed and scaled by the
+ * restitution e, the tangential part t less the friction's impulse mu (1 + e) n, at most t / 3
+ * (a rolling disc's contact point stops sliding there: its tangential effective mass is m / 3).
+ * In and out in Q16 along (normal, tangent); n, t >= 0. */
+static void bounce(const ksel_params_t *p, int32_t n, int32_t t, int32_t *n_out, int32_t *t_out)
+{
+    const int32_t slide = (int32_t)(((int64_t)p->wall_friction_q16 * (FIX_ONE + p->wall_restitution_q16) >> 16) *
+                                        n >>
+                                    16);
+    *n_out = (int32_t)(((int64_t)p->wall_restitution_q16 * n) >> 16);
+    *t_out = t - fix_min(slide, t / 3);
+}
+
+/* Where a ball from B along phi with dist_mm of roll stops: stopped by an opponent, at the goal
+ * line inside either mouth, or after wall_bounces bounces off the walls, each keeping
+ * the share of the remaining roll that its speed squared keeps (rolling resistance is a constant
+ * deceleration, so the roll left goes with the speed squared). */
+static void ball_stop(const ksel_params_t *p, const ksel_in_t *in, int32_t phi_bam, int32_t dist_mm, int32_t *ex,
+                      int32_t *ey)
 {
     int32_t s, c;
     fix_sincos(phi_bam, &s, &c);
-    int32_t stop = fix_min(dist_mm, wall_stop_mm(p, in, c, s));
-    stop = opp_stop_mm(p, in, c, s, stop);
-    const int32_t ex = in->ball_x_mm + (int32_t)(((int64_t)stop * c) >> 16);
-    const int32_t ey = in->ball_y_mm + (int32_t)(((int64_t)stop * s) >> 16);
-    return gb_mm - fix_hypot(p->goal_x_mm - ex, ey);
+    int32_t x = in->ball_x_mm, y = in->ball_y_mm, rem = dist_mm;
+    for (int32_t b = 0;; b++) {
+        bool end_wall;
+        const int32_t hit = wall_hit_mm(p, x, y, c, s, &end_wall);
+        const int32_t go = opp_stop_from(p, in, x, y, c, s, fix_min(rem, hit));
+        x += (int32_t)(((int64_t)go * c) >> 16);
+        y += (int32_t)(((int64_t)go * s) >> 16);
+        if (go < hit || b >= p->wall_bounces || (end_wall && fix_abs_sat(y) < p->goal_half_mm)) {
+            break;
+        }
+        int32_t n, t;
+        if (end_wall) {
+            bounce(p, fix_abs_sat(c), fix_abs_sat(s), &n, &t);
+            c = c > 0 ? -n : n;
+            s = s >= 0 ? t : -t;
+        } else {
+            bounce(p, fix_abs_sat(s), fix_abs_sat(c), &n, &t);
+            s = s > 0 ? -n : n;
+            c = c >= 0 ? t : -t;
+        }
+        const int32_t k = fix_hypot(c, s); /* the speed kept, Q16 */
+        if (k <= 0) {
+            break;
+        }
+        rem = (int32_t)(((int64_t)(rem - hit) * k >> 16) * k >> 16);
+        c = (int32_t)(((int64_t)c << 16) / k);
+        s = (int32_t)(((int64_t)s << 16) / k);
+    }
+    *ex = x;
+    *ey = y;
+}
+
+/* What a ball at (x, y) is worth, as a distance (ksel.h): to the goal's centre, and more at a wall
+ * (across the mouth we attack the end wall is open: the nearer post's side of it counts, so the
+ * cost has no step at the post). */
+static int32_t place_cost_mm(const ksel_params_t *p, int32_t x, int32_t y)
+{
+    const int32_t ay = fix_abs_sat(y);
+    int32_t to_wall = fix_min(p->wall_y_mm - ay, p->wall_x_mm - fix_abs_sat(x));
+    if (x >= 0 && ay < p->goal_half_mm) {
+        to_wall = fix_min(p->wall_y_mm - ay, fix_hypot(p->wall_x_mm - x, p->goal_half_mm - ay));
+    }
+    const int32_t in_margin = fix_clamp(p->wall_margin_mm - to_wall, 0, p->wall_margin_mm);
+    return fix_hypot(p->goal_x_mm - x, y) + (int32_t)(((int64_t)p->wall_cost_q16 * in_margin) >> 16);
+}
+
+/* cost(B) - cost(E), E where the ball along phi stops (ball_stop). */
+static int32_t progress_along(const ksel_params_t *p, const ksel_in_t *in, int32_t phi_bam, int32_t dist_mm,
+                              int32_t cost_b_mm)
+{
+    int32_t ex, ey;
+    ball_stop(p, in, phi_bam, dist_mm, &ex, &ey);
+    return cost_b_mm - place_cost_mm(p, ex, ey);
 }
 
 static q16_t p_goal(const ksel_params_t *p, const ksel_in_t *in, int32_t mu_bam, int32_t sa_bam, int32_t d_mm,
@@ -214,7 +296,7 @@ static q16_t p_goal(const ksel_params_t *p, const ksel_in_t *in, int32_t mu_bam,
     return fix_clamp(acc, 0, FIX_ONE);
 }
 
-static void evaluate(const ksel_params_t *p, const ksel_in_t *in, hal_kick_t k, int32_t heading_bam, int32_t gb_mm,
+static void evaluate(const ksel_params_t *p, const ksel_in_t *in, hal_kick_t k, int32_t heading_bam, int32_t cost_b_mm,
                      ksel_option_t *o)
 {
     const ksel_kick_t *q = &p->kicks[k];
@@ -225,9 +307,9 @@ static void evaluate(const ksel_params_t *p, const ksel_in_t *in, hal_kick_t k, 
     o->heading_bam = fix_bam_wrap(heading_bam);
     o->p_goal_q16 = p_goal(p, in, mu, sa, q->dist_mm, sd);
     const int32_t off = (int32_t)(((int64_t)sa * SQRT3_Q16) >> 16);
-    const int32_t pm = progress_along(p, in, mu - off, q->dist_mm, gb_mm);
-    const int32_t p0 = progress_along(p, in, mu, q->dist_mm, gb_mm);
-    const int32_t pp = progress_along(p, in, mu + off, q->dist_mm, gb_mm);
+    const int32_t pm = progress_along(p, in, mu - off, q->dist_mm, cost_b_mm);
+    const int32_t p0 = progress_along(p, in, mu, q->dist_mm, cost_b_mm);
+    const int32_t pp = progress_along(p, in, mu + off, q->dist_mm, cost_b_mm);
     o->progress_mm = (pm + 4 * p0 + pp) / 6;
     o->key = o->p_goal_q16 >= p->p_min_q16 ? ((int64_t)1 << 40) + o->p_goal_q16 : (int64_t)o->progress_mm;
 }
@@ -239,7 +321,7 @@ ksel_status_t ksel_evaluate(const ksel_params_t *p, const ksel_in_t *in, hal_kic
         k >= HAL_KICK_COUNT) {
         return KSEL_ERR_ARG;
     }
-    evaluate(p, in, k, heading_bam, fix_hypot(p->goal_x_mm - in->ball_x_mm, in->ball_y_mm), out);
+    evaluate(p, in, k, heading_bam, place_cost_mm(p, in->ball_x_mm, in->ball_y_mm), out);
     return KSEL_OK;
 }
 
@@ -283,7 +365,7 @@ ksel_status_t ksel_update(ksel_t *st, const ksel_in_t *in, ksel_out_t *out)
         return KSEL_ERR_ARG;
     }
     const ksel_params_t *p = &st->params;
-    const int32_t gb = fix_hypot(p->goal_x_mm - in->ball_x_mm, in->ball_y_mm);
+    const int32_t gb = place_cost_mm(p, in->ball_x_mm, in->ball_y_mm);
     const int32_t goal_dir = fix_atan2(-in->ball_y_mm, p->goal_x_mm - in->ball_x_mm);
     ksel_option_t now = {HAL_KICK_NONE, 0, 0, 0, INT64_MIN}, best = now, o;
     for (int k = HAL_KICK_NONE + 1; k < HAL_KICK_COUNT; k++) {

@@ -14,10 +14,19 @@
  *                  t(phi) = (goal_x - B.x) / cos(phi) the travel to the goal line, U = 0 where an
  *                  opponent (within block_radius_mm of the line, before the goal line) is in
  *                  the way, else 1.
- *   progress(k, h) = E_phi[ |G - B| - |G - E(phi)| ], G the goal's centre, E(phi) where the ball
- *                  stops: B + min(d_k, the first wall, the first opponent in the way) u(phi),
- *                  the walls the field's rectangle less the ball's radius; E_phi by 3-point
- *                  Gauss-Hermite (phi = mean, mean +- sqrt(3) sa, weights 2/3, 1/6, 1/6).
+ *   progress(k, h) = E_phi[ c(B) - c(E(phi)) ], the cost of a place c(P) = |G - P| + wall_cost
+ *                  max(0, wall_margin - its distance to the nearest wall) (across the mouth we
+ *                  attack, the distance to the nearer post's end of the wall), G the goal's
+ *                  centre, E(phi) where the ball
+ *                  stops rolling d_k from B along u(phi): at the first opponent in the way, at
+ *                  the goal line inside the mouth, or after wall_bounces bounces off the walls
+ *                  (the field's rectangle less the ball's radius). A bounce reverses the speed
+ *                  into the wall, v_n' = e v_n, and friction takes v_t' = v_t - min(mu (1 + e)
+ *                  v_n, v_t / 3) along it (impulse on a disc, Coulomb friction, restitution e);
+ *                  the roll left goes with the speed squared (a constant rolling deceleration).
+ *                  Without the bounces a kick along a wall would be worth nothing, and balls
+ *                  against a wall stayed there. E_phi by 3-point Gauss-Hermite (phi = mean,
+ *                  mean +- sqrt(3) sa, weights 2/3, 1/6, 1/6).
  *   key = P_goal when P_goal >= p_min (any such option ranks above every other), else progress.
  *
  *   Options: every kick in use at the current heading (kick now), and at the heading that points
@@ -52,6 +61,7 @@
 
 #define KSEL_MAX_OPPS 8
 #define KSEL_SUBINT 8 /* sub-intervals of the goal mouth's angle */
+#define KSEL_MAX_BOUNCES 4
 
 typedef enum {
     KSEL_OK = 0,
@@ -74,6 +84,11 @@ typedef struct {
     int32_t goal_half_mm; /* half the mouth the ball's centre can pass: posts less the ball */
     int32_t wall_x_mm;    /* the ball's centre stays within |x| <= wall_x, |y| <= wall_y */
     int32_t wall_y_mm;
+    q16_t wall_restitution_q16; /* a bounce keeps this share of the speed into the wall */
+    q16_t wall_friction_q16;    /* the ball's friction against a wall (the tangential loss) */
+    int32_t wall_bounces;       /* bounces a kick's ball is followed through, 0..KSEL_MAX_BOUNCES */
+    int32_t wall_margin_mm;     /* a ball this close to a wall is worth less ... */
+    q16_t wall_cost_q16;        /* ... by this many mm a mm inside the margin */
     int32_t block_radius_mm;                  /* an opponent stops a ball passing this close to its centre */
     q16_t p_min_q16;                          /* an option scores from this probability */
     q16_t p_tol_q16;                          /* kick now when this close to the best scoring option */

@@ -24,6 +24,13 @@
  * the long way round), and after max_skills turns or dribbles in a row without a
  * kick it kicks the best kick for the heading it has. The ball's place and the heading are localisation's (the ball
  * from this frame's percept through the pose), the opponents the world model's.
+ * A model-selecting attacker also chases on a curve (approach_max_bam > 0): it walks towards
+ * the ball turned aside by up to approach_max_bam, to the side that brings it round behind the
+ * ball on the ball's line to the goal's centre (that line turned in 10 deg steps to the nearest
+ * where the robot can stand behind the ball, ksel_standable: along a wall, the wall's side),
+ * the full turn aside from approach_far_mm off the ball, none from approach_near_mm, where the
+ * selection takes over. It arrives facing the goal, where coming round the ball at the ball
+ * takes seconds of sideways walking with the ball free.
  *
  * State:  the last moment the ball was seen close and ahead, with the goal's bearing then.
  * Params: sk_attack_params_t.
@@ -65,6 +72,9 @@ typedef struct {
     int32_t dribble_us;
     uint32_t max_skills;  /* turns / dribbles in a row without a kick, then kick anyway */
     bool circle_long_way; /* the short way round blocked: circle the long way (else kick now) */
+    int32_t approach_max_bam; /* the curved chase's largest turn aside (0: straight at the ball) */
+    int32_t approach_far_mm;  /* ... taken in full this far off the ball and further */
+    int32_t approach_near_mm; /* ... and none this near */
 } sk_attack_params_t;
 
 typedef struct {

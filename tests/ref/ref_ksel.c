@@ -53,24 +53,78 @@ double ref_ksel_p_goal(const ref_ksel_scene_t *s, const ref_ksel_kick_t *k, doub
     return acc;
 }
 
+/* The ball's roll from (x, y) along (c, sn) for dist, followed through bounces off the walls as
+ * ksel.h states them; where it stops. */
+static void roll(const ref_ksel_scene_t *s, double x, double y, double c, double sn, double dist, double *ex,
+                 double *ey)
+{
+    for (int b = 0;; b++) {
+        double hx = INFINITY, hy = INFINITY;
+        if (c > 0) {
+            hx = (s->wall_x - x) / c;
+        } else if (c < 0) {
+            hx = (-s->wall_x - x) / c;
+        }
+        if (sn > 0) {
+            hy = (s->wall_y - y) / sn;
+        } else if (sn < 0) {
+            hy = (-s->wall_y - y) / sn;
+        }
+        hx = fmax(hx, 0);
+        hy = fmax(hy, 0);
+        const int end_wall = hx <= hy;
+        const double hit = fmin(hx, hy);
+        double go = fmin(dist, hit);
+        for (int i = 0; i < s->opp_count; i++) {
+            const double rx = s->opp_x[i] - x, ry = s->opp_y[i] - y;
+            const double along = rx * c + ry * sn, across = rx * sn - ry * c;
+            if (along > 0 && along < go && fabs(across) < s->block_radius) {
+                go = along;
+            }
+        }
+        x += go * c;
+        y += go * sn;
+        if (go < hit || b >= s->bounces || (end_wall && fabs(y) < s->goal_half)) {
+            break;
+        }
+        double vn = end_wall ? fabs(c) : fabs(sn), vt = end_wall ? fabs(sn) : fabs(c);
+        const double vt2 = vt - fmin(s->friction * (1 + s->restitution) * vn, vt / 3);
+        vn *= s->restitution;
+        double nc, ns;
+        if (end_wall) {
+            nc = c > 0 ? -vn : vn;
+            ns = sn >= 0 ? vt2 : -vt2;
+        } else {
+            ns = sn > 0 ? -vn : vn;
+            nc = c >= 0 ? vt2 : -vt2;
+        }
+        const double k = hypot(nc, ns);
+        if (k <= 0) {
+            break;
+        }
+        dist = (dist - hit) * k * k;
+        c = nc / k;
+        sn = ns / k;
+    }
+    *ex = x;
+    *ey = y;
+}
+
+/* A place's cost (ksel.h): its distance to the goal's centre, more within the walls' margin. */
+static double place_cost(const ref_ksel_scene_t *s, double x, double y)
+{
+    double to_wall = fmin(s->wall_y - fabs(y), s->wall_x - fabs(x));
+    if (x >= 0 && fabs(y) < s->goal_half) {
+        to_wall = fmin(s->wall_y - fabs(y), hypot(s->wall_x - x, s->goal_half - fabs(y)));
+    }
+    return hypot(s->goal_x - x, y) + s->wall_cost * fmin(fmax(s->wall_margin - to_wall, 0), s->wall_margin);
+}
+
 static double progress_at(const ref_ksel_scene_t *s, double phi, double dist)
 {
-    const double c = cos(phi), sn = sin(phi);
-    double stop = dist;
-    if (c > 0) {
-        stop = fmin(stop, (s->wall_x - s->ball_x) / c);
-    } else if (c < 0) {
-        stop = fmin(stop, (-s->wall_x - s->ball_x) / c);
-    }
-    if (sn > 0) {
-        stop = fmin(stop, (s->wall_y - s->ball_y) / sn);
-    } else if (sn < 0) {
-        stop = fmin(stop, (-s->wall_y - s->ball_y) / sn);
-    }
-    stop = fmax(stop, 0);
-    stop = stop_opp(s, c, sn, stop);
-    const double ex = s->ball_x + stop * c, ey = s->ball_y + stop * sn;
-    return hypot(s->goal_x - s->ball_x, s->ball_y) - hypot(s->goal_x - ex, ey);
+    double ex, ey;
+    roll(s, s->ball_x, s->ball_y, cos(phi), sin(phi), dist, &ex, &ey);
+    return place_cost(s, s->ball_x, s->ball_y) - place_cost(s, ex, ey);
 }
 
 double ref_ksel_progress(const ref_ksel_scene_t *s, const ref_ksel_kick_t *k, double heading)

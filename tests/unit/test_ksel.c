@@ -68,6 +68,11 @@ static ref_ksel_scene_t ref_of(const ksel_params_t *p, const scene_t *sc)
     r.wall_x = p->wall_x_mm;
     r.wall_y = p->wall_y_mm;
     r.block_radius = p->block_radius_mm;
+    r.restitution = p->wall_restitution_q16 / 65536.0;
+    r.friction = p->wall_friction_q16 / 65536.0;
+    r.bounces = p->wall_bounces;
+    r.wall_margin = p->wall_margin_mm;
+    r.wall_cost = p->wall_cost_q16 / 65536.0;
     r.ball_x = sc->bx;
     r.ball_y = sc->by;
     r.opp_count = sc->n;
@@ -140,14 +145,15 @@ static void test_criterion_against_reference(void **state)
                     rg = o.progress_mm;
                 }
                 const double bound = p_bound(&r, &rk, 2 * sc->n);
-                if (fabs(fp - rp) > bound || fabs(o.progress_mm - rg) > 4.0) {
+                if (fabs(fp - rp) > bound || fabs(o.progress_mm - rg) > 8.0) {
                     fprintf(stderr, "%s heading %d kick %d: p %.4f ref %.4f (bound %.4f), progress %d ref %.1f\n",
                             sc->name, hd, k, fp, rp, bound, o.progress_mm, rg);
                 }
                 assert_true(fabs(fp - rp) <= bound);
-                /* Progress: Q16 sines over field distances (4300 mm * 2^-16 each) and the
-                 * rounded hypotenuses: a few mm. */
-                assert_true(fabs(o.progress_mm - rg) <= 4.0);
+                /* Progress: Q16 sines over field distances (4300 mm * 2^-16 each), the rounded
+                 * hypotenuses, and after each bounce the Q16 speed kept and its direction (a corner's two
+                 * bounces, 7 mm): a few mm. */
+                assert_true(fabs(o.progress_mm - rg) <= 8.0);
                 if (sc->n == 0) {
                     worst_p = fmax(worst_p, fabs(fp - rp));
                 }
@@ -361,12 +367,40 @@ static void test_hand_cases(void **state)
     in.opp_y_mm[0] = 0;
     assert_int_equal(ksel_evaluate(&p, &in, HAL_KICK_FORWARD, 0, &blocked_o), KSEL_OK);
     assert_true(blocked_o.p_goal_q16 < free_o.p_goal_q16 / 2);
-    /* Against the side wall facing it: the forward kick stops at once (progress ~0). */
-    in = in_of(&(scene_t){"", 0, 1300, 0, {0}, {0}}, 16384);
+    /* Against the side wall (the ball's centre 8 mm off it, at y = 1308), the forward kick's
+     * line square into it, its spread at the floor (2 deg): the ball comes back with 0.6 of its
+     * speed, 0.36 of the roll left, E = (0, 1308 - 0.36 (d - 8)): d = 2200 gives progress
+     * c(B) - c(E) = (2470.0 + 1.5 * (300 - 8)) - 2161.9 = 746 mm, E beyond the walls' margin (the
+     * +-3.5 deg nodes shift it < 10 mm). */
+    ksel_params_t narrow = p;
+    narrow.kicks[HAL_KICK_FORWARD].angle_sd_bam = 0;
+    const int32_t fwd_a = narrow.kicks[HAL_KICK_FORWARD].angle_bam;
+    const double fwd_d = narrow.kicks[HAL_KICK_FORWARD].dist_mm;
+    in = in_of(&(scene_t){"", 0, 1300, 0, {0}, {0}}, 16384 - fwd_a);
     ksel_option_t o;
-    assert_int_equal(ksel_evaluate(&p, &in, HAL_KICK_FORWARD, 16384, &o), KSEL_OK);
-    assert_true(o.progress_mm < 60 && o.progress_mm > -60);
+    assert_int_equal(ksel_evaluate(&narrow, &in, HAL_KICK_FORWARD, 16384 - fwd_a, &o), KSEL_OK);
+    const double back_y = 1308 - 0.36 * (fwd_d - 8);
+    const double wall_b = 1.5 * (300 - 8);
+    const double square = hypot(2100, 1300) + wall_b - hypot(2100, back_y);
+    assert_true(fabs(o.progress_mm - square) < 15);
     assert_int_equal(o.p_goal_q16, 0);
+    /* The same ball, the line 20 deg into the wall: it meets the wall after 8 / sin 20 = 23.4
+     * mm, keeps v_n = 0.6 sin 20 = 0.205 and v_t = cos 20 - 0.2 * 1.6 sin 20 = 0.830 (sliding:
+     * under cos 20 / 3), k^2 = 0.731 of the roll left, along (0.830, -0.205) / 0.855: a kick
+     * along the wall, worth 1.4 m where a ball stopped by the wall was worth nothing. */
+    const double s20 = sin(20 * PI / 180), c20 = cos(20 * PI / 180);
+    const double hit = 8 / s20, vt = c20 - 0.2 * 1.6 * s20, vn = 0.6 * s20, kept = hypot(vt, vn);
+    const double ex = hit * c20 + (fwd_d - hit) * kept * vt, ey = 1308 - (fwd_d - hit) * kept * vn;
+    const double along = hypot(2100, 1300) + wall_b - hypot(2100 - ex, ey); /* E clear of the walls */
+    const int32_t h20 = (int32_t)lround(20 * 65536.0 / 360) - fwd_a;
+    in.heading_bam = h20;
+    assert_int_equal(ksel_evaluate(&narrow, &in, HAL_KICK_FORWARD, h20, &o), KSEL_OK);
+    assert_true(along > 1300);
+    assert_true(fabs(o.progress_mm - along) < 30);
+    /* No bounces followed: the wall stops it where it meets it (progress ~0: both at the wall). */
+    narrow.wall_bounces = 0;
+    assert_int_equal(ksel_evaluate(&narrow, &in, HAL_KICK_FORWARD, h20, &o), KSEL_OK);
+    assert_true(o.progress_mm < 60 && o.progress_mm > -60);
     /* Behind the goal line nothing scores. */
     in = in_of(&(scene_t){"", 2150, 0, 0, {0}, {0}}, 0);
     assert_int_equal(ksel_evaluate(&p, &in, HAL_KICK_FORWARD, 0, &o), KSEL_OK);
@@ -401,7 +435,7 @@ static void test_bad_input(void **state)
     bad.kicks[HAL_KICK_NONE].use = true;
     assert_int_equal(ksel_init(&ks, &bad), KSEL_ERR_ARG);
     /* Every parameter out of its range, one at a time, is refused. */
-    for (int i = 0; i < 26; i++) {
+    for (int i = 0; i < 36; i++) {
         bad = p;
         switch (i) {
         case 0:
@@ -478,6 +512,36 @@ static void test_bad_input(void **state)
             break;
         case 24:
             bad.kicks[HAL_KICK_FORWARD].dist_sd_mm = KLIB_MAX_DIST_MM + 1;
+            break;
+        case 25:
+            bad.wall_restitution_q16 = -1;
+            break;
+        case 26:
+            bad.wall_restitution_q16 = FIX_ONE + 1;
+            break;
+        case 27:
+            bad.wall_friction_q16 = -1;
+            break;
+        case 28:
+            bad.wall_friction_q16 = FIX_ONE + 1;
+            break;
+        case 29:
+            bad.wall_bounces = -1;
+            break;
+        case 30:
+            bad.wall_bounces = KSEL_MAX_BOUNCES + 1;
+            break;
+        case 31:
+            bad.wall_margin_mm = -1;
+            break;
+        case 32:
+            bad.wall_margin_mm = 2001;
+            break;
+        case 33:
+            bad.wall_cost_q16 = -1;
+            break;
+        case 34:
+            bad.wall_cost_q16 = 4 * FIX_ONE + 1;
             break;
         default:
             bad.kicks[HAL_KICK_FORWARD].dist_mm = KLIB_MAX_DIST_MM + 1;

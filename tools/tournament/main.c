@@ -40,6 +40,7 @@
 #include "tool_out.h"
 
 #define CROWD_MM 500.0 /* "two teammates within 50 cm of the ball" */
+#define WALL_MM 150.0  /* the ball "at a wall": its centre this close to one (its radius 42 mm) */
 #define NO_ROBOT (-1)
 
 static const char usage[] =
@@ -59,6 +60,7 @@ typedef struct {
     int goals, own_goals;
     uint64_t ball_own_half;  /* the ball's centre in this team's own half (attack frame x < 0) */
     double ball_x_sum_mm;    /* the ball's x in this team's attack frame, summed */
+    uint64_t ball_wall_att;  /* the ball at a wall (WALL_MM) in the half this team attacks */
     uint64_t crowd;          /* two or more of the team within CROWD_MM of the ball */
     double mate_dist_sum_mm; /* mean pairwise distance of the field players, summed */
     uint64_t mate_dist_n;
@@ -114,6 +116,9 @@ static void sample(const sim_t *s, tour_game_t *g)
         const double bx = t->sign * bp.x_mm;
         t->ball_own_half += bx < 0;
         t->ball_x_sum_mm += bx;
+        const bool at_wall = s->p.field->length_mm / 2.0 - fabs(bp.x_mm) < WALL_MM ||
+                             s->p.field->width_mm / 2.0 - fabs(bp.y_mm) < WALL_MM;
+        t->ball_wall_att += at_wall && bx > 0;
         int near = 0, attackers = 0, fp = 0;
         unsigned set = 0;
         double fx[SIM_MAX_ROBOTS], fy[SIM_MAX_ROBOTS];
@@ -246,10 +251,10 @@ static void write_game(FILE *f, const sim_t *s, const tour_game_t *g, double rad
     for (int team = 0; team < SIM_TEAMS; team++) {
         const char *n = team_name[team];
         fprintf(f,
-                ",%s_goals,%s_own_goals,%s_kicks,%s_ball_own_half,%s_ball_x_mm,%s_crowd,%s_mate_dist_mm,"
-                "%s_multi_attack,%s_no_attack,%s_role_changes,%s_handovers,%s_box_frames,%s_box_attacking,"
+                ",%s_goals,%s_own_goals,%s_kicks,%s_ball_own_half,%s_ball_x_mm,%s_ball_wall_att,%s_crowd,"
+                "%s_mate_dist_mm,%s_multi_attack,%s_no_attack,%s_role_changes,%s_handovers,%s_box_frames,%s_box_attacking,"
                 "%s_box_depth_max_mm,%s_penalties,%s_penalised_s",
-                n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n);
+                n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n);
     }
     fputc('\n', f);
     const double n = g->samples > 0 ? (double)g->samples : 1.0;
@@ -269,8 +274,9 @@ static void write_game(FILE *f, const sim_t *s, const tour_game_t *g, double rad
                 changes += s->robots[i].number != 1 ? s->robots[i].fw.bhv.team.changes : 0;
             }
         }
-        fprintf(f, ",%d,%d,%u,%.4f,%.0f,%.4f,%.0f,%.4f,%.4f,%u,%u,%llu,%llu,%.0f,%u,%.1f", t->goals, t->own_goals,
-                kicks, (double)t->ball_own_half / n, t->ball_x_sum_mm / n, (double)t->crowd / n,
+        fprintf(f, ",%d,%d,%u,%.4f,%.0f,%.4f,%.4f,%.0f,%.4f,%.4f,%u,%u,%llu,%llu,%.0f,%u,%.1f", t->goals, t->own_goals,
+                kicks, (double)t->ball_own_half / n, t->ball_x_sum_mm / n, (double)t->ball_wall_att / n,
+                (double)t->crowd / n,
                 t->mate_dist_n > 0 ? t->mate_dist_sum_mm / (double)t->mate_dist_n : 0.0, (double)t->multi_attack / n,
                 (double)t->no_attack / n, changes, t->handovers, (unsigned long long)t->box,
                 (unsigned long long)t->box_attacking, t->box_depth_max_mm, penalties, penalised_s);

@@ -158,6 +158,7 @@ FIGURES = [
     ("kicks made per game", "kicks", "{:.1f}"),
     ("ball in its own half, % of time", "ball_own_half", "pct"),
     ("ball's mean x in its attack frame, mm", "ball_x_mm", "{:+.0f}"),
+    ("ball at a wall (centre within 150 mm) in the half it attacks, % of time", "ball_wall_att", "pct"),
     ("two or more of it within 50 cm of the ball, % of time", "crowd", "pct"),
     ("mean distance between its field players, mm", "mate_dist_mm", "{:.0f}"),
     ("two or more field players attacking, % of time", "multi_attack", "pct"),
