@@ -26,11 +26,11 @@
  * from this frame's percept through the pose), the opponents the world model's.
  * A model-selecting attacker also chases on a curve (approach_max_bam > 0): it walks towards
  * the ball turned aside by up to approach_max_bam, to the side that brings it round behind the
- * ball on the ball's line to the goal's centre (that line turned in 10 deg steps to the nearest
- * where the robot can stand behind the ball, ksel_standable: along a wall, the wall's side),
- * the full turn aside from approach_far_mm off the ball, none from approach_near_mm, where the
- * selection takes over. It arrives facing the goal, where coming round the ball at the ball
- * takes seconds of sideways walking with the ball free.
+ * ball on the ball's line to the goal's centre, the full turn from approach_far_mm off the ball,
+ * none from approach_near_mm, where the selection takes over; it arrives facing the goal, where
+ * coming round the ball at the ball takes seconds of sideways walking with the ball free. Where
+ * it could not stand behind the ball on that line (a wall, its own box: ksel_standable) it
+ * chases straight (the line turned off the wall led it into the wall: README, Team play).
  *
  * State:  the last moment the ball was seen close and ahead, with the goal's bearing then.
  * Params: sk_attack_params_t.

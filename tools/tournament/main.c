@@ -6,7 +6,7 @@
  *              [--red roles|all_chase] [--blue roles|all_chase]
  *              [--red-pos constraint|potential] [--blue-pos constraint|potential]
  *              --csv GAME.csv [--positions POS.csv] [--every S]
- *              [--snapshot SHEET.csv] [--snapshot-s T]
+ *              [--snapshot SHEET.csv] [--snapshot-s T] [--kicks KICKS.csv]
  *
  * Plays the scenario as cmpack-sim does (same parameters, seed and firmware; no telemetry),
  * with the overrides applied, and writes
@@ -24,7 +24,12 @@
  *   SHEET.csv      one moment for the field sheet: the first camera frame at or after
  *                  --snapshot-s (default 60) where every team that plays roles has exactly one
  *                  attacker, one supporter and one defender (a typical moment, not a hand-over),
- *                  else the last frame; each robot's truth, belief, role, mode and target.
+ *                  else the last frame; each robot's truth, belief, role, mode and target;
+ *   KICKS.csv      every kick the simulator made (its time, team and player, the kick, where
+ *                  the ball lay, the direction and distance drawn, where the ball would stop on
+ *                  an open field) and every goal (the scoring team, the player who touched the
+ *                  ball last, own goals marked), places and directions in the attack frame of
+ *                  the kicking (scoring) team.
  * Every file is written whole or not at all (common/afile).
  *
  * Who touched the ball last (for own goals): the robot whose body began a contact with the
@@ -48,11 +53,12 @@ static const char usage[] =
     "                  [--red roles|all_chase] [--blue roles|all_chase]\n"
     "                  [--red-pos constraint|potential] [--blue-pos constraint|potential]\n"
     "                  --csv GAME.csv [--positions POS.csv] [--every S]\n"
-    "                  [--snapshot SHEET.csv] [--snapshot-s T]\n"
+    "                  [--snapshot SHEET.csv] [--snapshot-s T] [--kicks KICKS.csv]\n"
     "  plays one game (the scenario's, with these overrides) and writes its measured results\n"
     "  (--duration: the seconds of play; with the referee on, its two halves)\n"
     "  (GAME.csv, one row), sampled robot positions with roles (POS.csv, every S s, default 0.5)\n"
-    "  and one typical moment for a field sheet (SHEET.csv, at or after T s, default 60)\n";
+    "  and one typical moment for a field sheet (SHEET.csv, at or after T s, default 60)\n"
+    "  and every kick and goal (KICKS.csv)\n";
 
 /* What one team did over the game; counts are camera-frame samples unless named otherwise. */
 typedef struct {
@@ -168,8 +174,27 @@ static void sample(const sim_t *s, tour_game_t *g)
     }
 }
 
+/* +1 when the team attacks +x in the field frame, else -1. */
+static double attack_sign(const sim_t *s, int team)
+{
+    return (team == 0) == (s->p.red_attacks_x >= 0) ? 1.0 : -1.0;
+}
+
+static void write_kick(FILE *f, const sim_t *s, const sim_kick_event_t *e)
+{
+    static const char *const kick_name[HAL_KICK_COUNT] = {"none",           "forward",         "head_right",
+                                                          "head_left",      "hard_head_right", "hard_head_left"};
+    const sim_robot_t *r = &s->robots[e->robot];
+    const double sg = attack_sign(s, r->team);
+    const double dir = sg > 0 ? e->angle_rad : e->angle_rad + M_PI;
+    fprintf(f, "%.3f,kick,%s,%d,%s,%.0f,%.0f,%.1f,%.0f,%.0f,%.0f\n", (double)e->t_us * 1e-6,
+            r->team == 0 ? "red" : "blue", r->number, (unsigned)e->kick < HAL_KICK_COUNT ? kick_name[e->kick] : "unknown",
+            sg * e->from_x, sg * e->from_y, atan2(sin(dir), cos(dir)) * 180.0 / M_PI, e->dist_mm, sg * e->stop_x,
+            sg * e->stop_y);
+}
+
 /* After each step: the last robot to touch the ball (contacts begun, kicks made). */
-static void track_touch(const sim_t *s, tour_game_t *g, uint32_t *ball_contacts, uint32_t *kick_events)
+static void track_touch(const sim_t *s, tour_game_t *g, uint32_t *ball_contacts, uint32_t *kick_events, FILE *kicks)
 {
     for (int i = 0; i < s->p.robot_count; i++) {
         phys_contacts_t ct;
@@ -181,6 +206,9 @@ static void track_touch(const sim_t *s, tour_game_t *g, uint32_t *ball_contacts,
     }
     if (s->kick_events != *kick_events) {
         *kick_events = s->kick_events;
+        if (kicks != NULL) {
+            write_kick(kicks, s, &s->last_kick);
+        }
         g->last_touch = s->last_kick.robot;
     }
 }
@@ -299,7 +327,7 @@ static int set_choice(const char *opt, const char *v, const char *a, const char 
 }
 
 typedef struct {
-    const char *scenario, *table, *csv, *positions, *snapshot;
+    const char *scenario, *table, *csv, *positions, *snapshot, *kicks;
     double seed, duration_s, radio_loss, every_s, snapshot_s;
     int play_set[SIM_TEAMS], pos_set[SIM_TEAMS];
     bool all_chase[SIM_TEAMS], potential[SIM_TEAMS];
@@ -325,6 +353,8 @@ static int parse(int argc, char **argv, opts_t *o)
             o->positions = v;
         } else if (strcmp(a, "--snapshot") == 0) {
             o->snapshot = v;
+        } else if (strcmp(a, "--kicks") == 0) {
+            o->kicks = v;
         } else if (strcmp(a, "--seed") == 0) {
             rc = tool_num("tournament", a, v, 0, 4294967295.0, 1, &o->seed);
         } else if (strcmp(a, "--duration") == 0) {
@@ -443,9 +473,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "tournament: %s: %s\n", o.scenario, err);
         return 2;
     }
-    afile_t game_f, pos_f, snap_f;
+    afile_t game_f, pos_f, snap_f, kick_f;
     int rc = 1;
-    bool pos_open = false, snap_open = false, snapped = false;
+    bool pos_open = false, snap_open = false, kick_open = false, snapped = false;
     if (open_out(&game_f, o.csv) != 0) {
         goto done;
     }
@@ -469,6 +499,20 @@ int main(int argc, char **argv)
         }
         snap_open = true;
     }
+    if (o.kicks != NULL) {
+        if (open_out(&kick_f, o.kicks) != 0) {
+            afile_abort(&game_f);
+            if (pos_open) {
+                afile_abort(&pos_f);
+            }
+            if (snap_open) {
+                afile_abort(&snap_f);
+            }
+            goto done;
+        }
+        kick_open = true;
+        fputs("t_s,event,team,number,kick,x_mm,y_mm,dir_deg,dist_mm,stop_x_mm,stop_y_mm\n", kick_f.fp);
+    }
     static tour_game_t g;
     g.last_touch = NO_ROBOT;
     g.t[0].sign = p.red_attacks_x < 0 ? -1 : 1;
@@ -483,15 +527,21 @@ int main(int argc, char **argv)
     while (s.t_us < end_us && !(p.referee.on && s.ref.over)) {
         sim_step(&s);
         /* Touches first: a contact in the step that scored came before the goal's reset. */
-        track_touch(&s, &g, ball_contacts, &kick_events);
+        track_touch(&s, &g, ball_contacts, &kick_events, kick_open ? kick_f.fp : NULL);
         for (int team = 0; team < SIM_TEAMS; team++) {
             if (s.score[team] != score[team]) {
                 /* A goal for `team`: an own goal when the other team touched the ball last. */
                 score[team] = s.score[team];
                 g.t[team].goals = score[team];
                 const int conceding = 1 - team;
-                if (g.last_touch != NO_ROBOT && s.robots[g.last_touch].team == conceding) {
+                const bool own = g.last_touch != NO_ROBOT && s.robots[g.last_touch].team == conceding;
+                if (own) {
                     g.t[conceding].own_goals++;
+                }
+                if (kick_open) {
+                    fprintf(kick_f.fp, "%.3f,%s,%s,%d,,,,,,,\n", (double)s.t_us * 1e-6, own ? "own_goal" : "goal",
+                            team == 0 ? "red" : "blue",
+                            g.last_touch != NO_ROBOT ? (int)s.robots[g.last_touch].number : 0);
                 }
                 g.last_touch = NO_ROBOT;
             }
@@ -522,6 +572,9 @@ int main(int argc, char **argv)
         rc = 1;
     }
     if (snap_open && commit_out(&snap_f) != 0) {
+        rc = 1;
+    }
+    if (kick_open && commit_out(&kick_f) != 0) {
         rc = 1;
     }
     if (rc != 0) {

@@ -33,7 +33,7 @@ TOURNAMENT_ONLY ?= roles_vs_chase constraint_vs_potential radio_lost
 TOURNAMENT_PARALLEL ?=
 # With other machines, each job's three files come back (parallel warns about --return locally).
 TOURNAMENT_RETURN = --return $(TOURNAMENT_DIR)/{1}/game_{2}_{8}.csv --return $(TOURNAMENT_DIR)/{1}/pos_{2}_{8}.csv \
-                    --return $(TOURNAMENT_DIR)/{1}/sheet_{2}_{8}.csv
+                    --return $(TOURNAMENT_DIR)/{1}/sheet_{2}_{8}.csv --return $(TOURNAMENT_DIR)/{1}/kicks_{2}_{8}.csv
 $(eval $(call sim_tool,tournament))
 
 .PHONY: tournament
@@ -47,6 +47,6 @@ tournament: $(TOURNAMENT_BIN)
 		'mkdir -p $(TOURNAMENT_DIR)/{1} && $(TOURNAMENT_BIN) --scenario $(TOURNAMENT_SCENARIO) --seed {2} --duration $(TOURNAMENT_S) \
 		--red {3} --red-pos {4} --blue {5} --blue-pos {6} --radio-loss {7} \
 		--csv $(TOURNAMENT_DIR)/{1}/game_{2}_{8}.csv --positions $(TOURNAMENT_DIR)/{1}/pos_{2}_{8}.csv \
-		--snapshot $(TOURNAMENT_DIR)/{1}/sheet_{2}_{8}.csv'
+		--snapshot $(TOURNAMENT_DIR)/{1}/sheet_{2}_{8}.csv --kicks $(TOURNAMENT_DIR)/{1}/kicks_{2}_{8}.csv'
 	/usr/bin/python3 tools/tournament/tournament.py --out $(TOURNAMENT_DIR) \
 		$(addprefix $(TOURNAMENT_DIR)/,$(TOURNAMENT_ONLY))

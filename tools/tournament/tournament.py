@@ -11,6 +11,11 @@ shirts cancel, so the pair's mean goal difference (X minus Y, per game) is the u
 statistics count (a 95 % t-interval over the pairs, Wilcoxon's signed-rank test on them, the
 sign test when every pair is a tie); per-game figures are given beside them.
 
+Kicks (kicks_SEED_TAG.csv beside a game, when the tournament wrote them): per team and game,
+where the kicks are made and where their balls would stop, in the kicking team's attack frame:
+at a wall (within WALL_KICK_MM of one), in the attacking third, and of those the share whose
+drawn line crosses the goal line inside the mouth, far enough to reach it ("on target").
+
 Team figures are means over the games of the fractions of camera frames (30 Hz) each game CSV
 gives (tools/tournament/main.c says what each counts). The heat maps use the positions sampled
 every 0.5 s in each team's attack frame (its own goal on the left), the games without radio
@@ -40,6 +45,8 @@ BOX_DEPTH, BOX_HALF_W = 650.0, 650.0
 GOAL_HALF_W, GOAL_DEPTH = 300.0, 300.0
 CIRCLE_R = 300.0
 FPS = 30.0                      # the game CSVs' sample rate (camera frames)
+WALL_KICK_MM = 200.0            # a kick "at a wall": the ball's centre this close to one
+THIRD_X = LENGTH / 6            # the attacking third begins here (attack frame)
 BIN_MM = 100.0                  # heat map cells
 MODES = ["search", "chase", "kick", "hold", "goto_wm", "avoid", "backoff", "position", "block"]
 ROLE_LETTER = {"goalie": "G", "field": "F", "attacker": "A", "supporter": "S", "defender": "D"}
@@ -186,6 +193,38 @@ def figure(games, side, key, how):
     return how.format(v.mean())
 
 
+def kick_figures(c):
+    """Per side (x, y): the kick figures over the games that have a kicks file, or None."""
+    at_wall = lambda x, y: LENGTH / 2 - abs(x) < WALL_KICK_MM or WIDTH / 2 - abs(y) < WALL_KICK_MM
+    out = {}
+    for side in ("x", "y"):
+        n_games = kicks = wall = stop_wall = third = on = 0
+        for g in c["games"]:
+            path = os.path.join(c["dir"], f"kicks_{g.seed}_{g.tag}.csv")
+            if not os.path.exists(path):
+                continue
+            colour = ("red" if g.tag == "xr" else "blue") if side == "x" else ("blue" if g.tag == "xr" else "red")
+            n_games += 1
+            for r in read_rows(path):
+                if r["event"] != "kick" or r["team"] != colour:
+                    continue
+                x, y, d = float(r["x_mm"]), float(r["y_mm"]), float(r["dist_mm"])
+                a = math.radians(float(r["dir_deg"]))
+                kicks += 1
+                wall += at_wall(x, y)
+                stop_wall += at_wall(float(r["stop_x_mm"]), float(r["stop_y_mm"]))
+                if x > THIRD_X:
+                    third += 1
+                    to_line = (LENGTH / 2 - x) / math.cos(a) if math.cos(a) > 0 else math.inf
+                    on += (to_line <= d and abs(y + (LENGTH / 2 - x) * math.tan(a)) < GOAL_HALF_W)
+        if n_games == 0:
+            return None
+        out[side] = {"games": n_games, "per_game": kicks / n_games, "wall": wall / max(kicks, 1),
+                     "stop_wall": stop_wall / max(kicks, 1), "third": third / max(kicks, 1),
+                     "on": on / max(third, 1), "on_per_game": on / n_games}
+    return out
+
+
 def md_comparison(c, s):
     games = c["games"]
     loss = games[0].radio_loss
@@ -198,6 +237,16 @@ def md_comparison(c, s):
     lines.append(f"| configuration | {c['x']} | {c['y']} |")
     for label, key, how in FIGURES:
         lines.append(f"| {label} | {figure(games, 'x', key, how)} | {figure(games, 'y', key, how)} |")
+    kf = kick_figures(c)
+    if kf is not None:
+        for label, key, fmt in (("kicks per game (kicks file)", "per_game", "{:.1f}"),
+                                (f"kicks made at a wall (within {WALL_KICK_MM:.0f} mm), %", "wall", "pct"),
+                                ("kicks whose ball would stop at a wall, %", "stop_wall", "pct"),
+                                ("kicks made in the attacking third, %", "third", "pct"),
+                                ("... of them on target (the line inside the mouth, reaching it), %", "on", "pct"),
+                                ("on-target kicks from the attacking third per game", "on_per_game", "{:.1f}")):
+            cell = [f"{100 * kf[sd][key]:.1f}" if fmt == "pct" else fmt.format(kf[sd][key]) for sd in ("x", "y")]
+            lines.append(f"| {label} | {cell[0]} | {cell[1]} |")
     lines.append("")
     lines.append("| goal difference X - Y | value |")
     lines.append("|---|---|")
