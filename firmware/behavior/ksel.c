@@ -147,8 +147,8 @@ ksel_status_t ksel_init(ksel_t *s, const ksel_params_t *p)
 
 /* The nearest opponent in the way of a ball from (ox, oy) along (c, s) (Q16), closer than
  * limit_mm: its distance along the line, else limit_mm. */
-static int32_t opp_stop_from(const ksel_params_t *p, const ksel_in_t *in, int32_t ox, int32_t oy, int32_t c,
-                             int32_t s, int32_t limit_mm)
+static int32_t opp_stop_from(const ksel_params_t *p, const ksel_in_t *in, int32_t ox, int32_t oy, int32_t c, int32_t s,
+                             int32_t limit_mm)
 {
     int32_t best = limit_mm;
     for (uint8_t i = 0; i < in->opp_count; i++) {
@@ -188,8 +188,7 @@ static int32_t wall_hit_mm(const ksel_params_t *p, int32_t x, int32_t y, int32_t
  * In and out in Q16 along (normal, tangent); n, t >= 0. */
 static void bounce(const ksel_params_t *p, int32_t n, int32_t t, int32_t *n_out, int32_t *t_out)
 {
-    const int32_t slide = (int32_t)(((int64_t)p->wall_friction_q16 * (FIX_ONE + p->wall_restitution_q16) >> 16) *
-                                        n >>
+    const int32_t slide = (int32_t)(((int64_t)p->wall_friction_q16 * (FIX_ONE + p->wall_restitution_q16) >> 16) * n >>
                                     16);
     *n_out = (int32_t)(((int64_t)p->wall_restitution_q16 * n) >> 16);
     *t_out = t - fix_min(slide, t / 3);
@@ -229,8 +228,11 @@ static void ball_stop(const ksel_params_t *p, const ksel_in_t *in, int32_t phi_b
             break;
         }
         rem = (int32_t)(((int64_t)(rem - hit) * k >> 16) * k >> 16);
-        c = (int32_t)(((int64_t)c << 16) / k);
-        s = (int32_t)(((int64_t)s << 16) / k);
+        /* Unit length again through a 32-bit reciprocal (k <= 2^16: inv >= 2^15, 3e-5 relative),
+         * not two 64-bit divisions, which the robot does in software. */
+        const int32_t inv = INT32_MAX / k;
+        c = (int32_t)(((int64_t)c * inv) >> 15);
+        s = (int32_t)(((int64_t)s * inv) >> 15);
     }
     *ex = x;
     *ey = y;

@@ -84,11 +84,11 @@ typedef struct {
     int32_t goal_half_mm; /* half the mouth the ball's centre can pass: posts less the ball */
     int32_t wall_x_mm;    /* the ball's centre stays within |x| <= wall_x, |y| <= wall_y */
     int32_t wall_y_mm;
-    q16_t wall_restitution_q16; /* a bounce keeps this share of the speed into the wall */
-    q16_t wall_friction_q16;    /* the ball's friction against a wall (the tangential loss) */
-    int32_t wall_bounces;       /* bounces a kick's ball is followed through, 0..KSEL_MAX_BOUNCES */
-    int32_t wall_margin_mm;     /* a ball this close to a wall is worth less ... */
-    q16_t wall_cost_q16;        /* ... by this many mm a mm inside the margin */
+    q16_t wall_restitution_q16;               /* a bounce keeps this share of the speed into the wall */
+    q16_t wall_friction_q16;                  /* the ball's friction against a wall (the tangential loss) */
+    int32_t wall_bounces;                     /* bounces a kick's ball is followed through, 0..KSEL_MAX_BOUNCES */
+    int32_t wall_margin_mm;                   /* a ball this close to a wall is worth less ... */
+    q16_t wall_cost_q16;                      /* ... by this many mm a mm inside the margin */
     int32_t block_radius_mm;                  /* an opponent stops a ball passing this close to its centre */
     q16_t p_min_q16;                          /* an option scores from this probability */
     q16_t p_tol_q16;                          /* kick now when this close to the best scoring option */

@@ -34,9 +34,6 @@ void sk_attack_default_params(sk_attack_params_t *p)
     p->dribble_us = 1500000;
     p->max_skills = 3;
     p->circle_long_way = false;
-    p->approach_max_bam = MOVE_DEG(60);
-    p->approach_far_mm = 1000;
-    p->approach_near_mm = 400;
     klib_t lib;
     klib_defaults(&lib);
     sk_attack_use_library(p, &lib);
@@ -246,28 +243,6 @@ bool sk_attack_lost(sk_attack_t *s, const bview_t *v, hal_kick_t *kick)
     return true;
 }
 
-/* The curved chase (sk_attack.h): how far to turn the walk aside from the ball's bearing. */
-static int32_t sk_attack_approach_bam(const sk_attack_params_t *p, const bview_t *v)
-{
-    if (!p->model_select || p->approach_max_bam <= 0 || v->ball.dist_mm <= p->approach_near_mm) {
-        return 0;
-    }
-    ksel_in_t in;
-    sk_attack_ksel_in(v, &in);
-    /* The line through the ball to the goal's centre; where the robot could not stand behind
-     * the ball on it (a wall, its own box), a straight chase and the selection at the ball. */
-    const int32_t line = fix_atan2(-in.ball_y_mm, p->ksel.goal_x_mm - in.ball_x_mm);
-    if (!ksel_standable(&p->ksel, &in, line)) {
-        return 0;
-    }
-    const int32_t to_ball = fix_atan2(in.ball_y_mm - v->self.pose.y_mm, in.ball_x_mm - v->self.pose.x_mm);
-    const int32_t around = fix_bam_wrap(line - to_ball); /* > 0: the robot must come round CCW */
-    const int32_t span = fix_max(1, p->approach_far_mm - p->approach_near_mm);
-    const int32_t far_q16 = fix_clamp((v->ball.dist_mm - p->approach_near_mm) * 256 / span * 256, 0, FIX_ONE);
-    const int32_t turn = (int32_t)(((int64_t)fix_min(fix_abs_sat(around), p->approach_max_bam) * far_q16) >> 16);
-    return around > 0 ? -turn : turn;
-}
-
 sk_attack_mode_t sk_attack_seen(sk_attack_t *s, const move_limits_t *m, const bview_t *v, hal_walk_cmd_t *walk,
                                 hal_kick_t *kick)
 {
@@ -311,11 +286,9 @@ sk_attack_mode_t sk_attack_seen(sk_attack_t *s, const move_limits_t *m, const bv
             return SK_ATTACK_ALIGN;
         }
     }
-    /* Chase: turn to the ball (or aside of it, the curved chase), walk faster the better it is
-     * ahead (cos-like fall-off). */
-    const int32_t aim = fix_bam_wrap(bearing + sk_attack_approach_bam(p, v));
-    walk->turn_bam_s = move_turn_towards(m, aim);
-    const int32_t ab = fix_abs_sat(aim);
+    /* Chase: turn to the ball, walk faster the better it is ahead (cos-like fall-off). */
+    walk->turn_bam_s = move_turn_towards(m, bearing);
+    const int32_t ab = fix_abs_sat(bearing);
     if (ab < MOVE_DEG(60)) {
         int32_t speed = (int32_t)((int64_t)m->max_fwd_mm_s * (MOVE_DEG(60) - ab) / MOVE_DEG(60));
         /* Slow down near the ball so it is not pushed away: 2 mm/s per mm within 200 mm. */

@@ -24,13 +24,6 @@
  * the long way round), and after max_skills turns or dribbles in a row without a
  * kick it kicks the best kick for the heading it has. The ball's place and the heading are localisation's (the ball
  * from this frame's percept through the pose), the opponents the world model's.
- * A model-selecting attacker also chases on a curve (approach_max_bam > 0): it walks towards
- * the ball turned aside by up to approach_max_bam, to the side that brings it round behind the
- * ball on the ball's line to the goal's centre, the full turn from approach_far_mm off the ball,
- * none from approach_near_mm, where the selection takes over; it arrives facing the goal, where
- * coming round the ball at the ball takes seconds of sideways walking with the ball free. Where
- * it could not stand behind the ball on that line (a wall, its own box: ksel_standable) it
- * chases straight (the line turned off the wall led it into the wall: README, Team play).
  *
  * State:  the last moment the ball was seen close and ahead, with the goal's bearing then.
  * Params: sk_attack_params_t.
@@ -72,9 +65,6 @@ typedef struct {
     int32_t dribble_us;
     uint32_t max_skills;  /* turns / dribbles in a row without a kick, then kick anyway */
     bool circle_long_way; /* the short way round blocked: circle the long way (else kick now) */
-    int32_t approach_max_bam; /* the curved chase's largest turn aside (0: straight at the ball) */
-    int32_t approach_far_mm;  /* ... taken in full this far off the ball and further */
-    int32_t approach_near_mm; /* ... and none this near */
 } sk_attack_params_t;
 
 typedef struct {

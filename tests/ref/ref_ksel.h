@@ -15,8 +15,8 @@ typedef struct {
     double goal_x, goal_half; /* goal line, half the mouth the ball's centre passes */
     double wall_x, wall_y;    /* the ball's centre stays within these */
     double block_radius;
-    double restitution, friction; /* the ball against the walls (ksel.h) */
-    int bounces;                  /* bounces followed */
+    double restitution, friction;  /* the ball against the walls (ksel.h) */
+    int bounces;                   /* bounces followed */
     double wall_margin, wall_cost; /* a place's cost near a wall (ksel.h) */
     double ball_x, ball_y;
     int opp_count;

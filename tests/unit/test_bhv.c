@@ -526,51 +526,6 @@ static void test_supporter_engages(void **state)
     assert_int_equal(out.mode, BHV_CHASE);
 }
 
-/* The curved chase (sk_attack.h): a model-selecting attacker walks towards a far ball turned
- * aside to the side that brings it round behind the ball on the ball's line to the goal. */
-static void test_curved_chase(void **state)
-{
-    (void)state;
-    bhv_t b;
-    bhv_params_t p;
-    bhv_default_params(&p, BHV_ROLE_FIELD);
-    p.attack.model_select = true;
-    assert_int_equal(bhv_init(&b, &p), BHV_OK);
-    /* At (1000, -1000) facing +y, the ball 1000 mm ahead at (1000, 0): its line to the goal's
-     * centre (2100, 0) runs along +x, so the robot must come round to the ball's -x side, to
-     * its left: the walk turns 60 deg aside (the full turn, 1000 mm off), counter-clockwise.
-     * Turning to a point 60 deg off saturates the turn rate; forward speed 0 (beyond 60 deg). */
-    bview_t in = ball_at(0, 1000);
-    in.self.pose = (fix_pose_t){1000, -1000, DEG(90)};
-    in.self.confidence_q16 = FIX_ONE;
-    bhv_out_t out;
-    assert_int_equal(bhv_update(&b, &in, &out), BHV_OK);
-    assert_int_equal(out.mode, BHV_CHASE);
-    assert_int_equal(out.walk.turn_bam_s, DEG(180));
-    /* Mirrored (from (1000, 1000) facing -y): clockwise. */
-    in.self.pose = (fix_pose_t){1000, 1000, DEG(-90)};
-    assert_int_equal(bhv_update(&b, &in, &out), BHV_OK);
-    assert_int_equal(out.walk.turn_bam_s, DEG(-180));
-    /* Already behind the ball on its line (at (0, 0) facing +x, the ball at (1000, 0)): straight. */
-    in.self.pose = (fix_pose_t){0, 0, 0};
-    assert_int_equal(bhv_update(&b, &in, &out), BHV_OK);
-    assert_int_equal(out.walk.turn_bam_s, 0);
-    assert_int_equal(out.walk.vx_mm_s, 400);
-    /* Half-way between approach_near (400) and far (1000), 700 mm off, from the side: 30 deg
-     * aside, speed 400 * (60 - 30) / 60 = 200 mm/s, turn rate 180 * 30 / 45 = 120 deg/s. */
-    in = ball_at(0, 700);
-    in.self.pose = (fix_pose_t){1000, -700, DEG(90)};
-    in.self.confidence_q16 = FIX_ONE;
-    assert_int_equal(bhv_update(&b, &in, &out), BHV_OK);
-    assert_true(out.walk.vx_mm_s >= 195 && out.walk.vx_mm_s <= 205);
-    assert_true(out.walk.turn_bam_s > DEG(118) && out.walk.turn_bam_s < DEG(122));
-    /* Without the model selection (the baseline attacker) it chases straight at the ball. */
-    p.attack.model_select = false;
-    assert_int_equal(bhv_init(&b, &p), BHV_OK);
-    assert_int_equal(bhv_update(&b, &in, &out), BHV_OK);
-    assert_int_equal(out.walk.turn_bam_s, 0);
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -590,7 +545,6 @@ int main(void)
         cmocka_unit_test(test_glance_beside_ball_when_starved),
         cmocka_unit_test(test_team_box_and_defender),
         cmocka_unit_test(test_supporter_engages),
-        cmocka_unit_test(test_curved_chase),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

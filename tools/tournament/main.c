@@ -175,22 +175,19 @@ static void sample(const sim_t *s, tour_game_t *g)
 }
 
 /* +1 when the team attacks +x in the field frame, else -1. */
-static double attack_sign(const sim_t *s, int team)
-{
-    return (team == 0) == (s->p.red_attacks_x >= 0) ? 1.0 : -1.0;
-}
+static double attack_sign(const sim_t *s, int team) { return (team == 0) == (s->p.red_attacks_x >= 0) ? 1.0 : -1.0; }
 
 static void write_kick(FILE *f, const sim_t *s, const sim_kick_event_t *e)
 {
-    static const char *const kick_name[HAL_KICK_COUNT] = {"none",           "forward",         "head_right",
-                                                          "head_left",      "hard_head_right", "hard_head_left"};
+    static const char *const kick_name[HAL_KICK_COUNT] = {"none",      "forward",         "head_right",
+                                                          "head_left", "hard_head_right", "hard_head_left"};
     const sim_robot_t *r = &s->robots[e->robot];
     const double sg = attack_sign(s, r->team);
     const double dir = sg > 0 ? e->angle_rad : e->angle_rad + M_PI;
     fprintf(f, "%.3f,kick,%s,%d,%s,%.0f,%.0f,%.1f,%.0f,%.0f,%.0f\n", (double)e->t_us * 1e-6,
-            r->team == 0 ? "red" : "blue", r->number, (unsigned)e->kick < HAL_KICK_COUNT ? kick_name[e->kick] : "unknown",
-            sg * e->from_x, sg * e->from_y, atan2(sin(dir), cos(dir)) * 180.0 / M_PI, e->dist_mm, sg * e->stop_x,
-            sg * e->stop_y);
+            r->team == 0 ? "red" : "blue", r->number,
+            (unsigned)e->kick < HAL_KICK_COUNT ? kick_name[e->kick] : "unknown", sg * e->from_x, sg * e->from_y,
+            atan2(sin(dir), cos(dir)) * 180.0 / M_PI, e->dist_mm, sg * e->stop_x, sg * e->stop_y);
 }
 
 /* After each step: the last robot to touch the ball (contacts begun, kicks made). */
@@ -278,11 +275,12 @@ static void write_game(FILE *f, const sim_t *s, const tour_game_t *g, double rad
     fputs("seed,duration_s,radio_loss,red_config,blue_config,samples", f);
     for (int team = 0; team < SIM_TEAMS; team++) {
         const char *n = team_name[team];
-        fprintf(f,
-                ",%s_goals,%s_own_goals,%s_kicks,%s_ball_own_half,%s_ball_x_mm,%s_ball_wall_att,%s_crowd,"
-                "%s_mate_dist_mm,%s_multi_attack,%s_no_attack,%s_role_changes,%s_handovers,%s_box_frames,%s_box_attacking,"
-                "%s_box_depth_max_mm,%s_penalties,%s_penalised_s",
-                n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n);
+        fprintf(
+            f,
+            ",%s_goals,%s_own_goals,%s_kicks,%s_ball_own_half,%s_ball_x_mm,%s_ball_wall_att,%s_crowd,"
+            "%s_mate_dist_mm,%s_multi_attack,%s_no_attack,%s_role_changes,%s_handovers,%s_box_frames,%s_box_attacking,"
+            "%s_box_depth_max_mm,%s_penalties,%s_penalised_s",
+            n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n);
     }
     fputc('\n', f);
     const double n = g->samples > 0 ? (double)g->samples : 1.0;
@@ -304,10 +302,10 @@ static void write_game(FILE *f, const sim_t *s, const tour_game_t *g, double rad
         }
         fprintf(f, ",%d,%d,%u,%.4f,%.0f,%.4f,%.4f,%.0f,%.4f,%.4f,%u,%u,%llu,%llu,%.0f,%u,%.1f", t->goals, t->own_goals,
                 kicks, (double)t->ball_own_half / n, t->ball_x_sum_mm / n, (double)t->ball_wall_att / n,
-                (double)t->crowd / n,
-                t->mate_dist_n > 0 ? t->mate_dist_sum_mm / (double)t->mate_dist_n : 0.0, (double)t->multi_attack / n,
-                (double)t->no_attack / n, changes, t->handovers, (unsigned long long)t->box,
-                (unsigned long long)t->box_attacking, t->box_depth_max_mm, penalties, penalised_s);
+                (double)t->crowd / n, t->mate_dist_n > 0 ? t->mate_dist_sum_mm / (double)t->mate_dist_n : 0.0,
+                (double)t->multi_attack / n, (double)t->no_attack / n, changes, t->handovers,
+                (unsigned long long)t->box, (unsigned long long)t->box_attacking, t->box_depth_max_mm, penalties,
+                penalised_s);
     }
     fputc('\n', f);
 }
