@@ -52,8 +52,8 @@ void ksel_default_params(ksel_params_t *p)
     p->wall_restitution_q16 = FIX_ONE * 6 / 10;
     p->wall_friction_q16 = FIX_ONE / 5;
     p->wall_bounces = 2;
-    /* A ball left at a wall is worth less than its distance says: in the games before this
-     * cost, 52 % of the kicks were made at a wall and 61 % ended there. */
+    /* A ball left at a wall is worth less than its distance says: from there no kick can be
+     * lined up behind it (README, Team play: where the kicks go). */
     p->wall_margin_mm = 300;
     p->wall_cost_q16 = FIX_ONE * 3 / 2;
     /* An ERS-7 is about 300 mm long and 180 wide: a ball within half its width and the ball's

@@ -24,8 +24,8 @@
  *                  into the wall, v_n' = e v_n, and friction takes v_t' = v_t - min(mu (1 + e)
  *                  v_n, v_t / 3) along it (impulse on a disc, Coulomb friction, restitution e);
  *                  the roll left goes with the speed squared (a constant rolling deceleration).
- *                  Without the bounces a kick along a wall would be worth nothing, and balls
- *                  against a wall stayed there. E_phi by 3-point Gauss-Hermite (phi = mean,
+ *                  Without the bounces a kick along a wall, which glances off and rolls on,
+ *                  would be worth nothing. E_phi by 3-point Gauss-Hermite (phi = mean,
  *                  mean +- sqrt(3) sa, weights 2/3, 1/6, 1/6).
  *   key = P_goal when P_goal >= p_min (any such option ranks above every other), else progress.
  *
