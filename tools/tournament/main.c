@@ -6,7 +6,7 @@
  *              [--red roles|all_chase] [--blue roles|all_chase]
  *              [--red-pos constraint|potential] [--blue-pos constraint|potential]
  *              --csv GAME.csv [--positions POS.csv] [--every S]
- *              [--snapshot SHEET.csv] [--snapshot-s T]
+ *              [--snapshot SHEET.csv] [--snapshot-s T] [--kicks KICKS.csv]
  *
  * Plays the scenario as cmpack-sim does (same parameters, seed and firmware; no telemetry),
  * with the overrides applied, and writes
@@ -24,7 +24,12 @@
  *   SHEET.csv      one moment for the field sheet: the first camera frame at or after
  *                  --snapshot-s (default 60) where every team that plays roles has exactly one
  *                  attacker, one supporter and one defender (a typical moment, not a hand-over),
- *                  else the last frame; each robot's truth, belief, role, mode and target.
+ *                  else the last frame; each robot's truth, belief, role, mode and target;
+ *   KICKS.csv      every kick the simulator made (its time, team and player, the kick, where
+ *                  the ball lay, the direction and distance drawn, where the ball would stop on
+ *                  an open field) and every goal (the scoring team, the player who touched the
+ *                  ball last, own goals marked), places and directions in the attack frame of
+ *                  the kicking (scoring) team.
  * Every file is written whole or not at all (common/afile).
  *
  * Who touched the ball last (for own goals): the robot whose body began a contact with the
@@ -40,6 +45,7 @@
 #include "tool_out.h"
 
 #define CROWD_MM 500.0 /* "two teammates within 50 cm of the ball" */
+#define WALL_MM 150.0  /* the ball "at a wall": its centre this close to one (its radius 42 mm) */
 #define NO_ROBOT (-1)
 
 static const char usage[] =
@@ -47,11 +53,12 @@ static const char usage[] =
     "                  [--red roles|all_chase] [--blue roles|all_chase]\n"
     "                  [--red-pos constraint|potential] [--blue-pos constraint|potential]\n"
     "                  --csv GAME.csv [--positions POS.csv] [--every S]\n"
-    "                  [--snapshot SHEET.csv] [--snapshot-s T]\n"
+    "                  [--snapshot SHEET.csv] [--snapshot-s T] [--kicks KICKS.csv]\n"
     "  plays one game (the scenario's, with these overrides) and writes its measured results\n"
     "  (--duration: the seconds of play; with the referee on, its two halves)\n"
     "  (GAME.csv, one row), sampled robot positions with roles (POS.csv, every S s, default 0.5)\n"
-    "  and one typical moment for a field sheet (SHEET.csv, at or after T s, default 60)\n";
+    "  and one typical moment for a field sheet (SHEET.csv, at or after T s, default 60)\n"
+    "  and every kick and goal (KICKS.csv)\n";
 
 /* What one team did over the game; counts are camera-frame samples unless named otherwise. */
 typedef struct {
@@ -59,6 +66,7 @@ typedef struct {
     int goals, own_goals;
     uint64_t ball_own_half;  /* the ball's centre in this team's own half (attack frame x < 0) */
     double ball_x_sum_mm;    /* the ball's x in this team's attack frame, summed */
+    uint64_t ball_wall_att;  /* the ball at a wall (WALL_MM) in the half this team attacks */
     uint64_t crowd;          /* two or more of the team within CROWD_MM of the ball */
     double mate_dist_sum_mm; /* mean pairwise distance of the field players, summed */
     uint64_t mate_dist_n;
@@ -114,6 +122,9 @@ static void sample(const sim_t *s, tour_game_t *g)
         const double bx = t->sign * bp.x_mm;
         t->ball_own_half += bx < 0;
         t->ball_x_sum_mm += bx;
+        const bool at_wall = s->p.field->length_mm / 2.0 - fabs(bp.x_mm) < WALL_MM ||
+                             s->p.field->width_mm / 2.0 - fabs(bp.y_mm) < WALL_MM;
+        t->ball_wall_att += at_wall && bx > 0;
         int near = 0, attackers = 0, fp = 0;
         unsigned set = 0;
         double fx[SIM_MAX_ROBOTS], fy[SIM_MAX_ROBOTS];
@@ -163,8 +174,24 @@ static void sample(const sim_t *s, tour_game_t *g)
     }
 }
 
+/* +1 when the team attacks +x in the field frame, else -1. */
+static double attack_sign(const sim_t *s, int team) { return (team == 0) == (s->p.red_attacks_x >= 0) ? 1.0 : -1.0; }
+
+static void write_kick(FILE *f, const sim_t *s, const sim_kick_event_t *e)
+{
+    static const char *const kick_name[HAL_KICK_COUNT] = {"none",      "forward",         "head_right",
+                                                          "head_left", "hard_head_right", "hard_head_left"};
+    const sim_robot_t *r = &s->robots[e->robot];
+    const double sg = attack_sign(s, r->team);
+    const double dir = sg > 0 ? e->angle_rad : e->angle_rad + M_PI;
+    fprintf(f, "%.3f,kick,%s,%d,%s,%.0f,%.0f,%.1f,%.0f,%.0f,%.0f\n", (double)e->t_us * 1e-6,
+            r->team == 0 ? "red" : "blue", r->number,
+            (unsigned)e->kick < HAL_KICK_COUNT ? kick_name[e->kick] : "unknown", sg * e->from_x, sg * e->from_y,
+            atan2(sin(dir), cos(dir)) * 180.0 / M_PI, e->dist_mm, sg * e->stop_x, sg * e->stop_y);
+}
+
 /* After each step: the last robot to touch the ball (contacts begun, kicks made). */
-static void track_touch(const sim_t *s, tour_game_t *g, uint32_t *ball_contacts, uint32_t *kick_events)
+static void track_touch(const sim_t *s, tour_game_t *g, uint32_t *ball_contacts, uint32_t *kick_events, FILE *kicks)
 {
     for (int i = 0; i < s->p.robot_count; i++) {
         phys_contacts_t ct;
@@ -176,6 +203,9 @@ static void track_touch(const sim_t *s, tour_game_t *g, uint32_t *ball_contacts,
     }
     if (s->kick_events != *kick_events) {
         *kick_events = s->kick_events;
+        if (kicks != NULL) {
+            write_kick(kicks, s, &s->last_kick);
+        }
         g->last_touch = s->last_kick.robot;
     }
 }
@@ -245,11 +275,12 @@ static void write_game(FILE *f, const sim_t *s, const tour_game_t *g, double rad
     fputs("seed,duration_s,radio_loss,red_config,blue_config,samples", f);
     for (int team = 0; team < SIM_TEAMS; team++) {
         const char *n = team_name[team];
-        fprintf(f,
-                ",%s_goals,%s_own_goals,%s_kicks,%s_ball_own_half,%s_ball_x_mm,%s_crowd,%s_mate_dist_mm,"
-                "%s_multi_attack,%s_no_attack,%s_role_changes,%s_handovers,%s_box_frames,%s_box_attacking,"
-                "%s_box_depth_max_mm,%s_penalties,%s_penalised_s",
-                n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n);
+        fprintf(
+            f,
+            ",%s_goals,%s_own_goals,%s_kicks,%s_ball_own_half,%s_ball_x_mm,%s_ball_wall_att,%s_crowd,"
+            "%s_mate_dist_mm,%s_multi_attack,%s_no_attack,%s_role_changes,%s_handovers,%s_box_frames,%s_box_attacking,"
+            "%s_box_depth_max_mm,%s_penalties,%s_penalised_s",
+            n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n);
     }
     fputc('\n', f);
     const double n = g->samples > 0 ? (double)g->samples : 1.0;
@@ -269,11 +300,12 @@ static void write_game(FILE *f, const sim_t *s, const tour_game_t *g, double rad
                 changes += s->robots[i].number != 1 ? s->robots[i].fw.bhv.team.changes : 0;
             }
         }
-        fprintf(f, ",%d,%d,%u,%.4f,%.0f,%.4f,%.0f,%.4f,%.4f,%u,%u,%llu,%llu,%.0f,%u,%.1f", t->goals, t->own_goals,
-                kicks, (double)t->ball_own_half / n, t->ball_x_sum_mm / n, (double)t->crowd / n,
-                t->mate_dist_n > 0 ? t->mate_dist_sum_mm / (double)t->mate_dist_n : 0.0, (double)t->multi_attack / n,
-                (double)t->no_attack / n, changes, t->handovers, (unsigned long long)t->box,
-                (unsigned long long)t->box_attacking, t->box_depth_max_mm, penalties, penalised_s);
+        fprintf(f, ",%d,%d,%u,%.4f,%.0f,%.4f,%.4f,%.0f,%.4f,%.4f,%u,%u,%llu,%llu,%.0f,%u,%.1f", t->goals, t->own_goals,
+                kicks, (double)t->ball_own_half / n, t->ball_x_sum_mm / n, (double)t->ball_wall_att / n,
+                (double)t->crowd / n, t->mate_dist_n > 0 ? t->mate_dist_sum_mm / (double)t->mate_dist_n : 0.0,
+                (double)t->multi_attack / n, (double)t->no_attack / n, changes, t->handovers,
+                (unsigned long long)t->box, (unsigned long long)t->box_attacking, t->box_depth_max_mm, penalties,
+                penalised_s);
     }
     fputc('\n', f);
 }
@@ -293,7 +325,7 @@ static int set_choice(const char *opt, const char *v, const char *a, const char 
 }
 
 typedef struct {
-    const char *scenario, *table, *csv, *positions, *snapshot;
+    const char *scenario, *table, *csv, *positions, *snapshot, *kicks;
     double seed, duration_s, radio_loss, every_s, snapshot_s;
     int play_set[SIM_TEAMS], pos_set[SIM_TEAMS];
     bool all_chase[SIM_TEAMS], potential[SIM_TEAMS];
@@ -319,6 +351,8 @@ static int parse(int argc, char **argv, opts_t *o)
             o->positions = v;
         } else if (strcmp(a, "--snapshot") == 0) {
             o->snapshot = v;
+        } else if (strcmp(a, "--kicks") == 0) {
+            o->kicks = v;
         } else if (strcmp(a, "--seed") == 0) {
             rc = tool_num("tournament", a, v, 0, 4294967295.0, 1, &o->seed);
         } else if (strcmp(a, "--duration") == 0) {
@@ -437,9 +471,9 @@ int main(int argc, char **argv)
         fprintf(stderr, "tournament: %s: %s\n", o.scenario, err);
         return 2;
     }
-    afile_t game_f, pos_f, snap_f;
+    afile_t game_f, pos_f, snap_f, kick_f;
     int rc = 1;
-    bool pos_open = false, snap_open = false, snapped = false;
+    bool pos_open = false, snap_open = false, kick_open = false, snapped = false;
     if (open_out(&game_f, o.csv) != 0) {
         goto done;
     }
@@ -463,6 +497,20 @@ int main(int argc, char **argv)
         }
         snap_open = true;
     }
+    if (o.kicks != NULL) {
+        if (open_out(&kick_f, o.kicks) != 0) {
+            afile_abort(&game_f);
+            if (pos_open) {
+                afile_abort(&pos_f);
+            }
+            if (snap_open) {
+                afile_abort(&snap_f);
+            }
+            goto done;
+        }
+        kick_open = true;
+        fputs("t_s,event,team,number,kick,x_mm,y_mm,dir_deg,dist_mm,stop_x_mm,stop_y_mm\n", kick_f.fp);
+    }
     static tour_game_t g;
     g.last_touch = NO_ROBOT;
     g.t[0].sign = p.red_attacks_x < 0 ? -1 : 1;
@@ -477,15 +525,21 @@ int main(int argc, char **argv)
     while (s.t_us < end_us && !(p.referee.on && s.ref.over)) {
         sim_step(&s);
         /* Touches first: a contact in the step that scored came before the goal's reset. */
-        track_touch(&s, &g, ball_contacts, &kick_events);
+        track_touch(&s, &g, ball_contacts, &kick_events, kick_open ? kick_f.fp : NULL);
         for (int team = 0; team < SIM_TEAMS; team++) {
             if (s.score[team] != score[team]) {
                 /* A goal for `team`: an own goal when the other team touched the ball last. */
                 score[team] = s.score[team];
                 g.t[team].goals = score[team];
                 const int conceding = 1 - team;
-                if (g.last_touch != NO_ROBOT && s.robots[g.last_touch].team == conceding) {
+                const bool own = g.last_touch != NO_ROBOT && s.robots[g.last_touch].team == conceding;
+                if (own) {
                     g.t[conceding].own_goals++;
+                }
+                if (kick_open) {
+                    fprintf(kick_f.fp, "%.3f,%s,%s,%d,,,,,,,\n", (double)s.t_us * 1e-6, own ? "own_goal" : "goal",
+                            team == 0 ? "red" : "blue",
+                            g.last_touch != NO_ROBOT ? (int)s.robots[g.last_touch].number : 0);
                 }
                 g.last_touch = NO_ROBOT;
             }
@@ -516,6 +570,9 @@ int main(int argc, char **argv)
         rc = 1;
     }
     if (snap_open && commit_out(&snap_f) != 0) {
+        rc = 1;
+    }
+    if (kick_open && commit_out(&kick_f) != 0) {
         rc = 1;
     }
     if (rc != 0) {
