@@ -767,6 +767,8 @@ static void cameras(sim_t *s)
                 simcam_errors_t e;
                 camerr_true_body(&r->cerr, &s->p.camerr, s->p.accel_model ? &r->accel : NULL, &k->body, &bt, &e);
                 simcam_chain_err(&bt, &e, RENDER_W, RENDER_H, &j->cam);
+                r->cam_tilt_true_rad[0] = bt.pitch_rad - k->body.pitch_rad;
+                r->cam_tilt_true_rad[1] = e.roll_rad;
             } else {
                 simcam_chain(&k->body, RENDER_W, RENDER_H, &j->cam);
             }

@@ -206,6 +206,9 @@ typedef struct sim_robot {
     simaccel_situation_t situation;
     double contact_free_s; /* time since the last wall / robot contact */
     camerr_robot_t cerr;   /* its camera's and head joints' errors (camerr.h) */
+    /* The body's tilt under its last fresh picture less the nominal stance (pitch, roll; rad): the
+     * truth that the firmware's tilt estimate (vision/tilt.h) is checked against (tools/locgame). */
+    double cam_tilt_true_rad[2];
 } sim_robot_t;
 
 typedef struct telem telem_t;

@@ -124,7 +124,9 @@ static void cam_translate(const cam_rot_t *r, q16_t t[3], const q16_t v[3])
     }
 }
 
-void cam_update(cam_t *cam, const cam_pose_t *pose)
+void cam_update(cam_t *cam, const cam_pose_t *pose) { cam_update_rolled(cam, pose, 0); }
+
+void cam_update_rolled(cam_t *cam, const cam_pose_t *pose, bam_t roll_bam)
 {
     if (cam == NULL || pose == NULL) {
         return;
@@ -134,6 +136,10 @@ void cam_update(cam_t *cam, const cam_pose_t *pose)
     cam_rot_t r, q;
     q16_t t[3] = {0, 0, fix_from_int(pose->body_height_mm)};
     cam_rot_y(&r, pose->body_pitch_bam);
+    if (roll_bam != 0) { /* only when rolled: the level chain stays bit for bit */
+        cam_rot_x(&q, roll_bam);
+        cam_mat_mul(&r, &q);
+    }
     cam_translate(&r, t, p->neck_mm_q16);
     cam_rot_y(&q, -(pose->head.tilt_bam - k->joint_offset_bam[0]));
     cam_mat_mul(&r, &q);

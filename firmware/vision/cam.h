@@ -116,6 +116,9 @@ void cam_default_params(cam_params_t *params);
 void cam_init(cam_t *cam, const cam_params_t *params);
 /* Recompute the pose for new joint angles and posture. */
 void cam_update(cam_t *cam, const cam_pose_t *pose);
+/* The same with the body rolled by roll_bam (left side up positive; Rx(roll) after the pitch, as the
+ * simulator's body model rolls): the frame's tilt correction (tilt.h, issue 28). 0: cam_update. */
+void cam_update_rolled(cam_t *cam, const cam_pose_t *pose, bam_t roll_bam);
 
 cam_status_t cam_pixel_to_ray(const cam_t *cam, q16_t col_q16, q16_t row_q16, cam_ray_t *ray);
 /* Intersection of the ray with the horizontal plane z = plane_z_mm (0 = ground). */

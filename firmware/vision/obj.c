@@ -23,6 +23,10 @@ void obj_default_params(obj_params_t *p)
     p->beacon_height_tol_mm = 120;
     p->beacon_radius_mm = 50;
     p->goal_height_mm = 300;
+    p->ball_radius_bias_q16 = 3277;       /* 0.05 px */
+    p->tilt_ball_radius_sd_q16 = 13107;   /* 0.2 px */
+    p->tilt_beacon_height_sd_q16 = 32768; /* 0.5 px */
+    p->tilt_row_sd_q16 = 19661;           /* 0.3 px */
 }
 
 void obj_init(obj_t *obj, const obj_params_t *params)
@@ -35,6 +39,35 @@ void obj_init(obj_t *obj, const obj_params_t *params)
     } else {
         obj_default_params(&obj->params);
     }
+    obj->tilt_sd_q16 = 0;
+}
+
+/* bam -> Q16 rad: x 2 pi (411775 = 2 pi in Q16). */
+static q16_t obj_bam_rad(bam_t a) { return fix_sat32(fix_round_shift64((int64_t)fix_bam_wrap(a) * 411775, 16)); }
+
+/* A tilt observation (tilt.h) of an object at egocentric bearing psi whose expected elevation e_exp
+ * moves by -dz_cam * k (k in Q16 per mm) when the camera's height moves by dz_cam. A body pitch p about
+ * the body centre turns every ray at bearing psi down by p cos psi and lowers the camera by x_cam p; a
+ * roll r turns it up by r sin psi and raises the camera by y_cam r. */
+static void obj_tilt_obs(const cam_t *cam, bam_t e_meas, bam_t e_exp, bam_t psi, q16_t k_q16, int32_t sd_q16,
+                         tilt_obs_t *o)
+{
+    o->resid_q16 = obj_bam_rad(e_meas - e_exp);
+    q16_t sp, cp;
+    fix_sincos(psi, &sp, &cp);
+    const int32_t xc = fix_to_int_round(cam->pos_mm_q16[0]), yc = fix_to_int_round(cam->pos_mm_q16[1]);
+    o->j_q16[0] = fix_sat32(-(int64_t)cp - (int64_t)xc * k_q16);
+    o->j_q16[1] = fix_sat32((int64_t)sp + (int64_t)yc * k_q16);
+    o->var_q32 = (int64_t)sd_q16 * sd_q16;
+}
+
+/* Within the gate of 3 SDs of the residual the tilt's prior and the measurement give. */
+static bool obj_tilt_gate(const obj_t *obj, const tilt_obs_t *o)
+{
+    const int64_t s2 = (int64_t)obj->tilt_sd_q16 * obj->tilt_sd_q16;
+    const int64_t jj = fix_round_shift64((int64_t)o->j_q16[0] * o->j_q16[0] + (int64_t)o->j_q16[1] * o->j_q16[1], 16);
+    const int64_t v = o->var_q32 + fix_round_shift64(s2 * jj, 16);
+    return (int64_t)o->resid_q16 * o->resid_q16 <= 9 * v;
 }
 
 static void obj_fill_image(obj_percept_t *p, const cmv_region_t *g)
@@ -95,8 +128,11 @@ static bam_t obj_angle(const q16_t a[3], const q16_t b[3])
  * extent (exact when those edges lie in a plane through the optical axis), and the angle
  * between those rays is the ball's angular diameter 2a: distance from the camera R / sin a.
  */
-static bool obj_ball(const obj_params_t *prm, const cmv_region_t *g, const cam_t *cam, obj_percept_t *p)
+static bool obj_ball(const obj_t *obj, const cmv_region_t *g, const cam_t *cam, obj_percept_t *p, tilt_obs_t *obs,
+                     bool *has_obs)
 {
+    const obj_params_t *prm = &obj->params;
+    *has_obs = false;
     if (g->area_px < prm->ball_min_area_px) {
         return false;
     }
@@ -123,12 +159,38 @@ static bool obj_ball(const obj_params_t *prm, const cmv_region_t *g, const cam_t
         ray.bearing_bam = fix_atan2(ray.dir_q16[1], ray.dir_q16[0]);
         ray.elevation_bam = fix_atan2(ray.dir_q16[2], fix_hypot(ray.dir_q16[0], ray.dir_q16[1]));
     }
-    bam_t half = obj_angle(e1, e2) / 2;
+    /* The region is a little larger than the ball's disc (edge pixels of the rim count as orange):
+     * its angular radius less ball_radius_bias px (in bam: px / fy rad x 65536 / (2 pi)). */
+    bam_t half = obj_angle(e1, e2) / 2 -
+                 (bam_t)fix_round_shift64((int64_t)prm->ball_radius_bias_q16 * 10430 / fix_to_int_round(cam->params.fy_q16), 16);
     q16_t sin_half = fix_sin(half);
     int32_t d_size = sin_half > 0 ? fix_muldiv(prm->ball_radius_mm, FIX_ONE, sin_half) : INT32_MAX;
     int32_t gx, gy;
+    /* The tilt observation: an unclipped, round region (a ball half hidden by a robot is neither), its
+     * size-based distance D from the camera; its centre should be at elevation asin(-dz / D), dz the
+     * camera's height above the ball's centre; d e_exp / d z_cam = -1 / (D cos e_exp) for a fixed D.
+     * Measurement SD: D = f R / r_px moves by D^2 sd_r / (f R), which moves asin(-dz / D) by
+     * dz sd_r / (f R cos e); the centre's row adds sd_row / f. */
+    const int32_t zc = fix_to_int_round(cam->pos_mm_q16[2]), dzc = zc - prm->ball_radius_mm;
+    const int32_t wmax = w > h ? w : h, wd = w > h ? w - h : h - w;
+    bool gate = false;
+    /* ... and it fills its circle: pi (wmax / 2)^2 * 0.6 <= area, i.e. area * 64 >= 30 wmax^2 */
+    const bool full = (int64_t)g->area_px * 64 >= 30 * (int64_t)wmax * wmax;
+    if (!clipped && full && wmax >= 4 && wd <= 1 + wmax / 8 && dzc > 0 && d_size > dzc + 1 && d_size < 8000) {
+        const int32_t dh = (int32_t)fix_isqrt64((uint64_t)((int64_t)d_size * d_size - (int64_t)dzc * dzc));
+        const bam_t e_exp = fix_atan2(-dzc, dh);
+        const q16_t ce = fix_cos(e_exp);
+        const int32_t f = fix_to_int_round(cam->params.fy_q16);
+        const int64_t dce = fix_round_shift64((int64_t)d_size * ce, 16); /* D cos e, mm */
+        const q16_t k = (q16_t)(FIX_ONE / (dce > 1 ? dce : 1));
+        const int32_t sd_size = fix_div(fix_muldiv(dzc, prm->tilt_ball_radius_sd_q16, f * prm->ball_radius_mm), ce);
+        const int32_t sd_row = prm->tilt_row_sd_q16 / f;
+        obj_tilt_obs(cam, ray.elevation_bam, e_exp, ray.bearing_bam, k, fix_hypot(sd_size, sd_row), obs);
+        gate = obj_tilt_gate(obj, obs);
+        *has_obs = true;
+    }
     cam_status_t st = cam_ray_to_plane(cam, &ray, prm->ball_radius_mm, &gx, &gy);
-    if (st == CAM_ERR_NO_HIT) {
+    if (st == CAM_ERR_NO_HIT && !gate) {
         return false; /* the centre of a ball on the ground is below the camera */
     }
     obj_fill_image(p, g);
@@ -145,7 +207,8 @@ static bool obj_ball(const obj_params_t *prm, const cmv_region_t *g, const cam_t
             q16_t expect_sin = fix_muldiv(prm->ball_radius_mm, FIX_ONE, dcam);
             q16_t ratio = fix_div(sin_half, expect_sin);
             q16_t tol = prm->size_tolerance_q16;
-            if (ratio > tol || (!clipped && ratio < fix_div(FIX_ONE, tol))) {
+            if (!gate && (ratio > tol || (!clipped && ratio < fix_div(FIX_ONE, tol)))) {
+                *has_obs = false;
                 return false;
             }
             expect_r_q16 = fix_muldiv(f, prm->ball_radius_mm, dcam);
@@ -206,9 +269,10 @@ static bool obj_goal(const obj_params_t *prm, const cmv_region_t *g, const cam_t
     return true;
 }
 
-static bool obj_beacon(const obj_params_t *prm, const cmv_region_t *top, const cmv_region_t *bot, const cam_t *cam,
-                       obj_percept_t *p)
+static bool obj_beacon(const obj_t *obj, const cmv_region_t *top, const cmv_region_t *bot, const cam_t *cam,
+                       obj_percept_t *p, tilt_obs_t *obs)
 {
+    const obj_params_t *prm = &obj->params;
     if (top->area_px < prm->beacon_min_area_px || bot->area_px < prm->beacon_min_area_px) {
         return false;
     }
@@ -230,7 +294,9 @@ static bool obj_beacon(const obj_params_t *prm, const cmv_region_t *top, const c
     cam_ray_t rt, rb, rc;
     cam_pixel_to_ray(cam, cx, top->y_min * 65536 - 32768, &rt);
     cam_pixel_to_ray(cam, cx, bot->y_max * 65536 + 32768, &rb);
-    cam_pixel_to_ray(cam, cx, (top->y_max + 1) * 65536, &rc); /* the band boundary */
+    /* The band boundary: between the top band's last row and the next, at y_max + 1/2 (pixel centres at
+     * integers; y_max + 1 was half a pixel low, seen as a 0.2 deg bias of the tilt observations). */
+    cam_pixel_to_ray(cam, cx, top->y_max * 65536 + 32768, &rc);
     /* slopes dz / horizontal, Q16 */
     q16_t tt = fix_div(rt.dir_q16[2], fix_hypot(rt.dir_q16[0], rt.dir_q16[1]));
     q16_t tb = fix_div(rb.dir_q16[2], fix_hypot(rb.dir_q16[0], rb.dir_q16[1]));
@@ -241,8 +307,10 @@ static bool obj_beacon(const obj_params_t *prm, const cmv_region_t *top, const c
     int32_t d = fix_muldiv(2 * prm->beacon_band_mm, FIX_ONE, tt - tb); /* horizontal, camera */
     int32_t zc = fix_to_int_round(cam->pos_mm_q16[2]) +
                  fix_to_int_round(fix_mul(tc, fix_from_int(d > 32767 ? 32767 : d)));
-    if (zc - prm->beacon_centre_mm > prm->beacon_height_tol_mm ||
-        prm->beacon_centre_mm - zc > prm->beacon_height_tol_mm) {
+    /* A tilt of t moves the implied centre height by about d t: allowed up to 3 SDs of the tilt. */
+    const int32_t tol =
+        prm->beacon_height_tol_mm + 3 * (int32_t)fix_round_shift64((int64_t)obj->tilt_sd_q16 * (d > 32767 ? 32767 : d), 16);
+    if (zc - prm->beacon_centre_mm > tol || prm->beacon_centre_mm - zc > tol) {
         return false;
     }
     int32_t hn = fix_hypot(rc.dir_q16[0], rc.dir_q16[1]);
@@ -252,7 +320,7 @@ static bool obj_beacon(const obj_params_t *prm, const cmv_region_t *top, const c
     int32_t y = fix_to_int_round(cam->pos_mm_q16[1]) + fix_muldiv(d_axis, rc.dir_q16[1], hn);
     memset(p, 0, sizeof *p);
     p->cen_x_q16 = cx;
-    p->cen_y_q16 = (top->y_max + 1) * 65536;
+    p->cen_y_q16 = top->y_max * 65536 + 32768;
     p->x_min = top->x_min < bot->x_min ? top->x_min : bot->x_min;
     p->x_max = top->x_max > bot->x_max ? top->x_max : bot->x_max;
     p->y_min = top->y_min;
@@ -260,6 +328,24 @@ static bool obj_beacon(const obj_params_t *prm, const cmv_region_t *top, const c
     p->area_px = a + b;
     p->elevation_bam = rc.elevation_bam;
     obj_set_position(p, x, y, OBJ_DIST_SIZE);
+    /* The tilt observation: the band boundary (the beacon's centre height, at the near surface d away)
+     * should be at atan((centre - z_cam) / d); d e_exp / d z_cam = -cos^2 e / d. Measurement SD: d =
+     * 2 band / (t_top - t_bottom) moves by d^2 sd_h / (f 2 band), which moves the elevation by
+     * |centre - z_cam| sd_h / (f 2 band) (cos^2 e taken as 1, a bound); the boundary's row adds sd_h / f. */
+    {
+        const int32_t zcam = fix_to_int_round(cam->pos_mm_q16[2]);
+        const int32_t dzb = prm->beacon_centre_mm - zcam, dd = d > 1 ? d : 1;
+        const bam_t e_exp = fix_atan2(dzb, dd);
+        const q16_t ce = fix_cos(e_exp);
+        const q16_t k = (q16_t)(fix_round_shift64((int64_t)ce * ce, 16) / dd);
+        const int32_t f = fix_to_int_round(cam->params.fy_q16);
+        const int32_t sd_size =
+            fix_muldiv(dzb < 0 ? -dzb : dzb, prm->tilt_beacon_height_sd_q16, f * 2 * prm->beacon_band_mm);
+        /* the boundary row: its mixed pixels go to either band, as noisy as an edge (sd_h, not sd_row:
+         * visioncheck's ideal camera, residuals 0.15 deg SD) */
+        obj_tilt_obs(cam, rc.elevation_bam, e_exp, p->bearing_bam, k,
+                     fix_hypot(sd_size, prm->tilt_beacon_height_sd_q16 / f), obs);
+    }
     /* Confidence: balance of the two bands' areas (1 when equal). */
     p->confidence_q16 = fix_div(fix_from_int((int32_t)(a < b ? a : b)), fix_from_int((int32_t)(a > b ? a : b)));
     p->visible = true;
@@ -272,15 +358,17 @@ void obj_update(obj_t *obj, const cmv_t *cmv, const cam_t *cam, obj_out_t *out)
         return;
     }
     memset(out, 0, sizeof *out);
-    const obj_params_t *prm = &obj->params;
+    tilt_obs_t obs[OBJ_COUNT];
+    bool has_obs[OBJ_COUNT] = {false};
     for (size_t i = 0; i < OBJ_CANDIDATES; i++) {
         const cmv_region_t *g = cmv_region(cmv, SEG_ORANGE, i);
         if (g == NULL) {
             break;
         }
-        if (obj_ball(prm, g, cam, &out->percepts[OBJ_BALL])) {
+        if (obj_ball(obj, g, cam, &out->percepts[OBJ_BALL], &obs[OBJ_BALL], &has_obs[OBJ_BALL])) {
             break;
         }
+        has_obs[OBJ_BALL] = false;
         memset(&out->percepts[OBJ_BALL], 0, sizeof out->percepts[OBJ_BALL]);
         out->rejected++;
     }
@@ -302,15 +390,20 @@ void obj_update(obj_t *obj, const cmv_t *cmv, const cam_t *cam, obj_out_t *out)
                 obj_percept_t cand;
                 obj_type_t over = k == 0 ? OBJ_BEACON_PINK_CYAN : OBJ_BEACON_PINK_YELLOW;
                 obj_type_t under = k == 0 ? OBJ_BEACON_CYAN_PINK : OBJ_BEACON_YELLOW_PINK;
-                if (obj_beacon(prm, pk, gc, cam, &cand)) {
+                tilt_obs_t cand_obs;
+                if (obj_beacon(obj, pk, gc, cam, &cand, &cand_obs)) {
                     band_used[k] |= 1u << j;
                     if (cand.area_px > out->percepts[over].area_px) {
                         out->percepts[over] = cand;
+                        obs[over] = cand_obs;
+                        has_obs[over] = true;
                     }
-                } else if (obj_beacon(prm, gc, pk, cam, &cand)) {
+                } else if (obj_beacon(obj, gc, pk, cam, &cand, &cand_obs)) {
                     band_used[k] |= 1u << j;
                     if (cand.area_px > out->percepts[under].area_px) {
                         out->percepts[under] = cand;
+                        obs[under] = cand_obs;
+                        has_obs[under] = true;
                     }
                 }
             }
@@ -326,11 +419,16 @@ void obj_update(obj_t *obj, const cmv_t *cmv, const cam_t *cam, obj_out_t *out)
             if ((band_used[k] >> i) & 1u) {
                 continue; /* a beacon's band */
             }
-            if (obj_goal(prm, g, cam, p)) {
+            if (obj_goal(&obj->params, g, cam, p)) {
                 break;
             }
             memset(p, 0, sizeof *p);
             out->rejected++;
+        }
+    }
+    for (int t = 0; t < OBJ_COUNT; t++) {
+        if (has_obs[t] && out->tilt_obs_n < TILT_OBS_MAX) {
+            out->tilt_obs[out->tilt_obs_n++] = obs[t];
         }
     }
 }

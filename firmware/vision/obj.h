@@ -22,8 +22,13 @@
  *   region is taller than 1.5 x (goal height at its ground distance) + 4 px; a ball or
  *   goal whose ground contact lies at or above the horizon; a ball whose pixel radius differs
  *   from the radius expected at its ground-plane distance by more than size_tolerance (or only
- *   when larger, if it touches the image border); a beacon whose implied centre height is
- *   further than beacon_height_tol_mm from the known one.
+ *   when larger, if it touches the image border) unless its elevation agrees with its size within
+ *   the tilt's uncertainty (tilt_sd_q16); a beacon whose implied centre height is further than
+ *   beacon_height_tol_mm (plus 3 tilt SDs times its distance) from the known one.
+ * Tilt observations (issue 28): the accepted ball, if unclipped and round, and each accepted beacon
+ *   give the residual of their measured elevation against the one their size-based distance implies
+ *   (tilt.h): the ball's centre at asin((R - z_cam) / D) for D = R / sin a from the camera, the
+ *   beacon's band boundary at atan((300 - z_cam) / d), d its size-based horizontal distance.
  */
 #ifndef CMPACK_VISION_OBJ_H
 #define CMPACK_VISION_OBJ_H
@@ -34,6 +39,7 @@
 #include "fix/fix.h"
 #include "vision/cam.h"
 #include "vision/cmv.h"
+#include "vision/tilt.h"
 
 typedef enum {
     OBJ_BALL = 0,
@@ -64,6 +70,10 @@ typedef struct {
 typedef struct {
     obj_percept_t percepts[OBJ_COUNT];
     uint32_t rejected;
+    /* Tilt observations (tilt.h, issue 28) of this frame's accepted ball (unclipped and round) and
+     * beacons, in that order: what their sizes say of the camera's tilt. */
+    tilt_obs_t tilt_obs[TILT_OBS_MAX];
+    uint8_t tilt_obs_n;
 } obj_out_t;
 
 typedef struct {
@@ -78,10 +88,23 @@ typedef struct {
     int32_t beacon_height_tol_mm; /* 120 */
     int32_t beacon_radius_mm;     /* 50: size gives the near surface, percepts the axis */
     int32_t goal_height_mm;       /* 300: a goal region much taller than this is not a goal */
+    /* Measurement noise of the tilt observations (tilt.h), pixels: the ball's angular radius, a
+     * beacon's angular height (two edges), an elevation (a centroid or a band boundary). */
+    q16_t tilt_ball_radius_sd_q16; /* 0.2 px */
+    /* The ball region's angular radius exceeds the disc's by this much (0.08 px: visioncheck's ideal
+     * camera, 0.2-2.5 m: 0.04-0.11 px over, size-based distances 1-3 % short; 0.05 px, as 0.08 made
+     * the 1.5-2.5 m bins 2 % long). */
+    q16_t ball_radius_bias_q16;
+    q16_t tilt_beacon_height_sd_q16; /* 0.5 px */
+    q16_t tilt_row_sd_q16;         /* 0.3 px */
 } obj_params_t;
 
 typedef struct {
     obj_params_t params;
+    /* The tilt's SD the checks allow for (tilt.h, Q16 rad; set by vision before each frame): a
+     * ball whose size and elevation disagree within 3 SD of it is kept, a beacon's centre height
+     * may be off by 3 SD times its distance more. 0 (obj_init): the checks of an untilted camera. */
+    q16_t tilt_sd_q16;
 } obj_t;
 
 void obj_default_params(obj_params_t *params);

@@ -15,6 +15,8 @@ void vision_default_params(vision_params_t *params)
     obj_default_params(&params->obj);
     rad_default_params(&params->radial);
     params->radial_enabled = true;
+    tilt_default_params(&params->tilt);
+    params->tilt_enabled = true;
 }
 
 void vision_init(vision_t *vision, const vision_params_t *params)
@@ -34,6 +36,8 @@ void vision_init(vision_t *vision, const vision_params_t *params)
     obj_init(&vision->obj, &params->obj);
     (void)rad_init(&vision->rad, &params->radial); /* out of range: its defaults */
     vision->radial_enabled = params->radial_enabled;
+    tilt_init(&vision->tilt, &params->tilt);
+    vision->tilt_enabled = params->tilt_enabled;
     vision->frames = 0;
 }
 
@@ -61,7 +65,23 @@ vision_status_t vision_process(vision_t *vision, const hal_camera_frame_t *frame
     cmv_update(&vision->cmv, vision->classes, frame->width, frame->height);
     cam_pose_t pose = {frame->head, frame->body_height_mm, frame->body_pitch_bam};
     cam_update(&vision->cam, &pose);
-    obj_update(&vision->obj, &vision->cmv, &vision->cam, &out->objects);
+    memset(&out->tilt, 0, sizeof out->tilt);
+    if (vision->tilt_enabled) {
+        /* The objects on the nominal stance give the tilt observations; with a correction the
+         * camera is posed again and every percept (and radial vision below) uses it. */
+        vision->obj.tilt_sd_q16 = tilt_sd(&vision->tilt);
+        obj_update(&vision->obj, &vision->cmv, &vision->cam, &out->objects);
+        (void)tilt_estimate(&vision->tilt, out->objects.tilt_obs, out->objects.tilt_obs_n, &out->tilt);
+        if (out->tilt.applied) {
+            cam_pose_t tilted = pose;
+            tilted.body_pitch_bam += out->tilt.pitch_bam;
+            cam_update_rolled(&vision->cam, &tilted, out->tilt.roll_bam);
+            obj_update(&vision->obj, &vision->cmv, &vision->cam, &out->objects);
+        }
+    } else {
+        vision->obj.tilt_sd_q16 = 0;
+        obj_update(&vision->obj, &vision->cmv, &vision->cam, &out->objects);
+    }
     cam_horizon(&vision->cam, &out->horizon);
     out->radial_ok = false;
     out->radial.line_count = 0;

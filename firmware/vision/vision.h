@@ -10,6 +10,9 @@
  *                      ray -> ground plane, horizon
  *     -> obj  (obj.h)  ball, two goals, four beacons with bearing, elevation, distance,
  *                      confidence; implausible regions rejected
+ *     -> tilt (tilt.h) the body's pitch and roll in this frame from the ball's and the beacons'
+ *                      sizes against their elevations (issue 28); when any was seen, the camera is
+ *                      posed again with the correction and obj runs once more on it
  *     -> radial (radial.h) 72 scan lines from the robot on the class image: obstacles,
  *                      walls, field stripes, red and blue robots, clear carpet, each with its
  *                      ground distance (report 2.1), for the local model and the world model
@@ -33,6 +36,7 @@
 #include "vision/obj.h"
 #include "vision/radial.h"
 #include "vision/seg.h"
+#include "vision/tilt.h"
 
 typedef enum {
     VISION_OK = 0,
@@ -46,11 +50,14 @@ typedef struct {
     obj_params_t obj;
     rad_params_t radial;
     bool radial_enabled; /* radial scan lines after the objects (report 2.1); default on */
+    tilt_params_t tilt;
+    bool tilt_enabled; /* the tilt correction (issue 28); default on */
 } vision_params_t;
 
 typedef struct {
     obj_out_t objects;
     cam_horizon_t horizon;
+    tilt_est_t tilt; /* this frame's tilt correction (applied false: none, the nominal stance) */
     bool runs_overflow, regions_overflow;
     uint32_t frame_index;
     /* Radial vision on this frame's class image: obstacles, walls, stripes, robots, carpet. */
@@ -65,7 +72,9 @@ typedef struct {
     cam_t cam;
     obj_t obj;
     rad_t rad;
+    tilt_t tilt;
     bool radial_enabled;
+    bool tilt_enabled;
     uint32_t frames;
 } vision_t;
 

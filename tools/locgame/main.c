@@ -28,8 +28,9 @@
 #define ROW_PERIOD_US 100000
 
 static const char usage[] =
-    "usage: locgame [--scenario FILE] [--seed N] [--duration S] [--table FILE] --csv FILE\n"
-    "  plays the scenario's game and writes every robot's true and believed pose every 100 ms\n";
+    "usage: locgame [--scenario FILE] [--seed N] [--duration S] [--table FILE] [--tilt FILE] --csv FILE\n"
+    "  plays the scenario's game and writes every robot's true and believed pose every 100 ms\n"
+    "  --tilt: every robot's tilt estimate at every camera frame against the body's true tilt (CSV)\n";
 
 /* The worst landmark percept of each robot since its last row, against the truth: the largest
  * bearing error and distance error of the observations localisation was given (the same
@@ -44,6 +45,7 @@ typedef struct {
 } percept_err_t;
 
 static percept_err_t g_perr[SIM_MAX_ROBOTS];
+static FILE *g_tilt; /* --tilt FILE */
 
 static void check_percepts(const sim_t *s)
 {
@@ -69,6 +71,20 @@ static void check_percepts(const sim_t *s)
                 e->bad_kinds |= obs[k].landmark + FIELD_GOAL_COUNT >= fw->loc.params.landmark_count ? 2u : 1u;
             }
         }
+    }
+}
+
+/* --tilt FILE, at every camera frame: each robot's tilt estimate of its last frame (vision/tilt.h, issue
+ * 28) against the body's true tilt under that frame's picture less the nominal stance, deg. */
+static void write_tilt(const sim_t *s)
+{
+    for (int i = 0; i < s->p.robot_count; i++) {
+        const sim_robot_t *r = &s->robots[i];
+        const tilt_est_t *te = &r->fw.vision_out.tilt;
+        fprintf(g_tilt, "%.3f,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%d\n", (double)s->t_us * 1e-6, i,
+                r->cam_tilt_true_rad[0] * 180.0 / PI, r->cam_tilt_true_rad[1] * 180.0 / PI,
+                te->pitch_bam * 360.0 / 65536.0, te->roll_bam * 360.0 / 65536.0, te->prior_sd_q16 / 65536.0 * 180.0 / PI,
+                te->observations);
     }
 }
 
@@ -101,7 +117,7 @@ static void write_rows(FILE *f, const sim_t *s, int goals)
 int main(int argc, char **argv)
 {
     const char *scenario = "host_sim/scenarios/default.yaml", *table_path = "data/tables/default.cmvt";
-    const char *csv = NULL;
+    const char *csv = NULL, *tilt_csv = NULL;
     double seed = -1, duration = -1;
     if (tool_help(argc, argv, usage)) {
         return 0;
@@ -119,6 +135,8 @@ int main(int argc, char **argv)
             table_path = v;
         } else if (strcmp(a, "--csv") == 0) {
             csv = v;
+        } else if (strcmp(a, "--tilt") == 0) {
+            tilt_csv = v;
         } else if (strcmp(a, "--seed") == 0) {
             if (tool_num("locgame", a, v, 0, 4294967295.0, 1, &seed) != 0) {
                 return 2;
@@ -135,6 +153,14 @@ int main(int argc, char **argv)
     if (csv == NULL) {
         fprintf(stderr, "locgame: --csv FILE is needed\n%s", usage);
         return 2;
+    }
+    if (tilt_csv != NULL) {
+        g_tilt = fopen(tilt_csv, "w");
+        if (g_tilt == NULL) {
+            fprintf(stderr, "locgame: cannot write %s\n", tilt_csv);
+            return 1;
+        }
+        fprintf(g_tilt, "t_s,robot,true_pitch_deg,true_roll_deg,est_pitch_deg,est_roll_deg,sd_deg,observations\n");
     }
     static sim_params_t p;
     sim_default_params(&p);
@@ -182,6 +208,9 @@ int main(int argc, char **argv)
         if (s.cam_frames != frames_seen) {
             frames_seen = s.cam_frames;
             check_percepts(&s);
+            if (g_tilt != NULL) {
+                write_tilt(&s);
+            }
         }
         if (s.t_us >= next_row_us) {
             write_rows(f, &s, s.score[0] + s.score[1]);
@@ -190,6 +219,11 @@ int main(int argc, char **argv)
     }
     if (afile_commit(&out, err, sizeof err) != 0) {
         fprintf(stderr, "locgame: cannot write %s\n", err);
+        sim_free(&s);
+        return 1;
+    }
+    if (g_tilt != NULL && fclose(g_tilt) != 0) {
+        fprintf(stderr, "locgame: cannot write %s\n", tilt_csv);
         sim_free(&s);
         return 1;
     }

@@ -922,20 +922,25 @@ int main(int argc, char **argv)
 {
     const char *table_path = "data/tables/default.cmvt", *out = "build/check", *scenario = NULL;
     static vc_t vc;
+    bool no_tilt = false;
     if (tool_help(argc, argv,
-                  "usage: visioncheck [--table FILE] [--out DIR] [--scenario FILE] [--dump]\n"
+                  "usage: visioncheck [--table FILE] [--out DIR] [--scenario FILE] [--dump] [--no-tilt]\n"
                   "  percepts and radial vision against the simulator's truth; report\n"
                   "  DIR/vision.md (default build/check); --dump writes the frames too;\n"
                   "  --scenario: its camera errors (camera: body_motion, joint_*, mount_*;\n"
-                  "  e.g. host_sim/scenarios/realcam.yaml) and seed, the rest ignored\n")) {
+                  "  e.g. host_sim/scenarios/realcam.yaml) and seed, the rest ignored;\n"
+                  "  --no-tilt: the firmware's tilt correction off (vision/tilt.h, issue 28)\n")) {
         return 0;
     }
     for (int i = 1; i < argc; i += 2) {
         if (strcmp(argv[i], "--dump") == 0) {
             vc.dump = 1;
             i--;
+        } else if (strcmp(argv[i], "--no-tilt") == 0) {
+            no_tilt = true;
+            i--;
         } else if (i + 1 >= argc) {
-            fprintf(stderr, "usage: visioncheck [--table FILE] [--out DIR] [--scenario FILE] [--dump]\n");
+            fprintf(stderr, "usage: visioncheck [--table FILE] [--out DIR] [--scenario FILE] [--dump] [--no-tilt]\n");
             return 2;
         } else if (strcmp(argv[i], "--table") == 0) {
             table_path = argv[i + 1];
@@ -944,7 +949,7 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--scenario") == 0) {
             scenario = argv[i + 1];
         } else {
-            fprintf(stderr, "usage: visioncheck [--table FILE] [--out DIR] [--scenario FILE] [--dump]\n");
+            fprintf(stderr, "usage: visioncheck [--table FILE] [--out DIR] [--scenario FILE] [--dump] [--no-tilt]\n");
             return 2;
         }
     }
@@ -968,6 +973,7 @@ int main(int argc, char **argv)
         return 1;
     }
     vision_init(&vc.vis, NULL);
+    vc.vis.tilt_enabled = !no_tilt;
     if (tlen == 0 || vision_load_table(&vc.vis, table, tlen) != SEG_OK) {
         fprintf(stderr, "visioncheck: cannot load colour table %s\n", table_path);
         return 1;
@@ -993,6 +999,8 @@ int main(int argc, char **argv)
             "(nearest rank); bias is the median signed error. Truth definitions: see the header of "
             "tools/visioncheck/main.c.\n",
             (unsigned long long)vc.shots, table_path);
+    fprintf(md, "\nThe firmware's tilt correction from the ball's and beacons' sizes (vision/tilt.h, issue 28): %s.\n",
+            no_tilt ? "off (--no-tilt)" : "on");
     if (vc.realcam) {
         fprintf(md,
                 "\nThe camera as a robot has it (%s; host_sim/camerr.h): body motion %s (a body trotting at "
