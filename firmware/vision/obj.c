@@ -159,10 +159,7 @@ static bool obj_ball(const obj_t *obj, const cmv_region_t *g, const cam_t *cam, 
         ray.bearing_bam = fix_atan2(ray.dir_q16[1], ray.dir_q16[0]);
         ray.elevation_bam = fix_atan2(ray.dir_q16[2], fix_hypot(ray.dir_q16[0], ray.dir_q16[1]));
     }
-    /* The region is a little larger than the ball's disc (edge pixels of the rim count as orange):
-     * its angular radius less ball_radius_bias px (in bam: px / fy rad x 65536 / (2 pi)). */
-    bam_t half = obj_angle(e1, e2) / 2 -
-                 (bam_t)fix_round_shift64((int64_t)prm->ball_radius_bias_q16 * 10430 / fix_to_int_round(cam->params.fy_q16), 16);
+    bam_t half = obj_angle(e1, e2) / 2;
     q16_t sin_half = fix_sin(half);
     int32_t d_size = sin_half > 0 ? fix_muldiv(prm->ball_radius_mm, FIX_ONE, sin_half) : INT32_MAX;
     int32_t gx, gy;
@@ -176,12 +173,19 @@ static bool obj_ball(const obj_t *obj, const cmv_region_t *g, const cam_t *cam, 
     bool gate = false;
     /* ... and it fills its circle: pi (wmax / 2)^2 * 0.6 <= area, i.e. area * 64 >= 30 wmax^2 */
     const bool full = (int64_t)g->area_px * 64 >= 30 * (int64_t)wmax * wmax;
-    if (!clipped && full && wmax >= 4 && wd <= 1 + wmax / 8 && dzc > 0 && d_size > dzc + 1 && d_size < 8000) {
-        const int32_t dh = (int32_t)fix_isqrt64((uint64_t)((int64_t)d_size * d_size - (int64_t)dzc * dzc));
+    /* The region is a little larger than the ball's disc (edge pixels of the rim count as orange): the
+     * observation takes its angular radius less ball_radius_bias px (in bam: px / fy rad x 65536 /
+     * (2 pi)); the percept keeps the region's own, as before. */
+    const q16_t sin_obs = fix_sin(
+        half - (bam_t)fix_round_shift64(
+                   (int64_t)prm->ball_radius_bias_q16 * 10430 / fix_to_int_round(cam->params.fy_q16), 16));
+    const int32_t d_obs = sin_obs > 0 ? fix_muldiv(prm->ball_radius_mm, FIX_ONE, sin_obs) : INT32_MAX;
+    if (!clipped && full && wmax >= 4 && wd <= 1 + wmax / 8 && dzc > 0 && d_obs > dzc + 1 && d_obs < 8000) {
+        const int32_t dh = (int32_t)fix_isqrt64((uint64_t)((int64_t)d_obs * d_obs - (int64_t)dzc * dzc));
         const bam_t e_exp = fix_atan2(-dzc, dh);
         const q16_t ce = fix_cos(e_exp);
         const int32_t f = fix_to_int_round(cam->params.fy_q16);
-        const int64_t dce = fix_round_shift64((int64_t)d_size * ce, 16); /* D cos e, mm */
+        const int64_t dce = fix_round_shift64((int64_t)d_obs * ce, 16); /* D cos e, mm */
         const q16_t k = (q16_t)(FIX_ONE / (dce > 1 ? dce : 1));
         const int32_t sd_size = fix_div(fix_muldiv(dzc, prm->tilt_ball_radius_sd_q16, f * prm->ball_radius_mm), ce);
         const int32_t sd_row = prm->tilt_row_sd_q16 / f;
@@ -294,9 +298,7 @@ static bool obj_beacon(const obj_t *obj, const cmv_region_t *top, const cmv_regi
     cam_ray_t rt, rb, rc;
     cam_pixel_to_ray(cam, cx, top->y_min * 65536 - 32768, &rt);
     cam_pixel_to_ray(cam, cx, bot->y_max * 65536 + 32768, &rb);
-    /* The band boundary: between the top band's last row and the next, at y_max + 1/2 (pixel centres at
-     * integers; y_max + 1 was half a pixel low, seen as a 0.2 deg bias of the tilt observations). */
-    cam_pixel_to_ray(cam, cx, top->y_max * 65536 + 32768, &rc);
+    cam_pixel_to_ray(cam, cx, (top->y_max + 1) * 65536, &rc); /* the band boundary */
     /* slopes dz / horizontal, Q16 */
     q16_t tt = fix_div(rt.dir_q16[2], fix_hypot(rt.dir_q16[0], rt.dir_q16[1]));
     q16_t tb = fix_div(rb.dir_q16[2], fix_hypot(rb.dir_q16[0], rb.dir_q16[1]));
@@ -320,7 +322,7 @@ static bool obj_beacon(const obj_t *obj, const cmv_region_t *top, const cmv_regi
     int32_t y = fix_to_int_round(cam->pos_mm_q16[1]) + fix_muldiv(d_axis, rc.dir_q16[1], hn);
     memset(p, 0, sizeof *p);
     p->cen_x_q16 = cx;
-    p->cen_y_q16 = top->y_max * 65536 + 32768;
+    p->cen_y_q16 = (top->y_max + 1) * 65536;
     p->x_min = top->x_min < bot->x_min ? top->x_min : bot->x_min;
     p->x_max = top->x_max > bot->x_max ? top->x_max : bot->x_max;
     p->y_min = top->y_min;
@@ -333,6 +335,10 @@ static bool obj_beacon(const obj_t *obj, const cmv_region_t *top, const cmv_regi
      * 2 band / (t_top - t_bottom) moves by d^2 sd_h / (f 2 band), which moves the elevation by
      * |centre - z_cam| sd_h / (f 2 band) (cos^2 e taken as 1, a bound); the boundary's row adds sd_h / f. */
     {
+        /* The boundary between the top band's last row and the next is at y_max + 1/2 (pixel centres at
+         * integers; rc's y_max + 1 is half a pixel low, a 0.15 deg bias of these observations). */
+        cam_ray_t rm;
+        cam_pixel_to_ray(cam, cx, top->y_max * 65536 + 32768, &rm);
         const int32_t zcam = fix_to_int_round(cam->pos_mm_q16[2]);
         const int32_t dzb = prm->beacon_centre_mm - zcam, dd = d > 1 ? d : 1;
         const bam_t e_exp = fix_atan2(dzb, dd);
@@ -343,7 +349,7 @@ static bool obj_beacon(const obj_t *obj, const cmv_region_t *top, const cmv_regi
             fix_muldiv(dzb < 0 ? -dzb : dzb, prm->tilt_beacon_height_sd_q16, f * 2 * prm->beacon_band_mm);
         /* the boundary row: its mixed pixels go to either band, as noisy as an edge (sd_h, not sd_row:
          * visioncheck's ideal camera, residuals 0.15 deg SD) */
-        obj_tilt_obs(cam, rc.elevation_bam, e_exp, p->bearing_bam, k,
+        obj_tilt_obs(cam, rm.elevation_bam, e_exp, p->bearing_bam, k,
                      fix_hypot(sd_size, prm->tilt_beacon_height_sd_q16 / f), obs);
     }
     /* Confidence: balance of the two bands' areas (1 when equal). */

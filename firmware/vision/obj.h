@@ -91,9 +91,9 @@ typedef struct {
     /* Measurement noise of the tilt observations (tilt.h), pixels: the ball's angular radius, a
      * beacon's angular height (two edges), an elevation (a centroid or a band boundary). */
     q16_t tilt_ball_radius_sd_q16; /* 0.2 px */
-    /* The ball region's angular radius exceeds the disc's by this much (0.08 px: visioncheck's ideal
-     * camera, 0.2-2.5 m: 0.04-0.11 px over, size-based distances 1-3 % short; 0.05 px, as 0.08 made
-     * the 1.5-2.5 m bins 2 % long). */
+    /* The ball region's angular radius exceeds the disc's by this much, for the tilt observation
+     * (visioncheck's ideal camera, 0.2-2.5 m: 0.04-0.11 px over; 0.05 px; 0.08 left the residuals
+     * unbiased but is not used for the percept's own size-based distance, which stays as it was). */
     q16_t ball_radius_bias_q16;
     q16_t tilt_beacon_height_sd_q16; /* 0.5 px */
     q16_t tilt_row_sd_q16;         /* 0.3 px */

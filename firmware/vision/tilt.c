@@ -88,7 +88,9 @@ tilt_status_t tilt_estimate(tilt_t *t, const tilt_obs_t *obs, int n, tilt_est_t 
     out->roll_bam = (bam_t)fix_round_shift64(tr * 10430, 16);
     out->applied = out->pitch_bam != 0 || out->roll_bam != 0;
     out->observations = (uint8_t)n;
-    /* Learn s^2: each sample (r^2 - v) / |J|^2, clipped to [0, 9 s^2 + floor^2]. */
+    /* Learn s^2: each sample (r^2 - v) / |J|^2, clipped to +-(9 s^2 + floor^2); negative samples are
+     * kept (clipping them at 0 biased an untilted camera's SD up to 0.17 deg for 0.3 deg of noise,
+     * test_tilt), the mean is held at the floor. */
     const int64_t floor2 = (int64_t)t->params.sd_min_q16 * t->params.sd_min_q16;
     const int64_t ceil2 = (int64_t)t->params.sd_max_q16 * t->params.sd_max_q16;
     for (int i = 0; i < n; i++) {
@@ -100,7 +102,7 @@ tilt_status_t tilt_estimate(tilt_t *t, const tilt_obs_t *obs, int n, tilt_est_t 
         const int64_t r = obs[i].resid_q16;
         int64_t s = (r * r - obs[i].var_q32) * 65536 / jj; /* Q32 rad^2 */
         const int64_t hi = 9 * t->var_q32 + floor2;
-        s = s < 0 ? 0 : (s > hi ? hi : s);
+        s = s < -hi ? -hi : (s > hi ? hi : s);
         t->var_q32 += fix_round_shift64(s - t->var_q32, t->params.rate_shift);
         t->var_q32 = t->var_q32 < floor2 ? floor2 : (t->var_q32 > ceil2 ? ceil2 : t->var_q32);
         t->updates++;

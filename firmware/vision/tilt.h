@@ -20,7 +20,7 @@
  *   stance). One ball straight ahead sees the pitch only (J's roll part is sin(bearing) plus the
  *   camera's lever): the roll then stays near zero, as the prior says. The prior's s^2 is learnt from
  *   the observations themselves: E[r_i^2] = s^2 |J_i|^2 + v_i, so each observation moves s^2 towards
- *   (r_i^2 - v_i) / |J_i|^2 by 1/2^rate_shift (an exponential mean, rounded; a sample is clipped to 9
+ *   (r_i^2 - v_i) / |J_i|^2 by 1/2^rate_shift (an exponential mean, rounded; a sample is clipped to +-9
  *   times the current s^2 plus the floor, so one false ball cannot blow it up). An ideal camera thus
  *   learns s near zero and keeps its figures; a trotting one learns its wobble.
  * Numbers: angles in Q16 radians, variances in Q32 radians^2 (int64), weights and J in Q16.

@@ -10,6 +10,9 @@
  *   seg_V      seg_classify of one 208x160 frame
  *   segcmv_V   seg_classify + cmv_update (runs, union-find, regions)
  *   vision_V   vision_process: the above + camera pose + percepts
+ *   vision_ball_notilt   vision_ball with the tilt correction (issue 28, vision/tilt.h) off: the
+ *              difference is the correction's cost (the second camera pose and percepts)
+ *   tilt_estimate_5      the tilt solve and learning for five observations
  *
  * and the same over all four views in turn (seg_views, segcmv_views, vision_views: one
  * iteration = the four frames, so cycles / 4 is the per-frame average and the per-pixel
@@ -52,6 +55,14 @@ static void *setup_robot(void) { return setup_view(BENCH_SCENE_ROBOT); }
 
 static void *setup_wall(void) { return setup_view(BENCH_SCENE_WALL); }
 
+/* The ball view with the tilt correction off (vision_ball less this: the correction's cost, issue 28). */
+static void *setup_ball_notilt(void)
+{
+    void *c = setup_view(BENCH_SCENE_BALL);
+    vision.tilt_enabled = false;
+    return c;
+}
+
 static void *setup_all(void)
 {
     bv_ctx.v = &vision;
@@ -88,6 +99,33 @@ static void run_seg(uint32_t iters, void *ctx) { run_seg_stages(iters, ctx, fals
 
 static void run_seg_cmv(uint32_t iters, void *ctx) { run_seg_stages(iters, ctx, true); }
 
+/* tilt_estimate of five observations (the ball and four beacons; tilt.h), its learning included. */
+static tilt_t bt_tilt;
+static tilt_obs_t bt_obs[TILT_OBS_MAX];
+
+static void *setup_tilt(void)
+{
+    tilt_init(&bt_tilt, NULL);
+    for (int i = 0; i < TILT_OBS_MAX; i++) {
+        bt_obs[i].resid_q16 = 1000 * (i - 2) + 300;
+        bt_obs[i].j_q16[0] = -60000 + 5000 * i;
+        bt_obs[i].j_q16[1] = 20000 * (i - 2);
+        bt_obs[i].var_q32 = 80000 + 10000 * i;
+    }
+    return &bt_tilt;
+}
+
+static void run_tilt(uint32_t iters, void *ctx)
+{
+    tilt_t *t = ctx;
+    tilt_est_t e;
+    for (uint32_t i = 0; i < iters; i++) {
+        bench_clobber(bt_obs);
+        tilt_estimate(t, bt_obs, TILT_OBS_MAX, &e);
+        bench_sink_i32(e.pitch_bam);
+    }
+}
+
 static void run_vision(uint32_t iters, void *ctx)
 {
     const bv_ctx_t *c = ctx;
@@ -117,6 +155,9 @@ const bench_case_t bench_cases[] = {
     BV_VIEW_CASES(ball),
     BV_VIEW_CASES(robot),
     BV_VIEW_CASES(wall),
+    {"vision_ball_notilt", "frame", run_vision, .iters = 4, .per = BN, .setup = setup_ball_notilt,
+     .per_unit = "pixel", .rate_hz = 30},
+    {"tilt_estimate_5", "call", run_tilt, .iters = 16, .per = 1, .setup = setup_tilt},
     {"seg_views", "4frames", run_seg, .iters = 2, .per = 4 * BN, .setup = setup_all, .per_unit = "pixel"},
     {"segcmv_views", "4frames", run_seg_cmv, .iters = 2, .per = 4 * BN, .setup = setup_all, .per_unit = "pixel"},
     {"vision_views", "4frames", run_vision, .iters = 2, .per = 4 * BN, .setup = setup_all, .per_unit = "pixel"},

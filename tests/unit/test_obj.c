@@ -167,6 +167,61 @@ static void test_beacons(void **state)
     assert_true(fabs(bam_deg(b->bearing_bam) - atan2(300, 1500) * 180 / PI) < 2.0);
 }
 
+/* The tilt observation (issue 28): the class image drawn by the reference camera with the body pitched
+ * by `pitch_deg` (nose down) while the firmware's camera is told the nominal stance (no pitch). The ball's
+ * or beacon's observation with a wide prior (tilt.h) gives back the pitch, and the camera posed again
+ * with it puts the ball where it is; the nominal camera alone misreads its ground distance. */
+static void check_tilt_recovered(const scene_obj_t *s, double pitch_deg, int tilt, int pan, double tol_deg)
+{
+    cam_t cam;
+    ref_cam_t ref;
+    pose_both(&cam, &ref, tilt, pan, 0);
+    ref_cam_pose(&ref, tilt * PI / 180.0, pan * PI / 180.0, 0.0, 110.0, pitch_deg * PI / 180.0);
+    render(&ref, s, 1);
+    cmv_params_t cp;
+    cmv_default_params(&cp);
+    cmv_init(&cmv, &cp);
+    cmv_update(&cmv, img, W, H);
+    obj_t obj;
+    obj_init(&obj, NULL);
+    obj.tilt_sd_q16 = 4575; /* 4 deg: the checks allow for it */
+    obj_out_t out;
+    obj_update(&obj, &cmv, &cam, &out);
+    assert_int_equal(out.tilt_obs_n, 1);
+    tilt_t t;
+    tilt_init(&t, NULL);
+    t.var_q32 = (int64_t)4575 * 4575;
+    tilt_est_t e;
+    assert_int_equal(tilt_estimate(&t, out.tilt_obs, out.tilt_obs_n, &e), TILT_OK);
+    print_message("true pitch %.2f deg: estimated %.2f deg, roll %.2f deg (residual %.2f deg)\n", pitch_deg,
+                  bam_deg(e.pitch_bam), bam_deg(e.roll_bam), out.tilt_obs[0].resid_q16 / 65536.0 * 180.0 / PI);
+    assert_true(fabs(bam_deg(e.pitch_bam) - pitch_deg) < tol_deg);
+    if (s->kind == 1) {
+        const double dist = hypot(s->x, s->y);
+        const int32_t nominal_mm = out.percepts[OBJ_BALL].distance_mm;
+        cam_pose_t p = {{fix_deg_to_bam(tilt), fix_deg_to_bam(pan), 0}, 110, e.pitch_bam};
+        cam_update_rolled(&cam, &p, e.roll_bam);
+        obj_update(&obj, &cmv, &cam, &out);
+        assert_true(out.percepts[OBJ_BALL].visible);
+        print_message("ball at %.0f mm: nominal camera %d mm, corrected %d mm\n", dist, nominal_mm,
+                      out.percepts[OBJ_BALL].distance_mm);
+        assert_true(fabs(nominal_mm - dist) > 0.1 * dist);
+        assert_true(fabs(out.percepts[OBJ_BALL].distance_mm - dist) < 0.03 * dist);
+    }
+}
+
+static void test_tilt_from_ball_and_beacon(void **state)
+{
+    (void)state;
+    const scene_obj_t ball = {1, 800, 0, 0, 0};
+    check_tilt_recovered(&ball, 3.0, -18, 0, 0.4);
+    check_tilt_recovered(&ball, -2.5, -18, 0, 0.4);
+    const scene_obj_t side = {1, 700, 250, 0, 0};
+    check_tilt_recovered(&side, 2.0, -20, 20, 0.5);
+    const scene_obj_t beacon = {2, 2000, 300, SEG_PINK, SEG_YELLOW};
+    check_tilt_recovered(&beacon, 2.0, 0, 8, 0.3);
+}
+
 static void test_goal(void **state)
 {
     (void)state;
@@ -283,6 +338,7 @@ int main(void)
         cmocka_unit_test(test_ball_near_from_ground_plane),
         cmocka_unit_test(test_ball_far_from_size),
         cmocka_unit_test(test_beacons),
+        cmocka_unit_test(test_tilt_from_ball_and_beacon),
         cmocka_unit_test(test_goal),
         cmocka_unit_test(test_implausible_regions_rejected),
         cmocka_unit_test(test_vision_pipeline_end_to_end),
