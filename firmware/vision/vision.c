@@ -72,11 +72,18 @@ vision_status_t vision_process(vision_t *vision, const hal_camera_frame_t *frame
         vision->obj.tilt_sd_q16 = tilt_sd(&vision->tilt);
         obj_update(&vision->obj, &vision->cmv, &vision->cam, &out->objects);
         (void)tilt_estimate(&vision->tilt, out->objects.tilt_obs, out->objects.tilt_obs_n, &out->tilt);
-        if (out->tilt.applied) {
+        /* A correction under 6 bam (0.033 deg: 0.4 % of a ground distance at 3 m) is not worth the second
+         * pass (an ideal camera's frames: its learnt SD is near the floor). */
+        if (out->tilt.applied && (out->tilt.pitch_bam > 5 || out->tilt.pitch_bam < -5 || out->tilt.roll_bam > 5 ||
+                                  out->tilt.roll_bam < -5)) {
             cam_pose_t tilted = pose;
             tilted.body_pitch_bam += out->tilt.pitch_bam;
             cam_update_rolled(&vision->cam, &tilted, out->tilt.roll_bam);
             obj_update(&vision->obj, &vision->cmv, &vision->cam, &out->objects);
+        } else {
+            out->tilt.applied = false; /* what the frame was seen with: the nominal stance */
+            out->tilt.pitch_bam = 0;
+            out->tilt.roll_bam = 0;
         }
     } else {
         vision->obj.tilt_sd_q16 = 0;
