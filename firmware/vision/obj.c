@@ -61,13 +61,15 @@ static void obj_tilt_obs(const cam_t *cam, bam_t e_meas, bam_t e_exp, bam_t psi,
     o->var_q32 = (int64_t)sd_q16 * sd_q16;
 }
 
-/* Within the gate of 3 SDs of the residual the tilt's prior and the measurement give. */
+/* Within the gate of 3 SDs of the residual the tilt's prior and the measurement give; only when the
+ * tilt's part is the larger (a camera that tilts): an untilted one keeps the checks it had, so an
+ * ideal camera's percepts stay as they were (test_loc_game's seeds 1-2 lost their p90 otherwise). */
 static bool obj_tilt_gate(const obj_t *obj, const tilt_obs_t *o)
 {
     const int64_t s2 = (int64_t)obj->tilt_sd_q16 * obj->tilt_sd_q16;
     const int64_t jj = fix_round_shift64((int64_t)o->j_q16[0] * o->j_q16[0] + (int64_t)o->j_q16[1] * o->j_q16[1], 16);
-    const int64_t v = o->var_q32 + fix_round_shift64(s2 * jj, 16);
-    return (int64_t)o->resid_q16 * o->resid_q16 <= 9 * v;
+    const int64_t t2 = fix_round_shift64(s2 * jj, 16);
+    return t2 > o->var_q32 && (int64_t)o->resid_q16 * o->resid_q16 <= 9 * (o->var_q32 + t2);
 }
 
 static void obj_fill_image(obj_percept_t *p, const cmv_region_t *g)

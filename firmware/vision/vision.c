@@ -5,6 +5,10 @@
 
 #include <string.h>
 
+/* 0.2 deg (36 bam): 2.6 % of a ground distance at 3 m from a camera 230 mm up, a tenth of what the
+ * trotting body's tilt does there; an ideal camera's corrections (0.11 deg RMS) stay under it. */
+#define VISION_TILT_MIN_BAM 36
+
 void vision_default_params(vision_params_t *params)
 {
     if (params == NULL) {
@@ -72,10 +76,10 @@ vision_status_t vision_process(vision_t *vision, const hal_camera_frame_t *frame
         vision->obj.tilt_sd_q16 = tilt_sd(&vision->tilt);
         obj_update(&vision->obj, &vision->cmv, &vision->cam, &out->objects);
         (void)tilt_estimate(&vision->tilt, out->objects.tilt_obs, out->objects.tilt_obs_n, &out->tilt);
-        /* A correction under 6 bam (0.033 deg: 0.4 % of a ground distance at 3 m) is not worth the second
-         * pass (an ideal camera's frames: its learnt SD is near the floor). */
-        if (out->tilt.applied && (out->tilt.pitch_bam > 5 || out->tilt.pitch_bam < -5 || out->tilt.roll_bam > 5 ||
-                                  out->tilt.roll_bam < -5)) {
+        /* A correction under VISION_TILT_MIN_BAM is not worth the second pass: an ideal camera's frames
+         * (its learnt SD near the floor, its corrections 0.1 deg RMS) keep their percepts. */
+        if (out->tilt.applied && (out->tilt.pitch_bam >= VISION_TILT_MIN_BAM || out->tilt.pitch_bam <= -VISION_TILT_MIN_BAM ||
+                                  out->tilt.roll_bam >= VISION_TILT_MIN_BAM || out->tilt.roll_bam <= -VISION_TILT_MIN_BAM)) {
             cam_pose_t tilted = pose;
             tilted.body_pitch_bam += out->tilt.pitch_bam;
             cam_update_rolled(&vision->cam, &tilted, out->tilt.roll_bam);
