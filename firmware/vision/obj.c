@@ -178,9 +178,9 @@ static bool obj_ball(const obj_t *obj, const cmv_region_t *g, const cam_t *cam, 
     /* The region is a little larger than the ball's disc (edge pixels of the rim count as orange): the
      * observation takes its angular radius less ball_radius_bias px (in bam: px / fy rad x 65536 /
      * (2 pi)); the percept keeps the region's own, as before. */
-    const q16_t sin_obs = fix_sin(
-        half - (bam_t)fix_round_shift64(
-                   (int64_t)prm->ball_radius_bias_q16 * 10430 / fix_to_int_round(cam->params.fy_q16), 16));
+    const q16_t sin_obs = fix_sin(half - (bam_t)fix_round_shift64((int64_t)prm->ball_radius_bias_q16 * 10430 /
+                                                                      fix_to_int_round(cam->params.fy_q16),
+                                                                  16));
     const int32_t d_obs = sin_obs > 0 ? fix_muldiv(prm->ball_radius_mm, FIX_ONE, sin_obs) : INT32_MAX;
     if (!clipped && full && wmax >= 4 && wd <= 1 + wmax / 8 && dzc > 0 && d_obs > dzc + 1 && d_obs < 8000) {
         const int32_t dh = (int32_t)fix_isqrt64((uint64_t)((int64_t)d_obs * d_obs - (int64_t)dzc * dzc));
@@ -312,8 +312,8 @@ static bool obj_beacon(const obj_t *obj, const cmv_region_t *top, const cmv_regi
     int32_t zc = fix_to_int_round(cam->pos_mm_q16[2]) +
                  fix_to_int_round(fix_mul(tc, fix_from_int(d > 32767 ? 32767 : d)));
     /* A tilt of t moves the implied centre height by about d t: allowed up to 3 SDs of the tilt. */
-    const int32_t tol =
-        prm->beacon_height_tol_mm + 3 * (int32_t)fix_round_shift64((int64_t)obj->tilt_sd_q16 * (d > 32767 ? 32767 : d), 16);
+    const int32_t tol = prm->beacon_height_tol_mm +
+                        3 * (int32_t)fix_round_shift64((int64_t)obj->tilt_sd_q16 * (d > 32767 ? 32767 : d), 16);
     if (zc - prm->beacon_centre_mm > tol || prm->beacon_centre_mm - zc > tol) {
         return false;
     }
@@ -347,8 +347,8 @@ static bool obj_beacon(const obj_t *obj, const cmv_region_t *top, const cmv_regi
         const q16_t ce = fix_cos(e_exp);
         const q16_t k = (q16_t)(fix_round_shift64((int64_t)ce * ce, 16) / dd);
         const int32_t f = fix_to_int_round(cam->params.fy_q16);
-        const int32_t sd_size =
-            fix_muldiv(dzb < 0 ? -dzb : dzb, prm->tilt_beacon_height_sd_q16, f * 2 * prm->beacon_band_mm);
+        const int32_t sd_size = fix_muldiv(dzb < 0 ? -dzb : dzb, prm->tilt_beacon_height_sd_q16,
+                                           f * 2 * prm->beacon_band_mm);
         /* the boundary row: its mixed pixels go to either band, as noisy as an edge (sd_h, not sd_row:
          * visioncheck's ideal camera, residuals 0.15 deg SD) */
         obj_tilt_obs(cam, rm.elevation_bam, e_exp, p->bearing_bam, k,

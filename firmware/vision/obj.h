@@ -22,8 +22,8 @@
  *   region is taller than 1.5 x (goal height at its ground distance) + 4 px; a ball or
  *   goal whose ground contact lies at or above the horizon; a ball whose pixel radius differs
  *   from the radius expected at its ground-plane distance by more than size_tolerance (or only
- *   when larger, if it touches the image border) unless its elevation agrees with its size within
- *   the tilt's uncertainty (tilt_sd_q16); a beacon whose implied centre height is further than
+ *   when larger, if it touches the image border) unless the camera tilts (tilt_sd_q16 above the
+ *   observation's own noise) and its elevation agrees with its size within 3 SDs; a beacon whose implied centre height is further than
  *   beacon_height_tol_mm (plus 3 tilt SDs times its distance) from the known one.
  * Tilt observations (issue 28): the accepted ball, if unclipped and round, and each accepted beacon
  *   give the residual of their measured elevation against the one their size-based distance implies
@@ -91,12 +91,12 @@ typedef struct {
     /* Measurement noise of the tilt observations (tilt.h), pixels: the ball's angular radius, a
      * beacon's angular height (two edges), an elevation (a centroid or a band boundary). */
     q16_t tilt_ball_radius_sd_q16; /* 0.2 px */
-    /* The ball region's angular radius exceeds the disc's by this much, for the tilt observation
-     * (visioncheck's ideal camera, 0.2-2.5 m: 0.04-0.11 px over; 0.05 px; 0.08 left the residuals
-     * unbiased but is not used for the percept's own size-based distance, which stays as it was). */
+    /* The ball region's angular radius exceeds the disc's by this much (0.05 px; visioncheck's ideal
+     * camera, 0.2-2.5 m: 0.04-0.11 px over): taken off for the tilt observation only, the percept's
+     * own size-based distance stays as it was (with it, the ideal camera's games were worse). */
     q16_t ball_radius_bias_q16;
     q16_t tilt_beacon_height_sd_q16; /* 0.5 px */
-    q16_t tilt_row_sd_q16;         /* 0.3 px */
+    q16_t tilt_row_sd_q16;           /* 0.3 px */
 } obj_params_t;
 
 typedef struct {

@@ -55,11 +55,11 @@ typedef struct {
 } tilt_t;
 
 typedef struct {
-    bool applied;            /* false: no correction (zero), the nominal stance */
-    bam_t pitch_bam;         /* added to the nominal body pitch (nose down positive) */
-    bam_t roll_bam;          /* body roll (left side up positive) */
-    q16_t prior_sd_q16;      /* the SD used as prior in this frame */
-    uint8_t observations;    /* used in this frame */
+    bool applied;         /* false: no correction (zero), the nominal stance */
+    bam_t pitch_bam;      /* added to the nominal body pitch (nose down positive) */
+    bam_t roll_bam;       /* body roll (left side up positive) */
+    q16_t prior_sd_q16;   /* the SD used as prior in this frame */
+    uint8_t observations; /* used in this frame */
 } tilt_est_t;
 
 typedef enum { TILT_OK = 0, TILT_ERR_ARG } tilt_status_t;

@@ -78,8 +78,9 @@ vision_status_t vision_process(vision_t *vision, const hal_camera_frame_t *frame
         (void)tilt_estimate(&vision->tilt, out->objects.tilt_obs, out->objects.tilt_obs_n, &out->tilt);
         /* A correction under VISION_TILT_MIN_BAM is not worth the second pass: an ideal camera's frames
          * (its learnt SD near the floor, its corrections 0.1 deg RMS) keep their percepts. */
-        if (out->tilt.applied && (out->tilt.pitch_bam >= VISION_TILT_MIN_BAM || out->tilt.pitch_bam <= -VISION_TILT_MIN_BAM ||
-                                  out->tilt.roll_bam >= VISION_TILT_MIN_BAM || out->tilt.roll_bam <= -VISION_TILT_MIN_BAM)) {
+        if (out->tilt.applied &&
+            (out->tilt.pitch_bam >= VISION_TILT_MIN_BAM || out->tilt.pitch_bam <= -VISION_TILT_MIN_BAM ||
+             out->tilt.roll_bam >= VISION_TILT_MIN_BAM || out->tilt.roll_bam <= -VISION_TILT_MIN_BAM)) {
             cam_pose_t tilted = pose;
             tilted.body_pitch_bam += out->tilt.pitch_bam;
             cam_update_rolled(&vision->cam, &tilted, out->tilt.roll_bam);

@@ -11,8 +11,8 @@
  *     -> obj  (obj.h)  ball, two goals, four beacons with bearing, elevation, distance,
  *                      confidence; implausible regions rejected
  *     -> tilt (tilt.h) the body's pitch and roll in this frame from the ball's and the beacons'
- *                      sizes against their elevations (issue 28); when any was seen, the camera is
- *                      posed again with the correction and obj runs once more on it
+ *                      sizes against their elevations (issue 28); a correction of 0.2 deg or more
+ *                      poses the camera again and obj runs once more on it
  *     -> radial (radial.h) 72 scan lines from the robot on the class image: obstacles,
  *                      walls, field stripes, red and blue robots, clear carpet, each with its
  *                      ground distance (report 2.1), for the local model and the world model

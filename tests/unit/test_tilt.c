@@ -15,7 +15,7 @@
 #include "vision/tilt.h"
 
 #define PI 3.14159265358979323846
-#define Q16(x) ((int32_t)lround((x) * 65536.0))
+#define Q16(x) ((int32_t)lround((x)*65536.0))
 
 static double bam_rad(int32_t b) { return b * 2.0 * PI / 65536.0; }
 
@@ -219,14 +219,10 @@ static void test_params_sanitised(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_one_observation_by_hand),
-        cmocka_unit_test(test_two_bearings_by_hand),
-        cmocka_unit_test(test_against_double_solve),
-        cmocka_unit_test(test_learns_the_tilt_sd),
-        cmocka_unit_test(test_one_outlier_bounded),
-        cmocka_unit_test(test_no_observation_no_correction),
-        cmocka_unit_test(test_bad_input_refused),
-        cmocka_unit_test(test_params_sanitised),
+        cmocka_unit_test(test_one_observation_by_hand), cmocka_unit_test(test_two_bearings_by_hand),
+        cmocka_unit_test(test_against_double_solve),    cmocka_unit_test(test_learns_the_tilt_sd),
+        cmocka_unit_test(test_one_outlier_bounded),     cmocka_unit_test(test_no_observation_no_correction),
+        cmocka_unit_test(test_bad_input_refused),       cmocka_unit_test(test_params_sanitised),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

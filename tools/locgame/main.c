@@ -83,8 +83,8 @@ static void write_tilt(const sim_t *s)
         const tilt_est_t *te = &r->fw.vision_out.tilt;
         fprintf(g_tilt, "%.3f,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%d\n", (double)s->t_us * 1e-6, i,
                 r->cam_tilt_true_rad[0] * 180.0 / PI, r->cam_tilt_true_rad[1] * 180.0 / PI,
-                te->pitch_bam * 360.0 / 65536.0, te->roll_bam * 360.0 / 65536.0, te->prior_sd_q16 / 65536.0 * 180.0 / PI,
-                te->observations);
+                te->pitch_bam * 360.0 / 65536.0, te->roll_bam * 360.0 / 65536.0,
+                te->prior_sd_q16 / 65536.0 * 180.0 / PI, te->observations);
     }
 }
 
@@ -118,6 +118,7 @@ int main(int argc, char **argv)
 {
     const char *scenario = "host_sim/scenarios/default.yaml", *table_path = "data/tables/default.cmvt";
     const char *csv = NULL, *tilt_csv = NULL;
+    char err_tilt[512];
     double seed = -1, duration = -1;
     if (tool_help(argc, argv, usage)) {
         return 0;
@@ -154,14 +155,6 @@ int main(int argc, char **argv)
         fprintf(stderr, "locgame: --csv FILE is needed\n%s", usage);
         return 2;
     }
-    if (tilt_csv != NULL) {
-        g_tilt = fopen(tilt_csv, "w");
-        if (g_tilt == NULL) {
-            fprintf(stderr, "locgame: cannot write %s\n", tilt_csv);
-            return 1;
-        }
-        fprintf(g_tilt, "t_s,robot,true_pitch_deg,true_roll_deg,est_pitch_deg,est_roll_deg,sd_deg,observations\n");
-    }
     static sim_params_t p;
     sim_default_params(&p);
     scenario_out_t so;
@@ -196,6 +189,17 @@ int main(int argc, char **argv)
         return 1;
     }
     FILE *f = out.fp;
+    static afile_t tilt_out;
+    if (tilt_csv != NULL) {
+        if (afile_open(&tilt_out, tilt_csv, err_tilt, sizeof err_tilt) != 0) {
+            fprintf(stderr, "locgame: cannot write %s\n", err_tilt);
+            afile_abort(&out);
+            sim_free(&s);
+            return 1;
+        }
+        g_tilt = tilt_out.fp;
+        fprintf(g_tilt, "t_s,robot,true_pitch_deg,true_roll_deg,est_pitch_deg,est_roll_deg,sd_deg,observations\n");
+    }
     fputs("t_s,team,number,true_x_mm,true_y_mm,true_heading_rad,belief_x_mm,belief_y_mm,belief_heading_rad,"
           "err_mm,heading_err_deg,mirror_err_mm,sigma_mm,confidence,frames_since_landmark,landmarks,resets,"
           "situation,kicking,goals,percept_bearing_err_deg,percept_dist_err_mm,bad_percepts,penalised\n",
@@ -219,11 +223,14 @@ int main(int argc, char **argv)
     }
     if (afile_commit(&out, err, sizeof err) != 0) {
         fprintf(stderr, "locgame: cannot write %s\n", err);
+        if (g_tilt != NULL) {
+            afile_abort(&tilt_out);
+        }
         sim_free(&s);
         return 1;
     }
-    if (g_tilt != NULL && fclose(g_tilt) != 0) {
-        fprintf(stderr, "locgame: cannot write %s\n", tilt_csv);
+    if (g_tilt != NULL && afile_commit(&tilt_out, err_tilt, sizeof err_tilt) != 0) {
+        fprintf(stderr, "locgame: cannot write %s\n", err_tilt);
         sim_free(&s);
         return 1;
     }
