@@ -244,10 +244,9 @@ static void ball_stop(const ksel_params_t *p, const ksel_in_t *in, int32_t phi_b
 static int32_t place_cost_mm(const ksel_params_t *p, int32_t x, int32_t y)
 {
     const int32_t ay = fix_abs_sat(y);
-    int32_t to_wall = fix_min(p->wall_y_mm - ay, p->wall_x_mm - fix_abs_sat(x));
-    if (x >= 0 && ay < p->goal_half_mm) {
-        to_wall = fix_min(p->wall_y_mm - ay, fix_hypot(p->wall_x_mm - x, p->goal_half_mm - ay));
-    }
+    const int32_t to_end = x >= 0 && ay < p->goal_half_mm ? fix_hypot(p->wall_x_mm - x, p->goal_half_mm - ay)
+                                                          : p->wall_x_mm - fix_abs_sat(x);
+    const int32_t to_wall = fix_min(p->wall_y_mm - ay, to_end);
     const int32_t in_margin = fix_clamp(p->wall_margin_mm - to_wall, 0, p->wall_margin_mm);
     return fix_hypot(p->goal_x_mm - x, y) + (int32_t)(((int64_t)p->wall_cost_q16 * in_margin) >> 16);
 }
@@ -367,20 +366,20 @@ ksel_status_t ksel_update(ksel_t *st, const ksel_in_t *in, ksel_out_t *out)
         return KSEL_ERR_ARG;
     }
     const ksel_params_t *p = &st->params;
-    const int32_t gb = place_cost_mm(p, in->ball_x_mm, in->ball_y_mm);
+    const int32_t cost_b = place_cost_mm(p, in->ball_x_mm, in->ball_y_mm);
     const int32_t goal_dir = fix_atan2(-in->ball_y_mm, p->goal_x_mm - in->ball_x_mm);
     ksel_option_t now = {HAL_KICK_NONE, 0, 0, 0, INT64_MIN}, best = now, o;
     for (int k = HAL_KICK_NONE + 1; k < HAL_KICK_COUNT; k++) {
         if (!p->kicks[k].use) {
             continue;
         }
-        evaluate(p, in, (hal_kick_t)k, in->heading_bam, gb, &o);
+        evaluate(p, in, (hal_kick_t)k, in->heading_bam, cost_b, &o);
         if (o.key > now.key) {
             now = o;
         }
         int32_t h;
         if (standable_heading(p, in, goal_dir - p->kicks[k].angle_bam, in->heading_bam, &h)) {
-            evaluate(p, in, (hal_kick_t)k, h, gb, &o);
+            evaluate(p, in, (hal_kick_t)k, h, cost_b, &o);
             if (o.key > best.key) {
                 best = o;
             }

@@ -9,11 +9,12 @@
  * too slow under valgrind.) */
 #define STEPS 2000
 
-static double stop_opp(const ref_ksel_scene_t *s, double c, double sn, double limit)
+/* The nearest opponent in the way of a ball from (x, y) along (c, sn), closer than limit. */
+static double stop_opp(const ref_ksel_scene_t *s, double x, double y, double c, double sn, double limit)
 {
     double best = limit;
     for (int i = 0; i < s->opp_count; i++) {
-        const double rx = s->opp_x[i] - s->ball_x, ry = s->opp_y[i] - s->ball_y;
+        const double rx = s->opp_x[i] - x, ry = s->opp_y[i] - y;
         const double along = rx * c + ry * sn, across = rx * sn - ry * c;
         if (along > 0 && along < best && fabs(across) < s->block_radius) {
             best = along;
@@ -46,7 +47,7 @@ double ref_ksel_p_goal(const ref_ksel_scene_t *s, const ref_ksel_kick_t *k, doub
         const double c = cos(phi), sn = sin(phi);
         const double t = dx / c;
         const double reach = 0.5 * erfc((t - k->dist) / (k->dist_sd * sqrt(2.0)));
-        if (stop_opp(s, c, sn, t) >= t) {
+        if (stop_opp(s, s->ball_x, s->ball_y, c, sn, t) >= t) {
             acc += dens * reach * h;
         }
     }
@@ -74,14 +75,7 @@ static void roll(const ref_ksel_scene_t *s, double x, double y, double c, double
         hy = fmax(hy, 0);
         const int end_wall = hx <= hy;
         const double hit = fmin(hx, hy);
-        double go = fmin(dist, hit);
-        for (int i = 0; i < s->opp_count; i++) {
-            const double rx = s->opp_x[i] - x, ry = s->opp_y[i] - y;
-            const double along = rx * c + ry * sn, across = rx * sn - ry * c;
-            if (along > 0 && along < go && fabs(across) < s->block_radius) {
-                go = along;
-            }
-        }
+        const double go = stop_opp(s, x, y, c, sn, fmin(dist, hit));
         x += go * c;
         y += go * sn;
         if (go < hit || b >= s->bounces || (end_wall && fabs(y) < s->goal_half)) {
@@ -113,10 +107,9 @@ static void roll(const ref_ksel_scene_t *s, double x, double y, double c, double
 /* A place's cost (ksel.h): its distance to the goal's centre, more within the walls' margin. */
 static double place_cost(const ref_ksel_scene_t *s, double x, double y)
 {
-    double to_wall = fmin(s->wall_y - fabs(y), s->wall_x - fabs(x));
-    if (x >= 0 && fabs(y) < s->goal_half) {
-        to_wall = fmin(s->wall_y - fabs(y), hypot(s->wall_x - x, s->goal_half - fabs(y)));
-    }
+    const double to_end = x >= 0 && fabs(y) < s->goal_half ? hypot(s->wall_x - x, s->goal_half - fabs(y))
+                                                           : s->wall_x - fabs(x);
+    const double to_wall = fmin(s->wall_y - fabs(y), to_end);
     return hypot(s->goal_x - x, y) + s->wall_cost * fmin(fmax(s->wall_margin - to_wall, 0), s->wall_margin);
 }
 

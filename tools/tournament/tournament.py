@@ -76,6 +76,7 @@ class Game:
         r = rows[0]
         self.seed, self.tag = seed, tag
         x, y = ("red", "blue") if tag == "xr" else ("blue", "red")
+        self.colour = {"x": x, "y": y}
         try:
             self.config = {"x": r[f"{x}_config"], "y": r[f"{y}_config"]}
             self.radio_loss = float(r["radio_loss"])
@@ -203,7 +204,7 @@ def kick_figures(c):
             path = os.path.join(c["dir"], f"kicks_{g.seed}_{g.tag}.csv")
             if not os.path.exists(path):
                 continue
-            colour = ("red" if g.tag == "xr" else "blue") if side == "x" else ("blue" if g.tag == "xr" else "red")
+            colour = g.colour[side]
             n_games += 1
             for r in read_rows(path):
                 if r["event"] != "kick" or r["team"] != colour:
