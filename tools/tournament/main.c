@@ -62,7 +62,6 @@ static const char usage[] =
 
 /* What one team did over the game; counts are camera-frame samples unless named otherwise. */
 typedef struct {
-    int sign; /* +1: attacks +x (field frame), -1: attacks -x */
     int goals, own_goals;
     uint64_t ball_own_half;  /* the ball's centre in this team's own half (attack frame x < 0) */
     double ball_x_sum_mm;    /* the ball's x in this team's attack frame, summed */
@@ -119,7 +118,9 @@ static void sample(const sim_t *s, tour_game_t *g)
     g->samples++;
     for (int team = 0; team < SIM_TEAMS; team++) {
         team_stats_t *t = &g->t[team];
-        const double bx = t->sign * bp.x_mm;
+        /* The ends change at half time: the attack frame is the one of this moment. */
+        const int sign = sim_attack_sign(s, team);
+        const double bx = sign * bp.x_mm;
         t->ball_own_half += bx < 0;
         t->ball_x_sum_mm += bx;
         const bool at_wall = s->p.field->length_mm / 2.0 - fabs(bp.x_mm) < WALL_MM ||
@@ -145,7 +146,7 @@ static void sample(const sim_t *s, tour_game_t *g)
             const bool att = attacking(r->fw.bhv_out.role);
             attackers += att;
             set |= att ? 1u << i : 0u;
-            const double depth = box_depth_mm(s->p.field, -t->sign, pp.x_mm, pp.y_mm);
+            const double depth = box_depth_mm(s->p.field, -sign, pp.x_mm, pp.y_mm);
             if (depth > 0) {
                 t->box++;
                 t->box_attacking += att;
@@ -175,14 +176,12 @@ static void sample(const sim_t *s, tour_game_t *g)
 }
 
 /* +1 when the team attacks +x in the field frame, else -1. */
-static double attack_sign(const sim_t *s, int team) { return (team == 0) == (s->p.red_attacks_x >= 0) ? 1.0 : -1.0; }
-
 static void write_kick(FILE *f, const sim_t *s, const sim_kick_event_t *e)
 {
     static const char *const kick_name[HAL_KICK_COUNT] = {"none",      "forward",         "head_right",
                                                           "head_left", "hard_head_right", "hard_head_left"};
     const sim_robot_t *r = &s->robots[e->robot];
-    const double sg = attack_sign(s, r->team);
+    const double sg = sim_attack_sign(s, r->team);
     const double dir = sg > 0 ? e->angle_rad : e->angle_rad + M_PI;
     fprintf(f, "%.3f,kick,%s,%d,%s,%.0f,%.0f,%.1f,%.0f,%.0f,%.0f\n", (double)e->t_us * 1e-6,
             r->team == 0 ? "red" : "blue", r->number,
@@ -210,14 +209,14 @@ static void track_touch(const sim_t *s, tour_game_t *g, uint32_t *ball_contacts,
     }
 }
 
-static void write_positions(FILE *f, const sim_t *s, const tour_game_t *g)
+static void write_positions(FILE *f, const sim_t *s)
 {
     phys_pose_t bp;
     sim_ball(s, &bp);
     for (int i = 0; i < s->p.robot_count; i++) {
         const sim_robot_t *r = &s->robots[i];
         const bhv_out_t *o = &r->fw.bhv_out;
-        const int sign = g->t[r->team].sign;
+        const int sign = sim_attack_sign(s, r->team);
         phys_pose_t pp;
         sim_robot_pose(s, i, &pp);
         fprintf(f, "%.3f,%u,%u,%s,%s,%d,%.0f,%.0f,%.0f,%.0f,%d,%d,%d,%.0f,%.0f\n", (double)s->t_us * 1e-6, r->team,
@@ -513,8 +512,6 @@ int main(int argc, char **argv)
     }
     static tour_game_t g;
     g.last_touch = NO_ROBOT;
-    g.t[0].sign = p.red_attacks_x < 0 ? -1 : 1;
-    g.t[1].sign = -g.t[0].sign;
     uint32_t ball_contacts[SIM_MAX_ROBOTS] = {0}, kick_events = 0, cam_frames = 0;
     int score[SIM_TEAMS] = {0, 0};
     const int64_t end_us = (int64_t)llround(p.duration_s * 1e6);
@@ -556,7 +553,7 @@ int main(int argc, char **argv)
             }
         }
         if (pos_open && s.t_us >= next_pos_us) {
-            write_positions(pos_f.fp, &s, &g);
+            write_positions(pos_f.fp, &s);
             next_pos_us += every_us;
         }
     }
