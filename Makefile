@@ -32,11 +32,13 @@ fw_flags = $(filter-out $(INC),$(1)) $(FW_INC)
 DEPFLAGS = -MMD -MP
 
 # Host. The firmware is also compiled with -mgeneral-regs-only, so any float that slips into
-# firmware/ is a compile error on the host too, not only in the MIPS disassembly check.
+# firmware/ is a compile error on the host too, not only in the MIPS disassembly check. It is
+# built at -O3 on the host: it is integer code, so the results are the same as at -O2, and the
+# simulator runs eight robots' firmware (issue 26: 4 % fewer instructions in the game).
 HOST_CC := gcc
 HOST_CXX := g++
 HOST_CFLAGS := $(CSTD) $(WARN) -O2 -g -D_DEFAULT_SOURCE $(INC)
-HOST_FW_CFLAGS := $(call fw_flags,$(HOST_CFLAGS)) -mgeneral-regs-only
+HOST_FW_CFLAGS := $(call fw_flags,$(HOST_CFLAGS)) -O3 -mgeneral-regs-only
 # make coverage builds the host variant in its own folder with COVERAGE=1: every host object
 # and program with gcc --coverage, the firmware at -O0 so that lines and branches are the
 # source's (tools/check/coverage.sh). The counters are updated atomically: the simulator runs
