@@ -8,7 +8,7 @@
 #include <string.h>
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#include <immintrin.h> /* the AVX2 passes (box_run_avx2, shade_avx2), each picked at run time */
+#include <immintrin.h> /* the AVX2 passes (box_run_avx2, ball_row_avx2, shade_avx2), each picked at run time */
 #endif
 
 /* The per-pixel passes (RENDER_HOT): on x86-64 gcc compiles each twice, for AVX2 and for the
@@ -1085,6 +1085,62 @@ static int ball_cols(const double q[3], double qq, const double d0[3], const dou
     return 1;
 }
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(RENDER_NO_CLONES)
+#define BALL_ROW_AVX2 1
+/* draw_ball's columns lo..hi of row j four at a time, where there is AVX2. The rays are the same
+ * sums as one column at a time (d += du, from the ray d of column lo), made one by one and put
+ * in lanes; then per lane the same IEEE operations in the same order (a, b, disc, t =
+ * (-b - sqrt(disc)) / a, the test t > 0 && t < depth, (float) t), so the same bits (test_render_isa
+ * compares it with the plain loop). A lane where disc < 0 gets a NaN root, which fails the test
+ * as the plain loop's `continue` does. Columns past hi are masked off (loads too: the last row's
+ * last columns end the image). */
+__attribute__((noinline, target("avx2"))) static void ball_row_avx2(const rays_t *rs, const double q[3], double qq,
+                                                                    double d[3], int j, int lo, int hi,
+                                                                    render_image_t *out)
+{
+    const __m256d q0 = _mm256_set1_pd(q[0]), q1 = _mm256_set1_pd(q[1]), q2 = _mm256_set1_pd(q[2]);
+    const __m256d vqq = _mm256_set1_pd(qq), zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
+    float *dep = out->depth + j * RENDER_W;
+    uint8_t *pm = out->mat + j * RENDER_W, *po = out->obj + j * RENDER_W;
+    const uint32_t vm = 0x01010101u * RMAT_BALL, vo = 0x01010101u * ROBJ_BALL;
+    for (int i = lo; i <= hi; i += 4) {
+        double dx[4], dy[4], dz[4];
+        for (int k = 0; k < 4; k++) {
+            dx[k] = d[0];
+            dy[k] = d[1];
+            dz[k] = d[2];
+            step_ray(rs, d);
+        }
+        const int n = hi - i + 1 < 4 ? hi - i + 1 : 4;
+        const int valid = (1 << n) - 1;
+        const __m128i lanes = _mm_cmplt_epi32(_mm_set_epi32(3, 2, 1, 0), _mm_set1_epi32(n));
+        const __m256d x = _mm256_loadu_pd(dx), y = _mm256_loadu_pd(dy), z = _mm256_loadu_pd(dz);
+        const __m256d a = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)), _mm256_mul_pd(z, z));
+        const __m256d b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(q0, x), _mm256_mul_pd(q1, y)), _mm256_mul_pd(q2, z));
+        const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(a, vqq));
+        const __m256d t = _mm256_div_pd(_mm256_sub_pd(_mm256_xor_pd(b, sign), _mm256_sqrt_pd(disc)), a);
+        const __m128 df = _mm_maskload_ps(dep + i, lanes);
+        const int bits = valid & _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(t, zero, _CMP_GT_OQ),
+                                                                  _mm256_cmp_pd(t, _mm256_cvtps_pd(df), _CMP_LT_OQ)));
+        if (bits == 15) {
+            _mm_storeu_ps(dep + i, _mm256_cvtpd_ps(t));
+            memcpy(pm + i, &vm, sizeof vm);
+            memcpy(po + i, &vo, sizeof vo);
+        } else if (bits != 0) {
+            float tf[4];
+            _mm_storeu_ps(tf, _mm256_cvtpd_ps(t));
+            for (int k = 0; k < 4; k++) {
+                if (bits & (1 << k)) {
+                    dep[i + k] = tf[k];
+                    pm[i + k] = RMAT_BALL;
+                    po[i + k] = ROBJ_BALL;
+                }
+            }
+        }
+    }
+}
+#endif
+
 RENDER_HOT static void draw_ball(const render_t *r, const render_scene_t *s, const simcam_pose_t *c, const rays_t *rs,
                                  render_image_t *out)
 {
@@ -1096,6 +1152,9 @@ RENDER_HOT static void draw_ball(const render_t *r, const render_scene_t *s, con
     }
     const double q[3] = {rs->o[0] - s->ball_x_mm, rs->o[1] - s->ball_y_mm, rs->o[2] - R};
     const double qq = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] - R * R;
+#ifdef BALL_ROW_AVX2
+    const int wide = __builtin_cpu_supports("avx2");
+#endif
     for (int j = rc.j0; j <= rc.j1; j++) {
         double d[3], d0[3];
         pixel_ray(rs, 0, j, d0);
@@ -1108,6 +1167,12 @@ RENDER_HOT static void draw_ball(const render_t *r, const render_scene_t *s, con
         for (int i = rc.i0; i < lo; i++) {
             step_ray(rs, d);
         }
+#ifdef BALL_ROW_AVX2
+        if (wide) {
+            ball_row_avx2(rs, q, qq, d, j, lo, hi, out);
+            continue;
+        }
+#endif
         for (int i = lo; i <= hi; i++, step_ray(rs, d)) {
             const double a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
             const double b = q[0] * d[0] + q[1] * d[1] + q[2] * d[2];
