@@ -168,7 +168,8 @@ install: $(SIM_BIN)
 
 # Scenario tests: one line per check ("ok NAME" / "FAIL NAME: why"), then
 # "sim-tests: N passed, N failed" (parsed by tests/run_tests.sh).
-test-sim: $(SIM_TESTS) $(SIM_BIN) $(BUILD)/host/bin/kicklab $(BUILD)/host/bin/walklab-trial $(BUILD)/host/bin/camcalib
+test-sim: $(SIM_TESTS) $(SIM_BIN) $(BUILD)/host/bin/kicklab $(BUILD)/host/bin/walklab-trial $(BUILD)/host/bin/gawalk \
+          $(BUILD)/host/bin/camcalib
 	@BUILD=$(BUILD) tests/sim/run.sh $(SIM_TESTS)
 
 # Speed of a 4-against-4 game with all eight cameras at 30 Hz, and where the time goes: the
