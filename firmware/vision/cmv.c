@@ -386,3 +386,61 @@ const cmv_region_t *cmv_region(const cmv_t *cmv, uint8_t cls, size_t i)
     }
     return &cmv->regions[cmv->class_first[cls] + i];
 }
+
+bool cmv_region_column(const cmv_t *cmv, const cmv_region_t *g, uint16_t x, uint16_t *y_first, uint16_t *y_last)
+{
+    if (cmv == NULL || g == NULL || y_first == NULL || y_last == NULL) {
+        return false;
+    }
+    /* Every run's parent is its root after cmv_select, and a region's root is its first run. */
+    bool any = false;
+    for (size_t k = g->first_run; k < cmv->run_count && cmv->runs[k].y <= g->y_max; k++) {
+        const cmv_run_t *r = &cmv->runs[k];
+        if (cmv->parent[k] != g->first_run || x < r->x0 || x > r->x1) {
+            continue;
+        }
+        if (!any) {
+            *y_first = r->y;
+            any = true;
+        }
+        *y_last = r->y;
+    }
+    return any;
+}
+
+const cmv_run_t *cmv_region_last_run(const cmv_t *cmv, const cmv_region_t *g)
+{
+    if (cmv == NULL || g == NULL) {
+        return NULL;
+    }
+    const cmv_run_t *last = NULL;
+    for (size_t k = g->first_run; k < cmv->run_count && cmv->runs[k].y <= g->y_max; k++) {
+        if (cmv->parent[k] == g->first_run) {
+            last = &cmv->runs[k];
+        }
+    }
+    return last;
+}
+
+bool cmv_box_has_class(const cmv_t *cmv, uint32_t class_mask, uint16_t x0, uint16_t x1, uint16_t y0, uint16_t y1)
+{
+    if (cmv == NULL) {
+        return false;
+    }
+    size_t lo = 0, hi = cmv->run_count; /* the first run with y >= y0: runs are in raster order */
+    while (lo < hi) {
+        const size_t mid = lo + (hi - lo) / 2u;
+        if (cmv->runs[mid].y < y0) {
+            lo = mid + 1u;
+        } else {
+            hi = mid;
+        }
+    }
+    for (size_t k = lo; k < cmv->run_count && cmv->runs[k].y <= y1; k++) {
+        const cmv_run_t *r = &cmv->runs[k];
+        if (((class_mask >> r->cls) & 1u) != 0u && r->x0 <= x1 && r->x1 >= x0) {
+            return true;
+        }
+    }
+    return false;
+}

@@ -92,4 +92,17 @@ cmv_status_t cmv_update(cmv_t *cmv, const uint8_t *classes, uint16_t w, uint16_t
 /* The i-th largest region of class c, or NULL. */
 const cmv_region_t *cmv_region(const cmv_t *cmv, uint8_t cls, size_t i);
 
+/* The first and last row region g (one of this frame's, from cmv_region) covers in column x: true
+ * when it covers any. Its runs are read from its first one to its last row, so the cost is that of
+ * the runs of every class in those rows. */
+bool cmv_region_column(const cmv_t *cmv, const cmv_region_t *g, uint16_t x, uint16_t *y_first, uint16_t *y_last);
+
+/* True when a run of a class in class_mask (bit c: class c; only classes that form runs, see
+ * region_class_mask) covers a pixel of the box x0..x1, y0..y1 (inclusive). Binary search for the
+ * first row, then the runs of the box's rows. */
+bool cmv_box_has_class(const cmv_t *cmv, uint32_t class_mask, uint16_t x0, uint16_t x1, uint16_t y0, uint16_t y1);
+
+/* Region g's last run in raster order (the last run of its lowest row), at the same cost. */
+const cmv_run_t *cmv_region_last_run(const cmv_t *cmv, const cmv_region_t *g);
+
 #endif /* CMPACK_VISION_CMV_H */

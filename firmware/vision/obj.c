@@ -27,6 +27,9 @@ void obj_default_params(obj_params_t *p)
     p->tilt_ball_radius_sd_q16 = 13107;   /* 0.2 px */
     p->tilt_beacon_height_sd_q16 = 32768; /* 0.5 px */
     p->tilt_row_sd_q16 = 19661;           /* 0.3 px */
+    p->tilt_goal_min_px = 8;
+    p->tilt_goal_height_mm = 305;
+    p->tilt_goal_foot_px = 4;
 }
 
 void obj_init(obj_t *obj, const obj_params_t *params)
@@ -59,6 +62,15 @@ static void obj_tilt_obs(const cam_t *cam, bam_t e_meas, bam_t e_exp, bam_t psi,
     o->j_q16[0] = fix_sat32(-(int64_t)cp - (int64_t)xc * k_q16);
     o->j_q16[1] = fix_sat32((int64_t)sp + (int64_t)yc * k_q16);
     o->var_q32 = (int64_t)sd_q16 * sd_q16;
+    o->estimate_only = false;
+}
+
+/* The tilt's part of an observation's residual variance, s^2 |J|^2 (Q32 rad^2). */
+static int64_t obj_tilt_var(const obj_t *obj, const tilt_obs_t *o)
+{
+    const int64_t s2 = (int64_t)obj->tilt_sd_q16 * obj->tilt_sd_q16;
+    const int64_t jj = fix_round_shift64((int64_t)o->j_q16[0] * o->j_q16[0] + (int64_t)o->j_q16[1] * o->j_q16[1], 16);
+    return fix_round_shift64(s2 * jj, 16);
 }
 
 /* Within the gate of 3 SDs of the residual the tilt's prior and the measurement give; only when the
@@ -66,9 +78,7 @@ static void obj_tilt_obs(const cam_t *cam, bam_t e_meas, bam_t e_exp, bam_t psi,
  * ideal camera's percepts stay as they were (test_loc_game's seeds 1-2 lost their p90 otherwise). */
 static bool obj_tilt_gate(const obj_t *obj, const tilt_obs_t *o)
 {
-    const int64_t s2 = (int64_t)obj->tilt_sd_q16 * obj->tilt_sd_q16;
-    const int64_t jj = fix_round_shift64((int64_t)o->j_q16[0] * o->j_q16[0] + (int64_t)o->j_q16[1] * o->j_q16[1], 16);
-    const int64_t t2 = fix_round_shift64(s2 * jj, 16);
+    const int64_t t2 = obj_tilt_var(obj, o);
     return t2 > o->var_q32 && (int64_t)o->resid_q16 * o->resid_q16 <= 9 * (o->var_q32 + t2);
 }
 
@@ -238,8 +248,103 @@ static bool obj_ball(const obj_t *obj, const cmv_region_t *g, const cam_t *cam, 
     return true;
 }
 
-static bool obj_goal(const obj_params_t *prm, const cmv_region_t *g, const cam_t *cam, obj_percept_t *p)
+/*
+ * A goal's tilt observation. With the camera below the walls' top, the goal's highest pixel is the top
+ * of its nearest vertical edge (a front corner, or where the image's side border cuts the goal) and its
+ * lowest pixel that edge's foot. The edge's column is the first run's (the highest pixel) or the last
+ * run's (the lowest), whichever the goal covers over more rows; in that one column the goal's rows are
+ * a vertical segment of height H at one horizontal distance d = H / (t_top - t_foot), from the slopes
+ * of the rays through its top and bottom pixel edges, as a beacon's (obj.h); a camera's roll, which
+ * moves the two corners' rows apart, does not enter it. The foot should then be at atan(-z_cam / d);
+ * the measured elevation is that foot ray's. Measurement SD as a beacon's: z_cam sd_h / (f H) from the
+ * size, sd_h / f from the foot's edge.
+ * No observation (false) when the column's rows fall short of the region's by more than
+ * tilt_goal_foot_px + 1/6 of its height (that edge's foot or top is hidden), the segment touches the
+ * image's top or bottom border or is under tilt_goal_min_px rows, or a robot's uniform (red, blue)
+ * lies in the goal's box or the two rows below it (a goalie before its goal hides the feet).
+ */
+static bool obj_goal_tilt_obs(const obj_params_t *prm, const cmv_t *cmv, const cmv_region_t *g, const cam_t *cam,
+                              tilt_obs_t *obs)
 {
+    /* The nearest edge's column: the highest pixel's (the first run's) or the lowest's (the last run's),
+     * whichever column the goal covers over more rows (a robot or the image border hides the other's
+     * foot or top; with the camera rolled the two corners' columns both span the edge). */
+    const cmv_run_t *ends[2] = {&cmv->runs[g->first_run], cmv_region_last_run(cmv, g)};
+    uint16_t y_top = 0, y_foot = 0, col = 0;
+    bool found = false;
+    for (int e = 0; e < 2; e++) {
+        uint16_t yt, yf;
+        const uint16_t x = ends[e] != NULL ? (uint16_t)((ends[e]->x0 + ends[e]->x1) / 2u) : 0u;
+        if (ends[e] != NULL && cmv_region_column(cmv, g, x, &yt, &yf) && (!found || yf - yt > y_foot - y_top)) {
+            y_top = yt;
+            y_foot = yf;
+            col = x;
+            found = true;
+        }
+    }
+    const int32_t h_px = (int32_t)y_foot - (int32_t)y_top + 1;
+    if (!found || y_top == 0u || y_foot + 1u >= cam->params.height || h_px < prm->tilt_goal_min_px ||
+        (int32_t)(g->y_max - g->y_min + 1u) - h_px > prm->tilt_goal_foot_px + (int32_t)(g->y_max - g->y_min) / 6) {
+        return false;
+    }
+    const uint16_t below = (uint16_t)(g->y_max + 2u < cam->params.height ? g->y_max + 2u : cam->params.height - 1u);
+    if (cmv_box_has_class(cmv, 1u << SEG_RED | 1u << SEG_BLUE, g->x_min, g->x_max, g->y_min, below)) {
+        return false;
+    }
+    const q16_t col_q16 = (q16_t)col * 65536;
+    cam_ray_t top, foot;
+    cam_pixel_to_ray(cam, col_q16, y_top * 65536 - 32768, &top);
+    cam_pixel_to_ray(cam, col_q16, y_foot * 65536 + 32768, &foot);
+    const q16_t tt = fix_div(top.dir_q16[2], fix_hypot(top.dir_q16[0], top.dir_q16[1]));
+    const q16_t tb = fix_div(foot.dir_q16[2], fix_hypot(foot.dir_q16[0], foot.dir_q16[1]));
+    if (tt <= tb) {
+        return false;
+    }
+    const int32_t d = fix_muldiv(prm->tilt_goal_height_mm, FIX_ONE, tt - tb); /* horizontal, camera */
+    const int32_t zcam = fix_to_int_round(cam->pos_mm_q16[2]);
+    if (zcam <= 0 || zcam >= prm->tilt_goal_height_mm || d < 2 * zcam || d > 8000) {
+        return false; /* the geometry above (camera below the top, far enough) does not hold */
+    }
+    const bam_t e_exp = fix_atan2(-zcam, d);
+    const q16_t ce = fix_cos(e_exp);
+    const q16_t k = (q16_t)(fix_round_shift64((int64_t)ce * ce, 16) / d);
+    const int32_t f = fix_to_int_round(cam->params.fy_q16);
+    const int32_t sd_size = fix_muldiv(zcam, prm->tilt_beacon_height_sd_q16, f * prm->tilt_goal_height_mm);
+    obj_tilt_obs(cam, foot.elevation_bam, e_exp, foot.bearing_bam, k,
+                 fix_hypot(sd_size, prm->tilt_beacon_height_sd_q16 / f), obs);
+    /* A goal corrects the frame it is seen in but does not teach the tilt's SD: its residuals have a
+     * longer tail than its noise model (visioncheck's ideal camera: MAD 0.07 deg, but 1 % over 1.8 deg),
+     * and taught an untilted camera enough tilt to change its radial vision's tables. */
+    obs->estimate_only = true;
+    return true;
+}
+
+/* False when no goal observation can pass obj_goal's test s^2 |J|^2 > 4 v in this frame, so its runs need
+ * not be read (an untilted camera's frames: its learnt SD under the edge's noise). A bound: v >= e^2,
+ * e = the foot edge's SD (obj_goal_tilt_obs' second term), and |J| <= 1 + (|x| + |y|) k with
+ * k <= 1 / d <= 1 / (2 z_cam) (obj_tilt_obs' J for a camera at x, y; obj_goal_tilt_obs needs
+ * d >= 2 z_cam), with 1/8 to spare for the rounding of both. */
+static bool obj_goal_tilt_possible(const obj_t *obj, const cam_t *cam)
+{
+    const int32_t zcam = fix_to_int_round(cam->pos_mm_q16[2]), f = fix_to_int_round(cam->params.fy_q16);
+    if (zcam <= 0 || f <= 0) {
+        return false;
+    }
+    const int64_t xy = (int64_t)fix_abs_sat(fix_to_int_round(cam->pos_mm_q16[0])) +
+                       fix_abs_sat(fix_to_int_round(cam->pos_mm_q16[1]));
+    const int64_t j_q16 = FIX_ONE + 2 + xy * FIX_ONE / (2 * zcam);
+    const int64_t jj_q16 = fix_round_shift64(j_q16 * j_q16, 16);
+    const int64_t s2 = (int64_t)obj->tilt_sd_q16 * obj->tilt_sd_q16;
+    const int64_t t2_max = fix_round_shift64(s2 * jj_q16, 16) * 9 / 8 + 1;
+    const int64_t e = obj->params.tilt_beacon_height_sd_q16 / f - 1;
+    return t2_max > 4 * e * e;
+}
+
+static bool obj_goal(const obj_t *obj, const cmv_t *cmv, const cmv_region_t *g, const cam_t *cam, obj_percept_t *p,
+                     tilt_obs_t *obs, bool *has_obs)
+{
+    const obj_params_t *prm = &obj->params;
+    *has_obs = false;
     if (g->area_px < prm->goal_min_area_px) {
         return false;
     }
@@ -263,6 +368,14 @@ static bool obj_goal(const obj_params_t *prm, const cmv_region_t *g, const cam_t
     }
     obj_fill_image(p, g);
     p->elevation_bam = ray.elevation_bam;
+    /* A goal observes the tilt only where the camera tilts clearly more than the observation's own
+     * noise (s^2 |J|^2 > 4 v) and within 3 SDs (obj_tilt_gate, as a ball's size check): beyond, a foot
+     * hidden by a robot or a mistaken edge is likelier than a tilt. With every goal observation used,
+     * or with the ball's gate alone (s^2 |J|^2 > v), an untilted camera's games (make loc-game) were
+     * worse: its learnt SD in play, from balls moving and half hidden, let in goals' outliers. */
+    *has_obs = prm->tilt_goal_min_px > 0 && obj_goal_tilt_possible(obj, cam) &&
+               obj_goal_tilt_obs(prm, cmv, g, cam, obs) && obj_tilt_var(obj, obs) > 4 * obs->var_q32 &&
+               obj_tilt_gate(obj, obs);
     if (st == CAM_OK) {
         obj_set_position(p, x, y, OBJ_DIST_GROUND);
     } else {
@@ -427,9 +540,10 @@ void obj_update(obj_t *obj, const cmv_t *cmv, const cam_t *cam, obj_out_t *out)
             if ((band_used[k] >> i) & 1u) {
                 continue; /* a beacon's band */
             }
-            if (obj_goal(&obj->params, g, cam, p)) {
+            if (obj_goal(obj, cmv, g, cam, p, &obs[OBJ_GOAL_CYAN + k], &has_obs[OBJ_GOAL_CYAN + k])) {
                 break;
             }
+            has_obs[OBJ_GOAL_CYAN + k] = false;
             memset(p, 0, sizeof *p);
             out->rejected++;
         }

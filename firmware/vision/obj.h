@@ -28,7 +28,9 @@
  * Tilt observations (issue 28): the accepted ball, if unclipped and round, and each accepted beacon
  *   give the residual of their measured elevation against the one their size-based distance implies
  *   (tilt.h): the ball's centre at asin((R - z_cam) / D) for D = R / sin a from the camera, the
- *   beacon's band boundary at atan((300 - z_cam) / d), d its size-based horizontal distance.
+ *   beacon's band boundary at atan((300 - z_cam) / d), d its size-based horizontal distance; and
+ *   each accepted goal wholly inside the image, its foot at atan(-z_cam / d), d = H / (t_top - t_foot)
+ *   the distance of the front corner its region spans (obj.c, obj_goal_tilt_obs).
  */
 #ifndef CMPACK_VISION_OBJ_H
 #define CMPACK_VISION_OBJ_H
@@ -97,6 +99,13 @@ typedef struct {
     q16_t ball_radius_bias_q16;
     q16_t tilt_beacon_height_sd_q16; /* 0.5 px */
     q16_t tilt_row_sd_q16;           /* 0.3 px */
+    int32_t tilt_goal_min_px;        /* 8: a goal this many rows tall or more gives a tilt observation; 0: none */
+    /* The height a goal's rows span in one column for the tilt observation: 305 mm for the walls' 300
+     * (the edge pixels the goal's colour takes at its top and foot; visioncheck's ideal camera, goals at
+     * 1-5 m: with 300 the size-based distance was 2.8 % longer than the ground-plane one, with 305
+     * 0.0 % in the median). */
+    int32_t tilt_goal_height_mm;
+    int32_t tilt_goal_foot_px; /* 4: the edge's rows may fall short of the region's by this + 1/6 of them */
 } obj_params_t;
 
 typedef struct {

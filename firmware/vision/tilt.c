@@ -96,8 +96,8 @@ tilt_status_t tilt_estimate(tilt_t *t, const tilt_obs_t *obs, int n, tilt_est_t 
     for (int i = 0; i < n; i++) {
         const int64_t j1 = obs[i].j_q16[0], j2 = obs[i].j_q16[1];
         const int64_t jj = fix_round_shift64(j1 * j1 + j2 * j2, 16); /* Q16 */
-        if (jj < FIX_ONE / 16) {
-            continue; /* the observation hardly sees the tilt */
+        if (jj < FIX_ONE / 16 || obs[i].estimate_only) {
+            continue; /* the observation hardly sees the tilt, or is not to teach it */
         }
         const int64_t r = obs[i].resid_q16;
         int64_t s = (r * r - obs[i].var_q32) * 65536 / jj; /* Q32 rad^2 */

@@ -1,8 +1,8 @@
 /*
  * tilt.h - the body's tilt in this frame from objects of known size (issue 28).
  *
- * Needs:    observations from obj (obj.h): for the ball and each beacon, the elevation of its ray as
- *           measured less the elevation its size-based distance implies, with the derivatives of that
+ * Needs:    observations from obj (obj.h): for the ball, each beacon and each goal wholly in view, the
+ *           elevation of its ray as measured less the elevation its size-based distance implies, with the derivatives of that
  *           residual by a correction of the body's pitch and roll, and its measurement variance.
  * Provides: tilt_est_t: a correction of the body's pitch and roll for this frame (added to the walk's
  *           nominal stance in cam_pose_t), and the tilt's standard deviation as learnt.
@@ -33,12 +33,13 @@
 
 #include "fix/fix.h"
 
-#define TILT_OBS_MAX 5 /* the ball and four beacons */
+#define TILT_OBS_MAX 7 /* the ball, two goals and four beacons */
 
 typedef struct {
-    q16_t resid_q16; /* measured elevation less the size-implied one, rad */
-    q16_t j_q16[2];  /* d resid / d (pitch, roll) of the correction */
-    int64_t var_q32; /* the residual's measurement variance, rad^2 */
+    q16_t resid_q16;    /* measured elevation less the size-implied one, rad */
+    q16_t j_q16[2];     /* d resid / d (pitch, roll) of the correction */
+    int64_t var_q32;    /* the residual's measurement variance, rad^2 */
+    bool estimate_only; /* used in this frame's estimate, not to learn the tilt's SD (a goal's: see obj.c) */
 } tilt_obs_t;
 
 typedef struct {

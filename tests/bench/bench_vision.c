@@ -12,7 +12,7 @@
  *   vision_V   vision_process: the above + camera pose + percepts
  *   vision_ball_notilt   vision_ball with the tilt correction (issue 28, vision/tilt.h) off: the
  *              difference is the correction's cost (the second camera pose and percepts)
- *   tilt_estimate_5      the tilt solve and learning for five observations
+ *   tilt_estimate_7      the tilt solve and learning for seven observations (the ball, two goals, four beacons)
  *
  * and the same over all four views in turn (seg_views, segcmv_views, vision_views: one
  * iteration = the four frames, so cycles / 4 is the per-frame average and the per-pixel
@@ -99,7 +99,7 @@ static void run_seg(uint32_t iters, void *ctx) { run_seg_stages(iters, ctx, fals
 
 static void run_seg_cmv(uint32_t iters, void *ctx) { run_seg_stages(iters, ctx, true); }
 
-/* tilt_estimate of five observations (the ball and four beacons; tilt.h), its learning included. */
+/* tilt_estimate of seven observations (the ball, two goals and four beacons; tilt.h), its learning included. */
 static tilt_t bt_tilt;
 static tilt_obs_t bt_obs[TILT_OBS_MAX];
 
@@ -157,7 +157,7 @@ const bench_case_t bench_cases[] = {
     BV_VIEW_CASES(wall),
     {"vision_ball_notilt", "frame", run_vision, .iters = 4, .per = BN, .setup = setup_ball_notilt, .per_unit = "pixel",
      .rate_hz = 30},
-    {"tilt_estimate_5", "call", run_tilt, .iters = 16, .per = 1, .setup = setup_tilt},
+    {"tilt_estimate_7", "call", run_tilt, .iters = 16, .per = 1, .setup = setup_tilt},
     {"seg_views", "4frames", run_seg, .iters = 2, .per = 4 * BN, .setup = setup_all, .per_unit = "pixel"},
     {"segcmv_views", "4frames", run_seg_cmv, .iters = 2, .per = 4 * BN, .setup = setup_all, .per_unit = "pixel"},
     {"vision_views", "4frames", run_vision, .iters = 2, .per = 4 * BN, .setup = setup_all, .per_unit = "pixel"},

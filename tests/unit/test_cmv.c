@@ -306,6 +306,102 @@ static void test_regions_overflow_keeps_largest(void **state)
     compare(CMV_MAX_REGIONS); /* exactly the 256 largest, ties to the earliest */
 }
 
+/* The pixels of the 4-connected component of img holding pixel `first` (a BFS of its own). */
+static uint8_t comp[W * H];
+static void component(int first)
+{
+    memset(comp, 0, sizeof comp);
+    int qh = 0, qt = 0;
+    queue[qt++] = first;
+    comp[first] = 1;
+    while (qh < qt) {
+        int p = queue[qh++], x = p % W, y = p / W;
+        int nb[4] = {x > 0 ? p - 1 : -1, x < W - 1 ? p + 1 : -1, y > 0 ? p - W : -1, y < H - 1 ? p + W : -1};
+        for (int k = 0; k < 4; k++) {
+            if (nb[k] >= 0 && !comp[nb[k]] && img[nb[k]] == img[first]) {
+                comp[nb[k]] = 1;
+                queue[qt++] = nb[k];
+            }
+        }
+    }
+}
+
+/* cmv_region_column, cmv_region_last_run and cmv_box_has_class against the pixels themselves, on the
+ * random blocky images: for every region its rows in each column of its box and one beyond, its
+ * last pixel in raster order, and random boxes and class masks. */
+static void test_region_queries(void **state)
+{
+    (void)state;
+    cmv_params_t p;
+    cmv_default_params(&p);
+    uint32_t s = 77u;
+    for (int t = 0; t < 4; t++) {
+        memset(img, SEG_FLOOR, sizeof img);
+        for (int b = 0; b < 90; b++) {
+            int x = (int)(rnd(&s) % W), y = (int)(rnd(&s) % H);
+            int bw = 1 + (int)(rnd(&s) % 24), bh = 1 + (int)(rnd(&s) % 16);
+            uint8_t c = (uint8_t)(rnd(&s) % SEG_CLASS_COUNT);
+            for (int yy = y; yy < y + bh && yy < H; yy++) {
+                for (int xx = x; xx < x + bw && xx < W; xx++) {
+                    img[yy * W + xx] = c;
+                }
+            }
+        }
+        cmv_init(&cmv, &p);
+        assert_int_equal(cmv_update(&cmv, img, W, H), CMV_OK);
+        size_t nref = flood(W, H, p.region_class_mask);
+        qsort(refs, nref, sizeof refs[0], ref_cmp);
+        assert_int_equal(cmv.region_count, nref);
+        for (size_t k = 0; k < nref; k++) {
+            const cmv_region_t *g = &cmv.regions[k];
+            component(refs[k].first);
+            for (int x = g->x_min > 0 ? g->x_min - 1 : 0; x <= g->x_max + 1 && x < W; x++) {
+                int lo = -1, hi = -1;
+                for (int y = 0; y < H; y++) {
+                    if (comp[y * W + x]) {
+                        lo = lo < 0 ? y : lo;
+                        hi = y;
+                    }
+                }
+                uint16_t y0 = 9999, y1 = 9999;
+                const bool any = cmv_region_column(&cmv, g, (uint16_t)x, &y0, &y1);
+                assert_int_equal(any, lo >= 0);
+                if (any) {
+                    assert_int_equal(y0, lo);
+                    assert_int_equal(y1, hi);
+                }
+            }
+            int last = -1;
+            for (int i = 0; i < W * H; i++) {
+                last = comp[i] ? i : last;
+            }
+            const cmv_run_t *r = cmv_region_last_run(&cmv, g);
+            assert_non_null(r);
+            assert_int_equal(r->y, last / W);
+            assert_int_equal(r->x1, last % W);
+        }
+        for (int q = 0; q < 300; q++) {
+            uint16_t x0 = (uint16_t)(rnd(&s) % W), y0 = (uint16_t)(rnd(&s) % H);
+            uint16_t x1 = (uint16_t)(x0 + rnd(&s) % 30u), y1 = (uint16_t)(y0 + rnd(&s) % 10u);
+            x1 = x1 < W ? x1 : W - 1;
+            y1 = y1 < H ? y1 : H - 1;
+            const uint32_t mask = (1u << (rnd(&s) % SEG_CLASS_COUNT)) | (1u << (rnd(&s) % SEG_CLASS_COUNT));
+            bool want = false;
+            for (int y = y0; y <= y1; y++) {
+                for (int x = x0; x <= x1; x++) {
+                    const uint8_t c = img[y * W + x];
+                    want |= ((mask & p.region_class_mask) >> c) & 1u;
+                }
+            }
+            assert_int_equal(cmv_box_has_class(&cmv, mask, x0, x1, y0, y1), want);
+        }
+    }
+    uint16_t a, b;
+    assert_false(cmv_region_column(NULL, &cmv.regions[0], 0, &a, &b));
+    assert_null(cmv_region_last_run(&cmv, NULL));
+    assert_false(cmv_box_has_class(NULL, ~0u, 0, W - 1, 0, H - 1));
+}
+
 static void test_bad_args(void **state)
 {
     (void)state;
@@ -320,13 +416,10 @@ static void test_bad_args(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_random_blocky_images),
-        cmocka_unit_test(test_speckle_alignment_and_masks),
-        cmocka_unit_test(test_drawn_shapes),
-        cmocka_unit_test(test_min_area_filter),
-        cmocka_unit_test(test_runs_overflow),
-        cmocka_unit_test(test_regions_overflow_keeps_largest),
-        cmocka_unit_test(test_bad_args),
+        cmocka_unit_test(test_random_blocky_images), cmocka_unit_test(test_speckle_alignment_and_masks),
+        cmocka_unit_test(test_drawn_shapes),         cmocka_unit_test(test_min_area_filter),
+        cmocka_unit_test(test_runs_overflow),        cmocka_unit_test(test_regions_overflow_keeps_largest),
+        cmocka_unit_test(test_region_queries),       cmocka_unit_test(test_bad_args),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -220,6 +220,55 @@ static void test_tilt_from_ball_and_beacon(void **state)
     check_tilt_recovered(&side, 2.0, -20, 20, 0.5);
     const scene_obj_t beacon = {2, 2000, 300, SEG_PINK, SEG_YELLOW};
     check_tilt_recovered(&beacon, 2.0, 0, 8, 0.3);
+    /* a goal's edge: 300 mm tall here where the firmware assumes 305 (obj.h), 1.7 % of its distance,
+     * a 0.1 deg bias at 2.5 m */
+    const scene_obj_t goal = {3, 2500, 100, SEG_YELLOW, 0};
+    check_tilt_recovered(&goal, 2.0, 0, 0, 0.3);
+    check_tilt_recovered(&goal, -1.5, 0, 6, 0.3);
+}
+
+/* No goal observation where a robot's uniform touches the goal's box (its feet may be hidden), nor
+ * where the goal is cut by the image's top border; the goal percept itself stays. */
+static void test_goal_tilt_needs_clear_view(void **state)
+{
+    (void)state;
+    cam_t cam;
+    ref_cam_t ref;
+    pose_both(&cam, &ref, 0, 0, 0);
+    const scene_obj_t goal = {3, 2500, 100, SEG_YELLOW, 0};
+    obj_t obj;
+    obj_init(&obj, NULL);
+    obj.tilt_sd_q16 = 4575;
+    obj_out_t out;
+    for (int c = 0; c < 3; c++) {
+        render(&ref, &goal, 1);
+        int y_max = -1, x_mid = -1;
+        for (int i = 0; i < W * H; i++) {
+            if (img[i] == SEG_YELLOW) {
+                y_max = i / W;
+                x_mid = i % W;
+            }
+        }
+        assert_true(y_max > 0 && y_max + 3 < H);
+        assert_true(img[W / 2] != SEG_YELLOW);
+        if (c == 1) { /* a red patch just below the foot */
+            for (int x = x_mid - 3; x <= x_mid + 3; x++) {
+                img[(y_max + 2) * W + x] = SEG_RED;
+            }
+        } else if (c == 2) { /* looking down: the image's top border cuts the goal */
+            pose_both(&cam, &ref, -25, 0, 0);
+            render(&ref, &goal, 1);
+            assert_true(img[W / 2] == SEG_YELLOW);
+        }
+        cmv_params_t cp;
+        cmv_default_params(&cp);
+        cmv_init(&cmv, &cp);
+        cmv_update(&cmv, img, W, H);
+        obj_update(&obj, &cmv, &cam, &out);
+        assert_true(out.percepts[OBJ_GOAL_YELLOW].visible);
+        print_message("case %d: %u tilt observations\n", c, out.tilt_obs_n);
+        assert_int_equal(out.tilt_obs_n, c == 0 ? 1 : 0);
+    }
 }
 
 static void test_goal(void **state)
@@ -340,6 +389,7 @@ int main(void)
         cmocka_unit_test(test_beacons),
         cmocka_unit_test(test_tilt_from_ball_and_beacon),
         cmocka_unit_test(test_goal),
+        cmocka_unit_test(test_goal_tilt_needs_clear_view),
         cmocka_unit_test(test_implausible_regions_rejected),
         cmocka_unit_test(test_vision_pipeline_end_to_end),
     };
