@@ -112,6 +112,23 @@ static void compare(size_t nref)
     }
 }
 
+/* n blocks of random size (up to max_w x max_h) and class over a floor background: many shapes,
+ * touching. */
+static void draw_blocks(uint32_t *s, int n, uint32_t max_w, uint32_t max_h)
+{
+    memset(img, SEG_FLOOR, sizeof img);
+    for (int b = 0; b < n; b++) {
+        int x = (int)(rnd(s) % W), y = (int)(rnd(s) % H);
+        int bw = 1 + (int)(rnd(s) % max_w), bh = 1 + (int)(rnd(s) % max_h);
+        uint8_t c = (uint8_t)(rnd(s) % SEG_CLASS_COUNT);
+        for (int yy = y; yy < y + bh && yy < H; yy++) {
+            for (int xx = x; xx < x + bw && xx < W; xx++) {
+                img[yy * W + xx] = c;
+            }
+        }
+    }
+}
+
 static void test_random_blocky_images(void **state)
 {
     (void)state;
@@ -119,18 +136,7 @@ static void test_random_blocky_images(void **state)
     cmv_default_params(&p);
     uint32_t s = 31u;
     for (int t = 0; t < 6; t++) {
-        /* blocks of random size and class over a floor background: many shapes, touching */
-        memset(img, SEG_FLOOR, sizeof img);
-        for (int b = 0; b < 110; b++) {
-            int x = (int)(rnd(&s) % W), y = (int)(rnd(&s) % H);
-            int bw = 1 + (int)(rnd(&s) % 20), bh = 1 + (int)(rnd(&s) % 12);
-            uint8_t c = (uint8_t)(rnd(&s) % SEG_CLASS_COUNT);
-            for (int yy = y; yy < y + bh && yy < H; yy++) {
-                for (int xx = x; xx < x + bw && xx < W; xx++) {
-                    img[yy * W + xx] = c;
-                }
-            }
-        }
+        draw_blocks(&s, 110, 20, 12);
         /* salt noise */
         for (int k = 0; k < 60; k++) {
             img[rnd(&s) % (W * H)] = (uint8_t)(rnd(&s) % SEG_CLASS_COUNT);
@@ -336,17 +342,7 @@ static void test_region_queries(void **state)
     cmv_default_params(&p);
     uint32_t s = 77u;
     for (int t = 0; t < 4; t++) {
-        memset(img, SEG_FLOOR, sizeof img);
-        for (int b = 0; b < 90; b++) {
-            int x = (int)(rnd(&s) % W), y = (int)(rnd(&s) % H);
-            int bw = 1 + (int)(rnd(&s) % 24), bh = 1 + (int)(rnd(&s) % 16);
-            uint8_t c = (uint8_t)(rnd(&s) % SEG_CLASS_COUNT);
-            for (int yy = y; yy < y + bh && yy < H; yy++) {
-                for (int xx = x; xx < x + bw && xx < W; xx++) {
-                    img[yy * W + xx] = c;
-                }
-            }
-        }
+        draw_blocks(&s, 90, 24, 16);
         cmv_init(&cmv, &p);
         assert_int_equal(cmv_update(&cmv, img, W, H), CMV_OK);
         size_t nref = flood(W, H, p.region_class_mask);
