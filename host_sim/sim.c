@@ -689,11 +689,12 @@ static cam_fate_t cam_fate(sim_t *s, int i)
     return u < cf->drop + cf->freeze && s->robots[i].frame_index > 0 ? CAM_FROZEN : CAM_FRESH;
 }
 
-/* Robot t's picture and its firmware's camera call (sim_cam_task_t), on any thread. */
-static void cam_task(void *ctx, int t)
+/* The pool's job `job`: a robot's picture and its firmware's camera call (sim_cam_task_t), on any
+ * thread. */
+static void cam_task(void *ctx, int job)
 {
     sim_t *s = ctx;
-    sim_cam_task_t *k = &s->cam_tasks[t];
+    sim_cam_task_t *k = &s->cam_tasks[s->cam_order[job]];
     sim_robot_t *r = &s->robots[k->robot];
     const double t0 = wall_s();
     if (k->job >= 0) {
@@ -789,16 +790,31 @@ static void cameras(sim_t *s)
             k->body.nod_rad = head_read[2];
         }
     }
+    /* The dearest tasks of the last frame first (longest processing time first): the batch then
+     * ends with short ones, and the threads finish together. The answers are still applied in
+     * robot order, and no task reads what another writes, so the order changes nothing else. */
+    for (int t = 0; t < ntasks; t++) {
+        int j = t;
+        const double c = s->robots[s->cam_tasks[t].robot].cam_task_s;
+        for (; j > 0 && s->robots[s->cam_tasks[s->cam_order[j - 1]].robot].cam_task_s < c; j--) {
+            s->cam_order[j] = s->cam_order[j - 1];
+        }
+        s->cam_order[j] = t;
+    }
+    for (int j = 0; j < ntasks; j++) {
+        s->cam_job_of[s->cam_order[j]] = j;
+    }
     if (s->pool != NULL && ntasks > 0) {
         simpool_begin(s->pool, ntasks, cam_task, s);
     }
     for (int t = 0; t < ntasks; t++) {
         sim_cam_task_t *k = &s->cam_tasks[t];
         if (s->pool != NULL) {
-            simpool_wait(s->pool, t);
+            simpool_wait(s->pool, s->cam_job_of[t]);
         } else {
-            cam_task(s, t);
+            cam_task(s, s->cam_job_of[t]);
         }
+        s->robots[k->robot].cam_task_s = k->render_s + k->fw_s;
         s->render_s += k->render_s;
         s->fw_s += k->fw_s;
         sim_robot_t *r = &s->robots[k->robot];

@@ -209,6 +209,8 @@ typedef struct sim_robot {
     /* The body's tilt under its last fresh picture less the nominal stance (pitch, roll; rad): the
      * truth that the firmware's tilt estimate (vision/tilt.h) is checked against (tools/locgame). */
     double cam_tilt_true_rad[2];
+    /* Its last camera task's wall-clock seconds: the next batch starts the dearest tasks first. */
+    double cam_task_s;
 } sim_robot_t;
 
 typedef struct telem telem_t;
@@ -281,6 +283,8 @@ typedef struct sim {
     sim_cam_job_t cam_jobs[SIM_MAX_ROBOTS];
     int cam_njobs;
     sim_cam_task_t cam_tasks[SIM_MAX_ROBOTS];
+    /* The pool's job j is cam_tasks[cam_order[j]]; cam_job_of is its inverse. */
+    int cam_order[SIM_MAX_ROBOTS], cam_job_of[SIM_MAX_ROBOTS];
     sim_sensor_task_t sensor_tasks[SIM_MAX_ROBOTS];
 } sim_t;
 
