@@ -1094,9 +1094,8 @@ static int ball_cols(const double q[3], double qq, const double d0[3], const dou
  * compares it with the plain loop). A lane where disc < 0 gets a NaN root, which fails the test
  * as the plain loop's `continue` does. Columns past hi are masked off (loads too: the last row's
  * last columns end the image). */
-__attribute__((noinline, target("avx2"))) static void ball_row_avx2(const rays_t *rs, const double q[3], double qq,
-                                                                    double d[3], int j, int lo, int hi,
-                                                                    render_image_t *out)
+__attribute__((noinline, target("avx2"))) static void
+ball_row_avx2(const rays_t *rs, const double q[3], double qq, double d[3], int j, int lo, int hi, render_image_t *out)
 {
     const __m256d q0 = _mm256_set1_pd(q[0]), q1 = _mm256_set1_pd(q[1]), q2 = _mm256_set1_pd(q[2]);
     const __m256d vqq = _mm256_set1_pd(qq), zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
@@ -1116,7 +1115,8 @@ __attribute__((noinline, target("avx2"))) static void ball_row_avx2(const rays_t
         const __m128i lanes = _mm_cmplt_epi32(_mm_set_epi32(3, 2, 1, 0), _mm_set1_epi32(n));
         const __m256d x = _mm256_loadu_pd(dx), y = _mm256_loadu_pd(dy), z = _mm256_loadu_pd(dz);
         const __m256d a = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)), _mm256_mul_pd(z, z));
-        const __m256d b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(q0, x), _mm256_mul_pd(q1, y)), _mm256_mul_pd(q2, z));
+        const __m256d b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(q0, x), _mm256_mul_pd(q1, y)),
+                                        _mm256_mul_pd(q2, z));
         const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(a, vqq));
         const __m256d t = _mm256_div_pd(_mm256_sub_pd(_mm256_xor_pd(b, sign), _mm256_sqrt_pd(disc)), a);
         const __m128 df = _mm_maskload_ps(dep + i, lanes);
