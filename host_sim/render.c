@@ -1087,6 +1087,27 @@ static int ball_cols(const double q[3], double qq, const double d0[3], const dou
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(RENDER_NO_CLONES)
 #define BALL_ROW_AVX2 1
+/* Four columns' rays, as the plain loops make them: one column at a time (d += du), so the
+ * same sums. The ray is one vector (x, y, z, 0) and a step one vector add (three lanes' adds the
+ * same IEEE operations as step_ray's); the four columns are then turned into x, y and z lanes.
+ * *r is left at the ray four columns on. */
+__attribute__((target("avx2"))) static inline void rays4(__m256d *r, __m256d du, __m256d *x, __m256d *y, __m256d *z)
+{
+    const __m256d r0 = *r, r1 = _mm256_add_pd(r0, du), r2 = _mm256_add_pd(r1, du), r3 = _mm256_add_pd(r2, du);
+    *r = _mm256_add_pd(r3, du);
+    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1); /* x0 x1 z0 z1, y0 y1 0 0 */
+    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+    *x = _mm256_permute2f128_pd(t0, t2, 0x20);
+    *y = _mm256_permute2f128_pd(t1, t3, 0x20);
+    *z = _mm256_permute2f128_pd(t0, t2, 0x31);
+}
+
+/* A ray and the step between columns as rays4's vectors. */
+__attribute__((target("avx2"))) static inline __m256d ray_vec(const double d[3])
+{
+    return _mm256_set_pd(0.0, d[2], d[1], d[0]);
+}
+
 /* draw_ball's columns lo..hi of row j four at a time, where there is AVX2. The rays are the same
  * sums as one column at a time (d += du, from the ray d of column lo), made one by one and put
  * in lanes; then per lane the same IEEE operations in the same order (a, b, disc, t =
@@ -1103,18 +1124,14 @@ __attribute__((noinline, target("avx2"))) static void ball_row_avx2(const rays_t
     float *dep = out->depth + j * RENDER_W;
     uint8_t *pm = out->mat + j * RENDER_W, *po = out->obj + j * RENDER_W;
     const uint32_t vm = 0x01010101u * RMAT_BALL, vo = 0x01010101u * ROBJ_BALL;
+    const __m256d du = ray_vec(rs->du);
+    __m256d r = ray_vec(d);
     for (int i = lo; i <= hi; i += 4) {
-        double dx[4], dy[4], dz[4];
-        for (int k = 0; k < 4; k++) {
-            dx[k] = d[0];
-            dy[k] = d[1];
-            dz[k] = d[2];
-            step_ray(rs, d);
-        }
+        __m256d x, y, z;
+        rays4(&r, du, &x, &y, &z);
         const int n = hi - i + 1 < 4 ? hi - i + 1 : 4;
         const int valid = (1 << n) - 1;
         const __m128i lanes = _mm_cmplt_epi32(_mm_set_epi32(3, 2, 1, 0), _mm_set1_epi32(n));
-        const __m256d x = _mm256_loadu_pd(dx), y = _mm256_loadu_pd(dy), z = _mm256_loadu_pd(dz);
         const __m256d a = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)), _mm256_mul_pd(z, z));
         const __m256d b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(q0, x), _mm256_mul_pd(q1, y)), _mm256_mul_pd(q2, z));
         const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(a, vqq));
@@ -1589,6 +1606,125 @@ RENDER_HOT static void draw_robot(const simcam_pose_t *c, const rays_t *rs, cons
     }
 }
 
+#ifdef BALL_ROW_AVX2
+/* The pixels i..i+3 of a row whose bits are set get depth (float) t, material byte k of mv and
+ * object obj: plain stores when all four do, else one by one (the row's last columns may end
+ * the image, so nothing past a lane not set is touched). */
+__attribute__((target("avx2"))) static inline void put4(render_image_t *out, int p, int bits, __m256d t, uint32_t mv,
+                                                         uint8_t obj)
+{
+    if (bits == 15) {
+        const uint32_t vo = 0x01010101u * obj;
+        _mm_storeu_ps(out->depth + p, _mm256_cvtpd_ps(t));
+        memcpy(out->mat + p, &mv, sizeof mv);
+        memcpy(out->obj + p, &vo, sizeof vo);
+    } else if (bits != 0) {
+        float tf[4];
+        _mm_storeu_ps(tf, _mm256_cvtpd_ps(t));
+        for (int k = 0; k < 4; k++) {
+            if (bits & (1 << k)) {
+                out->depth[p + k] = tf[k];
+                out->mat[p + k] = (uint8_t)(mv >> (8 * k));
+                out->obj[p + k] = obj;
+            }
+        }
+    }
+}
+
+/* The depths of pixels p..p+n-1 (n <= 4) in double lanes, and the valid lanes' bits. */
+__attribute__((target("avx2"))) static inline __m256d depth4(const render_image_t *out, int p, int n, int *valid)
+{
+    const __m128i lanes = _mm_cmplt_epi32(_mm_set_epi32(3, 2, 1, 0), _mm_set1_epi32(n));
+    *valid = (1 << n) - 1;
+    return _mm256_cvtps_pd(_mm_maskload_ps(out->depth + p, lanes));
+}
+
+/* draw_beacon's row j, columns i0..i1, four at a time where there is AVX2: per lane the plain
+ * loop's IEEE operations in its order (a, bq, disc, t = (-bq - sqrt(disc)) / a, z), its tests
+ * as the same ordered comparisons (a lane with a NaN fails the same ones as the plain loop),
+ * and its bands (z against base and base + band), so the same bits (test_render_isa). */
+__attribute__((noinline, target("avx2"))) static void beacon_row_avx2(const rays_t *rs, double d[3], int j, int i0,
+                                                                      int i1, double qx, double qy, double cq,
+                                                                      double base, double top, double band_top,
+                                                                      const uint8_t mats[3], uint8_t obj,
+                                                                      render_image_t *out)
+{
+    /* Byte k all ones where bit k is set. */
+    static const uint32_t byte_mask[16] = {0x00000000u, 0x000000ffu, 0x0000ff00u, 0x0000ffffu, 0x00ff0000u, 0x00ff00ffu,
+                                           0x00ffff00u, 0x00ffffffu, 0xff000000u, 0xff0000ffu, 0xff00ff00u, 0xff00ffffu,
+                                           0xffff0000u, 0xffff00ffu, 0xffffff00u, 0xffffffffu};
+    const __m256d vqx = _mm256_set1_pd(qx), vqy = _mm256_set1_pd(qy), vcq = _mm256_set1_pd(cq);
+    const __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0), oz = _mm256_set1_pd(rs->o[2]);
+    const __m256d vbase = _mm256_set1_pd(base), vtop = _mm256_set1_pd(top), vband = _mm256_set1_pd(band_top);
+    const uint32_t white = 0x01010101u * mats[0], lower = 0x01010101u * mats[1], upper = 0x01010101u * mats[2];
+    const __m256d du = ray_vec(rs->du);
+    __m256d r = ray_vec(d);
+    for (int i = i0; i <= i1; i += 4) {
+        __m256d x, y, z;
+        rays4(&r, du, &x, &y, &z);
+        const int p = j * RENDER_W + i;
+        int valid;
+        const __m256d df = depth4(out, p, i1 - i + 1 < 4 ? i1 - i + 1 : 4, &valid);
+        const __m256d a = _mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y));
+        const __m256d bq = _mm256_add_pd(_mm256_mul_pd(vqx, x), _mm256_mul_pd(vqy, y));
+        const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(bq, bq), _mm256_mul_pd(a, vcq));
+        const __m256d t = _mm256_div_pd(_mm256_sub_pd(_mm256_xor_pd(bq, sign), _mm256_sqrt_pd(disc)), a);
+        const __m256d h = _mm256_add_pd(oz, _mm256_mul_pd(t, z));
+        __m256d skip = _mm256_or_pd(_mm256_cmp_pd(a, zero, _CMP_LE_OQ), _mm256_cmp_pd(disc, zero, _CMP_LT_OQ));
+        skip = _mm256_or_pd(skip, _mm256_or_pd(_mm256_cmp_pd(t, zero, _CMP_LE_OQ), _mm256_cmp_pd(h, zero, _CMP_LT_OQ)));
+        skip = _mm256_or_pd(skip, _mm256_or_pd(_mm256_cmp_pd(h, vtop, _CMP_GT_OQ), _mm256_cmp_pd(t, df, _CMP_GE_OQ)));
+        const int bits = valid & ~_mm256_movemask_pd(skip);
+        if (bits != 0) {
+            const uint32_t w = byte_mask[_mm256_movemask_pd(_mm256_cmp_pd(h, vbase, _CMP_LT_OQ))];
+            const uint32_t l = byte_mask[_mm256_movemask_pd(_mm256_cmp_pd(h, vband, _CMP_LT_OQ))];
+            put4(out, p, bits, t, (white & w) | (lower & l & ~w) | (upper & ~l & ~w), obj);
+        }
+    }
+}
+
+/* draw_goal's wall row j, columns i0..i1, four at a time where there is AVX2: per lane the plain
+ * loop's operations (den, t = tn / den, sp, z) and its tests as the same ordered comparisons. */
+__attribute__((noinline, target("avx2"))) static void goal_row_avx2(const rays_t *rs, double d[3], int j, int i0,
+                                                                    int i1, double ex, double ey, double wx, double wy,
+                                                                    double height, uint8_t mat, uint8_t obj,
+                                                                    render_image_t *out)
+{
+    const __m256d nex = _mm256_set1_pd(-ex), ney = _mm256_set1_pd(-ey), nwx = _mm256_set1_pd(-wx),
+                  nwy = _mm256_set1_pd(-wy);
+    const __m256d tn = _mm256_set1_pd(-wx * (-ey) + wy * (-ex)), oz = _mm256_set1_pd(rs->o[2]);
+    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), tiny = _mm256_set1_pd(1e-12);
+    const __m256d vh = _mm256_set1_pd(height), sign = _mm256_set1_pd(-0.0);
+    const uint32_t mv = 0x01010101u * mat;
+    const __m256d du = ray_vec(rs->du);
+    __m256d r = ray_vec(d);
+    for (int i = i0; i <= i1; i += 4) {
+        __m256d x, y, z;
+        rays4(&r, du, &x, &y, &z);
+        const int p = j * RENDER_W + i;
+        int valid;
+        const __m256d df = depth4(out, p, i1 - i + 1 < 4 ? i1 - i + 1 : 4, &valid);
+        const __m256d den = _mm256_sub_pd(_mm256_mul_pd(x, ney), _mm256_mul_pd(y, nex));
+        const __m256d t = _mm256_div_pd(tn, den);
+        const __m256d sp = _mm256_div_pd(_mm256_sub_pd(_mm256_mul_pd(x, nwy), _mm256_mul_pd(y, nwx)), den);
+        const __m256d h = _mm256_add_pd(oz, _mm256_mul_pd(t, z));
+        __m256d skip = _mm256_cmp_pd(_mm256_andnot_pd(sign, den), tiny, _CMP_LT_OQ);
+        skip = _mm256_or_pd(skip, _mm256_or_pd(_mm256_cmp_pd(t, zero, _CMP_LE_OQ), _mm256_cmp_pd(sp, zero, _CMP_LT_OQ)));
+        skip = _mm256_or_pd(skip, _mm256_or_pd(_mm256_cmp_pd(sp, one, _CMP_GT_OQ), _mm256_cmp_pd(h, zero, _CMP_LT_OQ)));
+        skip = _mm256_or_pd(skip, _mm256_or_pd(_mm256_cmp_pd(h, vh, _CMP_GT_OQ), _mm256_cmp_pd(t, df, _CMP_GE_OQ)));
+        put4(out, p, valid & ~_mm256_movemask_pd(skip), t, mv, obj);
+    }
+}
+#endif
+
+/* A beacon band's material. */
+static uint8_t beacon_mat(uint8_t cls)
+{
+    return cls == FIELD_CLASS_PINK     ? RMAT_PINK
+           : cls == FIELD_CLASS_CYAN   ? RMAT_BEACON_CYAN
+           : cls == FIELD_CLASS_YELLOW ? RMAT_BEACON_YELLOW
+                                       : RMAT_BEACON_WHITE;
+}
+
 RENDER_HOT static void draw_beacon(const simcam_pose_t *c, const rays_t *rs, const field_beacon_t *b, int idx,
                                    render_image_t *out)
 {
@@ -1600,9 +1736,20 @@ RENDER_HOT static void draw_beacon(const simcam_pose_t *c, const rays_t *rs, con
     }
     const double qx = rs->o[0] - b->pos.x_mm, qy = rs->o[1] - b->pos.y_mm;
     const double cq = qx * qx + qy * qy - R * R;
+    const uint8_t mats[3] = {RMAT_BEACON_WHITE, beacon_mat(b->lower), beacon_mat(b->upper)};
+#ifdef BALL_ROW_AVX2
+    const int wide = __builtin_cpu_supports("avx2");
+#endif
     for (int j = rc.j0; j <= rc.j1; j++) {
         double d[3];
         pixel_ray(rs, rc.i0, j, d);
+#ifdef BALL_ROW_AVX2
+        if (wide) {
+            beacon_row_avx2(rs, d, j, rc.i0, rc.i1, qx, qy, cq, b->base_mm, top, b->base_mm + b->band_mm, mats,
+                            (uint8_t)(ROBJ_BEACON0 + idx), out);
+            continue;
+        }
+#endif
         for (int i = rc.i0; i <= rc.i1; i++, step_ray(rs, d)) {
             const double a = d[0] * d[0] + d[1] * d[1];
             const double bq = qx * d[0] + qy * d[1];
@@ -1616,11 +1763,7 @@ RENDER_HOT static void draw_beacon(const simcam_pose_t *c, const rays_t *rs, con
             if (t <= 0 || z < 0 || z > top || t >= (double)out->depth[p]) {
                 continue;
             }
-            uint8_t cls = z < b->base_mm ? FIELD_CLASS_WHITE : (z < b->base_mm + b->band_mm ? b->lower : b->upper);
-            uint8_t mat = cls == FIELD_CLASS_PINK     ? RMAT_PINK
-                          : cls == FIELD_CLASS_CYAN   ? RMAT_BEACON_CYAN
-                          : cls == FIELD_CLASS_YELLOW ? RMAT_BEACON_YELLOW
-                                                      : RMAT_BEACON_WHITE;
+            const uint8_t mat = z < b->base_mm ? mats[0] : (z < b->base_mm + b->band_mm ? mats[1] : mats[2]);
             put(out, p, t, mat, (uint8_t)(ROBJ_BEACON0 + idx));
         }
     }
@@ -1635,6 +1778,9 @@ RENDER_HOT static void draw_goal(const render_t *r, const simcam_pose_t *c, cons
     const double x0 = g->end_x_mm, x1 = g->end_x_mm + sx * g->depth_mm, hw = g->width_mm / 2.0;
     const double segs[3][4] = {{x0, hw, x1, hw}, {x1, hw, x1, -hw}, {x1, -hw, x0, -hw}};
     const uint8_t mat = g->color == FIELD_CLASS_CYAN ? RMAT_GOAL_CYAN : RMAT_GOAL_YELLOW;
+#ifdef BALL_ROW_AVX2
+    const int wide = __builtin_cpu_supports("avx2");
+#endif
     for (int k = 0; k < 3; k++) {
         const double ax = segs[k][0], ay = segs[k][1], bx = segs[k][2], by = segs[k][3];
         const render_box_t bb = {fmin(ax, bx), fmax(ax, bx), fmin(ay, by), fmax(ay, by), 0, g->height_mm};
@@ -1647,6 +1793,13 @@ RENDER_HOT static void draw_goal(const render_t *r, const simcam_pose_t *c, cons
         for (int j = rc.j0; j <= rc.j1; j++) {
             double d[3];
             pixel_ray(rs, rc.i0, j, d);
+#ifdef BALL_ROW_AVX2
+            if (wide) {
+                goal_row_avx2(rs, d, j, rc.i0, rc.i1, ex, ey, wx, wy, g->height_mm, mat, (uint8_t)(ROBJ_GOAL0 + gi),
+                              out);
+                continue;
+            }
+#endif
             for (int i = rc.i0; i <= rc.i1; i++, step_ray(rs, d)) {
                 /* o + t d = a + s e (2-D): Cramer's rule. */
                 const double den = d[0] * (-ey) - d[1] * (-ex);
