@@ -1395,15 +1395,16 @@ static inline __attribute__((always_inline)) void box_rows(const robot_rays_t *r
         for (int k = 0; k < 3; k++) {
             d0[k] = rr->d00[k] + j * rr->dv[k];
         }
-        box_face_t fc[3];
+        /* The faces' e0 this row, held as values (the chosen face's go to box_run). */
+        double e0[3];
         for (int q = 0; q < nf; q++) {
-            fc[q] = (box_face_t){num[q], sgn[q] * d0[ax[q]], eu[q], ax[q]};
+            e0[q] = sgn[q] * d0[ax[q]];
         }
         double cut[3];
         int nc = 0;
         for (int a = 0; a < nf; a++) {
             for (int bq = a + 1; bq < nf; bq++) {
-                const double c0 = num[a] * fc[bq].e0 - num[bq] * fc[a].e0;
+                const double c0 = num[a] * e0[bq] - num[bq] * e0[a];
                 if (c1[a][bq] != 0) {
                     const double x = -c0 / c1[a][bq];
                     if (x > i0 && x < i1) {
@@ -1423,17 +1424,18 @@ static inline __attribute__((always_inline)) void box_rows(const robot_rays_t *r
             }
             /* The face of the piece: the largest t_k at its middle. */
             const double mid = 0.5 * (start + end);
-            int best = 0;
-            double bnum = num[0], be0 = fc[0].e0, beu = fc[0].eu; /* the best's, held as values */
+            int bax = ax[0];
+            double bnum = num[0], be0 = e0[0], beu = eu[0]; /* the best's, held as values */
             for (int q = 1; q < nf; q++) {
-                if (num[q] * (be0 + mid * beu) > bnum * (fc[q].e0 + mid * fc[q].eu)) {
-                    best = q;
+                if (num[q] * (be0 + mid * beu) > bnum * (e0[q] + mid * eu[q])) {
+                    bax = ax[q];
                     bnum = num[q];
-                    be0 = fc[q].e0;
-                    beu = fc[q].eu;
+                    be0 = e0[q];
+                    beu = eu[q];
                 }
             }
-            box_run(rr, d0, &fc[best], j * RENDER_W, start, end, body, uni, obj, out);
+            const box_face_t fc = {bnum, be0, beu, bax};
+            box_run(rr, d0, &fc, j * RENDER_W, start, end, body, uni, obj, out);
             start = end + 1;
         }
     }
