@@ -62,18 +62,10 @@ void render_mat_rgb(render_mat_t m, uint8_t rgb[3]) { memcpy(rgb, mat_rgb[m < RM
 
 static uint8_t clamp_u8(double v) { return v <= 0.0 ? 0 : (v >= 255.0 ? 255 : (uint8_t)(v + 0.5)); }
 
-/* floor and ceil for |x| < 2^31 by truncation (libm's are calls here: no SSE4.1 round). */
-static int ifloor(double x)
-{
-    const int i = (int)x;
-    return i - (i > x);
-}
+/* floor and ceil for |x| < 2^31. */
+static int ifloor(double x) { return (int)floor(x); }
 
-static int iceil(double x)
-{
-    const int i = (int)x;
-    return i + (i < x);
-}
+static int iceil(double x) { return (int)ceil(x); }
 
 int render_init(render_t *r, const field_t *f, const render_params_t *p)
 {
@@ -590,6 +582,50 @@ static inline __attribute__((always_inline)) int bg_roots2(const bg_lanes_t *l, 
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(RENDER_NO_CLONES)
 #define BG_ROOTS_AVX2 1
+/* bg_sort's network of eight in two vectors, a layer of compare-exchanges at a time (minimum and
+ * maximum per lane, the lanes moved between layers by permutations): the same sorted array, as
+ * the roots are in (0, W), so neither zeros nor NaNs, and equal roots are equal values. Sorts
+ * roots[0 .. n - 1], n <= 8, padded with DBL_MAX (roots has room for eight). */
+__attribute__((target("avx2"))) static inline void bg_sort8_avx2(double *roots, int n)
+{
+    const __m256d big = _mm256_set1_pd(DBL_MAX);
+    const __m256i nv = _mm256_set1_epi64x(n);
+    __m256d a = _mm256_blendv_pd(big, _mm256_loadu_pd(roots),
+                                 _mm256_castsi256_pd(_mm256_cmpgt_epi64(nv, _mm256_set_epi64x(3, 2, 1, 0))));
+    __m256d b = _mm256_blendv_pd(big, _mm256_loadu_pd(roots + 4),
+                                 _mm256_castsi256_pd(_mm256_cmpgt_epi64(nv, _mm256_set_epi64x(7, 6, 5, 4))));
+    /* (0, 2) (1, 3) (4, 6) (5, 7): l, h hold positions 0 1 4 5 and 2 3 6 7. */
+    __m256d x = _mm256_permute2f128_pd(a, b, 0x20), y = _mm256_permute2f128_pd(a, b, 0x31);
+    const __m256d l = _mm256_min_pd(x, y), h = _mm256_max_pd(x, y);
+    /* (0, 4) (1, 5) (2, 6) (3, 7): a, b hold 0 1 2 3 and 4 5 6 7. */
+    x = _mm256_permute2f128_pd(l, h, 0x20);
+    y = _mm256_permute2f128_pd(l, h, 0x31);
+    a = _mm256_min_pd(x, y);
+    b = _mm256_max_pd(x, y);
+    /* (0, 1) (2, 3) (4, 5) (6, 7): p, q hold 0 4 2 6 and 1 5 3 7 from here on. */
+    x = _mm256_unpacklo_pd(a, b);
+    y = _mm256_unpackhi_pd(a, b);
+    __m256d p = _mm256_min_pd(x, y), q = _mm256_max_pd(x, y);
+    /* (2, 4) in p's lanes 2, 1 and (3, 5) in q's. */
+    __m256d s = _mm256_permute4x64_pd(p, _MM_SHUFFLE(3, 1, 2, 0));
+    p = _mm256_blend_pd(_mm256_min_pd(p, s), _mm256_max_pd(p, s), 0x2);
+    s = _mm256_permute4x64_pd(q, _MM_SHUFFLE(3, 1, 2, 0));
+    q = _mm256_blend_pd(_mm256_min_pd(q, s), _mm256_max_pd(q, s), 0x2);
+    /* (1, 4) (3, 6): q's lanes 0, 2 against p's 1, 3. */
+    s = _mm256_permute4x64_pd(p, _MM_SHUFFLE(2, 3, 0, 1));
+    __m256d mn = _mm256_min_pd(q, s), mx = _mm256_max_pd(q, s);
+    q = _mm256_blend_pd(q, mn, 0x5);
+    p = _mm256_blend_pd(p, _mm256_permute4x64_pd(mx, _MM_SHUFFLE(2, 3, 0, 1)), 0xa);
+    /* (1, 2) (3, 4) (5, 6): q's lanes 0, 2, 1 against p's 2, 1, 3. */
+    s = _mm256_permute4x64_pd(p, _MM_SHUFFLE(0, 1, 3, 2));
+    mn = _mm256_min_pd(q, s);
+    mx = _mm256_max_pd(q, s);
+    q = _mm256_blend_pd(q, mn, 0x7);
+    p = _mm256_blend_pd(p, _mm256_permute4x64_pd(mx, _MM_SHUFFLE(1, 0, 2, 3)), 0xe);
+    _mm256_storeu_pd(roots, _mm256_unpacklo_pd(p, q));
+    _mm256_storeu_pd(roots + 4, _mm256_unpackhi_pd(p, q));
+}
+
 /* The same, the lanes that count moved to the front of each vector by one permutation (from the
  * comparisons' four bits) and stored whole; roots[] has room for a vector past the last. */
 __attribute__((noinline, target("avx2"))) static int bg_roots4(const bg_lanes_t *l, int nc, int j, double *roots)
@@ -621,6 +657,9 @@ __attribute__((noinline, target("avx2"))) static int bg_roots4(const bg_lanes_t 
         const __m256i perm = _mm256_load_si256((const __m256i *)(const void *)pack[bits]);
         _mm256_storeu_ps((float *)(void *)(roots + n), _mm256_permutevar8x32_ps((__m256)x, perm));
         n += __builtin_popcount((unsigned)bits);
+    }
+    if (n <= 8) {
+        bg_sort8_avx2(roots, n); /* most rows; background sorts the others */
     }
     return n;
 }
@@ -964,10 +1003,13 @@ RENDER_HOT static void background(const render_t *r, const simcam_pose_t *c, con
         double roots[BG_PAD + 4];
 #ifdef BG_ROOTS_AVX2
         const int n = wide ? bg_roots4(&lanes, nl, j, roots) : bg_roots2(&lanes, nl, j, roots);
+        if (!wide || n > 8) { /* bg_roots4 sorts up to eight */
+            bg_sort(roots, n);
+        }
 #else
         const int n = bg_roots2(&lanes, nl, j, roots);
-#endif
         bg_sort(roots, n);
+#endif
         /* Segments next to each other with the same class (split by roots of other tests) are
          * one run: the same material, object and depth formula; for the carpet, which is
          * convex, the class holds up to the first other class. A run is written when the next
@@ -995,9 +1037,12 @@ RENDER_HOT static void background(const render_t *r, const simcam_pose_t *c, con
             }                                                                                \
         }                                                                                    \
     } while (0)
-        for (int s = 0; s <= n && start < RENDER_W; s++) {
-            int end = s < n ? iceil(roots[s]) : RENDER_W; /* roots in (0, W) */
-            end = end > RENDER_W ? RENDER_W : end;
+        /* The roots lie in (0, W) (bg_roots' test), so each segment ends at iceil(root) <= W;
+         * W past the last ends the last (roots[] has room for it). */
+        roots[n] = RENDER_W;
+        int run_key = -1; /* kind, material and object in one int (kind -1: no run yet) */
+        for (int s = 0; s <= n; s++) {
+            const int end = iceil(roots[s]);
             if (end <= start) {
                 continue;
             }
@@ -1009,8 +1054,10 @@ RENDER_HOT static void background(const render_t *r, const simcam_pose_t *c, con
                                : kind == BG_XEXIT ? bk.xw[d[0] > 0]
                                : kind == BG_YEXIT ? bk.yw[d[1] > 0]
                                                   : 0.0;
-            if (kind != run_kind || mat != run_mat || obj != run_obj || num != run_num) {
+            const int key = kind | mat << 8 | obj << 16;
+            if (key != run_key || num != run_num) {
                 BG_FLUSH(start);
+                run_key = key;
                 run_start = start;
                 run_kind = kind;
                 run_mat = mat;
