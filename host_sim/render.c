@@ -110,7 +110,8 @@ int render_init(render_t *r, const field_t *f, const render_params_t *p)
     }
     /* The noise tables in Q8 (the gauss table holds 16 x N(0, 1), the sigma is taken x 16),
      * drawn from the gauss table by a second fixed stream; bounded by RENDER_NOISE_MAX, plus
-     * the shading's rounding term 128 (added once here instead of per pixel). */
+     * the shading's rounding term 128 (added once here instead of per pixel); the chroma's
+     * also plus 32768, which is the 128 added to U and V after the shift (see shade_row). */
     const int yn = (int)lround(p->y_noise * 16.0), cn = (int)lround(p->uv_noise * 16.0);
     for (int i = 0; i < RENDER_NOISE_N + RENDER_W; i++) {
         if (i < RENDER_NOISE_N) {
@@ -119,9 +120,9 @@ int render_init(render_t *r, const field_t *f, const render_params_t *p)
             r->noise_y[i] = (int16_t)(128 + (ny > RENDER_NOISE_MAX
                                                  ? RENDER_NOISE_MAX
                                                  : (ny < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : ny)));
-            r->noise_c[i] = (int16_t)(128 + (nc > RENDER_NOISE_MAX
-                                                 ? RENDER_NOISE_MAX
-                                                 : (nc < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : nc)));
+            r->noise_c[i] = (uint16_t)(32768 + 128 + (nc > RENDER_NOISE_MAX
+                                                          ? RENDER_NOISE_MAX
+                                                          : (nc < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : nc)));
         } else {
             r->noise_y[i] = r->noise_y[i - RENDER_NOISE_N];
             r->noise_c[i] = r->noise_c[i - RENDER_NOISE_N];
@@ -1335,21 +1336,44 @@ __attribute__((noinline, target("avx2"))) static void box_run_avx2(const robot_r
             memcpy(po + at, &oo, sizeof oo);                                                         \
         }                                                                                            \
     } while (0)
+/* Four pixels from column at (iv: at .. at + 3 as doubles): t, the depths and which pass. */
 #define BOX_RUN_T                                                                   \
-    const int at = i + 3 <= i1 ? i : i1 - 3;                                        \
-    const __m256d iv = _mm256_add_pd(_mm256_set1_pd((double)at), step);             \
     const __m256d t = _mm256_div_pd(num, _mm256_add_pd(e0, _mm256_mul_pd(iv, eu))); \
     const __m128 df = _mm_loadu_ps(dep + at);                                       \
     const int bits = _mm256_movemask_pd(                                            \
         _mm256_and_pd(_mm256_cmp_pd(t, zero, _CMP_GT_OQ), _mm256_cmp_pd(t, _mm256_cvtps_pd(df), _CMP_LT_OQ)))
+#define BOX_RUN_PATCH4                                                                                         \
+    do {                                                                                                       \
+        BOX_RUN_T;                                                                                             \
+        if (bits != 0) {                                                                                       \
+            /* hx = ox + t (dx + i ux), hz likewise: the patch where |hx| < 60 and hz > 150. */                \
+            const __m256d hx = _mm256_add_pd(ox, _mm256_mul_pd(t, _mm256_add_pd(dx, _mm256_mul_pd(iv, ux)))); \
+            const __m256d hz = _mm256_add_pd(oz, _mm256_mul_pd(t, _mm256_add_pd(dz, _mm256_mul_pd(iv, uz)))); \
+            const __m256d un = _mm256_and_pd(_mm256_cmp_pd(_mm256_andnot_pd(sign, hx), sixty, _CMP_LT_OQ),     \
+                                             _mm256_cmp_pd(hz, h150, _CMP_GT_OQ));                             \
+            const uint32_t ub = byte_mask[_mm256_movemask_pd(un)];                                            \
+            BOX_RUN4((vu & ub) | (vm0 & ~ub));                                                                 \
+        }                                                                                                      \
+    } while (0)
+    /* The groups of four from i0 while they fit (the columns as doubles stepped by 4, exact),
+     * then the four ending at i1 if a column is left (runs have four or more). */
+    const __m256d four = _mm256_set1_pd(4.0);
+    const __m256d last = _mm256_add_pd(_mm256_set1_pd((double)(i1 - 3)), step);
+    __m256d iv = _mm256_add_pd(_mm256_set1_pd((double)i0), step);
+    int at = i0;
     if (!patches) {
-        for (int i = i0;; i += 4) {
+        for (; at + 3 <= i1; at += 4, iv = _mm256_add_pd(iv, four)) {
             BOX_RUN_T;
             if (bits != 0) {
                 BOX_RUN4(vm0);
             }
-            if (at != i || i + 4 > i1) {
-                break;
+        }
+        if (at <= i1) {
+            at = i1 - 3;
+            iv = last;
+            BOX_RUN_T;
+            if (bits != 0) {
+                BOX_RUN4(vm0);
             }
         }
         return;
@@ -1357,23 +1381,17 @@ __attribute__((noinline, target("avx2"))) static void box_run_avx2(const robot_r
     const __m256d ox = _mm256_set1_pd(rr->o[0]), oz = _mm256_set1_pd(rr->o[2]), dx = _mm256_set1_pd(d0[0]),
                   dz = _mm256_set1_pd(d0[2]), ux = _mm256_set1_pd(rr->du[0]), uz = _mm256_set1_pd(rr->du[2]);
     const __m256d sixty = _mm256_set1_pd(60.0), h150 = _mm256_set1_pd(150.0), sign = _mm256_set1_pd(-0.0);
-    for (int i = i0;; i += 4) {
-        BOX_RUN_T;
-        if (bits != 0) {
-            /* hx = ox + t (dx + i ux), hz likewise: the patch where |hx| < 60 and hz > 150. */
-            const __m256d hx = _mm256_add_pd(ox, _mm256_mul_pd(t, _mm256_add_pd(dx, _mm256_mul_pd(iv, ux))));
-            const __m256d hz = _mm256_add_pd(oz, _mm256_mul_pd(t, _mm256_add_pd(dz, _mm256_mul_pd(iv, uz))));
-            const __m256d un = _mm256_and_pd(_mm256_cmp_pd(_mm256_andnot_pd(sign, hx), sixty, _CMP_LT_OQ),
-                                             _mm256_cmp_pd(hz, h150, _CMP_GT_OQ));
-            const uint32_t ub = byte_mask[_mm256_movemask_pd(un)];
-            BOX_RUN4((vu & ub) | (vm0 & ~ub));
-        }
-        if (at != i || i + 4 > i1) {
-            break;
-        }
+    for (; at + 3 <= i1; at += 4, iv = _mm256_add_pd(iv, four)) {
+        BOX_RUN_PATCH4;
+    }
+    if (at <= i1) {
+        at = i1 - 3;
+        iv = last;
+        BOX_RUN_PATCH4;
     }
 #undef BOX_RUN4
 #undef BOX_RUN_T
+#undef BOX_RUN_PATCH4
 }
 #endif
 
@@ -1452,15 +1470,15 @@ static inline __attribute__((always_inline)) void box_rows(const robot_rays_t *r
         for (int a = 0; a < nf; a++) {
             for (int bq = a + 1; bq < nf; bq++) {
                 const double c0 = num[a] * e0[bq] - num[bq] * e0[a];
-                if (c1[a][bq] != 0) {
-                    const double x = -c0 / c1[a][bq];
-                    if (x > i0 && x < i1) {
-                        int k = nc++;
-                        for (; k > 0 && cut[k - 1] > x; k--) {
-                            cut[k] = cut[k - 1];
-                        }
-                        cut[k] = x;
+                /* c1 = 0 (the two faces' t in a fixed ratio along the row) gives an infinite x
+                 * or a NaN, which the test turns down: no cut, as wanted. */
+                const double x = -c0 / c1[a][bq];
+                if (x > i0 && x < i1) {
+                    int k = nc++;
+                    for (; k > 0 && cut[k - 1] > x; k--) {
+                        cut[k] = cut[k - 1];
                     }
+                    cut[k] = x;
                 }
             }
         }
@@ -1955,6 +1973,29 @@ static void blur_prefix(const uint8_t *px, uint16_t *ps)
 
 #endif
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(RENDER_NO_CLONES)
+#define BLUR_PREFIX_AVX2 1
+/* The same prefix sums sixteen lanes at a time where there is AVX2: the scan within each 128-bit
+ * half, then the low half's total added to the high half, then the carry (integers mod 2^16
+ * that never wrap: the same values in any order). */
+__attribute__((target("avx2"))) static inline void blur_prefix_avx2(const uint8_t *px, uint16_t *ps)
+{
+    const __m256i w7 = _mm256_set1_epi16(0x0f0e); /* bytes 14, 15: each half's lane 7 */
+    __m256i carry = _mm256_setzero_si256();
+    ps[7] = 0;
+    for (int c = 0; c < RENDER_W; c += 16) {
+        __m256i v = _mm256_cvtepu8_epi16(_mm_loadu_si128((const __m128i *)(const void *)(px + c)));
+        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 2));
+        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 4));
+        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 8));
+        const __m256i low_total = _mm256_permute2x128_si256(_mm256_shuffle_epi8(v, w7), v, 0x08); /* 0 | low's */
+        v = _mm256_add_epi16(v, _mm256_add_epi16(low_total, carry));
+        carry = _mm256_permute4x64_epi64(_mm256_shuffle_epi8(v, w7), 0xff);
+        _mm256_storeu_si256((__m256i *)(void *)(ps + 8 + c), v);
+    }
+}
+#endif
+
 /* px[k] = (hi[k] - lo[k] + n/2) / n for k < len: window sums are differences of prefix sums. */
 static inline __attribute__((always_inline)) void blur_div(uint8_t *restrict px, const uint16_t *restrict hi,
                                                            const uint16_t *restrict lo, int len, box_div_t dv, int s)
@@ -2002,10 +2043,20 @@ RENDER_HOT static void blur_rows(uint8_t *plane, box_div_t dv)
         hh[at] = (uint32_t)(at + h + 1) / 2u;
     }
     const int a0 = n - 1 - h; /* the first pixel with a full window */
+#ifdef BLUR_PREFIX_AVX2
+    const int wide = __builtin_cpu_supports("avx2");
+#endif
     for (int j = 0; j < RENDER_H; j++) {
         uint8_t *const px = plane + j * RENDER_W;
         uint16_t ps[BLUR_PS_LEN] __attribute__((aligned(16)));
-        blur_prefix(px, ps);
+#ifdef BLUR_PREFIX_AVX2
+        if (wide) {
+            blur_prefix_avx2(px, ps);
+        } else
+#endif
+        {
+            blur_prefix(px, ps);
+        }
         /* Pixel at takes the window [at + h + 1 - n, at + h]: ps[8 + at + h] - ps[8 + at + h - n]. */
         if (a0 < RENDER_W - h) {
             blur_div_line(px + a0, ps + 8 + a0 + h, ps + 8 + a0 + h - n, RENDER_W - h - a0, dv);
@@ -2107,8 +2158,8 @@ static void mat_planes(const render_t *r, render_image_t *out)
  * gcc's run-time checks that the planes and tables do not overlap). */
 static inline __attribute__((always_inline)) void shade_row(uint8_t *restrict py, uint8_t *restrict pu,
                                                             uint8_t *restrict pv, const int16_t *restrict gq,
-                                                            const int16_t *restrict ny, const int16_t *restrict nu,
-                                                            const int16_t *restrict nv)
+                                                            const int16_t *restrict ny, const uint16_t *restrict nu,
+                                                            const uint16_t *restrict nv)
 {
     for (int i = 0; i < RENDER_W; i++) {
         /* Y = (y gq + ny + 128) >> 8 and U, V = 128 + ((c (128 + (gq >> 1)) + n + 128) >> 8),
@@ -2120,7 +2171,9 @@ static inline __attribute__((always_inline)) void shade_row(uint8_t *restrict py
          * (|n| <= RENDER_NOISE_MAX; the tables hold n + 128). 256 c = 256 u - 32768 fits
          * (c in [-128, 127]; it is (u ^ 128) << 8 taken as signed), gq <= 512 and
          * 128 + (gq >> 1) <= 384. Clamped in 16 bits (pminsw, pmaxsw): Y in [-128, 638],
-         * U, V in [-192, 446] before. */
+         * U, V in [-192, 446] before. The chroma's 128 comes with its noise: the table holds
+         * 32768 + n, so the sum s + 32768 (s = low + n, in [-31872, 32383]) is in [0, 65535] and
+         * its logical shift is (s >> 8) + 128. */
         const uint16_t gy = (uint16_t)gq[i];
         const int16_t gc = (int16_t)(128 + (gq[i] >> 1));
         const uint16_t y8 = (uint16_t)(py[i] << 8);
@@ -2130,8 +2183,8 @@ static inline __attribute__((always_inline)) void shade_row(uint8_t *restrict py
         const uint16_t ylo = (uint16_t)((uint16_t)(y8 * gy) >> 8);
         const uint16_t ulo = (uint16_t)((uint16_t)(u8 * gc) >> 8), vlo = (uint16_t)((uint16_t)(v8 * gc) >> 8);
         const int16_t yv = (int16_t)(yhi + ((int16_t)(ylo + ny[i]) >> 8));
-        const int16_t uv = (int16_t)(128 + uhi + ((int16_t)(ulo + nu[i]) >> 8));
-        const int16_t vv = (int16_t)(128 + vhi + ((int16_t)(vlo + nv[i]) >> 8));
+        const int16_t uv = (int16_t)(uhi + ((uint16_t)(ulo + nu[i]) >> 8));
+        const int16_t vv = (int16_t)(vhi + ((uint16_t)(vlo + nv[i]) >> 8));
         py[i] = (uint8_t)clamp_i16(yv, 0, 255);
         pu[i] = (uint8_t)clamp_i16(uv, 0, 255);
         pv[i] = (uint8_t)clamp_i16(vv, 0, 255);
@@ -2161,8 +2214,8 @@ RENDER_HOT static void shade(const render_t *r, const rays_t *rs, uint64_t noise
         x ^= x >> 7;
         x ^= x << 17;
         const int16_t *restrict ny = r->noise_y + (x & (RENDER_NOISE_N - 1));
-        const int16_t *restrict nu = r->noise_c + ((x >> 16) & (RENDER_NOISE_N - 1));
-        const int16_t *restrict nv = r->noise_c + ((x >> 32) & (RENDER_NOISE_N - 1));
+        const uint16_t *restrict nu = r->noise_c + ((x >> 16) & (RENDER_NOISE_N - 1));
+        const uint16_t *restrict nv = r->noise_c + ((x >> 32) & (RENDER_NOISE_N - 1));
         const float *restrict vig = r->vignette_gain + row;
         const float *restrict dep = out->depth + row;
         int16_t gq[RENDER_W]; /* Q8 gains, 16 bits like the rest of the shading below */
@@ -2202,7 +2255,7 @@ typedef struct {
 
 __attribute__((target("avx2"), always_inline)) static inline void
 shade16_avx2(const shade_avx2_k_t *k, const uint8_t *mat, const float *dep, const float *fdu, const float *vig,
-             const int16_t *ny, const int16_t *nu, const int16_t *nv, __m256i *yv, __m256i *uv, __m256i *vv)
+             const int16_t *ny, const uint16_t *nu, const uint16_t *nv, __m256i *yv, __m256i *uv, __m256i *vv)
 {
     __m256i gq32[2];
     for (int h = 0; h < 2; h++) {
@@ -2227,8 +2280,8 @@ shade16_avx2(const shade_avx2_k_t *k, const uint8_t *mat, const float *dep, cons
     const __m256i nuv = _mm256_loadu_si256((const __m256i *)(const void *)nu);
     const __m256i nvv = _mm256_loadu_si256((const __m256i *)(const void *)nv);
     *yv = _mm256_add_epi16(yhi, _mm256_srai_epi16(_mm256_add_epi16(ylo, nyv), 8));
-    *uv = _mm256_add_epi16(_mm256_add_epi16(k->c128, uhi), _mm256_srai_epi16(_mm256_add_epi16(ulo, nuv), 8));
-    *vv = _mm256_add_epi16(_mm256_add_epi16(k->c128, vhi), _mm256_srai_epi16(_mm256_add_epi16(vlo, nvv), 8));
+    *uv = _mm256_add_epi16(uhi, _mm256_srli_epi16(_mm256_add_epi16(ulo, nuv), 8)); /* the 128 in nu, see shade_row */
+    *vv = _mm256_add_epi16(vhi, _mm256_srli_epi16(_mm256_add_epi16(vlo, nvv), 8));
 }
 
 /* 32 pixels' words (two vectors of 16, in order) to bytes, clamped: the pack works per 128-bit
@@ -2279,8 +2332,8 @@ __attribute__((noinline, target("avx2"))) static void shade_avx2(const render_t 
         x ^= x >> 7;
         x ^= x << 17;
         const int16_t *ny = r->noise_y + (x & (RENDER_NOISE_N - 1));
-        const int16_t *nu = r->noise_c + ((x >> 16) & (RENDER_NOISE_N - 1));
-        const int16_t *nv = r->noise_c + ((x >> 32) & (RENDER_NOISE_N - 1));
+        const uint16_t *nu = r->noise_c + ((x >> 16) & (RENDER_NOISE_N - 1));
+        const uint16_t *nv = r->noise_c + ((x >> 32) & (RENDER_NOISE_N - 1));
         const uint8_t *mat = out->mat + row;
         const float *dep = out->depth + row, *vig = r->vignette_gain + row;
         uint8_t *py = out->y + row, *pu = out->u + row, *pv = out->v + row, *pc = out->cls + row;

@@ -111,10 +111,11 @@ typedef struct {
     uint8_t mat_lut[4][16] __attribute__((aligned(16)));
     float vignette_gain[RENDER_PIXELS]; /* x 256 (the Q8 of the shading) */
     int8_t gauss[4096];
-    /* Sensor noise in Q8 code values (sigma x N(0, 1) x 256), RENDER_W entries repeated at
-     * the end so a row never wraps. */
+    /* Sensor noise in Q8 code values (sigma x N(0, 1) x 256) plus the shading's rounding 128,
+     * the chroma's plus 32768 too (see render.c's shade_row), RENDER_W entries repeated at the
+     * end so a row never wraps. */
     int16_t noise_y[RENDER_NOISE_N + RENDER_W];
-    int16_t noise_c[RENDER_NOISE_N + RENDER_W];
+    uint16_t noise_c[RENDER_NOISE_N + RENDER_W];
 } render_t;
 
 /* Returns 0, or -1 (nothing usable) when the parameters are out of range (illum_gradient in
