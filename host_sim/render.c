@@ -584,28 +584,20 @@ static inline __attribute__((always_inline)) int bg_roots2(const bg_lanes_t *l, 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(RENDER_NO_CLONES)
 #define BG_ROOTS_AVX2 1
 /* bg_sort's network of eight in two vectors, a layer of compare-exchanges at a time (minimum and
- * maximum per lane, the lanes moved between layers by permutations): the same sorted array, as
- * the roots are in (0, W), so neither zeros nor NaNs, and equal roots are equal values. Sorts
- * roots[0 .. n - 1], n <= 8, padded with DBL_MAX (roots has room for eight). */
-__attribute__((target("avx2"))) static inline void bg_sort8_avx2(double *roots, int n)
+ * maximum per lane, the lanes moved between layers by permutations): a, b hold elements 0-3 and
+ * 4-7, sorted on return. */
+__attribute__((target("avx2"))) static inline void bg_sort8v(__m256d *a, __m256d *b)
 {
-    const __m256d big = _mm256_set1_pd(DBL_MAX);
-    const __m256i nv = _mm256_set1_epi64x(n);
-    __m256d a = _mm256_blendv_pd(big, _mm256_loadu_pd(roots),
-                                 _mm256_castsi256_pd(_mm256_cmpgt_epi64(nv, _mm256_set_epi64x(3, 2, 1, 0))));
-    __m256d b = _mm256_blendv_pd(big, _mm256_loadu_pd(roots + 4),
-                                 _mm256_castsi256_pd(_mm256_cmpgt_epi64(nv, _mm256_set_epi64x(7, 6, 5, 4))));
     /* (0, 2) (1, 3) (4, 6) (5, 7): l, h hold positions 0 1 4 5 and 2 3 6 7. */
-    __m256d x = _mm256_permute2f128_pd(a, b, 0x20), y = _mm256_permute2f128_pd(a, b, 0x31);
+    __m256d x = _mm256_permute2f128_pd(*a, *b, 0x20), y = _mm256_permute2f128_pd(*a, *b, 0x31);
     const __m256d l = _mm256_min_pd(x, y), h = _mm256_max_pd(x, y);
-    /* (0, 4) (1, 5) (2, 6) (3, 7): a, b hold 0 1 2 3 and 4 5 6 7. */
+    /* (0, 4) (1, 5) (2, 6) (3, 7): back to 0 1 2 3 and 4 5 6 7. */
     x = _mm256_permute2f128_pd(l, h, 0x20);
     y = _mm256_permute2f128_pd(l, h, 0x31);
-    a = _mm256_min_pd(x, y);
-    b = _mm256_max_pd(x, y);
+    const __m256d a1 = _mm256_min_pd(x, y), b1 = _mm256_max_pd(x, y);
     /* (0, 1) (2, 3) (4, 5) (6, 7): p, q hold 0 4 2 6 and 1 5 3 7 from here on. */
-    x = _mm256_unpacklo_pd(a, b);
-    y = _mm256_unpackhi_pd(a, b);
+    x = _mm256_unpacklo_pd(a1, b1);
+    y = _mm256_unpackhi_pd(a1, b1);
     __m256d p = _mm256_min_pd(x, y), q = _mm256_max_pd(x, y);
     /* (2, 4) in p's lanes 2, 1 and (3, 5) in q's. */
     __m256d s = _mm256_permute4x64_pd(p, _MM_SHUFFLE(3, 1, 2, 0));
@@ -623,8 +615,56 @@ __attribute__((target("avx2"))) static inline void bg_sort8_avx2(double *roots, 
     mx = _mm256_max_pd(q, s);
     q = _mm256_blend_pd(q, mn, 0x7);
     p = _mm256_blend_pd(p, _mm256_permute4x64_pd(mx, _MM_SHUFFLE(1, 0, 2, 3)), 0xe);
-    _mm256_storeu_pd(roots, _mm256_unpacklo_pd(p, q));
-    _mm256_storeu_pd(roots + 4, _mm256_unpackhi_pd(p, q));
+    *a = _mm256_unpacklo_pd(p, q);
+    *b = _mm256_unpackhi_pd(p, q);
+}
+
+/* Sorts a bitonic sequence of eight (lo: 0-3, hi: 4-7) by half-cleaners at distances 4, 2, 1. */
+__attribute__((target("avx2"))) static inline void bg_bitonic8v(__m256d *lo, __m256d *hi)
+{
+    const __m256d l = _mm256_min_pd(*lo, *hi), h = _mm256_max_pd(*lo, *hi);
+    __m256d x = _mm256_permute2f128_pd(l, h, 0x20), y = _mm256_permute2f128_pd(l, h, 0x31);
+    const __m256d p = _mm256_min_pd(x, y), q = _mm256_max_pd(x, y); /* 0 1 4 5, 2 3 6 7 */
+    x = _mm256_unpacklo_pd(p, q);                                   /* 0 2 4 6 */
+    y = _mm256_unpackhi_pd(p, q);                                   /* 1 3 5 7 */
+    const __m256d m = _mm256_min_pd(x, y), n = _mm256_max_pd(x, y);
+    x = _mm256_unpacklo_pd(m, n); /* 0 1 4 5 */
+    y = _mm256_unpackhi_pd(m, n); /* 2 3 6 7 */
+    *lo = _mm256_permute2f128_pd(x, y, 0x20);
+    *hi = _mm256_permute2f128_pd(x, y, 0x31);
+}
+
+/* The same array as bg_sort for n <= 16, as the roots are in (0, W), so neither zeros nor NaNs,
+ * and equal roots are equal values: roots padded with DBL_MAX to 8 or 16, eight sorted by the
+ * network, or two eights sorted and merged (the second reversed, so the sixteen are bitonic: a
+ * half-cleaner, then each half sorted as bitonic). roots has room for sixteen. */
+static_assert(BG_PAD >= 16, "bg_sort16_avx2 reads and writes sixteen roots");
+__attribute__((target("avx2"))) static inline void bg_sort16_avx2(double *roots, int n)
+{
+    const __m256d big = _mm256_set1_pd(DBL_MAX);
+    const __m256i nv = _mm256_set1_epi64x(n);
+#define BG_LOAD4(K)                                                 \
+    _mm256_blendv_pd(big, _mm256_loadu_pd(roots + (K)),             \
+                     _mm256_castsi256_pd(_mm256_cmpgt_epi64(nv, _mm256_set_epi64x((K) + 3, (K) + 2, (K) + 1, (K)))))
+    __m256d a = BG_LOAD4(0), b = BG_LOAD4(4);
+    bg_sort8v(&a, &b);
+    if (n > 8) {
+        __m256d c = BG_LOAD4(8), d = BG_LOAD4(12);
+        bg_sort8v(&c, &d);
+        const __m256d rc = _mm256_permute4x64_pd(d, _MM_SHUFFLE(0, 1, 2, 3)); /* 15 14 13 12 */
+        const __m256d rd = _mm256_permute4x64_pd(c, _MM_SHUFFLE(0, 1, 2, 3)); /* 11 10 9 8 */
+        __m256d l0 = _mm256_min_pd(a, rc), l1 = _mm256_min_pd(b, rd);
+        __m256d h0 = _mm256_max_pd(a, rc), h1 = _mm256_max_pd(b, rd);
+        bg_bitonic8v(&l0, &l1);
+        bg_bitonic8v(&h0, &h1);
+        _mm256_storeu_pd(roots + 8, h0);
+        _mm256_storeu_pd(roots + 12, h1);
+        a = l0;
+        b = l1;
+    }
+#undef BG_LOAD4
+    _mm256_storeu_pd(roots, a);
+    _mm256_storeu_pd(roots + 4, b);
 }
 
 /* The same, the lanes that count moved to the front of each vector by one permutation (from the
@@ -659,8 +699,8 @@ __attribute__((noinline, target("avx2"))) static int bg_roots4(const bg_lanes_t 
         _mm256_storeu_ps((float *)(void *)(roots + n), _mm256_permutevar8x32_ps((__m256)x, perm));
         n += __builtin_popcount((unsigned)bits);
     }
-    if (n <= 8) {
-        bg_sort8_avx2(roots, n); /* most rows; background sorts the others */
+    if (n <= 16) {
+        bg_sort16_avx2(roots, n); /* nearly all rows; background sorts the others */
     }
     return n;
 }
@@ -1004,7 +1044,7 @@ RENDER_HOT static void background(const render_t *r, const simcam_pose_t *c, con
         double roots[BG_PAD + 4];
 #ifdef BG_ROOTS_AVX2
         const int n = wide ? bg_roots4(&lanes, nl, j, roots) : bg_roots2(&lanes, nl, j, roots);
-        if (!wide || n > 8) { /* bg_roots4 sorts up to eight */
+        if (!wide || n > 16) { /* bg_roots4 sorts up to sixteen */
             bg_sort(roots, n);
         }
 #else
@@ -1157,14 +1197,14 @@ __attribute__((target("avx2"))) static inline __m256d ray_vec(const double d[3])
 }
 
 /* draw_ball's columns lo..hi of row j four at a time, where there is AVX2. The rays are the same
- * sums as one column at a time (d += du, from the ray d of column lo), made one by one and put
- * in lanes; then per lane the same IEEE operations in the same order (a, b, disc, t =
+ * sums as one column at a time (d += du, from the ray d of the rectangle's column i0), made one
+ * by one (rays4) and put in lanes; then per lane the same IEEE operations in the same order (a, b, disc, t =
  * (-b - sqrt(disc)) / a, the test t > 0 && t < depth, (float) t), so the same bits (test_render_isa
  * compares it with the plain loop). A lane where disc < 0 gets a NaN root, which fails the test
  * as the plain loop's `continue` does. Columns past hi are masked off (loads too: the last row's
  * last columns end the image). */
 __attribute__((noinline, target("avx2"))) static void ball_row_avx2(const rays_t *rs, const double q[3], double qq,
-                                                                    double d[3], int j, int lo, int hi,
+                                                                    const double d[3], int j, int i0, int lo, int hi,
                                                                     render_image_t *out)
 {
     const __m256d q0 = _mm256_set1_pd(q[0]), q1 = _mm256_set1_pd(q[1]), q2 = _mm256_set1_pd(q[2]);
@@ -1173,7 +1213,10 @@ __attribute__((noinline, target("avx2"))) static void ball_row_avx2(const rays_t
     uint8_t *pm = out->mat + j * RENDER_W, *po = out->obj + j * RENDER_W;
     const uint32_t vm = 0x01010101u * RMAT_BALL, vo = 0x01010101u * ROBJ_BALL;
     const __m256d du = ray_vec(rs->du);
-    __m256d r = ray_vec(d);
+    __m256d r = ray_vec(d); /* column i0's: stepped to lo, a vector add per column */
+    for (int i = i0; i < lo; i++) {
+        r = _mm256_add_pd(r, du);
+    }
     for (int i = lo; i <= hi; i += 4) {
         __m256d x, y, z;
         rays4(&r, du, &x, &y, &z);
@@ -1229,15 +1272,15 @@ RENDER_HOT static void draw_ball(const render_t *r, const render_scene_t *s, con
         }
         /* The rays step from the rectangle's first column, as always (the same sums). */
         pixel_ray(rs, rc.i0, j, d);
-        for (int i = rc.i0; i < lo; i++) {
-            step_ray(rs, d);
-        }
 #ifdef BALL_ROW_AVX2
         if (wide) {
-            ball_row_avx2(rs, q, qq, d, j, lo, hi, out);
+            ball_row_avx2(rs, q, qq, d, j, rc.i0, lo, hi, out);
             continue;
         }
 #endif
+        for (int i = rc.i0; i < lo; i++) {
+            step_ray(rs, d);
+        }
         for (int i = lo; i <= hi; i++, step_ray(rs, d)) {
             const double a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
             const double b = q[0] * d[0] + q[1] * d[1] + q[2] * d[2];
@@ -2006,9 +2049,50 @@ static inline __attribute__((always_inline)) void blur_div(uint8_t *restrict px,
 }
 
 /* The same with the shift as a constant in each call (gcc specialises blur_div per s). */
-static inline __attribute__((always_inline)) void blur_div_line(uint8_t *px, const uint16_t *hi, const uint16_t *lo,
-                                                                int len, box_div_t dv)
+#ifdef BLUR_PREFIX_AVX2
+/* blur_div 32 pixels a step where there is AVX2, the last step ending at len and overlapping the
+ * one before (len >= 32; a pixel written twice gets the same value, as the sums are read from hi
+ * and lo, not px): per 16-bit lane box_div's operations (the sum plus half and the shift by 2
+ * mod 2^16, the high half of the product, the shift by s), then the low bytes. */
+__attribute__((target("avx2"))) static inline __m256i blur_div16(const uint16_t *hi, const uint16_t *lo, __m256i half,
+                                                                  __m256i m, __m128i s, __m256i low8)
 {
+    const __m256i sum = _mm256_sub_epi16(_mm256_loadu_si256((const __m256i *)(const void *)hi),
+                                         _mm256_loadu_si256((const __m256i *)(const void *)lo));
+    const __m256i y4 = _mm256_slli_epi16(_mm256_add_epi16(sum, half), 2);
+    return _mm256_and_si256(_mm256_srl_epi16(_mm256_mulhi_epu16(y4, m), s), low8);
+}
+
+__attribute__((target("avx2"))) static inline void blur_div_avx2(uint8_t *px, const uint16_t *hi, const uint16_t *lo,
+                                                                  int len, box_div_t dv)
+{
+    const __m256i half = _mm256_set1_epi16((short)dv.half), m = _mm256_set1_epi16((short)dv.m);
+    const __m256i low8 = _mm256_set1_epi16(0xff);
+    const __m128i s = _mm_cvtsi32_si128(dv.shift);
+    for (int k = 0;; k += 32) {
+        const int at = k + 32 <= len ? k : len - 32;
+        const __m256i q0 = blur_div16(hi + at, lo + at, half, m, s, low8);
+        const __m256i q1 = blur_div16(hi + at + 16, lo + at + 16, half, m, s, low8);
+        const __m256i b = _mm256_permute4x64_epi64(_mm256_packus_epi16(q0, q1), 0xd8);
+        _mm256_storeu_si256((__m256i *)(void *)(px + at), b);
+        if (at != k || k + 32 == len) {
+            break;
+        }
+    }
+}
+#endif
+
+static inline __attribute__((always_inline)) void blur_div_line(uint8_t *px, const uint16_t *hi, const uint16_t *lo,
+                                                                int len, box_div_t dv, int wide)
+{
+#ifdef BLUR_PREFIX_AVX2
+    if (wide && len >= 32) {
+        blur_div_avx2(px, hi, lo, len, dv);
+        return;
+    }
+#else
+    (void)wide;
+#endif
     switch (dv.shift) { /* n in [2, 40]: s in [1, 6] */
     case 1:
         blur_div(px, hi, lo, len, dv, 1);
@@ -2045,6 +2129,8 @@ RENDER_HOT static void blur_rows(uint8_t *plane, box_div_t dv)
     const int a0 = n - 1 - h; /* the first pixel with a full window */
 #ifdef BLUR_PREFIX_AVX2
     const int wide = __builtin_cpu_supports("avx2");
+#else
+    const int wide = 0;
 #endif
     for (int j = 0; j < RENDER_H; j++) {
         uint8_t *const px = plane + j * RENDER_W;
@@ -2059,7 +2145,7 @@ RENDER_HOT static void blur_rows(uint8_t *plane, box_div_t dv)
         }
         /* Pixel at takes the window [at + h + 1 - n, at + h]: ps[8 + at + h] - ps[8 + at + h - n]. */
         if (a0 < RENDER_W - h) {
-            blur_div_line(px + a0, ps + 8 + a0 + h, ps + 8 + a0 + h - n, RENDER_W - h - a0, dv);
+            blur_div_line(px + a0, ps + 8 + a0 + h, ps + 8 + a0 + h - n, RENDER_W - h - a0, dv, wide);
         }
         const uint16_t *restrict pe = ps + 8 + h;
         for (int at = 0; at < head; at++) {
@@ -2079,6 +2165,11 @@ RENDER_HOT static void blur_cols(uint8_t *plane, box_div_t dv)
     static uint16_t const zero[RENDER_W];
     uint16_t ring[BLUR_RING][RENDER_W];
     memset(ring[0], 0, sizeof ring[0]);
+#ifdef BLUR_PREFIX_AVX2
+    const int wide = __builtin_cpu_supports("avx2");
+#else
+    const int wide = 0;
+#endif
     for (int k = 0; k < RENDER_H; k++) {
         const uint8_t *px = plane + k * RENDER_W;
         const uint16_t *restrict prev = ring[k & (BLUR_RING - 1)];
@@ -2091,9 +2182,9 @@ RENDER_HOT static void blur_cols(uint8_t *plane, box_div_t dv)
             continue;
         }
         if (at < n - 1 - h) {
-            blur_div_line(plane + at * RENDER_W, cur, zero, RENDER_W, box_div_init(at + h + 1));
+            blur_div_line(plane + at * RENDER_W, cur, zero, RENDER_W, box_div_init(at + h + 1), wide);
         } else {
-            blur_div_line(plane + at * RENDER_W, cur, ring[(k + 1 - n) & (BLUR_RING - 1)], RENDER_W, dv);
+            blur_div_line(plane + at * RENDER_W, cur, ring[(k + 1 - n) & (BLUR_RING - 1)], RENDER_W, dv, wide);
         }
     }
 }
