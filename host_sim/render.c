@@ -120,9 +120,9 @@ int render_init(render_t *r, const field_t *f, const render_params_t *p)
             r->noise_y[i] = (int16_t)(128 + (ny > RENDER_NOISE_MAX
                                                  ? RENDER_NOISE_MAX
                                                  : (ny < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : ny)));
-            r->noise_c[i] = (uint16_t)(32768 + 128 + (nc > RENDER_NOISE_MAX
-                                                          ? RENDER_NOISE_MAX
-                                                          : (nc < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : nc)));
+            r->noise_c[i] = (uint16_t)(32768 + 128 +
+                                       (nc > RENDER_NOISE_MAX ? RENDER_NOISE_MAX
+                                                              : (nc < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : nc)));
         } else {
             r->noise_y[i] = r->noise_y[i - RENDER_NOISE_N];
             r->noise_c[i] = r->noise_c[i - RENDER_NOISE_N];
@@ -643,8 +643,8 @@ __attribute__((target("avx2"))) static inline void bg_sort16_avx2(double *roots,
 {
     const __m256d big = _mm256_set1_pd(DBL_MAX);
     const __m256i nv = _mm256_set1_epi64x(n);
-#define BG_LOAD4(K)                                                 \
-    _mm256_blendv_pd(big, _mm256_loadu_pd(roots + (K)),             \
+#define BG_LOAD4(K)                                     \
+    _mm256_blendv_pd(big, _mm256_loadu_pd(roots + (K)), \
                      _mm256_castsi256_pd(_mm256_cmpgt_epi64(nv, _mm256_set_epi64x((K) + 3, (K) + 2, (K) + 1, (K)))))
     __m256d a = BG_LOAD4(0), b = BG_LOAD4(4);
     bg_sort8v(&a, &b);
@@ -1217,35 +1217,47 @@ __attribute__((noinline, target("avx2"))) static void ball_row_avx2(const rays_t
     for (int i = i0; i < lo; i++) {
         r = _mm256_add_pd(r, du);
     }
-    for (int i = lo; i <= hi; i += 4) {
-        __m256d x, y, z;
-        rays4(&r, du, &x, &y, &z);
-        const int n = hi - i + 1 < 4 ? hi - i + 1 : 4;
-        const int valid = (1 << n) - 1;
-        const __m128i lanes = _mm_cmplt_epi32(_mm_set_epi32(3, 2, 1, 0), _mm_set1_epi32(n));
-        const __m256d a = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)), _mm256_mul_pd(z, z));
-        const __m256d b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(q0, x), _mm256_mul_pd(q1, y)), _mm256_mul_pd(q2, z));
-        const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(a, vqq));
-        const __m256d t = _mm256_div_pd(_mm256_sub_pd(_mm256_xor_pd(b, sign), _mm256_sqrt_pd(disc)), a);
-        const __m128 df = _mm_maskload_ps(dep + i, lanes);
-        const int bits = valid & _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(t, zero, _CMP_GT_OQ),
-                                                                  _mm256_cmp_pd(t, _mm256_cvtps_pd(df), _CMP_LT_OQ)));
-        if (bits == 15) {
-            _mm_storeu_ps(dep + i, _mm256_cvtpd_ps(t));
-            memcpy(pm + i, &vm, sizeof vm);
-            memcpy(po + i, &vo, sizeof vo);
-        } else if (bits != 0) {
-            float tf[4];
-            _mm_storeu_ps(tf, _mm256_cvtpd_ps(t));
-            for (int k = 0; k < 4; k++) {
-                if (bits & (1 << k)) {
-                    dep[i + k] = tf[k];
-                    pm[i + k] = RMAT_BALL;
-                    po[i + k] = ROBJ_BALL;
-                }
-            }
-        }
+    /* Four columns from i: full, all four in the row (plain loads), else the last one to three. */
+#define BALL_GROUP(FULL)                                                                                               \
+    do {                                                                                                               \
+        __m256d x, y, z;                                                                                               \
+        rays4(&r, du, &x, &y, &z);                                                                                     \
+        const int n = (FULL) ? 4 : hi - i + 1;                                                                         \
+        const __m256d a = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)), _mm256_mul_pd(z, z)); \
+        const __m256d b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(q0, x), _mm256_mul_pd(q1, y)),                     \
+                                        _mm256_mul_pd(q2, z));                                                         \
+        const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(a, vqq));                                \
+        const __m256d t = _mm256_div_pd(_mm256_sub_pd(_mm256_xor_pd(b, sign), _mm256_sqrt_pd(disc)), a);               \
+        const __m128 df = (FULL) ? _mm_loadu_ps(dep + i)                                                               \
+                                 : _mm_maskload_ps(dep + i,                                                            \
+                                                   _mm_cmplt_epi32(_mm_set_epi32(3, 2, 1, 0), _mm_set1_epi32(n)));     \
+        const int bits = ((1 << n) - 1) &                                                                              \
+                         _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(t, zero, _CMP_GT_OQ),                          \
+                                                          _mm256_cmp_pd(t, _mm256_cvtps_pd(df), _CMP_LT_OQ)));         \
+        if (bits == 15) {                                                                                              \
+            _mm_storeu_ps(dep + i, _mm256_cvtpd_ps(t));                                                                \
+            memcpy(pm + i, &vm, sizeof vm);                                                                            \
+            memcpy(po + i, &vo, sizeof vo);                                                                            \
+        } else if (bits != 0) {                                                                                        \
+            float tf[4];                                                                                               \
+            _mm_storeu_ps(tf, _mm256_cvtpd_ps(t));                                                                     \
+            for (int k = 0; k < 4; k++) {                                                                              \
+                if (bits & (1 << k)) {                                                                                 \
+                    dep[i + k] = tf[k];                                                                                \
+                    pm[i + k] = RMAT_BALL;                                                                             \
+                    po[i + k] = ROBJ_BALL;                                                                             \
+                }                                                                                                      \
+            }                                                                                                          \
+        }                                                                                                              \
+    } while (0)
+    int i = lo;
+    for (; i + 3 <= hi; i += 4) {
+        BALL_GROUP(1);
     }
+    if (i <= hi) {
+        BALL_GROUP(0);
+    }
+#undef BALL_GROUP
 }
 #endif
 
@@ -1385,18 +1397,18 @@ __attribute__((noinline, target("avx2"))) static void box_run_avx2(const robot_r
     const __m128 df = _mm_loadu_ps(dep + at);                                       \
     const int bits = _mm256_movemask_pd(                                            \
         _mm256_and_pd(_mm256_cmp_pd(t, zero, _CMP_GT_OQ), _mm256_cmp_pd(t, _mm256_cvtps_pd(df), _CMP_LT_OQ)))
-#define BOX_RUN_PATCH4                                                                                         \
-    do {                                                                                                       \
-        BOX_RUN_T;                                                                                             \
-        if (bits != 0) {                                                                                       \
-            /* hx = ox + t (dx + i ux), hz likewise: the patch where |hx| < 60 and hz > 150. */                \
+#define BOX_RUN_PATCH4                                                                                        \
+    do {                                                                                                      \
+        BOX_RUN_T;                                                                                            \
+        if (bits != 0) {                                                                                      \
+            /* hx = ox + t (dx + i ux), hz likewise: the patch where |hx| < 60 and hz > 150. */               \
             const __m256d hx = _mm256_add_pd(ox, _mm256_mul_pd(t, _mm256_add_pd(dx, _mm256_mul_pd(iv, ux)))); \
             const __m256d hz = _mm256_add_pd(oz, _mm256_mul_pd(t, _mm256_add_pd(dz, _mm256_mul_pd(iv, uz)))); \
-            const __m256d un = _mm256_and_pd(_mm256_cmp_pd(_mm256_andnot_pd(sign, hx), sixty, _CMP_LT_OQ),     \
-                                             _mm256_cmp_pd(hz, h150, _CMP_GT_OQ));                             \
+            const __m256d un = _mm256_and_pd(_mm256_cmp_pd(_mm256_andnot_pd(sign, hx), sixty, _CMP_LT_OQ),    \
+                                             _mm256_cmp_pd(hz, h150, _CMP_GT_OQ));                            \
             const uint32_t ub = byte_mask[_mm256_movemask_pd(un)];                                            \
-            BOX_RUN4((vu & ub) | (vm0 & ~ub));                                                                 \
-        }                                                                                                      \
+            BOX_RUN4((vu & ub) | (vm0 & ~ub));                                                                \
+        }                                                                                                     \
     } while (0)
     /* The groups of four from i0 while they fit (the columns as doubles stepped by 4, exact),
      * then the four ending at i1 if a column is left (runs have four or more). */
@@ -1508,7 +1520,7 @@ static inline __attribute__((always_inline)) void box_rows(const robot_rays_t *r
         for (int q = 0; q < nf; q++) {
             e0[q] = sgn[q] * d0[ax[q]];
         }
-        double cut[3];
+        double cut[4]; /* and i1 + 1 past the last, which ends the last piece at i1 */
         int nc = 0;
         for (int a = 0; a < nf; a++) {
             for (int bq = a + 1; bq < nf; bq++) {
@@ -1525,8 +1537,9 @@ static inline __attribute__((always_inline)) void box_rows(const robot_rays_t *r
                 }
             }
         }
-        for (int s = 0, start = i0; s <= nc && start <= i1; s++) {
-            const int end = s < nc ? iceil(cut[s]) - 1 : i1; /* the piece [start, end]; cuts in (i0, i1) */
+        cut[nc] = i1 + 1;
+        for (int s = 0, start = i0; s <= nc; s++) {
+            const int end = iceil(cut[s]) - 1; /* the piece [start, end]; cuts in (i0, i1) */
             if (end < start) {
                 continue;
             }
@@ -1721,7 +1734,7 @@ RENDER_HOT static void draw_robot(const simcam_pose_t *c, const rays_t *rs, cons
  * object obj: plain stores when all four do, else one by one (the row's last columns may end
  * the image, so nothing past a lane not set is touched). */
 __attribute__((target("avx2"))) static inline void put4(render_image_t *out, int p, int bits, __m256d t, uint32_t mv,
-                                                         uint8_t obj)
+                                                        uint8_t obj)
 {
     if (bits == 15) {
         const uint32_t vo = 0x01010101u * obj;
@@ -1753,11 +1766,9 @@ __attribute__((target("avx2"))) static inline __m256d depth4(const render_image_
  * loop's IEEE operations in its order (a, bq, disc, t = (-bq - sqrt(disc)) / a, z), its tests
  * as the same ordered comparisons (a lane with a NaN fails the same ones as the plain loop),
  * and its bands (z against base and base + band), so the same bits (test_render_isa). */
-__attribute__((noinline, target("avx2"))) static void beacon_row_avx2(const rays_t *rs, double d[3], int j, int i0,
-                                                                      int i1, double qx, double qy, double cq,
-                                                                      double base, double top, double band_top,
-                                                                      const uint8_t mats[3], uint8_t obj,
-                                                                      render_image_t *out)
+__attribute__((noinline, target("avx2"))) static void
+beacon_row_avx2(const rays_t *rs, double d[3], int j, int i0, int i1, double qx, double qy, double cq, double base,
+                double top, double band_top, const uint8_t mats[3], uint8_t obj, render_image_t *out)
 {
     /* Byte k all ones where bit k is set. */
     static const uint32_t byte_mask[16] = {0x00000000u, 0x000000ffu, 0x0000ff00u, 0x0000ffffu, 0x00ff0000u, 0x00ff00ffu,
@@ -1769,27 +1780,39 @@ __attribute__((noinline, target("avx2"))) static void beacon_row_avx2(const rays
     const uint32_t white = 0x01010101u * mats[0], lower = 0x01010101u * mats[1], upper = 0x01010101u * mats[2];
     const __m256d du = ray_vec(rs->du);
     __m256d r = ray_vec(d);
-    for (int i = i0; i <= i1; i += 4) {
-        __m256d x, y, z;
-        rays4(&r, du, &x, &y, &z);
-        const int p = j * RENDER_W + i;
-        int valid;
-        const __m256d df = depth4(out, p, i1 - i + 1 < 4 ? i1 - i + 1 : 4, &valid);
-        const __m256d a = _mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y));
-        const __m256d bq = _mm256_add_pd(_mm256_mul_pd(vqx, x), _mm256_mul_pd(vqy, y));
-        const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(bq, bq), _mm256_mul_pd(a, vcq));
-        const __m256d t = _mm256_div_pd(_mm256_sub_pd(_mm256_xor_pd(bq, sign), _mm256_sqrt_pd(disc)), a);
-        const __m256d h = _mm256_add_pd(oz, _mm256_mul_pd(t, z));
-        __m256d skip = _mm256_or_pd(_mm256_cmp_pd(a, zero, _CMP_LE_OQ), _mm256_cmp_pd(disc, zero, _CMP_LT_OQ));
-        skip = _mm256_or_pd(skip, _mm256_or_pd(_mm256_cmp_pd(t, zero, _CMP_LE_OQ), _mm256_cmp_pd(h, zero, _CMP_LT_OQ)));
-        skip = _mm256_or_pd(skip, _mm256_or_pd(_mm256_cmp_pd(h, vtop, _CMP_GT_OQ), _mm256_cmp_pd(t, df, _CMP_GE_OQ)));
-        const int bits = valid & ~_mm256_movemask_pd(skip);
-        if (bits != 0) {
-            const uint32_t w = byte_mask[_mm256_movemask_pd(_mm256_cmp_pd(h, vbase, _CMP_LT_OQ))];
-            const uint32_t l = byte_mask[_mm256_movemask_pd(_mm256_cmp_pd(h, vband, _CMP_LT_OQ))];
-            put4(out, p, bits, t, (white & w) | (lower & l & ~w) | (upper & ~l & ~w), obj);
-        }
+    /* Four columns from i: full, all four in the row (a plain load), else the last one to three. */
+#define BEACON_GROUP(FULL)                                                                                             \
+    do {                                                                                                               \
+        __m256d x, y, z;                                                                                               \
+        rays4(&r, du, &x, &y, &z);                                                                                     \
+        const int p = j * RENDER_W + i;                                                                                \
+        int valid = 15;                                                                                                \
+        const __m256d df = (FULL) ? _mm256_cvtps_pd(_mm_loadu_ps(out->depth + p))                                      \
+                                  : depth4(out, p, i1 - i + 1, &valid);                                                \
+        const __m256d a = _mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y));                                     \
+        const __m256d bq = _mm256_add_pd(_mm256_mul_pd(vqx, x), _mm256_mul_pd(vqy, y));                                \
+        const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(bq, bq), _mm256_mul_pd(a, vcq));                              \
+        const __m256d t = _mm256_div_pd(_mm256_sub_pd(_mm256_xor_pd(bq, sign), _mm256_sqrt_pd(disc)), a);              \
+        const __m256d h = _mm256_add_pd(oz, _mm256_mul_pd(t, z));                                                      \
+        __m256d skip = _mm256_or_pd(_mm256_cmp_pd(a, zero, _CMP_LE_OQ), _mm256_cmp_pd(disc, zero, _CMP_LT_OQ));        \
+        skip = _mm256_or_pd(skip,                                                                                      \
+                            _mm256_or_pd(_mm256_cmp_pd(t, zero, _CMP_LE_OQ), _mm256_cmp_pd(h, zero, _CMP_LT_OQ)));     \
+        skip = _mm256_or_pd(skip, _mm256_or_pd(_mm256_cmp_pd(h, vtop, _CMP_GT_OQ), _mm256_cmp_pd(t, df, _CMP_GE_OQ))); \
+        const int bits = valid & ~_mm256_movemask_pd(skip);                                                            \
+        if (bits != 0) {                                                                                               \
+            const uint32_t w = byte_mask[_mm256_movemask_pd(_mm256_cmp_pd(h, vbase, _CMP_LT_OQ))];                     \
+            const uint32_t l = byte_mask[_mm256_movemask_pd(_mm256_cmp_pd(h, vband, _CMP_LT_OQ))];                     \
+            put4(out, p, bits, t, (white & w) | (lower & l & ~w) | (upper & ~l & ~w), obj);                            \
+        }                                                                                                              \
+    } while (0)
+    int i = i0;
+    for (; i + 3 <= i1; i += 4) {
+        BEACON_GROUP(1);
     }
+    if (i <= i1) {
+        BEACON_GROUP(0);
+    }
+#undef BEACON_GROUP
 }
 
 /* draw_goal's wall row j, columns i0..i1, four at a time where there is AVX2: per lane the plain
@@ -1807,22 +1830,35 @@ __attribute__((noinline, target("avx2"))) static void goal_row_avx2(const rays_t
     const uint32_t mv = 0x01010101u * mat;
     const __m256d du = ray_vec(rs->du);
     __m256d r = ray_vec(d);
-    for (int i = i0; i <= i1; i += 4) {
-        __m256d x, y, z;
-        rays4(&r, du, &x, &y, &z);
-        const int p = j * RENDER_W + i;
-        int valid;
-        const __m256d df = depth4(out, p, i1 - i + 1 < 4 ? i1 - i + 1 : 4, &valid);
-        const __m256d den = _mm256_sub_pd(_mm256_mul_pd(x, ney), _mm256_mul_pd(y, nex));
-        const __m256d t = _mm256_div_pd(tn, den);
-        const __m256d sp = _mm256_div_pd(_mm256_sub_pd(_mm256_mul_pd(x, nwy), _mm256_mul_pd(y, nwx)), den);
-        const __m256d h = _mm256_add_pd(oz, _mm256_mul_pd(t, z));
-        __m256d skip = _mm256_cmp_pd(_mm256_andnot_pd(sign, den), tiny, _CMP_LT_OQ);
-        skip = _mm256_or_pd(skip, _mm256_or_pd(_mm256_cmp_pd(t, zero, _CMP_LE_OQ), _mm256_cmp_pd(sp, zero, _CMP_LT_OQ)));
-        skip = _mm256_or_pd(skip, _mm256_or_pd(_mm256_cmp_pd(sp, one, _CMP_GT_OQ), _mm256_cmp_pd(h, zero, _CMP_LT_OQ)));
-        skip = _mm256_or_pd(skip, _mm256_or_pd(_mm256_cmp_pd(h, vh, _CMP_GT_OQ), _mm256_cmp_pd(t, df, _CMP_GE_OQ)));
-        put4(out, p, valid & ~_mm256_movemask_pd(skip), t, mv, obj);
+    /* Four columns from i: full, all four in the row (a plain load), else the last one to three. */
+#define GOAL_GROUP(FULL)                                                                                             \
+    do {                                                                                                             \
+        __m256d x, y, z;                                                                                             \
+        rays4(&r, du, &x, &y, &z);                                                                                   \
+        const int p = j * RENDER_W + i;                                                                              \
+        int valid = 15;                                                                                              \
+        const __m256d df = (FULL) ? _mm256_cvtps_pd(_mm_loadu_ps(out->depth + p))                                    \
+                                  : depth4(out, p, i1 - i + 1, &valid);                                              \
+        const __m256d den = _mm256_sub_pd(_mm256_mul_pd(x, ney), _mm256_mul_pd(y, nex));                             \
+        const __m256d t = _mm256_div_pd(tn, den);                                                                    \
+        const __m256d sp = _mm256_div_pd(_mm256_sub_pd(_mm256_mul_pd(x, nwy), _mm256_mul_pd(y, nwx)), den);          \
+        const __m256d h = _mm256_add_pd(oz, _mm256_mul_pd(t, z));                                                    \
+        __m256d skip = _mm256_cmp_pd(_mm256_andnot_pd(sign, den), tiny, _CMP_LT_OQ);                                 \
+        skip = _mm256_or_pd(skip,                                                                                    \
+                            _mm256_or_pd(_mm256_cmp_pd(t, zero, _CMP_LE_OQ), _mm256_cmp_pd(sp, zero, _CMP_LT_OQ)));  \
+        skip = _mm256_or_pd(skip,                                                                                    \
+                            _mm256_or_pd(_mm256_cmp_pd(sp, one, _CMP_GT_OQ), _mm256_cmp_pd(h, zero, _CMP_LT_OQ)));   \
+        skip = _mm256_or_pd(skip, _mm256_or_pd(_mm256_cmp_pd(h, vh, _CMP_GT_OQ), _mm256_cmp_pd(t, df, _CMP_GE_OQ))); \
+        put4(out, p, valid & ~_mm256_movemask_pd(skip), t, mv, obj);                                                 \
+    } while (0)
+    int i = i0;
+    for (; i + 3 <= i1; i += 4) {
+        GOAL_GROUP(1);
     }
+    if (i <= i1) {
+        GOAL_GROUP(0);
+    }
+#undef GOAL_GROUP
 }
 #endif
 
@@ -2055,7 +2091,7 @@ static inline __attribute__((always_inline)) void blur_div(uint8_t *restrict px,
  * and lo, not px): per 16-bit lane box_div's operations (the sum plus half and the shift by 2
  * mod 2^16, the high half of the product, the shift by s), then the low bytes. */
 __attribute__((target("avx2"))) static inline __m256i blur_div16(const uint16_t *hi, const uint16_t *lo, __m256i half,
-                                                                  __m256i m, __m128i s, __m256i low8)
+                                                                 __m256i m, __m128i s, __m256i low8)
 {
     const __m256i sum = _mm256_sub_epi16(_mm256_loadu_si256((const __m256i *)(const void *)hi),
                                          _mm256_loadu_si256((const __m256i *)(const void *)lo));
@@ -2064,7 +2100,7 @@ __attribute__((target("avx2"))) static inline __m256i blur_div16(const uint16_t 
 }
 
 __attribute__((target("avx2"))) static inline void blur_div_avx2(uint8_t *px, const uint16_t *hi, const uint16_t *lo,
-                                                                  int len, box_div_t dv)
+                                                                 int len, box_div_t dv)
 {
     const __m256i half = _mm256_set1_epi16((short)dv.half), m = _mm256_set1_epi16((short)dv.m);
     const __m256i low8 = _mm256_set1_epi16(0xff);
