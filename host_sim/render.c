@@ -1525,8 +1525,8 @@ static inline __attribute__((always_inline)) void box_rows(const robot_rays_t *r
         for (int a = 0; a < nf; a++) {
             for (int bq = a + 1; bq < nf; bq++) {
                 const double c0 = num[a] * e0[bq] - num[bq] * e0[a];
-                /* c1 = 0 (the two faces' t in a fixed ratio along the row) gives an infinite x
-                 * or a NaN, which the test turns down: no cut, as wanted. */
+                /* c1 = 0 (which of the two faces' t is larger does not change along the row)
+                 * gives an infinite x or a NaN, which the test turns down: no cut, as wanted. */
                 const double x = -c0 / c1[a][bq];
                 if (x > i0 && x < i1) {
                     int k = nc++;
