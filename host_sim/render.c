@@ -62,18 +62,10 @@ void render_mat_rgb(render_mat_t m, uint8_t rgb[3]) { memcpy(rgb, mat_rgb[m < RM
 
 static uint8_t clamp_u8(double v) { return v <= 0.0 ? 0 : (v >= 255.0 ? 255 : (uint8_t)(v + 0.5)); }
 
-/* floor and ceil for |x| < 2^31 by truncation (libm's are calls here: no SSE4.1 round). */
-static int ifloor(double x)
-{
-    const int i = (int)x;
-    return i - (i > x);
-}
+/* floor and ceil for |x| < 2^31. */
+static int ifloor(double x) { return (int)floor(x); }
 
-static int iceil(double x)
-{
-    const int i = (int)x;
-    return i + (i < x);
-}
+static int iceil(double x) { return (int)ceil(x); }
 
 int render_init(render_t *r, const field_t *f, const render_params_t *p)
 {
@@ -118,7 +110,8 @@ int render_init(render_t *r, const field_t *f, const render_params_t *p)
     }
     /* The noise tables in Q8 (the gauss table holds 16 x N(0, 1), the sigma is taken x 16),
      * drawn from the gauss table by a second fixed stream; bounded by RENDER_NOISE_MAX, plus
-     * the shading's rounding term 128 (added once here instead of per pixel). */
+     * the shading's rounding term 128 (added once here instead of per pixel); the chroma's
+     * also plus 32768, which is the 128 added to U and V after the shift (see shade_row). */
     const int yn = (int)lround(p->y_noise * 16.0), cn = (int)lround(p->uv_noise * 16.0);
     for (int i = 0; i < RENDER_NOISE_N + RENDER_W; i++) {
         if (i < RENDER_NOISE_N) {
@@ -127,9 +120,9 @@ int render_init(render_t *r, const field_t *f, const render_params_t *p)
             r->noise_y[i] = (int16_t)(128 + (ny > RENDER_NOISE_MAX
                                                  ? RENDER_NOISE_MAX
                                                  : (ny < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : ny)));
-            r->noise_c[i] = (int16_t)(128 + (nc > RENDER_NOISE_MAX
-                                                 ? RENDER_NOISE_MAX
-                                                 : (nc < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : nc)));
+            r->noise_c[i] = (uint16_t)(32768 + 128 +
+                                       (nc > RENDER_NOISE_MAX ? RENDER_NOISE_MAX
+                                                              : (nc < -RENDER_NOISE_MAX ? -RENDER_NOISE_MAX : nc)));
         } else {
             r->noise_y[i] = r->noise_y[i - RENDER_NOISE_N];
             r->noise_c[i] = r->noise_c[i - RENDER_NOISE_N];
@@ -590,6 +583,90 @@ static inline __attribute__((always_inline)) int bg_roots2(const bg_lanes_t *l, 
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(RENDER_NO_CLONES)
 #define BG_ROOTS_AVX2 1
+/* bg_sort's network of eight in two vectors, a layer of compare-exchanges at a time (minimum and
+ * maximum per lane, the lanes moved between layers by permutations): a, b hold elements 0-3 and
+ * 4-7, sorted on return. */
+__attribute__((target("avx2"))) static inline void bg_sort8v(__m256d *a, __m256d *b)
+{
+    /* (0, 2) (1, 3) (4, 6) (5, 7): l, h hold positions 0 1 4 5 and 2 3 6 7. */
+    __m256d x = _mm256_permute2f128_pd(*a, *b, 0x20), y = _mm256_permute2f128_pd(*a, *b, 0x31);
+    const __m256d l = _mm256_min_pd(x, y), h = _mm256_max_pd(x, y);
+    /* (0, 4) (1, 5) (2, 6) (3, 7): back to 0 1 2 3 and 4 5 6 7. */
+    x = _mm256_permute2f128_pd(l, h, 0x20);
+    y = _mm256_permute2f128_pd(l, h, 0x31);
+    const __m256d a1 = _mm256_min_pd(x, y), b1 = _mm256_max_pd(x, y);
+    /* (0, 1) (2, 3) (4, 5) (6, 7): p, q hold 0 4 2 6 and 1 5 3 7 from here on. */
+    x = _mm256_unpacklo_pd(a1, b1);
+    y = _mm256_unpackhi_pd(a1, b1);
+    __m256d p = _mm256_min_pd(x, y), q = _mm256_max_pd(x, y);
+    /* (2, 4) in p's lanes 2, 1 and (3, 5) in q's. */
+    __m256d s = _mm256_permute4x64_pd(p, _MM_SHUFFLE(3, 1, 2, 0));
+    p = _mm256_blend_pd(_mm256_min_pd(p, s), _mm256_max_pd(p, s), 0x2);
+    s = _mm256_permute4x64_pd(q, _MM_SHUFFLE(3, 1, 2, 0));
+    q = _mm256_blend_pd(_mm256_min_pd(q, s), _mm256_max_pd(q, s), 0x2);
+    /* (1, 4) (3, 6): q's lanes 0, 2 against p's 1, 3. */
+    s = _mm256_permute4x64_pd(p, _MM_SHUFFLE(2, 3, 0, 1));
+    __m256d mn = _mm256_min_pd(q, s), mx = _mm256_max_pd(q, s);
+    q = _mm256_blend_pd(q, mn, 0x5);
+    p = _mm256_blend_pd(p, _mm256_permute4x64_pd(mx, _MM_SHUFFLE(2, 3, 0, 1)), 0xa);
+    /* (1, 2) (3, 4) (5, 6): q's lanes 0, 2, 1 against p's 2, 1, 3. */
+    s = _mm256_permute4x64_pd(p, _MM_SHUFFLE(0, 1, 3, 2));
+    mn = _mm256_min_pd(q, s);
+    mx = _mm256_max_pd(q, s);
+    q = _mm256_blend_pd(q, mn, 0x7);
+    p = _mm256_blend_pd(p, _mm256_permute4x64_pd(mx, _MM_SHUFFLE(1, 0, 2, 3)), 0xe);
+    *a = _mm256_unpacklo_pd(p, q);
+    *b = _mm256_unpackhi_pd(p, q);
+}
+
+/* Sorts a bitonic sequence of eight (lo: 0-3, hi: 4-7) by half-cleaners at distances 4, 2, 1. */
+__attribute__((target("avx2"))) static inline void bg_bitonic8v(__m256d *lo, __m256d *hi)
+{
+    const __m256d l = _mm256_min_pd(*lo, *hi), h = _mm256_max_pd(*lo, *hi);
+    __m256d x = _mm256_permute2f128_pd(l, h, 0x20), y = _mm256_permute2f128_pd(l, h, 0x31);
+    const __m256d p = _mm256_min_pd(x, y), q = _mm256_max_pd(x, y); /* 0 1 4 5, 2 3 6 7 */
+    x = _mm256_unpacklo_pd(p, q);                                   /* 0 2 4 6 */
+    y = _mm256_unpackhi_pd(p, q);                                   /* 1 3 5 7 */
+    const __m256d m = _mm256_min_pd(x, y), n = _mm256_max_pd(x, y);
+    x = _mm256_unpacklo_pd(m, n); /* 0 1 4 5 */
+    y = _mm256_unpackhi_pd(m, n); /* 2 3 6 7 */
+    *lo = _mm256_permute2f128_pd(x, y, 0x20);
+    *hi = _mm256_permute2f128_pd(x, y, 0x31);
+}
+
+/* The same array as bg_sort for n <= 16, as the roots are in (0, W), so neither zeros nor NaNs,
+ * and equal roots are equal values: roots padded with DBL_MAX to 8 or 16, eight sorted by the
+ * network, or two eights sorted and merged (the second reversed, so the sixteen are bitonic: a
+ * half-cleaner, then each half sorted as bitonic). roots has room for sixteen. */
+static_assert(BG_PAD >= 16, "bg_sort16_avx2 reads and writes sixteen roots");
+__attribute__((target("avx2"))) static inline void bg_sort16_avx2(double *roots, int n)
+{
+    const __m256d big = _mm256_set1_pd(DBL_MAX);
+    const __m256i nv = _mm256_set1_epi64x(n);
+#define BG_LOAD4(K)                                     \
+    _mm256_blendv_pd(big, _mm256_loadu_pd(roots + (K)), \
+                     _mm256_castsi256_pd(_mm256_cmpgt_epi64(nv, _mm256_set_epi64x((K) + 3, (K) + 2, (K) + 1, (K)))))
+    __m256d a = BG_LOAD4(0), b = BG_LOAD4(4);
+    bg_sort8v(&a, &b);
+    if (n > 8) {
+        __m256d c = BG_LOAD4(8), d = BG_LOAD4(12);
+        bg_sort8v(&c, &d);
+        const __m256d rc = _mm256_permute4x64_pd(d, _MM_SHUFFLE(0, 1, 2, 3)); /* 15 14 13 12 */
+        const __m256d rd = _mm256_permute4x64_pd(c, _MM_SHUFFLE(0, 1, 2, 3)); /* 11 10 9 8 */
+        __m256d l0 = _mm256_min_pd(a, rc), l1 = _mm256_min_pd(b, rd);
+        __m256d h0 = _mm256_max_pd(a, rc), h1 = _mm256_max_pd(b, rd);
+        bg_bitonic8v(&l0, &l1);
+        bg_bitonic8v(&h0, &h1);
+        _mm256_storeu_pd(roots + 8, h0);
+        _mm256_storeu_pd(roots + 12, h1);
+        a = l0;
+        b = l1;
+    }
+#undef BG_LOAD4
+    _mm256_storeu_pd(roots, a);
+    _mm256_storeu_pd(roots + 4, b);
+}
+
 /* The same, the lanes that count moved to the front of each vector by one permutation (from the
  * comparisons' four bits) and stored whole; roots[] has room for a vector past the last. */
 __attribute__((noinline, target("avx2"))) static int bg_roots4(const bg_lanes_t *l, int nc, int j, double *roots)
@@ -621,6 +698,9 @@ __attribute__((noinline, target("avx2"))) static int bg_roots4(const bg_lanes_t 
         const __m256i perm = _mm256_load_si256((const __m256i *)(const void *)pack[bits]);
         _mm256_storeu_ps((float *)(void *)(roots + n), _mm256_permutevar8x32_ps((__m256)x, perm));
         n += __builtin_popcount((unsigned)bits);
+    }
+    if (n <= 16) {
+        bg_sort16_avx2(roots, n); /* nearly all rows; background sorts the others */
     }
     return n;
 }
@@ -964,10 +1044,13 @@ RENDER_HOT static void background(const render_t *r, const simcam_pose_t *c, con
         double roots[BG_PAD + 4];
 #ifdef BG_ROOTS_AVX2
         const int n = wide ? bg_roots4(&lanes, nl, j, roots) : bg_roots2(&lanes, nl, j, roots);
+        if (!wide || n > 16) { /* bg_roots4 sorts up to sixteen */
+            bg_sort(roots, n);
+        }
 #else
         const int n = bg_roots2(&lanes, nl, j, roots);
-#endif
         bg_sort(roots, n);
+#endif
         /* Segments next to each other with the same class (split by roots of other tests) are
          * one run: the same material, object and depth formula; for the carpet, which is
          * convex, the class holds up to the first other class. A run is written when the next
@@ -995,9 +1078,12 @@ RENDER_HOT static void background(const render_t *r, const simcam_pose_t *c, con
             }                                                                                \
         }                                                                                    \
     } while (0)
-        for (int s = 0; s <= n && start < RENDER_W; s++) {
-            int end = s < n ? iceil(roots[s]) : RENDER_W; /* roots in (0, W) */
-            end = end > RENDER_W ? RENDER_W : end;
+        /* The roots lie in (0, W) (bg_roots' test), so each segment ends at iceil(root) <= W;
+         * W past the last ends the last (roots[] has room for it). */
+        roots[n] = RENDER_W;
+        int run_key = -1; /* kind, material and object in one int (kind -1: no run yet) */
+        for (int s = 0; s <= n; s++) {
+            const int end = iceil(roots[s]);
             if (end <= start) {
                 continue;
             }
@@ -1009,8 +1095,10 @@ RENDER_HOT static void background(const render_t *r, const simcam_pose_t *c, con
                                : kind == BG_XEXIT ? bk.xw[d[0] > 0]
                                : kind == BG_YEXIT ? bk.yw[d[1] > 0]
                                                   : 0.0;
-            if (kind != run_kind || mat != run_mat || obj != run_obj || num != run_num) {
+            const int key = kind | mat << 8 | obj << 16;
+            if (key != run_key || num != run_num) {
                 BG_FLUSH(start);
+                run_key = key;
                 run_start = start;
                 run_kind = kind;
                 run_mat = mat;
@@ -1087,57 +1175,89 @@ static int ball_cols(const double q[3], double qq, const double d0[3], const dou
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(RENDER_NO_CLONES)
 #define BALL_ROW_AVX2 1
+/* Four columns' rays, as the plain loops make them: one column at a time (d += du), so the
+ * same sums. The ray is one vector (x, y, z, 0) and a step one vector add (three lanes' adds the
+ * same IEEE operations as step_ray's); the four columns are then turned into x, y and z lanes.
+ * *r is left at the ray four columns on. */
+__attribute__((target("avx2"))) static inline void rays4(__m256d *r, __m256d du, __m256d *x, __m256d *y, __m256d *z)
+{
+    const __m256d r0 = *r, r1 = _mm256_add_pd(r0, du), r2 = _mm256_add_pd(r1, du), r3 = _mm256_add_pd(r2, du);
+    *r = _mm256_add_pd(r3, du);
+    const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1); /* x0 x1 z0 z1, y0 y1 0 0 */
+    const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+    *x = _mm256_permute2f128_pd(t0, t2, 0x20);
+    *y = _mm256_permute2f128_pd(t1, t3, 0x20);
+    *z = _mm256_permute2f128_pd(t0, t2, 0x31);
+}
+
+/* A ray and the step between columns as rays4's vectors. */
+__attribute__((target("avx2"))) static inline __m256d ray_vec(const double d[3])
+{
+    return _mm256_set_pd(0.0, d[2], d[1], d[0]);
+}
+
 /* draw_ball's columns lo..hi of row j four at a time, where there is AVX2. The rays are the same
- * sums as one column at a time (d += du, from the ray d of column lo), made one by one and put
- * in lanes; then per lane the same IEEE operations in the same order (a, b, disc, t =
+ * sums as one column at a time (d += du, from the ray d of the rectangle's column i0), made one
+ * by one (rays4) and put in lanes; then per lane the same IEEE operations in the same order (a, b, disc, t =
  * (-b - sqrt(disc)) / a, the test t > 0 && t < depth, (float) t), so the same bits (test_render_isa
  * compares it with the plain loop). A lane where disc < 0 gets a NaN root, which fails the test
  * as the plain loop's `continue` does. Columns past hi are masked off (loads too: the last row's
  * last columns end the image). */
-__attribute__((noinline, target("avx2"))) static void
-ball_row_avx2(const rays_t *rs, const double q[3], double qq, double d[3], int j, int lo, int hi, render_image_t *out)
+__attribute__((noinline, target("avx2"))) static void ball_row_avx2(const rays_t *rs, const double q[3], double qq,
+                                                                    const double d[3], int j, int i0, int lo, int hi,
+                                                                    render_image_t *out)
 {
     const __m256d q0 = _mm256_set1_pd(q[0]), q1 = _mm256_set1_pd(q[1]), q2 = _mm256_set1_pd(q[2]);
     const __m256d vqq = _mm256_set1_pd(qq), zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
     float *dep = out->depth + j * RENDER_W;
     uint8_t *pm = out->mat + j * RENDER_W, *po = out->obj + j * RENDER_W;
     const uint32_t vm = 0x01010101u * RMAT_BALL, vo = 0x01010101u * ROBJ_BALL;
-    for (int i = lo; i <= hi; i += 4) {
-        double dx[4], dy[4], dz[4];
-        for (int k = 0; k < 4; k++) {
-            dx[k] = d[0];
-            dy[k] = d[1];
-            dz[k] = d[2];
-            step_ray(rs, d);
-        }
-        const int n = hi - i + 1 < 4 ? hi - i + 1 : 4;
-        const int valid = (1 << n) - 1;
-        const __m128i lanes = _mm_cmplt_epi32(_mm_set_epi32(3, 2, 1, 0), _mm_set1_epi32(n));
-        const __m256d x = _mm256_loadu_pd(dx), y = _mm256_loadu_pd(dy), z = _mm256_loadu_pd(dz);
-        const __m256d a = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)), _mm256_mul_pd(z, z));
-        const __m256d b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(q0, x), _mm256_mul_pd(q1, y)),
-                                        _mm256_mul_pd(q2, z));
-        const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(a, vqq));
-        const __m256d t = _mm256_div_pd(_mm256_sub_pd(_mm256_xor_pd(b, sign), _mm256_sqrt_pd(disc)), a);
-        const __m128 df = _mm_maskload_ps(dep + i, lanes);
-        const int bits = valid & _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(t, zero, _CMP_GT_OQ),
-                                                                  _mm256_cmp_pd(t, _mm256_cvtps_pd(df), _CMP_LT_OQ)));
-        if (bits == 15) {
-            _mm_storeu_ps(dep + i, _mm256_cvtpd_ps(t));
-            memcpy(pm + i, &vm, sizeof vm);
-            memcpy(po + i, &vo, sizeof vo);
-        } else if (bits != 0) {
-            float tf[4];
-            _mm_storeu_ps(tf, _mm256_cvtpd_ps(t));
-            for (int k = 0; k < 4; k++) {
-                if (bits & (1 << k)) {
-                    dep[i + k] = tf[k];
-                    pm[i + k] = RMAT_BALL;
-                    po[i + k] = ROBJ_BALL;
-                }
-            }
-        }
+    const __m256d du = ray_vec(rs->du);
+    __m256d r = ray_vec(d); /* column i0's: stepped to lo, a vector add per column */
+    for (int i = i0; i < lo; i++) {
+        r = _mm256_add_pd(r, du);
     }
+    /* Four columns from i: full, all four in the row (plain loads), else the last one to three. */
+#define BALL_GROUP(FULL)                                                                                               \
+    do {                                                                                                               \
+        __m256d x, y, z;                                                                                               \
+        rays4(&r, du, &x, &y, &z);                                                                                     \
+        const int n = (FULL) ? 4 : hi - i + 1;                                                                         \
+        const __m256d a = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)), _mm256_mul_pd(z, z)); \
+        const __m256d b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(q0, x), _mm256_mul_pd(q1, y)),                     \
+                                        _mm256_mul_pd(q2, z));                                                         \
+        const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(a, vqq));                                \
+        const __m256d t = _mm256_div_pd(_mm256_sub_pd(_mm256_xor_pd(b, sign), _mm256_sqrt_pd(disc)), a);               \
+        const __m128 df = (FULL) ? _mm_loadu_ps(dep + i)                                                               \
+                                 : _mm_maskload_ps(dep + i,                                                            \
+                                                   _mm_cmplt_epi32(_mm_set_epi32(3, 2, 1, 0), _mm_set1_epi32(n)));     \
+        const int bits = ((1 << n) - 1) &                                                                              \
+                         _mm256_movemask_pd(_mm256_and_pd(_mm256_cmp_pd(t, zero, _CMP_GT_OQ),                          \
+                                                          _mm256_cmp_pd(t, _mm256_cvtps_pd(df), _CMP_LT_OQ)));         \
+        if (bits == 15) {                                                                                              \
+            _mm_storeu_ps(dep + i, _mm256_cvtpd_ps(t));                                                                \
+            memcpy(pm + i, &vm, sizeof vm);                                                                            \
+            memcpy(po + i, &vo, sizeof vo);                                                                            \
+        } else if (bits != 0) {                                                                                        \
+            float tf[4];                                                                                               \
+            _mm_storeu_ps(tf, _mm256_cvtpd_ps(t));                                                                     \
+            for (int k = 0; k < 4; k++) {                                                                              \
+                if (bits & (1 << k)) {                                                                                 \
+                    dep[i + k] = tf[k];                                                                                \
+                    pm[i + k] = RMAT_BALL;                                                                             \
+                    po[i + k] = ROBJ_BALL;                                                                             \
+                }                                                                                                      \
+            }                                                                                                          \
+        }                                                                                                              \
+    } while (0)
+    int i = lo;
+    for (; i + 3 <= hi; i += 4) {
+        BALL_GROUP(1);
+    }
+    if (i <= hi) {
+        BALL_GROUP(0);
+    }
+#undef BALL_GROUP
 }
 #endif
 
@@ -1164,15 +1284,15 @@ RENDER_HOT static void draw_ball(const render_t *r, const render_scene_t *s, con
         }
         /* The rays step from the rectangle's first column, as always (the same sums). */
         pixel_ray(rs, rc.i0, j, d);
-        for (int i = rc.i0; i < lo; i++) {
-            step_ray(rs, d);
-        }
 #ifdef BALL_ROW_AVX2
         if (wide) {
-            ball_row_avx2(rs, q, qq, d, j, lo, hi, out);
+            ball_row_avx2(rs, q, qq, d, j, rc.i0, lo, hi, out);
             continue;
         }
 #endif
+        for (int i = rc.i0; i < lo; i++) {
+            step_ray(rs, d);
+        }
         for (int i = lo; i <= hi; i++, step_ray(rs, d)) {
             const double a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
             const double b = q[0] * d[0] + q[1] * d[1] + q[2] * d[2];
@@ -1271,21 +1391,44 @@ __attribute__((noinline, target("avx2"))) static void box_run_avx2(const robot_r
             memcpy(po + at, &oo, sizeof oo);                                                         \
         }                                                                                            \
     } while (0)
+/* Four pixels from column at (iv: at .. at + 3 as doubles): t, the depths and which pass. */
 #define BOX_RUN_T                                                                   \
-    const int at = i + 3 <= i1 ? i : i1 - 3;                                        \
-    const __m256d iv = _mm256_add_pd(_mm256_set1_pd((double)at), step);             \
     const __m256d t = _mm256_div_pd(num, _mm256_add_pd(e0, _mm256_mul_pd(iv, eu))); \
     const __m128 df = _mm_loadu_ps(dep + at);                                       \
     const int bits = _mm256_movemask_pd(                                            \
         _mm256_and_pd(_mm256_cmp_pd(t, zero, _CMP_GT_OQ), _mm256_cmp_pd(t, _mm256_cvtps_pd(df), _CMP_LT_OQ)))
+#define BOX_RUN_PATCH4                                                                                        \
+    do {                                                                                                      \
+        BOX_RUN_T;                                                                                            \
+        if (bits != 0) {                                                                                      \
+            /* hx = ox + t (dx + i ux), hz likewise: the patch where |hx| < 60 and hz > 150. */               \
+            const __m256d hx = _mm256_add_pd(ox, _mm256_mul_pd(t, _mm256_add_pd(dx, _mm256_mul_pd(iv, ux)))); \
+            const __m256d hz = _mm256_add_pd(oz, _mm256_mul_pd(t, _mm256_add_pd(dz, _mm256_mul_pd(iv, uz)))); \
+            const __m256d un = _mm256_and_pd(_mm256_cmp_pd(_mm256_andnot_pd(sign, hx), sixty, _CMP_LT_OQ),    \
+                                             _mm256_cmp_pd(hz, h150, _CMP_GT_OQ));                            \
+            const uint32_t ub = byte_mask[_mm256_movemask_pd(un)];                                            \
+            BOX_RUN4((vu & ub) | (vm0 & ~ub));                                                                \
+        }                                                                                                     \
+    } while (0)
+    /* The groups of four from i0 while they fit (the columns as doubles stepped by 4, exact),
+     * then the four ending at i1 if a column is left (runs have four or more). */
+    const __m256d four = _mm256_set1_pd(4.0);
+    const __m256d last = _mm256_add_pd(_mm256_set1_pd((double)(i1 - 3)), step);
+    __m256d iv = _mm256_add_pd(_mm256_set1_pd((double)i0), step);
+    int at = i0;
     if (!patches) {
-        for (int i = i0;; i += 4) {
+        for (; at + 3 <= i1; at += 4, iv = _mm256_add_pd(iv, four)) {
             BOX_RUN_T;
             if (bits != 0) {
                 BOX_RUN4(vm0);
             }
-            if (at != i || i + 4 > i1) {
-                break;
+        }
+        if (at <= i1) {
+            at = i1 - 3;
+            iv = last;
+            BOX_RUN_T;
+            if (bits != 0) {
+                BOX_RUN4(vm0);
             }
         }
         return;
@@ -1293,23 +1436,17 @@ __attribute__((noinline, target("avx2"))) static void box_run_avx2(const robot_r
     const __m256d ox = _mm256_set1_pd(rr->o[0]), oz = _mm256_set1_pd(rr->o[2]), dx = _mm256_set1_pd(d0[0]),
                   dz = _mm256_set1_pd(d0[2]), ux = _mm256_set1_pd(rr->du[0]), uz = _mm256_set1_pd(rr->du[2]);
     const __m256d sixty = _mm256_set1_pd(60.0), h150 = _mm256_set1_pd(150.0), sign = _mm256_set1_pd(-0.0);
-    for (int i = i0;; i += 4) {
-        BOX_RUN_T;
-        if (bits != 0) {
-            /* hx = ox + t (dx + i ux), hz likewise: the patch where |hx| < 60 and hz > 150. */
-            const __m256d hx = _mm256_add_pd(ox, _mm256_mul_pd(t, _mm256_add_pd(dx, _mm256_mul_pd(iv, ux))));
-            const __m256d hz = _mm256_add_pd(oz, _mm256_mul_pd(t, _mm256_add_pd(dz, _mm256_mul_pd(iv, uz))));
-            const __m256d un = _mm256_and_pd(_mm256_cmp_pd(_mm256_andnot_pd(sign, hx), sixty, _CMP_LT_OQ),
-                                             _mm256_cmp_pd(hz, h150, _CMP_GT_OQ));
-            const uint32_t ub = byte_mask[_mm256_movemask_pd(un)];
-            BOX_RUN4((vu & ub) | (vm0 & ~ub));
-        }
-        if (at != i || i + 4 > i1) {
-            break;
-        }
+    for (; at + 3 <= i1; at += 4, iv = _mm256_add_pd(iv, four)) {
+        BOX_RUN_PATCH4;
+    }
+    if (at <= i1) {
+        at = i1 - 3;
+        iv = last;
+        BOX_RUN_PATCH4;
     }
 #undef BOX_RUN4
 #undef BOX_RUN_T
+#undef BOX_RUN_PATCH4
 }
 #endif
 
@@ -1378,45 +1515,48 @@ static inline __attribute__((always_inline)) void box_rows(const robot_rays_t *r
         for (int k = 0; k < 3; k++) {
             d0[k] = rr->d00[k] + j * rr->dv[k];
         }
-        box_face_t fc[3];
+        /* The faces' e0 this row, held as values (the chosen face's go to box_run). */
+        double e0[3];
         for (int q = 0; q < nf; q++) {
-            fc[q] = (box_face_t){num[q], sgn[q] * d0[ax[q]], eu[q], ax[q]};
+            e0[q] = sgn[q] * d0[ax[q]];
         }
-        double cut[3];
+        double cut[4]; /* and i1 + 1 past the last, which ends the last piece at i1 */
         int nc = 0;
         for (int a = 0; a < nf; a++) {
             for (int bq = a + 1; bq < nf; bq++) {
-                const double c0 = num[a] * fc[bq].e0 - num[bq] * fc[a].e0;
-                if (c1[a][bq] != 0) {
-                    const double x = -c0 / c1[a][bq];
-                    if (x > i0 && x < i1) {
-                        int k = nc++;
-                        for (; k > 0 && cut[k - 1] > x; k--) {
-                            cut[k] = cut[k - 1];
-                        }
-                        cut[k] = x;
+                const double c0 = num[a] * e0[bq] - num[bq] * e0[a];
+                /* c1 = 0 (which of the two faces' t is larger does not change along the row)
+                 * gives an infinite x or a NaN, which the test turns down: no cut, as wanted. */
+                const double x = -c0 / c1[a][bq];
+                if (x > i0 && x < i1) {
+                    int k = nc++;
+                    for (; k > 0 && cut[k - 1] > x; k--) {
+                        cut[k] = cut[k - 1];
                     }
+                    cut[k] = x;
                 }
             }
         }
-        for (int s = 0, start = i0; s <= nc && start <= i1; s++) {
-            const int end = s < nc ? iceil(cut[s]) - 1 : i1; /* the piece [start, end]; cuts in (i0, i1) */
+        cut[nc] = i1 + 1;
+        for (int s = 0, start = i0; s <= nc; s++) {
+            const int end = iceil(cut[s]) - 1; /* the piece [start, end]; cuts in (i0, i1) */
             if (end < start) {
                 continue;
             }
             /* The face of the piece: the largest t_k at its middle. */
             const double mid = 0.5 * (start + end);
-            int best = 0;
-            double bnum = num[0], be0 = fc[0].e0, beu = fc[0].eu; /* the best's, held as values */
+            int bax = ax[0];
+            double bnum = num[0], be0 = e0[0], beu = eu[0]; /* the best's, held as values */
             for (int q = 1; q < nf; q++) {
-                if (num[q] * (be0 + mid * beu) > bnum * (fc[q].e0 + mid * fc[q].eu)) {
-                    best = q;
+                if (num[q] * (be0 + mid * beu) > bnum * (e0[q] + mid * eu[q])) {
+                    bax = ax[q];
                     bnum = num[q];
-                    be0 = fc[q].e0;
-                    beu = fc[q].eu;
+                    be0 = e0[q];
+                    beu = eu[q];
                 }
             }
-            box_run(rr, d0, &fc[best], j * RENDER_W, start, end, body, uni, obj, out);
+            const box_face_t fc = {bnum, be0, beu, bax};
+            box_run(rr, d0, &fc, j * RENDER_W, start, end, body, uni, obj, out);
             start = end + 1;
         }
     }
@@ -1589,6 +1729,148 @@ RENDER_HOT static void draw_robot(const simcam_pose_t *c, const rays_t *rs, cons
     }
 }
 
+#ifdef BALL_ROW_AVX2
+/* The pixels i..i+3 of a row whose bits are set get depth (float) t, material byte k of mv and
+ * object obj: plain stores when all four do, else one by one (the row's last columns may end
+ * the image, so nothing past a lane not set is touched). */
+__attribute__((target("avx2"))) static inline void put4(render_image_t *out, int p, int bits, __m256d t, uint32_t mv,
+                                                        uint8_t obj)
+{
+    if (bits == 15) {
+        const uint32_t vo = 0x01010101u * obj;
+        _mm_storeu_ps(out->depth + p, _mm256_cvtpd_ps(t));
+        memcpy(out->mat + p, &mv, sizeof mv);
+        memcpy(out->obj + p, &vo, sizeof vo);
+    } else if (bits != 0) {
+        float tf[4];
+        _mm_storeu_ps(tf, _mm256_cvtpd_ps(t));
+        for (int k = 0; k < 4; k++) {
+            if (bits & (1 << k)) {
+                out->depth[p + k] = tf[k];
+                out->mat[p + k] = (uint8_t)(mv >> (8 * k));
+                out->obj[p + k] = obj;
+            }
+        }
+    }
+}
+
+/* The depths of pixels p..p+n-1 (n <= 4) in double lanes, and the valid lanes' bits. */
+__attribute__((target("avx2"))) static inline __m256d depth4(const render_image_t *out, int p, int n, int *valid)
+{
+    const __m128i lanes = _mm_cmplt_epi32(_mm_set_epi32(3, 2, 1, 0), _mm_set1_epi32(n));
+    *valid = (1 << n) - 1;
+    return _mm256_cvtps_pd(_mm_maskload_ps(out->depth + p, lanes));
+}
+
+/* draw_beacon's row j, columns i0..i1, four at a time where there is AVX2: per lane the plain
+ * loop's IEEE operations in its order (a, bq, disc, t = (-bq - sqrt(disc)) / a, z), its tests
+ * as the same ordered comparisons (a lane with a NaN fails the same ones as the plain loop),
+ * and its bands (z against base and base + band), so the same bits (test_render_isa). */
+__attribute__((noinline, target("avx2"))) static void
+beacon_row_avx2(const rays_t *rs, double d[3], int j, int i0, int i1, double qx, double qy, double cq, double base,
+                double top, double band_top, const uint8_t mats[3], uint8_t obj, render_image_t *out)
+{
+    /* Byte k all ones where bit k is set. */
+    static const uint32_t byte_mask[16] = {0x00000000u, 0x000000ffu, 0x0000ff00u, 0x0000ffffu, 0x00ff0000u, 0x00ff00ffu,
+                                           0x00ffff00u, 0x00ffffffu, 0xff000000u, 0xff0000ffu, 0xff00ff00u, 0xff00ffffu,
+                                           0xffff0000u, 0xffff00ffu, 0xffffff00u, 0xffffffffu};
+    const __m256d vqx = _mm256_set1_pd(qx), vqy = _mm256_set1_pd(qy), vcq = _mm256_set1_pd(cq);
+    const __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0), oz = _mm256_set1_pd(rs->o[2]);
+    const __m256d vbase = _mm256_set1_pd(base), vtop = _mm256_set1_pd(top), vband = _mm256_set1_pd(band_top);
+    const uint32_t white = 0x01010101u * mats[0], lower = 0x01010101u * mats[1], upper = 0x01010101u * mats[2];
+    const __m256d du = ray_vec(rs->du);
+    __m256d r = ray_vec(d);
+    /* Four columns from i: full, all four in the row (a plain load), else the last one to three. */
+#define BEACON_GROUP(FULL)                                                                                             \
+    do {                                                                                                               \
+        __m256d x, y, z;                                                                                               \
+        rays4(&r, du, &x, &y, &z);                                                                                     \
+        const int p = j * RENDER_W + i;                                                                                \
+        int valid = 15;                                                                                                \
+        const __m256d df = (FULL) ? _mm256_cvtps_pd(_mm_loadu_ps(out->depth + p))                                      \
+                                  : depth4(out, p, i1 - i + 1, &valid);                                                \
+        const __m256d a = _mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y));                                     \
+        const __m256d bq = _mm256_add_pd(_mm256_mul_pd(vqx, x), _mm256_mul_pd(vqy, y));                                \
+        const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(bq, bq), _mm256_mul_pd(a, vcq));                              \
+        const __m256d t = _mm256_div_pd(_mm256_sub_pd(_mm256_xor_pd(bq, sign), _mm256_sqrt_pd(disc)), a);              \
+        const __m256d h = _mm256_add_pd(oz, _mm256_mul_pd(t, z));                                                      \
+        __m256d skip = _mm256_or_pd(_mm256_cmp_pd(a, zero, _CMP_LE_OQ), _mm256_cmp_pd(disc, zero, _CMP_LT_OQ));        \
+        skip = _mm256_or_pd(skip,                                                                                      \
+                            _mm256_or_pd(_mm256_cmp_pd(t, zero, _CMP_LE_OQ), _mm256_cmp_pd(h, zero, _CMP_LT_OQ)));     \
+        skip = _mm256_or_pd(skip, _mm256_or_pd(_mm256_cmp_pd(h, vtop, _CMP_GT_OQ), _mm256_cmp_pd(t, df, _CMP_GE_OQ))); \
+        const int bits = valid & ~_mm256_movemask_pd(skip);                                                            \
+        if (bits != 0) {                                                                                               \
+            const uint32_t w = byte_mask[_mm256_movemask_pd(_mm256_cmp_pd(h, vbase, _CMP_LT_OQ))];                     \
+            const uint32_t l = byte_mask[_mm256_movemask_pd(_mm256_cmp_pd(h, vband, _CMP_LT_OQ))];                     \
+            put4(out, p, bits, t, (white & w) | (lower & l & ~w) | (upper & ~l & ~w), obj);                            \
+        }                                                                                                              \
+    } while (0)
+    int i = i0;
+    for (; i + 3 <= i1; i += 4) {
+        BEACON_GROUP(1);
+    }
+    if (i <= i1) {
+        BEACON_GROUP(0);
+    }
+#undef BEACON_GROUP
+}
+
+/* draw_goal's wall row j, columns i0..i1, four at a time where there is AVX2: per lane the plain
+ * loop's operations (den, t = tn / den, sp, z) and its tests as the same ordered comparisons. */
+__attribute__((noinline, target("avx2"))) static void goal_row_avx2(const rays_t *rs, double d[3], int j, int i0,
+                                                                    int i1, double ex, double ey, double wx, double wy,
+                                                                    double height, uint8_t mat, uint8_t obj,
+                                                                    render_image_t *out)
+{
+    const __m256d nex = _mm256_set1_pd(-ex), ney = _mm256_set1_pd(-ey), nwx = _mm256_set1_pd(-wx),
+                  nwy = _mm256_set1_pd(-wy);
+    const __m256d tn = _mm256_set1_pd(-wx * (-ey) + wy * (-ex)), oz = _mm256_set1_pd(rs->o[2]);
+    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), tiny = _mm256_set1_pd(1e-12);
+    const __m256d vh = _mm256_set1_pd(height), sign = _mm256_set1_pd(-0.0);
+    const uint32_t mv = 0x01010101u * mat;
+    const __m256d du = ray_vec(rs->du);
+    __m256d r = ray_vec(d);
+    /* Four columns from i: full, all four in the row (a plain load), else the last one to three. */
+#define GOAL_GROUP(FULL)                                                                                             \
+    do {                                                                                                             \
+        __m256d x, y, z;                                                                                             \
+        rays4(&r, du, &x, &y, &z);                                                                                   \
+        const int p = j * RENDER_W + i;                                                                              \
+        int valid = 15;                                                                                              \
+        const __m256d df = (FULL) ? _mm256_cvtps_pd(_mm_loadu_ps(out->depth + p))                                    \
+                                  : depth4(out, p, i1 - i + 1, &valid);                                              \
+        const __m256d den = _mm256_sub_pd(_mm256_mul_pd(x, ney), _mm256_mul_pd(y, nex));                             \
+        const __m256d t = _mm256_div_pd(tn, den);                                                                    \
+        const __m256d sp = _mm256_div_pd(_mm256_sub_pd(_mm256_mul_pd(x, nwy), _mm256_mul_pd(y, nwx)), den);          \
+        const __m256d h = _mm256_add_pd(oz, _mm256_mul_pd(t, z));                                                    \
+        __m256d skip = _mm256_cmp_pd(_mm256_andnot_pd(sign, den), tiny, _CMP_LT_OQ);                                 \
+        skip = _mm256_or_pd(skip,                                                                                    \
+                            _mm256_or_pd(_mm256_cmp_pd(t, zero, _CMP_LE_OQ), _mm256_cmp_pd(sp, zero, _CMP_LT_OQ)));  \
+        skip = _mm256_or_pd(skip,                                                                                    \
+                            _mm256_or_pd(_mm256_cmp_pd(sp, one, _CMP_GT_OQ), _mm256_cmp_pd(h, zero, _CMP_LT_OQ)));   \
+        skip = _mm256_or_pd(skip, _mm256_or_pd(_mm256_cmp_pd(h, vh, _CMP_GT_OQ), _mm256_cmp_pd(t, df, _CMP_GE_OQ))); \
+        put4(out, p, valid & ~_mm256_movemask_pd(skip), t, mv, obj);                                                 \
+    } while (0)
+    int i = i0;
+    for (; i + 3 <= i1; i += 4) {
+        GOAL_GROUP(1);
+    }
+    if (i <= i1) {
+        GOAL_GROUP(0);
+    }
+#undef GOAL_GROUP
+}
+#endif
+
+/* A beacon band's material. */
+static uint8_t beacon_mat(uint8_t cls)
+{
+    return cls == FIELD_CLASS_PINK     ? RMAT_PINK
+           : cls == FIELD_CLASS_CYAN   ? RMAT_BEACON_CYAN
+           : cls == FIELD_CLASS_YELLOW ? RMAT_BEACON_YELLOW
+                                       : RMAT_BEACON_WHITE;
+}
+
 RENDER_HOT static void draw_beacon(const simcam_pose_t *c, const rays_t *rs, const field_beacon_t *b, int idx,
                                    render_image_t *out)
 {
@@ -1600,9 +1882,20 @@ RENDER_HOT static void draw_beacon(const simcam_pose_t *c, const rays_t *rs, con
     }
     const double qx = rs->o[0] - b->pos.x_mm, qy = rs->o[1] - b->pos.y_mm;
     const double cq = qx * qx + qy * qy - R * R;
+    const uint8_t mats[3] = {RMAT_BEACON_WHITE, beacon_mat(b->lower), beacon_mat(b->upper)};
+#ifdef BALL_ROW_AVX2
+    const int wide = __builtin_cpu_supports("avx2");
+#endif
     for (int j = rc.j0; j <= rc.j1; j++) {
         double d[3];
         pixel_ray(rs, rc.i0, j, d);
+#ifdef BALL_ROW_AVX2
+        if (wide) {
+            beacon_row_avx2(rs, d, j, rc.i0, rc.i1, qx, qy, cq, b->base_mm, top, b->base_mm + b->band_mm, mats,
+                            (uint8_t)(ROBJ_BEACON0 + idx), out);
+            continue;
+        }
+#endif
         for (int i = rc.i0; i <= rc.i1; i++, step_ray(rs, d)) {
             const double a = d[0] * d[0] + d[1] * d[1];
             const double bq = qx * d[0] + qy * d[1];
@@ -1616,11 +1909,7 @@ RENDER_HOT static void draw_beacon(const simcam_pose_t *c, const rays_t *rs, con
             if (t <= 0 || z < 0 || z > top || t >= (double)out->depth[p]) {
                 continue;
             }
-            uint8_t cls = z < b->base_mm ? FIELD_CLASS_WHITE : (z < b->base_mm + b->band_mm ? b->lower : b->upper);
-            uint8_t mat = cls == FIELD_CLASS_PINK     ? RMAT_PINK
-                          : cls == FIELD_CLASS_CYAN   ? RMAT_BEACON_CYAN
-                          : cls == FIELD_CLASS_YELLOW ? RMAT_BEACON_YELLOW
-                                                      : RMAT_BEACON_WHITE;
+            const uint8_t mat = z < b->base_mm ? mats[0] : (z < b->base_mm + b->band_mm ? mats[1] : mats[2]);
             put(out, p, t, mat, (uint8_t)(ROBJ_BEACON0 + idx));
         }
     }
@@ -1635,6 +1924,9 @@ RENDER_HOT static void draw_goal(const render_t *r, const simcam_pose_t *c, cons
     const double x0 = g->end_x_mm, x1 = g->end_x_mm + sx * g->depth_mm, hw = g->width_mm / 2.0;
     const double segs[3][4] = {{x0, hw, x1, hw}, {x1, hw, x1, -hw}, {x1, -hw, x0, -hw}};
     const uint8_t mat = g->color == FIELD_CLASS_CYAN ? RMAT_GOAL_CYAN : RMAT_GOAL_YELLOW;
+#ifdef BALL_ROW_AVX2
+    const int wide = __builtin_cpu_supports("avx2");
+#endif
     for (int k = 0; k < 3; k++) {
         const double ax = segs[k][0], ay = segs[k][1], bx = segs[k][2], by = segs[k][3];
         const render_box_t bb = {fmin(ax, bx), fmax(ax, bx), fmin(ay, by), fmax(ay, by), 0, g->height_mm};
@@ -1647,6 +1939,13 @@ RENDER_HOT static void draw_goal(const render_t *r, const simcam_pose_t *c, cons
         for (int j = rc.j0; j <= rc.j1; j++) {
             double d[3];
             pixel_ray(rs, rc.i0, j, d);
+#ifdef BALL_ROW_AVX2
+            if (wide) {
+                goal_row_avx2(rs, d, j, rc.i0, rc.i1, ex, ey, wx, wy, g->height_mm, mat, (uint8_t)(ROBJ_GOAL0 + gi),
+                              out);
+                continue;
+            }
+#endif
             for (int i = rc.i0; i <= rc.i1; i++, step_ray(rs, d)) {
                 /* o + t d = a + s e (2-D): Cramer's rule. */
                 const double den = d[0] * (-ey) - d[1] * (-ex);
@@ -1753,6 +2052,29 @@ static void blur_prefix(const uint8_t *px, uint16_t *ps)
 
 #endif
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(RENDER_NO_CLONES)
+#define BLUR_PREFIX_AVX2 1
+/* The same prefix sums sixteen lanes at a time where there is AVX2: the scan within each 128-bit
+ * half, then the low half's total added to the high half, then the carry (integers mod 2^16
+ * that never wrap: the same values in any order). */
+__attribute__((target("avx2"))) static inline void blur_prefix_avx2(const uint8_t *px, uint16_t *ps)
+{
+    const __m256i w7 = _mm256_set1_epi16(0x0f0e); /* bytes 14, 15: each half's lane 7 */
+    __m256i carry = _mm256_setzero_si256();
+    ps[7] = 0;
+    for (int c = 0; c < RENDER_W; c += 16) {
+        __m256i v = _mm256_cvtepu8_epi16(_mm_loadu_si128((const __m128i *)(const void *)(px + c)));
+        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 2));
+        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 4));
+        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 8));
+        const __m256i low_total = _mm256_permute2x128_si256(_mm256_shuffle_epi8(v, w7), v, 0x08); /* 0 | low's */
+        v = _mm256_add_epi16(v, _mm256_add_epi16(low_total, carry));
+        carry = _mm256_permute4x64_epi64(_mm256_shuffle_epi8(v, w7), 0xff);
+        _mm256_storeu_si256((__m256i *)(void *)(ps + 8 + c), v);
+    }
+}
+#endif
+
 /* px[k] = (hi[k] - lo[k] + n/2) / n for k < len: window sums are differences of prefix sums. */
 static inline __attribute__((always_inline)) void blur_div(uint8_t *restrict px, const uint16_t *restrict hi,
                                                            const uint16_t *restrict lo, int len, box_div_t dv, int s)
@@ -1763,9 +2085,50 @@ static inline __attribute__((always_inline)) void blur_div(uint8_t *restrict px,
 }
 
 /* The same with the shift as a constant in each call (gcc specialises blur_div per s). */
-static inline __attribute__((always_inline)) void blur_div_line(uint8_t *px, const uint16_t *hi, const uint16_t *lo,
-                                                                int len, box_div_t dv)
+#ifdef BLUR_PREFIX_AVX2
+/* blur_div 32 pixels a step where there is AVX2, the last step ending at len and overlapping the
+ * one before (len >= 32; a pixel written twice gets the same value, as the sums are read from hi
+ * and lo, not px): per 16-bit lane box_div's operations (the sum plus half and the shift by 2
+ * mod 2^16, the high half of the product, the shift by s), then the low bytes. */
+__attribute__((target("avx2"))) static inline __m256i blur_div16(const uint16_t *hi, const uint16_t *lo, __m256i half,
+                                                                 __m256i m, __m128i s, __m256i low8)
 {
+    const __m256i sum = _mm256_sub_epi16(_mm256_loadu_si256((const __m256i *)(const void *)hi),
+                                         _mm256_loadu_si256((const __m256i *)(const void *)lo));
+    const __m256i y4 = _mm256_slli_epi16(_mm256_add_epi16(sum, half), 2);
+    return _mm256_and_si256(_mm256_srl_epi16(_mm256_mulhi_epu16(y4, m), s), low8);
+}
+
+__attribute__((target("avx2"))) static inline void blur_div_avx2(uint8_t *px, const uint16_t *hi, const uint16_t *lo,
+                                                                 int len, box_div_t dv)
+{
+    const __m256i half = _mm256_set1_epi16((short)dv.half), m = _mm256_set1_epi16((short)dv.m);
+    const __m256i low8 = _mm256_set1_epi16(0xff);
+    const __m128i s = _mm_cvtsi32_si128(dv.shift);
+    for (int k = 0;; k += 32) {
+        const int at = k + 32 <= len ? k : len - 32;
+        const __m256i q0 = blur_div16(hi + at, lo + at, half, m, s, low8);
+        const __m256i q1 = blur_div16(hi + at + 16, lo + at + 16, half, m, s, low8);
+        const __m256i b = _mm256_permute4x64_epi64(_mm256_packus_epi16(q0, q1), 0xd8);
+        _mm256_storeu_si256((__m256i *)(void *)(px + at), b);
+        if (at != k || k + 32 == len) {
+            break;
+        }
+    }
+}
+#endif
+
+static inline __attribute__((always_inline)) void blur_div_line(uint8_t *px, const uint16_t *hi, const uint16_t *lo,
+                                                                int len, box_div_t dv, int wide)
+{
+#ifdef BLUR_PREFIX_AVX2
+    if (wide && len >= 32) {
+        blur_div_avx2(px, hi, lo, len, dv);
+        return;
+    }
+#else
+    (void)wide;
+#endif
     switch (dv.shift) { /* n in [2, 40]: s in [1, 6] */
     case 1:
         blur_div(px, hi, lo, len, dv, 1);
@@ -1800,13 +2163,25 @@ RENDER_HOT static void blur_rows(uint8_t *plane, box_div_t dv)
         hh[at] = (uint32_t)(at + h + 1) / 2u;
     }
     const int a0 = n - 1 - h; /* the first pixel with a full window */
+#ifdef BLUR_PREFIX_AVX2
+    const int wide = __builtin_cpu_supports("avx2");
+#else
+    const int wide = 0;
+#endif
     for (int j = 0; j < RENDER_H; j++) {
         uint8_t *const px = plane + j * RENDER_W;
         uint16_t ps[BLUR_PS_LEN] __attribute__((aligned(16)));
-        blur_prefix(px, ps);
+#ifdef BLUR_PREFIX_AVX2
+        if (wide) {
+            blur_prefix_avx2(px, ps);
+        } else
+#endif
+        {
+            blur_prefix(px, ps);
+        }
         /* Pixel at takes the window [at + h + 1 - n, at + h]: ps[8 + at + h] - ps[8 + at + h - n]. */
         if (a0 < RENDER_W - h) {
-            blur_div_line(px + a0, ps + 8 + a0 + h, ps + 8 + a0 + h - n, RENDER_W - h - a0, dv);
+            blur_div_line(px + a0, ps + 8 + a0 + h, ps + 8 + a0 + h - n, RENDER_W - h - a0, dv, wide);
         }
         const uint16_t *restrict pe = ps + 8 + h;
         for (int at = 0; at < head; at++) {
@@ -1826,6 +2201,11 @@ RENDER_HOT static void blur_cols(uint8_t *plane, box_div_t dv)
     static uint16_t const zero[RENDER_W];
     uint16_t ring[BLUR_RING][RENDER_W];
     memset(ring[0], 0, sizeof ring[0]);
+#ifdef BLUR_PREFIX_AVX2
+    const int wide = __builtin_cpu_supports("avx2");
+#else
+    const int wide = 0;
+#endif
     for (int k = 0; k < RENDER_H; k++) {
         const uint8_t *px = plane + k * RENDER_W;
         const uint16_t *restrict prev = ring[k & (BLUR_RING - 1)];
@@ -1838,9 +2218,9 @@ RENDER_HOT static void blur_cols(uint8_t *plane, box_div_t dv)
             continue;
         }
         if (at < n - 1 - h) {
-            blur_div_line(plane + at * RENDER_W, cur, zero, RENDER_W, box_div_init(at + h + 1));
+            blur_div_line(plane + at * RENDER_W, cur, zero, RENDER_W, box_div_init(at + h + 1), wide);
         } else {
-            blur_div_line(plane + at * RENDER_W, cur, ring[(k + 1 - n) & (BLUR_RING - 1)], RENDER_W, dv);
+            blur_div_line(plane + at * RENDER_W, cur, ring[(k + 1 - n) & (BLUR_RING - 1)], RENDER_W, dv, wide);
         }
     }
 }
@@ -1905,8 +2285,8 @@ static void mat_planes(const render_t *r, render_image_t *out)
  * gcc's run-time checks that the planes and tables do not overlap). */
 static inline __attribute__((always_inline)) void shade_row(uint8_t *restrict py, uint8_t *restrict pu,
                                                             uint8_t *restrict pv, const int16_t *restrict gq,
-                                                            const int16_t *restrict ny, const int16_t *restrict nu,
-                                                            const int16_t *restrict nv)
+                                                            const int16_t *restrict ny, const uint16_t *restrict nu,
+                                                            const uint16_t *restrict nv)
 {
     for (int i = 0; i < RENDER_W; i++) {
         /* Y = (y gq + ny + 128) >> 8 and U, V = 128 + ((c (128 + (gq >> 1)) + n + 128) >> 8),
@@ -1918,7 +2298,9 @@ static inline __attribute__((always_inline)) void shade_row(uint8_t *restrict py
          * (|n| <= RENDER_NOISE_MAX; the tables hold n + 128). 256 c = 256 u - 32768 fits
          * (c in [-128, 127]; it is (u ^ 128) << 8 taken as signed), gq <= 512 and
          * 128 + (gq >> 1) <= 384. Clamped in 16 bits (pminsw, pmaxsw): Y in [-128, 638],
-         * U, V in [-192, 446] before. */
+         * U, V in [-192, 446] before. The chroma's 128 comes with its noise: the table holds
+         * 32768 + n, so the sum s + 32768 (s = low + n, in [-31872, 32383]) is in [0, 65535] and
+         * its logical shift is (s >> 8) + 128. */
         const uint16_t gy = (uint16_t)gq[i];
         const int16_t gc = (int16_t)(128 + (gq[i] >> 1));
         const uint16_t y8 = (uint16_t)(py[i] << 8);
@@ -1928,8 +2310,8 @@ static inline __attribute__((always_inline)) void shade_row(uint8_t *restrict py
         const uint16_t ylo = (uint16_t)((uint16_t)(y8 * gy) >> 8);
         const uint16_t ulo = (uint16_t)((uint16_t)(u8 * gc) >> 8), vlo = (uint16_t)((uint16_t)(v8 * gc) >> 8);
         const int16_t yv = (int16_t)(yhi + ((int16_t)(ylo + ny[i]) >> 8));
-        const int16_t uv = (int16_t)(128 + uhi + ((int16_t)(ulo + nu[i]) >> 8));
-        const int16_t vv = (int16_t)(128 + vhi + ((int16_t)(vlo + nv[i]) >> 8));
+        const int16_t uv = (int16_t)(uhi + ((uint16_t)(ulo + nu[i]) >> 8));
+        const int16_t vv = (int16_t)(vhi + ((uint16_t)(vlo + nv[i]) >> 8));
         py[i] = (uint8_t)clamp_i16(yv, 0, 255);
         pu[i] = (uint8_t)clamp_i16(uv, 0, 255);
         pv[i] = (uint8_t)clamp_i16(vv, 0, 255);
@@ -1959,8 +2341,8 @@ RENDER_HOT static void shade(const render_t *r, const rays_t *rs, uint64_t noise
         x ^= x >> 7;
         x ^= x << 17;
         const int16_t *restrict ny = r->noise_y + (x & (RENDER_NOISE_N - 1));
-        const int16_t *restrict nu = r->noise_c + ((x >> 16) & (RENDER_NOISE_N - 1));
-        const int16_t *restrict nv = r->noise_c + ((x >> 32) & (RENDER_NOISE_N - 1));
+        const uint16_t *restrict nu = r->noise_c + ((x >> 16) & (RENDER_NOISE_N - 1));
+        const uint16_t *restrict nv = r->noise_c + ((x >> 32) & (RENDER_NOISE_N - 1));
         const float *restrict vig = r->vignette_gain + row;
         const float *restrict dep = out->depth + row;
         int16_t gq[RENDER_W]; /* Q8 gains, 16 bits like the rest of the shading below */
@@ -2000,7 +2382,7 @@ typedef struct {
 
 __attribute__((target("avx2"), always_inline)) static inline void
 shade16_avx2(const shade_avx2_k_t *k, const uint8_t *mat, const float *dep, const float *fdu, const float *vig,
-             const int16_t *ny, const int16_t *nu, const int16_t *nv, __m256i *yv, __m256i *uv, __m256i *vv)
+             const int16_t *ny, const uint16_t *nu, const uint16_t *nv, __m256i *yv, __m256i *uv, __m256i *vv)
 {
     __m256i gq32[2];
     for (int h = 0; h < 2; h++) {
@@ -2025,8 +2407,8 @@ shade16_avx2(const shade_avx2_k_t *k, const uint8_t *mat, const float *dep, cons
     const __m256i nuv = _mm256_loadu_si256((const __m256i *)(const void *)nu);
     const __m256i nvv = _mm256_loadu_si256((const __m256i *)(const void *)nv);
     *yv = _mm256_add_epi16(yhi, _mm256_srai_epi16(_mm256_add_epi16(ylo, nyv), 8));
-    *uv = _mm256_add_epi16(_mm256_add_epi16(k->c128, uhi), _mm256_srai_epi16(_mm256_add_epi16(ulo, nuv), 8));
-    *vv = _mm256_add_epi16(_mm256_add_epi16(k->c128, vhi), _mm256_srai_epi16(_mm256_add_epi16(vlo, nvv), 8));
+    *uv = _mm256_add_epi16(uhi, _mm256_srli_epi16(_mm256_add_epi16(ulo, nuv), 8)); /* the 128 in nu, see shade_row */
+    *vv = _mm256_add_epi16(vhi, _mm256_srli_epi16(_mm256_add_epi16(vlo, nvv), 8));
 }
 
 /* 32 pixels' words (two vectors of 16, in order) to bytes, clamped: the pack works per 128-bit
@@ -2077,8 +2459,8 @@ __attribute__((noinline, target("avx2"))) static void shade_avx2(const render_t 
         x ^= x >> 7;
         x ^= x << 17;
         const int16_t *ny = r->noise_y + (x & (RENDER_NOISE_N - 1));
-        const int16_t *nu = r->noise_c + ((x >> 16) & (RENDER_NOISE_N - 1));
-        const int16_t *nv = r->noise_c + ((x >> 32) & (RENDER_NOISE_N - 1));
+        const uint16_t *nu = r->noise_c + ((x >> 16) & (RENDER_NOISE_N - 1));
+        const uint16_t *nv = r->noise_c + ((x >> 32) & (RENDER_NOISE_N - 1));
         const uint8_t *mat = out->mat + row;
         const float *dep = out->depth + row, *vig = r->vignette_gain + row;
         uint8_t *py = out->y + row, *pu = out->u + row, *pv = out->v + row, *pc = out->cls + row;
