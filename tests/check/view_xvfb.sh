@@ -34,18 +34,25 @@ if [ -z "$sheet" ]; then
 fi
 
 mkdir -p "$tmp/fb"
-# Two screenshots: the first one with anything on the screen (the window's first frame: a
-# window sized after it was shown came out cropped there), and the one 2 s after the start.
+# Screenshots: from the first one with anything on the screen, eight more 25 ms apart (the
+# window's first frames: a window sized after it was shown came out cropped there; the first
+# frame checked is the first whose window box the next one repeats, as a copy of the framebuffer
+# taken while the X server paints the window shows only its painted part), and the one 2 s after
+# the start.
 CMPACK_VIEW_STATS=1 timeout 60 xvfb-run -a -s "-screen 0 1280x1024x24 -br -fbdir $tmp/fb" bash -c '
   "$1" --view --duration 4 --quiet >/dev/null 2>"$2/view.err" &
   sim=$!
   for i in $(seq 40); do
     sleep 0.05
-    cp "$2/fb/Xvfb_screen0" "$2/first.xwd"
+    cp "$2/fb/Xvfb_screen0" "$2/first0.xwd"
     # anything but black past the header: the window is up
-    [ "$(tail -c 4000000 "$2/first.xwd" | tr -d "\\000" | head -c 1 | wc -c)" -eq 1 ] && break
+    [ "$(tail -c 4000000 "$2/first0.xwd" | tr -d "\\000" | head -c 1 | wc -c)" -eq 1 ] && break
   done
-  sleep 1.5
+  for k in 1 2 3 4 5 6 7 8; do
+    sleep 0.025
+    cp "$2/fb/Xvfb_screen0" "$2/first$k.xwd"
+  done
+  sleep 1.4
   cp "$2/fb/Xvfb_screen0" "$2/shot.xwd"
   wait $sim' _ "$SIM" "$tmp" >"$tmp/xvfb.out" 2>&1
 if [ ! -s "$tmp/shot.xwd" ]; then
@@ -53,7 +60,7 @@ if [ ! -s "$tmp/shot.xwd" ]; then
   exit 0
 fi
 
-python3 - "$tmp/view.err" $sheet "$tmp/first.xwd" "$tmp/shot.xwd" <<'PY'
+python3 - "$tmp/view.err" $sheet "$tmp/first" "$tmp/shot.xwd" <<'PY'
 import re, struct, sys
 err, sheet_w, sheet_h = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 def say(name, good, why):
@@ -72,6 +79,27 @@ say('view_keeps_redrawing', rate is not None and float(rate.group(1)) >= 1,
     'redraws a second: %s (at least 1)' % (rate.group(1) if rate else 'none reported'))
 if rate:
     print('   view: %s redraws a second at real time' % rate.group(1))
+
+def window_box(shot):
+  # The box of everything not black, or None (the same reading of the XWD as look's).
+  d = open(shot, 'rb').read()
+  hdr = struct.unpack('>25I', d[:100])
+  size, w, h, bpp, bpl, ncolors = hdr[0], hdr[4], hdr[5], hdr[11], hdr[12], hdr[19]
+  pix = d[size + 12 * ncolors:]
+  if bpp != 32 or len(pix) < bpl * h:
+      return None
+  rows = [y for y in range(0, h, 2) if any(pix[y * bpl:y * bpl + 4 * w])]
+  cols = [x for x in range(0, w, 2) if any(pix[y * bpl + 4 * x:y * bpl + 4 * x + 3] for y in rows[::16])]
+  return (cols[0], rows[0], cols[-1], rows[-1]) if rows and cols else None
+
+def first_stable(prefix):
+  # The first of the first frames whose window box the next capture repeats (within 2 px).
+  boxes = [window_box('%s%d.xwd' % (prefix, k)) for k in range(9)]
+  for k in range(8):
+      a, b = boxes[k], boxes[k + 1]
+      if a is not None and b is not None and max(abs(p - q) for p, q in zip(a, b)) <= 2:
+          return '%s%d.xwd' % (prefix, k)
+  return '%s8.xwd' % prefix
 
 def look(shot, when):
   # XWD: a big-endian header of 25 words, the window name, the colour map, then the pixels.
@@ -136,7 +164,7 @@ def look(shot, when):
           colours.add(rgb(x, y))
   say('view_cameras_drawn_' + when, len(colours) > 200, '%d colours under the field' % len(colours))
 
-look(sys.argv[4], "first_frame")
+look(first_stable(sys.argv[4]), "first_frame")
 look(sys.argv[5], "after_2_s")
 PY
 exit 0
