@@ -85,10 +85,12 @@ robot_status_t robot_init(robot_t *robot, hal_t *hal, const robot_params_t *para
     const lm_params_t lmp = lm_params_default();
     (void)lm_init(&robot->lm, &lmp);
 
-    /* The world engineer's recipe: defaults, team and number, the goalie's short history. */
+    /* The world engineer's recipe: defaults, team and number, the goalie's short history; the
+     * trajectory fitted for the goalie alone, its one reader. */
     wm_params_t wmp;
     wm_params_default(&wmp);
     wmp.team_color = (uint8_t)params->team;
+    wmp.fit_trajectory = params->number == 1;
     if (params->number == 1) {
         btraj_params_goalie(&wmp.traj);
     }

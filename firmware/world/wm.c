@@ -12,6 +12,7 @@ void wm_params_default(wm_params_t *params)
     mht_params_default(&params->own);
     mht_params_default(&params->team);
     btraj_params_default(&params->traj);
+    params->fit_trajectory = true;
     wm_percept_params_default(&params->percept);
     params->team_color = 0;
 }
@@ -161,7 +162,9 @@ wm_status_t wm_update(wm_t *wm, const wm_in_t *in, wm_out_t *out)
         }
         (void)btraj_add(&wm->traj, &e);
     }
-    (void)btraj_estimate(&wm->traj, &res.traj);
+    if (wm->params.fit_trajectory) {
+        (void)btraj_estimate(&wm->traj, &res.traj);
+    }
     wm->last = res;
     *out = res;
     return WM_OK;

@@ -10,8 +10,8 @@
  * Provides: the ball of least uncertainty (own or teammates', report 3.1) in the global and
  *           egocentric frames with its covariance; its trajectory fit (3.2); opponents in a
  *           rectangle (3.3); teammates' last reports (wm.mates); the report to send (wm_report).
- * Params:   wm_params_t: the two banks' mht_params_t, btraj_params_t, the percepts' noise,
- *           our team.
+ * Params:   wm_params_t: the two banks' mht_params_t, btraj_params_t and whether to fit the
+ *           trajectory each update, the percepts' noise, our team.
  *
  * Frames: the own bank is egocentric (odometry moves it, so it survives localisation jumps);
  * the teammate bank is global (teammates send global estimates; it gets zero motion).
@@ -99,6 +99,10 @@ typedef struct {
     mht_params_t own;
     mht_params_t team;
     btraj_params_t traj;
+    /* Fit the trajectory every update (wm_out_t.traj); when false the history is still kept
+     * and the fit stays invalid. Its 16 fits are the world model's dearest step, and only the
+     * goalie's behaviour reads the fit (role_goalie's block), so field players skip it. */
+    bool fit_trajectory;
     wm_percept_params_t percept;
     uint8_t team_color; /* 0 red, 1 blue: opponents wear the other uniform */
 } wm_params_t;

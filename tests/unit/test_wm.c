@@ -242,6 +242,35 @@ static void test_bad_input(void **state)
     assert_memory_equal(&copy, &wm, sizeof wm);
 }
 
+/* A ball rolling at +600 mm/s along x, seen for 0.6 s by a world model that fits its trajectory
+ * and one that does not (fit_trajectory false, as a field player's): the same balls frame by
+ * frame, the fit only where asked, and there the hand-made line (x = 800 + 0.6 t_ms). */
+static void test_fit_only_where_asked(void **state)
+{
+    (void)state;
+    static wm_t fits, skips;
+    wm_params_t p;
+    wm_params_default(&p);
+    assert_true(p.fit_trajectory);
+    assert_int_equal(wm_init(&fits, &p), WM_OK);
+    p.fit_trajectory = false;
+    assert_int_equal(wm_init(&skips, &p), WM_OK);
+    wm_out_t a, b;
+    for (int k = 0; k <= 18; k++) {
+        const int64_t t = 100000 + (int64_t)k * 33333;
+        mht_reading_t z = {(int32_t)lround(800 + 0.6 * (double)k * 33.333), 0, 400, 0, 400};
+        wm_in_t in = frame_with_ball(t, 0, 0, 0, z);
+        assert_int_equal(wm_update(&fits, &in, &a), WM_OK);
+        assert_int_equal(wm_update(&skips, &in, &b), WM_OK);
+        assert_memory_equal(&a.ball, &b.ball, sizeof a.ball);
+        assert_false(b.traj.valid);
+    }
+    assert_true(a.traj.valid);
+    assert_true(abs(a.traj.vx_mm_s_q4 / 16 - 600) <= 30);
+    assert_true(abs(a.traj.vy_mm_s_q4 / 16) <= 30);
+    assert_true(abs(a.traj.x_mm_q4 / 16 - (800 + 360)) <= 20); /* the newest: 18 frames, 600 ms */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -250,6 +279,7 @@ int main(void)
         cmocka_unit_test(test_least_uncertain_wins),
         cmocka_unit_test(test_opponents_from_both),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_fit_only_where_asked),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
