@@ -53,10 +53,30 @@ static bool small30(const int32_t *m, unsigned cnt)
     return big == 0u;
 }
 
+/* The small-entry 4 x 4 product with the dot products written out: the same sums in the same
+ * order as the loop in mul_nn, without its index arithmetic (the ball filters' F P F'). */
+static void mul44_small(const int32_t *a, const int32_t *b, unsigned frac, int32_t *out)
+{
+    int32_t tmp[16];
+    for (unsigned i = 0; i < 4u; i++) {
+        const int32_t *r = a + 4u * i;
+        for (unsigned j = 0; j < 4u; j++) {
+            int64_t sum = (int64_t)r[0] * b[j] + (int64_t)r[1] * b[4u + j] + (int64_t)r[2] * b[8u + j] +
+                          (int64_t)r[3] * b[12u + j];
+            tmp[4u * i + j] = fix_sat32(fix_round_shift64(sum, frac));
+        }
+    }
+    memcpy(out, tmp, sizeof tmp);
+}
+
 static void mul_nn(const int32_t *a, const int32_t *b, unsigned n, unsigned frac, int32_t *out)
 {
     int32_t tmp[16];
     if (small30(a, n * n) && small30(b, n * n)) {
+        if (n == 4u) {
+            mul44_small(a, b, frac, out);
+            return;
+        }
         for (unsigned i = 0; i < n; i++) {
             for (unsigned j = 0; j < n; j++) {
                 int64_t sum = 0;

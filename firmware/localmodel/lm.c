@@ -323,8 +323,25 @@ static uint16_t lm_factor_q16(uint32_t a_us)
     return (uint16_t)(f > 65535u ? 65535u : f);
 }
 
-/* Insert a checked odometric point at the model's current time. */
-static void lm_insert_checked(lm_t *lm, int32_t x, int32_t y, lm_type_t type, uint32_t frame_id, uint32_t *early)
+/* What every point inserted at the model's current time shares: its age code in the newest
+ * tree and its decay factor (the same for a whole frame's points, so 0.1^x is taken once). An
+ * early drop inside the insert loop starts a tree on the same clock, so the stamp holds. */
+typedef struct {
+    uint32_t dt_code;
+    uint16_t factor_q16;
+} lm_stamp_t;
+
+static lm_stamp_t lm_stamp(const lm_t *lm)
+{
+    uint32_t dt = (uint32_t)(lm->g.now_us - lm->g.gen[lm->g.newest].t_start_us); /* < lifetime <= 10 s */
+    uint32_t epoch = dt >> LM_EPOCH_LOG2;
+    lm_stamp_t st = {dt | epoch << 28, lm_factor_q16(((epoch + 1u) << LM_EPOCH_LOG2) - dt)};
+    return st;
+}
+
+/* Insert a checked odometric point at the model's current time (stamp from lm_stamp). */
+static void lm_insert_checked(lm_t *lm, int32_t x, int32_t y, lm_type_t type, uint32_t frame_id, const lm_stamp_t *st,
+                              uint32_t *early)
 {
     for (;;) {
         uint32_t free_pts = LM_MAX_POINTS - lm_point_count(lm);
@@ -343,11 +360,9 @@ static void lm_insert_checked(lm_t *lm, int32_t x, int32_t y, lm_type_t type, ui
     lm_point_t *p = &lm->points[pi];
     p->x_mm = x;
     p->y_mm = y;
-    uint32_t dt = (uint32_t)(lm->g.now_us - g->t_start_us); /* < lifetime <= 10 s */
-    uint32_t epoch = dt >> LM_EPOCH_LOG2;
     p->frame_id = frame_id;
-    p->dt_code = dt | (uint32_t)type << 24 | epoch << 28;
-    p->factor_q16 = lm_factor_q16(((epoch + 1u) << LM_EPOCH_LOG2) - dt);
+    p->dt_code = st->dt_code | (uint32_t)type << 24;
+    p->factor_q16 = st->factor_q16;
     lm->g.last_frame_id = frame_id;
     lm_tree_insert(lm, g, pi);
     lm->g.stats.inserted++;
@@ -368,7 +383,8 @@ lm_status_t lm_insert(lm_t *lm, const lm_obs_t *obs, int64_t t_us, uint32_t fram
     if (st != LM_OK) {
         return st;
     }
-    lm_insert_checked(lm, obs->x_mm, obs->y_mm, obs->type, frame_id, NULL);
+    const lm_stamp_t stamp = lm_stamp(lm);
+    lm_insert_checked(lm, obs->x_mm, obs->y_mm, obs->type, frame_id, &stamp, NULL);
     return LM_OK;
 }
 
@@ -449,11 +465,12 @@ lm_status_t lm_update(lm_t *lm, const lm_in_t *in, lm_out_t *out)
     lm_out_t local = {0u, 0u, 0u};
     (void)lm_advance_impl(lm, in->t_us, &local.rotations); /* time checked above */
     lm_put_pose(lm, &pose);
+    const lm_stamp_t stamp = lm_stamp(lm);
     for (size_t i = 0; i < in->n_obs; i++) {
         const lm_obs_t *o = &in->obs[i];
         int32_t dx, dy;
         fix_rot_apply(&rot, o->x_mm, o->y_mm, &dx, &dy);
-        lm_insert_checked(lm, pose.x_mm + dx, pose.y_mm + dy, o->type, in->frame_id, &local.early_drops);
+        lm_insert_checked(lm, pose.x_mm + dx, pose.y_mm + dy, o->type, in->frame_id, &stamp, &local.early_drops);
         local.inserted++;
     }
     if (out != NULL) {
