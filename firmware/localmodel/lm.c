@@ -311,6 +311,8 @@ static void lm_tree_insert(lm_t *lm, lm_gen_t *g, uint16_t pi)
 
 static bool lm_obs_ok(const lm_obs_t *o) { return (unsigned)o->type < (unsigned)LM_TYPE_COUNT; }
 
+static int64_t lm_abs64(int64_t v) { return v < 0 ? -v : v; }
+
 static bool lm_coord_ok(int64_t x, int64_t y)
 {
     return x >= -LM_COORD_MAX_MM && x <= LM_COORD_MAX_MM && y >= -LM_COORD_MAX_MM && y <= LM_COORD_MAX_MM;
@@ -456,10 +458,16 @@ lm_status_t lm_update(lm_t *lm, const lm_in_t *in, lm_out_t *out)
         if (!lm_coord_ok(o->x_mm, o->y_mm)) {
             return LM_ERR_RANGE;
         }
-        int32_t dx, dy;
-        fix_rot_apply(&rot, o->x_mm, o->y_mm, &dx, &dy);
-        if (!lm_coord_ok((int64_t)pose.x_mm + dx, (int64_t)pose.y_mm + dy)) {
-            return LM_ERR_RANGE;
+        /* Each coordinate of the rotated point is at most |x| + |y| (|sin|, |cos| <= 1, and the
+         * rounding cannot pass that bound): within the range from a pose so far inside it, the
+         * point needs no rotation here (the insert loop rotates it). */
+        const int64_t l1 = lm_abs64(o->x_mm) + lm_abs64(o->y_mm);
+        if (lm_abs64(pose.x_mm) + l1 > LM_COORD_MAX_MM || lm_abs64(pose.y_mm) + l1 > LM_COORD_MAX_MM) {
+            int32_t dx, dy;
+            fix_rot_apply(&rot, o->x_mm, o->y_mm, &dx, &dy);
+            if (!lm_coord_ok((int64_t)pose.x_mm + dx, (int64_t)pose.y_mm + dy)) {
+                return LM_ERR_RANGE;
+            }
         }
     }
     lm_out_t local = {0u, 0u, 0u};

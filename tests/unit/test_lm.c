@@ -355,6 +355,27 @@ static void test_bad_input(void **state)
     assert_int_equal(lm_point_count(&lm), 4);
 }
 
+/* Near the odometric frame's edge the range check rotates the point (cases worked by hand): from
+ * a pose 1000 mm inside the edge, facing 45 deg, (1000, 1000) lands at (0, 1414) from it, inside;
+ * (1000, -1000) lands at (1414, 0), 414 mm past the edge, and the whole update is refused. */
+static void test_range_near_the_edge(void **state)
+{
+    (void)state;
+    init_default();
+    const fix_pose_t pose = {LM_COORD_MAX_MM - 1000, 0, 8192};
+    assert_int_equal(lm_set_pose(&lm, &pose), LM_OK);
+    lm_obs_t pts[2] = {{1000, 1000, LM_TYPE_WALL}, {1000, -1000, LM_TYPE_WALL}};
+    lm_in_t in = {1000, {0, 0, 0}, 1u, pts, 1};
+    lm_out_t out;
+    assert_int_equal(lm_update(&lm, &in, &out), LM_OK);
+    assert_int_equal(out.inserted, 1u);
+    in.t_us = 2000;
+    in.frame_id = 2u;
+    in.n_obs = 2;
+    assert_int_equal(lm_update(&lm, &in, &out), LM_ERR_RANGE);
+    assert_int_equal(lm_point_count(&lm), 1u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -366,6 +387,7 @@ int main(void)
         cmocka_unit_test(test_node_ring_full),
         cmocka_unit_test(test_point_packing),
         cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_range_near_the_edge),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
