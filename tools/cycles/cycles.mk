@@ -100,12 +100,12 @@ test-cycles: $(CYCLES_PLUGIN) tests/cycles/selftest.py tests/cycles/count_loop.S
 	    --cc $(ERS7_CC) --work $(CYCLES_DIR)/selftest
 
 # Per-function instruction profile of one case: make cycles-profile CASE=lm_obst_4k [BENCH=lm]
-# [ANNOTATE=function] [CALLERS=function] [MISSES=1]. Without BENCH, the bench program that lists CASE.
+# [ANNOTATE=function] [CALLERS=function] [MISSES=1] [DIVIDES=1]. Without BENCH, the bench program that lists CASE.
 .PHONY: cycles-profile
 cycles-profile: cycles-build
 	@test -n "$(CASE)" || { echo "usage: make cycles-profile CASE=<case> [BENCH=<bench>] [ANNOTATE=<function>]"; exit 2; }
 	$(CYCLES_PYTHON) tools/cycles/profile.py --plugin $(CYCLES_PLUGIN) --qemu $(CYCLES_QEMU) \
-	    $(if $(ANNOTATE),--annotate $(ANNOTATE)) $(if $(CALLERS),--callers $(CALLERS)) $(if $(MISSES),--misses) \
+	    $(if $(ANNOTATE),--annotate $(ANNOTATE)) $(if $(CALLERS),--callers $(CALLERS)) $(if $(MISSES),--misses) $(if $(DIVIDES),--divides) \
 	    $(CASE) $(if $(BENCH),$(CYCLES_BDIR)/bench_$(BENCH),$(CYCLES_BENCH_BINS))
 
 # The budget table: make cycles' figures held to tests/bench/budget.tsv (deterministic counts,

@@ -2,13 +2,13 @@
 """profile.py - where a bench case's MIPS instructions go, per function (and per instruction).
 
     profile.py --plugin build/cycles/cycle_plugin.so [--iters N] [--annotate FUNC] [--callers FUNC]
-               CASE BENCH...
+               [--divides] [--misses] CASE BENCH...
 
 Runs the case twice under qemu with the plugin's profile=FILE, as cycles.py does: X(1) and
 X(1+N), and prints (X(1+N) - X(1)) / N per function, i.e. the steady-state instructions of one
 iteration, largest first, for the BENCH program that lists CASE. --annotate FUNC also prints
 FUNC's disassembly with each instruction's count per iteration; --callers FUNC the calls of FUNC
-by caller. Counts are exact and deterministic (cycles.py's runner: env -i, -seed 1).
+by caller; --divides the hardware divides by function. Counts are exact and deterministic (cycles.py's runner: env -i, -seed 1).
 """
 import argparse
 import bisect
@@ -81,6 +81,8 @@ def main():
     ap.add_argument("--iters", type=int, default=200)
     ap.add_argument("--annotate", default="")
     ap.add_argument("--callers", default="", help="who calls this function, and how often")
+    ap.add_argument("--divides", action="store_true",
+                    help="also the hardware divides (div, divu) executed per function")
     ap.add_argument("--misses", action="store_true",
                     help="also the cache misses per function and their estimated cycles")
     ap.add_argument("case")
@@ -121,6 +123,20 @@ def main():
             cyc = l1c * m1_ + l2c * m2_
             if cyc >= 50:
                 print(f"  {cyc:10.0f} cycles  {m1_:9.1f} L1  {m2_:8.1f} L2  {name}")
+    if a.divides:
+        dis = subprocess.run([a.objdump, "-d", "--no-show-raw-insn", a.binary], stdout=subprocess.PIPE,
+                             text=True, check=True).stdout
+        div_func = collections.Counter()
+        for line in dis.splitlines():
+            parts = line.split()
+            if len(parts) >= 2 and parts[1] in ("div", "divu", "ddiv", "ddivu"):
+                addr = int(parts[0].rstrip(":"), 16)
+                i = bisect.bisect_right(addrs, addr) - 1
+                div_func[names[i] if i >= 0 else "?"] += per_insn.get(addr, 0)
+        print(f"{a.case}: {sum(div_func.values()):.1f} hardware divides per iteration")
+        for name, c in div_func.most_common():
+            if c >= 0.5:
+                print(f"  {c:10.1f}  {name}")
     if a.callers:
         target = addrs[names.index(a.callers)] if a.callers in names else None
         if target is None:
