@@ -23,16 +23,23 @@ RT_INLINE unsigned rt_clz32_ge16(uint32_t v)
 /*
  * One base-2^16 quotient digit of Knuth's algorithm D (TAOCP vol. 2, 4.3.1): (u * 2^16 + ul) / d
  * for d normalised (bit 31 set), u < d, ul < 2^16; the digit < 2^16 and *rem its remainder.
- * The estimate u / dn1 is at most 2 too large; the test q * dn0 > rhat * 2^16 + ul is exactly
- * "the partial remainder would be negative" and runs in 32 bits: it is evaluated only with
- * q < 2^16 and rhat < 2^16 (as in Hacker's Delight's divlu), so neither side wraps.
+ * m = floor((2^32 - 1) / dn1) for dn1 = d >> 16, so q = floor(u m / 2^32) is floor(u / dn1) or
+ * one less (u / dn1 - u m / 2^32 = u (1 / dn1 - m / 2^32) <= u / 2^32 < 1, as m >= (2^32 - dn1)
+ * / dn1), made exact by one compare: the two digits share one hardware divide. That estimate is
+ * at most 2 too large; the test q * dn0 > rhat * 2^16 + ul is exactly "the partial remainder
+ * would be negative" and runs in 32 bits: it is evaluated only with q < 2^16 and rhat < 2^16 (as
+ * in Hacker's Delight's divlu), so neither side wraps.
  */
-RT_INLINE uint32_t rt_digit(uint32_t u, uint32_t ul, uint32_t d, uint32_t *rem)
+RT_INLINE uint32_t rt_digit(uint32_t u, uint32_t ul, uint32_t d, uint32_t m, uint32_t *rem)
 {
     const uint32_t b = 1u << 16;
     uint32_t dn1 = d >> 16, dn0 = d & 0xffffu;
-    uint32_t q = u / dn1;
+    uint32_t q = (uint32_t)(((uint64_t)u * m) >> 32);
     uint32_t rhat = u - q * dn1;
+    if (rhat >= dn1) {
+        q++;
+        rhat -= dn1;
+    }
     while (q >= b || q * dn0 > ((rhat << 16) | ul)) {
         q--;
         rhat += dn1;
@@ -47,9 +54,10 @@ RT_INLINE uint32_t rt_digit(uint32_t u, uint32_t ul, uint32_t d, uint32_t *rem)
 /* (hi * 2^32 + lo) / d for d normalised (bit 31 set) and hi < d: two digits. */
 RT_INLINE uint32_t rt_div_norm(uint32_t hi, uint32_t lo, uint32_t d, uint32_t *rem)
 {
+    uint32_t m = 0xffffffffu / (d >> 16);
     uint32_t r1;
-    uint32_t q1 = rt_digit(hi, lo >> 16, d, &r1);
-    uint32_t q0 = rt_digit(r1, lo & 0xffffu, d, rem);
+    uint32_t q1 = rt_digit(hi, lo >> 16, d, m, &r1);
+    uint32_t q0 = rt_digit(r1, lo & 0xffffu, d, m, rem);
     return (q1 << 16) | q0;
 }
 
