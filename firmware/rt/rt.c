@@ -51,10 +51,49 @@ RT_INLINE uint32_t rt_digit(uint32_t u, uint32_t ul, uint32_t d, uint32_t m, uin
     return q;
 }
 
+/* rt_recip_tab[i] + 2^16 = round(2^26 / (2 (i + 256) + 1)): 2^32 / dn1 to 9 bits for dn1 >> 7 ==
+ * i + 256 (the midpoint of its interval). */
+static const uint16_t rt_recip_tab[256] = {
+    65280, 64772, 64268, 63768, 63272, 62779, 62290, 61805, 61324, 60846, 60372, 59901, 59434, 58970, 58510, 58053,
+    57600, 57149, 56702, 56259, 55818, 55381, 54947, 54516, 54088, 53663, 53241, 52822, 52406, 51993, 51582, 51175,
+    50771, 50369, 49970, 49574, 49180, 48789, 48401, 48015, 47632, 47252, 46874, 46499, 46126, 45756, 45388, 45022,
+    44659, 44298, 43940, 43584, 43230, 42879, 42530, 42183, 41838, 41496, 41155, 40817, 40481, 40147, 39815, 39486,
+    39158, 38832, 38509, 38187, 37867, 37550, 37234, 36920, 36608, 36298, 35990, 35684, 35380, 35077, 34776, 34477,
+    34180, 33885, 33591, 33299, 33009, 32720, 32433, 32148, 31864, 31582, 31302, 31024, 30746, 30471, 30197, 29925,
+    29654, 29385, 29117, 28851, 28586, 28323, 28061, 27800, 27541, 27284, 27028, 26773, 26520, 26268, 26018, 25769,
+    25521, 25274, 25029, 24785, 24543, 24302, 24062, 23823, 23586, 23350, 23115, 22881, 22649, 22418, 22188, 21959,
+    21732, 21505, 21280, 21056, 20833, 20611, 20391, 20171, 19953, 19736, 19520, 19305, 19091, 18878, 18666, 18455,
+    18245, 18037, 17829, 17622, 17417, 17212, 17009, 16806, 16605, 16404, 16204, 16006, 15808, 15611, 15416, 15221,
+    15027, 14834, 14642, 14451, 14261, 14071, 13883, 13695, 13509, 13323, 13138, 12954, 12771, 12588, 12407, 12226,
+    12047, 11868, 11689, 11512, 11336, 11160, 10985, 10811, 10638, 10465, 10293, 10122, 9952,  9783,  9614,  9446,
+    9279,  9112,  8947,  8782,  8617,  8454,  8291,  8129,  7968,  7807,  7647,  7488,  7329,  7171,  7014,  6858,
+    6702,  6547,  6392,  6238,  6085,  5932,  5781,  5629,  5479,  5329,  5179,  5031,  4883,  4735,  4588,  4442,
+    4296,  4151,  4007,  3863,  3720,  3577,  3435,  3294,  3153,  3012,  2873,  2733,  2595,  2457,  2319,  2182,
+    2046,  1910,  1775,  1640,  1506,  1372,  1239,  1106,  974,   843,   712,   581,   451,   322,   193,   64,
+};
+
+/*
+ * floor((2^32 - 1) / v) for 2^15 <= v < 2^16, without a divide: the table's r0 ~ 2^32 / v (relative
+ * error below 2^-9), one Newton step r0 + floor(r0 e / 2^32) with e = 2^32 - r0 v (|e| < 2^31, so
+ * its 32-bit wrap is exact), which is floor((2^32 - 1) / v) or one less for every such v (checked
+ * for all 2^15 of them by test_rt), and one exact compare: m v <= 2^32 - 1 < (m + 1) v.
+ */
+RT_INLINE uint32_t rt_recip16(uint32_t v)
+{
+    uint32_t r0 = 0x10000u + rt_recip_tab[(v >> 7) - 256u];
+    int32_t e = (int32_t)(0u - r0 * v);
+    uint64_t t = (uint64_t)((int64_t)(int32_t)r0 * e); /* two's complement: the high word is */
+    uint32_t m = r0 + (uint32_t)(t >> 32);             /* floor(r0 e / 2^32) modulo 2^32 */
+    if (~(m * v) >= v) {
+        m++;
+    }
+    return m;
+}
+
 /* (hi * 2^32 + lo) / d for d normalised (bit 31 set) and hi < d: two digits. */
 RT_INLINE uint32_t rt_div_norm(uint32_t hi, uint32_t lo, uint32_t d, uint32_t *rem)
 {
-    uint32_t m = 0xffffffffu / (d >> 16);
+    uint32_t m = rt_recip16(d >> 16);
     uint32_t r1;
     uint32_t q1 = rt_digit(hi, lo >> 16, d, m, &r1);
     uint32_t q0 = rt_digit(r1, lo & 0xffffu, d, m, rem);
@@ -118,11 +157,8 @@ static __attribute__((noinline)) uint64_t rt_udiv_slow(uint64_t n, uint64_t d, u
     uint32_t v = (d_hi << s) | ((d_lo >> 1) >> (31u - s)); /* d's top 32 bits, bit 31 set */
     uint32_t r;
     uint32_t q1 = rt_div_norm(n_hi >> 1, (n_hi << 31) | (n_lo >> 1), v, &r); /* n_hi/2 < 2^31 <= v */
-    uint32_t q = q1 >> (31u - s);
-    if (q != 0u) {
-        q--;
-    }
-    uint64_t rr = n - (uint64_t)q * d; /* q <= the true quotient: no wrap */
+    uint32_t q = (q1 >> (31u - s)) - 1u; /* >= 0: the estimate is >= the quotient >= 1 (n >= d) */
+    uint64_t rr = n - (uint64_t)q * d;   /* q <= the true quotient: no wrap */
     if (rr >= d) {
         q++;
         rr -= d;
@@ -132,7 +168,7 @@ static __attribute__((noinline)) uint64_t rt_udiv_slow(uint64_t n, uint64_t d, u
 }
 
 /* The common case inline, a divisor below 2^32 and a quotient that fits 32 bits (n_hi < d):
- * the hardware divide when n fits 32 bits too, else rt_div64by32. */
+ * the hardware divide when n fits 32 bits too (none when n < d), else rt_div64by32. */
 RT_INLINE uint64_t rt_udiv_fast(uint64_t n, uint64_t d, uint64_t *rem)
 {
     uint32_t n_hi = (uint32_t)(n >> 32), n_lo = (uint32_t)n;
@@ -140,7 +176,8 @@ RT_INLINE uint64_t rt_udiv_fast(uint64_t n, uint64_t d, uint64_t *rem)
     if (d_hi == 0u && n_hi < d_lo) {
         uint32_t q, r;
         if (n_hi == 0u) {
-            q = n_lo / d_lo;
+            /* n < d needs no divide (35 cycles): 0 and n */
+            q = n_lo < d_lo ? 0u : n_lo / d_lo;
             r = n_lo - q * d_lo;
         } else {
             q = rt_div64by32(n_hi, n_lo, d_lo, &r);
@@ -165,7 +202,14 @@ RT_INLINE int64_t rt_sdiv_fast(int64_t n, int64_t d, int64_t *rem)
     return (int64_t)q;
 }
 
-uint64_t rt_udivmod64(uint64_t n, uint64_t d, uint64_t *rem) { return rt_udiv_fast(n, d, rem); }
+/* The entry points the frame calls often inline the common case (__udivdi3, __divdi3,
+ * rt_divmod64); the rest share one copy, so the image keeps fewer of them in the cache. */
+static __attribute__((noinline)) uint64_t rt_udiv_shared(uint64_t n, uint64_t d, uint64_t *rem)
+{
+    return rt_udiv_fast(n, d, rem);
+}
+
+uint64_t rt_udivmod64(uint64_t n, uint64_t d, uint64_t *rem) { return rt_udiv_shared(n, d, rem); }
 
 int64_t rt_divmod64(int64_t n, int64_t d, int64_t *rem) { return rt_sdiv_fast(n, d, rem); }
 
@@ -178,7 +222,7 @@ uint64_t __udivdi3(uint64_t n, uint64_t d)
 uint64_t __umoddi3(uint64_t n, uint64_t d)
 {
     uint64_t r;
-    (void)rt_udiv_fast(n, d, &r);
+    (void)rt_udiv_shared(n, d, &r);
     return r;
 }
 
@@ -190,7 +234,10 @@ int64_t __divdi3(int64_t n, int64_t d)
 
 int64_t __moddi3(int64_t n, int64_t d)
 {
-    int64_t r;
-    (void)rt_sdiv_fast(n, d, &r);
-    return r;
+    /* the signs around the shared unsigned copy, as rt_sdiv_fast */
+    uint64_t un = n < 0 ? 0u - (uint64_t)n : (uint64_t)n;
+    uint64_t ud = d < 0 ? 0u - (uint64_t)d : (uint64_t)d;
+    uint64_t ur;
+    (void)rt_udiv_shared(un, ud, &ur);
+    return (int64_t)(n < 0 ? 0u - ur : ur);
 }

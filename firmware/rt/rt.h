@@ -8,10 +8,14 @@
  * loudly instead of pulling in code for another CPU. The mipsel unit tests link these too
  * (libfirmware comes before libgcc), so every 64-bit division in every test runs through them.
  *
- * rt_udivmod64: a 32-bit hardware divide when both operands fit in 32 bits; a 32-bit divisor
- * (the common case: int64 / int32 in fixed point) by long division in base 2^32 whose low digit
- * comes from Knuth's algorithm D in base 2^16 (two hardware divides); a divisor of 2^32 or more
- * by restoring shift-subtract (the quotient then has at most 32 bits).
+ * rt_udivmod64: a 32-bit hardware divide when both operands fit in 32 bits (none when n < d); a
+ * 32-bit divisor (the common case: int64 / int32 in fixed point) by long division in base 2^32
+ * whose low digit comes from short division in base 2^16 for a divisor below 2^16 (two hardware
+ * divides) or else Knuth's algorithm D in base 2^16 with each digit's estimate from a reciprocal
+ * of the divisor's top half (a table and a Newton step, no divide); a divisor of 2^32 or more by
+ * Hacker's Delight's divDU (one such 64/32 division of n / 2 by the divisor's top 32 bits, then
+ * one multiply-subtract; the quotient has at most 32 bits). The common case is inlined into
+ * __udivdi3, __divdi3 and rt_divmod64.
  * Division by zero returns an all-ones quotient and the dividend as remainder (C leaves it
  * undefined; the firmware never divides by zero on purpose, and this must not trap on the robot).
  */

@@ -256,6 +256,31 @@ static void test_signed_paths(void **state)
     assert_true(__moddi3(INT64_MIN, -1) == 0);
 }
 
+/* Every top half dn1 of a normalised divisor (2^15 <= dn1 < 2^16: every entry of rt.c's
+ * reciprocal table and every reciprocal floor((2^32 - 1) / dn1) its Newton step and compare must
+ * produce), with partial dividends that are exact multiples of dn1 and one below (where an
+ * estimate one too small or too large shows), for the low halves 0, 1 and 0xffff: a reciprocal
+ * one off gives a remainder >= d or a wrong quotient. */
+static void test_every_divisor_top_half(void **state)
+{
+    (void)state;
+    uint64_t s = 0x3c6ef372fe94f82bu;
+    for (uint32_t dn1 = 0x8000u; dn1 < 0x10000u; dn1++) {
+        const uint32_t lows[] = {0u, 1u, 0xffffu};
+        for (size_t j = 0; j < 3u; j++) {
+            uint64_t d = ((uint64_t)dn1 << 16) | lows[j];
+            uint32_t k = 0xffffu - (uint32_t)(xs64(&s) & 0xffu);
+            uint64_t hi = (uint64_t)k * dn1; /* < d */
+            uint64_t lo = xs64(&s) & 0xffffffffu;
+            check_u_all((hi << 32) | lo, d);
+            check_u_all(((hi - 1u) << 32) | 0xffffffffu, d);
+            check_u_all(((d - 1u) << 32) | lo, d);
+            check_u_all((((uint64_t)dn1 * (xs64(&s) & 0xffffu)) << 32) | (lo & 0xffff0000u), d);
+            check_u_all(((uint64_t)((d >> 1) - 1u) << 32) | lo, d >> 1); /* the same reciprocal, shift 1 */
+        }
+    }
+}
+
 /* Division by zero as rt.h documents it, through every entry point: an all-ones unsigned
  * quotient, the magnitude's all-ones quotient with the signs applied (-1 for n >= 0, 1 for
  * n < 0), the dividend as remainder. */
@@ -405,7 +430,7 @@ int main(void)
         cmocka_unit_test(test_unsigned_16bit_divisors),  cmocka_unit_test(test_unsigned_edges),
         cmocka_unit_test(test_signed_truncates_like_c),  cmocka_unit_test(test_entry_points_agree),
         cmocka_unit_test(test_unsigned_paths),           cmocka_unit_test(test_signed_paths),
-        cmocka_unit_test(test_division_by_zero),
+        cmocka_unit_test(test_division_by_zero),         cmocka_unit_test(test_every_divisor_top_half),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
