@@ -227,7 +227,15 @@ static __attribute__((noinline)) uint64_t rt_udiv_shared(uint64_t n, uint64_t d,
 
 uint64_t rt_udivmod64(uint64_t n, uint64_t d, uint64_t *rem) { return rt_udiv_shared(n, d, rem); }
 
-int64_t rt_divmod64(int64_t n, int64_t d, int64_t *rem) { return rt_sdiv_fast(n, d, rem); }
+int64_t rt_divmod64(int64_t n, int64_t d, int64_t *rem)
+{
+    uint64_t un = n < 0 ? 0u - (uint64_t)n : (uint64_t)n;
+    uint64_t ud = d < 0 ? 0u - (uint64_t)d : (uint64_t)d;
+    uint64_t ur;
+    uint64_t uq = rt_udiv_shared(un, ud, &ur);
+    *rem = (int64_t)(n < 0 ? 0u - ur : ur);
+    return (int64_t)((n < 0) != (d < 0) ? 0u - uq : uq);
+}
 
 uint64_t __udivdi3(uint64_t n, uint64_t d)
 {
