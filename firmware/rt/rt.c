@@ -1,9 +1,11 @@
 /* rt.c - 64-bit division for the 32-bit robot ABI; see rt.h. No '/' or '%' on 64-bit values
  * appears here: gcc would turn it into a call to the very function being defined.
  *
- * The entry points (__udivdi3 ... and rt_udivmod64 / rt_divmod64) each inline the common case,
- * a divisor below 2^32 and a quotient of at most 32 bits (rt_udiv_fast), so it costs no second
- * call; everything else goes to one out-of-line function (rt_udiv_slow). */
+ * The two entry points the frame calls most (__udivdi3, __divdi3: some 700 calls a frame) each
+ * inline the common case, a divisor below 2^32 and a quotient of at most 32 bits (rt_udiv_fast),
+ * so it costs no second call; the other entry points share one out-of-line copy of it
+ * (rt_udiv_shared); everything else goes to one out-of-line function (rt_udiv_slow). More inline
+ * copies cost more in instruction-cache misses than the calls they save. */
 #include "rt/rt.h"
 
 #include "fix/fix.h" /* fix_bitlen32, fix_bitlen8: header-only plus a table; no division */
@@ -218,8 +220,8 @@ RT_INLINE int64_t rt_sdiv_fast(int64_t n, int64_t d, int64_t *rem)
     return (int64_t)q;
 }
 
-/* The entry points the frame calls often inline the common case (__udivdi3, __divdi3,
- * rt_divmod64); the rest share one copy, so the image keeps fewer of them in the cache. */
+/* __udivdi3 and __divdi3 inline the common case; the rest share this copy, so the image keeps
+ * fewer of them in the cache. */
 static __attribute__((noinline)) uint64_t rt_udiv_shared(uint64_t n, uint64_t d, uint64_t *rem)
 {
     return rt_udiv_fast(n, d, rem);

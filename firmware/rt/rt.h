@@ -15,7 +15,7 @@
  * of the divisor's top half (a table and a Newton step, no divide); a divisor of 2^32 or more by
  * Hacker's Delight's divDU (one such 64/32 division of n / 2 by the divisor's top 32 bits, then
  * one multiply-subtract; the quotient has at most 32 bits). The common case is inlined into
- * __udivdi3, __divdi3 and rt_divmod64.
+ * __udivdi3 and __divdi3; the other entry points share one out-of-line copy.
  * Division by zero returns an all-ones quotient and the dividend as remainder (C leaves it
  * undefined; the firmware never divides by zero on purpose, and this must not trap on the robot).
  */
