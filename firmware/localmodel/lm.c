@@ -342,8 +342,9 @@ static lm_stamp_t lm_stamp(const lm_t *lm)
 }
 
 /* Insert a checked odometric point at the model's current time (stamp from lm_stamp). */
-static void lm_insert_checked(lm_t *lm, int32_t x, int32_t y, lm_type_t type, uint32_t frame_id, const lm_stamp_t *st,
-                              uint32_t *early)
+static inline __attribute__((always_inline)) void lm_insert_checked(lm_t *lm, int32_t x, int32_t y, lm_type_t type,
+                                                                    uint32_t frame_id, const lm_stamp_t *st,
+                                                                    uint32_t *early)
 {
     for (;;) {
         uint32_t free_pts = LM_MAX_POINTS - lm_point_count(lm);
