@@ -18,8 +18,9 @@
 #      and no platform or test header (boundaries.sh)
 #   4d. code quality: clang's analyzer and cppcheck with zero findings (tools/check/scan_build.sh,
 #      cppcheck.sh), proof that both refuse planted defects (tests/check/analysis_selftest.sh),
-#      the one format (tools/check/format_check.sh), each firmware module's coverage at or
-#      above its floor in tests/coverage_floor.tsv (tools/check/coverage.sh --check)
+#      the one format (tools/check/format_check.sh), the firmware's integer tables against
+#      their generator (tools/fixgen/gen_tables.py --check), each firmware module's coverage at
+#      or above its floor in tests/coverage_floor.tsv (tools/check/coverage.sh --check)
 #   5. the cycle counter's self-test against hand-counted assembly (make test-cycles), the
 #      budget check's self-test and make cycles held to the budget table (tests/bench/budget.tsv)
 #   6. the simulator's scenario tests (make test-sim), when the simulator is built
@@ -191,6 +192,13 @@ for gate in scan_build cppcheck format_check; do
     note_fail "tools/check/$gate.sh, see $logs/$gate.log"; grep -vE '^(pending|scan-build:|scan_build: [a-z]+ pass)' "$logs/$gate.log" | tail -n 15 | sed 's/^/    /'
   fi
 done
+# The firmware's integer tables against their generator (tools/fixgen: the formulas in double
+# precision): a table edited by hand, or a generator changed without its table, fails.
+if /usr/bin/python3 tools/fixgen/gen_tables.py --check >"$logs/fixgen.log" 2>&1; then
+  passed=$((passed + 1)); echo "   $(tail -n 1 "$logs/fixgen.log")"
+else
+  note_fail "tools/fixgen/gen_tables.py --check, see $logs/fixgen.log"; tail -n 3 "$logs/fixgen.log" | sed 's/^/    /'
+fi
 if tests/check/analysis_selftest.sh >"$logs/analysis_selftest.log" 2>&1; then :; fi
 p=$(grep -c '^ok ' "$logs/analysis_selftest.log"); f=$(grep -c '^FAIL ' "$logs/analysis_selftest.log")
 passed=$((passed + p)); failed=$((failed + f))

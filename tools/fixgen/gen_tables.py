@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""gen_tables.py - generates the integer tables of firmware/fix/ (printed as C). The firmware
+"""gen_tables.py - generates the integer tables of firmware/fix/ and firmware/rt/ (printed as C). The firmware
 holds them as static const literals; tests/unit/test_fix_*.c hold them to libm. Re-run this and
 diff against the sources after changing a table's size or format:
-    python3 tools/fixgen/gen_tables.py --check   (exit 1 if any table in firmware/fix/ differs)"""
+    python3 tools/fixgen/gen_tables.py --check   (exit 1 if any table in firmware/fix/, rt/ differs;
+                                                  make test runs it)"""
 import math
 from statistics import NormalDist
 def rnd(x):  # ties away from zero
@@ -50,13 +51,17 @@ OUT.append(emit("fix_zig_k", "uint32_t", zk, 6))
 OUT.append(emit("fix_zig_f", "uint32_t", zf, 8))
 ZIG_TAIL_K = rnd(NormalDist().cdf(-ZR) * 2**32)  # tail mass above r, in draws of 2^-32
 
+# rt.c's reciprocals of a divisor's top half v (2^15 <= v < 2^16), from below: for v >> 6 ==
+# i + 512 the largest v of the interval, 64 (i + 513) - 1, so r0 = 2^16 + tab[i] <= 2^32 / v.
+OUT.append(emit("rt_recip_tab", "uint16_t", [(2**32 // (64 * (i + 513) - 1)) - 2**16 for i in range(512)], 16))
+
 if __name__ == "__main__":
     import glob, sys
     if "--check" in sys.argv:
-        src = "".join(open(f).read() for f in sorted(glob.glob("firmware/fix/*.c")))
+        src = "".join(open(f).read() for f in sorted(glob.glob("firmware/fix/*.c") + glob.glob("firmware/rt/*.c")))
         norm = lambda s: " ".join(s.split())
         missing = [t.split("[")[0].split()[-1] for t in OUT if norm(t) not in norm(src)]
-        print("fixgen: %d tables, %s" % (len(OUT), "all match firmware/fix" if not missing else "differ: " + ", ".join(missing)))
+        print("fixgen: %d tables, %s" % (len(OUT), "all match firmware/fix and rt" if not missing else "differ: " + ", ".join(missing)))
         sys.exit(1 if missing else 0)
     print("\n\n".join(OUT))
     print("#define FIX_ZIG_TAIL_K %du" % ZIG_TAIL_K)
