@@ -18,7 +18,8 @@
  *                  changes and attacker hand-overs, and field players' frames with the body
  *                  centre inside their own goalie box (with the deepest intrusion); with the
  *                  referee on (a match scenario, ended by its second half) only PLAYING frames
- *                  are sampled, and each team's penalties and seconds penalised are added;
+ *                  are sampled, and each team's penalties (all, and by kind: illegal defender,
+ *                  ball holding, pushing, leaving the field) and seconds penalised are added;
  *   POS.csv        every --every seconds (default 0.5) each robot's true position (field and
  *                  its team's attack frame) with its role, mode and target: the heat maps;
  *   SHEET.csv      one moment for the field sheet: the first camera frame at or after
@@ -27,9 +28,12 @@
  *                  else the last frame; each robot's truth, belief, role, mode and target;
  *   KICKS.csv      every kick the simulator made (its time, team and player, the kick, where
  *                  the ball lay, the direction and distance drawn, where the ball would stop on
- *                  an open field) and every goal (the scoring team, the player who touched the
- *                  ball last, own goals marked), places and directions in the attack frame of
- *                  the kicking (scoring) team.
+ *                  an open field; the kicker's role), every goal (the scoring team, the player
+ *                  who touched the ball last, own goals marked, that player's role, whether the
+ *                  last touch was a kick or a contact, and the scoring team's last kick: its
+ *                  time, place, kicker and the kicker's role) and every penalty (the robot, its
+ *                  kind, where the robot stood, its role); places and directions in the attack
+ *                  frame of the kicking (scoring, penalised) team.
  * Every file is written whole or not at all (common/afile).
  *
  * Who touched the ball last (for own goals): the robot whose body began a contact with the
@@ -78,10 +82,22 @@ typedef struct {
     double box_depth_max_mm; /* the deepest a field player's centre got into its own box */
 } team_stats_t;
 
+/* A team's last kick, for where its goals come from (attack frame of the moment). */
+typedef struct {
+    bool valid;
+    double t_s, x_mm, y_mm;
+    int number;
+    bhv_role_t role;
+} last_kick_t;
+
 typedef struct {
     team_stats_t t[SIM_TEAMS];
     uint64_t samples;
-    int last_touch; /* robot index or NO_ROBOT */
+    int last_touch;          /* robot index or NO_ROBOT */
+    bool last_touch_kick;    /* ... by a kick (else a body contact) */
+    bhv_role_t last_touch_role;
+    last_kick_t last_kick[SIM_TEAMS];
+    uint32_t pens_seen;      /* the referee's penalties written to the kicks file */
 } tour_game_t;
 
 static const char *config_name(const sim_params_t *p, int team)
@@ -178,15 +194,36 @@ static void sample(const sim_t *s, tour_game_t *g)
 /* +1 when the team attacks +x in the field frame, else -1. */
 static void write_kick(FILE *f, const sim_t *s, const sim_kick_event_t *e)
 {
+    /* t_s,event,team,number,kick,x_mm,y_mm,dir_deg,dist_mm,stop_x_mm,stop_y_mm,role,touch,
+     * kick_t_s,kick_x_mm,kick_y_mm,kick_number,kick_role */
     static const char *const kick_name[HAL_KICK_COUNT] = {"none",      "forward",         "head_right",
                                                           "head_left", "hard_head_right", "hard_head_left"};
     const sim_robot_t *r = &s->robots[e->robot];
     const double sg = sim_attack_sign(s, r->team);
     const double dir = sg > 0 ? e->angle_rad : e->angle_rad + M_PI;
-    fprintf(f, "%.3f,kick,%s,%d,%s,%.0f,%.0f,%.1f,%.0f,%.0f,%.0f\n", (double)e->t_us * 1e-6,
+    fprintf(f, "%.3f,kick,%s,%d,%s,%.0f,%.0f,%.1f,%.0f,%.0f,%.0f,%s,,,,,,\n", (double)e->t_us * 1e-6,
             r->team == 0 ? "red" : "blue", r->number,
             (unsigned)e->kick < HAL_KICK_COUNT ? kick_name[e->kick] : "unknown", sg * e->from_x, sg * e->from_y,
-            atan2(sin(dir), cos(dir)) * 180.0 / M_PI, e->dist_mm, sg * e->stop_x, sg * e->stop_y);
+            atan2(sin(dir), cos(dir)) * 180.0 / M_PI, e->dist_mm, sg * e->stop_x, sg * e->stop_y,
+            role_name(r->fw.bhv_out.role));
+}
+
+/* The referee's penalties given since the last look: one row each (where the robot stood before
+ * the step, `before`, in its team's attack frame, and its role at the moment). */
+static void write_penalties(FILE *f, const sim_t *s, tour_game_t *g, const phys_pose_t *before)
+{
+    static const char *const pen_name[HAL_PENALTY_COUNT] = {"none", "illegal_defender", "ball_holding", "pushing",
+                                                            "leaving_field"};
+    for (; g->pens_seen < s->ref.pen_count && g->pens_seen < REF_MAX_PENALTIES; g->pens_seen++) {
+        const ref_penalty_t *pe = &s->ref.pens[g->pens_seen];
+        const sim_robot_t *r = &s->robots[pe->robot];
+        const double sg = sim_attack_sign(s, r->team);
+        const phys_pose_t pp = before[pe->robot]; /* the referee has taken it off the field since */
+        fprintf(f, "%.3f,penalty,%s,%d,%s,%.0f,%.0f,,,,,%s,,,,,,\n", (double)pe->t_us * 1e-6,
+                r->team == 0 ? "red" : "blue", r->number,
+                (unsigned)pe->kind < HAL_PENALTY_COUNT ? pen_name[pe->kind] : "unknown", sg * pp.x_mm, sg * pp.y_mm,
+                role_name(r->fw.bhv_out.role));
+    }
 }
 
 /* After each step: the last robot to touch the ball (contacts begun, kicks made). */
@@ -198,6 +235,8 @@ static void track_touch(const sim_t *s, tour_game_t *g, uint32_t *ball_contacts,
         if (ct.ball_contacts != ball_contacts[i]) {
             ball_contacts[i] = ct.ball_contacts;
             g->last_touch = i;
+            g->last_touch_kick = false;
+            g->last_touch_role = s->robots[i].fw.bhv_out.role;
         }
     }
     if (s->kick_events != *kick_events) {
@@ -205,7 +244,14 @@ static void track_touch(const sim_t *s, tour_game_t *g, uint32_t *ball_contacts,
         if (kicks != NULL) {
             write_kick(kicks, s, &s->last_kick);
         }
-        g->last_touch = s->last_kick.robot;
+        const sim_kick_event_t *e = &s->last_kick;
+        const sim_robot_t *r = &s->robots[e->robot];
+        const double sg = sim_attack_sign(s, r->team);
+        g->last_kick[r->team] = (last_kick_t){true, (double)e->t_us * 1e-6, sg * e->from_x, sg * e->from_y,
+                                              r->number, r->fw.bhv_out.role};
+        g->last_touch = e->robot;
+        g->last_touch_kick = true;
+        g->last_touch_role = r->fw.bhv_out.role;
     }
 }
 
@@ -278,8 +324,9 @@ static void write_game(FILE *f, const sim_t *s, const tour_game_t *g, double rad
             f,
             ",%s_goals,%s_own_goals,%s_kicks,%s_ball_own_half,%s_ball_x_mm,%s_ball_wall_att,%s_crowd,"
             "%s_mate_dist_mm,%s_multi_attack,%s_no_attack,%s_role_changes,%s_handovers,%s_box_frames,%s_box_attacking,"
-            "%s_box_depth_max_mm,%s_penalties,%s_penalised_s",
-            n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n);
+            "%s_box_depth_max_mm,%s_penalties,%s_penalised_s,%s_pen_defender,%s_pen_holding,%s_pen_pushing,"
+            "%s_pen_leaving",
+            n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n, n);
     }
     fputc('\n', f);
     const double n = g->samples > 0 ? (double)g->samples : 1.0;
@@ -287,13 +334,14 @@ static void write_game(FILE *f, const sim_t *s, const tour_game_t *g, double rad
             config_name(&s->p, 0), config_name(&s->p, 1), (unsigned long long)g->samples);
     for (int team = 0; team < SIM_TEAMS; team++) {
         const team_stats_t *t = &g->t[team];
-        uint32_t changes = 0, kicks = 0, penalties = 0;
+        uint32_t changes = 0, kicks = 0, penalties = 0, by_kind[HAL_PENALTY_COUNT] = {0};
         double penalised_s = 0;
         for (int i = 0; i < s->p.robot_count; i++) {
             if (s->robots[i].team == team) {
                 kicks += s->robots[i].stats.kicks_made;
                 for (int k = 0; k < HAL_PENALTY_COUNT; k++) {
                     penalties += k != HAL_PENALTY_NONE ? s->ref.robots[i].count[k] : 0;
+                    by_kind[k] += s->ref.robots[i].count[k];
                 }
                 penalised_s += s->ref.robots[i].off_s;
                 changes += s->robots[i].number != 1 ? s->robots[i].fw.bhv.team.changes : 0;
@@ -305,6 +353,8 @@ static void write_game(FILE *f, const sim_t *s, const tour_game_t *g, double rad
                 (double)t->multi_attack / n, (double)t->no_attack / n, changes, t->handovers,
                 (unsigned long long)t->box, (unsigned long long)t->box_attacking, t->box_depth_max_mm, penalties,
                 penalised_s);
+        fprintf(f, ",%u,%u,%u,%u", by_kind[HAL_PENALTY_ILLEGAL_DEFENDER], by_kind[HAL_PENALTY_BALL_HOLDING],
+                by_kind[HAL_PENALTY_PUSHING], by_kind[HAL_PENALTY_LEAVING_FIELD]);
     }
     fputc('\n', f);
 }
@@ -508,7 +558,9 @@ int main(int argc, char **argv)
             goto done;
         }
         kick_open = true;
-        fputs("t_s,event,team,number,kick,x_mm,y_mm,dir_deg,dist_mm,stop_x_mm,stop_y_mm\n", kick_f.fp);
+        fputs("t_s,event,team,number,kick,x_mm,y_mm,dir_deg,dist_mm,stop_x_mm,stop_y_mm,role,touch,kick_t_s,"
+              "kick_x_mm,kick_y_mm,kick_number,kick_role\n",
+              kick_f.fp);
     }
     static tour_game_t g;
     g.last_touch = NO_ROBOT;
@@ -520,9 +572,16 @@ int main(int argc, char **argv)
     int64_t next_pos_us = every_us;
     /* With the referee the game ends when its second half is finished (duration_s a cap). */
     while (s.t_us < end_us && !(p.referee.on && s.ref.over)) {
+        phys_pose_t before[SIM_MAX_ROBOTS];
+        for (int i = 0; kick_open && i < p.robot_count; i++) {
+            sim_robot_pose(&s, i, &before[i]);
+        }
         sim_step(&s);
         /* Touches first: a contact in the step that scored came before the goal's reset. */
         track_touch(&s, &g, ball_contacts, &kick_events, kick_open ? kick_f.fp : NULL);
+        if (kick_open) {
+            write_penalties(kick_f.fp, &s, &g, before);
+        }
         for (int team = 0; team < SIM_TEAMS; team++) {
             if (s.score[team] != score[team]) {
                 /* A goal for `team`: an own goal when the other team touched the ball last. */
@@ -534,9 +593,17 @@ int main(int argc, char **argv)
                     g.t[conceding].own_goals++;
                 }
                 if (kick_open) {
-                    fprintf(kick_f.fp, "%.3f,%s,%s,%d,,,,,,,\n", (double)s.t_us * 1e-6, own ? "own_goal" : "goal",
-                            team == 0 ? "red" : "blue",
-                            g.last_touch != NO_ROBOT ? (int)s.robots[g.last_touch].number : 0);
+                    const bool touched = g.last_touch != NO_ROBOT;
+                    fprintf(kick_f.fp, "%.3f,%s,%s,%d,,,,,,,,%s,%s", (double)s.t_us * 1e-6, own ? "own_goal" : "goal",
+                            team == 0 ? "red" : "blue", touched ? (int)s.robots[g.last_touch].number : 0,
+                            touched ? role_name(g.last_touch_role) : "", touched ? (g.last_touch_kick ? "kick" : "contact") : "");
+                    const last_kick_t *lk = &g.last_kick[team];
+                    if (lk->valid) {
+                        fprintf(kick_f.fp, ",%.3f,%.0f,%.0f,%d,%s\n", lk->t_s, lk->x_mm, lk->y_mm, lk->number,
+                                role_name(lk->role));
+                    } else {
+                        fputs(",,,,,\n", kick_f.fp);
+                    }
                 }
                 g.last_touch = NO_ROBOT;
             }
