@@ -178,7 +178,13 @@ FIGURES = [
     ("deepest into its own box, mm (max over games)", "box_depth_max_mm", "max"),
     ("penalties per game (the referee's)", "penalties", "{:.1f}"),
     ("robot-seconds penalised per game", "penalised_s", "{:.0f}"),
+    ("... illegal defender penalties per game", "pen_defender", "{:.2f}"),
+    ("... ball holding penalties per game", "pen_holding", "{:.2f}"),
+    ("... pushing penalties per game", "pen_pushing", "{:.2f}"),
+    ("... leaving the field penalties per game", "pen_leaving", "{:.2f}"),
 ]
+PEN_KINDS = ["illegal_defender", "ball_holding", "pushing", "leaving_field"]
+ROLES = ["goalie", "field", "attacker", "supporter", "defender"]
 
 
 def figure(games, side, key, how):
@@ -226,6 +232,95 @@ def kick_figures(c):
     return out
 
 
+def third_of(x):
+    return "attacking third" if x > THIRD_X else ("own third" if x < -THIRD_X else "middle third")
+
+
+def event_figures(c):
+    """Per side (x, y), from the kicks files' goal and penalty rows (a newer tournament's): where
+    the goals come from and who is penalised for what; None without such files."""
+    at_wall = lambda x, y: LENGTH / 2 - abs(x) < WALL_KICK_MM or WIDTH / 2 - abs(y) < WALL_KICK_MM
+    out = {sd: {"games": 0, "goals": 0, "own_for": 0, "touch_role": {}, "touch": {}, "kick_role": {}, "zone": {},
+                "wall": 0, "kick_age": [], "pens": {}, "pen_zone": {}} for sd in ("x", "y")}
+    for g in c["games"]:
+        path = os.path.join(c["dir"], f"kicks_{g.seed}_{g.tag}.csv")
+        if not os.path.exists(path):
+            continue
+        rows = read_rows(path)
+        if rows and "role" not in rows[0]:
+            return None  # an older kicks file
+        for sd in ("x", "y"):
+            o, colour = out[sd], g.colour[sd]
+            o["games"] += 1
+            for r in rows:
+                if r["team"] != colour:
+                    continue
+                if r["event"] == "goal":
+                    o["goals"] += 1
+                    o["touch_role"][r["role"]] = o["touch_role"].get(r["role"], 0) + 1
+                    o["touch"][r["touch"]] = o["touch"].get(r["touch"], 0) + 1
+                    if r["kick_t_s"]:
+                        kx, ky = float(r["kick_x_mm"]), float(r["kick_y_mm"])
+                        o["kick_role"][r["kick_role"]] = o["kick_role"].get(r["kick_role"], 0) + 1
+                        z = third_of(kx)
+                        o["zone"][z] = o["zone"].get(z, 0) + 1
+                        o["wall"] += at_wall(kx, ky)
+                        o["kick_age"].append(float(r["t_s"]) - float(r["kick_t_s"]))
+                elif r["event"] == "own_goal":
+                    o["own_for"] += 1  # scored for this side by the other's last touch
+                elif r["event"] == "penalty":
+                    k = (r["kick"], r["role"])
+                    o["pens"][k] = o["pens"].get(k, 0) + 1
+                    z = third_of(float(r["x_mm"]))
+                    o["pen_zone"][(r["kick"], z)] = o["pen_zone"].get((r["kick"], z), 0) + 1
+    if out["x"]["games"] == 0:
+        return None
+    return out
+
+
+def md_events(c, ef):
+    lines = ["Where the goals come from (kicks files: each goal's last toucher, and the scoring team's last kick "
+             "before it, in its attack frame; own goals are the other side's last touch):", "",
+             "| | X | Y |", "|---|---|---|"]
+    cell = lambda f: f"| {f(ef['x'])} | {f(ef['y'])} |"
+    lines.append("| goals by its own last touch, per game " + cell(lambda o: f"{o['goals'] / o['games']:.2f}"))
+    lines.append("| goals it got from the other's last touch (own goals), per game " +
+                 cell(lambda o: f"{o['own_for'] / o['games']:.2f}"))
+    share = lambda d, k, n: f"{d.get(k, 0)} ({100 * d.get(k, 0) / max(n, 1):.0f} %)"
+    for k in ("kick", "contact"):
+        lines.append(f"| ... last touch a {k} " + cell(lambda o: share(o["touch"], k, o["goals"])))
+    for role in ROLES:
+        if any(ef[sd]["touch_role"].get(role) for sd in ("x", "y")):
+            lines.append(f"| ... last touch by the {role} " + cell(lambda o: share(o["touch_role"], role, o["goals"])))
+    for role in ROLES:
+        if any(ef[sd]["kick_role"].get(role) for sd in ("x", "y")):
+            lines.append(f"| ... the team's last kick by the {role} " +
+                         cell(lambda o: share(o["kick_role"], role, o["goals"])))
+    for z in ("attacking third", "middle third", "own third"):
+        lines.append(f"| ... the team's last kick from the {z} " + cell(lambda o: share(o["zone"], z, o["goals"])))
+    lines.append(f"| ... the team's last kick within {WALL_KICK_MM:.0f} mm of a wall " +
+                 cell(lambda o: f"{o['wall']} ({100 * o['wall'] / max(o['goals'], 1):.0f} %)"))
+    lines.append("| ... seconds from the team's last kick to the goal, median " +
+                 cell(lambda o: f"{np.median(o['kick_age']):.1f}" if o["kick_age"] else "-"))
+    lines.append("")
+    lines.append("Penalties per game by kind and the penalised robot's role (and where it stood: own / middle / "
+                 "attacking third):")
+    lines.append("")
+    lines.append("| kind, role | X | Y |")
+    lines.append("|---|---|---|")
+    for kind in PEN_KINDS:
+        for role in ROLES:
+            if any(ef[sd]["pens"].get((kind, role)) for sd in ("x", "y")):
+                lines.append(f"| {kind}, {role} " + cell(lambda o: f"{o['pens'].get((kind, role), 0) / o['games']:.2f}"))
+        zs = lambda o: " / ".join(f"{o['pen_zone'].get((kind, z), 0) / o['games']:.2f}"
+                                  for z in ("own third", "middle third", "attacking third"))
+        if any(ef[sd]["pen_zone"].get((kind, z)) for sd in ("x", "y") for z in ("own third", "middle third",
+                                                                                   "attacking third")):
+            lines.append(f"| {kind}, where (own / middle / attacking third) " + cell(zs))
+    lines.append("")
+    return lines
+
+
 def md_comparison(c, s):
     games = c["games"]
     loss = games[0].radio_loss
@@ -237,6 +332,8 @@ def md_comparison(c, s):
     lines.append("|---|---|---|")
     lines.append(f"| configuration | {c['x']} | {c['y']} |")
     for label, key, how in FIGURES:
+        if any(key not in g.team[sd] for g in games for sd in ("x", "y")):
+            continue  # a game CSV of an older tournament: no such column
         lines.append(f"| {label} | {figure(games, 'x', key, how)} | {figure(games, 'y', key, how)} |")
     kf = kick_figures(c)
     if kf is not None:
@@ -249,6 +346,9 @@ def md_comparison(c, s):
             cell = [f"{100 * kf[sd][key]:.1f}" if fmt == "pct" else fmt.format(kf[sd][key]) for sd in ("x", "y")]
             lines.append(f"| {label} | {cell[0]} | {cell[1]} |")
     lines.append("")
+    ef = event_figures(c)
+    if ef is not None:
+        lines += md_events(c, ef)
     lines.append("| goal difference X - Y | value |")
     lines.append("|---|---|")
     lines.append(f"| X wins / draws / losses (games) | {s['wins']} / {s['draws']} / {s['losses']} |")
