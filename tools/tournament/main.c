@@ -93,11 +93,11 @@ typedef struct {
 typedef struct {
     team_stats_t t[SIM_TEAMS];
     uint64_t samples;
-    int last_touch;          /* robot index or NO_ROBOT */
-    bool last_touch_kick;    /* ... by a kick (else a body contact) */
+    int last_touch;       /* robot index or NO_ROBOT */
+    bool last_touch_kick; /* ... by a kick (else a body contact) */
     bhv_role_t last_touch_role;
     last_kick_t last_kick[SIM_TEAMS];
-    uint32_t pens_seen;      /* the referee's penalties written to the kicks file */
+    uint32_t pens_seen; /* the referee's penalties written to the kicks file */
 } tour_game_t;
 
 static const char *config_name(const sim_params_t *p, int team)
@@ -247,7 +247,7 @@ static void track_touch(const sim_t *s, tour_game_t *g, uint32_t *ball_contacts,
         const sim_kick_event_t *e = &s->last_kick;
         const sim_robot_t *r = &s->robots[e->robot];
         const double sg = sim_attack_sign(s, r->team);
-        g->last_kick[r->team] = (last_kick_t){true, (double)e->t_us * 1e-6, sg * e->from_x, sg * e->from_y,
+        g->last_kick[r->team] = (last_kick_t){true,      (double)e->t_us * 1e-6, sg * e->from_x, sg * e->from_y,
                                               r->number, r->fw.bhv_out.role};
         g->last_touch = e->robot;
         g->last_touch_kick = true;
@@ -596,7 +596,8 @@ int main(int argc, char **argv)
                     const bool touched = g.last_touch != NO_ROBOT;
                     fprintf(kick_f.fp, "%.3f,%s,%s,%d,,,,,,,,%s,%s", (double)s.t_us * 1e-6, own ? "own_goal" : "goal",
                             team == 0 ? "red" : "blue", touched ? (int)s.robots[g.last_touch].number : 0,
-                            touched ? role_name(g.last_touch_role) : "", touched ? (g.last_touch_kick ? "kick" : "contact") : "");
+                            touched ? role_name(g.last_touch_role) : "",
+                            touched ? (g.last_touch_kick ? "kick" : "contact") : "");
                     const last_kick_t *lk = &g.last_kick[team];
                     if (lk->valid) {
                         fprintf(kick_f.fp, ",%.3f,%.0f,%.0f,%d,%s\n", lk->t_s, lk->x_mm, lk->y_mm, lk->number,
