@@ -147,9 +147,7 @@ bhv_status_t bhv_update(bhv_t *b, const bview_t *v, bhv_out_t *out)
         (out->role == BHV_ROLE_ATTACKER || out->role == BHV_ROLE_SUPPORTER || out->role == BHV_ROLE_DEFENDER)) {
         /* Only the goalie may stand in our goalie box: whatever a field player's skill chose
          * (chasing, backing off, walking to its spot), the box has the last word. */
-        position_params_t gp = b->params.position;
-        gp.guard_mm = gp.play_guard_mm;
-        position_guard_box(&gp, v, &out->walk);
+        position_guard_box(&b->params.position, v, &out->walk);
     }
     /* Head: a field player on its way to a far ball glances at a landmark when localisation
      * asks (look.h); the walk goes on towards the ball as decided. */

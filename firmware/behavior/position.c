@@ -26,17 +26,10 @@ void position_default_params(position_params_t *p)
     p->potential_step_mm = 50;
     p->arrive_mm = 100;
     p->side_max_mm_s = 250;
-    /* Issue 20, hypothesis A: crowd the ball as all-chase does but keep a last defender and
-     * keep out of the box. The defender goes for a ball in our own third (was -1000) ... */
-    p->defender_engage_x_mm = -700;
-    /* ... the supporter for a ball within 1.2 m of it (was 700 mm) ... */
-    p->support_engage_mm = 1200;
+    p->defender_engage_x_mm = -1000;
+    p->support_engage_mm = 700;
     p->engage_contest_mm = 0;
     p->guard_mm = 100; /* the rule counts the centre 65 mm in; beliefs err by ~60 mm there */
-    /* ... and in play the box guard widened to 250 mm: in the baseline nearly all the roles
-     * team's penalties were illegal defender (2 a game, 60 robot-seconds), attackers chasing by
-     * the box. (READY's walk, both teams', keeps guard_mm.) */
-    p->play_guard_mm = 250;
     p->guard_ahead_ms = 400;
 }
 

@@ -57,7 +57,6 @@ typedef struct {
     int32_t engage_contest_mm;    /* ... only when an opponent is this near the ball (0: always) */
     int32_t guard_mm;             /* position_guard_box: the box widened by this much */
     int32_t guard_ahead_ms;       /* and the walk looked ahead this long */
-    int32_t play_guard_mm;        /* guard_mm in play (a roles team's field players, bhv.c) */
 } position_params_t;
 
 void position_default_params(position_params_t *p);
@@ -72,9 +71,7 @@ bool position_ball_in_own_box(const position_params_t *p, const bview_t *v);
 /* The rule's last word on a field player's walk (attacking too): when the walk would take the
  * body centre into our goalie box widened by guard_mm within guard_ahead_ms, the part of the
  * velocity that goes in (field frame) is taken out, so the robot slides along the box's front
- * or side; a robot already in it walks out to the nearer face. Turning is left alone. In play
- * (bhv.c, a roles team's field players) the box is widened by play_guard_mm instead; READY's
- * walk (both teams) keeps guard_mm. */
+ * or side; a robot already in it walks out to the nearer face. Turning is left alone. */
 void position_guard_box(const position_params_t *p, const bview_t *v, hal_walk_cmd_t *walk);
 /* Walk to the target facing the ball; returns the distance to it. */
 int32_t sk_position_walk(const position_params_t *p, const move_limits_t *m, const bview_t *v, int32_t x_mm,
