@@ -14,7 +14,12 @@ sign test when every pair is a tie); per-game figures are given beside them.
 Kicks (kicks_SEED_TAG.csv beside a game, when the tournament wrote them): per team and game,
 where the kicks are made and where their balls would stop, in the kicking team's attack frame:
 at a wall (within WALL_KICK_MM of one), in the attacking third, and of those the share whose
-drawn line crosses the goal line inside the mouth, far enough to reach it ("on target").
+drawn line crosses the goal line inside the mouth, far enough to reach it ("on target"). From
+the same files' goal and penalty rows (a tournament since issue 20e's tool): where each side's
+goals come from (the last toucher's role, kick or contact, the scoring team's last kick: its
+kicker's role, its third, at a wall or not, seconds before the goal) and its penalties by kind,
+the penalised robot's role and the third it stood in. The game CSVs' penalties by kind are
+rows of the team table (left out for older CSVs without them).
 
 Team figures are means over the games of the fractions of camera frames (30 Hz) each game CSV
 gives (tools/tournament/main.c says what each counts). The heat maps use the positions sampled
