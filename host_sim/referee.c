@@ -186,7 +186,9 @@ static void ref_take_off(sim_t *s, int i, hal_penalty_t kind)
     q->box_s = q->hold_s = q->push_s = 0;
     q->count[kind]++;
     if (rf->pen_count < REF_MAX_PENALTIES) {
-        rf->pens[rf->pen_count++] = (ref_penalty_t){s->t_us, i, kind, rf->half, rf->clock_s};
+        phys_pose_t at;
+        sim_robot_pose(s, i, &at);
+        rf->pens[rf->pen_count++] = (ref_penalty_t){s->t_us, i, kind, rf->half, rf->clock_s, at.x_mm, at.y_mm};
     }
     sim_place_robot(s, i, -1750.0 + 500.0 * i, s->p.field->width_mm / 2.0 + 800.0, 0);
     s->robots[i].walk = (hal_walk_cmd_t){0, 0, 0};

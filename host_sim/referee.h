@@ -82,6 +82,7 @@ typedef struct {
     hal_penalty_t kind;
     int half;
     double clock_s;
+    double x_mm, y_mm; /* where the robot stood when it was penalised (field frame) */
 } ref_penalty_t;
 
 typedef struct {

@@ -208,9 +208,9 @@ static void write_kick(FILE *f, const sim_t *s, const sim_kick_event_t *e)
             role_name(r->fw.bhv_out.role));
 }
 
-/* The referee's penalties given since the last look: one row each (where the robot stood before
- * the step, `before`, in its team's attack frame, and its role at the moment). */
-static void write_penalties(FILE *f, const sim_t *s, tour_game_t *g, const phys_pose_t *before)
+/* The referee's penalties given since the last look: one row each (where the robot stood when it
+ * was penalised, in its team's attack frame, and its role at the moment). */
+static void write_penalties(FILE *f, const sim_t *s, tour_game_t *g)
 {
     static const char *const pen_name[HAL_PENALTY_COUNT] = {"none", "illegal_defender", "ball_holding", "pushing",
                                                             "leaving_field"};
@@ -218,10 +218,9 @@ static void write_penalties(FILE *f, const sim_t *s, tour_game_t *g, const phys_
         const ref_penalty_t *pe = &s->ref.pens[g->pens_seen];
         const sim_robot_t *r = &s->robots[pe->robot];
         const double sg = sim_attack_sign(s, r->team);
-        const phys_pose_t pp = before[pe->robot]; /* the referee has taken it off the field since */
         fprintf(f, "%.3f,penalty,%s,%d,%s,%.0f,%.0f,,,,,%s,,,,,,\n", (double)pe->t_us * 1e-6,
                 r->team == 0 ? "red" : "blue", r->number,
-                (unsigned)pe->kind < HAL_PENALTY_COUNT ? pen_name[pe->kind] : "unknown", sg * pp.x_mm, sg * pp.y_mm,
+                (unsigned)pe->kind < HAL_PENALTY_COUNT ? pen_name[pe->kind] : "unknown", sg * pe->x_mm, sg * pe->y_mm,
                 role_name(r->fw.bhv_out.role));
     }
 }
@@ -572,15 +571,11 @@ int main(int argc, char **argv)
     int64_t next_pos_us = every_us;
     /* With the referee the game ends when its second half is finished (duration_s a cap). */
     while (s.t_us < end_us && !(p.referee.on && s.ref.over)) {
-        phys_pose_t before[SIM_MAX_ROBOTS];
-        for (int i = 0; kick_open && i < p.robot_count; i++) {
-            sim_robot_pose(&s, i, &before[i]);
-        }
         sim_step(&s);
         /* Touches first: a contact in the step that scored came before the goal's reset. */
         track_touch(&s, &g, ball_contacts, &kick_events, kick_open ? kick_f.fp : NULL);
         if (kick_open) {
-            write_penalties(kick_f.fp, &s, &g, before);
+            write_penalties(kick_f.fp, &s, &g);
         }
         for (int team = 0; team < SIM_TEAMS; team++) {
             if (s.score[team] != score[team]) {
