@@ -30,6 +30,7 @@ one defender in every team that plays roles).
 Statistics and plots only through scipy and matplotlib (Debian's, /usr/bin/python3).
 """
 import argparse
+import collections
 import csv
 import glob
 import math
@@ -205,9 +206,13 @@ def figure(games, side, key, how):
     return how.format(v.mean())
 
 
+def at_wall(x, y):
+    """The ball's centre within WALL_KICK_MM of a wall (attack frame or field frame alike)."""
+    return LENGTH / 2 - abs(x) < WALL_KICK_MM or WIDTH / 2 - abs(y) < WALL_KICK_MM
+
+
 def kick_figures(c):
     """Per side (x, y): the kick figures over the games that have a kicks file, or None."""
-    at_wall = lambda x, y: LENGTH / 2 - abs(x) < WALL_KICK_MM or WIDTH / 2 - abs(y) < WALL_KICK_MM
     out = {}
     for side in ("x", "y"):
         n_games = kicks = wall = stop_wall = third = on = 0
@@ -244,9 +249,9 @@ def third_of(x):
 def event_figures(c):
     """Per side (x, y), from the kicks files' goal and penalty rows (a newer tournament's): where
     the goals come from and who is penalised for what; None without such files."""
-    at_wall = lambda x, y: LENGTH / 2 - abs(x) < WALL_KICK_MM or WIDTH / 2 - abs(y) < WALL_KICK_MM
-    out = {sd: {"games": 0, "goals": 0, "own_for": 0, "touch_role": {}, "touch": {}, "kick_role": {}, "zone": {},
-                "wall": 0, "kick_age": [], "pens": {}, "pen_zone": {}} for sd in ("x", "y")}
+    C = collections.Counter
+    out = {sd: {"games": 0, "goals": 0, "own_for": 0, "touch_role": C(), "touch": C(), "kick_role": C(), "zone": C(),
+                "wall": 0, "kick_age": [], "pens": C(), "pen_zone": C()} for sd in ("x", "y")}
     for g in c["games"]:
         path = os.path.join(c["dir"], f"kicks_{g.seed}_{g.tag}.csv")
         if not os.path.exists(path):
@@ -262,22 +267,19 @@ def event_figures(c):
                     continue
                 if r["event"] == "goal":
                     o["goals"] += 1
-                    o["touch_role"][r["role"]] = o["touch_role"].get(r["role"], 0) + 1
-                    o["touch"][r["touch"]] = o["touch"].get(r["touch"], 0) + 1
+                    o["touch_role"][r["role"]] += 1
+                    o["touch"][r["touch"]] += 1
                     if r["kick_t_s"]:
                         kx, ky = float(r["kick_x_mm"]), float(r["kick_y_mm"])
-                        o["kick_role"][r["kick_role"]] = o["kick_role"].get(r["kick_role"], 0) + 1
-                        z = third_of(kx)
-                        o["zone"][z] = o["zone"].get(z, 0) + 1
+                        o["kick_role"][r["kick_role"]] += 1
+                        o["zone"][third_of(kx)] += 1
                         o["wall"] += at_wall(kx, ky)
                         o["kick_age"].append(float(r["t_s"]) - float(r["kick_t_s"]))
                 elif r["event"] == "own_goal":
                     o["own_for"] += 1  # scored for this side by the other's last touch
                 elif r["event"] == "penalty":
-                    k = (r["kick"], r["role"])
-                    o["pens"][k] = o["pens"].get(k, 0) + 1
-                    z = third_of(float(r["x_mm"]))
-                    o["pen_zone"][(r["kick"], z)] = o["pen_zone"].get((r["kick"], z), 0) + 1
+                    o["pens"][(r["kick"], r["role"])] += 1
+                    o["pen_zone"][(r["kick"], third_of(float(r["x_mm"])))] += 1
     if out["x"]["games"] == 0:
         return None
     return out
